@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+project(stewart VERSION 0.1.0 LANGUAGES C CXX ASM)
+
+# Which board this tree builds for. The toolchain files set it; a native build is the host.
+set(STEWART_TARGET "host" CACHE STRING "host | armhf | zynq | myrio")
+set_property(CACHE STEWART_TARGET PROPERTY STRINGS host armhf zynq myrio)
+option(STEWART_WERROR "Treat compiler warnings in project code as errors" OFF)
+# Test names start with it, so that `make test` can run every build's tests in one ctest
+# invocation (build/all) and a failure says which build it came from.
+set(STEWART_BUILD_NAME "${STEWART_TARGET}" CACHE STRING "name of this build (the preset)")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+find_program(STEWART_CCACHE ccache)
+if(STEWART_CCACHE)
+  set(CMAKE_C_COMPILER_LAUNCHER ${STEWART_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${STEWART_CCACHE})
+endif()
+
+# The warning set every file of ours compiles cleanly with (fixedpoint, firmware, bsp, tests).
+add_library(stewart_warnings INTERFACE)
+target_compile_options(stewart_warnings INTERFACE
+  $<$<COMPILE_LANGUAGE:C,CXX>:-Wall -Wextra -Wconversion -Wshadow>
+  $<$<AND:$<BOOL:${STEWART_WERROR}>,$<COMPILE_LANGUAGE:C,CXX>>:-Werror>)
+
+# Firmware code is built the way the bare-metal target needs it, on every target, so that a
+# construct the board cannot take fails on the host first.
+add_library(stewart_firmware_flags INTERFACE)
+target_compile_options(stewart_firmware_flags INTERFACE
+  $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti>)
+target_link_libraries(stewart_firmware_flags INTERFACE stewart_warnings)
+
+# Every build has tests: unit suites on host and armhf, image checks on zynq and myrio
+# (bsp/<board>/CMakeLists.txt).
+enable_testing()
+
+add_subdirectory(fixedpoint)
+add_subdirectory(firmware)
+add_subdirectory(bsp)
+if(STEWART_TARGET STREQUAL "host" OR STEWART_TARGET STREQUAL "armhf")
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,69 @@
+# Thin wrapper over the CMake presets (CMakePresets.json). Every target installs what it
+# needs first (toolchain/deps.sh), so a fresh Debian machine needs nothing else.
+#   make sim       the main job: the closed-loop simulation (see README)
+#   make test      every test of every build, one ctest summary at the end
+#   make firmware  the Zynq and myRIO images, with their sizes
+#   make golden    regenerate the committed golden files from the host build
+#   make asan      the host tests under AddressSanitizer + UndefinedBehaviorSanitizer
+#   make clean     remove build/
+SHELL := /bin/bash
+.SHELLFLAGS := -eu -o pipefail -c
+JOBS ?= 2
+# Every build whose tests `make test` runs. host-asan is part of it: UB-clean is a promise.
+TEST_PRESETS := host host-asan armhf zynq myrio
+# CI builds with warnings as errors.
+export STEWART_WERROR ?= $(if $(CI),ON,OFF)
+
+.PHONY: all sim test firmware golden asan clean deps $(addprefix build-,$(TEST_PRESETS))
+
+all: test
+
+deps:
+	@bash toolchain/deps.sh
+
+# Configuring again is cheap when nothing changed; it keeps presets and cache in step.
+$(addprefix build-,$(TEST_PRESETS)): build-%: deps
+	@echo "== build $*"
+	@cmake --preset $* --log-level=WARNING > build-$*.log 2>&1 || { cat build-$*.log; rm -f build-$*.log; exit 1; }
+	@rm -f build-$*.log
+	@cmake --build --preset $* -j $(JOBS)
+
+sim: build-host
+	@echo "make sim: the plant simulator and stewart_sim are not in this build yet."
+	@echo "When they are, this target runs the paper's step scenario in closed loop:"
+	@echo "  build/host/bin/stewart_sim --scenario step --out build/sim"
+	@echo "and prints its summary JSON. What exists today: build/host/bin/pi_trace"
+	@echo "(the fixed-point golden trace) and the test suites (make test)."
+
+firmware: build-zynq build-myrio
+	@echo "== image sizes (bytes)"
+	@arm-none-eabi-size build/zynq/bin/stewart_fw.elf
+	@arm-linux-gnueabi-size build/myrio/bin/stewart_fw
+	@echo "images: build/zynq/bin/stewart_fw.elf  build/myrio/bin/stewart_fw"
+
+# One ctest run over every build: build/all/CTestTestfile.cmake lists their trees, and
+# test names carry the build they belong to.
+test: $(addprefix build-,$(TEST_PRESETS))
+	@mkdir -p build/all
+	@{ echo "# written by make test: every build's tests in one run"; \
+	   for p in $(TEST_PRESETS); do echo "subdirs(\"$(CURDIR)/build/$$p\")"; done; } \
+	   > build/all/CTestTestfile.cmake
+	@ctest --test-dir build/all -j $(JOBS) --output-on-failure --timeout 900 \
+	   | tee build/all/ctest.log \
+	   | grep -vE '^\s*(Start|[0-9]+/[0-9]+ Test)|tests passed|Total Test time' || true
+	@echo "== checks run by the fixed-point suites"
+	@awk '/^[0-9]+\/[0-9]+ Testing: /{name=$$3} /^fixedpoint: .* checks run/{print "  " name ": " $$2 " checks"}' \
+	   build/all/Testing/Temporary/LastTest.log
+	@grep -E "tests passed|tests failed|Total Test time" build/all/ctest.log
+	@! grep -qE "[1-9][0-9]* tests failed|No tests were found" build/all/ctest.log
+
+asan: build-host-asan
+	@ctest --preset host-asan -j $(JOBS)
+
+golden: build-host
+	build/host/bin/pi_trace > tests/golden/pi_trace.txt
+	@cat tests/golden/pi_trace.txt
+	@echo "golden: review with git diff tests/golden before committing"
+
+clean:
+	rm -rf build

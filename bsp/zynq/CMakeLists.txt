@@ -1,0 +1,16 @@
+add_executable(stewart_fw startup.S main.cpp)
+set_target_properties(stewart_fw PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/zynq.ld)
+target_link_libraries(stewart_fw PRIVATE stewart_firmware stewart_firmware_flags)
+target_link_options(stewart_fw PRIVATE -T ${CMAKE_CURRENT_SOURCE_DIR}/zynq.ld
+                    -Wl,-Map=${CMAKE_BINARY_DIR}/bin/stewart_fw.map)
+stewart_golden_definition(stewart_fw)
+
+# The image must not contain an allocator, and must boot and pass its self test in QEMU.
+add_test(NAME ${STEWART_BUILD_NAME}.image_has_no_heap
+         COMMAND ${CMAKE_COMMAND} -DIMAGE=$<TARGET_FILE:stewart_fw> -DNM=arm-none-eabi-nm
+                 -P ${PROJECT_SOURCE_DIR}/tests/images/check_no_heap.cmake)
+add_test(NAME ${STEWART_BUILD_NAME}.qemu_boot_selftest
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/images/run_qemu_zynq.sh
+                 $<TARGET_FILE:stewart_fw> 300 "selftest=")
+set_tests_properties(${STEWART_BUILD_NAME}.qemu_boot_selftest PROPERTIES
+  PASS_REGULAR_EXPRESSION "selftest=pass" TIMEOUT 320)

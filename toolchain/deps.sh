@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Installs every Debian package the build and the tests need. Idempotent: when everything
+# is present it only checks (well under a second). Works as root or through sudo.
+#   toolchain/deps.sh          install what is missing
+#   toolchain/deps.sh --check  list what is missing, exit 1 if anything is
+set -euo pipefail
+
+packages=(
+  # host build
+  cmake ninja-build g++ make ccache pkg-config
+  # tests and benchmarks
+  libgtest-dev googletest libbenchmark-dev
+  # the model and the simulator
+  libeigen3-dev libode-dev
+  # bare-metal Zynq (Cortex-A9, newlib)
+  gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib binutils-arm-none-eabi
+  # ARM Linux: myRIO (soft-float ABI) and the hard-float cross-architecture tests
+  g++-arm-linux-gnueabi g++-arm-linux-gnueabihf libc6-armel-cross libc6-armhf-cross
+  # running ARM code on the host
+  qemu-user qemu-system-arm
+  # tools/plot_run.py
+  python3
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)
+  [[ $status == "install ok installed" ]] || missing+=("$p")
+done
+
+if [[ ${#missing[@]} -eq 0 ]]; then
+  echo "deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+if [[ ${1:-} == "--check" ]]; then
+  echo "deps: missing: ${missing[*]}"
+  exit 1
+fi
+
+if [[ $(id -u) -eq 0 ]]; then
+  sudo=()
+elif command -v sudo >/dev/null 2>&1; then
+  sudo=(sudo)
+else
+  echo "deps: need root or sudo to install: ${missing[*]}" >&2
+  exit 1
+fi
+
+echo "deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+"${sudo[@]}" apt-get update -qq
+"${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+echo "deps: done"
