@@ -15,13 +15,31 @@ endif()
 
 set(STEWART_TEST_PREFIX "${STEWART_BUILD_NAME}")
 
-# The optimisation levels the cross-architecture checks run at: bit-exactness must not
-# depend on what the optimiser does.
+# The optimisation levels the cross-architecture checks run at (bit-exactness must not
+# depend on the optimiser); elsewhere one variant with the build type's flags.
 if(STEWART_TARGET STREQUAL "armhf")
   set(STEWART_TEST_OPT_LEVELS O0 O2)
 else()
-  set(STEWART_TEST_OPT_LEVELS O2)
+  set(STEWART_TEST_OPT_LEVELS default)
 endif()
+
+# For an optimisation variant `opt`: the executable name suffix ("_O0", or "" for the
+# default) and the test name suffix (".O0", or "").
+function(stewart_opt_names opt exe_suffix_var test_suffix_var)
+  if(opt STREQUAL "default")
+    set(${exe_suffix_var} "" PARENT_SCOPE)
+    set(${test_suffix_var} "" PARENT_SCOPE)
+  else()
+    set(${exe_suffix_var} "_${opt}" PARENT_SCOPE)
+    set(${test_suffix_var} ".${opt}" PARENT_SCOPE)
+  endif()
+endfunction()
+# Adds the optimisation flag of variant `opt` to a target (none for the default).
+function(stewart_opt_flags target opt)
+  if(NOT opt STREQUAL "default")
+    target_compile_options(${target} PRIVATE -${opt})
+  endif()
+endfunction()
 
 add_subdirectory(fixedpoint)
 add_subdirectory(golden)

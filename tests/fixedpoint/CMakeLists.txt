@@ -7,10 +7,11 @@ set(_sources
   control_test.cpp)
 
 foreach(opt IN LISTS STEWART_TEST_OPT_LEVELS)
-  set(exe fixedpoint_tests_${opt})
+  stewart_opt_names(${opt} _tag suffix)
+  set(exe fixedpoint_tests${_tag})
   add_executable(${exe} ${_sources})
-  target_compile_options(${exe} PRIVATE -${opt})
+  stewart_opt_flags(${exe} ${opt})
   target_link_libraries(${exe} PRIVATE fixedpoint stewart_warnings ${STEWART_GTEST_LIBS})
   # One process for the whole suite, so it can count and report every check it made.
-  add_test(NAME ${STEWART_TEST_PREFIX}.fixedpoint.${opt} COMMAND ${exe})
+  add_test(NAME ${STEWART_TEST_PREFIX}.fixedpoint${suffix} COMMAND ${exe})
 endforeach()

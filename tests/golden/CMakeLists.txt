@@ -1,16 +1,13 @@
 # The PI golden trace: the same program on every architecture and optimisation level must
 # print the committed CRC (tests/golden/pi_trace.txt, written by `make golden`).
 foreach(opt IN LISTS STEWART_TEST_OPT_LEVELS)
-  if(opt STREQUAL "O2")
-    set(exe pi_trace)
-  else()
-    set(exe pi_trace_${opt})
-  endif()
+  stewart_opt_names(${opt} _tag suffix)
+  set(exe pi_trace${_tag})
   # The trace source is compiled into the program itself so that it gets this level too.
   add_executable(${exe} pi_trace_main.cpp ${PROJECT_SOURCE_DIR}/firmware/fastloop/pi_trace.cpp)
-  target_compile_options(${exe} PRIVATE -${opt})
+  stewart_opt_flags(${exe} ${opt})
   target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/firmware)
   target_link_libraries(${exe} PRIVATE fixedpoint stewart_firmware_flags)
-  add_test(NAME ${STEWART_TEST_PREFIX}.pi_trace_golden.${opt}
+  add_test(NAME ${STEWART_TEST_PREFIX}.pi_trace_golden${suffix}
            COMMAND ${exe} --expect ${STEWART_PI_TRACE_CRC32})
 endforeach()
