@@ -1,8 +1,27 @@
-# The firmware core: pure C++17 on fixedpoint (and later Eigen), no OS and no I/O.
+# The firmware core: pure C++17 on fixedpoint and Eigen, no OS and no I/O.
+
+# Eigen is header-only: Debian's copy serves every target, cross builds included.
+find_path(STEWART_EIGEN_INCLUDE_DIR Eigen/Core PATHS /usr/include/eigen3 NO_CMAKE_FIND_ROOT_PATH
+          REQUIRED)
+add_library(stewart_eigen INTERFACE)
+target_include_directories(stewart_eigen SYSTEM INTERFACE ${STEWART_EIGEN_INCLUDE_DIR})
+# On ARMv7 NEON has no double-precision SIMD, so vectorisation would only add alignment
+# demands on a bare-metal stack without speeding anything up (and it must be the same in
+# every translation unit, hence INTERFACE). On the boards Eigen must never allocate.
+target_compile_definitions(stewart_eigen INTERFACE
+  $<$<NOT:$<STREQUAL:${STEWART_TARGET},host>>:EIGEN_DONT_VECTORIZE EIGEN_NO_MALLOC>)
+
 add_library(stewart_firmware STATIC
+  params/profiles.cpp
+  model/geometry.cpp
+  model/kinematics.cpp
+  model/forward_kinematics.cpp
+  model/dynamics.cpp
   fastloop/pi_trace.cpp)
 target_include_directories(stewart_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(stewart_firmware PUBLIC fixedpoint PRIVATE stewart_firmware_flags)
+target_link_libraries(stewart_firmware PUBLIC fixedpoint stewart_eigen PRIVATE stewart_firmware_flags)
+# Firmware has no stream I/O; tests may print matrices.
+target_compile_definitions(stewart_firmware PRIVATE EIGEN_NO_IO)
 
 # The golden CRC of the PI trace (tests/golden/pi_trace.txt, written by `make golden`),
 # for the tests and for images that check their arithmetic at boot.

@@ -41,6 +41,12 @@ function(stewart_opt_flags target opt)
   endif()
 endfunction()
 
+# Helpers every firmware test links: the allocation guard and the workspace sampler.
+add_library(stewart_test_support STATIC support/alloc_guard.cpp)
+target_include_directories(stewart_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(stewart_test_support PUBLIC stewart_firmware)
+
 add_subdirectory(fixedpoint)
+add_subdirectory(model)
 add_subdirectory(golden)
 add_subdirectory(firmware)

@@ -1,0 +1,89 @@
+// Rotation R(r) = Rz(yaw) Ry(pitch) Rx(roll) ({P} to {B}) and the Euler-rate maps:
+//   omega   = E_B(r) rdot   (angular velocity in {B})
+//   omega_p = E_P(r) rdot   (in {P}; paper eq. 2), E_P = R^T E_B
+// with their partial derivatives, for Jacobians and for omegadot = E_B rddot + Edot_B rdot.
+#pragma once
+
+#include <cmath>
+
+#include "model/types.hpp"
+
+namespace stewart::model {
+
+inline Mat3 rotation(const Vec3& r) {
+  const double cr = std::cos(r.x()), sr = std::sin(r.x());
+  const double cp = std::cos(r.y()), sp = std::sin(r.y());
+  const double cy = std::cos(r.z()), sy = std::sin(r.z());
+  Mat3 m;
+  m << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,  //
+      sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,   //
+      -sp, cp * sr, cp * cr;
+  return m;
+}
+
+inline Mat3 euler_to_omega_base(const Vec3& r) {  // E_B
+  const double cp = std::cos(r.y()), sp = std::sin(r.y());
+  const double cy = std::cos(r.z()), sy = std::sin(r.z());
+  Mat3 m;
+  m << cy * cp, -sy, 0.0, sy * cp, cy, 0.0, -sp, 0.0, 1.0;
+  return m;
+}
+
+inline Mat3 euler_to_omega_platform(const Vec3& r) {  // E_P
+  const double cr = std::cos(r.x()), sr = std::sin(r.x());
+  const double cp = std::cos(r.y()), sp = std::sin(r.y());
+  Mat3 m;
+  m << 1.0, 0.0, -sp, 0.0, cr, cp * sr, 0.0, -sr, cp * cr;
+  return m;
+}
+
+// dE_B / d r_k for k = 0 (roll), 1 (pitch), 2 (yaw).
+inline Mat3 euler_to_omega_base_partial(const Vec3& r, int k) {
+  const double cp = std::cos(r.y()), sp = std::sin(r.y());
+  const double cy = std::cos(r.z()), sy = std::sin(r.z());
+  Mat3 m = Mat3::Zero();
+  if (k == 1) {
+    m(0, 0) = -cy * sp;
+    m(1, 0) = -sy * sp;
+    m(2, 0) = -cp;
+  } else if (k == 2) {
+    m(0, 0) = -sy * cp;
+    m(0, 1) = -cy;
+    m(1, 0) = cy * cp;
+    m(1, 1) = -sy;
+  }
+  return m;
+}
+
+// dE_P / d r_k.
+inline Mat3 euler_to_omega_platform_partial(const Vec3& r, int k) {
+  const double cr = std::cos(r.x()), sr = std::sin(r.x());
+  const double cp = std::cos(r.y()), sp = std::sin(r.y());
+  Mat3 m = Mat3::Zero();
+  if (k == 0) {
+    m(1, 1) = -sr;
+    m(1, 2) = cp * cr;
+    m(2, 1) = -cr;
+    m(2, 2) = -cp * sr;
+  } else if (k == 1) {
+    m(0, 2) = -cp;
+    m(1, 2) = -sp * sr;
+    m(2, 2) = -sp * cr;
+  }
+  return m;
+}
+
+// Edot_B = sum_k dE_B/dr_k rdot_k (E_B does not depend on roll).
+inline Mat3 euler_to_omega_base_rate(const Vec3& r, const Vec3& rdot) {
+  return euler_to_omega_base_partial(r, 1) * rdot.y() + euler_to_omega_base_partial(r, 2) * rdot.z();
+}
+
+// Angle wrapped to (-pi, pi], bounded work for any finite input.
+inline double wrap_angle(double a) {
+  constexpr double kPi = 3.14159265358979323846;
+  if (!std::isfinite(a)) return a;
+  a = std::remainder(a, 2.0 * kPi);  // in [-pi, pi]
+  return a <= -kPi ? a + 2.0 * kPi : a;
+}
+
+}  // namespace stewart::model

@@ -1,0 +1,134 @@
+#include "params/profile.hpp"
+
+#include <cstring>
+
+namespace stewart::params {
+namespace {
+
+// Shared by both profiles: the platform as the paper describes it (section II, eq. 1) and
+// ARCHITECTURE.md section 5, plus the assumed values of hardware.md.
+constexpr Geometry kGeometry{
+    0.20,                                   // r_b, paper
+    0.16,                                   // r_p, paper
+    {-20.0, 20.0, 100.0, 140.0, 220.0, 260.0},  // ARCHITECTURE.md 5
+    {-40.0, 40.0, 80.0, 160.0, 200.0, 280.0},   // ARCHITECTURE.md 5
+    0.32,                                   // paper section V, xi_0
+    0.30,                                   // assumed: hardware.md (retracted length)
+    0.50,                                   // assumed: retracted + 200 mm stroke
+};
+
+constexpr double kBottomMass = 0.1187;   // paper
+constexpr double kBottomCom = 0.13861;   // paper
+constexpr double kTopMass = 0.027;       // paper
+constexpr double kTopCom = 0.1;          // paper
+
+constexpr MassProperties mass_properties(bool bottom_translational_energy) {
+  return MassProperties{
+      0.528,                                                  // m_p, paper
+      {{0.03, 0.01, 0.01}, {0.01, 0.03, 0.01}, {0.01, 0.01, 0.02}},  // I_p, paper eq. 1
+      {0.0, 0.0, 0.0},                                        // c_p: assumed, hardware.md
+      kBottomMass,
+      kBottomCom,
+      kTopMass,
+      kTopCom,
+      kBottomMass * kBottomCom * kBottomCom / 3.0,  // I_b = diag(m l^2/3, m l^2/3, 0), eq. 1
+      kTopMass * kTopCom * kTopCom / 3.0,           // I_t, same form
+      9.81,
+      bottom_translational_energy,
+  };
+}
+
+constexpr Actuator kActuator{
+    12.0,     // supply: the actuator's rated voltage (paper BoM: 6-16 V supply)
+    2.5,      // L298N drop at 1 A (1.35 V source + 1.2 V sink), hardware.md
+    12.0,     // R = 12 V / 1 A stall current, hardware.md
+    261.0,    // k_e = 12 V / 0.046 m/s, hardware.md
+    100.0,    // k_f = 100 N / 1 A, hardware.md
+    0.046,    // no-load speed at 12 V, P16 datasheet 22:1
+};
+
+constexpr ForwardKinematics kFk{
+    50,       // Newton converges in < 10 from the home guess; 50 covers far guesses
+    1e-11,    // leg residual, m: three orders below the 1e-9 m the tests demand
+    0.10,     // z below 10 cm cannot be reached (legs >= 0.30 m): the mirror solution
+};
+
+}  // namespace
+
+const Profile kPaper{
+    "paper",
+    0.01,  // paper section V
+    kGeometry,
+    mass_properties(false),  // the printed leg energy
+    Control{
+        {30, 30, 5, 30, 30, 200, 3, 3, 1, 3, 3, 20},  // N, paper section V-A
+        {10, 10, 10, 10, 10, 10},                     // O = 10 I
+        false,                                        // continuous LQR (CARE), paper
+        false,                                        // eq. 12 has no feed-forward
+        100.0,  // stall force at 12 V, hardware.md (assumed)
+    },
+    Estimation{
+        // The paper's pseudo-code uses V as the process noise and W as the measurement
+        // noise (ARCHITECTURE.md 5): Q = V, R = W.
+        {1, 1, 1, 1, 1, 1, 5, 5, 5, 5, 5, 5},
+        {0, 0, 0, 0, 0, 0},
+        10.0,
+        {1, 1, 1},
+        {3, 3, 3},
+        {1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01},  // 1e-2 diag(100.., 1..)
+        // Gates are this project's (the paper has none); with the paper's R they
+        // practically never fire. 99.9 % chi-square quantiles.
+        22.458, 16.266, 16.266,
+    },
+    kActuator,
+    kFk,
+};
+
+const Profile kDefault{
+    "default",
+    0.01,
+    kGeometry,
+    // Changed: the complete leg energy, with the bottom part's translation.
+    mass_properties(true),
+    Control{
+        {30, 30, 5, 30, 30, 200, 3, 3, 1, 3, 3, 20},
+        {10, 10, 10, 10, 10, 10},
+        // Changed: the gain is designed for the sampled system the controller really is
+        // (paper eq. 15), so it stays stabilising however the period changes.
+        true,
+        // Changed: qddot_des feed-forward, so a moving reference is tracked without the
+        // lag eq. 12 leaves (the paper's 0.13 tracking error on the sinusoid).
+        true,
+        100.0,
+    },
+    Estimation{
+        // Changed: noise matched to the sensors instead of the paper's unit-scale values.
+        // Process: unmodelled acceleration (actuator lag, friction, payload) as white
+        // noise, 0.5 m/s^2 and 3 rad/s^2; a small floor keeps P well conditioned.
+        {1e-12, 1e-12, 1e-12, 1e-12, 1e-12, 1e-12, 1e-10, 1e-10, 1e-10, 1e-10, 1e-10, 1e-10},
+        {0.5, 0.5, 0.5, 3.0, 3.0, 3.0},
+        // Legs: ADC noise is 1 LSB = 49 um, but the 1 % potentiometer nonlinearity
+        // (hardware.md) leaves position-dependent errors of up to 2 mm that calibration
+        // only partly removes: sigma 0.5 mm.
+        0.5e-3 * 0.5e-3,
+        // Euler: sigma 0.05 deg plus a bias of up to 0.1 deg (hardware.md): sigma 0.1 deg.
+        {3.046e-6, 3.046e-6, 3.046e-6},
+        // Rates: sigma 0.1 deg/s plus a bias of up to 0.05 deg/s: sigma 0.12 deg/s.
+        {4.387e-6, 4.387e-6, 4.387e-6},
+        // The initial pose comes from forward kinematics of the measured legs: 1 cm and
+        // 0.02 rad; the platform starts at rest: 0.05 m/s and 0.1 rad/s.
+        {1e-4, 1e-4, 1e-4, 4e-4, 4e-4, 4e-4, 2.5e-3, 2.5e-3, 2.5e-3, 1e-2, 1e-2, 1e-2},
+        22.458, 16.266, 16.266,
+    },
+    kActuator,
+    kFk,
+};
+
+const Profile* find_profile(const char* name) noexcept {
+  if (name == nullptr) return nullptr;
+  if (std::strcmp(name, kPaper.name) == 0) return &kPaper;
+  if (std::strcmp(name, kDefault.name) == 0) return &kDefault;
+  return nullptr;
+}
+
+}  // namespace stewart::params
