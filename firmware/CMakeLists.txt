@@ -17,6 +17,11 @@ add_library(stewart_firmware STATIC
   model/kinematics.cpp
   model/forward_kinematics.cpp
   model/dynamics.cpp
+  control/lqr.cpp
+  control/fl_lqr.cpp
+  control/reference.cpp
+  control/actuator_map.cpp
+  estimation/ekf.cpp
   fastloop/pi_trace.cpp)
 target_include_directories(stewart_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stewart_firmware PUBLIC fixedpoint stewart_eigen PRIVATE stewart_firmware_flags)

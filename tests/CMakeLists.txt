@@ -48,5 +48,7 @@ target_link_libraries(stewart_test_support PUBLIC stewart_firmware)
 
 add_subdirectory(fixedpoint)
 add_subdirectory(model)
+add_subdirectory(control)
+add_subdirectory(estimation)
 add_subdirectory(golden)
 add_subdirectory(firmware)

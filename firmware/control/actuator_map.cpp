@@ -1,0 +1,53 @@
+#include "control/actuator_map.hpp"
+
+#include "model/kinematics.hpp"
+
+namespace stewart::control {
+
+using model::Vec6;
+
+ActuatorMap make_actuator_map(const params::Profile& p) {
+  return ActuatorMap{model::make_geometry(p.geometry), p.actuator, p.dt_s};
+}
+
+LegCommand legs_for_pose(const ActuatorMap& m, const Vec6& q, const Vec6& qdot, const Vec6& force_n) {
+  LegCommand out{Vec6::Zero(), Vec6::Zero(), Vec6::Zero(), 0U, 0U, false};
+  if (!q.allFinite() || !qdot.allFinite() || !force_n.allFinite()) return out;
+  model::Legs legs;
+  model::inverse_kinematics(m.geometry, q, legs);
+  out.rate_m_s = legs.jacobian * (model::twist_from_pose_rate(q.tail<3>()) * qdot);
+  const params::Actuator& a = m.actuator;
+  const double volts = a.supply_v - a.bridge_drop_v;
+  for (int i = 0; i < 6; ++i) {
+    double s = legs.length_m(i);
+    if (s < m.geometry.leg_min_m || s > m.geometry.leg_max_m) {
+      s = s < m.geometry.leg_min_m ? m.geometry.leg_min_m : m.geometry.leg_max_m;
+      out.stroke_limited = static_cast<std::uint8_t>(out.stroke_limited | (1U << i));
+    }
+    out.target_m(i) = s;
+    double duty =
+        (a.resistance_ohm * force_n(i) / a.force_constant_n_a + a.back_emf_v_s_m * out.rate_m_s(i)) /
+        volts;
+    if (duty > 1.0 || duty < -1.0) {
+      duty = duty > 1.0 ? 1.0 : -1.0;
+      out.duty_limited = static_cast<std::uint8_t>(out.duty_limited | (1U << i));
+    }
+    out.duty_ff(i) = duty;
+  }
+  out.valid = true;
+  return out;
+}
+
+LegCommand kinematic_baseline(const ActuatorMap& m, const Vec6& q_next, const Vec6& qdot_next) {
+  return legs_for_pose(m, q_next, qdot_next, Vec6::Zero());
+}
+
+LegCommand legs_for_estimate(const ActuatorMap& m, const model::Vec12& xi_hat, const Vec6& accel_cmd,
+                             const Vec6& force_n) {
+  const double dt = m.dt_s;
+  const Vec6 q = xi_hat.head<6>() + dt * xi_hat.tail<6>() + 0.5 * dt * dt * accel_cmd;
+  const Vec6 qdot = xi_hat.tail<6>() + dt * accel_cmd;
+  return legs_for_pose(m, q, qdot, force_n);
+}
+
+}  // namespace stewart::control

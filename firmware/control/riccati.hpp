@@ -1,0 +1,146 @@
+// Algebraic Riccati solvers for fixed sizes (N states, M inputs), iteration-bounded:
+//   CARE  A^T X + X A - X B R^-1 B^T X + Q = 0, by the matrix sign function of the
+//         Hamiltonian with determinant scaling (Newton iteration, quadratic convergence);
+//   DARE  A^T X A - X - A^T X B (R + B^T X B)^-1 B^T X A + Q = 0, by the structured
+//         doubling algorithm (SDA; quadratic convergence, n x n solves only).
+// Both return the stabilising solution with an honest status: converged or not, the
+// iterations used and the residual of the equation itself.
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/LU>
+#include <cmath>
+
+namespace stewart::control {
+
+enum class RiccatiStatus { converged, not_converged, invalid_input, singular };
+
+template <int N, int M>
+struct RiccatiResult {
+  Eigen::Matrix<double, N, N> X;
+  Eigen::Matrix<double, M, N> K;  // the optimal gain: u = -K x
+  RiccatiStatus status;
+  int iterations;
+  double residual;  // max-abs entry of the equation's left-hand side at X
+  bool ok() const { return status == RiccatiStatus::converged; }
+};
+
+struct RiccatiOptions {
+  int max_iterations = 100;
+  double tolerance = 1e-13;  // relative change of the iterate between steps
+};
+
+namespace detail {
+template <class Mat>
+bool symmetric_finite(const Mat& a) {
+  return a.allFinite() && (a - a.transpose()).cwiseAbs().maxCoeff() <= 1e-12 * (1.0 + a.cwiseAbs().maxCoeff());
+}
+}  // namespace detail
+
+template <int N, int M>
+RiccatiResult<N, M> solve_care(const Eigen::Matrix<double, N, N>& A,
+                               const Eigen::Matrix<double, N, M>& B,
+                               const Eigen::Matrix<double, N, N>& Q,
+                               const Eigen::Matrix<double, M, M>& R,
+                               const RiccatiOptions& opt = {}) {
+  using MatN = Eigen::Matrix<double, N, N>;
+  using Mat2N = Eigen::Matrix<double, 2 * N, 2 * N>;
+  RiccatiResult<N, M> out{MatN::Zero(), Eigen::Matrix<double, M, N>::Zero(),
+                          RiccatiStatus::invalid_input, 0, INFINITY};
+  if (!A.allFinite() || !B.allFinite() || !detail::symmetric_finite(Q) ||
+      !detail::symmetric_finite(R)) {
+    return out;
+  }
+  const Eigen::LLT<Eigen::Matrix<double, M, M>> r_llt(R);
+  if (r_llt.info() != Eigen::Success) return out;  // R must be positive definite
+  const MatN G = B * r_llt.solve(B.transpose());
+
+  Mat2N Z;
+  Z << A, -G, -Q, -A.transpose();
+  out.status = RiccatiStatus::not_converged;
+  for (int it = 1; it <= opt.max_iterations; ++it) {
+    out.iterations = it;
+    const Eigen::PartialPivLU<Mat2N> lu(Z);
+    const double log_det = lu.matrixLU().diagonal().cwiseAbs().array().log().sum();
+    if (!std::isfinite(log_det)) {
+      out.status = RiccatiStatus::singular;  // an eigenvalue on the imaginary axis
+      return out;
+    }
+    // Scaling by |det Z|^(-1/2N) puts the eigenvalues around 1 and speeds convergence.
+    const double c = std::exp(-log_det / (2.0 * N));
+    const Mat2N next = 0.5 * (c * Z + lu.inverse() / c);
+    const double change = (next - Z).cwiseAbs().maxCoeff();
+    Z = next;
+    if (change <= opt.tolerance * Z.cwiseAbs().maxCoeff()) {
+      out.status = RiccatiStatus::converged;
+      break;
+    }
+  }
+  if (out.status != RiccatiStatus::converged) return out;
+  // sign(H) [I; X] = -[I; X]:  [Z12; Z22 + I] X = -[Z11 + I; Z21], least squares.
+  Eigen::Matrix<double, 2 * N, N> lhs, rhs;
+  lhs << Z.topRightCorner(N, N), Z.bottomRightCorner(N, N) + MatN::Identity();
+  rhs << Z.topLeftCorner(N, N) + MatN::Identity(), Z.bottomLeftCorner(N, N);
+  const Eigen::LDLT<MatN> normal(lhs.transpose() * lhs);
+  MatN X = -normal.solve(lhs.transpose() * rhs);
+  X = 0.5 * (X + X.transpose());
+  out.X = X;
+  out.K = r_llt.solve(B.transpose() * X);
+  out.residual = (A.transpose() * X + X * A - X * G * X + Q).cwiseAbs().maxCoeff();
+  if (!X.allFinite()) out.status = RiccatiStatus::singular;
+  return out;
+}
+
+template <int N, int M>
+RiccatiResult<N, M> solve_dare(const Eigen::Matrix<double, N, N>& A,
+                               const Eigen::Matrix<double, N, M>& B,
+                               const Eigen::Matrix<double, N, N>& Q,
+                               const Eigen::Matrix<double, M, M>& R,
+                               const RiccatiOptions& opt = {}) {
+  using MatN = Eigen::Matrix<double, N, N>;
+  RiccatiResult<N, M> out{MatN::Zero(), Eigen::Matrix<double, M, N>::Zero(),
+                          RiccatiStatus::invalid_input, 0, INFINITY};
+  if (!A.allFinite() || !B.allFinite() || !detail::symmetric_finite(Q) ||
+      !detail::symmetric_finite(R)) {
+    return out;
+  }
+  const Eigen::LLT<Eigen::Matrix<double, M, M>> r_llt(R);
+  if (r_llt.info() != Eigen::Success) return out;
+  MatN Ak = A;
+  MatN Gk = B * r_llt.solve(B.transpose());
+  MatN Hk = Q;
+  out.status = RiccatiStatus::not_converged;
+  for (int it = 1; it <= opt.max_iterations; ++it) {
+    out.iterations = it;
+    const Eigen::PartialPivLU<MatN> w(MatN::Identity() + Gk * Hk);
+    if (!std::isfinite(w.matrixLU().diagonal().cwiseAbs().array().log().sum())) {
+      out.status = RiccatiStatus::singular;
+      return out;
+    }
+    const MatN w_a = w.solve(Ak);            // W^-1 A_k
+    const MatN w_g = w.solve(Gk);            // W^-1 G_k
+    const MatN h_next = Hk + Ak.transpose() * Hk * w_a;
+    Gk = Gk + Ak * w_g * Ak.transpose();
+    Ak = Ak * w_a;
+    const double change = (h_next - Hk).cwiseAbs().maxCoeff();
+    Hk = 0.5 * (h_next + h_next.transpose());
+    Gk = 0.5 * (Gk + Gk.transpose());
+    if (change <= opt.tolerance * Hk.cwiseAbs().maxCoeff()) {
+      out.status = RiccatiStatus::converged;
+      break;
+    }
+  }
+  if (out.status != RiccatiStatus::converged) return out;
+  const MatN& X = Hk;
+  const Eigen::Matrix<double, M, M> s = R + B.transpose() * X * B;
+  const Eigen::LDLT<Eigen::Matrix<double, M, M>> s_ldlt(s);
+  out.X = X;
+  out.K = s_ldlt.solve(B.transpose() * X * A);
+  out.residual =
+      (A.transpose() * X * A - X - A.transpose() * X * B * out.K + Q).cwiseAbs().maxCoeff();
+  if (!X.allFinite()) out.status = RiccatiStatus::singular;
+  return out;
+}
+
+}  // namespace stewart::control

@@ -1,0 +1,122 @@
+// The EKF of ARCHITECTURE.md section 3: 12 states xi = [q; qdot] (Euler rates), the paper's
+// sampled double integrator as process model (eq. 15), three measurement blocks with
+// analytic Jacobians, updated one after the other:
+//   legs    s(q), 6 values, Jacobian [J T(r), 0]
+//   euler   [roll, pitch, yaw + yaw_offset] from the IMU, the yaw offset learned at init
+//   rates   omega_p = E_P(r) rdot, the IMU's body rates
+// A block that is absent or carries a non-finite value is skipped (and counted); one whose
+// normalised innovation exceeds its chi-square gate is rejected (and counted). Covariance
+// updates use the Joseph form and are symmetrised; a covariance that stops being positive
+// definite, or a non-finite state, latches the fault until the next init.
+#pragma once
+
+#include <cstdint>
+
+#include "model/geometry.hpp"
+#include "model/types.hpp"
+#include "params/profile.hpp"
+
+namespace stewart::estimation {
+
+using model::Mat12;
+using model::Vec12;
+using model::Vec3;
+using model::Vec6;
+
+struct EkfConfig {
+  model::JointGeometry geometry;
+  params::ForwardKinematics fk;
+  model::Vec6 home_pose;   // the forward-kinematics guess at init
+  double dt_s;
+  Mat12 process_noise;     // Q
+  double leg_variance;     // R of each leg
+  Vec3 euler_variance;
+  Vec3 rate_variance;
+  Vec12 initial_variance;  // diag(P_0)
+  double gate_legs, gate_euler, gate_rates;
+};
+
+EkfConfig make_ekf_config(const params::Profile& p);
+
+struct Measurements {
+  Vec6 legs_m;
+  Vec3 euler_rad;        // roll, pitch, yaw as the IMU reports them
+  Vec3 body_rate_rad_s;  // omega_p
+  bool has_legs = false;
+  bool has_euler = false;
+  bool has_rates = false;
+};
+
+struct BlockCounters {
+  std::uint32_t updates = 0;     // accepted
+  std::uint32_t gated = 0;       // innovation beyond the gate
+  std::uint32_t non_finite = 0;  // measurement rejected for a NaN or infinity
+  std::uint32_t absent = 0;      // no measurement this step
+  double last_nis = 0.0;         // normalised innovation squared of the last attempt
+};
+
+// invalid_input: a non-finite value, or a leg outside the stroke (beyond tolerance).
+enum class EkfInit { ok, invalid_input, fk_failed };
+
+class Ekf {
+ public:
+  explicit Ekf(const EkfConfig& c) : cfg_(c) {}
+
+  // State from forward kinematics of the legs, at rest. The IMU's yaw offset (its heading
+  // reference against {B}) is then learned over the first kYawLearnSteps Euler samples as
+  // the mean of IMU yaw - estimated yaw, during which the IMU yaw is not fused; afterwards
+  // the offset's remaining uncertainty is added to the yaw measurement variance.
+  EkfInit init(const Vec6& legs_m, const Vec3& euler_rad);
+  // Starts from a given state and covariance (a restart from saved state, or a test that
+  // needs a known initial error). A covariance that is not positive definite sets the fault.
+  void init_state(const Vec12& xi, const Mat12& p, double yaw_offset_rad);
+  // xi = A_d xi + B_d u (u: commanded Euler-rate accelerations), P = A_d P A_d^T + Q.
+  void predict(const Vec6& accel_cmd);
+  // The three blocks in turn; each one absent, non-finite or gated leaves xi and P alone.
+  void update(const Measurements& z);
+
+  const Vec12& state() const { return xi_; }
+  const Mat12& covariance() const { return p_; }
+  bool initialised() const { return initialised_; }
+  bool fault() const { return fault_; }
+  double yaw_offset_rad() const { return yaw_offset_; }
+  bool learning_yaw_offset() const { return yaw_learn_count_ < kYawLearnSteps; }
+  const BlockCounters& legs() const { return legs_; }
+  const BlockCounters& euler() const { return euler_; }
+  const BlockCounters& rates() const { return rates_; }
+  std::uint32_t rejected_inputs() const { return rejected_inputs_; }
+  // Times the pose was re-anchored on forward kinematics after the legs block had been
+  // gated kReanchorAfterGated steps in a row.
+  std::uint32_t reanchors() const { return reanchors_; }
+
+  static constexpr int kReanchorAfterGated = 10;  // 0.1 s at 100 Hz
+  static constexpr int kYawLearnSteps = 100;      // 1 s at 100 Hz
+  // How far outside the stroke an initial leg length may read (calibration error) before
+  // init refuses it.
+  static constexpr double kStrokeTolerance_m = 0.01;
+
+ private:
+  template <int M>
+  void update_block(const Eigen::Matrix<double, M, 1>& innovation,
+                    const Eigen::Matrix<double, M, 12>& h, const Eigen::Matrix<double, M, M>& r,
+                    double gate, BlockCounters& counters);
+  void check_health();
+  void reanchor(const Vec6& legs_m);
+
+  EkfConfig cfg_;
+  Vec12 xi_ = Vec12::Zero();
+  Mat12 p_ = Mat12::Identity();
+  double yaw_offset_ = 0.0;
+  int yaw_learn_count_ = kYawLearnSteps;  // samples averaged so far; kYawLearnSteps = done
+  double yaw_learn_sum_ = 0.0;            // sum of wrapped (IMU yaw - first offset - yaw)
+  double yaw_learn_variance_ = 0.0;       // sum of the samples' variances
+  double yaw_offset_variance_ = 0.0;      // added to R of the yaw measurement
+  bool initialised_ = false;
+  bool fault_ = false;
+  BlockCounters legs_, euler_, rates_;
+  std::uint32_t rejected_inputs_ = 0;  // non-finite accel_cmd given to predict
+  std::uint32_t reanchors_ = 0;
+  int legs_gated_in_a_row_ = 0;
+};
+
+}  // namespace stewart::estimation
