@@ -1,0 +1,213 @@
+// stewart_model: the platform model from the command line, for people calibrating and
+// checking a platform and for scripts. JSON on stdout; errors on stderr, non-zero exit.
+//
+//   stewart_model [--profile paper|default] COMMAND ARGS...
+//   ik X Y Z ROLL PITCH YAW                 -> {"legs_m":[6],"jacobian":[[6]x6]}
+//   fk S1..S6 [--guess X Y Z ROLL PITCH YAW] -> {"pose":[6],"converged":b,"iterations":n,
+//                                               "residual_m":r,"status":s}   (exit 1 if not converged)
+//   lqr [--design continuous|discrete]      -> {"K":[[12]x6],"design":..,"iterations":n,"residual":r}
+//   dynamics X Y Z ROLL PITCH YAW VX VY VZ WX WY WZ
+//                                           -> {"M":[[6]x6],"C_nu":[6],"G":[6],"H":[[6]x6]}
+//   trajectory FILE.csv [--smoothing L]     -> {"rows":n,"start_s":a,"end_s":b,"max_rate":[6],...}
+// Units: m, rad, s; the twist of `dynamics` has omega in {B}.
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "apps/json.hpp"
+#include "control/lqr.hpp"
+#include "model/dynamics.hpp"
+#include "model/forward_kinematics.hpp"
+#include "model/kinematics.hpp"
+#include "params/profile.hpp"
+#include "scenarios/trajectory.hpp"
+
+namespace {
+
+using namespace stewart;
+
+constexpr const char* kUsage =
+    "usage: stewart_model [--profile paper|default] COMMAND ARGS...\n"
+    "  ik X Y Z ROLL PITCH YAW\n"
+    "  fk S1 S2 S3 S4 S5 S6 [--guess X Y Z ROLL PITCH YAW]\n"
+    "  lqr [--design continuous|discrete]\n"
+    "  dynamics X Y Z ROLL PITCH YAW VX VY VZ WX WY WZ\n"
+    "  trajectory FILE.csv [--smoothing LAMBDA]\n";
+
+int fail(const std::string& msg) {
+  std::fprintf(stderr, "stewart_model: %s\n", msg.c_str());
+  return 2;
+}
+
+bool to_number(const std::string& s, double& out) {
+  errno = 0;
+  char* end = nullptr;
+  out = std::strtod(s.c_str(), &end);
+  return !s.empty() && errno == 0 && end == s.c_str() + s.size() && std::isfinite(out);
+}
+
+// Reads `n` numbers from args[at..]; on error names the offending argument.
+bool numbers(const std::vector<std::string>& args, std::size_t at, int n, double* out, std::string& err) {
+  if (args.size() < at + static_cast<std::size_t>(n)) {
+    err = "expected " + std::to_string(n) + " numbers, got " + std::to_string(args.size() - at);
+    return false;
+  }
+  for (int k = 0; k < n; ++k) {
+    const std::string& a = args[at + static_cast<std::size_t>(k)];
+    if (!to_number(a, out[k])) {
+      err = "'" + a + "' is not a finite number";
+      return false;
+    }
+  }
+  return true;
+}
+
+model::Vec6 vec6(const double* v) {
+  model::Vec6 x;
+  x << v[0], v[1], v[2], v[3], v[4], v[5];
+  return x;
+}
+
+void emit(const apps::Json& j) { std::printf("%s\n", j.str().c_str()); }
+
+int cmd_ik(const params::Profile& p, const std::vector<std::string>& a) {
+  double v[6];
+  std::string err;
+  if (!numbers(a, 0, 6, v, err) || a.size() != 6) return fail("ik: " + (err.empty() ? "expected 6 numbers" : err));
+  model::Legs legs;
+  model::inverse_kinematics(model::make_geometry(p.geometry), vec6(v), legs);
+  apps::Json j;
+  j.begin_object().key("legs_m").vector(legs.length_m).key("jacobian").matrix(legs.jacobian).end_object();
+  emit(j);
+  return 0;
+}
+
+int cmd_fk(const params::Profile& p, const std::vector<std::string>& a) {
+  double s[6];
+  std::string err;
+  if (!numbers(a, 0, 6, s, err)) return fail("fk: " + err);
+  model::Vec6 guess = model::home_pose(p.geometry);
+  if (a.size() > 6) {
+    double g[6];
+    if (a[6] != "--guess" || !numbers(a, 7, 6, g, err) || a.size() != 13) {
+      return fail("fk: after the six lengths only --guess X Y Z ROLL PITCH YAW" + (err.empty() ? "" : ": " + err));
+    }
+    guess = vec6(g);
+  }
+  const model::FkResult r = model::forward_kinematics(model::make_geometry(p.geometry), p.fk, vec6(s), guess);
+  apps::Json j;
+  j.begin_object()
+      .key("pose").vector(r.pose)
+      .key("converged").boolean(r.converged())
+      .key("iterations").integer(r.iterations)
+      .key("residual_m").number(r.residual_m)
+      .key("status").string(model::to_string(r.status))
+      .end_object();
+  emit(j);
+  return r.converged() ? 0 : 1;
+}
+
+int cmd_lqr(const params::Profile& p, const std::vector<std::string>& a) {
+  control::LqrKind kind = control::LqrKind::profile;
+  if (!a.empty()) {
+    if (a.size() != 2 || a[0] != "--design") return fail("lqr: only --design continuous|discrete");
+    if (a[1] == "continuous") {
+      kind = control::LqrKind::continuous;
+    } else if (a[1] == "discrete") {
+      kind = control::LqrKind::discrete;
+    } else {
+      return fail("lqr: --design is continuous or discrete, not '" + a[1] + "'");
+    }
+  }
+  const control::LqrDesign d = control::design_lqr(p, kind);
+  if (!d.ok()) return fail("lqr: the Riccati solver did not converge");
+  apps::Json j;
+  j.begin_object()
+      .key("K").matrix(d.K)
+      .key("design").string(d.discrete ? "discrete" : "continuous")
+      .key("iterations").integer(d.iterations)
+      .key("residual").number(d.residual)
+      .end_object();
+  emit(j);
+  return 0;
+}
+
+int cmd_dynamics(const params::Profile& p, const std::vector<std::string>& a) {
+  double v[12];
+  std::string err;
+  if (!numbers(a, 0, 12, v, err) || a.size() != 12) return fail("dynamics: " + (err.empty() ? "expected 12 numbers" : err));
+  const model::DynamicsModel m = model::make_dynamics_model(p);
+  model::Legs legs;
+  model::inverse_kinematics(m.geometry, vec6(v), legs);
+  model::Dynamics d;
+  model::compute_dynamics(m, vec6(v + 6), legs, d);
+  apps::Json j;
+  j.begin_object().key("M").matrix(d.M).key("C_nu").vector(d.C_nu).key("G").vector(d.G).key("H").matrix(d.H).end_object();
+  emit(j);
+  return 0;
+}
+
+int cmd_trajectory(const std::vector<std::string>& a) {
+  if (a.empty()) return fail("trajectory: expected FILE.csv");
+  double smoothing = 0.0;
+  if (a.size() > 1) {
+    if (a.size() != 3 || a[1] != "--smoothing" || !to_number(a[2], smoothing) || smoothing < 0) {
+      return fail("trajectory: after the file only --smoothing LAMBDA (>= 0)");
+    }
+  }
+  scenarios::Trajectory t;
+  scenarios::TrajectoryError err;
+  if (!t.load(a[0], smoothing, err)) {
+    std::fprintf(stderr, "stewart_model: %s:%d: %s\n", a[0].c_str(), err.line, err.message.c_str());
+    return 1;
+  }
+  // Extremes of the smoothed rates and accelerations at 1 kHz, for a quick sanity check.
+  model::Vec6 max_rate = model::Vec6::Zero(), max_accel = model::Vec6::Zero();
+  for (double s = t.start_s(); s <= t.end_s(); s += 1e-3) {
+    const control::Reference r = t.sample(s);
+    max_rate = max_rate.cwiseMax(r.qdot.cwiseAbs());
+    max_accel = max_accel.cwiseMax(r.qddot.cwiseAbs());
+  }
+  apps::Json j;
+  j.begin_object()
+      .key("rows").integer(static_cast<long long>(t.rows()))
+      .key("start_s").number(t.start_s())
+      .key("end_s").number(t.end_s())
+      .key("max_rate").vector(max_rate)
+      .key("max_accel").vector(max_accel)
+      .end_object();
+  emit(j);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  const params::Profile* profile = &params::kDefault;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] != "--profile") continue;
+    if (i + 1 >= args.size()) return fail("--profile needs paper or default");
+    profile = params::find_profile(args[i + 1].c_str());
+    if (profile == nullptr) return fail("unknown profile '" + args[i + 1] + "' (paper or default)");
+    args.erase(args.begin() + static_cast<std::ptrdiff_t>(i), args.begin() + static_cast<std::ptrdiff_t>(i) + 2);
+    break;
+  }
+  if (args.empty() || args[0] == "--help" || args[0] == "help") {
+    std::fputs(kUsage, args.empty() ? stderr : stdout);
+    return args.empty() ? 2 : 0;
+  }
+  const std::string cmd = args[0];
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  if (cmd == "ik") return cmd_ik(*profile, rest);
+  if (cmd == "fk") return cmd_fk(*profile, rest);
+  if (cmd == "lqr") return cmd_lqr(*profile, rest);
+  if (cmd == "dynamics") return cmd_dynamics(*profile, rest);
+  if (cmd == "trajectory") return cmd_trajectory(rest);
+  std::fprintf(stderr, "stewart_model: unknown command '%s'\n%s", cmd.c_str(), kUsage);
+  return 2;
+}

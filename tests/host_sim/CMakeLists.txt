@@ -1,0 +1,37 @@
+add_executable(host_sim_tests trajectory_test.cpp)
+target_link_libraries(host_sim_tests PRIVATE stewart_scenarios stewart_warnings
+                      ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
+add_test(NAME ${STEWART_TEST_PREFIX}.host_sim COMMAND host_sim_tests)
+
+# stewart_model as a user calls it: JSON out, errors on stderr with a non-zero exit.
+set(_m $<TARGET_FILE:stewart_model>)
+set(_n ${STEWART_TEST_PREFIX}.stewart_model)
+add_test(NAME ${_n}.ik_home COMMAND ${_m} ik 0 0 0.32 0 0 0)
+set_tests_properties(${_n}.ik_home PROPERTIES PASS_REGULAR_EXPRESSION
+  "^\\{\"legs_m\":\\[0\\.3284199632[0-9]*,.*\"jacobian\":\\[\\[")
+add_test(NAME ${_n}.fk_round_trip COMMAND ${_m} --profile paper fk 0.378706999 0.403152758
+         0.405962759 0.401634640 0.369223872 0.383458625)
+set_tests_properties(${_n}.fk_round_trip PROPERTIES PASS_REGULAR_EXPRESSION
+  "\"pose\":\\[0\\.0(19999|20000)[0-9]*,-0\\.0(29999|30000)[0-9]*,0\\.3(79999|80000)[0-9]*,.*\"converged\":true")
+add_test(NAME ${_n}.fk_impossible COMMAND ${_m} fk 0.6 0.2 0.33 0.33 0.33 0.33)
+set_tests_properties(${_n}.fk_impossible PROPERTIES WILL_FAIL TRUE)
+add_test(NAME ${_n}.lqr_paper_is_continuous COMMAND ${_m} --profile paper lqr)
+set_tests_properties(${_n}.lqr_paper_is_continuous PROPERTIES PASS_REGULAR_EXPRESSION
+  "^\\{\"K\":\\[\\[1\\.73205080756887[0-9]*,.*\"design\":\"continuous\"")
+add_test(NAME ${_n}.lqr_default_is_discrete COMMAND ${_m} lqr)
+set_tests_properties(${_n}.lqr_default_is_discrete PROPERTIES PASS_REGULAR_EXPRESSION "\"design\":\"discrete\"")
+add_test(NAME ${_n}.dynamics COMMAND ${_m} dynamics 0 0 0.32 0 0 0 0 0 0 0 0 0)
+set_tests_properties(${_n}.dynamics PROPERTIES PASS_REGULAR_EXPRESSION
+  "^\\{\"M\":\\[\\[.*\"C_nu\":\\[0,0,0,0,0,0\\],\"G\":\\[[-0-9.e]+,[-0-9.e]+,6\\.89[0-9]*,.*\"H\":\\[\\[")
+add_test(NAME ${_n}.trajectory COMMAND ${_m} trajectory ${CMAKE_CURRENT_SOURCE_DIR}/data/circle.csv)
+set_tests_properties(${_n}.trajectory PROPERTIES PASS_REGULAR_EXPRESSION "\"rows\":9,\"start_s\":0,\"end_s\":8")
+add_test(NAME ${_n}.trajectory_broken COMMAND ${_m} trajectory ${CMAKE_CURRENT_SOURCE_DIR}/data/broken.csv)
+set_tests_properties(${_n}.trajectory_broken PROPERTIES WILL_FAIL TRUE)
+add_test(NAME ${_n}.trajectory_broken_says_line COMMAND sh -c "${_m} trajectory ${CMAKE_CURRENT_SOURCE_DIR}/data/broken.csv 2>&1; true")
+set_tests_properties(${_n}.trajectory_broken_says_line PROPERTIES PASS_REGULAR_EXPRESSION "broken.csv:3: expected 7 fields")
+foreach(bad "ik 1 2" "ik 0 0 0.32 0 0 nan" "fk 1 2 3 4 5 6 --guess 1" "lqr --design x" "--profile moon ik 0 0 0.3 0 0 0" "explode")
+  string(REPLACE " " ";" _args "${bad}")
+  string(MAKE_C_IDENTIFIER "${bad}" _id)
+  add_test(NAME ${_n}.rejects_${_id} COMMAND ${_m} ${_args})
+  set_tests_properties(${_n}.rejects_${_id} PROPERTIES WILL_FAIL TRUE)
+endforeach()
