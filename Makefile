@@ -5,6 +5,7 @@
 #   make firmware  the Zynq and myRIO images, with their sizes
 #   make golden    regenerate the committed golden files from the host build
 #   make asan      the host tests under AddressSanitizer + UndefinedBehaviorSanitizer
+#   make bench     the slow-loop benchmark (medians of 10 repetitions)
 #   make clean     remove build/
 SHELL := /bin/bash
 .SHELLFLAGS := -eu -o pipefail -c
@@ -14,7 +15,7 @@ TEST_PRESETS := host host-asan armhf zynq myrio
 # CI builds with warnings as errors.
 export STEWART_WERROR ?= $(if $(CI),ON,OFF)
 
-.PHONY: all sim test firmware golden asan clean deps $(addprefix build-,$(TEST_PRESETS))
+.PHONY: all sim test firmware golden asan bench clean deps $(addprefix build-,$(TEST_PRESETS))
 
 all: test
 
@@ -59,6 +60,10 @@ test: $(addprefix build-,$(TEST_PRESETS))
 
 asan: build-host-asan
 	@ctest --preset host-asan -j $(JOBS)
+
+bench: build-host
+	@build/host/bin/bench_slow_loop --benchmark_repetitions=10 --benchmark_report_aggregates_only=true \
+	   --benchmark_display_aggregates_only=true
 
 golden: build-host
 	build/host/bin/pi_trace > tests/golden/pi_trace.txt

@@ -8,7 +8,10 @@ target_include_directories(stewart_eigen SYSTEM INTERFACE ${STEWART_EIGEN_INCLUD
 # On ARMv7 NEON has no double-precision SIMD, so vectorisation would only add alignment
 # demands on a bare-metal stack without speeding anything up (and it must be the same in
 # every translation unit, hence INTERFACE). On the boards Eigen must never allocate.
-target_compile_definitions(stewart_eigen INTERFACE
+# Every matrix here is at most 24 x 24: products of that size go through Eigen's coefficient
+# loops instead of its cache-blocked GEMM, whose (unused) heap fallback would otherwise be
+# linked into the images. Same value everywhere, so host and targets run the same code.
+target_compile_definitions(stewart_eigen INTERFACE EIGEN_CACHEFRIENDLY_PRODUCT_THRESHOLD=64
   $<$<NOT:$<STREQUAL:${STEWART_TARGET},host>>:EIGEN_DONT_VECTORIZE EIGEN_NO_MALLOC>)
 
 add_library(stewart_firmware STATIC
@@ -22,6 +25,7 @@ add_library(stewart_firmware STATIC
   control/reference.cpp
   control/actuator_map.cpp
   estimation/ekf.cpp
+  runtime/selftest.cpp
   fastloop/pi_trace.cpp)
 target_include_directories(stewart_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stewart_firmware PUBLIC fixedpoint stewart_eigen PRIVATE stewart_firmware_flags)

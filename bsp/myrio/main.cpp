@@ -1,5 +1,5 @@
-// NI myRIO-1900 entry point (NI Linux Real-Time). For now it runs the fixed-point self test
-// (the PI golden trace) and reports it; the real-time loop, FPGA I/O, IMU and link join
+// NI myRIO-1900 entry point (NI Linux Real-Time). For now it runs the self tests (the
+// fixed-point PI golden trace, then the slow loop) and reports them; the real-time loop, FPGA I/O, IMU and link join
 // here in later steps.
 //   stewart_fw --selftest   run the self test, print the report, exit 0 on pass
 #include <unistd.h>
@@ -7,6 +7,8 @@
 #include <cstring>
 
 #include "fastloop/pi_trace.hpp"
+#include "params/profile.hpp"
+#include "runtime/selftest.hpp"
 
 namespace {
 void write_all(int fd, const char* s, std::size_t n) {
@@ -32,5 +34,8 @@ int main(int argc, char** argv) {
   const std::size_t n =
       stewart::fastloop::format_pi_trace_report(trace, STEWART_PI_TRACE_GOLDEN, line, sizeof line);
   write_all(1, line, n);
-  return trace.crc32 == STEWART_PI_TRACE_GOLDEN ? 0 : 1;
+  const auto slow = stewart::runtime::run_slow_loop_selftest(stewart::params::kDefault);
+  const std::size_t m = stewart::runtime::format_slow_loop_report(slow, line, sizeof line);
+  write_all(1, line, m);
+  return trace.crc32 == STEWART_PI_TRACE_GOLDEN && slow.pass() ? 0 : 1;
 }

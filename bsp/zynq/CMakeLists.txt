@@ -11,6 +11,7 @@ add_test(NAME ${STEWART_BUILD_NAME}.image_has_no_heap
                  -P ${PROJECT_SOURCE_DIR}/tests/images/check_no_heap.cmake)
 add_test(NAME ${STEWART_BUILD_NAME}.qemu_boot_selftest
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/images/run_qemu_zynq.sh
-                 $<TARGET_FILE:stewart_fw> 300 "selftest=")
+                 $<TARGET_FILE:stewart_fw> 300 "^slow_loop ")
 set_tests_properties(${STEWART_BUILD_NAME}.qemu_boot_selftest PROPERTIES
-  PASS_REGULAR_EXPRESSION "selftest=pass" TIMEOUT 320)
+  PASS_REGULAR_EXPRESSION "pi_trace .*selftest=pass.*slow_loop .*selftest=pass"
+  FAIL_REGULAR_EXPRESSION "selftest=FAIL" TIMEOUT 320)

@@ -1,6 +1,8 @@
-// Zynq bare-metal entry point. For now it runs the fixed-point self test (the PI golden
-// trace) and reports it on UART1; the firmware loops join here in later steps.
+// Zynq bare-metal entry point. For now it runs the self tests (the fixed-point PI golden
+// trace, then the slow loop) and reports them on UART1; the loops join here later.
 #include "fastloop/pi_trace.hpp"
+#include "params/profile.hpp"
+#include "runtime/selftest.hpp"
 #include "uart.hpp"
 
 extern "C" int main() {
@@ -13,6 +15,9 @@ extern "C" int main() {
   const std::size_t n =
       stewart::fastloop::format_pi_trace_report(trace, STEWART_PI_TRACE_GOLDEN, line, sizeof line);
   console.write(line, n);
+  const auto slow = stewart::runtime::run_slow_loop_selftest(stewart::params::kDefault);
+  const std::size_t m = stewart::runtime::format_slow_loop_report(slow, line, sizeof line);
+  console.write(line, m);
   for (;;) {
     asm volatile("wfi");
   }

@@ -7,10 +7,10 @@
 // iterations used and the residual of the equation itself.
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include <Eigen/LU>
 #include <cmath>
+
+#include "model/linalg.hpp"
 
 namespace stewart::control {
 
@@ -52,18 +52,18 @@ RiccatiResult<N, M> solve_care(const Eigen::Matrix<double, N, N>& A,
       !detail::symmetric_finite(R)) {
     return out;
   }
-  const Eigen::LLT<Eigen::Matrix<double, M, M>> r_llt(R);
-  if (r_llt.info() != Eigen::Success) return out;  // R must be positive definite
-  const MatN G = B * r_llt.solve(B.transpose());
+  const model::SpdSolver<M> r_spd(R);
+  if (!r_spd.ok()) return out;  // R must be positive definite
+  const MatN G = B * r_spd.solve(Eigen::Matrix<double, M, N>(B.transpose()));
 
   Mat2N Z;
   Z << A, -G, -Q, -A.transpose();
   out.status = RiccatiStatus::not_converged;
   for (int it = 1; it <= opt.max_iterations; ++it) {
     out.iterations = it;
-    const Eigen::PartialPivLU<Mat2N> lu(Z);
-    const double log_det = lu.matrixLU().diagonal().cwiseAbs().array().log().sum();
-    if (!std::isfinite(log_det)) {
+    const model::Lu<2 * N> lu(Z);
+    const double log_det = lu.log_abs_det();
+    if (!lu.ok() || !std::isfinite(log_det)) {
       out.status = RiccatiStatus::singular;  // an eigenvalue on the imaginary axis
       return out;
     }
@@ -82,11 +82,11 @@ RiccatiResult<N, M> solve_care(const Eigen::Matrix<double, N, N>& A,
   Eigen::Matrix<double, 2 * N, N> lhs, rhs;
   lhs << Z.topRightCorner(N, N), Z.bottomRightCorner(N, N) + MatN::Identity();
   rhs << Z.topLeftCorner(N, N) + MatN::Identity(), Z.bottomLeftCorner(N, N);
-  const Eigen::LDLT<MatN> normal(lhs.transpose() * lhs);
-  MatN X = -normal.solve(lhs.transpose() * rhs);
+  const model::SpdSolver<N> normal(lhs.transpose() * lhs);
+  MatN X = -normal.solve(MatN(lhs.transpose() * rhs));
   X = 0.5 * (X + X.transpose());
   out.X = X;
-  out.K = r_llt.solve(B.transpose() * X);
+  out.K = r_spd.solve(Eigen::Matrix<double, M, N>(B.transpose() * X));
   out.residual = (A.transpose() * X + X * A - X * G * X + Q).cwiseAbs().maxCoeff();
   if (!X.allFinite()) out.status = RiccatiStatus::singular;
   return out;
@@ -105,16 +105,16 @@ RiccatiResult<N, M> solve_dare(const Eigen::Matrix<double, N, N>& A,
       !detail::symmetric_finite(R)) {
     return out;
   }
-  const Eigen::LLT<Eigen::Matrix<double, M, M>> r_llt(R);
-  if (r_llt.info() != Eigen::Success) return out;
+  const model::SpdSolver<M> r_spd(R);
+  if (!r_spd.ok()) return out;
   MatN Ak = A;
-  MatN Gk = B * r_llt.solve(B.transpose());
+  MatN Gk = B * r_spd.solve(Eigen::Matrix<double, M, N>(B.transpose()));
   MatN Hk = Q;
   out.status = RiccatiStatus::not_converged;
   for (int it = 1; it <= opt.max_iterations; ++it) {
     out.iterations = it;
-    const Eigen::PartialPivLU<MatN> w(MatN::Identity() + Gk * Hk);
-    if (!std::isfinite(w.matrixLU().diagonal().cwiseAbs().array().log().sum())) {
+    const model::Lu<N> w(MatN::Identity() + Gk * Hk);
+    if (!w.ok() || !std::isfinite(w.log_abs_det())) {
       out.status = RiccatiStatus::singular;
       return out;
     }
@@ -134,9 +134,9 @@ RiccatiResult<N, M> solve_dare(const Eigen::Matrix<double, N, N>& A,
   if (out.status != RiccatiStatus::converged) return out;
   const MatN& X = Hk;
   const Eigen::Matrix<double, M, M> s = R + B.transpose() * X * B;
-  const Eigen::LDLT<Eigen::Matrix<double, M, M>> s_ldlt(s);
+  const model::SpdSolver<M> s_spd(s);
   out.X = X;
-  out.K = s_ldlt.solve(B.transpose() * X * A);
+  out.K = s_spd.solve(Eigen::Matrix<double, M, N>(B.transpose() * X * A));
   out.residual =
       (A.transpose() * X * A - X - A.transpose() * X * B * out.K + Q).cwiseAbs().maxCoeff();
   if (!X.allFinite()) out.status = RiccatiStatus::singular;

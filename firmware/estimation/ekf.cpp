@@ -1,10 +1,10 @@
 #include "estimation/ekf.hpp"
 
-#include <Eigen/Cholesky>
 #include <cmath>
 
 #include "model/forward_kinematics.hpp"
 #include "model/kinematics.hpp"
+#include "model/linalg.hpp"
 #include "model/rotation.hpp"
 
 namespace stewart::estimation {
@@ -88,18 +88,19 @@ void Ekf::update_block(const Eigen::Matrix<double, M, 1>& innovation,
                        double gate, BlockCounters& counters) {
   const Eigen::Matrix<double, 12, M> ph = p_ * h.transpose();
   const Eigen::Matrix<double, M, M> s = h * ph + r;
-  const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(s);
-  if (llt.info() != Eigen::Success) {
+  const model::SpdSolver<M> s_spd(s);
+  if (!s_spd.ok()) {
     fault_ = true;  // S = H P H^T + R not positive definite: P is broken
     return;
   }
-  const double nis = innovation.dot(llt.solve(innovation));
+  const double nis = innovation.dot(s_spd.solve(innovation));
   counters.last_nis = nis;
   if (!(nis <= gate)) {
     ++counters.gated;
     return;
   }
-  const Eigen::Matrix<double, 12, M> k = llt.solve(ph.transpose()).transpose();  // P H^T S^-1
+  const Eigen::Matrix<double, 12, M> k =
+      s_spd.solve(Eigen::Matrix<double, M, 12>(ph.transpose())).transpose();  // P H^T S^-1
   xi_ += k * innovation;
   const Mat12 ikh = Mat12::Identity() - k * h;
   p_ = ikh * p_ * ikh.transpose() + k * r * k.transpose();
@@ -212,8 +213,7 @@ void Ekf::check_health() {
     fault_ = true;
     return;
   }
-  const Eigen::LLT<Mat12> llt(p_);
-  if (llt.info() != Eigen::Success) fault_ = true;
+  if (!model::SpdSolver<12>(p_).ok()) fault_ = true;
 }
 
 }  // namespace stewart::estimation

@@ -3,6 +3,7 @@
 #include <fixedpoint/control.hpp>
 
 #include "protocol/crc32.hpp"
+#include "protocol/text_writer.hpp"
 
 namespace stewart::fastloop {
 namespace {
@@ -131,55 +132,14 @@ PiTrace run_pi_trace(std::uint32_t steps) noexcept {
   return trace;
 }
 
-namespace {
-struct Writer {
-  char* out;
-  std::size_t size;
-  std::size_t len = 0;
-  bool overflow = false;
-  void put(char c) noexcept {
-    if (len + 1 < size) {
-      out[len++] = c;
-    } else {
-      overflow = true;
-    }
-  }
-  void text(const char* s) noexcept {
-    for (std::size_t i = 0; s[i] != '\0' && i < size; ++i) put(s[i]);
-  }
-  void decimal(std::uint32_t v) noexcept {
-    char digits[10];
-    int n = 0;
-    do {
-      digits[n++] = static_cast<char>('0' + v % 10U);
-      v /= 10U;
-    } while (v != 0U && n < 10);
-    while (n > 0) put(digits[--n]);
-  }
-  void hex32(std::uint32_t v) noexcept {
-    text("0x");
-    for (int shift = 28; shift >= 0; shift -= 4) put("0123456789abcdef"[(v >> shift) & 0xFU]);
-  }
-};
-}  // namespace
 
 std::size_t format_pi_trace_report(const PiTrace& trace, std::uint32_t golden_crc32, char* out,
                                    std::size_t size) noexcept {
-  if (out == nullptr || size == 0) return 0;
-  Writer w{out, size};
-  w.text("pi_trace steps=");
-  w.decimal(trace.steps);
-  w.text(" crc32=");
-  w.hex32(trace.crc32);
-  w.text(" golden=");
-  w.hex32(golden_crc32);
+  protocol::TextWriter w(out, size);
+  w.text("pi_trace steps=").decimal(trace.steps).text(" crc32=").hex32(trace.crc32);
+  w.text(" golden=").hex32(golden_crc32);
   w.text(trace.crc32 == golden_crc32 ? " selftest=pass\n" : " selftest=FAIL\n");
-  if (w.overflow) {
-    out[0] = '\0';
-    return 0;
-  }
-  out[w.len] = '\0';
-  return w.len;
+  return w.finish();
 }
 
 }  // namespace stewart::fastloop

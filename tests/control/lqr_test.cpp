@@ -108,3 +108,12 @@ TEST(Lqr, DesignAllocatesNothing) {
 }
 
 }  // namespace
+
+namespace {
+TEST(Lqr, ContinuousDesignAllocatesNothing) {
+  stewart::test::AllocGuard guard;
+  const LqrDesign d = design_lqr(kPaper, LqrKind::continuous);
+  EXPECT_TRUE(d.ok());
+  EXPECT_EQ(guard.count(), 0U);
+}
+}  // namespace

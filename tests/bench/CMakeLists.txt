@@ -1,0 +1,3 @@
+find_package(benchmark REQUIRED)
+add_executable(bench_slow_loop bench_slow_loop.cpp)
+target_link_libraries(bench_slow_loop PRIVATE stewart_firmware stewart_warnings benchmark::benchmark)
