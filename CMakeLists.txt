@@ -25,6 +25,9 @@ endif()
 add_library(stewart_warnings INTERFACE)
 target_compile_options(stewart_warnings INTERFACE
   $<$<COMPILE_LANGUAGE:C,CXX>:-Wall -Wextra -Wconversion -Wshadow>
+  # GCC's note that the ARM calling convention for small structs changed in GCC 7.1: every
+  # object here is built by one compiler, so it tells nothing.
+  $<$<AND:$<STREQUAL:${CMAKE_SYSTEM_PROCESSOR},arm>,$<COMPILE_LANGUAGE:C,CXX>>:-Wno-psabi>
   $<$<AND:$<BOOL:${STEWART_WERROR}>,$<COMPILE_LANGUAGE:C,CXX>>:-Werror>)
 
 # Firmware code is built the way the bare-metal target needs it, on every target, so that a

@@ -122,7 +122,8 @@ Reference ReferenceGenerator::sample_stream(double t_s) {
     return Reference{t_s, hold_pose_, Vec6::Zero(), Vec6::Zero()};
   }
   const Reference& a = at(0);
-  if (t_s <= a.t_s) return Reference{t_s, a.q, Vec6::Zero(), Vec6::Zero()};  // not started
+  if (t_s < a.t_s) return Reference{t_s, a.q, Vec6::Zero(), Vec6::Zero()};  // not started
+  if (t_s == a.t_s) return a;
   if (count_ == 1) {
     starved_ = true;  // past the last point: hold it, at rest
     hold_pose_ = a.q;

@@ -184,7 +184,7 @@ void Trajectory::fit(const std::vector<model::Vec6>& poses, double smoothing) {
 control::Reference Trajectory::sample(double t_s) const {
   control::Reference r{t_s, model::Vec6::Zero(), model::Vec6::Zero(), model::Vec6::Zero()};
   if (t_.empty()) return r;
-  const bool before = t_s <= t_.front(), after = t_s >= t_.back();
+  const bool before = t_s < t_.front(), after = t_s > t_.back();
   const double t = before ? t_.front() : (after ? t_.back() : t_s);
   // The knot interval containing t (binary search).
   std::size_t lo = 0, hi = t_.size() - 1;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "control/reference.hpp"
+
 namespace {
 
 using stewart::scenarios::Trajectory;
@@ -111,6 +113,48 @@ TEST(Trajectory, CommentsBlankLinesAndSpacesAreAccepted) {
                        0.0, err))
       << err.line << ": " << err.message;
   EXPECT_EQ(tr.rows(), 4U);
+}
+
+}  // namespace
+
+namespace {
+
+// The host streams a trajectory file into the firmware's bounded queue a few points ahead
+// of the time being tracked; what the controller sees must match the spline.
+TEST(Trajectory, StreamedIntoTheFirmwareGeneratorItMatchesTheSpline) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "t,x,y,z,roll,pitch,yaw\n";
+  for (int i = 0; i <= 40; ++i) {
+    const double t = 0.25 * i;
+    s << t << "," << 0.03 * std::sin(0.8 * t) << "," << 0.02 * std::cos(0.5 * t) << ",0.38,"
+      << 0.1 * std::sin(t) << ",0," << 0.05 * t << "\n";
+  }
+  Trajectory tr;
+  TrajectoryError err;
+  ASSERT_TRUE(tr.parse(s.str(), 0.0, err)) << err.message;
+  stewart::control::ReferenceGenerator gen;
+  gen.start(stewart::control::Scenario::stream, tr.sample(0.0).q);
+  constexpr double kPointDt = 0.02;  // points every 20 ms, up to 16 ahead
+  double next_point = 0.0;
+  double worst_q = 0.0, worst_qdot = 0.0;
+  for (int k = 0; k <= 990; ++k) {  // to 9.9 s: the record ends at 10 s
+    const double t = 0.01 * k;
+    while (next_point <= tr.end_s() && next_point < t + 16 * kPointDt &&
+           gen.queued() < stewart::control::ReferenceGenerator::kStreamCapacity) {
+      ASSERT_TRUE(gen.push(tr.sample(next_point)));
+      next_point += kPointDt;
+    }
+    const auto got = gen.sample(t);
+    const auto want = tr.sample(t);
+    worst_q = std::fmax(worst_q, (got.q - want.q).cwiseAbs().maxCoeff());
+    worst_qdot = std::fmax(worst_qdot, (got.qdot - want.qdot).cwiseAbs().maxCoeff());
+    EXPECT_FALSE(gen.starved()) << "t " << t;
+  }
+  // Hermite between exact samples of a smooth spline: error ~ h^4 |q''''| / 384 with
+  // h = 20 ms, far below a micrometre; rates ~ h^3.
+  EXPECT_LT(worst_q, 1e-7);
+  EXPECT_LT(worst_qdot, 1e-5);
 }
 
 }  // namespace
