@@ -33,8 +33,8 @@ sim: build-host
 	@echo "make sim: the plant simulator and stewart_sim are not in this build yet."
 	@echo "When they are, this target runs the paper's step scenario in closed loop:"
 	@echo "  build/host/bin/stewart_sim --scenario step --out build/sim"
-	@echo "and prints its summary JSON. What exists today: build/host/bin/pi_trace"
-	@echo "(the fixed-point golden trace) and the test suites (make test)."
+	@echo "and prints its summary JSON. What exists today: build/host/bin/stewart_model"
+	@echo "(ik, fk, lqr, dynamics, trajectory), make bench, and the test suites (make test)."
 
 firmware: build-zynq build-myrio
 	@echo "== image sizes (bytes)"

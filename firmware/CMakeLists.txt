@@ -59,3 +59,9 @@ function(stewart_golden_definition target)
     target_compile_definitions(${target} PRIVATE STEWART_PI_TRACE_GOLDEN=0x${STEWART_PI_TRACE_CRC32}U)
   endif()
 endfunction()
+
+# No firmware object may reference an allocator, on any target (the images are checked as
+# a whole in bsp/).
+add_test(NAME ${STEWART_BUILD_NAME}.firmware_library_has_no_heap
+         COMMAND ${CMAKE_COMMAND} -DLIBRARY=$<TARGET_FILE:stewart_firmware> -DNM=${CMAKE_NM}
+                 -P ${PROJECT_SOURCE_DIR}/tests/images/check_no_heap.cmake)

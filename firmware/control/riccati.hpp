@@ -36,6 +36,23 @@ template <class Mat>
 bool symmetric_finite(const Mat& a) {
   return a.allFinite() && (a - a.transpose()).cwiseAbs().maxCoeff() <= 1e-12 * (1.0 + a.cwiseAbs().maxCoeff());
 }
+
+// Checks the inputs both equations share and forms G = B R^-1 B^T; false (and `out`
+// marked invalid_input) if A or B is not finite, Q or R not symmetric, or R not positive
+// definite.
+template <int N, int M>
+bool prepare(const Eigen::Matrix<double, N, N>& A, const Eigen::Matrix<double, N, M>& B,
+             const Eigen::Matrix<double, N, N>& Q, const Eigen::Matrix<double, M, M>& R,
+             RiccatiResult<N, M>& out, Eigen::Matrix<double, N, N>& G) {
+  out = RiccatiResult<N, M>{Eigen::Matrix<double, N, N>::Zero(), Eigen::Matrix<double, M, N>::Zero(),
+                            RiccatiStatus::invalid_input, 0, INFINITY};
+  if (!A.allFinite() || !B.allFinite() || !symmetric_finite(Q) || !symmetric_finite(R)) return false;
+  const model::SpdSolver<M> r_spd(R);
+  if (!r_spd.ok()) return false;
+  G = B * r_spd.solve(Eigen::Matrix<double, M, N>(B.transpose()));
+  out.status = RiccatiStatus::not_converged;
+  return true;
+}
 }  // namespace detail
 
 template <int N, int M>
@@ -46,19 +63,12 @@ RiccatiResult<N, M> solve_care(const Eigen::Matrix<double, N, N>& A,
                                const RiccatiOptions& opt = {}) {
   using MatN = Eigen::Matrix<double, N, N>;
   using Mat2N = Eigen::Matrix<double, 2 * N, 2 * N>;
-  RiccatiResult<N, M> out{MatN::Zero(), Eigen::Matrix<double, M, N>::Zero(),
-                          RiccatiStatus::invalid_input, 0, INFINITY};
-  if (!A.allFinite() || !B.allFinite() || !detail::symmetric_finite(Q) ||
-      !detail::symmetric_finite(R)) {
-    return out;
-  }
-  const model::SpdSolver<M> r_spd(R);
-  if (!r_spd.ok()) return out;  // R must be positive definite
-  const MatN G = B * r_spd.solve(Eigen::Matrix<double, M, N>(B.transpose()));
+  RiccatiResult<N, M> out;
+  MatN G;
+  if (!detail::prepare<N, M>(A, B, Q, R, out, G)) return out;
 
   Mat2N Z;
   Z << A, -G, -Q, -A.transpose();
-  out.status = RiccatiStatus::not_converged;
   for (int it = 1; it <= opt.max_iterations; ++it) {
     out.iterations = it;
     const model::Lu<2 * N> lu(Z);
@@ -86,7 +96,7 @@ RiccatiResult<N, M> solve_care(const Eigen::Matrix<double, N, N>& A,
   MatN X = -normal.solve(MatN(lhs.transpose() * rhs));
   X = 0.5 * (X + X.transpose());
   out.X = X;
-  out.K = r_spd.solve(Eigen::Matrix<double, M, N>(B.transpose() * X));
+  out.K = model::SpdSolver<M>(R).solve(Eigen::Matrix<double, M, N>(B.transpose() * X));
   out.residual = (A.transpose() * X + X * A - X * G * X + Q).cwiseAbs().maxCoeff();
   if (!X.allFinite()) out.status = RiccatiStatus::singular;
   return out;
@@ -99,18 +109,11 @@ RiccatiResult<N, M> solve_dare(const Eigen::Matrix<double, N, N>& A,
                                const Eigen::Matrix<double, M, M>& R,
                                const RiccatiOptions& opt = {}) {
   using MatN = Eigen::Matrix<double, N, N>;
-  RiccatiResult<N, M> out{MatN::Zero(), Eigen::Matrix<double, M, N>::Zero(),
-                          RiccatiStatus::invalid_input, 0, INFINITY};
-  if (!A.allFinite() || !B.allFinite() || !detail::symmetric_finite(Q) ||
-      !detail::symmetric_finite(R)) {
-    return out;
-  }
-  const model::SpdSolver<M> r_spd(R);
-  if (!r_spd.ok()) return out;
+  RiccatiResult<N, M> out;
+  MatN Gk;
+  if (!detail::prepare<N, M>(A, B, Q, R, out, Gk)) return out;
   MatN Ak = A;
-  MatN Gk = B * r_spd.solve(Eigen::Matrix<double, M, N>(B.transpose()));
   MatN Hk = Q;
-  out.status = RiccatiStatus::not_converged;
   for (int it = 1; it <= opt.max_iterations; ++it) {
     out.iterations = it;
     const model::Lu<N> w(MatN::Identity() + Gk * Hk);

@@ -5,28 +5,25 @@
 #include <cmath>
 
 #include "support/alloc_guard.hpp"
+#include "support/workspace.hpp"
 
 namespace {
 
 using namespace stewart::control;
 using stewart::model::Vec6;
 
-Vec6 pose(double x, double y, double z, double r, double p, double w) {
-  Vec6 q;
-  q << x, y, z, r, p, w;
-  return q;
-}
+using stewart::test::make_pose;
 
 TEST(Reference, StepScenarioFollowsThePaper) {
   ReferenceGenerator g;
   g.start(Scenario::step, Vec6::Zero());
   EXPECT_EQ(g.duration_s(), 60.0);
-  EXPECT_EQ(g.sample(5).q, pose(0, 0, 0.4, 0, 0, 0));
-  EXPECT_EQ(g.sample(10).q, pose(0.075, 0, 0.4, 0, 0, 0));
-  EXPECT_EQ(g.sample(25).q, pose(0, 0.075, 0.4, 0, 0, 0));
-  EXPECT_EQ(g.sample(35).q, pose(0, 0, 0.4, 0.15, 0, 0));
-  EXPECT_EQ(g.sample(45).q, pose(0, 0, 0.4, 0, 0.15, 0));
-  EXPECT_EQ(g.sample(60).q, pose(0, 0, 0.4, 0, 0, 0.15));
+  EXPECT_EQ(g.sample(5).q, make_pose(0, 0, 0.4, 0, 0, 0));
+  EXPECT_EQ(g.sample(10).q, make_pose(0.075, 0, 0.4, 0, 0, 0));
+  EXPECT_EQ(g.sample(25).q, make_pose(0, 0.075, 0.4, 0, 0, 0));
+  EXPECT_EQ(g.sample(35).q, make_pose(0, 0, 0.4, 0.15, 0, 0));
+  EXPECT_EQ(g.sample(45).q, make_pose(0, 0, 0.4, 0, 0.15, 0));
+  EXPECT_EQ(g.sample(60).q, make_pose(0, 0, 0.4, 0, 0, 0.15));
   EXPECT_EQ(g.sample(33).qdot, Vec6::Zero());
 }
 
@@ -48,7 +45,7 @@ TEST(Reference, SineHasConsistentDerivatives) {
 
 TEST(Reference, HoldStaysAtRest) {
   ReferenceGenerator g;
-  const Vec6 home = pose(0.01, 0, 0.33, 0, 0.02, 0);
+  const Vec6 home = make_pose(0.01, 0, 0.33, 0, 0.02, 0);
   g.start(Scenario::hold, home);
   EXPECT_EQ(g.sample(123.0).q, home);
   EXPECT_EQ(g.sample(123.0).qdot, Vec6::Zero());
@@ -76,7 +73,7 @@ Reference point(double t, double x, double xdot) {
 
 TEST(Reference, StreamInterpolatesWithHermiteAndHoldsWhenStarved) {
   ReferenceGenerator g;
-  const Vec6 home = pose(0, 0, 0.32, 0, 0, 0);
+  const Vec6 home = make_pose(0, 0, 0.32, 0, 0, 0);
   g.start(Scenario::stream, home);
   EXPECT_EQ(g.sample(0.0).q, home);
   EXPECT_TRUE(g.starved());

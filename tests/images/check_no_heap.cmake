@@ -1,13 +1,27 @@
-# Fails if a firmware image links an allocator: malloc and friends, operator new/delete,
-# or the sbrk hook newlib's allocator would need.  cmake -DIMAGE=... -DNM=... -P this
-execute_process(COMMAND ${NM} --defined-only -C ${IMAGE} OUTPUT_VARIABLE syms RESULT_VARIABLE rc)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "${NM} failed on ${IMAGE}")
+# Fails if firmware code can reach an allocator: malloc and friends, operator new/delete,
+# or the sbrk hook newlib's allocator needs.
+#   cmake -DIMAGE=file.elf -DNM=... -P this     an image: no such symbol may be defined
+#   cmake -DLIBRARY=lib.a -DNM=... -P this      a library: no object may reference one
+set(_heap "malloc|_malloc_r|calloc|realloc|free|_free_r|_sbrk|_sbrk_r|_Znw[jm]|_Zna[jm]|_Zdl|_Zda|operator new|operator delete")
+if(DEFINED IMAGE)
+  set(_file ${IMAGE})
+  set(_args --defined-only -C)
+  set(_what "defines")
+elseif(DEFINED LIBRARY)
+  set(_file ${LIBRARY})
+  set(_args -u)
+  set(_what "references")
+else()
+  message(FATAL_ERROR "pass -DIMAGE=... or -DLIBRARY=...")
 endif()
-string(REGEX MATCHALL "[^\n]* (malloc|_malloc_r|calloc|realloc|free|_free_r|_sbrk|_sbrk_r|operator new[^\n]*|operator delete[^\n]*)\n" hits "${syms}")
+execute_process(COMMAND ${NM} ${_args} ${_file} OUTPUT_VARIABLE syms RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "${NM} failed on ${_file}")
+endif()
+string(REGEX MATCHALL "[^\n]* (${_heap})[^\n]*\n" hits "${syms}")
 if(hits)
-  message(FATAL_ERROR "heap symbols in ${IMAGE}:\n${hits}")
+  message(FATAL_ERROR "${_file} ${_what} heap symbols:\n${hits}")
 endif()
 string(REGEX MATCHALL "\n" lines "${syms}")
 list(LENGTH lines n)
-message(STATUS "${IMAGE}: ${n} symbols, no allocator")
+message(STATUS "${_file}: ${n} symbol lines, no allocator")

@@ -15,11 +15,7 @@ namespace {
 using namespace stewart::model;
 using stewart::params::kDefault;
 
-Vec6 pose(double x, double y, double z, double r, double p, double w) {
-  Vec6 q;
-  q << x, y, z, r, p, w;
-  return q;
-}
+using stewart::test::make_pose;
 
 Vec6 lengths(const JointGeometry& g, const Vec6& q) {
   Legs legs;
@@ -36,13 +32,13 @@ TEST(InverseKinematics, HandComputedLengths) {
     double s[6];
   };
   const Case cases[] = {
-      {pose(0, 0, 0.32, 0, 0, 0),
+      {make_pose(0, 0, 0.32, 0, 0, 0),
        {0.328419963, 0.328419963, 0.328419963, 0.328419963, 0.328419963, 0.328419963}},
-      {pose(0.05, 0, 0.32, 0, 0, 0),
+      {make_pose(0.05, 0, 0.32, 0, 0, 0),
        {0.322215038, 0.322215038, 0.341483538, 0.332634152, 0.332634152, 0.341483538}},
-      {pose(0, 0, 0.4, 0, 0, 0.15),
+      {make_pose(0, 0, 0.4, 0, 0, 0.15),
        {0.403563984, 0.411589696, 0.403563984, 0.411589696, 0.403563984, 0.411589696}},
-      {pose(0.02, -0.03, 0.38, 0.1, -0.05, 0.2),
+      {make_pose(0.02, -0.03, 0.38, 0.1, -0.05, 0.2),
        {0.378706999, 0.403152758, 0.405962759, 0.401634640, 0.369223872, 0.383458625}},
   };
   for (const Case& c : cases) {

@@ -10,6 +10,12 @@
 
 namespace stewart::test {
 
+inline model::Vec6 make_pose(double x, double y, double z, double roll, double pitch, double yaw) {
+  model::Vec6 q;
+  q << x, y, z, roll, pitch, yaw;
+  return q;
+}
+
 // |x|, |y| <= 0.08 m, z in [0.30, 0.45] m, angles up to 0.25 rad.
 inline model::Vec6 random_pose(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> xy(-0.08, 0.08), z(0.30, 0.45), ang(-0.25, 0.25);
