@@ -61,7 +61,9 @@ function(stewart_golden_definition target)
 endfunction()
 
 # No firmware object may reference an allocator, on any target (the images are checked as
-# a whole in bsp/).
-add_test(NAME ${STEWART_BUILD_NAME}.firmware_library_has_no_heap
-         COMMAND ${CMAKE_COMMAND} -DLIBRARY=$<TARGET_FILE:stewart_firmware> -DNM=${CMAKE_NM}
-                 -P ${PROJECT_SOURCE_DIR}/tests/images/check_no_heap.cmake)
+# a whole in bsp/). Sanitizer builds are left out: their instrumentation calls free itself.
+if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  add_test(NAME ${STEWART_BUILD_NAME}.firmware_library_has_no_heap
+           COMMAND ${CMAKE_COMMAND} -DLIBRARY=$<TARGET_FILE:stewart_firmware> -DNM=${CMAKE_NM}
+                   -P ${PROJECT_SOURCE_DIR}/tests/images/check_no_heap.cmake)
+endif()
