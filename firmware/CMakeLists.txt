@@ -26,6 +26,8 @@ add_library(stewart_firmware STATIC
   control/actuator_map.cpp
   estimation/ekf.cpp
   runtime/selftest.cpp
+  protocol/hfi_a9.cpp
+  protocol/witmotion.cpp
   fastloop/pi_trace.cpp)
 target_include_directories(stewart_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stewart_firmware PUBLIC fixedpoint stewart_eigen PRIVATE stewart_firmware_flags)

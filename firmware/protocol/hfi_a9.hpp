@@ -1,0 +1,65 @@
+// The HFI-A9 IMU's serial frames (../shared/reference/hardware.md), little endian:
+//   0-2   AA 55 LEN            LEN = 0x2C (49-byte frame) or 0x14 (25-byte frame)
+//   3-6   unused
+//   7-10  u32 time stamp
+//   11..  float32: 0x2C gyro xyz (rad/s), accel xyz (g), mag xyz; 0x14 roll pitch yaw (deg)
+//   last  CRC-16/MODBUS over byte 2 up to the end of the payload, low byte first
+// The decoder takes bytes one at a time or in chunks of any size, resynchronises after
+// garbage or a bad CRC (rescanning from the byte after the false start, so a frame hidden
+// inside a broken one is still found), and never reads outside its 49-byte buffer.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace stewart::protocol {
+
+struct HfiFrame {
+  enum class Type : std::uint8_t { gyro_accel_mag, euler };
+  Type type;
+  std::uint32_t stamp;
+  float value[9];  // gyro_accel_mag: gyro[3], accel[3], mag[3]; euler: roll, pitch, yaw, 0...
+};
+
+struct HfiCounters {
+  std::uint32_t frames = 0;
+  std::uint32_t crc_errors = 0;
+  std::uint32_t bytes_skipped = 0;  // bytes that were not part of any good frame
+};
+
+inline constexpr std::size_t kHfiLongFrame = 49;   // LEN 0x2C
+inline constexpr std::size_t kHfiShortFrame = 25;  // LEN 0x14
+
+class HfiA9Decoder {
+ public:
+  // Feeds one byte; returns true and fills `out` when it completes a frame. A byte can
+  // complete at most one frame, but releasing a broken frame can expose another: call
+  // `poll` until it returns false to drain them.
+  bool push(std::uint8_t byte, HfiFrame& out) noexcept;
+  bool poll(HfiFrame& out) noexcept;
+
+  // Feeds a chunk, calling sink(const HfiFrame&) for every frame in order.
+  template <class Sink>
+  void feed(const std::uint8_t* data, std::size_t n, Sink&& sink) noexcept {
+    HfiFrame f;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (push(data[i], f)) sink(f);
+      while (poll(f)) sink(f);
+    }
+  }
+
+  const HfiCounters& counters() const noexcept { return counters_; }
+
+ private:
+  bool scan(HfiFrame& out) noexcept;
+  void drop(std::size_t n) noexcept;
+  std::uint8_t buf_[kHfiLongFrame] = {};
+  std::size_t len_ = 0;
+  HfiCounters counters_;
+};
+
+// Writes a frame as the IMU would (for the simulator and the tests). Returns the length
+// written (25 or 49), or 0 if `size` is too small.
+std::size_t encode_hfi_frame(const HfiFrame& f, std::uint8_t* out, std::size_t size) noexcept;
+
+}  // namespace stewart::protocol

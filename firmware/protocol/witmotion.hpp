@@ -1,0 +1,58 @@
+// WitMotion serial packets (the B6/B9 IMUs, ../shared/reference/hardware.md): 11 bytes,
+//   0x55, type, four int16 little endian, checksum = low byte of the sum of bytes 0-9.
+//   0x51 accel  raw / 32768 * 16 g        0x52 gyro  raw / 32768 * 2000 deg/s
+//   0x53 angle  raw / 32768 * 180 deg     the fourth int16 of accel and gyro: temp / 100 degC
+// Other types with a good checksum are counted and passed over. Same streaming contract
+// as the HFI-A9 decoder: any chunking, resynchronisation, no read past the 11-byte buffer.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace stewart::protocol {
+
+struct WitPacket {
+  enum class Type : std::uint8_t { accel = 0x51, gyro = 0x52, angle = 0x53 };
+  Type type;
+  std::int16_t raw[4];
+  // Converted: g, deg/s or deg; temperature in degC (accel and gyro only).
+  float value[3];
+  float temp_c;
+};
+
+struct WitCounters {
+  std::uint32_t packets = 0;
+  std::uint32_t checksum_errors = 0;
+  std::uint32_t unknown_types = 0;   // good checksum, a type this decoder does not use
+  std::uint32_t bytes_skipped = 0;
+};
+
+inline constexpr std::size_t kWitPacket = 11;
+
+class WitMotionDecoder {
+ public:
+  bool push(std::uint8_t byte, WitPacket& out) noexcept;
+  bool poll(WitPacket& out) noexcept;
+  template <class Sink>
+  void feed(const std::uint8_t* data, std::size_t n, Sink&& sink) noexcept {
+    WitPacket p;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (push(data[i], p)) sink(p);
+      while (poll(p)) sink(p);
+    }
+  }
+  const WitCounters& counters() const noexcept { return counters_; }
+
+ private:
+  bool scan(WitPacket& out) noexcept;
+  void drop(std::size_t n) noexcept;
+  std::uint8_t buf_[kWitPacket] = {};
+  std::size_t len_ = 0;
+  WitCounters counters_;
+};
+
+// Writes a packet of `type` with the four raw values; returns 11, or 0 if `size` < 11.
+std::size_t encode_wit_packet(std::uint8_t type, const std::int16_t (&raw)[4], std::uint8_t* out,
+                              std::size_t size) noexcept;
+
+}  // namespace stewart::protocol
