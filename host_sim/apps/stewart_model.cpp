@@ -9,6 +9,9 @@
 //   dynamics X Y Z ROLL PITCH YAW VX VY VZ WX WY WZ
 //                                           -> {"M":[[6]x6],"C_nu":[6],"G":[6],"H":[[6]x6]}
 //   trajectory FILE.csv [--smoothing L]     -> {"rows":n,"start_s":a,"end_s":b,"max_rate":[6],...}
+//   imu-decode FILE [--format hfi-a9|witmotion]
+//                                           -> one JSON line per frame, then
+//                                              {"frames":n,"crc_errors":n,"bytes_skipped":n}
 // Units: m, rad, s; the twist of `dynamics` has omega in {B}.
 #include <cerrno>
 #include <cmath>
@@ -24,6 +27,8 @@
 #include "model/forward_kinematics.hpp"
 #include "model/kinematics.hpp"
 #include "params/profile.hpp"
+#include "protocol/hfi_a9.hpp"
+#include "protocol/witmotion.hpp"
 #include "scenarios/trajectory.hpp"
 
 namespace {
@@ -36,7 +41,8 @@ constexpr const char* kUsage =
     "  fk S1 S2 S3 S4 S5 S6 [--guess X Y Z ROLL PITCH YAW]\n"
     "  lqr [--design continuous|discrete]\n"
     "  dynamics X Y Z ROLL PITCH YAW VX VY VZ WX WY WZ\n"
-    "  trajectory FILE.csv [--smoothing LAMBDA]\n";
+    "  trajectory FILE.csv [--smoothing LAMBDA]\n"
+    "  imu-decode FILE [--format hfi-a9|witmotion]\n";
 
 int fail(const std::string& msg) {
   std::fprintf(stderr, "stewart_model: %s\n", msg.c_str());
@@ -184,6 +190,86 @@ int cmd_trajectory(const std::vector<std::string>& a) {
   return 0;
 }
 
+bool read_file(const std::string& path, std::vector<std::uint8_t>& out) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) return false;
+  std::uint8_t buf[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) out.insert(out.end(), buf, buf + n);
+  const bool ok = std::ferror(f) == 0;
+  std::fclose(f);
+  return ok;
+}
+
+template <int N>
+apps::Json& floats(apps::Json& j, const float* v) {
+  j.begin_array();
+  for (int i = 0; i < N; ++i) j.number(static_cast<double>(v[i]));
+  return j.end_array();
+}
+
+int cmd_imu_decode(const std::vector<std::string>& a) {
+  if (a.empty()) return fail("imu-decode: expected FILE");
+  std::string format = "hfi-a9";
+  if (a.size() > 1) {
+    if (a.size() != 3 || a[1] != "--format" || (a[2] != "hfi-a9" && a[2] != "witmotion")) {
+      return fail("imu-decode: after the file only --format hfi-a9|witmotion");
+    }
+    format = a[2];
+  }
+  std::vector<std::uint8_t> bytes;
+  if (!read_file(a[0], bytes)) return fail("imu-decode: cannot read '" + a[0] + "'");
+  apps::Json summary;
+  if (format == "hfi-a9") {
+    protocol::HfiA9Decoder d;
+    d.feed(bytes.data(), bytes.size(), [](const protocol::HfiFrame& f) {
+      apps::Json j;
+      j.begin_object();
+      if (f.type == protocol::HfiFrame::Type::gyro_accel_mag) {
+        j.key("type").string("gyro_accel_mag").key("stamp").integer(f.stamp);
+        floats<3>(j.key("gyro_rad_s"), f.value);
+        floats<3>(j.key("accel_g"), f.value + 3);
+        floats<3>(j.key("mag"), f.value + 6);
+      } else {
+        j.key("type").string("euler").key("stamp").integer(f.stamp);
+        floats<3>(j.key("euler_deg"), f.value);
+      }
+      emit(j.end_object());
+    });
+    summary.begin_object()
+        .key("frames").integer(d.counters().frames)
+        .key("crc_errors").integer(d.counters().crc_errors)
+        .key("bytes_skipped").integer(d.counters().bytes_skipped)
+        .end_object();
+  } else {
+    protocol::WitMotionDecoder d;
+    d.feed(bytes.data(), bytes.size(), [](const protocol::WitPacket& p) {
+      apps::Json j;
+      j.begin_object();
+      switch (p.type) {
+        case protocol::WitPacket::Type::accel:
+          floats<3>(j.key("type").string("accel").key("g"), p.value).key("temp_c").number(p.temp_c);
+          break;
+        case protocol::WitPacket::Type::gyro:
+          floats<3>(j.key("type").string("gyro").key("deg_s"), p.value).key("temp_c").number(p.temp_c);
+          break;
+        case protocol::WitPacket::Type::angle:
+          floats<3>(j.key("type").string("angle").key("deg"), p.value);
+          break;
+      }
+      emit(j.end_object());
+    });
+    summary.begin_object()
+        .key("frames").integer(d.counters().packets)
+        .key("crc_errors").integer(d.counters().checksum_errors)
+        .key("bytes_skipped").integer(d.counters().bytes_skipped)
+        .key("unknown_types").integer(d.counters().unknown_types)
+        .end_object();
+  }
+  emit(summary);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -208,6 +294,7 @@ int main(int argc, char** argv) {
   if (cmd == "lqr") return cmd_lqr(*profile, rest);
   if (cmd == "dynamics") return cmd_dynamics(*profile, rest);
   if (cmd == "trajectory") return cmd_trajectory(rest);
+  if (cmd == "imu-decode") return cmd_imu_decode(rest);
   std::fprintf(stderr, "stewart_model: unknown command '%s'\n%s", cmd.c_str(), kUsage);
   return 2;
 }

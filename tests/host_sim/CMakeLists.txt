@@ -35,3 +35,20 @@ foreach(bad "ik 1 2" "ik 0 0 0.32 0 0 nan" "fk 1 2 3 4 5 6 --guess 1" "lqr --des
   add_test(NAME ${_n}.rejects_${_id} COMMAND ${_m} ${_args})
   set_tests_properties(${_n}.rejects_${_id} PROPERTIES WILL_FAIL TRUE)
 endforeach()
+
+# imu-decode on captures made by a committed generator (no binary files in the repository).
+add_executable(make_imu_capture make_imu_capture.cpp)
+target_link_libraries(make_imu_capture PRIVATE stewart_firmware stewart_warnings)
+foreach(fmt hfi-a9 witmotion)
+  add_test(NAME ${_n}.imu_decode_${fmt}_capture
+           COMMAND make_imu_capture ${fmt} ${CMAKE_CURRENT_BINARY_DIR}/${fmt}.bin)
+  set_tests_properties(${_n}.imu_decode_${fmt}_capture PROPERTIES FIXTURES_SETUP capture_${fmt})
+endforeach()
+add_test(NAME ${_n}.imu_decode_hfi COMMAND ${_m} imu-decode ${CMAKE_CURRENT_BINARY_DIR}/hfi-a9.bin)
+set_tests_properties(${_n}.imu_decode_hfi PROPERTIES FIXTURES_REQUIRED capture_hfi-a9 PASS_REGULAR_EXPRESSION
+  "\\{\"type\":\"gyro_accel_mag\",\"stamp\":1000,\"gyro_rad_s\":\\[0\\.5,-0\\.25,0\\.125\\],\"accel_g\":\\[0,0,1\\],\"mag\":\\[0\\.2[0-9]*,0\\.3[0-9]*,0\\.4[0-9]*\\]\\}\n\\{\"type\":\"euler\",\"stamp\":2000,\"euler_deg\":\\[1\\.5,-2\\.5,90\\]\\}.*\\{\"frames\":5,\"crc_errors\":[1-9][0-9]*,\"bytes_skipped\":52\\}")
+add_test(NAME ${_n}.imu_decode_witmotion COMMAND ${_m} imu-decode ${CMAKE_CURRENT_BINARY_DIR}/witmotion.bin --format witmotion)
+set_tests_properties(${_n}.imu_decode_witmotion PROPERTIES FIXTURES_REQUIRED capture_witmotion PASS_REGULAR_EXPRESSION
+  "\\{\"type\":\"accel\",\"g\":\\[0,0,1\\],\"temp_c\":25\\.1[0-9]*\\}\n\\{\"type\":\"gyro\",\"deg_s\":\\[1000,0,0\\],\"temp_c\":25\\}\n\\{\"type\":\"angle\",\"deg\":\\[45,0,-90\\]\\}\n\\{\"frames\":3,\"crc_errors\":[1-9][0-9]*,\"bytes_skipped\":14")
+add_test(NAME ${_n}.imu_decode_missing_file COMMAND ${_m} imu-decode /nonexistent.bin)
+set_tests_properties(${_n}.imu_decode_missing_file PROPERTIES WILL_FAIL TRUE)
