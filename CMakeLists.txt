@@ -38,11 +38,16 @@ target_compile_options(stewart_firmware_flags INTERFACE
 target_link_libraries(stewart_firmware_flags INTERFACE stewart_warnings)
 
 # Every build has tests: unit suites on host and armhf, image checks on zynq and myrio
-# (bsp/<board>/CMakeLists.txt).
+# (bsp/<board>/CMakeLists.txt), fuzz targets in the fuzz build.
 enable_testing()
 
 add_subdirectory(fixedpoint)
 add_subdirectory(firmware)
+option(STEWART_FUZZ "Build only the libFuzzer targets (clang, preset fuzz)" OFF)
+if(STEWART_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(bsp)
 if(STEWART_TARGET STREQUAL "host")
   add_subdirectory(host_sim)

@@ -6,16 +6,18 @@
 #   make golden    regenerate the committed golden files from the host build
 #   make asan      the host tests under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make bench     the slow-loop benchmark (medians of 10 repetitions)
+#   make fuzz      each fuzz target for FUZZ_SECONDS (default 60) with a kept corpus
 #   make clean     remove build/
 SHELL := /bin/bash
 .SHELLFLAGS := -eu -o pipefail -c
 JOBS ?= 2
-# Every build whose tests `make test` runs. host-asan is part of it: UB-clean is a promise.
-TEST_PRESETS := host host-asan armhf zynq myrio
+# Every build whose tests `make test` runs. host-asan is part of it: UB-clean is a promise;
+# fuzz runs each libFuzzer target for a fixed number of inputs.
+TEST_PRESETS := host host-asan armhf zynq myrio fuzz
 # CI builds with warnings as errors.
 export STEWART_WERROR ?= $(if $(CI),ON,OFF)
 
-.PHONY: all sim test firmware golden asan bench clean deps $(addprefix build-,$(TEST_PRESETS))
+.PHONY: all sim test firmware golden asan bench fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
 
 all: test
 
@@ -64,6 +66,15 @@ asan: build-host-asan
 bench: build-host
 	@build/host/bin/bench_slow_loop --benchmark_repetitions=10 --benchmark_report_aggregates_only=true \
 	   --benchmark_display_aggregates_only=true
+
+FUZZ_SECONDS ?= 60
+fuzz: build-fuzz
+	@for t in hfi_a9 witmotion link; do \
+	   mkdir -p build/fuzz/corpus/$$t; \
+	   echo "== fuzz $$t for $(FUZZ_SECONDS) s"; \
+	   build/fuzz/bin/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -print_final_stats=1 \
+	     build/fuzz/corpus/$$t 2>&1 | grep -E "stat::number_of_executed_units|stat::peak_rss|ERROR|SUMMARY" ; \
+	 done
 
 golden: build-host
 	build/host/bin/pi_trace > tests/golden/pi_trace.txt

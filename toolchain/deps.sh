@@ -16,6 +16,8 @@ packages=(
   gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib binutils-arm-none-eabi
   # ARM Linux: myRIO (soft-float ABI) and the hard-float cross-architecture tests
   g++-arm-linux-gnueabi g++-arm-linux-gnueabihf libc6-armel-cross libc6-armhf-cross
+  # fuzzing the decoders (libFuzzer comes with clang's runtime)
+  clang libclang-rt-14-dev
   # running ARM code on the host
   qemu-user qemu-system-arm
   # tools/plot_run.py

@@ -19,10 +19,10 @@ constexpr std::uint16_t crc16_modbus_update(std::uint16_t crc, std::uint8_t b) n
 }
 
 constexpr std::uint16_t crc16_ccitt_update(std::uint16_t crc, std::uint8_t b) noexcept {
-  crc = static_cast<std::uint16_t>(crc ^ (static_cast<std::uint16_t>(b) << 8));
+  crc = static_cast<std::uint16_t>(crc ^ (static_cast<unsigned>(b) << 8U));
   for (int bit = 0; bit < 8; ++bit) {
-    crc = (crc & 0x8000U) != 0U ? static_cast<std::uint16_t>((crc << 1) ^ 0x1021U)
-                                : static_cast<std::uint16_t>(crc << 1);
+    crc = (crc & 0x8000U) != 0U ? static_cast<std::uint16_t>((static_cast<unsigned>(crc) << 1U) ^ 0x1021U)
+                                : static_cast<std::uint16_t>(static_cast<unsigned>(crc) << 1U);
   }
   return crc;
 }
