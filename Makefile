@@ -5,7 +5,7 @@
 #   make firmware  the Zynq and myRIO images, with their sizes
 #   make golden    regenerate the committed golden files from the host build
 #   make asan      the host tests under AddressSanitizer + UndefinedBehaviorSanitizer
-#   make bench     the slow-loop benchmark (medians of 10 repetitions)
+#   make bench     the slow-loop and byte-level benchmarks (medians of 10 repetitions)
 #   make fuzz      each fuzz target for FUZZ_SECONDS (default 60) with a kept corpus
 #   make clean     remove build/
 SHELL := /bin/bash
@@ -64,8 +64,10 @@ asan: build-host-asan
 	@ctest --preset host-asan -j $(JOBS)
 
 bench: build-host
-	@build/host/bin/bench_slow_loop --benchmark_repetitions=10 --benchmark_report_aggregates_only=true \
-	   --benchmark_display_aggregates_only=true
+	@for b in bench_slow_loop bench_fast_loop; do \
+	   build/host/bin/$$b --benchmark_repetitions=10 --benchmark_report_aggregates_only=true \
+	     --benchmark_display_aggregates_only=true; \
+	 done
 
 FUZZ_SECONDS ?= 60
 fuzz: build-fuzz

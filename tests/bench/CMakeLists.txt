@@ -1,3 +1,5 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_slow_loop bench_slow_loop.cpp)
 target_link_libraries(bench_slow_loop PRIVATE stewart_firmware stewart_warnings benchmark::benchmark)
+add_executable(bench_fast_loop bench_fast_loop.cpp)
+target_link_libraries(bench_fast_loop PRIVATE stewart_firmware stewart_warnings benchmark::benchmark)
