@@ -71,7 +71,7 @@ bench: build-host
 
 FUZZ_SECONDS ?= 60
 fuzz: build-fuzz
-	@for t in hfi_a9 witmotion link; do \
+	@for t in hfi_a9 witmotion link pil; do \
 	   mkdir -p build/fuzz/corpus/$$t; \
 	   echo "== fuzz $$t for $(FUZZ_SECONDS) s"; \
 	   build/fuzz/bin/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -print_final_stats=1 \
