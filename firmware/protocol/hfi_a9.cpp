@@ -35,54 +35,41 @@ std::size_t frame_length(std::uint8_t len_byte) noexcept {
 
 }  // namespace
 
-void HfiA9Decoder::drop(std::size_t n) noexcept {
-  if (n > len_) n = len_;
-  std::memmove(buf_, buf_ + n, len_ - n);
-  len_ -= n;
+void HfiA9Decoder::skip_one() noexcept {
+  ++counters_.bytes_skipped;
+  window_.drop(1);
 }
 
 // Looks at the buffer from its start: drops bytes that cannot start a frame, and returns
 // a frame if a complete one with a good CRC sits at the front.
 bool HfiA9Decoder::scan(HfiFrame& out) noexcept {
-  while (len_ > 0) {  // each pass drops at least one byte or returns
-    if (buf_[0] != kSync0 || (len_ >= 2 && buf_[1] != kSync1) ||
-        (len_ >= 3 && frame_length(buf_[2]) == 0)) {
-      ++counters_.bytes_skipped;
-      drop(1);
+  const ByteWindow<kHfiLongFrame>& w = window_;
+  while (w.size() > 0) {  // each pass drops at least one byte or returns
+    if (w[0] != kSync0 || (w.size() >= 2 && w[1] != kSync1) ||
+        (w.size() >= 3 && frame_length(w[2]) == 0)) {
+      skip_one();
       continue;
     }
-    if (len_ < 3) return false;
-    const std::size_t total = frame_length(buf_[2]);
-    if (len_ < total) return false;
-    const std::uint16_t want = static_cast<std::uint16_t>(buf_[total - 2] | (buf_[total - 1] << 8));
-    if (crc16_modbus(buf_ + kCrcFrom, total - 2 - kCrcFrom) != want) {
+    if (w.size() < 3) return false;
+    const std::size_t total = frame_length(w[2]);
+    if (w.size() < total) return false;
+    const std::uint8_t* f = w.data();
+    const std::uint16_t want = static_cast<std::uint16_t>(f[total - 2] | (f[total - 1] << 8));
+    if (crc16_modbus(f + kCrcFrom, total - 2 - kCrcFrom) != want) {
       ++counters_.crc_errors;
-      ++counters_.bytes_skipped;
-      drop(1);  // rescan from the next byte: a real frame may start inside this one
+      skip_one();  // rescan from the next byte: a real frame may start inside this one
       continue;
     }
     out.type = total == kHfiLongFrame ? HfiFrame::Type::gyro_accel_mag : HfiFrame::Type::euler;
-    out.stamp = u32_le(buf_ + kStampAt);
+    out.stamp = u32_le(f + kStampAt);
     const std::size_t values = total == kHfiLongFrame ? 9 : 3;
-    for (std::size_t i = 0; i < 9; ++i) out.value[i] = i < values ? f32_le(buf_ + kDataAt + 4 * i) : 0.0F;
+    for (std::size_t i = 0; i < 9; ++i) out.value[i] = i < values ? f32_le(f + kDataAt + 4 * i) : 0.0F;
     ++counters_.frames;
-    drop(total);
+    window_.drop(total);
     return true;
   }
   return false;
 }
-
-bool HfiA9Decoder::push(std::uint8_t byte, HfiFrame& out) noexcept {
-  if (len_ == kHfiLongFrame) {
-    // Cannot happen (a full buffer is always consumed by scan), but never write past it.
-    ++counters_.bytes_skipped;
-    drop(1);
-  }
-  buf_[len_++] = byte;
-  return scan(out);
-}
-
-bool HfiA9Decoder::poll(HfiFrame& out) noexcept { return scan(out); }
 
 std::size_t encode_hfi_frame(const HfiFrame& f, std::uint8_t* out, std::size_t size) noexcept {
   const bool long_frame = f.type == HfiFrame::Type::gyro_accel_mag;

@@ -12,6 +12,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "protocol/stream_decoder.hpp"
+
 namespace stewart::protocol {
 
 struct HfiFrame {
@@ -30,31 +32,15 @@ struct HfiCounters {
 inline constexpr std::size_t kHfiLongFrame = 49;   // LEN 0x2C
 inline constexpr std::size_t kHfiShortFrame = 25;  // LEN 0x14
 
-class HfiA9Decoder {
+// push / poll / feed: see stream_decoder.hpp.
+class HfiA9Decoder : public StreamDecoder<HfiA9Decoder, HfiFrame, kHfiLongFrame> {
  public:
-  // Feeds one byte; returns true and fills `out` when it completes a frame. A byte can
-  // complete at most one frame, but releasing a broken frame can expose another: call
-  // `poll` until it returns false to drain them.
-  bool push(std::uint8_t byte, HfiFrame& out) noexcept;
-  bool poll(HfiFrame& out) noexcept;
-
-  // Feeds a chunk, calling sink(const HfiFrame&) for every frame in order.
-  template <class Sink>
-  void feed(const std::uint8_t* data, std::size_t n, Sink&& sink) noexcept {
-    HfiFrame f;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (push(data[i], f)) sink(f);
-      while (poll(f)) sink(f);
-    }
-  }
-
   const HfiCounters& counters() const noexcept { return counters_; }
 
  private:
+  friend class StreamDecoder<HfiA9Decoder, HfiFrame, kHfiLongFrame>;
   bool scan(HfiFrame& out) noexcept;
-  void drop(std::size_t n) noexcept;
-  std::uint8_t buf_[kHfiLongFrame] = {};
-  std::size_t len_ = 0;
+  void skip_one() noexcept;
   HfiCounters counters_;
 };
 

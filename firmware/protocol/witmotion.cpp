@@ -20,57 +20,45 @@ std::uint8_t checksum(const std::uint8_t* p) noexcept {
 
 }  // namespace
 
-void WitMotionDecoder::drop(std::size_t n) noexcept {
-  if (n > len_) n = len_;
-  std::memmove(buf_, buf_ + n, len_ - n);
-  len_ -= n;
+void WitMotionDecoder::skip_one() noexcept {
+  ++counters_.bytes_skipped;
+  window_.drop(1);
 }
 
 bool WitMotionDecoder::scan(WitPacket& out) noexcept {
-  while (len_ > 0) {
-    if (buf_[0] != kSync) {
-      ++counters_.bytes_skipped;
-      drop(1);
+  const ByteWindow<kWitPacket>& w = window_;
+  while (w.size() > 0) {
+    if (w[0] != kSync) {
+      skip_one();
       continue;
     }
-    if (len_ < kWitPacket) return false;
-    if (checksum(buf_) != buf_[kWitPacket - 1]) {
+    if (w.size() < kWitPacket) return false;
+    const std::uint8_t* p = w.data();
+    if (checksum(p) != p[kWitPacket - 1]) {
       ++counters_.checksum_errors;
-      ++counters_.bytes_skipped;
-      drop(1);
+      skip_one();
       continue;
     }
-    const std::uint8_t type = buf_[1];
+    const std::uint8_t type = p[1];
     if (type != 0x51 && type != 0x52 && type != 0x53) {
       ++counters_.unknown_types;
-      drop(kWitPacket);
+      window_.drop(kWitPacket);
       continue;
     }
     out.type = static_cast<WitPacket::Type>(type);
     for (int i = 0; i < 4; ++i) {
-      const auto u = static_cast<std::uint16_t>(buf_[2 + 2 * i] | (buf_[3 + 2 * i] << 8));
+      const auto u = static_cast<std::uint16_t>(p[2 + 2 * i] | (p[3 + 2 * i] << 8));
       out.raw[i] = static_cast<std::int16_t>(u >= 0x8000U ? static_cast<int>(u) - 0x10000 : static_cast<int>(u));
     }
     const float range = type == 0x51 ? kAccelRangeG : (type == 0x52 ? kGyroRangeDegS : kAngleRangeDeg);
     for (int i = 0; i < 3; ++i) out.value[i] = static_cast<float>(out.raw[i]) / kFullScale * range;
     out.temp_c = type == 0x53 ? 0.0F : static_cast<float>(out.raw[3]) / kTempScale;
     ++counters_.packets;
-    drop(kWitPacket);
+    window_.drop(kWitPacket);
     return true;
   }
   return false;
 }
-
-bool WitMotionDecoder::push(std::uint8_t byte, WitPacket& out) noexcept {
-  if (len_ == kWitPacket) {  // never happens: scan consumes a full buffer
-    ++counters_.bytes_skipped;
-    drop(1);
-  }
-  buf_[len_++] = byte;
-  return scan(out);
-}
-
-bool WitMotionDecoder::poll(WitPacket& out) noexcept { return scan(out); }
 
 std::size_t encode_wit_packet(std::uint8_t type, const std::int16_t (&raw)[4], std::uint8_t* out,
                               std::size_t size) noexcept {

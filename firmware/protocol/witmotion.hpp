@@ -9,6 +9,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "protocol/stream_decoder.hpp"
+
 namespace stewart::protocol {
 
 struct WitPacket {
@@ -29,25 +31,15 @@ struct WitCounters {
 
 inline constexpr std::size_t kWitPacket = 11;
 
-class WitMotionDecoder {
+// push / poll / feed: see stream_decoder.hpp.
+class WitMotionDecoder : public StreamDecoder<WitMotionDecoder, WitPacket, kWitPacket> {
  public:
-  bool push(std::uint8_t byte, WitPacket& out) noexcept;
-  bool poll(WitPacket& out) noexcept;
-  template <class Sink>
-  void feed(const std::uint8_t* data, std::size_t n, Sink&& sink) noexcept {
-    WitPacket p;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (push(data[i], p)) sink(p);
-      while (poll(p)) sink(p);
-    }
-  }
   const WitCounters& counters() const noexcept { return counters_; }
 
  private:
+  friend class StreamDecoder<WitMotionDecoder, WitPacket, kWitPacket>;
   bool scan(WitPacket& out) noexcept;
-  void drop(std::size_t n) noexcept;
-  std::uint8_t buf_[kWitPacket] = {};
-  std::size_t len_ = 0;
+  void skip_one() noexcept;
   WitCounters counters_;
 };
 
