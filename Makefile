@@ -80,6 +80,7 @@ fuzz: build-fuzz
 
 golden: build-host
 	build/host/bin/pi_trace > tests/golden/pi_trace.txt
+	build/host/bin/fastloop_vectors --write > tests/golden/fastloop_vectors.txt
 	@cat tests/golden/pi_trace.txt
 	@echo "golden: review with git diff tests/golden before committing"
 

@@ -30,7 +30,8 @@ add_library(stewart_firmware STATIC
   protocol/witmotion.cpp
   protocol/link_frame.cpp
   protocol/pil_frames.cpp
-  fastloop/pi_trace.cpp)
+  fastloop/pi_trace.cpp
+  fastloop/fast_loop.cpp)
 target_include_directories(stewart_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stewart_firmware PUBLIC fixedpoint stewart_eigen PRIVATE stewart_firmware_flags)
 # Firmware has no stream I/O; tests may print matrices.

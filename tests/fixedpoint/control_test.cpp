@@ -121,6 +121,42 @@ TEST(Pi, SaturationFlagsAndLimits) {
   EXPECT_FALSE(mid.saturated_high || mid.saturated_low);
 }
 
+// A band that moves per step (slew limit, stroke end) bounds the output and stops the
+// integration like the fixed limits, but never squeezes the integrator into the band: the
+// integrator keeps its value when the band is narrow and kp * e carries the output.
+TEST(Pi, MovingBandBoundsOutputWithoutSqueezingIntegrator) {
+  const auto g = make_gains<PiClamp>(4.0, 0.01, 0.0, 0.9);
+  PiClamp::state s{fx::from_double<Integ>(0.1)};
+  const Out lo = fx::from_double<Out>(0.50);
+  const Out hi = fx::from_double<Out>(0.55);
+  // kp e = 0.8: the unclamped output 0.9 is above the band.
+  const auto a = PiClamp::step(g, s, fx::from_double<Err>(0.2), Out{}, lo, hi);
+  EXPECT_EQ(a.u, hi);
+  EXPECT_TRUE(a.saturated_high);
+  EXPECT_EQ(s.integ, fx::from_double<Integ>(0.1)) << "winding into the band's top: held";
+  // A small error inside the band: output in the band, integrator integrates from 0.1 (a
+  // squeeze would have moved it to 0.5 first).
+  PiClamp::state t{fx::from_double<Integ>(0.1)};
+  const auto b = PiClamp::step(g, t, fx::from_double<Err>(0.1), Out{}, lo, hi);
+  EXPECT_GE(b.u, lo);  // 0.4 + 0.1 = 0.5 (to rounding)
+  EXPECT_LE(b.u, hi);
+  EXPECT_NEAR(t.integ.to_double(), 0.1 + 0.01 * 0.1, 1e-4);
+  // Below the band with a positive error: integrating is not winding (it raises u).
+  PiClamp::state w{fx::from_double<Integ>(0.0)};
+  const auto c = PiClamp::step(g, w, fx::from_double<Err>(0.05), Out{}, lo, hi);
+  EXPECT_EQ(c.u, lo);
+  EXPECT_TRUE(c.saturated_low);
+  EXPECT_GT(w.integ.raw(), 0);
+  // The two-argument step is the band [out_min, out_max].
+  PiClamp::state x{}, y{};
+  for (double e : {0.3, -0.3, 0.01, -0.2, 0.05}) {
+    const auto u1 = PiClamp::step(g, x, fx::from_double<Err>(e), Out{});
+    const auto u2 = PiClamp::step(g, y, fx::from_double<Err>(e), Out{}, g.out_min, g.out_max);
+    EXPECT_EQ(u1.u, u2.u);
+    EXPECT_EQ(x.integ, y.integ);
+  }
+}
+
 // Bumpless reset: after reset the next step, with the same error and feed-forward, gives
 // the requested output exactly (Integ is finer than kp * e and ff here).
 template <class Pi>

@@ -70,10 +70,18 @@ struct pi {
   };
 
   static constexpr output step(const gains& g, state& s, Err e, Out ff) noexcept {
+    return step(g, s, e, ff, g.out_min, g.out_max);
+  }
+
+  // The same with this step's output band [lo, hi], which must lie inside [out_min,
+  // out_max] with lo <= hi: limits that move from step to step (a slew limit, a stroke
+  // end) bound the output and stop the integration like the fixed ones, while the
+  // integrator itself stays bounded by the fixed range, so a narrow band never squeezes it.
+  static constexpr output step(const gains& g, state& s, Err e, Out ff, Out lo, Out hi) noexcept {
     const auto u_unsat = g.kp * e + s.integ + ff;  // exact
-    const bool high = u_unsat > g.out_max;
-    const bool low = u_unsat < g.out_min;
-    const Out u = high ? g.out_max : (low ? g.out_min : convert<Out>(u_unsat));
+    const bool high = u_unsat > hi;
+    const bool low = u_unsat < lo;
+    const Out u = high ? hi : (low ? lo : convert<Out>(u_unsat));
     if constexpr (AW == anti_windup::clamping) {
       const bool winding = (high && e.raw() > 0) || (low && e.raw() < 0);
       if (!winding) s.integ = limit(g, convert<Integ>(s.integ + g.ki * e));

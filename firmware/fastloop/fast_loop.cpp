@@ -1,0 +1,164 @@
+#include "fastloop/fast_loop.hpp"
+
+namespace stewart::fastloop {
+namespace {
+
+constexpr std::uint8_t bit(int i) noexcept { return static_cast<std::uint8_t>(1U << i); }
+
+template <class T>
+constexpr T saturating_increment(T n) noexcept {
+  return n == static_cast<T>(~T{0}) ? n : static_cast<T>(n + 1U);
+}
+
+constexpr Position abs_position(Position x) noexcept {
+  return x.raw() < 0 ? fx::convert<Position>(-x) : x;
+}
+
+// Stages 1-3: the code, the calibrated stroke, the filters. An invalid code leaves the
+// filters holding their last values.
+void sample(const FastConfig& c, ChannelState& ch, int i, std::uint16_t code, FastOutputs& out,
+            std::uint8_t& open_pot) noexcept {
+  if (!code_valid(c, code)) {
+    ch.invalid_ticks = saturating_increment(ch.invalid_ticks);
+    out.invalid_code |= bit(i);
+    if (ch.invalid_ticks >= c.open_pot_ticks) open_pot |= bit(i);
+    return;
+  }
+  ch.invalid_ticks = 0;
+  const Position stroke = calibrate(code, c.cal.offset[i], c.cal.gain[i]);
+  if (!ch.primed) {
+    ch.position = stroke;
+    ch.position_prev = stroke;
+    ch.velocity = Velocity{};
+    ch.reference = stroke;
+    ch.primed = true;
+    return;
+  }
+  ch.position_prev = ch.position;
+  ch.position = low_pass(ch.position, stroke, c.position_alpha);
+  ch.velocity =
+      low_pass(ch.velocity, differentiate(ch.position, ch.position_prev, c.tick_rate), c.velocity_alpha);
+}
+
+// Not tracking: no drive, and everything the controller remembers follows the leg, so that
+// tracking starts without a bump from wherever the leg is.
+void follow_leg(ChannelState& ch) noexcept {
+  ch.reference = ch.position;
+  ch.ref_from = ch.position;
+  ch.ref_to = ch.position;
+  ch.interp_tick = static_cast<std::uint8_t>(kInterpolationTicks);
+  ch.rate = Velocity{};
+  ch.duty_ff = Duty{};
+  ch.duty = Duty{};
+  ch.pi.integ = Integ{};
+  ch.tracking_ticks = 0;
+}
+
+// Stage 5 for one channel: returns the duty, and reports which limits acted.
+Duty control(const FastConfig& c, ChannelState& ch, Position reference, bool& saturated,
+             bool& soft_limited) noexcept {
+  const Position error = fx::convert<Position>(reference - ch.position);
+  const Duty ff = fx::convert<Duty>(ch.duty_ff + c.kv * (ch.rate - ch.velocity));
+  Duty hi = fx::convert<Duty>(ch.duty + c.duty_slew);
+  Duty lo = fx::convert<Duty>(ch.duty - c.duty_slew);
+  if (hi > c.duty_limit) hi = c.duty_limit;
+  if (lo < -c.duty_limit) lo = fx::convert<Duty>(-c.duty_limit);
+  if (hi < lo) hi = lo;  // only if duty_limit shrank below the last duty; slew wins
+  // A stroke end beats the slew limit: pushing outwards stops in this tick.
+  const bool at_max = ch.position >= c.soft_max;
+  const bool at_min = ch.position <= c.soft_min;
+  if (at_max && hi.raw() > 0) {
+    hi = Duty{};
+    if (lo > hi) lo = hi;
+  }
+  if (at_min && lo.raw() < 0) {
+    lo = Duty{};
+    if (hi < lo) hi = lo;
+  }
+  const Pi::gains g{c.kp, c.ki, Ki{}, fx::convert<Duty>(-c.duty_limit), c.duty_limit};
+  const Pi::output u = Pi::step(g, ch.pi, error, ff, lo, hi);
+  saturated = u.saturated_high || u.saturated_low;
+  soft_limited = (at_max && u.saturated_high && hi.raw() == 0) ||
+                 (at_min && u.saturated_low && lo.raw() == 0);
+  ch.duty = u.u;
+  return u.u;
+}
+
+}  // namespace
+
+FastState initial_fast_state() noexcept {
+  FastState s{};
+  for (ChannelState& ch : s.ch) ch.interp_tick = static_cast<std::uint8_t>(kInterpolationTicks);
+  return s;
+}
+
+void clear_fast_faults(FastState& s) noexcept {
+  s.open_pot = 0U;
+  s.tracking = 0U;
+  s.stale_setpoint = false;
+  s.ticks_since_setpoint = 0U;
+  for (ChannelState& ch : s.ch) {
+    ch.invalid_ticks = 0U;
+    ch.tracking_ticks = 0U;
+  }
+}
+
+FastOutputs fast_step(const FastConfig& c, FastState& s, const FastInputs& in) noexcept {
+  FastOutputs out{};
+  for (int i = 0; i < kChannels; ++i) sample(c, s.ch[i], i, in.adc_code[i], out, s.open_pot);
+
+  // Stage 4: adopt the new setpoint (interpolating from where the reference is now), then
+  // advance the interpolation.
+  const bool setpoint = in.run && in.has_setpoint;
+  if (setpoint) s.ticks_since_setpoint = 0U;
+  if (in.run && !setpoint) s.ticks_since_setpoint = saturating_increment(s.ticks_since_setpoint);
+  if (in.run && s.ticks_since_setpoint > c.stale_ticks) s.stale_setpoint = true;
+
+  Position reference[kChannels];
+  for (int i = 0; i < kChannels; ++i) {
+    ChannelState& ch = s.ch[i];
+    if (setpoint) {
+      ch.ref_from = ch.reference;
+      ch.ref_to = in.setpoint.target[i];
+      ch.rate = in.setpoint.rate[i];
+      ch.duty_ff = in.setpoint.duty_ff[i];
+      ch.interp_tick = 0U;
+    }
+    if (ch.interp_tick < kInterpolationTicks) ++ch.interp_tick;
+    ch.reference = interpolate(ch.ref_from, ch.ref_to, c.weight[ch.interp_tick]);
+    reference[i] = fx::clamp(ch.reference, c.soft_min, c.soft_max);
+    // Stage 6: the tracking watchdog, on the reference the PI actually chases.
+    if (in.run && ch.primed) {
+      const bool far = abs_position(fx::convert<Position>(reference[i] - ch.position)) > c.tracking_limit;
+      ch.tracking_ticks = far ? saturating_increment(ch.tracking_ticks) : std::uint16_t{0};
+      if (ch.tracking_ticks >= c.tracking_ticks) s.tracking |= bit(i);
+    }
+  }
+
+  const bool fault = s.open_pot != 0U || s.tracking != 0U || s.stale_setpoint;
+  for (int i = 0; i < kChannels; ++i) {
+    ChannelState& ch = s.ch[i];
+    if (ch.primed) out.primed |= bit(i);
+    if (!in.run || fault || !ch.primed) {
+      follow_leg(ch);
+      reference[i] = ch.reference;
+      out.duty[i] = Duty{};
+    } else {
+      bool saturated = false;
+      bool soft_limited = false;
+      out.duty[i] = control(c, ch, reference[i], saturated, soft_limited);
+      if (saturated) out.saturated |= bit(i);
+      if (soft_limited) out.soft_limited |= bit(i);
+    }
+    out.position[i] = ch.position;
+    out.velocity[i] = ch.velocity;
+    out.reference[i] = reference[i];
+  }
+  if (!in.run) s.ticks_since_setpoint = 0U;
+  out.open_pot = s.open_pot;
+  out.tracking = s.tracking;
+  out.stale_setpoint = s.stale_setpoint;
+  return out;
+}
+
+}  // namespace stewart::fastloop

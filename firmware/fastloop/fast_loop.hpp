@@ -1,0 +1,123 @@
+// The 1 kHz actuator loop (ARCHITECTURE.md 3): six channels in one pure step over
+// fixed-width integers, written so that it could move into programmable logic. Per channel:
+//   1. validate the ADC code (outside (open_low, open_high) for open_pot_ticks: open pot)
+//   2. calibrated stroke       s = (code - offset) * gain
+//   3. filtered position       p += a_p (s - p)
+//      filtered velocity       v += a_v ((p - p_prev) f_tick - v)
+//   4. reference               interpolated from the previous to the new slow-loop target
+//                              over ten ticks, then held; limited to the soft stroke band
+//   5. duty                    PI on (reference - p) with clamping anti-windup, plus the
+//                              feed-forward duty_ff + kv (rate - v) from the slow loop;
+//                              limited to +-duty_limit, to duty_slew per tick, and to no
+//                              outward push inside the soft stroke limits; the integrator
+//                              sees every one of those limits (no windup against any)
+//   6. watchdogs               |reference - p| > tracking_limit for tracking_ticks,
+//                              running without a setpoint for more than stale_ticks
+// A fault (open pot, tracking, stale setpoint) is latched in the state and makes every duty
+// zero in the tick that detects it and in every tick after, until clear_faults.
+//
+// Formats: fastloop/signals.hpp. Parameters: params/fastloop.hpp via fastloop/config.hpp.
+#pragma once
+
+#include <cstdint>
+
+#include <fixedpoint/control.hpp>
+
+#include "fastloop/config.hpp"
+#include "fastloop/signals.hpp"
+
+namespace stewart::fastloop {
+
+using Pi = fx::pi<Position, Duty, Integ, Kp, Ki, fx::anti_windup::clamping>;
+
+// What the slow loop posts for one period: per leg the stroke target at the end of the
+// period, the leg rate there, and the duty feed-forward.
+struct Setpoint {
+  Position target[kChannels];
+  Velocity rate[kChannels];
+  Duty duty_ff[kChannels];
+};
+
+struct FastInputs {
+  std::uint16_t adc_code[kChannels];  // raw register values; above 4095 is invalid
+  bool run;                  // the supervisor is in RUN; otherwise duties are 0 and the
+                             // reference and integrator follow the legs (bumpless start)
+  bool has_setpoint;         // a new setpoint is adopted this tick
+  Setpoint setpoint;
+};
+
+struct ChannelState {
+  Position position;         // filtered
+  Position position_prev;
+  Velocity velocity;         // filtered
+  Position reference;        // this tick's interpolated reference (before the soft band)
+  Position ref_from;         // interpolation endpoints
+  Position ref_to;
+  Velocity rate;
+  Duty duty_ff;
+  Duty duty;                 // last output (slew limit)
+  Pi::state pi;
+  std::uint8_t interp_tick;  // 0 .. kInterpolationTicks
+  std::uint8_t invalid_ticks;  // consecutive invalid codes
+  std::uint16_t tracking_ticks;  // consecutive ticks beyond the tracking limit
+  bool primed;               // a valid code has been seen
+};
+
+struct FastState {
+  ChannelState ch[kChannels];
+  std::uint16_t ticks_since_setpoint;
+  std::uint8_t open_pot;     // latched fault bits, one per channel
+  std::uint8_t tracking;     // latched fault bits, one per channel
+  bool stale_setpoint;       // latched
+};
+
+struct FastOutputs {
+  Duty duty[kChannels];
+  Position position[kChannels];   // filtered stroke (what the slow loop reads)
+  Velocity velocity[kChannels];
+  Position reference[kChannels];
+  std::uint8_t invalid_code;      // bit i: channel i's code was invalid this tick
+  std::uint8_t open_pot;          // latched faults, as in FastState
+  std::uint8_t tracking;
+  bool stale_setpoint;
+  std::uint8_t saturated;         // bit i: channel i's duty was limited (any limit)
+  std::uint8_t soft_limited;      // bit i: a soft stroke limit blocked channel i's push
+  std::uint8_t primed;            // bit i: channel i has a position
+  bool fault() const { return open_pot != 0U || tracking != 0U || stale_setpoint; }
+};
+
+// The state before the first tick: nothing primed, no fault.
+FastState initial_fast_state() noexcept;
+
+FastOutputs fast_step(const FastConfig& c, FastState& s, const FastInputs& in) noexcept;
+
+// Clears the latched faults and their counters (the supervisor does this on a clear
+// command); filters and positions are kept.
+void clear_fast_faults(FastState& s) noexcept;
+
+// ---- the stages, exposed so that tests can walk their full input ranges ------------
+
+// Valid: open_low < code < open_high (a code above the converter's range is invalid).
+constexpr bool code_valid(const FastConfig& c, std::uint16_t code) noexcept {
+  return code > c.open_low.raw() && code < c.open_high.raw();
+}
+
+constexpr Position calibrate(std::uint16_t code, AdcCode offset, CalGain gain) noexcept {
+  return fx::convert<Position>((AdcCode::from_raw(code) - offset) * gain);
+}
+
+template <class T>
+constexpr T low_pass(T y, T x, FilterCoef a) noexcept {
+  return fx::convert<T>(y + a * (x - y));
+}
+
+constexpr Velocity differentiate(Position p, Position p_prev, TickRate rate) noexcept {
+  return fx::convert<Velocity>((p - p_prev) * rate);
+}
+
+// to - (to - from) * w: exactly `from` for w = 1 and exactly `to` for w = 0.
+constexpr Position interpolate(Position from, Position to, Weight w) noexcept {
+  return fx::convert<Position>(to - (to - from) * w);
+}
+
+}  // namespace stewart::fastloop

@@ -1,0 +1,72 @@
+// Parameters of the 1 kHz actuator loop and the runtime around it. The paper has no fast
+// loop (it commanded the actuators from LabVIEW), so these are the same in every profile:
+// they belong to the hardware of ../shared/reference/hardware.md, not to the controller
+// design. constexpr, because fastloop/config.hpp converts them to their fixed-point types
+// at compile time. SI units; ADC values in codes of the 12-bit converter.
+#pragma once
+
+namespace stewart::params {
+
+inline constexpr int kFastChannels = 6;
+
+struct FastLoop {
+  int tick_hz;                  // fast-loop rate
+  int ticks_per_slow_step;      // the slow step runs every this many ticks
+  double stroke_m;              // potentiometer travel, retracted (0) to extended
+
+  // ADC: a code at or beyond these for open_pot_ticks ticks in a row means a broken wiper or
+  // reference wire (the pot never reaches the rails: its end resistance keeps it off them).
+  int adc_max_code;
+  int adc_open_low_code;
+  int adc_open_high_code;
+  int open_pot_ticks;
+
+  // Nominal calibration per channel: the codes at the retracted and extended ends. A board
+  // is calibrated by replacing these (README, first power-up).
+  int adc_code_retracted[kFastChannels];
+  int adc_code_extended[kFastChannels];
+
+  double position_filter_hz;    // first-order low-pass on the calibrated stroke
+  double velocity_filter_hz;    // first-order low-pass on the differentiated position
+
+  double kp_duty_per_m;         // PI on the position error
+  double ki_duty_per_m_s;
+  double kv_duty_per_m_s;       // on (slow-loop leg rate - filtered leg rate)
+  double duty_limit;            // |duty| at most this (L298N needs some off time)
+  double duty_slew_per_s;       // |change of duty| per second
+
+  double soft_limit_margin_m;   // no push outwards within this of either end of the stroke
+  double tracking_error_limit_m;   // |reference - position| beyond this ...
+  int tracking_error_ticks;        // ... for this many ticks in a row: tracking fault
+  int stale_setpoint_ticks;     // running without a new setpoint for longer: fault
+
+  int slow_overruns_to_fault;   // slow steps still running at the next due tick, in a row
+  int imu_timeout_ticks;        // no IMU frame for this long while running: fault
+};
+
+inline constexpr FastLoop kFastLoop{
+    1000,   // ARCHITECTURE.md 2
+    10,     // 100 Hz slow loop: dt_s = 0.01 s of both profiles
+    0.20,   // P16-P 200 mm stroke, hardware.md
+    4095,   // 12-bit converter
+    40,     // within ~50 mV of 0 V: assumed, pot end resistance keeps a good wiper above
+    4055,   //   ~0.25 V and below ~4.75 V (hardware.md: 5 V across the pot)
+    3,      // ARCHITECTURE.md 3
+    {205, 205, 205, 205, 205, 205},        // 0.25 V: assumed until calibrated
+    {3890, 3890, 3890, 3890, 3890, 3890},  // 4.75 V: assumed until calibrated
+    150.0,  // ADC quantisation is 54 um; 150 Hz keeps the lag below 1.1 ms
+    30.0,   // differentiated 54 um steps at 1 kHz are 54 mm/s of noise; 30 Hz cuts it ~5x
+    800.0,  // full duty moves a leg ~36 mm/s: 800/m gives a ~29 rad/s position loop
+    4000.0, // integral zero at 5 rad/s, well below the loop's bandwidth
+    5.0,    // light damping on leg-rate error; the slow loop's duty carries the motion
+    0.95,   // L298N bootstrap / dead time margin
+    50.0,   // full reversal in 40 ms: spares the lead screw and the supply
+    0.002,  // 2 mm: beyond the 0.4 mm repeatability and 0.3 mm backlash, hardware.md
+    0.010,  // 10 mm ...
+    200,    // ... for 0.2 s: far beyond any tracking transient of a healthy leg
+    30,     // three slow periods without a post
+    3,      // ARCHITECTURE.md 2
+    100,    // 0.1 s: the HFI-A9 sends at ~150 Hz, so ~15 frames missing
+};
+
+}  // namespace stewart::params
