@@ -26,10 +26,14 @@ add_library(stewart_firmware STATIC
   control/actuator_map.cpp
   estimation/ekf.cpp
   runtime/selftest.cpp
+  runtime/faults.cpp
+  runtime/command_check.cpp
+  runtime/firmware.cpp
   protocol/hfi_a9.cpp
   protocol/witmotion.cpp
   protocol/link_frame.cpp
   protocol/pil_frames.cpp
+  protocol/link_messages.cpp
   fastloop/pi_trace.cpp
   fastloop/fast_loop.cpp)
 target_include_directories(stewart_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

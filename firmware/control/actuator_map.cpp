@@ -7,7 +7,13 @@ namespace stewart::control {
 using model::Vec6;
 
 ActuatorMap make_actuator_map(const params::Profile& p) {
-  return ActuatorMap{model::make_geometry(p.geometry), p.actuator, p.dt_s};
+  const params::Control& c = p.control;
+  Vec6 lead, lead_rate;
+  lead << c.command_lead_m, c.command_lead_m, c.command_lead_m, c.command_lead_rad,
+      c.command_lead_rad, c.command_lead_rad;
+  lead_rate << c.command_lead_m_s, c.command_lead_m_s, c.command_lead_m_s, c.command_lead_rad_s,
+      c.command_lead_rad_s, c.command_lead_rad_s;
+  return ActuatorMap{model::make_geometry(p.geometry), p.actuator, p.dt_s, lead, lead_rate};
 }
 
 LegCommand legs_for_pose(const ActuatorMap& m, const Vec6& q, const Vec6& qdot, const Vec6& force_n) {
@@ -42,11 +48,25 @@ LegCommand kinematic_baseline(const ActuatorMap& m, const Vec6& q_next, const Ve
   return legs_for_pose(m, q_next, qdot_next, Vec6::Zero());
 }
 
-LegCommand legs_for_estimate(const ActuatorMap& m, const model::Vec12& xi_hat, const Vec6& accel_cmd,
-                             const Vec6& force_n) {
+void reset_command(CommandState& s, const model::Vec12& xi_hat) {
+  s.q = xi_hat.head<6>();
+  s.qdot = xi_hat.tail<6>();
+}
+
+LegCommand legs_for_command(const ActuatorMap& m, CommandState& s, const model::Vec12& xi_hat,
+                            const Vec6& accel_cmd, const Vec6& force_n) {
+  if (!xi_hat.allFinite() || !accel_cmd.allFinite() || !s.q.allFinite() || !s.qdot.allFinite()) {
+    return LegCommand{Vec6::Zero(), Vec6::Zero(), Vec6::Zero(), 0U, 0U, false};
+  }
   const double dt = m.dt_s;
-  const Vec6 q = xi_hat.head<6>() + dt * xi_hat.tail<6>() + 0.5 * dt * dt * accel_cmd;
-  const Vec6 qdot = xi_hat.tail<6>() + dt * accel_cmd;
+  Vec6 q = s.q + dt * s.qdot + 0.5 * dt * dt * accel_cmd;
+  Vec6 qdot = s.qdot + dt * accel_cmd;
+  const Vec6 q_hat = xi_hat.head<6>();
+  const Vec6 qdot_hat = xi_hat.tail<6>();
+  q = q.cwiseMax(q_hat - m.lead_limit).cwiseMin(q_hat + m.lead_limit);
+  qdot = qdot.cwiseMax(qdot_hat - m.lead_rate_limit).cwiseMin(qdot_hat + m.lead_rate_limit);
+  s.q = q;
+  s.qdot = qdot;
   return legs_for_pose(m, q, qdot, force_n);
 }
 

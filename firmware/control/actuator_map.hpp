@@ -1,5 +1,5 @@
 // From the slow loop's decision to what the fast loop tracks, per leg:
-//   leg targets  IK of the pose predicted for the end of the next period,
+//   leg targets  IK of the commanded pose at the end of the next period,
 //   leg rates    J nu at that pose,
 //   duty         feed-forward through the motor model,
 //                duty = (R F / k_f + k_e sdot) / (V_supply - V_drop), limited to [-1, 1].
@@ -27,7 +27,24 @@ struct ActuatorMap {
   model::JointGeometry geometry;
   params::Actuator actuator;
   double dt_s;
+  model::Vec6 lead_limit;       // |q_cmd - q_hat| per axis
+  model::Vec6 lead_rate_limit;  // |qdot_cmd - qdot_hat| per axis
 };
+
+// The commanded state of FL-LQR: the virtual input v integrated as the double integrator
+// the linearised platform is. The legs are told where this state will be, not where the
+// estimate would drift to: a lead-screw leg is a velocity source, and commanding the
+// estimated velocity back to it would be a unity positive feedback through the
+// estimator's lag (marginally stable, and unstable with any delay). The feedback stays on
+// the estimate through v = -K (xi_hat - xi_des); the state is bounded to within
+// lead_limit of the estimate so a stalled platform cannot wind it up.
+struct CommandState {
+  model::Vec6 q = model::Vec6::Zero();
+  model::Vec6 qdot = model::Vec6::Zero();
+};
+
+// Starts the commanded state at the estimate (on arming and after every fault).
+void reset_command(CommandState& s, const model::Vec12& xi_hat);
 
 ActuatorMap make_actuator_map(const params::Profile& p);
 
@@ -40,9 +57,10 @@ LegCommand legs_for_pose(const ActuatorMap& m, const model::Vec6& q, const model
 LegCommand kinematic_baseline(const ActuatorMap& m, const model::Vec6& q_next,
                               const model::Vec6& qdot_next);
 
-// FL-LQR: the pose one period ahead of the estimate under the commanded acceleration v,
-// q + dt qdot + dt^2 / 2 v, with rate qdot + dt v.
-LegCommand legs_for_estimate(const ActuatorMap& m, const model::Vec12& xi_hat,
-                             const model::Vec6& accel_cmd, const model::Vec6& force_n);
+// FL-LQR: advances the commanded state one period under v (q + dt qdot + dt^2 / 2 v, rate
+// qdot + dt v), bounds it against the estimate, and maps it. A non-finite input leaves the
+// state alone and returns an invalid command.
+LegCommand legs_for_command(const ActuatorMap& m, CommandState& s, const model::Vec12& xi_hat,
+                            const model::Vec6& accel_cmd, const model::Vec6& force_n);
 
 }  // namespace stewart::control

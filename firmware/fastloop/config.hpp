@@ -124,6 +124,10 @@ constexpr bool fits(const params::FastLoop& p) {
          p.soft_limit_margin_m >= 0.0 && p.tracking_error_limit_m > 0.0;
 }
 static_assert(fits(params::kFastLoop), "params::kFastLoop does not fit the fast loop's formats");
+// A slow loop that stops must be reported as an overrun, not as its symptom.
+static_assert(params::kFastLoop.stale_setpoint_ticks >
+                  (params::kFastLoop.slow_overruns_to_fault + 1) * params::kFastLoop.ticks_per_slow_step,
+              "the stale-setpoint watchdog must fire after the overrun fault");
 
 inline constexpr FastConfig kFastConfig = make_fast_config(params::kFastLoop);
 

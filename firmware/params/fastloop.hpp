@@ -64,7 +64,8 @@ inline constexpr FastLoop kFastLoop{
     0.002,  // 2 mm: beyond the 0.4 mm repeatability and 0.3 mm backlash, hardware.md
     0.010,  // 10 mm ...
     200,    // ... for 0.2 s: far beyond any tracking transient of a healthy leg
-    30,     // three slow periods without a post
+    50,     // five periods without a post: later than the overrun fault (at most four
+            //   periods after the last step), so a stuck slow loop is named as such
     3,      // ARCHITECTURE.md 2
     100,    // 0.1 s: the HFI-A9 sends at ~150 Hz, so ~15 frames missing
 };

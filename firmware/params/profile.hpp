@@ -43,6 +43,12 @@ struct Control {
   bool discrete_lqr;         // DARE on the sampled double integrator, else CARE
   bool reference_feedforward;  // add qddot_des to the virtual input
   double force_limit_n;      // |F_i| the actuator can deliver
+  // The commanded state (what the legs are told to do, integrated from the virtual input)
+  // may lead the estimate by at most this much: the anti-windup of that integrator.
+  double command_lead_m;         // x, y, z
+  double command_lead_rad;       // roll, pitch, yaw
+  double command_lead_m_s;       // their rates
+  double command_lead_rad_s;
 };
 
 struct Estimation {

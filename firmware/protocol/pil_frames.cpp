@@ -1,48 +1,9 @@
 #include "protocol/pil_frames.hpp"
 
+#include "protocol/bytes.hpp"
+
 namespace stewart::protocol {
 namespace {
-
-class Writer {
- public:
-  explicit Writer(std::uint8_t* p) noexcept : p_(p) {}
-  void u8(std::uint8_t v) noexcept { p_[n_++] = v; }
-  void u16(std::uint16_t v) noexcept {
-    u8(static_cast<std::uint8_t>(v & 0xFFU));
-    u8(static_cast<std::uint8_t>(v >> 8));
-  }
-  void u32(std::uint32_t v) noexcept {
-    for (int i = 0; i < 4; ++i) u8(static_cast<std::uint8_t>((v >> (8 * i)) & 0xFFU));
-  }
-  std::size_t size() const noexcept { return n_; }
-
- private:
-  std::uint8_t* p_;
-  std::size_t n_ = 0;
-};
-
-class Reader {
- public:
-  explicit Reader(const std::uint8_t* p) noexcept : p_(p) {}
-  std::uint8_t u8() noexcept { return p_[n_++]; }
-  std::uint16_t u16() noexcept {
-    const std::uint16_t lo = u8();
-    return static_cast<std::uint16_t>(lo | (static_cast<unsigned>(u8()) << 8U));
-  }
-  std::uint32_t u32() noexcept {
-    std::uint32_t v = 0;
-    for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(u8()) << (8 * i);
-    return v;
-  }
-
- private:
-  const std::uint8_t* p_;
-  std::size_t n_ = 0;
-};
-
-std::int16_t as_signed(std::uint16_t u) noexcept {
-  return static_cast<std::int16_t>(u >= 0x8000U ? static_cast<int>(u) - 0x10000 : static_cast<int>(u));
-}
 
 PilDecode check_header(const std::uint8_t* p, std::size_t n, std::uint8_t type) noexcept {
   if (p == nullptr || n < 2) return PilDecode::wrong_length;
@@ -69,7 +30,7 @@ std::size_t encode_sensor_frame(const SensorFrame& f, std::uint8_t* out, std::si
   for (std::uint16_t c : f.adc_code) {
     if (c > kAdcMaxCode) return 0;
   }
-  Writer w(out);
+  ByteWriter w(out);
   w.u8(kSensorFrameType);
   w.u8(kPilVersion);
   w.u32(f.tick);
@@ -81,7 +42,7 @@ std::size_t encode_sensor_frame(const SensorFrame& f, std::uint8_t* out, std::si
 
 std::size_t encode_actuator_frame(const ActuatorFrame& f, std::uint8_t* out, std::size_t size) noexcept {
   if (out == nullptr || size < kActuatorFrameSize) return 0;
-  Writer w(out);
+  ByteWriter w(out);
   w.u8(kActuatorFrameType);
   w.u8(kPilVersion);
   w.u32(f.tick);
@@ -96,7 +57,7 @@ PilDecode decode_sensor_frame(const std::uint8_t* p, std::size_t n, SensorFrame&
   const PilDecode h = check_header(p, n, kSensorFrameType);
   if (h != PilDecode::ok) return h;
   if (n < kSensorFrameHeader) return PilDecode::wrong_length;
-  Reader r(p + 2);
+  ByteReader r(p + 2);
   SensorFrame f{};
   f.tick = r.u32();
   for (std::uint16_t& c : f.adc_code) {
@@ -116,10 +77,10 @@ PilDecode decode_actuator_frame(const std::uint8_t* p, std::size_t n, ActuatorFr
   const PilDecode h = check_header(p, n, kActuatorFrameType);
   if (h != PilDecode::ok) return h;
   if (n != kActuatorFrameSize) return PilDecode::wrong_length;
-  Reader r(p + 2);
+  ByteReader r(p + 2);
   ActuatorFrame f{};
   f.tick = r.u32();
-  for (std::int16_t& d : f.duty_q15) d = as_signed(r.u16());
+  for (std::int16_t& d : f.duty_q15) d = r.i16();
   f.status = r.u32();
   f.fast_tick_cost = r.u32();
   f.slow_step_cost = r.u32();

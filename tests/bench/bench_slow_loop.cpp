@@ -25,6 +25,7 @@ struct SlowLoop {
   control::FlLqrConfig ctrl =
       control::make_fl_lqr_config(params::kDefault, control::design_lqr(params::kDefault).K);
   control::ActuatorMap map = control::make_actuator_map(params::kDefault);
+  control::CommandState command;
   estimation::Ekf ekf{estimation::make_ekf_config(params::kDefault)};
   control::ReferenceGenerator ref;
   estimation::Measurements z;
@@ -53,7 +54,7 @@ struct SlowLoop {
     model::inverse_kinematics(model.geometry, ekf.state().head<6>(), legs);
     const control::ForceCommand f = control::fl_lqr(ctrl, model, ekf.state(), r, legs);
     accel = f.accel_cmd;
-    return control::legs_for_estimate(map, ekf.state(), f.accel_cmd, f.force_n);
+    return control::legs_for_command(map, command, ekf.state(), f.accel_cmd, f.force_n);
   }
 };
 

@@ -158,14 +158,16 @@ TEST(ActuatorMap, LimitsStrokeAndDutyAndReportsThem) {
   EXPECT_FALSE(control::legs_for_pose(map, Vec6::Constant(NAN), Vec6::Zero(), Vec6::Zero()).valid);
 }
 
-TEST(ActuatorMap, PredictsOnePeriodAhead) {
+TEST(ActuatorMap, CommandStateIntegratesOnePeriodAhead) {
   const control::ActuatorMap map = control::make_actuator_map(params::kDefault);
   Vec12 xi = Vec12::Zero();
   xi.head<6>() = model::home_pose(params::kDefault.geometry);
   xi(8) = 0.02;  // zdot
   Vec6 v = Vec6::Zero();
   v(2) = 1.0;
-  const control::LegCommand c = control::legs_for_estimate(map, xi, v, Vec6::Zero());
+  control::CommandState s;
+  control::reset_command(s, xi);
+  const control::LegCommand c = control::legs_for_command(map, s, xi, v, Vec6::Zero());
   Vec6 q_next = xi.head<6>();
   q_next(2) += 0.01 * 0.02 + 0.5 * 0.01 * 0.01 * 1.0;
   Vec6 qdot_next = Vec6::Zero();
@@ -173,6 +175,30 @@ TEST(ActuatorMap, PredictsOnePeriodAhead) {
   const control::LegCommand d = control::legs_for_pose(map, q_next, qdot_next, Vec6::Zero());
   EXPECT_LT((c.target_m - d.target_m).cwiseAbs().maxCoeff(), 1e-15);
   EXPECT_LT((c.rate_m_s - d.rate_m_s).cwiseAbs().maxCoeff(), 1e-15);
+  // The next period integrates from the commanded state, not from the estimate.
+  const control::LegCommand e = control::legs_for_command(map, s, xi, v, Vec6::Zero());
+  EXPECT_NEAR(s.qdot(2), 0.02 + 0.02, 1e-15);
+  EXPECT_NEAR(s.q(2), q_next(2) + 0.01 * 0.03 + 0.5 * 0.01 * 0.01, 1e-15);
+  EXPECT_TRUE(e.valid);
+}
+
+TEST(ActuatorMap, CommandStateIsBoundedAroundTheEstimate) {
+  const control::ActuatorMap map = control::make_actuator_map(params::kDefault);
+  Vec12 xi = Vec12::Zero();
+  xi.head<6>() = model::home_pose(params::kDefault.geometry);
+  control::CommandState s;
+  control::reset_command(s, xi);
+  Vec6 v = Vec6::Constant(5.0);  // pushing on every axis while the platform never moves
+  for (int k = 0; k < 1000; ++k) control::legs_for_command(map, s, xi, v, Vec6::Zero());
+  EXPECT_LE((s.q - xi.head<6>()).cwiseAbs().maxCoeff(), map.lead_limit.maxCoeff() + 1e-15);
+  EXPECT_LE(((s.q - xi.head<6>()).cwiseAbs() - map.lead_limit).maxCoeff(), 1e-15);
+  EXPECT_LE(((s.qdot - xi.tail<6>()).cwiseAbs() - map.lead_rate_limit).maxCoeff(), 1e-15);
+  // A NaN input leaves the state alone.
+  const control::CommandState before = s;
+  v(1) = NAN;
+  EXPECT_FALSE(control::legs_for_command(map, s, xi, v, Vec6::Zero()).valid);
+  EXPECT_EQ(s.q, before.q);
+  EXPECT_EQ(s.qdot, before.qdot);
 }
 
 TEST(FlLqr, StepAllocatesNothing) {
@@ -185,7 +211,9 @@ TEST(FlLqr, StepAllocatesNothing) {
   model::inverse_kinematics(f.m.geometry, xi.head<6>(), legs);
   test::AllocGuard guard;
   const ForceCommand c = control::fl_lqr(f.cfg, f.m, xi, ref, legs);
-  const control::LegCommand l = control::legs_for_estimate(map, xi, c.accel_cmd, c.force_n);
+  control::CommandState cs;
+  control::reset_command(cs, xi);
+  const control::LegCommand l = control::legs_for_command(map, cs, xi, c.accel_cmd, c.force_n);
   EXPECT_TRUE(c.valid && l.valid);
   EXPECT_EQ(guard.count(), 0U);
 }

@@ -98,7 +98,7 @@ struct Scenario {
 
 constexpr Scenario kScenarios[] = {
     {"step", 250}, {"ramp", 200}, {"saturation", 450}, {"soft_limits", 200},
-    {"faults", 700}, {"noise", 300},
+    {"faults", 720}, {"noise", 300},
 };
 
 Setpoint hold_setpoint(const double target_m[kChannels], double rate_m_s, double duty_ff) {

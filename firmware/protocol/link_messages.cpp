@@ -1,0 +1,230 @@
+#include "protocol/link_messages.hpp"
+
+#include "protocol/bytes.hpp"
+
+namespace stewart::protocol {
+namespace {
+
+constexpr std::size_t kHeader = 4;  // type, version, seq
+
+void header(ByteWriter& w, MsgType t, std::uint16_t seq) noexcept {
+  w.u8(static_cast<std::uint8_t>(t));
+  w.u8(kLinkVersion);
+  w.u16(seq);
+}
+
+bool is_command(MsgType t) noexcept {
+  return t >= MsgType::arm && t <= MsgType::clear_fault;
+}
+
+bool is_reply(MsgType t) noexcept { return t == MsgType::ack || t == MsgType::nack; }
+
+// Type, version, then exact length for the kind `want`.
+template <class Pred>
+LinkDecode check(const std::uint8_t* p, std::size_t n, Pred is_kind) noexcept {
+  if (p == nullptr || n < kHeader) return LinkDecode::too_short;
+  const MsgType t = static_cast<MsgType>(p[0]);
+  if (message_size(t) == 0 || !is_kind(t)) return LinkDecode::unknown_type;
+  if (p[1] != kLinkVersion) return LinkDecode::bad_version;
+  if (n != message_size(t)) return LinkDecode::bad_length;
+  return LinkDecode::ok;
+}
+
+void floats(ByteWriter& w, const float* v, int n) noexcept {
+  for (int i = 0; i < n; ++i) w.f32(v[i]);
+}
+void floats(ByteReader& r, float* v, int n) noexcept {
+  for (int i = 0; i < n; ++i) v[i] = r.f32();
+}
+
+}  // namespace
+
+const char* to_string(MsgType t) noexcept {
+  switch (t) {
+    case MsgType::arm: return "arm";
+    case MsgType::disarm: return "disarm";
+    case MsgType::hold: return "hold";
+    case MsgType::goto_pose: return "goto_pose";
+    case MsgType::stream_point: return "stream_point";
+    case MsgType::run_scenario: return "run_scenario";
+    case MsgType::select_controller: return "select_controller";
+    case MsgType::clear_fault: return "clear_fault";
+    case MsgType::ack: return "ack";
+    case MsgType::nack: return "nack";
+    case MsgType::telemetry: return "telemetry";
+  }
+  return "unknown";
+}
+
+const char* to_string(NackReason r) noexcept {
+  switch (r) {
+    case NackReason::none: return "none";
+    case NackReason::bad_length: return "bad_length";
+    case NackReason::unknown_type: return "unknown_type";
+    case NackReason::bad_version: return "bad_version";
+    case NackReason::not_finite: return "not_finite";
+    case NackReason::outside_workspace: return "outside_workspace";
+    case NackReason::leg_out_of_range: return "leg_out_of_range";
+    case NackReason::too_fast: return "too_fast";
+    case NackReason::wrong_mode: return "wrong_mode";
+    case NackReason::queue_full: return "queue_full";
+    case NackReason::not_in_order: return "not_in_order";
+    case NackReason::bad_argument: return "bad_argument";
+    case NackReason::faulted: return "faulted";
+    case NackReason::fault_persists: return "fault_persists";
+  }
+  return "unknown";
+}
+
+const char* to_string(LinkDecode d) noexcept {
+  switch (d) {
+    case LinkDecode::ok: return "ok";
+    case LinkDecode::too_short: return "too_short";
+    case LinkDecode::unknown_type: return "unknown_type";
+    case LinkDecode::bad_version: return "bad_version";
+    case LinkDecode::bad_length: return "bad_length";
+  }
+  return "unknown";
+}
+
+std::size_t message_size(MsgType t) noexcept {
+  switch (t) {
+    case MsgType::arm:
+    case MsgType::disarm:
+    case MsgType::hold:
+    case MsgType::clear_fault: return kHeader;
+    case MsgType::goto_pose: return kHeader + 4 * 6 + 4;
+    case MsgType::stream_point: return kHeader + 4 + 4 * 18;
+    case MsgType::run_scenario:
+    case MsgType::select_controller: return kHeader + 1;
+    case MsgType::ack: return kHeader + 3;
+    case MsgType::nack: return kHeader + 4;
+    case MsgType::telemetry: return kTelemetrySize;
+  }
+  return 0;
+}
+
+std::size_t encode_command(const Command& c, std::uint8_t* out, std::size_t size) noexcept {
+  const std::size_t n = message_size(c.type);
+  if (out == nullptr || !is_command(c.type) || size < n) return 0;
+  ByteWriter w(out);
+  header(w, c.type, c.seq);
+  switch (c.type) {
+    case MsgType::goto_pose:
+      floats(w, c.pose, 6);
+      w.u32(c.duration_ms);
+      break;
+    case MsgType::stream_point:
+      w.u32(c.t_ms);
+      floats(w, c.pose, 6);
+      floats(w, c.rate, 6);
+      floats(w, c.accel, 6);
+      break;
+    case MsgType::run_scenario: w.u8(c.scenario); break;
+    case MsgType::select_controller: w.u8(c.controller); break;
+    default: break;
+  }
+  return w.size();
+}
+
+std::size_t encode_reply(const Reply& r, std::uint8_t* out, std::size_t size) noexcept {
+  const std::size_t n = message_size(r.type);
+  if (out == nullptr || !is_reply(r.type) || size < n) return 0;
+  ByteWriter w(out);
+  header(w, r.type, r.seq);
+  w.u8(static_cast<std::uint8_t>(r.command));
+  w.u16(r.command_seq);
+  if (r.type == MsgType::nack) w.u8(static_cast<std::uint8_t>(r.reason));
+  return w.size();
+}
+
+std::size_t encode_telemetry(const Telemetry& t, std::uint8_t* out, std::size_t size) noexcept {
+  if (out == nullptr || size < kTelemetrySize) return 0;
+  ByteWriter w(out);
+  header(w, MsgType::telemetry, t.seq);
+  w.u32(t.time_ms);
+  w.u8(t.mode);
+  w.u8(t.controller);
+  w.u8(t.scenario);
+  w.u32(t.faults);
+  floats(w, t.estimate, 12);
+  floats(w, t.reference, 12);
+  floats(w, t.legs_m, 6);
+  for (std::int16_t d : t.duty_q15) w.i16(d);
+  floats(w, t.force_n, 6);
+  for (std::uint32_t c : t.counters) w.u32(c);
+  w.u32(t.fast_last_ns);
+  w.u32(t.fast_max_ns);
+  w.u32(t.slow_last_ns);
+  w.u32(t.slow_max_ns);
+  return w.size();
+}
+
+LinkDecode decode_command(const std::uint8_t* p, std::size_t n, Command& out) noexcept {
+  const LinkDecode d = check(p, n, is_command);
+  if (d != LinkDecode::ok) return d;
+  ByteReader r(p);
+  Command c{};
+  c.type = static_cast<MsgType>(r.u8());
+  r.u8();
+  c.seq = r.u16();
+  switch (c.type) {
+    case MsgType::goto_pose:
+      floats(r, c.pose, 6);
+      c.duration_ms = r.u32();
+      break;
+    case MsgType::stream_point:
+      c.t_ms = r.u32();
+      floats(r, c.pose, 6);
+      floats(r, c.rate, 6);
+      floats(r, c.accel, 6);
+      break;
+    case MsgType::run_scenario: c.scenario = r.u8(); break;
+    case MsgType::select_controller: c.controller = r.u8(); break;
+    default: break;
+  }
+  out = c;
+  return LinkDecode::ok;
+}
+
+LinkDecode decode_reply(const std::uint8_t* p, std::size_t n, Reply& out) noexcept {
+  const LinkDecode d = check(p, n, is_reply);
+  if (d != LinkDecode::ok) return d;
+  ByteReader r(p);
+  Reply m{};
+  m.type = static_cast<MsgType>(r.u8());
+  r.u8();
+  m.seq = r.u16();
+  m.command = static_cast<MsgType>(r.u8());
+  m.command_seq = r.u16();
+  m.reason = m.type == MsgType::nack ? static_cast<NackReason>(r.u8()) : NackReason::none;
+  out = m;
+  return LinkDecode::ok;
+}
+
+LinkDecode decode_telemetry(const std::uint8_t* p, std::size_t n, Telemetry& out) noexcept {
+  const LinkDecode d = check(p, n, [](MsgType t) { return t == MsgType::telemetry; });
+  if (d != LinkDecode::ok) return d;
+  ByteReader r(p + 2);
+  Telemetry t{};
+  t.seq = r.u16();
+  t.time_ms = r.u32();
+  t.mode = r.u8();
+  t.controller = r.u8();
+  t.scenario = r.u8();
+  t.faults = r.u32();
+  floats(r, t.estimate, 12);
+  floats(r, t.reference, 12);
+  floats(r, t.legs_m, 6);
+  for (std::int16_t& v : t.duty_q15) v = r.i16();
+  floats(r, t.force_n, 6);
+  for (std::uint32_t& c : t.counters) c = r.u32();
+  t.fast_last_ns = r.u32();
+  t.fast_max_ns = r.u32();
+  t.slow_last_ns = r.u32();
+  t.slow_max_ns = r.u32();
+  out = t;
+  return LinkDecode::ok;
+}
+
+}  // namespace stewart::protocol

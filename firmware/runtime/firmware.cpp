@@ -1,0 +1,477 @@
+#include "runtime/firmware.hpp"
+
+#include <cmath>
+#include <cstring>
+
+#include "control/lqr.hpp"
+#include "model/geometry.hpp"
+#include "model/kinematics.hpp"
+#include "params/fastloop.hpp"
+
+namespace stewart::runtime {
+namespace {
+
+using protocol::MsgType;
+using protocol::NackReason;
+
+constexpr const params::FastLoop& kFast = params::kFastLoop;
+constexpr double kTick_s = 1.0 / kFast.tick_hz;
+constexpr double kDegToRad = M_PI / 180.0;
+
+constexpr std::uint32_t fast_fault_bits(const fastloop::FastOutputs& o) noexcept {
+  return (static_cast<std::uint32_t>(o.open_pot) << kFaultPotOpen0) |
+         (static_cast<std::uint32_t>(o.tracking) << kFaultTracking0) |
+         (o.stale_setpoint ? fault_mask(kFaultStaleSetpoint) : 0U);
+}
+
+NackReason from_decode(protocol::LinkDecode d) noexcept {
+  switch (d) {
+    case protocol::LinkDecode::unknown_type: return NackReason::unknown_type;
+    case protocol::LinkDecode::bad_version: return NackReason::bad_version;
+    default: return NackReason::bad_length;
+  }
+}
+
+model::Vec6 to_vec6(const float (&v)[6]) noexcept {
+  model::Vec6 out;
+  for (int i = 0; i < 6; ++i) out(i) = static_cast<double>(v[i]);
+  return out;
+}
+
+bool scenario_from_id(std::uint8_t id, control::Scenario& s) noexcept {
+  switch (static_cast<protocol::ScenarioId>(id)) {
+    case protocol::ScenarioId::hold: s = control::Scenario::hold; return true;
+    case protocol::ScenarioId::step: s = control::Scenario::step; return true;
+    case protocol::ScenarioId::sine: s = control::Scenario::sine; return true;
+    case protocol::ScenarioId::sine_paper: s = control::Scenario::sine_paper; return true;
+    default: return false;  // stream starts with its first point, not by name
+  }
+}
+
+protocol::ScenarioId id_of(control::Scenario s) noexcept {
+  switch (s) {
+    case control::Scenario::step: return protocol::ScenarioId::step;
+    case control::Scenario::sine: return protocol::ScenarioId::sine;
+    case control::Scenario::sine_paper: return protocol::ScenarioId::sine_paper;
+    case control::Scenario::stream: return protocol::ScenarioId::stream;
+    default: return protocol::ScenarioId::hold;
+  }
+}
+
+}  // namespace
+
+const char* to_string(Mode m) noexcept {
+  switch (m) {
+    case Mode::boot: return "boot";
+    case Mode::init: return "init";
+    case Mode::idle: return "idle";
+    case Mode::run: return "run";
+    case Mode::fault: return "fault";
+  }
+  return "unknown";
+}
+
+Firmware::Firmware(const params::Profile& profile, const Clock& clock) noexcept
+    : profile_(profile),
+      clock_(clock),
+      fast_config_(fastloop::kFastConfig),
+      dynamics_(model::make_dynamics_model(profile)),
+      fl_lqr_(control::make_fl_lqr_config(profile, control::design_lqr(profile).K)),
+      actuator_map_(control::make_actuator_map(profile)),
+      limits_(make_command_limits(profile)),
+      leg_min_m_(profile.geometry.leg_min_m),
+      dt_s_(profile.dt_s),
+      fast_state_(fastloop::initial_fast_state()),
+      ekf_(estimation::make_ekf_config(profile)) {
+  generator_.start(control::Scenario::hold, model::home_pose(profile.geometry));
+  reference_ = generator_.sample(0.0);
+}
+
+Mode Firmware::mode() const noexcept {
+  if (faults() != 0U) return Mode::fault;
+  return static_cast<Mode>(mode_.load(std::memory_order_acquire));
+}
+
+std::uint32_t Firmware::counter(Counter c) const noexcept {
+  return counters_tick_[c].load(std::memory_order_relaxed) + counters_bg_[c];
+}
+
+void Firmware::count(Counter c, std::uint32_t n) noexcept { counters_bg_[c] += n; }
+
+// ---- the tick -------------------------------------------------------------------------
+
+TickOutputs Firmware::on_tick(const TickInputs& in) noexcept {
+  const std::uint32_t t0 = clock_.now(clock_.ctx);
+  const std::uint32_t k = tick_.load(std::memory_order_relaxed) + 1U;
+  tick_.store(k, std::memory_order_release);
+  const auto bump = [this](Counter c) {
+    counters_tick_[c].store(counters_tick_[c].load(std::memory_order_relaxed) + 1U,
+                            std::memory_order_relaxed);
+  };
+
+  if (clear_requested_.exchange(false, std::memory_order_acq_rel)) {
+    fastloop::clear_fast_faults(fast_state_);
+    overruns_in_a_row_ = 0;
+    faults_.store(0U, std::memory_order_release);
+  }
+
+  // Faults the tick itself detects come first, so this tick's duties are already off.
+  const Mode stored = static_cast<Mode>(mode_.load(std::memory_order_acquire));
+  if ((stored == Mode::idle || stored == Mode::run) &&
+      k - last_imu_tick_.load(std::memory_order_acquire) > static_cast<std::uint32_t>(kFast.imu_timeout_ticks)) {
+    raise(fault_mask(kFaultImuTimeout));
+  }
+  const bool due = k % static_cast<std::uint32_t>(kFast.ticks_per_slow_step) == 0U;
+  if (due) {
+    if (slow_due_.load(std::memory_order_acquire) || slow_running_.load(std::memory_order_acquire)) {
+      bump(kSlowOverruns);
+      if (++overruns_in_a_row_ >= kFast.slow_overruns_to_fault) raise(fault_mask(kFaultSlowOverrun));
+    } else {
+      overruns_in_a_row_ = 0;
+    }
+  }
+
+  fastloop::FastInputs fin{};
+  for (int i = 0; i < fastloop::kChannels; ++i) fin.adc_code[i] = in.adc_code[i];
+  fin.run = stored == Mode::run && faults() == 0U;
+  fin.has_setpoint = setpoint_box_.take(fin.setpoint, setpoint_seq_seen_);
+  fast_out_ = fastloop::fast_step(fast_config_, fast_state_, fin);
+  const std::uint32_t fast_faults = fast_fault_bits(fast_out_);
+  if (fast_faults != 0U) raise(fast_faults);
+  if (fast_out_.invalid_code != 0U) bump(kInvalidAdcTicks);
+  invalid_codes_now_.store(fast_out_.invalid_code, std::memory_order_release);
+
+  TickOutputs out{};
+  out.faults = faults();
+  out.drives_enabled = fin.run && out.faults == 0U;
+  for (int i = 0; i < fastloop::kChannels; ++i) {
+    out.duty_q15[i] = out.drives_enabled ? static_cast<std::int16_t>(fast_out_.duty[i].raw()) : 0;
+  }
+
+  if (due) {
+    LegSample s{};
+    s.tick = k;
+    s.primed = fast_out_.primed;
+    for (int i = 0; i < fastloop::kChannels; ++i) {
+      s.legs_m[i] = static_cast<float>(leg_min_m_ + fast_out_.position[i].to_double());
+      s.duty_q15[i] = out.duty_q15[i];
+    }
+    s.fast_last = fast_stats_.last;
+    s.fast_max = fast_stats_.max;
+    legs_box_.post(s);
+    slow_due_tick_.store(k, std::memory_order_release);
+    slow_due_.store(true, std::memory_order_release);
+  }
+  fast_stats_.record(elapsed(t0));
+  return out;
+}
+
+// ---- the slow step --------------------------------------------------------------------
+
+void Firmware::run_pending() noexcept {
+  if (!slow_due_.load(std::memory_order_acquire)) return;
+  slow_running_.store(true, std::memory_order_release);
+  slow_due_.store(false, std::memory_order_release);
+  const std::uint32_t t0 = clock_.now(clock_.ctx);
+  const std::uint32_t due_tick = slow_due_tick_.load(std::memory_order_acquire);
+  if (tick_count() - due_tick > 1U) count(kSlowSlips);
+  hook(0);
+  legs_box_.take(legs_, legs_seq_seen_);
+  if (mode_.load(std::memory_order_acquire) == static_cast<std::uint8_t>(Mode::boot)) {
+    mode_.store(static_cast<std::uint8_t>(Mode::init), std::memory_order_release);
+  }
+  hook(1);
+  step_estimator(legs_);
+  hook(2);
+  step_controller(due_tick);
+  hook(5);
+  sync_counters();
+  send_telemetry();
+  hook(6);
+  slow_stats_.record(elapsed(t0));
+  hook(7);
+  slow_running_.store(false, std::memory_order_release);
+}
+
+void Firmware::step_estimator(const LegSample& legs) noexcept {
+  const bool legs_valid = legs.primed == 0x3FU;
+  estimation::Measurements z;
+  for (int i = 0; i < fastloop::kChannels; ++i) z.legs_m(i) = static_cast<double>(legs.legs_m[i]);
+  z.has_legs = legs_valid;
+  if (legs_valid) last_legs_m_ = z.legs_m;
+  if (euler_new_) {
+    for (int i = 0; i < 3; ++i) z.euler_rad(i) = static_cast<double>(last_euler_.value[i]) * kDegToRad;
+    z.has_euler = true;
+  }
+  if (gyro_new_) {
+    for (int i = 0; i < 3; ++i) z.body_rate_rad_s(i) = static_cast<double>(last_gyro_.value[i]);
+    z.has_rates = true;
+  }
+  euler_new_ = false;
+  gyro_new_ = false;
+
+  const Mode m = mode();
+  if (!ekf_.initialised()) {
+    if (m == Mode::init && legs_valid && euler_seen_) {
+      model::Vec3 euler;
+      for (int i = 0; i < 3; ++i) euler(i) = static_cast<double>(last_euler_.value[i]) * kDegToRad;
+      if (ekf_.init(z.legs_m, euler) == estimation::EkfInit::fk_failed) raise(fault_mask(kFaultFk));
+    }
+    return;
+  }
+  ekf_.predict(accel_cmd_);
+  hook(3);
+  ekf_.update(z);
+  if (ekf_.fault()) raise(fault_mask(kFaultEkf));
+  if (m == Mode::init && !ekf_.learning_yaw_offset()) {
+    mode_.store(static_cast<std::uint8_t>(Mode::idle), std::memory_order_release);
+  }
+}
+
+void Firmware::step_controller(std::uint32_t due_tick) noexcept {
+  const Mode m = mode();
+  const model::Vec12& xi = ekf_.state();
+  if (m != Mode::run || !ekf_.initialised()) {
+    // Not tracking: the reference is wherever the estimate is, at rest, and so is the
+    // commanded state when tracking starts.
+    control::reset_command(command_, xi);
+    reference_ = control::Reference{due_tick * kTick_s, xi.head<6>(), model::Vec6::Zero(), model::Vec6::Zero()};
+    accel_cmd_.setZero();
+    force_n_.setZero();
+    return;
+  }
+  const double t = static_cast<double>(due_tick - reference_start_tick_) * kTick_s;
+  reference_ = generator_.sample(t);
+  control::LegCommand cmd{};
+  if (controller_ == protocol::ControllerId::fl_lqr) {
+    model::Legs legs;
+    model::inverse_kinematics(dynamics_.geometry, xi.head<6>(), legs);
+    const control::ForceCommand f = control::fl_lqr(fl_lqr_, dynamics_, xi, reference_, legs);
+    hook(4);
+    // Nothing posted: the fast loop holds its last target and, if this persists, its
+    // stale-setpoint watchdog faults.
+    if (!f.valid) return;
+    force_n_ = f.force_n;
+    accel_cmd_ = f.accel_cmd;
+    cmd = control::legs_for_command(actuator_map_, command_, xi, f.accel_cmd, f.force_n);
+  } else {
+    const control::Reference next = generator_.sample(t + dt_s_);
+    hook(4);
+    cmd = control::kinematic_baseline(actuator_map_, next.q, next.qdot);
+    accel_cmd_ = reference_.qddot;
+    force_n_.setZero();
+  }
+  if (!cmd.valid) return;
+  fastloop::Setpoint sp{};
+  for (int i = 0; i < fastloop::kChannels; ++i) {
+    sp.target[i] = fx::from_double<fastloop::Position>(cmd.target_m(i) - leg_min_m_);
+    sp.rate[i] = fx::from_double<fastloop::Velocity>(cmd.rate_m_s(i));
+    sp.duty_ff[i] = fx::from_double<fastloop::Duty>(cmd.duty_ff(i));
+  }
+  setpoint_box_.post(sp, [this](std::size_t step) { hook(kPostHookBase + static_cast<int>(step)); });
+}
+
+void Firmware::sync_counters() noexcept {
+  const protocol::HfiCounters& imu = imu_.counters();
+  counters_bg_[kImuCrcErrors] = imu.crc_errors;
+  counters_bg_[kImuBytesSkipped] = imu.bytes_skipped;
+  counters_bg_[kImuFrames] = imu.frames;
+  counters_bg_[kGatedLegs] = ekf_.legs().gated;
+  counters_bg_[kGatedEuler] = ekf_.euler().gated;
+  counters_bg_[kGatedRates] = ekf_.rates().gated;
+  counters_bg_[kEkfReanchors] = ekf_.reanchors();
+  const protocol::LinkCounters& link = link_.counters();
+  counters_bg_[kLinkFrames] = link.frames;
+  counters_bg_[kLinkCrcErrors] = link.crc_errors;
+  counters_bg_[kLinkMalformed] = link.malformed + link.oversized;
+}
+
+void Firmware::send_telemetry() noexcept {
+  protocol::Telemetry t{};
+  t.seq = tx_seq_++;
+  t.time_ms = legs_.tick;
+  t.mode = static_cast<std::uint8_t>(mode());
+  t.controller = static_cast<std::uint8_t>(controller_);
+  t.scenario = static_cast<std::uint8_t>(scenario_);
+  t.faults = faults();
+  const model::Vec12& xi = ekf_.state();
+  for (int i = 0; i < 12; ++i) t.estimate[i] = static_cast<float>(xi(i));
+  for (int i = 0; i < 6; ++i) {
+    t.reference[i] = static_cast<float>(reference_.q(i));
+    t.reference[6 + i] = static_cast<float>(reference_.qdot(i));
+    t.legs_m[i] = legs_.legs_m[i];
+    t.duty_q15[i] = legs_.duty_q15[i];
+    t.force_n[i] = static_cast<float>(force_n_(i));
+  }
+  static_assert(protocol::kTelemetryCounters == kCounterCount, "telemetry carries every counter");
+  for (std::uint32_t c = 0; c < kCounterCount; ++c) t.counters[c] = counter(static_cast<Counter>(c));
+  const auto ns = [this](std::uint32_t counts) {
+    const std::uint64_t v = static_cast<std::uint64_t>(counts) * 1000U / clock_.counts_per_us;
+    return v > 0xFFFFFFFFU ? 0xFFFFFFFFU : static_cast<std::uint32_t>(v);
+  };
+  t.fast_last_ns = ns(legs_.fast_last);
+  t.fast_max_ns = ns(legs_.fast_max);
+  t.slow_last_ns = ns(slow_stats_.last);
+  t.slow_max_ns = ns(slow_stats_.max);
+  std::uint8_t payload[protocol::kTelemetrySize];
+  const std::size_t n = protocol::encode_telemetry(t, payload, sizeof payload);
+  send(payload, n);
+}
+
+// ---- bytes in and out -----------------------------------------------------------------
+
+void Firmware::on_imu_bytes(const std::uint8_t* data, std::size_t n) noexcept {
+  if (data == nullptr) return;
+  imu_.feed(data, n, [this](const protocol::HfiFrame& f) {
+    for (float v : f.value) {
+      if (!std::isfinite(v)) return;  // a frame with a good CRC but no number: dropped
+    }
+    if (f.type == protocol::HfiFrame::Type::euler) {
+      last_euler_ = f;
+      euler_new_ = true;
+      euler_seen_ = true;
+    } else {
+      last_gyro_ = f;
+      gyro_new_ = true;
+    }
+    last_imu_tick_.store(tick_.load(std::memory_order_acquire), std::memory_order_release);
+  });
+}
+
+void Firmware::on_link_bytes(const std::uint8_t* data, std::size_t n) noexcept {
+  if (data == nullptr) return;
+  link_.feed(data, n, [this](const std::uint8_t* p, std::size_t len) { handle_frame(p, len); });
+}
+
+std::size_t Firmware::take_link_bytes(std::uint8_t* out, std::size_t size) noexcept {
+  if (out == nullptr) return 0;
+  const std::size_t n = size < tx_len_ ? size : tx_len_;
+  for (std::size_t i = 0; i < n; ++i) out[i] = tx_[(tx_head_ + i) % kTxCapacity];
+  tx_head_ = (tx_head_ + n) % kTxCapacity;
+  tx_len_ -= n;
+  return n;
+}
+
+void Firmware::send(const std::uint8_t* payload, std::size_t n) noexcept {
+  std::uint8_t frame[protocol::kLinkMaxFrame];
+  const std::size_t len = protocol::encode_link_frame(payload, n, frame, sizeof frame);
+  if (len == 0 || kTxCapacity - tx_len_ < len) {
+    count(kTelemetryDropped);
+    return;
+  }
+  for (std::size_t i = 0; i < len; ++i) tx_[(tx_head_ + tx_len_ + i) % kTxCapacity] = frame[i];
+  tx_len_ += len;
+}
+
+void Firmware::reply(const protocol::Command& c, NackReason r) noexcept {
+  protocol::Reply m{r == NackReason::none ? MsgType::ack : MsgType::nack, tx_seq_++, c.type, c.seq, r};
+  std::uint8_t payload[8];
+  send(payload, protocol::encode_reply(m, payload, sizeof payload));
+  if (r != NackReason::none) count(kRejectedCommands);
+}
+
+void Firmware::handle_frame(const std::uint8_t* p, std::size_t n) noexcept {
+  protocol::Command c{};
+  const protocol::LinkDecode d = protocol::decode_command(p, n, c);
+  if (d != protocol::LinkDecode::ok) {
+    // Answer what can be read of it.
+    c.type = n >= 1 ? static_cast<MsgType>(p[0]) : MsgType::arm;
+    c.seq = n >= 4 ? static_cast<std::uint16_t>(p[2] | (p[3] << 8)) : 0U;
+    reply(c, from_decode(d));
+    return;
+  }
+  reply(c, apply(c));
+}
+
+void Firmware::start_reference(control::Scenario s, const model::Vec6& hold_pose) noexcept {
+  generator_.start(s, hold_pose);
+  scenario_ = id_of(s);
+  control::reset_command(command_, ekf_.state());
+  reference_start_tick_ = tick_count();
+}
+
+NackReason Firmware::apply(const protocol::Command& c) noexcept {
+  const Mode m = mode();
+  const Mode stored = static_cast<Mode>(mode_.load(std::memory_order_acquire));
+  const bool running = m == Mode::run;
+  switch (c.type) {
+    case MsgType::arm:
+      if (m == Mode::fault) return NackReason::faulted;
+      if (m != Mode::idle) return NackReason::wrong_mode;
+      start_reference(control::Scenario::hold, ekf_.state().head<6>());
+      mode_.store(static_cast<std::uint8_t>(Mode::run), std::memory_order_release);
+      return NackReason::none;
+    case MsgType::disarm:
+      if (stored == Mode::run) mode_.store(static_cast<std::uint8_t>(Mode::idle), std::memory_order_release);
+      return (stored == Mode::run || stored == Mode::idle) ? NackReason::none : NackReason::wrong_mode;
+    case MsgType::hold:
+      if (!running) return m == Mode::fault ? NackReason::faulted : NackReason::wrong_mode;
+      start_reference(control::Scenario::hold, reference_.q);
+      return NackReason::none;
+    case MsgType::goto_pose: {
+      if (!running) return m == Mode::fault ? NackReason::faulted : NackReason::wrong_mode;
+      const model::Vec6 to = to_vec6(c.pose);
+      const double duration_s = static_cast<double>(c.duration_ms) * 1e-3;
+      const NackReason r = check_goto(limits_, reference_.q, to, duration_s);
+      if (r != NackReason::none) return r;
+      const model::Vec6 from = reference_.q;
+      start_reference(control::Scenario::stream, from);
+      generator_.push(control::Reference{0.0, from, model::Vec6::Zero(), model::Vec6::Zero()});
+      generator_.push(control::Reference{duration_s, to, model::Vec6::Zero(), model::Vec6::Zero()});
+      return NackReason::none;
+    }
+    case MsgType::stream_point: {
+      if (!running) return m == Mode::fault ? NackReason::faulted : NackReason::wrong_mode;
+      const control::Reference point{static_cast<double>(c.t_ms) * 1e-3, to_vec6(c.pose),
+                                     to_vec6(c.rate), to_vec6(c.accel)};
+      const NackReason r = check_stream_point(limits_, point.q, point.qdot, point.qddot);
+      if (r != NackReason::none) return r;
+      const bool fresh = generator_.scenario() != control::Scenario::stream;
+      if (!fresh && generator_.queued() >= control::ReferenceGenerator::kStreamCapacity) {
+        return NackReason::queue_full;
+      }
+      if (fresh) start_reference(control::Scenario::stream, reference_.q);
+      if (!generator_.push(point)) return NackReason::not_in_order;
+      return NackReason::none;
+    }
+    case MsgType::run_scenario: {
+      if (!running) return m == Mode::fault ? NackReason::faulted : NackReason::wrong_mode;
+      control::Scenario s;
+      if (!scenario_from_id(c.scenario, s)) return NackReason::bad_argument;
+      start_reference(s, ekf_.state().head<6>());
+      return NackReason::none;
+    }
+    case MsgType::select_controller:
+      if (m != Mode::idle && m != Mode::init) return NackReason::wrong_mode;
+      if (c.controller > static_cast<std::uint8_t>(protocol::ControllerId::kinematic)) {
+        return NackReason::bad_argument;
+      }
+      controller_ = static_cast<protocol::ControllerId>(c.controller);
+      return NackReason::none;
+    case MsgType::clear_fault: {
+      const std::uint32_t f = faults();
+      if (f == 0U) return NackReason::none;
+      if ((f & kFaultPotOpenMask) != 0U && invalid_codes_now_.load(std::memory_order_acquire) != 0U) {
+        return NackReason::fault_persists;
+      }
+      if ((f & fault_mask(kFaultImuTimeout)) != 0U &&
+          tick_count() - last_imu_tick_.load(std::memory_order_acquire) >
+              static_cast<std::uint32_t>(kFast.imu_timeout_ticks)) {
+        return NackReason::fault_persists;
+      }
+      // The supervisor leaves RUN before the faults go, so clearing never resumes driving.
+      Mode next = Mode::idle;
+      if ((f & (fault_mask(kFaultEkf) | fault_mask(kFaultFk))) != 0U || !ekf_.initialised()) {
+        ekf_ = estimation::Ekf(estimation::make_ekf_config(profile_));
+        next = Mode::init;
+      }
+      mode_.store(static_cast<std::uint8_t>(next), std::memory_order_release);
+      start_reference(control::Scenario::hold, ekf_.state().head<6>());
+      clear_requested_.store(true, std::memory_order_release);
+      return NackReason::none;
+    }
+    default: return NackReason::unknown_type;
+  }
+}
+
+}  // namespace stewart::runtime

@@ -1,0 +1,219 @@
+// The firmware core of ARCHITECTURE.md 2: one object that owns both loops, the mailboxes,
+// the supervisor, the decoders and every counter, and does no I/O. A shell (bsp/zynq,
+// bsp/myrio, host SIL) samples, calls and applies:
+//
+//   on_tick(inputs) -> outputs    every 1 ms, in the timer interrupt: ADC codes in, duties out
+//   run_pending()                 in the main loop: the 100 Hz step when one is due
+//   on_imu_bytes / on_link_bytes  in the main loop: raw bytes as they arrive
+//   take_link_bytes               in the main loop: replies and telemetry to send
+//
+// on_tick may preempt everything else; nothing preempts on_tick. What the two sides share
+// is either a Mailbox (setpoints down, leg samples up) or a 32-bit atomic, so the object is
+// correct whatever instruction the tick lands on. No heap, no globals: a host runs as many
+// instances as it likes, each statically or automatically allocated.
+//
+// Supervisor (ARCHITECTURE.md 4):
+//   BOOT  -> INIT   at the first slow step
+//   INIT  -> IDLE   legs valid and an IMU attitude seen: FK, EKF init, yaw offset learned
+//   IDLE  -> RUN    arm (tracking starts holding the current estimate)
+//   RUN   -> IDLE   disarm
+//   any   -> FAULT  a fault bit (runtime/faults.hpp); duties 0
+//   FAULT -> IDLE   clear_fault, accepted once the condition is gone (INIT if the estimator
+//                   must restart)
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+
+#include "control/actuator_map.hpp"
+#include "control/fl_lqr.hpp"
+#include "control/reference.hpp"
+#include "estimation/ekf.hpp"
+#include "fastloop/fast_loop.hpp"
+#include "model/dynamics.hpp"
+#include "params/profile.hpp"
+#include "protocol/hfi_a9.hpp"
+#include "protocol/link_frame.hpp"
+#include "protocol/link_messages.hpp"
+#include "runtime/command_check.hpp"
+#include "runtime/faults.hpp"
+#include "runtime/mailbox.hpp"
+
+namespace stewart::runtime {
+
+enum class Mode : std::uint8_t { boot = 0, init = 1, idle = 2, run = 3, fault = 4 };
+const char* to_string(Mode m) noexcept;
+
+// The shell's clock: cycle counter on a target, steady clock on a host. Only differences
+// are used (wrap-around is fine).
+struct Clock {
+  std::uint32_t (*now)(void* ctx);
+  void* ctx;
+  std::uint32_t counts_per_us;
+};
+
+// Execution time of a task, in clock counts.
+struct TaskStats {
+  std::uint32_t runs = 0;
+  std::uint32_t last = 0;
+  std::uint32_t min = 0xFFFFFFFFU;
+  std::uint32_t max = 0;
+  void record(std::uint32_t counts) noexcept {
+    ++runs;
+    last = counts;
+    if (counts < min) min = counts;
+    if (counts > max) max = counts;
+  }
+};
+
+struct TickInputs {
+  std::uint16_t adc_code[fastloop::kChannels];
+};
+
+struct TickOutputs {
+  std::int16_t duty_q15[fastloop::kChannels];  // sign = direction
+  bool drives_enabled;   // false: the shell disables the bridges (and lets the watchdog lapse)
+  std::uint32_t faults;
+};
+
+class Firmware {
+ public:
+  Firmware(const params::Profile& profile, const Clock& clock) noexcept;
+  Firmware(const Firmware&) = delete;
+  Firmware& operator=(const Firmware&) = delete;
+
+  TickOutputs on_tick(const TickInputs& in) noexcept;
+  void run_pending() noexcept;
+  void on_imu_bytes(const std::uint8_t* data, std::size_t n) noexcept;
+  void on_link_bytes(const std::uint8_t* data, std::size_t n) noexcept;
+  // Moves up to `size` pending outgoing bytes (whole link frames, in order) into `out`;
+  // returns how many.
+  std::size_t take_link_bytes(std::uint8_t* out, std::size_t size) noexcept;
+
+  // ---- observation (shells, telemetry, tests) ----
+  Mode mode() const noexcept;
+  std::uint32_t faults() const noexcept { return faults_.load(std::memory_order_acquire); }
+  std::uint32_t counter(Counter c) const noexcept;
+  std::uint32_t tick_count() const noexcept { return tick_.load(std::memory_order_acquire); }
+  bool slow_step_due() const noexcept { return slow_due_.load(std::memory_order_acquire); }
+  const TaskStats& fast_stats() const noexcept { return fast_stats_; }
+  const TaskStats& slow_stats() const noexcept { return slow_stats_; }
+  const estimation::Ekf& ekf() const noexcept { return ekf_; }
+  const control::Reference& reference() const noexcept { return reference_; }
+  const control::ReferenceGenerator& generator() const noexcept { return generator_; }
+  protocol::ControllerId controller() const noexcept { return controller_; }
+  const model::Vec6& force_n() const noexcept { return force_n_; }
+  std::uint32_t setpoints_posted() const noexcept { return setpoint_box_.sequence(); }
+  const fastloop::FastOutputs& last_fast_outputs() const noexcept { return fast_out_; }
+
+  // A test hook called at numbered points inside the slow step (0 .. kSlowHookPoints - 1
+  // between its stages, kPostHookBase + k at step k of the setpoint post), so that a test
+  // can run a tick there, as the interrupt would.
+  static constexpr int kSlowHookPoints = 8;
+  static constexpr int kPostHookBase = 100;
+  using SlowHook = void (*)(void* ctx, int point);
+  void set_slow_step_hook(SlowHook fn, void* ctx) noexcept {
+    hook_ = fn;
+    hook_ctx_ = ctx;
+  }
+
+ private:
+  // What the tick publishes every tenth tick for the slow step.
+  struct LegSample {
+    std::uint32_t tick;
+    float legs_m[fastloop::kChannels];        // filtered, joint to joint
+    std::int16_t duty_q15[fastloop::kChannels];  // what the tick applied
+    std::uint8_t primed;
+    std::uint32_t fast_last;                   // fast-tick execution time, clock counts
+    std::uint32_t fast_max;
+  };
+
+  void raise(std::uint32_t fault_bits) noexcept {
+    faults_.fetch_or(fault_bits, std::memory_order_acq_rel);
+  }
+  void count(Counter c, std::uint32_t n = 1) noexcept;
+  void hook(int point) noexcept {
+    if (hook_ != nullptr) hook_(hook_ctx_, point);
+  }
+  std::uint32_t elapsed(std::uint32_t since) const noexcept { return clock_.now(clock_.ctx) - since; }
+
+  // Slow-step stages.
+  void step_estimator(const LegSample& legs) noexcept;
+  void step_controller(std::uint32_t due_tick) noexcept;
+  void send_telemetry() noexcept;
+  void sync_counters() noexcept;
+
+  // Commands.
+  void handle_frame(const std::uint8_t* p, std::size_t n) noexcept;
+  protocol::NackReason apply(const protocol::Command& c) noexcept;
+  void start_reference(control::Scenario s, const model::Vec6& hold_pose) noexcept;
+  void reply(const protocol::Command& c, protocol::NackReason r) noexcept;
+  void send(const std::uint8_t* payload, std::size_t n) noexcept;
+
+  // Configuration.
+  const params::Profile& profile_;
+  Clock clock_;
+  fastloop::FastConfig fast_config_;
+  model::DynamicsModel dynamics_;
+  control::FlLqrConfig fl_lqr_;
+  control::ActuatorMap actuator_map_;
+  CommandLimits limits_;
+  double leg_min_m_;
+  double dt_s_;
+
+  // Tick-owned.
+  fastloop::FastState fast_state_;
+  fastloop::FastOutputs fast_out_{};
+  std::uint32_t setpoint_seq_seen_ = 0;
+  int overruns_in_a_row_ = 0;
+  TaskStats fast_stats_;
+
+  // Shared between tick and background.
+  Mailbox<fastloop::Setpoint> setpoint_box_;
+  Mailbox<LegSample> legs_box_;
+  std::atomic<std::uint32_t> tick_{0};
+  std::atomic<std::uint32_t> faults_{0};
+  std::atomic<std::uint32_t> counters_tick_[kCounterCount] = {};   // written by the tick
+  std::atomic<bool> slow_due_{false};
+  std::atomic<bool> slow_running_{false};
+  std::atomic<std::uint32_t> slow_due_tick_{0};
+  std::atomic<std::uint32_t> last_imu_tick_{0};
+  std::atomic<bool> clear_requested_{false};
+  std::atomic<std::uint8_t> mode_{static_cast<std::uint8_t>(Mode::boot)};  // written by background
+  std::atomic<std::uint8_t> invalid_codes_now_{0};
+
+  // Background-owned.
+  estimation::Ekf ekf_;
+  control::ReferenceGenerator generator_;
+  control::Reference reference_{};
+  protocol::ControllerId controller_ = protocol::ControllerId::fl_lqr;
+  protocol::ScenarioId scenario_ = protocol::ScenarioId::hold;
+  std::uint32_t reference_start_tick_ = 0;
+  control::CommandState command_;
+  model::Vec6 accel_cmd_ = model::Vec6::Zero();
+  model::Vec6 force_n_ = model::Vec6::Zero();
+  model::Vec6 last_legs_m_ = model::Vec6::Zero();
+  std::uint32_t legs_seq_seen_ = 0;
+  LegSample legs_{};
+  protocol::HfiA9Decoder imu_;
+  protocol::HfiFrame last_euler_{};
+  protocol::HfiFrame last_gyro_{};
+  bool euler_new_ = false;
+  bool gyro_new_ = false;
+  bool euler_seen_ = false;
+  protocol::LinkDecoder link_;
+  std::uint32_t counters_bg_[kCounterCount] = {};
+  std::uint16_t tx_seq_ = 0;
+  TaskStats slow_stats_;
+  SlowHook hook_ = nullptr;
+  void* hook_ctx_ = nullptr;
+
+  // Outgoing bytes: a FIFO of whole frames.
+  static constexpr std::size_t kTxCapacity = 4096;
+  std::uint8_t tx_[kTxCapacity] = {};
+  std::size_t tx_head_ = 0;  // next byte to take
+  std::size_t tx_len_ = 0;
+};
+
+}  // namespace stewart::runtime

@@ -1,0 +1,414 @@
+// The Firmware object: supervisor transitions, every fault it can be made to raise here,
+// commands and their validation, telemetry, preemption of the slow step, instances side by
+// side, and no heap.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <memory>
+
+#include "support/alloc_guard.hpp"
+#include "support/fw_bench.hpp"
+#include "support/workspace.hpp"
+
+namespace stewart::runtime {
+namespace {
+
+using protocol::MsgType;
+using protocol::NackReason;
+using test::FwBench;
+
+bool all_duties_zero(const TickOutputs& o) {
+  for (std::int16_t d : o.duty_q15) {
+    if (d != 0) return false;
+  }
+  return true;
+}
+
+std::unique_ptr<FwBench> armed_bench() {
+  auto b = std::make_unique<FwBench>();
+  EXPECT_TRUE(b->boot_to_idle());
+  EXPECT_EQ(b->command(FwBench::cmd(MsgType::arm)).type, MsgType::ack);
+  b->run_ms(50);
+  EXPECT_EQ(b->fw.mode(), Mode::run);
+  return b;
+}
+
+TEST(Firmware, BootsThroughInitToIdleWithAnEstimateOfThePose) {
+  auto b = std::make_unique<FwBench>();
+  EXPECT_EQ(b->fw.mode(), Mode::boot);
+  b->tick();  // the first slow step is due at tick 10
+  EXPECT_EQ(b->fw.mode(), Mode::boot);
+  b->run_ms(9);
+  EXPECT_EQ(b->fw.mode(), Mode::init);
+  ASSERT_TRUE(b->boot_to_idle());
+  // INIT lasts the yaw-offset learning (1 s) plus the wait for the first samples.
+  EXPECT_GE(b->ms, 1000U);
+  EXPECT_LE(b->ms, 1100U);
+  EXPECT_LT((b->fw.ekf().state().head<6>() - b->pose).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_EQ(b->fw.faults(), 0U);
+  for (int k = 0; k < 100; ++k) EXPECT_TRUE(all_duties_zero(b->tick()));
+}
+
+TEST(Firmware, WaitsInInitWithoutImu) {
+  auto b = std::make_unique<FwBench>();
+  b->imu_enabled = false;
+  b->run_ms(3000);
+  EXPECT_EQ(b->fw.mode(), Mode::init);
+  EXPECT_EQ(b->fw.faults(), 0U);  // no IMU timeout before the IMU was ever needed
+  b->imu_enabled = true;
+  EXPECT_TRUE(b->boot_to_idle());
+}
+
+TEST(Firmware, ArmGotoTracksAndDisarmStops) {
+  auto b = armed_bench();
+  const model::Vec6 target = test::make_pose(0.01, -0.01, 0.34, 0.03, -0.02, 0.05);
+  ASSERT_EQ(b->command(b->goto_cmd(target, 4000)).type, MsgType::ack);
+  // The default LQR is gentle (about 1.3 rad/s): four seconds after the move ends the
+  // pose is within a few millimetres.
+  b->run_ms(8000);
+  EXPECT_EQ(b->fw.mode(), Mode::run);
+  EXPECT_EQ(b->fw.faults(), 0U);
+  EXPECT_LT((b->pose - target).head<3>().cwiseAbs().maxCoeff(), 3e-3);
+  EXPECT_LT((b->pose - target).tail<3>().cwiseAbs().maxCoeff(), 1e-2);
+  EXPECT_EQ(b->command(FwBench::cmd(MsgType::disarm)).type, MsgType::ack);
+  b->tick();
+  EXPECT_EQ(b->fw.mode(), Mode::idle);
+  EXPECT_TRUE(all_duties_zero(b->tick()));
+}
+
+TEST(Firmware, KinematicBaselineTracksToo) {
+  auto b = std::make_unique<FwBench>();
+  ASSERT_TRUE(b->boot_to_idle());
+  protocol::Command sel = FwBench::cmd(MsgType::select_controller);
+  sel.controller = static_cast<std::uint8_t>(protocol::ControllerId::kinematic);
+  ASSERT_EQ(b->command(sel).type, MsgType::ack);
+  ASSERT_EQ(b->command(FwBench::cmd(MsgType::arm)).type, MsgType::ack);
+  const model::Vec6 target = test::make_pose(-0.01, 0.01, 0.33, -0.02, 0.02, -0.03);
+  ASSERT_EQ(b->command(b->goto_cmd(target, 3000)).type, MsgType::ack);
+  b->run_ms(4000);
+  EXPECT_EQ(b->fw.faults(), 0U);
+  EXPECT_LT((b->pose - target).cwiseAbs().maxCoeff(), 5e-3);
+}
+
+TEST(Firmware, RejectedCommandsAnswerTheReasonAndChangeNothing) {
+  auto b = armed_bench();
+  const std::uint32_t rejected0 = b->fw.counter(kRejectedCommands);
+  const control::Scenario scenario0 = b->fw.generator().scenario();
+  const model::Vec6 ref0 = b->fw.reference().q;
+  struct Case {
+    protocol::Command c;
+    NackReason want;
+  };
+  const float nan = std::nanf("");
+  std::vector<Case> cases;
+  cases.push_back({b->goto_cmd(test::make_pose(0, 0, 0.32, 0, 0, 0), 0), NackReason::bad_argument});
+  cases.push_back({b->goto_cmd(test::make_pose(0, 0, 0.9, 0, 0, 0), 5000), NackReason::leg_out_of_range});
+  cases.push_back({b->goto_cmd(test::make_pose(0, 0, -0.3, 0, 0, 0), 5000), NackReason::outside_workspace});
+  cases.push_back({b->goto_cmd(test::make_pose(0, 0, 0.40, 0, 0, 0), 100), NackReason::too_fast});
+  protocol::Command g = b->goto_cmd(test::make_pose(0, 0, 0.33, 0, 0, 0), 5000);
+  g.pose[3] = nan;
+  cases.push_back({g, NackReason::not_finite});
+  protocol::Command sp = FwBench::cmd(MsgType::stream_point);
+  for (int i = 0; i < 6; ++i) sp.pose[i] = static_cast<float>(ref0(i));
+  sp.rate[2] = 1.0F;  // 1 m/s vertically
+  cases.push_back({sp, NackReason::too_fast});
+  sp.rate[2] = 0.0F;
+  sp.accel[0] = nan;
+  cases.push_back({sp, NackReason::not_finite});
+  protocol::Command sc = FwBench::cmd(MsgType::run_scenario);
+  sc.scenario = 99;
+  cases.push_back({sc, NackReason::bad_argument});
+  sc.scenario = static_cast<std::uint8_t>(protocol::ScenarioId::stream);
+  cases.push_back({sc, NackReason::bad_argument});
+  cases.push_back({FwBench::cmd(MsgType::arm), NackReason::wrong_mode});
+  protocol::Command sel = FwBench::cmd(MsgType::select_controller);
+  cases.push_back({sel, NackReason::wrong_mode});  // only in IDLE
+  int k = 0;
+  for (const Case& c : cases) {
+    const protocol::Reply r = b->command(c.c);
+    EXPECT_EQ(r.type, MsgType::nack) << k;
+    EXPECT_EQ(r.command, c.c.type) << k;
+    EXPECT_EQ(r.reason, c.want) << k << ": " << protocol::to_string(r.reason);
+    EXPECT_EQ(b->fw.generator().scenario(), scenario0) << k;
+    EXPECT_EQ(b->fw.reference().q, ref0) << k;
+    EXPECT_EQ(b->fw.mode(), Mode::run) << k;
+    ++k;
+  }
+  EXPECT_EQ(b->fw.counter(kRejectedCommands) - rejected0, cases.size());
+}
+
+TEST(Firmware, MalformedMessagesAreNackedWithTheirReason) {
+  auto b = std::make_unique<FwBench>();
+  ASSERT_TRUE(b->boot_to_idle());
+  const std::uint8_t unknown[] = {0x42, protocol::kLinkVersion, 7, 0};
+  EXPECT_EQ(b->send_payload(unknown, sizeof unknown, 7).reason, NackReason::unknown_type);
+  const std::uint8_t version[] = {0x01, 99, 8, 0};
+  EXPECT_EQ(b->send_payload(version, sizeof version, 8).reason, NackReason::bad_version);
+  const std::uint8_t longer[] = {0x01, protocol::kLinkVersion, 9, 0, 0};
+  EXPECT_EQ(b->send_payload(longer, sizeof longer, 9).reason, NackReason::bad_length);
+  const std::uint8_t reply_type[] = {0x80, protocol::kLinkVersion, 10, 0, 1, 0, 0};
+  EXPECT_EQ(b->send_payload(reply_type, sizeof reply_type, 10).reason, NackReason::unknown_type);
+  EXPECT_EQ(b->fw.mode(), Mode::idle);
+  EXPECT_EQ(b->fw.counter(kRejectedCommands), 4U);
+}
+
+TEST(Firmware, LinkGarbageIsCountedAndCommandsStillWork) {
+  auto b = std::make_unique<FwBench>();
+  ASSERT_TRUE(b->boot_to_idle());
+  std::uint32_t x = 12345;
+  std::uint8_t junk[3000];
+  for (std::uint8_t& j : junk) {
+    x = x * 1664525U + 1013904223U;
+    j = static_cast<std::uint8_t>(x >> 24);
+  }
+  b->fw.on_link_bytes(junk, sizeof junk);
+  const std::uint8_t end = 0;
+  b->fw.on_link_bytes(&end, 1);
+  b->run_ms(20);
+  EXPECT_GT(b->fw.counter(kLinkCrcErrors) + b->fw.counter(kLinkMalformed), 0U);
+  EXPECT_EQ(b->fw.mode(), Mode::idle);
+  EXPECT_EQ(b->command(FwBench::cmd(MsgType::arm)).type, MsgType::ack);
+}
+
+TEST(Firmware, OpenPotZeroesDutiesInTheDetectingTickAndClearsOnlyWhenGone) {
+  auto b = armed_bench();
+  ASSERT_EQ(b->command(b->goto_cmd(test::make_pose(0.0, 0.0, 0.34, 0, 0, 0), 3000)).type, MsgType::ack);
+  b->run_ms(500);  // moving
+  b->adc_override[3] = 0;
+  EXPECT_FALSE(all_duties_zero(b->tick()));
+  EXPECT_FALSE(all_duties_zero(b->tick()));
+  const TickOutputs o = b->tick();
+  EXPECT_TRUE(all_duties_zero(o));
+  EXPECT_FALSE(o.drives_enabled);
+  EXPECT_EQ(o.faults, fault_mask(kFaultPotOpen0 + 3));
+  EXPECT_EQ(b->fw.mode(), Mode::fault);
+  // Still open: the clear is refused and nothing changes.
+  EXPECT_EQ(b->command(FwBench::cmd(MsgType::clear_fault)).reason, NackReason::fault_persists);
+  b->run_ms(5);
+  EXPECT_EQ(b->fw.mode(), Mode::fault);
+  EXPECT_EQ(b->command(FwBench::cmd(MsgType::arm)).reason, NackReason::faulted);
+  b->adc_override[3] = -1;
+  b->run_ms(5);
+  EXPECT_EQ(b->command(FwBench::cmd(MsgType::clear_fault)).type, MsgType::ack);
+  b->tick();
+  EXPECT_EQ(b->fw.faults(), 0U);
+  EXPECT_EQ(b->fw.mode(), Mode::idle);  // never straight back to RUN
+  EXPECT_TRUE(all_duties_zero(b->tick()));
+}
+
+TEST(Firmware, ImuTimeoutWhileRunning) {
+  auto b = armed_bench();
+  b->imu_enabled = false;
+  int fault_tick = -1;
+  for (int k = 0; k < 200 && fault_tick < 0; ++k) {
+    const TickOutputs o = b->tick();
+    if (o.faults != 0U) {
+      fault_tick = k;
+      EXPECT_EQ(o.faults, fault_mask(kFaultImuTimeout));
+      EXPECT_TRUE(all_duties_zero(o));
+    }
+  }
+  // The last frame came at most 7 ms before the IMU stopped.
+  EXPECT_GE(fault_tick, params::kFastLoop.imu_timeout_ticks - 7);
+  EXPECT_LE(fault_tick, params::kFastLoop.imu_timeout_ticks + 1);
+  EXPECT_EQ(b->command(FwBench::cmd(MsgType::clear_fault)).reason, NackReason::fault_persists);
+  b->imu_enabled = true;
+  b->run_ms(10);
+  EXPECT_EQ(b->command(FwBench::cmd(MsgType::clear_fault)).type, MsgType::ack);
+  b->run_ms(2);
+  EXPECT_EQ(b->fw.mode(), Mode::idle);
+}
+
+TEST(Firmware, SlowOverrunFaultsAtTheThirdOverrunInARow) {
+  auto b = armed_bench();
+  b->run_slow = false;  // the background is stuck from now on
+  // The first due tick finds the last step done; each later one finds a step that has not
+  // run: an overrun. The third in a row is the fault, in that very tick.
+  int due_ticks = 0;
+  for (int k = 0; k < 60; ++k) {
+    const bool due = (b->fw.tick_count() + 1) % 10 == 0;
+    const TickOutputs o = b->tick();
+    if (due) ++due_ticks;
+    if (due_ticks < 4) {
+      EXPECT_EQ(o.faults, 0U) << k;
+      EXPECT_EQ(b->fw.counter(kSlowOverruns), static_cast<std::uint32_t>(due_ticks > 1 ? due_ticks - 1 : 0));
+    } else {
+      EXPECT_EQ(o.faults & fault_mask(kFaultSlowOverrun), fault_mask(kFaultSlowOverrun)) << k;
+      EXPECT_TRUE(all_duties_zero(o));
+      break;
+    }
+  }
+  EXPECT_EQ(due_ticks, 4);
+  EXPECT_EQ(b->fw.counter(kSlowOverruns), 3U);
+  b->run_slow = true;
+  b->run_ms(10);
+  EXPECT_EQ(b->command(FwBench::cmd(MsgType::clear_fault)).type, MsgType::ack);
+  b->run_ms(2);
+  EXPECT_EQ(b->fw.mode(), Mode::idle);
+}
+
+TEST(Firmware, OneLateStepIsCountedNotAFault) {
+  auto b = armed_bench();
+  b->run_slow = false;
+  b->run_ms(21);  // past the second due tick: one overrun (two if the loop below passes a third)
+  while (b->fw.tick_count() % 10 != 5) b->tick();
+  b->run_slow = true;
+  b->tick();  // the step that was due 6 ticks ago runs now: a slip
+  b->run_ms(100);
+  EXPECT_GE(b->fw.counter(kSlowOverruns), 1U);
+  EXPECT_LE(b->fw.counter(kSlowOverruns), 2U);
+  EXPECT_EQ(b->fw.counter(kSlowSlips), 1U);
+  EXPECT_EQ(b->fw.faults(), 0U);
+  EXPECT_EQ(b->fw.mode(), Mode::run);
+}
+
+TEST(Firmware, StalledActuatorRaisesItsTrackingFault) {
+  auto b = armed_bench();
+  b->stalled = 1U << 4;
+  ASSERT_EQ(b->command(b->goto_cmd(test::make_pose(0.0, 0.0, 0.36, 0, 0, 0), 2000)).type, MsgType::ack);
+  b->run_ms(3000);
+  EXPECT_EQ(b->fw.faults() & kFaultTrackingMask, fault_mask(kFaultTracking0 + 4));
+  EXPECT_EQ(b->fw.mode(), Mode::fault);
+}
+
+// A tick at every point of the slow step, as the interrupt may land there: the loop keeps
+// its timing, setpoints are adopted whole at the first tick after their post, and a fault a
+// preempting tick raises is not undone by the step it interrupted.
+struct Preempter {
+  FwBench* bench;
+  int point;        // where to run the extra ticks
+  int ticks = 1;    // how many
+  int bad_channel = -1;  // an invalid code on this channel during them
+  bool fired = false;
+  TickOutputs out{};
+  std::uint32_t posts_before = 0;
+  static void hook(void* ctx, int p) {
+    auto* self = static_cast<Preempter*>(ctx);
+    if (p != self->point || self->fired) return;
+    self->fired = true;
+    self->posts_before = self->bench->fw.setpoints_posted();
+    runtime::TickInputs in = self->bench->inputs();
+    if (self->bad_channel >= 0) in.adc_code[self->bad_channel] = 4095;
+    for (int k = 0; k < self->ticks; ++k) self->out = self->bench->fw.on_tick(in);
+  }
+};
+
+std::vector<int> all_hook_points() {
+  std::vector<int> points;
+  for (int p = 0; p < Firmware::kSlowHookPoints; ++p) points.push_back(p);
+  for (std::size_t k = 0; k <= Mailbox<fastloop::Setpoint>::kWords + 1; ++k) {
+    points.push_back(Firmware::kPostHookBase + static_cast<int>(k));
+  }
+  return points;
+}
+
+TEST(Firmware, TicksPreemptingEveryPointOfTheSlowStep) {
+  for (const int point : all_hook_points()) {
+    auto b = armed_bench();
+    Preempter pre{b.get(), point};
+    b->fw.set_slow_step_hook(&Preempter::hook, &pre);
+    b->run_ms(10);  // one slow step, preempted at `point`
+    b->fw.set_slow_step_hook(nullptr, nullptr);
+    EXPECT_TRUE(pre.fired) << point;
+    EXPECT_EQ(pre.out.faults, 0U) << point;
+    if (point >= Firmware::kPostHookBase) {
+      // During the post the new setpoint is not yet visible; after it, it is.
+      EXPECT_EQ(pre.posts_before + 1U, b->fw.setpoints_posted()) << point;
+    }
+    b->run_ms(200);
+    EXPECT_EQ(b->fw.faults(), 0U) << point;
+    EXPECT_EQ(b->fw.mode(), Mode::run) << point;
+    EXPECT_EQ(b->fw_allocs, 0U);
+  }
+}
+
+TEST(Firmware, FaultRaisedByATickInsideTheSlowStepStaysRaised) {
+  for (const int point : all_hook_points()) {
+    auto b = armed_bench();
+    Preempter pre{b.get(), point, 3, 1};  // three invalid codes on channel 1: open pot
+    b->fw.set_slow_step_hook(&Preempter::hook, &pre);
+    b->run_ms(10);
+    b->fw.set_slow_step_hook(nullptr, nullptr);
+    ASSERT_TRUE(pre.fired) << point;
+    EXPECT_EQ(pre.out.faults, fault_mask(kFaultPotOpen0 + 1)) << point;
+    EXPECT_TRUE(all_duties_zero(pre.out)) << point;
+    EXPECT_EQ(b->fw.mode(), Mode::fault) << point;
+    for (int k = 0; k < 50; ++k) EXPECT_TRUE(all_duties_zero(b->tick())) << point;
+    EXPECT_EQ(b->fw.mode(), Mode::fault) << point;
+  }
+}
+
+TEST(Firmware, TelemetryCarriesStateCountersAndTiming) {
+  auto b = armed_bench();
+  b->telemetry.clear();
+  b->run_ms(100);
+  ASSERT_GE(b->telemetry.size(), 9U);
+  const protocol::Telemetry& t = b->telemetry.back();
+  EXPECT_EQ(t.mode, static_cast<std::uint8_t>(Mode::run));
+  EXPECT_EQ(t.faults, 0U);
+  EXPECT_EQ(t.time_ms % 10U, 0U);
+  EXPECT_LE(b->ms - t.time_ms, 10U);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(t.estimate[i], b->pose(i), 2e-3) << i;
+    EXPECT_NEAR(t.legs_m[i], b->legs_m(i), 2e-4) << i;
+  }
+  EXPECT_GT(t.counters[kImuFrames], 200U);
+  EXPECT_GT(t.fast_max_ns, 0U);
+  EXPECT_GT(t.slow_max_ns, 0U);
+  // Sequence numbers increase by one per message (replies share the counter).
+  for (std::size_t i = 1; i < b->telemetry.size(); ++i) {
+    EXPECT_EQ(static_cast<std::uint16_t>(b->telemetry[i].seq - b->telemetry[i - 1].seq), 1U);
+  }
+}
+
+TEST(Firmware, TaskTimingFromTheShellClock) {
+  auto b = armed_bench();
+  const TaskStats& f = b->fw.fast_stats();
+  const TaskStats& s = b->fw.slow_stats();
+  EXPECT_EQ(f.runs, b->ms);
+  EXPECT_GT(s.runs, b->ms / 10 - 2);
+  // The bench clock advances 3 counts per reading: one reading inside on_tick's span.
+  EXPECT_EQ(f.min, 3U);
+  EXPECT_GE(s.min, 3U);
+  EXPECT_EQ(b->fw.counter(kSlowSlips), 0U);
+}
+
+TEST(Firmware, InstancesSideBySideAreIndependentAndDeterministic) {
+  auto a = armed_bench();
+  auto c = armed_bench();
+  auto d = armed_bench();
+  ASSERT_EQ(a->command(a->goto_cmd(test::make_pose(0.01, 0, 0.33, 0, 0, 0), 2000)).type, MsgType::ack);
+  ASSERT_EQ(c->command(c->goto_cmd(test::make_pose(0.01, 0, 0.33, 0, 0, 0), 2000)).type, MsgType::ack);
+  for (int k = 0; k < 2500; ++k) {
+    const TickOutputs oa = a->tick();
+    const TickOutputs oc = c->tick();
+    d->tick();
+    ASSERT_EQ(std::memcmp(oa.duty_q15, oc.duty_q15, sizeof oa.duty_q15), 0) << k;
+  }
+  EXPECT_EQ(a->legs_m, c->legs_m);
+  EXPECT_GT((a->legs_m - d->legs_m).cwiseAbs().maxCoeff(), 1e-3);  // d held still
+}
+
+TEST(Firmware, NoHeapInAnyEntryPoint) {
+  // The bench counts allocations inside every firmware call (its own vectors may allocate).
+  auto b = std::make_unique<FwBench>();
+  ASSERT_TRUE(b->boot_to_idle());
+  b->command(FwBench::cmd(MsgType::arm));
+  b->command(b->goto_cmd(test::make_pose(0.0, 0.01, 0.33, 0, 0, 0.02), 1000));
+  b->run_ms(1500);
+  protocol::Command sc = FwBench::cmd(MsgType::run_scenario);
+  sc.scenario = static_cast<std::uint8_t>(protocol::ScenarioId::hold);
+  b->command(sc);
+  b->adc_override[0] = 0;
+  b->run_ms(10);
+  b->adc_override[0] = -1;
+  b->run_ms(5);
+  b->command(FwBench::cmd(MsgType::clear_fault));
+  b->run_ms(10);
+  EXPECT_GT(b->telemetry.size(), 100U);
+  EXPECT_EQ(b->fw_allocs, 0U);
+}
+
+}  // namespace
+}  // namespace stewart::runtime

@@ -1,0 +1,218 @@
+// A test bench for the Firmware object: a quasi-static platform (each leg moves at the
+// speed its DC motor reaches against the static load, v = (duty V - R F_load / k_f) / k_e,
+// with F_load = H^-1 G the leg forces that hold the platform; the pose is the forward
+// kinematics of the legs), ADC codes
+// through the nominal calibration, an HFI-A9 IMU streaming attitude and rates every 7 ms,
+// and a link through which tests send commands and read replies and telemetry. It calls
+// the firmware as a shell does: on_tick, then the bytes, then run_pending, each millisecond.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/LU>
+
+#include "model/dynamics.hpp"
+#include "model/forward_kinematics.hpp"
+#include "model/geometry.hpp"
+#include "model/kinematics.hpp"
+#include "params/fastloop.hpp"
+#include "protocol/hfi_a9.hpp"
+#include "protocol/link_frame.hpp"
+#include "protocol/link_messages.hpp"
+#include "runtime/firmware.hpp"
+#include "support/alloc_guard.hpp"
+
+namespace stewart::test {
+
+class FwBench {
+ public:
+  explicit FwBench(const params::Profile& p = params::kDefault)
+      : profile(p),
+        geometry(model::make_geometry(p.geometry)),
+        dynamics(model::make_dynamics_model(p)),
+        fw(p, runtime::Clock{&FwBench::clock_now, this, 1}) {
+    set_pose(model::home_pose(p.geometry));
+  }
+
+  void set_pose(const model::Vec6& q) {
+    model::Legs legs;
+    model::inverse_kinematics(geometry, q, legs);
+    legs_m = legs.length_m;
+    pose = q;
+  }
+
+  // One millisecond as a shell runs it. Returns the tick's outputs.
+  // The ADC codes of the legs now (with the overrides).
+  runtime::TickInputs inputs() const {
+    runtime::TickInputs in{};
+    for (int i = 0; i < 6; ++i) in.adc_code[i] = adc_override[i] >= 0 ? static_cast<std::uint16_t>(adc_override[i]) : code(i);
+    return in;
+  }
+
+  runtime::TickOutputs tick() {
+    {
+      AllocGuard g;
+      last = fw.on_tick(inputs());
+      fw_allocs += g.count();
+    }
+    ++ms;
+    const model::Vec6 load = static_load();
+    const params::Actuator& a = profile.actuator;
+    for (int i = 0; i < 6; ++i) {
+      if (stalled & (1U << i)) continue;
+      const double volts = last.duty_q15[i] / 32768.0 * (a.supply_v - a.bridge_drop_v);
+      const double v = (volts - a.resistance_ohm * load(i) / a.force_constant_n_a) / a.back_emf_v_s_m;
+      legs_m(i) = std::fmin(profile.geometry.leg_max_m, std::fmax(profile.geometry.leg_min_m, legs_m(i) + v * 1e-3));
+    }
+    update_pose();
+    if (imu_enabled && ms % 7 == 0) send_imu();
+    if (run_slow) {
+      AllocGuard g;
+      fw.run_pending();
+      fw_allocs += g.count();
+    }
+    drain();
+    return last;
+  }
+  void run_ms(int n) {
+    for (int k = 0; k < n; ++k) tick();
+  }
+
+  // Sends a command; returns the reply that comes back for it (after one slow period at
+  // most: replies are immediate, this just collects).
+  protocol::Reply command(protocol::Command c) {
+    c.seq = next_seq++;
+    std::uint8_t payload[128];
+    const std::size_t n = protocol::encode_command(c, payload, sizeof payload);
+    return send_payload(payload, n, c.seq);
+  }
+  protocol::Reply send_payload(const std::uint8_t* payload, std::size_t n, std::uint16_t seq) {
+    std::uint8_t frame[protocol::kLinkMaxFrame];
+    const std::size_t len = protocol::encode_link_frame(payload, n, frame, sizeof frame);
+    replies.clear();
+    {
+      AllocGuard g;
+      fw.on_link_bytes(frame, len);
+      fw_allocs += g.count();
+    }
+    drain();
+    for (const protocol::Reply& r : replies) {
+      if (r.command_seq == seq) return r;
+    }
+    return protocol::Reply{protocol::MsgType::telemetry, 0, protocol::MsgType::telemetry, 0,
+                           protocol::NackReason::none};  // no reply: the test fails on type
+  }
+  static protocol::Command cmd(protocol::MsgType t) {
+    protocol::Command c{};
+    c.type = t;
+    return c;
+  }
+  protocol::Command goto_cmd(const model::Vec6& q, std::uint32_t ms_) {
+    protocol::Command c = cmd(protocol::MsgType::goto_pose);
+    for (int i = 0; i < 6; ++i) c.pose[i] = static_cast<float>(q(i));
+    c.duration_ms = ms_;
+    return c;
+  }
+
+  // Runs until the firmware is IDLE (or `limit_ms` passes); true if it got there.
+  bool boot_to_idle(int limit_ms = 3000) {
+    for (int k = 0; k < limit_ms; ++k) {
+      tick();
+      if (fw.mode() == runtime::Mode::idle) return true;
+    }
+    return false;
+  }
+
+  const params::Profile& profile;
+  model::JointGeometry geometry;
+  model::DynamicsModel dynamics;
+  runtime::Firmware fw;
+  model::Vec6 legs_m;
+  model::Vec6 pose;
+  std::uint32_t ms = 0;
+  std::uint32_t clock_counts = 0;  // advanced by the clock itself: deterministic
+  runtime::TickOutputs last{};
+  int adc_override[6] = {-1, -1, -1, -1, -1, -1};
+  unsigned stalled = 0;
+  bool imu_enabled = true;
+  bool run_slow = true;
+  std::uint16_t next_seq = 1;
+  std::uint64_t fw_allocs = 0;  // heap allocations inside firmware calls
+  std::vector<protocol::Reply> replies;
+  std::vector<protocol::Telemetry> telemetry;
+  protocol::LinkDecoder host_link;
+
+ private:
+  static std::uint32_t clock_now(void* ctx) {
+    auto* b = static_cast<FwBench*>(ctx);
+    return b->clock_counts += 3;  // every reading a little later
+  }
+
+  std::uint16_t code(int i) const {
+    const params::FastLoop& f = params::kFastLoop;
+    const double x = (legs_m(i) - profile.geometry.leg_min_m) / f.stroke_m;
+    return static_cast<std::uint16_t>(std::lround(f.adc_code_retracted[i] + x * (f.adc_code_extended[i] - f.adc_code_retracted[i])));
+  }
+
+  model::Vec6 static_load() const {
+    model::Legs legs;
+    model::inverse_kinematics(geometry, pose, legs);
+    model::Dynamics d;
+    model::compute_dynamics(dynamics, model::Vec6::Zero(), legs, d);
+    return d.H.partialPivLu().solve(d.G);
+  }
+
+  void update_pose() {
+    const model::FkResult r = model::forward_kinematics(geometry, profile.fk, legs_m, pose);
+    if (r.converged()) {
+      rate = (r.pose - pose) / 1e-3;
+      pose = r.pose;
+    }
+  }
+
+  void send_imu() {
+    std::uint8_t buf[64];
+    protocol::HfiFrame e{};
+    e.type = protocol::HfiFrame::Type::euler;
+    e.stamp = ms;
+    for (int i = 0; i < 3; ++i) e.value[i] = static_cast<float>(pose(3 + i) * 180.0 / M_PI);
+    std::size_t n = protocol::encode_hfi_frame(e, buf, sizeof buf);
+    AllocGuard guard;
+    fw.on_imu_bytes(buf, n);
+    protocol::HfiFrame g{};
+    g.type = protocol::HfiFrame::Type::gyro_accel_mag;
+    g.stamp = ms;
+    // Small rotations: the body rates are close enough to the Euler rates for the gate.
+    for (int i = 0; i < 3; ++i) g.value[i] = static_cast<float>(rate(3 + i));
+    g.value[5] = 1.0F;
+    n = protocol::encode_hfi_frame(g, buf, sizeof buf);
+    fw.on_imu_bytes(buf, n);
+    fw_allocs += guard.count();
+  }
+
+  void drain() {
+    std::uint8_t buf[512];
+    for (;;) {
+      std::size_t n = 0;
+      {
+        AllocGuard g;
+        n = fw.take_link_bytes(buf, sizeof buf);
+        fw_allocs += g.count();
+      }
+      if (n == 0) break;
+      host_link.feed(buf, n, [this](const std::uint8_t* p, std::size_t len) {
+        protocol::Reply r{};
+        protocol::Telemetry t{};
+        if (protocol::decode_reply(p, len, r) == protocol::LinkDecode::ok) replies.push_back(r);
+        if (protocol::decode_telemetry(p, len, t) == protocol::LinkDecode::ok) telemetry.push_back(t);
+      });
+    }
+    if (telemetry.size() > 2000) telemetry.erase(telemetry.begin(), telemetry.begin() + 1000);
+  }
+
+  model::Vec6 rate = model::Vec6::Zero();
+};
+
+}  // namespace stewart::test
