@@ -4,6 +4,7 @@
 #   make test      every test of every build, one ctest summary at the end
 #   make firmware  the Zynq and myRIO images, with their sizes
 #   make golden    regenerate the committed golden files from the host build
+#   make docs      regenerate the documentation pages generated from firmware tables
 #   make asan      the host tests under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make bench     the slow-loop and byte-level benchmarks (medians of 10 repetitions)
 #   make fuzz      each fuzz target for FUZZ_SECONDS (default 60) with a kept corpus
@@ -17,7 +18,7 @@ TEST_PRESETS := host host-asan armhf zynq myrio fuzz
 # CI builds with warnings as errors.
 export STEWART_WERROR ?= $(if $(CI),ON,OFF)
 
-.PHONY: all sim test firmware golden asan bench fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
+.PHONY: all sim test firmware golden docs asan bench fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
 
 all: test
 
@@ -77,6 +78,10 @@ fuzz: build-fuzz
 	   build/fuzz/bin/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -print_final_stats=1 \
 	     build/fuzz/corpus/$$t 2>&1 | grep -E "stat::number_of_executed_units|stat::peak_rss|ERROR|SUMMARY" ; \
 	 done
+
+docs: build-host
+	build/host/bin/stewart_docs faults > docs/faults.md
+	@echo "docs: review with git diff docs before committing"
 
 golden: build-host
 	build/host/bin/pi_trace > tests/golden/pi_trace.txt

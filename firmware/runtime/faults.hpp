@@ -45,11 +45,12 @@ inline constexpr FaultInfo kFaultTable[] = {
      "all duties 0 in the detecting tick; FAULT",
      "clear_fault; raised again open_pot_ticks later if the code is still invalid"},
     {kFaultTracking0, 6, "tracking",
-     "|reference - position| above tracking_error_limit_m for tracking_error_ticks ticks in "
+     "abs(reference - position) above tracking_error_limit_m for tracking_error_ticks ticks in "
      "a row while running: a stalled, disconnected or reversed actuator",
      "all duties 0 in the detecting tick; FAULT", "clear_fault"},
     {kFaultImuTimeout, 1, "imu_timeout",
-     "no valid IMU frame for imu_timeout_ticks ticks while IDLE or RUN", "FAULT (duties 0 from the next tick)",
+     "no valid IMU frame for imu_timeout_ticks ticks while IDLE or RUN",
+     "all duties 0 in the detecting tick; FAULT",
      "clear_fault once frames arrive again"},
     {kFaultEkf, 1, "ekf",
      "the estimator's state became non-finite or its covariance stopped being positive definite",

@@ -12,6 +12,10 @@
 //   imu-decode FILE [--format hfi-a9|witmotion]
 //                                           -> one JSON line per frame, then
 //                                              {"frames":n,"crc_errors":n,"bytes_skipped":n}
+//   link-decode FILE                        -> one JSON line per link message (commands, replies,
+//                                              telemetry; undecodable ones with the reason),
+//                                              then {"frames":n,"crc_errors":n,"malformed":n,
+//                                              "oversized":n,"undecodable":n}
 // Units: m, rad, s; the twist of `dynamics` has omega in {B}.
 #include <cerrno>
 #include <cmath>
@@ -28,6 +32,10 @@
 #include "model/kinematics.hpp"
 #include "params/profile.hpp"
 #include "protocol/hfi_a9.hpp"
+#include "protocol/link_frame.hpp"
+#include "protocol/link_messages.hpp"
+#include "runtime/faults.hpp"
+#include "runtime/firmware.hpp"
 #include "protocol/witmotion.hpp"
 #include "scenarios/trajectory.hpp"
 
@@ -42,7 +50,8 @@ constexpr const char* kUsage =
     "  lqr [--design continuous|discrete]\n"
     "  dynamics X Y Z ROLL PITCH YAW VX VY VZ WX WY WZ\n"
     "  trajectory FILE.csv [--smoothing LAMBDA]\n"
-    "  imu-decode FILE [--format hfi-a9|witmotion]\n";
+    "  imu-decode FILE [--format hfi-a9|witmotion]\n"
+    "  link-decode FILE\n";
 
 int fail(const std::string& msg) {
   std::fprintf(stderr, "stewart_model: %s\n", msg.c_str());
@@ -270,6 +279,130 @@ int cmd_imu_decode(const std::vector<std::string>& a) {
   return 0;
 }
 
+const char* controller_name(std::uint8_t id) {
+  switch (static_cast<protocol::ControllerId>(id)) {
+    case protocol::ControllerId::fl_lqr: return "fl-lqr";
+    case protocol::ControllerId::kinematic: return "kinematic";
+  }
+  return "unknown";
+}
+
+const char* scenario_name(std::uint8_t id) {
+  switch (static_cast<protocol::ScenarioId>(id)) {
+    case protocol::ScenarioId::hold: return "hold";
+    case protocol::ScenarioId::step: return "step";
+    case protocol::ScenarioId::sine: return "sine";
+    case protocol::ScenarioId::sine_paper: return "sine-paper";
+    case protocol::ScenarioId::stream: return "stream";
+  }
+  return "unknown";
+}
+
+const char* mode_name(std::uint8_t m) {
+  return m <= static_cast<std::uint8_t>(runtime::Mode::fault) ? runtime::to_string(static_cast<runtime::Mode>(m))
+                                                              : "unknown";
+}
+
+void emit_command(const protocol::Command& c) {
+  apps::Json j;
+  j.begin_object().key("type").string(protocol::to_string(c.type)).key("seq").integer(c.seq);
+  switch (c.type) {
+    case protocol::MsgType::goto_pose:
+      floats<6>(j.key("pose"), c.pose).key("duration_ms").integer(c.duration_ms);
+      break;
+    case protocol::MsgType::stream_point:
+      j.key("t_ms").integer(c.t_ms);
+      floats<6>(j.key("pose"), c.pose);
+      floats<6>(j.key("rate"), c.rate);
+      floats<6>(j.key("accel"), c.accel);
+      break;
+    case protocol::MsgType::run_scenario: j.key("scenario").string(scenario_name(c.scenario)); break;
+    case protocol::MsgType::select_controller:
+      j.key("controller").string(controller_name(c.controller));
+      break;
+    default: break;
+  }
+  emit(j.end_object());
+}
+
+void emit_reply(const protocol::Reply& r) {
+  apps::Json j;
+  j.begin_object().key("type").string(protocol::to_string(r.type)).key("seq").integer(r.seq);
+  j.key("command").string(protocol::to_string(r.command)).key("command_seq").integer(r.command_seq);
+  if (r.type == protocol::MsgType::nack) j.key("reason").string(protocol::to_string(r.reason));
+  emit(j.end_object());
+}
+
+void emit_telemetry(const protocol::Telemetry& t) {
+  apps::Json j;
+  j.begin_object().key("type").string("telemetry").key("seq").integer(t.seq).key("time_ms").integer(t.time_ms);
+  j.key("mode").string(mode_name(t.mode)).key("controller").string(controller_name(t.controller));
+  j.key("scenario").string(scenario_name(t.scenario));
+  j.key("faults").begin_array();
+  for (std::uint32_t bit = 0; bit < 32; ++bit) {
+    if ((t.faults & (1U << bit)) == 0U) continue;
+    char name[32];
+    if (runtime::fault_name(bit, name, sizeof name)) {
+      j.string(name);
+    } else {
+      j.string(("bit_" + std::to_string(bit)).c_str());
+    }
+  }
+  j.end_array();
+  floats<12>(j.key("estimate"), t.estimate);
+  floats<12>(j.key("reference"), t.reference);
+  floats<6>(j.key("legs_m"), t.legs_m);
+  j.key("duty").begin_array();
+  for (std::int16_t d : t.duty_q15) j.number(d / 32768.0);
+  j.end_array();
+  floats<6>(j.key("force_n"), t.force_n);
+  j.key("counters").begin_object();
+  for (const runtime::CounterInfo& c : runtime::kCounterTable) j.key(c.name).integer(t.counters[c.id]);
+  j.end_object();
+  j.key("timing_ns").begin_object().key("fast_last").integer(t.fast_last_ns).key("fast_max").integer(t.fast_max_ns);
+  j.key("slow_last").integer(t.slow_last_ns).key("slow_max").integer(t.slow_max_ns).end_object();
+  emit(j.end_object());
+}
+
+int cmd_link_decode(const std::vector<std::string>& a) {
+  if (a.size() != 1) return fail("link-decode: expected FILE");
+  std::vector<std::uint8_t> bytes;
+  if (!read_file(a[0], bytes)) return fail("link-decode: cannot read '" + a[0] + "'");
+  protocol::LinkDecoder d;
+  long long undecodable = 0;
+  d.feed(bytes.data(), bytes.size(), [&](const std::uint8_t* p, std::size_t n) {
+    protocol::Command c{};
+    protocol::Reply r{};
+    protocol::Telemetry t{};
+    const protocol::LinkDecode dc = protocol::decode_command(p, n, c);
+    if (dc == protocol::LinkDecode::ok) return emit_command(c);
+    const protocol::LinkDecode dr = protocol::decode_reply(p, n, r);
+    if (dr == protocol::LinkDecode::ok) return emit_reply(r);
+    const protocol::LinkDecode dt = protocol::decode_telemetry(p, n, t);
+    if (dt == protocol::LinkDecode::ok) return emit_telemetry(t);
+    // The decoder of the message's own kind says why.
+    protocol::LinkDecode why = dc;
+    if (dr != protocol::LinkDecode::unknown_type) why = dr;
+    if (dt != protocol::LinkDecode::unknown_type) why = dt;
+    ++undecodable;
+    apps::Json j;
+    j.begin_object().key("type").string("undecodable").key("reason").string(protocol::to_string(why));
+    j.key("first_byte").integer(n > 0 ? p[0] : -1).key("bytes").integer(static_cast<long long>(n));
+    emit(j.end_object());
+  });
+  const protocol::LinkCounters& k = d.counters();
+  apps::Json summary;
+  summary.begin_object()
+      .key("frames").integer(k.frames)
+      .key("crc_errors").integer(k.crc_errors)
+      .key("malformed").integer(k.malformed)
+      .key("oversized").integer(k.oversized)
+      .key("undecodable").integer(undecodable)
+      .end_object();
+  emit(summary);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -295,6 +428,7 @@ int main(int argc, char** argv) {
   if (cmd == "dynamics") return cmd_dynamics(*profile, rest);
   if (cmd == "trajectory") return cmd_trajectory(rest);
   if (cmd == "imu-decode") return cmd_imu_decode(rest);
+  if (cmd == "link-decode") return cmd_link_decode(rest);
   std::fprintf(stderr, "stewart_model: unknown command '%s'\n%s", cmd.c_str(), kUsage);
   return 2;
 }

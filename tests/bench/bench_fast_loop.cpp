@@ -1,11 +1,15 @@
-// Cost of the byte-level work of the 1 kHz side on this machine, per byte: the HFI-A9 and
-// WitMotion decoders and the link framing (the six-channel fast step joins when it exists).
+// Cost of the 1 kHz side on this machine: one six-channel fast step (tracking, with a new
+// setpoint every tenth tick), the whole Firmware::on_tick around it, and per byte the
+// HFI-A9 and WitMotion decoders and the link framing.
 //   build/host/bin/bench_fast_loop --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <vector>
 
+#include "fastloop/fast_loop.hpp"
+#include "params/profile.hpp"
 #include "protocol/hfi_a9.hpp"
+#include "runtime/firmware.hpp"
 #include "protocol/link_frame.hpp"
 #include "protocol/witmotion.hpp"
 
@@ -72,5 +76,47 @@ void BM_LinkDecodePerByte(benchmark::State& state) {
 BENCHMARK(BM_LinkDecodePerByte);
 
 }  // namespace
+
+// A fast step in closed loop around an integrating leg, so every stage does real work
+// (nothing saturated, the interpolation always running).
+void BM_FastStepSixChannels(benchmark::State& state) {
+  using namespace stewart::fastloop;
+  FastState s = initial_fast_state();
+  FastInputs in{};
+  double x[kChannels];
+  for (int i = 0; i < kChannels; ++i) x[i] = 0.1;
+  std::uint32_t k = 0;
+  for (auto _ : state) {
+    for (int i = 0; i < kChannels; ++i) {
+      in.adc_code[i] = static_cast<std::uint16_t>(205.0 + x[i] / 0.2 * 3685.0);
+    }
+    in.run = k > 1;
+    in.has_setpoint = k % kInterpolationTicks == 0;
+    for (int i = 0; i < kChannels; ++i) {
+      in.setpoint.target[i] = Position::from_raw(214748364 + static_cast<std::int64_t>((k / 500U) % 2U) * 10737418);
+    }
+    const FastOutputs o = fast_step(kFastConfig, s, in);
+    for (int i = 0; i < kChannels; ++i) x[i] += o.duty[i].to_double() * 0.036e-3;
+    benchmark::DoNotOptimize(o);
+    ++k;
+  }
+}
+BENCHMARK(BM_FastStepSixChannels);
+
+std::uint32_t bench_clock(void*) { return 0; }
+
+// The tick as the shell calls it: mailbox, watchdogs, fast step, publication. The slow
+// step is not run, so the supervisor stays in BOOT and the fast loop idles: this is the
+// bookkeeping around fast_step.
+void BM_FirmwareOnTick(benchmark::State& state) {
+  static stewart::runtime::Firmware fw(stewart::params::kDefault, stewart::runtime::Clock{bench_clock, nullptr, 1});
+  stewart::runtime::TickInputs in{};
+  for (auto& c : in.adc_code) c = 2048;
+  for (auto _ : state) {
+    const stewart::runtime::TickOutputs o = fw.on_tick(in);
+    benchmark::DoNotOptimize(o);
+  }
+}
+BENCHMARK(BM_FirmwareOnTick);
 
 BENCHMARK_MAIN();

@@ -52,3 +52,18 @@ set_tests_properties(${_n}.imu_decode_witmotion PROPERTIES FIXTURES_REQUIRED cap
   "\\{\"type\":\"accel\",\"g\":\\[0,0,1\\],\"temp_c\":25\\.1[0-9]*\\}\n\\{\"type\":\"gyro\",\"deg_s\":\\[1000,0,0\\],\"temp_c\":25\\}\n\\{\"type\":\"angle\",\"deg\":\\[45,0,-90\\]\\}\n\\{\"frames\":3,\"crc_errors\":[1-9][0-9]*,\"bytes_skipped\":14")
 add_test(NAME ${_n}.imu_decode_missing_file COMMAND ${_m} imu-decode /nonexistent.bin)
 set_tests_properties(${_n}.imu_decode_missing_file PROPERTIES WILL_FAIL TRUE)
+
+# link-decode on a capture of a real firmware session (bench plant, both directions).
+add_executable(make_link_capture make_link_capture.cpp)
+target_link_libraries(make_link_capture PRIVATE stewart_test_support stewart_firmware stewart_warnings)
+add_test(NAME ${_n}.link_decode_capture COMMAND make_link_capture ${CMAKE_CURRENT_BINARY_DIR}/link.bin)
+set_tests_properties(${_n}.link_decode_capture PROPERTIES FIXTURES_SETUP capture_link)
+add_test(NAME ${_n}.link_decode COMMAND ${_m} link-decode ${CMAKE_CURRENT_BINARY_DIR}/link.bin)
+set_tests_properties(${_n}.link_decode PROPERTIES FIXTURES_REQUIRED capture_link PASS_REGULAR_EXPRESSION
+  "\\{\"type\":\"telemetry\",\"seq\":0,\"time_ms\":10,\"mode\":\"init\".*\"type\":\"arm\",\"seq\":1\\}\n\\{\"type\":\"ack\",\"seq\":[0-9]+,\"command\":\"arm\",\"command_seq\":1\\}.*\"type\":\"goto_pose\",\"seq\":2,\"pose\":\\[0\\.00499.*\"duration_ms\":1000\\}.*\"type\":\"nack\",\"seq\":[0-9]+,\"command\":\"goto_pose\",\"command_seq\":3,\"reason\":\"too_fast\"\\}.*\"mode\":\"run\".*\\{\"type\":\"undecodable\",\"reason\":\"bad_version\",\"first_byte\":1,\"bytes\":4\\}.*\\{\"frames\":[0-9]+,\"crc_errors\":1,\"malformed\":1,\"oversized\":0,\"undecodable\":1\\}")
+add_test(NAME ${_n}.link_decode_missing_file COMMAND ${_m} link-decode /nonexistent.bin)
+set_tests_properties(${_n}.link_decode_missing_file PROPERTIES WILL_FAIL TRUE)
+
+# Generated documentation must match the committed page (`make docs` rewrites it).
+add_test(NAME ${STEWART_TEST_PREFIX}.docs_faults_current
+         COMMAND sh -c "$<TARGET_FILE:stewart_docs> faults > faults.md && ${CMAKE_COMMAND} -E compare_files faults.md ${PROJECT_SOURCE_DIR}/docs/faults.md || { echo 'docs/faults.md is stale: run make docs'; exit 1; }")

@@ -73,7 +73,7 @@ class FwBench {
       fw.run_pending();
       fw_allocs += g.count();
     }
-    drain();
+    if (drain_link) drain();
     return last;
   }
   void run_ms(int n) {
@@ -138,6 +138,7 @@ class FwBench {
   unsigned stalled = 0;
   bool imu_enabled = true;
   bool run_slow = true;
+  bool drain_link = true;  // false: leave outgoing bytes for the caller to take
   std::uint16_t next_seq = 1;
   std::uint64_t fw_allocs = 0;  // heap allocations inside firmware calls
   std::vector<protocol::Reply> replies;

@@ -1,0 +1,178 @@
+// Link messages: round trips of every type, exact lengths, and every rejection reason.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "protocol/link_frame.hpp"
+#include "protocol/link_messages.hpp"
+
+namespace stewart::protocol {
+namespace {
+
+std::vector<Command> sample_commands() {
+  std::vector<Command> all;
+  for (MsgType t : {MsgType::arm, MsgType::disarm, MsgType::hold, MsgType::goto_pose, MsgType::stream_point,
+                    MsgType::run_scenario, MsgType::select_controller, MsgType::clear_fault}) {
+    Command c{};
+    c.type = t;
+    c.seq = static_cast<std::uint16_t>(0xA500 + static_cast<int>(t));
+    if (t == MsgType::goto_pose) {
+      for (int i = 0; i < 6; ++i) c.pose[i] = 0.1F * static_cast<float>(i) - 0.2F;
+      c.duration_ms = 123456;
+    }
+    if (t == MsgType::stream_point) {
+      c.t_ms = 0xDEADBEEF;
+      for (int i = 0; i < 6; ++i) {
+        c.pose[i] = -1.5F + static_cast<float>(i);
+        c.rate[i] = 1e-7F * static_cast<float>(i + 1);
+        c.accel[i] = -3.25e4F * static_cast<float>(i);
+      }
+    }
+    if (t == MsgType::run_scenario) c.scenario = 3;
+    if (t == MsgType::select_controller) c.controller = 1;
+    all.push_back(c);
+  }
+  return all;
+}
+
+TEST(LinkMessages, EveryCommandRoundTripsBitForBit) {
+  for (const Command& c : sample_commands()) {
+    std::uint8_t buf[128];
+    const std::size_t n = encode_command(c, buf, sizeof buf);
+    ASSERT_EQ(n, message_size(c.type)) << to_string(c.type);
+    EXPECT_EQ(buf[0], static_cast<std::uint8_t>(c.type));
+    EXPECT_EQ(buf[1], kLinkVersion);
+    EXPECT_EQ(buf[2] | (buf[3] << 8), c.seq);  // little-endian
+    Command d{};
+    ASSERT_EQ(decode_command(buf, n, d), LinkDecode::ok);
+    EXPECT_EQ(std::memcmp(&c, &d, sizeof c), 0) << to_string(c.type);
+    // Too small an output buffer: nothing written.
+    EXPECT_EQ(encode_command(c, buf, n - 1), 0U);
+  }
+}
+
+TEST(LinkMessages, RepliesAndTelemetryRoundTrip) {
+  const Reply ack{MsgType::ack, 7, MsgType::arm, 9, NackReason::none};
+  const Reply nack{MsgType::nack, 8, MsgType::goto_pose, 10, NackReason::too_fast};
+  for (const Reply& r : {ack, nack}) {
+    std::uint8_t buf[16];
+    const std::size_t n = encode_reply(r, buf, sizeof buf);
+    ASSERT_EQ(n, message_size(r.type));
+    Reply d{};
+    ASSERT_EQ(decode_reply(buf, n, d), LinkDecode::ok);
+    EXPECT_EQ(d.type, r.type);
+    EXPECT_EQ(d.seq, r.seq);
+    EXPECT_EQ(d.command, r.command);
+    EXPECT_EQ(d.command_seq, r.command_seq);
+    EXPECT_EQ(d.reason, r.reason);
+  }
+  Telemetry t{};
+  t.seq = 65535;
+  t.time_ms = 0x01020304;
+  t.mode = 3;
+  t.controller = 1;
+  t.scenario = 2;
+  t.faults = 0x1FFFF;
+  for (int i = 0; i < 12; ++i) {
+    t.estimate[i] = static_cast<float>(i) * 0.5F;
+    t.reference[i] = -static_cast<float>(i);
+  }
+  for (int i = 0; i < 6; ++i) {
+    t.legs_m[i] = 0.3F + 0.01F * static_cast<float>(i);
+    t.duty_q15[i] = static_cast<std::int16_t>(i % 2 == 0 ? -32768 : 32767);
+    t.force_n[i] = std::nanf("");  // carried, bits and all
+  }
+  for (int i = 0; i < kTelemetryCounters; ++i) t.counters[i] = 0xFFFFFFF0U + static_cast<std::uint32_t>(i);
+  t.fast_last_ns = 1;
+  t.fast_max_ns = 2;
+  t.slow_last_ns = 3;
+  t.slow_max_ns = 0xFFFFFFFFU;
+  std::uint8_t buf[kTelemetrySize];
+  ASSERT_EQ(encode_telemetry(t, buf, sizeof buf), kTelemetrySize);
+  EXPECT_LE(kTelemetrySize, kLinkMaxPayload);
+  Telemetry d{};
+  ASSERT_EQ(decode_telemetry(buf, kTelemetrySize, d), LinkDecode::ok);
+  EXPECT_EQ(std::memcmp(&t, &d, sizeof t), 0);
+}
+
+TEST(LinkMessages, RejectionsSayWhy) {
+  std::uint8_t buf[128];
+  Command c{};
+  c.type = MsgType::goto_pose;
+  const std::size_t n = encode_command(c, buf, sizeof buf);
+  Command out{};
+  out.seq = 77;
+  // Every truncation and one extra byte.
+  for (std::size_t k = 0; k < n; ++k) {
+    EXPECT_EQ(decode_command(buf, k, out), k < 4 ? LinkDecode::too_short : LinkDecode::bad_length) << k;
+  }
+  buf[n] = 0;
+  EXPECT_EQ(decode_command(buf, n + 1, out), LinkDecode::bad_length);
+  EXPECT_EQ(out.seq, 77);  // untouched on failure
+  // Versions.
+  buf[1] = kLinkVersion + 1;
+  EXPECT_EQ(decode_command(buf, n, out), LinkDecode::bad_version);
+  buf[1] = kLinkVersion;
+  // Every type byte that is not a command.
+  for (int t = 0; t < 256; ++t) {
+    buf[0] = static_cast<std::uint8_t>(t);
+    const bool command = t >= 0x01 && t <= 0x08;
+    const std::size_t len = command ? message_size(static_cast<MsgType>(t)) : n;
+    const LinkDecode d = decode_command(buf, len, out);
+    EXPECT_EQ(d == LinkDecode::ok, command) << t;
+    if (!command) {
+      EXPECT_EQ(d, LinkDecode::unknown_type) << t;
+    }
+  }
+  // A command is not a reply or telemetry, and the reverse.
+  buf[0] = static_cast<std::uint8_t>(MsgType::arm);
+  Reply r{};
+  EXPECT_EQ(decode_reply(buf, 4, r), LinkDecode::unknown_type);
+  Telemetry t{};
+  EXPECT_EQ(decode_telemetry(buf, 4, t), LinkDecode::unknown_type);
+  EXPECT_EQ(decode_command(nullptr, 10, out), LinkDecode::too_short);
+  // Encoders refuse the wrong kind.
+  Reply not_reply{MsgType::telemetry, 0, MsgType::arm, 0, NackReason::none};
+  EXPECT_EQ(encode_reply(not_reply, buf, sizeof buf), 0U);
+  Command not_command{};
+  not_command.type = MsgType::ack;
+  EXPECT_EQ(encode_command(not_command, buf, sizeof buf), 0U);
+}
+
+TEST(LinkMessages, NamesForEveryValue) {
+  for (int t = 0; t < 256; ++t) {
+    const MsgType m = static_cast<MsgType>(t);
+    EXPECT_EQ(std::strcmp(to_string(m), "unknown") != 0, message_size(m) != 0) << t;
+  }
+  for (int r = 0; r <= static_cast<int>(NackReason::fault_persists); ++r) {
+    EXPECT_STRNE(to_string(static_cast<NackReason>(r)), "unknown") << r;
+  }
+}
+
+TEST(LinkMessages, TelemetryThroughFramingSplitAtEveryByte) {
+  Telemetry t{};
+  t.seq = 3;
+  t.time_ms = 1000;
+  std::uint8_t payload[kTelemetrySize];
+  ASSERT_EQ(encode_telemetry(t, payload, sizeof payload), kTelemetrySize);
+  std::uint8_t frame[kLinkMaxFrame];
+  const std::size_t len = encode_link_frame(payload, kTelemetrySize, frame, sizeof frame);
+  for (std::size_t split = 0; split <= len; ++split) {
+    LinkDecoder d;
+    int got = 0;
+    const auto sink = [&](const std::uint8_t* p, std::size_t n) {
+      Telemetry u{};
+      ASSERT_EQ(decode_telemetry(p, n, u), LinkDecode::ok);
+      EXPECT_EQ(u.time_ms, 1000U);
+      ++got;
+    };
+    d.feed(frame, split, sink);
+    d.feed(frame + split, len - split, sink);
+    EXPECT_EQ(got, 1) << split;
+  }
+}
+
+}  // namespace
+}  // namespace stewart::protocol
