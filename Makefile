@@ -37,7 +37,8 @@ sim: build-host
 	@echo "When they are, this target runs the paper's step scenario in closed loop:"
 	@echo "  build/host/bin/stewart_sim --scenario step --out build/sim"
 	@echo "and prints its summary JSON. What exists today: build/host/bin/stewart_model"
-	@echo "(ik, fk, lqr, dynamics, trajectory), make bench, and the test suites (make test)."
+	@echo "(ik, fk, lqr, dynamics, trajectory, imu-decode, link-decode), make bench, and the"
+	@echo "test suites (make test), which drive the Firmware object on a quasi-static bench."
 
 firmware: build-zynq build-myrio
 	@echo "== image sizes (bytes)"
@@ -72,7 +73,7 @@ bench: build-host
 
 FUZZ_SECONDS ?= 60
 fuzz: build-fuzz
-	@for t in hfi_a9 witmotion link pil; do \
+	@for f in build/fuzz/bin/fuzz_*; do t=$${f##*/fuzz_}; \
 	   mkdir -p build/fuzz/corpus/$$t; \
 	   echo "== fuzz $$t for $(FUZZ_SECONDS) s"; \
 	   build/fuzz/bin/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -print_final_stats=1 \

@@ -60,6 +60,27 @@ TEST(Firmware, WaitsInInitWithoutImu) {
   EXPECT_TRUE(b->boot_to_idle());
 }
 
+TEST(Firmware, InconsistentLegsAtInitAreAnFkFaultAndClearRetriesFromInit) {
+  auto b = std::make_unique<FwBench>();
+  // Five legs retracted and one extended: no pose has these lengths.
+  b->legs_m << 0.30, 0.30, 0.30, 0.30, 0.30, 0.50;
+  b->run_ms(100);
+  EXPECT_EQ(b->fw.faults(), fault_mask(kFaultFk));
+  EXPECT_EQ(b->fw.mode(), Mode::fault);
+  EXPECT_EQ(b->command(FwBench::cmd(MsgType::arm)).reason, NackReason::faulted);
+  // Cleared with the legs still wrong: back to INIT, and the fault again.
+  EXPECT_EQ(b->command(FwBench::cmd(MsgType::clear_fault)).type, MsgType::ack);
+  b->tick();
+  EXPECT_EQ(b->fw.mode(), Mode::init);
+  b->run_ms(50);
+  EXPECT_EQ(b->fw.faults(), fault_mask(kFaultFk));
+  // Wiring fixed: the next clear initialises and reaches IDLE.
+  b->set_pose(model::home_pose(params::kDefault.geometry));
+  EXPECT_EQ(b->command(FwBench::cmd(MsgType::clear_fault)).type, MsgType::ack);
+  EXPECT_TRUE(b->boot_to_idle());
+  EXPECT_EQ(b->fw.faults(), 0U);
+}
+
 TEST(Firmware, ArmGotoTracksAndDisarmStops) {
   auto b = armed_bench();
   const model::Vec6 target = test::make_pose(0.01, -0.01, 0.34, 0.03, -0.02, 0.05);
