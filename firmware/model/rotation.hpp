@@ -80,7 +80,6 @@ inline Mat3 euler_to_omega_base_rate(const Vec3& r, const Vec3& rdot) {
 
 // Angle wrapped to (-pi, pi], bounded work for any finite input.
 inline double wrap_angle(double a) {
-  constexpr double kPi = 3.14159265358979323846;
   if (!std::isfinite(a)) return a;
   a = std::remainder(a, 2.0 * kPi);  // in [-pi, pi]
   return a <= -kPi ? a + 2.0 * kPi : a;

@@ -16,6 +16,9 @@ using Mat6x12 = Eigen::Matrix<double, 6, 12>;
 
 // Pose q = [x y z roll pitch yaw] (m, rad), R = Rz(yaw) Ry(pitch) Rx(roll) maps {P} to {B}.
 // State xi = [q, qdot] with Euler rates. Twist nu = [tdot, omega], omega in {B}.
+// pi, for targets whose C library does not define M_PI (newlib in strict mode).
+inline constexpr double kPi = 3.14159265358979323846;
+
 namespace idx {
 inline constexpr int kX = 0, kY = 1, kZ = 2, kRoll = 3, kPitch = 4, kYaw = 5;
 inline constexpr int kPose = 0;   // xi.segment<6>(kPose) = q

@@ -22,8 +22,8 @@ namespace {
 NackReason legs_of(const CommandLimits& l, const model::Vec6& q, model::Legs& legs) noexcept {
   if (!q.allFinite()) return NackReason::not_finite;
   // Below the base plane, or tilted past 90 degrees, there is no platform pose.
-  if (q(model::idx::kZ) <= 0.0 || std::fabs(q(model::idx::kRoll)) >= M_PI / 2 ||
-      std::fabs(q(model::idx::kPitch)) >= M_PI / 2) {
+  if (q(model::idx::kZ) <= 0.0 || std::fabs(q(model::idx::kRoll)) >= model::kPi / 2 ||
+      std::fabs(q(model::idx::kPitch)) >= model::kPi / 2) {
     return NackReason::outside_workspace;
   }
   model::inverse_kinematics(l.geometry, q, legs);

@@ -16,7 +16,7 @@ using protocol::NackReason;
 
 constexpr const params::FastLoop& kFast = params::kFastLoop;
 constexpr double kTick_s = 1.0 / kFast.tick_hz;
-constexpr double kDegToRad = M_PI / 180.0;
+constexpr double kDegToRad = model::kPi / 180.0;
 
 constexpr std::uint32_t fast_fault_bits(const fastloop::FastOutputs& o) noexcept {
   return (static_cast<std::uint32_t>(o.open_pot) << kFaultPotOpen0) |

@@ -87,8 +87,9 @@ class Firmware {
   void run_pending() noexcept;
   void on_imu_bytes(const std::uint8_t* data, std::size_t n) noexcept;
   void on_link_bytes(const std::uint8_t* data, std::size_t n) noexcept;
-  // Moves up to `size` pending outgoing bytes (whole link frames, in order) into `out`;
-  // returns how many.
+  // Moves up to `size` pending outgoing bytes into `out`, in order (a frame may span two
+  // calls: the link is a byte stream); returns how many. Frames that did not fit the
+  // outgoing buffer were dropped whole and counted (telemetry_dropped).
   std::size_t take_link_bytes(std::uint8_t* out, std::size_t size) noexcept;
 
   // ---- observation (shells, telemetry, tests) ----
