@@ -376,7 +376,7 @@ void Firmware::handle_frame(const std::uint8_t* p, std::size_t n) noexcept {
   if (d != protocol::LinkDecode::ok) {
     // Answer what can be read of it.
     c.type = n >= 1 ? static_cast<MsgType>(p[0]) : MsgType::arm;
-    c.seq = n >= 4 ? static_cast<std::uint16_t>(p[2] | (p[3] << 8)) : 0U;
+    c.seq = static_cast<std::uint16_t>(n >= 4 ? (p[2] | (p[3] << 8)) : 0);
     reply(c, from_decode(d));
     return;
   }
