@@ -1,6 +1,10 @@
-# The board shells. Each target builds the shell of its board; the host shell (SIL) comes
-# with the simulator.
-if(STEWART_TARGET STREQUAL "zynq")
+# The board shells. Each target builds the shell of its board; the host builds the SIL
+# shell the simulator drives.
+if(STEWART_TARGET STREQUAL "host")
+  add_library(stewart_bsp_host STATIC host/host_shell.cpp)
+  target_include_directories(stewart_bsp_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/host)
+  target_link_libraries(stewart_bsp_host PUBLIC stewart_firmware PRIVATE stewart_warnings)
+elseif(STEWART_TARGET STREQUAL "zynq")
   add_subdirectory(zynq)
 elseif(STEWART_TARGET STREQUAL "myrio")
   add_subdirectory(myrio)

@@ -3,6 +3,26 @@ add_library(stewart_scenarios STATIC scenarios/trajectory.cpp)
 target_include_directories(stewart_scenarios PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stewart_scenarios PUBLIC stewart_firmware PRIVATE stewart_warnings)
 
+# The ODE plant and its devices (Debian's libode-dev, double precision).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+add_library(stewart_plant STATIC plant/ode_plant.cpp)
+target_include_directories(stewart_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(stewart_plant PUBLIC stewart_firmware PkgConfig::ODE PRIVATE stewart_warnings)
+
+add_library(stewart_devices STATIC devices/sensors.cpp)
+target_include_directories(stewart_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(stewart_devices PUBLIC stewart_plant PRIVATE stewart_warnings)
+
+# Software in the loop: the firmware through bsp/host against the plant and devices. The
+# allocation counter replaces operator new in whatever links this library.
+add_library(stewart_sil STATIC sil/sil_run.cpp sil/fault_spec.cpp sil/alloc_counter.cpp)
+target_include_directories(stewart_sil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(stewart_sil PUBLIC stewart_devices stewart_bsp_host stewart_firmware PRIVATE stewart_warnings)
+
+add_executable(stewart_sim apps/stewart_sim.cpp)
+target_link_libraries(stewart_sim PRIVATE stewart_sil stewart_warnings)
+
 add_executable(stewart_model apps/stewart_model.cpp)
 target_include_directories(stewart_model PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stewart_model PRIVATE stewart_scenarios stewart_firmware stewart_warnings)

@@ -54,11 +54,13 @@ inline constexpr FastLoop kFastLoop{
     3,      // ARCHITECTURE.md 3
     {205, 205, 205, 205, 205, 205},        // 0.25 V: assumed until calibrated
     {3890, 3890, 3890, 3890, 3890, 3890},  // 4.75 V: assumed until calibrated
-    150.0,  // ADC quantisation is 54 um; 150 Hz keeps the lag below 1.1 ms
+    20.0,   // ADC noise (1 LSB = 54 um rms) through kp would shake the legs; 20 Hz: 8 ms lag,
+            //   well inside the 29 rad/s position loop
     30.0,   // differentiated 54 um steps at 1 kHz are 54 mm/s of noise; 30 Hz cuts it ~5x
     800.0,  // full duty moves a leg ~36 mm/s: 800/m gives a ~29 rad/s position loop
     4000.0, // integral zero at 5 rad/s, well below the loop's bandwidth
-    5.0,    // light damping on leg-rate error; the slow loop's duty carries the motion
+    0.0,    // off: the differentiated ADC noise (~10 mm/s after its filter) would reach the
+            //   duty; the slow loop's duty feed-forward carries the leg rate
     0.95,   // L298N bootstrap / dead time margin
     50.0,   // full reversal in 40 ms: spares the lead screw and the supply
     0.002,  // 2 mm: beyond the 0.4 mm repeatability and 0.3 mm backlash, hardware.md

@@ -235,9 +235,11 @@ std::uint8_t push_against_end(double x_m, double target_m, double duty_ff, int t
     seen |= o.soft_limited;
     legs.apply(o);
     for (int i = 0; i < kChannels; ++i) {
-      // Never further out than where it started or the soft limit plus a code and a tick
-      // of travel.
-      const double slack = 2 * c.cal.gain[i].to_double() + 0.036e-3;
+      // Never further out than where it started or the soft limit plus two codes and the
+      // travel during the position filter's lag (the limit acts on the filtered position)
+      // and one tick.
+      const double lag_s = 1.0 / (2.0 * M_PI * params::kFastLoop.position_filter_hz) + 1e-3;
+      const double slack = 2 * c.cal.gain[i].to_double() + 0.036 * lag_s;
       EXPECT_LE(legs.x_m[i], std::fmax(x_m, c.soft_max.to_double() + slack));
       EXPECT_GE(legs.x_m[i], std::fmin(x_m, c.soft_min.to_double() - slack));
     }

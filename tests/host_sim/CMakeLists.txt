@@ -3,6 +3,11 @@ target_link_libraries(host_sim_tests PRIVATE stewart_scenarios stewart_warnings
                       ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
 add_test(NAME ${STEWART_TEST_PREFIX}.host_sim COMMAND host_sim_tests)
 
+add_executable(plant_tests plant_test.cpp)
+target_link_libraries(plant_tests PRIVATE stewart_plant stewart_test_support stewart_warnings
+                      ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
+add_test(NAME ${STEWART_TEST_PREFIX}.plant COMMAND plant_tests)
+
 # stewart_model as a user calls it: JSON out, errors on stderr with a non-zero exit.
 set(_m $<TARGET_FILE:stewart_model>)
 set(_n ${STEWART_TEST_PREFIX}.stewart_model)

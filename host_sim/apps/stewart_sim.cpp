@@ -1,0 +1,139 @@
+// stewart_sim: the firmware in closed loop with the ODE plant (software in the loop).
+//
+//   stewart_sim [--scenario step|sine|sine-paper|hold | --trajectory FILE.csv]
+//               [--duration S] [--seed N] [--controller fl-lqr|kinematic]
+//               [--profile paper|default] [--payload-mass KG --payload-offset X,Y,Z]
+//               [--faults SPEC] [--out DIR] [--quiet]
+//
+// Writes DIR/run.csv and DIR/summary.json when --out is given; the last line on stdout is
+// the summary JSON. Exit 0 when the run completed, 1 when it did not (the summary says
+// why), 2 for bad arguments. The fault spec is documented in host_sim/sil/fault_spec.hpp.
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "sil/fault_spec.hpp"
+#include "sil/sil_run.hpp"
+
+namespace {
+
+using namespace stewart;
+
+constexpr const char* kUsage =
+    "usage: stewart_sim [--scenario step|sine|sine-paper|hold | --trajectory FILE.csv]\n"
+    "                   [--duration S] [--seed N] [--controller fl-lqr|kinematic]\n"
+    "                   [--profile paper|default] [--payload-mass KG --payload-offset X,Y,Z]\n"
+    "                   [--faults SPEC] [--out DIR] [--quiet]\n";
+
+int fail(const std::string& msg) {
+  std::fprintf(stderr, "stewart_sim: %s\n%s", msg.c_str(), kUsage);
+  return 2;
+}
+
+bool number(const std::string& s, double& out) {
+  errno = 0;
+  char* end = nullptr;
+  out = std::strtod(s.c_str(), &end);
+  return !s.empty() && errno == 0 && end == s.c_str() + s.size() && std::isfinite(out);
+}
+
+bool make_dir(const std::string& dir) {
+  std::string path;
+  for (std::size_t i = 0; i <= dir.size(); ++i) {
+    if (i == dir.size() || dir[i] == '/') {
+      if (!path.empty() && mkdir(path.c_str(), 0755) != 0 && errno != EEXIST) return false;
+    }
+    if (i < dir.size()) path += dir[i];
+  }
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  sim::SilConfig c;
+  bool quiet = false;
+  bool have_mass = false, have_offset = false;
+  std::vector<std::string> a(argv + 1, argv + argc);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const std::string& opt = a[i];
+    const bool has_value = i + 1 < a.size();
+    const std::string value = has_value ? a[i + 1] : "";
+    double v = 0;
+    if (opt == "--quiet") {
+      quiet = true;
+      continue;
+    }
+    if (opt == "--help") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+    if (!has_value) return fail(opt + " needs a value");
+    ++i;
+    if (opt == "--scenario") {
+      if (!control::parse_scenario(value.c_str(), c.scenario) || c.scenario == control::Scenario::stream) {
+        return fail("unknown scenario '" + value + "' (step, sine, sine-paper, hold)");
+      }
+    } else if (opt == "--trajectory") {
+      c.trajectory_file = value;
+    } else if (opt == "--duration") {
+      if (!number(value, v) || v <= 0) return fail("--duration wants positive seconds, got '" + value + "'");
+      c.duration_s = v;
+    } else if (opt == "--seed") {
+      if (!number(value, v) || v < 0 || v != std::floor(v)) return fail("--seed wants a non-negative integer");
+      c.seed = static_cast<std::uint64_t>(v);
+    } else if (opt == "--controller") {
+      if (value != "fl-lqr" && value != "kinematic") return fail("--controller is fl-lqr or kinematic");
+      c.kinematic = value == "kinematic";
+    } else if (opt == "--profile") {
+      c.profile = params::find_profile(value.c_str());
+      if (c.profile == nullptr) return fail("unknown profile '" + value + "' (paper or default)");
+    } else if (opt == "--payload-mass") {
+      if (!number(value, v) || v < 0 || v > 5) return fail("--payload-mass wants 0..5 kg");
+      c.payload.mass_kg = v;
+      have_mass = true;
+    } else if (opt == "--payload-offset") {
+      double xyz[3];
+      std::size_t start = 0;
+      for (int k = 0; k < 3; ++k) {
+        const std::size_t comma = value.find(',', start);
+        if ((k < 2) != (comma != std::string::npos) ||
+            !number(value.substr(start, comma == std::string::npos ? std::string::npos : comma - start), xyz[k]) ||
+            std::fabs(xyz[k]) > 0.5) {
+          return fail("--payload-offset wants X,Y,Z in metres (|each| <= 0.5), got '" + value + "'");
+        }
+        start = comma + 1;
+      }
+      c.payload.offset_m = model::Vec3(xyz[0], xyz[1], xyz[2]);
+      have_offset = true;
+    } else if (opt == "--faults") {
+      std::string err;
+      if (!sim::parse_fault_spec(value, c.faults, err)) return fail(err);
+    } else if (opt == "--out") {
+      c.out_dir = value;
+    } else {
+      return fail("unknown option '" + opt + "'");
+    }
+  }
+  if (have_offset && !have_mass) return fail("--payload-offset needs --payload-mass");
+  if (!c.out_dir.empty() && !make_dir(c.out_dir)) return fail("cannot create '" + c.out_dir + "'");
+  c.progress = !quiet && isatty(STDERR_FILENO) != 0;
+
+  const sim::SilResult r = sim::run_sil(c);
+  const std::string summary = sim::summary_json(c, r);
+  if (!c.out_dir.empty()) {
+    std::FILE* f = std::fopen((c.out_dir + "/summary.json").c_str(), "w");
+    if (f == nullptr) return fail("cannot write " + c.out_dir + "/summary.json");
+    std::fprintf(f, "%s\n", summary.c_str());
+    std::fclose(f);
+  }
+  if (!r.ok) std::fprintf(stderr, "stewart_sim: %s\n", r.error.c_str());
+  std::printf("%s\n", summary.c_str());
+  return r.ok ? 0 : 1;
+}

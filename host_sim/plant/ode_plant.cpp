@@ -1,0 +1,296 @@
+#include "plant/ode_plant.hpp"
+
+#include <ode/ode.h>
+
+#include <cmath>
+#include <mutex>
+
+#include "model/rotation.hpp"
+
+namespace stewart::sim {
+namespace {
+
+using model::Mat3;
+using model::Vec3;
+using model::Vec6;
+
+// ODE's global state once per process, its per-thread caches once per thread (soak runs
+// plants on several threads).
+void ensure_ode() {
+  static std::once_flag once;
+  std::call_once(once, [] { dInitODE2(0); });
+  thread_local bool thread_ready = false;
+  if (!thread_ready) {
+    dAllocateODEDataForThread(dAllocateMaskAll);
+    thread_ready = true;
+  }
+}
+
+void to_ode(const Mat3& R, dMatrix3 out) {
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) out[4 * r + c] = R(r, c);
+    out[4 * r + 3] = 0.0;
+  }
+}
+
+Mat3 from_ode(const dReal* R) {
+  Mat3 m;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) m(r, c) = R[4 * r + c];
+  }
+  return m;
+}
+
+Vec3 vec(const dReal* v) { return Vec3(v[0], v[1], v[2]); }
+
+// A frame whose z axis is n (for the legs' inertia, diagonal in it).
+Mat3 frame_along(const Vec3& n) {
+  const Vec3 helper = std::fabs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  const Vec3 x = helper.cross(n).normalized();
+  const Vec3 y = n.cross(x);
+  Mat3 R;
+  R.col(0) = x;
+  R.col(1) = y;
+  R.col(2) = n;
+  return R;
+}
+
+}  // namespace
+
+Vec3 euler_from_rotation(const Mat3& R) {
+  const double pitch = std::asin(std::fmax(-1.0, std::fmin(1.0, -R(2, 0))));
+  return Vec3(std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0)));
+}
+
+struct OdePlant::Impl {
+  const params::Profile& profile;
+  PlantParams pp;
+  model::JointGeometry geometry;
+  dWorldID world = nullptr;
+  dBodyID platform = nullptr;
+  Vec3 com_offset = Vec3::Zero();  // platform CoM in {P} (payload included)
+  dBodyID bottom[6] = {};
+  dBodyID top[6] = {};
+  dJointID universal[6] = {};
+  dJointID slider[6] = {};
+  dJointID ball[6] = {};
+  dJointID friction[6] = {};
+  Vec6 force_n = Vec6::Zero();
+  bool pure_forces = false;
+
+  Impl(const params::Profile& p, const PlantParams& plant, const Payload& payload, const Vec6& q)
+      : profile(p), pp(plant), geometry(model::make_geometry(p.geometry)) {
+    ensure_ode();
+    world = dWorldCreate();
+    dWorldSetGravity(world, 0, 0, -p.mass.gravity_m_s2);
+    dWorldSetERP(world, pp.erp);
+    dWorldSetCFM(world, pp.cfm);
+    dWorldSetQuickStepNumIterations(world, pp.quickstep_iterations);
+
+    const Mat3 R = model::rotation(q.tail<3>());
+    const Vec3 origin = q.head<3>();
+
+    // Platform (and payload): ODE wants the body origin at the centre of mass.
+    dMass m;
+    const double(&I)[3][3] = p.mass.platform_inertia_kg_m2;
+    dMassSetParameters(&m, p.mass.platform_mass_kg, 0, 0, 0, I[0][0], I[1][1], I[2][2], I[0][1],
+                       I[0][2], I[1][2]);
+    const Vec3 cp(p.mass.control_point_m[0], p.mass.control_point_m[1], p.mass.control_point_m[2]);
+    dMassTranslate(&m, cp.x(), cp.y(), cp.z());
+    if (payload.mass_kg > 0.0) {
+      dMass mp;
+      dMassSetSphereTotal(&mp, payload.mass_kg, payload.radius_m);
+      dMassTranslate(&mp, payload.offset_m.x(), payload.offset_m.y(), payload.offset_m.z());
+      dMassAdd(&m, &mp);
+    }
+    com_offset = Vec3(m.c[0], m.c[1], m.c[2]);
+    dMassTranslate(&m, -m.c[0], -m.c[1], -m.c[2]);
+    platform = dBodyCreate(world);
+    dBodySetMass(platform, &m);
+    dMatrix3 Rode;
+    to_ode(R, Rode);
+    dBodySetRotation(platform, Rode);
+    const Vec3 com = origin + R * com_offset;
+    dBodySetPosition(platform, com.x(), com.y(), com.z());
+
+    const params::MassProperties& mp = p.mass;
+    for (int i = 0; i < 6; ++i) {
+      const Vec3 b = geometry.base[i];
+      const Vec3 pj = origin + R * geometry.platform[i];
+      const double s = (pj - b).norm();
+      const Vec3 n = (pj - b) / s;
+      const Mat3 Rl = frame_along(n);
+      dMatrix3 Rl_ode;
+      to_ode(Rl, Rl_ode);
+
+      bottom[i] = dBodyCreate(world);
+      dMass mb;
+      dMassSetParameters(&mb, mp.bottom_mass_kg, 0, 0, 0, mp.bottom_inertia_kg_m2, mp.bottom_inertia_kg_m2,
+                         pp.axial_inertia_fraction * mp.bottom_inertia_kg_m2, 0, 0, 0);
+      dBodySetMass(bottom[i], &mb);
+      dBodySetRotation(bottom[i], Rl_ode);
+      const Vec3 cb = b + mp.bottom_com_m * n;
+      dBodySetPosition(bottom[i], cb.x(), cb.y(), cb.z());
+
+      top[i] = dBodyCreate(world);
+      dMass mt;
+      dMassSetParameters(&mt, mp.top_mass_kg, 0, 0, 0, mp.top_inertia_kg_m2, mp.top_inertia_kg_m2,
+                         pp.axial_inertia_fraction * mp.top_inertia_kg_m2, 0, 0, 0);
+      dBodySetMass(top[i], &mt);
+      dBodySetRotation(top[i], Rl_ode);
+      const Vec3 ct = pj - mp.top_com_m * n;
+      dBodySetPosition(top[i], ct.x(), ct.y(), ct.z());
+
+      // Universal joint at the base: both axes across the leg.
+      universal[i] = dJointCreateUniversal(world, nullptr);
+      dJointAttach(universal[i], bottom[i], nullptr);
+      dJointSetUniversalAnchor(universal[i], b.x(), b.y(), b.z());
+      const Vec3 a1 = Vec3::UnitZ().cross(n).normalized();
+      const Vec3 a2 = n.cross(a1);
+      dJointSetUniversalAxis1(universal[i], a1.x(), a1.y(), a1.z());
+      dJointSetUniversalAxis2(universal[i], a2.x(), a2.y(), a2.z());
+
+      // Slider: body1 = top, so its position grows as the leg extends and a positive
+      // force pushes the top part out.
+      slider[i] = dJointCreateSlider(world, nullptr);
+      dJointAttach(slider[i], top[i], bottom[i]);
+      dJointSetSliderAxis(slider[i], n.x(), n.y(), n.z());
+      dJointSetSliderParam(slider[i], dParamLoStop, geometry.leg_min_m - s);
+      dJointSetSliderParam(slider[i], dParamHiStop, geometry.leg_max_m - s);
+      dJointSetSliderParam(slider[i], dParamStopERP, pp.stop_erp);
+      dJointSetSliderParam(slider[i], dParamStopCFM, pp.stop_cfm);
+
+      // Lead-screw friction: a motor that wants zero relative speed, up to the friction.
+      friction[i] = dJointCreateLMotor(world, nullptr);
+      dJointAttach(friction[i], top[i], bottom[i]);
+      dJointSetLMotorNumAxes(friction[i], 1);
+      dJointSetLMotorAxis(friction[i], 0, 1, n.x(), n.y(), n.z());
+      dJointSetLMotorParam(friction[i], dParamVel, 0.0);
+      dJointSetLMotorParam(friction[i], dParamFMax, pp.friction_n);
+
+      ball[i] = dJointCreateBall(world, nullptr);
+      dJointAttach(ball[i], top[i], platform);
+      dJointSetBallAnchor(ball[i], pj.x(), pj.y(), pj.z());
+    }
+  }
+
+  ~Impl() { dWorldDestroy(world); }  // destroys its bodies and joints
+
+  void set_velocity(const Vec6& nu) {
+    const Vec3 tdot = nu.head<3>();
+    const Vec3 w = nu.tail<3>();
+    const Mat3 R = from_ode(dBodyGetRotation(platform));
+    const Vec3 rc = R * com_offset;
+    const Vec3 v_com = tdot + w.cross(rc);
+    dBodySetLinearVel(platform, v_com.x(), v_com.y(), v_com.z());
+    dBodySetAngularVel(platform, w.x(), w.y(), w.z());
+    const Vec3 origin = vec(dBodyGetPosition(platform)) - rc;
+    const params::MassProperties& mp = profile.mass;
+    for (int i = 0; i < 6; ++i) {
+      const Vec3 arm = R * geometry.platform[i];
+      const Vec3 pj = origin + arm;
+      const Vec3 d = pj - geometry.base[i];
+      const double s = d.norm();
+      const Vec3 n = d / s;
+      const Vec3 vp = tdot + w.cross(arm);
+      const double sdot = n.dot(vp);
+      const Vec3 wl = n.cross(vp) / s;
+      const Vec3 vb = wl.cross(mp.bottom_com_m * n);
+      const Vec3 vt = sdot * n + wl.cross((s - mp.top_com_m) * n);
+      dBodySetLinearVel(bottom[i], vb.x(), vb.y(), vb.z());
+      dBodySetAngularVel(bottom[i], wl.x(), wl.y(), wl.z());
+      dBodySetLinearVel(top[i], vt.x(), vt.y(), vt.z());
+      dBodySetAngularVel(top[i], wl.x(), wl.y(), wl.z());
+    }
+  }
+
+  void set_duties(const Vec6& duty, std::uint8_t stalled) {
+    pure_forces = false;
+    const params::Actuator& a = profile.actuator;
+    const double stall_n = a.force_constant_n_a * a.supply_v / a.resistance_ohm;  // at rated V
+    const double slope = a.resistance_ohm / (a.force_constant_n_a * a.back_emf_v_s_m);  // (m/s)/N
+    for (int i = 0; i < 6; ++i) {
+      dJointSetLMotorParam(friction[i], dParamFMax, pp.friction_n);
+      if ((stalled >> i) & 1U) {
+        // A jammed gearbox: no motion whatever the drive.
+        dJointSetSliderParam(slider[i], dParamVel, 0.0);
+        dJointSetSliderParam(slider[i], dParamFMax, 1e4);
+        dJointSetSliderParam(slider[i], dParamCFM, pp.cfm);
+        continue;
+      }
+      const double d = std::fmax(-1.0, std::fmin(1.0, duty(i)));
+      const double volts = d * (a.supply_v - a.bridge_drop_v);
+      // The datasheet line (46 mm/s free, 100 N stalled at 12 V) is what is left after the
+      // screw's friction, which is modelled separately: the motor's own line is that line
+      // raised by the friction, both ends scaled with the voltage.
+      const double scale = volts / a.supply_v;
+      const double v_free = scale * (a.max_speed_m_s + slope * pp.friction_n);
+      const double f_max = std::fabs(scale) * (stall_n + pp.friction_n);
+      dJointSetSliderParam(slider[i], dParamVel, v_free);
+      dJointSetSliderParam(slider[i], dParamFMax, f_max);
+      dJointSetSliderParam(slider[i], dParamCFM, slope);
+    }
+  }
+
+  void set_leg_forces(const Vec6& f) {
+    pure_forces = true;
+    force_n = f;
+    for (int i = 0; i < 6; ++i) {
+      dJointSetSliderParam(slider[i], dParamFMax, 0.0);
+      dJointSetLMotorParam(friction[i], dParamFMax, 0.0);
+    }
+  }
+
+  void step(double dt) {
+    if (pure_forces) {
+      for (int i = 0; i < 6; ++i) dJointAddSliderForce(slider[i], force_n(i));
+    }
+    if (pp.quickstep) {
+      dWorldQuickStep(world, dt);
+    } else {
+      dWorldStep(world, dt);
+    }
+  }
+
+  PlantState state() const {
+    PlantState st{};
+    const Mat3 R = from_ode(dBodyGetRotation(platform));
+    const Vec3 rc = R * com_offset;
+    const Vec3 origin = vec(dBodyGetPosition(platform)) - rc;
+    const Vec3 w = vec(dBodyGetAngularVel(platform));
+    const Vec3 tdot = vec(dBodyGetLinearVel(platform)) - w.cross(rc);
+    st.q.head<3>() = origin;
+    st.q.tail<3>() = euler_from_rotation(R);
+    st.nu << tdot, w;
+    st.qdot.head<3>() = tdot;
+    st.qdot.tail<3>() = model::euler_to_omega_base(st.q.tail<3>()).partialPivLu().solve(w);
+    for (int i = 0; i < 6; ++i) {
+      const Vec3 arm = R * geometry.platform[i];
+      const Vec3 d = origin + arm - geometry.base[i];
+      st.legs_m(i) = d.norm();
+      st.leg_rate_m_s(i) = d.normalized().dot(tdot + w.cross(arm));
+    }
+    return st;
+  }
+};
+
+OdePlant::OdePlant(const params::Profile& p, const PlantParams& pp, const Payload& payload, const Vec6& pose)
+    : impl_(new Impl(p, pp, payload, pose)) {}
+
+OdePlant::~OdePlant() { delete impl_; }
+
+void OdePlant::set_velocity(const Vec6& nu) { impl_->set_velocity(nu); }
+
+void OdePlant::set_duties(const Vec6& duty, std::uint8_t stalled_mask) { impl_->set_duties(duty, stalled_mask); }
+
+void OdePlant::set_leg_forces(const Vec6& force_n) { impl_->set_leg_forces(force_n); }
+
+void OdePlant::step(double dt_s) {
+  const int n = impl_->pp.substeps > 0 ? impl_->pp.substeps : 1;
+  for (int k = 0; k < n; ++k) impl_->step(dt_s / n);
+  time_s_ += dt_s;
+}
+
+PlantState OdePlant::state() const { return impl_->state(); }
+
+}  // namespace stewart::sim

@@ -1,0 +1,73 @@
+// The platform as an Open Dynamics Engine multibody model, independent of the firmware's
+// analytic model (ARCHITECTURE.md 8): 13 bodies (the platform, and per leg a bottom part
+// and a top part with the paper's masses and inertias), a universal joint at each base
+// joint, a slider in each leg with end stops at the stroke, a ball joint at each platform
+// joint, gravity.
+//
+// Each slider is driven by its actuator: the DC motor through the L298N as a velocity
+// constraint softened by the motor's force-speed slope (ODE's joint motor with CFM, solved
+// implicitly, so the stiff electrical damping does not limit the step), and lead-screw
+// Coulomb friction as a zero-velocity motor with a force limit. The force-speed line is
+// that of hardware.md: 46 mm/s unloaded, 100 N stalled at 12 V.
+#pragma once
+
+#include <cstdint>
+
+#include "model/geometry.hpp"
+#include "model/types.hpp"
+#include "params/profile.hpp"
+#include "plant/plant_params.hpp"
+
+namespace stewart::sim {
+
+struct Payload {
+  double mass_kg = 0.0;
+  model::Vec3 offset_m = model::Vec3::Zero();  // in {P}
+  // Solid sphere of this radius for its inertia (a lump on the platform).
+  double radius_m = 0.03;
+};
+
+struct PlantState {
+  model::Vec6 q;          // pose: x y z (m), roll pitch yaw (rad), ZYX as the firmware
+  model::Vec6 qdot;       // Euler rates
+  model::Vec6 nu;         // twist: tdot, omega in {B}
+  model::Vec6 legs_m;     // joint to joint
+  model::Vec6 leg_rate_m_s;
+};
+
+class OdePlant {
+ public:
+  OdePlant(const params::Profile& p, const PlantParams& pp, const Payload& payload,
+           const model::Vec6& pose);
+  ~OdePlant();
+  OdePlant(const OdePlant&) = delete;
+  OdePlant& operator=(const OdePlant&) = delete;
+
+  // Gives every body the velocity twist nu of the platform implies (the legs' consistent
+  // with the joints). The pose is the one the plant was built at: its joints were
+  // assembled there.
+  void set_velocity(const model::Vec6& nu);
+
+  // Per leg, the duty the H-bridge applies (-1..1); the motor model acts from the next
+  // step. A stalled leg's motor holds it where it is whatever the duty.
+  void set_duties(const model::Vec6& duty, std::uint8_t stalled_mask);
+  // Motors and friction off, and these pure forces along the legs instead (positive
+  // extends): for checking the analytic dynamics.
+  void set_leg_forces(const model::Vec6& force_n);
+
+  // Advances dt_s in substeps.
+  void step(double dt_s);
+
+  PlantState state() const;
+  double time_s() const { return time_s_; }
+
+ private:
+  struct Impl;
+  Impl* impl_;
+  double time_s_ = 0.0;
+};
+
+// Euler angles (roll, pitch, yaw) of R = Rz Ry Rx, pitch in [-pi/2, pi/2].
+model::Vec3 euler_from_rotation(const model::Mat3& R);
+
+}  // namespace stewart::sim

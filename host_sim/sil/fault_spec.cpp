@@ -1,0 +1,102 @@
+#include "sil/fault_spec.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+#include "runtime/faults.hpp"
+
+namespace stewart::sim {
+namespace {
+
+struct KindInfo {
+  FaultKind kind;
+  const char* name;
+  bool has_channel;
+};
+
+constexpr KindInfo kKinds[] = {
+    {FaultKind::imu_dropout, "imu_dropout", false}, {FaultKind::imu_corrupt, "imu_corrupt", false},
+    {FaultKind::adc_spike, "adc_spike", true},      {FaultKind::open_pot, "open_pot", true},
+    {FaultKind::stall, "stall", true},              {FaultKind::slow_overrun, "slow_overrun", false},
+    {FaultKind::link_garbage, "link_garbage", false},
+};
+
+bool number(const std::string& s, double& out) {
+  errno = 0;
+  char* end = nullptr;
+  out = std::strtod(s.c_str(), &end);
+  return !s.empty() && errno == 0 && end == s.c_str() + s.size() && std::isfinite(out);
+}
+
+}  // namespace
+
+const char* to_string(FaultKind k) {
+  for (const KindInfo& i : kKinds) {
+    if (i.kind == k) return i.name;
+  }
+  return "unknown";
+}
+
+bool parse_fault_spec(const std::string& spec, std::vector<FaultEvent>& out, std::string& error) {
+  std::vector<FaultEvent> events;
+  std::size_t pos = 0;
+  while (pos <= spec.size()) {
+    const std::size_t comma = spec.find(',', pos);
+    const std::string ev = spec.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    pos = comma == std::string::npos ? spec.size() + 1 : comma + 1;
+    const std::size_t at = ev.find('@');
+    if (at == std::string::npos) {
+      error = "fault '" + ev + "': expected KIND[:CHANNEL]@START[+DURATION]";
+      return false;
+    }
+    std::string head = ev.substr(0, at);
+    std::string when = ev.substr(at + 1);
+    int channel = -1;
+    const std::size_t colon = head.find(':');
+    if (colon != std::string::npos) {
+      double ch = 0;
+      if (!number(head.substr(colon + 1), ch) || ch < 0 || ch > 5 || ch != std::floor(ch)) {
+        error = "fault '" + ev + "': the channel must be 0..5";
+        return false;
+      }
+      channel = static_cast<int>(ch);
+      head = head.substr(0, colon);
+    }
+    const KindInfo* kind = nullptr;
+    for (const KindInfo& i : kKinds) {
+      if (head == i.name) kind = &i;
+    }
+    if (kind == nullptr) {
+      error = "fault '" + ev + "': unknown kind '" + head +
+              "' (imu_dropout, imu_corrupt, adc_spike, open_pot, stall, slow_overrun, link_garbage)";
+      return false;
+    }
+    if (kind->has_channel != (channel >= 0)) {
+      error = "fault '" + ev + (kind->has_channel ? "': needs a channel, KIND:CH" : "': takes no channel");
+      return false;
+    }
+    double start = 0, duration = -1;
+    const std::size_t plus = when.find('+');
+    if (!number(when.substr(0, plus), start) || start < 0 ||
+        (plus != std::string::npos && (!number(when.substr(plus + 1), duration) || duration <= 0))) {
+      error = "fault '" + ev + "': START and DURATION must be non-negative seconds";
+      return false;
+    }
+    events.push_back(FaultEvent{kind->kind, channel, start, duration});
+  }
+  out = events;
+  return true;
+}
+
+int expected_fault_bit(const FaultEvent& e) {
+  switch (e.kind) {
+    case FaultKind::imu_dropout: return runtime::kFaultImuTimeout;
+    case FaultKind::open_pot: return static_cast<int>(runtime::kFaultPotOpen0) + e.channel;
+    case FaultKind::stall: return static_cast<int>(runtime::kFaultTracking0) + e.channel;
+    case FaultKind::slow_overrun: return runtime::kFaultSlowOverrun;
+    default: return -1;
+  }
+}
+
+}  // namespace stewart::sim

@@ -1,0 +1,39 @@
+// Faults injected into a SIL run, from a --faults spec:
+//   SPEC  := EVENT (',' EVENT)*
+//   EVENT := KIND [':' CHANNEL] '@' START_S ['+' DURATION_S]
+// KIND and what it does to the plant or devices:
+//   imu_dropout      no IMU frames                       -> imu_timeout
+//   imu_corrupt      a byte of every IMU frame flipped   -> imu_crc_errors (imu_timeout if long)
+//   adc_spike:CH     channel CH reads random codes       -> counted, gated (not a fault)
+//   open_pot:CH      channel CH reads 0                  -> pot_open_CH
+//   stall:CH         actuator CH jammed                  -> tracking_CH (once it should move)
+//   slow_overrun     the background does not run         -> slow_overrun
+//   link_garbage     random bytes on the link            -> link counters (not a fault)
+// Times are seconds of scenario time (after boot); no duration means to the end of the run.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace stewart::sim {
+
+enum class FaultKind { imu_dropout, imu_corrupt, adc_spike, open_pot, stall, slow_overrun, link_garbage };
+
+struct FaultEvent {
+  FaultKind kind;
+  int channel;        // -1 when the kind has none
+  double start_s;
+  double duration_s;  // < 0: to the end
+  bool active(double t_s) const { return t_s >= start_s && (duration_s < 0.0 || t_s < start_s + duration_s); }
+};
+
+const char* to_string(FaultKind k);
+
+// Parses a spec; false with a message naming the offending event on error.
+bool parse_fault_spec(const std::string& spec, std::vector<FaultEvent>& out, std::string& error);
+
+// The firmware fault bit an injected fault must raise, or -1 for the kinds that are only
+// counted.
+int expected_fault_bit(const FaultEvent& e);
+
+}  // namespace stewart::sim

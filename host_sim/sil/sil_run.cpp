@@ -1,0 +1,344 @@
+#include "sil/sil_run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <random>
+
+#include "apps/json.hpp"
+#include "control/fl_lqr.hpp"
+#include "devices/sensors.hpp"
+#include "host_shell.hpp"
+#include "protocol/link_frame.hpp"
+#include "protocol/link_messages.hpp"
+#include "runtime/faults.hpp"
+#include "runtime/firmware.hpp"
+#include "sil/alloc_counter.hpp"
+
+namespace stewart::sim {
+namespace {
+
+using model::Vec6;
+using model::Vec12;
+
+constexpr double kTick_s = 1e-3;
+constexpr double kBootLimit_s = 5.0;
+constexpr double kHoldDuration_s = 10.0;
+constexpr double kMetricWindow_s = 1.0;  // ARCHITECTURE.md 9
+
+std::uint32_t sim_clock(void* ctx) {
+  // The host's steady clock in nanoseconds: task timing as a target's cycle counter would.
+  (void)ctx;
+  return static_cast<std::uint32_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+          .count());
+}
+
+// The devices of a board, simulated: ADC and actuators on the plant, the IMU's UART, the
+// link (commands queued by the run, replies and telemetry decoded).
+class SimDevices final : public bsp::HostDevices {
+ public:
+  SimDevices(OdePlant& plant, Potentiometers& pots, ImuSim& imu)
+      : plant_(plant), pots_(pots), imu_(imu) {}
+
+  void sample_adc(std::uint16_t codes[6]) override { pots_.sample(plant_.state().legs_m, codes); }
+  void apply(const runtime::TickOutputs& out) override {
+    Vec6 duty;
+    for (int i = 0; i < 6; ++i) duty(i) = out.duty_q15[i] / 32768.0;
+    duty_ = duty;
+    plant_.set_duties(duty, stalled);
+  }
+  std::size_t read_imu(std::uint8_t* out, std::size_t size) override { return imu_.take(t_s, out, size); }
+  std::size_t read_link(std::uint8_t* out, std::size_t size) override {
+    std::size_t n = 0;
+    while (n < size && link_in_pos_ < link_in_.size()) out[n++] = link_in_[link_in_pos_++];
+    if (link_in_pos_ == link_in_.size()) {
+      link_in_.clear();
+      link_in_pos_ = 0;
+    }
+    return n;
+  }
+  void write_link(const std::uint8_t* data, std::size_t n) override {
+    host_.feed(data, n, [this](const std::uint8_t* p, std::size_t len) {
+      protocol::Reply r{};
+      if (protocol::decode_reply(p, len, r) == protocol::LinkDecode::ok) replies.push_back(r);
+    });
+  }
+
+  void send_command(protocol::Command c) {
+    c.seq = next_seq_++;
+    std::uint8_t payload[128];
+    std::uint8_t frame[protocol::kLinkMaxFrame];
+    const std::size_t n = protocol::encode_command(c, payload, sizeof payload);
+    const std::size_t len = protocol::encode_link_frame(payload, n, frame, sizeof frame);
+    link_in_.insert(link_in_.end(), frame, frame + len);
+  }
+  void send_garbage(std::mt19937_64& rng, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) link_in_.push_back(static_cast<std::uint8_t>(rng()));
+    link_in_.push_back(0);
+  }
+  const Vec6& duty() const { return duty_; }
+
+  double t_s = 0.0;
+  std::uint8_t stalled = 0;
+  std::vector<protocol::Reply> replies;
+
+ private:
+  OdePlant& plant_;
+  Potentiometers& pots_;
+  ImuSim& imu_;
+  std::vector<std::uint8_t> link_in_;
+  std::size_t link_in_pos_ = 0;
+  std::uint16_t next_seq_ = 1;
+  protocol::LinkDecoder host_;
+  Vec6 duty_ = Vec6::Zero();
+};
+
+protocol::Command command(protocol::MsgType t) {
+  protocol::Command c{};
+  c.type = t;
+  return c;
+}
+
+protocol::ScenarioId scenario_id(control::Scenario s) {
+  switch (s) {
+    case control::Scenario::step: return protocol::ScenarioId::step;
+    case control::Scenario::sine: return protocol::ScenarioId::sine;
+    case control::Scenario::sine_paper: return protocol::ScenarioId::sine_paper;
+    default: return protocol::ScenarioId::hold;
+  }
+}
+
+struct MetricAccumulator {
+  double final_t = 0, final_l = 0, rms_t = 0, rms_l = 0;
+  int n_final = 0, n_rms = 0;
+  double max_error[6] = {};
+};
+
+void write_csv_header(std::FILE* f) {
+  std::fprintf(f, "t");
+  const char* axes[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+  for (const char* prefix : {"true_", "est_", "ref_"}) {
+    for (const char* a : axes) std::fprintf(f, ",%s%s", prefix, a);
+    for (const char* a : axes) std::fprintf(f, ",%s%s_rate", prefix, a);
+  }
+  for (int i = 0; i < 6; ++i) std::fprintf(f, ",leg%d_true", i);
+  for (int i = 0; i < 6; ++i) std::fprintf(f, ",leg%d_meas", i);
+  for (int i = 0; i < 6; ++i) std::fprintf(f, ",duty%d", i);
+  for (int i = 0; i < 6; ++i) std::fprintf(f, ",force%d", i);
+  std::fprintf(f, ",mode,faults,e_t,e_l\n");
+}
+
+}  // namespace
+
+SilResult run_sil(const SilConfig& c) {
+  SilResult r;
+  const auto wall0 = std::chrono::steady_clock::now();
+  const params::Profile& p = *c.profile;
+  if (!c.trajectory_file.empty()) {
+    r.error = "--trajectory: streaming a file is not supported yet";
+    return r;
+  }
+  std::mt19937_64 seeds(c.seed);
+  OdePlant plant(p, c.plant, c.payload, model::home_pose(p.geometry));
+  Potentiometers pots(p, kSensorParams, seeds());
+  ImuSim imu(kSensorParams, p.mass.gravity_m_s2, seeds());
+  std::mt19937_64 garbage_rng(seeds());
+  SimDevices dev(plant, pots, imu);
+  auto fw = std::make_unique<runtime::Firmware>(p, runtime::Clock{sim_clock, nullptr, 1000});
+  bsp::HostShell shell(*fw, dev, &allocation_count);
+
+  control::ReferenceGenerator gen;
+  gen.start(c.scenario, model::home_pose(p.geometry));
+  double duration = c.duration_s > 0.0 ? c.duration_s : gen.duration_s();
+  if (!std::isfinite(duration)) duration = kHoldDuration_s;
+
+  std::FILE* csv = nullptr;
+  if (!c.out_dir.empty()) {
+    csv = std::fopen((c.out_dir + "/run.csv").c_str(), "w");
+    if (csv == nullptr) {
+      r.error = "cannot write " + c.out_dir + "/run.csv";
+      return r;
+    }
+    write_csv_header(csv);
+  }
+
+  // Boot to IDLE, then configure and start as a user would, over the link.
+  std::uint64_t k = 0;
+  bool started = false;
+  std::uint64_t start_tick = 0;
+  const std::uint64_t boot_ticks = static_cast<std::uint64_t>(kBootLimit_s / kTick_s);
+  MetricAccumulator m;
+  r.injected = c.faults;
+  r.detected_after_s.assign(c.faults.size(), -1.0);
+  const std::uint64_t total_limit = boot_ticks + static_cast<std::uint64_t>(std::llround(duration / kTick_s));
+  int last_progress = -1;
+  for (; k < total_limit; ++k) {
+    const double t = static_cast<double>(k) * kTick_s;
+    const double ts = started ? static_cast<double>(k - start_tick) * kTick_s : -1.0;
+    if (started && ts >= duration) break;
+    dev.t_s = t;
+
+    // Injected faults (scenario time).
+    bool background = true;
+    imu.dropout = imu.corrupt = false;
+    pots.open_mask = pots.spike_mask = 0;
+    dev.stalled = 0;
+    if (started) {
+      for (const FaultEvent& e : c.faults) {
+        if (!e.active(ts)) continue;
+        const std::uint8_t bit = e.channel >= 0 ? static_cast<std::uint8_t>(1U << e.channel) : 0;
+        switch (e.kind) {
+          case FaultKind::imu_dropout: imu.dropout = true; break;
+          case FaultKind::imu_corrupt: imu.corrupt = true; break;
+          case FaultKind::adc_spike: pots.spike_mask |= bit; break;
+          case FaultKind::open_pot: pots.open_mask |= bit; break;
+          case FaultKind::stall: dev.stalled |= bit; break;
+          case FaultKind::slow_overrun: background = false; break;
+          case FaultKind::link_garbage:
+            if (k % 100 == 0) dev.send_garbage(garbage_rng, 64);
+            break;
+        }
+      }
+    }
+
+    const PlantState truth = plant.state();
+    imu.advance(t, truth);
+    shell.run_tick(background);
+    plant.step(kTick_s);
+    r.faults_seen |= fw->faults();
+
+    if (!started && fw->mode() == runtime::Mode::idle) {
+      r.boot_s = t;
+      if (c.kinematic) {
+        protocol::Command sel = command(protocol::MsgType::select_controller);
+        sel.controller = static_cast<std::uint8_t>(protocol::ControllerId::kinematic);
+        dev.send_command(sel);
+      }
+      dev.send_command(command(protocol::MsgType::arm));
+      protocol::Command run = command(protocol::MsgType::run_scenario);
+      run.scenario = static_cast<std::uint8_t>(scenario_id(c.scenario));
+      dev.send_command(run);
+      started = true;
+      start_tick = k + 1;  // the commands are handled in the next millisecond
+      continue;
+    }
+    if (!started) continue;
+
+    // Fault detection times.
+    for (std::size_t i = 0; i < c.faults.size(); ++i) {
+      const int bit = expected_fault_bit(c.faults[i]);
+      if (bit >= 0 && r.detected_after_s[i] < 0.0 && ts >= c.faults[i].start_s &&
+          (fw->faults() & (1U << bit)) != 0U) {
+        r.detected_after_s[i] = ts - c.faults[i].start_s;
+      }
+    }
+
+    // Metrics at every slow step (the firmware's reference and estimate are of this tick).
+    if ((k + 1) % static_cast<std::uint64_t>(params::kFastLoop.ticks_per_slow_step) != 0) continue;
+    const control::Reference& ref = fw->reference();
+    Vec12 xi;
+    xi << truth.q, truth.qdot;
+    const Vec12 xi_hat = fw->ekf().state();
+    const double e_t = control::state_error(xi, ref).norm();
+    const Vec12 est_err = xi_hat - xi;
+    const double e_l = est_err.norm();
+    if (!xi.allFinite() || !xi_hat.allFinite()) r.non_finite = true;
+    if (ts >= duration - kMetricWindow_s) {
+      m.final_t += e_t;
+      m.final_l += e_l;
+      ++m.n_final;
+    }
+    if (ts >= kMetricWindow_s) {
+      m.rms_t += e_t * e_t;
+      m.rms_l += e_l * e_l;
+      ++m.n_rms;
+      const Vec12 err = control::state_error(xi, ref);
+      for (int a = 0; a < 6; ++a) m.max_error[a] = std::fmax(m.max_error[a], std::fabs(err(a)));
+    }
+    if (csv != nullptr) {
+      std::fprintf(csv, "%.3f", ts);
+      for (int i = 0; i < 12; ++i) std::fprintf(csv, ",%.7g", xi(i));
+      for (int i = 0; i < 12; ++i) std::fprintf(csv, ",%.7g", xi_hat(i));
+      for (int i = 0; i < 6; ++i) std::fprintf(csv, ",%.7g", ref.q(i));
+      for (int i = 0; i < 6; ++i) std::fprintf(csv, ",%.7g", ref.qdot(i));
+      for (int i = 0; i < 6; ++i) std::fprintf(csv, ",%.7g", truth.legs_m(i));
+      const fastloop::FastOutputs& fo = fw->last_fast_outputs();
+      for (int i = 0; i < 6; ++i) std::fprintf(csv, ",%.7g", p.geometry.leg_min_m + fo.position[i].to_double());
+      for (int i = 0; i < 6; ++i) std::fprintf(csv, ",%.5g", dev.duty()(i));
+      for (int i = 0; i < 6; ++i) std::fprintf(csv, ",%.5g", fw->force_n()(i));
+      std::fprintf(csv, ",%s,%u,%.6g,%.6g\n", runtime::to_string(fw->mode()), fw->faults(), e_t, e_l);
+    }
+    if (c.progress) {
+      const int pct = static_cast<int>(100.0 * ts / duration);
+      if (pct != last_progress) {
+        last_progress = pct;
+        std::fprintf(stderr, "\r[%-50s] %3d%% %5.1f / %.0f s", std::string(static_cast<std::size_t>(pct / 2), '#').c_str(),
+                     pct, ts, duration);
+      }
+    }
+  }
+  if (c.progress) std::fprintf(stderr, "\n");
+  if (csv != nullptr) std::fclose(csv);
+
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  r.sim_s = started ? static_cast<double>(k - start_tick) * kTick_s : 0.0;
+  r.rtf = r.wall_s > 0.0 ? (r.boot_s + r.sim_s) / r.wall_s : 0.0;
+  r.e_t_final = m.n_final > 0 ? m.final_t / m.n_final : 0.0;
+  r.e_l_final = m.n_final > 0 ? m.final_l / m.n_final : 0.0;
+  r.e_t_rms = m.n_rms > 0 ? std::sqrt(m.rms_t / m.n_rms) : 0.0;
+  r.e_l_rms = m.n_rms > 0 ? std::sqrt(m.rms_l / m.n_rms) : 0.0;
+  for (int a = 0; a < 6; ++a) r.max_error[a] = m.max_error[a];
+  r.deadline_overruns = fw->counter(runtime::kSlowOverruns);
+  r.fw_heap_allocs = shell.fw_heap_allocs();
+  r.faults = fw->faults();
+  r.final_mode = runtime::to_string(fw->mode());
+  if (!started) {
+    r.error = "the firmware did not reach IDLE within 5 s of boot (mode " + r.final_mode + ")";
+    return r;
+  }
+  for (const protocol::Reply& rep : dev.replies) {
+    if (rep.type == protocol::MsgType::nack) {
+      r.error = std::string("the firmware refused ") + protocol::to_string(rep.command) + ": " +
+                protocol::to_string(rep.reason);
+      return r;
+    }
+  }
+  r.ok = true;
+  return r;
+}
+
+std::string summary_json(const SilConfig& c, const SilResult& r) {
+  apps::Json j;
+  j.begin_object();
+  j.key("scenario").string(c.trajectory_file.empty() ? control::to_string(c.scenario) : c.trajectory_file.c_str());
+  j.key("controller").string(c.kinematic ? "kinematic" : "fl-lqr");
+  j.key("profile").string(c.profile->name);
+  j.key("seed").integer(static_cast<long long>(c.seed));
+  j.key("ok").boolean(r.ok);
+  if (!r.ok) j.key("error").string(r.error.c_str());
+  j.key("boot_s").number(r.boot_s).key("sim_s").number(r.sim_s).key("wall_s").number(r.wall_s);
+  j.key("rtf").number(r.rtf);
+  j.key("e_t_final").number(r.e_t_final).key("e_l_final").number(r.e_l_final);
+  j.key("e_t_rms").number(r.e_t_rms).key("e_l_rms").number(r.e_l_rms);
+  j.key("max_error").begin_object();
+  const char* axes[6] = {"x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad"};
+  for (int a = 0; a < 6; ++a) j.key(axes[a]).number(r.max_error[a]);
+  j.end_object();
+  j.key("deadline_overruns").integer(r.deadline_overruns);
+  j.key("fw_heap_allocs").integer(static_cast<long long>(r.fw_heap_allocs));
+  j.key("faults").begin_array();
+  for (std::uint32_t bit = 0; bit < 32; ++bit) {
+    if ((r.faults_seen & (1U << bit)) == 0U) continue;
+    char name[32];
+    if (runtime::fault_name(bit, name, sizeof name)) j.string(name);
+  }
+  j.end_array();
+  j.key("final_mode").string(r.final_mode.c_str());
+  j.key("non_finite").boolean(r.non_finite);
+  j.end_object();
+  return j.str();
+}
+
+}  // namespace stewart::sim

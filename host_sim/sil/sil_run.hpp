@@ -1,0 +1,55 @@
+// Software in the loop: the firmware (through bsp/host's shell) against the ODE plant and
+// the simulated devices, in lockstep at 1 kHz, deterministic for a seed. One call runs one
+// scenario from boot and returns the metrics of ARCHITECTURE.md 9.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "control/reference.hpp"
+#include "params/profile.hpp"
+#include "plant/ode_plant.hpp"
+#include "sil/fault_spec.hpp"
+
+namespace stewart::sim {
+
+struct SilConfig {
+  control::Scenario scenario = control::Scenario::step;
+  std::string trajectory_file;     // streamed instead of a scenario when set
+  double duration_s = 0.0;         // 0: the scenario's own length (hold: 10 s)
+  std::uint64_t seed = 1;
+  bool kinematic = false;          // the kinematic baseline instead of FL-LQR
+  const params::Profile* profile = &params::kDefault;
+  Payload payload;
+  PlantParams plant = kPlantParams;
+  std::vector<FaultEvent> faults;
+  std::string out_dir;             // run.csv and summary.json here when set
+  bool progress = false;           // a progress bar on stderr
+};
+
+struct SilResult {
+  bool ok = false;                 // booted, armed and ran to the end
+  std::string error;               // why not
+  double sim_s = 0.0;              // scenario time simulated (after boot)
+  double boot_s = 0.0;             // time to IDLE
+  double wall_s = 0.0;
+  double rtf = 0.0;
+  double e_t_final = 0.0, e_l_final = 0.0, e_t_rms = 0.0, e_l_rms = 0.0;
+  double max_error[6] = {};        // max |q - q_des| per axis after the first second
+  std::uint32_t deadline_overruns = 0;
+  std::uint64_t fw_heap_allocs = 0;
+  std::uint32_t faults = 0;        // the firmware's fault bits at the end
+  std::uint32_t faults_seen = 0;   // every bit raised during the run
+  std::string final_mode;
+  bool non_finite = false;         // a NaN or infinity in the plant or the estimate
+  std::vector<FaultEvent> injected;
+  std::vector<double> detected_after_s;  // per injected fault: detection delay (-1: none)
+};
+
+SilResult run_sil(const SilConfig& c);
+
+// The summary as one line of JSON (the fields stewart_sim prints).
+std::string summary_json(const SilConfig& c, const SilResult& r);
+
+}  // namespace stewart::sim

@@ -1,0 +1,139 @@
+// The ODE plant against the firmware's analytic dynamics (which validates both: they were
+// written independently), and the actuator's force-speed line against hardware.md.
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <cmath>
+#include <random>
+
+#include "model/dynamics.hpp"
+#include "model/kinematics.hpp"
+#include "plant/ode_plant.hpp"
+#include "support/workspace.hpp"
+
+namespace stewart::sim {
+namespace {
+
+using model::Vec3;
+using model::Vec6;
+
+PlantParams exact_params() {
+  PlantParams pp = kPlantParams;
+  pp.substeps = 1;
+  pp.quickstep = false;
+  return pp;
+}
+
+// Platform acceleration over one tiny step from (q, nu) under leg forces F.
+Vec6 ode_acceleration(const Vec6& q, const Vec6& nu, const Vec6& f) {
+  OdePlant plant(params::kDefault, exact_params(), Payload{}, q);
+  plant.set_velocity(nu);
+  plant.set_leg_forces(f);
+  constexpr double kDt = 1e-6;
+  const Vec6 nu0 = plant.state().nu;
+  plant.step(kDt);
+  return (plant.state().nu - nu0) / kDt;
+}
+
+Vec6 model_acceleration(const Vec6& q, const Vec6& nu, const Vec6& f) {
+  const model::DynamicsModel m = model::make_dynamics_model(params::kDefault);
+  model::Legs legs;
+  model::inverse_kinematics(m.geometry, q, legs);
+  model::Dynamics d;
+  model::compute_dynamics(m, nu, legs, d);
+  return d.M.partialPivLu().solve(d.H * f - d.C_nu - d.G);
+}
+
+TEST(OdePlant, BuiltAtAPoseReportsThatPoseAtRest) {
+  std::mt19937_64 rng(11);
+  for (int k = 0; k < 20; ++k) {
+    const Vec6 q = test::random_pose(rng);
+    OdePlant plant(params::kDefault, kPlantParams, Payload{}, q);
+    const PlantState s = plant.state();
+    EXPECT_LT((s.q - q).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT(s.nu.cwiseAbs().maxCoeff(), 1e-15);
+    model::Legs legs;
+    model::inverse_kinematics(model::make_geometry(params::kDefault.geometry), q, legs);
+    EXPECT_LT((s.legs_m - legs.length_m).cwiseAbs().maxCoeff(), 1e-12);
+  }
+}
+
+TEST(OdePlant, AccelerationsMatchTheAnalyticDynamicsWithinTwoPercent) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> force(-30.0, 30.0);
+  double worst = 0.0;
+  const model::JointGeometry g = model::make_geometry(params::kDefault.geometry);
+  int checked = 0;
+  for (int k = 0; checked < 50; ++k) {
+    const Vec6 q = test::random_pose(rng);
+    // Inside the stroke: at an end stop the plant adds the stop's force (the model has none).
+    model::Legs legs;
+    model::inverse_kinematics(g, q, legs);
+    if (legs.length_m.minCoeff() < g.leg_min_m + 1e-3 || legs.length_m.maxCoeff() > g.leg_max_m - 1e-3) continue;
+    ++checked;
+    const Vec6 nu = test::random_twist(rng, 0.05, 0.3);
+    Vec6 f;
+    for (int i = 0; i < 6; ++i) f(i) = force(rng);
+    const Vec6 a_model = model_acceleration(q, nu, f);
+    const Vec6 a_ode = ode_acceleration(q, nu, f);
+    const double rel = (a_ode - a_model).norm() / a_model.norm();
+    worst = std::fmax(worst, rel);
+    EXPECT_LT(rel, 0.02) << k << "\n model " << a_model.transpose() << "\n ode   " << a_ode.transpose();
+  }
+  RecordProperty("worst_relative_error", std::to_string(worst));
+  std::printf("worst relative acceleration difference: %.3g\n", worst);
+}
+
+TEST(OdePlant, GravityAloneAcceleratesDownwardsAndTheStaticForcesHold) {
+  const Vec6 q = model::home_pose(params::kDefault.geometry);
+  const Vec6 a = ode_acceleration(q, Vec6::Zero(), Vec6::Zero());
+  EXPECT_LT(a(2), -1.0);  // falls
+  // The analytic static forces H^-1 G hold it: acceleration near zero.
+  const model::DynamicsModel m = model::make_dynamics_model(params::kDefault);
+  model::Legs legs;
+  model::inverse_kinematics(m.geometry, q, legs);
+  model::Dynamics d;
+  model::compute_dynamics(m, Vec6::Zero(), legs, d);
+  const Vec6 f = d.H.partialPivLu().solve(d.G);
+  EXPECT_LT(ode_acceleration(q, Vec6::Zero(), f).norm(), 0.02 * std::fabs(a(2)));
+}
+
+// A single leg's speed at a duty, under a load held by the other legs: the plant holds the
+// platform at home with all legs driven alike and measures the steady leg rate.
+double steady_rate(double duty) {
+  OdePlant plant(params::kDefault, kPlantParams, Payload{}, model::home_pose(params::kDefault.geometry));
+  plant.set_duties(Vec6::Constant(duty), 0);
+  for (int k = 0; k < 200; ++k) plant.step(1e-3);
+  return plant.state().leg_rate_m_s.mean();
+}
+
+TEST(OdeActuator, SpeedFollowsTheDatasheetLineAndFrictionHolds) {
+  // Full duty: 46 mm/s at 12 V less the bridge drop (9.5 V) and the load (about 1.2 N of
+  // platform weight per leg, 0.55 mm/s on the 4.6e-4 (m/s)/N slope).
+  const double up = steady_rate(1.0);
+  EXPECT_NEAR(up, 0.046 * 9.5 / 12.0 - 4.6e-4 * 1.3, 1.5e-3);
+  const double down = steady_rate(-1.0);
+  EXPECT_NEAR(down, -(0.046 * 9.5 / 12.0 + 4.6e-4 * 1.3), 1.5e-3);
+  // Undriven: the screw's friction holds the platform's weight.
+  EXPECT_LT(std::fabs(steady_rate(0.0)), 1e-5);
+}
+
+TEST(OdeActuator, StalledLegDoesNotMove) {
+  OdePlant plant(params::kDefault, kPlantParams, Payload{}, model::home_pose(params::kDefault.geometry));
+  const double s0 = plant.state().legs_m(2);
+  plant.set_duties(Vec6::Constant(0.8), 1U << 2);
+  for (int k = 0; k < 300; ++k) plant.step(1e-3);
+  // Leg 2 jammed: it keeps its length to within the joints' compliance while the others
+  // push the platform (they cannot move it far without leg 2).
+  EXPECT_NEAR(plant.state().legs_m(2), s0, 1e-4);
+}
+
+TEST(OdeActuator, EndStopsHoldTheStroke) {
+  OdePlant plant(params::kDefault, kPlantParams, Payload{}, model::home_pose(params::kDefault.geometry));
+  plant.set_duties(Vec6::Constant(-1.0), 0);
+  for (int k = 0; k < 2000; ++k) plant.step(1e-3);
+  EXPECT_GT(plant.state().legs_m.minCoeff(), params::kDefault.geometry.leg_min_m - 1e-3);
+}
+
+}  // namespace
+}  // namespace stewart::sim
