@@ -13,7 +13,9 @@ ActuatorMap make_actuator_map(const params::Profile& p) {
       c.command_lead_rad, c.command_lead_rad;
   lead_rate << c.command_lead_m_s, c.command_lead_m_s, c.command_lead_m_s, c.command_lead_rad_s,
       c.command_lead_rad_s, c.command_lead_rad_s;
-  return ActuatorMap{model::make_geometry(p.geometry), p.actuator, p.dt_s, lead, lead_rate};
+  const params::Actuator& a = p.actuator;
+  return ActuatorMap{model::make_geometry(p.geometry), a, p.dt_s, lead, lead_rate,
+                     a.max_speed_m_s * (a.supply_v - a.bridge_drop_v) / a.supply_v};
 }
 
 LegCommand legs_for_pose(const ActuatorMap& m, const Vec6& q, const Vec6& qdot, const Vec6& force_n) {
@@ -44,8 +46,26 @@ LegCommand legs_for_pose(const ActuatorMap& m, const Vec6& q, const Vec6& qdot, 
   return out;
 }
 
-LegCommand kinematic_baseline(const ActuatorMap& m, const Vec6& q_next, const Vec6& qdot_next) {
-  return legs_for_pose(m, q_next, qdot_next, Vec6::Zero());
+LegCommand kinematic_baseline(const ActuatorMap& m, const Vec6& q_next, const Vec6& qdot_next,
+                              Vec6& previous_target) {
+  LegCommand c = legs_for_pose(m, q_next, qdot_next, Vec6::Zero());
+  if (!c.valid || !previous_target.allFinite()) return c;
+  const double step = m.max_leg_speed_m_s * m.dt_s;
+  const params::Actuator& a = m.actuator;
+  const double volts = a.supply_v - a.bridge_drop_v;
+  for (int i = 0; i < 6; ++i) {
+    const double lo = previous_target(i) - step;
+    const double hi = previous_target(i) + step;
+    if (c.target_m(i) < lo || c.target_m(i) > hi) {
+      // Limited: the leg moves at full speed towards the target.
+      c.target_m(i) = c.target_m(i) < lo ? lo : hi;
+      c.rate_m_s(i) = (c.target_m(i) - previous_target(i)) / m.dt_s;
+      c.duty_ff(i) = a.back_emf_v_s_m * c.rate_m_s(i) / volts;
+      c.stroke_limited = static_cast<std::uint8_t>(c.stroke_limited | (1U << i));
+    }
+  }
+  previous_target = c.target_m;
+  return c;
 }
 
 void reset_command(CommandState& s, const model::Vec12& xi_hat) {

@@ -29,6 +29,7 @@ struct ActuatorMap {
   double dt_s;
   model::Vec6 lead_limit;       // |q_cmd - q_hat| per axis
   model::Vec6 lead_rate_limit;  // |qdot_cmd - qdot_hat| per axis
+  double max_leg_speed_m_s;     // loaded full-duty speed: no-load speed less the bridge drop
 };
 
 // The commanded state of FL-LQR: the virtual input v integrated as the double integrator
@@ -53,9 +54,11 @@ LegCommand legs_for_pose(const ActuatorMap& m, const model::Vec6& q, const model
                          const model::Vec6& force_n);
 
 // Kinematic baseline: the legs follow inverse kinematics of the reference one period ahead
-// (no dynamics, no force feed-forward).
+// (no dynamics, no force feed-forward), each leg target moving at most the actuator's
+// loaded speed per period from `previous_target` (which it updates), so that a step in the
+// reference becomes a ramp the legs can follow instead of a tracking fault.
 LegCommand kinematic_baseline(const ActuatorMap& m, const model::Vec6& q_next,
-                              const model::Vec6& qdot_next);
+                              const model::Vec6& qdot_next, model::Vec6& previous_target);
 
 // FL-LQR: advances the commanded state one period under v (q + dt qdot + dt^2 / 2 v, rate
 // qdot + dt v), bounds it against the estimate, and maps it. A non-finite input leaves the

@@ -235,6 +235,7 @@ void Firmware::step_controller(std::uint32_t due_tick) noexcept {
     // Not tracking: the reference is wherever the estimate is, at rest, and so is the
     // commanded state when tracking starts.
     control::reset_command(command_, xi);
+    kinematic_target_ = last_legs_m_;
     reference_ = control::Reference{due_tick * kTick_s, xi.head<6>(), model::Vec6::Zero(), model::Vec6::Zero()};
     accel_cmd_.setZero();
     force_n_.setZero();
@@ -257,7 +258,7 @@ void Firmware::step_controller(std::uint32_t due_tick) noexcept {
   } else {
     const control::Reference next = generator_.sample(t + dt_s_);
     hook(4);
-    cmd = control::kinematic_baseline(actuator_map_, next.q, next.qdot);
+    cmd = control::kinematic_baseline(actuator_map_, next.q, next.qdot, kinematic_target_);
     accel_cmd_ = reference_.qddot;
     force_n_.setZero();
   }

@@ -192,6 +192,7 @@ class Firmware {
   protocol::ScenarioId scenario_ = protocol::ScenarioId::hold;
   std::uint32_t reference_start_tick_ = 0;
   control::CommandState command_;
+  model::Vec6 kinematic_target_ = model::Vec6::Zero();  // last leg targets of the baseline
   model::Vec6 accel_cmd_ = model::Vec6::Zero();
   model::Vec6 force_n_ = model::Vec6::Zero();
   model::Vec6 last_legs_m_ = model::Vec6::Zero();

@@ -207,6 +207,7 @@ SilResult run_sil(const SilConfig& c) {
     imu.advance(t, truth);
     shell.run_tick(background);
     plant.step(kTick_s);
+    if (r.faults_seen == 0U) r.first_faults = fw->faults();
     r.faults_seen |= fw->faults();
 
     if (!started && fw->mode() == runtime::Mode::idle) {

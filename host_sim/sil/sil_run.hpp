@@ -41,6 +41,7 @@ struct SilResult {
   std::uint64_t fw_heap_allocs = 0;
   std::uint32_t faults = 0;        // the firmware's fault bits at the end
   std::uint32_t faults_seen = 0;   // every bit raised during the run
+  std::uint32_t first_faults = 0;  // the bits of the first tick that had any
   std::string final_mode;
   bool non_finite = false;         // a NaN or infinity in the plant or the estimate
   std::vector<FaultEvent> injected;

@@ -94,6 +94,7 @@ RunMetrics run(const params::Profile& p, Law law, control::Scenario scenario) {
     model::inverse_kinematics(plant.m.geometry, plant.xi.head<6>(), legs);
     legs_s = legs.length_m;
   }
+  Vec6 kinematic_target = legs_s;  // the baseline's speed-limited leg targets start at the legs
   for (int k = 0; k < periods; ++k) {
     const double t = k * p.dt_s;
     const Reference ref = gen.sample(t);
@@ -120,7 +121,7 @@ RunMetrics run(const params::Profile& p, Law law, control::Scenario scenario) {
       force = c.force_n;
     } else {
       const Reference next = gen.sample(t + p.dt_s);
-      legs_cmd = control::kinematic_baseline(map, next.q, next.qdot);
+      legs_cmd = control::kinematic_baseline(map, next.q, next.qdot, kinematic_target);
     }
     for (int j = 0; j < substeps; ++j) {
       if (law == Law::fl_lqr) {

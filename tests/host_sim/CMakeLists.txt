@@ -8,6 +8,11 @@ target_link_libraries(plant_tests PRIVATE stewart_plant stewart_test_support ste
                       ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
 add_test(NAME ${STEWART_TEST_PREFIX}.plant COMMAND plant_tests)
 
+# SIL links the simulator's own allocation counter, so not the test allocation guard.
+add_executable(sil_tests sil_test.cpp)
+target_link_libraries(sil_tests PRIVATE stewart_sil stewart_warnings ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
+add_test(NAME ${STEWART_TEST_PREFIX}.sil COMMAND sil_tests)
+
 # stewart_model as a user calls it: JSON out, errors on stderr with a non-zero exit.
 set(_m $<TARGET_FILE:stewart_model>)
 set(_n ${STEWART_TEST_PREFIX}.stewart_model)

@@ -1,0 +1,152 @@
+// Software in the loop: the firmware against the ODE plant. Closed-loop bounds, no heap,
+// reproducibility, and every fault of the --faults spec detected and handled.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "params/fastloop.hpp"
+#include "runtime/faults.hpp"
+#include "sil/fault_spec.hpp"
+#include "sil/sil_run.hpp"
+
+namespace stewart::sim {
+namespace {
+
+SilConfig short_step(double seconds) {
+  SilConfig c;
+  c.scenario = control::Scenario::step;
+  c.duration_s = seconds;
+  return c;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+TEST(Sil, StepTracksWithoutHeapOverrunsOrFaults) {
+  const SilResult r = run_sil(short_step(10.0));
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_GT(r.boot_s, 0.9);   // the yaw offset takes a second to learn
+  EXPECT_LT(r.boot_s, 1.5);
+  // z climbs 80 mm at the actuators' speed in the first 4 s; at 9-10 s it has settled
+  // within millimetres (the 60 s run's figures are in the README).
+  EXPECT_LT(r.e_t_final, 0.01);
+  EXPECT_LT(r.e_l_final, 0.01);
+  EXPECT_LT(r.max_error[0], 0.005);  // x and y stay put while z moves
+  EXPECT_LT(r.max_error[1], 0.005);
+  EXPECT_EQ(r.fw_heap_allocs, 0U);
+  EXPECT_EQ(r.deadline_overruns, 0U);
+  EXPECT_EQ(r.faults_seen, 0U);
+  EXPECT_EQ(r.final_mode, "run");
+  EXPECT_FALSE(r.non_finite);
+}
+
+TEST(Sil, KinematicBaselineRunsToo) {
+  SilConfig c = short_step(6.0);
+  c.kinematic = true;
+  const SilResult r = run_sil(c);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.faults_seen, 0U);
+  EXPECT_LT(r.e_t_final, 0.02);
+}
+
+TEST(Sil, ASeededRunReproducesBitForBit) {
+  const std::string a = ::testing::TempDir() + "/sil_a";
+  const std::string b = ::testing::TempDir() + "/sil_b";
+  std::remove((a + "/run.csv").c_str());
+  std::remove((b + "/run.csv").c_str());
+  std::system(("mkdir -p " + a + " " + b).c_str());
+  SilConfig c = short_step(2.0);
+  c.seed = 42;
+  c.out_dir = a;
+  const SilResult ra = run_sil(c);
+  c.out_dir = b;
+  const SilResult rb = run_sil(c);
+  ASSERT_TRUE(ra.ok && rb.ok);
+  const std::string csv_a = slurp(a + "/run.csv");
+  EXPECT_GT(csv_a.size(), 10000U);
+  EXPECT_EQ(csv_a, slurp(b + "/run.csv"));
+  EXPECT_EQ(ra.e_t_final, rb.e_t_final);
+  c.seed = 43;
+  c.out_dir.clear();
+  EXPECT_NE(run_sil(c).e_l_final, ra.e_l_final);  // another seed, other noise
+}
+
+// Runs 2 s of the step with one fault and returns the result.
+SilResult with_fault(const std::string& spec) {
+  SilConfig c = short_step(3.0);
+  std::string err;
+  EXPECT_TRUE(parse_fault_spec(spec, c.faults, err)) << err;
+  return run_sil(c);
+}
+
+double fault_deadline_s(const FaultEvent& e) {
+  const params::FastLoop& f = params::kFastLoop;
+  constexpr double kMargin = 0.020;  // the 20 ms after the fault's own threshold
+  switch (e.kind) {
+    case FaultKind::open_pot: return f.open_pot_ticks * 1e-3 + kMargin;
+    case FaultKind::imu_dropout: return f.imu_timeout_ticks * 1e-3 + kMargin;
+    case FaultKind::slow_overrun:
+      return (f.slow_overruns_to_fault + 1) * f.ticks_per_slow_step * 1e-3 + kMargin;
+    default: return 1e9;
+  }
+}
+
+TEST(SilFaults, EachInjectedFaultIsDetectedInTimeAndStopsTheDrives) {
+  for (const std::string spec : {"open_pot:3@1", "imu_dropout@1", "slow_overrun@1+0.2"}) {
+    const SilResult r = with_fault(spec);
+    ASSERT_EQ(r.injected.size(), 1U);
+    const FaultEvent& e = r.injected[0];
+    const int bit = expected_fault_bit(e);
+    ASSERT_GE(bit, 0);
+    EXPECT_NE(r.faults_seen & (1U << bit), 0U) << spec;
+    EXPECT_GE(r.detected_after_s[0], 0.0) << spec;
+    EXPECT_LE(r.detected_after_s[0], fault_deadline_s(e)) << spec;
+    // The first fault raised names the cause (consequences may follow: a stuck background
+    // also stops reading the IMU).
+    EXPECT_EQ(r.first_faults, 1U << bit) << spec;
+    EXPECT_EQ(r.final_mode, "fault") << spec;
+    EXPECT_EQ(r.fw_heap_allocs, 0U);
+  }
+}
+
+TEST(SilFaults, StalledActuatorIsATrackingFault) {
+  // Stalled while z is climbing: its leg falls behind by 10 mm within a second.
+  const SilResult r = with_fault("stall:2@0.5");
+  EXPECT_NE(r.faults_seen & (1U << (runtime::kFaultTracking0 + 2)), 0U);
+  EXPECT_EQ(r.final_mode, "fault");
+}
+
+TEST(SilFaults, CountedNotFatal) {
+  for (const std::string spec : {"link_garbage@0.5+1", "imu_corrupt@1+0.05", "adc_spike:1@1+0.002"}) {
+    const SilResult r = with_fault(spec);
+    ASSERT_TRUE(r.ok) << spec << ": " << r.error;
+    EXPECT_EQ(r.faults_seen, 0U) << spec;
+    EXPECT_EQ(r.final_mode, "run") << spec;
+  }
+}
+
+TEST(SilFaults, SpecParserRejectsWithAReason) {
+  std::vector<FaultEvent> ev;
+  std::string err;
+  EXPECT_TRUE(parse_fault_spec("open_pot:3@15,imu_dropout@10+1.5,slow_overrun@2+0.1", ev, err)) << err;
+  ASSERT_EQ(ev.size(), 3U);
+  EXPECT_EQ(ev[0].channel, 3);
+  EXPECT_EQ(ev[1].duration_s, 1.5);
+  for (const char* bad : {"", "open_pot@1", "imu_dropout:2@1", "open_pot:6@1", "melt@1", "stall:1@-1",
+                          "stall:1", "imu_dropout@1+0", "imu_dropout@x"}) {
+    std::vector<FaultEvent> keep = ev;
+    EXPECT_FALSE(parse_fault_spec(bad, keep, err)) << bad;
+    EXPECT_FALSE(err.empty());
+    EXPECT_EQ(keep.size(), 3U) << "a rejected spec changes nothing";
+  }
+}
+
+}  // namespace
+}  // namespace stewart::sim
