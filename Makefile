@@ -32,13 +32,15 @@ $(addprefix build-,$(TEST_PRESETS)): build-%: deps
 	@rm -f build-$*.log
 	@cmake --build --preset $* -j $(JOBS)
 
+# The main job: the paper's step scenario in closed loop with the ODE plant (default
+# profile), its figures next to the paper's, and the plots in out/step/. Debian's python3
+# (the one with python3-matplotlib), whatever python3 comes first on PATH.
+SIM_OUT ?= out/step
 sim: build-host
-	@echo "make sim: the plant simulator and stewart_sim are not in this build yet."
-	@echo "When they are, this target runs the paper's step scenario in closed loop:"
-	@echo "  build/host/bin/stewart_sim --scenario step --out build/sim"
-	@echo "and prints its summary JSON. What exists today: build/host/bin/stewart_model"
-	@echo "(ik, fk, lqr, dynamics, trajectory, imu-decode, link-decode), make bench, and the"
-	@echo "test suites (make test), which drive the Firmware object on a quasi-static bench."
+	@mkdir -p $(SIM_OUT)
+	build/host/bin/stewart_sim --scenario step --out $(SIM_OUT)
+	@/usr/bin/python3 tools/plot_run.py $(SIM_OUT)
+	@/usr/bin/python3 tools/sim_table.py $(SIM_OUT)/summary.json
 
 firmware: build-zynq build-myrio
 	@echo "== image sizes (bytes)"

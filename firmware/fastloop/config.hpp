@@ -35,6 +35,8 @@ struct FastConfig {
   Position soft_min;
   Position soft_max;
   Position tracking_limit;
+  Duty stall_duty;
+  Position stall_travel;
   std::uint16_t tracking_ticks;
   std::uint16_t stale_ticks;
   // weight[k] = (kInterpolationTicks - k) / kInterpolationTicks: weight[0] = 1 and
@@ -91,6 +93,8 @@ constexpr FastConfig make_fast_config(const params::FastLoop& p) {
   c.soft_min = fx::from_double<Position>(p.soft_limit_margin_m);
   c.soft_max = fx::from_double<Position>(p.stroke_m - p.soft_limit_margin_m);
   c.tracking_limit = fx::from_double<Position>(p.tracking_error_limit_m);
+  c.stall_duty = fx::from_double<Duty>(p.stall_duty);
+  c.stall_travel = fx::from_double<Position>(p.stall_travel_m);
   c.tracking_ticks = static_cast<std::uint16_t>(p.tracking_error_ticks);
   c.stale_ticks = static_cast<std::uint16_t>(p.stale_setpoint_ticks);
   for (int k = 0; k <= kInterpolationTicks; ++k) {
@@ -121,7 +125,8 @@ constexpr bool fits(const params::FastLoop& p) {
          detail::representable<Kv>(p.kv_duty_per_m_s) && p.duty_limit > 0.0 &&
          p.duty_limit < 1.0 && p.duty_slew_per_s > 0.0 &&
          p.stroke_m > 2.0 * p.soft_limit_margin_m && p.stroke_m < 1.0 &&
-         p.soft_limit_margin_m >= 0.0 && p.tracking_error_limit_m > 0.0;
+         p.soft_limit_margin_m >= 0.0 && p.tracking_error_limit_m > 0.0 && p.stall_duty > 0.0 &&
+         p.stall_duty <= p.duty_limit && p.stall_travel_m > 0.0;
 }
 static_assert(fits(params::kFastLoop), "params::kFastLoop does not fit the fast loop's formats");
 // A slow loop that stops must be reported as an overrun, not as its symptom.

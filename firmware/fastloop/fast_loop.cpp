@@ -52,6 +52,7 @@ void follow_leg(ChannelState& ch) noexcept {
   ch.duty = Duty{};
   ch.pi.integ = Integ{};
   ch.tracking_ticks = 0;
+  ch.stall_ticks = 0;
 }
 
 // Stage 5 for one channel: returns the duty, and reports which limits acted.
@@ -100,6 +101,7 @@ void clear_fast_faults(FastState& s) noexcept {
   for (ChannelState& ch : s.ch) {
     ch.invalid_ticks = 0U;
     ch.tracking_ticks = 0U;
+    ch.stall_ticks = 0U;
   }
 }
 
@@ -129,8 +131,23 @@ FastOutputs fast_step(const FastConfig& c, FastState& s, const FastInputs& in) n
     reference[i] = fx::clamp(ch.reference, c.soft_min, c.soft_max);
     // Stage 6: the tracking watchdog, on the reference the PI actually chases.
     if (in.run && ch.primed) {
-      const bool far = abs_position(fx::convert<Position>(reference[i] - ch.position)) > c.tracking_limit;
+      const Position error = fx::convert<Position>(reference[i] - ch.position);
+      const bool far = abs_position(error) > c.tracking_limit;
       ch.tracking_ticks = far ? saturating_increment(ch.tracking_ticks) : std::uint16_t{0};
+      // Stall: last tick's duty pushed hard towards the reference, and since the push
+      // began the leg has not travelled stall_travel.
+      const bool pushing = (ch.duty >= c.stall_duty && error.raw() > 0) ||
+                           (ch.duty <= -c.stall_duty && error.raw() < 0);
+      if (!pushing) {
+        ch.stall_ticks = 0;
+      } else if (ch.stall_ticks == 0 ||
+                 abs_position(fx::convert<Position>(ch.position - ch.stall_origin)) >= c.stall_travel) {
+        ch.stall_origin = ch.position;  // a new push, or it moved: start again from here
+        ch.stall_ticks = 1;
+      } else {
+        ch.stall_ticks = saturating_increment(ch.stall_ticks);
+      }
+      if (ch.stall_ticks > c.tracking_ticks) s.tracking |= bit(i);
       if (ch.tracking_ticks >= c.tracking_ticks) s.tracking |= bit(i);
     }
   }

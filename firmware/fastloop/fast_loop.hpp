@@ -60,6 +60,8 @@ struct ChannelState {
   std::uint8_t interp_tick;  // 0 .. kInterpolationTicks
   std::uint8_t invalid_ticks;  // consecutive invalid codes
   std::uint16_t tracking_ticks;  // consecutive ticks beyond the tracking limit
+  std::uint16_t stall_ticks;     // consecutive ticks pushing hard without moving
+  Position stall_origin;         // where the current push started
   bool primed;               // a valid code has been seen
 };
 

@@ -38,6 +38,12 @@ struct FastLoop {
   double soft_limit_margin_m;   // no push outwards within this of either end of the stroke
   double tracking_error_limit_m;   // |reference - position| beyond this ...
   int tracking_error_ticks;        // ... for this many ticks in a row: tracking fault
+  // A stall is the same fault: |duty| at least stall_duty pushing towards the reference
+  // for tracking_error_ticks in a row while the leg travels less than stall_travel_m (the
+  // slow loop bounds how far its targets lead, so a jammed leg need not show a large
+  // position error; the differentiated velocity is too noisy to judge this by).
+  double stall_duty;
+  double stall_travel_m;
   int stale_setpoint_ticks;     // running without a new setpoint for longer: fault
 
   int slow_overruns_to_fault;   // slow steps still running at the next due tick, in a row
@@ -66,6 +72,8 @@ inline constexpr FastLoop kFastLoop{
     0.002,  // 2 mm: beyond the 0.4 mm repeatability and 0.3 mm backlash, hardware.md
     0.010,  // 10 mm ...
     200,    // ... for 0.2 s: far beyond any tracking transient of a healthy leg
+    0.5,    // half duty moves a free leg at 18 mm/s, 3.6 mm in 0.2 s ...
+    0.0005, // ... so less than 0.5 mm (10 codes) in that time: jammed or overloaded
     50,     // five periods without a post: later than the overrun fault (at most four
             //   periods after the last step), so a stuck slow loop is named as such
     3,      // ARCHITECTURE.md 2

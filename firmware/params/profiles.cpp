@@ -67,9 +67,10 @@ const Profile kPaper{
         false,                                        // eq. 12 has no feed-forward
         100.0,  // stall force at 12 V, hardware.md (assumed)
         // The paper drove force (LabVIEW); our lead-screw legs are velocity sources, so
-        // the commanded state is integrated (docs/model.md) and bounded: 10 mm / 0.05 rad
-        // lead, 20 mm/s / 0.1 rad/s in rate, several periods of full-speed motion.
-        0.010, 0.05, 0.020, 0.10,
+        // the commanded state is integrated (docs/model.md) and bounded: 5 mm / 0.02 rad
+        // of lead (together at most ~8 mm on a leg, inside the 10 mm tracking watchdog),
+        // 20 mm/s / 0.1 rad/s in rate.
+        0.005, 0.02, 0.020, 0.10,
     },
     Estimation{
         // The paper's pseudo-code uses V as the process noise and W as the measurement
@@ -104,7 +105,7 @@ const Profile kDefault{
         // lag eq. 12 leaves (the paper's 0.13 tracking error on the sinusoid).
         true,
         100.0,
-        0.010, 0.05, 0.020, 0.10,  // as paper
+        0.005, 0.02, 0.020, 0.10,  // as paper
     },
     Estimation{
         // Changed: noise matched to the sensors instead of the paper's unit-scale values.

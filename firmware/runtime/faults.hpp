@@ -45,8 +45,10 @@ inline constexpr FaultInfo kFaultTable[] = {
      "all duties 0 in the detecting tick; FAULT",
      "clear_fault; raised again open_pot_ticks later if the code is still invalid"},
     {kFaultTracking0, 6, "tracking",
-     "abs(reference - position) above tracking_error_limit_m for tracking_error_ticks ticks in "
-     "a row while running: a stalled, disconnected or reversed actuator",
+     "abs(reference - position) above tracking_error_limit_m for tracking_error_ticks ticks "
+     "in a row while running, or a stall (duty at least stall_duty towards the reference "
+     "that long with less than stall_travel_m of motion): a jammed, overloaded, "
+     "disconnected or reversed actuator",
      "all duties 0 in the detecting tick; FAULT", "clear_fault"},
     {kFaultImuTimeout, 1, "imu_timeout",
      "no valid IMU frame for imu_timeout_ticks ticks while IDLE or RUN",

@@ -47,6 +47,8 @@ void faults_page() {
   std::printf("| open_pot_ticks | %d (1 tick = %g ms) |\n", p.open_pot_ticks, 1000.0 / p.tick_hz);
   std::printf("| tracking_error_limit_m | %g |\n", p.tracking_error_limit_m);
   std::printf("| tracking_error_ticks | %d |\n", p.tracking_error_ticks);
+  std::printf("| stall_duty | %g |\n", p.stall_duty);
+  std::printf("| stall_travel_m | %g |\n", p.stall_travel_m);
   std::printf("| imu_timeout_ticks | %d |\n", p.imu_timeout_ticks);
   std::printf("| slow_overruns_to_fault | %d |\n", p.slow_overruns_to_fault);
   std::printf("| stale_setpoint_ticks | %d |\n", p.stale_setpoint_ticks);

@@ -236,9 +236,10 @@ SilResult run_sil(const SilConfig& c) {
       }
     }
 
-    // Metrics at every slow step (the firmware's reference and estimate are of this tick).
+    // Metrics at every slow step, against the scenario's own reference (not the
+    // firmware's, which becomes a hold when it faults), sampled on the same time base.
     if ((k + 1) % static_cast<std::uint64_t>(params::kFastLoop.ticks_per_slow_step) != 0) continue;
-    const control::Reference& ref = fw->reference();
+    const control::Reference ref = gen.sample(ts);
     Vec12 xi;
     xi << truth.q, truth.qdot;
     const Vec12 xi_hat = fw->ekf().state();

@@ -347,6 +347,59 @@ TEST(FastLoop, TrackingFaultAfterTheConfiguredTicksOnlyOnTheStuckChannel) {
   EXPECT_EQ(fault_tick, 3 + c.tracking_ticks - 1);
 }
 
+TEST(FastLoop, StallWithinTheErrorLimitIsATrackingFault) {
+  // Leg 1 jammed 5 mm short of its target: inside the 10 mm limit, but the duty saturates
+  // towards the target and the leg does not move.
+  FastState s = initial_fast_state();
+  Legs legs(0.1);
+  FastInputs in{};
+  legs.fill(in);
+  fast_step(c, s, in);
+  int fault_tick = -1;
+  int pushing_from = -1;
+  for (int k = 0; k < 600 && fault_tick < 0; ++k) {
+    in = FastInputs{};
+    legs.fill(in);
+    in.run = true;
+    in.has_setpoint = k % kInterpolationTicks == 0;
+    in.setpoint = setpoint_at(0.1);
+    in.setpoint.target[1] = fx::from_double<Position>(0.105);
+    const FastOutputs o = fast_step(c, s, in);
+    const double keep = legs.x_m[1];
+    legs.apply(o);
+    legs.x_m[1] = keep;
+    if (pushing_from < 0 && o.duty[1] >= c.stall_duty) pushing_from = k;
+    if (o.tracking != 0U) {
+      fault_tick = k;
+      EXPECT_EQ(o.tracking, 1U << 1);
+    }
+  }
+  ASSERT_GE(pushing_from, 0);
+  // tracking_ticks after the tick after the duty first reached stall_duty.
+  EXPECT_EQ(fault_tick, pushing_from + c.tracking_ticks + 1);
+}
+
+TEST(FastLoop, AFreeLegAtFullDutyIsNotAStall) {
+  FastConfig cfg = c;
+  FastState s = initial_fast_state();
+  Legs legs(0.02);
+  FastInputs in{};
+  legs.fill(in);
+  fast_step(cfg, s, in);
+  // 8 mm ahead every period: the duty saturates and the leg runs at full speed.
+  for (int k = 0; k < 4000; ++k) {
+    in = FastInputs{};
+    legs.fill(in);
+    in.run = true;
+    in.has_setpoint = k % kInterpolationTicks == 0;
+    in.setpoint = setpoint_at(std::fmin(0.18, legs.x_m[0] + 0.008));
+    const FastOutputs o = fast_step(cfg, s, in);
+    ASSERT_FALSE(o.fault()) << k;
+    legs.apply(o);
+  }
+  EXPECT_GT(legs.x_m[0], 0.15);  // 4 s at 34 mm/s
+}
+
 TEST(FastLoop, StaleSetpointFaultsOnlyWhileRunning) {
   FastState s = initial_fast_state();
   FastInputs in = inputs_at(0.1, false);

@@ -77,3 +77,18 @@ set_tests_properties(${_n}.link_decode_missing_file PROPERTIES WILL_FAIL TRUE)
 # Generated documentation must match the committed page (`make docs` rewrites it).
 add_test(NAME ${STEWART_TEST_PREFIX}.docs_faults_current
          COMMAND sh -c "$<TARGET_FILE:stewart_docs> faults > faults.md && ${CMAKE_COMMAND} -E compare_files faults.md ${PROJECT_SOURCE_DIR}/docs/faults.md || { echo 'docs/faults.md is stale: run make docs'; exit 1; }")
+
+# stewart_sim as a user calls it: the summary JSON last, plots from its output, clear errors.
+set(_s $<TARGET_FILE:stewart_sim>)
+set(_n2 ${STEWART_TEST_PREFIX}.stewart_sim)
+add_test(NAME ${_n2}.short_step_and_plots
+         COMMAND sh -c "rm -rf sim_out && ${_s} --scenario step --duration 3 --seed 7 --out sim_out --quiet | tail -n 1 | grep -q '\"ok\":true' && cmp -s sim_out/summary.json sim_out/summary.json && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/plot_run.py sim_out && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/sim_table.py sim_out/summary.json && ls sim_out/positions.png sim_out/orientations.png sim_out/velocities.png sim_out/forces.png sim_out/errors.png")
+foreach(_bad "--scenario nope" "--duration -1" "--controller pid" "--profile fast" "--faults melt@1"
+             "--payload-offset 0,0,0.1" "--payload-mass 1 --payload-offset 1,2" "--seed" "--frobnicate 1")
+  string(MAKE_C_IDENTIFIER "${_bad}" _id)
+  separate_arguments(_args UNIX_COMMAND "${_bad}")
+  add_test(NAME ${_n2}.rejects${_id} COMMAND ${_s} ${_args} --quiet)
+  set_tests_properties(${_n2}.rejects${_id} PROPERTIES WILL_FAIL TRUE)
+endforeach()
+add_test(NAME ${_n2}.payload_and_faults
+         COMMAND ${_s} --scenario hold --duration 2 --payload-mass 0.3 --payload-offset 0.02,0,0.01 --faults link_garbage@0.5+1 --quiet)
