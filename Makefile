@@ -4,6 +4,7 @@
 #   make test      every test of every build, one ctest summary at the end
 #   make firmware  the Zynq and myRIO images, with their sizes
 #   make golden    regenerate the committed golden files from the host build
+#   make soak      HOURS of simulated operation with random faults (default 1)
 #   make docs      regenerate the documentation pages generated from firmware tables
 #   make asan      the host tests under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make bench     the slow-loop and byte-level benchmarks (medians of 10 repetitions)
@@ -18,7 +19,7 @@ TEST_PRESETS := host host-asan armhf zynq myrio fuzz
 # CI builds with warnings as errors.
 export STEWART_WERROR ?= $(if $(CI),ON,OFF)
 
-.PHONY: all sim test firmware golden docs asan bench fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
+.PHONY: all sim soak test firmware golden docs asan bench fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
 
 all: test
 
@@ -41,6 +42,11 @@ sim: build-host
 	build/host/bin/stewart_sim --scenario step --out $(SIM_OUT)
 	@/usr/bin/python3 tools/plot_run.py $(SIM_OUT)
 	@/usr/bin/python3 tools/sim_table.py $(SIM_OUT)/summary.json
+
+# Long soaks on demand: HOURS of simulated time over JOBS workers, random faults.
+HOURS ?= 1
+soak: build-host
+	build/host/bin/stewart_soak --hours $(HOURS) --jobs $(JOBS) --faults random
 
 firmware: build-zynq build-myrio
 	@echo "== image sizes (bytes)"

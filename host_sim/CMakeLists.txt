@@ -23,6 +23,10 @@ target_link_libraries(stewart_sil PUBLIC stewart_devices stewart_bsp_host stewar
 add_executable(stewart_sim apps/stewart_sim.cpp)
 target_link_libraries(stewart_sim PRIVATE stewart_sil stewart_warnings)
 
+find_package(Threads REQUIRED)
+add_executable(stewart_soak apps/stewart_soak.cpp)
+target_link_libraries(stewart_soak PRIVATE stewart_sil stewart_warnings Threads::Threads)
+
 add_executable(stewart_model apps/stewart_model.cpp)
 target_include_directories(stewart_model PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stewart_model PRIVATE stewart_scenarios stewart_firmware stewart_warnings)

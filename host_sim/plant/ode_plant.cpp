@@ -67,6 +67,7 @@ struct OdePlant::Impl {
   PlantParams pp;
   model::JointGeometry geometry;
   dWorldID world = nullptr;
+  dThreadingImplementationID threading = nullptr;
   dBodyID platform = nullptr;
   Vec3 com_offset = Vec3::Zero();  // platform CoM in {P} (payload included)
   dBodyID bottom[6] = {};
@@ -82,6 +83,10 @@ struct OdePlant::Impl {
       : profile(p), pp(plant), geometry(model::make_geometry(p.geometry)) {
     ensure_ode();
     world = dWorldCreate();
+    // ODE's default step threading is one object shared by every world of the process;
+    // worlds stepped on several threads (soak workers) each need their own.
+    threading = dThreadingAllocateSelfThreadedImplementation();
+    dWorldSetStepThreadingImplementation(world, dThreadingImplementationGetFunctions(threading), threading);
     dWorldSetGravity(world, 0, 0, -p.mass.gravity_m_s2);
     dWorldSetERP(world, pp.erp);
     dWorldSetCFM(world, pp.cfm);
@@ -174,7 +179,11 @@ struct OdePlant::Impl {
     }
   }
 
-  ~Impl() { dWorldDestroy(world); }  // destroys its bodies and joints
+  ~Impl() {
+    dWorldSetStepThreadingImplementation(world, nullptr, nullptr);
+    dThreadingFreeImplementation(threading);
+    dWorldDestroy(world);  // destroys its bodies and joints
+  }
 
   void set_velocity(const Vec6& nu) {
     const Vec3 tdot = nu.head<3>();

@@ -188,7 +188,7 @@ SilResult run_sil(const SilConfig& c) {
     if (started) {
       for (const FaultEvent& e : c.faults) {
         if (!e.active(ts)) continue;
-        const std::uint8_t bit = e.channel >= 0 ? static_cast<std::uint8_t>(1U << e.channel) : 0;
+        const std::uint8_t bit = static_cast<std::uint8_t>(e.channel >= 0 ? (1U << e.channel) : 0U);
         switch (e.kind) {
           case FaultKind::imu_dropout: imu.dropout = true; break;
           case FaultKind::imu_corrupt: imu.corrupt = true; break;

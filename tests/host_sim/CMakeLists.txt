@@ -92,3 +92,8 @@ foreach(_bad "--scenario nope" "--duration -1" "--controller pid" "--profile fas
 endforeach()
 add_test(NAME ${_n2}.payload_and_faults
          COMMAND ${_s} --scenario hold --duration 2 --payload-mass 0.3 --payload-offset 0.02,0,0.01 --faults link_garbage@0.5+1 --quiet)
+
+# Ten simulated minutes of random scenarios with random faults over two workers.
+add_test(NAME ${STEWART_TEST_PREFIX}.soak_10_minutes
+         COMMAND $<TARGET_FILE:stewart_soak> --hours 0.1667 --jobs 2 --seed 1 --faults random)
+set_tests_properties(${STEWART_TEST_PREFIX}.soak_10_minutes PROPERTIES PROCESSORS 2)

@@ -1,0 +1,232 @@
+// stewart_soak: hours of simulated operation, random scenarios back to back.
+//
+//   stewart_soak --hours H [--jobs N] [--seed S] [--faults random|none]
+//
+// N worker threads each run SIL scenarios (step, sine or hold, random length and seed)
+// until the simulated time is used up; with --faults random every run gets one random
+// injected fault. Per simulated hour it prints the errors, overruns, faults raised against
+// faults injected, heap allocations and non-finite values; it exits 1 on anything
+// unexpected: a fault nobody injected, an injected fault not detected in time (its own
+// threshold plus 20 ms), a first fault that is not the injected one, a NaN, an allocation
+// or an overrun. The last line is a JSON summary.
+#include <atomic>
+#include <chrono>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "params/fastloop.hpp"
+#include "runtime/faults.hpp"
+#include "sil/fault_spec.hpp"
+#include "sil/sil_run.hpp"
+
+namespace {
+
+using namespace stewart;
+
+constexpr double kDetectionMargin_s = 0.020;
+constexpr double kMinRun_s = 5.0;
+constexpr double kMaxRun_s = 60.0;
+
+int fail(const std::string& msg) {
+  std::fprintf(stderr, "stewart_soak: %s\nusage: stewart_soak --hours H [--jobs N] [--seed S] [--faults random|none]\n",
+               msg.c_str());
+  return 2;
+}
+
+// How long after its start an injected fault must be detected, or a negative value when
+// the kind is not a fault (only counted) or the event is too short to reach its threshold.
+double detection_deadline_s(const sim::FaultEvent& e) {
+  const params::FastLoop& f = params::kFastLoop;
+  double threshold = -1.0;
+  switch (e.kind) {
+    case sim::FaultKind::open_pot: threshold = f.open_pot_ticks * 1e-3; break;
+    case sim::FaultKind::imu_dropout: threshold = f.imu_timeout_ticks * 1e-3; break;
+    case sim::FaultKind::slow_overrun:
+      threshold = (f.slow_overruns_to_fault + 1) * f.ticks_per_slow_step * 1e-3;
+      break;
+    default: return -1.0;
+  }
+  if (e.duration_s >= 0.0 && e.duration_s < threshold + kDetectionMargin_s) return -1.0;
+  return threshold + kDetectionMargin_s;
+}
+
+// Faults an injected event may bring after its own (a stuck background stops reading the
+// IMU as well).
+std::uint32_t consequences(const sim::FaultEvent& e) {
+  if (e.kind == sim::FaultKind::slow_overrun) {
+    return runtime::fault_mask(runtime::kFaultImuTimeout) | runtime::fault_mask(runtime::kFaultStaleSetpoint);
+  }
+  if (e.kind == sim::FaultKind::imu_corrupt) return runtime::fault_mask(runtime::kFaultImuTimeout);
+  return 0U;
+}
+
+struct Totals {
+  double sim_s = 0.0;
+  double wall_s = 0.0;
+  long runs = 0;
+  long injected = 0;
+  long detected = 0;
+  long problems = 0;
+  double worst_e_t_final = 0.0;
+  double worst_e_l_final = 0.0;
+  std::uint64_t allocs = 0;
+  std::uint64_t overruns = 0;
+  long non_finite = 0;
+  double next_report_s = 3600.0;
+};
+
+sim::FaultEvent random_fault(std::mt19937_64& rng, double run_s) {
+  static const sim::FaultKind kinds[] = {sim::FaultKind::imu_dropout, sim::FaultKind::imu_corrupt,
+                                         sim::FaultKind::adc_spike, sim::FaultKind::open_pot,
+                                         sim::FaultKind::slow_overrun, sim::FaultKind::link_garbage};
+  std::uniform_int_distribution<int> pick(0, static_cast<int>(sizeof kinds / sizeof kinds[0]) - 1);
+  std::uniform_int_distribution<int> channel(0, 5);
+  std::uniform_real_distribution<double> start(1.0, std::fmax(1.5, run_s - 2.0));
+  sim::FaultEvent e{kinds[pick(rng)], -1, start(rng), -1.0};
+  switch (e.kind) {
+    case sim::FaultKind::adc_spike: e.channel = channel(rng); e.duration_s = 0.002; break;
+    case sim::FaultKind::open_pot: e.channel = channel(rng); break;
+    case sim::FaultKind::imu_corrupt: e.duration_s = 0.05; break;
+    case sim::FaultKind::link_garbage: e.duration_s = 1.0; break;
+    case sim::FaultKind::slow_overrun: e.duration_s = 0.5; break;
+    default: break;
+  }
+  return e;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  double hours = -1.0;
+  int jobs = 2;
+  std::uint64_t seed = 1;
+  bool faults = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string opt = argv[i];
+    if (i + 1 >= argc) return fail(opt + " needs a value");
+    const std::string v = argv[++i];
+    char* end = nullptr;
+    errno = 0;
+    const double x = std::strtod(v.c_str(), &end);
+    const bool num = !v.empty() && errno == 0 && *end == '\0' && std::isfinite(x);
+    if (opt == "--hours") {
+      if (!num || x <= 0.0 || x > 1000.0) return fail("--hours wants 0 < H <= 1000");
+      hours = x;
+    } else if (opt == "--jobs") {
+      if (!num || x < 1 || x > 64 || x != std::floor(x)) return fail("--jobs wants 1..64");
+      jobs = static_cast<int>(x);
+    } else if (opt == "--seed") {
+      if (!num || x < 0 || x != std::floor(x)) return fail("--seed wants a non-negative integer");
+      seed = static_cast<std::uint64_t>(x);
+    } else if (opt == "--faults") {
+      if (v != "random" && v != "none") return fail("--faults is random or none");
+      faults = v == "random";
+    } else {
+      return fail("unknown option '" + opt + "'");
+    }
+  }
+  if (hours <= 0.0) return fail("--hours is required");
+
+  const double budget_s = hours * 3600.0;
+  std::atomic<double> claimed{0.0};
+  std::mutex mu;
+  Totals t;
+  std::vector<std::thread> workers;
+  for (int j = 0; j < jobs; ++j) {
+    workers.emplace_back([&, j] {
+      std::mt19937_64 rng(seed * 1000003ULL + static_cast<std::uint64_t>(j));
+      for (;;) {
+        std::uniform_real_distribution<double> length(kMinRun_s, kMaxRun_s);
+        const double run_s = length(rng);
+        double before = claimed.load();
+        while (before < budget_s && !claimed.compare_exchange_weak(before, before + run_s)) {
+        }
+        if (before >= budget_s) return;
+        sim::SilConfig c;
+        const control::Scenario scenarios[] = {control::Scenario::step, control::Scenario::sine,
+                                               control::Scenario::hold};
+        c.scenario = scenarios[rng() % 3];
+        c.duration_s = run_s;
+        c.seed = rng();
+        c.kinematic = rng() % 4 == 0;
+        if (faults) c.faults.push_back(random_fault(rng, run_s));
+        const sim::SilResult r = sim::run_sil(c);
+
+        std::string problem;
+        std::uint32_t allowed = 0;
+        if (!r.ok) problem = r.error;
+        for (std::size_t i = 0; i < r.injected.size(); ++i) {
+          const sim::FaultEvent& e = r.injected[i];
+          const int bit = sim::expected_fault_bit(e);
+          const double deadline = detection_deadline_s(e);
+          if (bit >= 0) allowed |= (1U << bit) | consequences(e);
+          if (bit >= 0 && deadline > 0.0) {
+            if (r.detected_after_s[i] < 0.0 || r.detected_after_s[i] > deadline) {
+              problem = std::string(sim::to_string(e.kind)) + " not detected within " + std::to_string(deadline) + " s";
+            } else if (r.first_faults != (1U << bit)) {
+              problem = std::string(sim::to_string(e.kind)) + " was not the first fault raised";
+            }
+          }
+        }
+        if ((r.faults_seen & ~allowed) != 0U) problem = "a fault nobody injected (bits " + std::to_string(r.faults_seen & ~allowed) + ")";
+        if (r.non_finite) problem = "non-finite state";
+        if (r.fw_heap_allocs != 0U) problem = "firmware heap allocation";
+        if (r.deadline_overruns != 0U && (c.faults.empty() || c.faults[0].kind != sim::FaultKind::slow_overrun)) {
+          problem = "slow-step overruns";
+        }
+
+        std::lock_guard<std::mutex> lock(mu);
+        t.sim_s += r.sim_s + r.boot_s;
+        t.wall_s += r.wall_s;
+        ++t.runs;
+        for (std::size_t i = 0; i < r.injected.size(); ++i) {
+          if (detection_deadline_s(r.injected[i]) > 0.0) {
+            ++t.injected;
+            if (r.detected_after_s[i] >= 0.0) ++t.detected;
+          }
+        }
+        t.allocs += r.fw_heap_allocs;
+        t.overruns += r.deadline_overruns;
+        t.non_finite += r.non_finite ? 1 : 0;
+        if (r.faults_seen == 0U) {
+          t.worst_e_t_final = std::fmax(t.worst_e_t_final, r.e_t_final);
+          t.worst_e_l_final = std::fmax(t.worst_e_l_final, r.e_l_final);
+        }
+        if (!problem.empty()) {
+          ++t.problems;
+          std::fprintf(stderr, "stewart_soak: run %ld (scenario %s, seed %llu%s%s): %s\n", t.runs,
+                       control::to_string(c.scenario), static_cast<unsigned long long>(c.seed),
+                       c.faults.empty() ? "" : ", fault ", c.faults.empty() ? "" : sim::to_string(c.faults[0].kind),
+                       problem.c_str());
+        }
+        while (t.sim_s >= t.next_report_s) {
+          std::printf("hour %.0f: runs %ld, injected %ld detected %ld, worst e_t_final %.4f e_l_final %.4f, "
+                      "overruns %llu, heap %llu, non-finite %ld, problems %ld\n",
+                      t.next_report_s / 3600.0, t.runs, t.injected, t.detected, t.worst_e_t_final,
+                      t.worst_e_l_final, static_cast<unsigned long long>(t.overruns),
+                      static_cast<unsigned long long>(t.allocs), t.non_finite, t.problems);
+          std::fflush(stdout);
+          t.next_report_s += 3600.0;
+        }
+      }
+    });
+  }
+  const auto wall0 = std::chrono::steady_clock::now();
+  for (std::thread& w : workers) w.join();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  std::printf("{\"sim_hours\":%.4f,\"wall_s\":%.2f,\"sim_hours_per_wall_hour\":%.1f,\"jobs\":%d,\"runs\":%ld,"
+              "\"faults_injected\":%ld,\"faults_detected\":%ld,\"worst_e_t_final\":%.5f,"
+              "\"worst_e_l_final\":%.5f,\"overruns\":%llu,\"fw_heap_allocs\":%llu,\"non_finite\":%ld,"
+              "\"problems\":%ld}\n",
+              t.sim_s / 3600.0, wall, wall > 0.0 ? t.sim_s / wall : 0.0, jobs, t.runs, t.injected, t.detected,
+              t.worst_e_t_final, t.worst_e_l_final, static_cast<unsigned long long>(t.overruns),
+              static_cast<unsigned long long>(t.allocs), t.non_finite, t.problems);
+  return t.problems == 0 ? 0 : 1;
+}
