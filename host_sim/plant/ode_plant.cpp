@@ -19,11 +19,13 @@ using model::Vec6;
 void ensure_ode() {
   static std::once_flag once;
   std::call_once(once, [] { dInitODE2(0); });
-  thread_local bool thread_ready = false;
-  if (!thread_ready) {
-    dAllocateODEDataForThread(dAllocateMaskAll);
-    thread_ready = true;
-  }
+  // Released when the thread ends (a soak worker), so nothing leaks.
+  struct ThreadData {
+    ThreadData() { dAllocateODEDataForThread(dAllocateMaskAll); }
+    ~ThreadData() { dCleanupODEAllDataForThread(); }
+  };
+  thread_local ThreadData thread_data;
+  (void)thread_data;
 }
 
 void to_ode(const Mat3& R, dMatrix3 out) {

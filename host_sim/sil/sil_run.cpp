@@ -14,6 +14,7 @@
 #include "protocol/link_messages.hpp"
 #include "runtime/faults.hpp"
 #include "runtime/firmware.hpp"
+#include "scenarios/trajectory.hpp"
 #include "sil/alloc_counter.hpp"
 
 namespace stewart::sim {
@@ -26,6 +27,8 @@ constexpr double kTick_s = 1e-3;
 constexpr double kBootLimit_s = 5.0;
 constexpr double kHoldDuration_s = 10.0;
 constexpr double kMetricWindow_s = 1.0;  // ARCHITECTURE.md 9
+constexpr double kStreamSpacing_s = 0.05;  // a trajectory is streamed as points this far apart
+constexpr double kStreamAhead_s = 0.5;     // ... kept this far ahead of the firmware's time
 
 std::uint32_t sim_clock(void* ctx) {
   // The host's steady clock in nanoseconds: task timing as a target's cycle counter would.
@@ -136,10 +139,16 @@ SilResult run_sil(const SilConfig& c) {
   SilResult r;
   const auto wall0 = std::chrono::steady_clock::now();
   const params::Profile& p = *c.profile;
-  if (!c.trajectory_file.empty()) {
-    r.error = "--trajectory: streaming a file is not supported yet";
-    return r;
+  scenarios::Trajectory traj;
+  const bool streaming = !c.trajectory_file.empty();
+  if (streaming) {
+    scenarios::TrajectoryError err;
+    if (!traj.load(c.trajectory_file, 0.0, err)) {
+      r.error = c.trajectory_file + (err.line > 0 ? ":" + std::to_string(err.line) : std::string()) + ": " + err.message;
+      return r;
+    }
   }
+  double next_point_s = 0.0;  // trajectory time of the next point to stream
   std::mt19937_64 seeds(c.seed);
   OdePlant plant(p, c.plant, c.payload, model::home_pose(p.geometry));
   Potentiometers pots(p, kSensorParams, seeds());
@@ -151,7 +160,7 @@ SilResult run_sil(const SilConfig& c) {
 
   control::ReferenceGenerator gen;
   gen.start(c.scenario, model::home_pose(p.geometry));
-  double duration = c.duration_s > 0.0 ? c.duration_s : gen.duration_s();
+  double duration = c.duration_s > 0.0 ? c.duration_s : (streaming ? traj.end_s() - traj.start_s() : gen.duration_s());
   if (!std::isfinite(duration)) duration = kHoldDuration_s;
 
   std::FILE* csv = nullptr;
@@ -218,14 +227,30 @@ SilResult run_sil(const SilConfig& c) {
         dev.send_command(sel);
       }
       dev.send_command(command(protocol::MsgType::arm));
-      protocol::Command run = command(protocol::MsgType::run_scenario);
-      run.scenario = static_cast<std::uint8_t>(scenario_id(c.scenario));
-      dev.send_command(run);
+      if (!streaming) {
+        protocol::Command run = command(protocol::MsgType::run_scenario);
+        run.scenario = static_cast<std::uint8_t>(scenario_id(c.scenario));
+        dev.send_command(run);
+      }
       started = true;
       start_tick = k + 1;  // the commands are handled in the next millisecond
       continue;
     }
     if (!started) continue;
+
+    // A streamed trajectory: points a little ahead of the firmware, as a host would send.
+    while (streaming && next_point_s <= std::fmax(ts, 0.0) + kStreamAhead_s && next_point_s <= duration) {
+      const control::Reference pt = traj.sample(traj.start_s() + next_point_s);
+      protocol::Command sp = command(protocol::MsgType::stream_point);
+      sp.t_ms = static_cast<std::uint32_t>(std::llround(next_point_s * 1000.0));
+      for (int i = 0; i < 6; ++i) {
+        sp.pose[i] = static_cast<float>(pt.q(i));
+        sp.rate[i] = static_cast<float>(pt.qdot(i));
+        sp.accel[i] = static_cast<float>(pt.qddot(i));
+      }
+      dev.send_command(sp);
+      next_point_s += kStreamSpacing_s;
+    }
 
     // Fault detection times.
     for (std::size_t i = 0; i < c.faults.size(); ++i) {
@@ -239,7 +264,7 @@ SilResult run_sil(const SilConfig& c) {
     // Metrics at every slow step, against the scenario's own reference (not the
     // firmware's, which becomes a hold when it faults), sampled on the same time base.
     if ((k + 1) % static_cast<std::uint64_t>(params::kFastLoop.ticks_per_slow_step) != 0) continue;
-    const control::Reference ref = gen.sample(ts);
+    const control::Reference ref = streaming ? traj.sample(traj.start_s() + ts) : gen.sample(ts);
     Vec12 xi;
     xi << truth.q, truth.qdot;
     const Vec12 xi_hat = fw->ekf().state();

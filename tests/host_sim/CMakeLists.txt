@@ -97,3 +97,9 @@ add_test(NAME ${_n2}.payload_and_faults
 add_test(NAME ${STEWART_TEST_PREFIX}.soak_10_minutes
          COMMAND $<TARGET_FILE:stewart_soak> --hours 0.1667 --jobs 2 --seed 1 --faults random)
 set_tests_properties(${STEWART_TEST_PREFIX}.soak_10_minutes PROPERTIES PROCESSORS 2)
+add_test(NAME ${_n2}.streams_a_trajectory
+         COMMAND ${_s} --trajectory ${CMAKE_CURRENT_SOURCE_DIR}/data/circle.csv --quiet)
+set_tests_properties(${_n2}.streams_a_trajectory PROPERTIES PASS_REGULAR_EXPRESSION "\"ok\":true.*\"faults\":\\[\\]")
+add_test(NAME ${_n2}.broken_trajectory_says_line
+         COMMAND sh -c "${_s} --trajectory ${CMAKE_CURRENT_SOURCE_DIR}/data/broken.csv --quiet 2>&1; test $? -eq 1")
+set_tests_properties(${_n2}.broken_trajectory_says_line PROPERTIES PASS_REGULAR_EXPRESSION "broken\\.csv:3: ")
