@@ -80,6 +80,13 @@ struct OdePlant::Impl {
   dJointID friction[6] = {};
   Vec6 force_n = Vec6::Zero();
   bool pure_forces = false;
+  // Backlash: the nut's position in slider coordinates, the motor's free speed and force
+  // limit for the current duty, and whether the leg is jammed.
+  double nut[6] = {};
+  double v_free[6] = {};
+  double f_max[6] = {};
+  bool bearing[6] = {};
+  std::uint8_t stalled = 0;
 
   Impl(const params::Profile& p, const PlantParams& plant, const Payload& payload, const Vec6& q)
       : profile(p), pp(plant), geometry(model::make_geometry(p.geometry)) {
@@ -215,31 +222,67 @@ struct OdePlant::Impl {
     }
   }
 
-  void set_duties(const Vec6& duty, std::uint8_t stalled) {
+  void set_duties(const Vec6& duty, std::uint8_t stalled_mask) {
     pure_forces = false;
+    stalled = stalled_mask;
     const params::Actuator& a = profile.actuator;
     const double stall_n = a.force_constant_n_a * a.supply_v / a.resistance_ohm;  // at rated V
-    const double slope = a.resistance_ohm / (a.force_constant_n_a * a.back_emf_v_s_m);  // (m/s)/N
     for (int i = 0; i < 6; ++i) {
       dJointSetLMotorParam(friction[i], dParamFMax, pp.friction_n);
-      if ((stalled >> i) & 1U) {
-        // A jammed gearbox: no motion whatever the drive.
-        dJointSetSliderParam(slider[i], dParamVel, 0.0);
-        dJointSetSliderParam(slider[i], dParamFMax, 1e4);
-        dJointSetSliderParam(slider[i], dParamCFM, pp.cfm);
-        continue;
-      }
       const double d = std::fmax(-1.0, std::fmin(1.0, duty(i)));
       const double volts = d * (a.supply_v - a.bridge_drop_v);
       // The datasheet line (46 mm/s free, 100 N stalled at 12 V) is what is left after the
       // screw's friction, which is modelled separately: the motor's own line is that line
       // raised by the friction, both ends scaled with the voltage.
       const double scale = volts / a.supply_v;
-      const double v_free = scale * (a.max_speed_m_s + slope * pp.friction_n);
-      const double f_max = std::fabs(scale) * (stall_n + pp.friction_n);
-      dJointSetSliderParam(slider[i], dParamVel, v_free);
-      dJointSetSliderParam(slider[i], dParamFMax, f_max);
-      dJointSetSliderParam(slider[i], dParamCFM, slope);
+      v_free[i] = scale * (a.max_speed_m_s + slope() * pp.friction_n);
+      f_max[i] = std::fabs(scale) * (stall_n + pp.friction_n);
+    }
+  }
+
+  double slope() const {
+    const params::Actuator& a = profile.actuator;
+    return a.resistance_ohm / (a.force_constant_n_a * a.back_emf_v_s_m);  // (m/s)/N
+  }
+
+  // Per physics step: the nut moves through the backlash at the motor's free speed; only
+  // when it bears on the leg does the motor drive the leg (the slider's motor row).
+  void drive(double dt) {
+    const double h = 0.5 * pp.backlash_m;
+    for (int i = 0; i < 6; ++i) {
+      const double s = dJointGetSliderPosition(slider[i]);
+      if ((stalled >> i) & 1U) {
+        bearing[i] = false;
+        // A jammed gearbox: no motion whatever the drive.
+        dJointSetSliderParam(slider[i], dParamVel, 0.0);
+        dJointSetSliderParam(slider[i], dParamFMax, 1e4);
+        dJointSetSliderParam(slider[i], dParamCFM, pp.cfm);
+        nut[i] = std::fmax(s - h, std::fmin(s + h, nut[i]));
+        continue;
+      }
+      const double gap = nut[i] - s;  // in [-h, h]: +h bears outwards, -h inwards
+      bearing[i] = (v_free[i] > 0.0 && gap >= h - 1e-12) || (v_free[i] < 0.0 && gap <= -h + 1e-12);
+      if (bearing[i]) {
+        dJointSetSliderParam(slider[i], dParamVel, v_free[i]);
+        dJointSetSliderParam(slider[i], dParamFMax, f_max[i]);
+        dJointSetSliderParam(slider[i], dParamCFM, slope());
+      } else {
+        dJointSetSliderParam(slider[i], dParamFMax, 0.0);
+        nut[i] += v_free[i] * dt;
+      }
+    }
+  }
+
+  // After a step the nut stays in contact with a driven leg and never passes through it.
+  void follow_nuts() {
+    const double h = 0.5 * pp.backlash_m;
+    for (int i = 0; i < 6; ++i) {
+      const double s = dJointGetSliderPosition(slider[i]);
+      if (bearing[i]) {
+        nut[i] = v_free[i] > 0.0 ? s + h : s - h;  // it drove the leg: still in contact
+      } else {
+        nut[i] = std::fmax(s - h, std::fmin(s + h, nut[i]));
+      }
     }
   }
 
@@ -255,12 +298,15 @@ struct OdePlant::Impl {
   void step(double dt) {
     if (pure_forces) {
       for (int i = 0; i < 6; ++i) dJointAddSliderForce(slider[i], force_n(i));
+    } else {
+      drive(dt);
     }
     if (pp.quickstep) {
       dWorldQuickStep(world, dt);
     } else {
       dWorldStep(world, dt);
     }
+    if (!pure_forces) follow_nuts();
   }
 
   PlantState state() const {

@@ -7,8 +7,9 @@
 // Each slider is driven by its actuator: the DC motor through the L298N as a velocity
 // constraint softened by the motor's force-speed slope (ODE's joint motor with CFM, solved
 // implicitly, so the stiff electrical damping does not limit the step), and lead-screw
-// Coulomb friction as a zero-velocity motor with a force limit. The force-speed line is
-// that of hardware.md: 46 mm/s unloaded, 100 N stalled at 12 V.
+// Coulomb friction as a zero-velocity motor with a force limit, and backlash: the nut
+// crosses the free play at the motor's free speed before it bears on the leg again. The
+// force-speed line is that of hardware.md: 46 mm/s unloaded, 100 N stalled at 12 V.
 #pragma once
 
 #include <cstdint>

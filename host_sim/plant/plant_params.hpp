@@ -13,6 +13,7 @@ struct PlantParams {
   double cfm;                 // constraint force mixing of the joints (m/N-ish, ODE units)
   double axial_inertia_fraction;  // leg axial inertia = this x transverse (the paper: 0)
   double friction_n;          // lead-screw Coulomb friction (back-drive force)
+  double backlash_m;          // free play between the nut and the leg
   double stop_erp;            // end stops of the sliders
   double stop_cfm;
 };
@@ -31,6 +32,7 @@ inline constexpr PlantParams kPlantParams{
              //   for every load here (a few N per leg); as a Coulomb friction the motor
              //   fights too, 35 N would add a deadband up to 1/3 duty that the datasheet's
              //   force-speed line does not show. 2 N holds the platform undriven.
+    0.3e-3,  // P16-P backlash, hardware.md
     0.8,     // end stops are hard
     1e-8,
 };

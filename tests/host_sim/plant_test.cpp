@@ -118,6 +118,24 @@ TEST(OdeActuator, SpeedFollowsTheDatasheetLineAndFrictionHolds) {
   EXPECT_LT(std::fabs(steady_rate(0.0)), 1e-5);
 }
 
+TEST(OdeActuator, ReversingCrossesTheBacklashFirst) {
+  // Driving out, then in: for the time the nut needs to cross the free play at its free
+  // speed the legs do not move (the screw's friction holds them), then they follow.
+  OdePlant plant(params::kDefault, kPlantParams, Payload{}, model::home_pose(params::kDefault.geometry));
+  plant.set_duties(Vec6::Constant(0.5), 0);
+  for (int k = 0; k < 100; ++k) plant.step(1e-3);
+  const double s0 = plant.state().legs_m(0);
+  plant.set_duties(Vec6::Constant(-0.5), 0);
+  const params::Actuator& a = params::kDefault.actuator;
+  const double v_nut = 0.5 * (a.supply_v - a.bridge_drop_v) / a.supply_v *
+                       (a.max_speed_m_s + a.resistance_ohm / (a.force_constant_n_a * a.back_emf_v_s_m) * kPlantParams.friction_n);
+  const int dead_ms = static_cast<int>(kPlantParams.backlash_m / v_nut * 1000.0);
+  for (int k = 0; k < dead_ms - 2; ++k) plant.step(1e-3);
+  EXPECT_NEAR(plant.state().legs_m(0), s0, 5e-6) << "moved inside the backlash (" << dead_ms << " ms)";
+  for (int k = 0; k < 100; ++k) plant.step(1e-3);
+  EXPECT_LT(plant.state().legs_m(0), s0 - 1e-3);
+}
+
 TEST(OdeActuator, StalledLegDoesNotMove) {
   OdePlant plant(params::kDefault, kPlantParams, Payload{}, model::home_pose(params::kDefault.geometry));
   const double s0 = plant.state().legs_m(2);
