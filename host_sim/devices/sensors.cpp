@@ -16,11 +16,13 @@ Potentiometers::Potentiometers(const params::Profile& p, const SensorParams& s, 
 
 void Potentiometers::sample(const model::Vec6& legs_m, std::uint16_t out[6]) {
   const params::FastLoop& f = params::kFastLoop;
-  std::normal_distribution<double> noise(0.0, s_.adc_noise_lsb);
+  // A zero sigma means no noise (std::normal_distribution needs sigma > 0).
+  std::normal_distribution<double> noise(0.0, s_.adc_noise_lsb > 0.0 ? s_.adc_noise_lsb : 1.0);
+  const double noise_gain = s_.adc_noise_lsb > 0.0 ? 1.0 : 0.0;
   std::uniform_int_distribution<int> any_code(0, f.adc_max_code);
   for (int i = 0; i < 6; ++i) {
     const double x = (legs_m(i) - leg_min_m_) / f.stroke_m;
-    const double code = f.adc_code_retracted[i] + x * (f.adc_code_extended[i] - f.adc_code_retracted[i]) + noise(rng_);
+    const double code = f.adc_code_retracted[i] + x * (f.adc_code_extended[i] - f.adc_code_retracted[i]) + noise_gain * noise(rng_);
     long c = std::lround(code);
     c = c < 0 ? 0 : (c > f.adc_max_code ? f.adc_max_code : c);
     if ((spike_mask >> i) & 1U) c = any_code(rng_);
@@ -50,8 +52,11 @@ void ImuSim::emit(double t_s, const std::uint8_t* bytes, std::size_t n) {
 }
 
 void ImuSim::advance(double t_s, const PlantState& st) {
-  std::normal_distribution<double> euler_noise(0.0, s_.euler_noise_deg / kRadToDeg);
-  std::normal_distribution<double> rate_noise(0.0, s_.rate_noise_deg_s / kRadToDeg);
+  const double euler_sigma = s_.euler_noise_deg / kRadToDeg;
+  const double rate_sigma = s_.rate_noise_deg_s / kRadToDeg;
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const auto euler_noise = [&](std::mt19937_64& g) { return euler_sigma > 0.0 ? euler_sigma * unit(g) : 0.0; };
+  const auto rate_noise = [&](std::mt19937_64& g) { return rate_sigma > 0.0 ? rate_sigma * unit(g) : 0.0; };
   std::uint8_t buf[protocol::kHfiLongFrame];
   const auto flip = [&](std::size_t n) {
     if (corrupt && n > 4) buf[3 + static_cast<std::size_t>(rng_() % (n - 4))] ^= 0x10U;

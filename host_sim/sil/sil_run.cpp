@@ -151,8 +151,8 @@ SilResult run_sil(const SilConfig& c) {
   double next_point_s = 0.0;  // trajectory time of the next point to stream
   std::mt19937_64 seeds(c.seed);
   OdePlant plant(p, c.plant, c.payload, model::home_pose(p.geometry));
-  Potentiometers pots(p, kSensorParams, seeds());
-  ImuSim imu(kSensorParams, p.mass.gravity_m_s2, seeds());
+  Potentiometers pots(p, c.sensors, seeds());
+  ImuSim imu(c.sensors, p.mass.gravity_m_s2, seeds());
   std::mt19937_64 garbage_rng(seeds());
   SimDevices dev(plant, pots, imu);
   auto fw = std::make_unique<runtime::Firmware>(p, runtime::Clock{sim_clock, nullptr, 1000});

@@ -23,6 +23,7 @@ struct SilConfig {
   const params::Profile* profile = &params::kDefault;
   Payload payload;
   PlantParams plant = kPlantParams;
+  SensorParams sensors = kSensorParams;
   std::vector<FaultEvent> faults;
   std::string out_dir;             // run.csv and summary.json here when set
   bool progress = false;           // a progress bar on stderr

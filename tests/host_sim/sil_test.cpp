@@ -47,6 +47,22 @@ TEST(Sil, StepTracksWithoutHeapOverrunsOrFaults) {
   EXPECT_FALSE(r.non_finite);
 }
 
+TEST(Sil, WithIdealSensorsAndNoBacklashHoldIsStill) {
+  // The error budget's floor: without sensor noise, IMU bias and backlash, holding the home
+  // pose leaves nothing to estimate or correct (what remains in the other runs is theirs).
+  SilConfig c;
+  c.scenario = control::Scenario::hold;
+  c.duration_s = 5.0;
+  c.sensors.adc_noise_lsb = 0.0;
+  c.sensors.euler_noise_deg = c.sensors.euler_bias_deg = 0.0;
+  c.sensors.rate_noise_deg_s = c.sensors.rate_bias_deg_s = 0.0;
+  c.plant.backlash_m = 0.0;
+  const SilResult r = run_sil(c);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_LT(r.e_t_final, 1e-4);
+  EXPECT_LT(r.e_l_final, 1e-4);
+}
+
 TEST(Sil, KinematicBaselineRunsToo) {
   SilConfig c = short_step(6.0);
   c.kinematic = true;
