@@ -64,7 +64,10 @@ inline constexpr FastLoop kFastLoop{
             //   well inside the 29 rad/s position loop
     30.0,   // differentiated 54 um steps at 1 kHz are 54 mm/s of noise; 30 Hz cuts it ~5x
     800.0,  // full duty moves a leg ~36 mm/s: 800/m gives a ~29 rad/s position loop
-    4000.0, // integral zero at 5 rad/s, well below the loop's bandwidth
+    200.0,  // integral zero at 0.25 rad/s. Stronger, it hunts across the screw's backlash:
+            //   on the ODE plant the step's e_t_final (seeds 1-3) is 0.0036-0.0048 at 4000,
+            //   0.0020-0.0028 at 1000, 0.0014-0.0025 at 200 (load needs little: a load
+            //   mostly slows a velocity-source leg, which the slow loop's duty covers)
     0.0,    // off: the differentiated ADC noise (~10 mm/s after its filter) would reach the
             //   duty; the slow loop's duty feed-forward carries the leg rate
     0.95,   // L298N bootstrap / dead time margin
