@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/cli.hpp"
 #include "apps/json.hpp"
 #include "control/lqr.hpp"
 #include "model/dynamics.hpp"
@@ -58,13 +59,6 @@ int fail(const std::string& msg) {
   return 2;
 }
 
-bool to_number(const std::string& s, double& out) {
-  errno = 0;
-  char* end = nullptr;
-  out = std::strtod(s.c_str(), &end);
-  return !s.empty() && errno == 0 && end == s.c_str() + s.size() && std::isfinite(out);
-}
-
 // Reads `n` numbers from args[at..]; on error names the offending argument.
 bool numbers(const std::vector<std::string>& args, std::size_t at, int n, double* out, std::string& err) {
   if (args.size() < at + static_cast<std::size_t>(n)) {
@@ -73,7 +67,7 @@ bool numbers(const std::vector<std::string>& args, std::size_t at, int n, double
   }
   for (int k = 0; k < n; ++k) {
     const std::string& a = args[at + static_cast<std::size_t>(k)];
-    if (!to_number(a, out[k])) {
+    if (!apps::parse_number(a, out[k])) {
       err = "'" + a + "' is not a finite number";
       return false;
     }
@@ -170,7 +164,7 @@ int cmd_trajectory(const std::vector<std::string>& a) {
   if (a.empty()) return fail("trajectory: expected FILE.csv");
   double smoothing = 0.0;
   if (a.size() > 1) {
-    if (a.size() != 3 || a[1] != "--smoothing" || !to_number(a[2], smoothing) || smoothing < 0) {
+    if (a.size() != 3 || a[1] != "--smoothing" || !apps::parse_number(a[2], smoothing) || smoothing < 0) {
       return fail("trajectory: after the file only --smoothing LAMBDA (>= 0)");
     }
   }

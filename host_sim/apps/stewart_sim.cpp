@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/cli.hpp"
 #include "sil/fault_spec.hpp"
 #include "sil/sil_run.hpp"
 
@@ -34,13 +35,6 @@ constexpr const char* kUsage =
 int fail(const std::string& msg) {
   std::fprintf(stderr, "stewart_sim: %s\n%s", msg.c_str(), kUsage);
   return 2;
-}
-
-bool number(const std::string& s, double& out) {
-  errno = 0;
-  char* end = nullptr;
-  out = std::strtod(s.c_str(), &end);
-  return !s.empty() && errno == 0 && end == s.c_str() + s.size() && std::isfinite(out);
 }
 
 bool make_dir(const std::string& dir) {
@@ -83,10 +77,10 @@ int main(int argc, char** argv) {
     } else if (opt == "--trajectory") {
       c.trajectory_file = value;
     } else if (opt == "--duration") {
-      if (!number(value, v) || v <= 0) return fail("--duration wants positive seconds, got '" + value + "'");
+      if (!apps::parse_number(value, v) || v <= 0) return fail("--duration wants positive seconds, got '" + value + "'");
       c.duration_s = v;
     } else if (opt == "--seed") {
-      if (!number(value, v) || v < 0 || v != std::floor(v)) return fail("--seed wants a non-negative integer");
+      if (!apps::parse_number(value, v) || v < 0 || v != std::floor(v)) return fail("--seed wants a non-negative integer");
       c.seed = static_cast<std::uint64_t>(v);
     } else if (opt == "--controller") {
       if (value != "fl-lqr" && value != "kinematic") return fail("--controller is fl-lqr or kinematic");
@@ -95,7 +89,7 @@ int main(int argc, char** argv) {
       c.profile = params::find_profile(value.c_str());
       if (c.profile == nullptr) return fail("unknown profile '" + value + "' (paper or default)");
     } else if (opt == "--payload-mass") {
-      if (!number(value, v) || v < 0 || v > 5) return fail("--payload-mass wants 0..5 kg");
+      if (!apps::parse_number(value, v) || v < 0 || v > 5) return fail("--payload-mass wants 0..5 kg");
       c.payload.mass_kg = v;
       have_mass = true;
     } else if (opt == "--payload-offset") {
@@ -104,7 +98,7 @@ int main(int argc, char** argv) {
       for (int k = 0; k < 3; ++k) {
         const std::size_t comma = value.find(',', start);
         if ((k < 2) != (comma != std::string::npos) ||
-            !number(value.substr(start, comma == std::string::npos ? std::string::npos : comma - start), xyz[k]) ||
+            !apps::parse_number(value.substr(start, comma == std::string::npos ? std::string::npos : comma - start), xyz[k]) ||
             std::fabs(xyz[k]) > 0.5) {
           return fail("--payload-offset wants X,Y,Z in metres (|each| <= 0.5), got '" + value + "'");
         }

@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "apps/cli.hpp"
 #include "params/fastloop.hpp"
 #include "runtime/faults.hpp"
 #include "sil/fault_spec.hpp"
@@ -112,10 +113,8 @@ int main(int argc, char** argv) {
     const std::string opt = argv[i];
     if (i + 1 >= argc) return fail(opt + " needs a value");
     const std::string v = argv[++i];
-    char* end = nullptr;
-    errno = 0;
-    const double x = std::strtod(v.c_str(), &end);
-    const bool num = !v.empty() && errno == 0 && *end == '\0' && std::isfinite(x);
+    double x = 0.0;
+    const bool num = apps::parse_number(v, x);
     if (opt == "--hours") {
       if (!num || x <= 0.0 || x > 1000.0) return fail("--hours wants 0 < H <= 1000");
       hours = x;

@@ -137,23 +137,9 @@ struct OdePlant::Impl {
       dMatrix3 Rl_ode;
       to_ode(Rl, Rl_ode);
 
-      bottom[i] = dBodyCreate(world);
-      dMass mb;
-      dMassSetParameters(&mb, mp.bottom_mass_kg, 0, 0, 0, mp.bottom_inertia_kg_m2, mp.bottom_inertia_kg_m2,
-                         pp.axial_inertia_fraction * mp.bottom_inertia_kg_m2, 0, 0, 0);
-      dBodySetMass(bottom[i], &mb);
-      dBodySetRotation(bottom[i], Rl_ode);
-      const Vec3 cb = b + mp.bottom_com_m * n;
-      dBodySetPosition(bottom[i], cb.x(), cb.y(), cb.z());
-
-      top[i] = dBodyCreate(world);
-      dMass mt;
-      dMassSetParameters(&mt, mp.top_mass_kg, 0, 0, 0, mp.top_inertia_kg_m2, mp.top_inertia_kg_m2,
-                         pp.axial_inertia_fraction * mp.top_inertia_kg_m2, 0, 0, 0);
-      dBodySetMass(top[i], &mt);
-      dBodySetRotation(top[i], Rl_ode);
-      const Vec3 ct = pj - mp.top_com_m * n;
-      dBodySetPosition(top[i], ct.x(), ct.y(), ct.z());
+      // Each part: its CoM on the leg axis, its inertia diagonal in the leg frame.
+      bottom[i] = leg_part(mp.bottom_mass_kg, mp.bottom_inertia_kg_m2, Rl_ode, b + mp.bottom_com_m * n);
+      top[i] = leg_part(mp.top_mass_kg, mp.top_inertia_kg_m2, Rl_ode, pj - mp.top_com_m * n);
 
       // Universal joint at the base: both axes across the leg.
       universal[i] = dJointCreateUniversal(world, nullptr);
@@ -186,6 +172,17 @@ struct OdePlant::Impl {
       dJointAttach(ball[i], top[i], platform);
       dJointSetBallAnchor(ball[i], pj.x(), pj.y(), pj.z());
     }
+  }
+
+  dBodyID leg_part(double mass_kg, double transverse_kg_m2, const dMatrix3 R, const Vec3& com) {
+    dBodyID body = dBodyCreate(world);
+    dMass m;
+    dMassSetParameters(&m, mass_kg, 0, 0, 0, transverse_kg_m2, transverse_kg_m2,
+                       pp.axial_inertia_fraction * transverse_kg_m2, 0, 0, 0);
+    dBodySetMass(body, &m);
+    dBodySetRotation(body, R);
+    dBodySetPosition(body, com.x(), com.y(), com.z());
+    return body;
   }
 
   ~Impl() {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "apps/cli.hpp"
 #include "runtime/faults.hpp"
 
 namespace stewart::sim {
@@ -21,13 +22,6 @@ constexpr KindInfo kKinds[] = {
     {FaultKind::stall, "stall", true},              {FaultKind::slow_overrun, "slow_overrun", false},
     {FaultKind::link_garbage, "link_garbage", false},
 };
-
-bool number(const std::string& s, double& out) {
-  errno = 0;
-  char* end = nullptr;
-  out = std::strtod(s.c_str(), &end);
-  return !s.empty() && errno == 0 && end == s.c_str() + s.size() && std::isfinite(out);
-}
 
 }  // namespace
 
@@ -56,7 +50,7 @@ bool parse_fault_spec(const std::string& spec, std::vector<FaultEvent>& out, std
     const std::size_t colon = head.find(':');
     if (colon != std::string::npos) {
       double ch = 0;
-      if (!number(head.substr(colon + 1), ch) || ch < 0 || ch > 5 || ch != std::floor(ch)) {
+      if (!apps::parse_number(head.substr(colon + 1), ch) || ch < 0 || ch > 5 || ch != std::floor(ch)) {
         error = "fault '" + ev + "': the channel must be 0..5";
         return false;
       }
@@ -78,8 +72,8 @@ bool parse_fault_spec(const std::string& spec, std::vector<FaultEvent>& out, std
     }
     double start = 0, duration = -1;
     const std::size_t plus = when.find('+');
-    if (!number(when.substr(0, plus), start) || start < 0 ||
-        (plus != std::string::npos && (!number(when.substr(plus + 1), duration) || duration <= 0))) {
+    if (!apps::parse_number(when.substr(0, plus), start) || start < 0 ||
+        (plus != std::string::npos && (!apps::parse_number(when.substr(plus + 1), duration) || duration <= 0))) {
       error = "fault '" + ev + "': START and DURATION must be non-negative seconds";
       return false;
     }

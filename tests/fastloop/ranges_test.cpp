@@ -245,42 +245,34 @@ TEST(FastLoopSignals, TableMatchesTheTypesAndEverySignalSaturates) {
   }
 }
 
+// Runs of spaces as one, none leading: the table's column padding does not count.
+std::string squeeze(const std::string& text) {
+  std::string out;
+  bool space = false;
+  for (char ch : text) {
+    if (ch == ' ') {
+      space = true;
+      continue;
+    }
+    if (space && !out.empty()) out += ' ';
+    space = false;
+    out += ch;
+  }
+  return out;
+}
+
 TEST(FastLoopSignals, HeaderCommentTableIsTheDataTable) {
   std::ifstream f(STEWART_SOURCE_DIR "/firmware/fastloop/signals.hpp");
   ASSERT_TRUE(f.good());
   std::stringstream text;
   text << f.rdbuf();
   std::string normalised;
-  // Compare with the column padding removed.
   for (std::string line; std::getline(text, line);) {
-    if (line.rfind("// |", 0) != 0) continue;
-    std::string row;
-    bool space = false;
-    for (char ch : line.substr(3)) {
-      if (ch == ' ') {
-        space = true;
-        continue;
-      }
-      if (space && !row.empty()) row += ' ';
-      space = false;
-      row += ch;
-    }
-    normalised += row + "\n";
+    if (line.rfind("// |", 0) == 0) normalised += squeeze(line.substr(3)) + "\n";
   }
   for (const SignalInfo& s : kSignals) {
-    std::string want = format_row(s);
-    std::string squeezed;
-    bool space = false;
-    for (char ch : want) {
-      if (ch == ' ') {
-        space = true;
-        continue;
-      }
-      if (space && !squeezed.empty()) squeezed += ' ';
-      space = false;
-      squeezed += ch;
-    }
-    EXPECT_NE(normalised.find(squeezed + "\n"), std::string::npos)
+    const std::string want = format_row(s);
+    EXPECT_NE(normalised.find(squeeze(want) + "\n"), std::string::npos)
         << "signals.hpp's comment table lacks the row\n  " << want;
   }
 }

@@ -1,27 +1,24 @@
-# The PI golden trace: the same program on every architecture and optimisation level must
-# print the committed CRC (tests/golden/pi_trace.txt, written by `make golden`).
-foreach(opt IN LISTS STEWART_TEST_OPT_LEVELS)
-  stewart_opt_names(${opt} _tag suffix)
-  set(exe pi_trace${_tag})
-  # The trace source is compiled into the program itself so that it gets this level too.
-  add_executable(${exe} pi_trace_main.cpp ${PROJECT_SOURCE_DIR}/firmware/fastloop/pi_trace.cpp)
-  stewart_opt_flags(${exe} ${opt})
-  target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/firmware)
-  target_link_libraries(${exe} PRIVATE fixedpoint stewart_firmware_flags)
-  add_test(NAME ${STEWART_TEST_PREFIX}.pi_trace_golden${suffix}
-           COMMAND ${exe} --expect ${STEWART_PI_TRACE_CRC32})
-endforeach()
+# Golden programs: built once per optimisation level of this build (the firmware sources
+# they check are compiled into them, so they get that level too), each run as a test that
+# compares with a committed file written by `make golden`. Bit-exactness must hold on
+# every architecture and at every level.
+#   stewart_golden_program(NAME MAIN FIRMWARE_SOURCE TEST_NAME ARGS...)
+function(stewart_golden_program name main firmware_source test_name)
+  foreach(opt IN LISTS STEWART_TEST_OPT_LEVELS)
+    stewart_opt_names(${opt} _tag suffix)
+    set(exe ${name}${_tag})
+    add_executable(${exe} ${main} ${PROJECT_SOURCE_DIR}/firmware/${firmware_source})
+    stewart_opt_flags(${exe} ${opt})
+    target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/firmware)
+    target_link_libraries(${exe} PRIVATE fixedpoint stewart_firmware_flags stewart_warnings)
+    add_test(NAME ${STEWART_TEST_PREFIX}.${test_name}${suffix} COMMAND ${exe} ${ARGN})
+  endforeach()
+endfunction()
 
-# The fast-loop golden vectors (tests/golden/fastloop_vectors.txt, written by `make golden`)
-# replayed bit for bit at every optimisation level, on every architecture the tests run on.
-set(STEWART_FASTLOOP_VECTORS ${CMAKE_CURRENT_SOURCE_DIR}/fastloop_vectors.txt)
-foreach(opt IN LISTS STEWART_TEST_OPT_LEVELS)
-  stewart_opt_names(${opt} _tag suffix)
-  set(exe fastloop_vectors${_tag})
-  add_executable(${exe} fastloop_vectors_main.cpp ${PROJECT_SOURCE_DIR}/firmware/fastloop/fast_loop.cpp)
-  stewart_opt_flags(${exe} ${opt})
-  target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/firmware)
-  target_link_libraries(${exe} PRIVATE fixedpoint stewart_firmware_flags stewart_warnings)
-  add_test(NAME ${STEWART_TEST_PREFIX}.fastloop_golden_vectors${suffix}
-           COMMAND ${exe} --check ${STEWART_FASTLOOP_VECTORS})
-endforeach()
+# The PI golden trace must print the committed CRC (tests/golden/pi_trace.txt).
+stewart_golden_program(pi_trace pi_trace_main.cpp fastloop/pi_trace.cpp pi_trace_golden
+                       --expect ${STEWART_PI_TRACE_CRC32})
+
+# The fast-loop golden vectors (tests/golden/fastloop_vectors.txt) replayed bit for bit.
+stewart_golden_program(fastloop_vectors fastloop_vectors_main.cpp fastloop/fast_loop.cpp
+                       fastloop_golden_vectors --check ${CMAKE_CURRENT_SOURCE_DIR}/fastloop_vectors.txt)

@@ -1,0 +1,19 @@
+// Command-line helpers shared by the host tools.
+#pragma once
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+namespace stewart::apps {
+
+// The whole of `s` as a finite number (no trailing characters, no inf or nan).
+inline bool parse_number(const std::string& s, double& out) {
+  errno = 0;
+  char* end = nullptr;
+  out = std::strtod(s.c_str(), &end);
+  return !s.empty() && errno == 0 && end == s.c_str() + s.size() && std::isfinite(out);
+}
+
+}  // namespace stewart::apps
