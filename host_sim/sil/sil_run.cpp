@@ -29,6 +29,7 @@ constexpr double kHoldDuration_s = 10.0;
 constexpr double kMetricWindow_s = 1.0;  // ARCHITECTURE.md 9
 constexpr double kStreamSpacing_s = 0.05;  // a trajectory is streamed as points this far apart
 constexpr double kStreamAhead_s = 0.5;     // ... kept this far ahead of the firmware's time
+constexpr double kProgressAbove_s = 5.0;   // shorter runs need no progress bar
 
 std::uint32_t sim_clock(void* ctx) {
   // The host's steady clock in nanoseconds: task timing as a target's cycle counter would.
@@ -162,6 +163,7 @@ SilResult run_sil(const SilConfig& c) {
   gen.start(c.scenario, model::home_pose(p.geometry));
   double duration = c.duration_s > 0.0 ? c.duration_s : (streaming ? traj.end_s() - traj.start_s() : gen.duration_s());
   if (!std::isfinite(duration)) duration = kHoldDuration_s;
+  const bool progress = c.progress && duration >= kProgressAbove_s;
 
   std::FILE* csv = nullptr;
   if (!c.out_dir.empty()) {
@@ -297,7 +299,7 @@ SilResult run_sil(const SilConfig& c) {
       for (int i = 0; i < 6; ++i) std::fprintf(csv, ",%.5g", fw->force_n()(i));
       std::fprintf(csv, ",%s,%u,%.6g,%.6g\n", runtime::to_string(fw->mode()), fw->faults(), e_t, e_l);
     }
-    if (c.progress) {
+    if (progress) {
       const int pct = static_cast<int>(100.0 * ts / duration);
       if (pct != last_progress) {
         last_progress = pct;
@@ -306,7 +308,7 @@ SilResult run_sil(const SilConfig& c) {
       }
     }
   }
-  if (c.progress) std::fprintf(stderr, "\n");
+  if (progress) std::fprintf(stderr, "\n");
   if (csv != nullptr) std::fclose(csv);
 
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

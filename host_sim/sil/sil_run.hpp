@@ -26,7 +26,7 @@ struct SilConfig {
   SensorParams sensors = kSensorParams;
   std::vector<FaultEvent> faults;
   std::string out_dir;             // run.csv and summary.json here when set
-  bool progress = false;           // a progress bar on stderr
+  bool progress = false;           // a progress bar on stderr (runs of 5 s or more)
 };
 
 struct SilResult {
