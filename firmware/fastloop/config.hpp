@@ -41,7 +41,7 @@ struct FastConfig {
   std::uint16_t stale_ticks;
   // weight[k] = (kInterpolationTicks - k) / kInterpolationTicks: weight[0] = 1 and
   // weight[kInterpolationTicks] = 0 exactly, so the reference starts at the previous target
-  // and ends on the new one bit for bit.
+  // and ends on the posted one bit for bit.
   Weight weight[kInterpolationTicks + 1];
 };
 

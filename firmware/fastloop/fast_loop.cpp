@@ -109,7 +109,7 @@ FastOutputs fast_step(const FastConfig& c, FastState& s, const FastInputs& in) n
   FastOutputs out{};
   for (int i = 0; i < kChannels; ++i) sample(c, s.ch[i], i, in.adc_code[i], out, s.open_pot);
 
-  // Stage 4: adopt the new setpoint (interpolating from where the reference is now), then
+  // Stage 4: adopt the posted setpoint (interpolating from where the reference is now), then
   // advance the interpolation.
   const bool setpoint = in.run && in.has_setpoint;
   if (setpoint) s.ticks_since_setpoint = 0U;
@@ -142,7 +142,7 @@ FastOutputs fast_step(const FastConfig& c, FastState& s, const FastInputs& in) n
         ch.stall_ticks = 0;
       } else if (ch.stall_ticks == 0 ||
                  abs_position(fx::convert<Position>(ch.position - ch.stall_origin)) >= c.stall_travel) {
-        ch.stall_origin = ch.position;  // a new push, or it moved: start again from here
+        ch.stall_origin = ch.position;  // a push begins, or it moved: count again from here
         ch.stall_ticks = 1;
       } else {
         ch.stall_ticks = saturating_increment(ch.stall_ticks);

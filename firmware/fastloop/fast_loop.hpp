@@ -4,7 +4,7 @@
 //   2. calibrated stroke       s = (code - offset) * gain
 //   3. filtered position       p += a_p (s - p)
 //      filtered velocity       v += a_v ((p - p_prev) f_tick - v)
-//   4. reference               interpolated from the previous to the new slow-loop target
+//   4. reference               interpolated from the previous to the latest slow-loop target
 //                              over ten ticks, then held; limited to the soft stroke band
 //   5. duty                    PI on (reference - p) with clamping anti-windup, plus the
 //                              feed-forward duty_ff + kv (rate - v) from the slow loop;
@@ -42,7 +42,7 @@ struct FastInputs {
   std::uint16_t adc_code[kChannels];  // raw register values; above 4095 is invalid
   bool run;                  // the supervisor is in RUN; otherwise duties are 0 and the
                              // reference and integrator follow the legs (bumpless start)
-  bool has_setpoint;         // a new setpoint is adopted this tick
+  bool has_setpoint;         // a freshly posted setpoint is adopted this tick
   Setpoint setpoint;
 };
 

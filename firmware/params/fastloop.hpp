@@ -44,7 +44,7 @@ struct FastLoop {
   // position error; the differentiated velocity is too noisy to judge this by).
   double stall_duty;
   double stall_travel_m;
-  int stale_setpoint_ticks;     // running without a new setpoint for longer: fault
+  int stale_setpoint_ticks;     // running this long without a fresh setpoint: fault
 
   int slow_overruns_to_fault;   // slow steps still running at the next due tick, in a row
   int imu_timeout_ticks;        // no IMU frame for this long while running: fault

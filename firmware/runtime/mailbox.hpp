@@ -48,7 +48,7 @@ class Mailbox {
   }
 
   // Copies the newest value into `out` if one was published after `last_seq`; updates
-  // `last_seq`. False: nothing new (or, after kReadAttempts, a reader starved by posts).
+  // `last_seq`. False: nothing unseen (or, after kReadAttempts, a reader starved by posts).
   bool take(T& out, std::uint32_t& last_seq) const noexcept {
     for (int attempt = 0; attempt < kReadAttempts; ++attempt) {
       const std::uint32_t s1 = seq_.load(std::memory_order_acquire);
