@@ -55,10 +55,10 @@ void follow_leg(ChannelState& ch) noexcept {
   ch.stall_ticks = 0;
 }
 
-// Stage 5 for one channel: returns the duty, and reports which limits acted.
-Duty control(const FastConfig& c, ChannelState& ch, Position reference, bool& saturated,
+// Stage 5 for one channel, on this tick's error (soft-banded reference - position):
+// returns the duty, and reports which limits acted.
+Duty control(const FastConfig& c, ChannelState& ch, Position error, bool& saturated,
              bool& soft_limited) noexcept {
-  const Position error = fx::convert<Position>(reference - ch.position);
   const Duty ff = fx::convert<Duty>(ch.duty_ff + c.kv * (ch.rate - ch.velocity));
   Duty hi = fx::convert<Duty>(ch.duty + c.duty_slew);
   Duty lo = fx::convert<Duty>(ch.duty - c.duty_slew);
@@ -117,6 +117,7 @@ FastOutputs fast_step(const FastConfig& c, FastState& s, const FastInputs& in) n
   if (in.run && s.ticks_since_setpoint > c.stale_ticks) s.stale_setpoint = true;
 
   Position reference[kChannels];
+  Position error[kChannels];  // formed once: the watchdogs and the PI both use it
   for (int i = 0; i < kChannels; ++i) {
     ChannelState& ch = s.ch[i];
     if (setpoint) {
@@ -129,15 +130,15 @@ FastOutputs fast_step(const FastConfig& c, FastState& s, const FastInputs& in) n
     if (ch.interp_tick < kInterpolationTicks) ++ch.interp_tick;
     ch.reference = interpolate(ch.ref_from, ch.ref_to, c.weight[ch.interp_tick]);
     reference[i] = fx::clamp(ch.reference, c.soft_min, c.soft_max);
+    error[i] = fx::convert<Position>(reference[i] - ch.position);
     // Stage 6: the tracking watchdog, on the reference the PI actually chases.
     if (in.run && ch.primed) {
-      const Position error = fx::convert<Position>(reference[i] - ch.position);
-      const bool far = abs_position(error) > c.tracking_limit;
+      const bool far = abs_position(error[i]) > c.tracking_limit;
       ch.tracking_ticks = far ? saturating_increment(ch.tracking_ticks) : std::uint16_t{0};
       // Stall: last tick's duty pushed hard towards the reference, and since the push
       // began the leg has not travelled stall_travel.
-      const bool pushing = (ch.duty >= c.stall_duty && error.raw() > 0) ||
-                           (ch.duty <= -c.stall_duty && error.raw() < 0);
+      const bool pushing = (ch.duty >= c.stall_duty && error[i].raw() > 0) ||
+                           (ch.duty <= -c.stall_duty && error[i].raw() < 0);
       if (!pushing) {
         ch.stall_ticks = 0;
       } else if (ch.stall_ticks == 0 ||
@@ -147,8 +148,7 @@ FastOutputs fast_step(const FastConfig& c, FastState& s, const FastInputs& in) n
       } else {
         ch.stall_ticks = saturating_increment(ch.stall_ticks);
       }
-      if (ch.stall_ticks > c.tracking_ticks) s.tracking |= bit(i);
-      if (ch.tracking_ticks >= c.tracking_ticks) s.tracking |= bit(i);
+      if (ch.tracking_ticks >= c.tracking_ticks || ch.stall_ticks > c.tracking_ticks) s.tracking |= bit(i);
     }
   }
 
@@ -163,7 +163,7 @@ FastOutputs fast_step(const FastConfig& c, FastState& s, const FastInputs& in) n
     } else {
       bool saturated = false;
       bool soft_limited = false;
-      out.duty[i] = control(c, ch, reference[i], saturated, soft_limited);
+      out.duty[i] = control(c, ch, error[i], saturated, soft_limited);
       if (saturated) out.saturated |= bit(i);
       if (soft_limited) out.soft_limited |= bit(i);
     }
