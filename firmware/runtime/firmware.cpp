@@ -7,6 +7,7 @@
 #include "model/geometry.hpp"
 #include "model/kinematics.hpp"
 #include "params/fastloop.hpp"
+#include "runtime/scenario_ids.hpp"
 
 namespace stewart::runtime {
 namespace {
@@ -36,26 +37,6 @@ model::Vec6 to_vec6(const float (&v)[6]) noexcept {
   model::Vec6 out;
   for (int i = 0; i < 6; ++i) out(i) = static_cast<double>(v[i]);
   return out;
-}
-
-bool scenario_from_id(std::uint8_t id, control::Scenario& s) noexcept {
-  switch (static_cast<protocol::ScenarioId>(id)) {
-    case protocol::ScenarioId::hold: s = control::Scenario::hold; return true;
-    case protocol::ScenarioId::step: s = control::Scenario::step; return true;
-    case protocol::ScenarioId::sine: s = control::Scenario::sine; return true;
-    case protocol::ScenarioId::sine_paper: s = control::Scenario::sine_paper; return true;
-    default: return false;  // stream starts with its first point, not by name
-  }
-}
-
-protocol::ScenarioId id_of(control::Scenario s) noexcept {
-  switch (s) {
-    case control::Scenario::step: return protocol::ScenarioId::step;
-    case control::Scenario::sine: return protocol::ScenarioId::sine;
-    case control::Scenario::sine_paper: return protocol::ScenarioId::sine_paper;
-    case control::Scenario::stream: return protocol::ScenarioId::stream;
-    default: return protocol::ScenarioId::hold;
-  }
 }
 
 }  // namespace
@@ -386,7 +367,7 @@ void Firmware::handle_frame(const std::uint8_t* p, std::size_t n) noexcept {
 
 void Firmware::start_reference(control::Scenario s, const model::Vec6& hold_pose) noexcept {
   generator_.start(s, hold_pose);
-  scenario_ = id_of(s);
+  scenario_ = scenario_id(s);
   control::reset_command(command_, ekf_.state());
   reference_start_tick_ = tick_count();
 }
@@ -438,7 +419,8 @@ NackReason Firmware::apply(const protocol::Command& c) noexcept {
     case MsgType::run_scenario: {
       if (!running) return m == Mode::fault ? NackReason::faulted : NackReason::wrong_mode;
       control::Scenario s;
-      if (!scenario_from_id(c.scenario, s)) return NackReason::bad_argument;
+      // A stream starts with its first point, not by name.
+      if (!scenario_from_id(c.scenario, s) || s == control::Scenario::stream) return NackReason::bad_argument;
       start_reference(s, ekf_.state().head<6>());
       return NackReason::none;
     }

@@ -37,6 +37,7 @@
 #include "protocol/link_messages.hpp"
 #include "runtime/faults.hpp"
 #include "runtime/firmware.hpp"
+#include "runtime/scenario_ids.hpp"
 #include "protocol/witmotion.hpp"
 #include "scenarios/trajectory.hpp"
 
@@ -282,14 +283,8 @@ const char* controller_name(std::uint8_t id) {
 }
 
 const char* scenario_name(std::uint8_t id) {
-  switch (static_cast<protocol::ScenarioId>(id)) {
-    case protocol::ScenarioId::hold: return "hold";
-    case protocol::ScenarioId::step: return "step";
-    case protocol::ScenarioId::sine: return "sine";
-    case protocol::ScenarioId::sine_paper: return "sine-paper";
-    case protocol::ScenarioId::stream: return "stream";
-  }
-  return "unknown";
+  control::Scenario s;
+  return runtime::scenario_from_id(id, s) ? control::to_string(s) : "unknown";
 }
 
 const char* mode_name(std::uint8_t m) {

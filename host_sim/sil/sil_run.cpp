@@ -14,6 +14,7 @@
 #include "protocol/link_messages.hpp"
 #include "runtime/faults.hpp"
 #include "runtime/firmware.hpp"
+#include "runtime/scenario_ids.hpp"
 #include "scenarios/trajectory.hpp"
 #include "sil/alloc_counter.hpp"
 
@@ -103,15 +104,6 @@ protocol::Command command(protocol::MsgType t) {
   protocol::Command c{};
   c.type = t;
   return c;
-}
-
-protocol::ScenarioId scenario_id(control::Scenario s) {
-  switch (s) {
-    case control::Scenario::step: return protocol::ScenarioId::step;
-    case control::Scenario::sine: return protocol::ScenarioId::sine;
-    case control::Scenario::sine_paper: return protocol::ScenarioId::sine_paper;
-    default: return protocol::ScenarioId::hold;
-  }
 }
 
 struct MetricAccumulator {
@@ -231,7 +223,7 @@ SilResult run_sil(const SilConfig& c) {
       dev.send_command(command(protocol::MsgType::arm));
       if (!streaming) {
         protocol::Command run = command(protocol::MsgType::run_scenario);
-        run.scenario = static_cast<std::uint8_t>(scenario_id(c.scenario));
+        run.scenario = static_cast<std::uint8_t>(runtime::scenario_id(c.scenario));
         dev.send_command(run);
       }
       started = true;
