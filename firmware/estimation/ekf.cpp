@@ -18,16 +18,12 @@ EkfConfig make_ekf_config(const params::Profile& p) {
   c.fk = p.fk;
   c.home_pose = model::home_pose(p.geometry);
   c.dt_s = p.dt_s;
-  const double dt = p.dt_s;
-  c.process_noise = Mat12::Zero();
-  for (int i = 0; i < 12; ++i) c.process_noise(i, i) = e.process_diag[i];
+  for (int i = 0; i < 12; ++i) c.process_floor(i) = e.process_diag[i];
   for (int i = 0; i < 6; ++i) {
-    const double s2 = e.process_accel_sigma[i] * e.process_accel_sigma[i];
-    c.process_noise(i, i) += s2 * dt * dt * dt * dt / 4.0;
-    c.process_noise(i, i + 6) += s2 * dt * dt * dt / 2.0;
-    c.process_noise(i + 6, i) += s2 * dt * dt * dt / 2.0;
-    c.process_noise(i + 6, i + 6) += s2 * dt * dt;
+    c.accel_sigma(i) = e.process_accel_sigma[i];
+    c.accel_sigma_moving(i) = e.process_accel_sigma_moving[i];
   }
+  c.moving_leg_speed_m_s = e.moving_leg_speed_m_s;
   c.leg_variance = e.leg_variance_m2;
   c.euler_variance = Vec3(e.euler_variance_rad2[0], e.euler_variance_rad2[1], e.euler_variance_rad2[2]);
   c.rate_variance =
@@ -37,6 +33,20 @@ EkfConfig make_ekf_config(const params::Profile& p) {
   c.gate_euler = e.gate_euler;
   c.gate_rates = e.gate_rates;
   return c;
+}
+
+Mat12 process_noise(const EkfConfig& c, double motion_weight) {
+  const double dt = c.dt_s;
+  Mat12 q = c.process_floor.asDiagonal();
+  for (int i = 0; i < 6; ++i) {
+    const double sigma = (1.0 - motion_weight) * c.accel_sigma(i) + motion_weight * c.accel_sigma_moving(i);
+    const double s2 = sigma * sigma;
+    q(i, i) += s2 * dt * dt * dt * dt / 4.0;
+    q(i, i + 6) += s2 * dt * dt * dt / 2.0;
+    q(i + 6, i) += s2 * dt * dt * dt / 2.0;
+    q(i + 6, i + 6) += s2 * dt * dt;
+  }
+  return q;
 }
 
 EkfInit Ekf::init(const Vec6& legs_m, const Vec3& euler_rad) {
@@ -55,8 +65,15 @@ EkfInit Ekf::init(const Vec6& legs_m, const Vec3& euler_rad) {
   yaw_learn_sum_ = 0.0;
   yaw_learn_variance_ = 0.0;
   yaw_offset_variance_ = 0.0;
+  rate_bias_.setZero();
+  rate_learn_count_ = 0;
+  rate_learn_sum_.setZero();
+  rate_learn_variance_.setZero();
+  rate_bias_variance_.setZero();
   legs_ = euler_ = rates_ = BlockCounters{};
   legs_gated_in_a_row_ = 0;
+  leg_jacobian_.setZero();
+  motion_weight_ = 0.0;
   initialised_ = true;
   fault_ = false;
   return EkfInit::ok;
@@ -78,7 +95,15 @@ void Ekf::predict(const Vec6& accel_cmd) {
                               dt * dt * p_.bottomRightCorner<6, 6>();
   p_.topRightCorner<6, 6>() = p12;
   p_.bottomLeftCorner<6, 6>() = p12.transpose();
-  p_ += cfg_.process_noise;
+  // The leg speeds the estimate implies (the Jacobian is zero before the first legs update:
+  // at rest). A non-finite rate would make the weight NaN: check_health latches it anyway.
+  double w = 0.0;
+  if (cfg_.moving_leg_speed_m_s > 0.0) {
+    const double fastest = (leg_jacobian_ * xi_.tail<6>()).cwiseAbs().maxCoeff();
+    w = fastest >= cfg_.moving_leg_speed_m_s ? 1.0 : fastest / cfg_.moving_leg_speed_m_s;
+  }
+  motion_weight_ = w;
+  p_ += process_noise(cfg_, w);
   check_health();
 }
 
@@ -119,14 +144,15 @@ void Ekf::update(const Measurements& z) {
     model::Legs legs;
     model::inverse_kinematics(cfg_.geometry, xi_.head<6>(), legs);
     Eigen::Matrix<double, 6, 12> h = Eigen::Matrix<double, 6, 12>::Zero();
-    h.leftCols<6>() = model::leg_pose_jacobian(legs, xi_.segment<3>(idx::kRoll));
+    leg_jacobian_ = model::leg_pose_jacobian(legs, xi_.segment<3>(idx::kRoll));
+    h.leftCols<6>() = leg_jacobian_;
     const model::Mat6 rl = model::Mat6::Identity() * cfg_.leg_variance;
     const std::uint32_t gated_before = legs_.gated;
     update_block<6>(z.legs_m - legs.length_m, h, rl, cfg_.gate_legs, legs_);
     legs_gated_in_a_row_ = legs_.gated != gated_before ? legs_gated_in_a_row_ + 1 : 0;
     // The legs are the absolute reference of the pose: if they disagree with the estimate
     // for long, the estimate is what is wrong (an upset, a bad start). Re-anchor the pose
-    // on forward kinematics of the measured legs and reopen its covariance.
+    // on forward kinematics of the measured legs and reopen the covariance.
     if (legs_gated_in_a_row_ >= kReanchorAfterGated) reanchor(z.legs_m);
   }
 
@@ -139,16 +165,12 @@ void Ekf::update(const Measurements& z) {
     Vec3 innov = z.euler_rad - rr;
     innov.z() -= yaw_offset_;
     for (int k = 0; k < 3; ++k) innov(k) = model::wrap_angle(innov(k));
-    if (learning_yaw_offset()) {
+    if (learning_imu_offsets()) {
       // Average the offset while the legs alone carry yaw; fuse roll and pitch only.
       yaw_learn_sum_ += innov.z();
       yaw_learn_variance_ += cfg_.euler_variance.z() + p_(idx::kYaw, idx::kYaw);
       ++yaw_learn_count_;
-      if (!learning_yaw_offset()) {
-        const double n = static_cast<double>(kYawLearnSteps);
-        yaw_offset_ = model::wrap_angle(yaw_offset_ + yaw_learn_sum_ / n);
-        yaw_offset_variance_ = yaw_learn_variance_ / (n * n);
-      }
+      if (!learning_imu_offsets()) finish_learning();
       Eigen::Matrix<double, 2, 12> h = Eigen::Matrix<double, 2, 12>::Zero();
       h(0, idx::kRoll) = 1.0;
       h(1, idx::kPitch) = 1.0;
@@ -177,11 +199,32 @@ void Ekf::update(const Measurements& z) {
       h.col(idx::kRoll + k) = model::euler_to_omega_platform_partial(rr, k) * rrdot;
     }
     h.block<3, 3>(0, idx::kRate + idx::kRoll) = model::euler_to_omega_platform(rr);
-    const Vec3 innov = z.body_rate_rad_s - model::euler_to_omega_platform(rr) * rrdot;
-    update_block<3>(innov, h, cfg_.rate_variance.asDiagonal().toDenseMatrix(), cfg_.gate_rates,
-                    rates_);
+    const Vec3 innov = z.body_rate_rad_s - rate_bias_ - model::euler_to_omega_platform(rr) * rrdot;
+    if (learning_imu_offsets()) {
+      // The platform rests while the offsets are learned (the drives are off in INIT), so
+      // the measured rate is bias plus noise. Against the estimate instead, the estimate's
+      // own slow leg-noise wander would be learned with it (~0.5 mrad/s on the ODE plant).
+      rate_learn_sum_ += z.body_rate_rad_s;
+      rate_learn_variance_ += cfg_.rate_variance;
+      ++rate_learn_count_;
+    } else {
+      const Vec3 var = cfg_.rate_variance + rate_bias_variance_;
+      update_block<3>(innov, h, var.asDiagonal().toDenseMatrix(), cfg_.gate_rates, rates_);
+    }
   }
   check_health();
+}
+
+void Ekf::finish_learning() {
+  const double n = static_cast<double>(kLearnSteps);
+  yaw_offset_ = model::wrap_angle(yaw_offset_ + yaw_learn_sum_ / n);
+  yaw_offset_variance_ = yaw_learn_variance_ / (n * n);
+  // Rate samples may have been missing (an IMU sending Euler frames only): no bias then.
+  if (rate_learn_count_ > 0) {
+    const double m = static_cast<double>(rate_learn_count_);
+    rate_bias_ = rate_learn_sum_ / m;
+    rate_bias_variance_ = rate_learn_variance_ / (m * m);
+  }
 }
 
 void Ekf::reanchor(const Vec6& legs_m) {
@@ -189,20 +232,29 @@ void Ekf::reanchor(const Vec6& legs_m) {
   const model::FkResult fk = model::forward_kinematics(cfg_.geometry, cfg_.fk, legs_m, xi_.head<6>());
   if (!fk.converged()) return;
   xi_.head<6>() = fk.pose;
-  p_.topRows<6>().setZero();
-  p_.leftCols<6>().setZero();
-  p_.topLeftCorner<6, 6>() = cfg_.initial_variance.head<6>().asDiagonal();
+  // The rates are reopened too: an estimate that drifted off the legs usually did so on a
+  // wrong rate, which a confident rate covariance would keep (every later legs update then
+  // gated again; seen with a small process noise and a start 2 sigma off in z rate).
+  p_ = cfg_.initial_variance.asDiagonal();
   ++reanchors_;
 }
 
-void Ekf::init_state(const Vec12& xi, const Mat12& p, double yaw_offset_rad) {
+void Ekf::init_state(const Vec12& xi, const Mat12& p, double yaw_offset_rad,
+                     const Vec3& rate_bias_rad_s) {
   xi_ = xi;
   p_ = 0.5 * (p + p.transpose());
   yaw_offset_ = yaw_offset_rad;
-  yaw_learn_count_ = kYawLearnSteps;  // the offset is given
+  yaw_learn_count_ = kLearnSteps;  // the offsets are given
   yaw_offset_variance_ = 0.0;
+  rate_bias_ = rate_bias_rad_s;
+  rate_bias_variance_.setZero();
+  rate_learn_count_ = 0;
+  rate_learn_sum_.setZero();
+  rate_learn_variance_.setZero();
   legs_ = euler_ = rates_ = BlockCounters{};
   legs_gated_in_a_row_ = 0;
+  leg_jacobian_.setZero();
+  motion_weight_ = 0.0;
   initialised_ = true;
   fault_ = false;
   check_health();

@@ -3,7 +3,7 @@
 // analytic Jacobians, updated one after the other:
 //   legs    s(q), 6 values, Jacobian [J T(r), 0]
 //   euler   [roll, pitch, yaw + yaw_offset] from the IMU, the yaw offset learned at init
-//   rates   omega_p = E_P(r) rdot, the IMU's body rates
+//   rates   omega_p = E_P(r) rdot + rate_bias, the IMU's body rates, the bias learned at init
 // A block that is absent or carries a non-finite value is skipped (and counted); one whose
 // normalised innovation exceeds its chi-square gate is rejected (and counted). Covariance
 // updates use the Joseph form and are symmetrised; a covariance that stops being positive
@@ -28,7 +28,10 @@ struct EkfConfig {
   params::ForwardKinematics fk;
   model::Vec6 home_pose;   // the forward-kinematics guess at init
   double dt_s;
-  Mat12 process_noise;     // Q
+  Vec12 process_floor;         // diag part of Q
+  Vec6 accel_sigma;            // white-noise acceleration with the legs at rest
+  Vec6 accel_sigma_moving;     // ... at and above moving_leg_speed_m_s
+  double moving_leg_speed_m_s; // <= 0: the rest sigma always
   double leg_variance;     // R of each leg
   Vec3 euler_variance;
   Vec3 rate_variance;
@@ -37,6 +40,10 @@ struct EkfConfig {
 };
 
 EkfConfig make_ekf_config(const params::Profile& p);
+
+// Q for a motion weight w in [0, 1]: the floor plus, per axis, the white-noise-acceleration
+// block of sigma = (1 - w) accel_sigma + w accel_sigma_moving.
+Mat12 process_noise(const EkfConfig& c, double motion_weight);
 
 struct Measurements {
   Vec6 legs_m;
@@ -62,15 +69,20 @@ class Ekf {
  public:
   explicit Ekf(const EkfConfig& c) : cfg_(c) {}
 
-  // State from forward kinematics of the legs, at rest. The IMU's yaw offset (its heading
-  // reference against {B}) is then learned over the first kYawLearnSteps Euler samples as
-  // the mean of IMU yaw - estimated yaw, during which the IMU yaw is not fused; afterwards
-  // the offset's remaining uncertainty is added to the yaw measurement variance.
+  // State from forward kinematics of the legs, at rest. Two constant IMU offsets are then
+  // learned over the first kLearnSteps Euler samples while the platform rests: the yaw
+  // offset (the IMU's heading reference against {B}) as the mean of IMU yaw - estimated
+  // yaw, and the gyro bias as the mean of the measured body rates. Neither IMU yaw
+  // nor rates are fused meanwhile (the legs carry the pose); afterwards each offset's
+  // remaining uncertainty is added to its measurement variance. A gyro bias left in the
+  // rates would be fused as motion the legs deny: a constant rate error in the estimate.
   EkfInit init(const Vec6& legs_m, const Vec3& euler_rad);
   // Starts from a given state and covariance (a restart from saved state, or a test that
   // needs a known initial error). A covariance that is not positive definite sets the fault.
-  void init_state(const Vec12& xi, const Mat12& p, double yaw_offset_rad);
-  // xi = A_d xi + B_d u (u: commanded Euler-rate accelerations), P = A_d P A_d^T + Q.
+  void init_state(const Vec12& xi, const Mat12& p, double yaw_offset_rad,
+                  const Vec3& rate_bias_rad_s = Vec3::Zero());
+  // xi = A_d xi + B_d u (u: commanded Euler-rate accelerations), P = A_d P A_d^T + Q, Q
+  // interpolated between its rest and moving values by the fastest estimated leg speed.
   void predict(const Vec6& accel_cmd);
   // The three blocks in turn; each one absent, non-finite or gated leaves xi and P alone.
   void update(const Measurements& z);
@@ -80,7 +92,8 @@ class Ekf {
   bool initialised() const { return initialised_; }
   bool fault() const { return fault_; }
   double yaw_offset_rad() const { return yaw_offset_; }
-  bool learning_yaw_offset() const { return yaw_learn_count_ < kYawLearnSteps; }
+  const Vec3& rate_bias_rad_s() const { return rate_bias_; }
+  bool learning_imu_offsets() const { return yaw_learn_count_ < kLearnSteps; }
   const BlockCounters& legs() const { return legs_; }
   const BlockCounters& euler() const { return euler_; }
   const BlockCounters& rates() const { return rates_; }
@@ -88,9 +101,11 @@ class Ekf {
   // Times the pose was re-anchored on forward kinematics after the legs block had been
   // gated kReanchorAfterGated steps in a row.
   std::uint32_t reanchors() const { return reanchors_; }
+  // Weight of the moving process noise in the last predict, 0 (at rest) to 1.
+  double motion_weight() const { return motion_weight_; }
 
   static constexpr int kReanchorAfterGated = 10;  // 0.1 s at 100 Hz
-  static constexpr int kYawLearnSteps = 100;      // 1 s at 100 Hz
+  static constexpr int kLearnSteps = 100;         // 1 s at 100 Hz
   // How far outside the stroke an initial leg length may read (calibration error) before
   // init refuses it.
   static constexpr double kStrokeTolerance_m = 0.01;
@@ -102,21 +117,30 @@ class Ekf {
                     double gate, BlockCounters& counters);
   void check_health();
   void reanchor(const Vec6& legs_m);
+  void finish_learning();
 
   EkfConfig cfg_;
   Vec12 xi_ = Vec12::Zero();
   Mat12 p_ = Mat12::Identity();
   double yaw_offset_ = 0.0;
-  int yaw_learn_count_ = kYawLearnSteps;  // samples averaged so far; kYawLearnSteps = done
-  double yaw_learn_sum_ = 0.0;            // sum of wrapped (IMU yaw - first offset - yaw)
-  double yaw_learn_variance_ = 0.0;       // sum of the samples' variances
-  double yaw_offset_variance_ = 0.0;      // added to R of the yaw measurement
+  int yaw_learn_count_ = kLearnSteps;  // Euler samples averaged so far; kLearnSteps = done
+  double yaw_learn_sum_ = 0.0;         // sum of wrapped (IMU yaw - first offset - yaw)
+  double yaw_learn_variance_ = 0.0;    // sum of the samples' variances
+  double yaw_offset_variance_ = 0.0;   // added to R of the yaw measurement
+  Vec3 rate_bias_ = Vec3::Zero();
+  int rate_learn_count_ = 0;           // rate samples averaged in the learning window
+  Vec3 rate_learn_sum_ = Vec3::Zero();       // sum of the measured body rates
+  Vec3 rate_learn_variance_ = Vec3::Zero();  // sum of the samples' variances
+  Vec3 rate_bias_variance_ = Vec3::Zero();   // added to R of the rates
   bool initialised_ = false;
   bool fault_ = false;
   BlockCounters legs_, euler_, rates_;
   std::uint32_t rejected_inputs_ = 0;  // non-finite accel_cmd given to predict
   std::uint32_t reanchors_ = 0;
+  double motion_weight_ = 0.0;
   int legs_gated_in_a_row_ = 0;
+  // The leg-length Jacobian of the last legs update: leg speeds from the estimated rates.
+  model::Mat6 leg_jacobian_ = model::Mat6::Zero();
 };
 
 }  // namespace stewart::estimation

@@ -53,9 +53,14 @@ struct Control {
 
 struct Estimation {
   // Process noise Q = diag(process_diag) + white-noise-acceleration blocks with the
-  // per-axis sigma (m/s^2, rad/s^2): [dt^4/4 dt^3/2; dt^3/2 dt^2] sigma^2.
+  // per-axis sigma (m/s^2, rad/s^2): [dt^4/4 dt^3/2; dt^3/2 dt^2] sigma^2. The sigma is
+  // scheduled on motion: process_accel_sigma with the legs at rest, rising linearly to
+  // process_accel_sigma_moving as the fastest estimated leg speed reaches moving_leg_speed
+  // (and staying there above it). Equal sigmas (or a zero speed) make Q constant.
   double process_diag[12];
   double process_accel_sigma[6];
+  double process_accel_sigma_moving[6];
+  double moving_leg_speed_m_s;
   double leg_variance_m2;        // R of the leg-length block (each leg)
   double euler_variance_rad2[3]; // R of the Euler-angle block
   double rate_variance_rad2_s2[3];  // R of the body-rate block

@@ -77,6 +77,8 @@ const Profile kPaper{
         // noise (ARCHITECTURE.md 5): Q = V, R = W.
         {1, 1, 1, 1, 1, 1, 5, 5, 5, 5, 5, 5},
         {0, 0, 0, 0, 0, 0},
+        {0, 0, 0, 0, 0, 0},  // the paper's Q is constant
+        0.0,
         10.0,
         {1, 1, 1},
         {3, 3, 3},
@@ -109,18 +111,29 @@ const Profile kDefault{
     },
     Estimation{
         // Changed: noise matched to the sensors instead of the paper's unit-scale values.
-        // Process: unmodelled acceleration (actuator lag, friction, payload) as white
-        // noise, 0.5 m/s^2 and 3 rad/s^2; a small floor keeps P well conditioned.
+        // Process: unmodelled acceleration as white noise; a small floor keeps P well
+        // conditioned. At rest little moves the platform but the legs' own position
+        // loops (0.05 m/s^2, 0.02 rad/s^2): the filter averages the gyro's 1.75 mrad/s
+        // noise down instead of passing it on. Moving, the lead screws' friction and
+        // backlash shake the platform at 2-10 Hz (on the ODE plant ~8 mrad/s of yaw rate
+        // on the sinusoid, with either controller), which the gyro sees and the model
+        // does not: 0.5 m/s^2 and 3 rad/s^2 from 20 mm/s of leg speed on (the sinusoid's
+        // legs reach 15-25 mm/s; a hold's jitter is ~0.3 mm/s).
         {1e-12, 1e-12, 1e-12, 1e-12, 1e-12, 1e-12, 1e-10, 1e-10, 1e-10, 1e-10, 1e-10, 1e-10},
+        {0.05, 0.05, 0.05, 0.02, 0.02, 0.02},
         {0.5, 0.5, 0.5, 3.0, 3.0, 3.0},
-        // Legs: ADC noise is 1 LSB = 49 um, but the 1 % potentiometer nonlinearity
-        // (hardware.md) leaves position-dependent errors of up to 2 mm that calibration
-        // only partly removes: sigma 0.5 mm.
-        0.5e-3 * 0.5e-3,
+        0.020,
+        // Legs: 1 LSB (54 um) of ADC noise plus quantisation and the 100 Hz sampling of a
+        // leg the fast loop moves: sigma 0.1 mm. With 0.5 mm the filter leaned on the
+        // IMU's biased angles (0.35 mrad of pitch error on the ODE plant). A bench whose
+        // potentiometers keep their 1 % nonlinearity (hardware.md, up to 2 mm) after the
+        // two-point calibration needs 0.5 mm here, or a calibration table.
+        0.1e-3 * 0.1e-3,
         // Euler: sigma 0.05 deg plus a bias of up to 0.1 deg (hardware.md): sigma 0.1 deg.
         {3.046e-6, 3.046e-6, 3.046e-6},
-        // Rates: sigma 0.1 deg/s plus a bias of up to 0.05 deg/s: sigma 0.12 deg/s.
-        {4.387e-6, 4.387e-6, 4.387e-6},
+        // Rates: sigma 0.1 deg/s; the bias (up to 0.05 deg/s) is learned at init and its
+        // remaining uncertainty added by the filter.
+        {3.046e-6, 3.046e-6, 3.046e-6},
         // The initial pose comes from forward kinematics of the measured legs: 1 cm and
         // 0.02 rad; the platform starts at rest: 0.05 m/s and 0.1 rad/s.
         {1e-4, 1e-4, 1e-4, 4e-4, 4e-4, 4e-4, 2.5e-3, 2.5e-3, 2.5e-3, 1e-2, 1e-2, 1e-2},

@@ -204,7 +204,7 @@ void Firmware::step_estimator(const LegSample& legs) noexcept {
   hook(3);
   ekf_.update(z);
   if (ekf_.fault()) raise(fault_mask(kFaultEkf));
-  if (m == Mode::init && !ekf_.learning_yaw_offset()) {
+  if (m == Mode::init && !ekf_.learning_imu_offsets()) {
     mode_.store(static_cast<std::uint8_t>(Mode::idle), std::memory_order_release);
   }
 }

@@ -33,10 +33,11 @@ struct Synthetic {
   Vec12 truth;
   double yaw_offset;
   Eigen::LLT<Mat12> q_chol;
+  Vec3 rate_bias = Vec3::Zero();  // the gyro's constant error
 
   Synthetic(const params::Profile& p, std::uint64_t seed, double yaw_offset_rad)
       : cfg(estimation::make_ekf_config(p)), rng(seed), truth(Vec12::Zero()),
-        yaw_offset(yaw_offset_rad), q_chol(cfg.process_noise) {
+        yaw_offset(yaw_offset_rad), q_chol(estimation::process_noise(cfg, 0.0)) {
     truth.head<6>() = cfg.home_pose;
   }
   double gauss() { return std::normal_distribution<double>(0.0, 1.0)(rng); }
@@ -60,7 +61,7 @@ struct Synthetic {
     for (int k = 0; k < 3; ++k) z.euler_rad(k) = r(k) + std::sqrt(cfg.euler_variance(k)) * gauss();
     z.euler_rad.z() = model::wrap_angle(z.euler_rad.z() + yaw_offset);
     const Vec3 wp = model::euler_to_omega_platform(r) * rdot;
-    for (int k = 0; k < 3; ++k) z.body_rate_rad_s(k) = wp(k) + std::sqrt(cfg.rate_variance(k)) * gauss();
+    for (int k = 0; k < 3; ++k) z.body_rate_rad_s(k) = wp(k) + rate_bias(k) + std::sqrt(cfg.rate_variance(k)) * gauss();
     z.has_legs = z.has_euler = z.has_rates = true;
     return z;
   }
@@ -86,6 +87,9 @@ TEST(Ekf, NeesIsInsideTheChiSquareBand) {
   std::vector<double> nees_sum(kSteps, 0.0);
   for (int run = 0; run < kRuns; ++run) {
     Synthetic sim(params::kDefault, 1000 + run, 0.7);
+    // The truth follows the rest Q: the filter must use that same Q to be consistent (the
+    // motion schedule is a deliberate excess over it, tested on its own below).
+    sim.cfg.moving_leg_speed_m_s = 0.0;
     Ekf ekf(sim.cfg);
     // Start from the truth's distribution: the initial error drawn from P_0.
     Vec12 xi0 = sim.truth;
@@ -139,14 +143,89 @@ TEST(Ekf, YawOffsetIsAveragedOverTheFirstSecond) {
   Ekf ekf(sim.cfg);
   const Measurements z0 = sim.measure();
   ASSERT_EQ(ekf.init(z0.legs_m, z0.euler_rad), estimation::EkfInit::ok);
-  for (int k = 0; k < Ekf::kYawLearnSteps + 20; ++k) {
-    EXPECT_EQ(ekf.learning_yaw_offset(), k < Ekf::kYawLearnSteps);
+  for (int k = 0; k < Ekf::kLearnSteps + 20; ++k) {
+    EXPECT_EQ(ekf.learning_imu_offsets(), k < Ekf::kLearnSteps);
     sim.step(Vec6::Zero());
     ekf.predict(Vec6::Zero());
     ekf.update(sim.measure());
   }
   // One sample has ~3 mrad of error (IMU noise plus the legs' yaw); 100 of them ~0.3 mrad.
   EXPECT_NEAR(ekf.yaw_offset_rad(), 1.2, 1e-3);
+}
+
+TEST(Ekf, GyroBiasIsLearnedOverTheFirstSecondAndRemoved) {
+  // The platform rests (the truth is not stepped: no process noise moves it).
+  Synthetic sim(params::kDefault, 9, 0.3);
+  sim.rate_bias = Vec3(8.7e-4, -5e-4, 3e-4);  // up to hardware.md's 0.05 deg/s
+  Ekf ekf(sim.cfg);
+  const Measurements z0 = sim.measure();
+  ASSERT_EQ(ekf.init(z0.legs_m, z0.euler_rad), estimation::EkfInit::ok);
+  for (int k = 0; k < Ekf::kLearnSteps; ++k) {
+    ekf.predict(Vec6::Zero());
+    ekf.update(sim.measure());
+  }
+  ASSERT_FALSE(ekf.learning_imu_offsets());
+  // 100 samples of 1.75 mrad/s noise: the mean is within 0.175 mrad/s (1 sigma); 4 sigma.
+  EXPECT_LT((ekf.rate_bias_rad_s() - sim.rate_bias).cwiseAbs().maxCoeff(), 7e-4);
+  // Only the step that ends the window fuses its rates (with the bias just learned).
+  EXPECT_EQ(ekf.rates().updates, 1U) << "rates fused while the bias was being learned";
+  // Held still for 4 s more: a bias left in would show as a steady rate estimate of its size
+  // (the estimate follows the gyro's mean); removed, what is left is the learned mean's error.
+  Vec3 mean_rate = Vec3::Zero();
+  constexpr int kHold = 400;
+  for (int k = 0; k < kHold; ++k) {
+    ekf.predict(Vec6::Zero());
+    ekf.update(sim.measure());
+    mean_rate += ekf.state().segment<3>(9) / kHold;
+  }
+  EXPECT_GT(ekf.rates().updates, 350U);
+  EXPECT_LT(mean_rate.cwiseAbs().maxCoeff(), 4e-4) << mean_rate.transpose();
+}
+
+TEST(Ekf, ProcessNoiseIsScheduledOnTheEstimatedLegSpeed) {
+  const EkfConfig cfg = estimation::make_ekf_config(params::kDefault);
+  ASSERT_GT(cfg.moving_leg_speed_m_s, 0.0);
+  // The sigma, not the variance, is interpolated: halfway is the mean sigma squared.
+  const Mat12 q0 = estimation::process_noise(cfg, 0.0), q1 = estimation::process_noise(cfg, 1.0);
+  const Mat12 qh = estimation::process_noise(cfg, 0.5);
+  const double dt2 = cfg.dt_s * cfg.dt_s;
+  for (int i = 0; i < 6; ++i) {
+    const double s0 = cfg.accel_sigma(i), s1 = cfg.accel_sigma_moving(i);
+    EXPECT_NEAR(q0(i + 6, i + 6), cfg.process_floor(i + 6) + s0 * s0 * dt2, 1e-15);
+    EXPECT_NEAR(q1(i + 6, i + 6), cfg.process_floor(i + 6) + s1 * s1 * dt2, 1e-15);
+    EXPECT_NEAR(qh(i + 6, i + 6), cfg.process_floor(i + 6) + 0.25 * (s0 + s1) * (s0 + s1) * dt2, 1e-15);
+  }
+  EXPECT_EQ(Eigen::LLT<Mat12>(q0).info(), Eigen::Success);
+  EXPECT_EQ(Eigen::LLT<Mat12>(q1).info(), Eigen::Success);
+
+  Synthetic sim(params::kDefault, 10, 0.0);
+  Ekf ekf(cfg);
+  const Measurements z0 = sim.measure();
+  ASSERT_EQ(ekf.init(z0.legs_m, z0.euler_rad), estimation::EkfInit::ok);
+  ekf.predict(Vec6::Zero());
+  EXPECT_EQ(ekf.motion_weight(), 0.0) << "before any legs update the platform is at rest";
+
+  // A state moving in z, with a rate covariance too small for one legs update to change it.
+  const auto weight_at = [&](double z_rate_m_s) {
+    Vec12 xi = Vec12::Zero();
+    xi.head<6>() = sim.truth.head<6>();
+    xi(8) = z_rate_m_s;
+    Vec12 var = cfg.initial_variance;
+    var.tail<6>().setConstant(1e-14);
+    ekf.init_state(xi, var.asDiagonal(), 0.0);
+    Measurements z = sim.measure();
+    z.has_euler = z.has_rates = false;
+    ekf.update(z);
+    ekf.predict(Vec6::Zero());
+    return ekf.motion_weight();
+  };
+  // Every leg moves at about 0.8-0.9 of the platform's z rate at home.
+  EXPECT_EQ(weight_at(2.0 * cfg.moving_leg_speed_m_s), 1.0);
+  EXPECT_EQ(weight_at(-2.0 * cfg.moving_leg_speed_m_s), 1.0);
+  const double slow = weight_at(0.25 * cfg.moving_leg_speed_m_s);
+  EXPECT_GT(slow, 0.15);
+  EXPECT_LT(slow, 0.3);
+  EXPECT_EQ(weight_at(0.0), 0.0);
 }
 
 TEST(Ekf, ConvergesFromFiveCentimetresAndATenthOfARadian) {
@@ -270,7 +349,7 @@ TEST(Ekf, OutliersAreGatedAndCounted) {
 TEST(Ekf, BrokenCovarianceRaisesTheFault) {
   params::Profile broken = params::kDefault;
   EkfConfig cfg = estimation::make_ekf_config(broken);
-  cfg.process_noise = -Mat12::Identity();  // a negative process noise destroys P
+  cfg.process_floor = -Vec12::Ones();  // a negative process noise destroys P
   Synthetic sim(params::kDefault, 16, 0.0);
   Ekf ekf(cfg);
   const Measurements z0 = sim.measure();

@@ -1,0 +1,72 @@
+#!/usr/bin/python3
+"""The README's figures table: every scenario x profile x controller over seeds 1-5.
+
+    tools/sim_figures.py [--sim build/host/bin/stewart_sim] [--jobs 2] [--seeds 5]
+
+Runs stewart_sim for each combination (--quiet), and prints the markdown table of the
+median (range) of e_t_final and e_l_final, the medians of e_t_rms and e_l_rms, then the
+totals the README quotes (faults, heap allocations, overruns, real-time factor).
+"""
+import argparse
+import concurrent.futures
+import json
+import statistics
+import subprocess
+import sys
+
+PAPER = {("step", "default", "fl-lqr"): "< 0.02 / 0.0012",
+         ("sine", "default", "fl-lqr"): "0.13 / 0.0037"}
+
+
+def run(sim, scenario, profile, controller, seed):
+    cmd = [sim, "--scenario", scenario, "--profile", profile, "--controller", controller,
+           "--seed", str(seed), "--quiet"]
+    out = subprocess.run(cmd, capture_output=True, text=True)
+    if out.returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd)} exited {out.returncode}: {out.stderr.strip()}")
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sim", default="build/host/bin/stewart_sim")
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--seeds", type=int, default=5)
+    a = ap.parse_args(argv[1:])
+    combos = [(s, p, c) for s in ("step", "sine") for p in ("default", "paper")
+              for c in ("fl-lqr", "kinematic")]
+    jobs = {}
+    with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as ex:
+        for combo in combos:
+            for seed in range(1, a.seeds + 1):
+                jobs[(combo, seed)] = ex.submit(run, a.sim, *combo, seed)
+        try:
+            results = {k: f.result() for k, f in jobs.items()}
+        except RuntimeError as e:
+            print(f"sim_figures: {e}", file=sys.stderr)
+            return 1
+
+    def span(values):
+        return f"{statistics.median(values):.4f} ({min(values):.4f}-{max(values):.4f})"
+
+    print("| scenario | profile | controller | e_t_final | e_l_final | e_t_rms | e_l_rms | paper e_t / e_l |")
+    print("|---|---|---|---|---|---|---|---|")
+    for combo in combos:
+        rs = [results[(combo, s)] for s in range(1, a.seeds + 1)]
+        print(f"| {' | '.join(combo)} | {span([r['e_t_final'] for r in rs])} | "
+              f"{span([r['e_l_final'] for r in rs])} | "
+              f"{statistics.median(r['e_t_rms'] for r in rs):.4f} | "
+              f"{statistics.median(r['e_l_rms'] for r in rs):.4f} | {PAPER.get(combo, '')} |")
+    every = list(results.values())
+    print()
+    print(f"runs {len(every)}: with faults {sum(1 for r in every if r['faults'])}, "
+          f"firmware heap allocations {sum(r['fw_heap_allocs'] for r in every)}, "
+          f"deadline overruns {sum(r['deadline_overruns'] for r in every)}, "
+          f"non-finite {sum(1 for r in every if r['non_finite'])}; "
+          f"real-time factor median {statistics.median(r['rtf'] for r in every):.1f} "
+          f"(with {a.jobs} running at once)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
