@@ -80,13 +80,19 @@ struct OdePlant::Impl {
   dJointID friction[6] = {};
   Vec6 force_n = Vec6::Zero();
   bool pure_forces = false;
-  // Backlash: the nut's position in slider coordinates, the motor's free speed and force
-  // limit for the current duty, and whether the leg is jammed.
+  // Backlash: the nut's position in slider coordinates, the motor's free speed for the
+  // current duty, and whether the leg is jammed.
   double nut[6] = {};
   double v_free[6] = {};
-  double f_max[6] = {};
+  double f_stall[6] = {};  // the motor's force at zero speed for the current duty
   bool bearing[6] = {};
   std::uint8_t stalled = 0;
+  // The motor row is unbounded (solved with the joints, far cheaper for ODE's LCP than a
+  // bounded row) while its force is within the bridge's limit, and bounded at that limit
+  // from the step after it went past until the load eases.
+  bool limited[6] = {};
+  dJointFeedback feedback[6] = {};
+  std::uint32_t limited_steps = 0;
 
   Impl(const params::Profile& p, const PlantParams& plant, const Payload& payload, const Vec6& q)
       : profile(p), pp(plant), geometry(model::make_geometry(p.geometry)) {
@@ -159,6 +165,7 @@ struct OdePlant::Impl {
       dJointSetSliderParam(slider[i], dParamHiStop, geometry.leg_max_m - s);
       dJointSetSliderParam(slider[i], dParamStopERP, pp.stop_erp);
       dJointSetSliderParam(slider[i], dParamStopCFM, pp.stop_cfm);
+      dJointSetFeedback(slider[i], &feedback[i]);
 
       // Lead-screw friction: a motor that wants zero relative speed, up to the friction.
       friction[i] = dJointCreateLMotor(world, nullptr);
@@ -233,7 +240,31 @@ struct OdePlant::Impl {
       // raised by the friction, both ends scaled with the voltage.
       const double scale = volts / a.supply_v;
       v_free[i] = scale * (a.max_speed_m_s + slope() * pp.friction_n);
-      f_max[i] = std::fabs(scale) * (stall_n + pp.friction_n);
+      f_stall[i] = std::fabs(scale) * (stall_n + pp.friction_n);
+    }
+  }
+
+  // Closer than this to an end stop at the start of a step, the motor row is bounded.
+  static constexpr double kStopMargin_m = 1e-4;
+
+  double bridge_force_n() const { return profile.actuator.force_constant_n_a * pp.bridge_limit_a; }
+
+  // Axial force of each slider on its leg, from ODE's joint feedback of the last step.
+  double axial_force(int i) const {
+    dVector3 axis;
+    dJointGetSliderAxis(slider[i], axis);
+    return feedback[i].f1[0] * axis[0] + feedback[i].f1[1] * axis[1] + feedback[i].f1[2] * axis[2];
+  }
+
+  void update_limits() {
+    for (int i = 0; i < 6; ++i) {
+      if (!bearing[i]) {
+        limited[i] = false;
+        continue;
+      }
+      const double f = std::fabs(axial_force(i));
+      limited[i] = limited[i] ? f > 0.95 * bridge_force_n() : f > bridge_force_n();
+      if (limited[i]) ++limited_steps;
     }
   }
 
@@ -260,8 +291,16 @@ struct OdePlant::Impl {
       const double gap = nut[i] - s;  // in [-h, h]: +h bears outwards, -h inwards
       bearing[i] = (v_free[i] > 0.0 && gap >= h - 1e-12) || (v_free[i] < 0.0 && gap <= -h + 1e-12);
       if (bearing[i]) {
+        // The force-speed line holds in every quadrant (a leg back-driven against its drive
+        // draws more than the stall current) up to what the bridge can deliver.
+        // At an end stop ODE merges motor and stop into one row and pushes the motor's
+        // FMax into the stop as a plain force: there it must be the stall force.
+        const double lo = dJointGetSliderParam(slider[i], dParamLoStop);
+        const double hi = dJointGetSliderParam(slider[i], dParamHiStop);
+        const bool near_stop = s <= lo + kStopMargin_m || s >= hi - kStopMargin_m;
+        const double f = near_stop ? f_stall[i] : limited[i] ? bridge_force_n() : dInfinity;
         dJointSetSliderParam(slider[i], dParamVel, v_free[i]);
-        dJointSetSliderParam(slider[i], dParamFMax, f_max[i]);
+        dJointSetSliderParam(slider[i], dParamFMax, f);
         dJointSetSliderParam(slider[i], dParamCFM, slope());
       } else {
         dJointSetSliderParam(slider[i], dParamFMax, 0.0);
@@ -303,7 +342,10 @@ struct OdePlant::Impl {
     } else {
       dWorldStep(world, dt);
     }
-    if (!pure_forces) follow_nuts();
+    if (!pure_forces) {
+      follow_nuts();
+      update_limits();
+    }
   }
 
   PlantState state() const {
@@ -323,7 +365,9 @@ struct OdePlant::Impl {
       const Vec3 d = origin + arm - geometry.base[i];
       st.legs_m(i) = d.norm();
       st.leg_rate_m_s(i) = d.normalized().dot(tdot + w.cross(arm));
+      st.drive_force_n(i) = axial_force(i);
     }
+    st.bridge_limited_steps = limited_steps;
     return st;
   }
 };

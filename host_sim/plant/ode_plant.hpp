@@ -9,7 +9,10 @@
 // implicitly, so the stiff electrical damping does not limit the step), and lead-screw
 // Coulomb friction as a zero-velocity motor with a force limit, and backlash: the nut
 // crosses the free play at the motor's free speed before it bears on the leg again. The
-// force-speed line is that of hardware.md: 46 mm/s unloaded, 100 N stalled at 12 V.
+// force-speed line is that of hardware.md: 46 mm/s unloaded, 100 N stalled at 12 V, and it
+// holds in every quadrant up to the L298N's 2 A; the motor row is left unbounded for ODE's
+// solver (a third faster than a bounded row) and bounded at the bridge's limit only while
+// a back-driving load pushes past it (PlantState::bridge_limited_steps counts those).
 #pragma once
 
 #include <cstdint>
@@ -34,6 +37,9 @@ struct PlantState {
   model::Vec6 nu;         // twist: tdot, omega in {B}
   model::Vec6 legs_m;     // joint to joint
   model::Vec6 leg_rate_m_s;
+  model::Vec6 drive_force_n;        // the slider's axial force on each leg in the last step
+                                    //   (motor and end stop; positive extends)
+  std::uint32_t bridge_limited_steps;  // leg-steps driven at the bridge's current limit
 };
 
 class OdePlant {

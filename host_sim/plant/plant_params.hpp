@@ -16,6 +16,7 @@ struct PlantParams {
   double backlash_m;          // free play between the nut and the leg
   double stop_erp;            // end stops of the sliders
   double stop_cfm;
+  double bridge_limit_a;      // H-bridge current the motor's line holds up to
 };
 
 inline constexpr PlantParams kPlantParams{
@@ -35,6 +36,8 @@ inline constexpr PlantParams kPlantParams{
     0.3e-3,  // P16-P backlash, hardware.md
     0.8,     // end stops are hard
     1e-8,
+    2.0,     // L298N continuous current per channel, hardware.md: 200 N at k_f = 100 N/A,
+             //   twice the stall force; only a leg back-driven against its drive gets there
 };
 
 struct SensorParams {

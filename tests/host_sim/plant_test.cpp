@@ -136,6 +136,32 @@ TEST(OdeActuator, ReversingCrossesTheBacklashFirst) {
   EXPECT_LT(plant.state().legs_m(0), s0 - 1e-3);
 }
 
+TEST(OdeActuator, BackDrivenLegsAreHeldAtTheBridgeLimit) {
+  // 150 kg on the platform needs ~300 N per leg: past the L298N's 2 A (200 N) however the
+  // motors are driven, so the legs are back-driven at the limit (the row bounded there).
+  Payload heavy;
+  heavy.mass_kg = 150.0;
+  OdePlant plant(params::kDefault, kPlantParams, heavy, model::home_pose(params::kDefault.geometry));
+  const double s0 = plant.state().legs_m(0);
+  plant.set_duties(Vec6::Constant(0.3), 0);
+  double worst_n = 0.0;
+  for (int k = 0; k < 100; ++k) {
+    plant.step(1e-3);
+    if (k >= 5) worst_n = std::fmax(worst_n, plant.state().drive_force_n.cwiseAbs().maxCoeff());
+  }
+  const double limit_n = params::kDefault.actuator.force_constant_n_a * kPlantParams.bridge_limit_a;
+  EXPECT_GT(plant.state().bridge_limited_steps, 0U);
+  EXPECT_LT(worst_n, 1.05 * limit_n);
+  EXPECT_LT(plant.state().legs_m(0), s0 - 1e-3) << "the load did not back-drive the legs";
+
+  // The platform alone never gets near it, even at full duty.
+  OdePlant light(params::kDefault, kPlantParams, Payload{}, model::home_pose(params::kDefault.geometry));
+  light.set_duties(Vec6::Constant(1.0), 0);
+  for (int k = 0; k < 100; ++k) light.step(1e-3);
+  EXPECT_EQ(light.state().bridge_limited_steps, 0U);
+  EXPECT_GT(light.state().drive_force_n.minCoeff(), 0.0) << "a driven leg pushes outwards";
+}
+
 TEST(OdeActuator, StalledLegDoesNotMove) {
   OdePlant plant(params::kDefault, kPlantParams, Payload{}, model::home_pose(params::kDefault.geometry));
   const double s0 = plant.state().legs_m(2);
