@@ -113,14 +113,15 @@ const Profile kDefault{
         // Changed: noise matched to the sensors instead of the paper's unit-scale values.
         // Process: unmodelled acceleration as white noise; a small floor keeps P well
         // conditioned. At rest little moves the platform but the legs' own position
-        // loops (0.05 m/s^2, 0.02 rad/s^2): the filter averages the gyro's 1.75 mrad/s
-        // noise down instead of passing it on. Moving, the lead screws' friction and
+        // loops (0.02 m/s^2, 0.005 rad/s^2; 0.02 rad/s^2 gave the step's e_l_final 0.0017
+        // against 0.0015): the filter averages the gyro's 1.75 mrad/s noise down instead
+        // of passing it on. Moving, the lead screws' friction and
         // backlash shake the platform at 2-10 Hz (on the ODE plant ~8 mrad/s of yaw rate
         // on the sinusoid, with either controller), which the gyro sees and the model
         // does not: 0.5 m/s^2 and 3 rad/s^2 from 20 mm/s of leg speed on (the sinusoid's
         // legs reach 15-25 mm/s; a hold's jitter is ~0.3 mm/s).
         {1e-12, 1e-12, 1e-12, 1e-12, 1e-12, 1e-12, 1e-10, 1e-10, 1e-10, 1e-10, 1e-10, 1e-10},
-        {0.05, 0.05, 0.05, 0.02, 0.02, 0.02},
+        {0.02, 0.02, 0.02, 0.005, 0.005, 0.005},
         {0.5, 0.5, 0.5, 3.0, 3.0, 3.0},
         0.020,
         // Legs: 1 LSB (54 um) of ADC noise plus quantisation and the 100 Hz sampling of a
