@@ -93,6 +93,11 @@ struct OdePlant::Impl {
   bool limited[6] = {};
   dJointFeedback feedback[6] = {};
   std::uint32_t limited_steps = 0;
+  // Static friction the same way: a leg whose friction held it with margin in the last step
+  // is locked by an unbounded row this step; once the lock needs more than the friction
+  // the row is bounded at it again, and the leg slips from the next step (1 ms late).
+  bool stuck[6] = {};
+  dJointFeedback friction_feedback[6] = {};
 
   Impl(const params::Profile& p, const PlantParams& plant, const Payload& payload, const Vec6& q)
       : profile(p), pp(plant), geometry(model::make_geometry(p.geometry)) {
@@ -174,6 +179,7 @@ struct OdePlant::Impl {
       dJointSetLMotorAxis(friction[i], 0, 1, n.x(), n.y(), n.z());
       dJointSetLMotorParam(friction[i], dParamVel, 0.0);
       dJointSetLMotorParam(friction[i], dParamFMax, pp.friction_n);
+      dJointSetFeedback(friction[i], &friction_feedback[i]);
 
       ball[i] = dJointCreateBall(world, nullptr);
       dJointAttach(ball[i], top[i], platform);
@@ -232,7 +238,6 @@ struct OdePlant::Impl {
     const params::Actuator& a = profile.actuator;
     const double stall_n = a.force_constant_n_a * a.supply_v / a.resistance_ohm;  // at rated V
     for (int i = 0; i < 6; ++i) {
-      dJointSetLMotorParam(friction[i], dParamFMax, pp.friction_n);
       const double d = std::fmax(-1.0, std::fmin(1.0, duty(i)));
       const double volts = d * (a.supply_v - a.bridge_drop_v);
       // The datasheet line (46 mm/s free, 100 N stalled at 12 V) is what is left after the
@@ -246,6 +251,8 @@ struct OdePlant::Impl {
 
   // Closer than this to an end stop at the start of a step, the motor row is bounded.
   static constexpr double kStopMargin_m = 1e-4;
+  // Below this fraction of the friction the leg is taken as sticking (not about to slip).
+  static constexpr double kStickMargin = 0.9;
 
   double bridge_force_n() const { return profile.actuator.force_constant_n_a * pp.bridge_limit_a; }
 
@@ -256,8 +263,17 @@ struct OdePlant::Impl {
     return feedback[i].f1[0] * axis[0] + feedback[i].f1[1] * axis[1] + feedback[i].f1[2] * axis[2];
   }
 
+  double friction_force(int i) const {
+    dVector3 axis;
+    dJointGetLMotorAxis(friction[i], 0, axis);
+    const dJointFeedback& fb = friction_feedback[i];
+    return fb.f1[0] * axis[0] + fb.f1[1] * axis[1] + fb.f1[2] * axis[2];
+  }
+
   void update_limits() {
     for (int i = 0; i < 6; ++i) {
+      const double ff = std::fabs(friction_force(i));
+      stuck[i] = stuck[i] ? ff <= pp.friction_n : ff < kStickMargin * pp.friction_n;
       if (!bearing[i]) {
         limited[i] = false;
         continue;
@@ -279,6 +295,7 @@ struct OdePlant::Impl {
     const double h = 0.5 * pp.backlash_m;
     for (int i = 0; i < 6; ++i) {
       const double s = dJointGetSliderPosition(slider[i]);
+      dJointSetLMotorParam(friction[i], dParamFMax, stuck[i] ? dInfinity : pp.friction_n);
       if ((stalled >> i) & 1U) {
         bearing[i] = false;
         // A jammed gearbox: no motion whatever the drive.

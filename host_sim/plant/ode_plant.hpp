@@ -12,7 +12,11 @@
 // force-speed line is that of hardware.md: 46 mm/s unloaded, 100 N stalled at 12 V, and it
 // holds in every quadrant up to the L298N's 2 A; the motor row is left unbounded for ODE's
 // solver (a third faster than a bounded row) and bounded at the bridge's limit only while
-// a back-driving load pushes past it (PlantState::bridge_limited_steps counts those).
+// a back-driving load pushes past it (PlantState::bridge_limited_steps counts those). The
+// friction row is likewise an unbounded lock while the last step's friction force was
+// below 90 % of the friction, and bounded at the friction otherwise: slip starts at most
+// one 1 ms step late, and the solver factors instead of pivoting (single-run real-time
+// factor 27.6 -> 30.8 on the step).
 #pragma once
 
 #include <cstdint>

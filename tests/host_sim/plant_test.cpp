@@ -118,6 +118,24 @@ TEST(OdeActuator, SpeedFollowsTheDatasheetLineAndFrictionHolds) {
   EXPECT_LT(std::fabs(steady_rate(0.0)), 1e-5);
 }
 
+TEST(OdeActuator, UndrivenLegsSlipOnceTheLoadExceedsTheFriction) {
+  // The platform's own weight (~1.2 N per leg) is held by the 2 N friction (the test
+  // above); 2 kg more (~3.5 N per leg) is not: the locked friction rows must let go.
+  Payload load;
+  load.mass_kg = 2.0;
+  OdePlant plant(params::kDefault, kPlantParams, load, model::home_pose(params::kDefault.geometry));
+  plant.set_duties(Vec6::Zero(), 0);
+  const Vec6 s0 = plant.state().legs_m;
+  for (int k = 0; k < 200; ++k) plant.step(1e-3);
+  EXPECT_LT((plant.state().legs_m - s0).maxCoeff(), -1e-3) << "stuck although overloaded";
+
+  OdePlant light(params::kDefault, kPlantParams, Payload{}, model::home_pose(params::kDefault.geometry));
+  light.set_duties(Vec6::Zero(), 0);
+  const Vec6 l0 = light.state().legs_m;
+  for (int k = 0; k < 200; ++k) light.step(1e-3);
+  EXPECT_LT((light.state().legs_m - l0).cwiseAbs().maxCoeff(), 1e-6) << "slipped under its own weight";
+}
+
 TEST(OdeActuator, ReversingCrossesTheBacklashFirst) {
   // Driving out, then in: for the time the nut needs to cross the free play at its free
   // speed the legs do not move (the screw's friction holds them), then they follow.
