@@ -315,6 +315,9 @@ SilResult run_sil(const SilConfig& c) {
   r.fw_heap_allocs = shell.fw_heap_allocs();
   r.faults = fw->faults();
   r.final_mode = runtime::to_string(fw->mode());
+  if (fw->ekf().initialised()) {
+    r.rate_bias_error_rad_s = (fw->ekf().rate_bias_rad_s() - imu.rate_bias_rad_s()).cwiseAbs().maxCoeff();
+  }
   if (!started) {
     r.error = "the firmware did not reach IDLE within 5 s of boot (mode " + r.final_mode + ")";
     return r;
@@ -358,6 +361,7 @@ std::string summary_json(const SilConfig& c, const SilResult& r) {
   j.end_array();
   j.key("final_mode").string(r.final_mode.c_str());
   j.key("non_finite").boolean(r.non_finite);
+  j.key("rate_bias_error_rad_s").number(r.rate_bias_error_rad_s);
   j.end_object();
   return j.str();
 }

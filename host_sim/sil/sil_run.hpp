@@ -45,6 +45,9 @@ struct SilResult {
   std::uint32_t first_faults = 0;  // the bits of the first tick that had any
   std::string final_mode;
   bool non_finite = false;         // a NaN or infinity in the plant or the estimate
+  // Largest per-axis error of the gyro bias the firmware learned at init against the
+  // simulated IMU's (rad/s); -1 when the estimator never initialised.
+  double rate_bias_error_rad_s = -1.0;
   std::vector<FaultEvent> injected;
   std::vector<double> detected_after_s;  // per injected fault: detection delay (-1: none)
 };

@@ -32,8 +32,12 @@ std::string slurp(const std::string& path) {
 TEST(Sil, StepTracksWithoutHeapOverrunsOrFaults) {
   const SilResult r = run_sil(short_step(10.0));
   ASSERT_TRUE(r.ok) << r.error;
-  EXPECT_GT(r.boot_s, 0.9);   // the yaw offset takes a second to learn
+  EXPECT_GT(r.boot_s, 0.9);   // the yaw offset and gyro bias take a second to learn
   EXPECT_LT(r.boot_s, 1.5);
+  // About 100 gyro samples of 1.75 mrad/s noise: 0.18 mrad/s per axis (1 sigma); the
+  // simulated bias is up to 0.87 mrad/s (0.68 on x for this seed).
+  EXPECT_GE(r.rate_bias_error_rad_s, 0.0);
+  EXPECT_LT(r.rate_bias_error_rad_s, 4e-4);  // this seed: learned to 0.12 mrad/s, bias 0.68
   // z climbs 80 mm at the actuators' speed in the first 4 s; at 9-10 s it has settled
   // within millimetres (the 60 s run's figures are in the README).
   EXPECT_LT(r.e_t_final, 0.01);
