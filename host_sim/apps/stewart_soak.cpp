@@ -78,7 +78,8 @@ struct Totals {
   double worst_e_t_final = 0.0;
   double worst_e_l_final = 0.0;
   std::uint64_t allocs = 0;
-  std::uint64_t overruns = 0;
+  std::uint64_t overruns = 0;           // in runs without an injected slow-step overrun
+  std::uint64_t injected_overruns = 0;  // in runs with one (expected there)
   long non_finite = 0;
   double next_report_s = 3600.0;
 };
@@ -177,9 +178,8 @@ int main(int argc, char** argv) {
         if ((r.faults_seen & ~allowed) != 0U) problem = "a fault nobody injected (bits " + std::to_string(r.faults_seen & ~allowed) + ")";
         if (r.non_finite) problem = "non-finite state";
         if (r.fw_heap_allocs != 0U) problem = "firmware heap allocation";
-        if (r.deadline_overruns != 0U && (c.faults.empty() || c.faults[0].kind != sim::FaultKind::slow_overrun)) {
-          problem = "slow-step overruns";
-        }
+        const bool overrun_injected = !c.faults.empty() && c.faults[0].kind == sim::FaultKind::slow_overrun;
+        if (r.deadline_overruns != 0U && !overrun_injected) problem = "slow-step overruns";
 
         std::lock_guard<std::mutex> lock(mu);
         t.sim_s += r.sim_s + r.boot_s;
@@ -192,7 +192,7 @@ int main(int argc, char** argv) {
           }
         }
         t.allocs += r.fw_heap_allocs;
-        t.overruns += r.deadline_overruns;
+        (overrun_injected ? t.injected_overruns : t.overruns) += r.deadline_overruns;
         t.non_finite += r.non_finite ? 1 : 0;
         if (r.faults_seen == 0U) {
           t.worst_e_t_final = std::fmax(t.worst_e_t_final, r.e_t_final);
@@ -207,9 +207,10 @@ int main(int argc, char** argv) {
         }
         while (t.sim_s >= t.next_report_s) {
           std::printf("hour %.0f: runs %ld, injected %ld detected %ld, worst e_t_final %.4f e_l_final %.4f, "
-                      "overruns %llu, heap %llu, non-finite %ld, problems %ld\n",
+                      "overruns %llu (injected %llu), heap %llu, non-finite %ld, problems %ld\n",
                       t.next_report_s / 3600.0, t.runs, t.injected, t.detected, t.worst_e_t_final,
                       t.worst_e_l_final, static_cast<unsigned long long>(t.overruns),
+                      static_cast<unsigned long long>(t.injected_overruns),
                       static_cast<unsigned long long>(t.allocs), t.non_finite, t.problems);
           std::fflush(stdout);
           t.next_report_s += 3600.0;
@@ -222,10 +223,11 @@ int main(int argc, char** argv) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   std::printf("{\"sim_hours\":%.4f,\"wall_s\":%.2f,\"sim_hours_per_wall_hour\":%.1f,\"jobs\":%d,\"runs\":%ld,"
               "\"faults_injected\":%ld,\"faults_detected\":%ld,\"worst_e_t_final\":%.5f,"
-              "\"worst_e_l_final\":%.5f,\"overruns\":%llu,\"fw_heap_allocs\":%llu,\"non_finite\":%ld,"
-              "\"problems\":%ld}\n",
+              "\"worst_e_l_final\":%.5f,\"overruns\":%llu,\"injected_overruns\":%llu,\"fw_heap_allocs\":%llu,"
+              "\"non_finite\":%ld,\"problems\":%ld}\n",
               t.sim_s / 3600.0, wall, wall > 0.0 ? t.sim_s / wall : 0.0, jobs, t.runs, t.injected, t.detected,
               t.worst_e_t_final, t.worst_e_l_final, static_cast<unsigned long long>(t.overruns),
+              static_cast<unsigned long long>(t.injected_overruns),
               static_cast<unsigned long long>(t.allocs), t.non_finite, t.problems);
   return t.problems == 0 ? 0 : 1;
 }
