@@ -14,8 +14,14 @@ import statistics
 import subprocess
 import sys
 
-PAPER = {("step", "default", "fl-lqr"): "< 0.02 / 0.0012",
-         ("sine", "default", "fl-lqr"): "0.13 / 0.0037"}
+from sim_table import PAPER  # the paper's figures, one place for both tools
+
+
+def paper_cell(combo):
+    scenario, profile, controller = combo
+    if (profile, controller) != ("default", "fl-lqr") or scenario not in PAPER:
+        return ""
+    return f"{PAPER[scenario]['e_t_final']} / {PAPER[scenario]['e_l_final']}"
 
 
 def run(sim, scenario, profile, controller, seed):
@@ -56,7 +62,7 @@ def main(argv):
         print(f"| {' | '.join(combo)} | {span([r['e_t_final'] for r in rs])} | "
               f"{span([r['e_l_final'] for r in rs])} | "
               f"{statistics.median(r['e_t_rms'] for r in rs):.4f} | "
-              f"{statistics.median(r['e_l_rms'] for r in rs):.4f} | {PAPER.get(combo, '')} |")
+              f"{statistics.median(r['e_l_rms'] for r in rs):.4f} | {paper_cell(combo)} |")
     every = list(results.values())
     print()
     print(f"runs {len(every)}: with faults {sum(1 for r in every if r['faults'])}, "

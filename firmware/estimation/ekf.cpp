@@ -57,25 +57,10 @@ EkfInit Ekf::init(const Vec6& legs_m, const Vec3& euler_rad) {
   if ((legs_m.array() < lo).any() || (legs_m.array() > hi).any()) return EkfInit::invalid_input;
   const model::FkResult fk = model::forward_kinematics(cfg_.geometry, cfg_.fk, legs_m, cfg_.home_pose);
   if (!fk.converged()) return EkfInit::fk_failed;
-  xi_.head<6>() = fk.pose;
-  xi_.tail<6>().setZero();
-  p_ = cfg_.initial_variance.asDiagonal();
-  yaw_offset_ = model::wrap_angle(euler_rad.z() - fk.pose(idx::kYaw));
-  yaw_learn_count_ = 0;
-  yaw_learn_sum_ = 0.0;
-  yaw_learn_variance_ = 0.0;
-  yaw_offset_variance_ = 0.0;
-  rate_bias_.setZero();
-  rate_learn_count_ = 0;
-  rate_learn_sum_.setZero();
-  rate_learn_variance_.setZero();
-  rate_bias_variance_.setZero();
-  legs_ = euler_ = rates_ = BlockCounters{};
-  legs_gated_in_a_row_ = 0;
-  leg_jacobian_.setZero();
-  motion_weight_ = 0.0;
-  initialised_ = true;
-  fault_ = false;
+  Vec12 xi = Vec12::Zero();
+  xi.head<6>() = fk.pose;
+  start(xi, cfg_.initial_variance.asDiagonal(), model::wrap_angle(euler_rad.z() - fk.pose(idx::kYaw)),
+        Vec3::Zero(), true);
   return EkfInit::ok;
 }
 
@@ -241,23 +226,30 @@ void Ekf::reanchor(const Vec6& legs_m) {
 
 void Ekf::init_state(const Vec12& xi, const Mat12& p, double yaw_offset_rad,
                      const Vec3& rate_bias_rad_s) {
+  start(xi, 0.5 * (p + p.transpose()), yaw_offset_rad, rate_bias_rad_s, false);
+  check_health();
+}
+
+void Ekf::start(const Vec12& xi, const Mat12& p, double yaw_offset_rad, const Vec3& rate_bias_rad_s,
+                bool learn_offsets) {
   xi_ = xi;
-  p_ = 0.5 * (p + p.transpose());
+  p_ = p;
   yaw_offset_ = yaw_offset_rad;
-  yaw_learn_count_ = kLearnSteps;  // the offsets are given
+  yaw_learn_count_ = learn_offsets ? 0 : kLearnSteps;
+  yaw_learn_sum_ = 0.0;
+  yaw_learn_variance_ = 0.0;
   yaw_offset_variance_ = 0.0;
   rate_bias_ = rate_bias_rad_s;
-  rate_bias_variance_.setZero();
   rate_learn_count_ = 0;
   rate_learn_sum_.setZero();
   rate_learn_variance_.setZero();
+  rate_bias_variance_.setZero();
   legs_ = euler_ = rates_ = BlockCounters{};
   legs_gated_in_a_row_ = 0;
   leg_jacobian_.setZero();
   motion_weight_ = 0.0;
   initialised_ = true;
   fault_ = false;
-  check_health();
 }
 
 void Ekf::check_health() {

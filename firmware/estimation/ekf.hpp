@@ -118,6 +118,9 @@ class Ekf {
   void check_health();
   void reanchor(const Vec6& legs_m);
   void finish_learning();
+  // Everything init and init_state set alike; learn_offsets opens the learning window.
+  void start(const Vec12& xi, const Mat12& p, double yaw_offset_rad, const Vec3& rate_bias_rad_s,
+             bool learn_offsets);
 
   EkfConfig cfg_;
   Vec12 xi_ = Vec12::Zero();

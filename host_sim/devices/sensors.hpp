@@ -41,8 +41,7 @@ class ImuSim {
   // Moves the bytes that have arrived by t_s into out; returns how many.
   std::size_t take(double t_s, std::uint8_t* out, std::size_t size);
 
-  // The constant errors drawn from the seed (what the firmware should learn at init).
-  const model::Vec3& euler_bias_rad() const { return euler_bias_rad_; }
+  // The gyro's constant error drawn from the seed (what the firmware learns at init).
   const model::Vec3& rate_bias_rad_s() const { return rate_bias_rad_s_; }
 
   bool dropout = false;     // frames are not produced

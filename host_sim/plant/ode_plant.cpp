@@ -253,21 +253,25 @@ struct OdePlant::Impl {
   static constexpr double kStopMargin_m = 1e-4;
   // Below this fraction of the friction the leg is taken as sticking (not about to slip).
   static constexpr double kStickMargin = 0.9;
+  // A bounded motor row is released once its force falls below this fraction of the limit.
+  static constexpr double kLimitRelease = 0.95;
 
   double bridge_force_n() const { return profile.actuator.force_constant_n_a * pp.bridge_limit_a; }
 
-  // Axial force of each slider on its leg, from ODE's joint feedback of the last step.
+  // A joint's force on its first body (the leg's top) along an axis, from ODE's feedback of
+  // the last step.
+  static double along(const dJointFeedback& fb, const dVector3 axis) {
+    return fb.f1[0] * axis[0] + fb.f1[1] * axis[1] + fb.f1[2] * axis[2];
+  }
   double axial_force(int i) const {
     dVector3 axis;
     dJointGetSliderAxis(slider[i], axis);
-    return feedback[i].f1[0] * axis[0] + feedback[i].f1[1] * axis[1] + feedback[i].f1[2] * axis[2];
+    return along(feedback[i], axis);
   }
-
   double friction_force(int i) const {
     dVector3 axis;
     dJointGetLMotorAxis(friction[i], 0, axis);
-    const dJointFeedback& fb = friction_feedback[i];
-    return fb.f1[0] * axis[0] + fb.f1[1] * axis[1] + fb.f1[2] * axis[2];
+    return along(friction_feedback[i], axis);
   }
 
   void update_limits() {
@@ -279,7 +283,7 @@ struct OdePlant::Impl {
         continue;
       }
       const double f = std::fabs(axial_force(i));
-      limited[i] = limited[i] ? f > 0.95 * bridge_force_n() : f > bridge_force_n();
+      limited[i] = limited[i] ? f > kLimitRelease * bridge_force_n() : f > bridge_force_n();
       if (limited[i]) ++limited_steps;
     }
   }
