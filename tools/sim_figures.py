@@ -1,11 +1,14 @@
 #!/usr/bin/python3
 """The README's figures table: every scenario x profile x controller over seeds 1-5.
 
-    tools/sim_figures.py [--sim build/host/bin/stewart_sim] [--jobs 2] [--seeds 5]
+    tools/sim_figures.py [--sim build/host/bin/stewart_sim] [--jobs 2] [--seeds 5] [--budget]
 
 Runs stewart_sim for each combination (--quiet), and prints the markdown table of the
 median (range) of e_t_final and e_l_final, the medians of e_t_rms and e_l_rms, then the
 totals the README quotes (faults, heap allocations, overruns, real-time factor).
+
+--budget prints the error budget instead: the default profile's FL-LQR on both scenarios
+with simulated imperfections switched off (stewart_sim --ideal), one set per row.
 """
 import argparse
 import concurrent.futures
@@ -24,9 +27,15 @@ def paper_cell(combo):
     return f"{PAPER[scenario]['e_t_final']} / {PAPER[scenario]['e_l_final']}"
 
 
-def run(sim, scenario, profile, controller, seed):
+# Rows of the error budget: what is switched off (stewart_sim --ideal), "" for nothing.
+BUDGET = ["", "gyro_noise", "adc_noise", "backlash", "adc_noise,backlash",
+          "adc_noise,backlash,gyro_noise",
+          "adc_noise,gyro_noise,gyro_bias,euler_noise,euler_bias,backlash"]
+
+
+def run(sim, scenario, profile, controller, seed, ideal=""):
     cmd = [sim, "--scenario", scenario, "--profile", profile, "--controller", controller,
-           "--seed", str(seed), "--quiet"]
+           "--seed", str(seed), "--quiet"] + (["--ideal", ideal] if ideal else [])
     out = subprocess.run(cmd, capture_output=True, text=True)
     if out.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)} exited {out.returncode}: {out.stderr.strip()}")
@@ -38,14 +47,18 @@ def main(argv):
     ap.add_argument("--sim", default="build/host/bin/stewart_sim")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--seeds", type=int, default=5)
+    ap.add_argument("--budget", action="store_true", help="the error budget table instead")
     a = ap.parse_args(argv[1:])
-    combos = [(s, p, c) for s in ("step", "sine") for p in ("default", "paper")
-              for c in ("fl-lqr", "kinematic")]
+    if a.budget:
+        combos = [(s, "default", "fl-lqr", ideal) for ideal in BUDGET for s in ("step", "sine")]
+    else:
+        combos = [(s, p, c, "") for s in ("step", "sine") for p in ("default", "paper")
+                  for c in ("fl-lqr", "kinematic")]
     jobs = {}
     with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as ex:
         for combo in combos:
             for seed in range(1, a.seeds + 1):
-                jobs[(combo, seed)] = ex.submit(run, a.sim, *combo, seed)
+                jobs[(combo, seed)] = ex.submit(run, a.sim, *combo[:3], seed, combo[3])
         try:
             results = {k: f.result() for k, f in jobs.items()}
         except RuntimeError as e:
@@ -55,11 +68,25 @@ def main(argv):
     def span(values):
         return f"{statistics.median(values):.4f} ({min(values):.4f}-{max(values):.4f})"
 
+    if a.budget:
+        print("| switched off (--ideal) | step e_t_final | step e_l_final | sine e_t_final | sine e_l_final |")
+        print("|---|---|---|---|---|")
+        for ideal in BUDGET:
+            cells = []
+            for scenario in ("step", "sine"):
+                rs = [results[((scenario, "default", "fl-lqr", ideal), s)] for s in range(1, a.seeds + 1)]
+                cells += [span([r["e_t_final"] for r in rs]), span([r["e_l_final"] for r in rs])]
+            label = "all six" if ideal == BUDGET[-1] else ideal.replace(",", ", ") or "nothing (hardware.md)"
+            print(f"| {label} | {' | '.join(cells)} |")
+        print()
+        print("targets: step 0.002 / 0.001, sine 0.01 / 0.003 (e_t_final / e_l_final)")
+        return 0
+
     print("| scenario | profile | controller | e_t_final | e_l_final | e_t_rms | e_l_rms | paper e_t / e_l |")
     print("|---|---|---|---|---|---|---|---|")
     for combo in combos:
         rs = [results[(combo, s)] for s in range(1, a.seeds + 1)]
-        print(f"| {' | '.join(combo)} | {span([r['e_t_final'] for r in rs])} | "
+        print(f"| {' | '.join(combo[:3])} | {span([r['e_t_final'] for r in rs])} | "
               f"{span([r['e_l_final'] for r in rs])} | "
               f"{statistics.median(r['e_t_rms'] for r in rs):.4f} | "
               f"{statistics.median(r['e_l_rms'] for r in rs):.4f} | {paper_cell(combo)} |")

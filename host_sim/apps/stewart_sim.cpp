@@ -3,11 +3,12 @@
 //   stewart_sim [--scenario step|sine|sine-paper|hold | --trajectory FILE.csv]
 //               [--duration S] [--seed N] [--controller fl-lqr|kinematic]
 //               [--profile paper|default] [--payload-mass KG --payload-offset X,Y,Z]
-//               [--faults SPEC] [--out DIR] [--quiet]
+//               [--faults SPEC] [--ideal LIST] [--out DIR] [--quiet]
 //
 // Writes DIR/run.csv and DIR/summary.json when --out is given; the last line on stdout is
 // the summary JSON. Exit 0 when the run completed, 1 when it did not (the summary says
-// why), 2 for bad arguments. The fault spec is documented in host_sim/sil/fault_spec.hpp.
+// why), 2 for bad arguments. The fault spec is documented in host_sim/sil/fault_spec.hpp,
+// the --ideal list (imperfections switched off, for error budgets) in sil/ideal_spec.hpp.
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -20,6 +21,7 @@
 
 #include "apps/cli.hpp"
 #include "sil/fault_spec.hpp"
+#include "sil/ideal_spec.hpp"
 #include "sil/sil_run.hpp"
 
 namespace {
@@ -30,7 +32,9 @@ constexpr const char* kUsage =
     "usage: stewart_sim [--scenario step|sine|sine-paper|hold | --trajectory FILE.csv]\n"
     "                   [--duration S] [--seed N] [--controller fl-lqr|kinematic]\n"
     "                   [--profile paper|default] [--payload-mass KG --payload-offset X,Y,Z]\n"
-    "                   [--faults SPEC] [--out DIR] [--quiet]\n";
+    "                   [--faults SPEC] [--ideal LIST] [--out DIR] [--quiet]\n"
+    "  --ideal LIST  switch off simulated imperfections (comma-separated): adc_noise,\n"
+    "                gyro_noise, gyro_bias, euler_noise, euler_bias, backlash\n";
 
 int fail(const std::string& msg) {
   std::fprintf(stderr, "stewart_sim: %s\n%s", msg.c_str(), kUsage);
@@ -109,6 +113,11 @@ int main(int argc, char** argv) {
     } else if (opt == "--faults") {
       std::string err;
       if (!sim::parse_fault_spec(value, c.faults, err)) return fail(err);
+    } else if (opt == "--ideal") {
+      std::string err;
+      if (!c.ideal.empty()) return fail("--ideal given twice");
+      if (!sim::apply_ideal_spec(value, c.sensors, c.plant, err)) return fail(err);
+      c.ideal = value;
     } else if (opt == "--out") {
       c.out_dir = value;
     } else {

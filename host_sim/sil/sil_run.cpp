@@ -340,6 +340,7 @@ std::string summary_json(const SilConfig& c, const SilResult& r) {
   j.key("controller").string(c.kinematic ? "kinematic" : "fl-lqr");
   j.key("profile").string(c.profile->name);
   j.key("seed").integer(static_cast<long long>(c.seed));
+  if (!c.ideal.empty()) j.key("ideal").string(c.ideal.c_str());
   j.key("ok").boolean(r.ok);
   if (!r.ok) j.key("error").string(r.error.c_str());
   j.key("boot_s").number(r.boot_s).key("sim_s").number(r.sim_s).key("wall_s").number(r.wall_s);

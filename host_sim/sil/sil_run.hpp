@@ -24,6 +24,7 @@ struct SilConfig {
   Payload payload;
   PlantParams plant = kPlantParams;
   SensorParams sensors = kSensorParams;
+  std::string ideal;               // the --ideal list applied to sensors and plant (summary)
   std::vector<FaultEvent> faults;
   std::string out_dir;             // run.csv and summary.json here when set
   bool progress = false;           // a progress bar on stderr (runs of 5 s or more)

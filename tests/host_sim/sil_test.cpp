@@ -10,6 +10,7 @@
 #include "params/fastloop.hpp"
 #include "runtime/faults.hpp"
 #include "sil/fault_spec.hpp"
+#include "sil/ideal_spec.hpp"
 #include "sil/sil_run.hpp"
 
 namespace stewart::sim {
@@ -165,6 +166,39 @@ TEST(SilFaults, SpecParserRejectsWithAReason) {
     EXPECT_FALSE(parse_fault_spec(bad, keep, err)) << bad;
     EXPECT_FALSE(err.empty());
     EXPECT_EQ(keep.size(), 3U) << "a rejected spec changes nothing";
+  }
+}
+
+TEST(SilIdeal, SpecZeroesExactlyTheNamedImperfections) {
+  SensorParams s = kSensorParams;
+  PlantParams p = kPlantParams;
+  std::string err;
+  ASSERT_TRUE(apply_ideal_spec("gyro_noise,backlash", s, p, err)) << err;
+  EXPECT_EQ(s.rate_noise_deg_s, 0.0);
+  EXPECT_EQ(p.backlash_m, 0.0);
+  EXPECT_EQ(s.adc_noise_lsb, kSensorParams.adc_noise_lsb);
+  EXPECT_EQ(s.rate_bias_deg_s, kSensorParams.rate_bias_deg_s);
+  EXPECT_EQ(s.euler_noise_deg, kSensorParams.euler_noise_deg);
+  EXPECT_EQ(s.euler_bias_deg, kSensorParams.euler_bias_deg);
+  ASSERT_TRUE(apply_ideal_spec("adc_noise,gyro_bias,euler_noise,euler_bias", s, p, err)) << err;
+  EXPECT_EQ(s.adc_noise_lsb, 0.0);
+  EXPECT_EQ(s.rate_bias_deg_s, 0.0);
+  EXPECT_EQ(s.euler_noise_deg, 0.0);
+  EXPECT_EQ(s.euler_bias_deg, 0.0);
+  EXPECT_EQ(p.friction_n, kPlantParams.friction_n) << "nothing else is touched";
+}
+
+TEST(SilIdeal, SpecRejectsWithAReasonAndChangesNothing) {
+  std::string err;
+  for (const char* bad : {"", "adc", "adc_noise,", ",adc_noise", "adc_noise,adc_noise", "backlash,friction",
+                          "Backlash", "adc_noise backlash"}) {
+    SensorParams s = kSensorParams;
+    PlantParams p = kPlantParams;
+    err.clear();
+    EXPECT_FALSE(apply_ideal_spec(bad, s, p, err)) << bad;
+    EXPECT_FALSE(err.empty()) << bad;
+    EXPECT_EQ(s.adc_noise_lsb, kSensorParams.adc_noise_lsb) << bad;
+    EXPECT_EQ(p.backlash_m, kPlantParams.backlash_m) << bad;
   }
 }
 
