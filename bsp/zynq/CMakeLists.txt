@@ -1,3 +1,19 @@
+# The Zynq images. STEWART_ZYNQ_PIL (the zynq-pil preset) builds the processor-in-the-loop
+# variant instead, which talks to the host plant over UART1 in place of the PL I/O block.
+option(STEWART_ZYNQ_PIL "build the processor-in-the-loop image" OFF)
+
+if(STEWART_ZYNQ_PIL)
+  add_executable(stewart_fw_pil startup.S pil_main.cpp)
+  set_target_properties(stewart_fw_pil PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/zynq.ld)
+  target_link_libraries(stewart_fw_pil PRIVATE stewart_firmware stewart_firmware_flags)
+  target_link_options(stewart_fw_pil PRIVATE -T ${CMAKE_CURRENT_SOURCE_DIR}/zynq.ld
+                      -Wl,-Map=${CMAKE_BINARY_DIR}/bin/stewart_fw_pil.map)
+  add_test(NAME ${STEWART_BUILD_NAME}.image_has_no_heap
+           COMMAND ${CMAKE_COMMAND} -DIMAGE=$<TARGET_FILE:stewart_fw_pil> -DNM=arm-none-eabi-nm
+                   -P ${PROJECT_SOURCE_DIR}/tests/images/check_no_heap.cmake)
+  return()
+endif()
+
 add_executable(stewart_fw startup.S main.cpp)
 set_target_properties(stewart_fw PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/zynq.ld)
 target_link_libraries(stewart_fw PRIVATE stewart_firmware stewart_firmware_flags)

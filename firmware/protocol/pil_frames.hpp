@@ -34,6 +34,20 @@ struct ActuatorFrame {
   std::uint32_t slow_step_cost;    // last slow step
 };
 
+// ActuatorFrame::status: bits 0-23 the runtime's fault bits, 24-26 its mode, 31 set while
+// the drives are enabled.
+inline constexpr std::uint32_t kPilStatusFaultMask = 0x00FFFFFFU;
+inline constexpr int kPilStatusModeShift = 24;
+inline constexpr std::uint32_t kPilStatusDrives = 1U << 31;
+constexpr std::uint32_t pil_status(std::uint32_t faults, std::uint8_t mode, bool drives) noexcept {
+  return (faults & kPilStatusFaultMask) | (static_cast<std::uint32_t>(mode & 0x7U) << kPilStatusModeShift) |
+         (drives ? kPilStatusDrives : 0U);
+}
+constexpr std::uint32_t pil_status_faults(std::uint32_t status) noexcept { return status & kPilStatusFaultMask; }
+constexpr std::uint8_t pil_status_mode(std::uint32_t status) noexcept {
+  return static_cast<std::uint8_t>((status >> kPilStatusModeShift) & 0x7U);
+}
+
 enum class PilDecode {
   ok,
   wrong_type,

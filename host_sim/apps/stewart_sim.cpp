@@ -3,7 +3,11 @@
 //   stewart_sim [--scenario step|sine|sine-paper|hold | --trajectory FILE.csv]
 //               [--duration S] [--seed N] [--controller fl-lqr|kinematic]
 //               [--profile paper|default] [--payload-mass KG --payload-offset X,Y,Z]
-//               [--faults SPEC] [--ideal LIST] [--out DIR] [--quiet]
+//               [--faults SPEC] [--ideal LIST] [--pil IMAGE.elf] [--out DIR] [--quiet]
+//
+// --pil runs the cross-compiled zynq-pil image in QEMU instead of the firmware object
+// (processor in the loop, host_sim/pil/qemu_target.hpp); its summary adds the firmware's
+// own instruction counts, fast_tick_insns_max and slow_step_insns_max.
 //
 // Writes DIR/run.csv and DIR/summary.json when --out is given; the last line on stdout is
 // the summary JSON. Exit 0 when the run completed, 1 when it did not (the summary says
@@ -32,7 +36,7 @@ constexpr const char* kUsage =
     "usage: stewart_sim [--scenario step|sine|sine-paper|hold | --trajectory FILE.csv]\n"
     "                   [--duration S] [--seed N] [--controller fl-lqr|kinematic]\n"
     "                   [--profile paper|default] [--payload-mass KG --payload-offset X,Y,Z]\n"
-    "                   [--faults SPEC] [--ideal LIST] [--out DIR] [--quiet]\n"
+    "                   [--faults SPEC] [--ideal LIST] [--pil IMAGE.elf] [--out DIR] [--quiet]\n"
     "  --ideal LIST  switch off simulated imperfections (comma-separated): adc_noise,\n"
     "                gyro_noise, gyro_bias, euler_noise, euler_bias, backlash\n";
 
@@ -118,6 +122,8 @@ int main(int argc, char** argv) {
       if (!c.ideal.empty()) return fail("--ideal given twice");
       if (!sim::apply_ideal_spec(value, c.sensors, c.plant, err)) return fail(err);
       c.ideal = value;
+    } else if (opt == "--pil") {
+      c.pil_image = value;
     } else if (opt == "--out") {
       c.out_dir = value;
     } else {
@@ -125,6 +131,11 @@ int main(int argc, char** argv) {
     }
   }
   if (have_offset && !have_mass) return fail("--payload-offset needs --payload-mass");
+  if (!c.pil_image.empty()) {
+    for (const sim::FaultEvent& e : c.faults) {
+      if (e.kind == sim::FaultKind::slow_overrun) return fail("--pil: a PIL target cannot inject slow_overrun");
+    }
+  }
   if (!c.out_dir.empty() && !make_dir(c.out_dir)) return fail("cannot create '" + c.out_dir + "'");
   c.progress = !quiet && isatty(STDERR_FILENO) != 0;
 

@@ -16,7 +16,9 @@
 #include "runtime/firmware.hpp"
 #include "runtime/scenario_ids.hpp"
 #include "scenarios/trajectory.hpp"
+#include "pil/qemu_target.hpp"
 #include "sil/alloc_counter.hpp"
+#include "sil/target.hpp"
 
 namespace stewart::sim {
 namespace {
@@ -68,6 +70,7 @@ class SimDevices final : public bsp::HostDevices {
     host_.feed(data, n, [this](const std::uint8_t* p, std::size_t len) {
       protocol::Reply r{};
       if (protocol::decode_reply(p, len, r) == protocol::LinkDecode::ok) replies.push_back(r);
+      protocol::decode_telemetry(p, len, telemetry);
     });
   }
 
@@ -88,6 +91,7 @@ class SimDevices final : public bsp::HostDevices {
   double t_s = 0.0;
   std::uint8_t stalled = 0;
   std::vector<protocol::Reply> replies;
+  protocol::Telemetry telemetry{};  // the last one decoded
 
  private:
   OdePlant& plant_;
@@ -98,6 +102,43 @@ class SimDevices final : public bsp::HostDevices {
   std::uint16_t next_seq_ = 1;
   protocol::LinkDecoder host_;
   Vec6 duty_ = Vec6::Zero();
+};
+
+// Software in the loop: the firmware object itself, through bsp/host's shell.
+class LocalTarget final : public Target {
+ public:
+  LocalTarget(const params::Profile& p, bsp::HostDevices& dev)
+      : fw_(std::make_unique<runtime::Firmware>(p, runtime::Clock{sim_clock, nullptr, 1000})),
+        shell_(*fw_, dev, &allocation_count),
+        leg_min_m_(p.geometry.leg_min_m) {}
+
+  bool run_tick(bool run_background) override {
+    shell_.run_tick(run_background);
+    return true;
+  }
+  const std::string& error() const override { return error_; }
+  runtime::Mode mode() const override { return fw_->mode(); }
+  std::uint32_t faults() const override { return fw_->faults(); }
+  Vec12 estimate() const override { return fw_->ekf().state(); }
+  Vec6 legs_measured_m() const override {
+    Vec6 l;
+    for (int i = 0; i < 6; ++i) l(i) = leg_min_m_ + fw_->last_fast_outputs().position[i].to_double();
+    return l;
+  }
+  Vec6 force_n() const override { return fw_->force_n(); }
+  std::uint32_t slow_overruns() const override { return fw_->counter(runtime::kSlowOverruns); }
+  std::uint64_t heap_allocs() const override { return shell_.fw_heap_allocs(); }
+  bool rate_bias(model::Vec3& out) const override {
+    if (!fw_->ekf().initialised()) return false;
+    out = fw_->ekf().rate_bias_rad_s();
+    return true;
+  }
+
+ private:
+  std::unique_ptr<runtime::Firmware> fw_;  // large: on the heap, not the stack
+  bsp::HostShell shell_;
+  double leg_min_m_;
+  std::string error_;
 };
 
 protocol::Command command(protocol::MsgType t) {
@@ -148,8 +189,18 @@ SilResult run_sil(const SilConfig& c) {
   ImuSim imu(c.sensors, p.mass.gravity_m_s2, seeds());
   std::mt19937_64 garbage_rng(seeds());
   SimDevices dev(plant, pots, imu);
-  auto fw = std::make_unique<runtime::Firmware>(p, runtime::Clock{sim_clock, nullptr, 1000});
-  bsp::HostShell shell(*fw, dev, &allocation_count);
+  std::unique_ptr<Target> target;
+  if (c.pil_image.empty()) {
+    target = std::make_unique<LocalTarget>(p, dev);
+  } else {
+    auto q = std::make_unique<QemuTarget>(c.pil_image, dev, dev.telemetry);
+    if (!q->started()) {
+      r.error = q->error();
+      return r;
+    }
+    target = std::move(q);
+  }
+  Target* fw = target.get();
 
   control::ReferenceGenerator gen;
   gen.start(c.scenario, model::home_pose(p.geometry));
@@ -208,7 +259,10 @@ SilResult run_sil(const SilConfig& c) {
 
     const PlantState truth = plant.state();
     imu.advance(t, truth);
-    shell.run_tick(background);
+    if (!fw->run_tick(background)) {
+      r.error = fw->error();
+      break;
+    }
     plant.step(kTick_s);
     if (r.faults_seen == 0U) r.first_faults = fw->faults();
     r.faults_seen |= fw->faults();
@@ -261,7 +315,7 @@ SilResult run_sil(const SilConfig& c) {
     const control::Reference ref = streaming ? traj.sample(traj.start_s() + ts) : gen.sample(ts);
     Vec12 xi;
     xi << truth.q, truth.qdot;
-    const Vec12 xi_hat = fw->ekf().state();
+    const Vec12 xi_hat = fw->estimate();
     const double e_t = control::state_error(xi, ref).norm();
     const Vec12 est_err = xi_hat - xi;
     const double e_l = est_err.norm();
@@ -285,8 +339,8 @@ SilResult run_sil(const SilConfig& c) {
       for (int i = 0; i < 6; ++i) std::fprintf(csv, ",%.7g", ref.q(i));
       for (int i = 0; i < 6; ++i) std::fprintf(csv, ",%.7g", ref.qdot(i));
       for (int i = 0; i < 6; ++i) std::fprintf(csv, ",%.7g", truth.legs_m(i));
-      const fastloop::FastOutputs& fo = fw->last_fast_outputs();
-      for (int i = 0; i < 6; ++i) std::fprintf(csv, ",%.7g", p.geometry.leg_min_m + fo.position[i].to_double());
+      const Vec6 legs_meas = fw->legs_measured_m();
+      for (int i = 0; i < 6; ++i) std::fprintf(csv, ",%.7g", legs_meas(i));
       for (int i = 0; i < 6; ++i) std::fprintf(csv, ",%.5g", dev.duty()(i));
       for (int i = 0; i < 6; ++i) std::fprintf(csv, ",%.5g", fw->force_n()(i));
       std::fprintf(csv, ",%s,%u,%.6g,%.6g\n", runtime::to_string(fw->mode()), fw->faults(), e_t, e_l);
@@ -311,13 +365,16 @@ SilResult run_sil(const SilConfig& c) {
   r.e_t_rms = m.n_rms > 0 ? std::sqrt(m.rms_t / m.n_rms) : 0.0;
   r.e_l_rms = m.n_rms > 0 ? std::sqrt(m.rms_l / m.n_rms) : 0.0;
   for (int a = 0; a < 6; ++a) r.max_error[a] = m.max_error[a];
-  r.deadline_overruns = fw->counter(runtime::kSlowOverruns);
-  r.fw_heap_allocs = shell.fw_heap_allocs();
+  r.deadline_overruns = fw->slow_overruns();
+  r.fw_heap_allocs = fw->heap_allocs();
+  r.fast_tick_insns_max = fw->fast_tick_insns_max();
+  r.slow_step_insns_max = fw->slow_step_insns_max();
   r.faults = fw->faults();
   r.final_mode = runtime::to_string(fw->mode());
-  if (fw->ekf().initialised()) {
-    r.rate_bias_error_rad_s = (fw->ekf().rate_bias_rad_s() - imu.rate_bias_rad_s()).cwiseAbs().maxCoeff();
+  if (model::Vec3 bias; fw->rate_bias(bias)) {
+    r.rate_bias_error_rad_s = (bias - imu.rate_bias_rad_s()).cwiseAbs().maxCoeff();
   }
+  if (!r.error.empty()) return r;  // the target stopped answering
   if (!started) {
     r.error = "the firmware did not reach IDLE within 5 s of boot (mode " + r.final_mode + ")";
     return r;
@@ -340,6 +397,7 @@ std::string summary_json(const SilConfig& c, const SilResult& r) {
   j.key("controller").string(c.kinematic ? "kinematic" : "fl-lqr");
   j.key("profile").string(c.profile->name);
   j.key("seed").integer(static_cast<long long>(c.seed));
+  j.key("target").string(c.pil_image.empty() ? "sil" : "pil");
   if (!c.ideal.empty()) j.key("ideal").string(c.ideal.c_str());
   j.key("ok").boolean(r.ok);
   if (!r.ok) j.key("error").string(r.error.c_str());
@@ -363,6 +421,10 @@ std::string summary_json(const SilConfig& c, const SilResult& r) {
   j.key("final_mode").string(r.final_mode.c_str());
   j.key("non_finite").boolean(r.non_finite);
   j.key("rate_bias_error_rad_s").number(r.rate_bias_error_rad_s);
+  if (!c.pil_image.empty()) {
+    j.key("fast_tick_insns_max").integer(r.fast_tick_insns_max);
+    j.key("slow_step_insns_max").integer(r.slow_step_insns_max);
+  }
   j.end_object();
   return j.str();
 }

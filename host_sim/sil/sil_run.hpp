@@ -26,6 +26,7 @@ struct SilConfig {
   SensorParams sensors = kSensorParams;
   std::string ideal;               // the --ideal list applied to sensors and plant (summary)
   std::vector<FaultEvent> faults;
+  std::string pil_image;           // set: the zynq-pil image in QEMU instead of SIL
   std::string out_dir;             // run.csv and summary.json here when set
   bool progress = false;           // a progress bar on stderr (runs of 5 s or more)
 };
@@ -49,6 +50,9 @@ struct SilResult {
   // Largest per-axis error of the gyro bias the firmware learned at init against the
   // simulated IMU's (rad/s); -1 when the estimator never initialised.
   double rate_bias_error_rad_s = -1.0;
+  // PIL: instructions of the longest fast tick and slow step, counted by the firmware (-1 in SIL).
+  long long fast_tick_insns_max = -1;
+  long long slow_step_insns_max = -1;
   std::vector<FaultEvent> injected;
   std::vector<double> detected_after_s;  // per injected fault: detection delay (-1: none)
 };
