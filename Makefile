@@ -3,6 +3,7 @@
 #   make sim       the main job: the closed-loop simulation (see README)
 #   make test      every test of every build, one ctest summary at the end
 #   make firmware  the Zynq and myRIO images, with their sizes
+#   make pil       the step scenario with the Zynq image in QEMU against the plant (PIL)
 #   make golden    regenerate the committed golden files from the host build
 #   make soak      HOURS of simulated operation with random faults (default 1)
 #   make docs      regenerate the documentation pages generated from firmware tables
@@ -15,11 +16,11 @@ SHELL := /bin/bash
 JOBS ?= 2
 # Every build whose tests `make test` runs. host-asan is part of it: UB-clean is a promise;
 # fuzz runs each libFuzzer target for a fixed number of inputs.
-TEST_PRESETS := host host-asan armhf zynq myrio fuzz
+TEST_PRESETS := host host-asan armhf zynq zynq-pil myrio fuzz
 # CI builds with warnings as errors.
 export STEWART_WERROR ?= $(if $(CI),ON,OFF)
 
-.PHONY: all sim soak test firmware golden docs asan bench fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
+.PHONY: all sim soak test firmware pil golden docs asan bench fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
 
 all: test
 
@@ -47,6 +48,15 @@ sim: build-host
 HOURS ?= 1
 soak: build-host
 	build/host/bin/stewart_soak --hours $(HOURS) --jobs $(JOBS) --faults random
+
+# Processor in the loop: the zynq-pil image in QEMU (-icount shift=0) in lockstep with the
+# plant, the paper's step scenario from boot (about 25 s); the summary JSON is the last line.
+PIL_OUT ?= out/pil
+pil: build-host build-zynq-pil
+	@mkdir -p $(PIL_OUT)
+	build/host/bin/stewart_sim --scenario step --pil build/zynq-pil/bin/stewart_fw_pil.elf --out $(PIL_OUT) --quiet > $(PIL_OUT)/stdout.txt
+	@/usr/bin/python3 tools/sim_table.py $(PIL_OUT)/summary.json
+	@tail -n 1 $(PIL_OUT)/stdout.txt
 
 firmware: build-zynq build-myrio
 	@echo "== image sizes (bytes)"

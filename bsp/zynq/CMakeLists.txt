@@ -11,6 +11,14 @@ if(STEWART_ZYNQ_PIL)
   add_test(NAME ${STEWART_BUILD_NAME}.image_has_no_heap
            COMMAND ${CMAKE_COMMAND} -DIMAGE=$<TARGET_FILE:stewart_fw_pil> -DNM=arm-none-eabi-nm
                    -P ${PROJECT_SOURCE_DIR}/tests/images/check_no_heap.cmake)
+  # The PIL smoke runs the host build's test program (presets put it in build/host) against
+  # this image: closed-loop tracking, SIL's trajectory bit for bit, the instruction budgets.
+  set(_pil_tests ${PROJECT_SOURCE_DIR}/build/host/bin/pil_tests)
+  add_test(NAME ${STEWART_BUILD_NAME}.pil_smoke
+           COMMAND sh -c "test -x ${_pil_tests} || { echo 'build the host preset first (make test does)'; exit 1; }; exec ${_pil_tests}")
+  set_tests_properties(${STEWART_BUILD_NAME}.pil_smoke PROPERTIES
+    ENVIRONMENT "STEWART_PIL_IMAGE=$<TARGET_FILE:stewart_fw_pil>;STEWART_NON_PIL_IMAGE=${PROJECT_SOURCE_DIR}/build/zynq/bin/stewart_fw.elf"
+    TIMEOUT 300)
   return()
 endif()
 

@@ -1,0 +1,80 @@
+// Processor in the loop: the cross-compiled zynq-pil image in QEMU against the ODE plant.
+// Run by the zynq-pil build's ctest, which names the image in STEWART_PIL_IMAGE (the host
+// build that compiles this has no image of its own).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <string>
+
+#include "sil/sil_run.hpp"
+
+namespace stewart::sim {
+namespace {
+
+// The budgets, and the fast tick's ceiling as it stands: the fixed-point loop costs
+// ~1,800 instructions before control and ~3,800 with it (64-bit intermediates on a 32-bit
+// core), so 2,000 is not met yet. The ceiling catches regressions; README says where it is.
+constexpr long long kSlowStepBudget_insns = 150000;
+constexpr long long kFastTickCeiling_insns = 4500;
+
+std::string image() {
+  const char* p = std::getenv("STEWART_PIL_IMAGE");
+  return p != nullptr ? p : "";
+}
+
+SilConfig step(double seconds) {
+  SilConfig c;
+  c.scenario = control::Scenario::step;
+  c.duration_s = seconds;
+  return c;
+}
+
+TEST(PilSmoke, StepTracksBitForBitLikeSilWithinTheInstructionBudgets) {
+  ASSERT_FALSE(image().empty()) << "STEWART_PIL_IMAGE is not set (ctest of the zynq-pil build sets it)";
+  SilConfig c = step(6.0);
+  const SilResult sil = run_sil(c);
+  ASSERT_TRUE(sil.ok) << sil.error;
+  c.pil_image = image();
+  const SilResult pil = run_sil(c);
+  ASSERT_TRUE(pil.ok) << pil.error;
+  EXPECT_EQ(pil.final_mode, "run");
+  EXPECT_EQ(pil.faults_seen, 0U);
+  EXPECT_EQ(pil.deadline_overruns, 0U);
+  // The first step has converged by 6 s: SIL gives 0.0053.
+  EXPECT_LT(pil.e_t_final, 0.01);
+  // Both CPUs do the same IEEE-754 double operations in the same order (no fused
+  // multiply-add on the Cortex-A9's VFPv3, none emitted on x86-64 without -march), and the
+  // fast loop is integer: the duties, so the plant's whole trajectory, are the same bits.
+  EXPECT_EQ(pil.e_t_final, sil.e_t_final);
+  EXPECT_EQ(pil.e_t_rms, sil.e_t_rms);
+  // The estimate comes back as telemetry floats: e_l agrees to float precision.
+  EXPECT_NEAR(pil.e_l_final, sil.e_l_final, 1e-6 * sil.e_l_final + 1e-9);
+  EXPECT_GT(pil.fast_tick_insns_max, 0);
+  EXPECT_LE(pil.fast_tick_insns_max, kFastTickCeiling_insns);
+  EXPECT_GT(pil.slow_step_insns_max, 0);
+  EXPECT_LE(pil.slow_step_insns_max, kSlowStepBudget_insns);
+  std::printf("pil: fast_tick_insns_max %lld slow_step_insns_max %lld rtf %.2f\n", pil.fast_tick_insns_max,
+              pil.slow_step_insns_max, pil.rtf);
+}
+
+TEST(PilSmoke, MissingImageIsAClearError) {
+  SilConfig c = step(1.0);
+  c.pil_image = "/nonexistent/stewart_fw_pil.elf";
+  const SilResult r = run_sil(c);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("/nonexistent/stewart_fw_pil.elf"), std::string::npos) << r.error;
+}
+
+TEST(PilSmoke, AnImageThatNeverAnswersTimesOutWithTheReason) {
+  // The bare-metal Zynq image boots, but speaks no PIL: the runner must give up, not hang.
+  const char* other = std::getenv("STEWART_NON_PIL_IMAGE");
+  if (other == nullptr) GTEST_SKIP() << "STEWART_NON_PIL_IMAGE not set";
+  SilConfig c = step(1.0);
+  c.pil_image = other;
+  const SilResult r = run_sil(c);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("within 10 s"), std::string::npos) << r.error;
+}
+
+}  // namespace
+}  // namespace stewart::sim
