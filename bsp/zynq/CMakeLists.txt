@@ -3,7 +3,7 @@
 option(STEWART_ZYNQ_PIL "build the processor-in-the-loop image" OFF)
 
 if(STEWART_ZYNQ_PIL)
-  add_executable(stewart_fw_pil startup.S pil_main.cpp)
+  add_executable(stewart_fw_pil startup.S boot.cpp mmu.cpp exceptions.cpp pil_main.cpp)
   set_target_properties(stewart_fw_pil PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/zynq.ld)
   target_link_libraries(stewart_fw_pil PRIVATE stewart_firmware stewart_firmware_flags)
   target_link_options(stewart_fw_pil PRIVATE -T ${CMAKE_CURRENT_SOURCE_DIR}/zynq.ld
@@ -17,12 +17,12 @@ if(STEWART_ZYNQ_PIL)
   add_test(NAME ${STEWART_BUILD_NAME}.pil_smoke
            COMMAND sh -c "test -x ${_pil_tests} || { echo 'build the host preset first (make test does)'; exit 1; }; exec ${_pil_tests}")
   set_tests_properties(${STEWART_BUILD_NAME}.pil_smoke PROPERTIES
-    ENVIRONMENT "STEWART_PIL_IMAGE=$<TARGET_FILE:stewart_fw_pil>;STEWART_NON_PIL_IMAGE=${PROJECT_SOURCE_DIR}/build/zynq/bin/stewart_fw.elf"
+    ENVIRONMENT "STEWART_PIL_IMAGE=$<TARGET_FILE:stewart_fw_pil>;STEWART_ZYNQ_IMAGE=${PROJECT_SOURCE_DIR}/build/zynq/bin/stewart_fw.elf"
     TIMEOUT 300)
   return()
 endif()
 
-add_executable(stewart_fw startup.S main.cpp)
+add_executable(stewart_fw startup.S boot.cpp mmu.cpp exceptions.cpp main.cpp)
 set_target_properties(stewart_fw PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/zynq.ld)
 target_link_libraries(stewart_fw PRIVATE stewart_firmware stewart_firmware_flags)
 target_link_options(stewart_fw PRIVATE -T ${CMAKE_CURRENT_SOURCE_DIR}/zynq.ld
@@ -35,7 +35,7 @@ add_test(NAME ${STEWART_BUILD_NAME}.image_has_no_heap
                  -P ${PROJECT_SOURCE_DIR}/tests/images/check_no_heap.cmake)
 add_test(NAME ${STEWART_BUILD_NAME}.qemu_boot_selftest
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/images/run_qemu_zynq.sh
-                 $<TARGET_FILE:stewart_fw> 300 "^slow_loop ")
+                 $<TARGET_FILE:stewart_fw> 300 "^tick_irq ")
 set_tests_properties(${STEWART_BUILD_NAME}.qemu_boot_selftest PROPERTIES
-  PASS_REGULAR_EXPRESSION "pi_trace .*selftest=pass.*slow_loop .*selftest=pass"
+  PASS_REGULAR_EXPRESSION "pi_trace .*selftest=pass.*slow_loop .*selftest=pass.*tick_irq ticks=2[0-9] .*pl_io=absent faults=0x0000003f selftest=pass"
   FAIL_REGULAR_EXPRESSION "selftest=FAIL" TIMEOUT 320)

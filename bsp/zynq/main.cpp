@@ -1,24 +1,173 @@
-// Zynq bare-metal entry point. For now it runs the self tests (the fixed-point PI golden
-// trace, then the slow loop) and reports them on UART1; the loops join here later.
+// Zynq bare-metal board image: the Firmware object on the hardware of hardware.md.
+//
+//   boot        self tests (fixed-point PI trace, the slow loop on this FPU), reported on
+//               UART1 as text; the PL I/O block probed; GIC, tick and UARTs set up; the
+//               tick checked over its first periods; from then on UART1 is the link.
+//   interrupt   the 1 kHz private timer: ADC codes from the PL, on_tick, duties and the
+//               watchdog kick to the PL. UART0 (IMU) and UART1 (link): FIFOs <-> rings.
+//   main loop   IMU and link bytes to the firmware, run_pending, link bytes out; WFI when
+//               there is nothing to do.
+// Without the PL I/O block (no bitstream, or QEMU) the tick still runs, on codes of 0:
+// every potentiometer reads open and the firmware keeps the drives off, as it should.
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+
+#include "exceptions.hpp"
 #include "fastloop/pi_trace.hpp"
+#include "gic.hpp"
+#include "params/board_zynq.hpp"
 #include "params/profile.hpp"
+#include "pl_io.hpp"
+#include "probe.hpp"
+#include "protocol/text_writer.hpp"
+#include "runtime/firmware.hpp"
 #include "runtime/selftest.hpp"
+#include "timers.hpp"
 #include "uart.hpp"
+#include "uart_irq.hpp"
+
+namespace {
+
+using namespace stewart;
+using namespace stewart::bsp::zynq;
+constexpr const params::ZynqBoard& kBoard = params::kZynqBoard;
+
+// The tick self check: this many periods, their mean within kCheckTolerance of nominal on
+// the global timer (both timers share a clock, so only a wrong load value moves it).
+constexpr std::uint32_t kCheckTicks = 20;
+constexpr std::uint32_t kCheckTolerancePercent = 5;
+constexpr std::uint32_t kCheckSpin = 200'000'000U;
+
+std::uint32_t global_now(void*) { return GlobalTimer::now(); }
+
+runtime::Firmware g_firmware(params::kDefault,
+                             runtime::Clock{global_now, nullptr, kBoard.private_timer_hz / 1'000'000U});
+IrqUart g_imu(kUart0Base);
+IrqUart g_link(kUart1Base);
+bool g_pl_present = false;
+std::atomic<std::uint32_t> g_ticks{0};
+std::atomic<std::uint32_t> g_spurious{0};
+std::atomic<std::uint32_t> g_link_dropped{0};
+
+void on_tick() noexcept {
+  PrivateTimer::acknowledge();
+  runtime::TickInputs in{};
+  if (g_pl_present) PlIo::read_codes(in.adc_code);
+  const runtime::TickOutputs out = g_firmware.on_tick(in);
+  if (g_pl_present) PlIo::write(out.duty_q15, out.drives_enabled);
+  g_ticks.store(g_ticks.load(std::memory_order_relaxed) + 1U, std::memory_order_release);
+}
+
+void say(Uart& console, protocol::TextWriter& w, char* line) {
+  const std::size_t n = w.finish();
+  console.write(line, n);
+}
+
+// Runs the boot self tests; false if either failed (the image then keeps the drives off
+// and does not start the loops).
+bool self_tests(Uart& console) {
+  const auto trace = fastloop::run_pi_trace(fastloop::kPiTraceSteps);
+  char line[128];
+  std::size_t n = fastloop::format_pi_trace_report(trace, STEWART_PI_TRACE_GOLDEN, line, sizeof line);
+  console.write(line, n);
+  const auto slow = runtime::run_slow_loop_selftest(params::kDefault);
+  n = runtime::format_slow_loop_report(slow, line, sizeof line);
+  console.write(line, n);
+  return trace.crc32 == STEWART_PI_TRACE_GOLDEN && slow.pass();
+}
+
+// The first kCheckTicks periods of the tick, timed on the global timer.
+bool check_tick(Uart& console) {
+  const std::uint32_t nominal = kBoard.private_timer_hz / kBoard.tick_hz;
+  const std::uint32_t start = g_ticks.load(std::memory_order_acquire);
+  std::uint32_t t_first = 0, seen = start;
+  std::uint32_t spin = 0;
+  for (; spin < kCheckSpin && seen - start < kCheckTicks + 1U; ++spin) {
+    const std::uint32_t now = g_ticks.load(std::memory_order_acquire);
+    if (now != seen && now - start == 1U) t_first = GlobalTimer::now();
+    seen = now;
+  }
+  const std::uint32_t elapsed = GlobalTimer::now() - t_first;
+  const std::uint32_t period = (seen - start) > 1U ? elapsed / (seen - start - 1U) : 0U;
+  char line[160];
+  protocol::TextWriter w(line, sizeof line);
+  const std::uint32_t slack = nominal / 100U * kCheckTolerancePercent;
+  const bool ok = seen - start >= kCheckTicks + 1U && period + slack >= nominal && period <= nominal + slack;
+  w.text("tick_irq ticks=").decimal(seen - start).text(" period_counts=").decimal(period).text(" nominal=")
+      .decimal(nominal).text(" pl_io=").text(g_pl_present ? "present" : "absent").text(" faults=")
+      .hex32(g_firmware.faults()).text(ok ? " selftest=pass\n" : " selftest=FAIL\n");
+  say(console, w, line);
+  return ok;
+}
+
+}  // namespace
+
+extern "C" void zynq_drives_off() {
+  if (g_pl_present) PlIo::drives_off();
+}
+
+extern "C" void zynq_irq() {
+  const std::uint32_t iar = Gic::acknowledge();
+  const std::uint32_t id = iar & 0x3FFU;
+  if (id == kIrqSpurious) {
+    g_spurious.store(g_spurious.load(std::memory_order_relaxed) + 1U, std::memory_order_relaxed);
+    return;  // no end of interrupt for a spurious one
+  }
+  if (id == kIrqPrivateTimer) {
+    on_tick();
+  } else if (id == kIrqUart0) {
+    g_imu.on_interrupt();
+  } else if (id == kIrqUart1) {
+    g_link.on_interrupt();
+  }
+  Gic::end(iar);
+}
 
 extern "C" int main() {
-  stewart::bsp::zynq::Uart console(stewart::bsp::zynq::kUart1Base);
-  console.enable();
-  const char banner[] = "stewart_fw zynq: fixed-point self test\n";
+  GlobalTimer::start();
+  Uart console(kUart1Base);
+  console.configure(UartDivisors{kBoard.uart_cd, kBoard.uart_bdiv});
+  const char banner[] = "stewart_fw zynq: boot\n";
   console.write(banner, sizeof banner - 1);
-  const auto trace = stewart::fastloop::run_pi_trace(stewart::fastloop::kPiTraceSteps);
-  char line[96];
-  const std::size_t n =
-      stewart::fastloop::format_pi_trace_report(trace, STEWART_PI_TRACE_GOLDEN, line, sizeof line);
-  console.write(line, n);
-  const auto slow = stewart::runtime::run_slow_loop_selftest(stewart::params::kDefault);
-  const std::size_t m = stewart::runtime::format_slow_loop_report(slow, line, sizeof line);
-  console.write(line, m);
+  if (!self_tests(console)) {
+    const char stop[] = "stewart_fw zynq: self test failed, drives stay off\n";
+    console.write(stop, sizeof stop - 1);
+    return 0;
+  }
+
+  std::uint32_t id = 0;
+  g_pl_present = probe_read32(kPlIoBase + PlIo::kId, id) && id == PlIo::kExpectedId;
+  if (g_pl_present) PlIo::configure(kBoard.pl_clock_hz / kBoard.pwm_hz, kBoard.watchdog_us);
+
+  Gic::init();
+  Gic::enable(kIrqPrivateTimer);
+  Gic::enable(kIrqUart0);
+  Gic::enable(kIrqUart1);
+  PrivateTimer::start_periodic(kBoard.private_timer_hz / kBoard.tick_hz);
+  asm volatile("cpsie i" ::: "memory");
+  if (!check_tick(console)) return 0;
+
+  g_imu.start(kBoard.uart_cd, kBoard.uart_bdiv);
+  g_link.start(kBoard.uart_cd, kBoard.uart_bdiv);
+  std::uint8_t buf[256];
   for (;;) {
-    asm volatile("wfi");
+    bool busy = false;
+    for (std::size_t n; (n = g_imu.read(buf, sizeof buf)) > 0; busy = true) g_firmware.on_imu_bytes(buf, n);
+    for (std::size_t n; (n = g_link.read(buf, sizeof buf)) > 0; busy = true) g_firmware.on_link_bytes(buf, n);
+    if (g_firmware.slow_step_due()) {
+      g_firmware.run_pending();
+      busy = true;
+    }
+    for (std::size_t n; (n = g_firmware.take_link_bytes(buf, sizeof buf)) > 0; busy = true) {
+      const std::size_t queued = g_link.write(buf, n);
+      if (queued < n) g_link_dropped.store(g_link_dropped.load() + static_cast<std::uint32_t>(n - queued));
+    }
+    if (!busy) {
+      // Sleep until an interrupt, without missing one that lands between the check and WFI.
+      asm volatile("cpsid i" ::: "memory");
+      if (!g_firmware.slow_step_due() && !g_imu.rx_pending() && !g_link.rx_pending()) asm volatile("wfi");
+      asm volatile("cpsie i" ::: "memory");
+    }
   }
 }

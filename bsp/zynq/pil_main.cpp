@@ -11,8 +11,10 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "exceptions.hpp"
+#include "gic.hpp"
 #include "params/profile.hpp"
-#include "private_timer.hpp"
+#include "timers.hpp"
 #include "protocol/link_frame.hpp"
 #include "protocol/pil_frames.hpp"
 #include "runtime/firmware.hpp"
@@ -127,6 +129,16 @@ class PilShell {
 PilShell g_shell(g_firmware);
 
 }  // namespace
+
+// No interrupt is enabled in the PIL image: the host paces it. One that arrives anyway is
+// acknowledged and ended so that it cannot repeat.
+extern "C" void zynq_irq() {
+  const std::uint32_t iar = bsp::zynq::Gic::acknowledge();
+  if ((iar & 0x3FFU) != bsp::zynq::kIrqSpurious) bsp::zynq::Gic::end(iar);
+}
+
+// Nothing drives anything here: the host stops getting ActuatorFrames and says so.
+extern "C" void zynq_drives_off() {}
 
 extern "C" int main() {
   PrivateTimer::start_free_running();

@@ -1,6 +1,7 @@
 /* Zynq-7000 bare-metal image, loaded into DDR at 0x00100000 (below it sits the OCM
- * mapping the boot ROM uses). The whole image, stacks included, must also fit the 256 KiB
- * OCM, checked at the end. */
+ * mapping the boot ROM uses). The whole image, stacks and translation table included, must
+ * also fit the 256 KiB OCM, checked at the end. Stack sizes are checked against the
+ * worst case -fstack-usage computes (tools/stack_check.py). */
 ENTRY(_reset)
 
 MEMORY
@@ -8,8 +9,10 @@ MEMORY
   DDR (rwx) : ORIGIN = 0x00100000, LENGTH = 255M
 }
 
-IRQ_STACK_SIZE = 4K;
-SYS_STACK_SIZE = 64K;
+SYS_STACK_SIZE = 32K;   /* main loop and slow step */
+IRQ_STACK_SIZE = 4K;    /* the tick and the UARTs */
+ABT_STACK_SIZE = 2K;    /* abort, undefined, supervisor call: report and stop */
+FIQ_STACK_SIZE = 256;   /* no FIQ is enabled: only the report of an unexpected one */
 
 SECTIONS
 {
@@ -26,7 +29,13 @@ SECTIONS
     KEEP(*(.init_array))
     __init_array_end = .;
   } > DDR
-  .data : ALIGN(8) { *(.data .data.*) } > DDR
+  .data : ALIGN(8) {
+    __data_start = .;
+    *(.data .data.*)
+    . = ALIGN(4);
+    __data_end = .;
+  } > DDR
+  __data_load = LOADADDR(.data);
   .bss (NOLOAD) : ALIGN(8) {
     __bss_start = .;
     *(.bss .bss.*)
@@ -34,7 +43,14 @@ SECTIONS
     . = ALIGN(4);
     __bss_end = .;
   } > DDR
+  /* First-level translation table: 4096 section entries, 16 KiB aligned. */
+  .mmu_table (NOLOAD) : ALIGN(16384) { *(.mmu_table) } > DDR
   .stack (NOLOAD) : ALIGN(16) {
+    __stack_start = .;
+    . += FIQ_STACK_SIZE;
+    __fiq_stack_top = .;
+    . += ABT_STACK_SIZE;
+    __abt_stack_top = .;
     . += IRQ_STACK_SIZE;
     __irq_stack_top = .;
     . += SYS_STACK_SIZE;

@@ -6,12 +6,11 @@
 // the estimate, legs and forces are read back from the telemetry (float, as on the wire).
 #pragma once
 
-#include <sys/types.h>
-
 #include <cstdint>
 #include <string>
 
 #include "host_shell.hpp"
+#include "pil/qemu_process.hpp"
 #include "protocol/link_frame.hpp"
 #include "protocol/link_messages.hpp"
 #include "sil/target.hpp"
@@ -22,12 +21,11 @@ class QemuTarget final : public Target {
  public:
   // `telemetry` is where the runner's devices keep the last telemetry they decoded.
   QemuTarget(const std::string& image, bsp::HostDevices& devices, const protocol::Telemetry& telemetry);
-  ~QemuTarget() override;
   QemuTarget(const QemuTarget&) = delete;
   QemuTarget& operator=(const QemuTarget&) = delete;
 
   // False (with error()) when QEMU could not be started.
-  bool started() const { return pid_ > 0 && error_.empty(); }
+  bool started() const { return error_.empty(); }
 
   bool run_tick(bool run_background) override;
   const std::string& error() const override { return error_; }
@@ -48,15 +46,12 @@ class QemuTarget final : public Target {
   // instruction 1 ns.
   static constexpr long long kInsnsPerCount = 10;
 
-  bool send(const std::uint8_t* data, std::size_t n);
   bool wait_ready();
   bool fail(const std::string& why);
 
   bsp::HostDevices& dev_;
   const protocol::Telemetry& telemetry_;
-  pid_t pid_ = -1;
-  int to_qemu_ = -1;
-  int from_qemu_ = -1;
+  QemuProcess qemu_;
   std::string error_;
   protocol::LinkDecoder decoder_;
   std::uint32_t tick_ = 0;

@@ -13,8 +13,8 @@ add_executable(sil_tests sil_test.cpp)
 target_link_libraries(sil_tests PRIVATE stewart_sil stewart_warnings ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
 add_test(NAME ${STEWART_TEST_PREFIX}.sil COMMAND sil_tests)
 
-# Processor in the loop: built here, run by the zynq-pil build's ctest with its image.
-add_executable(pil_tests pil_test.cpp)
+# The Zynq images in QEMU: built here, run by the zynq-pil build's ctest, which knows them.
+add_executable(pil_tests pil_test.cpp zynq_image_test.cpp)
 target_link_libraries(pil_tests PRIVATE stewart_sil stewart_warnings ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
 
 # stewart_model as a user calls it: JSON out, errors on stderr with a non-zero exit.

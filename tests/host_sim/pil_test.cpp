@@ -67,8 +67,8 @@ TEST(PilSmoke, MissingImageIsAClearError) {
 
 TEST(PilSmoke, AnImageThatNeverAnswersTimesOutWithTheReason) {
   // The bare-metal Zynq image boots, but speaks no PIL: the runner must give up, not hang.
-  const char* other = std::getenv("STEWART_NON_PIL_IMAGE");
-  if (other == nullptr) GTEST_SKIP() << "STEWART_NON_PIL_IMAGE not set";
+  const char* other = std::getenv("STEWART_ZYNQ_IMAGE");
+  if (other == nullptr) GTEST_SKIP() << "STEWART_ZYNQ_IMAGE not set";
   SilConfig c = step(1.0);
   c.pil_image = other;
   const SilResult r = run_sil(c);

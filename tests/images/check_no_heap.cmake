@@ -1,8 +1,9 @@
-# Fails if firmware code can reach an allocator: malloc and friends, operator new/delete,
+# Fails if firmware code can reach an allocator or printf: malloc and friends, operator
+# new/delete, the printf family (and puts),
 # or the sbrk hook newlib's allocator needs.
 #   cmake -DIMAGE=file.elf -DNM=... -P this     an image: no such symbol may be defined
 #   cmake -DLIBRARY=lib.a -DNM=... -P this      a library: no object may reference one
-set(_heap "malloc|_malloc_r|calloc|realloc|free|_free_r|_sbrk|_sbrk_r|_Znw[jm]|_Zna[jm]|_Zdl|_Zda|operator new|operator delete")
+set(_heap "malloc|_malloc_r|calloc|realloc|free|_free_r|_sbrk|_sbrk_r|_Znw[jm]|_Zna[jm]|_Zdl|_Zda|operator new|operator delete|[a-z_]*printf|_printf_r|_vfprintf_r|puts")
 if(DEFINED IMAGE)
   set(_file ${IMAGE})
   set(_args --defined-only -C)

@@ -1,0 +1,30 @@
+// The bare-metal Zynq board's own parameters (bsp/zynq): clocks the first-stage boot loader
+// sets up and the PL I/O block's settings. SI units unless the name says otherwise.
+#pragma once
+
+#include <cstdint>
+
+namespace stewart::params {
+
+struct ZynqBoard {
+  std::uint32_t private_timer_hz;   // CPU_6x4x / 2: 666.67 MHz / 2 (hardware.md: CPU/2)
+  std::uint32_t uart_ref_hz;        // UART_REF_CLK as the FSBL configures it (assumed)
+  std::uint32_t uart_cd;            // baud = ref / (cd * (bdiv + 1))
+  std::uint32_t uart_bdiv;
+  std::uint32_t pl_clock_hz;        // FCLK0 of the PL I/O block (assumed)
+  std::uint32_t pwm_hz;             // L298N PWM frequency
+  std::uint32_t watchdog_us;        // drives off this long after the last kick
+  std::uint32_t tick_hz;            // the fast loop (kFastLoop.tick_hz)
+};
+
+inline constexpr ZynqBoard kZynqBoard{
+    333333333,  // 666.67 MHz CPU clock of the Zynq-7010/7020 speed grade -1
+    100000000,  // 100 MHz, the Xilinx default for UART_REF_CLK
+    18, 5,      // 100 MHz / (18 * 6) = 925.9 kbaud for 921600 (+0.5 %, well inside 8N1's ~4 %)
+    100000000,  // 100 MHz FCLK0
+    20000,      // 20 kHz: above hearing, within the L298N's switching (hardware.md)
+    3000,       // three missed ticks
+    1000,
+};
+
+}  // namespace stewart::params
