@@ -62,6 +62,8 @@ firmware: build-zynq build-myrio
 	@echo "== image sizes (bytes)"
 	@arm-none-eabi-size build/zynq/bin/stewart_fw.elf
 	@arm-linux-gnueabi-size build/myrio/bin/stewart_fw
+	@echo "== Zynq: worst-case stacks and the 256 KiB OCM"
+	@/usr/bin/python3 tools/image_budget.py build/zynq build/zynq/bin/stewart_fw.elf
 	@echo "images: build/zynq/bin/stewart_fw.elf  build/myrio/bin/stewart_fw"
 
 # One ctest run over every build: build/all/CTestTestfile.cmake lists their trees, and

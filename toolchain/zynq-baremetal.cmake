@@ -12,6 +12,9 @@ set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)  # no startup code yet at that
 # -mno-unaligned-access: with the MMU off all memory is strongly ordered and an unaligned
 # access faults.
 set(_cpu "-mcpu=cortex-a9 -mfpu=neon -mfloat-abi=hard -mno-unaligned-access -ffunction-sections -fdata-sections")
+# -fcallgraph-info=su: each object's call graph with stack usage (.ci files beside the
+# objects), from which tools/image_budget.py bounds the stacks the linker script reserves.
+set(_cpu "${_cpu} -fcallgraph-info=su")
 set(CMAKE_C_FLAGS_INIT "${_cpu}")
 set(CMAKE_CXX_FLAGS_INIT
     "${_cpu} -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit")

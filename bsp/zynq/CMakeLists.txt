@@ -11,6 +11,8 @@ if(STEWART_ZYNQ_PIL)
   add_test(NAME ${STEWART_BUILD_NAME}.image_has_no_heap
            COMMAND ${CMAKE_COMMAND} -DIMAGE=$<TARGET_FILE:stewart_fw_pil> -DNM=arm-none-eabi-nm
                    -P ${PROJECT_SOURCE_DIR}/tests/images/check_no_heap.cmake)
+  add_test(NAME ${STEWART_BUILD_NAME}.stacks_and_ocm
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/image_budget.py ${CMAKE_BINARY_DIR} $<TARGET_FILE:stewart_fw_pil>)
   # The PIL smoke runs the host build's test program (presets put it in build/host) against
   # this image: closed-loop tracking, SIL's trajectory bit for bit, the instruction budgets.
   set(_pil_tests ${PROJECT_SOURCE_DIR}/build/host/bin/pil_tests)
@@ -33,9 +35,24 @@ stewart_golden_definition(stewart_fw)
 add_test(NAME ${STEWART_BUILD_NAME}.image_has_no_heap
          COMMAND ${CMAKE_COMMAND} -DIMAGE=$<TARGET_FILE:stewart_fw> -DNM=arm-none-eabi-nm
                  -P ${PROJECT_SOURCE_DIR}/tests/images/check_no_heap.cmake)
+# Worst-case stacks (-fcallgraph-info, see the toolchain file) and the OCM.
+add_test(NAME ${STEWART_BUILD_NAME}.stacks_and_ocm
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/image_budget.py ${CMAKE_BINARY_DIR} $<TARGET_FILE:stewart_fw>)
 add_test(NAME ${STEWART_BUILD_NAME}.qemu_boot_selftest
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/images/run_qemu_zynq.sh
                  $<TARGET_FILE:stewart_fw> 300 "^tick_irq ")
 set_tests_properties(${STEWART_BUILD_NAME}.qemu_boot_selftest PROPERTIES
   PASS_REGULAR_EXPRESSION "pi_trace .*selftest=pass.*slow_loop .*selftest=pass.*tick_irq ticks=2[0-9] .*pl_io=absent faults=0x0000003f selftest=pass"
   FAIL_REGULAR_EXPRESSION "selftest=FAIL" TIMEOUT 320)
+
+# The exception path, in QEMU: an unmapped load must end in the report, drives off.
+add_executable(stewart_fw_fault_test startup.S boot.cpp mmu.cpp exceptions.cpp fault_test_main.cpp)
+set_target_properties(stewart_fw_fault_test PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/zynq.ld)
+target_link_libraries(stewart_fw_fault_test PRIVATE stewart_firmware stewart_firmware_flags)
+target_link_options(stewart_fw_fault_test PRIVATE -T ${CMAKE_CURRENT_SOURCE_DIR}/zynq.ld)
+add_test(NAME ${STEWART_BUILD_NAME}.qemu_data_abort_report
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/images/run_qemu_zynq.sh
+                 $<TARGET_FILE:stewart_fw_fault_test> 60 "^fault: ")
+set_tests_properties(${STEWART_BUILD_NAME}.qemu_data_abort_report PROPERTIES
+  PASS_REGULAR_EXPRESSION "fault_test: drives off.*fault: exception=data_abort pc=0x[0-9a-f]+ .* address=0xc0000000 status=0x[0-9a-f]+ drives=off"
+  FAIL_REGULAR_EXPRESSION "no abort" TIMEOUT 90)

@@ -1,7 +1,7 @@
 /* Zynq-7000 bare-metal image, loaded into DDR at 0x00100000 (below it sits the OCM
  * mapping the boot ROM uses). The whole image, stacks and translation table included, must
  * also fit the 256 KiB OCM, checked at the end. Stack sizes are checked against the
- * worst case -fstack-usage computes (tools/stack_check.py). */
+ * worst case -fstack-usage computes (tools/image_budget.py). */
 ENTRY(_reset)
 
 MEMORY
@@ -9,7 +9,7 @@ MEMORY
   DDR (rwx) : ORIGIN = 0x00100000, LENGTH = 255M
 }
 
-SYS_STACK_SIZE = 32K;   /* main loop and slow step */
+SYS_STACK_SIZE = 56K;   /* boot (the LQR design: ~44 KiB), main loop and slow step */
 IRQ_STACK_SIZE = 4K;    /* the tick and the UARTs */
 ABT_STACK_SIZE = 2K;    /* abort, undefined, supervisor call: report and stop */
 FIQ_STACK_SIZE = 256;   /* no FIQ is enabled: only the report of an unexpected one */
