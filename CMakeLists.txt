@@ -16,7 +16,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 find_program(STEWART_CCACHE ccache)
-if(STEWART_CCACHE)
+# Not for the bare-metal images: a cache hit returns the object without the call graph
+# (-fcallgraph-info) that tools/image_budget.py bounds the stacks with.
+if(STEWART_CCACHE AND NOT STEWART_TARGET STREQUAL "zynq")
   set(CMAKE_C_COMPILER_LAUNCHER ${STEWART_CCACHE})
   set(CMAKE_CXX_COMPILER_LAUNCHER ${STEWART_CCACHE})
 endif()
