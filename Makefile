@@ -4,6 +4,7 @@
 #   make test      every test of every build, one ctest summary at the end
 #   make firmware  the Zynq and myRIO images, with their sizes
 #   make pil       the step scenario with the Zynq image in QEMU against the plant (PIL)
+#   make flash-zynq  load and run the Zynq image over JTAG (OpenOCD); DRY_RUN=1 prints it
 #   make golden    regenerate the committed golden files from the host build
 #   make soak      HOURS of simulated operation with random faults (default 1)
 #   make docs      regenerate the documentation pages generated from firmware tables
@@ -20,7 +21,7 @@ TEST_PRESETS := host host-asan armhf zynq zynq-pil myrio fuzz
 # CI builds with warnings as errors.
 export STEWART_WERROR ?= $(if $(CI),ON,OFF)
 
-.PHONY: all sim soak test firmware pil golden docs asan bench fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
+.PHONY: all sim soak test firmware pil flash-zynq golden docs asan bench fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
 
 all: test
 
@@ -57,6 +58,9 @@ pil: build-host build-zynq-pil
 	build/host/bin/stewart_sim --scenario step --pil build/zynq-pil/bin/stewart_fw_pil.elf --out $(PIL_OUT) --quiet > $(PIL_OUT)/stdout.txt
 	@/usr/bin/python3 tools/sim_table.py $(PIL_OUT)/summary.json
 	@tail -n 1 $(PIL_OUT)/stdout.txt
+
+flash-zynq: build-zynq
+	@bash tools/flash_zynq.sh
 
 firmware: build-zynq build-myrio
 	@echo "== image sizes (bytes)"

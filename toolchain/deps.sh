@@ -20,6 +20,8 @@ packages=(
   clang libclang-rt-14-dev
   # running ARM code on the host
   qemu-user qemu-system-arm
+  # make flash-zynq (JTAG)
+  openocd
   # tools/plot_run.py (the paper-style figures of a simulation run)
   python3 python3-matplotlib
 )

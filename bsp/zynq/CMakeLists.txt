@@ -45,6 +45,12 @@ set_tests_properties(${STEWART_BUILD_NAME}.qemu_boot_selftest PROPERTIES
   PASS_REGULAR_EXPRESSION "pi_trace .*selftest=pass.*slow_loop .*selftest=pass.*tick_irq ticks=2[0-9] .*pl_io=absent faults=0x0000003f selftest=pass"
   FAIL_REGULAR_EXPRESSION "selftest=FAIL" TIMEOUT 320)
 
+# make flash-zynq as DRY_RUN=1 prints it: OpenOCD loads this image and resumes at its entry.
+add_test(NAME ${STEWART_BUILD_NAME}.flash_dry_run
+         COMMAND env DRY_RUN=1 IMAGE=$<TARGET_FILE:stewart_fw> bash ${PROJECT_SOURCE_DIR}/tools/flash_zynq.sh)
+set_tests_properties(${STEWART_BUILD_NAME}.flash_dry_run PROPERTIES PASS_REGULAR_EXPRESSION
+  "^openocd -f interface/ftdi/digilent-hs1.cfg -f target/zynq_7000.cfg -c init -c halt -c load_image\\\\ [^ ]*stewart_fw.elf -c verify_image\\\\ [^ ]*stewart_fw.elf -c resume\\\\ 0x[0-9a-f]+ -c shutdown")
+
 # The exception path, in QEMU: an unmapped load must end in the report, drives off.
 add_executable(stewart_fw_fault_test startup.S boot.cpp mmu.cpp exceptions.cpp fault_test_main.cpp)
 set_target_properties(stewart_fw_fault_test PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/zynq.ld)

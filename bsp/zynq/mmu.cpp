@@ -57,6 +57,30 @@ void invalidate_l1d() noexcept {
 
 }  // namespace
 
+void mmu_and_caches_off() noexcept {
+  std::uint32_t sctlr = 0;
+  asm volatile("mrc p15, 0, %0, c1, c0, 0" : "=r"(sctlr));
+  if ((sctlr & (1U << 2)) != 0U) {
+    // Clean and invalidate L1 data by set and way, so nothing a loader left dirty is lost.
+    asm volatile("mcr p15, 2, %0, c0, c0, 0\n isb" ::"r"(0U));
+    std::uint32_t ccsidr = 0;
+    asm volatile("mrc p15, 1, %0, c0, c0, 0" : "=r"(ccsidr));
+    const std::uint32_t line_shift = (ccsidr & 0x7U) + 4U;
+    const std::uint32_t ways = ((ccsidr >> 3) & 0x3FFU) + 1U;
+    const std::uint32_t sets = ((ccsidr >> 13) & 0x7FFFU) + 1U;
+    const std::uint32_t way_shift = static_cast<std::uint32_t>(__builtin_clz(ways - 1U));
+    for (std::uint32_t w = 0; w < ways; ++w) {
+      for (std::uint32_t s = 0; s < sets; ++s) {
+        asm volatile("mcr p15, 0, %0, c7, c14, 2" ::"r"((w << way_shift) | (s << line_shift)));  // DCCISW
+      }
+    }
+    asm volatile("dsb" ::: "memory");
+  }
+  sctlr &= ~((1U << 0) | (1U << 2) | (1U << 12));  // M, C, I
+  asm volatile("mcr p15, 0, %0, c1, c0, 0\n dsb\n isb" ::"r"(sctlr) : "memory");
+  asm volatile("mcr p15, 0, %0, c8, c7, 0\n mcr p15, 0, %0, c7, c5, 0\n dsb\n isb" ::"r"(0U) : "memory");
+}
+
 void mmu_and_caches_on() noexcept {
   for (std::uint32_t mb = 0; mb < 4096U; ++mb) g_table[mb] = attributes_for(mb) == kFault ? 0U : ((mb << 20) | attributes_for(mb));
 
@@ -95,3 +119,5 @@ void mmu_and_caches_on() noexcept {
 }
 
 }  // namespace stewart::bsp::zynq
+
+extern "C" void zynq_mmu_and_caches_off() noexcept { stewart::bsp::zynq::mmu_and_caches_off(); }

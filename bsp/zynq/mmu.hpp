@@ -12,4 +12,9 @@ namespace stewart::bsp::zynq {
 // Call once, with interrupts masked, before anything relies on caches.
 void mmu_and_caches_on() noexcept;
 
+// What a loader (an FSBL, U-Boot, a debugger) may have left on: L1 data cleaned, then the
+// MMU and both L1 caches off. Uses no globals, so startup.S calls it before .data and .bss.
+extern "C" void zynq_mmu_and_caches_off() noexcept;
+void mmu_and_caches_off() noexcept;
+
 }  // namespace stewart::bsp::zynq

@@ -1,5 +1,5 @@
 /* Zynq-7000 bare-metal entry: vector table, CPU0-only boot, one stack per processor mode,
- * VFP/NEON on, .data copied and .bss cleared, then zynq_boot() (C++: MMU and caches,
+ * VFP/NEON on, a loader's MMU and caches off, .data copied and .bss cleared, then zynq_boot() (C++: MMU and caches,
  * static constructors, main). CPU1 parks in WFE.
  *
  * IRQ: the handler saves what AAPCS lets a C++ function clobber, VFP included (the tick
@@ -70,6 +70,8 @@ _reset:
     isb
     mov     r0, #0x40000000
     vmsr    fpexc, r0
+
+    bl      zynq_mmu_and_caches_off /* whatever a loader left on (bsp/zynq/mmu.hpp) */
 
     /* .data from its load address (the same as its run address when loaded by JTAG or
      * QEMU; different when an image in flash or OCM is copied to DDR). */
