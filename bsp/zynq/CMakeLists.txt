@@ -6,6 +6,7 @@ if(STEWART_ZYNQ_PIL)
   add_executable(stewart_fw_pil startup.S boot.cpp mmu.cpp exceptions.cpp pil_main.cpp)
   set_target_properties(stewart_fw_pil PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/zynq.ld)
   target_link_libraries(stewart_fw_pil PRIVATE stewart_firmware stewart_firmware_flags)
+  target_include_directories(stewart_fw_pil PRIVATE ${PROJECT_SOURCE_DIR}/bsp/common)
   target_link_options(stewart_fw_pil PRIVATE -T ${CMAKE_CURRENT_SOURCE_DIR}/zynq.ld
                       -Wl,-Map=${CMAKE_BINARY_DIR}/bin/stewart_fw_pil.map)
   add_test(NAME ${STEWART_BUILD_NAME}.image_has_no_heap

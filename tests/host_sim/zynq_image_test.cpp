@@ -1,4 +1,6 @@
-// The bare-metal board image in QEMU (no icount: QEMU's timers run in real time): it boots,
+// The bare-metal board image in QEMU, under -icount shift=0 so that its timers count
+// instructions: in real time a busy host delays QEMU's timer interrupts, and the tick check
+// (20 periods within 5 %) saw 6-12 % on a loaded machine. The image boots,
 // passes its self tests, takes the 1 kHz tick interrupt, finds no PL I/O block, and then
 // speaks the link through its interrupt-driven UART1 with the drives off. Run by the
 // zynq-pil build's ctest, which names the image in STEWART_ZYNQ_IMAGE.
@@ -24,7 +26,7 @@ TEST(ZynqImage, BootsTicksAndAnswersOnTheLinkWithTheDrivesOffWithoutPl) {
   const char* image = std::getenv("STEWART_ZYNQ_IMAGE");
   ASSERT_NE(image, nullptr) << "STEWART_ZYNQ_IMAGE is not set (ctest of the zynq-pil build sets it)";
   QemuProcess q;
-  ASSERT_TRUE(q.start(image, false)) << q.error();
+  ASSERT_TRUE(q.start(image, true)) << q.error();
 
   // The boot report, as text, up to the end of the tick check's line.
   std::string text;
