@@ -1,8 +1,20 @@
-add_executable(stewart_fw main.cpp)
-target_link_libraries(stewart_fw PRIVATE stewart_firmware stewart_warnings)
+add_executable(stewart_fw main.cpp board_loop.cpp myrio_io.cpp nifpga.cpp serial.cpp udp.cpp)
+target_include_directories(stewart_fw PRIVATE ${PROJECT_SOURCE_DIR}/bsp/common)
+find_package(Threads REQUIRED)
+target_link_libraries(stewart_fw PRIVATE stewart_firmware stewart_warnings Threads::Threads ${CMAKE_DL_LIBS})
 stewart_golden_definition(stewart_fw)
 
 # The ARM Linux binary runs under qemu-arm on Debian's armel sysroot (the toolchain's
 # emulator setting) and must pass its self test there.
 add_test(NAME ${STEWART_BUILD_NAME}.qemu_arm_selftest COMMAND stewart_fw --selftest)
 set_tests_properties(${STEWART_BUILD_NAME}.qemu_arm_selftest PROPERTIES PASS_REGULAR_EXPRESSION "pi_trace .*selftest=pass.*slow_loop .*selftest=pass")
+# Without NI's library (this machine), the board mode must say what is missing and stop.
+add_test(NAME ${STEWART_BUILD_NAME}.without_nifpga_says_so
+         COMMAND sh -c "qemu-arm -L ${STEWART_MYRIO_RUNTIME} $<TARGET_FILE:stewart_fw> --imu /dev/null 2>&1; test $? -eq 1")
+set_tests_properties(${STEWART_BUILD_NAME}.without_nifpga_says_so PROPERTIES PASS_REGULAR_EXPRESSION "stewart_fw: FPGA: libNiFpga.so")
+foreach(_bad "--frobnicate 1" "--link-port 0" "--link-peer nohost" "--pil 1.2.3.4" "--selftest --imu x" "--imu")
+  string(MAKE_C_IDENTIFIER "${_bad}" _id)
+  separate_arguments(_args UNIX_COMMAND "${_bad}")
+  add_test(NAME ${STEWART_BUILD_NAME}.rejects${_id} COMMAND stewart_fw ${_args})
+  set_tests_properties(${STEWART_BUILD_NAME}.rejects${_id} PROPERTIES WILL_FAIL TRUE)
+endforeach()

@@ -1,16 +1,48 @@
-// NI myRIO-1900 entry point (NI Linux Real-Time). For now it runs the self tests (the
-// fixed-point PI golden trace, then the slow loop) and reports them; the real-time loop, FPGA I/O, IMU and link join
-// here in later steps.
-//   stewart_fw --selftest   run the self test, print the report, exit 0 on pass
+// NI myRIO-1900 entry point (NI Linux Real-Time).
+//   stewart_fw [--imu PATH] [--link-port N] [--link-peer HOST:PORT] [--fpga-lib PATH]
+//              [--bitfile PATH]       the firmware on the board (bsp/myrio/board_loop.hpp)
+//   stewart_fw --pil HOST:PORT        processor in the loop: the host plant over UDP in place
+//                                     of the FPGA and the IMU (bsp/common/pil_shell.hpp)
+//   stewart_fw --selftest             the boot self test; exit 0 on pass
+// Exit status: 0 after a clean stop or a passed self test, 1 when it could not run, 2 for
+// bad arguments.
+#include <time.h>
 #include <unistd.h>
 
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
+#include "board_loop.hpp"
 #include "fastloop/pi_trace.hpp"
 #include "params/profile.hpp"
+#include "pil_shell.hpp"
+#include "runtime/firmware.hpp"
 #include "runtime/selftest.hpp"
+#include "udp.hpp"
 
 namespace {
+
+using namespace stewart;
+
+constexpr const char* kUsage =
+    "usage: stewart_fw [--imu PATH] [--link-port N] [--link-peer HOST:PORT] [--fpga-lib PATH] [--bitfile PATH]\n"
+    "       stewart_fw --pil HOST:PORT\n"
+    "       stewart_fw --selftest\n";
+// The PIL host answers within milliseconds; this long without a frame, it has gone.
+constexpr int kPilSilence_ms = 30000;
+
+std::uint32_t monotonic_ns(void*) {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<std::uint32_t>(static_cast<std::uint64_t>(t.tv_sec) * 1'000'000'000ULL +
+                                    static_cast<std::uint64_t>(t.tv_nsec));
+}
+
+runtime::Firmware g_firmware(params::kDefault, runtime::Clock{monotonic_ns, nullptr, 1000});
+volatile std::sig_atomic_t g_pil_stop = 0;
+
 void write_all(int fd, const char* s, std::size_t n) {
   while (n > 0) {
     const ssize_t k = ::write(fd, s, n);
@@ -19,23 +51,98 @@ void write_all(int fd, const char* s, std::size_t n) {
     n -= static_cast<std::size_t>(k);
   }
 }
-void say(int fd, const char* s) { write_all(fd, s, std::strlen(s)); }
+
+int usage(const char* why) {
+  std::fprintf(stderr, "stewart_fw: %s\n%s", why, kUsage);
+  return 2;
+}
+
+int selftest() {
+  const auto trace = fastloop::run_pi_trace(fastloop::kPiTraceSteps);
+  char line[96];
+  const std::size_t n = fastloop::format_pi_trace_report(trace, STEWART_PI_TRACE_GOLDEN, line, sizeof line);
+  write_all(1, line, n);
+  const auto slow = runtime::run_slow_loop_selftest(params::kDefault);
+  const std::size_t m = runtime::format_slow_loop_report(slow, line, sizeof line);
+  write_all(1, line, m);
+  return trace.crc32 == STEWART_PI_TRACE_GOLDEN && slow.pass() ? 0 : 1;
+}
+
+int run_pil(const char* host, std::uint16_t port) {
+  bsp::myrio::UdpPort udp;
+  const char* error = "";
+  if (!udp.connect(host, port, error)) {
+    std::fprintf(stderr, "stewart_fw: --pil: %s\n", error);
+    return 1;
+  }
+  std::signal(SIGINT, [](int) { g_pil_stop = 1; });
+  std::signal(SIGTERM, [](int) { g_pil_stop = 1; });
+  bsp::PilShell<bsp::myrio::UdpPort> shell(g_firmware, udp);
+  shell.announce();
+  std::uint8_t buf[bsp::myrio::UdpPort::kMaxDatagram * 2];
+  while (g_pil_stop == 0) {
+    const long n = udp.receive(buf, sizeof buf, kPilSilence_ms);
+    if (n < 0) {
+      std::fprintf(stderr, "stewart_fw: --pil: the UDP socket failed\n");
+      return 1;
+    }
+    if (n == 0) {
+      std::fprintf(stderr, "stewart_fw: --pil: nothing from the host for %d s, stopping\n", kPilSilence_ms / 1000);
+      return 1;
+    }
+    shell.take(buf, static_cast<std::size_t>(n));
+  }
+  return 0;
+}
+
+bool port_number(const char* s, std::uint16_t& port) {
+  char* end = nullptr;
+  const long v = std::strtol(s, &end, 10);
+  if (end == s || *end != '\0' || v < 1 || v > 65535) return false;
+  port = static_cast<std::uint16_t>(v);
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2 || std::strcmp(argv[1], "--selftest") != 0) {
-    say(2, "usage: stewart_fw --selftest\n"
-           "  (the control loop is not in this build yet; --selftest checks the fixed-point\n"
-           "   arithmetic of this CPU against the golden trace)\n");
-    return 2;
+  bsp::myrio::BoardOptions o;
+  static char peer_host[256];
+  static char pil_host[256];
+  bool pil = false;
+  std::uint16_t pil_port = 0;
+  for (int i = 1; i < argc; ++i) {
+    const char* a = argv[i];
+    if (std::strcmp(a, "--selftest") == 0) {
+      if (argc != 2) return usage("--selftest takes no other option");
+      return selftest();
+    }
+    if (std::strcmp(a, "--help") == 0) {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+    if (i + 1 >= argc) return usage("an option needs a value");
+    const char* v = argv[++i];
+    if (std::strcmp(a, "--imu") == 0) {
+      o.imu_path = v;
+    } else if (std::strcmp(a, "--fpga-lib") == 0) {
+      o.fpga_library = v;
+    } else if (std::strcmp(a, "--bitfile") == 0) {
+      o.bitfile = v;
+    } else if (std::strcmp(a, "--link-port") == 0) {
+      if (!port_number(v, o.link_port)) return usage("--link-port wants 1-65535");
+    } else if (std::strcmp(a, "--link-peer") == 0) {
+      if (!bsp::myrio::parse_host_port(v, peer_host, sizeof peer_host, o.peer_port)) {
+        return usage("--link-peer wants HOST:PORT");
+      }
+      o.peer_host = peer_host;
+    } else if (std::strcmp(a, "--pil") == 0) {
+      if (!bsp::myrio::parse_host_port(v, pil_host, sizeof pil_host, pil_port)) return usage("--pil wants HOST:PORT");
+      pil = true;
+    } else {
+      return usage("unknown option");
+    }
   }
-  const auto trace = stewart::fastloop::run_pi_trace(stewart::fastloop::kPiTraceSteps);
-  char line[96];
-  const std::size_t n =
-      stewart::fastloop::format_pi_trace_report(trace, STEWART_PI_TRACE_GOLDEN, line, sizeof line);
-  write_all(1, line, n);
-  const auto slow = stewart::runtime::run_slow_loop_selftest(stewart::params::kDefault);
-  const std::size_t m = stewart::runtime::format_slow_loop_report(slow, line, sizeof line);
-  write_all(1, line, m);
-  return trace.crc32 == STEWART_PI_TRACE_GOLDEN && slow.pass() ? 0 : 1;
+  if (pil) return run_pil(pil_host, pil_port);
+  return bsp::myrio::run_board(o, g_firmware);
 }

@@ -1,0 +1,176 @@
+#include "board_loop.hpp"
+
+#include <poll.h>
+#include <pthread.h>
+#include <sched.h>
+#include <signal.h>
+#include <sys/mman.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
+#include "myrio_io.hpp"
+#include "params/board_myrio.hpp"
+#include "params/profile.hpp"
+#include "runtime/firmware.hpp"
+#include "serial.hpp"
+#include "udp.hpp"
+
+namespace stewart::bsp::myrio {
+namespace {
+
+constexpr long kPeriod_ns = 1'000'000;
+constexpr int kPollTimeout_ms = 1;
+constexpr std::uint32_t kHeartbeatTicks = 500;
+
+std::atomic<bool> g_stop{false};
+
+void on_signal(int) { g_stop.store(true); }
+
+struct Shared {
+  runtime::Firmware* fw = nullptr;
+  MyRioIo io;
+  SerialPort imu;
+  UdpPort link;
+  std::atomic<std::uint32_t> ticks{0};
+  std::atomic<std::uint32_t> overruns{0};
+  std::atomic<std::uint32_t> imu_bytes{0};
+};
+
+void add_ns(timespec& t, long ns) {
+  t.tv_nsec += ns;
+  while (t.tv_nsec >= 1'000'000'000L) {
+    t.tv_nsec -= 1'000'000'000L;
+    ++t.tv_sec;
+  }
+}
+long diff_ns(const timespec& a, const timespec& b) {
+  return (a.tv_sec - b.tv_sec) * 1'000'000'000L + (a.tv_nsec - b.tv_nsec);
+}
+
+void* tick_thread(void* arg) {
+  Shared& s = *static_cast<Shared*>(arg);
+  timespec next{};
+  clock_gettime(CLOCK_MONOTONIC, &next);
+  while (!g_stop.load(std::memory_order_relaxed)) {
+    add_ns(next, kPeriod_ns);
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) == EINTR) {
+    }
+    timespec now{};
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    if (diff_ns(now, next) > kPeriod_ns) {
+      s.overruns.fetch_add(1, std::memory_order_relaxed);
+      next = now;
+    }
+    runtime::TickInputs in{};
+    s.io.read_codes(in.adc_code);
+    const runtime::TickOutputs out = s.fw->on_tick(in);
+    s.io.apply(out);
+    s.ticks.fetch_add(1, std::memory_order_release);
+  }
+  s.io.drives_off();
+  return nullptr;
+}
+
+void* background_thread(void* arg) {
+  Shared& s = *static_cast<Shared*>(arg);
+  std::uint8_t buf[1024];
+  std::uint32_t last_imu = 0;
+  while (!g_stop.load(std::memory_order_relaxed)) {
+    pollfd fds[2] = {{s.imu.fd(), POLLIN, 0}, {s.link.fd(), POLLIN, 0}};
+    poll(fds, 2, kPollTimeout_ms);
+    for (long n; (n = s.imu.read(buf, sizeof buf)) > 0;) {
+      s.fw->on_imu_bytes(buf, static_cast<std::size_t>(n));
+      s.imu_bytes.fetch_add(static_cast<std::uint32_t>(n), std::memory_order_relaxed);
+    }
+    for (long n; (n = s.link.receive(buf, sizeof buf, 0)) > 0;) s.fw->on_link_bytes(buf, static_cast<std::size_t>(n));
+    s.fw->run_pending();
+    for (std::size_t n; (n = s.fw->take_link_bytes(buf, sizeof buf)) > 0;) s.link.write(buf, n);
+
+    const std::uint32_t ticks = s.ticks.load(std::memory_order_acquire);
+    const std::uint32_t imu = s.imu_bytes.load(std::memory_order_relaxed);
+    std::uint8_t leds = (ticks / kHeartbeatTicks) % 2U == 0U ? kLedHeartbeat : 0U;
+    if (s.fw->mode() == runtime::Mode::run) leds |= kLedRun;
+    if (s.fw->faults() != 0U) leds |= kLedFault;
+    if (imu != last_imu) leds |= kLedImu;
+    last_imu = imu;
+    s.io.leds(leds);
+  }
+  return nullptr;
+}
+
+bool start_thread(pthread_t& t, void* (*fn)(void*), void* arg, int priority, const char*& error) {
+  pthread_attr_t attr;
+  pthread_attr_init(&attr);
+  pthread_attr_setinheritsched(&attr, PTHREAD_EXPLICIT_SCHED);
+  pthread_attr_setschedpolicy(&attr, SCHED_FIFO);
+  sched_param sp{};
+  sp.sched_priority = priority;
+  pthread_attr_setschedparam(&attr, &sp);
+  const int rc = pthread_create(&t, &attr, fn, arg);
+  pthread_attr_destroy(&attr);
+  if (rc != 0) {
+    error = rc == EPERM ? "cannot start a SCHED_FIFO thread: run as root (or with CAP_SYS_NICE)"
+                        : "cannot start the real-time threads";
+    return false;
+  }
+  return true;
+}
+
+int fail(const char* what, const char* why) {
+  std::fprintf(stderr, "stewart_fw: %s: %s\n", what, why);
+  return 1;
+}
+
+Shared g_shared;
+
+}  // namespace
+
+int run_board(const BoardOptions& o, runtime::Firmware& fw) {
+  const params::MyRioBoard& b = params::kMyRioBoard;
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) return fail("mlockall", std::strerror(errno));
+  const char* error = "";
+  Shared& s = g_shared;
+  s.fw = &fw;
+  if (!s.io.start(o.fpga_library, o.bitfile != nullptr ? o.bitfile : b.bitfile, error)) {
+    return fail("FPGA", error);
+  }
+  if (!s.imu.open(o.imu_path, error)) {
+    s.io.stop();
+    return fail(o.imu_path, error);
+  }
+  if (!s.link.listen(o.link_port != 0 ? o.link_port : b.link_port, o.peer_host, o.peer_port, error)) {
+    s.io.stop();
+    return fail("link", error);
+  }
+  struct sigaction sa{};
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  pthread_t tick{}, background{};
+  if (!start_thread(tick, tick_thread, &s, b.fast_priority, error)) {
+    s.io.stop();
+    return fail("threads", error);
+  }
+  if (!start_thread(background, background_thread, &s, b.slow_priority, error)) {
+    g_stop.store(true);
+    pthread_join(tick, nullptr);
+    s.io.stop();
+    return fail("threads", error);
+  }
+  std::fprintf(stderr, "stewart_fw: running (link on UDP port %u); SIGINT or SIGTERM stops\n",
+               static_cast<unsigned>(o.link_port != 0 ? o.link_port : b.link_port));
+  pthread_join(tick, nullptr);
+  pthread_join(background, nullptr);
+  s.io.stop();
+  std::fprintf(stderr, "stewart_fw: stopped, drives off (%u ticks, %u overruns, %u FPGA I/O errors)\n",
+               s.ticks.load(), s.overruns.load(), s.io.io_errors());
+  return 0;
+}
+
+}  // namespace stewart::bsp::myrio

@@ -1,0 +1,41 @@
+// The myRIO's I/O for the firmware, through the default FPGA personality (hardware.md):
+// six potentiometers on the MXP analog inputs, six PWM channels at 20 kHz with an L298N
+// direction pair each on the DIO lines, and the four LEDs for status.
+#pragma once
+
+#include <cstdint>
+
+#include "nifpga.hpp"
+#include "runtime/firmware.hpp"
+
+namespace stewart::bsp::myrio {
+
+// LED meaning (README, "Status LEDs").
+inline constexpr std::uint8_t kLedHeartbeat = 1U << 0;  // toggles every 500 ticks while the loop runs
+inline constexpr std::uint8_t kLedRun = 1U << 1;        // mode RUN: the drives may move
+inline constexpr std::uint8_t kLedFault = 1U << 2;      // a fault bit is set (telemetry names it)
+inline constexpr std::uint8_t kLedImu = 1U << 3;        // IMU frames are arriving
+
+class MyRioIo {
+ public:
+  // Opens the FPGA, waits for the personality to be ready, routes and configures the PWM
+  // channels and direction lines, drives off. False with a message on any failure.
+  bool start(const char* library, const char* bitfile, const char*& error) noexcept;
+  // Codes of the six pots; a failed read reports 0 (an open pot: the firmware faults).
+  void read_codes(std::uint16_t codes[6]) noexcept;
+  // Duties and directions; with the drives disabled, both direction lines low (coast).
+  void apply(const runtime::TickOutputs& out) noexcept;
+  void drives_off() noexcept;
+  void leds(std::uint8_t bits) noexcept;
+  void stop() noexcept;
+  std::uint32_t io_errors() const noexcept { return io_errors_; }
+
+ private:
+  void write_u16(std::uint32_t reg, std::uint16_t v) noexcept;
+  void write_u8(std::uint32_t reg, std::uint8_t v) noexcept;
+  NiFpga fpga_;
+  std::uint32_t io_errors_ = 0;
+  bool started_ = false;
+};
+
+}  // namespace stewart::bsp::myrio

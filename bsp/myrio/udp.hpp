@@ -1,0 +1,44 @@
+// A UDP endpoint for the link and for PIL frames: the byte stream of the link framing, sent
+// as datagrams of at most kMaxDatagram bytes (the framing does not care where they split).
+#pragma once
+
+#include <netinet/in.h>
+
+#include <cstddef>
+#include <cstdint>
+
+namespace stewart::bsp::myrio {
+
+class UdpPort {
+ public:
+  static constexpr std::size_t kMaxDatagram = 1024;
+
+  UdpPort() = default;
+  ~UdpPort();
+  UdpPort(const UdpPort&) = delete;
+  UdpPort& operator=(const UdpPort&) = delete;
+
+  // Listens on `port` (all interfaces); the peer is whoever sent last, or `peer` if given.
+  bool listen(std::uint16_t port, const char* peer_host, std::uint16_t peer_port, const char*& error) noexcept;
+  // Sends to host:port, and receives only from it.
+  bool connect(const char* host, std::uint16_t port, const char*& error) noexcept;
+
+  // Up to `size` bytes of one datagram; 0 after timeout_ms, -1 on an error.
+  long receive(std::uint8_t* out, std::size_t size, int timeout_ms) noexcept;
+  // Sends in datagrams; bytes to no peer yet are dropped (and counted).
+  void write(const std::uint8_t* data, std::size_t n) noexcept;
+  int fd() const noexcept { return fd_; }
+  std::uint32_t dropped() const noexcept { return dropped_; }
+
+ private:
+  int fd_ = -1;
+  sockaddr_in peer_{};
+  bool have_peer_ = false;
+  bool fixed_peer_ = false;
+  std::uint32_t dropped_ = 0;
+};
+
+// "HOST:PORT" into its parts; false on anything else (port 1-65535).
+bool parse_host_port(const char* text, char* host, std::size_t host_size, std::uint16_t& port) noexcept;
+
+}  // namespace stewart::bsp::myrio
