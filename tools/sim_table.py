@@ -35,7 +35,7 @@ def main(argv):
     print(f"{'max |error| r,p,y':<20}{m['roll_rad']:.4f} {m['pitch_rad']:.4f} {m['yaw_rad']:.4f} rad")
     print(f"{'real-time factor':<20}{s['rtf']:>14.1f}")
     print(f"{'overruns / heap':<20}{s['deadline_overruns']:>7} / {s['fw_heap_allocs']}")
-    if "fast_tick_insns_max" in s:  # a PIL run: the firmware's own instruction counts
+    if s.get("fast_tick_insns_max", -1) >= 0:  # a Zynq PIL run: the firmware's own counts
         for key, budget in (("fast_tick_insns_max", 2000), ("slow_step_insns_max", 150000)):
             print(f"{key:<20}{s[key]:>14}{'budget ' + str(budget):>20} ({s[key] / budget:.0%})")
     print(f"{'faults':<20}{', '.join(s['faults']) or 'none':>14}   final mode {s['final_mode']}")

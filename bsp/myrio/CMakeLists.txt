@@ -18,3 +18,11 @@ foreach(_bad "--frobnicate 1" "--link-port 0" "--link-peer nohost" "--pil 1.2.3.
   add_test(NAME ${STEWART_BUILD_NAME}.rejects${_id} COMMAND stewart_fw ${_args})
   set_tests_properties(${STEWART_BUILD_NAME}.rejects${_id} PROPERTIES WILL_FAIL TRUE)
 endforeach()
+
+# Processor in the loop: this binary under qemu-arm against the host plant over UDP, run by
+# the host build's test program (presets put it in build/host): SIL's trajectory bit for bit.
+set(_pil_tests ${PROJECT_SOURCE_DIR}/build/host/bin/pil_tests)
+add_test(NAME ${STEWART_BUILD_NAME}.pil_smoke
+         COMMAND sh -c "test -x ${_pil_tests} || { echo 'build the host preset first (make test does)'; exit 1; }; exec ${_pil_tests} --gtest_filter=MyRioPil.*")
+set_tests_properties(${STEWART_BUILD_NAME}.pil_smoke PROPERTIES
+  ENVIRONMENT "STEWART_MYRIO_BINARY=$<TARGET_FILE:stewart_fw>" TIMEOUT 300)

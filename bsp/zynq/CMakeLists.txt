@@ -18,7 +18,7 @@ if(STEWART_ZYNQ_PIL)
   # this image: closed-loop tracking, SIL's trajectory bit for bit, the instruction budgets.
   set(_pil_tests ${PROJECT_SOURCE_DIR}/build/host/bin/pil_tests)
   add_test(NAME ${STEWART_BUILD_NAME}.pil_smoke
-           COMMAND sh -c "test -x ${_pil_tests} || { echo 'build the host preset first (make test does)'; exit 1; }; exec ${_pil_tests}")
+           COMMAND sh -c "test -x ${_pil_tests} || { echo 'build the host preset first (make test does)'; exit 1; }; exec ${_pil_tests} --gtest_filter=PilSmoke.*:ZynqImage.*")
   set_tests_properties(${STEWART_BUILD_NAME}.pil_smoke PROPERTIES
     ENVIRONMENT "STEWART_PIL_IMAGE=$<TARGET_FILE:stewart_fw_pil>;STEWART_ZYNQ_IMAGE=${PROJECT_SOURCE_DIR}/build/zynq/bin/stewart_fw.elf"
     TIMEOUT 300)

@@ -9,21 +9,22 @@
 #include <cstdint>
 #include <string>
 
+#include "pil/pil_link.hpp"
+
 namespace stewart::sim {
 
-class QemuProcess {
+class QemuProcess final : public PilLink {
  public:
   QemuProcess() = default;
-  ~QemuProcess();
+  ~QemuProcess() override;
   QemuProcess(const QemuProcess&) = delete;
   QemuProcess& operator=(const QemuProcess&) = delete;
 
   // False with error() if the image is unreadable or QEMU cannot be started.
   bool start(const std::string& image, bool icount);
-  bool send(const std::uint8_t* data, std::size_t n);
-  // Up to `size` bytes; 0 after timeout_ms without any, -1 when QEMU has gone (error() why).
-  long receive(std::uint8_t* out, std::size_t size, int timeout_ms);
-  const std::string& error() const { return error_; }
+  bool send(const std::uint8_t* data, std::size_t n) override;
+  long receive(std::uint8_t* out, std::size_t size, int timeout_ms) override;
+  const std::string& error() const override { return error_; }
 
  private:
   bool fail(const std::string& why);

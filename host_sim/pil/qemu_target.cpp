@@ -1,6 +1,10 @@
 #include "pil/qemu_target.hpp"
 
 #include <chrono>
+#include <fstream>
+
+#include "pil/qemu_process.hpp"
+#include "pil/qemu_user_udp.hpp"
 
 #include "protocol/pil_frames.hpp"
 #include "runtime/faults.hpp"
@@ -12,11 +16,40 @@ namespace {
 // wall time. Ten seconds without an answer is a dead target, not a slow one.
 constexpr int kAnswerTimeout_ms = 10000;
 
+// True for a Linux executable (it names a program interpreter), false for a bare-metal image.
+bool is_linux_executable(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  unsigned char h[52] = {};
+  if (!f.read(reinterpret_cast<char*>(h), sizeof h) || h[0] != 0x7F || h[1] != 'E' || h[4] != 1) return false;
+  const auto u16 = [](const unsigned char* p) { return static_cast<unsigned>(p[0] | (p[1] << 8)); };
+  const auto u32 = [](const unsigned char* p) {
+    return static_cast<std::uint32_t>(p[0] | (p[1] << 8) | (p[2] << 16) | (static_cast<std::uint32_t>(p[3]) << 24));
+  };
+  const std::uint32_t phoff = u32(h + 28);
+  const unsigned phentsize = u16(h + 42), phnum = u16(h + 44);
+  for (unsigned i = 0; i < phnum && i < 64; ++i) {
+    unsigned char ph[4] = {};
+    f.seekg(static_cast<std::streamoff>(phoff + i * phentsize));
+    if (!f.read(reinterpret_cast<char*>(ph), sizeof ph)) return false;
+    if (u32(ph) == 3U) return true;  // PT_INTERP
+  }
+  return false;
+}
+
 }  // namespace
 
 QemuTarget::QemuTarget(const std::string& image, bsp::HostDevices& devices, const protocol::Telemetry& telemetry)
     : dev_(devices), telemetry_(telemetry) {
-  if (!qemu_.start(image, true)) fail(qemu_.error() + " (the PIL image: cmake --build --preset zynq-pil)");
+  if (is_linux_executable(image)) {
+    auto udp = std::make_unique<QemuUserUdp>();
+    if (!udp->start(image)) fail(udp->error());
+    link_ = std::move(udp);
+  } else {
+    auto system = std::make_unique<QemuProcess>();
+    if (!system->start(image, true)) fail(system->error() + " (the PIL image: cmake --build --preset zynq-pil)");
+    link_ = std::move(system);
+    counts_insns_ = true;
+  }
 }
 
 bool QemuTarget::fail(const std::string& why) {
@@ -28,9 +61,9 @@ bool QemuTarget::wait_ready() {
   // The image announces itself with one delimiter once its UART receives.
   for (;;) {
     std::uint8_t b = 1;
-    const long n = qemu_.receive(&b, 1, kAnswerTimeout_ms);
+    const long n = link_->receive(&b, 1, kAnswerTimeout_ms);
     if (n == 0) return fail("the PIL image did not come up within 10 s");
-    if (n < 0) return fail("QEMU exited before the PIL image came up");
+    if (n < 0) return fail("the emulator exited before the PIL image came up: " + link_->error());
     if (b == 0) return true;
   }
 }
@@ -41,7 +74,7 @@ bool QemuTarget::run_tick(bool run_background) {
   if (!run_background) return fail("a PIL target cannot hold its background back (no slow_overrun fault in PIL)");
   std::uint8_t buf[protocol::kLinkMaxFrame];
   for (std::size_t n; (n = dev_.read_link(buf, sizeof buf)) > 0;) {
-    if (!qemu_.send(buf, n)) return fail(qemu_.error());
+    if (!link_->send(buf, n)) return fail(link_->error());
   }
   protocol::SensorFrame f{};
   f.tick = tick_;
@@ -51,7 +84,7 @@ bool QemuTarget::run_tick(bool run_background) {
   const std::size_t len = protocol::encode_sensor_frame(f, payload, sizeof payload);
   const std::size_t flen = protocol::encode_link_frame(payload, len, buf, sizeof buf);
   if (len == 0 || flen == 0) return fail("cannot encode the SensorFrame of tick " + std::to_string(tick_));
-  if (!qemu_.send(buf, flen)) return fail(qemu_.error());
+  if (!link_->send(buf, flen)) return fail(link_->error());
 
   bool answered = false;
   protocol::ActuatorFrame a{};
@@ -62,7 +95,7 @@ bool QemuTarget::run_tick(bool run_background) {
     if (std::chrono::steady_clock::now() > deadline) {
       return fail("no ActuatorFrame from the PIL target within 10 s at tick " + std::to_string(tick_));
     }
-    const long n = qemu_.receive(buf, sizeof buf, kAnswerTimeout_ms);
+    const long n = link_->receive(buf, sizeof buf, kAnswerTimeout_ms);
     if (n == 0) return fail("no ActuatorFrame from the PIL target within 10 s at tick " + std::to_string(tick_));
     if (n < 0) return fail("the PIL target closed its UART (QEMU exited) at tick " + std::to_string(tick_));
     std::string problem;

@@ -57,6 +57,28 @@ TEST(PilSmoke, StepTracksBitForBitLikeSilWithinTheInstructionBudgets) {
               pil.slow_step_insns_max, pil.rtf);
 }
 
+// The myRIO binary (ARMv7, soft-float ABI, glibc) under qemu-arm in its --pil mode, over UDP.
+// Run by the myrio build's ctest, which names it in STEWART_MYRIO_BINARY.
+TEST(MyRioPil, StepTracksBitForBitLikeSil) {
+  const char* binary = std::getenv("STEWART_MYRIO_BINARY");
+  ASSERT_NE(binary, nullptr) << "STEWART_MYRIO_BINARY is not set (ctest of the myrio build sets it)";
+  SilConfig c = step(6.0);
+  const SilResult sil = run_sil(c);
+  ASSERT_TRUE(sil.ok) << sil.error;
+  c.pil_image = binary;
+  const SilResult pil = run_sil(c);
+  ASSERT_TRUE(pil.ok) << pil.error;
+  EXPECT_EQ(pil.final_mode, "run");
+  EXPECT_EQ(pil.faults_seen, 0U);
+  EXPECT_LT(pil.e_t_final, 0.01);
+  // VFPv3 with the soft-float calling convention: still the same IEEE-754 operations.
+  EXPECT_EQ(pil.e_t_final, sil.e_t_final);
+  EXPECT_EQ(pil.e_t_rms, sil.e_t_rms);
+  EXPECT_NEAR(pil.e_l_final, sil.e_l_final, 1e-6 * sil.e_l_final + 1e-9);
+  EXPECT_EQ(pil.fast_tick_insns_max, -1) << "qemu-arm counts no instructions";
+  std::printf("myrio pil: rtf %.2f\n", pil.rtf);
+}
+
 TEST(PilSmoke, MissingImageIsAClearError) {
   SilConfig c = step(1.0);
   c.pil_image = "/nonexistent/stewart_fw_pil.elf";
