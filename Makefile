@@ -5,6 +5,7 @@
 #   make firmware  the Zynq and myRIO images, with their sizes
 #   make pil       the step scenario with the Zynq image in QEMU against the plant (PIL)
 #   make flash-zynq  load and run the Zynq image over JTAG (OpenOCD); DRY_RUN=1 prints it
+#   make deploy-myrio HOST=...  copy, install at boot and start the myRIO binary; DRY_RUN=1
 #   make golden    regenerate the committed golden files from the host build
 #   make soak      HOURS of simulated operation with random faults (default 1)
 #   make docs      regenerate the documentation pages generated from firmware tables
@@ -21,7 +22,7 @@ TEST_PRESETS := host host-asan armhf zynq zynq-pil myrio fuzz
 # CI builds with warnings as errors.
 export STEWART_WERROR ?= $(if $(CI),ON,OFF)
 
-.PHONY: all sim soak test firmware pil flash-zynq golden docs asan bench fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
+.PHONY: all sim soak test firmware pil flash-zynq deploy-myrio golden docs asan bench fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
 
 all: test
 
@@ -61,6 +62,9 @@ pil: build-host build-zynq-pil
 
 flash-zynq: build-zynq
 	@bash tools/flash_zynq.sh
+
+deploy-myrio: build-myrio
+	@HOST="$(HOST)" USER_NAME="$(or $(MYRIO_USER),admin)" bash tools/deploy_myrio.sh
 
 firmware: build-zynq build-myrio
 	@echo "== image sizes (bytes)"

@@ -20,8 +20,8 @@ packages=(
   clang libclang-rt-14-dev
   # running ARM code on the host
   qemu-user qemu-system-arm
-  # make flash-zynq (JTAG)
-  openocd
+  # make flash-zynq (JTAG) and make deploy-myrio (scp, ssh)
+  openocd openssh-client
   # tools/plot_run.py (the paper-style figures of a simulation run)
   python3 python3-matplotlib
 )

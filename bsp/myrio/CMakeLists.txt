@@ -26,3 +26,13 @@ add_test(NAME ${STEWART_BUILD_NAME}.pil_smoke
          COMMAND sh -c "test -x ${_pil_tests} || { echo 'build the host preset first (make test does)'; exit 1; }; exec ${_pil_tests} --gtest_filter=MyRioPil.*")
 set_tests_properties(${STEWART_BUILD_NAME}.pil_smoke PROPERTIES
   ENVIRONMENT "STEWART_MYRIO_BINARY=$<TARGET_FILE:stewart_fw>" TIMEOUT 300)
+
+# make deploy-myrio as DRY_RUN=1 prints it, and its start-up script as sh parses it.
+add_test(NAME ${STEWART_BUILD_NAME}.deploy_dry_run
+         COMMAND env DRY_RUN=1 HOST=myrio.local BINARY=$<TARGET_FILE:stewart_fw> bash ${PROJECT_SOURCE_DIR}/tools/deploy_myrio.sh
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(${STEWART_BUILD_NAME}.deploy_dry_run PROPERTIES PASS_REGULAR_EXPRESSION
+  "ssh admin@myrio.local mkdir -p /home/admin/stewart\nscp [^ ]*stewart_fw admin@myrio.local:/home/admin/stewart/stewart_fw\nscp tools/myrio/stewart_fw.init admin@myrio.local:/tmp/stewart_fw.init\nssh admin@myrio.local 'install -m 755 .*update-rc.d stewart_fw defaults 99 && /etc/init.d/stewart_fw restart'")
+add_test(NAME ${STEWART_BUILD_NAME}.deploy_needs_host
+         COMMAND sh -c "env -u HOST bash ${PROJECT_SOURCE_DIR}/tools/deploy_myrio.sh; test $? -eq 2")
+add_test(NAME ${STEWART_BUILD_NAME}.init_script_parses COMMAND sh -n ${PROJECT_SOURCE_DIR}/tools/myrio/stewart_fw.init)
