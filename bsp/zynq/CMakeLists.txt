@@ -2,13 +2,19 @@
 # variant instead, which talks to the host plant over UART1 in place of the PL I/O block.
 option(STEWART_ZYNQ_PIL "build the processor-in-the-loop image" OFF)
 
+# An image: the startup, boot, MMU and exception code every image shares, its own main,
+# the firmware library, the linker script and a map file.
+function(stewart_zynq_image name main)
+  add_executable(${name} startup.S boot.cpp mmu.cpp exceptions.cpp ${main})
+  set_target_properties(${name} PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/zynq.ld)
+  target_link_libraries(${name} PRIVATE stewart_firmware stewart_firmware_flags)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/bsp/common)
+  target_link_options(${name} PRIVATE -T ${CMAKE_CURRENT_SOURCE_DIR}/zynq.ld
+                      -Wl,-Map=${CMAKE_BINARY_DIR}/bin/${name}.map)
+endfunction()
+
 if(STEWART_ZYNQ_PIL)
-  add_executable(stewart_fw_pil startup.S boot.cpp mmu.cpp exceptions.cpp pil_main.cpp)
-  set_target_properties(stewart_fw_pil PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/zynq.ld)
-  target_link_libraries(stewart_fw_pil PRIVATE stewart_firmware stewart_firmware_flags)
-  target_include_directories(stewart_fw_pil PRIVATE ${PROJECT_SOURCE_DIR}/bsp/common)
-  target_link_options(stewart_fw_pil PRIVATE -T ${CMAKE_CURRENT_SOURCE_DIR}/zynq.ld
-                      -Wl,-Map=${CMAKE_BINARY_DIR}/bin/stewart_fw_pil.map)
+  stewart_zynq_image(stewart_fw_pil pil_main.cpp)
   add_test(NAME ${STEWART_BUILD_NAME}.image_has_no_heap
            COMMAND ${CMAKE_COMMAND} -DIMAGE=$<TARGET_FILE:stewart_fw_pil> -DNM=arm-none-eabi-nm
                    -P ${PROJECT_SOURCE_DIR}/tests/images/check_no_heap.cmake)
@@ -25,11 +31,7 @@ if(STEWART_ZYNQ_PIL)
   return()
 endif()
 
-add_executable(stewart_fw startup.S boot.cpp mmu.cpp exceptions.cpp main.cpp)
-set_target_properties(stewart_fw PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/zynq.ld)
-target_link_libraries(stewart_fw PRIVATE stewart_firmware stewart_firmware_flags)
-target_link_options(stewart_fw PRIVATE -T ${CMAKE_CURRENT_SOURCE_DIR}/zynq.ld
-                    -Wl,-Map=${CMAKE_BINARY_DIR}/bin/stewart_fw.map)
+stewart_zynq_image(stewart_fw main.cpp)
 stewart_golden_definition(stewart_fw)
 
 # The image must not contain an allocator, and must boot and pass its self test in QEMU.
@@ -39,12 +41,18 @@ add_test(NAME ${STEWART_BUILD_NAME}.image_has_no_heap
 # Worst-case stacks (-fcallgraph-info, see the toolchain file) and the OCM.
 add_test(NAME ${STEWART_BUILD_NAME}.stacks_and_ocm
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/image_budget.py ${CMAKE_BINARY_DIR} $<TARGET_FILE:stewart_fw>)
-add_test(NAME ${STEWART_BUILD_NAME}.qemu_boot_selftest
-         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/images/run_qemu_zynq.sh
-                 $<TARGET_FILE:stewart_fw> 300 "^tick_irq ")
-set_tests_properties(${STEWART_BUILD_NAME}.qemu_boot_selftest PROPERTIES
-  PASS_REGULAR_EXPRESSION "pi_trace .*selftest=pass.*slow_loop .*selftest=pass.*tick_irq ticks=2[0-9] .*pl_io=absent faults=0x0000003f selftest=pass"
-  FAIL_REGULAR_EXPRESSION "selftest=FAIL" TIMEOUT 320)
+# An image booted in QEMU (tests/images/run_qemu_zynq.sh) until a line matches `until`;
+# the test passes on `pass` and fails on `fail` in what it printed.
+function(stewart_qemu_zynq_test name image until timeout pass fail)
+  add_test(NAME ${STEWART_BUILD_NAME}.${name}
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/images/run_qemu_zynq.sh $<TARGET_FILE:${image}> ${timeout} "${until}")
+  math(EXPR _limit "${timeout} + 20")
+  set_tests_properties(${STEWART_BUILD_NAME}.${name} PROPERTIES
+    PASS_REGULAR_EXPRESSION "${pass}" FAIL_REGULAR_EXPRESSION "${fail}" TIMEOUT ${_limit})
+endfunction()
+stewart_qemu_zynq_test(qemu_boot_selftest stewart_fw "^tick_irq " 300
+  "pi_trace .*selftest=pass.*slow_loop .*selftest=pass.*tick_irq ticks=2[0-9] .*pl_io=absent faults=0x0000003f selftest=pass"
+  "selftest=FAIL")
 
 # make flash-zynq as DRY_RUN=1 prints it: OpenOCD loads this image and resumes at its entry.
 add_test(NAME ${STEWART_BUILD_NAME}.flash_dry_run
@@ -53,13 +61,7 @@ set_tests_properties(${STEWART_BUILD_NAME}.flash_dry_run PROPERTIES PASS_REGULAR
   "^openocd -f interface/ftdi/digilent-hs1.cfg -f target/zynq_7000.cfg -c init -c halt -c load_image\\\\ [^ ]*stewart_fw.elf -c verify_image\\\\ [^ ]*stewart_fw.elf -c resume\\\\ 0x[0-9a-f]+ -c shutdown")
 
 # The exception path, in QEMU: an unmapped load must end in the report, drives off.
-add_executable(stewart_fw_fault_test startup.S boot.cpp mmu.cpp exceptions.cpp fault_test_main.cpp)
-set_target_properties(stewart_fw_fault_test PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/zynq.ld)
-target_link_libraries(stewart_fw_fault_test PRIVATE stewart_firmware stewart_firmware_flags)
-target_link_options(stewart_fw_fault_test PRIVATE -T ${CMAKE_CURRENT_SOURCE_DIR}/zynq.ld)
-add_test(NAME ${STEWART_BUILD_NAME}.qemu_data_abort_report
-         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/images/run_qemu_zynq.sh
-                 $<TARGET_FILE:stewart_fw_fault_test> 60 "^fault: ")
-set_tests_properties(${STEWART_BUILD_NAME}.qemu_data_abort_report PROPERTIES
-  PASS_REGULAR_EXPRESSION "fault_test: drives off.*fault: exception=data_abort pc=0x[0-9a-f]+ .* address=0xc0000000 status=0x[0-9a-f]+ drives=off"
-  FAIL_REGULAR_EXPRESSION "no abort" TIMEOUT 90)
+stewart_zynq_image(stewart_fw_fault_test fault_test_main.cpp)
+stewart_qemu_zynq_test(qemu_data_abort_report stewart_fw_fault_test "^fault: " 60
+  "fault_test: drives off.*fault: exception=data_abort pc=0x[0-9a-f]+ .* address=0xc0000000 status=0x[0-9a-f]+ drives=off"
+  "no abort")

@@ -37,8 +37,12 @@ std::uint32_t attributes_for(std::uint32_t mb) noexcept {
   return kNormal;
 }
 
-// L1 data cache by set and way (its contents at reset are undefined).
-void invalidate_l1d() noexcept {
+// Every set and way of the L1 data cache through one maintenance operation. The
+// operation's CRm is a template argument: it is part of the instruction.
+enum class SetWayOp { invalidate, clean_invalidate };
+
+template <SetWayOp Op>
+void l1d_by_set_way() noexcept {
   asm volatile("mcr p15, 2, %0, c0, c0, 0\n isb" ::"r"(0U));  // CSSELR: L1 data
   std::uint32_t ccsidr = 0;
   asm volatile("mrc p15, 1, %0, c0, c0, 0" : "=r"(ccsidr));
@@ -49,7 +53,11 @@ void invalidate_l1d() noexcept {
   for (std::uint32_t w = 0; w < ways; ++w) {
     for (std::uint32_t s = 0; s < sets; ++s) {
       const std::uint32_t sw = (w << way_shift) | (s << line_shift);
-      asm volatile("mcr p15, 0, %0, c7, c6, 2" ::"r"(sw));  // DCISW
+      if (Op == SetWayOp::invalidate) {
+        asm volatile("mcr p15, 0, %0, c7, c6, 2" ::"r"(sw));  // DCISW
+      } else {
+        asm volatile("mcr p15, 0, %0, c7, c14, 2" ::"r"(sw));  // DCCISW
+      }
     }
   }
   asm volatile("dsb" ::: "memory");
@@ -60,22 +68,8 @@ void invalidate_l1d() noexcept {
 void mmu_and_caches_off() noexcept {
   std::uint32_t sctlr = 0;
   asm volatile("mrc p15, 0, %0, c1, c0, 0" : "=r"(sctlr));
-  if ((sctlr & (1U << 2)) != 0U) {
-    // Clean and invalidate L1 data by set and way, so nothing a loader left dirty is lost.
-    asm volatile("mcr p15, 2, %0, c0, c0, 0\n isb" ::"r"(0U));
-    std::uint32_t ccsidr = 0;
-    asm volatile("mrc p15, 1, %0, c0, c0, 0" : "=r"(ccsidr));
-    const std::uint32_t line_shift = (ccsidr & 0x7U) + 4U;
-    const std::uint32_t ways = ((ccsidr >> 3) & 0x3FFU) + 1U;
-    const std::uint32_t sets = ((ccsidr >> 13) & 0x7FFFU) + 1U;
-    const std::uint32_t way_shift = static_cast<std::uint32_t>(__builtin_clz(ways - 1U));
-    for (std::uint32_t w = 0; w < ways; ++w) {
-      for (std::uint32_t s = 0; s < sets; ++s) {
-        asm volatile("mcr p15, 0, %0, c7, c14, 2" ::"r"((w << way_shift) | (s << line_shift)));  // DCCISW
-      }
-    }
-    asm volatile("dsb" ::: "memory");
-  }
+  // Clean and invalidate first, so nothing a loader left dirty is lost.
+  if ((sctlr & (1U << 2)) != 0U) l1d_by_set_way<SetWayOp::clean_invalidate>();
   sctlr &= ~((1U << 0) | (1U << 2) | (1U << 12));  // M, C, I
   asm volatile("mcr p15, 0, %0, c1, c0, 0\n dsb\n isb" ::"r"(sctlr) : "memory");
   asm volatile("mcr p15, 0, %0, c8, c7, 0\n mcr p15, 0, %0, c7, c5, 0\n dsb\n isb" ::"r"(0U) : "memory");
@@ -87,7 +81,7 @@ void mmu_and_caches_on() noexcept {
   asm volatile("mcr p15, 0, %0, c7, c5, 0" ::"r"(0U));   // ICIALLU
   asm volatile("mcr p15, 0, %0, c7, c5, 6" ::"r"(0U));   // BPIALL
   asm volatile("mcr p15, 0, %0, c8, c7, 0" ::"r"(0U));   // TLBIALL
-  invalidate_l1d();
+  l1d_by_set_way<SetWayOp::invalidate>();  // its contents at reset are undefined
 
   // Single core, but ACTLR.SMP must be set or the A9 treats shareable memory as
   // non-cacheable; FW broadcasts cache and TLB maintenance (harmless alone).

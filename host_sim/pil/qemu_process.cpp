@@ -1,26 +1,16 @@
 #include "pil/qemu_process.hpp"
 
 #include <poll.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
-
-extern char** environ;
 
 namespace stewart::sim {
 
 QemuProcess::~QemuProcess() {
   if (to_qemu_ >= 0) close(to_qemu_);
   if (from_qemu_ >= 0) close(from_qemu_);
-  if (pid_ > 0) {
-    kill(pid_, SIGKILL);  // nothing to save, and SIGTERM makes QEMU print a notice
-    int status = 0;
-    waitpid(pid_, &status, 0);
-  }
 }
 
 bool QemuProcess::fail(const std::string& why) {
@@ -37,27 +27,16 @@ bool QemuProcess::start(const std::string& image, bool icount) {
     close(in[1]);
     return fail(std::string("pipe: ") + std::strerror(errno));
   }
-  // A write to a QEMU that has exited must become an error here, not kill the caller.
-  signal(SIGPIPE, SIG_IGN);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_adddup2(&fa, in[0], 0);
-  posix_spawn_file_actions_adddup2(&fa, out[1], 1);
-  for (int fd : {in[0], in[1], out[0], out[1]}) posix_spawn_file_actions_addclose(&fa, fd);
   const char* argv[] = {"qemu-system-arm", "-M", "xilinx-zynq-a9", "-display", "none", "-monitor", "none",
                         "-serial", "null", "-serial", "chardev:uart1", "-chardev", "stdio,id=uart1,signal=off",
                         "-kernel", image.c_str(), icount ? "-icount" : nullptr, "shift=0", nullptr};
-  const int rc = posix_spawnp(&pid_, argv[0], &fa, nullptr, const_cast<char* const*>(argv), environ);
-  posix_spawn_file_actions_destroy(&fa);
+  std::string why;
+  const bool started = child_.spawn(argv, in[0], out[1], {in[0], in[1], out[0], out[1]}, why);
   close(in[0]);
   close(out[1]);
   to_qemu_ = in[1];
   from_qemu_ = out[0];
-  if (rc != 0) {
-    pid_ = -1;
-    return fail(std::string("cannot start qemu-system-arm: ") + std::strerror(rc));
-  }
-  return true;
+  return started || fail(why);
 }
 
 bool QemuProcess::send(const std::uint8_t* data, std::size_t n) {

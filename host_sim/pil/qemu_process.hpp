@@ -3,12 +3,11 @@
 // With icount, the private and global timers count instructions (pil/qemu_target.hpp).
 #pragma once
 
-#include <sys/types.h>
-
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
+#include "pil/child_process.hpp"
 #include "pil/pil_link.hpp"
 
 namespace stewart::sim {
@@ -28,10 +27,10 @@ class QemuProcess final : public PilLink {
 
  private:
   bool fail(const std::string& why);
-  pid_t pid_ = -1;
   int to_qemu_ = -1;
   int from_qemu_ = -1;
   std::string error_;
+  ChildProcess child_;
 };
 
 }  // namespace stewart::sim

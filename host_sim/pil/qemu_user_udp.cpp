@@ -2,26 +2,16 @@
 
 #include <arpa/inet.h>
 #include <poll.h>
-#include <signal.h>
-#include <spawn.h>
 #include <sys/socket.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 
-extern char** environ;
-
 namespace stewart::sim {
 
 QemuUserUdp::~QemuUserUdp() {
   if (fd_ >= 0) close(fd_);
-  if (pid_ > 0) {
-    kill(pid_, SIGKILL);
-    int status = 0;
-    waitpid(pid_, &status, 0);
-  }
 }
 
 bool QemuUserUdp::fail(const std::string& why) {
@@ -44,12 +34,8 @@ bool QemuUserUdp::start(const std::string& binary) {
   }
   const std::string where = "127.0.0.1:" + std::to_string(ntohs(local.sin_port));
   const char* argv[] = {"qemu-arm", "-L", kArmelRuntime, binary.c_str(), "--pil", where.c_str(), nullptr};
-  const int rc = posix_spawnp(&pid_, argv[0], nullptr, nullptr, const_cast<char* const*>(argv), environ);
-  if (rc != 0) {
-    pid_ = -1;
-    return fail(std::string("cannot start qemu-arm: ") + std::strerror(rc));
-  }
-  return true;
+  std::string why;
+  return child_.spawn(argv, -1, -1, {fd_}, why) || fail(why);
 }
 
 bool QemuUserUdp::send(const std::uint8_t* data, std::size_t n) {
@@ -71,9 +57,7 @@ long QemuUserUdp::receive(std::uint8_t* out, std::size_t size, int timeout_ms) {
     const int ready = poll(&p, 1, timeout_ms);
     if (ready < 0 && errno == EINTR) continue;
     if (ready == 0) {
-      int status = 0;
-      if (pid_ > 0 && waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
+      if (child_.exited()) {
         fail("qemu-arm exited");
         return -1;
       }

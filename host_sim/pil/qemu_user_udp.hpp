@@ -4,10 +4,10 @@
 #pragma once
 
 #include <netinet/in.h>
-#include <sys/types.h>
 
 #include <string>
 
+#include "pil/child_process.hpp"
 #include "pil/pil_link.hpp"
 
 namespace stewart::sim {
@@ -29,11 +29,11 @@ class QemuUserUdp final : public PilLink {
 
  private:
   bool fail(const std::string& why);
-  pid_t pid_ = -1;
   int fd_ = -1;
   sockaddr_in peer_{};
   bool have_peer_ = false;
   std::string error_;
+  ChildProcess child_;
 };
 
 }  // namespace stewart::sim
