@@ -15,7 +15,6 @@
 #include <cstring>
 
 #include "board_loop.hpp"
-#include "fastloop/pi_trace.hpp"
 #include "params/profile.hpp"
 #include "pil_shell.hpp"
 #include "runtime/firmware.hpp"
@@ -58,14 +57,10 @@ int usage(const char* why) {
 }
 
 int selftest() {
-  const auto trace = fastloop::run_pi_trace(fastloop::kPiTraceSteps);
-  char line[96];
-  const std::size_t n = fastloop::format_pi_trace_report(trace, STEWART_PI_TRACE_GOLDEN, line, sizeof line);
-  write_all(1, line, n);
-  const auto slow = runtime::run_slow_loop_selftest(params::kDefault);
-  const std::size_t m = runtime::format_slow_loop_report(slow, line, sizeof line);
-  write_all(1, line, m);
-  return trace.crc32 == STEWART_PI_TRACE_GOLDEN && slow.pass() ? 0 : 1;
+  char report[256];
+  const runtime::BootSelfTest t = runtime::run_boot_selftests(params::kDefault, STEWART_PI_TRACE_GOLDEN, report, sizeof report);
+  write_all(1, report, t.length);
+  return t.pass ? 0 : 1;
 }
 
 int run_pil(const char* host, std::uint16_t port) {
@@ -95,14 +90,6 @@ int run_pil(const char* host, std::uint16_t port) {
   return 0;
 }
 
-bool port_number(const char* s, std::uint16_t& port) {
-  char* end = nullptr;
-  const long v = std::strtol(s, &end, 10);
-  if (end == s || *end != '\0' || v < 1 || v > 65535) return false;
-  port = static_cast<std::uint16_t>(v);
-  return true;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -130,7 +117,7 @@ int main(int argc, char** argv) {
     } else if (std::strcmp(a, "--bitfile") == 0) {
       o.bitfile = v;
     } else if (std::strcmp(a, "--link-port") == 0) {
-      if (!port_number(v, o.link_port)) return usage("--link-port wants 1-65535");
+      if (!bsp::myrio::parse_port(v, o.link_port)) return usage("--link-port wants 1-65535");
     } else if (std::strcmp(a, "--link-peer") == 0) {
       if (!bsp::myrio::parse_host_port(v, peer_host, sizeof peer_host, o.peer_port)) {
         return usage("--link-peer wants HOST:PORT");

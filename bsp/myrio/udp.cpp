@@ -103,18 +103,22 @@ void UdpPort::write(const std::uint8_t* data, std::size_t n) noexcept {
   }
 }
 
+bool parse_port(const char* text, std::uint16_t& port) noexcept {
+  char* end = nullptr;
+  errno = 0;
+  const long p = std::strtol(text, &end, 10);
+  if (errno != 0 || end == text || *end != '\0' || p < 1 || p > 65535) return false;
+  port = static_cast<std::uint16_t>(p);
+  return true;
+}
+
 bool parse_host_port(const char* text, char* host, std::size_t host_size, std::uint16_t& port) noexcept {
   const char* colon = std::strrchr(text, ':');
   if (colon == nullptr || colon == text) return false;
   const std::size_t hn = static_cast<std::size_t>(colon - text);
-  if (hn + 1 > host_size) return false;
-  char* end = nullptr;
-  errno = 0;
-  const long p = std::strtol(colon + 1, &end, 10);
-  if (errno != 0 || end == colon + 1 || *end != '\0' || p < 1 || p > 65535) return false;
+  if (hn + 1 > host_size || !parse_port(colon + 1, port)) return false;
   std::memcpy(host, text, hn);
   host[hn] = '\0';
-  port = static_cast<std::uint16_t>(p);
   return true;
 }
 

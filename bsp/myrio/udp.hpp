@@ -38,7 +38,9 @@ class UdpPort {
   std::uint32_t dropped_ = 0;
 };
 
-// "HOST:PORT" into its parts; false on anything else (port 1-65535).
+// A port number, 1-65535, and nothing else.
+bool parse_port(const char* text, std::uint16_t& port) noexcept;
+// "HOST:PORT" into its parts; false on anything else.
 bool parse_host_port(const char* text, char* host, std::size_t host_size, std::uint16_t& port) noexcept;
 
 }  // namespace stewart::bsp::myrio

@@ -14,9 +14,9 @@
 #include <cstdint>
 
 #include "exceptions.hpp"
-#include "fastloop/pi_trace.hpp"
 #include "gic.hpp"
 #include "params/board_zynq.hpp"
+#include "params/fastloop.hpp"
 #include "params/profile.hpp"
 #include "pl_io.hpp"
 #include "probe.hpp"
@@ -48,7 +48,6 @@ IrqUart g_link(kUart1Base);
 bool g_pl_present = false;
 std::atomic<std::uint32_t> g_ticks{0};
 std::atomic<std::uint32_t> g_spurious{0};
-std::atomic<std::uint32_t> g_link_dropped{0};
 
 void on_tick() noexcept {
   PrivateTimer::acknowledge();
@@ -64,22 +63,18 @@ void say(Uart& console, protocol::TextWriter& w, char* line) {
   console.write(line, n);
 }
 
-// Runs the boot self tests; false if either failed (the image then keeps the drives off
-// and does not start the loops).
+// The boot self tests, reported; false if either failed (the image then keeps the drives
+// off and does not start the loops).
 bool self_tests(Uart& console) {
-  const auto trace = fastloop::run_pi_trace(fastloop::kPiTraceSteps);
-  char line[128];
-  std::size_t n = fastloop::format_pi_trace_report(trace, STEWART_PI_TRACE_GOLDEN, line, sizeof line);
-  console.write(line, n);
-  const auto slow = runtime::run_slow_loop_selftest(params::kDefault);
-  n = runtime::format_slow_loop_report(slow, line, sizeof line);
-  console.write(line, n);
-  return trace.crc32 == STEWART_PI_TRACE_GOLDEN && slow.pass();
+  char report[256];
+  const runtime::BootSelfTest t = runtime::run_boot_selftests(params::kDefault, STEWART_PI_TRACE_GOLDEN, report, sizeof report);
+  console.write(report, t.length);
+  return t.pass;
 }
 
 // The first kCheckTicks periods of the tick, timed on the global timer.
 bool check_tick(Uart& console) {
-  const std::uint32_t nominal = kBoard.private_timer_hz / kBoard.tick_hz;
+  const std::uint32_t nominal = kBoard.private_timer_hz / static_cast<std::uint32_t>(params::kFastLoop.tick_hz);
   const std::uint32_t start = g_ticks.load(std::memory_order_acquire);
   std::uint32_t t_first = 0, seen = start;
   std::uint32_t spin = 0;
@@ -144,12 +139,12 @@ extern "C" int main() {
   Gic::enable(kIrqPrivateTimer);
   Gic::enable(kIrqUart0);
   Gic::enable(kIrqUart1);
-  PrivateTimer::start_periodic(kBoard.private_timer_hz / kBoard.tick_hz);
+  PrivateTimer::start_periodic(kBoard.private_timer_hz / static_cast<std::uint32_t>(params::kFastLoop.tick_hz));
   asm volatile("cpsie i" ::: "memory");
   if (!check_tick(console)) return 0;
 
-  g_imu.start(kBoard.uart_cd, kBoard.uart_bdiv);
-  g_link.start(kBoard.uart_cd, kBoard.uart_bdiv);
+  g_imu.start(UartDivisors{kBoard.uart_cd, kBoard.uart_bdiv});
+  g_link.start(UartDivisors{kBoard.uart_cd, kBoard.uart_bdiv});
   std::uint8_t buf[256];
   for (;;) {
     bool busy = false;
@@ -159,10 +154,7 @@ extern "C" int main() {
       g_firmware.run_pending();
       busy = true;
     }
-    for (std::size_t n; (n = g_firmware.take_link_bytes(buf, sizeof buf)) > 0; busy = true) {
-      const std::size_t queued = g_link.write(buf, n);
-      if (queued < n) g_link_dropped.store(g_link_dropped.load() + static_cast<std::uint32_t>(n - queued));
-    }
+    for (std::size_t n; (n = g_firmware.take_link_bytes(buf, sizeof buf)) > 0; busy = true) g_link.write(buf, n);
     if (!busy) {
       // Sleep until an interrupt, without missing one that lands between the check and WFI.
       asm volatile("cpsid i" ::: "memory");

@@ -14,7 +14,6 @@ struct ZynqBoard {
   std::uint32_t pl_clock_hz;        // FCLK0 of the PL I/O block (assumed)
   std::uint32_t pwm_hz;             // L298N PWM frequency
   std::uint32_t watchdog_us;        // drives off this long after the last kick
-  std::uint32_t tick_hz;            // the fast loop (kFastLoop.tick_hz)
 };
 
 inline constexpr ZynqBoard kZynqBoard{
@@ -24,7 +23,6 @@ inline constexpr ZynqBoard kZynqBoard{
     100000000,  // 100 MHz FCLK0
     20000,      // 20 kHz: above hearing, within the L298N's switching (hardware.md)
     3000,       // three missed ticks
-    1000,
 };
 
 }  // namespace stewart::params

@@ -5,6 +5,7 @@
 #include "control/fl_lqr.hpp"
 #include "control/lqr.hpp"
 #include "estimation/ekf.hpp"
+#include "fastloop/pi_trace.hpp"
 #include "model/forward_kinematics.hpp"
 #include "model/kinematics.hpp"
 #include "protocol/text_writer.hpp"
@@ -71,6 +72,18 @@ std::size_t format_slow_loop_report(const SlowLoopSelfTest& t, char* out, std::s
   w.text(t.ekf_ok ? " ekf=ok" : " ekf=FAIL").text(t.control_ok ? " control=ok" : " control=FAIL");
   w.text(t.pass() ? " selftest=pass\n" : " selftest=FAIL\n");
   return w.finish();
+}
+
+BootSelfTest run_boot_selftests(const params::Profile& p, std::uint32_t golden_crc32, char* out,
+                                std::size_t size) noexcept {
+  BootSelfTest r{false, 0};
+  if (out == nullptr || size == 0) return r;
+  const fastloop::PiTrace trace = fastloop::run_pi_trace(fastloop::kPiTraceSteps);
+  r.length = fastloop::format_pi_trace_report(trace, golden_crc32, out, size);
+  const SlowLoopSelfTest slow = run_slow_loop_selftest(p);
+  r.length += format_slow_loop_report(slow, out + r.length, size - r.length);
+  r.pass = trace.crc32 == golden_crc32 && slow.pass();
+  return r;
 }
 
 }  // namespace stewart::runtime

@@ -27,4 +27,14 @@ SlowLoopSelfTest run_slow_loop_selftest(const params::Profile& p) noexcept;
 // "slow_loop fk_iterations=4 fk_error_nm=0 lqr_iterations=13 ekf=ok control=ok selftest=pass\n"
 std::size_t format_slow_loop_report(const SlowLoopSelfTest& t, char* out, std::size_t size) noexcept;
 
+// Both boot self tests as every board runs them: the fixed-point PI trace against the
+// board's golden CRC-32, then the slow loop. Their two report lines go into `out`
+// (NUL-terminated; `length` excludes it).
+struct BootSelfTest {
+  bool pass;
+  std::size_t length;
+};
+BootSelfTest run_boot_selftests(const params::Profile& p, std::uint32_t golden_crc32, char* out,
+                                std::size_t size) noexcept;
+
 }  // namespace stewart::runtime

@@ -29,26 +29,36 @@ SilConfig step(double seconds) {
   return c;
 }
 
-TEST(PilSmoke, StepTracksBitForBitLikeSilWithinTheInstructionBudgets) {
-  ASSERT_FALSE(image().empty()) << "STEWART_PIL_IMAGE is not set (ctest of the zynq-pil build sets it)";
+// 6 s of the step in SIL and with `image` in the loop; false (with the reason reported) if
+// either did not complete. Checks what every PIL target must match.
+bool step_like_sil(const std::string& image, SilResult& pil) {
   SilConfig c = step(6.0);
   const SilResult sil = run_sil(c);
-  ASSERT_TRUE(sil.ok) << sil.error;
-  c.pil_image = image();
-  const SilResult pil = run_sil(c);
-  ASSERT_TRUE(pil.ok) << pil.error;
+  EXPECT_TRUE(sil.ok) << sil.error;
+  c.pil_image = image;
+  pil = run_sil(c);
+  EXPECT_TRUE(pil.ok) << pil.error;
+  if (!sil.ok || !pil.ok) return false;
   EXPECT_EQ(pil.final_mode, "run");
   EXPECT_EQ(pil.faults_seen, 0U);
-  EXPECT_EQ(pil.deadline_overruns, 0U);
   // The first step has converged by 6 s: SIL gives 0.0053.
   EXPECT_LT(pil.e_t_final, 0.01);
   // Both CPUs do the same IEEE-754 double operations in the same order (no fused
-  // multiply-add on the Cortex-A9's VFPv3, none emitted on x86-64 without -march), and the
-  // fast loop is integer: the duties, so the plant's whole trajectory, are the same bits.
+  // multiply-add on the Cortex-A9's VFPv3, none emitted on x86-64 without -march; the
+  // myRIO's soft-float calling convention changes nothing there), and the fast loop is
+  // integer: the duties, so the plant's whole trajectory, are the same bits.
   EXPECT_EQ(pil.e_t_final, sil.e_t_final);
   EXPECT_EQ(pil.e_t_rms, sil.e_t_rms);
   // The estimate comes back as telemetry floats: e_l agrees to float precision.
   EXPECT_NEAR(pil.e_l_final, sil.e_l_final, 1e-6 * sil.e_l_final + 1e-9);
+  return true;
+}
+
+TEST(PilSmoke, StepTracksBitForBitLikeSilWithinTheInstructionBudgets) {
+  ASSERT_FALSE(image().empty()) << "STEWART_PIL_IMAGE is not set (ctest of the zynq-pil build sets it)";
+  SilResult pil;
+  ASSERT_TRUE(step_like_sil(image(), pil));
+  EXPECT_EQ(pil.deadline_overruns, 0U);
   EXPECT_GT(pil.fast_tick_insns_max, 0);
   EXPECT_LE(pil.fast_tick_insns_max, kFastTickCeiling_insns);
   EXPECT_GT(pil.slow_step_insns_max, 0);
@@ -62,19 +72,8 @@ TEST(PilSmoke, StepTracksBitForBitLikeSilWithinTheInstructionBudgets) {
 TEST(MyRioPil, StepTracksBitForBitLikeSil) {
   const char* binary = std::getenv("STEWART_MYRIO_BINARY");
   ASSERT_NE(binary, nullptr) << "STEWART_MYRIO_BINARY is not set (ctest of the myrio build sets it)";
-  SilConfig c = step(6.0);
-  const SilResult sil = run_sil(c);
-  ASSERT_TRUE(sil.ok) << sil.error;
-  c.pil_image = binary;
-  const SilResult pil = run_sil(c);
-  ASSERT_TRUE(pil.ok) << pil.error;
-  EXPECT_EQ(pil.final_mode, "run");
-  EXPECT_EQ(pil.faults_seen, 0U);
-  EXPECT_LT(pil.e_t_final, 0.01);
-  // VFPv3 with the soft-float calling convention: still the same IEEE-754 operations.
-  EXPECT_EQ(pil.e_t_final, sil.e_t_final);
-  EXPECT_EQ(pil.e_t_rms, sil.e_t_rms);
-  EXPECT_NEAR(pil.e_l_final, sil.e_l_final, 1e-6 * sil.e_l_final + 1e-9);
+  SilResult pil;
+  ASSERT_TRUE(step_like_sil(binary, pil));
   EXPECT_EQ(pil.fast_tick_insns_max, -1) << "qemu-arm counts no instructions";
   std::printf("myrio pil: rtf %.2f\n", pil.rtf);
 }
