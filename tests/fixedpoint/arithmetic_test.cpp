@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <vector>
 
 #include "check_count.hpp"
 #include "reference.hpp"
@@ -78,6 +79,63 @@ TEST(Arithmetic, WideEdges) {
   FX_CHECK_EQ(U63::highest() > S64::highest(), false, "equal maxima");
   FX_CHECK_EQ(U63::highest() == S64::highest(), true, "equal maxima are equal");
   FX_CHECK_EQ(U63::highest() == S64h::highest(), false, "2^63-1 vs (2^63-1)/2");
+}
+
+// Results at the edge of the 32-bit path (31 / 32 bits computed in 32, 32 unsigned and 33
+// in 64): the extremes and a spread of each operand, against int64 arithmetic on raws.
+template <class T>
+std::vector<std::int64_t> edge_raws() {
+  std::vector<std::int64_t> r{T::min_raw, T::min_raw + 1, -1, 0, 1, T::max_raw - 1, T::max_raw};
+  std::uint64_t x = 0x2545F4914F6CDD1DULL;
+  for (int n = 0; n < 200; ++n) {
+    x ^= x << 13;
+    x ^= x >> 7;
+    x ^= x << 17;
+    r.push_back(fx::detail::wrap_bits(x, T::width, T::is_signed));
+  }
+  std::vector<std::int64_t> in_range;
+  for (const std::int64_t v : r) {
+    if (v >= T::min_raw && v <= T::max_raw) in_range.push_back(v);
+  }
+  return in_range;
+}
+
+template <class A, class B>
+void edge_pairs() {
+  using Sum = fx::plus_t<A, B>;
+  using Diff = fx::minus_t<A, B>;
+  using Prod = fx::mult_t<A, B>;
+  for (const std::int64_t ra : edge_raws<A>()) {
+    for (const std::int64_t rb : edge_raws<B>()) {
+      const A a = A::from_raw(ra);
+      const B b = B::from_raw(rb);
+      const auto ctx = [&] { return value_name<A>(ra) + " with " + value_name<B>(rb); };
+      const std::int64_t sa = ra * ref::ipow2(Sum::fwidth - A::fwidth);
+      const std::int64_t sb = rb * ref::ipow2(Sum::fwidth - B::fwidth);
+      FX_CHECK_EQ((a + b).raw(), sa + sb, ctx() + " a+b");
+      FX_CHECK_EQ((a - b).raw(), ra * ref::ipow2(Diff::fwidth - A::fwidth) -
+                                     rb * ref::ipow2(Diff::fwidth - B::fwidth),
+                  ctx() + " a-b");
+      FX_CHECK_EQ((a * b).raw(), ra * rb, ctx() + " a*b");
+      FX_CHECK_EQ(a < b, sa < sb, ctx() + " <");
+      FX_CHECK_EQ(a == b, sa == sb, ctx() + " ==");
+      static_assert(Prod::width <= 63);
+    }
+    FX_CHECK_EQ((-A::from_raw(ra)).raw(), -ra, value_name<A>(ra) + " unary minus");
+  }
+}
+
+TEST(Arithmetic, ResultsAtTheThirtyTwoBitEdge) {
+  edge_pairs<fixed<31, 4>, fixed<31, 4>>();    // sum and difference: 32 bits
+  edge_pairs<fixed<32, 4>, fixed<31, 4>>();    // 33 bits
+  edge_pairs<ufixed<30, 2>, ufixed<30, 2>>();  // unsigned sum: 31 bits
+  edge_pairs<ufixed<31, 2>, ufixed<30, 2>>();  // unsigned sum: 32 bits (64-bit path)
+  edge_pairs<fixed<16, 1>, fixed<16, 3>>();    // product: 32 bits
+  edge_pairs<fixed<16, 1>, ufixed<16, 0>>();   // mixed product: 32 bits
+  edge_pairs<ufixed<16, 0>, ufixed<15, 0>>();  // unsigned product: 31 bits
+  edge_pairs<ufixed<16, 0>, ufixed<16, 0>>();  // unsigned product: 32 bits (64-bit path)
+  edge_pairs<fixed<20, 1>, fixed<14, 2>>();    // product 34 bits, sum 23
+  edge_pairs<fixed<12, -3>, ufixed<20, 9>>();  // fractions far apart: the sum aligns by 15
 }
 
 // Division: the exact quotient rounded into Dst, every mode, every operand pair.

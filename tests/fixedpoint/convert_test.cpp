@@ -4,6 +4,9 @@
 #include <fixedpoint/fixed.hpp>
 #include <gtest/gtest.h>
 
+#include <string>
+#include <vector>
+
 #include "check_count.hpp"
 #include "reference.hpp"
 
@@ -97,6 +100,87 @@ TEST(Convert, WideExtremes) {
               "floor of a tiny negative is -1 LSB");
   FX_CHECK_EQ(fx::convert<TinyWrap>(fixed<8, 4>::from_raw(3)).raw(), 0,
               "wrap of a huge shift keeps no bits");
+}
+
+// Sources too wide to walk: every value around each rounding boundary and range limit that
+// matters, plus a deterministic spread, every mode. The pairs cover each path convert
+// takes: the split in 32 or 64 bits, the range check in 32 or 64 bits, and no rounding.
+std::vector<std::int64_t> probe_raws(int w, bool s, int d, std::int64_t dst_lo_src,
+                                     std::int64_t dst_hi_src) {
+  const std::int64_t lo = fx::detail::min_raw(w, s);
+  const std::int64_t hi = fx::detail::max_raw(w, s);
+  std::vector<std::int64_t> anchors{lo, hi, 0, 1, -1, dst_lo_src, dst_hi_src};
+  for (int k = 0; k < w; ++k) {
+    anchors.push_back(std::int64_t{1} << k);
+    anchors.push_back(-(std::int64_t{1} << k));
+  }
+  std::uint64_t x = 0x9E3779B97F4A7C15ULL;  // xorshift64: a fixed, reproducible spread
+  for (int n = 0; n < 3000; ++n) {
+    x ^= x << 13;
+    x ^= x >> 7;
+    x ^= x << 17;
+    anchors.push_back(fx::detail::wrap_bits(x, w, s));
+  }
+  const std::int64_t step = d > 0 ? std::int64_t{1} << d : 1;
+  const std::int64_t half = step / 2;
+  std::vector<std::int64_t> raws;
+  for (const std::int64_t a : anchors) {
+    // a's grid point, then the points on either side of it and of the half-way mark.
+    const std::int64_t g = a >= 0 ? a - a % step : a - (step + a % step) % step;
+    for (const std::int64_t base : {a, g}) {
+      for (const std::int64_t off : {-2, -1, 0, 1, 2}) {
+        for (const std::int64_t h : {std::int64_t{0}, half}) {
+          // |base| < 2^59 and h < 2^31 (ConvertProbes' bounds): no overflow here.
+          const std::int64_t v = base + h + off;
+          if (v >= lo && v <= hi) raws.push_back(v);
+        }
+      }
+    }
+  }
+  return raws;
+}
+
+template <class Src, int Wd, int Id, bool Sd>
+struct ConvertProbes {
+  template <fx::q_mode Q, fx::o_mode O>
+  void operator()() const {
+    using Dst = fx::basic_fixed<Wd, Id, Sd, Q, O>;
+    constexpr ref::format f{Wd, Id, Sd, Q, O};
+    constexpr int d = Src::fwidth - Dst::fwidth;
+    static_assert(d >= 0 && d <= 31 && Src::width <= 60 && Wd + d <= 62,
+                  "probes: the arithmetic below and the reference need these bounds");
+    const auto in_src = [](std::int64_t dst_raw) {
+      const std::int64_t v = dst_raw * ref::ipow2(d);
+      return v < Src::min_raw ? Src::min_raw : (v > Src::max_raw ? Src::max_raw : v);
+    };
+    for (const std::int64_t raw : probe_raws(Src::width, Src::is_signed, d, in_src(Dst::min_raw),
+                                             in_src(Dst::max_raw))) {
+      const Dst y = fx::convert<Dst>(Src::from_raw(raw));
+      FX_CHECK_EQ(y.raw(), ref::round_and_fit(raw, ref::ipow2(d), f),
+                  ref::describe(ref::format_of<Src>()) + " raw " + std::to_string(raw) + " -> " +
+                      ref::describe(f));
+    }
+  }
+};
+
+TEST(Convert, WideSourcesAtEveryBoundary) {
+  // 64-bit split, 32-bit range check.
+  ref::for_all_modes(ConvertProbes<fixed<40, 8>, 16, 4, true>{});
+  ref::for_all_modes(ConvertProbes<ufixed<32, 4>, 16, 4, false>{});
+  ref::for_all_modes(ConvertProbes<fixed<48, 2>, 17, 2, true>{});  // the carry at 32 bits
+  // 64 bits throughout (the fast loop's filters: a 50-bit sum into 32 bits).
+  ref::for_all_modes(ConvertProbes<fixed<50, 2>, 32, 1, true>{});
+  ref::for_all_modes(ConvertProbes<fixed<49, 3>, 32, 3, true>{});
+  // 32 bits throughout, at the width limits of the 32-bit path.
+  ref::for_all_modes(ConvertProbes<fixed<32, 1>, 24, 1, true>{});
+  ref::for_all_modes(ConvertProbes<ufixed<31, 3>, 8, 2, true>{});
+  ref::for_all_modes(ConvertProbes<fixed<32, 16>, 2, 16, false>{});
+  ref::for_all_modes(ConvertProbes<fixed<32, 1>, 4, 4, true>{});  // 31 bits off
+  // No bits rounded off: only the range, in 32 and in 64 bits.
+  ref::for_all_modes(ConvertProbes<fixed<32, 8>, 32, 8, false>{});
+  ref::for_all_modes(ConvertProbes<fixed<32, 8>, 20, 8, true>{});
+  ref::for_all_modes(ConvertProbes<fixed<33, 3>, 32, 3, true>{});
+  ref::for_all_modes(ConvertProbes<ufixed<32, 2>, 31, 1, true>{});
 }
 
 // from_int over a span of integers, every mode, into formats with and without a fraction.

@@ -102,6 +102,16 @@ constexpr std::uint64_t shl_bits(std::int64_t r, int k) noexcept {
   return k >= 64 ? 0U : static_cast<std::uint64_t>(r) << k;
 }
 
+// ---- 32-bit paths ----
+// A format whose raw values all fit std::int32_t is computed in 32 bits: on a 32-bit core
+// every 64-bit step costs two to four instructions, and the results are the same.
+constexpr bool fits_int32(int w, bool s) noexcept { return s ? w <= 32 : w <= 31; }
+
+constexpr std::int32_t to_signed32(std::uint32_t u) noexcept {
+  return u <= static_cast<std::uint32_t>(INT32_MAX) ? static_cast<std::int32_t>(u)
+                                                    : -static_cast<std::int32_t>(~u) - 1;
+}
+
 // A real value seen from the destination's LSB: floor part plus what the fraction is.
 struct split {
   std::int64_t floor;  // |floor| <= 2^62, so floor + 1 cannot overflow
@@ -168,12 +178,27 @@ constexpr std::int64_t fit_raw(std::int64_t v) noexcept {
   return v;
 }
 
+// fit_raw for a value known to fit 32 bits: the range checks in 32-bit compares.
+template <int W, bool S, o_mode O>
+constexpr std::int64_t fit_raw32(std::int32_t v) noexcept {
+  constexpr std::int64_t hi = max_raw(W, S);
+  constexpr std::int64_t lo = min_raw(W, S);
+  constexpr std::int32_t hi32 = hi < INT32_MAX ? static_cast<std::int32_t>(hi) : INT32_MAX;
+  constexpr std::int32_t lo32 = lo > INT32_MIN ? static_cast<std::int32_t>(lo) : INT32_MIN;
+  const auto wrapped = [v] { return wrap_bits(static_cast<std::uint64_t>(std::int64_t{v}), W, S); };
+  if (v > hi32) return overflow_raw<W, S, O>(true, wrapped());
+  if (v < lo32) return overflow_raw<W, S, O>(false, wrapped());
+  if (O == o_mode::sat_sym && S && std::int64_t{v} == lo) return -hi;
+  return v;
+}
+
 // The raw value of destination format (W, I, S, Q, O) for the exact real r * 2^-fs.
 template <int W, int I, bool S, q_mode Q, o_mode O>
 constexpr std::int64_t quantise(std::int64_t r, int fs) noexcept {
   constexpr int fd = W - I;
   const int d = fs - fd;
   if (d > 0) return fit_raw<W, S, O>(round_split<Q>(split_shr(r, d)));
+  if (d == 0) return fit_raw<W, S, O>(r);
   if (r == 0) return 0;
   // Scaling up by 2^k is exact; only the range can be exceeded.
   const int k = -d;
@@ -188,6 +213,32 @@ constexpr std::int64_t quantise(std::int64_t r, int fs) noexcept {
     if (!fits) return overflow_raw<W, S, O>(false, wrap_bits(bits, W, S));
   }
   return fit_raw<W, S, O>(to_signed(bits));
+}
+
+// quantise for a source of width SW (signed SS) known at compile time, rounding off D >= 1
+// bits: the same result, with the split in 32-bit arithmetic when the source fits 32 bits
+// and the range check in 32-bit compares when the rounded value does.
+template <int W, int I, bool S, q_mode Q, o_mode O, int D, int SW, bool SS>
+constexpr std::int64_t quantise_down(std::int64_t r) noexcept {
+  static_assert(D >= 1);
+  split v{};
+  if constexpr (fits_int32(SW, SS) && D <= 31) {
+    const auto r32 = static_cast<std::int32_t>(r);
+    constexpr std::uint32_t mask = (std::uint32_t{1} << D) - 1U;
+    constexpr std::uint32_t half = std::uint32_t{1} << (D - 1);
+    const std::uint32_t rem = static_cast<std::uint32_t>(r32) & mask;
+    const std::int32_t lo = r32 >= 0 ? (r32 >> D) : ~((~r32) >> D);
+    v = split{lo, rem == 0, rem < half ? -1 : (rem > half ? 1 : 0)};
+  } else {
+    v = split_shr(r, D);
+  }
+  // The floor has SW - D bits (signed) or SW - D value bits (unsigned); with the rounding
+  // carry it still fits 32 bits when this holds.
+  if constexpr (SS ? SW - D <= 31 : SW - D <= 30) {
+    return fit_raw32<W, S, O>(static_cast<std::int32_t>(round_split<Q>(v)));
+  } else {
+    return fit_raw<W, S, O>(round_split<Q>(v));
+  }
 }
 
 constexpr int max_int(int a, int b) noexcept { return a > b ? a : b; }
@@ -250,12 +301,23 @@ class basic_fixed {
     return x;
   }
 
+  // For results already in [min_raw, max_raw], which exact arithmetic and quantisation
+  // produce by construction: from_raw's wrap would be an identity the compiler cannot
+  // always see through, and on a 32-bit core it costs more than the operation itself.
+  static constexpr basic_fixed from_fitting_raw(std::int64_t r) noexcept {
+    basic_fixed x;
+    x.raw_ = static_cast<storage_type>(r);
+    return x;
+  }
+
   constexpr std::int64_t raw() const noexcept { return static_cast<std::int64_t>(raw_); }
 
   // Exact for W <= 53 (every stored format); wider intermediates round to nearest once.
   constexpr double to_double() const noexcept {
     constexpr double lsb = detail::pow2(I - W);
-    return static_cast<double>(raw()) * lsb;
+    // From the storage type: a 32-bit integer converts in one instruction on a 32-bit core,
+    // a 64-bit one in a library call.
+    return static_cast<double>(raw_) * lsb;
   }
 
   static constexpr basic_fixed highest() noexcept { return from_raw(max_raw); }
@@ -268,17 +330,44 @@ class basic_fixed {
 
 // ---- conversions --------------------------------------------------------------------
 
+namespace detail {
+// Every value of Src is a value of Dst, so converting is a left shift: Dst's grid is at
+// least as fine and its range covers Src's (sat_sym excludes Dst's most negative raw
+// value, so there the range must be strictly larger).
+template <class Dst, class Src>
+constexpr bool widens() noexcept {
+  if (Dst::fwidth < Src::fwidth) return false;
+  if (!Dst::is_signed) return !Src::is_signed && Dst::iwidth >= Src::iwidth;
+  const int need = Src::iwidth + (Src::is_signed ? 0 : 1);
+  return Dst::overflow == o_mode::sat_sym ? Dst::iwidth > need : Dst::iwidth >= need;
+}
+}  // namespace detail
+
 template <class Dst, int W, int I, bool S, q_mode Q, o_mode O>
 constexpr Dst convert(basic_fixed<W, I, S, Q, O> src) noexcept {
   static_assert(is_fixed_v<Dst>, "fx::convert: destination must be an fx type");
-  return Dst::from_raw(detail::quantise<Dst::width, Dst::iwidth, Dst::is_signed, Dst::quantisation,
-                                        Dst::overflow>(src.raw(), W - I));
+  using Src = basic_fixed<W, I, S, Q, O>;
+  constexpr int d = Src::fwidth - Dst::fwidth;  // bits rounded off
+  if constexpr (detail::widens<Dst, Src>()) {
+    return Dst::from_fitting_raw(
+        detail::to_signed(detail::shl_bits(src.raw(), Dst::fwidth - Src::fwidth)));
+  } else if constexpr (detail::fits_int32(W, S) && d == 0) {
+    return Dst::from_fitting_raw(detail::fit_raw32<Dst::width, Dst::is_signed, Dst::overflow>(
+        static_cast<std::int32_t>(src.raw())));
+  } else if constexpr (d >= 1) {
+    return Dst::from_fitting_raw(
+        detail::quantise_down<Dst::width, Dst::iwidth, Dst::is_signed, Dst::quantisation,
+                              Dst::overflow, d, W, S>(src.raw()));
+  } else {
+    return Dst::from_fitting_raw(detail::quantise<Dst::width, Dst::iwidth, Dst::is_signed,
+                                                  Dst::quantisation, Dst::overflow>(src.raw(), W - I));
+  }
 }
 
 // An integer, as if it were a double with that value (quantised and range-checked by Dst).
 template <class Dst>
 constexpr Dst from_int(std::int64_t v) noexcept {
-  return Dst::from_raw(
+  return Dst::from_fitting_raw(
       detail::quantise<Dst::width, Dst::iwidth, Dst::is_signed, Dst::quantisation, Dst::overflow>(
           v, 0));
 }
@@ -301,7 +390,7 @@ constexpr Dst from_double(double v) noexcept {
   // value = m * 2^e exactly, |m| < 2^53.
   const std::int64_t m = static_cast<std::int64_t>(exponent == 0 ? mantissa : (mantissa | (std::uint64_t{1} << 52)));
   const int e = (exponent == 0 ? 1 : exponent) - 1075;
-  return Dst::from_raw(
+  return Dst::from_fitting_raw(
       detail::quantise<Dst::width, Dst::iwidth, Dst::is_signed, Dst::quantisation, Dst::overflow>(
           negative ? -m : m, -e));
 }
@@ -345,6 +434,11 @@ template <class X>
 constexpr std::int64_t align(X x, int f) noexcept {
   return to_signed(shl_bits(x.raw(), f - X::fwidth));
 }
+// The same as 32-bit two's complement bits, for results that fit 32 bits.
+template <class X>
+constexpr std::uint32_t align32(X x, int f) noexcept {
+  return static_cast<std::uint32_t>(x.raw()) << (f - X::fwidth);
+}
 }  // namespace detail
 
 template <int W1, int I1, bool S1, q_mode Q1, o_mode O1, int W2, int I2, bool S2, q_mode Q2,
@@ -352,8 +446,14 @@ template <int W1, int I1, bool S1, q_mode Q1, o_mode O1, int W2, int I2, bool S2
 constexpr auto operator*(basic_fixed<W1, I1, S1, Q1, O1> a,
                          basic_fixed<W2, I2, S2, Q2, O2> b) noexcept {
   using R = mult_t<basic_fixed<W1, I1, S1, Q1, O1>, basic_fixed<W2, I2, S2, Q2, O2>>;
-  // |a * b| < 2^63 for every pair the width bound admits.
-  return R::from_raw(a.raw() * b.raw());
+  if constexpr (detail::fits_int32(R::width, R::is_signed)) {
+    // The exact product fits 32 bits, so its low 32 bits are it.
+    return R::from_fitting_raw(detail::to_signed32(static_cast<std::uint32_t>(a.raw()) *
+                                                   static_cast<std::uint32_t>(b.raw())));
+  } else {
+    // |a * b| < 2^63 for every pair the width bound admits.
+    return R::from_fitting_raw(a.raw() * b.raw());
+  }
 }
 
 template <int W1, int I1, bool S1, q_mode Q1, o_mode O1, int W2, int I2, bool S2, q_mode Q2,
@@ -361,7 +461,12 @@ template <int W1, int I1, bool S1, q_mode Q1, o_mode O1, int W2, int I2, bool S2
 constexpr auto operator+(basic_fixed<W1, I1, S1, Q1, O1> a,
                          basic_fixed<W2, I2, S2, Q2, O2> b) noexcept {
   using R = plus_t<basic_fixed<W1, I1, S1, Q1, O1>, basic_fixed<W2, I2, S2, Q2, O2>>;
-  return R::from_raw(detail::align(a, R::fwidth) + detail::align(b, R::fwidth));
+  if constexpr (detail::fits_int32(R::width, R::is_signed)) {
+    return R::from_fitting_raw(
+        detail::to_signed32(detail::align32(a, R::fwidth) + detail::align32(b, R::fwidth)));
+  } else {
+    return R::from_fitting_raw(detail::align(a, R::fwidth) + detail::align(b, R::fwidth));
+  }
 }
 
 template <int W1, int I1, bool S1, q_mode Q1, o_mode O1, int W2, int I2, bool S2, q_mode Q2,
@@ -369,13 +474,22 @@ template <int W1, int I1, bool S1, q_mode Q1, o_mode O1, int W2, int I2, bool S2
 constexpr auto operator-(basic_fixed<W1, I1, S1, Q1, O1> a,
                          basic_fixed<W2, I2, S2, Q2, O2> b) noexcept {
   using R = minus_t<basic_fixed<W1, I1, S1, Q1, O1>, basic_fixed<W2, I2, S2, Q2, O2>>;
-  return R::from_raw(detail::align(a, R::fwidth) - detail::align(b, R::fwidth));
+  if constexpr (detail::fits_int32(R::width, R::is_signed)) {
+    return R::from_fitting_raw(
+        detail::to_signed32(detail::align32(a, R::fwidth) - detail::align32(b, R::fwidth)));
+  } else {
+    return R::from_fitting_raw(detail::align(a, R::fwidth) - detail::align(b, R::fwidth));
+  }
 }
 
 template <int W, int I, bool S, q_mode Q, o_mode O>
 constexpr auto operator-(basic_fixed<W, I, S, Q, O> a) noexcept {
   using R = neg_t<basic_fixed<W, I, S, Q, O>>;
-  return R::from_raw(-a.raw());  // |a| <= 2^63 - 1 by the width bound of R
+  if constexpr (detail::fits_int32(R::width, true)) {
+    return R::from_fitting_raw(detail::to_signed32(0U - static_cast<std::uint32_t>(a.raw())));
+  } else {
+    return R::from_fitting_raw(-a.raw());  // |a| <= 2^63 - 1 by the width bound of R
+  }
 }
 
 // ---- exact comparisons across formats -----------------------------------------------
@@ -383,7 +497,21 @@ constexpr auto operator-(basic_fixed<W, I, S, Q, O> a) noexcept {
 template <class A, class B>
 constexpr int compare(A a, B b) noexcept {
   static_assert(is_fixed_v<A> && is_fixed_v<B>, "fx::compare: fx types only");
-  return detail::compare(a.raw(), A::fwidth, b.raw(), B::fwidth);
+  // When the coarser operand, moved onto the finer grid, still fits 63 bits, the two raw
+  // values compare directly; otherwise the finer one is split onto the coarser grid.
+  constexpr int fa = A::fwidth;
+  constexpr int fb = B::fwidth;
+  if constexpr (fa >= fb && B::width + (fa - fb) <= 63) {
+    const std::int64_t ra = a.raw();
+    const std::int64_t rb = detail::align(b, fa);
+    return ra < rb ? -1 : (ra > rb ? 1 : 0);
+  } else if constexpr (fb > fa && A::width + (fb - fa) <= 63) {
+    const std::int64_t ra = detail::align(a, fb);
+    const std::int64_t rb = b.raw();
+    return ra < rb ? -1 : (ra > rb ? 1 : 0);
+  } else {
+    return detail::compare(a.raw(), fa, b.raw(), fb);
+  }
 }
 
 #define FX_COMPARISON(op)                                                                      \
@@ -448,7 +576,7 @@ constexpr Dst div(A a, B b) noexcept {
   const detail::split v = !negative ? detail::split{q, rem == 0, half}
                           : rem == 0 ? detail::split{-q, true, -1}
                                      : detail::split{-q - 1, false, -half};
-  return Dst::from_raw(detail::fit_raw<Dst::width, Dst::is_signed, Dst::overflow>(
+  return Dst::from_fitting_raw(detail::fit_raw<Dst::width, Dst::is_signed, Dst::overflow>(
       detail::round_split<Dst::quantisation>(v)));
 }
 
