@@ -55,15 +55,20 @@ void follow_leg(ChannelState& ch) noexcept {
   ch.stall_ticks = 0;
 }
 
+// The PI's gains and fixed output range: the same for every channel and tick.
+Pi::gains pi_gains(const FastConfig& c) noexcept {
+  return Pi::gains{c.kp, c.ki, Ki{}, fx::convert<Duty>(-c.duty_limit), c.duty_limit};
+}
+
 // Stage 5 for one channel, on this tick's error (soft-banded reference - position):
 // returns the duty, and reports which limits acted.
-Duty control(const FastConfig& c, ChannelState& ch, Position error, bool& saturated,
-             bool& soft_limited) noexcept {
+Duty control(const FastConfig& c, const Pi::gains& g, ChannelState& ch, Position error,
+             bool& saturated, bool& soft_limited) noexcept {
   const Duty ff = fx::convert<Duty>(ch.duty_ff + c.kv * (ch.rate - ch.velocity));
   Duty hi = fx::convert<Duty>(ch.duty + c.duty_slew);
   Duty lo = fx::convert<Duty>(ch.duty - c.duty_slew);
   if (hi > c.duty_limit) hi = c.duty_limit;
-  if (lo < -c.duty_limit) lo = fx::convert<Duty>(-c.duty_limit);
+  if (lo < g.out_min) lo = g.out_min;
   if (hi < lo) hi = lo;  // only if duty_limit shrank below the last duty; slew wins
   // A stroke end beats the slew limit: pushing outwards stops in this tick.
   const bool at_max = ch.position >= c.soft_max;
@@ -76,7 +81,6 @@ Duty control(const FastConfig& c, ChannelState& ch, Position error, bool& satura
     lo = Duty{};
     if (hi < lo) hi = lo;
   }
-  const Pi::gains g{c.kp, c.ki, Ki{}, fx::convert<Duty>(-c.duty_limit), c.duty_limit};
   const Pi::output u = Pi::step(g, ch.pi, error, ff, lo, hi);
   saturated = u.saturated_high || u.saturated_low;
   soft_limited = (at_max && u.saturated_high && hi.raw() == 0) ||
@@ -105,8 +109,12 @@ void clear_fast_faults(FastState& s) noexcept {
   }
 }
 
-FastOutputs fast_step(const FastConfig& c, FastState& s, const FastInputs& in) noexcept {
-  FastOutputs out{};
+void fast_step(const FastConfig& c, FastState& s, const FastInputs& in, FastOutputs& out) noexcept {
+  // Every per-channel field is written below; only the bit sets accumulate.
+  out.invalid_code = 0U;
+  out.saturated = 0U;
+  out.soft_limited = 0U;
+  out.primed = 0U;
   for (int i = 0; i < kChannels; ++i) sample(c, s.ch[i], i, in.adc_code[i], out, s.open_pot);
 
   // Stage 4: adopt the posted setpoint (interpolating from where the reference is now), then
@@ -153,6 +161,7 @@ FastOutputs fast_step(const FastConfig& c, FastState& s, const FastInputs& in) n
   }
 
   const bool fault = s.open_pot != 0U || s.tracking != 0U || s.stale_setpoint;
+  const Pi::gains g = pi_gains(c);
   for (int i = 0; i < kChannels; ++i) {
     ChannelState& ch = s.ch[i];
     if (ch.primed) out.primed |= bit(i);
@@ -163,7 +172,7 @@ FastOutputs fast_step(const FastConfig& c, FastState& s, const FastInputs& in) n
     } else {
       bool saturated = false;
       bool soft_limited = false;
-      out.duty[i] = control(c, ch, error[i], saturated, soft_limited);
+      out.duty[i] = control(c, g, ch, error[i], saturated, soft_limited);
       if (saturated) out.saturated |= bit(i);
       if (soft_limited) out.soft_limited |= bit(i);
     }
@@ -175,7 +184,6 @@ FastOutputs fast_step(const FastConfig& c, FastState& s, const FastInputs& in) n
   out.open_pot = s.open_pot;
   out.tracking = s.tracking;
   out.stale_setpoint = s.stale_setpoint;
-  return out;
 }
 
 }  // namespace stewart::fastloop

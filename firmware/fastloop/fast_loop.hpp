@@ -91,7 +91,15 @@ struct FastOutputs {
 // The state before the first tick: nothing primed, no fault.
 FastState initial_fast_state() noexcept;
 
-FastOutputs fast_step(const FastConfig& c, FastState& s, const FastInputs& in) noexcept;
+// Writes every field of `out` (the firmware passes the outputs it keeps, so that nothing is
+// copied on the 1 kHz path).
+void fast_step(const FastConfig& c, FastState& s, const FastInputs& in, FastOutputs& out) noexcept;
+
+inline FastOutputs fast_step(const FastConfig& c, FastState& s, const FastInputs& in) noexcept {
+  FastOutputs out;
+  fast_step(c, s, in, out);
+  return out;
+}
 
 // Clears the latched faults and their counters (the supervisor does this on a clear
 // command); filters and positions are kept.

@@ -3,14 +3,20 @@
 // the only places a value can change are the conversions named in fast_loop.cpp, each into
 // one of these types with the rounding and overflow modes below.
 //
+// Position and velocity have 28 bits so that, on a 32-bit core, a difference of two of them
+// and the filters' rounded results fit 32 bits, which fx then computes in 32-bit
+// arithmetic (one ssat for a range check instead of eight instructions). Their resolutions
+// stay far finer than one ADC code (54 um of stroke). The integrator keeps 32 bits: its
+// small per-tick increments need them, and narrowing it saved nothing measurable.
+//
 // Positions are stroke coordinates: 0 = fully retracted, kFastLoop.stroke_m = extended.
 //
 // | signal             | type                 | range         | resolution | unit          |
 // |--------------------|----------------------|---------------|------------|---------------|
 // | adc code           | ufixed<12,12>        | 0 .. 4095     | 1          | code          |
 // | calibration gain   | ufixed<18,-13>       | 0 .. 0.000122 | 4.66e-10   | m/code        |
-// | position           | fixed<32,1> rnd      | -1 .. 1       | 4.66e-10   | m             |
-// | velocity           | fixed<32,4> rnd      | -8 .. 8       | 3.73e-09   | m/s           |
+// | position           | fixed<28,1> rnd      | -1 .. 1       | 7.45e-09   | m             |
+// | velocity           | fixed<28,4> rnd      | -8 .. 8       | 5.96e-08   | m/s           |
 // | filter coefficient | ufixed<16,0>         | 0 .. 1        | 1.53e-05   | per tick      |
 // | interp. weight     | ufixed<17,1>         | 0 .. 2        | 1.53e-05   | 1             |
 // | kp                 | ufixed<16,11>        | 0 .. 2048     | 0.0312     | duty/m        |
@@ -30,8 +36,8 @@ namespace stewart::fastloop {
 
 using AdcCode = fx::ufixed<12, 12, fx::q_mode::trn, fx::o_mode::sat>;
 using CalGain = fx::ufixed<18, -13, fx::q_mode::rnd, fx::o_mode::sat>;
-using Position = fx::fixed<32, 1, fx::q_mode::rnd, fx::o_mode::sat>;
-using Velocity = fx::fixed<32, 4, fx::q_mode::rnd, fx::o_mode::sat>;
+using Position = fx::fixed<28, 1, fx::q_mode::rnd, fx::o_mode::sat>;
+using Velocity = fx::fixed<28, 4, fx::q_mode::rnd, fx::o_mode::sat>;
 using FilterCoef = fx::ufixed<16, 0, fx::q_mode::rnd, fx::o_mode::sat>;
 using Weight = fx::ufixed<17, 1, fx::q_mode::rnd, fx::o_mode::sat>;
 using Kp = fx::ufixed<16, 11, fx::q_mode::rnd, fx::o_mode::sat>;
@@ -65,9 +71,9 @@ inline constexpr SignalInfo kSignals[] = {
                          "converter output; codes above 4095 are invalid"),
     signal_info<CalGain>("calibration gain", "ufixed<18,-13>", "m/code",
                          "stroke per code, per channel"),
-    signal_info<Position>("position", "fixed<32,1> rnd", "m",
+    signal_info<Position>("position", "fixed<28,1> rnd", "m",
                           "stroke, filtered stroke, reference, targets, errors"),
-    signal_info<Velocity>("velocity", "fixed<32,4> rnd", "m/s",
+    signal_info<Velocity>("velocity", "fixed<28,4> rnd", "m/s",
                           "differentiated and filtered stroke, slow-loop leg rate"),
     signal_info<FilterCoef>("filter coefficient", "ufixed<16,0>", "per tick",
                             "1 - exp(-2 pi f_c / f_tick)"),

@@ -116,7 +116,7 @@ TickOutputs Firmware::on_tick(const TickInputs& in) noexcept {
   for (int i = 0; i < fastloop::kChannels; ++i) fin.adc_code[i] = in.adc_code[i];
   fin.run = stored == Mode::run && faults() == 0U;
   fin.has_setpoint = setpoint_box_.take(fin.setpoint, setpoint_seq_seen_);
-  fast_out_ = fastloop::fast_step(fast_config_, fast_state_, fin);
+  fastloop::fast_step(fast_config_, fast_state_, fin, fast_out_);
   const std::uint32_t fast_faults = fast_fault_bits(fast_out_);
   if (fast_faults != 0U) raise(fast_faults);
   if (fast_out_.invalid_code != 0U) bump(kInvalidAdcTicks);
