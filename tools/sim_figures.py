@@ -21,7 +21,7 @@ from sim_table import PAPER  # the paper's figures, one place for both tools
 
 
 def paper_cell(combo):
-    scenario, profile, controller = combo
+    scenario, profile, controller = combo[:3]  # combo[3]: the --ideal set, "" here
     if (profile, controller) != ("default", "fl-lqr") or scenario not in PAPER:
         return ""
     return f"{PAPER[scenario]['e_t_final']} / {PAPER[scenario]['e_l_final']}"
