@@ -112,7 +112,9 @@ TickOutputs Firmware::on_tick(const TickInputs& in) noexcept {
     }
   }
 
-  fastloop::FastInputs fin{};
+  // A member, not a zero-initialised local: its setpoint is read only when has_setpoint, and
+  // the rest is written here every tick (this saves a memset in every tick).
+  fastloop::FastInputs& fin = fast_in_;
   for (int i = 0; i < fastloop::kChannels; ++i) fin.adc_code[i] = in.adc_code[i];
   fin.run = stored == Mode::run && faults() == 0U;
   fin.has_setpoint = setpoint_box_.take(fin.setpoint, setpoint_seq_seen_);
@@ -130,7 +132,7 @@ TickOutputs Firmware::on_tick(const TickInputs& in) noexcept {
   }
 
   if (due) {
-    LegSample s{};
+    LegSample s;  // every field is written below
     s.tick = k;
     s.primed = fast_out_.primed;
     for (int i = 0; i < fastloop::kChannels; ++i) {

@@ -166,6 +166,7 @@ class Firmware {
   // Tick-owned.
   fastloop::FastState fast_state_;
   fastloop::FastOutputs fast_out_{};
+  fastloop::FastInputs fast_in_{};
   std::uint32_t setpoint_seq_seen_ = 0;
   int overruns_in_a_row_ = 0;
   TaskStats fast_stats_;

@@ -19,10 +19,11 @@ namespace stewart::runtime {
 template <class T>
 class Mailbox {
   static_assert(std::is_trivially_copyable_v<T>, "Mailbox: T is copied word by word");
+  static_assert(alignof(T) >= 4, "Mailbox: T is copied as aligned 32-bit words");
 
  public:
   static constexpr int kReadAttempts = 4;
-  static constexpr std::size_t kWords = (sizeof(T) + 3U) / 4U;
+  static constexpr std::size_t kWords = sizeof(T) / 4U;  // alignof(T) >= 4: no tail
 
   // Publishes `value`. `preempt(k)` is called before copy step k (k = 0 .. kWords) and once
   // more before the publication itself (k = kWords + 1): a test hook that lets the reader
@@ -31,12 +32,9 @@ class Mailbox {
   void post(const T& value, Preempt&& preempt) noexcept {
     const std::uint32_t next = seq_.load(std::memory_order_relaxed) + 1U;
     Slot& slot = slots_[next & 1U];
-    const auto* src = reinterpret_cast<const unsigned char*>(&value);
     for (std::size_t k = 0; k < kWords; ++k) {
       preempt(k);
-      const std::size_t n = (k + 1U) * 4U <= sizeof(T) ? 4U : sizeof(T) - k * 4U;
-      std::memcpy(slot.bytes + k * 4U, src + k * 4U, n);
-      std::atomic_signal_fence(std::memory_order_seq_cst);  // keep the steps apart for the hook
+      copy_word(slot.bytes, &value, k);
     }
     preempt(kWords);
     std::atomic_thread_fence(std::memory_order_release);
@@ -53,7 +51,7 @@ class Mailbox {
     for (int attempt = 0; attempt < kReadAttempts; ++attempt) {
       const std::uint32_t s1 = seq_.load(std::memory_order_acquire);
       if (s1 == last_seq) return false;
-      std::memcpy(&out, slots_[s1 & 1U].bytes, sizeof(T));
+      for (std::size_t k = 0; k < kWords; ++k) copy_word(&out, slots_[s1 & 1U].bytes, k);
       std::atomic_thread_fence(std::memory_order_acquire);
       const std::uint32_t s2 = seq_.load(std::memory_order_relaxed);
       // One publication during the copy wrote the other slot; two may have written ours.
@@ -68,6 +66,17 @@ class Mailbox {
   std::uint32_t sequence() const noexcept { return seq_.load(std::memory_order_acquire); }
 
  private:
+  // Word k from src to dst, both 4-byte aligned. The empty asm keeps the words apart: for
+  // the test hook, and so that the compiler does not fold the loop into a call to the C
+  // library's memcpy, which on the Cortex-A9 costs several times the loads and stores
+  // (this runs inside the 1 kHz tick).
+  static void copy_word(void* dst, const void* src, std::size_t k) noexcept {
+    std::uint32_t w;
+    std::memcpy(&w, static_cast<const unsigned char*>(__builtin_assume_aligned(src, 4)) + k * 4U, 4U);
+    std::memcpy(static_cast<unsigned char*>(__builtin_assume_aligned(dst, 4)) + k * 4U, &w, 4U);
+    asm volatile("" ::: "memory");
+  }
+
   struct Slot {
     alignas(8) unsigned char bytes[kWords * 4U];
   };

@@ -12,7 +12,7 @@ namespace {
 // Every word carries the value's generation, so a torn copy shows as mixed words.
 struct Wide {
   std::uint32_t word[37];
-  std::uint8_t tail[3];  // a size that is not a multiple of the copy step
+  std::uint8_t tail[3];  // the last word is three bytes and a padding byte
 };
 
 Wide make(std::uint32_t generation) {
