@@ -11,11 +11,11 @@
 namespace stewart::sim {
 namespace {
 
-// The budgets, and the fast tick's ceiling as it stands: the fixed-point loop costs
-// ~1,800 instructions before control and ~3,800 with it (64-bit intermediates on a 32-bit
-// core), so 2,000 is not met yet. The ceiling catches regressions; README says where it is.
+// The budgets, and the fast tick's ceiling as it stands: 2,930 instructions at the
+// longest (2,000 is not met; README says where the instructions go). The ceiling, ~6 %
+// above, catches regressions and leaves room for code layout.
 constexpr long long kSlowStepBudget_insns = 150000;
-constexpr long long kFastTickCeiling_insns = 4500;
+constexpr long long kFastTickCeiling_insns = 3100;
 
 std::string image() {
   const char* p = std::getenv("STEWART_PIL_IMAGE");
