@@ -218,9 +218,44 @@ constexpr std::int64_t quantise(std::int64_t r, int fs) noexcept {
 // quantise for a source of width SW (signed SS) known at compile time, rounding off D >= 1
 // bits: the same result, with the split in 32-bit arithmetic when the source fits 32 bits
 // and the range check in 32-bit compares when the rounded value does.
+// floor((r + k) / 2^D) for the modes where k is simple: floor (k = 0), nearest with ties up
+// (k = 2^(D-1)) and nearest with ties to even (k = 2^(D-1) - 1 + the floor's low bit, so a
+// tie rounds up exactly when the floor is odd). One add and one shift instead of the split;
+// the caller leaves the sum a bit of headroom in T.
+template <q_mode Q, int D, class T>
+constexpr T round_shift(T r) noexcept {
+  using U = std::make_unsigned_t<T>;
+  constexpr T half = static_cast<T>(T{1} << (D - 1));
+  T k = 0;
+  if constexpr (Q == q_mode::rnd) {
+    k = half;
+  } else if constexpr (Q == q_mode::rnd_conv) {
+    k = static_cast<T>(half - 1 + static_cast<T>((static_cast<U>(r) >> D) & 1U));
+  }
+  const T sum = static_cast<T>(r + k);
+  return sum >= 0 ? static_cast<T>(sum >> D) : static_cast<T>(~((~sum) >> D));
+}
+
 template <int W, int I, bool S, q_mode Q, o_mode O, int D, int SW, bool SS>
 constexpr std::int64_t quantise_down(std::int64_t r) noexcept {
   static_assert(D >= 1);
+  // The floor has SW - D bits (signed) or SW - D value bits (unsigned); with the rounding
+  // carry it still fits 32 bits when this holds.
+  constexpr bool result32 = SS ? SW - D <= 31 : SW - D <= 30;
+  if constexpr (Q == q_mode::trn || Q == q_mode::rnd || Q == q_mode::rnd_conv) {
+    // r + k needs one bit more than the source (and a sign bit if unsigned).
+    constexpr int sum_bits = SS ? SW + 1 : SW + 2;
+    if constexpr (sum_bits <= 32 && D <= 31) {
+      return fit_raw32<W, S, O>(round_shift<Q, D>(static_cast<std::int32_t>(r)));
+    } else if constexpr (sum_bits <= 64 && D <= 62) {
+      const std::int64_t q = round_shift<Q, D>(r);
+      if constexpr (result32) {
+        return fit_raw32<W, S, O>(static_cast<std::int32_t>(q));
+      } else {
+        return fit_raw<W, S, O>(q);
+      }
+    }
+  }
   split v{};
   if constexpr (fits_int32(SW, SS) && D <= 31) {
     const auto r32 = static_cast<std::int32_t>(r);
@@ -232,9 +267,7 @@ constexpr std::int64_t quantise_down(std::int64_t r) noexcept {
   } else {
     v = split_shr(r, D);
   }
-  // The floor has SW - D bits (signed) or SW - D value bits (unsigned); with the rounding
-  // carry it still fits 32 bits when this holds.
-  if constexpr (SS ? SW - D <= 31 : SW - D <= 30) {
+  if constexpr (result32) {
     return fit_raw32<W, S, O>(static_cast<std::int32_t>(round_split<Q>(v)));
   } else {
     return fit_raw<W, S, O>(round_split<Q>(v));
