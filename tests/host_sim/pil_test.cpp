@@ -11,7 +11,7 @@
 namespace stewart::sim {
 namespace {
 
-// The budgets, and the fast tick's ceiling as it stands: 2,930 instructions at the
+// The budgets, and the fast tick's ceiling as it stands: 2,920 instructions at the
 // longest (2,000 is not met; README says where the instructions go). The ceiling, ~6 %
 // above, catches regressions and leaves room for code layout.
 constexpr long long kSlowStepBudget_insns = 150000;
