@@ -64,7 +64,10 @@ Pi::gains pi_gains(const FastConfig& c) noexcept {
 // returns the duty, and reports which limits acted.
 Duty control(const FastConfig& c, const Pi::gains& g, ChannelState& ch, Position error,
              bool& saturated, bool& soft_limited) noexcept {
-  const Duty ff = fx::convert<Duty>(ch.duty_ff + c.kv * (ch.rate - ch.velocity));
+  // kv is 0 in the default parameters (the slow loop's duty carries the leg rate); the
+  // product is then exactly 0 and not worth forming six times a millisecond.
+  const Duty ff = c.kv.raw() == 0 ? ch.duty_ff
+                                  : fx::convert<Duty>(ch.duty_ff + c.kv * (ch.rate - ch.velocity));
   Duty hi = fx::convert<Duty>(ch.duty + c.duty_slew);
   Duty lo = fx::convert<Duty>(ch.duty - c.duty_slew);
   if (hi > c.duty_limit) hi = c.duty_limit;
