@@ -527,23 +527,40 @@ constexpr auto operator-(basic_fixed<W, I, S, Q, O> a) noexcept {
 
 // ---- exact comparisons across formats -----------------------------------------------
 
+namespace detail {
+// Both operands on the finer grid, when the coarser one still fits 63 bits there: then
+// the raw values compare directly (in 32 bits when both fit).
+template <class A, class B>
+constexpr bool aligns() noexcept {
+  return A::fwidth >= B::fwidth ? B::width + (A::fwidth - B::fwidth) <= 63
+                                : A::width + (B::fwidth - A::fwidth) <= 63;
+}
+template <class A, class B>
+constexpr bool aligns32() noexcept {
+  constexpr int f = max_int(A::fwidth, B::fwidth);
+  return fits_int32(A::width + (f - A::fwidth), A::is_signed) &&
+         fits_int32(B::width + (f - B::fwidth), B::is_signed);
+}
+template <class A, class B, class Op>
+constexpr bool compare_aligned(A a, B b, Op op) noexcept {
+  constexpr int f = max_int(A::fwidth, B::fwidth);
+  if constexpr (aligns32<A, B>()) {
+    return op(to_signed32(align32(a, f)), to_signed32(align32(b, f)));
+  } else {
+    return op(align(a, f), align(b, f));
+  }
+}
+}  // namespace detail
+
+// Exact three-way comparison across formats: -1, 0 or 1.
 template <class A, class B>
 constexpr int compare(A a, B b) noexcept {
   static_assert(is_fixed_v<A> && is_fixed_v<B>, "fx::compare: fx types only");
-  // When the coarser operand, moved onto the finer grid, still fits 63 bits, the two raw
-  // values compare directly; otherwise the finer one is split onto the coarser grid.
-  constexpr int fa = A::fwidth;
-  constexpr int fb = B::fwidth;
-  if constexpr (fa >= fb && B::width + (fa - fb) <= 63) {
-    const std::int64_t ra = a.raw();
-    const std::int64_t rb = detail::align(b, fa);
-    return ra < rb ? -1 : (ra > rb ? 1 : 0);
-  } else if constexpr (fb > fa && A::width + (fb - fa) <= 63) {
-    const std::int64_t ra = detail::align(a, fb);
-    const std::int64_t rb = b.raw();
-    return ra < rb ? -1 : (ra > rb ? 1 : 0);
+  if constexpr (detail::aligns<A, B>()) {
+    if (detail::compare_aligned(a, b, [](auto x, auto y) { return x < y; })) return -1;
+    return detail::compare_aligned(a, b, [](auto x, auto y) { return x > y; }) ? 1 : 0;
   } else {
-    return detail::compare(a.raw(), fa, b.raw(), fb);
+    return detail::compare(a.raw(), A::fwidth, b.raw(), B::fwidth);
   }
 }
 
@@ -552,7 +569,13 @@ constexpr int compare(A a, B b) noexcept {
             o_mode O2>                                                                         \
   constexpr bool operator op(basic_fixed<W1, I1, S1, Q1, O1> a,                                \
                              basic_fixed<W2, I2, S2, Q2, O2> b) noexcept {                     \
-    return compare(a, b) op 0;                                                                 \
+    using A = basic_fixed<W1, I1, S1, Q1, O1>;                                                 \
+    using B = basic_fixed<W2, I2, S2, Q2, O2>;                                                 \
+    if constexpr (detail::aligns<A, B>()) {                                                    \
+      return detail::compare_aligned(a, b, [](auto x, auto y) { return x op y; });             \
+    } else {                                                                                   \
+      return compare(a, b) op 0;                                                               \
+    }                                                                                          \
   }
 FX_COMPARISON(==)
 FX_COMPARISON(!=)
