@@ -116,36 +116,20 @@ constexpr Position calibrate(std::uint16_t code, AdcCode offset, CalGain gain) n
   return fx::convert<Position>((AdcCode::from_raw(code) - offset) * gain);
 }
 
-namespace detail {
-// round(y + t) for y on T's grid is y + round(t) exactly when T rounds by floor(v + k), k
-// fixed (trn, rnd, rnd_min_inf; not the modes that look at the sign or the parity). The
-// rounded step is one integer bit wider than T, so the sum that follows fits 32 bits instead
-// of needing 64; a step that saturates it (|t| >= 2^I) saturates the sum into T the same way.
-template <class T>
-using Step = fx::fixed<T::width + 1, T::iwidth + 1, T::quantisation, fx::o_mode::sat>;
-template <class T>
-constexpr bool shift_invariant_rounding =
-    T::quantisation == fx::q_mode::trn || T::quantisation == fx::q_mode::rnd ||
-    T::quantisation == fx::q_mode::rnd_min_inf;
-}  // namespace detail
-
-// y + a (x - y), rounded once by T.
 template <class T>
 constexpr T low_pass(T y, T x, FilterCoef a) noexcept {
-  static_assert(detail::shift_invariant_rounding<T>);
-  return fx::convert<T>(y + fx::convert<detail::Step<T>>(a * (x - y)));
+  return fx::add_rounded(y, a * (x - y));
 }
 
 constexpr Velocity differentiate(Position p, Position p_prev, TickRate rate) noexcept {
   return fx::convert<Velocity>((p - p_prev) * rate);
 }
 
-// to + (from - to) * w, rounded once: exactly `from` for w = 1 and exactly `to` for w = 0.
-// The product is rounded onto Position's grid first (the same result, see Step); its sign
-// is kept as written, since rounding -t is not -round(t) at a tie.
+// to + (from - to) * w: exactly `from` for w = 1 and exactly `to` for w = 0. Written as a
+// sum, not to - (to - from) * w, because add_rounded rounds the step it is given, and at a
+// tie rounding -t is not -round(t).
 constexpr Position interpolate(Position from, Position to, Weight w) noexcept {
-  static_assert(detail::shift_invariant_rounding<Position>);
-  return fx::convert<Position>(to + fx::convert<detail::Step<Position>>((from - to) * w));
+  return fx::add_rounded(to, (from - to) * w);
 }
 
 }  // namespace stewart::fastloop

@@ -3,11 +3,12 @@
 // the only places a value can change are the conversions named in fast_loop.cpp, each into
 // one of these types with the rounding and overflow modes below.
 //
-// Position and velocity have 28 bits so that, on a 32-bit core, a difference of two of them
-// and the filters' rounded results fit 32 bits, which fx then computes in 32-bit
-// arithmetic (one ssat for a range check instead of eight instructions). Their resolutions
-// stay far finer than one ADC code (54 um of stroke). The integrator keeps 32 bits: its
-// small per-tick increments need them, and narrowing it saved nothing measurable.
+// Position, velocity and the integrator have 28 bits so that, on a 32-bit core, a difference
+// of two positions, the filters' and the integrator's rounded steps and their sums fit 32
+// bits, which fx then computes in 32-bit arithmetic (one ssat for a range check instead of
+// eight instructions; fx::add_rounded). The resolutions stay far finer than what they
+// carry: one ADC code is 54 um of stroke, and the integrator's LSB is 1.5e-8 of duty, the
+// step ki e makes for an error of 7e-8 m.
 //
 // Positions are stroke coordinates: 0 = fully retracted, kFastLoop.stroke_m = extended.
 //
@@ -23,7 +24,7 @@
 // | ki                 | ufixed<16,4>         | 0 .. 16       | 0.000244   | duty/(m tick) |
 // | kv                 | ufixed<16,8>         | 0 .. 256      | 0.00391    | duty/(m/s)    |
 // | duty               | fixed<16,1> rnd_conv | -1 .. 1       | 3.05e-05   | 1 (Q1.15)     |
-// | integrator         | fixed<32,2> trn      | -2 .. 2       | 9.31e-10   | duty          |
+// | integrator         | fixed<28,2> trn      | -2 .. 2       | 1.49e-08   | duty          |
 //
 // Ranges are the closed ranges of representable values (the top one an LSB below the power
 // of two shown, except for integer formats). kSignals below is the same table as data;
@@ -44,7 +45,7 @@ using Kp = fx::ufixed<16, 11, fx::q_mode::rnd, fx::o_mode::sat>;
 using Ki = fx::ufixed<16, 4, fx::q_mode::rnd, fx::o_mode::sat>;
 using Kv = fx::ufixed<16, 8, fx::q_mode::rnd, fx::o_mode::sat>;
 using Duty = fx::fixed<16, 1, fx::q_mode::rnd_conv, fx::o_mode::sat>;
-using Integ = fx::fixed<32, 2, fx::q_mode::trn, fx::o_mode::sat>;
+using Integ = fx::fixed<28, 2, fx::q_mode::trn, fx::o_mode::sat>;
 // The tick rate as an exact integer multiplier (differentiation without division).
 using TickRate = fx::ufixed<11, 11, fx::q_mode::trn, fx::o_mode::sat>;
 
@@ -84,7 +85,7 @@ inline constexpr SignalInfo kSignals[] = {
     signal_info<Kv>("kv", "ufixed<16,8>", "duty/(m/s)", "gain on the leg-rate error"),
     signal_info<Duty>("duty", "fixed<16,1> rnd_conv", "1 (Q1.15)",
                       "PWM duty, sign = direction; limits, slew, feed-forward"),
-    signal_info<Integ>("integrator", "fixed<32,2> trn", "duty", "PI integrator state"),
+    signal_info<Integ>("integrator", "fixed<28,2> trn", "duty", "PI integrator state"),
 };
 
 }  // namespace stewart::fastloop

@@ -138,6 +138,32 @@ TEST(Arithmetic, ResultsAtTheThirtyTwoBitEdge) {
   edge_pairs<fixed<12, -3>, ufixed<20, 9>>();  // fractions far apart: the sum aligns by 15
 }
 
+// add_rounded(y, t) is convert<T>(y + t) for every y and t, in every mode (those it rounds
+// the step first for, and those it adds exactly for).
+template <int W, int I, class X>
+struct AddRoundedEveryPair {
+  template <fx::q_mode Q, fx::o_mode O>
+  void operator()() const {
+    using T = fixed<W, I, Q, O>;
+    for (std::int64_t ry = T::min_raw; ry <= T::max_raw; ++ry) {
+      for (std::int64_t rt = X::min_raw; rt <= X::max_raw; ++rt) {
+        const T y = T::from_raw(ry);
+        const X t = X::from_raw(rt);
+        FX_CHECK_EQ(fx::add_rounded(y, t).raw(), fx::convert<T>(y + t).raw(),
+                    ref::describe(ref::format_of<T>()) + " raw " + std::to_string(ry) + " + " +
+                        value_name<X>(rt));
+      }
+    }
+  }
+};
+
+TEST(Arithmetic, AddRoundedIsConvertOfTheSumEveryPairEveryMode) {
+  ref::for_all_modes(AddRoundedEveryPair<6, 2, fixed<9, 4>>{});   // steps up to 2^3: saturating
+  ref::for_all_modes(AddRoundedEveryPair<6, 2, fixed<10, 1>>{});  // finer step, ties
+  ref::for_all_modes(AddRoundedEveryPair<5, 0, ufixed<8, 1>>{});  // unsigned step
+  ref::for_all_modes(AddRoundedEveryPair<7, 3, fixed<4, 3>>{});   // coarser step: exact
+}
+
 // Division: the exact quotient rounded into Dst, every mode, every operand pair.
 template <class A, class B, int Wd, int Id, bool Sd>
 struct DivEveryPair {

@@ -84,7 +84,7 @@ struct pi {
     const Out u = high ? hi : (low ? lo : convert<Out>(u_unsat));
     if constexpr (AW == anti_windup::clamping) {
       const bool winding = (high && e.raw() > 0) || (low && e.raw() < 0);
-      if (!winding) s.integ = limit(g, convert<Integ>(s.integ + g.ki * e));
+      if (!winding) s.integ = limit(g, add_rounded(s.integ, g.ki * e));
     } else {
       // u - u_unsat is the amount the clamp removed; quantised onto the integrator's grid
       // before the gain so the product stays narrow.

@@ -585,6 +585,28 @@ FX_COMPARISON(>)
 FX_COMPARISON(>=)
 #undef FX_COMPARISON
 
+// ---- accumulating a rounded step ----------------------------------------------------
+
+// convert<T>(y + t), the accumulation every filter and integrator does. When T rounds by
+// floor(v + k) for a fixed k (trn, rnd, rnd_min_inf), rounding commutes with adding y,
+// which is on T's grid, so this rounds t onto the grid first: the step is one integer bit
+// wider than T and the sum stays as narrow as T (on a 32-bit core, 32-bit arithmetic
+// instead of 64). A step that saturates (|t| >= 2^I) leaves the sum out of T's range on the
+// same side, so sat and sat_sym give the same result; other modes add exactly, as written.
+template <class T, class X>
+constexpr T add_rounded(T y, X t) noexcept {
+  static_assert(is_fixed_v<T> && is_fixed_v<X>, "fx::add_rounded: fx types only");
+  constexpr bool commutes = T::quantisation == q_mode::trn || T::quantisation == q_mode::rnd ||
+                            T::quantisation == q_mode::rnd_min_inf;
+  constexpr bool saturates = T::overflow == o_mode::sat || T::overflow == o_mode::sat_sym;
+  if constexpr (commutes && saturates && T::is_signed && T::width < max_width_signed) {
+    using Step = fixed<T::width + 1, T::iwidth + 1, T::quantisation, o_mode::sat>;
+    return convert<T>(y + convert<Step>(t));
+  } else {
+    return convert<T>(y + t);
+  }
+}
+
 // ---- moving the binary point --------------------------------------------------------
 
 // x * 2^n and x / 2^n: the same bits, the binary point moved, nothing lost.
