@@ -467,6 +467,15 @@ template <class X>
 constexpr std::int64_t align(X x, int f) noexcept {
   return to_signed(shl_bits(x.raw(), f - X::fwidth));
 }
+// x's raw value, typed int32 (then widened) when every value of its format fits int32.
+template <class X>
+constexpr std::int64_t raw_as_int32_if_fits(X x) noexcept {
+  if constexpr (fits_int32(X::width, X::is_signed)) {
+    return static_cast<std::int32_t>(x.raw());
+  } else {
+    return x.raw();
+  }
+}
 // The same as 32-bit two's complement bits, for results that fit 32 bits.
 template <class X>
 constexpr std::uint32_t align32(X x, int f) noexcept {
@@ -484,8 +493,10 @@ constexpr auto operator*(basic_fixed<W1, I1, S1, Q1, O1> a,
     return R::from_fitting_raw(detail::to_signed32(static_cast<std::uint32_t>(a.raw()) *
                                                    static_cast<std::uint32_t>(b.raw())));
   } else {
-    // |a * b| < 2^63 for every pair the width bound admits.
-    return R::from_fitting_raw(a.raw() * b.raw());
+    // |a * b| < 2^63 for every pair the width bound admits. Operands that fit int32 go in
+    // as int32: a 32 x 32 -> 64 multiply is one instruction on a 32-bit core when both are
+    // signed, where an unsigned one costs a correction.
+    return R::from_fitting_raw(detail::raw_as_int32_if_fits(a) * detail::raw_as_int32_if_fits(b));
   }
 }
 
