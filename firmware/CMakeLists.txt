@@ -35,7 +35,8 @@ add_library(stewart_firmware STATIC
   protocol/pil_frames.cpp
   protocol/link_messages.cpp
   fastloop/pi_trace.cpp
-  fastloop/fast_loop.cpp)
+  fastloop/fast_loop.cpp
+  fastloop/fast_loop_built_in.cpp)
 target_include_directories(stewart_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stewart_firmware PUBLIC fixedpoint stewart_eigen PRIVATE stewart_firmware_flags)
 # Firmware has no stream I/O; tests may print matrices.

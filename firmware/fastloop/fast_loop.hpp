@@ -95,6 +95,10 @@ FastState initial_fast_state() noexcept;
 // copied on the 1 kHz path).
 void fast_step(const FastConfig& c, FastState& s, const FastInputs& in, FastOutputs& out) noexcept;
 
+// fast_step with kFastConfig (params/fastloop.hpp), its parameters compiled in as constants.
+// The firmware runs this one; the result is the same as fast_step(kFastConfig, ...).
+void fast_step_built_in(FastState& s, const FastInputs& in, FastOutputs& out) noexcept;
+
 inline FastOutputs fast_step(const FastConfig& c, FastState& s, const FastInputs& in) noexcept {
   FastOutputs out;
   fast_step(c, s, in, out);

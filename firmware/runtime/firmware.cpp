@@ -55,7 +55,6 @@ const char* to_string(Mode m) noexcept {
 Firmware::Firmware(const params::Profile& profile, const Clock& clock) noexcept
     : profile_(profile),
       clock_(clock),
-      fast_config_(fastloop::kFastConfig),
       dynamics_(model::make_dynamics_model(profile)),
       fl_lqr_(control::make_fl_lqr_config(profile, control::design_lqr(profile).K)),
       actuator_map_(control::make_actuator_map(profile)),
@@ -118,7 +117,7 @@ TickOutputs Firmware::on_tick(const TickInputs& in) noexcept {
   for (int i = 0; i < fastloop::kChannels; ++i) fin.adc_code[i] = in.adc_code[i];
   fin.run = stored == Mode::run && faults() == 0U;
   fin.has_setpoint = setpoint_box_.take(fin.setpoint, setpoint_seq_seen_);
-  fastloop::fast_step(fast_config_, fast_state_, fin, fast_out_);
+  fastloop::fast_step_built_in(fast_state_, fin, fast_out_);
   const std::uint32_t fast_faults = fast_fault_bits(fast_out_);
   if (fast_faults != 0U) raise(fast_faults);
   if (fast_out_.invalid_code != 0U) bump(kInvalidAdcTicks);

@@ -155,7 +155,6 @@ class Firmware {
   // Configuration.
   const params::Profile& profile_;
   Clock clock_;
-  fastloop::FastConfig fast_config_;
   model::DynamicsModel dynamics_;
   control::FlLqrConfig fl_lqr_;
   control::ActuatorMap actuator_map_;

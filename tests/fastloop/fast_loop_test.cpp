@@ -428,6 +428,57 @@ TEST(FastLoop, BumplessStartFromIdle) {
   }
 }
 
+// The firmware's entry point, with the parameters compiled in, against the one that reads
+// them: every output and the whole state, tick by tick, through a closed-loop step, a
+// setpoint that saturates the duty, soft limits, an open pot (fault) and idle ticks.
+TEST(FastLoop, BuiltInConfigurationStepsExactlyLikeTheRuntimeOne) {
+  FastState a = initial_fast_state();
+  FastState b = initial_fast_state();
+  Legs legs(0.05);
+  int ticks = 0;
+  const auto same = [&](const FastOutputs& x, const FastOutputs& y) {
+    for (int i = 0; i < kChannels; ++i) {
+      ASSERT_EQ(x.duty[i].raw(), y.duty[i].raw()) << "tick " << ticks << " ch " << i;
+      ASSERT_EQ(x.position[i].raw(), y.position[i].raw()) << ticks;
+      ASSERT_EQ(x.velocity[i].raw(), y.velocity[i].raw()) << ticks;
+      ASSERT_EQ(x.reference[i].raw(), y.reference[i].raw()) << ticks;
+      ASSERT_EQ(a.ch[i].pi.integ.raw(), b.ch[i].pi.integ.raw()) << ticks;
+      ASSERT_EQ(a.ch[i].stall_ticks, b.ch[i].stall_ticks) << ticks;
+      ASSERT_EQ(a.ch[i].tracking_ticks, b.ch[i].tracking_ticks) << ticks;
+    }
+    ASSERT_EQ(x.invalid_code, y.invalid_code) << ticks;
+    ASSERT_EQ(x.saturated, y.saturated) << ticks;
+    ASSERT_EQ(x.soft_limited, y.soft_limited) << ticks;
+    ASSERT_EQ(x.primed, y.primed) << ticks;
+    ASSERT_EQ(x.fault(), y.fault()) << ticks;
+  };
+  const struct {
+    double target_m;
+    bool run;
+    int ticks;
+    bool open_pot;
+  } phases[] = {{0.05, false, 30, false}, {0.09, true, 900, false}, {0.199, true, 600, false},
+                {0.001, true, 600, false}, {0.10, true, 200, true},  {0.10, false, 50, false}};
+  for (const auto& ph : phases) {
+    const Setpoint sp = setpoint_at(ph.target_m, 0.01, 0.2);
+    for (int k = 0; k < ph.ticks; ++k, ++ticks) {
+      FastInputs in{};
+      legs.fill(in);
+      if (ph.open_pot && k > 100) in.adc_code[2] = 0;
+      in.run = ph.run;
+      in.has_setpoint = k % kInterpolationTicks == 0;
+      in.setpoint = sp;
+      FastOutputs ox;
+      FastOutputs oy;
+      fast_step(c, a, in, ox);
+      fast_step_built_in(b, in, oy);
+      same(ox, oy);
+      legs.apply(ox);
+    }
+  }
+  EXPECT_TRUE(a.open_pot != 0U) << "the open-pot phase must have latched its fault";
+}
+
 TEST(FastLoop, NoHeap) {
   test::AllocGuard guard;
   FastState s = initial_fast_state();

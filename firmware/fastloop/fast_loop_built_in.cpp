@@ -1,0 +1,11 @@
+#include "fastloop/fast_loop.hpp"
+
+#include "fastloop/step_impl.hpp"
+
+namespace stewart::fastloop {
+
+void fast_step_built_in(FastState& s, const FastInputs& in, FastOutputs& out) noexcept {
+  step_impl::step(kFastConfig, s, in, out);
+}
+
+}  // namespace stewart::fastloop

@@ -1,0 +1,187 @@
+// The body of the fast loop's step (fast_loop.hpp), for the two translation units that
+// instantiate it: fast_loop.cpp with a configuration read at run time, and
+// fast_loop_built_in.cpp with kFastConfig, whose parameters the compiler then folds into
+// the code as constants (a zero gain's term gone, limits as immediates), as a synthesised
+// FPGA block would have them. One body, so both give the same result; each unit holds one
+// copy, so the compiler inlines the stages into it the same way. Not for other includers.
+#pragma once
+
+#include <cstdint>
+
+#include "fastloop/fast_loop.hpp"
+
+namespace stewart::fastloop::step_impl {
+// Internal linkage on purpose: each of the two units keeps its own copy, specialised for its
+// configuration, instead of the linker merging them into one.
+namespace {
+
+inline constexpr std::uint8_t bit(int i) noexcept { return static_cast<std::uint8_t>(1U << i); }
+
+template <class T>
+constexpr T saturating_increment(T n) noexcept {
+  return n == static_cast<T>(~T{0}) ? n : static_cast<T>(n + 1U);
+}
+
+constexpr Position abs_position(Position x) noexcept {
+  return x.raw() < 0 ? fx::convert<Position>(-x) : x;
+}
+
+// Stages 1-3: the code, the calibrated stroke, the filters. An invalid code leaves the
+// filters holding their last values.
+inline void sample(const FastConfig& c, ChannelState& ch, int i, std::uint16_t code,
+                   FastOutputs& out, std::uint8_t& open_pot) noexcept {
+  if (!code_valid(c, code)) {
+    ch.invalid_ticks = saturating_increment(ch.invalid_ticks);
+    out.invalid_code |= bit(i);
+    if (ch.invalid_ticks >= c.open_pot_ticks) open_pot |= bit(i);
+    return;
+  }
+  ch.invalid_ticks = 0;
+  const Position stroke = calibrate(code, c.cal.offset[i], c.cal.gain[i]);
+  if (!ch.primed) {
+    ch.position = stroke;
+    ch.position_prev = stroke;
+    ch.velocity = Velocity{};
+    ch.reference = stroke;
+    ch.primed = true;
+    return;
+  }
+  ch.position_prev = ch.position;
+  ch.position = low_pass(ch.position, stroke, c.position_alpha);
+  ch.velocity =
+      low_pass(ch.velocity, differentiate(ch.position, ch.position_prev, c.tick_rate), c.velocity_alpha);
+}
+
+// Not tracking: no drive, and everything the controller remembers follows the leg, so that
+// tracking starts without a bump from wherever the leg is.
+inline void follow_leg(ChannelState& ch) noexcept {
+  ch.reference = ch.position;
+  ch.ref_from = ch.position;
+  ch.ref_to = ch.position;
+  ch.interp_tick = static_cast<std::uint8_t>(kInterpolationTicks);
+  ch.rate = Velocity{};
+  ch.duty_ff = Duty{};
+  ch.duty = Duty{};
+  ch.pi.integ = Integ{};
+  ch.tracking_ticks = 0;
+  ch.stall_ticks = 0;
+}
+
+// The PI's gains and fixed output range: the same for every channel and tick.
+inline Pi::gains pi_gains(const FastConfig& c) noexcept {
+  return Pi::gains{c.kp, c.ki, Ki{}, fx::convert<Duty>(-c.duty_limit), c.duty_limit};
+}
+
+// Stage 5 for one channel, on this tick's error (soft-banded reference - position):
+// returns the duty, and reports which limits acted.
+inline Duty control(const FastConfig& c, const Pi::gains& g, ChannelState& ch, Position error,
+                   bool& saturated, bool& soft_limited) noexcept {
+  // kv is 0 in the default parameters (the slow loop's duty carries the leg rate). The term
+  // is then exactly duty_ff, which the compiler cannot see through the rounding of the sum.
+  const Duty ff = c.kv.raw() == 0 ? ch.duty_ff
+                                  : fx::convert<Duty>(ch.duty_ff + c.kv * (ch.rate - ch.velocity));
+  Duty hi = fx::convert<Duty>(ch.duty + c.duty_slew);
+  Duty lo = fx::convert<Duty>(ch.duty - c.duty_slew);
+  if (hi > c.duty_limit) hi = c.duty_limit;
+  if (lo < g.out_min) lo = g.out_min;
+  if (hi < lo) hi = lo;  // only if duty_limit shrank below the last duty; slew wins
+  // A stroke end beats the slew limit: pushing outwards stops in this tick.
+  const bool at_max = ch.position >= c.soft_max;
+  const bool at_min = ch.position <= c.soft_min;
+  if (at_max && hi.raw() > 0) {
+    hi = Duty{};
+    if (lo > hi) lo = hi;
+  }
+  if (at_min && lo.raw() < 0) {
+    lo = Duty{};
+    if (hi < lo) hi = lo;
+  }
+  const Pi::output u = Pi::step(g, ch.pi, error, ff, lo, hi);
+  saturated = u.saturated_high || u.saturated_low;
+  soft_limited = (at_max && u.saturated_high && hi.raw() == 0) ||
+                 (at_min && u.saturated_low && lo.raw() == 0);
+  ch.duty = u.u;
+  return u.u;
+}
+
+
+// The whole step, for the configuration `c`.
+inline void step(const FastConfig& c, FastState& s, const FastInputs& in, FastOutputs& out) noexcept {
+  // Every per-channel field is written below; only the bit sets accumulate.
+  out.invalid_code = 0U;
+  out.saturated = 0U;
+  out.soft_limited = 0U;
+  out.primed = 0U;
+  for (int i = 0; i < kChannels; ++i) sample(c, s.ch[i], i, in.adc_code[i], out, s.open_pot);
+
+  // Stage 4: adopt the posted setpoint (interpolating from where the reference is now), then
+  // advance the interpolation.
+  const bool setpoint = in.run && in.has_setpoint;
+  if (setpoint) s.ticks_since_setpoint = 0U;
+  if (in.run && !setpoint) s.ticks_since_setpoint = saturating_increment(s.ticks_since_setpoint);
+  if (in.run && s.ticks_since_setpoint > c.stale_ticks) s.stale_setpoint = true;
+
+  Position reference[kChannels];
+  Position error[kChannels];  // formed once: the watchdogs and the PI both use it
+  for (int i = 0; i < kChannels; ++i) {
+    ChannelState& ch = s.ch[i];
+    if (setpoint) {
+      ch.ref_from = ch.reference;
+      ch.ref_to = in.setpoint.target[i];
+      ch.rate = in.setpoint.rate[i];
+      ch.duty_ff = in.setpoint.duty_ff[i];
+      ch.interp_tick = 0U;
+    }
+    if (ch.interp_tick < kInterpolationTicks) ++ch.interp_tick;
+    ch.reference = interpolate(ch.ref_from, ch.ref_to, c.weight[ch.interp_tick]);
+    reference[i] = fx::clamp(ch.reference, c.soft_min, c.soft_max);
+    error[i] = fx::convert<Position>(reference[i] - ch.position);
+    // Stage 6: the tracking watchdog, on the reference the PI actually chases.
+    if (in.run && ch.primed) {
+      const bool far = abs_position(error[i]) > c.tracking_limit;
+      ch.tracking_ticks = far ? saturating_increment(ch.tracking_ticks) : std::uint16_t{0};
+      // Stall: last tick's duty pushed hard towards the reference, and since the push
+      // began the leg has not travelled stall_travel.
+      const bool pushing = (ch.duty >= c.stall_duty && error[i].raw() > 0) ||
+                           (ch.duty <= -c.stall_duty && error[i].raw() < 0);
+      if (!pushing) {
+        ch.stall_ticks = 0;
+      } else if (ch.stall_ticks == 0 ||
+                 abs_position(fx::convert<Position>(ch.position - ch.stall_origin)) >= c.stall_travel) {
+        ch.stall_origin = ch.position;  // a push begins, or it moved: count again from here
+        ch.stall_ticks = 1;
+      } else {
+        ch.stall_ticks = saturating_increment(ch.stall_ticks);
+      }
+      if (ch.tracking_ticks >= c.tracking_ticks || ch.stall_ticks > c.tracking_ticks) s.tracking |= bit(i);
+    }
+  }
+
+  const bool fault = s.open_pot != 0U || s.tracking != 0U || s.stale_setpoint;
+  const Pi::gains g = pi_gains(c);
+  for (int i = 0; i < kChannels; ++i) {
+    ChannelState& ch = s.ch[i];
+    if (ch.primed) out.primed |= bit(i);
+    if (!in.run || fault || !ch.primed) {
+      follow_leg(ch);
+      reference[i] = ch.reference;
+      out.duty[i] = Duty{};
+    } else {
+      bool saturated = false;
+      bool soft_limited = false;
+      out.duty[i] = control(c, g, ch, error[i], saturated, soft_limited);
+      if (saturated) out.saturated |= bit(i);
+      if (soft_limited) out.soft_limited |= bit(i);
+    }
+    out.position[i] = ch.position;
+    out.velocity[i] = ch.velocity;
+    out.reference[i] = reference[i];
+  }
+  if (!in.run) s.ticks_since_setpoint = 0U;
+  out.open_pot = s.open_pot;
+  out.tracking = s.tracking;
+  out.stale_setpoint = s.stale_setpoint;
+}
+
+}  // namespace
+}  // namespace stewart::fastloop::step_impl
