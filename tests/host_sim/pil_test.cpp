@@ -11,11 +11,11 @@
 namespace stewart::sim {
 namespace {
 
-// The budgets, and the fast tick's ceiling as it stands: 2,920 instructions at the
-// longest (2,000 is not met; README says where the instructions go). The ceiling, ~6 %
+// The budgets, and the fast tick's ceiling as it stands: 2,380 instructions at the
+// longest (2,000 is not met; README says where the instructions go). The ceiling, ~7 %
 // above, catches regressions and leaves room for code layout.
 constexpr long long kSlowStepBudget_insns = 150000;
-constexpr long long kFastTickCeiling_insns = 3100;
+constexpr long long kFastTickCeiling_insns = 2550;
 
 std::string image() {
   const char* p = std::getenv("STEWART_PIL_IMAGE");
