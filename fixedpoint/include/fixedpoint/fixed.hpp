@@ -9,9 +9,11 @@
 //
 // Arithmetic never rounds: a * b, a + b, a - b and -a return a type wide enough for the
 // exact result (ap_fixed's rules), and a result that would need more than 64 bits is a
-// compile error. Rounding happens only where the code says so, with fx::convert<Dst>.
+// compile error. Rounding happens only where the code says so, with fx::convert<Dst> (or
+// fx::add_rounded, which is convert of a sum).
 //
-// Everything is constexpr and noexcept, uses only 64-bit integer arithmetic (no __int128,
+// Everything is constexpr and noexcept, uses only 32- and 64-bit integer arithmetic (32
+// wherever every value involved fits, which on a 32-bit core halves the cost; no __int128,
 // no long double, no floating point except in to_double), and has no undefined behaviour:
 // shifts of negative numbers and narrowing conversions are written out so that the result
 // is the same on every compiler and architecture.
