@@ -112,6 +112,12 @@ inline void step(const FastConfig& c, FastState& s, const FastInputs& in, FastOu
   out.saturated = 0U;
   out.soft_limited = 0U;
   out.primed = 0U;
+  // The sampling and the control loops are unrolled, so that each channel's constants
+  // (calibration, bit masks, output slots) are immediates and its stages are scheduled
+  // without the loop's bookkeeping: on the Cortex-A9 that is about a sixth of the tick
+  // (make pil). The middle loop is left rolled: unrolled, its watchdog branches spill
+  // registers and it costs more than it saves.
+#pragma GCC unroll kChannels
   for (int i = 0; i < kChannels; ++i) sample(c, s.ch[i], i, in.adc_code[i], out, s.open_pot);
 
   // Stage 4: adopt the posted setpoint (interpolating from where the reference is now), then
@@ -159,6 +165,7 @@ inline void step(const FastConfig& c, FastState& s, const FastInputs& in, FastOu
 
   const bool fault = s.open_pot != 0U || s.tracking != 0U || s.stale_setpoint;
   const Pi::gains g = pi_gains(c);
+#pragma GCC unroll kChannels
   for (int i = 0; i < kChannels; ++i) {
     ChannelState& ch = s.ch[i];
     if (ch.primed) out.primed |= bit(i);
