@@ -42,7 +42,10 @@ class Mailbox {
     seq_.store(next, std::memory_order_release);
   }
   void post(const T& value) noexcept {
-    post(value, [](std::size_t) {});
+    const std::uint32_t next = seq_.load(std::memory_order_relaxed) + 1U;
+    copy_all(slots_[next & 1U].bytes, &value);
+    std::atomic_thread_fence(std::memory_order_release);
+    seq_.store(next, std::memory_order_release);
   }
 
   // Copies the newest value into `out` if one was published after `last_seq`; updates
@@ -51,7 +54,7 @@ class Mailbox {
     for (int attempt = 0; attempt < kReadAttempts; ++attempt) {
       const std::uint32_t s1 = seq_.load(std::memory_order_acquire);
       if (s1 == last_seq) return false;
-      for (std::size_t k = 0; k < kWords; ++k) copy_word(&out, slots_[s1 & 1U].bytes, k);
+      copy_all(&out, slots_[s1 & 1U].bytes);
       std::atomic_thread_fence(std::memory_order_acquire);
       const std::uint32_t s2 = seq_.load(std::memory_order_relaxed);
       // One publication during the copy wrote the other slot; two may have written ours.
@@ -75,6 +78,23 @@ class Mailbox {
     std::memcpy(&w, static_cast<const unsigned char*>(__builtin_assume_aligned(src, 4)) + k * 4U, 4U);
     std::memcpy(static_cast<unsigned char*>(__builtin_assume_aligned(dst, 4)) + k * 4U, &w, 4U);
     asm volatile("" ::: "memory");
+  }
+
+  // All of a T from src to dst, both 4-byte aligned: 16-byte blocks, each a fixed-size
+  // copy that the compiler expands in line (one load-multiple and one store-multiple on the
+  // Cortex-A9, where word by word costs four instructions a word), then the last words.
+  // The posts with a test hook copy word by word, so that the hook runs between words.
+  static void copy_all(void* dst, const void* src) noexcept {
+    constexpr std::size_t kBlocks = kWords / 4U;
+    auto* d = static_cast<unsigned char*>(__builtin_assume_aligned(dst, 4));
+    const auto* s = static_cast<const unsigned char*>(__builtin_assume_aligned(src, 4));
+#pragma GCC unroll 8
+    for (std::size_t b = 0; b < kBlocks; ++b) {
+      std::memcpy(d + b * 16U, s + b * 16U, 16U);
+      asm volatile("" ::: "memory");
+    }
+#pragma GCC unroll 4
+    for (std::size_t k = kBlocks * 4U; k < kWords; ++k) copy_word(dst, src, k);
   }
 
   struct Slot {

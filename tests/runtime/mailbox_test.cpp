@@ -87,6 +87,44 @@ TEST(Mailbox, ReaderKeepsItsCopyWhenAPostInterruptsIt) {
   EXPECT_EQ(g, 9U);
 }
 
+// Words that differ from each other and from post to post, so that a copy that drops,
+// repeats or moves a word (the block copy's blocks and its tail) shows.
+template <int N>
+struct Words {
+  std::uint32_t w[N];
+};
+
+template <int N>
+void expect_every_word_in_place() {
+  Mailbox<Words<N>> box;
+  std::uint32_t seen = 0;
+  for (std::uint32_t post = 1; post <= 3; ++post) {
+    Words<N> in{};
+    for (int k = 0; k < N; ++k) in.w[k] = post * 0x01000193U + static_cast<std::uint32_t>(k) * 0x9E3779B9U;
+    if (post == 2) {
+      box.post(in, [](std::size_t) {});  // the word-by-word post of the test hook
+    } else {
+      box.post(in);
+    }
+    Words<N> out{};
+    ASSERT_TRUE(box.take(out, seen)) << N << " words, post " << post;
+    for (int k = 0; k < N; ++k) EXPECT_EQ(out.w[k], in.w[k]) << N << " words, word " << k;
+  }
+}
+
+TEST(Mailbox, EveryWordArrivesInItsPlaceForEverySize) {
+  // Sizes around the 16-byte blocks: none, one, and several blocks, each with 0-3 words left.
+  expect_every_word_in_place<1>();
+  expect_every_word_in_place<3>();
+  expect_every_word_in_place<4>();
+  expect_every_word_in_place<5>();
+  expect_every_word_in_place<7>();
+  expect_every_word_in_place<8>();
+  expect_every_word_in_place<14>();  // the leg sample
+  expect_every_word_in_place<18>();  // the setpoint
+  expect_every_word_in_place<19>();
+}
+
 TEST(Mailbox, SequenceCountsPosts) {
   Mailbox<std::uint32_t> box;
   for (std::uint32_t k = 1; k <= 1000; ++k) {
