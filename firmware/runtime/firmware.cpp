@@ -114,6 +114,9 @@ TickOutputs Firmware::on_tick(const TickInputs& in) noexcept {
   // A member, not a zero-initialised local: its setpoint is read only when has_setpoint, and
   // the rest is written here every tick (this saves a memset in every tick).
   fastloop::FastInputs& fin = fast_in_;
+  // The per-channel loops of the tick are unrolled: six iterations of two or three
+  // instructions each cost more in loop bookkeeping than in work.
+#pragma GCC unroll fastloop::kChannels
   for (int i = 0; i < fastloop::kChannels; ++i) fin.adc_code[i] = in.adc_code[i];
   fin.run = stored == Mode::run && faults() == 0U;
   fin.has_setpoint = setpoint_box_.take(fin.setpoint, setpoint_seq_seen_);
@@ -126,6 +129,7 @@ TickOutputs Firmware::on_tick(const TickInputs& in) noexcept {
   TickOutputs out{};
   out.faults = faults();
   out.drives_enabled = fin.run && out.faults == 0U;
+#pragma GCC unroll fastloop::kChannels
   for (int i = 0; i < fastloop::kChannels; ++i) {
     out.duty_q15[i] = out.drives_enabled ? static_cast<std::int16_t>(fast_out_.duty[i].raw()) : 0;
   }
@@ -134,8 +138,9 @@ TickOutputs Firmware::on_tick(const TickInputs& in) noexcept {
     LegSample s;  // every field is written below
     s.tick = k;
     s.primed = fast_out_.primed;
+#pragma GCC unroll fastloop::kChannels
     for (int i = 0; i < fastloop::kChannels; ++i) {
-      s.legs_m[i] = static_cast<float>(leg_min_m_ + fast_out_.position[i].to_double());
+      s.stroke[i] = fast_out_.position[i];
       s.duty_q15[i] = out.duty_q15[i];
     }
     s.fast_last = fast_stats_.last;
@@ -178,7 +183,7 @@ void Firmware::run_pending() noexcept {
 void Firmware::step_estimator(const LegSample& legs) noexcept {
   const bool legs_valid = legs.primed == 0x3FU;
   estimation::Measurements z;
-  for (int i = 0; i < fastloop::kChannels; ++i) z.legs_m(i) = static_cast<double>(legs.legs_m[i]);
+  for (int i = 0; i < fastloop::kChannels; ++i) z.legs_m(i) = static_cast<double>(leg_length_m(legs, i));
   z.has_legs = legs_valid;
   if (legs_valid) last_legs_m_ = z.legs_m;
   if (euler_new_) {
@@ -282,7 +287,7 @@ void Firmware::send_telemetry() noexcept {
   for (int i = 0; i < 6; ++i) {
     t.reference[i] = static_cast<float>(reference_.q(i));
     t.reference[6 + i] = static_cast<float>(reference_.qdot(i));
-    t.legs_m[i] = legs_.legs_m[i];
+    t.legs_m[i] = leg_length_m(legs_, i);
     t.duty_q15[i] = legs_.duty_q15[i];
     t.force_n[i] = static_cast<float>(force_n_(i));
   }

@@ -123,7 +123,9 @@ class Firmware {
   // What the tick publishes every tenth tick for the slow step.
   struct LegSample {
     std::uint32_t tick;
-    float legs_m[fastloop::kChannels];        // filtered, joint to joint
+    // Filtered stroke in the fast loop's format: the tick copies it, and the slow step
+    // converts it to leg lengths (leg_length_m), off the 1 kHz path.
+    fastloop::Position stroke[fastloop::kChannels];
     std::int16_t duty_q15[fastloop::kChannels];  // what the tick applied
     std::uint8_t primed;
     std::uint32_t fast_last;                   // fast-tick execution time, clock counts
@@ -138,6 +140,10 @@ class Firmware {
     if (hook_ != nullptr) hook_(hook_ctx_, point);
   }
   std::uint32_t elapsed(std::uint32_t since) const noexcept { return clock_.now(clock_.ctx) - since; }
+  // Leg i of a sample, joint to joint, as the estimator and the telemetry carry it.
+  float leg_length_m(const LegSample& s, int i) const noexcept {
+    return static_cast<float>(leg_min_m_ + s.stroke[i].to_double());
+  }
 
   // Slow-step stages.
   void step_estimator(const LegSample& legs) noexcept;
