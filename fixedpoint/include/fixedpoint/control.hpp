@@ -78,7 +78,9 @@ struct pi {
   // end) bound the output and stop the integration like the fixed ones, while the
   // integrator itself stays bounded by the fixed range, so a narrow band never squeezes it.
   static constexpr output step(const gains& g, state& s, Err e, Out ff, Out lo, Out hi) noexcept {
-    const auto u_unsat = g.kp * e + s.integ + ff;  // exact
+    // Exact. The integrator and the feed-forward are summed first: both are narrow, so
+    // their sum is too, and only one addition needs the product's width.
+    const auto u_unsat = g.kp * e + (s.integ + ff);
     const bool high = u_unsat > hi;
     const bool low = u_unsat < lo;
     const Out u = high ? hi : (low ? lo : convert<Out>(u_unsat));
