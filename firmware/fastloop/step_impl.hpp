@@ -129,15 +129,21 @@ inline void step(const FastConfig& c, FastState& s, const FastInputs& in, FastOu
 
   Position reference[kChannels];
   Position error[kChannels];  // formed once: the watchdogs and the PI both use it
-  for (int i = 0; i < kChannels; ++i) {
-    ChannelState& ch = s.ch[i];
-    if (setpoint) {
+  // Adopted in a loop of its own: inside the next one, the compiler would give the
+  // adopting path its own constant weight, and the merged weight is then too wide for a
+  // single 32 x 32 -> 64 multiply on the Cortex-A9.
+  if (setpoint) {
+    for (int i = 0; i < kChannels; ++i) {
+      ChannelState& ch = s.ch[i];
       ch.ref_from = ch.reference;
       ch.ref_to = in.setpoint.target[i];
       ch.rate = in.setpoint.rate[i];
       ch.duty_ff = in.setpoint.duty_ff[i];
       ch.interp_tick = 0U;
     }
+  }
+  for (int i = 0; i < kChannels; ++i) {
+    ChannelState& ch = s.ch[i];
     if (ch.interp_tick < kInterpolationTicks) ++ch.interp_tick;
     ch.reference = interpolate(ch.ref_from, ch.ref_to, c.weight[ch.interp_tick]);
     reference[i] = fx::clamp(ch.reference, c.soft_min, c.soft_max);
