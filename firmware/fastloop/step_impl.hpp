@@ -112,11 +112,11 @@ inline void step(const FastConfig& c, FastState& s, const FastInputs& in, FastOu
   out.saturated = 0U;
   out.soft_limited = 0U;
   out.primed = 0U;
-  // The sampling and the control loops are unrolled, so that each channel's constants
-  // (calibration, bit masks, output slots) are immediates and its stages are scheduled
-  // without the loop's bookkeeping: on the Cortex-A9 that is about a sixth of the tick
-  // (make pil). The middle loop is left rolled: unrolled, its watchdog branches spill
-  // registers and it costs more than it saves.
+  // The sampling, adopting and control loops are unrolled, so that each channel's
+  // constants (calibration, bit masks, output slots) are immediates and its stages are
+  // scheduled without the loop's bookkeeping: on the Cortex-A9 that is about a sixth of the
+  // tick (make pil). The interpolation and watchdog loop is left rolled: unrolled, its
+  // branches spill registers and it costs more than it saves.
 #pragma GCC unroll kChannels
   for (int i = 0; i < kChannels; ++i) sample(c, s.ch[i], i, in.adc_code[i], out, s.open_pot);
 
@@ -133,6 +133,7 @@ inline void step(const FastConfig& c, FastState& s, const FastInputs& in, FastOu
   // adopting path its own constant weight, and the merged weight is then too wide for a
   // single 32 x 32 -> 64 multiply on the Cortex-A9.
   if (setpoint) {
+#pragma GCC unroll kChannels
     for (int i = 0; i < kChannels; ++i) {
       ChannelState& ch = s.ch[i];
       ch.ref_from = ch.reference;

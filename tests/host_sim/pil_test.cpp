@@ -11,11 +11,10 @@
 namespace stewart::sim {
 namespace {
 
-// The issue's budgets, and the fast tick's ceiling as it stands: 2,380 instructions at the
-// longest (2,000 is not met; README says where the instructions go). The ceiling, ~7 %
-// above, catches regressions and leaves room for code layout.
+// The budgets of the issue (README: measured 1,840 and 147,080 over the 60 s step). Under
+// icount the counts are deterministic, so a run over a budget is a regression, not noise.
 constexpr long long kSlowStepBudget_insns = 150000;
-constexpr long long kFastTickCeiling_insns = 2550;
+constexpr long long kFastTickBudget_insns = 2000;
 
 std::string image() {
   const char* p = std::getenv("STEWART_PIL_IMAGE");
@@ -60,7 +59,7 @@ TEST(PilSmoke, StepTracksBitForBitLikeSilWithinTheInstructionBudgets) {
   ASSERT_TRUE(step_like_sil(image(), pil));
   EXPECT_EQ(pil.deadline_overruns, 0U);
   EXPECT_GT(pil.fast_tick_insns_max, 0);
-  EXPECT_LE(pil.fast_tick_insns_max, kFastTickCeiling_insns);
+  EXPECT_LE(pil.fast_tick_insns_max, kFastTickBudget_insns);
   EXPECT_GT(pil.slow_step_insns_max, 0);
   EXPECT_LE(pil.slow_step_insns_max, kSlowStepBudget_insns);
   std::printf("pil: fast_tick_insns_max %lld slow_step_insns_max %lld rtf %.2f\n", pil.fast_tick_insns_max,
