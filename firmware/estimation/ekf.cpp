@@ -257,7 +257,7 @@ void Ekf::check_health() {
     fault_ = true;
     return;
   }
-  if (!model::SpdSolver<12>(p_).ok()) fault_ = true;
+  if (!model::positive_definite<12>(p_)) fault_ = true;
 }
 
 }  // namespace stewart::estimation
