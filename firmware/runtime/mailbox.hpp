@@ -18,7 +18,7 @@ namespace stewart::runtime {
 
 template <class T>
 class Mailbox {
-  static_assert(std::is_trivially_copyable_v<T>, "Mailbox: T is copied word by word");
+  static_assert(std::is_trivially_copyable_v<T>, "Mailbox: T is copied as raw words");
   static_assert(alignof(T) >= 4, "Mailbox: T is copied as aligned 32-bit words");
 
  public:
@@ -27,26 +27,27 @@ class Mailbox {
 
   // Publishes `value`. `preempt(k)` is called before copy step k (k = 0 .. kWords) and once
   // more before the publication itself (k = kWords + 1): a test hook that lets the reader
-  // run at every point of the post; in firmware it is the empty default.
+  // run at every point of the post, which therefore copies word by word. Without a hook
+  // the value is copied in blocks (copy_all).
   template <class Preempt>
   void post(const T& value, Preempt&& preempt) noexcept {
+    constexpr bool hooked = !std::is_same_v<std::decay_t<Preempt>, NoHook>;
     const std::uint32_t next = seq_.load(std::memory_order_relaxed) + 1U;
     Slot& slot = slots_[next & 1U];
-    for (std::size_t k = 0; k < kWords; ++k) {
-      preempt(k);
-      copy_word(slot.bytes, &value, k);
+    if constexpr (hooked) {
+      for (std::size_t k = 0; k < kWords; ++k) {
+        preempt(k);
+        copy_word(slot.bytes, &value, k);
+      }
+      preempt(kWords);
+    } else {
+      copy_all(slot.bytes, &value);
     }
-    preempt(kWords);
     std::atomic_thread_fence(std::memory_order_release);
-    preempt(kWords + 1U);
+    if constexpr (hooked) preempt(kWords + 1U);
     seq_.store(next, std::memory_order_release);
   }
-  void post(const T& value) noexcept {
-    const std::uint32_t next = seq_.load(std::memory_order_relaxed) + 1U;
-    copy_all(slots_[next & 1U].bytes, &value);
-    std::atomic_thread_fence(std::memory_order_release);
-    seq_.store(next, std::memory_order_release);
-  }
+  void post(const T& value) noexcept { post(value, NoHook{}); }
 
   // Copies the newest value into `out` if one was published after `last_seq`; updates
   // `last_seq`. False: nothing unseen (or, after kReadAttempts, a reader starved by posts).
@@ -80,10 +81,13 @@ class Mailbox {
     asm volatile("" ::: "memory");
   }
 
+  struct NoHook {
+    void operator()(std::size_t) const noexcept {}
+  };
+
   // All of a T from src to dst, both 4-byte aligned: 16-byte blocks, each a fixed-size
   // copy that the compiler expands in line (one load-multiple and one store-multiple on the
   // Cortex-A9, where word by word costs four instructions a word), then the last words.
-  // The posts with a test hook copy word by word, so that the hook runs between words.
   static void copy_all(void* dst, const void* src) noexcept {
     constexpr std::size_t kBlocks = kWords / 4U;
     auto* d = static_cast<unsigned char*>(__builtin_assume_aligned(dst, 4));

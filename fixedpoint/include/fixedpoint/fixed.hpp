@@ -84,10 +84,17 @@ constexpr std::int64_t to_signed(std::uint64_t u) noexcept {
              : -static_cast<std::int64_t>(~u) - 1;
 }
 
-// floor(r / 2^d) for d >= 0, without right-shifting a negative number.
+// floor(r / 2^d) for 0 <= d below T's width, without right-shifting a negative number;
+// in T's arithmetic, so 32 bits where the caller's values fit them.
+template <class T>
+constexpr T floor_shr_in(T r, int d) noexcept {
+  return r >= 0 ? static_cast<T>(r >> d) : static_cast<T>(~((~r) >> d));
+}
+
+// floor(r / 2^d) for d >= 0.
 constexpr std::int64_t floor_shr(std::int64_t r, int d) noexcept {
   if (d >= 63) return r < 0 ? -1 : 0;
-  return r >= 0 ? (r >> d) : ~((~r) >> d);
+  return floor_shr_in(r, d);
 }
 
 // The low w bits of u as a value of a w-bit format (sign-extended when signed).
@@ -121,6 +128,16 @@ struct split {
   int half;            // sign of (fraction - 1/2)
 };
 
+// floor(r / 2^d) with the fraction classified, for 1 <= d below T's width, in T's
+// arithmetic.
+template <class T>
+constexpr split split_shr_in(T r, int d) noexcept {
+  using U = std::make_unsigned_t<T>;
+  const U rem = static_cast<U>(r) & static_cast<U>((U{1} << d) - 1U);
+  const U half = static_cast<U>(U{1} << (d - 1));
+  return split{floor_shr_in(r, d), rem == 0, rem < half ? -1 : (rem > half ? 1 : 0)};
+}
+
 // floor(r / 2^d), d >= 1, with the fraction classified.
 constexpr split split_shr(std::int64_t r, int d) noexcept {
   if (d > 64) {
@@ -128,10 +145,11 @@ constexpr split split_shr(std::int64_t r, int d) noexcept {
     // both strictly away from 1/2.
     return split{r < 0 ? -1 : 0, r == 0, r < 0 ? 1 : -1};
   }
+  if (d < 64) return split_shr_in(r, d);
+  // d = 64: every bit of r is fraction.
   const std::uint64_t ur = static_cast<std::uint64_t>(r);
-  const std::uint64_t rem = d == 64 ? ur : (ur & ((std::uint64_t{1} << d) - 1U));
-  const std::uint64_t half = std::uint64_t{1} << (d - 1);
-  return split{floor_shr(r, d), rem == 0, rem < half ? -1 : (rem > half ? 1 : 0)};
+  const std::uint64_t half = std::uint64_t{1} << 63;
+  return split{r < 0 ? -1 : 0, ur == 0, ur < half ? -1 : (ur > half ? 1 : 0)};
 }
 
 // The integer that quantisation mode q picks for the value floor + fraction.
@@ -234,8 +252,7 @@ constexpr T round_shift(T r) noexcept {
   } else if constexpr (Q == q_mode::rnd_conv) {
     k = static_cast<T>(half - 1 + static_cast<T>((static_cast<U>(r) >> D) & 1U));
   }
-  const T sum = static_cast<T>(r + k);
-  return sum >= 0 ? static_cast<T>(sum >> D) : static_cast<T>(~((~sum) >> D));
+  return floor_shr_in(static_cast<T>(r + k), D);
 }
 
 template <int W, int I, bool S, q_mode Q, o_mode O, int D, int SW, bool SS>
@@ -260,12 +277,7 @@ constexpr std::int64_t quantise_down(std::int64_t r) noexcept {
   }
   split v{};
   if constexpr (fits_int32(SW, SS) && D <= 31) {
-    const auto r32 = static_cast<std::int32_t>(r);
-    constexpr std::uint32_t mask = (std::uint32_t{1} << D) - 1U;
-    constexpr std::uint32_t half = std::uint32_t{1} << (D - 1);
-    const std::uint32_t rem = static_cast<std::uint32_t>(r32) & mask;
-    const std::int32_t lo = r32 >= 0 ? (r32 >> D) : ~((~r32) >> D);
-    v = split{lo, rem == 0, rem < half ? -1 : (rem > half ? 1 : 0)};
+    v = split_shr_in(static_cast<std::int32_t>(r), D);
   } else {
     v = split_shr(r, D);
   }
