@@ -34,6 +34,7 @@ add_library(stewart_firmware STATIC
   protocol/link_frame.cpp
   protocol/pil_frames.cpp
   protocol/link_messages.cpp
+  protocol/sha256.cpp
   fastloop/pi_trace.cpp
   fastloop/fast_loop.cpp
   fastloop/fast_loop_built_in.cpp)

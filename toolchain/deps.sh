@@ -10,6 +10,8 @@ packages=(
   cmake ninja-build g++ make ccache pkg-config
   # tests and benchmarks
   libgtest-dev googletest libbenchmark-dev
+  # the signing code's cross-check against OpenSSL (host tests only)
+  libssl-dev
   # the model and the simulator
   libeigen3-dev libode-dev
   # bare-metal Zynq (Cortex-A9, newlib)
