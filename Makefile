@@ -110,6 +110,7 @@ fuzz: build-fuzz
 
 docs: build-host
 	build/host/bin/stewart_docs faults > docs/faults.md
+	build/host/bin/stewart_docs parameters > docs/parameters.md
 	@echo "docs: review with git diff docs before committing"
 
 golden: build-host

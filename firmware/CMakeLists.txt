@@ -16,6 +16,7 @@ target_compile_definitions(stewart_eigen INTERFACE EIGEN_CACHEFRIENDLY_PRODUCT_T
 
 add_library(stewart_firmware STATIC
   params/profiles.cpp
+  params/param_table.cpp
   model/geometry.cpp
   model/kinematics.cpp
   model/forward_kinematics.cpp
@@ -28,6 +29,7 @@ add_library(stewart_firmware STATIC
   runtime/selftest.cpp
   runtime/faults.cpp
   runtime/command_check.cpp
+  runtime/param_store.cpp
   runtime/firmware.cpp
   protocol/hfi_a9.cpp
   protocol/witmotion.cpp

@@ -68,6 +68,8 @@ enum class EkfInit { ok, invalid_input, fk_failed };
 class Ekf {
  public:
   explicit Ekf(const EkfConfig& c) : cfg_(c) {}
+  // New noise figures and gates (a parameter change); the state and covariance stay.
+  void set_config(const EkfConfig& c) { cfg_ = c; }
 
   // State from forward kinematics of the legs, at rest. Two constant IMU offsets are then
   // learned over the first kLearnSteps Euler samples while the platform rests: the yaw

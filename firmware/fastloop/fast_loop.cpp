@@ -23,7 +23,7 @@ void clear_fast_faults(FastState& s) noexcept {
 }
 
 void fast_step(const FastConfig& c, FastState& s, const FastInputs& in, FastOutputs& out) noexcept {
-  step_impl::step(c, s, in, out);
+  step_impl::step(c, c.cal, s, in, out);
 }
 
 }  // namespace stewart::fastloop

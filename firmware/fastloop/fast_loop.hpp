@@ -95,9 +95,13 @@ FastState initial_fast_state() noexcept;
 // copied on the 1 kHz path).
 void fast_step(const FastConfig& c, FastState& s, const FastInputs& in, FastOutputs& out) noexcept;
 
-// fast_step with kFastConfig (params/fastloop.hpp), its parameters compiled in as constants.
-// The firmware runs this one; the result is the same as fast_step(kFastConfig, ...).
-void fast_step_built_in(FastState& s, const FastInputs& in, FastOutputs& out) noexcept;
+// The firmware's step: kFastConfig (params/fastloop.hpp) with its gains, filters, limits and
+// thresholds compiled in as constants, as a synthesised FPGA block would have them, and the
+// calibration `cal` read at run time (the parameter store's). The result is the same as
+// fast_step with kFastConfig whose cal is `cal`. Compiled in, those constants save about a
+// seventh of the Cortex-A9 tick (make pil: 1,860 instructions against 2,090 with all of
+// the configuration read at run time).
+void fast_step_built_in(const Calibration& cal, FastState& s, const FastInputs& in, FastOutputs& out) noexcept;
 
 inline FastOutputs fast_step(const FastConfig& c, FastState& s, const FastInputs& in) noexcept {
   FastOutputs out;

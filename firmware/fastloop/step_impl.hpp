@@ -1,8 +1,8 @@
 // The body of the fast loop's step (fast_loop.hpp), for the two translation units that
 // instantiate it: fast_loop.cpp with a configuration read at run time, and
-// fast_loop_built_in.cpp with kFastConfig, whose parameters the compiler then folds into
-// the code as constants (a zero gain's term gone, limits as immediates), as a synthesised
-// FPGA block would have them. One body, so both give the same result; each unit holds one
+// fast_loop_built_in.cpp with kFastConfig, whose gains and limits the compiler then folds
+// into the code as constants (a zero gain's term gone, limits as immediates), with only the
+// calibration read at run time. One body, so both give the same result; each unit holds one
 // copy, so the compiler inlines the stages into it the same way. Not for other includers.
 #pragma once
 
@@ -28,8 +28,8 @@ constexpr Position abs_position(Position x) noexcept {
 
 // Stages 1-3: the code, the calibrated stroke, the filters. An invalid code leaves the
 // filters holding their last values.
-inline void sample(const FastConfig& c, ChannelState& ch, int i, std::uint16_t code,
-                   FastOutputs& out, std::uint8_t& open_pot) noexcept {
+inline void sample(const FastConfig& __restrict c, const Calibration& __restrict cal, ChannelState& __restrict ch, int i, std::uint16_t code,
+                   FastOutputs& __restrict out, std::uint8_t& __restrict open_pot) noexcept {
   if (!code_valid(c, code)) {
     ch.invalid_ticks = saturating_increment(ch.invalid_ticks);
     out.invalid_code |= bit(i);
@@ -37,7 +37,7 @@ inline void sample(const FastConfig& c, ChannelState& ch, int i, std::uint16_t c
     return;
   }
   ch.invalid_ticks = 0;
-  const Position stroke = calibrate(code, c.cal.offset[i], c.cal.gain[i]);
+  const Position stroke = calibrate(code, cal.offset[i], cal.gain[i]);
   if (!ch.primed) {
     ch.position = stroke;
     ch.position_prev = stroke;
@@ -74,7 +74,7 @@ inline Pi::gains pi_gains(const FastConfig& c) noexcept {
 
 // Stage 5 for one channel, on this tick's error (soft-banded reference - position):
 // returns the duty, and reports which limits acted.
-inline Duty control(const FastConfig& c, const Pi::gains& g, ChannelState& ch, Position error,
+inline Duty control(const FastConfig& __restrict c, const Pi::gains& g, ChannelState& __restrict ch, Position error,
                    bool& saturated, bool& soft_limited) noexcept {
   // kv is 0 in the default parameters (the slow loop's duty carries the leg rate). The term
   // is then exactly duty_ff, which the compiler cannot see through the rounding of the sum.
@@ -106,7 +106,8 @@ inline Duty control(const FastConfig& c, const Pi::gains& g, ChannelState& ch, P
 
 
 // The whole step, for the configuration `c`.
-inline void step(const FastConfig& c, FastState& s, const FastInputs& in, FastOutputs& out) noexcept {
+inline void step(const FastConfig& __restrict c, const Calibration& __restrict cal, FastState& __restrict s,
+                 const FastInputs& __restrict in, FastOutputs& __restrict out) noexcept {
   // Every per-channel field is written below; only the bit sets accumulate.
   out.invalid_code = 0U;
   out.saturated = 0U;
@@ -118,7 +119,7 @@ inline void step(const FastConfig& c, FastState& s, const FastInputs& in, FastOu
   // tick (make pil). The interpolation and watchdog loop is left rolled: unrolled, its
   // branches spill registers and it costs more than it saves.
 #pragma GCC unroll kChannels
-  for (int i = 0; i < kChannels; ++i) sample(c, s.ch[i], i, in.adc_code[i], out, s.open_pot);
+  for (int i = 0; i < kChannels; ++i) sample(c, cal, s.ch[i], i, in.adc_code[i], out, s.open_pot);
 
   // Stage 4: adopt the posted setpoint (interpolating from where the reference is now), then
   // advance the interpolation.

@@ -1,6 +1,6 @@
 // Little-endian field writers and readers over a buffer whose size the caller has checked,
 // shared by every binary message format here. Floats travel as their IEEE-754 binary32
-// bits, so a value survives the wire bit for bit.
+// bits (doubles as binary64), so a value survives the wire bit for bit.
 #pragma once
 
 #include <cstddef>
@@ -19,8 +19,15 @@ class ByteWriter {
   void u32(std::uint32_t v) noexcept {
     for (int i = 0; i < 4; ++i) u8(static_cast<std::uint8_t>((v >> (8 * i)) & 0xFFU));
   }
+  void u64(std::uint64_t v) noexcept {
+    for (int i = 0; i < 8; ++i) u8(static_cast<std::uint8_t>((v >> (8 * i)) & 0xFFU));
+  }
   void i16(std::int16_t v) noexcept { u16(static_cast<std::uint16_t>(v)); }
   void f32(float v) noexcept { u32(__builtin_bit_cast(std::uint32_t, v)); }
+  void f64(double v) noexcept { u64(__builtin_bit_cast(std::uint64_t, v)); }
+  void bytes(const std::uint8_t* p, std::size_t n) noexcept {
+    for (std::size_t i = 0; i < n; ++i) u8(p[i]);
+  }
   std::size_t size() const noexcept { return n_; }
 
  private:
@@ -45,7 +52,16 @@ class ByteReader {
     const std::uint16_t u = u16();
     return static_cast<std::int16_t>(u >= 0x8000U ? static_cast<int>(u) - 0x10000 : static_cast<int>(u));
   }
+  std::uint64_t u64() noexcept {
+    std::uint64_t v = 0;
+    for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(u8()) << (8 * i);
+    return v;
+  }
   float f32() noexcept { return __builtin_bit_cast(float, u32()); }
+  double f64() noexcept { return __builtin_bit_cast(double, u64()); }
+  void bytes(std::uint8_t* out, std::size_t n) noexcept {
+    for (std::size_t i = 0; i < n; ++i) out[i] = u8();
+  }
   std::size_t size() const noexcept { return n_; }
 
  private:

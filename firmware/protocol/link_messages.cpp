@@ -14,7 +14,8 @@ void header(ByteWriter& w, MsgType t, std::uint16_t seq) noexcept {
 }
 
 bool is_command(MsgType t) noexcept {
-  return t >= MsgType::arm && t <= MsgType::clear_fault;
+  return (t >= MsgType::arm && t <= MsgType::clear_fault) ||
+         (t >= MsgType::param_list && t <= MsgType::param_reset);
 }
 
 bool is_reply(MsgType t) noexcept { return t == MsgType::ack || t == MsgType::nack; }
@@ -52,6 +53,13 @@ const char* to_string(MsgType t) noexcept {
     case MsgType::ack: return "ack";
     case MsgType::nack: return "nack";
     case MsgType::telemetry: return "telemetry";
+    case MsgType::param_list: return "param_list";
+    case MsgType::param_get: return "param_get";
+    case MsgType::param_set: return "param_set";
+    case MsgType::param_save: return "param_save";
+    case MsgType::param_reset: return "param_reset";
+    case MsgType::param_page: return "param_page";
+    case MsgType::param_value: return "param_value";
   }
   return "unknown";
 }
@@ -72,6 +80,13 @@ const char* to_string(NackReason r) noexcept {
     case NackReason::bad_argument: return "bad_argument";
     case NackReason::faulted: return "faulted";
     case NackReason::fault_persists: return "fault_persists";
+    case NackReason::unknown_param: return "unknown_param";
+    case NackReason::out_of_range: return "out_of_range";
+    case NackReason::inconsistent: return "inconsistent";
+    case NackReason::storage_failed: return "storage_failed";
+    case NackReason::busy: return "busy";
+    case NackReason::read_only: return "read_only";
+    case NackReason::pending: return "pending";
   }
   return "unknown";
 }
@@ -100,6 +115,13 @@ std::size_t message_size(MsgType t) noexcept {
     case MsgType::ack: return kHeader + 3;
     case MsgType::nack: return kHeader + 4;
     case MsgType::telemetry: return kTelemetrySize;
+    case MsgType::param_save: return kHeader;
+    case MsgType::param_list: return kHeader + 2 + 1;
+    case MsgType::param_get:
+    case MsgType::param_reset: return kHeader + 2;
+    case MsgType::param_set: return kHeader + 2 + 8;
+    case MsgType::param_page: return kParamPageSize;
+    case MsgType::param_value: return kParamValueSize;
   }
   return 0;
 }
@@ -122,6 +144,16 @@ std::size_t encode_command(const Command& c, std::uint8_t* out, std::size_t size
       break;
     case MsgType::run_scenario: w.u8(c.scenario); break;
     case MsgType::select_controller: w.u8(c.controller); break;
+    case MsgType::param_list:
+      w.u16(c.param_first);
+      w.u8(c.param_count);
+      break;
+    case MsgType::param_get:
+    case MsgType::param_reset: w.u16(c.param_id); break;
+    case MsgType::param_set:
+      w.u16(c.param_id);
+      w.f64(c.param_value);
+      break;
     default: break;
   }
   return w.size();
@@ -157,6 +189,43 @@ std::size_t encode_telemetry(const Telemetry& t, std::uint8_t* out, std::size_t 
   w.u32(t.fast_max_ns);
   w.u32(t.slow_last_ns);
   w.u32(t.slow_max_ns);
+  w.u8(t.param_load);
+  w.u8(t.params_unsaved);
+  w.u32(t.param_seq);
+  return w.size();
+}
+
+std::size_t encode_param_page(const ParamPage& p, std::uint8_t* out, std::size_t size) noexcept {
+  if (out == nullptr || size < kParamPageSize || p.count > kParamPageEntries) return 0;
+  ByteWriter w(out);
+  header(w, MsgType::param_page, p.seq);
+  w.u16(p.command_seq);
+  w.u16(p.total);
+  w.u16(p.first);
+  w.u8(p.count);
+  for (const ParamEntry& e : p.entry) {
+    w.u16(e.id);
+    w.u8(e.type);
+    w.u8(e.modes);
+    w.f64(e.value);
+    w.f64(e.default_value);
+    w.f64(e.min);
+    w.f64(e.max);
+    w.u8(e.modified);
+    w.bytes(reinterpret_cast<const std::uint8_t*>(e.name), kParamNameField);
+    w.bytes(reinterpret_cast<const std::uint8_t*>(e.unit), kParamUnitField);
+  }
+  return w.size();
+}
+
+std::size_t encode_param_value(const ParamValue& v, std::uint8_t* out, std::size_t size) noexcept {
+  if (out == nullptr || size < kParamValueSize) return 0;
+  ByteWriter w(out);
+  header(w, MsgType::param_value, v.seq);
+  w.u16(v.command_seq);
+  w.u16(v.id);
+  w.f64(v.value);
+  w.u8(v.modified);
   return w.size();
 }
 
@@ -181,6 +250,16 @@ LinkDecode decode_command(const std::uint8_t* p, std::size_t n, Command& out) no
       break;
     case MsgType::run_scenario: c.scenario = r.u8(); break;
     case MsgType::select_controller: c.controller = r.u8(); break;
+    case MsgType::param_list:
+      c.param_first = r.u16();
+      c.param_count = r.u8();
+      break;
+    case MsgType::param_get:
+    case MsgType::param_reset: c.param_id = r.u16(); break;
+    case MsgType::param_set:
+      c.param_id = r.u16();
+      c.param_value = r.f64();
+      break;
     default: break;
   }
   out = c;
@@ -223,7 +302,51 @@ LinkDecode decode_telemetry(const std::uint8_t* p, std::size_t n, Telemetry& out
   t.fast_max_ns = r.u32();
   t.slow_last_ns = r.u32();
   t.slow_max_ns = r.u32();
+  t.param_load = r.u8();
+  t.params_unsaved = r.u8();
+  t.param_seq = r.u32();
   out = t;
+  return LinkDecode::ok;
+}
+
+LinkDecode decode_param_page(const std::uint8_t* p, std::size_t n, ParamPage& out) noexcept {
+  const LinkDecode d = check(p, n, [](MsgType t) { return t == MsgType::param_page; });
+  if (d != LinkDecode::ok) return d;
+  ByteReader r(p + 2);
+  ParamPage g{};
+  g.seq = r.u16();
+  g.command_seq = r.u16();
+  g.total = r.u16();
+  g.first = r.u16();
+  g.count = r.u8();
+  if (g.count > kParamPageEntries) return LinkDecode::bad_length;
+  for (ParamEntry& e : g.entry) {
+    e.id = r.u16();
+    e.type = r.u8();
+    e.modes = r.u8();
+    e.value = r.f64();
+    e.default_value = r.f64();
+    e.min = r.f64();
+    e.max = r.f64();
+    e.modified = r.u8();
+    r.bytes(reinterpret_cast<std::uint8_t*>(e.name), kParamNameField);
+    r.bytes(reinterpret_cast<std::uint8_t*>(e.unit), kParamUnitField);
+  }
+  out = g;
+  return LinkDecode::ok;
+}
+
+LinkDecode decode_param_value(const std::uint8_t* p, std::size_t n, ParamValue& out) noexcept {
+  const LinkDecode d = check(p, n, [](MsgType t) { return t == MsgType::param_value; });
+  if (d != LinkDecode::ok) return d;
+  ByteReader r(p + 2);
+  ParamValue v{};
+  v.seq = r.u16();
+  v.command_seq = r.u16();
+  v.id = r.u16();
+  v.value = r.f64();
+  v.modified = r.u8();
+  out = v;
   return LinkDecode::ok;
 }
 

@@ -15,7 +15,9 @@
 
 namespace stewart::protocol {
 
-inline constexpr std::uint8_t kLinkVersion = 1;
+// Version 2 added the parameter messages (0x10-0x14, 0x93, 0x94) and the telemetry's
+// parameter fields; a version-1 message is refused (bad_version).
+inline constexpr std::uint8_t kLinkVersion = 2;
 
 enum class MsgType : std::uint8_t {
   // host -> firmware
@@ -27,10 +29,17 @@ enum class MsgType : std::uint8_t {
   run_scenario = 0x06,       // start a built-in scenario
   select_controller = 0x07,  // FL-LQR or the kinematic baseline (IDLE only)
   clear_fault = 0x08,
+  param_list = 0x10,         // one page of the parameter table, from an index
+  param_get = 0x11,          // one parameter's value
+  param_set = 0x12,          // change one parameter (judged like every command)
+  param_save = 0x13,         // persist the current values (acked once the shell has written)
+  param_reset = 0x14,        // one parameter, or all (id 0xFFFF), back to its default
   // firmware -> host
   ack = 0x80,
   nack = 0x81,
   telemetry = 0x90,
+  param_page = 0x93,         // answers param_list (before its ack)
+  param_value = 0x94,        // answers param_get and param_set (before the ack)
 };
 
 const char* to_string(MsgType t) noexcept;
@@ -50,6 +59,14 @@ enum class NackReason : std::uint8_t {
   bad_argument = 11,       // an unknown scenario or controller, a non-positive duration
   faulted = 12,            // a fault is latched (clear it first)
   fault_persists = 13,     // clear_fault refused: the condition is still present
+  unknown_param = 14,      // no parameter has this id
+  out_of_range = 15,       // a parameter value outside its row's range
+  inconsistent = 16,       // the set would break a rule across parameters (docs/parameters.md)
+  storage_failed = 17,     // the shell could not persist the parameters
+  busy = 18,               // a save is still being written
+  read_only = 19,          // a parameter compiled into this build (docs/parameters.md)
+  // Never sent: inside the firmware, a command whose answer comes later (param_save).
+  pending = 0xFF,
 };
 
 const char* to_string(NackReason r) noexcept;
@@ -70,6 +87,11 @@ struct Command {
   std::uint32_t t_ms;
   std::uint8_t scenario;
   std::uint8_t controller;
+  // param_get, param_set, param_reset: id. param_set: value. param_list: first, count.
+  std::uint16_t param_id;
+  double param_value;
+  std::uint16_t param_first;
+  std::uint8_t param_count;
 };
 
 struct Reply {
@@ -80,7 +102,7 @@ struct Reply {
   NackReason reason;       // none for an ack
 };
 
-inline constexpr int kTelemetryCounters = 15;
+inline constexpr int kTelemetryCounters = 16;
 
 struct Telemetry {
   std::uint16_t seq;
@@ -96,6 +118,40 @@ struct Telemetry {
   float force_n[6];             // commanded leg forces (0 for the kinematic baseline)
   std::uint32_t counters[kTelemetryCounters];  // runtime::Counter order
   std::uint32_t fast_last_ns, fast_max_ns, slow_last_ns, slow_max_ns;
+  std::uint8_t param_load;      // runtime::ImageLoad of the image read at boot
+  std::uint8_t params_unsaved;  // 1: a value changed since the last save (or load)
+  std::uint32_t param_seq;      // sequence number of the image last loaded or saved
+};
+
+inline constexpr int kParamPageEntries = 6;
+inline constexpr std::size_t kParamNameField = 32;  // NUL-padded
+inline constexpr std::size_t kParamUnitField = 12;
+
+struct ParamEntry {
+  std::uint16_t id;
+  std::uint8_t type;        // params::ParamType
+  std::uint8_t modes;       // params::kIn* bits
+  double value, default_value, min, max;
+  std::uint8_t modified;    // value != default
+  char name[kParamNameField];
+  char unit[kParamUnitField];
+};
+
+struct ParamPage {
+  std::uint16_t seq;
+  std::uint16_t command_seq;
+  std::uint16_t total;      // rows in the table
+  std::uint16_t first;      // index of entry[0]
+  std::uint8_t count;       // valid entries (the rest are zero)
+  ParamEntry entry[kParamPageEntries];
+};
+
+struct ParamValue {
+  std::uint16_t seq;
+  std::uint16_t command_seq;
+  std::uint16_t id;
+  double value;
+  std::uint8_t modified;
 };
 
 enum class LinkDecode { ok, too_short, unknown_type, bad_version, bad_length };
@@ -104,13 +160,18 @@ const char* to_string(LinkDecode d) noexcept;
 // The size of a message of this type, or 0 for an unknown type.
 std::size_t message_size(MsgType t) noexcept;
 inline constexpr std::size_t kTelemetrySize = 4 + 4 + 3 + 4 + 4 * (12 + 12 + 6) + 2 * 6 + 4 * 6 +
-                                              4 * kTelemetryCounters + 4 * 4;
+                                              4 * kTelemetryCounters + 4 * 4 + 1 + 1 + 4;
+inline constexpr std::size_t kParamEntrySize = 2 + 1 + 1 + 8 * 4 + 1 + kParamNameField + kParamUnitField;
+inline constexpr std::size_t kParamPageSize = 4 + 2 + 2 + 2 + 1 + kParamPageEntries * kParamEntrySize;
+inline constexpr std::size_t kParamValueSize = 4 + 2 + 2 + 8 + 1;
 
 // Each returns the payload length written, 0 if `size` is too small or the type is not of
 // that kind.
 std::size_t encode_command(const Command& c, std::uint8_t* out, std::size_t size) noexcept;
 std::size_t encode_reply(const Reply& r, std::uint8_t* out, std::size_t size) noexcept;
 std::size_t encode_telemetry(const Telemetry& t, std::uint8_t* out, std::size_t size) noexcept;
+std::size_t encode_param_page(const ParamPage& p, std::uint8_t* out, std::size_t size) noexcept;
+std::size_t encode_param_value(const ParamValue& v, std::uint8_t* out, std::size_t size) noexcept;
 
 // The type and version checks, then the exact length; `out` is written only on ok. A
 // payload whose type is not a command (or reply, telemetry) is unknown_type to that
@@ -118,5 +179,7 @@ std::size_t encode_telemetry(const Telemetry& t, std::uint8_t* out, std::size_t 
 LinkDecode decode_command(const std::uint8_t* p, std::size_t n, Command& out) noexcept;
 LinkDecode decode_reply(const std::uint8_t* p, std::size_t n, Reply& out) noexcept;
 LinkDecode decode_telemetry(const std::uint8_t* p, std::size_t n, Telemetry& out) noexcept;
+LinkDecode decode_param_page(const std::uint8_t* p, std::size_t n, ParamPage& out) noexcept;
+LinkDecode decode_param_value(const std::uint8_t* p, std::size_t n, ParamValue& out) noexcept;
 
 }  // namespace stewart::protocol

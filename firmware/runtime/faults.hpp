@@ -92,6 +92,7 @@ enum Counter : std::uint32_t {
   kSlowOverruns,
   kSlowSlips,
   kInvalidAdcTicks,
+  kParamLoadFailures,
   kCounterCount,
 };
 
@@ -122,6 +123,9 @@ inline constexpr CounterInfo kCounterTable[] = {
      "due ticks at which the previous slow step was still running or had not started"},
     {kSlowSlips, "slow_slips", "slow steps that started more than one tick after they were due"},
     {kInvalidAdcTicks, "invalid_adc_ticks", "ticks with at least one invalid ADC code"},
+    {kParamLoadFailures, "param_load_failures",
+     "boots whose stored parameter image was missing, corrupt or inconsistent (the defaults "
+     "were loaded; telemetry's param_load says why)"},
 };
 static_assert(sizeof kCounterTable / sizeof kCounterTable[0] == kCounterCount,
               "every counter has a table row");

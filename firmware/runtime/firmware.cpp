@@ -52,17 +52,22 @@ const char* to_string(Mode m) noexcept {
   return "unknown";
 }
 
+static_assert(protocol::kParamPageSize <= protocol::kLinkMaxPayload, "a parameter page fits a frame");
+
 Firmware::Firmware(const params::Profile& profile, const Clock& clock) noexcept
-    : profile_(profile),
-      clock_(clock),
+    : clock_(clock),
+      fast_state_(fastloop::initial_fast_state()),
+      profile_(profile),
+      params_(profile),
+      runtime_profile_(profile),
       dynamics_(model::make_dynamics_model(profile)),
       fl_lqr_(control::make_fl_lqr_config(profile, control::design_lqr(profile).K)),
       actuator_map_(control::make_actuator_map(profile)),
       limits_(make_command_limits(profile)),
       leg_min_m_(profile.geometry.leg_min_m),
       dt_s_(profile.dt_s),
-      fast_state_(fastloop::initial_fast_state()),
       ekf_(estimation::make_ekf_config(profile)) {
+  cal_ = fastloop::make_fast_config(params_.values().fast).cal;
   generator_.start(control::Scenario::hold, model::home_pose(profile.geometry));
   reference_ = generator_.sample(0.0);
 }
@@ -89,6 +94,8 @@ TickOutputs Firmware::on_tick(const TickInputs& in) noexcept {
                             std::memory_order_relaxed);
   };
 
+  // A new calibration replaces the old one whole, here between two steps.
+  cal_box_.take(cal_, cal_seq_seen_);
   if (clear_requested_.exchange(false, std::memory_order_acq_rel)) {
     fastloop::clear_fast_faults(fast_state_);
     overruns_in_a_row_ = 0;
@@ -120,7 +127,7 @@ TickOutputs Firmware::on_tick(const TickInputs& in) noexcept {
   for (int i = 0; i < fastloop::kChannels; ++i) fin.adc_code[i] = in.adc_code[i];
   fin.run = stored == Mode::run && faults() == 0U;
   fin.has_setpoint = setpoint_box_.take(fin.setpoint, setpoint_seq_seen_);
-  fastloop::fast_step_built_in(fast_state_, fin, fast_out_);
+  fastloop::fast_step_built_in(cal_, fast_state_, fin, fast_out_);
   const std::uint32_t fast_faults = fast_fault_bits(fast_out_);
   if (fast_faults != 0U) raise(fast_faults);
   if (fast_out_.invalid_code != 0U) bump(kInvalidAdcTicks);
@@ -301,6 +308,9 @@ void Firmware::send_telemetry() noexcept {
   t.fast_max_ns = ns(legs_.fast_max);
   t.slow_last_ns = ns(slow_stats_.last);
   t.slow_max_ns = ns(slow_stats_.max);
+  t.param_load = static_cast<std::uint8_t>(param_load_);
+  t.params_unsaved = params_unsaved_ ? 1U : 0U;
+  t.param_seq = param_seq_;
   std::uint8_t payload[protocol::kTelemetrySize];
   const std::size_t n = protocol::encode_telemetry(t, payload, sizeof payload);
   send(payload, n);
@@ -351,8 +361,10 @@ void Firmware::send(const std::uint8_t* payload, std::size_t n) noexcept {
   tx_len_ += len;
 }
 
-void Firmware::reply(const protocol::Command& c, NackReason r) noexcept {
-  protocol::Reply m{r == NackReason::none ? MsgType::ack : MsgType::nack, tx_seq_++, c.type, c.seq, r};
+void Firmware::reply(const protocol::Command& c, NackReason r) noexcept { reply(c.type, c.seq, r); }
+
+void Firmware::reply(MsgType type, std::uint16_t seq, NackReason r) noexcept {
+  protocol::Reply m{r == NackReason::none ? MsgType::ack : MsgType::nack, tx_seq_++, type, seq, r};
   std::uint8_t payload[8];
   send(payload, protocol::encode_reply(m, payload, sizeof payload));
   if (r != NackReason::none) count(kRejectedCommands);
@@ -368,7 +380,8 @@ void Firmware::handle_frame(const std::uint8_t* p, std::size_t n) noexcept {
     reply(c, from_decode(d));
     return;
   }
-  reply(c, apply(c));
+  const NackReason r = apply(c);
+  if (r != NackReason::pending) reply(c, r);  // a save is answered once it is written
 }
 
 void Firmware::start_reference(control::Scenario s, const model::Vec6& hold_pose) noexcept {
@@ -451,13 +464,132 @@ NackReason Firmware::apply(const protocol::Command& c) noexcept {
       // The supervisor leaves RUN before the faults go, so clearing never resumes driving.
       Mode next = Mode::idle;
       if ((f & (fault_mask(kFaultEkf) | fault_mask(kFaultFk))) != 0U || !ekf_.initialised()) {
-        ekf_ = estimation::Ekf(estimation::make_ekf_config(profile_));
+        ekf_ = estimation::Ekf(estimation::make_ekf_config(runtime_profile_));
         next = Mode::init;
       }
       mode_.store(static_cast<std::uint8_t>(next), std::memory_order_release);
       start_reference(control::Scenario::hold, ekf_.state().head<6>());
       clear_requested_.store(true, std::memory_order_release);
       return NackReason::none;
+    }
+    case MsgType::param_list:
+    case MsgType::param_get:
+    case MsgType::param_set:
+    case MsgType::param_save:
+    case MsgType::param_reset: return apply_param(c);
+    default: return NackReason::unknown_type;
+  }
+}
+
+// ---- parameters -----------------------------------------------------------------------
+
+void Firmware::apply_params() noexcept {
+  const params::RuntimeParams& v = params_.values();
+  cal_box_.post(fastloop::make_fast_config(v.fast).cal);
+  runtime_profile_.estimation = v.estimation;
+  ekf_.set_config(estimation::make_ekf_config(runtime_profile_));
+}
+
+ImageLoad Firmware::load_params(const std::uint8_t* image, std::size_t n) noexcept {
+  std::uint32_t seq = 0;
+  param_load_ = params_.load_image(image, n, key_, seq);
+  if (param_load_ == ImageLoad::ok) {
+    param_seq_ = seq;
+  } else {
+    count(kParamLoadFailures);
+  }
+  params_unsaved_ = false;
+  apply_params();
+  return param_load_;
+}
+
+const std::uint8_t* Firmware::save_request(std::size_t& n) const noexcept {
+  n = save_pending_ ? save_len_ : 0U;
+  return save_pending_ ? save_image_ : nullptr;
+}
+
+void Firmware::save_done(bool ok) noexcept {
+  if (!save_pending_) return;
+  save_pending_ = false;
+  if (ok) {
+    param_seq_ = save_seq_;
+    params_unsaved_ = false;
+  }
+  reply(MsgType::param_save, save_command_seq_, ok ? NackReason::none : NackReason::storage_failed);
+}
+
+void Firmware::send_param_value(const protocol::Command& c, const params::ParamInfo& row) noexcept {
+  const protocol::ParamValue v{tx_seq_++, c.seq, row.id, row.get(params_.values()),
+                               static_cast<std::uint8_t>(params_.modified(row) ? 1U : 0U)};
+  std::uint8_t payload[protocol::kParamValueSize];
+  send(payload, protocol::encode_param_value(v, payload, sizeof payload));
+}
+
+void Firmware::send_param_page(const protocol::Command& c) noexcept {
+  protocol::ParamPage page{};
+  page.seq = tx_seq_++;
+  page.command_seq = c.seq;
+  page.total = static_cast<std::uint16_t>(params::kParamCount);
+  page.first = c.param_first;
+  for (std::size_t k = 0; k < protocol::kParamPageEntries && k < c.param_count; ++k) {
+    const std::size_t index = static_cast<std::size_t>(c.param_first) + k;
+    if (index >= params::kParamCount) break;
+    const params::ParamInfo& row = params::kParamTable[index];
+    protocol::ParamEntry& e = page.entry[k];
+    e.id = row.id;
+    e.type = static_cast<std::uint8_t>(row.type);
+    e.modes = row.modes;
+    e.value = row.get(params_.values());
+    e.default_value = row.get(params_.defaults());
+    e.min = row.min;
+    e.max = row.max;
+    e.modified = params_.modified(row) ? 1U : 0U;
+    std::strncpy(e.name, row.name, protocol::kParamNameField - 1);
+    std::strncpy(e.unit, row.unit, protocol::kParamUnitField - 1);
+    ++page.count;
+  }
+  std::uint8_t payload[protocol::kParamPageSize];
+  send(payload, protocol::encode_param_page(page, payload, sizeof payload));
+}
+
+NackReason Firmware::apply_param(const protocol::Command& c) noexcept {
+  switch (c.type) {
+    case MsgType::param_list:
+      if (c.param_count == 0 || c.param_count > protocol::kParamPageEntries ||
+          c.param_first >= params::kParamCount) {
+        return NackReason::bad_argument;
+      }
+      send_param_page(c);
+      return NackReason::none;
+    case MsgType::param_get: {
+      const params::ParamInfo* row = params::find_param(c.param_id);
+      if (row == nullptr) return NackReason::unknown_param;
+      send_param_value(c, *row);
+      return NackReason::none;
+    }
+    case MsgType::param_set: {
+      const NackReason r = params_.set(c.param_id, c.param_value, mode_bit());
+      if (r != NackReason::none) return r;
+      params_unsaved_ = true;
+      apply_params();
+      send_param_value(c, *params::find_param(c.param_id));
+      return NackReason::none;
+    }
+    case MsgType::param_reset: {
+      const NackReason r = params_.reset(c.param_id, mode_bit());
+      if (r != NackReason::none) return r;
+      params_unsaved_ = true;
+      apply_params();
+      return NackReason::none;
+    }
+    case MsgType::param_save: {
+      if (save_pending_) return NackReason::busy;
+      save_seq_ = param_seq_ + 1U;
+      save_len_ = params_.encode_image(save_seq_, key_, save_image_, sizeof save_image_);
+      if (save_len_ == 0) return NackReason::storage_failed;
+      save_pending_ = true;
+      save_command_seq_ = c.seq;
+      return NackReason::pending;
     }
     default: return NackReason::unknown_type;
   }

@@ -39,6 +39,7 @@
 #include "runtime/command_check.hpp"
 #include "runtime/faults.hpp"
 #include "runtime/mailbox.hpp"
+#include "runtime/param_store.hpp"
 
 namespace stewart::runtime {
 
@@ -91,6 +92,18 @@ class Firmware {
   // calls: the link is a byte stream); returns how many. Frames that did not fit the
   // outgoing buffer were dropped whole and counted (telemetry_dropped).
   std::size_t take_link_bytes(std::uint8_t* out, std::size_t size) noexcept;
+
+  // ---- parameter persistence (the shell owns the storage) ----
+  // Once, before the first tick: the image the shell read at boot (nullptr or 0 bytes if
+  // there was none). Anything but ok loads the defaults and is counted.
+  ImageLoad load_params(const std::uint8_t* image, std::size_t n) noexcept;
+  // A param_save waiting to be written: the image to write whole, or nullptr. The shell
+  // writes it (atomically) and reports with save_done, which answers the command.
+  const std::uint8_t* save_request(std::size_t& n) const noexcept;
+  void save_done(bool ok) noexcept;
+  const ParamStore& params() const noexcept { return params_; }
+  // The calibration the fast loop stepped with in the last tick.
+  const fastloop::Calibration& calibration() const noexcept { return cal_; }
 
   // ---- observation (shells, telemetry, tests) ----
   Mode mode() const noexcept;
@@ -156,19 +169,22 @@ class Firmware {
   protocol::NackReason apply(const protocol::Command& c) noexcept;
   void start_reference(control::Scenario s, const model::Vec6& hold_pose) noexcept;
   void reply(const protocol::Command& c, protocol::NackReason r) noexcept;
+  void reply(protocol::MsgType type, std::uint16_t seq, protocol::NackReason r) noexcept;
+  protocol::NackReason apply_param(const protocol::Command& c) noexcept;
+  void send_param_value(const protocol::Command& c, const params::ParamInfo& row) noexcept;
+  void send_param_page(const protocol::Command& c) noexcept;
+  // A changed parameter set into the parts built from it: the fast loop's calibration
+  // (adopted by the tick, whole) and the EKF's noise figures.
+  void apply_params() noexcept;
+  std::uint8_t mode_bit() const noexcept { return static_cast<std::uint8_t>(1U << static_cast<unsigned>(mode())); }
   void send(const std::uint8_t* payload, std::size_t n) noexcept;
 
-  // Configuration.
-  const params::Profile& profile_;
+  // Tick-owned. The tick's state comes first in the object: on the Cortex-A9 a load or
+  // store reaches 4 KiB from its base register, so state placed after the kilobytes of
+  // configuration would cost the 1 kHz path an address computation per access (make pil).
   Clock clock_;
-  model::DynamicsModel dynamics_;
-  control::FlLqrConfig fl_lqr_;
-  control::ActuatorMap actuator_map_;
-  CommandLimits limits_;
-  double leg_min_m_;
-  double dt_s_;
-
-  // Tick-owned.
+  fastloop::Calibration cal_{};   // replaced whole from cal_box_ between ticks
+  std::uint32_t cal_seq_seen_ = 0;
   fastloop::FastState fast_state_;
   fastloop::FastOutputs fast_out_{};
   fastloop::FastInputs fast_in_{};
@@ -179,6 +195,7 @@ class Firmware {
   // Shared between tick and background.
   Mailbox<fastloop::Setpoint> setpoint_box_;
   Mailbox<LegSample> legs_box_;
+  Mailbox<fastloop::Calibration> cal_box_;
   std::atomic<std::uint32_t> tick_{0};
   std::atomic<std::uint32_t> faults_{0};
   std::atomic<std::uint32_t> counters_tick_[kCounterCount] = {};   // written by the tick
@@ -189,6 +206,17 @@ class Firmware {
   std::atomic<bool> clear_requested_{false};
   std::atomic<std::uint8_t> mode_{static_cast<std::uint8_t>(Mode::boot)};  // written by background
   std::atomic<std::uint8_t> invalid_codes_now_{0};
+
+  // Configuration.
+  const params::Profile& profile_;
+  ParamStore params_;
+  params::Profile runtime_profile_;  // profile_ with the parameter store's estimation figures
+  model::DynamicsModel dynamics_;
+  control::FlLqrConfig fl_lqr_;
+  control::ActuatorMap actuator_map_;
+  CommandLimits limits_;
+  double leg_min_m_;
+  double dt_s_;
 
   // Background-owned.
   estimation::Ekf ekf_;
@@ -214,6 +242,16 @@ class Firmware {
   std::uint32_t counters_bg_[kCounterCount] = {};
   std::uint16_t tx_seq_ = 0;
   TaskStats slow_stats_;
+  ImageLoad param_load_ = ImageLoad::missing;
+  std::uint32_t param_seq_ = 0;
+  bool params_unsaved_ = false;
+  KeyRecord key_;
+  // A param_save being written by the shell: its image and the command to answer.
+  bool save_pending_ = false;
+  std::uint16_t save_command_seq_ = 0;
+  std::uint32_t save_seq_ = 0;
+  std::size_t save_len_ = 0;
+  std::uint8_t save_image_[ParamStore::kImageMax] = {};
   SlowHook hook_ = nullptr;
   void* hook_ctx_ = nullptr;
 

@@ -428,10 +428,23 @@ TEST(FastLoop, BumplessStartFromIdle) {
   }
 }
 
-// The firmware's entry point, with the parameters compiled in, against the one that reads
-// them: every output and the whole state, tick by tick, through a closed-loop step, a
-// setpoint that saturates the duty, soft limits, an open pot (fault) and idle ticks.
+// The firmware's entry point, with the gains compiled in and the calibration given, against
+// the one that reads the whole configuration: every output and the whole state, tick by
+// tick, through a closed-loop step, a setpoint that saturates the duty, soft limits, an open
+// pot (fault) and idle ticks, with the nominal calibration and with one that differs on
+// every channel.
 TEST(FastLoop, BuiltInConfigurationStepsExactlyLikeTheRuntimeOne) {
+ for (int variant = 0; variant < 2; ++variant) {
+  FastConfig rc = kFastConfig;
+  if (variant == 1) {
+    for (int i = 0; i < kChannels; ++i) {
+      params::FastLoop p = params::kFastLoop;
+      p.adc_code_retracted[i] = 150 + 17 * i;
+      p.adc_code_extended[i] = 3950 - 23 * i;
+      rc.cal.offset[i] = make_fast_config(p).cal.offset[i];
+      rc.cal.gain[i] = make_fast_config(p).cal.gain[i];
+    }
+  }
   FastState a = initial_fast_state();
   FastState b = initial_fast_state();
   Legs legs(0.05);
@@ -470,13 +483,14 @@ TEST(FastLoop, BuiltInConfigurationStepsExactlyLikeTheRuntimeOne) {
       in.setpoint = sp;
       FastOutputs ox;
       FastOutputs oy;
-      fast_step(c, a, in, ox);
-      fast_step_built_in(b, in, oy);
+      fast_step(rc, a, in, ox);
+      fast_step_built_in(rc.cal, b, in, oy);
       same(ox, oy);
       legs.apply(ox);
     }
   }
   EXPECT_TRUE(a.open_pot != 0U) << "the open-pot phase must have latched its fault";
+ }
 }
 
 TEST(FastLoop, NoHeap) {

@@ -42,6 +42,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::uint8_t frame[kLinkMaxFrame];
     const std::size_t len = encode_link_frame(data, size, frame, sizeof frame);
     fw->on_link_bytes(frame, len);
+    // A param_save is answered once the shell has written it: this one has no storage.
+    if (std::size_t n = 0; fw->save_request(n) != nullptr) fw->save_done(false);
     std::uint8_t out[kLinkMaxFrame * 2];
     const std::size_t got = fw->take_link_bytes(out, sizeof out);
     if (got == 0 || fw->faults() != 0U) std::abort();

@@ -81,6 +81,8 @@ set_tests_properties(${_n}.link_decode_missing_file PROPERTIES WILL_FAIL TRUE)
 # Generated documentation must match the committed page (`make docs` rewrites it).
 add_test(NAME ${STEWART_TEST_PREFIX}.docs_faults_current
          COMMAND sh -c "$<TARGET_FILE:stewart_docs> faults > faults.md && ${CMAKE_COMMAND} -E compare_files faults.md ${PROJECT_SOURCE_DIR}/docs/faults.md || { echo 'docs/faults.md is stale: run make docs'; exit 1; }")
+add_test(NAME ${STEWART_TEST_PREFIX}.docs_parameters_current
+         COMMAND sh -c "$<TARGET_FILE:stewart_docs> parameters > parameters.md && ${CMAKE_COMMAND} -E compare_files parameters.md ${PROJECT_SOURCE_DIR}/docs/parameters.md || { echo 'docs/parameters.md is stale: run make docs'; exit 1; }")
 
 # stewart_sim as a user calls it: the summary JSON last, plots from its output, clear errors.
 set(_s $<TARGET_FILE:stewart_sim>)

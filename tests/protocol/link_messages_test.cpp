@@ -14,7 +14,9 @@ namespace {
 std::vector<Command> sample_commands() {
   std::vector<Command> all;
   for (MsgType t : {MsgType::arm, MsgType::disarm, MsgType::hold, MsgType::goto_pose, MsgType::stream_point,
-                    MsgType::run_scenario, MsgType::select_controller, MsgType::clear_fault}) {
+                    MsgType::run_scenario, MsgType::select_controller, MsgType::clear_fault,
+                    MsgType::param_list, MsgType::param_get, MsgType::param_set, MsgType::param_save,
+                    MsgType::param_reset}) {
     Command c{};
     c.type = t;
     c.seq = static_cast<std::uint16_t>(0xA500 + static_cast<int>(t));
@@ -32,6 +34,12 @@ std::vector<Command> sample_commands() {
     }
     if (t == MsgType::run_scenario) c.scenario = 3;
     if (t == MsgType::select_controller) c.controller = 1;
+    if (t == MsgType::param_list) {
+      c.param_first = 0x1234;
+      c.param_count = 6;
+    }
+    if (t == MsgType::param_get || t == MsgType::param_set || t == MsgType::param_reset) c.param_id = 0xBEEF;
+    if (t == MsgType::param_set) c.param_value = -1.0 / 3.0;  // every bit of a binary64 travels
     all.push_back(c);
   }
   return all;
@@ -118,7 +126,7 @@ TEST(LinkMessages, RejectionsSayWhy) {
   // Every type byte that is not a command.
   for (int t = 0; t < 256; ++t) {
     buf[0] = static_cast<std::uint8_t>(t);
-    const bool command = t >= 0x01 && t <= 0x08;
+    const bool command = (t >= 0x01 && t <= 0x08) || (t >= 0x10 && t <= 0x14);
     const std::size_t len = command ? message_size(static_cast<MsgType>(t)) : n;
     const LinkDecode d = decode_command(buf, len, out);
     EXPECT_EQ(d == LinkDecode::ok, command) << t;
@@ -146,9 +154,53 @@ TEST(LinkMessages, NamesForEveryValue) {
     const MsgType m = static_cast<MsgType>(t);
     EXPECT_EQ(std::strcmp(to_string(m), "unknown") != 0, message_size(m) != 0) << t;
   }
-  for (int r = 0; r <= static_cast<int>(NackReason::fault_persists); ++r) {
+  for (int r = 0; r <= static_cast<int>(NackReason::read_only); ++r) {
     EXPECT_STRNE(to_string(static_cast<NackReason>(r)), "unknown") << r;
   }
+}
+
+TEST(LinkMessages, ParameterRepliesRoundTripAndFitAFrame) {
+  ParamPage p{};
+  p.seq = 11;
+  p.command_seq = 12;
+  p.total = 47;
+  p.first = 6;
+  p.count = 2;
+  for (int k = 0; k < 2; ++k) {
+    ParamEntry& e = p.entry[k];
+    e.id = static_cast<std::uint16_t>(20 + k);
+    e.type = 1;
+    e.modes = 0x17;
+    e.value = 1.0 / 7.0;
+    e.default_value = 20.0;
+    e.min = 1e-12;
+    e.max = 200.0;
+    e.modified = 1;
+    std::strcpy(e.name, "position_filter_hz");
+    std::strcpy(e.unit, "Hz");
+  }
+  std::uint8_t buf[kParamPageSize];
+  ASSERT_EQ(encode_param_page(p, buf, sizeof buf), kParamPageSize);
+  EXPECT_LE(kParamPageSize, kLinkMaxPayload);
+  ParamPage q{};
+  ASSERT_EQ(decode_param_page(buf, kParamPageSize, q), LinkDecode::ok);
+  EXPECT_EQ(std::memcmp(&p, &q, sizeof p), 0);
+  EXPECT_EQ(decode_param_page(buf, kParamPageSize - 1, q), LinkDecode::bad_length);
+  buf[10] = kParamPageEntries + 1;  // a count beyond the page
+  EXPECT_EQ(decode_param_page(buf, kParamPageSize, q), LinkDecode::bad_length);
+  p.count = kParamPageEntries + 1;
+  EXPECT_EQ(encode_param_page(p, buf, sizeof buf), 0U);
+
+  const ParamValue v{3, 4, 70, 500.0, 0};
+  std::uint8_t vb[kParamValueSize];
+  ASSERT_EQ(encode_param_value(v, vb, sizeof vb), kParamValueSize);
+  ParamValue w{};
+  ASSERT_EQ(decode_param_value(vb, kParamValueSize, w), LinkDecode::ok);
+  EXPECT_EQ(w.id, 70);
+  EXPECT_EQ(w.value, 500.0);
+  EXPECT_EQ(w.command_seq, 4);
+  vb[1] = 1;  // a version-1 peer
+  EXPECT_EQ(decode_param_value(vb, kParamValueSize, w), LinkDecode::bad_version);
 }
 
 TEST(LinkMessages, TelemetryThroughFramingSplitAtEveryByte) {

@@ -84,7 +84,7 @@ class FwBench {
   // most: replies are immediate, this just collects).
   protocol::Reply command(protocol::Command c) {
     c.seq = next_seq++;
-    std::uint8_t payload[128];
+    std::uint8_t payload[protocol::kLinkMaxPayload];
     const std::size_t n = protocol::encode_command(c, payload, sizeof payload);
     return send_payload(payload, n, c.seq);
   }
@@ -103,6 +103,12 @@ class FwBench {
     }
     return protocol::Reply{protocol::MsgType::telemetry, 0, protocol::MsgType::telemetry, 0,
                            protocol::NackReason::none};  // no reply: the test fails on type
+  }
+  protocol::Reply param_set(std::uint16_t id, double value) {
+    protocol::Command c = cmd(protocol::MsgType::param_set);
+    c.param_id = id;
+    c.param_value = value;
+    return command(c);
   }
   static protocol::Command cmd(protocol::MsgType t) {
     protocol::Command c{};
@@ -143,6 +149,8 @@ class FwBench {
   std::uint64_t fw_allocs = 0;  // heap allocations inside firmware calls
   std::vector<protocol::Reply> replies;
   std::vector<protocol::Telemetry> telemetry;
+  std::vector<protocol::ParamValue> param_values;
+  std::vector<protocol::ParamPage> param_pages;
   protocol::LinkDecoder host_link;
 
  private:
@@ -206,6 +214,10 @@ class FwBench {
       host_link.feed(buf, n, [this](const std::uint8_t* p, std::size_t len) {
         protocol::Reply r{};
         protocol::Telemetry t{};
+        protocol::ParamValue v{};
+        protocol::ParamPage g{};
+        if (protocol::decode_param_value(p, len, v) == protocol::LinkDecode::ok) param_values.push_back(v);
+        if (protocol::decode_param_page(p, len, g) == protocol::LinkDecode::ok) param_pages.push_back(g);
         if (protocol::decode_reply(p, len, r) == protocol::LinkDecode::ok) replies.push_back(r);
         if (protocol::decode_telemetry(p, len, t) == protocol::LinkDecode::ok) telemetry.push_back(t);
       });

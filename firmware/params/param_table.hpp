@@ -1,0 +1,75 @@
+// The runtime parameters: every number an operator may change over the link without a
+// rebuild (calibration, the fast loop's gains and filters, watchdog thresholds, soft
+// limits, the EKF's noise figures, the link-loss timeout), declared once in kParamTable.
+// Each row gives the id on the link, the name, whether it is an integer, the unit, the
+// closed range a set must fall in, and the supervisor modes in which a set is accepted;
+// the default is what the compiled-in parameters (params::kFastLoop, the profile's
+// Estimation, kLinkLossTimeoutMs) hold. docs/parameters.md is generated from this table
+// (`make docs`), and a test fails when the committed page differs.
+//
+// Ranges are what the formats and the hardware allow for each value alone. Rules across
+// values (retracted below extended, a span the calibration gain's format can hold, stall
+// duty below the duty limit) are checked on the whole set (runtime/param_store.hpp).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "params/fastloop.hpp"
+#include "params/profile.hpp"
+
+namespace stewart::params {
+
+// Link-loss failsafe (runtime/heartbeat.hpp): no valid heartbeat for this long while
+// running makes the firmware hold, then ramp down and disarm.
+inline constexpr int kLinkLossTimeoutMs = 500;
+
+// Everything a parameter can change, in the structs the firmware builds its parts from.
+struct RuntimeParams {
+  FastLoop fast;
+  Estimation estimation;
+  std::int32_t link_loss_timeout_ms;
+};
+
+RuntimeParams default_runtime_params(const Profile& profile) noexcept;
+
+enum class ParamType : std::uint8_t { integer = 0, real = 1 };
+
+// Supervisor modes, as bits (the values of runtime::Mode).
+inline constexpr std::uint8_t kInBoot = 1U << 0;
+inline constexpr std::uint8_t kInInit = 1U << 1;
+inline constexpr std::uint8_t kInIdle = 1U << 2;
+inline constexpr std::uint8_t kInRun = 1U << 3;
+inline constexpr std::uint8_t kInFault = 1U << 4;
+inline constexpr std::uint8_t kNotRunning = kInBoot | kInInit | kInIdle | kInFault;
+inline constexpr std::uint8_t kAnyMode = kNotRunning | kInRun;
+// Listed and readable, but compiled in: a set is refused (read_only). The fast loop's
+// gains, filters, limits and thresholds are constants of its 1 kHz step, which keeps the
+// tick inside its instruction budget (README, make pil); the calibration is not.
+inline constexpr std::uint8_t kCompiledIn = 0;
+
+struct ParamInfo {
+  std::uint16_t id;
+  const char* name;
+  ParamType type;
+  const char* unit;
+  double min;
+  double max;
+  std::uint8_t modes;     // kIn* bits: where a set is accepted
+  const char* meaning;
+  double (*get)(const RuntimeParams&);
+  void (*set)(RuntimeParams&, double);
+};
+
+inline constexpr std::size_t kParamNameMax = 31;   // longest name, without the NUL
+inline constexpr std::size_t kParamUnitMax = 11;
+
+extern const ParamInfo kParamTable[];
+extern const std::size_t kParamCount;
+
+// The row with this id, or nullptr.
+const ParamInfo* find_param(std::uint16_t id) noexcept;
+// The row with this name, or nullptr.
+const ParamInfo* find_param(const char* name) noexcept;
+
+}  // namespace stewart::params
