@@ -37,6 +37,7 @@ add_library(stewart_firmware STATIC
   protocol/pil_frames.cpp
   protocol/link_messages.cpp
   protocol/sha256.cpp
+  protocol/signed_command.cpp
   fastloop/pi_trace.cpp
   fastloop/fast_loop.cpp
   fastloop/fast_loop_built_in.cpp)

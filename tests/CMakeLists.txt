@@ -43,7 +43,8 @@ endfunction()
 
 # Helpers every firmware test links: the allocation guard and the workspace sampler.
 add_library(stewart_test_support STATIC support/alloc_guard.cpp)
-target_include_directories(stewart_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# host_sim/station: the host's command signer, header-only, which the benches sign with.
+target_include_directories(stewart_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/host_sim)
 target_link_libraries(stewart_test_support PUBLIC stewart_firmware)
 
 add_subdirectory(fixedpoint)

@@ -86,6 +86,8 @@ class PilShell {
     fw_.run_pending();
     const std::uint32_t slow_cost = fw_.slow_stats().runs != slow_runs ? fw_.slow_stats().last : 0U;
     std::uint8_t bytes[256];
+    // No storage behind a PIL image: a save is answered storage_failed.
+    if (std::size_t n = 0; fw_.save_request(n) != nullptr) fw_.save_done(false);
     for (std::size_t n; (n = fw_.take_link_bytes(bytes, sizeof bytes)) > 0;) port_.write(bytes, n);
 
     protocol::ActuatorFrame a{};

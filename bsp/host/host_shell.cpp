@@ -25,6 +25,7 @@ runtime::TickOutputs HostShell::run_tick(bool run_background) {
   before = count();
   fw_.run_pending();
   fw_allocs_ += count() - before;
+  if (std::size_t n = 0; const std::uint8_t* image = fw_.save_request(n)) fw_.save_done(dev_.store_params(image, n));
   for (;;) {
     before = count();
     const std::size_t n = fw_.take_link_bytes(buf, sizeof buf);

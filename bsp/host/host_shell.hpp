@@ -26,6 +26,13 @@ class HostDevices {
   virtual std::size_t read_imu(std::uint8_t* out, std::size_t size) = 0;
   virtual std::size_t read_link(std::uint8_t* out, std::size_t size) = 0;
   virtual void write_link(const std::uint8_t* data, std::size_t n) = 0;
+  // Persists a parameter image (param_save, a provisioning); false if it could not. A board
+  // without storage keeps the default.
+  virtual bool store_params(const std::uint8_t* image, std::size_t n) {
+    (void)image;
+    (void)n;
+    return false;
+  }
 };
 
 // Counts heap allocations made by the firmware: the simulator's allocator hook (ODE and

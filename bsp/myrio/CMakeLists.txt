@@ -1,4 +1,4 @@
-add_executable(stewart_fw main.cpp board_loop.cpp myrio_io.cpp nifpga.cpp serial.cpp udp.cpp)
+add_executable(stewart_fw main.cpp board_loop.cpp myrio_io.cpp nifpga.cpp serial.cpp udp.cpp param_file.cpp)
 target_include_directories(stewart_fw PRIVATE ${PROJECT_SOURCE_DIR}/bsp/common)
 find_package(Threads REQUIRED)
 target_link_libraries(stewart_fw PRIVATE stewart_firmware stewart_warnings Threads::Threads ${CMAKE_DL_LIBS})

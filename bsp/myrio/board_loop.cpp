@@ -14,6 +14,7 @@
 #include <cstring>
 
 #include "myrio_io.hpp"
+#include "param_file.hpp"
 #include "params/board_myrio.hpp"
 #include "params/profile.hpp"
 #include "runtime/firmware.hpp"
@@ -31,8 +32,20 @@ std::atomic<bool> g_stop{false};
 
 void on_signal(int) { g_stop.store(true); }
 
+// The image of a param_save, written off the real-time threads.
+struct ParamWriter {
+  const char* path = kDefaultParamPath;
+  std::uint8_t image[runtime::ParamStore::kImageMax] = {};
+  std::size_t length = 0;
+  std::atomic<int> state{0};  // 0 idle, 1 to write, 2 written (result in ok)
+  bool ok = false;
+  const char* error = "";
+};
+
 struct Shared {
   runtime::Firmware* fw = nullptr;
+  ParamWriter writer;
+  bool save_submitted = false;
   MyRioIo io;
   SerialPort imu;
   UdpPort link;
@@ -76,6 +89,37 @@ void* tick_thread(void* arg) {
   return nullptr;
 }
 
+// Hands a pending save to the writer, and its result back to the firmware.
+void service_save(Shared& s) {
+  ParamWriter& w = s.writer;
+  if (w.state.load(std::memory_order_acquire) == 2) {
+    if (!w.ok) std::fprintf(stderr, "stewart_fw: param_save: %s: %s\n", w.path, w.error);
+    s.fw->save_done(w.ok);
+    s.save_submitted = false;
+    w.state.store(0, std::memory_order_release);
+  }
+  std::size_t n = 0;
+  const std::uint8_t* image = s.fw->save_request(n);
+  if (image == nullptr || s.save_submitted || w.state.load(std::memory_order_acquire) != 0) return;
+  std::memcpy(w.image, image, n);
+  w.length = n;
+  s.save_submitted = true;
+  w.state.store(1, std::memory_order_release);
+}
+
+void* writer_thread(void* arg) {
+  ParamWriter& w = static_cast<Shared*>(arg)->writer;
+  while (!g_stop.load(std::memory_order_relaxed)) {
+    if (w.state.load(std::memory_order_acquire) != 1) {
+      usleep(10000);
+      continue;
+    }
+    w.ok = write_param_file(w.path, w.image, w.length, w.error);
+    w.state.store(2, std::memory_order_release);
+  }
+  return nullptr;
+}
+
 void* background_thread(void* arg) {
   Shared& s = *static_cast<Shared*>(arg);
   std::uint8_t buf[1024];
@@ -87,8 +131,13 @@ void* background_thread(void* arg) {
       s.fw->on_imu_bytes(buf, static_cast<std::size_t>(n));
       s.imu_bytes.fetch_add(static_cast<std::uint32_t>(n), std::memory_order_relaxed);
     }
-    for (long n; (n = s.link.receive(buf, sizeof buf, 0)) > 0;) s.fw->on_link_bytes(buf, static_cast<std::size_t>(n));
+    for (long n; (n = s.link.receive(buf, sizeof buf, 0)) > 0;) {
+      const std::uint32_t accepted = s.fw->accepted_commands();
+      s.fw->on_link_bytes(buf, static_cast<std::size_t>(n));
+      if (s.fw->accepted_commands() != accepted) s.link.adopt_last_sender();
+    }
     s.fw->run_pending();
+    service_save(s);
     for (std::size_t n; (n = s.fw->take_link_bytes(buf, sizeof buf)) > 0;) s.link.write(buf, n);
 
     const std::uint32_t ticks = s.ticks.load(std::memory_order_acquire);
@@ -136,6 +185,7 @@ int run_board(const BoardOptions& o, runtime::Firmware& fw) {
   const char* error = "";
   Shared& s = g_shared;
   s.fw = &fw;
+  s.writer.path = o.param_path != nullptr ? o.param_path : kDefaultParamPath;
   if (!s.io.start(o.fpga_library, o.bitfile != nullptr ? o.bitfile : b.bitfile, error)) {
     return fail("FPGA", error);
   }
@@ -152,14 +202,21 @@ int run_board(const BoardOptions& o, runtime::Firmware& fw) {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 
-  pthread_t tick{}, background{};
+  pthread_t tick{}, background{}, writer{};
+  if (pthread_create(&writer, nullptr, writer_thread, &s) != 0) {
+    s.io.stop();
+    return fail("threads", "cannot start the parameter writer");
+  }
   if (!start_thread(tick, tick_thread, &s, b.fast_priority, error)) {
+    g_stop.store(true);
+    pthread_join(writer, nullptr);
     s.io.stop();
     return fail("threads", error);
   }
   if (!start_thread(background, background_thread, &s, b.slow_priority, error)) {
     g_stop.store(true);
     pthread_join(tick, nullptr);
+    pthread_join(writer, nullptr);
     s.io.stop();
     return fail("threads", error);
   }
@@ -167,6 +224,7 @@ int run_board(const BoardOptions& o, runtime::Firmware& fw) {
                static_cast<unsigned>(o.link_port != 0 ? o.link_port : b.link_port));
   pthread_join(tick, nullptr);
   pthread_join(background, nullptr);
+  pthread_join(writer, nullptr);
   s.io.stop();
   std::fprintf(stderr, "stewart_fw: stopped, drives off (%u ticks, %u overruns, %u FPGA I/O errors)\n",
                s.ticks.load(), s.overruns.load(), s.io.io_errors());

@@ -1,8 +1,13 @@
 // NI myRIO-1900 entry point (NI Linux Real-Time).
 //   stewart_fw [--imu PATH] [--link-port N] [--link-peer HOST:PORT] [--fpga-lib PATH]
-//              [--bitfile PATH]       the firmware on the board (bsp/myrio/board_loop.hpp)
+//              [--bitfile PATH] [--params PATH] [--insecure]
+//                                     the firmware on the board (bsp/myrio/board_loop.hpp)
+//   stewart_fw --provision-key FILE [--key-id N] [--params PATH]
+//                                     the local provisioning step: the signing key into the
+//                                     parameter file (param_file.hpp), then exit
 //   stewart_fw --pil HOST:PORT        processor in the loop: the host plant over UDP in place
-//                                     of the FPGA and the IMU (bsp/common/pil_shell.hpp)
+//                                     of the FPGA and the IMU (bsp/common/pil_shell.hpp); a
+//                                     lab mode that accepts unsigned commands
 //   stewart_fw --selftest             the boot self test; exit 0 on pass
 // Exit status: 0 after a clean stop or a passed self test, 1 when it could not run, 2 for
 // bad arguments.
@@ -15,6 +20,8 @@
 #include <cstring>
 
 #include "board_loop.hpp"
+#include "key_file.hpp"
+#include "param_file.hpp"
 #include "params/profile.hpp"
 #include "pil_shell.hpp"
 #include "runtime/firmware.hpp"
@@ -27,6 +34,8 @@ using namespace stewart;
 
 constexpr const char* kUsage =
     "usage: stewart_fw [--imu PATH] [--link-port N] [--link-peer HOST:PORT] [--fpga-lib PATH] [--bitfile PATH]\n"
+    "                  [--params PATH] [--insecure]\n"
+    "       stewart_fw --provision-key FILE [--key-id N] [--params PATH]\n"
     "       stewart_fw --pil HOST:PORT\n"
     "       stewart_fw --selftest\n";
 // The PIL host answers within milliseconds; this long without a frame, it has gone.
@@ -63,6 +72,43 @@ int selftest() {
   return t.pass ? 0 : 1;
 }
 
+// The stored parameters into the firmware; false (with the reason printed) only for a file
+// that exists but cannot be trusted or read. A missing or corrupt image is the defaults.
+bool load_params(const char* path) {
+  static std::uint8_t image[runtime::ParamStore::kImageMax];
+  std::size_t n = 0;
+  const char* error = "";
+  const bsp::myrio::ParamFileRead r = bsp::myrio::read_param_file(path, image, sizeof image, n, error);
+  if (r == bsp::myrio::ParamFileRead::error) {
+    std::fprintf(stderr, "stewart_fw: %s: %s\n", path, error);
+    return false;
+  }
+  const runtime::ImageLoad l = g_firmware.load_params(r == bsp::myrio::ParamFileRead::ok ? image : nullptr, n);
+  if (l != runtime::ImageLoad::ok) {
+    std::fprintf(stderr, "stewart_fw: %s: %s, running on the defaults\n", path, runtime::to_string(l));
+  }
+  return true;
+}
+
+int provision(const char* key_path, std::uint8_t key_id, const char* params_path) {
+  std::uint8_t key[protocol::kKeySize];
+  const char* error = "";
+  if (!bsp::read_key_file(key_path, key, error)) {
+    std::fprintf(stderr, "stewart_fw: --provision-key %s: %s\n", key_path, error);
+    return 1;
+  }
+  if (!load_params(params_path)) return 1;
+  g_firmware.provision_key(key_id, key);
+  std::size_t n = 0;
+  const std::uint8_t* image = g_firmware.save_request(n);
+  if (image == nullptr || !bsp::myrio::write_param_file(params_path, image, n, error)) {
+    std::fprintf(stderr, "stewart_fw: %s: %s\n", params_path, image == nullptr ? "no image to write" : error);
+    return 1;
+  }
+  std::fprintf(stderr, "stewart_fw: key %u provisioned into %s\n", static_cast<unsigned>(key_id), params_path);
+  return 0;
+}
+
 int run_pil(const char* host, std::uint16_t port) {
   bsp::myrio::UdpPort udp;
   const char* error = "";
@@ -72,6 +118,7 @@ int run_pil(const char* host, std::uint16_t port) {
   }
   std::signal(SIGINT, [](int) { g_pil_stop = 1; });
   std::signal(SIGTERM, [](int) { g_pil_stop = 1; });
+  g_firmware.set_insecure(true);
   bsp::PilShell<bsp::myrio::UdpPort> shell(g_firmware, udp);
   shell.announce();
   std::uint8_t buf[bsp::myrio::UdpPort::kMaxDatagram * 2];
@@ -97,7 +144,10 @@ int main(int argc, char** argv) {
   static char peer_host[256];
   static char pil_host[256];
   bool pil = false;
+  bool insecure = false;
   std::uint16_t pil_port = 0;
+  const char* key_path = nullptr;
+  unsigned key_id = 1;
   for (int i = 1; i < argc; ++i) {
     const char* a = argv[i];
     if (std::strcmp(a, "--selftest") == 0) {
@@ -107,6 +157,10 @@ int main(int argc, char** argv) {
     if (std::strcmp(a, "--help") == 0) {
       std::fputs(kUsage, stdout);
       return 0;
+    }
+    if (std::strcmp(a, "--insecure") == 0) {
+      insecure = true;
+      continue;
     }
     if (i + 1 >= argc) return usage("an option needs a value");
     const char* v = argv[++i];
@@ -123,6 +177,15 @@ int main(int argc, char** argv) {
         return usage("--link-peer wants HOST:PORT");
       }
       o.peer_host = peer_host;
+    } else if (std::strcmp(a, "--params") == 0) {
+      o.param_path = v;
+    } else if (std::strcmp(a, "--provision-key") == 0) {
+      key_path = v;
+    } else if (std::strcmp(a, "--key-id") == 0) {
+      char* end = nullptr;
+      const unsigned long id = std::strtoul(v, &end, 10);
+      if (end == v || *end != '\0' || id > 255) return usage("--key-id wants 0-255");
+      key_id = static_cast<unsigned>(id);
     } else if (std::strcmp(a, "--pil") == 0) {
       if (!bsp::myrio::parse_host_port(v, pil_host, sizeof pil_host, pil_port)) return usage("--pil wants HOST:PORT");
       pil = true;
@@ -130,6 +193,16 @@ int main(int argc, char** argv) {
       return usage("unknown option");
     }
   }
+  const char* params_path = o.param_path != nullptr ? o.param_path : bsp::myrio::kDefaultParamPath;
+  if (key_path != nullptr) return provision(key_path, static_cast<std::uint8_t>(key_id), params_path);
   if (pil) return run_pil(pil_host, pil_port);
+  if (!load_params(params_path)) return 1;
+  g_firmware.set_insecure(insecure);
+  if (insecure) {
+    std::fprintf(stderr, "stewart_fw: --insecure: unsigned commands are accepted (a lab setting; telemetry says so)\n");
+  } else if (!g_firmware.has_key()) {
+    std::fprintf(stderr, "stewart_fw: no signing key in %s: every command is refused until one is provisioned "
+                         "(stewart_fw --provision-key FILE)\n", params_path);
+  }
   return bsp::myrio::run_board(o, g_firmware);
 }

@@ -83,8 +83,8 @@ long UdpPort::receive(std::uint8_t* out, std::size_t size, int timeout_ms) noexc
   const ssize_t n = recvfrom(fd_, out, size, 0, reinterpret_cast<sockaddr*>(&from), &len);
   if (n < 0) return errno == EINTR || errno == EAGAIN ? 0 : -1;
   if (!fixed_peer_) {
-    peer_ = from;  // reply to whoever spoke last
-    have_peer_ = true;
+    last_from_ = from;  // adopted only once it proves itself (adopt_last_sender)
+    have_last_from_ = true;
   }
   return static_cast<long>(n);
 }
@@ -101,6 +101,12 @@ void UdpPort::write(const std::uint8_t* data, std::size_t n) noexcept {
     data += k;
     n -= k;
   }
+}
+
+void UdpPort::adopt_last_sender() noexcept {
+  if (fixed_peer_ || !have_last_from_) return;
+  peer_ = last_from_;
+  have_peer_ = true;
 }
 
 bool parse_port(const char* text, std::uint16_t& port) noexcept {

@@ -18,7 +18,9 @@ class UdpPort {
   UdpPort(const UdpPort&) = delete;
   UdpPort& operator=(const UdpPort&) = delete;
 
-  // Listens on `port` (all interfaces); the peer is whoever sent last, or `peer` if given.
+  // Listens on `port` (all interfaces). The peer is `peer` if given; otherwise nobody until
+  // adopt_last_sender names the sender of the last datagram (the board calls it when that
+  // datagram carried a correctly signed command: telemetry goes to no one else).
   bool listen(std::uint16_t port, const char* peer_host, std::uint16_t peer_port, const char*& error) noexcept;
   // Sends to host:port, and receives only from it.
   bool connect(const char* host, std::uint16_t port, const char*& error) noexcept;
@@ -27,12 +29,15 @@ class UdpPort {
   long receive(std::uint8_t* out, std::size_t size, int timeout_ms) noexcept;
   // Sends in datagrams; bytes to no peer yet are dropped (and counted).
   void write(const std::uint8_t* data, std::size_t n) noexcept;
+  void adopt_last_sender() noexcept;
   int fd() const noexcept { return fd_; }
   std::uint32_t dropped() const noexcept { return dropped_; }
 
  private:
   int fd_ = -1;
   sockaddr_in peer_{};
+  sockaddr_in last_from_{};
+  bool have_last_from_ = false;
   bool have_peer_ = false;
   bool fixed_peer_ = false;
   std::uint32_t dropped_ = 0;

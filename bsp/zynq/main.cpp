@@ -155,6 +155,12 @@ extern "C" int main() {
       busy = true;
     }
     for (std::size_t n; (n = g_firmware.take_link_bytes(buf, sizeof buf)) > 0; busy = true) g_link.write(buf, n);
+    // No parameter storage on this board yet (the QSPI store is to come): a save is
+    // answered storage_failed, and the image boots on the defaults with no key.
+    if (std::size_t n = 0; g_firmware.save_request(n) != nullptr) {
+      g_firmware.save_done(false);
+      busy = true;
+    }
     if (!busy) {
       // Sleep until an interrupt, without missing one that lands between the check and WFI.
       asm volatile("cpsid i" ::: "memory");

@@ -42,6 +42,8 @@ extern "C" void zynq_drives_off() {}
 
 extern "C" int main() {
   PrivateTimer::start_free_running();
+  // A lab image: the host plant drives it and signs nothing it need not.
+  g_firmware.set_insecure(true);
   // QEMU holds back what the host sent before the receiver is on, and a FIFO reset would
   // drop it: the host waits for the announcement.
   g_uart.configure(bsp::zynq::UartDivisors{params::kZynqBoard.uart_cd, params::kZynqBoard.uart_bdiv});

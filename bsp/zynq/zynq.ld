@@ -9,7 +9,7 @@ MEMORY
   DDR (rwx) : ORIGIN = 0x00100000, LENGTH = 255M
 }
 
-SYS_STACK_SIZE = 56K;   /* boot (the LQR design: ~44 KiB), main loop and slow step */
+SYS_STACK_SIZE = 40K;   /* boot (the LQR design: ~32 KiB), main loop and slow step */
 IRQ_STACK_SIZE = 4K;    /* the tick and the UARTs */
 ABT_STACK_SIZE = 2K;    /* abort, undefined, supervisor call: report and stop */
 FIQ_STACK_SIZE = 256;   /* no FIQ is enabled: only the report of an unexpected one */
@@ -43,7 +43,9 @@ SECTIONS
     . = ALIGN(4);
     __bss_end = .;
   } > DDR
-  /* First-level translation table: 4096 section entries, 16 KiB aligned. */
+  /* First-level translation table: 4096 section entries, 16 KiB aligned. Its alignment makes
+   * the image grow in steps: .bss ending just past a 16 KiB boundary costs up to 16 KiB of
+   * padding here (make firmware prints the image size against the OCM). */
   .mmu_table (NOLOAD) : ALIGN(16384) { *(.mmu_table) } > DDR
   .stack (NOLOAD) : ALIGN(16) {
     __stack_start = .;

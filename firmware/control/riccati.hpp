@@ -53,6 +53,57 @@ bool prepare(const Eigen::Matrix<double, N, N>& A, const Eigen::Matrix<double, N
   out.status = RiccatiStatus::not_converged;
   return true;
 }
+
+// One scaled Newton step of the matrix sign function in place: Z <- (c Z + (c Z)^-1) / 2,
+// c = |det Z|^(-1/K), with `change` the largest change of an entry; false if Z is singular.
+// The inverse is formed a column at a time (as Lu::inverse does, so the result is the
+// same bits) and each column of Z replaced as soon as its inverse column is known: beside
+// Z only the LU lives, not a K x K inverse and the next iterate (4.5 KiB each for the
+// 24 x 24 Hamiltonian). Out of line, so the LU does not share the caller's frame either.
+// The boot-time design is the deepest stack of the Zynq image, which must fit the 256 KiB
+// OCM (make firmware).
+template <int K>
+__attribute__((noinline)) bool sign_step(Eigen::Matrix<double, K, K>& Z, double& change) {
+  const model::Lu<K> lu(Z);
+  const double log_det = lu.log_abs_det();
+  if (!lu.ok() || !std::isfinite(log_det)) return false;
+  // Scaling by |det Z|^(-1/K) puts the eigenvalues around 1 and speeds convergence.
+  const double c = std::exp(-log_det / static_cast<double>(K));
+  change = 0.0;
+  for (int j = 0; j < K; ++j) {
+    Eigen::Matrix<double, K, 1> e = Eigen::Matrix<double, K, 1>::Zero();
+    e(j) = 1.0;
+    const Eigen::Matrix<double, K, 1> inv = lu.solve(e);
+    for (int i = 0; i < K; ++i) {
+      const double next = 0.5 * (c * Z(i, j) + inv(i) / c);
+      change = std::fmax(change, std::fabs(next - Z(i, j)));
+      Z(i, j) = next;
+    }
+  }
+  return true;
+}
+// The CARE's solution from the converged sign of its Hamiltonian: sign(H) [I; X] = -[I; X],
+// i.e. [Z12; Z22 + I] X = -[Z11 + I; Z21], by least squares; then K and the residual. Out
+// of line for the same reason as sign_step: its matrices need not share the solver's frame.
+template <int N, int M>
+__attribute__((noinline)) void care_from_sign(const Eigen::Matrix<double, 2 * N, 2 * N>& Z,
+                                              const Eigen::Matrix<double, N, N>& A,
+                                              const Eigen::Matrix<double, N, M>& B,
+                                              const Eigen::Matrix<double, N, N>& G,
+                                              const Eigen::Matrix<double, N, N>& Q,
+                                              const Eigen::Matrix<double, M, M>& R, RiccatiResult<N, M>& out) {
+  using MatN = Eigen::Matrix<double, N, N>;
+  Eigen::Matrix<double, 2 * N, N> lhs, rhs;
+  lhs << Z.topRightCorner(N, N), Z.bottomRightCorner(N, N) + MatN::Identity();
+  rhs << Z.topLeftCorner(N, N) + MatN::Identity(), Z.bottomLeftCorner(N, N);
+  const model::SpdSolver<N> normal(lhs.transpose() * lhs);
+  MatN X = -normal.solve(MatN(lhs.transpose() * rhs));
+  X = 0.5 * (X + X.transpose());
+  out.X = X;
+  out.K = model::SpdSolver<M>(R).solve(Eigen::Matrix<double, M, N>(B.transpose() * X));
+  out.residual = (A.transpose() * X + X * A - X * G * X + Q).cwiseAbs().maxCoeff();
+  if (!X.allFinite()) out.status = RiccatiStatus::singular;
+}
 }  // namespace detail
 
 template <int N, int M>
@@ -71,34 +122,18 @@ RiccatiResult<N, M> solve_care(const Eigen::Matrix<double, N, N>& A,
   Z << A, -G, -Q, -A.transpose();
   for (int it = 1; it <= opt.max_iterations; ++it) {
     out.iterations = it;
-    const model::Lu<2 * N> lu(Z);
-    const double log_det = lu.log_abs_det();
-    if (!lu.ok() || !std::isfinite(log_det)) {
+    double change = 0.0;
+    if (!detail::sign_step<2 * N>(Z, change)) {
       out.status = RiccatiStatus::singular;  // an eigenvalue on the imaginary axis
       return out;
     }
-    // Scaling by |det Z|^(-1/2N) puts the eigenvalues around 1 and speeds convergence.
-    const double c = std::exp(-log_det / (2.0 * N));
-    const Mat2N next = 0.5 * (c * Z + lu.inverse() / c);
-    const double change = (next - Z).cwiseAbs().maxCoeff();
-    Z = next;
     if (change <= opt.tolerance * Z.cwiseAbs().maxCoeff()) {
       out.status = RiccatiStatus::converged;
       break;
     }
   }
   if (out.status != RiccatiStatus::converged) return out;
-  // sign(H) [I; X] = -[I; X]:  [Z12; Z22 + I] X = -[Z11 + I; Z21], least squares.
-  Eigen::Matrix<double, 2 * N, N> lhs, rhs;
-  lhs << Z.topRightCorner(N, N), Z.bottomRightCorner(N, N) + MatN::Identity();
-  rhs << Z.topLeftCorner(N, N) + MatN::Identity(), Z.bottomLeftCorner(N, N);
-  const model::SpdSolver<N> normal(lhs.transpose() * lhs);
-  MatN X = -normal.solve(MatN(lhs.transpose() * rhs));
-  X = 0.5 * (X + X.transpose());
-  out.X = X;
-  out.K = model::SpdSolver<M>(R).solve(Eigen::Matrix<double, M, N>(B.transpose() * X));
-  out.residual = (A.transpose() * X + X * A - X * G * X + Q).cwiseAbs().maxCoeff();
-  if (!X.allFinite()) out.status = RiccatiStatus::singular;
+  detail::care_from_sign<N, M>(Z, A, B, G, Q, R, out);
   return out;
 }
 

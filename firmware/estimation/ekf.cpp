@@ -11,8 +11,9 @@ namespace stewart::estimation {
 
 namespace idx = model::idx;
 
-EkfConfig make_ekf_config(const params::Profile& p) {
-  const params::Estimation& e = p.estimation;
+EkfConfig make_ekf_config(const params::Profile& p) { return make_ekf_config(p, p.estimation); }
+
+EkfConfig make_ekf_config(const params::Profile& p, const params::Estimation& e) {
   EkfConfig c{};
   c.geometry = model::make_geometry(p.geometry);
   c.fk = p.fk;

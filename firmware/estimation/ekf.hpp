@@ -40,6 +40,8 @@ struct EkfConfig {
 };
 
 EkfConfig make_ekf_config(const params::Profile& p);
+// The profile's model with other noise figures (the parameter store's).
+EkfConfig make_ekf_config(const params::Profile& p, const params::Estimation& e);
 
 // Q for a motion weight w in [0, 1]: the floor plus, per axis, the white-noise-acceleration
 // block of sigma = (1 - w) accel_sigma + w accel_sigma_moving.

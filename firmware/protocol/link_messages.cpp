@@ -15,7 +15,7 @@ void header(ByteWriter& w, MsgType t, std::uint16_t seq) noexcept {
 
 bool is_command(MsgType t) noexcept {
   return (t >= MsgType::arm && t <= MsgType::clear_fault) ||
-         (t >= MsgType::param_list && t <= MsgType::param_reset);
+         (t >= MsgType::param_list && t <= MsgType::heartbeat);
 }
 
 bool is_reply(MsgType t) noexcept { return t == MsgType::ack || t == MsgType::nack; }
@@ -58,6 +58,7 @@ const char* to_string(MsgType t) noexcept {
     case MsgType::param_set: return "param_set";
     case MsgType::param_save: return "param_save";
     case MsgType::param_reset: return "param_reset";
+    case MsgType::heartbeat: return "heartbeat";
     case MsgType::param_page: return "param_page";
     case MsgType::param_value: return "param_value";
   }
@@ -86,6 +87,14 @@ const char* to_string(NackReason r) noexcept {
     case NackReason::storage_failed: return "storage_failed";
     case NackReason::busy: return "busy";
     case NackReason::read_only: return "read_only";
+    case NackReason::unsigned_command: return "unsigned_command";
+    case NackReason::no_key: return "no_key";
+    case NackReason::unknown_key: return "unknown_key";
+    case NackReason::bad_sender: return "bad_sender";
+    case NackReason::bad_signature: return "bad_signature";
+    case NackReason::replayed: return "replayed";
+    case NackReason::stale: return "stale";
+    case NackReason::link_lost: return "link_lost";
     case NackReason::pending: return "pending";
   }
   return "unknown";
@@ -115,7 +124,8 @@ std::size_t message_size(MsgType t) noexcept {
     case MsgType::ack: return kHeader + 3;
     case MsgType::nack: return kHeader + 4;
     case MsgType::telemetry: return kTelemetrySize;
-    case MsgType::param_save: return kHeader;
+    case MsgType::param_save:
+    case MsgType::heartbeat: return kHeader;
     case MsgType::param_list: return kHeader + 2 + 1;
     case MsgType::param_get:
     case MsgType::param_reset: return kHeader + 2;
@@ -189,6 +199,9 @@ std::size_t encode_telemetry(const Telemetry& t, std::uint8_t* out, std::size_t 
   w.u32(t.fast_max_ns);
   w.u32(t.slow_last_ns);
   w.u32(t.slow_max_ns);
+  w.u8(t.link_flags);
+  w.u32(t.link_loss_ms);
+  w.u32(t.heartbeat_age_ms);
   w.u8(t.param_load);
   w.u8(t.params_unsaved);
   w.u32(t.param_seq);
@@ -302,6 +315,9 @@ LinkDecode decode_telemetry(const std::uint8_t* p, std::size_t n, Telemetry& out
   t.fast_max_ns = r.u32();
   t.slow_last_ns = r.u32();
   t.slow_max_ns = r.u32();
+  t.link_flags = r.u8();
+  t.link_loss_ms = r.u32();
+  t.heartbeat_age_ms = r.u32();
   t.param_load = r.u8();
   t.params_unsaved = r.u8();
   t.param_seq = r.u32();

@@ -15,8 +15,9 @@
 
 namespace stewart::protocol {
 
-// Version 2 added the parameter messages (0x10-0x14, 0x93, 0x94) and the telemetry's
-// parameter fields; a version-1 message is refused (bad_version).
+// Version 2 added signed commands (every command carries the trailer of signed_command.hpp
+// after its body), the heartbeat, the parameter messages (0x10-0x14, 0x93, 0x94) and the
+// telemetry's parameter and link fields; a version-1 message is refused (bad_version).
 inline constexpr std::uint8_t kLinkVersion = 2;
 
 enum class MsgType : std::uint8_t {
@@ -34,6 +35,7 @@ enum class MsgType : std::uint8_t {
   param_set = 0x12,          // change one parameter (judged like every command)
   param_save = 0x13,         // persist the current values (acked once the shell has written)
   param_reset = 0x14,        // one parameter, or all (id 0xFFFF), back to its default
+  heartbeat = 0x15,          // the host is there (the link-loss failsafe, runtime/link_watchdog.hpp)
   // firmware -> host
   ack = 0x80,
   nack = 0x81,
@@ -65,6 +67,15 @@ enum class NackReason : std::uint8_t {
   storage_failed = 17,     // the shell could not persist the parameters
   busy = 18,               // a save is still being written
   read_only = 19,          // a parameter compiled into this build (docs/parameters.md)
+  // Signed commands (signed_command.hpp): each refusal counted, nothing else changes.
+  unsigned_command = 20,   // no signature, and the platform is not running --insecure
+  no_key = 21,             // the platform has no key yet: provision one locally
+  unknown_key = 22,        // signed with another key id
+  bad_sender = 23,         // a sender id beyond kSenders
+  bad_signature = 24,      // the tag does not match
+  replayed = 25,           // a stamp not above that sender's last
+  stale = 26,              // a stamp too far behind the platform's clock
+  link_lost = 27,          // refused during the link-loss stop (disarm is still accepted)
   // Never sent: inside the firmware, a command whose answer comes later (param_save).
   pending = 0xFF,
 };
@@ -102,7 +113,7 @@ struct Reply {
   NackReason reason;       // none for an ack
 };
 
-inline constexpr int kTelemetryCounters = 16;
+inline constexpr int kTelemetryCounters = 20;
 
 struct Telemetry {
   std::uint16_t seq;
@@ -118,10 +129,17 @@ struct Telemetry {
   float force_n[6];             // commanded leg forces (0 for the kinematic baseline)
   std::uint32_t counters[kTelemetryCounters];  // runtime::Counter order
   std::uint32_t fast_last_ns, fast_max_ns, slow_last_ns, slow_max_ns;
+  std::uint8_t link_flags;      // kLinkFlag* below
+  std::uint32_t link_loss_ms;   // when the last link-loss stop began (time_ms; 0: never)
+  std::uint32_t heartbeat_age_ms;  // since the last valid heartbeat; 0xFFFFFFFF: none yet
   std::uint8_t param_load;      // runtime::ImageLoad of the image read at boot
   std::uint8_t params_unsaved;  // 1: a value changed since the last save (or load)
   std::uint32_t param_seq;      // sequence number of the image last loaded or saved
 };
+
+inline constexpr std::uint8_t kLinkFlagKey = 1U << 0;        // a signing key is provisioned
+inline constexpr std::uint8_t kLinkFlagInsecure = 1U << 1;   // started --insecure: unsigned accepted
+inline constexpr std::uint8_t kLinkFlagStopping = 1U << 2;   // the link-loss stop is under way
 
 inline constexpr int kParamPageEntries = 6;
 inline constexpr std::size_t kParamNameField = 32;  // NUL-padded
@@ -160,7 +178,7 @@ const char* to_string(LinkDecode d) noexcept;
 // The size of a message of this type, or 0 for an unknown type.
 std::size_t message_size(MsgType t) noexcept;
 inline constexpr std::size_t kTelemetrySize = 4 + 4 + 3 + 4 + 4 * (12 + 12 + 6) + 2 * 6 + 4 * 6 +
-                                              4 * kTelemetryCounters + 4 * 4 + 1 + 1 + 4;
+                                              4 * kTelemetryCounters + 4 * 4 + 1 + 4 + 4 + 1 + 1 + 4;
 inline constexpr std::size_t kParamEntrySize = 2 + 1 + 1 + 8 * 4 + 1 + kParamNameField + kParamUnitField;
 inline constexpr std::size_t kParamPageSize = 4 + 2 + 2 + 2 + 1 + kParamPageEntries * kParamEntrySize;
 inline constexpr std::size_t kParamValueSize = 4 + 2 + 2 + 8 + 1;

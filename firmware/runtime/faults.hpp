@@ -22,8 +22,9 @@ enum FaultBit : std::uint32_t {
   kFaultSlowOverrun = 14,
   kFaultStaleSetpoint = 15,
   kFaultFk = 16,
+  kFaultLinkLoss = 17,
 };
-inline constexpr int kFaultBits = 17;
+inline constexpr int kFaultBits = 18;
 
 constexpr std::uint32_t fault_mask(std::uint32_t bit) { return std::uint32_t{1} << bit; }
 inline constexpr std::uint32_t kFaultPotOpenMask = 0x3FU << kFaultPotOpen0;
@@ -70,6 +71,11 @@ inline constexpr FaultInfo kFaultTable[] = {
      "forward kinematics of the measured legs did not converge at initialisation (legs "
      "inconsistent with any pose: calibration or wiring)",
      "FAULT; stays uninitialised", "clear_fault retries the initialisation"},
+    {kFaultLinkLoss, 1, "link_loss",
+     "running, and no valid signed heartbeat for link_loss_timeout_ms (telemetry's "
+     "link_loss_ms says when)",
+     "the reference decelerates to rest and holds (1 s), then the drives are disarmed; "
+     "FAULT", "clear_fault once valid heartbeats arrive again"},
 };
 
 // The name of fault bit `bit` ("pot_open_3", "imu_timeout"), written into `out` (at least
@@ -93,6 +99,10 @@ enum Counter : std::uint32_t {
   kSlowSlips,
   kInvalidAdcTicks,
   kParamLoadFailures,
+  kUnsignedCommands,
+  kBadSignatures,
+  kReplayedCommands,
+  kStaleCommands,
   kCounterCount,
 };
 
@@ -126,6 +136,11 @@ inline constexpr CounterInfo kCounterTable[] = {
     {kParamLoadFailures, "param_load_failures",
      "boots whose stored parameter image was missing, corrupt or inconsistent (the defaults "
      "were loaded; telemetry's param_load says why)"},
+    {kUnsignedCommands, "unsigned_commands", "commands refused for carrying no signature"},
+    {kBadSignatures, "bad_signatures",
+     "commands refused for a wrong tag, another key id, a bad sender id or no key provisioned"},
+    {kReplayedCommands, "replayed_commands", "commands refused for a stamp not above their sender's last"},
+    {kStaleCommands, "stale_commands", "commands refused for a stamp more than 60 s behind the platform's clock"},
 };
 static_assert(sizeof kCounterTable / sizeof kCounterTable[0] == kCounterCount,
               "every counter has a table row");

@@ -59,7 +59,6 @@ Firmware::Firmware(const params::Profile& profile, const Clock& clock) noexcept
       fast_state_(fastloop::initial_fast_state()),
       profile_(profile),
       params_(profile),
-      runtime_profile_(profile),
       dynamics_(model::make_dynamics_model(profile)),
       fl_lqr_(control::make_fl_lqr_config(profile, control::design_lqr(profile).K)),
       actuator_map_(control::make_actuator_map(profile)),
@@ -177,6 +176,7 @@ void Firmware::run_pending() noexcept {
   hook(1);
   step_estimator(legs_);
   hook(2);
+  watch_link();
   step_controller(due_tick);
   hook(5);
   sync_counters();
@@ -266,6 +266,39 @@ void Firmware::step_controller(std::uint32_t due_tick) noexcept {
   setpoint_box_.post(sp, [this](std::size_t step) { hook(kPostHookBase + static_cast<int>(step)); });
 }
 
+void Firmware::watch_link() noexcept {
+  if (mode() != Mode::run) {
+    link_watch_.disarm();
+    return;
+  }
+  const std::uint32_t now = tick_count();
+  switch (link_watch_.step(now, static_cast<std::uint32_t>(params_.values().link_loss_timeout_ms))) {
+    case LinkWatchdog::Action::begin_stop:
+      link_loss_ms_ = now;
+      begin_soft_stop();
+      break;
+    case LinkWatchdog::Action::finish_stop:
+      mode_.store(static_cast<std::uint8_t>(Mode::idle), std::memory_order_release);
+      raise(fault_mask(kFaultLinkLoss));
+      break;
+    case LinkWatchdog::Action::none: break;
+  }
+}
+
+// From the reference's pose and rate to rest over the ramp, along the stream's Hermite
+// segment: the stop point lies half a ramp's travel ahead (a linear fall of the rate), or
+// where it is if that point is not a pose the platform can hold.
+void Firmware::begin_soft_stop() noexcept {
+  const double ramp_s = LinkWatchdog::kStopRampMs * 1e-3;
+  const model::Vec6 from = reference_.q;
+  const model::Vec6 rate = reference_.qdot;
+  model::Vec6 to = from + rate * (ramp_s / 2.0);
+  if (check_pose(limits_, to) != NackReason::none) to = from;
+  start_reference(control::Scenario::stream, from);
+  generator_.push(control::Reference{0.0, from, rate, model::Vec6::Zero()});
+  generator_.push(control::Reference{ramp_s, to, model::Vec6::Zero(), model::Vec6::Zero()});
+}
+
 void Firmware::sync_counters() noexcept {
   const protocol::HfiCounters& imu = imu_.counters();
   counters_bg_[kImuCrcErrors] = imu.crc_errors;
@@ -308,6 +341,11 @@ void Firmware::send_telemetry() noexcept {
   t.fast_max_ns = ns(legs_.fast_max);
   t.slow_last_ns = ns(slow_stats_.last);
   t.slow_max_ns = ns(slow_stats_.max);
+  t.link_flags = static_cast<std::uint8_t>((key_.present ? protocol::kLinkFlagKey : 0U) |
+                                           (insecure_ ? protocol::kLinkFlagInsecure : 0U) |
+                                           (link_watch_.stopping() ? protocol::kLinkFlagStopping : 0U));
+  t.link_loss_ms = link_loss_ms_;
+  t.heartbeat_age_ms = link_watch_.age_ms(tick_count());
   t.param_load = static_cast<std::uint8_t>(param_load_);
   t.params_unsaved = params_unsaved_ ? 1U : 0U;
   t.param_seq = param_seq_;
@@ -372,16 +410,55 @@ void Firmware::reply(MsgType type, std::uint16_t seq, NackReason r) noexcept {
 
 void Firmware::handle_frame(const std::uint8_t* p, std::size_t n) noexcept {
   protocol::Command c{};
-  const protocol::LinkDecode d = protocol::decode_command(p, n, c);
-  if (d != protocol::LinkDecode::ok) {
-    // Answer what can be read of it.
-    c.type = n >= 1 ? static_cast<MsgType>(p[0]) : MsgType::arm;
-    c.seq = static_cast<std::uint16_t>(n >= 4 ? (p[2] | (p[3] << 8)) : 0);
-    reply(c, from_decode(d));
+  // A signed command is a well-formed command followed by the trailer; the two lengths of
+  // one type never coincide, so the length alone tells which it is.
+  const bool is_signed =
+      n >= protocol::kSignatureSize && protocol::decode_command(p, n - protocol::kSignatureSize, c) ==
+                                           protocol::LinkDecode::ok;
+  if (!is_signed) {
+    const protocol::LinkDecode d = protocol::decode_command(p, n, c);
+    if (d != protocol::LinkDecode::ok) {
+      // Answer what can be read of it.
+      c.type = n >= 1 ? static_cast<MsgType>(p[0]) : MsgType::arm;
+      c.seq = static_cast<std::uint16_t>(n >= 4 ? (p[2] | (p[3] << 8)) : 0);
+      reply(c, from_decode(d));
+      return;
+    }
+  }
+  const NackReason auth = authenticate(p, n, is_signed);
+  if (auth != NackReason::none) {
+    reply(c, auth);
     return;
   }
+  ++accepted_commands_;
   const NackReason r = apply(c);
   if (r != NackReason::pending) reply(c, r);  // a save is answered once it is written
+}
+
+NackReason Firmware::authenticate(const std::uint8_t* p, std::size_t n, bool is_signed) noexcept {
+  if (insecure_) return NackReason::none;
+  if (!is_signed) {
+    count(kUnsignedCommands);
+    return NackReason::unsigned_command;
+  }
+  switch (auth_.verify(p, n, tick_count())) {
+    case protocol::AuthResult::ok: return NackReason::none;
+    case protocol::AuthResult::no_key: count(kBadSignatures); return NackReason::no_key;
+    case protocol::AuthResult::unknown_key: count(kBadSignatures); return NackReason::unknown_key;
+    case protocol::AuthResult::bad_sender: count(kBadSignatures); return NackReason::bad_sender;
+    case protocol::AuthResult::bad_signature: count(kBadSignatures); return NackReason::bad_signature;
+    case protocol::AuthResult::replayed: count(kReplayedCommands); return NackReason::replayed;
+    case protocol::AuthResult::stale: count(kStaleCommands); return NackReason::stale;
+  }
+  return NackReason::bad_signature;
+}
+
+void Firmware::provision_key(std::uint8_t key_id, const std::uint8_t (&key)[protocol::kKeySize]) noexcept {
+  key_.present = true;
+  key_.key_id = key_id;
+  for (std::size_t i = 0; i < protocol::kKeySize; ++i) key_.key[i] = key[i];
+  auth_.set_key(key_id, key, auth_.high_water());
+  request_save(false, 0);
 }
 
 void Firmware::start_reference(control::Scenario s, const model::Vec6& hold_pose) noexcept {
@@ -395,15 +472,26 @@ NackReason Firmware::apply(const protocol::Command& c) noexcept {
   const Mode m = mode();
   const Mode stored = static_cast<Mode>(mode_.load(std::memory_order_acquire));
   const bool running = m == Mode::run;
+  // The link-loss stop runs to its end: nothing but disarm (and the harmless) meanwhile.
+  if (link_watch_.stopping() &&
+      (c.type == MsgType::hold || c.type == MsgType::goto_pose || c.type == MsgType::stream_point ||
+       c.type == MsgType::run_scenario)) {
+    return NackReason::link_lost;
+  }
   switch (c.type) {
+    case MsgType::heartbeat:
+      link_watch_.heartbeat(tick_count());
+      return NackReason::none;
     case MsgType::arm:
       if (m == Mode::fault) return NackReason::faulted;
       if (m != Mode::idle) return NackReason::wrong_mode;
       start_reference(control::Scenario::hold, ekf_.state().head<6>());
+      link_watch_.arm(tick_count());
       mode_.store(static_cast<std::uint8_t>(Mode::run), std::memory_order_release);
       return NackReason::none;
     case MsgType::disarm:
       if (stored == Mode::run) mode_.store(static_cast<std::uint8_t>(Mode::idle), std::memory_order_release);
+      link_watch_.disarm();
       return (stored == Mode::run || stored == Mode::idle) ? NackReason::none : NackReason::wrong_mode;
     case MsgType::hold:
       if (!running) return m == Mode::fault ? NackReason::faulted : NackReason::wrong_mode;
@@ -456,6 +544,10 @@ NackReason Firmware::apply(const protocol::Command& c) noexcept {
       if ((f & kFaultPotOpenMask) != 0U && invalid_codes_now_.load(std::memory_order_acquire) != 0U) {
         return NackReason::fault_persists;
       }
+      if ((f & fault_mask(kFaultLinkLoss)) != 0U &&
+          link_watch_.age_ms(tick_count()) > static_cast<std::uint32_t>(params_.values().link_loss_timeout_ms)) {
+        return NackReason::fault_persists;
+      }
       if ((f & fault_mask(kFaultImuTimeout)) != 0U &&
           tick_count() - last_imu_tick_.load(std::memory_order_acquire) >
               static_cast<std::uint32_t>(kFast.imu_timeout_ticks)) {
@@ -464,7 +556,7 @@ NackReason Firmware::apply(const protocol::Command& c) noexcept {
       // The supervisor leaves RUN before the faults go, so clearing never resumes driving.
       Mode next = Mode::idle;
       if ((f & (fault_mask(kFaultEkf) | fault_mask(kFaultFk))) != 0U || !ekf_.initialised()) {
-        ekf_ = estimation::Ekf(estimation::make_ekf_config(runtime_profile_));
+        ekf_ = estimation::Ekf(estimation::make_ekf_config(profile_, params_.values().estimation));
         next = Mode::init;
       }
       mode_.store(static_cast<std::uint8_t>(next), std::memory_order_release);
@@ -486,8 +578,7 @@ NackReason Firmware::apply(const protocol::Command& c) noexcept {
 void Firmware::apply_params() noexcept {
   const params::RuntimeParams& v = params_.values();
   cal_box_.post(fastloop::make_fast_config(v.fast).cal);
-  runtime_profile_.estimation = v.estimation;
-  ekf_.set_config(estimation::make_ekf_config(runtime_profile_));
+  ekf_.set_config(estimation::make_ekf_config(profile_, v.estimation));
 }
 
 ImageLoad Firmware::load_params(const std::uint8_t* image, std::size_t n) noexcept {
@@ -495,6 +586,7 @@ ImageLoad Firmware::load_params(const std::uint8_t* image, std::size_t n) noexce
   param_load_ = params_.load_image(image, n, key_, seq);
   if (param_load_ == ImageLoad::ok) {
     param_seq_ = seq;
+    if (key_.present) auth_.set_key(key_.key_id, key_.key, key_.stamp_high_water);
   } else {
     count(kParamLoadFailures);
   }
@@ -508,6 +600,18 @@ const std::uint8_t* Firmware::save_request(std::size_t& n) const noexcept {
   return save_pending_ ? save_image_ : nullptr;
 }
 
+void Firmware::request_save(bool answer, std::uint16_t command_seq) noexcept {
+  // A provisioning while a save is being written: the newer image replaces it, and the
+  // command waiting for the older one is still answered by save_done.
+  key_.stamp_high_water = auth_.high_water();
+  save_seq_ = param_seq_ + 1U;
+  save_len_ = params_.encode_image(save_seq_, key_, save_image_, sizeof save_image_);
+  if (save_len_ == 0) return;
+  save_pending_ = true;
+  save_answer_ = save_answer_ || answer;
+  if (answer) save_command_seq_ = command_seq;
+}
+
 void Firmware::save_done(bool ok) noexcept {
   if (!save_pending_) return;
   save_pending_ = false;
@@ -515,7 +619,10 @@ void Firmware::save_done(bool ok) noexcept {
     param_seq_ = save_seq_;
     params_unsaved_ = false;
   }
-  reply(MsgType::param_save, save_command_seq_, ok ? NackReason::none : NackReason::storage_failed);
+  if (save_answer_) {
+    save_answer_ = false;
+    reply(MsgType::param_save, save_command_seq_, ok ? NackReason::none : NackReason::storage_failed);
+  }
 }
 
 void Firmware::send_param_value(const protocol::Command& c, const params::ParamInfo& row) noexcept {
@@ -531,6 +638,7 @@ void Firmware::send_param_page(const protocol::Command& c) noexcept {
   page.command_seq = c.seq;
   page.total = static_cast<std::uint16_t>(params::kParamCount);
   page.first = c.param_first;
+  const params::RuntimeParams defaults = params_.defaults();
   for (std::size_t k = 0; k < protocol::kParamPageEntries && k < c.param_count; ++k) {
     const std::size_t index = static_cast<std::size_t>(c.param_first) + k;
     if (index >= params::kParamCount) break;
@@ -540,7 +648,7 @@ void Firmware::send_param_page(const protocol::Command& c) noexcept {
     e.type = static_cast<std::uint8_t>(row.type);
     e.modes = row.modes;
     e.value = row.get(params_.values());
-    e.default_value = row.get(params_.defaults());
+    e.default_value = row.get(defaults);
     e.min = row.min;
     e.max = row.max;
     e.modified = params_.modified(row) ? 1U : 0U;
@@ -582,15 +690,10 @@ NackReason Firmware::apply_param(const protocol::Command& c) noexcept {
       apply_params();
       return NackReason::none;
     }
-    case MsgType::param_save: {
+    case MsgType::param_save:
       if (save_pending_) return NackReason::busy;
-      save_seq_ = param_seq_ + 1U;
-      save_len_ = params_.encode_image(save_seq_, key_, save_image_, sizeof save_image_);
-      if (save_len_ == 0) return NackReason::storage_failed;
-      save_pending_ = true;
-      save_command_seq_ = c.seq;
-      return NackReason::pending;
-    }
+      request_save(true, c.seq);
+      return save_pending_ ? NackReason::pending : NackReason::storage_failed;
     default: return NackReason::unknown_type;
   }
 }

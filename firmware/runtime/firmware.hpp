@@ -36,8 +36,10 @@
 #include "protocol/hfi_a9.hpp"
 #include "protocol/link_frame.hpp"
 #include "protocol/link_messages.hpp"
+#include "protocol/signed_command.hpp"
 #include "runtime/command_check.hpp"
 #include "runtime/faults.hpp"
+#include "runtime/link_watchdog.hpp"
 #include "runtime/mailbox.hpp"
 #include "runtime/param_store.hpp"
 
@@ -92,6 +94,20 @@ class Firmware {
   // calls: the link is a byte stream); returns how many. Frames that did not fit the
   // outgoing buffer were dropped whole and counted (telemetry_dropped).
   std::size_t take_link_bytes(std::uint8_t* out, std::size_t size) noexcept;
+
+  // ---- who may command it (protocol/signed_command.hpp) ----
+  // A lab flag, set by the shell before the first tick: accept unsigned commands (and
+  // verify no signature). Telemetry reports it.
+  void set_insecure(bool on) noexcept { insecure_ = on; }
+  bool insecure() const noexcept { return insecure_; }
+  // The local provisioning step (a serial console, a local socket, an offline tool; never
+  // the link): the platform's signing key. Requests a save of the store, which the shell
+  // writes like any other (save_request); no link reply is sent for it.
+  void provision_key(std::uint8_t key_id, const std::uint8_t (&key)[protocol::kKeySize]) noexcept;
+  bool has_key() const noexcept { return key_.present; }
+  // Commands accepted so far (signed, or unsigned when insecure): a shell that serves
+  // several peers compares it across a datagram to learn who may receive telemetry.
+  std::uint32_t accepted_commands() const noexcept { return accepted_commands_; }
 
   // ---- parameter persistence (the shell owns the storage) ----
   // Once, before the first tick: the image the shell read at boot (nullptr or 0 bytes if
@@ -176,6 +192,12 @@ class Firmware {
   // A changed parameter set into the parts built from it: the fast loop's calibration
   // (adopted by the tick, whole) and the EKF's noise figures.
   void apply_params() noexcept;
+  // The link-loss failsafe's actions, in the slow step.
+  void watch_link() noexcept;
+  void begin_soft_stop() noexcept;
+  // Refuses a command by its signature, counted; none if it may be applied.
+  protocol::NackReason authenticate(const std::uint8_t* p, std::size_t n, bool is_signed) noexcept;
+  void request_save(bool answer, std::uint16_t command_seq) noexcept;
   std::uint8_t mode_bit() const noexcept { return static_cast<std::uint8_t>(1U << static_cast<unsigned>(mode())); }
   void send(const std::uint8_t* payload, std::size_t n) noexcept;
 
@@ -210,7 +232,6 @@ class Firmware {
   // Configuration.
   const params::Profile& profile_;
   ParamStore params_;
-  params::Profile runtime_profile_;  // profile_ with the parameter store's estimation figures
   model::DynamicsModel dynamics_;
   control::FlLqrConfig fl_lqr_;
   control::ActuatorMap actuator_map_;
@@ -246,8 +267,14 @@ class Firmware {
   std::uint32_t param_seq_ = 0;
   bool params_unsaved_ = false;
   KeyRecord key_;
+  protocol::CommandAuthenticator auth_;
+  bool insecure_ = false;
+  std::uint32_t accepted_commands_ = 0;
+  LinkWatchdog link_watch_;
+  std::uint32_t link_loss_ms_ = 0;
   // A param_save being written by the shell: its image and the command to answer.
   bool save_pending_ = false;
+  bool save_answer_ = false;  // a param_save waits for it (not a provisioning)
   std::uint16_t save_command_seq_ = 0;
   std::uint32_t save_seq_ = 0;
   std::size_t save_len_ = 0;
@@ -256,7 +283,9 @@ class Firmware {
   void* hook_ctx_ = nullptr;
 
   // Outgoing bytes: a FIFO of whole frames.
-  static constexpr std::size_t kTxCapacity = 4096;
+  // A telemetry frame (~300 bytes), a parameter page (~510) and replies fit many times
+  // over; every shell drains it on each pass of its main loop.
+  static constexpr std::size_t kTxCapacity = 2048;
   std::uint8_t tx_[kTxCapacity] = {};
   std::size_t tx_head_ = 0;  // next byte to take
   std::size_t tx_len_ = 0;

@@ -36,10 +36,10 @@ const char* to_string(ImageLoad r) noexcept {
 }
 
 ParamStore::ParamStore(const params::Profile& profile) noexcept
-    : defaults_(params::default_runtime_params(profile)), values_(defaults_) {}
+    : profile_(profile), values_(params::default_runtime_params(profile)) {}
 
 bool ParamStore::modified(const params::ParamInfo& p) const noexcept {
-  return p.get(values_) != p.get(defaults_);
+  return p.get(values_) != p.get(defaults());
 }
 
 NackReason ParamStore::check(const params::ParamInfo& row, double value) const noexcept {
@@ -69,13 +69,13 @@ NackReason ParamStore::reset(std::uint16_t id, std::uint8_t mode_bit) noexcept {
       const std::uint8_t m = params::kParamTable[i].modes;
       if (m != params::kCompiledIn && (m & mode_bit) == 0U) return NackReason::wrong_mode;
     }
-    values_ = defaults_;
+    values_ = defaults();
     return NackReason::none;
   }
   const params::ParamInfo* row = params::find_param(id);
   if (row == nullptr) return NackReason::unknown_param;
   if (row->modes == params::kCompiledIn) return NackReason::none;  // always at its default
-  return set(id, row->get(defaults_), mode_bit);
+  return set(id, row->get(defaults()), mode_bit);
 }
 
 std::size_t ParamStore::encode_image(std::uint32_t seq, const KeyRecord& key, std::uint8_t* out,
@@ -105,7 +105,7 @@ std::size_t ParamStore::encode_image(std::uint32_t seq, const KeyRecord& key, st
 
 ImageLoad ParamStore::load_image(const std::uint8_t* data, std::size_t n, KeyRecord& key,
                                  std::uint32_t& seq) noexcept {
-  values_ = defaults_;
+  values_ = defaults();
   key = KeyRecord{};
   if (data == nullptr || n == 0) return ImageLoad::missing;
   if (n < kImageHeader + kImageKey + 4 || n > kImageMax) return ImageLoad::corrupt;
@@ -117,7 +117,7 @@ ImageLoad ParamStore::load_image(const std::uint8_t* data, std::size_t n, KeyRec
   const std::uint16_t count = r.u16();
   const std::uint32_t image_seq = r.u32();
   if (n != kImageHeader + static_cast<std::size_t>(count) * (2 + 8) + kImageKey + 4) return ImageLoad::corrupt;
-  params::RuntimeParams next = defaults_;
+  params::RuntimeParams next = defaults();
   for (std::uint16_t i = 0; i < count; ++i) {
     const std::uint16_t id = r.u16();
     const double v = r.f64();

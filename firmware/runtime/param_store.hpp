@@ -45,7 +45,8 @@ class ParamStore {
   explicit ParamStore(const params::Profile& profile) noexcept;
 
   const params::RuntimeParams& values() const noexcept { return values_; }
-  const params::RuntimeParams& defaults() const noexcept { return defaults_; }
+  // Computed, not kept: the store holds one set of values (the Zynq's RAM is tight).
+  params::RuntimeParams defaults() const noexcept { return params::default_runtime_params(profile_); }
   bool modified(const params::ParamInfo& p) const noexcept;
 
   // `mode_bit` is the current supervisor mode as a params::kIn* bit.
@@ -68,7 +69,7 @@ class ParamStore {
  private:
   protocol::NackReason check(const params::ParamInfo& row, double value) const noexcept;
 
-  params::RuntimeParams defaults_;
+  const params::Profile& profile_;
   params::RuntimeParams values_;
 };
 

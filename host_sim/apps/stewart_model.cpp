@@ -35,6 +35,9 @@
 #include "protocol/hfi_a9.hpp"
 #include "protocol/link_frame.hpp"
 #include "protocol/link_messages.hpp"
+#include "protocol/signed_command.hpp"
+#include "params/param_table.hpp"
+#include "runtime/param_store.hpp"
 #include "runtime/faults.hpp"
 #include "runtime/firmware.hpp"
 #include "runtime/scenario_ids.hpp"
@@ -292,9 +295,17 @@ const char* mode_name(std::uint8_t m) {
                                                               : "unknown";
 }
 
-void emit_command(const protocol::Command& c) {
+// `trailer`: the signature of a signed command (nullptr for an unsigned one); the tag is
+// not checked here (no key), only shown to be there.
+void emit_command(const protocol::Command& c, const std::uint8_t* trailer) {
   apps::Json j;
   j.begin_object().key("type").string(protocol::to_string(c.type)).key("seq").integer(c.seq);
+  if (trailer != nullptr) {
+    long long stamp = 0;
+    for (int i = 5; i >= 0; --i) stamp = (stamp << 8) | trailer[2 + i];
+    j.key("signed").begin_object().key("key_id").integer(trailer[0]).key("sender").integer(trailer[1]);
+    j.key("stamp").integer(stamp).end_object();
+  }
   switch (c.type) {
     case protocol::MsgType::goto_pose:
       floats<6>(j.key("pose"), c.pose).key("duration_ms").integer(c.duration_ms);
@@ -309,8 +320,37 @@ void emit_command(const protocol::Command& c) {
     case protocol::MsgType::select_controller:
       j.key("controller").string(controller_name(c.controller));
       break;
+    case protocol::MsgType::param_list:
+      j.key("first").integer(c.param_first).key("count").integer(c.param_count);
+      break;
+    case protocol::MsgType::param_get:
+    case protocol::MsgType::param_reset: j.key("id").integer(c.param_id); break;
+    case protocol::MsgType::param_set: j.key("id").integer(c.param_id).key("value").number(c.param_value); break;
     default: break;
   }
+  emit(j.end_object());
+}
+
+void emit_param_value(const protocol::ParamValue& v) {
+  apps::Json j;
+  const params::ParamInfo* row = params::find_param(v.id);
+  j.begin_object().key("type").string("param_value").key("seq").integer(v.seq).key("command_seq").integer(v.command_seq);
+  j.key("id").integer(v.id).key("name").string(row != nullptr ? row->name : "unknown");
+  j.key("value").number(v.value).key("modified").boolean(v.modified != 0);
+  emit(j.end_object());
+}
+
+void emit_param_page(const protocol::ParamPage& g) {
+  apps::Json j;
+  j.begin_object().key("type").string("param_page").key("seq").integer(g.seq).key("command_seq").integer(g.command_seq);
+  j.key("total").integer(g.total).key("first").integer(g.first).key("entries").begin_array();
+  for (int k = 0; k < g.count; ++k) {
+    const protocol::ParamEntry& e = g.entry[k];
+    j.begin_object().key("id").integer(e.id).key("name").string(e.name).key("unit").string(e.unit);
+    j.key("value").number(e.value).key("default").number(e.default_value).key("min").number(e.min);
+    j.key("max").number(e.max).key("modified").boolean(e.modified != 0).end_object();
+  }
+  j.end_array();
   emit(j.end_object());
 }
 
@@ -350,6 +390,12 @@ void emit_telemetry(const protocol::Telemetry& t) {
   j.end_object();
   j.key("timing_ns").begin_object().key("fast_last").integer(t.fast_last_ns).key("fast_max").integer(t.fast_max_ns);
   j.key("slow_last").integer(t.slow_last_ns).key("slow_max").integer(t.slow_max_ns).end_object();
+  j.key("link").begin_object().key("key").boolean((t.link_flags & protocol::kLinkFlagKey) != 0);
+  j.key("insecure").boolean((t.link_flags & protocol::kLinkFlagInsecure) != 0);
+  j.key("stopping").boolean((t.link_flags & protocol::kLinkFlagStopping) != 0);
+  j.key("link_loss_ms").integer(t.link_loss_ms).key("heartbeat_age_ms").integer(t.heartbeat_age_ms).end_object();
+  j.key("params").begin_object().key("load").string(runtime::to_string(static_cast<runtime::ImageLoad>(t.param_load)));
+  j.key("unsaved").boolean(t.params_unsaved != 0).key("seq").integer(t.param_seq).end_object();
   emit(j.end_object());
 }
 
@@ -363,8 +409,16 @@ int cmd_link_decode(const std::vector<std::string>& a) {
     protocol::Command c{};
     protocol::Reply r{};
     protocol::Telemetry t{};
+    if (n >= protocol::kSignatureSize &&
+        protocol::decode_command(p, n - protocol::kSignatureSize, c) == protocol::LinkDecode::ok) {
+      return emit_command(c, p + n - protocol::kSignatureSize);
+    }
     const protocol::LinkDecode dc = protocol::decode_command(p, n, c);
-    if (dc == protocol::LinkDecode::ok) return emit_command(c);
+    if (dc == protocol::LinkDecode::ok) return emit_command(c, nullptr);
+    protocol::ParamValue v{};
+    if (protocol::decode_param_value(p, n, v) == protocol::LinkDecode::ok) return emit_param_value(v);
+    protocol::ParamPage g{};
+    if (protocol::decode_param_page(p, n, g) == protocol::LinkDecode::ok) return emit_param_page(g);
     const protocol::LinkDecode dr = protocol::decode_reply(p, n, r);
     if (dr == protocol::LinkDecode::ok) return emit_reply(r);
     const protocol::LinkDecode dt = protocol::decode_telemetry(p, n, t);

@@ -16,6 +16,7 @@
 #include "runtime/firmware.hpp"
 #include "runtime/scenario_ids.hpp"
 #include "scenarios/trajectory.hpp"
+#include "station/command_signer.hpp"
 #include "pil/qemu_target.hpp"
 #include "sil/alloc_counter.hpp"
 #include "sil/target.hpp"
@@ -33,6 +34,15 @@ constexpr double kMetricWindow_s = 1.0;  // ARCHITECTURE.md 9
 constexpr double kStreamSpacing_s = 0.05;  // a trajectory is streamed as points this far apart
 constexpr double kStreamAhead_s = 0.5;     // ... kept this far ahead of the firmware's time
 constexpr double kProgressAbove_s = 5.0;   // shorter runs need no progress bar
+constexpr std::uint64_t kHeartbeatTicks = 200;  // a heartbeat every 0.2 s, as a host sends them
+
+// The key every simulated platform is provisioned with, locally, before it boots (the
+// runner signs with it as sender 0; the stamps run on simulated time).
+constexpr std::uint8_t kSimKeyId = 1;
+constexpr std::uint8_t kSimKey[protocol::kKeySize] = {
+    0x73, 0x69, 0x6d, 0x2d, 0x6b, 0x65, 0x79, 0x2d, 0x6e, 0x6f, 0x74, 0x2d, 0x61, 0x2d, 0x73, 0x65,
+    0x63, 0x72, 0x65, 0x74, 0x2d, 0x75, 0x73, 0x65, 0x64, 0x2d, 0x69, 0x6e, 0x2d, 0x73, 0x69, 0x6c};
+constexpr std::uint64_t kSimStampBase = 100000ULL * 3600 * 24 * 365 * 10;  // ten years after 2015
 
 std::uint32_t sim_clock(void* ctx) {
   // The host's steady clock in nanoseconds: task timing as a target's cycle counter would.
@@ -74,11 +84,17 @@ class SimDevices final : public bsp::HostDevices {
     });
   }
 
+  bool store_params(const std::uint8_t* image, std::size_t n) override {
+    stored_params.assign(image, image + n);
+    return true;
+  }
+
   void send_command(protocol::Command c) {
     c.seq = next_seq_++;
-    std::uint8_t payload[128];
+    std::uint8_t payload[protocol::kLinkMaxPayload];
     std::uint8_t frame[protocol::kLinkMaxFrame];
-    const std::size_t n = protocol::encode_command(c, payload, sizeof payload);
+    const std::uint64_t stamp = kSimStampBase + static_cast<std::uint64_t>(std::llround(t_s * 1e5));
+    const std::size_t n = signer_.encode(c, stamp, payload, sizeof payload);
     const std::size_t len = protocol::encode_link_frame(payload, n, frame, sizeof frame);
     link_in_.insert(link_in_.end(), frame, frame + len);
   }
@@ -92,6 +108,7 @@ class SimDevices final : public bsp::HostDevices {
   std::uint8_t stalled = 0;
   std::vector<protocol::Reply> replies;
   protocol::Telemetry telemetry{};  // the last one decoded
+  std::vector<std::uint8_t> stored_params;  // the board's parameter storage
 
  private:
   OdePlant& plant_;
@@ -100,6 +117,7 @@ class SimDevices final : public bsp::HostDevices {
   std::vector<std::uint8_t> link_in_;
   std::size_t link_in_pos_ = 0;
   std::uint16_t next_seq_ = 1;
+  station::CommandSigner signer_{kSimKey, kSimKeyId, 0};
   protocol::LinkDecoder host_;
   Vec6 duty_ = Vec6::Zero();
 };
@@ -110,7 +128,10 @@ class LocalTarget final : public Target {
   LocalTarget(const params::Profile& p, bsp::HostDevices& dev)
       : fw_(std::make_unique<runtime::Firmware>(p, runtime::Clock{sim_clock, nullptr, 1000})),
         shell_(*fw_, dev, &allocation_count),
-        leg_min_m_(p.geometry.leg_min_m) {}
+        leg_min_m_(p.geometry.leg_min_m) {
+    // The local provisioning step a user does once; the shell stores it like a save.
+    fw_->provision_key(kSimKeyId, kSimKey);
+  }
 
   bool run_tick(bool run_background) override {
     shell_.run_tick(run_background);
@@ -285,6 +306,7 @@ SilResult run_sil(const SilConfig& c) {
       continue;
     }
     if (!started) continue;
+    if ((k - start_tick) % kHeartbeatTicks == 0) dev.send_command(command(protocol::MsgType::heartbeat));
 
     // A streamed trajectory: points a little ahead of the firmware, as a host would send.
     while (streaming && next_point_s <= std::fmax(ts, 0.0) + kStreamAhead_s && next_point_s <= duration) {

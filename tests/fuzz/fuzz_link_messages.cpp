@@ -37,6 +37,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (n != size || std::memcmp(again, data, n) != 0) std::abort();
   }
   // The same bytes as one command frame to a firmware in BOOT: answered, nothing raised.
+  // (Unsigned, it is refused before it is judged; fuzz_signed covers the signed path.)
   static runtime::Firmware* fw = new runtime::Firmware(params::kDefault, runtime::Clock{fake_clock, nullptr, 1});
   if (size <= kLinkMaxPayload) {
     std::uint8_t frame[kLinkMaxFrame];

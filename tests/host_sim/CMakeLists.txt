@@ -74,7 +74,7 @@ add_test(NAME ${_n}.link_decode_capture COMMAND make_link_capture ${CMAKE_CURREN
 set_tests_properties(${_n}.link_decode_capture PROPERTIES FIXTURES_SETUP capture_link)
 add_test(NAME ${_n}.link_decode COMMAND ${_m} link-decode ${CMAKE_CURRENT_BINARY_DIR}/link.bin)
 set_tests_properties(${_n}.link_decode PROPERTIES FIXTURES_REQUIRED capture_link PASS_REGULAR_EXPRESSION
-  "\\{\"type\":\"telemetry\",\"seq\":0,\"time_ms\":10,\"mode\":\"init\".*\"type\":\"arm\",\"seq\":1\\}\n\\{\"type\":\"ack\",\"seq\":[0-9]+,\"command\":\"arm\",\"command_seq\":1\\}.*\"type\":\"goto_pose\",\"seq\":2,\"pose\":\\[0\\.00499.*\"duration_ms\":1000\\}.*\"type\":\"nack\",\"seq\":[0-9]+,\"command\":\"goto_pose\",\"command_seq\":3,\"reason\":\"too_fast\"\\}.*\"mode\":\"run\".*\\{\"type\":\"undecodable\",\"reason\":\"bad_version\",\"first_byte\":1,\"bytes\":4\\}.*\\{\"frames\":[0-9]+,\"crc_errors\":1,\"malformed\":1,\"oversized\":0,\"undecodable\":1\\}")
+  "\\{\"type\":\"telemetry\",\"seq\":0,\"time_ms\":10,\"mode\":\"init\".*\"type\":\"arm\",\"seq\":1,\"signed\":\\{\"key_id\":3,\"sender\":0,\"stamp\":[0-9]+\\}\\}\n\\{\"type\":\"ack\",\"seq\":[0-9]+,\"command\":\"arm\",\"command_seq\":1\\}.*\"type\":\"goto_pose\",\"seq\":2,\"signed\":\\{[^}]*\\},\"pose\":\\[0\\.00499.*\"duration_ms\":1000\\}.*\"type\":\"nack\",\"seq\":[0-9]+,\"command\":\"goto_pose\",\"command_seq\":3,\"reason\":\"too_fast\"\\}.*\"mode\":\"run\".*\\{\"type\":\"undecodable\",\"reason\":\"bad_version\",\"first_byte\":1,\"bytes\":4\\}.*\\{\"frames\":[0-9]+,\"crc_errors\":1,\"malformed\":1,\"oversized\":0,\"undecodable\":1\\}")
 add_test(NAME ${_n}.link_decode_missing_file COMMAND ${_m} link-decode /nonexistent.bin)
 set_tests_properties(${_n}.link_decode_missing_file PROPERTIES WILL_FAIL TRUE)
 

@@ -31,8 +31,8 @@ void send(test::FwBench& b, const std::uint8_t* payload, std::size_t n) {
 
 void command(test::FwBench& b, protocol::Command c) {
   c.seq = b.next_seq++;
-  std::uint8_t payload[128];
-  send(b, payload, protocol::encode_command(c, payload, sizeof payload));
+  std::uint8_t payload[protocol::kLinkMaxPayload];
+  send(b, payload, b.signer.encode(c, test::kBenchStampBase + b.ms * protocol::kStampPerMs, payload, sizeof payload));
   collect(b);  // the reply follows its command, as on the wire
 }
 
@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
   }
   auto b = std::make_unique<test::FwBench>();
   b->drain_link = false;
+  b->heartbeats = false;  // the capture holds only what it shows (1.5 s, inside the timeout)
   run(*b, 1200);  // boot to IDLE: 120 telemetry messages
   command(*b, test::FwBench::cmd(protocol::MsgType::arm));
   const model::Vec6 target = test::make_pose(0.005, 0.0, 0.33, 0.0, 0.0, 0.01);

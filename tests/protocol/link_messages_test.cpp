@@ -16,7 +16,7 @@ std::vector<Command> sample_commands() {
   for (MsgType t : {MsgType::arm, MsgType::disarm, MsgType::hold, MsgType::goto_pose, MsgType::stream_point,
                     MsgType::run_scenario, MsgType::select_controller, MsgType::clear_fault,
                     MsgType::param_list, MsgType::param_get, MsgType::param_set, MsgType::param_save,
-                    MsgType::param_reset}) {
+                    MsgType::param_reset, MsgType::heartbeat}) {
     Command c{};
     c.type = t;
     c.seq = static_cast<std::uint16_t>(0xA500 + static_cast<int>(t));
@@ -126,7 +126,7 @@ TEST(LinkMessages, RejectionsSayWhy) {
   // Every type byte that is not a command.
   for (int t = 0; t < 256; ++t) {
     buf[0] = static_cast<std::uint8_t>(t);
-    const bool command = (t >= 0x01 && t <= 0x08) || (t >= 0x10 && t <= 0x14);
+    const bool command = (t >= 0x01 && t <= 0x08) || (t >= 0x10 && t <= 0x15);
     const std::size_t len = command ? message_size(static_cast<MsgType>(t)) : n;
     const LinkDecode d = decode_command(buf, len, out);
     EXPECT_EQ(d == LinkDecode::ok, command) << t;
@@ -154,7 +154,7 @@ TEST(LinkMessages, NamesForEveryValue) {
     const MsgType m = static_cast<MsgType>(t);
     EXPECT_EQ(std::strcmp(to_string(m), "unknown") != 0, message_size(m) != 0) << t;
   }
-  for (int r = 0; r <= static_cast<int>(NackReason::read_only); ++r) {
+  for (int r = 0; r <= static_cast<int>(NackReason::link_lost); ++r) {
     EXPECT_STRNE(to_string(static_cast<NackReason>(r)), "unknown") << r;
   }
 }

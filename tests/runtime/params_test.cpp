@@ -322,6 +322,7 @@ TEST(FirmwareParams, SaveIsAnsweredWhenTheShellHasWrittenIt) {
   ASSERT_EQ(b.param_set(kRetracted0, 190.0).type, MsgType::ack);
   std::size_t n = 0;
   EXPECT_EQ(b.fw.save_request(n), nullptr);
+  const std::uint32_t seq_before = b.telemetry.back().param_seq;
   const protocol::Reply none = b.command(test::FwBench::cmd(MsgType::param_save));
   EXPECT_EQ(none.type, MsgType::telemetry);  // no answer yet: the shell is writing
   const std::uint8_t* img = b.fw.save_request(n);
@@ -335,7 +336,7 @@ TEST(FirmwareParams, SaveIsAnsweredWhenTheShellHasWrittenIt) {
   EXPECT_EQ(b.replies[0].type, MsgType::ack);
   EXPECT_EQ(b.replies[0].command, MsgType::param_save);
   EXPECT_EQ(b.telemetry.back().params_unsaved, 0);
-  EXPECT_EQ(b.telemetry.back().param_seq, 1U);
+  EXPECT_EQ(b.telemetry.back().param_seq, seq_before + 1U);
   EXPECT_EQ(b.fw.save_request(n), nullptr);
   // A failed write is a nack, and the values stay unsaved.
   ASSERT_EQ(b.param_set(kLegVar, 4.1e-8).type, MsgType::ack);

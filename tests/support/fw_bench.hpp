@@ -5,6 +5,8 @@
 // through the nominal calibration, an HFI-A9 IMU streaming attitude and rates every 7 ms,
 // and a link through which tests send commands and read replies and telemetry. It calls
 // the firmware as a shell does: on_tick, then the bytes, then run_pending, each millisecond.
+// The firmware is provisioned with kBenchKey; commands are signed with it (sender 0, stamps
+// on the bench's milliseconds), and a heartbeat goes every 200 ms unless a test stops it.
 #pragma once
 
 #include <cmath>
@@ -22,9 +24,16 @@
 #include "protocol/link_frame.hpp"
 #include "protocol/link_messages.hpp"
 #include "runtime/firmware.hpp"
+#include "station/command_signer.hpp"
 #include "support/alloc_guard.hpp"
 
 namespace stewart::test {
+
+inline constexpr std::uint8_t kBenchKeyId = 3;
+inline constexpr std::uint8_t kBenchKey[protocol::kKeySize] = {
+    0x10, 0x32, 0x54, 0x76, 0x98, 0xba, 0xdc, 0xfe, 0x01, 0x23, 0x45, 0x67, 0x89, 0xab, 0xcd, 0xef,
+    0xf0, 0xe1, 0xd2, 0xc3, 0xb4, 0xa5, 0x96, 0x87, 0x78, 0x69, 0x5a, 0x4b, 0x3c, 0x2d, 0x1e, 0x0f};
+inline constexpr std::uint64_t kBenchStampBase = 5'000'000'000ULL;
 
 class FwBench {
  public:
@@ -34,6 +43,12 @@ class FwBench {
         dynamics(model::make_dynamics_model(p)),
         fw(p, runtime::Clock{&FwBench::clock_now, this, 1}) {
     set_pose(model::home_pose(p.geometry));
+    fw.provision_key(kBenchKeyId, kBenchKey);
+    std::size_t n = 0;
+    if (const std::uint8_t* image = fw.save_request(n)) {
+      stored_params.assign(image, image + n);
+      fw.save_done(true);
+    }
   }
 
   void set_pose(const model::Vec6& q) {
@@ -68,6 +83,7 @@ class FwBench {
     }
     update_pose();
     if (imu_enabled && ms % 7 == 0) send_imu();
+    if (heartbeats && ms % 200 == 0) command(cmd(protocol::MsgType::heartbeat));
     if (run_slow) {
       AllocGuard g;
       fw.run_pending();
@@ -83,6 +99,13 @@ class FwBench {
   // Sends a command; returns the reply that comes back for it (after one slow period at
   // most: replies are immediate, this just collects).
   protocol::Reply command(protocol::Command c) {
+    c.seq = next_seq++;
+    std::uint8_t payload[protocol::kLinkMaxPayload];
+    const std::size_t n = signer.encode(c, kBenchStampBase + ms * protocol::kStampPerMs, payload, sizeof payload);
+    return send_payload(payload, n, c.seq);
+  }
+  // Unsigned, as an intruder or a version-1 host would send it.
+  protocol::Reply unsigned_command(protocol::Command c) {
     c.seq = next_seq++;
     std::uint8_t payload[protocol::kLinkMaxPayload];
     const std::size_t n = protocol::encode_command(c, payload, sizeof payload);
@@ -145,6 +168,9 @@ class FwBench {
   bool imu_enabled = true;
   bool run_slow = true;
   bool drain_link = true;  // false: leave outgoing bytes for the caller to take
+  bool heartbeats = true;  // false: the host has gone (the link-loss failsafe)
+  station::CommandSigner signer{kBenchKey, kBenchKeyId, 0};
+  std::vector<std::uint8_t> stored_params;
   std::uint16_t next_seq = 1;
   std::uint64_t fw_allocs = 0;  // heap allocations inside firmware calls
   std::vector<protocol::Reply> replies;

@@ -1,0 +1,85 @@
+#include "protocol/signed_command.hpp"
+
+namespace stewart::protocol {
+namespace {
+
+std::uint64_t read_u48(const std::uint8_t* p) noexcept {
+  std::uint64_t v = 0;
+  for (int i = 0; i < 6; ++i) v |= static_cast<std::uint64_t>(p[i]) << (8 * i);
+  return v;
+}
+
+}  // namespace
+
+const char* to_string(AuthResult r) noexcept {
+  switch (r) {
+    case AuthResult::ok: return "ok";
+    case AuthResult::no_key: return "no_key";
+    case AuthResult::unknown_key: return "unknown_key";
+    case AuthResult::bad_sender: return "bad_sender";
+    case AuthResult::bad_signature: return "bad_signature";
+    case AuthResult::replayed: return "replayed";
+    case AuthResult::stale: return "stale";
+  }
+  return "unknown";
+}
+
+std::size_t sign_payload(std::uint8_t* buf, std::size_t n, std::size_t size, const HmacSha256& key,
+                         std::uint8_t key_id, std::uint8_t sender, std::uint64_t stamp) noexcept {
+  if (buf == nullptr || size < n || size - n < kSignatureSize || sender >= kSenders || stamp > kStampMax) {
+    return 0;
+  }
+  std::uint8_t* t = buf + n;
+  t[0] = key_id;
+  t[1] = sender;
+  for (int i = 0; i < 6; ++i) t[2 + i] = static_cast<std::uint8_t>(stamp >> (8 * i));
+  HmacSha256 mac = key;
+  mac.begin();
+  mac.update(buf, n + 8);
+  std::uint8_t full[kSha256Size];
+  mac.finish(full);
+  for (std::size_t i = 0; i < kTagSize; ++i) t[8 + i] = full[i];
+  return n + kSignatureSize;
+}
+
+void CommandAuthenticator::set_key(std::uint8_t key_id, const std::uint8_t (&key)[kKeySize],
+                                   std::uint64_t high_water) noexcept {
+  mac_.set_key(key, kKeySize);
+  has_key_ = true;
+  key_id_ = key_id;
+  for (std::uint64_t& s : last_) s = high_water;
+  newest_ = high_water;
+  anchor_ = high_water;
+  clock_known_ = false;
+}
+
+AuthResult CommandAuthenticator::verify(const std::uint8_t* p, std::size_t n, std::uint32_t now_ms) noexcept {
+  if (!has_key_) return AuthResult::no_key;
+  if (p == nullptr || n < kSignatureSize) return AuthResult::bad_signature;
+  const std::uint8_t* t = p + n - kSignatureSize;
+  if (t[0] != key_id_) return AuthResult::unknown_key;
+  const std::uint8_t sender = t[1];
+  if (sender >= kSenders) return AuthResult::bad_sender;
+  mac_.begin();
+  mac_.update(p, n - kTagSize);
+  std::uint8_t full[kSha256Size];
+  mac_.finish(full);
+  if (!equal_constant_time(full, t + 8, kTagSize)) return AuthResult::bad_signature;
+  const std::uint64_t stamp = read_u48(t + 2);
+  if (stamp <= last_[sender]) return AuthResult::replayed;
+  // The platform's now: before any command of this boot, the stored high-water stamp.
+  std::uint64_t now = anchor_;
+  if (clock_known_) now += static_cast<std::uint64_t>(now_ms - anchor_ms_) * kStampPerMs;
+  if (stamp + kStaleWindow < now) return AuthResult::stale;
+  last_[sender] = stamp;
+  last_sender_ = sender;
+  if (stamp > newest_) newest_ = stamp;
+  if (stamp >= now || !clock_known_) {
+    anchor_ = stamp;
+    anchor_ms_ = now_ms;
+    clock_known_ = true;
+  }
+  return AuthResult::ok;
+}
+
+}  // namespace stewart::protocol
