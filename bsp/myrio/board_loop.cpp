@@ -193,7 +193,7 @@ int run_board(const BoardOptions& o, runtime::Firmware& fw) {
     s.io.stop();
     return fail(o.imu_path, error);
   }
-  if (!s.link.listen(o.link_port != 0 ? o.link_port : b.link_port, o.peer_host, o.peer_port, error)) {
+  if (!s.link.listen(nullptr, o.link_port != 0 ? o.link_port : b.link_port, o.peer_host, o.peer_port, error)) {
     s.io.stop();
     return fail("link", error);
   }

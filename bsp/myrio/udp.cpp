@@ -31,7 +31,8 @@ UdpPort::~UdpPort() {
   if (fd_ >= 0) close(fd_);
 }
 
-bool UdpPort::listen(std::uint16_t port, const char* peer_host, std::uint16_t peer_port, const char*& error) noexcept {
+bool UdpPort::listen(const char* bind_host, std::uint16_t port, const char* peer_host, std::uint16_t peer_port,
+                     const char*& error) noexcept {
   fd_ = socket(AF_INET, SOCK_DGRAM, 0);
   if (fd_ < 0) {
     error = "cannot open a UDP socket";
@@ -40,6 +41,10 @@ bool UdpPort::listen(std::uint16_t port, const char* peer_host, std::uint16_t pe
   sockaddr_in local{};
   local.sin_family = AF_INET;
   local.sin_addr.s_addr = htonl(INADDR_ANY);
+  if (bind_host != nullptr && !resolve(bind_host, port, local)) {
+    error = "cannot resolve the address to listen on";
+    return false;
+  }
   local.sin_port = htons(port);
   if (bind(fd_, reinterpret_cast<const sockaddr*>(&local), sizeof local) != 0) {
     error = "cannot bind the link's UDP port (in use?)";
@@ -101,6 +106,13 @@ void UdpPort::write(const std::uint8_t* data, std::size_t n) noexcept {
     data += k;
     n -= k;
   }
+}
+
+std::uint16_t UdpPort::local_port() const noexcept {
+  sockaddr_in a{};
+  socklen_t len = sizeof a;
+  if (fd_ < 0 || getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len) != 0) return 0;
+  return ntohs(a.sin_port);
 }
 
 void UdpPort::adopt_last_sender() noexcept {

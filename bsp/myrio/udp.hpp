@@ -21,7 +21,12 @@ class UdpPort {
   // Listens on `port` (all interfaces). The peer is `peer` if given; otherwise nobody until
   // adopt_last_sender names the sender of the last datagram (the board calls it when that
   // datagram carried a correctly signed command: telemetry goes to no one else).
-  bool listen(std::uint16_t port, const char* peer_host, std::uint16_t peer_port, const char*& error) noexcept;
+  // `bind_host` nullptr: every interface (the board); the host's twin binds loopback unless
+  // told otherwise.
+  bool listen(const char* bind_host, std::uint16_t port, const char* peer_host, std::uint16_t peer_port,
+              const char*& error) noexcept;
+  // The port actually bound (the one asked for, or the system's choice for port 0).
+  std::uint16_t local_port() const noexcept;
   // Sends to host:port, and receives only from it.
   bool connect(const char* host, std::uint16_t port, const char*& error) noexcept;
 

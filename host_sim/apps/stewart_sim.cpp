@@ -4,6 +4,14 @@
 //               [--duration S] [--seed N] [--controller fl-lqr|kinematic]
 //               [--profile paper|default] [--payload-mass KG --payload-offset X,Y,Z]
 //               [--faults SPEC] [--ideal LIST] [--pil IMAGE.elf] [--out DIR] [--quiet]
+//   stewart_sim --realtime [--link udp:HOST:PORT] [--link-peer HOST:PORT] [--key FILE]
+//               [--key-id N] [--params FILE] [--insecure] [--duration S] [--seed N]
+//               [--profile ...] [--payload-mass ...] [--faults SPEC] [--ideal LIST]
+//
+// --realtime is the real-time twin (sil/realtime_twin.hpp): paced to the wall clock,
+// commanded only over UDP (default udp:127.0.0.1:5005), until SIGINT or --duration; the
+// fault times are then wall-clock seconds from its start. It prints its tick lateness and
+// slips as JSON at the end.
 //
 // --pil runs the cross-compiled zynq-pil image in QEMU instead of the firmware object
 // (processor in the loop, host_sim/pil/qemu_target.hpp); its summary adds the firmware's
@@ -14,6 +22,7 @@
 // why), 2 for bad arguments. The fault spec is documented in host_sim/sil/fault_spec.hpp,
 // the --ideal list (imperfections switched off, for error budgets) in sil/ideal_spec.hpp.
 #include <sys/stat.h>
+#include <csignal>
 #include <unistd.h>
 
 #include <cerrno>
@@ -26,7 +35,9 @@
 #include "apps/cli.hpp"
 #include "sil/fault_spec.hpp"
 #include "sil/ideal_spec.hpp"
+#include "sil/realtime_twin.hpp"
 #include "sil/sil_run.hpp"
+#include "udp.hpp"
 
 namespace {
 
@@ -37,6 +48,10 @@ constexpr const char* kUsage =
     "                   [--duration S] [--seed N] [--controller fl-lqr|kinematic]\n"
     "                   [--profile paper|default] [--payload-mass KG --payload-offset X,Y,Z]\n"
     "                   [--faults SPEC] [--ideal LIST] [--pil IMAGE.elf] [--out DIR] [--quiet]\n"
+    "       stewart_sim --realtime [--link udp:HOST:PORT] [--link-peer HOST:PORT] [--key FILE]\n"
+    "                   [--key-id N] [--params FILE] [--insecure] [--duration S] [--seed N]\n"
+    "                   [--profile P] [--payload-mass KG --payload-offset X,Y,Z] [--faults SPEC]\n"
+    "                   [--ideal LIST]\n"
     "  --ideal LIST  switch off simulated imperfections (comma-separated): adc_noise,\n"
     "                gyro_noise, gyro_bias, euler_noise, euler_bias, backlash\n";
 
@@ -56,10 +71,29 @@ bool make_dir(const std::string& dir) {
   return true;
 }
 
+volatile std::sig_atomic_t g_stop = 0;
+
+int run_realtime(const sim::SilConfig& c, const sim::TwinConfig& t) {
+  std::signal(SIGINT, [](int) { g_stop = 1; });
+  std::signal(SIGTERM, [](int) { g_stop = 1; });
+  const sim::TwinStats s = sim::run_twin(c, t, g_stop, [](std::uint16_t port, void* ctx) {
+    const auto* tc = static_cast<const sim::TwinConfig*>(ctx);
+    std::fprintf(stderr, "stewart_sim: real-time twin on udp:%s:%u%s; SIGINT stops\n", tc->bind_host.c_str(),
+                 static_cast<unsigned>(port), tc->insecure ? " (insecure: unsigned commands accepted)" : "");
+  }, const_cast<sim::TwinConfig*>(&t));
+  if (!s.ok) std::fprintf(stderr, "stewart_sim: %s\n", s.error.c_str());
+  std::printf("%s\n", sim::twin_json(t, s).c_str());
+  return s.ok ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   sim::SilConfig c;
+  sim::TwinConfig twin;
+  bool realtime = false;
+  std::string twin_only;   // the first twin option given (an error without --realtime)
+  std::string sil_only;    // the first option the twin does not take
   bool quiet = false;
   bool have_mass = false, have_offset = false;
   std::vector<std::string> a(argv + 1, argv + argc);
@@ -72,13 +106,49 @@ int main(int argc, char** argv) {
       quiet = true;
       continue;
     }
+    if (opt == "--realtime") {
+      realtime = true;
+      continue;
+    }
+    if (opt == "--insecure") {
+      twin.insecure = true;
+      if (twin_only.empty()) twin_only = opt;
+      continue;
+    }
     if (opt == "--help") {
       std::fputs(kUsage, stdout);
       return 0;
     }
     if (!has_value) return fail(opt + " needs a value");
     ++i;
-    if (opt == "--scenario") {
+    if (opt == "--link" || opt == "--link-peer" || opt == "--key" || opt == "--key-id" || opt == "--params") {
+      if (twin_only.empty()) twin_only = opt;
+    }
+    if ((opt == "--scenario" || opt == "--trajectory" || opt == "--controller" || opt == "--pil" || opt == "--out") &&
+        sil_only.empty()) {
+      sil_only = opt;
+    }
+    if (opt == "--link") {
+      char host[256];
+      if (value.rfind("udp:", 0) != 0 ||
+          !bsp::myrio::parse_host_port(value.substr(4).c_str(), host, sizeof host, twin.port)) {
+        return fail("--link wants udp:HOST:PORT, got '" + value + "'");
+      }
+      twin.bind_host = host;
+    } else if (opt == "--link-peer") {
+      char host[256];
+      if (!bsp::myrio::parse_host_port(value.c_str(), host, sizeof host, twin.peer_port)) {
+        return fail("--link-peer wants HOST:PORT, got '" + value + "'");
+      }
+      twin.peer_host = host;
+    } else if (opt == "--key") {
+      twin.key_file = value;
+    } else if (opt == "--key-id") {
+      if (!apps::parse_number(value, v) || v < 0 || v > 255 || v != std::floor(v)) return fail("--key-id wants 0-255");
+      twin.key_id = static_cast<std::uint8_t>(v);
+    } else if (opt == "--params") {
+      twin.params_file = value;
+    } else if (opt == "--scenario") {
       if (!control::parse_scenario(value.c_str(), c.scenario) || c.scenario == control::Scenario::stream) {
         return fail("unknown scenario '" + value + "' (step, sine, sine-paper, hold)");
       }
@@ -131,6 +201,12 @@ int main(int argc, char** argv) {
     }
   }
   if (have_offset && !have_mass) return fail("--payload-offset needs --payload-mass");
+  if (!realtime && !twin_only.empty()) return fail(twin_only + " is an option of --realtime");
+  if (realtime) {
+    if (!sil_only.empty()) return fail("--realtime is commanded over its link: " + sil_only + " does not apply");
+    twin.duration_s = c.duration_s;
+    return run_realtime(c, twin);
+  }
   if (!c.pil_image.empty()) {
     for (const sim::FaultEvent& e : c.faults) {
       if (e.kind == sim::FaultKind::slow_overrun) return fail("--pil: a PIL target cannot inject slow_overrun");

@@ -13,6 +13,17 @@ add_executable(sil_tests sil_test.cpp)
 target_link_libraries(sil_tests PRIVATE stewart_sil stewart_warnings ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
 add_test(NAME ${STEWART_TEST_PREFIX}.sil COMMAND sil_tests)
 
+# The myRIO shell's parameter and key files, on the host.
+add_executable(board_files_tests board_files_test.cpp)
+target_link_libraries(board_files_tests PRIVATE stewart_bsp_posix stewart_warnings ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
+add_test(NAME ${STEWART_TEST_PREFIX}.board_files COMMAND board_files_tests)
+
+# The real-time twin over UDP on loopback (real time, about 9 s).
+add_executable(twin_tests twin_test.cpp)
+target_link_libraries(twin_tests PRIVATE stewart_sil stewart_warnings ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
+add_test(NAME ${STEWART_TEST_PREFIX}.twin COMMAND twin_tests)
+set_tests_properties(${STEWART_TEST_PREFIX}.twin PROPERTIES TIMEOUT 120)
+
 # The Zynq images in QEMU: built here, run by the zynq-pil build's ctest, which knows them.
 add_executable(pil_tests pil_test.cpp zynq_image_test.cpp)
 target_link_libraries(pil_tests PRIVATE stewart_sil stewart_warnings ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
@@ -90,12 +101,19 @@ set(_n2 ${STEWART_TEST_PREFIX}.stewart_sim)
 add_test(NAME ${_n2}.short_step_and_plots
          COMMAND sh -c "rm -rf sim_out && ${_s} --scenario step --duration 3 --seed 7 --out sim_out --quiet | tail -n 1 | grep -q '\"ok\":true' && cmp -s sim_out/summary.json sim_out/summary.json && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/plot_run.py sim_out && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/sim_table.py sim_out/summary.json && ls sim_out/positions.png sim_out/orientations.png sim_out/velocities.png sim_out/forces.png sim_out/errors.png")
 foreach(_bad "--scenario nope" "--duration -1" "--controller pid" "--profile fast" "--faults melt@1"
-             "--payload-offset 0,0,0.1" "--payload-mass 1 --payload-offset 1,2" "--seed" "--frobnicate 1")
+             "--payload-offset 0,0,0.1" "--payload-mass 1 --payload-offset 1,2" "--seed" "--frobnicate 1"
+             "--key k" "--insecure" "--realtime --scenario step" "--realtime --out x"
+             "--realtime --link tcp:127.0.0.1:5005" "--realtime --link udp:127.0.0.1" "--realtime --key-id 300"
+             "--realtime --duration 1 --key /nonexistent/key")
   string(MAKE_C_IDENTIFIER "${_bad}" _id)
   separate_arguments(_args UNIX_COMMAND "${_bad}")
   add_test(NAME ${_n2}.rejects${_id} COMMAND ${_s} ${_args} --quiet)
   set_tests_properties(${_n2}.rejects${_id} PROPERTIES WILL_FAIL TRUE)
 endforeach()
+# The twin for a second, idle, on a port of its own: its lateness report as JSON.
+add_test(NAME ${_n2}.realtime_reports_lateness COMMAND ${_s} --realtime --link udp:127.0.0.1:5998 --duration 1)
+set_tests_properties(${_n2}.realtime_reports_lateness PROPERTIES PASS_REGULAR_EXPRESSION
+  "\\{\"target\":\"twin\",\"ok\":true,\"link\":\"127\\.0\\.0\\.1:5998\",\"ticks\":1000,\"slips\":[0-9]+,\"late_us\":\\{\"p50\":")
 add_test(NAME ${_n2}.payload_and_faults
          COMMAND ${_s} --scenario hold --duration 2 --payload-mass 0.3 --payload-offset 0.02,0,0.01 --faults link_garbage@0.5+1 --quiet)
 

@@ -1,0 +1,263 @@
+// The real-time twin driven over UDP by a small client, as an operator's tool would drive
+// the board: the key provisioned locally at start, then connect, arm, goto_pose, run the
+// step, set and save a parameter (and find it in the file), lose the heartbeat; each effect
+// seen in the telemetry that comes back. An unsigned sender on another socket is refused,
+// counted, and gets nothing back. Real time: about 9 s.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "param_file.hpp"
+#include "params/param_table.hpp"
+#include "protocol/link_frame.hpp"
+#include "protocol/link_messages.hpp"
+#include "runtime/faults.hpp"
+#include "runtime/param_store.hpp"
+#include "sil/realtime_twin.hpp"
+#include "station/command_signer.hpp"
+#include "udp.hpp"
+
+namespace stewart::sim {
+namespace {
+
+using protocol::MsgType;
+using protocol::NackReason;
+using Clock = std::chrono::steady_clock;
+
+constexpr std::uint8_t kKey[protocol::kKeySize] = {
+    0xa1, 0xb2, 0xc3, 0xd4, 0xe5, 0xf6, 0x07, 0x18, 0x29, 0x3a, 0x4b, 0x5c, 0x6d, 0x7e, 0x8f, 0x90,
+    0x01, 0x12, 0x23, 0x34, 0x45, 0x56, 0x67, 0x78, 0x89, 0x9a, 0xab, 0xbc, 0xcd, 0xde, 0xef, 0xf0};
+
+// What an operator's tool does, in miniature: signs, sends, collects replies and telemetry.
+class Client {
+ public:
+  Client(std::uint16_t port, bool sign) : signer_(kKey, 1, 0), sign_(sign) {
+    const char* error = "";
+    connected_ = udp_.connect("127.0.0.1", port, error);
+  }
+  bool connected() const { return connected_; }
+
+  std::uint16_t send(protocol::Command c) {
+    c.seq = seq_++;
+    std::uint8_t payload[protocol::kLinkMaxPayload];
+    const std::size_t n = sign_ ? signer_.encode(c, station::CommandSigner::wall_stamp(), payload, sizeof payload)
+                                : protocol::encode_command(c, payload, sizeof payload);
+    std::uint8_t frame[protocol::kLinkMaxFrame];
+    udp_.write(frame, protocol::encode_link_frame(payload, n, frame, sizeof frame));
+    return c.seq;
+  }
+  static protocol::Command cmd(MsgType t) {
+    protocol::Command c{};
+    c.type = t;
+    return c;
+  }
+  // Receives for up to `ms`, sending a heartbeat every 200 ms while `heartbeats`.
+  void pump(int ms) {
+    const auto end = Clock::now() + std::chrono::milliseconds(ms);
+    while (Clock::now() < end) {
+      if (heartbeats && Clock::now() >= next_heartbeat_) {
+        send(cmd(MsgType::heartbeat));
+        next_heartbeat_ = Clock::now() + std::chrono::milliseconds(200);
+      }
+      std::uint8_t buf[2048];
+      const long n = udp_.receive(buf, sizeof buf, 5);
+      if (n <= 0) continue;
+      decoder_.feed(buf, static_cast<std::size_t>(n), [this](const std::uint8_t* p, std::size_t len) {
+        protocol::Reply r{};
+        protocol::Telemetry t{};
+        protocol::ParamValue v{};
+        if (protocol::decode_reply(p, len, r) == protocol::LinkDecode::ok) replies.push_back(r);
+        if (protocol::decode_telemetry(p, len, t) == protocol::LinkDecode::ok) {
+          last = t;
+          ++telemetry;
+        }
+        if (protocol::decode_param_value(p, len, v) == protocol::LinkDecode::ok) values.push_back(v);
+      });
+    }
+  }
+  // Sends and waits (up to 2 s) for the reply to it.
+  protocol::Reply command(protocol::Command c) {
+    const std::uint16_t seq = send(c);
+    for (int k = 0; k < 100; ++k) {
+      pump(20);
+      for (const protocol::Reply& r : replies) {
+        if (r.command_seq == seq && r.command == c.type) return r;
+      }
+    }
+    return protocol::Reply{MsgType::telemetry, 0, MsgType::telemetry, 0, NackReason::none};
+  }
+  // Pumps until `pred(last)` holds (true) or `ms` pass (false).
+  template <class Pred>
+  bool wait_for(Pred pred, int ms) {
+    for (int k = 0; k < ms / 20; ++k) {
+      pump(20);
+      if (telemetry > 0 && pred(last)) return true;
+    }
+    return false;
+  }
+
+  bool heartbeats = true;
+  std::vector<protocol::Reply> replies;
+  std::vector<protocol::ParamValue> values;
+  protocol::Telemetry last{};
+  int telemetry = 0;
+
+ private:
+  bsp::myrio::UdpPort udp_;
+  station::CommandSigner signer_;
+  bool sign_;
+  bool connected_ = false;
+  std::uint16_t seq_ = 1;
+  protocol::LinkDecoder decoder_;
+  Clock::time_point next_heartbeat_ = Clock::now();
+};
+
+struct Twin {
+  std::atomic<std::uint16_t> port{0};
+  volatile std::sig_atomic_t stop = 0;
+  TwinStats stats;
+  std::thread thread;
+};
+
+TEST(Twin, AClientOperatesItOverUdp) {
+  char dir_template[] = "/tmp/stewart_twin_XXXXXX";
+  ASSERT_NE(mkdtemp(dir_template), nullptr);
+  const std::string dir = dir_template;
+  const std::string key_file = dir + "/key";
+  const std::string params_file = dir + "/params.bin";
+  {
+    std::FILE* f = std::fopen(key_file.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    for (std::uint8_t b : kKey) std::fprintf(f, "%02x", b);
+    std::fprintf(f, "\n");
+    std::fclose(f);
+    ASSERT_EQ(chmod(key_file.c_str(), 0600), 0);
+  }
+  SilConfig sim;
+  TwinConfig cfg;
+  cfg.port = 0;
+  cfg.key_file = key_file;
+  cfg.params_file = params_file;
+  Twin twin;
+  twin.thread = std::thread([&] {
+    twin.stats = run_twin(sim, cfg, twin.stop, [](std::uint16_t p, void* ctx) {
+      static_cast<Twin*>(ctx)->port.store(p);
+    }, &twin);
+  });
+  for (int k = 0; k < 500 && twin.port.load() == 0; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_NE(twin.port.load(), 0) << twin.stats.error;
+
+  Client c(twin.port.load(), true);
+  ASSERT_TRUE(c.connected());
+  // Connect: the first signed heartbeat makes this client the peer; telemetry follows.
+  EXPECT_EQ(c.command(Client::cmd(MsgType::heartbeat)).type, MsgType::ack);
+  ASSERT_TRUE(c.wait_for([](const protocol::Telemetry& t) { return t.mode == 2; }, 4000)) << "IDLE after boot";
+  EXPECT_NE(c.last.link_flags & protocol::kLinkFlagKey, 0U) << "provisioned locally at start";
+
+  // An intruder on another socket: unsigned, refused, counted, and no telemetry for it.
+  Client intruder(twin.port.load(), false);
+  intruder.heartbeats = false;
+  intruder.send(Client::cmd(MsgType::arm));
+  intruder.pump(300);
+  c.pump(100);
+  EXPECT_EQ(intruder.telemetry, 0);
+  EXPECT_TRUE(intruder.replies.empty());
+  EXPECT_EQ(c.last.counters[runtime::kUnsignedCommands], 1U);
+  EXPECT_EQ(c.last.mode, 2);
+
+  // Set and save a parameter; the file holds it.
+  const protocol::Reply set = [&] {
+    protocol::Command s = Client::cmd(MsgType::param_set);
+    s.param_id = 70;
+    s.param_value = 800.0;
+    return c.command(s);
+  }();
+  EXPECT_EQ(set.type, MsgType::ack);
+  ASSERT_FALSE(c.values.empty());
+  EXPECT_EQ(c.values.back().value, 800.0);
+  EXPECT_EQ(c.command(Client::cmd(MsgType::param_save)).type, MsgType::ack);
+  {
+    std::uint8_t image[runtime::ParamStore::kImageMax];
+    std::size_t n = 0;
+    const char* error = "";
+    ASSERT_EQ(bsp::myrio::read_param_file(params_file.c_str(), image, sizeof image, n, error),
+              bsp::myrio::ParamFileRead::ok) << error;
+    runtime::ParamStore store(params::kDefault);
+    runtime::KeyRecord key;
+    std::uint32_t seq = 0;
+    ASSERT_EQ(store.load_image(image, n, key, seq), runtime::ImageLoad::ok);
+    EXPECT_EQ(store.values().link_loss_timeout_ms, 800);
+    EXPECT_TRUE(key.present);
+  }
+
+  // Arm, goto a pose, then the step scenario.
+  EXPECT_EQ(c.command(Client::cmd(MsgType::arm)).type, MsgType::ack);
+  ASSERT_TRUE(c.wait_for([](const protocol::Telemetry& t) { return t.mode == 3; }, 500));
+  protocol::Command go = Client::cmd(MsgType::goto_pose);
+  go.pose[2] = 0.33F;
+  go.duration_ms = 1000;
+  EXPECT_EQ(c.command(go).type, MsgType::ack);
+  EXPECT_TRUE(c.wait_for([](const protocol::Telemetry& t) { return std::fabs(t.estimate[2] - 0.33F) < 0.002F; }, 2500))
+      << "z " << c.last.estimate[2];
+  protocol::Command run = Client::cmd(MsgType::run_scenario);
+  run.scenario = 1;
+  EXPECT_EQ(c.command(run).type, MsgType::ack);
+  // The step scenario's reference (paper eq. 16: z at 0.4 m) replaces the goto's.
+  EXPECT_TRUE(c.wait_for([](const protocol::Telemetry& t) {
+    return t.scenario == 1 && std::fabs(t.reference[2] - 0.4F) < 1e-4F;
+  }, 2000)) << "scenario " << int{c.last.scenario} << " z_ref " << c.last.reference[2];
+
+  // Lose the heartbeat: the stop, then the link_loss fault (800 ms timeout + 1 s stop).
+  c.heartbeats = false;
+  EXPECT_TRUE(c.wait_for([](const protocol::Telemetry& t) { return (t.link_flags & protocol::kLinkFlagStopping) != 0; },
+                         1500));
+  EXPECT_TRUE(c.wait_for([](const protocol::Telemetry& t) {
+    return (t.faults & runtime::fault_mask(runtime::kFaultLinkLoss)) != 0U;
+  }, 1500));
+  EXPECT_EQ(c.last.mode, 4);
+  EXPECT_NE(c.last.link_loss_ms, 0U);
+
+  twin.stop = 1;
+  twin.thread.join();
+  ASSERT_TRUE(twin.stats.ok) << twin.stats.error;
+  EXPECT_EQ(twin.stats.fw_heap_allocs, 0U);
+  std::printf("twin: %llu ticks, %llu slips, lateness p50 %.0f us, p99 %.0f us, max %.0f us\n",
+              static_cast<unsigned long long>(twin.stats.ticks), static_cast<unsigned long long>(twin.stats.slips),
+              twin.stats.late_p50_us, twin.stats.late_p99_us, twin.stats.late_max_us);
+  std::remove(key_file.c_str());
+  std::remove(params_file.c_str());
+  rmdir(dir.c_str());
+}
+
+TEST(Twin, RefusesAKeyFileOthersCanRead) {
+  char dir_template[] = "/tmp/stewart_twin_XXXXXX";
+  ASSERT_NE(mkdtemp(dir_template), nullptr);
+  const std::string key_file = std::string(dir_template) + "/key";
+  std::FILE* f = std::fopen(key_file.c_str(), "w");
+  ASSERT_NE(f, nullptr);
+  std::fprintf(f, "%064d\n", 0);
+  std::fclose(f);
+  ASSERT_EQ(chmod(key_file.c_str(), 0644), 0);
+  SilConfig sim;
+  TwinConfig cfg;
+  cfg.port = 0;
+  cfg.key_file = key_file;
+  volatile std::sig_atomic_t stop = 0;
+  const TwinStats s = run_twin(sim, cfg, stop);
+  EXPECT_FALSE(s.ok);
+  EXPECT_NE(s.error.find("open to others"), std::string::npos) << s.error;
+  std::remove(key_file.c_str());
+  rmdir(dir_template);
+}
+
+}  // namespace
+}  // namespace stewart::sim
