@@ -3,7 +3,8 @@
 //   stewart_sim [--scenario step|sine|sine-paper|hold | --trajectory FILE.csv]
 //               [--duration S] [--seed N] [--controller fl-lqr|kinematic]
 //               [--profile paper|default] [--payload-mass KG --payload-offset X,Y,Z]
-//               [--faults SPEC] [--ideal LIST] [--pil IMAGE.elf] [--out DIR] [--quiet]
+//               [--faults SPEC] [--ideal LIST] [--pot-error CODES,FRACTION] [--pil IMAGE.elf]
+//               [--out DIR] [--quiet]
 //   stewart_sim --realtime [--link udp:HOST:PORT] [--link-peer HOST:PORT] [--key FILE]
 //               [--key-id N] [--params FILE] [--insecure] [--duration S] [--seed N]
 //               [--profile ...] [--payload-mass ...] [--faults SPEC] [--ideal LIST]
@@ -47,7 +48,8 @@ constexpr const char* kUsage =
     "usage: stewart_sim [--scenario step|sine|sine-paper|hold | --trajectory FILE.csv]\n"
     "                   [--duration S] [--seed N] [--controller fl-lqr|kinematic]\n"
     "                   [--profile paper|default] [--payload-mass KG --payload-offset X,Y,Z]\n"
-    "                   [--faults SPEC] [--ideal LIST] [--pil IMAGE.elf] [--out DIR] [--quiet]\n"
+    "                   [--faults SPEC] [--ideal LIST] [--pot-error CODES,FRACTION] [--pil IMAGE.elf]\n"
+    "                   [--out DIR] [--quiet]\n"
     "       stewart_sim --realtime [--link udp:HOST:PORT] [--link-peer HOST:PORT] [--key FILE]\n"
     "                   [--key-id N] [--params FILE] [--insecure] [--duration S] [--seed N]\n"
     "                   [--profile P] [--payload-mass KG --payload-offset X,Y,Z] [--faults SPEC]\n"
@@ -187,6 +189,18 @@ int main(int argc, char** argv) {
     } else if (opt == "--faults") {
       std::string err;
       if (!sim::parse_fault_spec(value, c.faults, err)) return fail(err);
+    } else if (opt == "--pot-error") {
+      // CODES,FRACTION: the largest offset of a pot's retracted code and the largest error of
+      // its span, each drawn per leg from the seed; 0,0 switches them off (the default).
+      const std::size_t comma = value.find(',');
+      double codes = 0, fraction = 0;
+      if (comma == std::string::npos || !apps::parse_number(value.substr(0, comma), codes) ||
+          !apps::parse_number(value.substr(comma + 1), fraction) || codes < 0 || codes > 150 || fraction < 0 ||
+          fraction > 0.2) {
+        return fail("--pot-error wants CODES,FRACTION (0-150 codes, 0-0.2 of the span), got '" + value + "'");
+      }
+      c.sensors.pot_offset_max_codes = codes;
+      c.sensors.pot_span_error_max = fraction;
     } else if (opt == "--ideal") {
       std::string err;
       if (!c.ideal.empty()) return fail("--ideal given twice");

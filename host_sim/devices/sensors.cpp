@@ -12,7 +12,19 @@ constexpr double kBitsPerByte = 10.0;  // 8N1
 }  // namespace
 
 Potentiometers::Potentiometers(const params::Profile& p, const SensorParams& s, std::uint64_t seed)
-    : leg_min_m_(p.geometry.leg_min_m), s_(s), rng_(seed) {}
+    : leg_min_m_(p.geometry.leg_min_m), s_(s), rng_(seed) {
+  // The calibration errors come from a generator of their own, so that switching them on
+  // or off leaves the noise of every other draw as it was.
+  std::mt19937_64 cal(seed ^ 0x9E3779B97F4A7C15ULL);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const params::FastLoop& f = params::kFastLoop;
+  for (int i = 0; i < 6; ++i) {
+    const double offset = s.pot_offset_max_codes * unit(cal);
+    const double span = (f.adc_code_extended[i] - f.adc_code_retracted[i]) * (1.0 + s.pot_span_error_max * unit(cal));
+    retracted_[i] = f.adc_code_retracted[i] + offset;
+    extended_[i] = retracted_[i] + span;
+  }
+}
 
 void Potentiometers::sample(const model::Vec6& legs_m, std::uint16_t out[6]) {
   const params::FastLoop& f = params::kFastLoop;
@@ -22,7 +34,7 @@ void Potentiometers::sample(const model::Vec6& legs_m, std::uint16_t out[6]) {
   std::uniform_int_distribution<int> any_code(0, f.adc_max_code);
   for (int i = 0; i < 6; ++i) {
     const double x = (legs_m(i) - leg_min_m_) / f.stroke_m;
-    const double code = f.adc_code_retracted[i] + x * (f.adc_code_extended[i] - f.adc_code_retracted[i]) + noise_gain * noise(rng_);
+    const double code = retracted_[i] + x * (extended_[i] - retracted_[i]) + noise_gain * noise(rng_);
     long c = std::lround(code);
     c = c < 0 ? 0 : (c > f.adc_max_code ? f.adc_max_code : c);
     if ((spike_mask >> i) & 1U) c = any_code(rng_);

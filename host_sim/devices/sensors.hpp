@@ -14,12 +14,18 @@
 
 namespace stewart::sim {
 
-// Leg length -> 12-bit code through the nominal calibration, with Gaussian noise and
-// quantisation; faults replace a channel's code.
+// Leg length -> 12-bit code through each pot's true calibration (the nominal one, moved by
+// the seeded errors of SensorParams::pot_*), with Gaussian noise and quantisation; faults
+// replace a channel's code.
 class Potentiometers {
  public:
   Potentiometers(const params::Profile& p, const SensorParams& s, std::uint64_t seed);
   void sample(const model::Vec6& legs_m, std::uint16_t out[6]);
+
+  // The codes leg i reads, without noise, fully retracted and fully extended: what a
+  // perfect calibration would find.
+  double true_retracted_code(int i) const { return retracted_[i]; }
+  double true_extended_code(int i) const { return extended_[i]; }
 
   std::uint8_t open_mask = 0;    // these channels read 0 (a broken wiper)
   std::uint8_t spike_mask = 0;   // these channels read a random code this sample
@@ -28,6 +34,8 @@ class Potentiometers {
   double leg_min_m_;
   SensorParams s_;
   std::mt19937_64 rng_;
+  double retracted_[6];
+  double extended_[6];
 };
 
 // The HFI-A9: a 0x2C frame (gyro, accel, mag) every 1/150 s and its 0x14 frame (Euler

@@ -50,10 +50,16 @@ struct SensorParams {
   double imu_short_after_s;    // the 0x14 frame follows its 0x2C frame by this (hardware.md)
   double imu_baud;             // serial rate (hardware.md)
   double mag_field[3];         // an Earth field in {B}, arbitrary units (not used by the EKF)
+  // A potentiometer's calibration as the firmware does not know it: per leg, an offset of
+  // the retracted code up to this many codes either way, and a span this fraction longer or
+  // shorter, each drawn once from the seed (--pot-error; 0: the pots match the nominal
+  // calibration exactly).
+  double pot_offset_max_codes;
+  double pot_span_error_max;
 };
 
 inline constexpr SensorParams kSensorParams{
-    1.0, 0.05, 0.1, 0.1, 0.05, 150.0, 3.4e-3, 921600.0, {0.2, 0.0, 0.45},
+    1.0, 0.05, 0.1, 0.1, 0.05, 150.0, 3.4e-3, 921600.0, {0.2, 0.0, 0.45}, 0.0, 0.0,
 };
 
 }  // namespace stewart::sim

@@ -188,13 +188,7 @@ std::string twin_json(const TwinConfig& c, const TwinStats& s) {
   j.key("ticks").integer(static_cast<long long>(s.ticks)).key("slips").integer(static_cast<long long>(s.slips));
   j.key("late_us").begin_object().key("p50").number(s.late_p50_us).key("p99").number(s.late_p99_us);
   j.key("max").number(s.late_max_us).end_object();
-  j.key("faults").begin_array();
-  for (std::uint32_t bit = 0; bit < 32; ++bit) {
-    if ((s.faults & (1U << bit)) == 0U) continue;
-    char name[32];
-    if (runtime::fault_name(bit, name, sizeof name)) j.string(name);
-  }
-  j.end_array();
+  fault_names(j.key("faults"), s.faults);
   j.key("final_mode").string(s.final_mode.c_str());
   j.key("fw_heap_allocs").integer(static_cast<long long>(s.fw_heap_allocs));
   j.end_object();

@@ -316,6 +316,16 @@ SilResult run_sil(const SilConfig& c) {
   return r;
 }
 
+void fault_names(apps::Json& j, std::uint32_t bits) {
+  j.begin_array();
+  for (std::uint32_t bit = 0; bit < 32; ++bit) {
+    if ((bits & (1U << bit)) == 0U) continue;
+    char name[32];
+    if (runtime::fault_name(bit, name, sizeof name)) j.string(name);
+  }
+  j.end_array();
+}
+
 std::string summary_json(const SilConfig& c, const SilResult& r) {
   apps::Json j;
   j.begin_object();
@@ -325,6 +335,10 @@ std::string summary_json(const SilConfig& c, const SilResult& r) {
   j.key("seed").integer(static_cast<long long>(c.seed));
   j.key("target").string(c.pil_image.empty() ? "sil" : "pil");
   if (!c.ideal.empty()) j.key("ideal").string(c.ideal.c_str());
+  if (c.sensors.pot_offset_max_codes > 0.0 || c.sensors.pot_span_error_max > 0.0) {
+    j.key("pot_error").begin_object().key("offset_max_codes").number(c.sensors.pot_offset_max_codes);
+    j.key("span_error_max").number(c.sensors.pot_span_error_max).end_object();
+  }
   j.key("ok").boolean(r.ok);
   if (!r.ok) j.key("error").string(r.error.c_str());
   j.key("boot_s").number(r.boot_s).key("sim_s").number(r.sim_s).key("wall_s").number(r.wall_s);
@@ -337,13 +351,7 @@ std::string summary_json(const SilConfig& c, const SilResult& r) {
   j.end_object();
   j.key("deadline_overruns").integer(r.deadline_overruns);
   j.key("fw_heap_allocs").integer(static_cast<long long>(r.fw_heap_allocs));
-  j.key("faults").begin_array();
-  for (std::uint32_t bit = 0; bit < 32; ++bit) {
-    if ((r.faults_seen & (1U << bit)) == 0U) continue;
-    char name[32];
-    if (runtime::fault_name(bit, name, sizeof name)) j.string(name);
-  }
-  j.end_array();
+  fault_names(j.key("faults"), r.faults_seen);
   j.key("final_mode").string(r.final_mode.c_str());
   j.key("non_finite").boolean(r.non_finite);
   j.key("rate_bias_error_rad_s").number(r.rate_bias_error_rad_s);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/json.hpp"
 #include "control/reference.hpp"
 #include "params/profile.hpp"
 #include "plant/ode_plant.hpp"
@@ -61,5 +62,8 @@ SilResult run_sil(const SilConfig& c);
 
 // The summary as one line of JSON (the fields stewart_sim prints).
 std::string summary_json(const SilConfig& c, const SilResult& r);
+
+// The names of the fault bits set in `bits` (runtime/faults.hpp), as a JSON array of strings.
+void fault_names(apps::Json& j, std::uint32_t bits);
 
 }  // namespace stewart::sim

@@ -104,7 +104,8 @@ foreach(_bad "--scenario nope" "--duration -1" "--controller pid" "--profile fas
              "--payload-offset 0,0,0.1" "--payload-mass 1 --payload-offset 1,2" "--seed" "--frobnicate 1"
              "--key k" "--insecure" "--realtime --scenario step" "--realtime --out x"
              "--realtime --link tcp:127.0.0.1:5005" "--realtime --link udp:127.0.0.1" "--realtime --key-id 300"
-             "--realtime --duration 1 --key /nonexistent/key")
+             "--realtime --duration 1 --key /nonexistent/key" "--pot-error 200,0.01" "--pot-error 10"
+             "--pot-error 10,0.5" "--pot-error -1,0")
   string(MAKE_C_IDENTIFIER "${_bad}" _id)
   separate_arguments(_args UNIX_COMMAND "${_bad}")
   add_test(NAME ${_n2}.rejects${_id} COMMAND ${_s} ${_args} --quiet)

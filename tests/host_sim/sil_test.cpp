@@ -2,11 +2,14 @@
 // reproducibility, and every fault of the --faults spec detected and handled.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
 
+#include "devices/sensors.hpp"
+#include "model/geometry.hpp"
 #include "params/fastloop.hpp"
 #include "runtime/faults.hpp"
 #include "sil/fault_spec.hpp"
@@ -15,6 +18,55 @@
 
 namespace stewart::sim {
 namespace {
+
+// --pot-error: each pot's true calibration moves within the stated bounds, drawn from the
+// seed; switched off, the pots read the nominal calibration.
+TEST(PotError, MovesEachPotsCalibrationWithinItsBounds) {
+  SensorParams quiet = kSensorParams;
+  quiet.adc_noise_lsb = 0.0;
+  SensorParams off = quiet;
+  SensorParams on = quiet;
+  on.pot_offset_max_codes = 150.0;
+  on.pot_span_error_max = 0.04;
+  const params::FastLoop& f = params::kFastLoop;
+  Potentiometers nominal(params::kDefault, off, 11);
+  Potentiometers wrong(params::kDefault, on, 11);
+  Potentiometers again(params::kDefault, on, 11);
+  Potentiometers other(params::kDefault, on, 12);
+  bool differs = false;
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(nominal.true_retracted_code(i), f.adc_code_retracted[i]);
+    EXPECT_EQ(nominal.true_extended_code(i), f.adc_code_extended[i]);
+    const double span = f.adc_code_extended[i] - f.adc_code_retracted[i];
+    EXPECT_LE(std::fabs(wrong.true_retracted_code(i) - f.adc_code_retracted[i]), 150.0);
+    EXPECT_LE(std::fabs((wrong.true_extended_code(i) - wrong.true_retracted_code(i)) / span - 1.0), 0.04);
+    EXPECT_EQ(wrong.true_retracted_code(i), again.true_retracted_code(i)) << "seeded";
+    differs = differs || wrong.true_retracted_code(i) != other.true_retracted_code(i);
+  }
+  EXPECT_TRUE(differs) << "another seed, other errors";
+  // The codes follow the true calibration at both ends of the stroke.
+  const double lo = params::kDefault.geometry.leg_min_m;
+  std::uint16_t codes[6];
+  wrong.sample(model::Vec6::Constant(lo), codes);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(codes[i], std::lround(wrong.true_retracted_code(i)));
+  wrong.sample(model::Vec6::Constant(lo + f.stroke_m), codes);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(codes[i], std::lround(wrong.true_extended_code(i)));
+  // With the ADC's noise (1 LSB rms) the codes centre on the true calibration: the mean
+  // of 4000 samples within 0.1 LSB (its standard error is 0.016 LSB).
+  SensorParams noisy = kSensorParams;
+  noisy.pot_offset_max_codes = 150.0;
+  noisy.pot_span_error_max = 0.04;
+  Potentiometers n(params::kDefault, noisy, 5);
+  double sum[6] = {};
+  for (int k = 0; k < 4000; ++k) {
+    n.sample(model::Vec6::Constant(lo + 0.5 * f.stroke_m), codes);
+    for (int i = 0; i < 6; ++i) sum[i] += codes[i];
+  }
+  for (int i = 0; i < 6; ++i) {
+    const double centre = 0.5 * (n.true_retracted_code(i) + n.true_extended_code(i));
+    EXPECT_NEAR(sum[i] / 4000.0, centre, 0.1) << i;
+  }
+}
 
 SilConfig short_step(double seconds) {
   SilConfig c;
