@@ -86,6 +86,12 @@ bool write_param_file(const char* path, const std::uint8_t* data, std::size_t n,
     return false;
   }
   folder_of(path, dir, sizeof dir);
+  // The folder itself on first use (/etc/stewart on a fresh board), root's alone; a missing
+  // parent is an error below.
+  if (mkdir(dir, 0700) != 0 && errno != EEXIST) {
+    error = "cannot create the parameter folder";
+    return false;
+  }
   const int fd = ::open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
   if (fd < 0) {
     error = "cannot create the temporary parameter file";

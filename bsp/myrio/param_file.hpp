@@ -23,8 +23,9 @@ enum class ParamFileRead { ok, missing, error };
 ParamFileRead read_param_file(const char* path, std::uint8_t* out, std::size_t size, std::size_t& n,
                               const char*& error) noexcept;
 
-// Writes `data` atomically as above, mode 0600; false (and `error`) if any step failed, in
-// which case the file at `path` is the one that was there before.
+// Writes `data` atomically as above, mode 0600, creating the file's folder (mode 0700) if
+// it is missing; false (and `error`) if any step failed, in which case the file at `path`
+// is the one that was there before.
 bool write_param_file(const char* path, const std::uint8_t* data, std::size_t n, const char*& error) noexcept;
 
 }  // namespace stewart::bsp::myrio

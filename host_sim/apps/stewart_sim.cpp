@@ -131,11 +131,14 @@ int main(int argc, char** argv) {
       sil_only = opt;
     }
     if (opt == "--link") {
+      // udp:HOST:PORT; port 0 takes any free one (the JSON at the end names it).
       char host[256];
-      if (value.rfind("udp:", 0) != 0 ||
-          !bsp::myrio::parse_host_port(value.substr(4).c_str(), host, sizeof host, twin.port)) {
+      const bool any_port = value.size() > 6 && value.compare(value.size() - 2, 2, ":0") == 0;
+      const std::string spec = any_port ? value.substr(4, value.size() - 6) + ":1" : value.substr(4);
+      if (value.rfind("udp:", 0) != 0 || !bsp::myrio::parse_host_port(spec.c_str(), host, sizeof host, twin.port)) {
         return fail("--link wants udp:HOST:PORT, got '" + value + "'");
       }
+      if (any_port) twin.port = 0;
       twin.bind_host = host;
     } else if (opt == "--link-peer") {
       char host[256];

@@ -111,10 +111,11 @@ foreach(_bad "--scenario nope" "--duration -1" "--controller pid" "--profile fas
   add_test(NAME ${_n2}.rejects${_id} COMMAND ${_s} ${_args} --quiet)
   set_tests_properties(${_n2}.rejects${_id} PROPERTIES WILL_FAIL TRUE)
 endforeach()
-# The twin for a second, idle, on a port of its own: its lateness report as JSON.
-add_test(NAME ${_n2}.realtime_reports_lateness COMMAND ${_s} --realtime --link udp:127.0.0.1:5998 --duration 1)
+# The twin for a second, idle, on any free port (the host and sanitizer builds run this at
+# once): its lateness report as JSON.
+add_test(NAME ${_n2}.realtime_reports_lateness COMMAND ${_s} --realtime --link udp:127.0.0.1:0 --duration 1)
 set_tests_properties(${_n2}.realtime_reports_lateness PROPERTIES PASS_REGULAR_EXPRESSION
-  "\\{\"target\":\"twin\",\"ok\":true,\"link\":\"127\\.0\\.0\\.1:5998\",\"ticks\":1000,\"slips\":[0-9]+,\"late_us\":\\{\"p50\":")
+  "\\{\"target\":\"twin\",\"ok\":true,\"link\":\"127\\.0\\.0\\.1:[1-9][0-9]*\",\"ticks\":1000,\"slips\":[0-9]+,\"late_us\":\\{\"p50\":")
 add_test(NAME ${_n2}.payload_and_faults
          COMMAND ${_s} --scenario hold --duration 2 --payload-mass 0.3 --payload-offset 0.02,0,0.01 --faults link_garbage@0.5+1 --quiet)
 

@@ -83,11 +83,19 @@ TEST_F(ParamFile, RefusesWhatItCannotTrust) {
   EXPECT_EQ(myrio::read_param_file(path.c_str(), small.data(), small.size(), n, error), ParamFileRead::error);
   EXPECT_EQ(myrio::read_param_file(dir.c_str(), small.data(), small.size(), n, error), ParamFileRead::error)
       << "a folder is not a parameter file";
-  // A folder that does not exist: the write fails, says so, and leaves nothing.
-  const std::string nowhere = dir + "/no/such/params.bin";
+  // The file's own folder is made on first use, root's alone; a missing parent is an error
+  // that says so and leaves nothing.
+  const std::string fresh = dir + "/etc_stewart/params.bin";
   const std::uint8_t x = 1;
+  ASSERT_TRUE(myrio::write_param_file(fresh.c_str(), &x, 1, error)) << error;
+  struct stat st {};
+  ASSERT_EQ(stat((dir + "/etc_stewart").c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0700U);
+  std::remove(fresh.c_str());
+  rmdir((dir + "/etc_stewart").c_str());
+  const std::string nowhere = dir + "/no/such/params.bin";
   EXPECT_FALSE(myrio::write_param_file(nowhere.c_str(), &x, 1, error));
-  EXPECT_NE(std::string(error).find("temporary"), std::string::npos) << error;
+  EXPECT_NE(std::string(error).find("folder"), std::string::npos) << error;
 }
 
 TEST_F(KeyFile, ReadsSixtyFourHexDigitsFromAPrivateFile) {

@@ -14,6 +14,7 @@
 #include "pil/qemu_process.hpp"
 #include "protocol/link_frame.hpp"
 #include "protocol/link_messages.hpp"
+#include "station/command_signer.hpp"
 #include "runtime/faults.hpp"
 #include "runtime/firmware.hpp"
 
@@ -46,12 +47,15 @@ TEST(ZynqImage, BootsTicksAndAnswersOnTheLinkWithTheDrivesOffWithoutPl) {
   EXPECT_NE(line.find("pl_io=absent"), std::string::npos) << line;
   EXPECT_NE(line.find("selftest=pass"), std::string::npos) << line;
 
-  // A command over the link: arming with every pot open must be refused, with a reason.
+  // A signed command over the link: this image has no key (its store is to come), so it
+  // must refuse the arm with that reason, before anything else is judged.
   protocol::Command arm{};
   arm.type = protocol::MsgType::arm;
   arm.seq = 7;
+  const std::uint8_t key[protocol::kKeySize] = {1, 2, 3};
+  station::CommandSigner signer(key, 1, 0);
   std::uint8_t payload[64], frame[protocol::kLinkMaxFrame];
-  const std::size_t len = protocol::encode_command(arm, payload, sizeof payload);
+  const std::size_t len = signer.encode(arm, station::CommandSigner::wall_stamp(), payload, sizeof payload);
   const std::size_t flen = protocol::encode_link_frame(payload, len, frame, sizeof frame);
   ASSERT_GT(flen, 0U);
   // Bytes after the report: the tail of the report and the first frame share a delimiter.
@@ -99,6 +103,8 @@ TEST(ZynqImage, BootsTicksAndAnswersOnTheLinkWithTheDrivesOffWithoutPl) {
                        << dec.counters().frames << ", crc errors " << dec.counters().crc_errors;
   EXPECT_EQ(reply.type, protocol::MsgType::nack);
   EXPECT_EQ(reply.command, protocol::MsgType::arm);
+  EXPECT_EQ(reply.reason, protocol::NackReason::no_key);
+  EXPECT_EQ(last.link_flags & protocol::kLinkFlagKey, 0U);
   EXPECT_EQ(last.mode, static_cast<std::uint8_t>(runtime::Mode::fault));
   EXPECT_EQ(last.faults & runtime::kFaultPotOpenMask, runtime::kFaultPotOpenMask) << "codes of 0: open pots";
   EXPECT_EQ(last.duty_q15[0], 0);
