@@ -1,7 +1,7 @@
-// libFuzzer target for the link messages: any payload into the three decoders (no crash or
-// UB); whatever a decoder accepts must re-encode to exactly the bytes it came from, and a
-// Firmware fed the bytes as link frames must stay within its contract (a reply per frame,
-// no fault from link input alone).
+// libFuzzer target for the link messages: any payload into every decoder (commands, replies,
+// telemetry, parameter pages and values; no crash or UB); whatever a decoder accepts must
+// re-encode to exactly the bytes it came from, and a Firmware fed the bytes as link frames
+// must stay within its contract (a reply per frame, no fault from link input alone).
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -34,6 +34,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   Telemetry t{};
   if (decode_telemetry(data, size, t) == LinkDecode::ok) {
     const std::size_t n = encode_telemetry(t, again, sizeof again);
+    if (n != size || std::memcmp(again, data, n) != 0) std::abort();
+  }
+  ParamPage g{};
+  if (decode_param_page(data, size, g) == LinkDecode::ok) {
+    const std::size_t n = encode_param_page(g, again, sizeof again);
+    if (n != size || std::memcmp(again, data, n) != 0) std::abort();
+  }
+  ParamValue v{};
+  if (decode_param_value(data, size, v) == LinkDecode::ok) {
+    const std::size_t n = encode_param_value(v, again, sizeof again);
     if (n != size || std::memcmp(again, data, n) != 0) std::abort();
   }
   // The same bytes as one command frame to a firmware in BOOT: answered, nothing raised.
