@@ -1,6 +1,7 @@
-// The runtime parameters: every number an operator may change over the link without a
-// rebuild (calibration, the fast loop's gains and filters, watchdog thresholds, soft
-// limits, the EKF's noise figures, the link-loss timeout), declared once in kParamTable.
+// The runtime parameters, declared once in kParamTable: what an operator may change over the
+// link without a rebuild (each leg's calibration, the EKF's noise figures, the link-loss
+// timeout), and, listed read-only (kCompiledIn), the fast loop's gains, filters, watchdog
+// thresholds and soft limits, which stay compiled into its 1 kHz step.
 // Each row gives the id on the link, the name, whether it is an integer, the unit, the
 // closed range a set must fall in, and the supervisor modes in which a set is accepted;
 // the default is what the compiled-in parameters (params::kFastLoop, the profile's

@@ -4,8 +4,8 @@
 // A set is judged whole before anything changes: a known id, a finite value, an integer
 // where the row says so, the row's range, a mode the row allows, and then the rules across
 // values on the set as it would be (fits_fast_loop below). A refused set leaves every value
-// as it was. The Firmware turns an accepted change into a new fast-loop configuration,
-// which the tick adopts whole between two ticks (runtime/firmware.hpp).
+// as it was. The Firmware turns an accepted change into a new fast-loop calibration, which
+// the tick adopts whole between two ticks, and new EKF noise figures (runtime/firmware.hpp).
 //
 // The image (docs/parameters.md has the bytes): magic, format version, a sequence number
 // the shell increments per save, every value by id, the signing key record, and a CRC-32
