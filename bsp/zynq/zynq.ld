@@ -16,7 +16,11 @@ FIQ_STACK_SIZE = 256;   /* no FIQ is enabled: only the report of an unexpected o
 
 SECTIONS
 {
-  .vectors : { KEEP(*(.vectors)) } > DDR
+  /* First-level translation table: 4096 section entries, 16 KiB aligned. First, at the
+   * image's origin (16 KiB aligned itself), so that its alignment costs no padding: placed
+   * after .bss it made the image grow in 16 KiB steps whenever .bss crossed a boundary. */
+  .mmu_table (NOLOAD) : ALIGN(16384) { *(.mmu_table) } > DDR
+  .vectors : ALIGN(32) { KEEP(*(.vectors)) } > DDR
   .text : {
     *(.text.boot)
     *(.text .text.*)
@@ -43,10 +47,6 @@ SECTIONS
     . = ALIGN(4);
     __bss_end = .;
   } > DDR
-  /* First-level translation table: 4096 section entries, 16 KiB aligned. Its alignment makes
-   * the image grow in steps: .bss ending just past a 16 KiB boundary costs up to 16 KiB of
-   * padding here (make firmware prints the image size against the OCM). */
-  .mmu_table (NOLOAD) : ALIGN(16384) { *(.mmu_table) } > DDR
   .stack (NOLOAD) : ALIGN(16) {
     __stack_start = .;
     . += FIQ_STACK_SIZE;

@@ -42,8 +42,10 @@ inline constexpr std::uint8_t kInInit = 1U << 1;
 inline constexpr std::uint8_t kInIdle = 1U << 2;
 inline constexpr std::uint8_t kInRun = 1U << 3;
 inline constexpr std::uint8_t kInFault = 1U << 4;
+inline constexpr std::uint8_t kInCalibrate = 1U << 5;
+// Not moving: a calibration in progress moves the legs, and its result replaces the pots'.
 inline constexpr std::uint8_t kNotRunning = kInBoot | kInInit | kInIdle | kInFault;
-inline constexpr std::uint8_t kAnyMode = kNotRunning | kInRun;
+inline constexpr std::uint8_t kAnyMode = kNotRunning | kInRun | kInCalibrate;
 // Listed and readable, but compiled in: a set is refused (read_only). The fast loop's
 // gains, filters, limits and thresholds are constants of its 1 kHz step, which keeps the
 // tick inside its instruction budget (README, make pil); the calibration is not.

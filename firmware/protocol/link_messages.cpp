@@ -15,7 +15,7 @@ void header(ByteWriter& w, MsgType t, std::uint16_t seq) noexcept {
 
 bool is_command(MsgType t) noexcept {
   return (t >= MsgType::arm && t <= MsgType::clear_fault) ||
-         (t >= MsgType::param_list && t <= MsgType::heartbeat);
+         (t >= MsgType::param_list && t <= MsgType::calibrate);
 }
 
 bool is_reply(MsgType t) noexcept { return t == MsgType::ack || t == MsgType::nack; }
@@ -59,6 +59,7 @@ const char* to_string(MsgType t) noexcept {
     case MsgType::param_save: return "param_save";
     case MsgType::param_reset: return "param_reset";
     case MsgType::heartbeat: return "heartbeat";
+    case MsgType::calibrate: return "calibrate";
     case MsgType::param_page: return "param_page";
     case MsgType::param_value: return "param_value";
   }
@@ -120,7 +121,8 @@ std::size_t message_size(MsgType t) noexcept {
     case MsgType::goto_pose: return kHeader + 4 * 6 + 4;
     case MsgType::stream_point: return kHeader + 4 + 4 * 18;
     case MsgType::run_scenario:
-    case MsgType::select_controller: return kHeader + 1;
+    case MsgType::select_controller:
+    case MsgType::calibrate: return kHeader + 1;
     case MsgType::ack: return kHeader + 3;
     case MsgType::nack: return kHeader + 4;
     case MsgType::telemetry: return kTelemetrySize;
@@ -154,6 +156,7 @@ std::size_t encode_command(const Command& c, std::uint8_t* out, std::size_t size
       break;
     case MsgType::run_scenario: w.u8(c.scenario); break;
     case MsgType::select_controller: w.u8(c.controller); break;
+    case MsgType::calibrate: w.u8(c.calibrate_flags); break;
     case MsgType::param_list:
       w.u16(c.param_first);
       w.u8(c.param_count);
@@ -205,6 +208,12 @@ std::size_t encode_telemetry(const Telemetry& t, std::uint8_t* out, std::size_t 
   w.u8(t.param_load);
   w.u8(t.params_unsaved);
   w.u32(t.param_seq);
+  w.u8(t.cal_phase);
+  w.u8(t.cal_reason);
+  w.u8(t.cal_stopped);
+  for (std::uint8_t v : t.cal_result) w.u8(v);
+  for (std::uint16_t v : t.cal_retracted) w.u16(v);
+  for (std::uint16_t v : t.cal_extended) w.u16(v);
   return w.size();
 }
 
@@ -263,6 +272,7 @@ LinkDecode decode_command(const std::uint8_t* p, std::size_t n, Command& out) no
       break;
     case MsgType::run_scenario: c.scenario = r.u8(); break;
     case MsgType::select_controller: c.controller = r.u8(); break;
+    case MsgType::calibrate: c.calibrate_flags = r.u8(); break;
     case MsgType::param_list:
       c.param_first = r.u16();
       c.param_count = r.u8();
@@ -321,6 +331,12 @@ LinkDecode decode_telemetry(const std::uint8_t* p, std::size_t n, Telemetry& out
   t.param_load = r.u8();
   t.params_unsaved = r.u8();
   t.param_seq = r.u32();
+  t.cal_phase = r.u8();
+  t.cal_reason = r.u8();
+  t.cal_stopped = r.u8();
+  for (std::uint8_t& v : t.cal_result) v = r.u8();
+  for (std::uint16_t& v : t.cal_retracted) v = r.u16();
+  for (std::uint16_t& v : t.cal_extended) v = r.u16();
   out = t;
   return LinkDecode::ok;
 }

@@ -17,7 +17,8 @@ namespace stewart::protocol {
 
 // Version 2 added signed commands (every command carries the trailer of signed_command.hpp
 // after its body), the heartbeat, the parameter messages (0x10-0x14, 0x93, 0x94) and the
-// telemetry's parameter and link fields; a version-1 message is refused (bad_version).
+// telemetry's parameter and link fields, the calibrate command and the telemetry's
+// calibration fields; a version-1 message is refused (bad_version).
 inline constexpr std::uint8_t kLinkVersion = 2;
 
 enum class MsgType : std::uint8_t {
@@ -36,6 +37,7 @@ enum class MsgType : std::uint8_t {
   param_save = 0x13,         // persist the current values (acked once the shell has written)
   param_reset = 0x14,        // one parameter, or all (id 0xFFFF), back to its default
   heartbeat = 0x15,          // the host is there (the link-loss failsafe, runtime/link_watchdog.hpp)
+  calibrate = 0x16,          // IDLE -> CALIBRATE: find every pot's end codes (runtime/calibration_routine.hpp)
   // firmware -> host
   ack = 0x80,
   nack = 0x81,
@@ -103,7 +105,11 @@ struct Command {
   double param_value;
   std::uint16_t param_first;
   std::uint8_t param_count;
+  // calibrate: kCalibrateSave, or 0 to apply a passed calibration without saving it.
+  std::uint8_t calibrate_flags;
 };
+
+inline constexpr std::uint8_t kCalibrateSave = 1U << 0;
 
 struct Reply {
   MsgType type;            // ack or nack
@@ -135,6 +141,15 @@ struct Telemetry {
   std::uint8_t param_load;      // runtime::ImageLoad of the image read at boot
   std::uint8_t params_unsaved;  // 1: a value changed since the last save (or load)
   std::uint32_t param_seq;      // sequence number of the image last loaded or saved
+  // The last calibration since boot (runtime/calibration_routine.hpp): CalPhase, CalReason,
+  // bit i = leg i found its stop in the current direction, CalLegResult per leg, and the
+  // codes measured at each end (0: not yet).
+  std::uint8_t cal_phase;
+  std::uint8_t cal_reason;
+  std::uint8_t cal_stopped;
+  std::uint8_t cal_result[6];
+  std::uint16_t cal_retracted[6];
+  std::uint16_t cal_extended[6];
 };
 
 inline constexpr std::uint8_t kLinkFlagKey = 1U << 0;        // a signing key is provisioned
@@ -178,7 +193,8 @@ const char* to_string(LinkDecode d) noexcept;
 // The size of a message of this type, or 0 for an unknown type.
 std::size_t message_size(MsgType t) noexcept;
 inline constexpr std::size_t kTelemetrySize = 4 + 4 + 3 + 4 + 4 * (12 + 12 + 6) + 2 * 6 + 4 * 6 +
-                                              4 * kTelemetryCounters + 4 * 4 + 1 + 4 + 4 + 1 + 1 + 4;
+                                              4 * kTelemetryCounters + 4 * 4 + 1 + 4 + 4 + 1 + 1 + 4 +
+                                              3 + 6 + 2 * 6 + 2 * 6;
 inline constexpr std::size_t kParamEntrySize = 2 + 1 + 1 + 8 * 4 + 1 + kParamNameField + kParamUnitField;
 inline constexpr std::size_t kParamPageSize = 4 + 2 + 2 + 2 + 1 + kParamPageEntries * kParamEntrySize;
 inline constexpr std::size_t kParamValueSize = 4 + 2 + 2 + 8 + 1;

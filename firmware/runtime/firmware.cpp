@@ -48,6 +48,7 @@ const char* to_string(Mode m) noexcept {
     case Mode::idle: return "idle";
     case Mode::run: return "run";
     case Mode::fault: return "fault";
+    case Mode::calibrate: return "calibrate";
   }
   return "unknown";
 }
@@ -134,10 +135,18 @@ TickOutputs Firmware::on_tick(const TickInputs& in) noexcept {
 
   TickOutputs out{};
   out.faults = faults();
-  out.drives_enabled = fin.run && out.faults == 0U;
+  if (stored == Mode::calibrate) {
+    // Open loop: the routine's duties, while the fast loop above follows the legs and
+    // still watches the pots.
+    cal_duty_box_.take(cal_duty_, cal_duty_seq_seen_);
+    out.drives_enabled = out.faults == 0U;
+    for (int i = 0; i < fastloop::kChannels; ++i) out.duty_q15[i] = out.drives_enabled ? cal_duty_.duty_q15[i] : 0;
+  } else {
+    out.drives_enabled = fin.run && out.faults == 0U;
 #pragma GCC unroll fastloop::kChannels
-  for (int i = 0; i < fastloop::kChannels; ++i) {
-    out.duty_q15[i] = out.drives_enabled ? static_cast<std::int16_t>(fast_out_.duty[i].raw()) : 0;
+    for (int i = 0; i < fastloop::kChannels; ++i) {
+      out.duty_q15[i] = out.drives_enabled ? static_cast<std::int16_t>(fast_out_.duty[i].raw()) : 0;
+    }
   }
 
   if (due) {
@@ -148,6 +157,7 @@ TickOutputs Firmware::on_tick(const TickInputs& in) noexcept {
     for (int i = 0; i < fastloop::kChannels; ++i) {
       s.stroke[i] = fast_out_.position[i];
       s.duty_q15[i] = out.duty_q15[i];
+      s.adc_code[i] = in.adc_code[i];
     }
     s.fast_last = fast_stats_.last;
     s.fast_max = fast_stats_.max;
@@ -177,6 +187,7 @@ void Firmware::run_pending() noexcept {
   step_estimator(legs_);
   hook(2);
   watch_link();
+  step_calibration();
   step_controller(due_tick);
   hook(5);
   sync_counters();
@@ -267,7 +278,8 @@ void Firmware::step_controller(std::uint32_t due_tick) noexcept {
 }
 
 void Firmware::watch_link() noexcept {
-  if (mode() != Mode::run) {
+  const Mode m = mode();
+  if (m != Mode::run && m != Mode::calibrate) {
     link_watch_.disarm();
     return;
   }
@@ -275,6 +287,14 @@ void Firmware::watch_link() noexcept {
   switch (link_watch_.step(now, static_cast<std::uint32_t>(params_.values().link_loss_timeout_ms))) {
     case LinkWatchdog::Action::begin_stop:
       link_loss_ms_ = now;
+      if (m == Mode::calibrate) {
+        // The open-loop drive is slow: stopping it at once is the soft stop.
+        link_watch_.disarm();
+        raise(fault_mask(kFaultLinkLoss));
+        cal_routine_.abort(CalReason::link_lost);
+        end_calibration();
+        break;
+      }
       begin_soft_stop();
       break;
     case LinkWatchdog::Action::finish_stop:
@@ -297,6 +317,45 @@ void Firmware::begin_soft_stop() noexcept {
   start_reference(control::Scenario::stream, from);
   generator_.push(control::Reference{0.0, from, rate, model::Vec6::Zero()});
   generator_.push(control::Reference{ramp_s, to, model::Vec6::Zero(), model::Vec6::Zero()});
+}
+
+void Firmware::step_calibration() noexcept {
+  if (!cal_routine_.running()) return;
+  if (faults() != 0U) {
+    cal_routine_.abort(CalReason::fault);
+    end_calibration();
+    return;
+  }
+  CalDuty d;
+  cal_routine_.step(legs_.adc_code, d);
+  cal_duty_box_.post(d);
+  if (!cal_routine_.running()) end_calibration();
+}
+
+// However it ended: the drives off, the estimator to start again, and a pass applied (and
+// saved when asked).
+void Firmware::end_calibration() noexcept {
+  cal_duty_box_.post(CalDuty{});
+  link_watch_.disarm();
+  ekf_ = estimation::Ekf(estimation::make_ekf_config(profile_, params_.values().estimation));
+  mode_.store(static_cast<std::uint8_t>(Mode::init), std::memory_order_release);
+  if (cal_routine_.phase() != CalPhase::passed) return;
+  std::uint16_t retracted[kCalLegs];
+  std::uint16_t extended[kCalLegs];
+  for (int i = 0; i < kCalLegs; ++i) {
+    retracted[i] = cal_routine_.retracted_code(i);
+    extended[i] = cal_routine_.extended_code(i);
+  }
+  if (params_.set_calibration(retracted, extended) != NackReason::none) {
+    cal_routine_.mark(CalReason::inconsistent);
+    return;
+  }
+  params_unsaved_ = true;
+  apply_params();
+  if (!cal_save_) return;
+  request_save(false, 0);
+  cal_saving_ = save_pending_;
+  if (!save_pending_) cal_routine_.mark(CalReason::storage_failed);
 }
 
 void Firmware::sync_counters() noexcept {
@@ -349,6 +408,14 @@ void Firmware::send_telemetry() noexcept {
   t.param_load = static_cast<std::uint8_t>(param_load_);
   t.params_unsaved = params_unsaved_ ? 1U : 0U;
   t.param_seq = param_seq_;
+  t.cal_phase = static_cast<std::uint8_t>(cal_routine_.phase());
+  t.cal_reason = static_cast<std::uint8_t>(cal_routine_.reason());
+  t.cal_stopped = cal_routine_.stopped();
+  for (int i = 0; i < kCalLegs; ++i) {
+    t.cal_result[i] = static_cast<std::uint8_t>(cal_routine_.result(i));
+    t.cal_retracted[i] = cal_routine_.retracted_code(i);
+    t.cal_extended[i] = cal_routine_.extended_code(i);
+  }
   std::uint8_t payload[protocol::kTelemetrySize];
   const std::size_t n = protocol::encode_telemetry(t, payload, sizeof payload);
   send(payload, n);
@@ -491,8 +558,24 @@ NackReason Firmware::apply(const protocol::Command& c) noexcept {
       return NackReason::none;
     case MsgType::disarm:
       if (stored == Mode::run) mode_.store(static_cast<std::uint8_t>(Mode::idle), std::memory_order_release);
+      if (cal_routine_.running()) {
+        cal_routine_.abort(CalReason::disarm);
+        end_calibration();
+        return NackReason::none;
+      }
       link_watch_.disarm();
       return (stored == Mode::run || stored == Mode::idle) ? NackReason::none : NackReason::wrong_mode;
+    case MsgType::calibrate:
+      if (m == Mode::fault) return NackReason::faulted;
+      if (m != Mode::idle) return NackReason::wrong_mode;
+      if ((c.calibrate_flags & ~protocol::kCalibrateSave) != 0U) return NackReason::bad_argument;
+      // Drives off until the routine's first step, before the tick sees the mode.
+      cal_duty_box_.post(CalDuty{});
+      cal_routine_.start();
+      cal_save_ = (c.calibrate_flags & protocol::kCalibrateSave) != 0U;
+      link_watch_.arm(tick_count());
+      mode_.store(static_cast<std::uint8_t>(Mode::calibrate), std::memory_order_release);
+      return NackReason::none;
     case MsgType::hold:
       if (!running) return m == Mode::fault ? NackReason::faulted : NackReason::wrong_mode;
       start_reference(control::Scenario::hold, reference_.q);
@@ -619,6 +702,8 @@ void Firmware::save_done(bool ok) noexcept {
     param_seq_ = save_seq_;
     params_unsaved_ = false;
   }
+  if (cal_saving_ && !ok) cal_routine_.mark(CalReason::storage_failed);
+  cal_saving_ = false;
   if (save_answer_) {
     save_answer_ = false;
     reply(MsgType::param_save, save_command_seq_, ok ? NackReason::none : NackReason::storage_failed);

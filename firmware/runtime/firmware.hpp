@@ -20,6 +20,11 @@
 //   any   -> FAULT  a fault bit (runtime/faults.hpp); duties 0
 //   FAULT -> IDLE   clear_fault, accepted once the condition is gone (INIT if the estimator
 //                   must restart)
+//   IDLE  -> CALIBRATE  calibrate: the tick drives the legs in open loop with the duties
+//                   of the calibration routine (runtime/calibration_routine.hpp)
+//   CALIBRATE -> INIT   when it ends, however it ends (a pass, a fail, disarm, a fault, a
+//                   lost link): the pots' meaning may have changed, so the estimator
+//                   starts again from them
 #pragma once
 
 #include <atomic>
@@ -37,6 +42,7 @@
 #include "protocol/link_frame.hpp"
 #include "protocol/link_messages.hpp"
 #include "protocol/signed_command.hpp"
+#include "runtime/calibration_routine.hpp"
 #include "runtime/command_check.hpp"
 #include "runtime/faults.hpp"
 #include "runtime/link_watchdog.hpp"
@@ -45,7 +51,7 @@
 
 namespace stewart::runtime {
 
-enum class Mode : std::uint8_t { boot = 0, init = 1, idle = 2, run = 3, fault = 4 };
+enum class Mode : std::uint8_t { boot = 0, init = 1, idle = 2, run = 3, fault = 4, calibrate = 5 };
 const char* to_string(Mode m) noexcept;
 
 // The shell's clock: cycle counter on a target, steady clock on a host. Only differences
@@ -120,6 +126,8 @@ class Firmware {
   const ParamStore& params() const noexcept { return params_; }
   // The calibration the fast loop stepped with in the last tick.
   const fastloop::Calibration& calibration() const noexcept { return cal_; }
+  // The last run of the calibration routine (its phase, results and codes).
+  const CalibrationRoutine& calibration_routine() const noexcept { return cal_routine_; }
 
   // ---- observation (shells, telemetry, tests) ----
   Mode mode() const noexcept;
@@ -156,6 +164,7 @@ class Firmware {
     // converts it to leg lengths (leg_length_m), off the 1 kHz path.
     fastloop::Position stroke[fastloop::kChannels];
     std::int16_t duty_q15[fastloop::kChannels];  // what the tick applied
+    std::uint16_t adc_code[fastloop::kChannels];  // this tick's raw codes (the calibration's)
     std::uint8_t primed;
     std::uint32_t fast_last;                   // fast-tick execution time, clock counts
     std::uint32_t fast_max;
@@ -194,6 +203,9 @@ class Firmware {
   void apply_params() noexcept;
   // The link-loss failsafe's actions, in the slow step.
   void watch_link() noexcept;
+  // The calibration routine's step, its aborts, and its result into the parameters.
+  void step_calibration() noexcept;
+  void end_calibration() noexcept;
   void begin_soft_stop() noexcept;
   // Refuses a command by its signature, counted; none if it may be applied.
   protocol::NackReason authenticate(const std::uint8_t* p, std::size_t n, bool is_signed) noexcept;
@@ -213,11 +225,14 @@ class Firmware {
   std::uint32_t setpoint_seq_seen_ = 0;
   int overruns_in_a_row_ = 0;
   TaskStats fast_stats_;
+  runtime::CalDuty cal_duty_{};   // CALIBRATE: the open-loop duties, from cal_duty_box_
+  std::uint32_t cal_duty_seq_seen_ = 0;
 
   // Shared between tick and background.
   Mailbox<fastloop::Setpoint> setpoint_box_;
   Mailbox<LegSample> legs_box_;
   Mailbox<fastloop::Calibration> cal_box_;
+  Mailbox<runtime::CalDuty> cal_duty_box_;
   std::atomic<std::uint32_t> tick_{0};
   std::atomic<std::uint32_t> faults_{0};
   std::atomic<std::uint32_t> counters_tick_[kCounterCount] = {};   // written by the tick
@@ -271,6 +286,9 @@ class Firmware {
   bool insecure_ = false;
   std::uint32_t accepted_commands_ = 0;
   LinkWatchdog link_watch_;
+  CalibrationRoutine cal_routine_;
+  bool cal_save_ = false;       // the running calibration saves what it finds
+  bool cal_saving_ = false;     // its save is being written
   std::uint32_t link_loss_ms_ = 0;
   // A param_save being written by the shell: its image and the command to answer.
   bool save_pending_ = false;

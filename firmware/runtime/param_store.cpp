@@ -13,7 +13,8 @@ using protocol::NackReason;
 constexpr std::uint32_t kImageMagic = 0x50575453U;  // "STWP" little-endian
 constexpr std::uint16_t kImageFormat = 1;
 
-static_assert(params::kInBoot == 1U << 0 && params::kInRun == 1U << 3 && params::kInFault == 1U << 4,
+static_assert(params::kInBoot == 1U << 0 && params::kInRun == 1U << 3 && params::kInFault == 1U << 4 &&
+                  params::kInCalibrate == 1U << 5,
               "mode bits follow runtime::Mode");
 
 std::uint32_t get_u32(const std::uint8_t* p) noexcept {
@@ -58,6 +59,24 @@ NackReason ParamStore::set(std::uint16_t id, double value, std::uint8_t mode_bit
   if ((row->modes & mode_bit) == 0U) return NackReason::wrong_mode;
   params::RuntimeParams next = values_;
   row->set(next, value);
+  if (!fits_fast_loop(next.fast)) return NackReason::inconsistent;
+  values_ = next;
+  return NackReason::none;
+}
+
+NackReason ParamStore::set_calibration(const std::uint16_t (&retracted)[params::kFastChannels],
+                                       const std::uint16_t (&extended)[params::kFastChannels]) noexcept {
+  params::RuntimeParams next = values_;
+  for (int i = 0; i < params::kFastChannels; ++i) {
+    next.fast.adc_code_retracted[i] = retracted[i];
+    next.fast.adc_code_extended[i] = extended[i];
+  }
+  // Each through its row, so that the rows' ranges are the one statement of what is allowed.
+  for (std::size_t k = 0; k < params::kParamCount; ++k) {
+    const params::ParamInfo& row = params::kParamTable[k];
+    const double v = row.get(next);
+    if (v != row.get(values_) && check(row, v) != NackReason::none) return NackReason::out_of_range;
+  }
   if (!fits_fast_loop(next.fast)) return NackReason::inconsistent;
   values_ = next;
   return NackReason::none;

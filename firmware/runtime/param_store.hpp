@@ -55,6 +55,11 @@ class ParamStore {
   // mode rule as a set (all: allowed only where every row allows it).
   static constexpr std::uint16_t kAllParams = 0xFFFF;
   protocol::NackReason reset(std::uint16_t id, std::uint8_t mode_bit) noexcept;
+  // Every leg's calibration at once (the calibration routine's result), judged whole like
+  // a set: each code in its row's range, then the rules across values. No mode rule: the
+  // routine runs only where the Firmware starts it.
+  protocol::NackReason set_calibration(const std::uint16_t (&retracted)[params::kFastChannels],
+                                       const std::uint16_t (&extended)[params::kFastChannels]) noexcept;
 
   static constexpr std::size_t kImageHeader = 4 + 2 + 2 + 4;
   static constexpr std::size_t kImageKey = 1 + 1 + 32 + 8;

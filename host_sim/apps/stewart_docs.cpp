@@ -69,9 +69,9 @@ void modes(std::uint8_t m, char* out, std::size_t size) {
     std::snprintf(out, size, "any");
     return;
   }
-  const char* names[] = {"boot", "init", "idle", "run", "fault"};
+  const char* names[] = {"boot", "init", "idle", "run", "fault", "calibrate"};
   std::size_t n = 0;
-  for (int b = 0; b < 5; ++b) {
+  for (int b = 0; b < 6; ++b) {
     if ((m & (1U << b)) == 0U) continue;
     n += static_cast<std::size_t>(std::snprintf(out + n, size - n, "%s%s", n == 0 ? "" : ", ", names[b]));
   }

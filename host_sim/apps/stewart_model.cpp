@@ -38,6 +38,7 @@
 #include "protocol/signed_command.hpp"
 #include "params/param_table.hpp"
 #include "runtime/param_store.hpp"
+#include "runtime/calibration_routine.hpp"
 #include "runtime/faults.hpp"
 #include "runtime/firmware.hpp"
 #include "runtime/scenario_ids.hpp"
@@ -291,7 +292,7 @@ const char* scenario_name(std::uint8_t id) {
 }
 
 const char* mode_name(std::uint8_t m) {
-  return m <= static_cast<std::uint8_t>(runtime::Mode::fault) ? runtime::to_string(static_cast<runtime::Mode>(m))
+  return m <= static_cast<std::uint8_t>(runtime::Mode::calibrate) ? runtime::to_string(static_cast<runtime::Mode>(m))
                                                               : "unknown";
 }
 
@@ -326,6 +327,9 @@ void emit_command(const protocol::Command& c, const std::uint8_t* trailer) {
     case protocol::MsgType::param_get:
     case protocol::MsgType::param_reset: j.key("id").integer(c.param_id); break;
     case protocol::MsgType::param_set: j.key("id").integer(c.param_id).key("value").number(c.param_value); break;
+    case protocol::MsgType::calibrate:
+      j.key("save").boolean((c.calibrate_flags & protocol::kCalibrateSave) != 0);
+      break;
     default: break;
   }
   emit(j.end_object());
@@ -396,6 +400,17 @@ void emit_telemetry(const protocol::Telemetry& t) {
   j.key("link_loss_ms").integer(t.link_loss_ms).key("heartbeat_age_ms").integer(t.heartbeat_age_ms).end_object();
   j.key("params").begin_object().key("load").string(runtime::to_string(static_cast<runtime::ImageLoad>(t.param_load)));
   j.key("unsaved").boolean(t.params_unsaved != 0).key("seq").integer(t.param_seq).end_object();
+  j.key("calibration").begin_object();
+  j.key("phase").string(runtime::to_string(static_cast<runtime::CalPhase>(t.cal_phase)));
+  j.key("reason").string(runtime::to_string(static_cast<runtime::CalReason>(t.cal_reason)));
+  j.key("stopped").begin_array();
+  for (int i = 0; i < 6; ++i) j.boolean(((t.cal_stopped >> i) & 1U) != 0U);
+  j.end_array().key("legs").begin_array();
+  for (int i = 0; i < 6; ++i) {
+    j.begin_object().key("result").string(runtime::to_string(static_cast<runtime::CalLegResult>(t.cal_result[i])));
+    j.key("retracted_code").integer(t.cal_retracted[i]).key("extended_code").integer(t.cal_extended[i]).end_object();
+  }
+  j.end_array().end_object();
   emit(j.end_object());
 }
 

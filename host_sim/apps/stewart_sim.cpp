@@ -3,8 +3,8 @@
 //   stewart_sim [--scenario step|sine|sine-paper|hold | --trajectory FILE.csv]
 //               [--duration S] [--seed N] [--controller fl-lqr|kinematic]
 //               [--profile paper|default] [--payload-mass KG --payload-offset X,Y,Z]
-//               [--faults SPEC] [--ideal LIST] [--pot-error CODES,FRACTION] [--pil IMAGE.elf]
-//               [--out DIR] [--quiet]
+//               [--faults SPEC] [--ideal LIST] [--pot-error off|on|CODES,FRACTION] [--calibrate]
+//               [--pil IMAGE.elf] [--out DIR] [--quiet]
 //   stewart_sim --realtime [--link udp:HOST:PORT] [--link-peer HOST:PORT] [--key FILE]
 //               [--key-id N] [--params FILE] [--insecure] [--duration S] [--seed N]
 //               [--profile ...] [--payload-mass ...] [--faults SPEC] [--ideal LIST]
@@ -13,6 +13,12 @@
 // commanded only over UDP (default udp:127.0.0.1:5005), until SIGINT or --duration; the
 // fault times are then wall-clock seconds from its start. It prints its tick lateness and
 // slips as JSON at the end.
+//
+// --pot-error gives each pot an offset and a span error the firmware does not know, drawn per
+// leg from the seed (on: up to 150 codes and 4 % of the span; off in a batch run, on in the
+// twin, which stands for a platform that has not been calibrated yet). --calibrate sends the
+// calibrate command once the firmware is in IDLE, and runs the scenario with what it found;
+// the summary then has the found and the true codes.
 //
 // --pil runs the cross-compiled zynq-pil image in QEMU instead of the firmware object
 // (processor in the loop, host_sim/pil/qemu_target.hpp); its summary adds the firmware's
@@ -44,16 +50,21 @@ namespace {
 
 using namespace stewart;
 
+// --pot-error on: the realistic spread of an uncalibrated pot (hardware.md's 5 V
+// divider with end resistances that vary from part to part).
+constexpr double kPotErrorOnCodes = 150.0;
+constexpr double kPotErrorOnSpan = 0.04;
+
 constexpr const char* kUsage =
     "usage: stewart_sim [--scenario step|sine|sine-paper|hold | --trajectory FILE.csv]\n"
     "                   [--duration S] [--seed N] [--controller fl-lqr|kinematic]\n"
     "                   [--profile paper|default] [--payload-mass KG --payload-offset X,Y,Z]\n"
-    "                   [--faults SPEC] [--ideal LIST] [--pot-error CODES,FRACTION] [--pil IMAGE.elf]\n"
-    "                   [--out DIR] [--quiet]\n"
+    "                   [--faults SPEC] [--ideal LIST] [--pot-error off|on|CODES,FRACTION]\n"
+    "                   [--calibrate] [--pil IMAGE.elf] [--out DIR] [--quiet]\n"
     "       stewart_sim --realtime [--link udp:HOST:PORT] [--link-peer HOST:PORT] [--key FILE]\n"
     "                   [--key-id N] [--params FILE] [--insecure] [--duration S] [--seed N]\n"
     "                   [--profile P] [--payload-mass KG --payload-offset X,Y,Z] [--faults SPEC]\n"
-    "                   [--ideal LIST]\n"
+    "                   [--ideal LIST] [--pot-error off|on|CODES,FRACTION]\n"
     "  --ideal LIST  switch off simulated imperfections (comma-separated): adc_noise,\n"
     "                gyro_noise, gyro_bias, euler_noise, euler_bias, backlash\n";
 
@@ -76,6 +87,12 @@ bool make_dir(const std::string& dir) {
 volatile std::sig_atomic_t g_stop = 0;
 
 int run_realtime(const sim::SilConfig& c, const sim::TwinConfig& t) {
+  if (c.sensors.pot_offset_max_codes > 0.0 || c.sensors.pot_span_error_max > 0.0) {
+    std::fprintf(stderr,
+                 "stewart_sim: the twin's pots are off the nominal calibration by up to %.0f codes and %.0f %% of "
+                 "their span (--pot-error off removes it): calibrate first\n",
+                 c.sensors.pot_offset_max_codes, 100.0 * c.sensors.pot_span_error_max);
+  }
   std::signal(SIGINT, [](int) { g_stop = 1; });
   std::signal(SIGTERM, [](int) { g_stop = 1; });
   const sim::TwinStats s = sim::run_twin(c, t, g_stop, [](std::uint16_t port, void* ctx) {
@@ -98,6 +115,7 @@ int main(int argc, char** argv) {
   std::string sil_only;    // the first option the twin does not take
   bool quiet = false;
   bool have_mass = false, have_offset = false;
+  bool pot_error_given = false;
   std::vector<std::string> a(argv + 1, argv + argc);
   for (std::size_t i = 0; i < a.size(); ++i) {
     const std::string& opt = a[i];
@@ -110,6 +128,11 @@ int main(int argc, char** argv) {
     }
     if (opt == "--realtime") {
       realtime = true;
+      continue;
+    }
+    if (opt == "--calibrate") {
+      c.calibrate = true;
+      if (sil_only.empty()) sil_only = opt;
       continue;
     }
     if (opt == "--insecure") {
@@ -194,13 +217,19 @@ int main(int argc, char** argv) {
       if (!sim::parse_fault_spec(value, c.faults, err)) return fail(err);
     } else if (opt == "--pot-error") {
       // CODES,FRACTION: the largest offset of a pot's retracted code and the largest error of
-      // its span, each drawn per leg from the seed; 0,0 switches them off (the default).
+      // its span, each drawn per leg from the seed; off is 0,0, on is kPotErrorOn.
+      pot_error_given = true;
       const std::size_t comma = value.find(',');
       double codes = 0, fraction = 0;
+      if (value == "off" || value == "on") {
+        c.sensors.pot_offset_max_codes = value == "on" ? kPotErrorOnCodes : 0.0;
+        c.sensors.pot_span_error_max = value == "on" ? kPotErrorOnSpan : 0.0;
+        continue;
+      }
       if (comma == std::string::npos || !apps::parse_number(value.substr(0, comma), codes) ||
           !apps::parse_number(value.substr(comma + 1), fraction) || codes < 0 || codes > 150 || fraction < 0 ||
           fraction > 0.2) {
-        return fail("--pot-error wants CODES,FRACTION (0-150 codes, 0-0.2 of the span), got '" + value + "'");
+        return fail("--pot-error wants off, on or CODES,FRACTION (0-150 codes, 0-0.2 of the span), got '" + value + "'");
       }
       c.sensors.pot_offset_max_codes = codes;
       c.sensors.pot_span_error_max = fraction;
@@ -222,6 +251,10 @@ int main(int argc, char** argv) {
   if (realtime) {
     if (!sil_only.empty()) return fail("--realtime is commanded over its link: " + sil_only + " does not apply");
     twin.duration_s = c.duration_s;
+    if (!pot_error_given) {
+      c.sensors.pot_offset_max_codes = kPotErrorOnCodes;
+      c.sensors.pot_span_error_max = kPotErrorOnSpan;
+    }
     return run_realtime(c, twin);
   }
   if (!c.pil_image.empty()) {

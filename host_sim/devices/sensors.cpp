@@ -18,11 +18,19 @@ Potentiometers::Potentiometers(const params::Profile& p, const SensorParams& s, 
   std::mt19937_64 cal(seed ^ 0x9E3779B97F4A7C15ULL);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const params::FastLoop& f = params::kFastLoop;
+  // A wiper cannot read beyond the rails its pot is powered from: the extended end stays at
+  // least as far below full scale as the lowest retracted end can lie above zero (the end
+  // resistance of the part); a draw beyond that moves the whole span down.
+  const double top_code = f.adc_max_code - (f.adc_code_retracted[0] - s.pot_offset_max_codes);
   for (int i = 0; i < 6; ++i) {
     const double offset = s.pot_offset_max_codes * unit(cal);
     const double span = (f.adc_code_extended[i] - f.adc_code_retracted[i]) * (1.0 + s.pot_span_error_max * unit(cal));
     retracted_[i] = f.adc_code_retracted[i] + offset;
     extended_[i] = retracted_[i] + span;
+    if (extended_[i] > top_code) {
+      retracted_[i] -= extended_[i] - top_code;
+      extended_[i] = top_code;
+    }
   }
 }
 

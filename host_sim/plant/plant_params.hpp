@@ -53,7 +53,7 @@ struct SensorParams {
   // A potentiometer's calibration as the firmware does not know it: per leg, an offset of
   // the retracted code up to this many codes either way, and a span this fraction longer or
   // shorter, each drawn once from the seed (--pot-error; 0: the pots match the nominal
-  // calibration exactly).
+  // calibration exactly). A pot stays inside the converter's rails (devices/sensors.cpp).
   double pot_offset_max_codes;
   double pot_span_error_max;
 };

@@ -1,5 +1,6 @@
 #include "sil/sil_run.hpp"
 
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,7 +12,9 @@
 #include "devices/sensors.hpp"
 #include "host_shell.hpp"
 #include "protocol/link_frame.hpp"
+#include "params/calibration.hpp"
 #include "protocol/link_messages.hpp"
+#include "runtime/calibration_routine.hpp"
 #include "runtime/faults.hpp"
 #include "runtime/firmware.hpp"
 #include "runtime/scenario_ids.hpp"
@@ -36,6 +39,9 @@ constexpr double kStreamSpacing_s = 0.05;  // a trajectory is streamed as points
 constexpr double kStreamAhead_s = 0.5;     // ... kept this far ahead of the firmware's time
 constexpr double kProgressAbove_s = 5.0;   // shorter runs need no progress bar
 constexpr std::uint64_t kHeartbeatTicks = 200;  // a heartbeat every 0.2 s, as a host sends them
+// Both directions at their timeout, and the rest: a calibration that takes longer is broken.
+constexpr double kCalibrationLimit_s =
+    2.0 * params::kCalibration.phase_timeout_steps * 0.01 + 5.0;
 
 
 std::uint32_t sim_clock(void* ctx) {
@@ -171,7 +177,12 @@ SilResult run_sil(const SilConfig& c) {
   MetricAccumulator m;
   r.injected = c.faults;
   r.detected_after_s.assign(c.faults.size(), -1.0);
-  const std::uint64_t total_limit = boot_ticks + static_cast<std::uint64_t>(std::llround(duration / kTick_s));
+  const std::uint64_t cal_ticks = c.calibrate ? static_cast<std::uint64_t>(kCalibrationLimit_s / kTick_s) : 0U;
+  const std::uint64_t total_limit =
+      boot_ticks + cal_ticks + static_cast<std::uint64_t>(std::llround(duration / kTick_s));
+  // --calibrate: 0 not asked yet, 1 asked, 2 calibrating, 3 done (back in IDLE).
+  int cal_state = 0;
+  std::uint64_t cal_tick = 0;
   int last_progress = -1;
   for (; k < total_limit; ++k) {
     const double t = static_cast<double>(k) * kTick_s;
@@ -192,6 +203,28 @@ SilResult run_sil(const SilConfig& c) {
     if (r.faults_seen == 0U) r.first_faults = fw->faults();
     r.faults_seen |= fw->faults();
 
+    if (!started && c.calibrate && cal_state < 3) {
+      const runtime::Mode mode = fw->mode();
+      if (cal_state == 0 && mode == runtime::Mode::idle) {
+        protocol::Command cal = command(protocol::MsgType::calibrate);
+        cal.calibrate_flags = protocol::kCalibrateSave;
+        dev.send_command(cal);
+        cal_state = 1;
+        cal_tick = k;
+        r.calibration.run = true;
+      } else if (cal_state == 1 && mode == runtime::Mode::calibrate) {
+        cal_state = 2;
+      } else if (cal_state == 2 && mode != runtime::Mode::calibrate) {
+        r.calibration.duration_s = static_cast<double>(k - cal_tick) * kTick_s;
+        cal_state = 3;
+      } else if (cal_state == 1 && k - cal_tick > 100U) {
+        break;  // never started: the nack is reported below
+      }
+      if (cal_state >= 1 && (k - cal_tick) % kHeartbeatTicks == 0) {
+        dev.send_command(command(protocol::MsgType::heartbeat));
+      }
+      if (cal_state < 3 || mode != runtime::Mode::idle) continue;
+    }
     if (!started && fw->mode() == runtime::Mode::idle) {
       r.boot_s = t;
       if (c.kinematic) {
@@ -300,7 +333,28 @@ SilResult run_sil(const SilConfig& c) {
   if (model::Vec3 bias; fw->rate_bias(bias)) {
     r.rate_bias_error_rad_s = (bias - imu.rate_bias_rad_s()).cwiseAbs().maxCoeff();
   }
+  if (r.calibration.run) {
+    CalibrationReport& cr = r.calibration;
+    const protocol::Telemetry& tel = dev.telemetry;
+    cr.phase = runtime::to_string(static_cast<runtime::CalPhase>(tel.cal_phase));
+    cr.reason = runtime::to_string(static_cast<runtime::CalReason>(tel.cal_reason));
+    for (int i = 0; i < 6; ++i) {
+      cr.leg_result[i] = runtime::to_string(static_cast<runtime::CalLegResult>(tel.cal_result[i]));
+      cr.retracted[i] = tel.cal_retracted[i];
+      cr.extended[i] = tel.cal_extended[i];
+      cr.true_retracted[i] = pots.true_retracted_code(i);
+      cr.true_extended[i] = pots.true_extended_code(i);
+      cr.max_error_codes = std::fmax(cr.max_error_codes, std::fabs(cr.retracted[i] - cr.true_retracted[i]));
+      cr.max_error_codes = std::fmax(cr.max_error_codes, std::fabs(cr.extended[i] - cr.true_extended[i]));
+    }
+  }
   if (!r.error.empty()) return r;  // the target stopped answering
+  if (r.calibration.run && cal_state < 3) {
+    r.error = "the calibration did not finish (mode " + r.final_mode + ")";
+  } else if (r.calibration.run && r.calibration.phase != "passed") {
+    r.error = "the calibration ended " + r.calibration.phase + " (" + r.calibration.reason + ")";
+  }
+  if (!r.error.empty()) return r;
   if (!started) {
     r.error = "the firmware did not reach IDLE within 5 s of boot (mode " + r.final_mode + ")";
     return r;
@@ -338,6 +392,18 @@ std::string summary_json(const SilConfig& c, const SilResult& r) {
   if (c.sensors.pot_offset_max_codes > 0.0 || c.sensors.pot_span_error_max > 0.0) {
     j.key("pot_error").begin_object().key("offset_max_codes").number(c.sensors.pot_offset_max_codes);
     j.key("span_error_max").number(c.sensors.pot_span_error_max).end_object();
+  }
+  if (r.calibration.run) {
+    const CalibrationReport& cr = r.calibration;
+    j.key("calibration").begin_object().key("phase").string(cr.phase.c_str()).key("reason").string(cr.reason.c_str());
+    j.key("duration_s").number(cr.duration_s).key("max_error_codes").number(cr.max_error_codes);
+    j.key("legs").begin_array();
+    for (int i = 0; i < 6; ++i) {
+      j.begin_object().key("result").string(cr.leg_result[i].c_str());
+      j.key("retracted").integer(cr.retracted[i]).key("true_retracted").number(cr.true_retracted[i]);
+      j.key("extended").integer(cr.extended[i]).key("true_extended").number(cr.true_extended[i]).end_object();
+    }
+    j.end_array().end_object();
   }
   j.key("ok").boolean(r.ok);
   if (!r.ok) j.key("error").string(r.error.c_str());

@@ -30,6 +30,20 @@ struct SilConfig {
   std::string pil_image;           // set: the zynq-pil image in QEMU instead of SIL
   std::string out_dir;             // run.csv and summary.json here when set
   bool progress = false;           // a progress bar on stderr (runs of 5 s or more)
+  // Calibrate first (the calibrate command, saving), then run the scenario with what it
+  // found: as a user does on a platform whose pots the firmware does not know (--pot-error).
+  bool calibrate = false;
+};
+
+// What the calibration found against what the simulated pots are.
+struct CalibrationReport {
+  bool run = false;
+  std::string phase, reason;       // runtime::CalPhase / CalReason
+  std::string leg_result[6];       // runtime::CalLegResult
+  int retracted[6] = {}, extended[6] = {};          // found (codes)
+  double true_retracted[6] = {}, true_extended[6] = {};  // the pots' own, without noise
+  double max_error_codes = 0.0;    // largest |found - true| over both ends of every leg
+  double duration_s = 0.0;         // from the command to the end of the routine
 };
 
 struct SilResult {
@@ -54,6 +68,7 @@ struct SilResult {
   // PIL: instructions of the longest fast tick and slow step, counted by the firmware (-1 in SIL).
   long long fast_tick_insns_max = -1;
   long long slow_step_insns_max = -1;
+  CalibrationReport calibration;
   std::vector<FaultEvent> injected;
   std::vector<double> detected_after_s;  // per injected fault: detection delay (-1: none)
 };

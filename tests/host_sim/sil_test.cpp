@@ -41,6 +41,10 @@ TEST(PotError, MovesEachPotsCalibrationWithinItsBounds) {
     EXPECT_LE(std::fabs(wrong.true_retracted_code(i) - f.adc_code_retracted[i]), 150.0);
     EXPECT_LE(std::fabs((wrong.true_extended_code(i) - wrong.true_retracted_code(i)) / span - 1.0), 0.04);
     EXPECT_EQ(wrong.true_retracted_code(i), again.true_retracted_code(i)) << "seeded";
+    // Inside the rails, with the same end resistance at the top as the lowest draw has at
+    // the bottom.
+    EXPECT_GE(wrong.true_retracted_code(i), f.adc_code_retracted[i] - 150.0);
+    EXPECT_LE(wrong.true_extended_code(i), f.adc_max_code - (f.adc_code_retracted[i] - 150.0));
     differs = differs || wrong.true_retracted_code(i) != other.true_retracted_code(i);
   }
   EXPECT_TRUE(differs) << "another seed, other errors";
@@ -102,6 +106,37 @@ TEST(Sil, StepTracksWithoutHeapOverrunsOrFaults) {
   EXPECT_EQ(r.faults_seen, 0U);
   EXPECT_EQ(r.final_mode, "run");
   EXPECT_FALSE(r.non_finite);
+}
+
+// Pots the firmware does not know: uncalibrated the platform tracks by the wrong legs; after
+// the calibrate command it finds each pot's ends to within 2 codes (issue 13; 50 samples of
+// 1 LSB noise average to 0.14 code rms) and tracks as a calibrated platform does. Seed 2
+// draws a pot whose true extended end would be above the converter's range without the
+// rail bound. The figures over seeds 1-5 and both scenarios: tools/calibration_report.py.
+TEST(SilCalibrate, FindsTheSimulatedPotsAndTracksWithThem) {
+  SilConfig c = short_step(10.0);
+  c.seed = 2;
+  c.sensors.pot_offset_max_codes = 150.0;
+  c.sensors.pot_span_error_max = 0.04;
+  const SilResult uncalibrated = run_sil(c);
+  c.calibrate = true;
+  const SilResult r = run_sil(c);
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_TRUE(r.calibration.run);
+  EXPECT_EQ(r.calibration.phase, "passed");
+  EXPECT_LE(r.calibration.max_error_codes, 2.0);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(r.calibration.leg_result[i], "ok") << i;
+  // Both directions at half duty, and back to the middle: about 21 s.
+  EXPECT_GT(r.calibration.duration_s, 10.0);
+  EXPECT_LT(r.calibration.duration_s, 40.0);
+  EXPECT_EQ(r.faults_seen, 0U);
+  EXPECT_EQ(r.fw_heap_allocs, 0U);
+  // The 10 s step's figures of the calibrated platform (the bound of Sil.StepTracks...),
+  // and visibly worse without the calibration (this seed: 0.041 against 0.0010).
+  EXPECT_LT(r.e_t_final, 0.01);
+  EXPECT_LT(r.e_l_final, 0.01);
+  ASSERT_TRUE(uncalibrated.ok) << uncalibrated.error;
+  EXPECT_GT(uncalibrated.e_t_final, 10.0 * r.e_t_final);
 }
 
 TEST(Sil, WithIdealSensorsAndNoBacklashHoldIsStill) {

@@ -1,8 +1,9 @@
 // The real-time twin driven over UDP by a small client, as an operator's tool would drive
-// the board: the key provisioned locally at start, then connect, arm, goto_pose, run the
-// step, set and save a parameter (and find it in the file), lose the heartbeat; each effect
-// seen in the telemetry that comes back. An unsigned sender on another socket is refused,
-// counted, and gets nothing back. Real time: about 9 s.
+// the board: the key provisioned locally at start, then connect, set and save a parameter
+// (and find it in the file), calibrate the twin's miscalibrated pots (and find the result in
+// the file), arm, goto_pose, run the step, lose the heartbeat; each effect seen in the
+// telemetry that comes back. An unsigned sender on another socket is refused, counted, and
+// gets nothing back. Real time: about 30 s, most of it the calibration.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -20,7 +21,9 @@
 #include "params/param_table.hpp"
 #include "protocol/link_frame.hpp"
 #include "protocol/link_messages.hpp"
+#include "runtime/calibration_routine.hpp"
 #include "runtime/faults.hpp"
+#include "runtime/firmware.hpp"
 #include "runtime/param_store.hpp"
 #include "sil/realtime_twin.hpp"
 #include "station/command_signer.hpp"
@@ -143,6 +146,8 @@ TEST(Twin, AClientOperatesItOverUdp) {
     ASSERT_EQ(chmod(key_file.c_str(), 0600), 0);
   }
   SilConfig sim;
+  sim.sensors.pot_offset_max_codes = 150.0;  // stewart_sim --pot-error on, the twin's default
+  sim.sensors.pot_span_error_max = 0.04;
   TwinConfig cfg;
   cfg.port = 0;
   cfg.key_file = key_file;
@@ -199,14 +204,49 @@ TEST(Twin, AClientOperatesItOverUdp) {
     EXPECT_TRUE(key.present);
   }
 
+  // Calibrate: each phase in the telemetry, then the codes applied, saved, and in the file.
+  protocol::Command cal = Client::cmd(MsgType::calibrate);
+  cal.calibrate_flags = protocol::kCalibrateSave;
+  EXPECT_EQ(c.command(cal).type, MsgType::ack);
+  const auto phase_is = [](runtime::CalPhase p) {
+    return [p](const protocol::Telemetry& t) { return t.cal_phase == static_cast<std::uint8_t>(p); };
+  };
+  EXPECT_TRUE(c.wait_for(phase_is(runtime::CalPhase::retracting), 500));
+  EXPECT_EQ(c.last.mode, static_cast<std::uint8_t>(runtime::Mode::calibrate));
+  EXPECT_TRUE(c.wait_for(phase_is(runtime::CalPhase::extending), 20000));
+  EXPECT_EQ(c.last.cal_stopped, 0U);
+  for (int i = 0; i < 6; ++i) EXPECT_GT(c.last.cal_retracted[i], 0U) << i;
+  EXPECT_TRUE(c.wait_for(phase_is(runtime::CalPhase::passed), 25000))
+      << "phase " << int{c.last.cal_phase} << " reason " << int{c.last.cal_reason};
+  ASSERT_TRUE(c.wait_for([](const protocol::Telemetry& t) { return t.mode == 2 && t.params_unsaved == 0; }, 5000))
+      << "IDLE again, saved";
+  {
+    std::uint8_t image[runtime::ParamStore::kImageMax];
+    std::size_t n = 0;
+    const char* error = "";
+    ASSERT_EQ(bsp::myrio::read_param_file(params_file.c_str(), image, sizeof image, n, error),
+              bsp::myrio::ParamFileRead::ok) << error;
+    runtime::ParamStore store(params::kDefault);
+    runtime::KeyRecord key;
+    std::uint32_t seq = 0;
+    ASSERT_EQ(store.load_image(image, n, key, seq), runtime::ImageLoad::ok);
+    for (int i = 0; i < 6; ++i) {
+      EXPECT_EQ(store.values().fast.adc_code_retracted[i], c.last.cal_retracted[i]) << i;
+      EXPECT_EQ(store.values().fast.adc_code_extended[i], c.last.cal_extended[i]) << i;
+      EXPECT_EQ(c.last.cal_result[i], static_cast<std::uint8_t>(runtime::CalLegResult::ok)) << i;
+    }
+    EXPECT_EQ(store.values().link_loss_timeout_ms, 800);  // the earlier set is still there
+  }
+
   // Arm, goto a pose, then the step scenario.
   EXPECT_EQ(c.command(Client::cmd(MsgType::arm)).type, MsgType::ack);
   ASSERT_TRUE(c.wait_for([](const protocol::Telemetry& t) { return t.mode == 3; }, 500));
   protocol::Command go = Client::cmd(MsgType::goto_pose);
-  go.pose[2] = 0.33F;
+  const float z_to = c.last.estimate[2] - 0.02F;  // 20 mm down from where the calibration left it
+  go.pose[2] = z_to;
   go.duration_ms = 1000;
-  EXPECT_EQ(c.command(go).type, MsgType::ack);
-  EXPECT_TRUE(c.wait_for([](const protocol::Telemetry& t) { return std::fabs(t.estimate[2] - 0.33F) < 0.002F; }, 2500))
+  EXPECT_EQ(c.command(go).reason, NackReason::none);
+  EXPECT_TRUE(c.wait_for([z_to](const protocol::Telemetry& t) { return std::fabs(t.estimate[2] - z_to) < 0.002F; }, 2500))
       << "z " << c.last.estimate[2];
   protocol::Command run = Client::cmd(MsgType::run_scenario);
   run.scenario = 1;
@@ -248,6 +288,8 @@ TEST(Twin, RefusesAKeyFileOthersCanRead) {
   std::fclose(f);
   ASSERT_EQ(chmod(key_file.c_str(), 0644), 0);
   SilConfig sim;
+  sim.sensors.pot_offset_max_codes = 150.0;  // stewart_sim --pot-error on, the twin's default
+  sim.sensors.pot_span_error_max = 0.04;
   TwinConfig cfg;
   cfg.port = 0;
   cfg.key_file = key_file;

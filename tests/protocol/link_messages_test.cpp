@@ -16,7 +16,7 @@ std::vector<Command> sample_commands() {
   for (MsgType t : {MsgType::arm, MsgType::disarm, MsgType::hold, MsgType::goto_pose, MsgType::stream_point,
                     MsgType::run_scenario, MsgType::select_controller, MsgType::clear_fault,
                     MsgType::param_list, MsgType::param_get, MsgType::param_set, MsgType::param_save,
-                    MsgType::param_reset, MsgType::heartbeat}) {
+                    MsgType::param_reset, MsgType::heartbeat, MsgType::calibrate}) {
     Command c{};
     c.type = t;
     c.seq = static_cast<std::uint16_t>(0xA500 + static_cast<int>(t));
@@ -40,6 +40,7 @@ std::vector<Command> sample_commands() {
     }
     if (t == MsgType::param_get || t == MsgType::param_set || t == MsgType::param_reset) c.param_id = 0xBEEF;
     if (t == MsgType::param_set) c.param_value = -1.0 / 3.0;  // every bit of a binary64 travels
+    if (t == MsgType::calibrate) c.calibrate_flags = kCalibrateSave;
     all.push_back(c);
   }
   return all;
@@ -97,6 +98,14 @@ TEST(LinkMessages, RepliesAndTelemetryRoundTrip) {
   t.fast_max_ns = 2;
   t.slow_last_ns = 3;
   t.slow_max_ns = 0xFFFFFFFFU;
+  t.cal_phase = 4;
+  t.cal_reason = 6;
+  t.cal_stopped = 0x2A;
+  for (int i = 0; i < 6; ++i) {
+    t.cal_result[i] = static_cast<std::uint8_t>(i);
+    t.cal_retracted[i] = static_cast<std::uint16_t>(100 + i);
+    t.cal_extended[i] = static_cast<std::uint16_t>(0xF000 + i);
+  }
   std::uint8_t buf[kTelemetrySize];
   ASSERT_EQ(encode_telemetry(t, buf, sizeof buf), kTelemetrySize);
   EXPECT_LE(kTelemetrySize, kLinkMaxPayload);
@@ -126,7 +135,7 @@ TEST(LinkMessages, RejectionsSayWhy) {
   // Every type byte that is not a command.
   for (int t = 0; t < 256; ++t) {
     buf[0] = static_cast<std::uint8_t>(t);
-    const bool command = (t >= 0x01 && t <= 0x08) || (t >= 0x10 && t <= 0x15);
+    const bool command = (t >= 0x01 && t <= 0x08) || (t >= 0x10 && t <= 0x16);
     const std::size_t len = command ? message_size(static_cast<MsgType>(t)) : n;
     const LinkDecode d = decode_command(buf, len, out);
     EXPECT_EQ(d == LinkDecode::ok, command) << t;

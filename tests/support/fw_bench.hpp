@@ -42,6 +42,10 @@ class FwBench {
         geometry(model::make_geometry(p.geometry)),
         dynamics(model::make_dynamics_model(p)),
         fw(p, runtime::Clock{&FwBench::clock_now, this, 1}) {
+    for (int i = 0; i < 6; ++i) {
+      pot_retracted[i] = params::kFastLoop.adc_code_retracted[i];
+      pot_extended[i] = params::kFastLoop.adc_code_extended[i];
+    }
     set_pose(model::home_pose(p.geometry));
     fw.provision_key(kBenchKeyId, kBenchKey);
     std::size_t n = 0;
@@ -165,6 +169,9 @@ class FwBench {
   runtime::TickOutputs last{};
   int adc_override[6] = {-1, -1, -1, -1, -1, -1};
   unsigned stalled = 0;
+  // The pots' true end codes (the nominal calibration unless a test moves them).
+  double pot_retracted[6] = {};
+  double pot_extended[6] = {};
   bool imu_enabled = true;
   bool run_slow = true;
   bool drain_link = true;  // false: leave outgoing bytes for the caller to take
@@ -186,9 +193,8 @@ class FwBench {
   }
 
   std::uint16_t code(int i) const {
-    const params::FastLoop& f = params::kFastLoop;
-    const double x = (legs_m(i) - profile.geometry.leg_min_m) / f.stroke_m;
-    return static_cast<std::uint16_t>(std::lround(f.adc_code_retracted[i] + x * (f.adc_code_extended[i] - f.adc_code_retracted[i])));
+    const double x = (legs_m(i) - profile.geometry.leg_min_m) / params::kFastLoop.stroke_m;
+    return static_cast<std::uint16_t>(std::lround(pot_retracted[i] + x * (pot_extended[i] - pot_retracted[i])));
   }
 
   model::Vec6 static_load() const {
