@@ -31,6 +31,7 @@ add_library(stewart_firmware STATIC
   runtime/command_check.cpp
   runtime/param_store.cpp
   runtime/calibration_routine.cpp
+  runtime/slot_store.cpp
   runtime/firmware.cpp
   protocol/hfi_a9.cpp
   protocol/witmotion.cpp

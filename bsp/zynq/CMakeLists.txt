@@ -5,7 +5,7 @@ option(STEWART_ZYNQ_PIL "build the processor-in-the-loop image" OFF)
 # An image: the startup, boot, MMU and exception code every image shares, its own main,
 # the firmware library, the linker script and a map file.
 function(stewart_zynq_image name main)
-  add_executable(${name} startup.S boot.cpp mmu.cpp exceptions.cpp ${main})
+  add_executable(${name} startup.S boot.cpp mmu.cpp exceptions.cpp ${main} ${ARGN})
   set_target_properties(${name} PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/zynq.ld)
   target_link_libraries(${name} PRIVATE stewart_firmware stewart_firmware_flags)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/bsp/common)
@@ -31,7 +31,7 @@ if(STEWART_ZYNQ_PIL)
   return()
 endif()
 
-stewart_zynq_image(stewart_fw main.cpp)
+stewart_zynq_image(stewart_fw main.cpp qspi.cpp)
 stewart_golden_definition(stewart_fw)
 
 # The image must not contain an allocator, and must boot and pass its self test in QEMU.

@@ -5,8 +5,13 @@
 //               tick checked over its first periods; from then on UART1 is the link.
 //   interrupt   the 1 kHz private timer: ADC codes from the PL, on_tick, duties and the
 //               watchdog kick to the PL. UART0 (IMU) and UART1 (link): FIFOs <-> rings.
-//   main loop   IMU and link bytes to the firmware, run_pending, link bytes out; WFI when
-//               there is nothing to do.
+//   main loop   IMU and link bytes to the firmware, run_pending, link bytes out, one step
+//               of a parameter save to the QSPI flash; WFI when there is nothing to do.
+//
+// Parameters and the signing key live in two slots of the QSPI flash (qspi.hpp,
+// runtime/slot_store.hpp), loaded at boot. The link on UART1 is a serial cable, a local line:
+// the key is provisioned over it (provision_key, docs/protocol.md) while the platform has
+// none.
 // Without the PL I/O block (no bitstream, or QEMU) the tick still runs, on codes of 0:
 // every potentiometer reads open and the firmware keeps the drives off, as it should.
 #include <atomic>
@@ -20,9 +25,11 @@
 #include "params/profile.hpp"
 #include "pl_io.hpp"
 #include "probe.hpp"
+#include "qspi.hpp"
 #include "protocol/text_writer.hpp"
 #include "runtime/firmware.hpp"
 #include "runtime/selftest.hpp"
+#include "runtime/slot_store.hpp"
 #include "timers.hpp"
 #include "uart.hpp"
 #include "uart_irq.hpp"
@@ -43,6 +50,12 @@ std::uint32_t global_now(void*) { return GlobalTimer::now(); }
 
 runtime::Firmware g_firmware(params::kDefault,
                              runtime::Clock{global_now, nullptr, kBoard.private_timer_hz / 1'000'000U});
+Qspi g_qspi(kBoard.qspi_baud_div_code, kBoard.qspi_flash_bytes);
+runtime::SlotStore g_store(runtime::SlotLayout{
+    {kBoard.qspi_flash_bytes - 2U * kBoard.qspi_sector_bytes, kBoard.qspi_flash_bytes - kBoard.qspi_sector_bytes},
+    kBoard.qspi_sector_bytes,
+    kBoard.qspi_page_bytes});
+bool g_qspi_present = false;
 IrqUart g_imu(kUart0Base);
 IrqUart g_link(kUart1Base);
 bool g_pl_present = false;
@@ -70,6 +83,60 @@ bool self_tests(Uart& console) {
   const runtime::BootSelfTest t = runtime::run_boot_selftests(params::kDefault, STEWART_PI_TRACE_GOLDEN, report, sizeof report);
   console.write(report, t.length);
   return t.pass;
+}
+
+const char* to_string(runtime::SlotLoad r) {
+  switch (r) {
+    case runtime::SlotLoad::ok: return "ok";
+    case runtime::SlotLoad::empty: return "empty";
+    case runtime::SlotLoad::corrupt: return "corrupt";
+    case runtime::SlotLoad::flash_error: return "flash_error";
+  }
+  return "unknown";
+}
+
+// The parameters from the QSPI flash into the firmware, reported.
+void load_params(Uart& console) {
+  const std::uint32_t id = g_qspi.init();
+  g_qspi_present = id != 0U;
+  runtime::SlotLoad slots = runtime::SlotLoad::flash_error;
+  runtime::ImageLoad load = runtime::ImageLoad::missing;
+  if (g_qspi_present) {
+    const std::uint8_t* image = nullptr;
+    std::size_t n = 0;
+    slots = g_store.load(g_qspi, image, n);
+    if (slots == runtime::SlotLoad::ok) {
+      load = g_firmware.load_params(image, n);
+    } else {
+      load = slots == runtime::SlotLoad::corrupt ? runtime::ImageLoad::corrupt : runtime::ImageLoad::missing;
+      g_firmware.no_params(load);
+    }
+  } else {
+    g_firmware.no_params(runtime::ImageLoad::missing);
+  }
+  char line[160];
+  protocol::TextWriter w(line, sizeof line);
+  w.text("params qspi_id=").hex32(id).text(" slots=").text(g_qspi_present ? to_string(slots) : "absent")
+      .text(" slot=").decimal(static_cast<std::uint32_t>(g_store.newest_slot() + 1)).text(" seq=")
+      .decimal(g_store.newest_sequence()).text(" load=").text(runtime::to_string(load)).text(" key=")
+      .text(g_firmware.has_key() ? "present" : "none").text("\n");
+  say(console, w, line);
+}
+
+// One step of a parameter save: started when the firmware asks, answered when written.
+bool step_save() {
+  std::size_t n = 0;
+  const std::uint8_t* image = g_firmware.save_request(n);
+  if (image != nullptr && !g_store.saving() && (!g_qspi_present || !g_store.begin_save(image, n))) {
+    g_firmware.save_done(false);
+    return true;
+  }
+  if (!g_store.saving()) return false;
+  const runtime::SlotStore::Progress p = g_store.poll(g_qspi);
+  if (p == runtime::SlotStore::Progress::done || p == runtime::SlotStore::Progress::failed) {
+    g_firmware.save_done(p == runtime::SlotStore::Progress::done);
+  }
+  return true;
 }
 
 // The first kCheckTicks periods of the tick, timed on the global timer.
@@ -131,6 +198,9 @@ extern "C" int main() {
     return 0;
   }
 
+  g_firmware.set_local_provisioning(true);
+  load_params(console);
+
   std::uint32_t id = 0;
   g_pl_present = probe_read32(kPlIoBase + PlIo::kId, id) && id == PlIo::kExpectedId;
   if (g_pl_present) PlIo::configure(kBoard.pl_clock_hz / kBoard.pwm_hz, kBoard.watchdog_us);
@@ -155,12 +225,7 @@ extern "C" int main() {
       busy = true;
     }
     for (std::size_t n; (n = g_firmware.take_link_bytes(buf, sizeof buf)) > 0; busy = true) g_link.write(buf, n);
-    // No parameter storage on this board yet (the QSPI store is to come): a save is
-    // answered storage_failed, and the image boots on the defaults with no key.
-    if (std::size_t n = 0; g_firmware.save_request(n) != nullptr) {
-      g_firmware.save_done(false);
-      busy = true;
-    }
+    if (step_save()) busy = true;
     if (!busy) {
       // Sleep until an interrupt, without missing one that lands between the check and WFI.
       asm volatile("cpsid i" ::: "memory");

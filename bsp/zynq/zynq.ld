@@ -9,7 +9,7 @@ MEMORY
   DDR (rwx) : ORIGIN = 0x00100000, LENGTH = 255M
 }
 
-SYS_STACK_SIZE = 40K;   /* boot (the LQR design: ~32 KiB), main loop and slow step */
+SYS_STACK_SIZE = 36K;   /* boot (the LQR design: ~32 KiB), main loop and slow step */
 IRQ_STACK_SIZE = 4K;    /* the tick and the UARTs */
 ABT_STACK_SIZE = 2K;    /* abort, undefined, supervisor call: report and stop */
 FIQ_STACK_SIZE = 256;   /* no FIQ is enabled: only the report of an unexpected one */

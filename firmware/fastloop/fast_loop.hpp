@@ -99,7 +99,7 @@ void fast_step(const FastConfig& c, FastState& s, const FastInputs& in, FastOutp
 // thresholds compiled in as constants, as a synthesised FPGA block would have them, and the
 // calibration `cal` read at run time (the parameter store's). The result is the same as
 // fast_step with kFastConfig whose cal is `cal`. Compiled in, those constants save about a
-// seventh of the Cortex-A9 tick (make pil: 1,860 instructions against 2,090 with all of
+// seventh of the Cortex-A9 tick (make pil: 1,870 instructions against 2,090 with all of
 // the configuration read at run time).
 void fast_step_built_in(const Calibration& cal, FastState& s, const FastInputs& in, FastOutputs& out) noexcept;
 

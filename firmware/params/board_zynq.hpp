@@ -14,6 +14,14 @@ struct ZynqBoard {
   std::uint32_t pl_clock_hz;        // FCLK0 of the PL I/O block (assumed)
   std::uint32_t pwm_hz;             // L298N PWM frequency
   std::uint32_t watchdog_us;        // drives off this long after the last kick
+  // QSPI flash (bsp/zynq/qspi.hpp): a 16 MiB serial NOR on the controller's first chip
+  // select, as on the ZedBoard and most Zynq boards (assumed; QEMU's xilinx-zynq-a9 has a
+  // Micron N25Q128 there). The parameter store's two slots are its last two 64 KiB sectors,
+  // clear of the boot image at its start.
+  std::uint32_t qspi_baud_div_code;  // Config BAUD_RATE_DIV: SCLK = QSPI_REF / 2^(code + 1)
+  std::uint32_t qspi_flash_bytes;
+  std::uint32_t qspi_sector_bytes;
+  std::uint32_t qspi_page_bytes;
 };
 
 inline constexpr ZynqBoard kZynqBoard{
@@ -23,6 +31,11 @@ inline constexpr ZynqBoard kZynqBoard{
     100000000,  // 100 MHz FCLK0
     20000,      // 20 kHz: above hearing, within the L298N's switching (hardware.md)
     3000,       // three missed ticks
+    1,          // QSPI_REF 200 MHz (the FSBL's usual setting) / 4 = 50 MHz, within a READ
+                //   (0x03) command's limit on the N25Q128 (54 MHz) and the S25FL (50 MHz)
+    16U * 1024U * 1024U,
+    64U * 1024U,
+    256U,
 };
 
 }  // namespace stewart::params

@@ -15,7 +15,7 @@ void header(ByteWriter& w, MsgType t, std::uint16_t seq) noexcept {
 
 bool is_command(MsgType t) noexcept {
   return (t >= MsgType::arm && t <= MsgType::clear_fault) ||
-         (t >= MsgType::param_list && t <= MsgType::calibrate);
+         (t >= MsgType::param_list && t <= MsgType::calibrate) || t == MsgType::provision_key;
 }
 
 bool is_reply(MsgType t) noexcept { return t == MsgType::ack || t == MsgType::nack; }
@@ -60,6 +60,7 @@ const char* to_string(MsgType t) noexcept {
     case MsgType::param_reset: return "param_reset";
     case MsgType::heartbeat: return "heartbeat";
     case MsgType::calibrate: return "calibrate";
+    case MsgType::provision_key: return "provision_key";
     case MsgType::param_page: return "param_page";
     case MsgType::param_value: return "param_value";
   }
@@ -96,6 +97,8 @@ const char* to_string(NackReason r) noexcept {
     case NackReason::replayed: return "replayed";
     case NackReason::stale: return "stale";
     case NackReason::link_lost: return "link_lost";
+    case NackReason::key_present: return "key_present";
+    case NackReason::not_local: return "not_local";
     case NackReason::pending: return "pending";
   }
   return "unknown";
@@ -123,6 +126,7 @@ std::size_t message_size(MsgType t) noexcept {
     case MsgType::run_scenario:
     case MsgType::select_controller:
     case MsgType::calibrate: return kHeader + 1;
+    case MsgType::provision_key: return kHeader + 1 + 32;
     case MsgType::ack: return kHeader + 3;
     case MsgType::nack: return kHeader + 4;
     case MsgType::telemetry: return kTelemetrySize;
@@ -157,6 +161,10 @@ std::size_t encode_command(const Command& c, std::uint8_t* out, std::size_t size
     case MsgType::run_scenario: w.u8(c.scenario); break;
     case MsgType::select_controller: w.u8(c.controller); break;
     case MsgType::calibrate: w.u8(c.calibrate_flags); break;
+    case MsgType::provision_key:
+      w.u8(c.key_id);
+      w.bytes(c.key, sizeof c.key);
+      break;
     case MsgType::param_list:
       w.u16(c.param_first);
       w.u8(c.param_count);
@@ -273,6 +281,10 @@ LinkDecode decode_command(const std::uint8_t* p, std::size_t n, Command& out) no
     case MsgType::run_scenario: c.scenario = r.u8(); break;
     case MsgType::select_controller: c.controller = r.u8(); break;
     case MsgType::calibrate: c.calibrate_flags = r.u8(); break;
+    case MsgType::provision_key:
+      c.key_id = r.u8();
+      r.bytes(c.key, sizeof c.key);
+      break;
     case MsgType::param_list:
       c.param_first = r.u16();
       c.param_count = r.u8();

@@ -18,7 +18,8 @@ namespace stewart::protocol {
 // Version 2 added signed commands (every command carries the trailer of signed_command.hpp
 // after its body), the heartbeat, the parameter messages (0x10-0x14, 0x93, 0x94) and the
 // telemetry's parameter and link fields, the calibrate command and the telemetry's
-// calibration fields; a version-1 message is refused (bad_version).
+// calibration fields, and local key provisioning; a version-1 message is refused
+// (bad_version).
 inline constexpr std::uint8_t kLinkVersion = 2;
 
 enum class MsgType : std::uint8_t {
@@ -38,6 +39,8 @@ enum class MsgType : std::uint8_t {
   param_reset = 0x14,        // one parameter, or all (id 0xFFFF), back to its default
   heartbeat = 0x15,          // the host is there (the link-loss failsafe, runtime/link_watchdog.hpp)
   calibrate = 0x16,          // IDLE -> CALIBRATE: find every pot's end codes (runtime/calibration_routine.hpp)
+  // Local lines only (the Zynq's serial link), unsigned, once: the platform's signing key.
+  provision_key = 0x20,
   // firmware -> host
   ack = 0x80,
   nack = 0x81,
@@ -78,6 +81,8 @@ enum class NackReason : std::uint8_t {
   replayed = 25,           // a stamp not above that sender's last
   stale = 26,              // a stamp too far behind the platform's clock
   link_lost = 27,          // refused during the link-loss stop (disarm is still accepted)
+  key_present = 28,        // provision_key: a key is already provisioned
+  not_local = 29,          // provision_key over a network link: provision locally
   // Never sent: inside the firmware, a command whose answer comes later (param_save).
   pending = 0xFF,
 };
@@ -107,6 +112,9 @@ struct Command {
   std::uint8_t param_count;
   // calibrate: kCalibrateSave, or 0 to apply a passed calibration without saving it.
   std::uint8_t calibrate_flags;
+  // provision_key: the key's id and its 32 bytes.
+  std::uint8_t key_id;
+  std::uint8_t key[32];
 };
 
 inline constexpr std::uint8_t kCalibrateSave = 1U << 0;

@@ -353,7 +353,7 @@ void Firmware::end_calibration() noexcept {
   params_unsaved_ = true;
   apply_params();
   if (!cal_save_) return;
-  request_save(false, 0);
+  request_save(false, MsgType::calibrate, 0);
   cal_saving_ = save_pending_;
   if (!save_pending_) cal_routine_.mark(CalReason::storage_failed);
 }
@@ -492,6 +492,11 @@ void Firmware::handle_frame(const std::uint8_t* p, std::size_t n) noexcept {
       return;
     }
   }
+  // The key itself: not signed (there is nothing to sign it with yet), only on a local line.
+  if (c.type == MsgType::provision_key) {
+    provision_from_link(c);
+    return;
+  }
   const NackReason auth = authenticate(p, n, is_signed);
   if (auth != NackReason::none) {
     reply(c, auth);
@@ -520,12 +525,33 @@ NackReason Firmware::authenticate(const std::uint8_t* p, std::size_t n, bool is_
   return NackReason::bad_signature;
 }
 
-void Firmware::provision_key(std::uint8_t key_id, const std::uint8_t (&key)[protocol::kKeySize]) noexcept {
+void Firmware::set_key(std::uint8_t key_id, const std::uint8_t (&key)[protocol::kKeySize]) noexcept {
   key_.present = true;
   key_.key_id = key_id;
   for (std::size_t i = 0; i < protocol::kKeySize; ++i) key_.key[i] = key[i];
   auth_.set_key(key_id, key, auth_.high_water());
-  request_save(false, 0);
+}
+
+void Firmware::provision_key(std::uint8_t key_id, const std::uint8_t (&key)[protocol::kKeySize]) noexcept {
+  set_key(key_id, key);
+  request_save(false, MsgType::provision_key, 0);
+}
+
+void Firmware::provision_from_link(const protocol::Command& c) noexcept {
+  const NackReason r = !local_provisioning_ ? NackReason::not_local
+                       : key_.present        ? NackReason::key_present
+                                             : NackReason::none;
+  if (r != NackReason::none) {
+    reply(c, r);
+    return;
+  }
+  std::uint8_t key[protocol::kKeySize];
+  for (std::size_t i = 0; i < protocol::kKeySize; ++i) key[i] = c.key[i];
+  set_key(c.key_id, key);
+  // Answered once the store holds it (a shell that cannot store it answers storage_failed,
+  // and the key is still in use until a reboot).
+  request_save(true, c.type, c.seq);
+  if (!save_pending_) reply(c, NackReason::storage_failed);
 }
 
 void Firmware::start_reference(control::Scenario s, const model::Vec6& hold_pose) noexcept {
@@ -678,12 +704,23 @@ ImageLoad Firmware::load_params(const std::uint8_t* image, std::size_t n) noexce
   return param_load_;
 }
 
+void Firmware::no_params(ImageLoad why) noexcept {
+  KeyRecord none;
+  std::uint32_t seq = 0;
+  params_.load_image(nullptr, 0, none, seq);  // the defaults
+  key_ = KeyRecord{};
+  param_load_ = why == ImageLoad::ok ? ImageLoad::missing : why;
+  count(kParamLoadFailures);
+  params_unsaved_ = false;
+  apply_params();
+}
+
 const std::uint8_t* Firmware::save_request(std::size_t& n) const noexcept {
   n = save_pending_ ? save_len_ : 0U;
   return save_pending_ ? save_image_ : nullptr;
 }
 
-void Firmware::request_save(bool answer, std::uint16_t command_seq) noexcept {
+void Firmware::request_save(bool answer, MsgType command, std::uint16_t command_seq) noexcept {
   // A provisioning while a save is being written: the newer image replaces it, and the
   // command waiting for the older one is still answered by save_done.
   key_.stamp_high_water = auth_.high_water();
@@ -692,7 +729,10 @@ void Firmware::request_save(bool answer, std::uint16_t command_seq) noexcept {
   if (save_len_ == 0) return;
   save_pending_ = true;
   save_answer_ = save_answer_ || answer;
-  if (answer) save_command_seq_ = command_seq;
+  if (answer) {
+    save_command_ = command;
+    save_command_seq_ = command_seq;
+  }
 }
 
 void Firmware::save_done(bool ok) noexcept {
@@ -706,7 +746,7 @@ void Firmware::save_done(bool ok) noexcept {
   cal_saving_ = false;
   if (save_answer_) {
     save_answer_ = false;
-    reply(MsgType::param_save, save_command_seq_, ok ? NackReason::none : NackReason::storage_failed);
+    reply(save_command_, save_command_seq_, ok ? NackReason::none : NackReason::storage_failed);
   }
 }
 
@@ -777,7 +817,7 @@ NackReason Firmware::apply_param(const protocol::Command& c) noexcept {
     }
     case MsgType::param_save:
       if (save_pending_) return NackReason::busy;
-      request_save(true, c.seq);
+      request_save(true, c.type, c.seq);
       return save_pending_ ? NackReason::pending : NackReason::storage_failed;
     default: return NackReason::unknown_type;
   }

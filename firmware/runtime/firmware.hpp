@@ -111,6 +111,10 @@ class Firmware {
   // writes like any other (save_request); no link reply is sent for it.
   void provision_key(std::uint8_t key_id, const std::uint8_t (&key)[protocol::kKeySize]) noexcept;
   bool has_key() const noexcept { return key_.present; }
+  // A shell whose link is a local line (a serial cable, not a network) sets this before the
+  // first tick: the link's provision_key message is then taken, unsigned, while the platform
+  // has no key, and answered once the store holds it. Elsewhere it is refused (not_local).
+  void set_local_provisioning(bool on) noexcept { local_provisioning_ = on; }
   // Commands accepted so far (signed, or unsigned when insecure): a shell that serves
   // several peers compares it across a datagram to learn who may receive telemetry.
   std::uint32_t accepted_commands() const noexcept { return accepted_commands_; }
@@ -119,6 +123,9 @@ class Firmware {
   // Once, before the first tick: the image the shell read at boot (nullptr or 0 bytes if
   // there was none). Anything but ok loads the defaults and is counted.
   ImageLoad load_params(const std::uint8_t* image, std::size_t n) noexcept;
+  // Instead of load_params, when the shell's storage had nothing it could use: `why`
+  // (missing or corrupt) is what telemetry reports, and the defaults load, counted.
+  void no_params(ImageLoad why) noexcept;
   // A param_save waiting to be written: the image to write whole, or nullptr. The shell
   // writes it (atomically) and reports with save_done, which answers the command.
   const std::uint8_t* save_request(std::size_t& n) const noexcept;
@@ -209,7 +216,10 @@ class Firmware {
   void begin_soft_stop() noexcept;
   // Refuses a command by its signature, counted; none if it may be applied.
   protocol::NackReason authenticate(const std::uint8_t* p, std::size_t n, bool is_signed) noexcept;
-  void request_save(bool answer, std::uint16_t command_seq) noexcept;
+  // `answer`: a command waits for the save (its type and seq), answered by save_done.
+  void request_save(bool answer, protocol::MsgType command, std::uint16_t command_seq) noexcept;
+  void provision_from_link(const protocol::Command& c) noexcept;
+  void set_key(std::uint8_t key_id, const std::uint8_t (&key)[protocol::kKeySize]) noexcept;
   std::uint8_t mode_bit() const noexcept { return static_cast<std::uint8_t>(1U << static_cast<unsigned>(mode())); }
   void send(const std::uint8_t* payload, std::size_t n) noexcept;
 
@@ -292,8 +302,10 @@ class Firmware {
   std::uint32_t link_loss_ms_ = 0;
   // A param_save being written by the shell: its image and the command to answer.
   bool save_pending_ = false;
-  bool save_answer_ = false;  // a param_save waits for it (not a provisioning)
+  bool save_answer_ = false;  // a command waits for it (param_save, a provisioning on the link)
+  protocol::MsgType save_command_ = protocol::MsgType::param_save;
   std::uint16_t save_command_seq_ = 0;
+  bool local_provisioning_ = false;
   std::uint32_t save_seq_ = 0;
   std::size_t save_len_ = 0;
   std::uint8_t save_image_[ParamStore::kImageMax] = {};

@@ -12,6 +12,7 @@
 #include "params/param_table.hpp"
 #include "runtime/faults.hpp"
 #include "runtime/param_store.hpp"
+#include "runtime/slot_store.hpp"
 
 namespace {
 
@@ -92,7 +93,7 @@ void parameters_page() {
   std::printf("fast loop adopts an accepted calibration whole between two ticks.\n\n");
   std::printf("Rows marked \"never (compiled in)\" are listed and readable but refused with\n");
   std::printf("`read_only`: the fast loop's gains, filters, limits and thresholds are constants of its\n");
-  std::printf("1 kHz step, which keeps the Zynq tick inside its instruction budget (1,860 of 2,000 in\n");
+  std::printf("1 kHz step, which keeps the Zynq tick inside its instruction budget (1,870 of 2,000 in\n");
   std::printf("`make pil` with them compiled in, 2,090 with the whole configuration read at run time).\n");
   std::printf("Change them in `firmware/params/fastloop.hpp` and rebuild.\n\n");
   std::printf("Rules across parameters (the fast loop's formats, `fastloop/config.hpp`):\n\n");
@@ -127,7 +128,18 @@ void parameters_page() {
                                        runtime::ParamStore::kImageKey + 4);
   std::printf("format, length or CRC is wrong, or whose values break a range or a rule, loads the\n");
   std::printf("defaults and counts `param_load_failures`; telemetry's `param_load` says which (0 ok,\n");
-  std::printf("1 missing, 2 corrupt, 3 inconsistent). Ids the firmware does not know are skipped.\n");
+  std::printf("1 missing, 2 corrupt, 3 inconsistent). Ids the firmware does not know are skipped.\n\n");
+  std::printf("Where it is kept: on the myRIO a file (`/etc/stewart/params.bin`, written atomically);\n");
+  std::printf("on the Zynq one of two slots in the QSPI flash (`runtime/slot_store.hpp`), each a\n");
+  std::printf("64 KiB sector holding\n\n");
+  std::printf("| bytes | field |\n|---|---|\n");
+  std::printf("| 4 | magic `STWS` (0x%08X) |\n", runtime::SlotStore::kMagic);
+  std::printf("| 4 | slot sequence number, one more per save |\n");
+  std::printf("| 4 | length L of the image |\n");
+  std::printf("| L | the image above |\n");
+  std::printf("| 4 | CRC-32 (IEEE) of every byte before it |\n\n");
+  std::printf("written alternately (erase, then page by page, then read back), and at boot the valid\n");
+  std::printf("slot with the later sequence number is loaded: a save cut short leaves the other.\n");
 }
 
 }  // namespace

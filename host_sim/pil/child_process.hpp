@@ -21,6 +21,9 @@ class ChildProcess {
              std::string& error);
   // True once it has exited (checked without waiting).
   bool exited();
+  // Asks it to stop (SIGTERM: QEMU then flushes its drives, as a flash file needs), waits
+  // for it, and kills it if it has not gone after `timeout_ms`.
+  void stop(int timeout_ms);
 
  private:
   pid_t pid_ = -1;

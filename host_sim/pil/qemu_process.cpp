@@ -18,7 +18,7 @@ bool QemuProcess::fail(const std::string& why) {
   return false;
 }
 
-bool QemuProcess::start(const std::string& image, bool icount) {
+bool QemuProcess::start(const std::string& image, bool icount, const std::vector<std::string>& extra) {
   if (access(image.c_str(), R_OK) != 0) return fail("cannot read the image '" + image + "'");
   int in[2], out[2];
   if (pipe(in) != 0) return fail(std::string("pipe: ") + std::strerror(errno));
@@ -27,11 +27,15 @@ bool QemuProcess::start(const std::string& image, bool icount) {
     close(in[1]);
     return fail(std::string("pipe: ") + std::strerror(errno));
   }
-  const char* argv[] = {"qemu-system-arm", "-M", "xilinx-zynq-a9", "-display", "none", "-monitor", "none",
-                        "-serial", "null", "-serial", "chardev:uart1", "-chardev", "stdio,id=uart1,signal=off",
-                        "-kernel", image.c_str(), icount ? "-icount" : nullptr, "shift=0", nullptr};
+  std::vector<const char*> argv = {"qemu-system-arm", "-M", "xilinx-zynq-a9", "-display", "none", "-monitor", "none",
+                                   "-serial", "null", "-serial", "chardev:uart1", "-chardev",
+                                   "stdio,id=uart1,signal=off"};
+  for (const std::string& a : extra) argv.push_back(a.c_str());
+  argv.insert(argv.end(), {"-kernel", image.c_str()});
+  if (icount) argv.insert(argv.end(), {"-icount", "shift=0"});
+  argv.push_back(nullptr);
   std::string why;
-  const bool started = child_.spawn(argv, in[0], out[1], {in[0], in[1], out[0], out[1]}, why);
+  const bool started = child_.spawn(argv.data(), in[0], out[1], {in[0], in[1], out[0], out[1]}, why);
   close(in[0]);
   close(out[1]);
   to_qemu_ = in[1];

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "pil/child_process.hpp"
 #include "pil/pil_link.hpp"
@@ -19,8 +20,11 @@ class QemuProcess final : public PilLink {
   QemuProcess(const QemuProcess&) = delete;
   QemuProcess& operator=(const QemuProcess&) = delete;
 
-  // False with error() if the image is unreadable or QEMU cannot be started.
-  bool start(const std::string& image, bool icount);
+  // False with error() if the image is unreadable or QEMU cannot be started. `extra`: more
+  // arguments for QEMU (a flash file: -drive if=mtd,...).
+  bool start(const std::string& image, bool icount, const std::vector<std::string>& extra = {});
+  // Stops QEMU as a shutdown would (its drives flushed).
+  void stop() { child_.stop(5000); }
   bool send(const std::uint8_t* data, std::size_t n) override;
   long receive(std::uint8_t* out, std::size_t size, int timeout_ms) override;
   const std::string& error() const override { return error_; }

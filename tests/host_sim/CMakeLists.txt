@@ -25,7 +25,7 @@ add_test(NAME ${STEWART_TEST_PREFIX}.twin COMMAND twin_tests)
 set_tests_properties(${STEWART_TEST_PREFIX}.twin PROPERTIES TIMEOUT 120)
 
 # The Zynq images in QEMU: built here, run by the zynq-pil build's ctest, which knows them.
-add_executable(pil_tests pil_test.cpp zynq_image_test.cpp)
+add_executable(pil_tests pil_test.cpp zynq_image_test.cpp zynq_store_test.cpp)
 target_link_libraries(pil_tests PRIVATE stewart_sil stewart_warnings ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
 
 # stewart_model as a user calls it: JSON out, errors on stderr with a non-zero exit.

@@ -44,11 +44,14 @@ TEST(ZynqImage, BootsTicksAndAnswersOnTheLinkWithTheDrivesOffWithoutPl) {
   ASSERT_NE(tick_line, std::string::npos) << "no tick check in the boot report:\n" << text;
   const std::string line = text.substr(tick_line, text.find('\n', tick_line) - tick_line);
   EXPECT_NE(text.find("pi_trace "), std::string::npos) << text;
+  // QEMU's QSPI flash without a file behind it is blank: nothing stored, the defaults.
+  EXPECT_NE(text.find("params qspi_id=0x0020ba18 slots=empty slot=0 seq=0 load=missing key=none"), std::string::npos)
+      << text;
   EXPECT_NE(line.find("pl_io=absent"), std::string::npos) << line;
   EXPECT_NE(line.find("selftest=pass"), std::string::npos) << line;
 
-  // A signed command over the link: this image has no key (its store is to come), so it
-  // must refuse the arm with that reason, before anything else is judged.
+  // A signed command over the link: this image has no key yet (none was provisioned into
+  // its flash), so it must refuse the arm with that reason, before anything else is judged.
   protocol::Command arm{};
   arm.type = protocol::MsgType::arm;
   arm.seq = 7;

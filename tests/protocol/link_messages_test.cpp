@@ -16,7 +16,8 @@ std::vector<Command> sample_commands() {
   for (MsgType t : {MsgType::arm, MsgType::disarm, MsgType::hold, MsgType::goto_pose, MsgType::stream_point,
                     MsgType::run_scenario, MsgType::select_controller, MsgType::clear_fault,
                     MsgType::param_list, MsgType::param_get, MsgType::param_set, MsgType::param_save,
-                    MsgType::param_reset, MsgType::heartbeat, MsgType::calibrate}) {
+                    MsgType::param_reset, MsgType::heartbeat, MsgType::calibrate,
+                    MsgType::provision_key}) {
     Command c{};
     c.type = t;
     c.seq = static_cast<std::uint16_t>(0xA500 + static_cast<int>(t));
@@ -41,6 +42,10 @@ std::vector<Command> sample_commands() {
     if (t == MsgType::param_get || t == MsgType::param_set || t == MsgType::param_reset) c.param_id = 0xBEEF;
     if (t == MsgType::param_set) c.param_value = -1.0 / 3.0;  // every bit of a binary64 travels
     if (t == MsgType::calibrate) c.calibrate_flags = kCalibrateSave;
+    if (t == MsgType::provision_key) {
+      c.key_id = 0xA7;
+      for (int i = 0; i < 32; ++i) c.key[i] = static_cast<std::uint8_t>(0xF0 - i);
+    }
     all.push_back(c);
   }
   return all;
@@ -135,7 +140,7 @@ TEST(LinkMessages, RejectionsSayWhy) {
   // Every type byte that is not a command.
   for (int t = 0; t < 256; ++t) {
     buf[0] = static_cast<std::uint8_t>(t);
-    const bool command = (t >= 0x01 && t <= 0x08) || (t >= 0x10 && t <= 0x16);
+    const bool command = (t >= 0x01 && t <= 0x08) || (t >= 0x10 && t <= 0x16) || t == 0x20;
     const std::size_t len = command ? message_size(static_cast<MsgType>(t)) : n;
     const LinkDecode d = decode_command(buf, len, out);
     EXPECT_EQ(d == LinkDecode::ok, command) << t;
@@ -163,7 +168,7 @@ TEST(LinkMessages, NamesForEveryValue) {
     const MsgType m = static_cast<MsgType>(t);
     EXPECT_EQ(std::strcmp(to_string(m), "unknown") != 0, message_size(m) != 0) << t;
   }
-  for (int r = 0; r <= static_cast<int>(NackReason::link_lost); ++r) {
+  for (int r = 0; r <= static_cast<int>(NackReason::not_local); ++r) {
     EXPECT_STRNE(to_string(static_cast<NackReason>(r)), "unknown") << r;
   }
 }

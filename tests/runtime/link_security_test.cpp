@@ -159,5 +159,95 @@ TEST(LinkSecurity, TheKeyAndTheNewestStampSurviveAReboot) {
   EXPECT_EQ(fw.accepted_commands(), 1U);
 }
 
+// provision_key on the link: only a shell whose link is a local line (the Zynq's serial
+// cable) takes it, only while there is no key, and answers once the store holds it.
+struct Bare {
+  Bare() : fw(params::kDefault, Clock{[](void*) -> std::uint32_t { return 0; }, nullptr, 1}) {
+    fw.load_params(nullptr, 0);
+  }
+  protocol::Reply send(protocol::Command c, bool sign = false) {
+    c.seq = ++seq;
+    std::uint8_t payload[protocol::kLinkMaxPayload];
+    const std::size_t n = sign ? signer.encode(c, 7000 + seq, payload, sizeof payload)
+                               : protocol::encode_command(c, payload, sizeof payload);
+    std::uint8_t frame[protocol::kLinkMaxFrame];
+    fw.on_link_bytes(frame, protocol::encode_link_frame(payload, n, frame, sizeof frame));
+    return drain(c.seq);
+  }
+  protocol::Reply drain(std::uint16_t want) {
+    std::uint8_t out[2048];
+    protocol::Reply got{protocol::MsgType::telemetry, 0, protocol::MsgType::telemetry, 0, NackReason::none};
+    d.feed(out, fw.take_link_bytes(out, sizeof out), [&](const std::uint8_t* q, std::size_t n) {
+      protocol::Reply r{};
+      if (protocol::decode_reply(q, n, r) == protocol::LinkDecode::ok && r.command_seq == want) got = r;
+    });
+    return got;
+  }
+  static protocol::Command provision(std::uint8_t id, const std::uint8_t (&key)[protocol::kKeySize]) {
+    protocol::Command c = FwBench::cmd(MsgType::provision_key);
+    c.key_id = id;
+    std::memcpy(c.key, key, sizeof key);
+    return c;
+  }
+  Firmware fw;
+  station::CommandSigner signer{test::kBenchKey, test::kBenchKeyId, 0};
+  protocol::LinkDecoder d;
+  std::uint16_t seq = 0;
+};
+
+TEST(LinkSecurity, AKeyIsProvisionedOverALocalLineOnlyAndOnlyOnce) {
+  Bare b;
+  // A network shell (the myRIO's UDP, the twin): refused, nothing stored.
+  protocol::Reply r = b.send(Bare::provision(test::kBenchKeyId, test::kBenchKey));
+  EXPECT_EQ(r.reason, NackReason::not_local);
+  EXPECT_FALSE(b.fw.has_key());
+  std::size_t n = 0;
+  EXPECT_EQ(b.fw.save_request(n), nullptr);
+
+  // The Zynq's serial link: taken, and answered only once the shell has stored it.
+  b.fw.set_local_provisioning(true);
+  r = b.send(Bare::provision(test::kBenchKeyId, test::kBenchKey));
+  EXPECT_EQ(r.type, MsgType::telemetry) << "no answer before the save";
+  EXPECT_TRUE(b.fw.has_key());
+  const std::uint8_t* image = b.fw.save_request(n);
+  ASSERT_NE(image, nullptr);
+  const std::vector<std::uint8_t> saved(image, image + n);
+  b.fw.save_done(true);
+  r = b.drain(b.seq);
+  EXPECT_EQ(r.type, MsgType::ack);
+  EXPECT_EQ(r.command, MsgType::provision_key);
+  // Commands are now judged by that key; a second provisioning is refused, signed or not.
+  EXPECT_EQ(b.send(FwBench::cmd(MsgType::param_list)).reason, NackReason::unsigned_command);
+  EXPECT_EQ(b.send(FwBench::cmd(MsgType::heartbeat), true).type, MsgType::ack);
+  const std::uint8_t other[protocol::kKeySize] = {9, 9, 9};
+  EXPECT_EQ(b.send(Bare::provision(1, other)).reason, NackReason::key_present);
+  EXPECT_EQ(b.send(Bare::provision(1, other), true).reason, NackReason::key_present);
+  EXPECT_EQ(b.send(FwBench::cmd(MsgType::heartbeat), true).type, MsgType::ack) << "the first key stands";
+  // It is in the image the shell stored: the next boot has it.
+  Firmware next(params::kDefault, Clock{[](void*) -> std::uint32_t { return 0; }, nullptr, 1});
+  ASSERT_EQ(next.load_params(saved.data(), saved.size()), ImageLoad::ok);
+  EXPECT_TRUE(next.has_key());
+}
+
+TEST(LinkSecurity, AProvisioningTheShellCannotStoreIsSaid) {
+  Bare b;
+  b.fw.set_local_provisioning(true);
+  b.send(Bare::provision(test::kBenchKeyId, test::kBenchKey));
+  b.fw.save_done(false);
+  const protocol::Reply r = b.drain(b.seq);
+  EXPECT_EQ(r.type, MsgType::nack);
+  EXPECT_EQ(r.reason, NackReason::storage_failed);
+  EXPECT_TRUE(b.fw.has_key()) << "in use until the next boot";
+}
+
+TEST(LinkSecurity, StorageWithNothingUsableBootsOnTheDefaultsAndSaysWhy) {
+  Bare b;
+  b.fw.no_params(ImageLoad::corrupt);
+  EXPECT_FALSE(b.fw.has_key());
+  EXPECT_EQ(b.fw.counter(kParamLoadFailures), 2U);  // the constructor's load_params, and this
+  b.fw.no_params(ImageLoad::ok);  // not a reason: reported as missing
+  EXPECT_EQ(b.fw.counter(kParamLoadFailures), 3U);
+}
+
 }  // namespace
 }  // namespace stewart::runtime
