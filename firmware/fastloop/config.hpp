@@ -136,4 +136,31 @@ static_assert(params::kFastLoop.stale_setpoint_ticks >
 
 inline constexpr FastConfig kFastConfig = make_fast_config(params::kFastLoop);
 
+// The part of a FastConfig an operator tunes at run time (the parameter table's live rows):
+// everything but the converter's open-pot thresholds, the drive's duty limit and slew, the
+// tick rate, the stale-setpoint time and the interpolation, which are properties of the
+// hardware and of the loop's structure, and kv, which is off by design (params/fastloop.hpp)
+// and whose test costs more than the tick's budget has room for (fast_step_built_in).
+struct Tuning {
+  Calibration cal;
+  FilterCoef position_alpha;
+  FilterCoef velocity_alpha;
+  Kp kp;
+  Ki ki;
+  Position soft_min;
+  Position soft_max;
+  Position tracking_limit;
+  Duty stall_duty;
+  Duty stall_duty_neg;         // -stall_duty, formed once here rather than in every tick
+  Position stall_travel;
+  std::uint16_t tracking_ticks;
+};
+
+constexpr Tuning tuning_of(const FastConfig& c) {
+  return Tuning{c.cal,        c.position_alpha, c.velocity_alpha, c.kp,
+                c.ki,         c.soft_min,       c.soft_max,
+                c.tracking_limit, c.stall_duty, fx::convert<Duty>(-c.stall_duty), c.stall_travel,
+                c.tracking_ticks};
+}
+
 }  // namespace stewart::fastloop

@@ -7,6 +7,7 @@ namespace stewart::fastloop {
 FastState initial_fast_state() noexcept {
   FastState s{};
   for (ChannelState& ch : s.ch) ch.interp_tick = static_cast<std::uint8_t>(kInterpolationTicks);
+  s.tune = tuning_of(kFastConfig);
   return s;
 }
 
@@ -23,7 +24,7 @@ void clear_fast_faults(FastState& s) noexcept {
 }
 
 void fast_step(const FastConfig& c, FastState& s, const FastInputs& in, FastOutputs& out) noexcept {
-  step_impl::step(c, c.cal, s, in, out);
+  step_impl::step(c, tuning_of(c), s, in.adc_code, in, out);
 }
 
 }  // namespace stewart::fastloop

@@ -71,6 +71,10 @@ struct FastState {
   std::uint8_t open_pot;     // latched fault bits, one per channel
   std::uint8_t tracking;     // latched fault bits, one per channel
   bool stale_setpoint;       // latched
+  // The tuning fast_step_built_in steps with (the parameter store's, replaced whole between
+  // ticks). Kept with the state so that the 1 kHz step reaches both from one base register:
+  // a separate reference costs the Cortex-A9 tick ~70 instructions of register spills.
+  Tuning tune;
 };
 
 struct FastOutputs {
@@ -95,13 +99,14 @@ FastState initial_fast_state() noexcept;
 // copied on the 1 kHz path).
 void fast_step(const FastConfig& c, FastState& s, const FastInputs& in, FastOutputs& out) noexcept;
 
-// The firmware's step: kFastConfig (params/fastloop.hpp) with its gains, filters, limits and
-// thresholds compiled in as constants, as a synthesised FPGA block would have them, and the
-// calibration `cal` read at run time (the parameter store's). The result is the same as
-// fast_step with kFastConfig whose cal is `cal`. Compiled in, those constants save about a
-// seventh of the Cortex-A9 tick (make pil: 1,870 instructions against 2,090 with all of
-// the configuration read at run time).
-void fast_step_built_in(const Calibration& cal, FastState& s, const FastInputs& in, FastOutputs& out) noexcept;
+// The firmware's step: kFastConfig (params/fastloop.hpp) with its fixed part compiled in
+// as constants, as a synthesised FPGA block would have them, and its tunable part s.tune (the
+// parameter store's calibration, gains, filters, thresholds and soft limits) read at run
+// time. The result is the same as fast_step with kFastConfig whose tunable fields are
+// s.tune's (fast_step itself ignores s.tune: its configuration is all in `c`). The codes
+// come in `code`; in.adc_code is not read.
+void fast_step_built_in(FastState& s, const std::uint16_t (&code)[kChannels], const FastInputs& in,
+                        FastOutputs& out) noexcept;
 
 inline FastOutputs fast_step(const FastConfig& c, FastState& s, const FastInputs& in) noexcept {
   FastOutputs out;

@@ -4,8 +4,9 @@
 
 namespace stewart::fastloop {
 
-void fast_step_built_in(const Calibration& cal, FastState& s, const FastInputs& in, FastOutputs& out) noexcept {
-  step_impl::step(kFastConfig, cal, s, in, out);
+void fast_step_built_in(FastState& s, const std::uint16_t (&code)[kChannels], const FastInputs& in,
+                        FastOutputs& out) noexcept {
+  step_impl::step(kFastConfig, s.tune, s, code, in, out);
 }
 
 }  // namespace stewart::fastloop

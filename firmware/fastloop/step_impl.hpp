@@ -1,8 +1,9 @@
 // The body of the fast loop's step (fast_loop.hpp), for the two translation units that
 // instantiate it: fast_loop.cpp with a configuration read at run time, and
-// fast_loop_built_in.cpp with kFastConfig, whose gains and limits the compiler then folds
-// into the code as constants (a zero gain's term gone, limits as immediates), with only the
-// calibration read at run time. One body, so both give the same result; each unit holds one
+// fast_loop_built_in.cpp with kFastConfig's fixed part (the converter's thresholds, the
+// drive's duty limit and slew, kv, the loop's structure) folded into the code as constants
+// and its tunable part (Tuning: calibration, kp, ki, filters, thresholds, soft limits) read
+// at run time. One body, so both give the same result; each unit holds one
 // copy, so the compiler inlines the stages into it the same way. Not for other includers.
 #pragma once
 
@@ -28,8 +29,8 @@ constexpr Position abs_position(Position x) noexcept {
 
 // Stages 1-3: the code, the calibrated stroke, the filters. An invalid code leaves the
 // filters holding their last values.
-inline void sample(const FastConfig& __restrict c, const Calibration& __restrict cal, ChannelState& __restrict ch, int i, std::uint16_t code,
-                   FastOutputs& __restrict out, std::uint8_t& __restrict open_pot) noexcept {
+inline void sample(const FastConfig& __restrict c, const Tuning& t, ChannelState& __restrict ch, int i,
+                   std::uint16_t code, FastOutputs& __restrict out, std::uint8_t& __restrict open_pot) noexcept {
   if (!code_valid(c, code)) {
     ch.invalid_ticks = saturating_increment(ch.invalid_ticks);
     out.invalid_code |= bit(i);
@@ -37,7 +38,7 @@ inline void sample(const FastConfig& __restrict c, const Calibration& __restrict
     return;
   }
   ch.invalid_ticks = 0;
-  const Position stroke = calibrate(code, cal.offset[i], cal.gain[i]);
+  const Position stroke = calibrate(code, t.cal.offset[i], t.cal.gain[i]);
   if (!ch.primed) {
     ch.position = stroke;
     ch.position_prev = stroke;
@@ -47,9 +48,9 @@ inline void sample(const FastConfig& __restrict c, const Calibration& __restrict
     return;
   }
   ch.position_prev = ch.position;
-  ch.position = low_pass(ch.position, stroke, c.position_alpha);
+  ch.position = low_pass(ch.position, stroke, t.position_alpha);
   ch.velocity =
-      low_pass(ch.velocity, differentiate(ch.position, ch.position_prev, c.tick_rate), c.velocity_alpha);
+      low_pass(ch.velocity, differentiate(ch.position, ch.position_prev, c.tick_rate), t.velocity_alpha);
 }
 
 // Not tracking: no drive, and everything the controller remembers follows the leg, so that
@@ -68,16 +69,18 @@ inline void follow_leg(ChannelState& ch) noexcept {
 }
 
 // The PI's gains and fixed output range: the same for every channel and tick.
-inline Pi::gains pi_gains(const FastConfig& c) noexcept {
-  return Pi::gains{c.kp, c.ki, Ki{}, fx::convert<Duty>(-c.duty_limit), c.duty_limit};
+inline Pi::gains pi_gains(const FastConfig& c, const Tuning& t) noexcept {
+  return Pi::gains{t.kp, t.ki, Ki{}, fx::convert<Duty>(-c.duty_limit), c.duty_limit};
 }
 
 // Stage 5 for one channel, on this tick's error (soft-banded reference - position):
 // returns the duty, and reports which limits acted.
-inline Duty control(const FastConfig& __restrict c, const Pi::gains& g, ChannelState& __restrict ch, Position error,
-                   bool& saturated, bool& soft_limited) noexcept {
+inline Duty control(const FastConfig& __restrict c, const Tuning& t, const Pi::gains& g,
+                    ChannelState& __restrict ch, Position error, bool& saturated, bool& soft_limited) noexcept {
   // kv is 0 in the default parameters (the slow loop's duty carries the leg rate). The term
   // is then exactly duty_ff, which the compiler cannot see through the rounding of the sum.
+  // kv stays compiled in (c, not t): read at run time, its test in every channel costs the
+  // Zynq tick 40 instructions more than the budget has room for (make pil: 2,010).
   const Duty ff = c.kv.raw() == 0 ? ch.duty_ff
                                   : fx::convert<Duty>(ch.duty_ff + c.kv * (ch.rate - ch.velocity));
   Duty hi = fx::convert<Duty>(ch.duty + c.duty_slew);
@@ -86,8 +89,8 @@ inline Duty control(const FastConfig& __restrict c, const Pi::gains& g, ChannelS
   if (lo < g.out_min) lo = g.out_min;
   if (hi < lo) hi = lo;  // only if duty_limit shrank below the last duty; slew wins
   // A stroke end beats the slew limit: pushing outwards stops in this tick.
-  const bool at_max = ch.position >= c.soft_max;
-  const bool at_min = ch.position <= c.soft_min;
+  const bool at_max = ch.position >= t.soft_max;
+  const bool at_min = ch.position <= t.soft_min;
   if (at_max && hi.raw() > 0) {
     hi = Duty{};
     if (lo > hi) lo = hi;
@@ -105,9 +108,11 @@ inline Duty control(const FastConfig& __restrict c, const Pi::gains& g, ChannelS
 }
 
 
-// The whole step, for the configuration `c`.
-inline void step(const FastConfig& __restrict c, const Calibration& __restrict cal, FastState& __restrict s,
-                 const FastInputs& __restrict in, FastOutputs& __restrict out) noexcept {
+// The whole step, for the configuration `c` with its tunable part `t`, on the ADC codes
+// `code` (in.adc_code, or the shell's own array: the firmware's tick saves the copy).
+inline void step(const FastConfig& __restrict c, const Tuning& t, FastState& __restrict s,
+                 const std::uint16_t (&__restrict code)[kChannels], const FastInputs& __restrict in,
+                 FastOutputs& __restrict out) noexcept {
   // Every per-channel field is written below; only the bit sets accumulate.
   out.invalid_code = 0U;
   out.saturated = 0U;
@@ -119,7 +124,7 @@ inline void step(const FastConfig& __restrict c, const Calibration& __restrict c
   // tick (make pil). The interpolation and watchdog loop is left rolled: unrolled, its
   // branches spill registers and it costs more than it saves.
 #pragma GCC unroll kChannels
-  for (int i = 0; i < kChannels; ++i) sample(c, cal, s.ch[i], i, in.adc_code[i], out, s.open_pot);
+  for (int i = 0; i < kChannels; ++i) sample(c, t, s.ch[i], i, code[i], out, s.open_pot);
 
   // Stage 4: adopt the posted setpoint (interpolating from where the reference is now), then
   // advance the interpolation.
@@ -148,31 +153,31 @@ inline void step(const FastConfig& __restrict c, const Calibration& __restrict c
     ChannelState& ch = s.ch[i];
     if (ch.interp_tick < kInterpolationTicks) ++ch.interp_tick;
     ch.reference = interpolate(ch.ref_from, ch.ref_to, c.weight[ch.interp_tick]);
-    reference[i] = fx::clamp(ch.reference, c.soft_min, c.soft_max);
+    reference[i] = fx::clamp(ch.reference, t.soft_min, t.soft_max);
     error[i] = fx::convert<Position>(reference[i] - ch.position);
     // Stage 6: the tracking watchdog, on the reference the PI actually chases.
     if (in.run && ch.primed) {
-      const bool far = abs_position(error[i]) > c.tracking_limit;
+      const bool far = abs_position(error[i]) > t.tracking_limit;
       ch.tracking_ticks = far ? saturating_increment(ch.tracking_ticks) : std::uint16_t{0};
       // Stall: last tick's duty pushed hard towards the reference, and since the push
       // began the leg has not travelled stall_travel.
-      const bool pushing = (ch.duty >= c.stall_duty && error[i].raw() > 0) ||
-                           (ch.duty <= -c.stall_duty && error[i].raw() < 0);
+      const bool pushing = (ch.duty >= t.stall_duty && error[i].raw() > 0) ||
+                           (ch.duty <= t.stall_duty_neg && error[i].raw() < 0);
       if (!pushing) {
         ch.stall_ticks = 0;
       } else if (ch.stall_ticks == 0 ||
-                 abs_position(fx::convert<Position>(ch.position - ch.stall_origin)) >= c.stall_travel) {
+                 abs_position(fx::convert<Position>(ch.position - ch.stall_origin)) >= t.stall_travel) {
         ch.stall_origin = ch.position;  // a push begins, or it moved: count again from here
         ch.stall_ticks = 1;
       } else {
         ch.stall_ticks = saturating_increment(ch.stall_ticks);
       }
-      if (ch.tracking_ticks >= c.tracking_ticks || ch.stall_ticks > c.tracking_ticks) s.tracking |= bit(i);
+      if (ch.tracking_ticks >= t.tracking_ticks || ch.stall_ticks > t.tracking_ticks) s.tracking |= bit(i);
     }
   }
 
   const bool fault = s.open_pot != 0U || s.tracking != 0U || s.stale_setpoint;
-  const Pi::gains g = pi_gains(c);
+  const Pi::gains g = pi_gains(c, t);
 #pragma GCC unroll kChannels
   for (int i = 0; i < kChannels; ++i) {
     ChannelState& ch = s.ch[i];
@@ -184,7 +189,7 @@ inline void step(const FastConfig& __restrict c, const Calibration& __restrict c
     } else {
       bool saturated = false;
       bool soft_limited = false;
-      out.duty[i] = control(c, g, ch, error[i], saturated, soft_limited);
+      out.duty[i] = control(c, t, g, ch, error[i], saturated, soft_limited);
       if (saturated) out.saturated |= bit(i);
       if (soft_limited) out.soft_limited |= bit(i);
     }

@@ -1,7 +1,8 @@
 // The runtime parameters, declared once in kParamTable: what an operator may change over the
-// link without a rebuild (each leg's calibration, the EKF's noise figures, the link-loss
-// timeout), and, listed read-only (kCompiledIn), the fast loop's gains, filters, watchdog
-// thresholds and soft limits, which stay compiled into its 1 kHz step.
+// link without a rebuild (each leg's calibration, the fast loop's kp, ki, filters, watchdog
+// thresholds and soft limits, the EKF's noise figures, the link-loss timeout), and, listed
+// read-only (kCompiledIn), the drive's duty limit and slew and the fast loop's kv, which
+// stay compiled into its 1 kHz step (fastloop/config.hpp, Tuning).
 // Each row gives the id on the link, the name, whether it is an integer, the unit, the
 // closed range a set must fall in, and the supervisor modes in which a set is accepted;
 // the default is what the compiled-in parameters (params::kFastLoop, the profile's
@@ -46,9 +47,9 @@ inline constexpr std::uint8_t kInCalibrate = 1U << 5;
 // Not moving: a calibration in progress moves the legs, and its result replaces the pots'.
 inline constexpr std::uint8_t kNotRunning = kInBoot | kInInit | kInIdle | kInFault;
 inline constexpr std::uint8_t kAnyMode = kNotRunning | kInRun | kInCalibrate;
-// Listed and readable, but compiled in: a set is refused (read_only). The fast loop's
-// gains, filters, limits and thresholds are constants of its 1 kHz step, which keeps the
-// tick inside its instruction budget (README, make pil); the calibration is not.
+// Listed and readable, but compiled in: a set is refused (read_only). The drive's duty limit
+// and slew (the L298N's and the lead screw's) and kv (off by design; read at run time its
+// test costs the tick more than its budget has room for, README, make pil).
 inline constexpr std::uint8_t kCompiledIn = 0;
 
 struct ParamInfo {

@@ -9,8 +9,8 @@ namespace stewart::runtime {
 
 using protocol::NackReason;
 
-CommandLimits make_command_limits(const params::Profile& p) {
-  const double margin = params::kFastLoop.soft_limit_margin_m;
+CommandLimits make_command_limits(const params::Profile& p, double soft_limit_margin_m) {
+  const double margin = soft_limit_margin_m;
   const params::Actuator& a = p.actuator;
   return CommandLimits{model::make_geometry(p.geometry), p.geometry.leg_min_m + margin,
                        p.geometry.leg_max_m - margin,

@@ -6,6 +6,7 @@
 
 #include "model/geometry.hpp"
 #include "model/types.hpp"
+#include "params/fastloop.hpp"
 #include "params/profile.hpp"
 #include "protocol/link_messages.hpp"
 
@@ -18,7 +19,9 @@ struct CommandLimits {
   double max_leg_speed_m_s;  // loaded speed at full duty (supply less the bridge drop)
 };
 
-CommandLimits make_command_limits(const params::Profile& p);
+// `soft_limit_margin_m`: the fast loop's (a runtime parameter; the compiled-in default).
+CommandLimits make_command_limits(const params::Profile& p,
+                                  double soft_limit_margin_m = params::kFastLoop.soft_limit_margin_m);
 
 // A pose the platform can be held at.
 protocol::NackReason check_pose(const CommandLimits& l, const model::Vec6& q) noexcept;

@@ -67,7 +67,7 @@ Firmware::Firmware(const params::Profile& profile, const Clock& clock) noexcept
       leg_min_m_(profile.geometry.leg_min_m),
       dt_s_(profile.dt_s),
       ekf_(estimation::make_ekf_config(profile)) {
-  cal_ = fastloop::make_fast_config(params_.values().fast).cal;
+  fast_state_.tune = fastloop::tuning_of(fastloop::make_fast_config(params_.values().fast));
   generator_.start(control::Scenario::hold, model::home_pose(profile.geometry));
   reference_ = generator_.sample(0.0);
 }
@@ -94,9 +94,10 @@ TickOutputs Firmware::on_tick(const TickInputs& in) noexcept {
                             std::memory_order_relaxed);
   };
 
-  // A new calibration replaces the old one whole, here between two steps.
-  cal_box_.take(cal_, cal_seq_seen_);
-  if (clear_requested_.exchange(false, std::memory_order_acq_rel)) {
+  // New tuning (calibration, gains, ...) replaces the old whole, here between two steps.
+  tuning_box_.take(fast_state_.tune, tuning_seq_seen_);
+  // Looked at before it is taken: the exchange is a load-store loop, the load one instruction.
+  if (clear_requested_.load(std::memory_order_relaxed) && clear_requested_.exchange(false, std::memory_order_acq_rel)) {
     fastloop::clear_fast_faults(fast_state_);
     overruns_in_a_row_ = 0;
     faults_.store(0U, std::memory_order_release);
@@ -108,7 +109,9 @@ TickOutputs Firmware::on_tick(const TickInputs& in) noexcept {
       k - last_imu_tick_.load(std::memory_order_acquire) > static_cast<std::uint32_t>(kFast.imu_timeout_ticks)) {
     raise(fault_mask(kFaultImuTimeout));
   }
-  const bool due = k % static_cast<std::uint32_t>(kFast.ticks_per_slow_step) == 0U;
+  // k % ticks_per_slow_step == 0, counted down rather than divided.
+  const bool due = --ticks_to_slow_ == 0;
+  if (due) ticks_to_slow_ = kFast.ticks_per_slow_step;
   if (due) {
     if (slow_due_.load(std::memory_order_acquire) || slow_running_.load(std::memory_order_acquire)) {
       bump(kSlowOverruns);
@@ -120,14 +123,11 @@ TickOutputs Firmware::on_tick(const TickInputs& in) noexcept {
 
   // A member, not a zero-initialised local: its setpoint is read only when has_setpoint, and
   // the rest is written here every tick (this saves a memset in every tick).
+  // Its codes are not copied in: the step reads the shell's.
   fastloop::FastInputs& fin = fast_in_;
-  // The per-channel loops of the tick are unrolled: six iterations of two or three
-  // instructions each cost more in loop bookkeeping than in work.
-#pragma GCC unroll fastloop::kChannels
-  for (int i = 0; i < fastloop::kChannels; ++i) fin.adc_code[i] = in.adc_code[i];
   fin.run = stored == Mode::run && faults() == 0U;
   fin.has_setpoint = setpoint_box_.take(fin.setpoint, setpoint_seq_seen_);
-  fastloop::fast_step_built_in(cal_, fast_state_, fin, fast_out_);
+  fastloop::fast_step_built_in(fast_state_, in.adc_code, fin, fast_out_);
   const std::uint32_t fast_faults = fast_fault_bits(fast_out_);
   if (fast_faults != 0U) raise(fast_faults);
   if (fast_out_.invalid_code != 0U) bump(kInvalidAdcTicks);
@@ -150,14 +150,18 @@ TickOutputs Firmware::on_tick(const TickInputs& in) noexcept {
   }
 
   if (due) {
-    LegSample s;  // every field is written below
+    LegSample s;  // every field but (below) the codes is written
     s.tick = k;
     s.primed = fast_out_.primed;
 #pragma GCC unroll fastloop::kChannels
     for (int i = 0; i < fastloop::kChannels; ++i) {
       s.stroke[i] = fast_out_.position[i];
       s.duty_q15[i] = out.duty_q15[i];
-      s.adc_code[i] = in.adc_code[i];
+    }
+    // The raw codes only for the calibration routine (left stale otherwise: in RUN this
+    // is the longest tick, make pil).
+    if (stored == Mode::calibrate) {
+      for (int i = 0; i < fastloop::kChannels; ++i) s.adc_code[i] = in.adc_code[i];
     }
     s.fast_last = fast_stats_.last;
     s.fast_max = fast_stats_.max;
@@ -686,7 +690,9 @@ NackReason Firmware::apply(const protocol::Command& c) noexcept {
 
 void Firmware::apply_params() noexcept {
   const params::RuntimeParams& v = params_.values();
-  cal_box_.post(fastloop::make_fast_config(v.fast).cal);
+  tuning_box_.post(fastloop::tuning_of(fastloop::make_fast_config(v.fast)));
+  // Commands are judged against the same soft limits the fast loop holds the legs to.
+  limits_ = make_command_limits(profile_, v.fast.soft_limit_margin_m);
   ekf_.set_config(estimation::make_ekf_config(profile_, v.estimation));
 }
 

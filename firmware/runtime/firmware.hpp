@@ -37,6 +37,7 @@
 #include "estimation/ekf.hpp"
 #include "fastloop/fast_loop.hpp"
 #include "model/dynamics.hpp"
+#include "params/fastloop.hpp"
 #include "params/profile.hpp"
 #include "protocol/hfi_a9.hpp"
 #include "protocol/link_frame.hpp"
@@ -132,7 +133,10 @@ class Firmware {
   void save_done(bool ok) noexcept;
   const ParamStore& params() const noexcept { return params_; }
   // The calibration the fast loop stepped with in the last tick.
-  const fastloop::Calibration& calibration() const noexcept { return cal_; }
+  const fastloop::Calibration& calibration() const noexcept { return fast_state_.tune.cal; }
+  // All of the fast loop's run-time part (calibration, gains, filters, thresholds) it
+  // stepped with in the last tick.
+  const fastloop::Tuning& tuning() const noexcept { return fast_state_.tune; }
   // The last run of the calibration routine (its phase, results and codes).
   const CalibrationRoutine& calibration_routine() const noexcept { return cal_routine_; }
 
@@ -205,8 +209,8 @@ class Firmware {
   protocol::NackReason apply_param(const protocol::Command& c) noexcept;
   void send_param_value(const protocol::Command& c, const params::ParamInfo& row) noexcept;
   void send_param_page(const protocol::Command& c) noexcept;
-  // A changed parameter set into the parts built from it: the fast loop's calibration
-  // (adopted by the tick, whole) and the EKF's noise figures.
+  // A changed parameter set into the parts built from it: the fast loop's tuning (adopted
+  // by the tick, whole) and the EKF's noise figures.
   void apply_params() noexcept;
   // The link-loss failsafe's actions, in the slow step.
   void watch_link() noexcept;
@@ -227,13 +231,13 @@ class Firmware {
   // store reaches 4 KiB from its base register, so state placed after the kilobytes of
   // configuration would cost the 1 kHz path an address computation per access (make pil).
   Clock clock_;
-  fastloop::Calibration cal_{};   // replaced whole from cal_box_ between ticks
-  std::uint32_t cal_seq_seen_ = 0;
+  std::uint32_t tuning_seq_seen_ = 0;  // fast_state_.tune is replaced whole from tuning_box_
   fastloop::FastState fast_state_;
   fastloop::FastOutputs fast_out_{};
   fastloop::FastInputs fast_in_{};
   std::uint32_t setpoint_seq_seen_ = 0;
   int overruns_in_a_row_ = 0;
+  int ticks_to_slow_ = params::kFastLoop.ticks_per_slow_step;  // the slow step is due at 0
   TaskStats fast_stats_;
   runtime::CalDuty cal_duty_{};   // CALIBRATE: the open-loop duties, from cal_duty_box_
   std::uint32_t cal_duty_seq_seen_ = 0;
@@ -241,7 +245,7 @@ class Firmware {
   // Shared between tick and background.
   Mailbox<fastloop::Setpoint> setpoint_box_;
   Mailbox<LegSample> legs_box_;
-  Mailbox<fastloop::Calibration> cal_box_;
+  Mailbox<fastloop::Tuning> tuning_box_;
   Mailbox<runtime::CalDuty> cal_duty_box_;
   std::atomic<std::uint32_t> tick_{0};
   std::atomic<std::uint32_t> faults_{0};

@@ -90,12 +90,13 @@ void parameters_page() {
   std::printf("finite (`not_finite`), not an integer where the type says so (`bad_argument`), outside\n");
   std::printf("the range (`out_of_range`), the supervisor is in a mode the row does not allow\n");
   std::printf("(`wrong_mode`), or the new set breaks a rule across parameters (`inconsistent`). The\n");
-  std::printf("fast loop adopts an accepted calibration whole between two ticks.\n\n");
+  std::printf("fast loop adopts an accepted calibration, gain, filter or threshold whole between two\n");
+  std::printf("ticks (not while it runs: those rows change only outside RUN).\n\n");
   std::printf("Rows marked \"never (compiled in)\" are listed and readable but refused with\n");
-  std::printf("`read_only`: the fast loop's gains, filters, limits and thresholds are constants of its\n");
-  std::printf("1 kHz step, which keeps the Zynq tick inside its instruction budget (1,870 of 2,000 in\n");
-  std::printf("`make pil` with them compiled in, 2,090 with the whole configuration read at run time).\n");
-  std::printf("Change them in `firmware/params/fastloop.hpp` and rebuild.\n\n");
+  std::printf("`read_only`: the drive's duty limit and slew (the L298N's and the lead screw's limits)\n");
+  std::printf("and kv, which is off by design and whose test in every channel would take the Zynq\n");
+  std::printf("tick over its budget (`make pil`: 1,950 of 2,000 instructions as it is, 2,010 with kv\n");
+  std::printf("read at run time). Change them in `firmware/params/fastloop.hpp` and rebuild.\n\n");
   std::printf("Rules across parameters (the fast loop's formats, `fastloop/config.hpp`):\n\n");
   std::printf("- per leg, `adc_code_retracted_i` < `adc_code_extended_i`, and the span gives a\n");
   std::printf("  calibration gain (stroke / span) the gain's format holds: a span of at least %d codes;\n",

@@ -428,23 +428,34 @@ TEST(FastLoop, BumplessStartFromIdle) {
   }
 }
 
-// The firmware's entry point, with the gains compiled in and the calibration given, against
+// The firmware's entry point, with the fixed part compiled in and the tuning given, against
 // the one that reads the whole configuration: every output and the whole state, tick by
 // tick, through a closed-loop step, a setpoint that saturates the duty, soft limits, an open
-// pot (fault) and idle ticks, with the nominal calibration and with one that differs on
-// every channel.
+// pot (fault) and idle ticks, with the nominal tuning, with a calibration that differs on
+// every channel, and with every other tunable moved (gains, filters, soft limits, the
+// tracking and stall thresholds).
 TEST(FastLoop, BuiltInConfigurationStepsExactlyLikeTheRuntimeOne) {
- for (int variant = 0; variant < 2; ++variant) {
-  FastConfig rc = kFastConfig;
-  if (variant == 1) {
+ for (int variant = 0; variant < 3; ++variant) {
+  params::FastLoop p = params::kFastLoop;
+  if (variant >= 1) {
     for (int i = 0; i < kChannels; ++i) {
-      params::FastLoop p = params::kFastLoop;
       p.adc_code_retracted[i] = 150 + 17 * i;
       p.adc_code_extended[i] = 3950 - 23 * i;
-      rc.cal.offset[i] = make_fast_config(p).cal.offset[i];
-      rc.cal.gain[i] = make_fast_config(p).cal.gain[i];
     }
   }
+  if (variant == 2) {
+    p.position_filter_hz = 35.0;
+    p.velocity_filter_hz = 12.0;
+    p.kp_duty_per_m = 650.0;
+    p.ki_duty_per_m_s = 900.0;
+    p.soft_limit_margin_m = 0.004;
+    p.tracking_error_limit_m = 0.02;
+    p.tracking_error_ticks = 120;
+    p.stall_duty = 0.4;
+    p.stall_travel_m = 0.001;
+  }
+  ASSERT_TRUE(fits(p));
+  const FastConfig rc = make_fast_config(p);
   FastState a = initial_fast_state();
   FastState b = initial_fast_state();
   Legs legs(0.05);
@@ -484,7 +495,8 @@ TEST(FastLoop, BuiltInConfigurationStepsExactlyLikeTheRuntimeOne) {
       FastOutputs ox;
       FastOutputs oy;
       fast_step(rc, a, in, ox);
-      fast_step_built_in(rc.cal, b, in, oy);
+      b.tune = tuning_of(rc);
+      fast_step_built_in(b, in.adc_code, in, oy);
       same(ox, oy);
       legs.apply(ox);
     }

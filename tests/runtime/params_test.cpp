@@ -35,6 +35,9 @@ constexpr std::uint16_t kRetracted0 = 0;
 constexpr std::uint16_t kExtended0 = 6;
 constexpr std::uint16_t kKp = 22;
 constexpr std::uint16_t kDutyLimit = 25;
+constexpr std::uint16_t kDutySlew = 26;
+constexpr std::uint16_t kKv = 24;
+constexpr std::uint16_t kPositionFilter = 20;
 constexpr std::uint16_t kTrackingTicks = 32;
 constexpr std::uint16_t kStallDuty = 33;
 constexpr std::uint16_t kLinkLoss = 70;
@@ -116,11 +119,17 @@ TEST(ParamStore, RefusalsSayWhyAndChangeNothing) {
       {kRetracted0, 40.0, params::kInIdle, NackReason::out_of_range},
       {kRetracted0, 300.0, params::kInRun, NackReason::wrong_mode},
       {kLegVar, 1e-6, params::kInRun, NackReason::wrong_mode},
-      // compiled into the fast loop: listed, never set
-      {kKp, 400.0, params::kInIdle, NackReason::read_only},
-      {kStallDuty, 0.3, params::kInIdle, NackReason::read_only},
-      {kTrackingTicks, 300.0, params::kInIdle, NackReason::read_only},
+      // the drive's limits and kv, compiled into the fast loop: listed, never set
+      {kDutyLimit, 0.8, params::kInIdle, NackReason::read_only},
       {kDutyLimit, nan, params::kInIdle, NackReason::read_only},
+      {kDutySlew, 20.0, params::kInIdle, NackReason::read_only},
+      {kKv, 1.0, params::kInIdle, NackReason::read_only},
+      // the fast loop's tuning: not while running, not beyond its format, not a stall duty
+      // above the duty limit
+      {kKp, 400.0, params::kInRun, NackReason::wrong_mode},
+      {kKp, 2100.0, params::kInIdle, NackReason::out_of_range},
+      {kTrackingTicks, 300.5, params::kInIdle, NackReason::bad_argument},
+      {kStallDuty, 0.97, params::kInIdle, NackReason::inconsistent},
       // retracted above extended; a span too short for the gain's format
       {kRetracted0, 3900.0, params::kInIdle, NackReason::inconsistent},
       {kExtended0, 205.0 + 1500.0, params::kInIdle, NackReason::inconsistent},
@@ -134,6 +143,9 @@ TEST(ParamStore, RefusalsSayWhyAndChangeNothing) {
   EXPECT_EQ(s.values().fast.adc_code_retracted[0], 300);
   EXPECT_EQ(s.set(kLinkLoss, 800.0, params::kInRun), NackReason::none);
   EXPECT_EQ(s.values().link_loss_timeout_ms, 800);
+  EXPECT_EQ(s.set(kStallDuty, 0.3, params::kInIdle), NackReason::none);
+  EXPECT_EQ(s.values().fast.stall_duty, 0.3);
+  EXPECT_EQ(s.reset(kStallDuty, params::kInIdle), NackReason::none);
   EXPECT_TRUE(s.modified(*params::find_param(kRetracted0)));
   EXPECT_FALSE(s.modified(*params::find_param(kKp)));
   // Reset one, then all.
@@ -256,6 +268,56 @@ TEST(FirmwareParams, SetTakesEffectInTheFastLoopAndIsReportedBack) {
   EXPECT_EQ(b.fw.counter(kRejectedCommands), 0U);
 }
 
+// The fast loop's gains, filters and thresholds are live too: a set in IDLE reaches the tick
+// whole, as the fast loop's own conversion of the new values (fastloop/config.hpp).
+TEST(FirmwareParams, TheFastLoopsTuningIsSetAtRunTime) {
+  test::FwBench b;
+  ASSERT_TRUE(b.boot_to_idle());
+  EXPECT_EQ(b.param_set(kKp, 400.0).type, MsgType::ack);
+  EXPECT_EQ(b.param_set(kPositionFilter, 40.0).type, MsgType::ack);
+  EXPECT_EQ(b.param_set(kTrackingTicks, 300.0).type, MsgType::ack);
+  EXPECT_EQ(b.param_set(kStallDuty, 0.3).type, MsgType::ack);
+  b.run_ms(20);
+  params::FastLoop want = params::kFastLoop;
+  want.kp_duty_per_m = 400.0;
+  want.position_filter_hz = 40.0;
+  want.tracking_error_ticks = 300;
+  want.stall_duty = 0.3;
+  const fastloop::Tuning expected = fastloop::tuning_of(fastloop::make_fast_config(want));
+  const fastloop::Tuning& got = b.fw.tuning();
+  EXPECT_EQ(got.kp.raw(), expected.kp.raw());
+  EXPECT_EQ(got.position_alpha.raw(), expected.position_alpha.raw());
+  EXPECT_NE(got.position_alpha.raw(), fastloop::kFastConfig.position_alpha.raw());
+  EXPECT_EQ(got.tracking_ticks, 300);
+  EXPECT_EQ(got.stall_duty.raw(), expected.stall_duty.raw());
+  EXPECT_EQ(got.ki.raw(), fastloop::kFastConfig.ki.raw());  // the others as they were
+  // The platform still runs on them (half the default kp: a softer position loop, so the
+  // bench's quasi-static platform settles within a couple of millimetres).
+  ASSERT_EQ(b.command(test::FwBench::cmd(MsgType::arm)).type, MsgType::ack);
+  model::Vec6 to = model::home_pose(b.profile.geometry);
+  to(2) += 0.01;
+  ASSERT_EQ(b.command(b.goto_cmd(to, 2000)).type, MsgType::ack);
+  b.run_ms(4000);
+  EXPECT_EQ(b.fw.faults(), 0U);
+  EXPECT_NEAR(b.pose(2), to(2), 2e-3);
+}
+
+// The soft limits bound both the fast loop and what a command may ask for.
+TEST(FirmwareParams, TheSoftLimitMarginAlsoJudgesCommands) {
+  test::FwBench b;
+  ASSERT_TRUE(b.boot_to_idle());
+  model::Vec6 to = model::home_pose(b.profile.geometry);
+  to(2) = 0.46;  // every leg 0.466 m: 34 mm from its extended end (stewart_model ik)
+  constexpr std::uint16_t kSoftMargin = 30;
+  EXPECT_EQ(b.param_set(kSoftMargin, 0.05).type, MsgType::ack);
+  ASSERT_EQ(b.command(test::FwBench::cmd(MsgType::arm)).type, MsgType::ack);
+  EXPECT_EQ(b.command(b.goto_cmd(to, 10000)).reason, NackReason::leg_out_of_range);
+  ASSERT_EQ(b.command(test::FwBench::cmd(MsgType::disarm)).type, MsgType::ack);
+  EXPECT_EQ(b.param_set(kSoftMargin, 0.002).type, MsgType::ack);
+  ASSERT_EQ(b.command(test::FwBench::cmd(MsgType::arm)).type, MsgType::ack);
+  EXPECT_EQ(b.command(b.goto_cmd(to, 10000)).type, MsgType::ack);
+}
+
 TEST(FirmwareParams, ARefusedSetIsNackedWithItsReasonAndChangesNothing) {
   test::FwBench b;
   ASSERT_TRUE(b.boot_to_idle());
@@ -265,14 +327,15 @@ TEST(FirmwareParams, ARefusedSetIsNackedWithItsReasonAndChangesNothing) {
   EXPECT_EQ(b.param_set(kLinkLoss, 6000.0).reason, NackReason::out_of_range);
   EXPECT_EQ(b.param_set(999, 1.0).reason, NackReason::unknown_param);
   EXPECT_EQ(b.param_set(kRetracted0, 3950.0).reason, NackReason::inconsistent);
-  EXPECT_EQ(b.param_set(kKp, 400.0).reason, NackReason::read_only);
+  EXPECT_EQ(b.param_set(kDutyLimit, 0.5).reason, NackReason::read_only);
   ASSERT_EQ(b.command(test::FwBench::cmd(MsgType::arm)).type, MsgType::ack);
+  EXPECT_EQ(b.param_set(kKp, 400.0).reason, NackReason::wrong_mode);
   EXPECT_EQ(b.param_set(kRetracted0, 300.0).reason, NackReason::wrong_mode);
   EXPECT_EQ(b.param_set(kLinkLoss, 1000.0).type, MsgType::ack);  // allowed while running
   b.run_ms(50);
   EXPECT_EQ(std::memcmp(&before, &b.fw.calibration(), sizeof before), 0);
   EXPECT_EQ(b.fw.params().values().estimation.leg_variance_m2, leg_var);
-  EXPECT_EQ(b.fw.counter(kRejectedCommands), 6U);
+  EXPECT_EQ(b.fw.counter(kRejectedCommands), 7U);
   EXPECT_EQ(b.fw.faults(), 0U);
 }
 
