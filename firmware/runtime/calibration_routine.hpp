@@ -132,7 +132,6 @@ class CalibrationRoutine {
   Leg leg_[kCalLegs] = {};
   std::uint32_t phase_steps_ = 0;
   std::uint32_t steps_ = 0;
-  std::int32_t duty_max_q15_ = 0;
 };
 
 }  // namespace stewart::runtime

@@ -124,6 +124,17 @@ class Client {
   Clock::time_point next_heartbeat_ = Clock::now();
 };
 
+// The twin's parameter file, read as the myRIO shell reads it and loaded into `store`.
+void load_param_file(const std::string& path, runtime::ParamStore& store, runtime::KeyRecord& key) {
+  std::uint8_t image[runtime::ParamStore::kImageMax];
+  std::size_t n = 0;
+  const char* error = "";
+  ASSERT_EQ(bsp::myrio::read_param_file(path.c_str(), image, sizeof image, n, error), bsp::myrio::ParamFileRead::ok)
+      << error;
+  std::uint32_t seq = 0;
+  ASSERT_EQ(store.load_image(image, n, key, seq), runtime::ImageLoad::ok);
+}
+
 struct Twin {
   std::atomic<std::uint16_t> port{0};
   volatile std::sig_atomic_t stop = 0;
@@ -191,15 +202,9 @@ TEST(Twin, AClientOperatesItOverUdp) {
   EXPECT_EQ(c.values.back().value, 800.0);
   EXPECT_EQ(c.command(Client::cmd(MsgType::param_save)).type, MsgType::ack);
   {
-    std::uint8_t image[runtime::ParamStore::kImageMax];
-    std::size_t n = 0;
-    const char* error = "";
-    ASSERT_EQ(bsp::myrio::read_param_file(params_file.c_str(), image, sizeof image, n, error),
-              bsp::myrio::ParamFileRead::ok) << error;
     runtime::ParamStore store(params::kDefault);
     runtime::KeyRecord key;
-    std::uint32_t seq = 0;
-    ASSERT_EQ(store.load_image(image, n, key, seq), runtime::ImageLoad::ok);
+    ASSERT_NO_FATAL_FAILURE(load_param_file(params_file, store, key));
     EXPECT_EQ(store.values().link_loss_timeout_ms, 800);
     EXPECT_TRUE(key.present);
   }
@@ -221,15 +226,9 @@ TEST(Twin, AClientOperatesItOverUdp) {
   ASSERT_TRUE(c.wait_for([](const protocol::Telemetry& t) { return t.mode == 2 && t.params_unsaved == 0; }, 5000))
       << "IDLE again, saved";
   {
-    std::uint8_t image[runtime::ParamStore::kImageMax];
-    std::size_t n = 0;
-    const char* error = "";
-    ASSERT_EQ(bsp::myrio::read_param_file(params_file.c_str(), image, sizeof image, n, error),
-              bsp::myrio::ParamFileRead::ok) << error;
     runtime::ParamStore store(params::kDefault);
     runtime::KeyRecord key;
-    std::uint32_t seq = 0;
-    ASSERT_EQ(store.load_image(image, n, key, seq), runtime::ImageLoad::ok);
+    ASSERT_NO_FATAL_FAILURE(load_param_file(params_file, store, key));
     for (int i = 0; i < 6; ++i) {
       EXPECT_EQ(store.values().fast.adc_code_retracted[i], c.last.cal_retracted[i]) << i;
       EXPECT_EQ(store.values().fast.adc_code_extended[i], c.last.cal_extended[i]) << i;

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "pil/qemu_process.hpp"
+#include "zynq_boot_report.hpp"
 #include "protocol/link_frame.hpp"
 #include "protocol/link_messages.hpp"
 #include "station/command_signer.hpp"
@@ -30,18 +31,10 @@ TEST(ZynqImage, BootsTicksAndAnswersOnTheLinkWithTheDrivesOffWithoutPl) {
   ASSERT_TRUE(q.start(image, true)) << q.error();
 
   // The boot report, as text, up to the end of the tick check's line.
-  std::string text;
+  std::string text, error;
+  const std::size_t tick_line = read_boot_report(q, text, error);
+  ASSERT_NE(tick_line, std::string::npos) << error;
   std::uint8_t buf[512];
-  const auto boot_deadline = Clock::now() + std::chrono::seconds(120);
-  std::size_t tick_line = std::string::npos;
-  while (Clock::now() < boot_deadline) {
-    const long n = q.receive(buf, sizeof buf, 1000);
-    ASSERT_GE(n, 0) << q.error();
-    text.append(reinterpret_cast<const char*>(buf), static_cast<std::size_t>(n));
-    tick_line = text.find("tick_irq ");
-    if (tick_line != std::string::npos && text.find('\n', tick_line) != std::string::npos) break;
-  }
-  ASSERT_NE(tick_line, std::string::npos) << "no tick check in the boot report:\n" << text;
   const std::string line = text.substr(tick_line, text.find('\n', tick_line) - tick_line);
   EXPECT_NE(text.find("pi_trace "), std::string::npos) << text;
   // QEMU's QSPI flash without a file behind it is blank: nothing stored, the defaults.

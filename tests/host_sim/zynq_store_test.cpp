@@ -17,6 +17,7 @@
 
 #include "params/board_zynq.hpp"
 #include "pil/qemu_process.hpp"
+#include "zynq_boot_report.hpp"
 #include "protocol/link_frame.hpp"
 #include "protocol/link_messages.hpp"
 #include "runtime/slot_store.hpp"
@@ -60,21 +61,10 @@ class Board {
       return;
     }
     std::string text;
-    std::uint8_t buf[512];
-    const auto deadline = Clock::now() + std::chrono::seconds(120);
-    std::size_t tick = std::string::npos;
-    while (Clock::now() < deadline) {
-      const long n = q_.receive(buf, sizeof buf, 1000);
-      if (n < 0) {
-        error = q_.error();
-        return;
-      }
-      text.append(reinterpret_cast<const char*>(buf), static_cast<std::size_t>(n));
-      tick = text.find("tick_irq ");
-      if (tick != std::string::npos && text.find('\n', tick) != std::string::npos) break;
-    }
+    const std::size_t tick = read_boot_report(q_, text, error);
+    if (tick == std::string::npos) return;
     const std::size_t at = text.find("params ");
-    if (tick == std::string::npos || at == std::string::npos) {
+    if (at == std::string::npos) {
       error = "no params line in the boot report:\n" + text;
       return;
     }
