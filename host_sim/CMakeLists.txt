@@ -23,6 +23,11 @@ target_include_directories(stewart_sil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stewart_sil PUBLIC stewart_devices stewart_bsp_host stewart_bsp_posix stewart_scenarios
                       stewart_firmware PRIVATE stewart_warnings)
 
+# Recordings (MCAP) for the host tools.
+add_library(stewart_record STATIC record/mcap_writer.cpp)
+target_include_directories(stewart_record PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(stewart_record PUBLIC stewart_firmware PRIVATE stewart_warnings)
+
 add_executable(stewart_sim apps/stewart_sim.cpp)
 target_link_libraries(stewart_sim PRIVATE stewart_sil stewart_warnings)
 

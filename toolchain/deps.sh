@@ -26,7 +26,35 @@ packages=(
   openocd openssh-client
   # tools/plot_run.py (the paper-style figures of a simulation run)
   python3 python3-matplotlib
+  # the independent readers and clients the host tools are tested against (tools/node);
+  # npm comes as Debian's own package, or inside a nodejs from elsewhere (node_packages)
+  nodejs
 )
+
+# The Node packages those tests use, exactly as tools/node/package-lock.json pins them;
+# installed again only when the lock file changes.
+node_packages() {
+  local dir
+  dir="$(cd "$(dirname "$0")/.." && pwd)/tools/node"
+  if [[ -f $dir/node_modules/.package-lock.json ]] && cmp -s "$dir/package-lock.json" "$dir/node_modules/.stewart-lock"; then
+    return 0
+  fi
+  if ! command -v npm >/dev/null 2>&1; then
+    echo "deps: installing npm"
+    "${sudo[@]}" apt-get install -y -qq --no-install-recommends npm
+  fi
+  echo "deps: npm ci in tools/node"
+  npm ci --prefix "$dir" --no-audit --no-fund --loglevel=error
+  cp "$dir/package-lock.json" "$dir/node_modules/.stewart-lock"
+}
+
+if [[ $(id -u) -eq 0 ]]; then
+  sudo=()
+elif command -v sudo >/dev/null 2>&1; then
+  sudo=(sudo)
+else
+  sudo=(false)  # nothing can be installed; said below when something is missing
+fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -36,6 +64,7 @@ done
 
 if [[ ${#missing[@]} -eq 0 ]]; then
   echo "deps: all ${#packages[@]} packages present"
+  [[ ${1:-} == "--check" ]] || node_packages
   exit 0
 fi
 if [[ ${1:-} == "--check" ]]; then
@@ -43,11 +72,7 @@ if [[ ${1:-} == "--check" ]]; then
   exit 1
 fi
 
-if [[ $(id -u) -eq 0 ]]; then
-  sudo=()
-elif command -v sudo >/dev/null 2>&1; then
-  sudo=(sudo)
-else
+if [[ ${sudo[*]} == false ]]; then
   echo "deps: need root or sudo to install: ${missing[*]}" >&2
   exit 1
 fi
@@ -56,4 +81,5 @@ echo "deps: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 "${sudo[@]}" apt-get update -qq
 "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+node_packages
 echo "deps: done"

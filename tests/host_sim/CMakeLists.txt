@@ -129,3 +129,18 @@ set_tests_properties(${_n2}.streams_a_trajectory PROPERTIES PASS_REGULAR_EXPRESS
 add_test(NAME ${_n2}.broken_trajectory_says_line
          COMMAND sh -c "${_s} --trajectory ${CMAKE_CURRENT_SOURCE_DIR}/data/broken.csv --quiet 2>&1; test $? -eq 1")
 set_tests_properties(${_n2}.broken_trajectory_says_line PROPERTIES PASS_REGULAR_EXPRESSION "broken\\.csv:3: ")
+
+# The MCAP writer against a reader written from the specification.
+add_executable(mcap_tests mcap_writer_test.cpp)
+target_link_libraries(mcap_tests PRIVATE stewart_record stewart_warnings ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
+add_test(NAME ${STEWART_TEST_PREFIX}.mcap COMMAND mcap_tests)
+
+# The same writer's file read by @mcap/core (tools/node, installed by toolchain/deps.sh):
+# indexed and streamed with CRC validation, every message found.
+add_executable(make_mcap_sample make_mcap_sample.cpp)
+target_link_libraries(make_mcap_sample PRIVATE stewart_record stewart_warnings)
+add_test(NAME ${STEWART_TEST_PREFIX}.mcap_independent_reader
+         COMMAND sh -c "$<TARGET_FILE:make_mcap_sample> $1 && node ${PROJECT_SOURCE_DIR}/tools/node/mcap_check.mjs $1"
+                 sh ${CMAKE_CURRENT_BINARY_DIR}/sample.mcap)
+set_tests_properties(${STEWART_TEST_PREFIX}.mcap_independent_reader PROPERTIES PASS_REGULAR_EXPRESSION
+  "\"indexed\":750,\"streamed\":750,\"perTopic\":\\{\"/sample/json\":500,\"/sample/raw\":250\\}")
