@@ -14,19 +14,39 @@ add_library(stewart_devices STATIC devices/sensors.cpp)
 target_include_directories(stewart_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stewart_devices PUBLIC stewart_plant PRIVATE stewart_warnings)
 
+# A child process the host tools start (QEMU, the twin), killed and reaped when done.
+add_library(stewart_process STATIC pil/child_process.cpp)
+target_include_directories(stewart_process PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(stewart_process PRIVATE stewart_warnings)
+
 # Software in the loop: the firmware through bsp/host against the plant and devices. The
 # allocation counter replaces operator new in whatever links this library.
 add_library(stewart_sil STATIC sil/sil_run.cpp sil/fault_spec.cpp sil/ideal_spec.cpp sil/alloc_counter.cpp
             sil/realtime_twin.cpp
-            pil/child_process.cpp pil/qemu_process.cpp pil/qemu_user_udp.cpp pil/qemu_target.cpp)
+            pil/qemu_process.cpp pil/qemu_user_udp.cpp pil/qemu_target.cpp)
 target_include_directories(stewart_sil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(stewart_sil PUBLIC stewart_devices stewart_bsp_host stewart_bsp_posix stewart_scenarios
+target_link_libraries(stewart_sil PUBLIC stewart_process stewart_record stewart_devices stewart_bsp_host stewart_bsp_posix stewart_scenarios
                       stewart_firmware PRIVATE stewart_warnings)
 
-# Recordings (MCAP) for the host tools.
-add_library(stewart_record STATIC record/mcap_writer.cpp)
+# The operator's side of the link (stewartctl): transports, the session, what is shown.
+# CLI11 and nlohmann-json are Debian's header-only packages.
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+add_library(stewart_station STATIC station/link_transport.cpp station/link_session.cpp station/telemetry_view.cpp
+            station/param_client.cpp station/key_store.cpp station/plotjuggler.cpp station/twin_process.cpp)
+target_include_directories(stewart_station PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(stewart_station PUBLIC stewart_firmware stewart_process nlohmann_json::nlohmann_json
+                      PRIVATE stewart_warnings)
+
+# Recordings (MCAP) and their replay, for the host tools.
+add_library(stewart_record STATIC record/mcap_writer.cpp record/mcap_reader.cpp record/link_recorder.cpp
+            record/replay_transport.cpp)
 target_include_directories(stewart_record PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(stewart_record PUBLIC stewart_firmware PRIVATE stewart_warnings)
+target_link_libraries(stewart_record PUBLIC stewart_firmware stewart_station PRIVATE stewart_warnings)
+
+add_executable(stewartctl apps/stewartctl.cpp)
+target_include_directories(stewartctl PRIVATE ${CMAKE_SOURCE_DIR}/bsp/common)
+target_link_libraries(stewartctl PRIVATE stewart_station stewart_record stewart_scenarios CLI11::CLI11 stewart_warnings)
 
 add_executable(stewart_sim apps/stewart_sim.cpp)
 target_link_libraries(stewart_sim PRIVATE stewart_sil stewart_warnings)

@@ -14,6 +14,8 @@ packages=(
   libssl-dev
   # the model and the simulator
   libeigen3-dev libode-dev
+  # the host programs: argument parsing (CLI11) and JSON (nlohmann-json), header-only
+  libcli11-dev nlohmann-json3-dev
   # bare-metal Zynq (Cortex-A9, newlib)
   gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib binutils-arm-none-eabi
   # ARM Linux: myRIO (soft-float ABI) and the hard-float cross-architecture tests

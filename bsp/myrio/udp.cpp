@@ -67,11 +67,11 @@ bool UdpPort::connect(const char* host, std::uint16_t port, const char*& error) 
     return false;
   }
   if (!resolve(host, port, peer_)) {
-    error = "cannot resolve the PIL host";
+    error = "cannot resolve the host to connect to";
     return false;
   }
   if (::connect(fd_, reinterpret_cast<const sockaddr*>(&peer_), sizeof peer_) != 0) {
-    error = "cannot connect the UDP socket to the PIL host";
+    error = "cannot connect the UDP socket to the host";
     return false;
   }
   have_peer_ = fixed_peer_ = true;

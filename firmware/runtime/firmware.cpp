@@ -549,6 +549,8 @@ void Firmware::provision_from_link(const protocol::Command& c) noexcept {
     reply(c, r);
     return;
   }
+  // Taken: an accepted command, so a shell serving several peers answers this one.
+  ++accepted_commands_;
   std::uint8_t key[protocol::kKeySize];
   for (std::size_t i = 0; i < protocol::kKeySize; ++i) key[i] = c.key[i];
   set_key(c.key_id, key);

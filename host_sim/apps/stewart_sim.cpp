@@ -24,7 +24,8 @@
 // (processor in the loop, host_sim/pil/qemu_target.hpp); its summary adds the firmware's
 // own instruction counts, fast_tick_insns_max and slow_step_insns_max.
 //
-// Writes DIR/run.csv and DIR/summary.json when --out is given; the last line on stdout is
+// Writes DIR/run.csv, DIR/run.mcap (the link, record/link_recorder.hpp) and DIR/summary.json
+// when --out is given; the last line on stdout is
 // the summary JSON. Exit 0 when the run completed, 1 when it did not (the summary says
 // why), 2 for bad arguments. The fault spec is documented in host_sim/sil/fault_spec.hpp,
 // the --ideal list (imperfections switched off, for error budgets) in sil/ideal_spec.hpp.

@@ -136,6 +136,9 @@ TwinStats run_twin(const SilConfig& c, const TwinConfig& t, const volatile std::
     fw->provision_key(t.key_id, key);
   }
   fw->set_insecure(t.insecure);
+  // On loopback the link is as local as the Zynq's serial cable (only this machine reaches
+  // it): a twin started without a key takes provision_key, as a new board does.
+  fw->set_local_provisioning(t.bind_host.rfind("127.", 0) == 0 || t.bind_host == "localhost");
   bsp::HostShell shell(*fw, dev, &allocation_count);
   if (ready != nullptr) ready(s.port, ctx);
 

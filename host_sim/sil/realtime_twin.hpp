@@ -4,7 +4,8 @@
 // and telemetry only to the peer whose datagram last carried an accepted command, or to a
 // fixed peer). It is commanded only over the link, so any host tool can be tested against
 // it exactly as against the board. Parameters persist in a file as on the myRIO
-// (bsp/myrio/param_file.hpp); the key is provisioned locally at start.
+// (bsp/myrio/param_file.hpp); the key is provisioned locally at start (--key), or, on
+// loopback, by provision_key over the link, as over the Zynq's serial cable.
 //
 // Pacing: absolute deadlines on the monotonic clock, one per millisecond. A wake-up more
 // than a period late is a slip: counted, and the deadlines restart from now (no burst of

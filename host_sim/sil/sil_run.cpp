@@ -12,6 +12,7 @@
 #include "devices/sensors.hpp"
 #include "host_shell.hpp"
 #include "protocol/link_frame.hpp"
+#include "record/link_recorder.hpp"
 #include "params/calibration.hpp"
 #include "protocol/link_messages.hpp"
 #include "runtime/calibration_routine.hpp"
@@ -168,6 +169,16 @@ SilResult run_sil(const SilConfig& c) {
     }
     write_csv_header(csv);
   }
+  // The link, recorded as stewartctl records it (record/link_recorder.hpp).
+  record::LinkRecorder recording(p);
+  if (!c.out_dir.empty()) {
+    if (!recording.open(c.out_dir + "/run.mcap", "stewart_sim")) {
+      r.error = "cannot write " + c.out_dir + "/run.mcap: " + recording.error();
+      std::fclose(csv);
+      return r;
+    }
+    dev.tap = &recording;
+  }
 
   // Boot to IDLE, then configure and start as a user would, over the link.
   std::uint64_t k = 0;
@@ -315,6 +326,8 @@ SilResult run_sil(const SilConfig& c) {
   }
   if (progress) std::fprintf(stderr, "\n");
   if (csv != nullptr) std::fclose(csv);
+  dev.tap = nullptr;
+  if (recording.is_open() && !recording.close() && r.error.empty()) r.error = "run.mcap: " + recording.error();
 
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   r.sim_s = started ? static_cast<double>(k - start_tick) * kTick_s : 0.0;

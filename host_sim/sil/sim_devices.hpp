@@ -16,6 +16,7 @@
 #include "protocol/link_messages.hpp"
 #include "sil/fault_spec.hpp"
 #include "station/command_signer.hpp"
+#include "station/link_tap.hpp"
 
 namespace stewart::sim {
 
@@ -52,7 +53,9 @@ class SimDevices : public bsp::HostDevices {
     return n;
   }
   void write_link(const std::uint8_t* data, std::size_t n) override {
+    if (tap != nullptr) tap->on_bytes(station::Direction::from_platform, data, n, tap_ns());
     host_.feed(data, n, [this](const std::uint8_t* p, std::size_t len) {
+      if (tap != nullptr) tap->on_payload(station::Direction::from_platform, p, len, tap_ns());
       protocol::Reply r{};
       if (protocol::decode_reply(p, len, r) == protocol::LinkDecode::ok) replies.push_back(r);
       protocol::decode_telemetry(p, len, telemetry);
@@ -72,20 +75,30 @@ class SimDevices : public bsp::HostDevices {
     const std::size_t n = signer_.encode(c, stamp, payload, sizeof payload);
     const std::size_t len = protocol::encode_link_frame(payload, n, frame, sizeof frame);
     link_in_.insert(link_in_.end(), frame, frame + len);
+    if (tap != nullptr) {
+      tap->on_payload(station::Direction::to_platform, payload, n, tap_ns());
+      tap->on_bytes(station::Direction::to_platform, frame, len, tap_ns());
+    }
   }
   void send_garbage(std::mt19937_64& rng, std::size_t n) {
+    const std::size_t from = link_in_.size();
     for (std::size_t i = 0; i < n; ++i) link_in_.push_back(static_cast<std::uint8_t>(rng()));
     link_in_.push_back(0);
+    if (tap != nullptr) tap->on_bytes(station::Direction::to_platform, link_in_.data() + from, n + 1, tap_ns());
   }
   const model::Vec6& duty() const { return duty_; }
 
   double t_s = 0.0;
   std::uint8_t stalled = 0;
+  // Sees the link's bytes and payloads (stewart_sim --out's run.mcap), stamped with the
+  // simulated time: a lockstep run's recording is the same for the same seed.
+  station::LinkTap* tap = nullptr;
   std::vector<protocol::Reply> replies;
   protocol::Telemetry telemetry{};  // the last one decoded
   std::vector<std::uint8_t> stored_params;  // the board's parameter storage
 
  protected:
+  std::int64_t tap_ns() const { return static_cast<std::int64_t>(std::llround(t_s * 1e9)); }
   OdePlant& plant_;
   Potentiometers& pots_;
   ImuSim& imu_;

@@ -144,3 +144,15 @@ add_test(NAME ${STEWART_TEST_PREFIX}.mcap_independent_reader
                  sh ${CMAKE_CURRENT_BINARY_DIR}/sample.mcap)
 set_tests_properties(${STEWART_TEST_PREFIX}.mcap_independent_reader PROPERTIES PASS_REGULAR_EXPRESSION
   "\"indexed\":750,\"streamed\":750,\"perTopic\":\\{\"/sample/json\":500,\"/sample/raw\":250\\}")
+
+# The operator's side: transports, session, parameters, PlotJuggler, the MCAP reader.
+add_executable(station_tests station_test.cpp)
+target_link_libraries(station_tests PRIVATE stewart_station stewart_record stewart_warnings util
+                      ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
+add_test(NAME ${STEWART_TEST_PREFIX}.station COMMAND station_tests)
+
+# stewartctl and the twin as two processes, end to end (about 45 s of real time).
+add_test(NAME ${STEWART_TEST_PREFIX}.stewartctl_e2e
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/stewartctl_e2e.py $<TARGET_FILE_DIR:stewartctl>
+                 ${PROJECT_SOURCE_DIR}/tools/node/mcap_check.mjs)
+set_tests_properties(${STEWART_TEST_PREFIX}.stewartctl_e2e PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "all passed")

@@ -1,0 +1,263 @@
+// The operator's side of the link, piece by piece: the serial transport over a pseudo-
+// terminal, the session against a scripted platform (answers, garbage, lost frames), the
+// restore plan's checks, PlotJuggler's datagrams on a loopback listener, and the MCAP
+// reader on our writer's files, whole and damaged.
+#include <gtest/gtest.h>
+#include <arpa/inet.h>
+#include <pty.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "protocol/link_frame.hpp"
+#include "protocol/link_messages.hpp"
+#include "record/mcap_reader.hpp"
+#include "record/mcap_writer.hpp"
+#include "station/link_session.hpp"
+#include "station/link_transport.hpp"
+#include "station/param_client.hpp"
+#include "station/plotjuggler.hpp"
+
+namespace stewart::station {
+namespace {
+
+// A platform in a box: what the session writes is kept, what it reads is queued.
+class ScriptedTransport final : public Transport {
+ public:
+  bool write(const std::uint8_t* d, std::size_t n) override {
+    written.insert(written.end(), d, d + n);
+    return true;
+  }
+  long read(std::uint8_t* out, std::size_t size, int) override {
+    const std::size_t n = std::min(size, inbox.size());
+    std::copy(inbox.begin(), inbox.begin() + static_cast<std::ptrdiff_t>(n), out);
+    inbox.erase(inbox.begin(), inbox.begin() + static_cast<std::ptrdiff_t>(n));
+    return static_cast<long>(n);
+  }
+  const std::string& name() const override { return name_; }
+  const std::string& error() const override { return name_; }
+  void queue_payload(const std::uint8_t* p, std::size_t n) {
+    std::uint8_t frame[protocol::kLinkMaxFrame];
+    const std::size_t len = protocol::encode_link_frame(p, n, frame, sizeof frame);
+    inbox.insert(inbox.end(), frame, frame + len);
+  }
+  std::vector<std::uint8_t> written, inbox;
+  std::string name_ = "scripted";
+};
+
+TEST(LinkSession, MatchesAnswersAndCountsWhatIsLostOrBroken) {
+  ScriptedTransport t;
+  LinkSession s(t, nullptr);
+  // Telemetry 1, 2, then 5: two lost. Garbage between them: a CRC error, nothing else.
+  for (const std::uint16_t seq : {std::uint16_t{1}, std::uint16_t{2}, std::uint16_t{5}}) {
+    protocol::Telemetry tel{};
+    tel.seq = seq;
+    tel.mode = 2;
+    std::uint8_t p[protocol::kTelemetrySize];
+    t.queue_payload(p, protocol::encode_telemetry(tel, p, sizeof p));
+    const std::uint8_t junk[] = {0x05, 0x11, 0x22, 0x33, 0x44, 0x00};
+    t.inbox.insert(t.inbox.end(), junk, junk + sizeof junk);
+  }
+  for (int k = 0; k < 5; ++k) ASSERT_TRUE(s.poll(0));
+  EXPECT_EQ(s.health().telemetry, 3U);
+  EXPECT_EQ(s.health().telemetry_lost, 2U);
+  EXPECT_GE(s.health().frames.crc_errors + s.health().frames.malformed, 3U);
+  EXPECT_EQ(s.telemetry().seq, 5);
+
+  // A nack to another command's seq is not ours; the one to ours ends the wait.
+  protocol::Command arm{};
+  arm.type = protocol::MsgType::arm;
+  std::uint16_t seq = 0;
+  ASSERT_TRUE(s.send(arm, seq));
+  const protocol::Reply wrong{protocol::MsgType::nack, 9, protocol::MsgType::arm, static_cast<std::uint16_t>(seq + 7),
+                              protocol::NackReason::faulted};
+  const protocol::Reply right{protocol::MsgType::nack, 10, protocol::MsgType::arm, static_cast<std::uint16_t>(seq + 1),
+                              protocol::NackReason::wrong_mode};
+  std::uint8_t p[32];
+  t.queue_payload(p, protocol::encode_reply(wrong, p, sizeof p));
+  t.queue_payload(p, protocol::encode_reply(right, p, sizeof p));
+  const Outcome o = s.request(arm, 200);  // numbered seq + 1
+  EXPECT_EQ(o.kind, Outcome::Kind::nack);
+  EXPECT_EQ(o.reason, protocol::NackReason::wrong_mode);
+  EXPECT_NE(describe(o).find("not allowed in the current mode"), std::string::npos) << describe(o);
+  // Nobody answers: a timeout, said as one.
+  const Outcome none = s.request(arm, 30);
+  EXPECT_EQ(none.kind, Outcome::Kind::timeout);
+  EXPECT_EQ(describe(none), "no answer (timeout)");
+}
+
+TEST(SerialTransport, CarriesFramesOverAPseudoTerminal) {
+  int master = -1, slave = -1;
+  char name[128];
+  ASSERT_EQ(openpty(&master, &slave, name, nullptr, nullptr), 0);
+  SerialTransport port;
+  ASSERT_TRUE(port.open(name)) << port.error();
+  const std::uint8_t out[] = {1, 2, 3, 0};
+  ASSERT_TRUE(port.write(out, sizeof out));
+  std::uint8_t got[8] = {};
+  ASSERT_EQ(::read(master, got, sizeof got), 4);
+  EXPECT_EQ(got[2], 3);
+  const std::uint8_t in[] = {9, 8, 7};
+  ASSERT_EQ(::write(master, in, sizeof in), 3);
+  EXPECT_EQ(port.read(got, sizeof got, 500), 3);
+  EXPECT_EQ(got[0], 9);
+  EXPECT_EQ(port.read(got, sizeof got, 20), 0);  // nothing more: a timeout, not an error
+  SerialTransport bad;
+  EXPECT_FALSE(bad.open(name, 12345));
+  EXPECT_NE(bad.error().find("baud"), std::string::npos);
+  EXPECT_FALSE(bad.open("/dev/null"));
+  EXPECT_NE(bad.error().find("not a serial port"), std::string::npos) << bad.error();
+  close(slave);
+  close(master);
+}
+
+TEST(Transport, HostPortIsCheckedWhole) {
+  std::string host;
+  std::uint16_t port = 0;
+  EXPECT_TRUE(split_host_port("10.0.0.2:5005", host, port));
+  EXPECT_EQ(host, "10.0.0.2");
+  EXPECT_EQ(port, 5005);
+  for (const char* bad : {"", "host", ":5005", "h:", "h:0", "h:65536", "h:12ab", "h:-1"}) {
+    EXPECT_FALSE(split_host_port(bad, host, port)) << bad;
+  }
+  UdpTransport u;
+  EXPECT_FALSE(u.open("nohostport"));
+}
+
+std::vector<ParamRow> table() {
+  ParamRow a;
+  a.id = 70;
+  a.name = "link_loss_timeout_ms";
+  a.integer = true;
+  a.modes = 0x3F;
+  a.value = 500;
+  a.min = 100;
+  a.max = 5000;
+  ParamRow b;
+  b.id = 3;
+  b.name = "kv";
+  b.modes = 0;  // read-only
+  b.value = 2.5;
+  b.min = 0;
+  b.max = 10;
+  return {a, b};
+}
+
+TEST(ParamRestore, ChecksEverythingBeforeAnythingIsSent) {
+  const std::vector<ParamRow> rows = table();
+  std::vector<RestoreStep> steps;
+  std::vector<std::string> problems;
+  const nlohmann::json good = backup_json(rows);
+  EXPECT_EQ(good["params"].size(), 1U) << "read-only rows are not backed up";
+  nlohmann::json changed = good;
+  changed["params"]["link_loss_timeout_ms"] = 800;
+  ASSERT_TRUE(plan_restore(changed, rows, steps, problems));
+  ASSERT_EQ(steps.size(), 1U);
+  EXPECT_EQ(steps[0].value, 800);
+  ASSERT_TRUE(plan_restore(good, rows, steps, problems));
+  EXPECT_TRUE(steps.empty()) << "nothing to change";
+
+  nlohmann::json bad = good;
+  bad["params"]["link_loss_timeout_ms"] = 800.5;  // not an integer
+  bad["params"]["nonsense"] = 1;
+  bad["params"]["kv"] = 3.0;                      // read-only, and different
+  EXPECT_FALSE(plan_restore(bad, rows, steps, problems));
+  EXPECT_EQ(problems.size(), 3U);
+  EXPECT_TRUE(steps.empty());
+  for (const char* text : {R"({"format":"other","version":1,"params":{}})", R"({"format":"stewart-params","version":2,"params":{}})",
+                           R"({"format":"stewart-params","version":1})", R"([1,2])",
+                           R"({"format":"stewart-params","version":1,"params":{"link_loss_timeout_ms":"800"}})",
+                           R"({"format":"stewart-params","version":1,"params":{"link_loss_timeout_ms":99999}})"}) {
+    EXPECT_FALSE(plan_restore(nlohmann::json::parse(text), rows, steps, problems)) << text;
+    EXPECT_FALSE(problems.empty()) << text;
+  }
+}
+
+TEST(PlotJuggler, FlatNumbersUnderTwoKilobytesOnALoopbackListener) {
+  protocol::Telemetry t{};
+  t.time_ms = 12345;
+  for (int i = 0; i < 12; ++i) t.estimate[i] = -1234.5678F;
+  for (int i = 0; i < 6; ++i) t.duty_q15[i] = -32768;
+  t.estimate[4] = std::numeric_limits<float>::quiet_NaN();  // left out, JSON has no NaN
+  const std::string j = plotjuggler_json(t);
+  ASSERT_LT(j.size(), kPlotJugglerMaxDatagram);
+  const nlohmann::json parsed = nlohmann::json::parse(j);
+  EXPECT_DOUBLE_EQ(parsed["timestamp"].get<double>(), 12.345);
+  EXPECT_EQ(parsed.count("pose/pitch_rad"), 0U);
+  EXPECT_DOUBLE_EQ(parsed["duty/1"].get<double>(), -1.0);
+  for (const auto& [k, v] : parsed.items()) EXPECT_TRUE(v.is_number()) << k;
+
+  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t len = sizeof a;
+  ASSERT_EQ(bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  ASSERT_EQ(getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len), 0);
+  PlotJugglerSink sink;
+  std::string error;
+  ASSERT_TRUE(sink.open("127.0.0.1:" + std::to_string(ntohs(a.sin_port)), error)) << error;
+  sink.send(t);
+  char buf[4096];
+  const ssize_t n = recv(fd, buf, sizeof buf, 0);
+  EXPECT_EQ(std::string(buf, static_cast<std::size_t>(n)), j);
+  close(fd);
+  EXPECT_FALSE(sink.open("nowhere", error));
+}
+
+class Collect final : public record::McapVisitor {
+ public:
+  void on_channel(const record::McapChannel& c) override { topics.push_back(c.topic); }
+  bool on_message(const record::McapMessage& m) override {
+    payloads.emplace_back(reinterpret_cast<const char*>(m.data), m.size);
+    return true;
+  }
+  std::vector<std::string> topics, payloads;
+};
+
+TEST(McapReader, ReadsOurFilesAndRefusesDamagedOnes) {
+  const std::string path = testing::TempDir() + "reader.mcap";
+  record::McapWriter w;
+  ASSERT_TRUE(w.open(path, "", "test", 256));  // small chunks: several of them
+  const std::uint16_t ch = w.add_channel(0, "/raw", "stewart.link-bytes");
+  for (std::uint32_t i = 0; i < 100; ++i) ASSERT_TRUE(w.write(ch, i, i * 1000, i * 1000, "message " + std::to_string(i)));
+  ASSERT_TRUE(w.close());
+  Collect c;
+  std::string error;
+  ASSERT_TRUE(record::read_mcap(path, c, error)) << error;
+  ASSERT_EQ(c.payloads.size(), 100U);
+  EXPECT_EQ(c.payloads[99], "message 99");
+  EXPECT_EQ(c.topics.at(0), "/raw");
+
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  std::vector<char> bytes(1 << 16);
+  bytes.resize(std::fread(bytes.data(), 1, bytes.size(), f));
+  std::fclose(f);
+  const auto rewrite = [&](const std::vector<char>& b) {
+    std::FILE* g = std::fopen(path.c_str(), "wb");
+    std::fwrite(b.data(), 1, b.size(), g);
+    std::fclose(g);
+  };
+  std::vector<char> flipped = bytes;
+  flipped[200] ^= 0x40;  // inside the first chunk's records
+  rewrite(flipped);
+  Collect d;
+  EXPECT_FALSE(record::read_mcap(path, d, error));
+  EXPECT_NE(error.find("damaged"), std::string::npos) << error;
+  rewrite(std::vector<char>(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(bytes.size() / 2)));
+  Collect e;
+  EXPECT_FALSE(record::read_mcap(path, e, error));
+  EXPECT_NE(error.find("cut short"), std::string::npos) << error;
+  rewrite(std::vector<char>{'n', 'o', 't'});
+  EXPECT_FALSE(record::read_mcap(path, e, error));
+  EXPECT_NE(error.find("not an MCAP"), std::string::npos) << error;
+  std::remove(path.c_str());
+}
+
+}  // namespace
+}  // namespace stewart::station

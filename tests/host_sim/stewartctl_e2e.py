@@ -1,0 +1,182 @@
+#!/usr/bin/env python3
+"""stewartctl against the real-time twin, as two processes, as an operator would use them.
+
+The twin starts without a key on loopback (a new platform); stewartctl provisions it,
+calibrates the twin's miscalibrated pots, sets, saves, backs up and restores a parameter,
+goes to a pose, runs the step while recording it, replays the recording, streams to a
+PlotJuggler listener, and loses the link on purpose. Each effect is checked in what
+stewartctl prints (--json) and, for the recording, by the independent MCAP reader.
+
+  stewartctl_e2e.py BIN_DIR NODE_CHECKER   (about 60 s of real time)
+"""
+import json
+import os
+import signal
+import socket
+import stat
+import subprocess
+import sys
+import tempfile
+import time
+
+BIN, CHECKER = sys.argv[1], sys.argv[2]
+failures = []
+
+
+def check(cond, what):
+    print(("ok   " if cond else "FAIL ") + what, flush=True)
+    if not cond:
+        failures.append(what)
+
+
+def free_port():
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
+
+
+tmp = tempfile.mkdtemp(prefix="stewartctl_e2e_")
+env = dict(os.environ, XDG_CONFIG_HOME=tmp)
+port = free_port()
+link = f"127.0.0.1:{port}"
+twin = subprocess.Popen([f"{BIN}/stewart_sim", "--realtime", "--link", f"udp:{link}",
+                         "--params", f"{tmp}/params.bin", "--pot-error", "on", "--seed", "2"],
+                        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def ctl(*args, timeout=60, stdin=subprocess.DEVNULL):
+    r = subprocess.run([f"{BIN}/stewartctl", "--udp", link, "--json", *args], env=env, capture_output=True,
+                       text=True, timeout=timeout, stdin=stdin)
+    lines = [json.loads(l) for l in r.stdout.splitlines() if l.startswith("{")]
+    return r.returncode, lines, r.stderr
+
+
+try:
+    time.sleep(0.5)
+    # No key file: stewartctl says how to make one, and sends nothing.
+    rc, out, err = ctl("status")
+    check(rc == 1 and "provision-key --generate" in err, f"status without a key file: exit 1, says what to do ({rc})")
+    # A key file the platform does not have yet: it refuses, and stewartctl says why.
+    key = f"{tmp}/stewart/key"
+    os.makedirs(os.path.dirname(key), mode=0o700)
+    fd = os.open(key, os.O_WRONLY | os.O_CREAT, 0o644)
+    os.write(fd, (os.urandom(32).hex() + "\n").encode())
+    os.close(fd)
+    rc, out, err = ctl("status")
+    check(rc == 1 and "open to others" in err, "a key file others can read is refused")
+    os.chmod(key, 0o600)
+    rc, out, err = ctl("status")
+    # Over UDP it answers no one whose command it did not accept: stewartctl names the causes.
+    check(rc == 1 and "has none yet (provision-key)" in err, f"status before provisioning: exit 1, says why ({rc})")
+
+    rc, out, err = ctl("provision-key")
+    check(rc == 0 and out and out[-1]["result"] == "ack", f"provision-key: ack ({rc} {err.strip()[-200:]})")
+    rc, out, err = ctl("provision-key")
+    check(rc == 1, "a second provisioning is refused (key_present; the twin answers only its peer)")
+
+    for _ in range(50):
+        rc, out, err = ctl("status")
+        if rc == 0 and out[-1]["telemetry"]["mode"] == "idle":
+            break
+        time.sleep(0.2)
+    check(rc == 0 and out[-1]["telemetry"]["mode"] == "idle", "status: IDLE once booted")
+    check(out[-1]["telemetry"]["link"]["key"] is True, "status: the key is provisioned")
+
+    # Usage errors: exit 2, nothing sent.
+    rc, out, err = ctl("arm")
+    check(rc == 2 and "--yes" in err, "arm without --yes off a terminal: exit 2, asks for --yes")
+    rc, out, err = ctl("goto", "0", "0", "0.4")
+    check(rc == 2, "goto with three numbers: exit 2")
+    rc, out, err = ctl("param", "set", "no_such_param", "1")
+    check(rc == 2 and "no parameter" in err, "param set of an unknown name: exit 2")
+
+    rc, out, err = ctl("--yes", "calibrate", timeout=90)
+    check(rc == 0 and out[-1]["result"] == "passed" and out[-1]["saved"] is True,
+          f"calibrate: passed and saved ({rc} {out[-1] if out else err[-200:]})")
+    phases = [o["phase"] for o in out if "phase" in o and "verb" in o and "result" not in o]
+    check({"retracting", "extending", "passed"} <= set(phases), f"calibrate showed each phase ({phases})")
+
+    rc, out, err = ctl("param", "set", "link_loss_timeout_ms", "800")
+    check(rc == 0 and out[-1]["value"] == 800, "param set link_loss_timeout_ms 800: ack")
+    rc, out, err = ctl("param", "set", "link_loss_timeout_ms", "99999")
+    check(rc == 1 and out[-1]["reason"] == "out_of_range", "param set 99999: nack out_of_range")
+    rc, out, err = ctl("param", "save")
+    check(rc == 0, "param save: ack")
+    backup = f"{tmp}/backup.json"
+    rc, out, err = ctl("param", "backup", backup)
+    check(rc == 0 and json.load(open(backup))["params"]["link_loss_timeout_ms"] == 800, "param backup has 800")
+    ctl("param", "set", "link_loss_timeout_ms", "600")
+    bad = json.load(open(backup))
+    bad["params"]["link_loss_timeout_ms"] = 7
+    bad["params"]["kp_typo"] = 1
+    json.dump(bad, open(f"{tmp}/bad.json", "w"))
+    rc, out, err = ctl("param", "restore", f"{tmp}/bad.json")
+    check(rc == 1 and "nothing was sent" in err and len(out[-1]["problems"]) == 2,
+          "a bad backup is refused whole, with each problem")
+    rc, out, err = ctl("param", "get", "link_loss_timeout_ms")
+    check(out[-1]["value"] == 600, "... and changed nothing")
+    rc, out, err = ctl("param", "restore", backup, "--save")
+    check(rc == 0 and out[-1]["changed"] == 1 and out[-1]["saved"], "param restore: one value back, saved")
+    rc, out, err = ctl("param", "get", "link_loss_timeout_ms")
+    check(out[-1]["value"] == 800 and out[-1]["modified"], "param get: 800 again")
+
+    rc, out, err = ctl("status")
+    z = out[-1]["telemetry"]["pose"][2]
+    rc, out, err = ctl("--yes", "goto", "0", "0", f"{z - 0.02:.4f}", "0", "0", "2", "--time", "3")
+    check(rc == 0 and out[-1]["arrived"] is True, f"goto 20 mm down, yaw 2 deg: arrived ({rc} {err[-200:]})")
+
+    rec = f"{tmp}/step.mcap"
+    rc, out, err = ctl("--yes", "--record", rec, "run", "step", "--for", "3")
+    check(rc == 0 and out[-1]["result"] == "ack", f"run step for 3 s, recorded: ack ({rc} {err[-200:]})")
+    chk = subprocess.run(["node", CHECKER, rec], capture_output=True, text=True)
+    counts = json.loads(chk.stdout) if chk.returncode == 0 else {}
+    topics = counts.get("perTopic", {})
+    check(chk.returncode == 0 and topics.get("/telemetry", 0) >= 250 and topics.get("/tf", 0) == topics.get("/telemetry")
+          and topics.get("/legs", 0) == topics.get("/telemetry"),
+          f"@mcap/core reads the recording, CRCs valid: {topics}")
+    rc, out, err = ctl("replay", rec, "--speed", "20")
+    check(rc == 0 and out[-1]["telemetry"] == topics.get("/telemetry"),
+          f"replay at 20x: every telemetry frame ({out[-1] if out else err})")
+
+    # PlotJuggler: one flat JSON object per datagram, under 2 KB, timestamp in seconds.
+    pj = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    pj.bind(("127.0.0.1", 0))
+    pj.settimeout(0.2)
+    watch = subprocess.Popen([f"{BIN}/stewartctl", "--udp", link, "--json", "--plotjuggler",
+                              f"127.0.0.1:{pj.getsockname()[1]}", "watch"], env=env,
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    grams, end = [], time.time() + 2.0
+    while time.time() < end:
+        try:
+            grams.append(pj.recv(65536))
+        except socket.timeout:
+            pass
+    watch.send_signal(signal.SIGINT)
+    watch_rc = watch.wait(10)
+    frames = [json.loads(g) for g in grams]
+    check(watch_rc == 0, "watch ends on Ctrl-C with exit 0")
+    check(len(frames) >= 100 and all(len(g) < 2048 for g in grams), f"PlotJuggler: {len(frames)} datagrams in 2 s, each < 2 KB")
+    check(all(isinstance(v, (int, float)) for f in frames for v in f.values()) and "pose/z_m" in frames[-1]
+          and abs(frames[-1]["timestamp"] - frames[0]["timestamp"] - 0.01 * (len(frames) - 1)) < 0.5,
+          "PlotJuggler: flat numbers, a timestamp in seconds")
+
+    # Forced link loss: armed, then nobody sends heartbeats.
+    rc, out, err = ctl("--yes", "arm", "--detach")
+    check(rc == 0, "arm --detach: ack")
+    time.sleep(2.5)
+    rc, out, err = ctl("status")
+    t = out[-1]["telemetry"]
+    check(t["mode"] == "fault" and "link_loss" in t["faults"], f"the link-loss failsafe stopped it ({t['mode']} {t['faults']})")
+    rc, out, err = ctl("clear")
+    check(rc == 0, "clear: ack once the heartbeat is back")
+finally:
+    twin.send_signal(signal.SIGINT)
+    try:
+        twin.wait(10)
+    except subprocess.TimeoutExpired:
+        twin.kill()
+
+print(f"{len(failures)} failed" if failures else "all passed")
+sys.exit(1 if failures else 0)
