@@ -106,16 +106,23 @@ bool LinkSession::poll(int timeout_ms) {
   return true;
 }
 
+void LinkSession::note_seq(std::uint16_t seq) {
+  // The platform numbers everything it sends (telemetry, replies, pages) from one counter,
+  // so a gap in it is a message this end never got. A gap of more than a minute of frames
+  // is a reboot, not a loss.
+  if (have_seq_) {
+    const std::uint16_t gap = static_cast<std::uint16_t>(seq - last_seq_ - 1U);
+    if (gap < 6000U) health_.telemetry_lost += gap;
+  }
+  have_seq_ = true;
+  last_seq_ = seq;
+}
+
 void LinkSession::handle(const std::uint8_t* p, std::size_t n, std::int64_t now_ns) {
   health_.last_frame_ns = now_ns;
   protocol::Telemetry t{};
   if (protocol::decode_telemetry(p, n, t) == protocol::LinkDecode::ok) {
-    if (have_seq_) {
-      const std::uint16_t gap = static_cast<std::uint16_t>(t.seq - telemetry_.seq - 1U);
-      // A gap of more than a minute of frames is a reboot, not a loss.
-      if (gap < 6000U) health_.telemetry_lost += gap;
-    }
-    have_seq_ = true;
+    note_seq(t.seq);
     telemetry_ = t;
     ++health_.telemetry;
     health_.last_telemetry_ns = now_ns;
@@ -124,6 +131,7 @@ void LinkSession::handle(const std::uint8_t* p, std::size_t n, std::int64_t now_
   }
   protocol::Reply r{};
   if (protocol::decode_reply(p, n, r) == protocol::LinkDecode::ok) {
+    note_seq(r.seq);
     Pending* q = find(r.command_seq);
     if (q == nullptr || q->type != r.command || q->answered) return;  // not ours, or a duplicate
     q->answered = true;
@@ -142,11 +150,13 @@ void LinkSession::handle(const std::uint8_t* p, std::size_t n, std::int64_t now_
   }
   protocol::ParamValue v{};
   if (protocol::decode_param_value(p, n, v) == protocol::LinkDecode::ok) {
+    note_seq(v.seq);
     if (Pending* q = find(v.command_seq)) q->values.push_back(v);
     return;
   }
   protocol::ParamPage page{};
   if (protocol::decode_param_page(p, n, page) == protocol::LinkDecode::ok) {
+    note_seq(page.seq);
     if (Pending* q = find(page.command_seq)) q->pages.push_back(page);
   }
 }

@@ -26,7 +26,7 @@ struct LinkHealth {
   std::int64_t last_frame_ns = 0;       // host time of the last good frame (0: none yet)
   std::int64_t last_telemetry_ns = 0;
   std::uint32_t telemetry = 0;          // telemetry frames received
-  std::uint32_t telemetry_lost = 0;     // telemetry numbers skipped (seq gaps)
+  std::uint32_t telemetry_lost = 0;     // messages lost: gaps in the platform's numbering
   std::uint32_t heartbeats_sent = 0;
   std::uint32_t heartbeat_acks = 0;
   protocol::NackReason heartbeat_nack = protocol::NackReason::none;  // the last refusal
@@ -109,6 +109,7 @@ class LinkSession {
   void handle(const std::uint8_t* p, std::size_t n, std::int64_t now_ns);
   Pending* find(std::uint16_t seq);
   void note_rtt(double ms);
+  void note_seq(std::uint16_t seq);
 
   Transport& transport_;
   CommandSigner* signer_;
@@ -119,6 +120,7 @@ class LinkSession {
   protocol::LinkDecoder decoder_;
   protocol::Telemetry telemetry_{};
   bool have_seq_ = false;
+  std::uint16_t last_seq_ = 0;
   LinkHealth health_;
   std::deque<Pending> pending_;   // the last few commands sent, newest at the back
   std::deque<double> rtts_;

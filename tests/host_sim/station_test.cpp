@@ -82,6 +82,7 @@ TEST(LinkSession, MatchesAnswersAndCountsWhatIsLostOrBroken) {
   t.queue_payload(p, protocol::encode_reply(wrong, p, sizeof p));
   t.queue_payload(p, protocol::encode_reply(right, p, sizeof p));
   const Outcome o = s.request(arm, 200);  // numbered seq + 1
+  EXPECT_EQ(s.health().telemetry_lost, 2U + 3U) << "replies 9 and 10 after telemetry 5: 6, 7, 8 never came";
   EXPECT_EQ(o.kind, Outcome::Kind::nack);
   EXPECT_EQ(o.reason, protocol::NackReason::wrong_mode);
   EXPECT_NE(describe(o).find("not allowed in the current mode"), std::string::npos) << describe(o);
