@@ -22,7 +22,7 @@ TEST_PRESETS := host host-asan armhf zynq zynq-pil myrio fuzz
 # CI builds with warnings as errors.
 export STEWART_WERROR ?= $(if $(CI),ON,OFF)
 
-.PHONY: all sim soak test firmware pil flash-zynq deploy-myrio golden docs asan bench fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
+.PHONY: all sim soak test firmware pil flash-zynq deploy-myrio golden docs asan bench bench-link fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
 
 all: test
 
@@ -98,6 +98,12 @@ bench: build-host
 	   build/host/bin/$$b --benchmark_repetitions=10 --benchmark_report_aggregates_only=true \
 	     --benchmark_display_aggregates_only=true; \
 	 done
+
+# The link's figures (tools/link_bench.py): command round trip, latency to three Foxglove
+# clients, stewartctl's memory; LINK_BENCH_SECONDS=3600 for the hour.
+LINK_BENCH_SECONDS ?= 60
+bench-link: build-host
+	@/usr/bin/python3 tools/link_bench.py build/host/bin $(LINK_BENCH_SECONDS)
 
 FUZZ_SECONDS ?= 60
 fuzz: build-fuzz

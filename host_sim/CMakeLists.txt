@@ -28,15 +28,21 @@ target_include_directories(stewart_sil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stewart_sil PUBLIC stewart_process stewart_record stewart_devices stewart_bsp_host stewart_bsp_posix stewart_scenarios
                       stewart_firmware PRIVATE stewart_warnings)
 
+find_package(Threads REQUIRED)
+
 # The operator's side of the link (stewartctl): transports, the session, what is shown.
 # CLI11 and nlohmann-json are Debian's header-only packages.
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
+# Boost.Beast (Debian's libboost-dev, header-only) serves the Foxglove WebSocket.
+find_package(Boost 1.74 REQUIRED)
 add_library(stewart_station STATIC station/link_transport.cpp station/link_session.cpp station/telemetry_view.cpp
-            station/param_client.cpp station/key_store.cpp station/plotjuggler.cpp station/twin_process.cpp)
+            station/param_client.cpp station/key_store.cpp station/plotjuggler.cpp station/twin_process.cpp
+            station/foxglove_protocol.cpp station/foxglove_messages.cpp station/foxglove_server.cpp
+            station/live_outputs.cpp)
 target_include_directories(stewart_station PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stewart_station PUBLIC stewart_firmware stewart_process nlohmann_json::nlohmann_json
-                      PRIVATE stewart_warnings)
+                      PRIVATE Boost::headers Threads::Threads stewart_warnings)
 
 # Recordings (MCAP) and their replay, for the host tools.
 add_library(stewart_record STATIC record/mcap_writer.cpp record/mcap_reader.cpp record/link_recorder.cpp
@@ -49,15 +55,16 @@ target_include_directories(stewartctl PRIVATE ${CMAKE_SOURCE_DIR}/bsp/common)
 target_link_libraries(stewartctl PRIVATE stewart_station stewart_record stewart_scenarios CLI11::CLI11 stewart_warnings)
 
 add_executable(stewart_sim apps/stewart_sim.cpp)
-target_link_libraries(stewart_sim PRIVATE stewart_sil stewart_warnings)
+target_link_libraries(stewart_sim PRIVATE stewart_sil CLI11::CLI11 stewart_warnings)
 
-find_package(Threads REQUIRED)
 add_executable(stewart_soak apps/stewart_soak.cpp)
-target_link_libraries(stewart_soak PRIVATE stewart_sil stewart_warnings Threads::Threads)
+target_link_libraries(stewart_soak PRIVATE stewart_sil CLI11::CLI11 nlohmann_json::nlohmann_json stewart_warnings
+                      Threads::Threads)
 
 add_executable(stewart_model apps/stewart_model.cpp)
 target_include_directories(stewart_model PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(stewart_model PRIVATE stewart_scenarios stewart_firmware stewart_warnings)
+target_link_libraries(stewart_model PRIVATE stewart_scenarios stewart_firmware CLI11::CLI11 stewart_warnings)
 
 add_executable(stewart_docs apps/stewart_docs.cpp)
-target_link_libraries(stewart_docs PRIVATE stewart_firmware stewart_warnings)
+target_include_directories(stewart_docs PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(stewart_docs PRIVATE stewart_firmware CLI11::CLI11 stewart_warnings)

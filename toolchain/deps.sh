@@ -16,6 +16,8 @@ packages=(
   libeigen3-dev libode-dev
   # the host programs: argument parsing (CLI11) and JSON (nlohmann-json), header-only
   libcli11-dev nlohmann-json3-dev
+  # stewartctl's Foxglove WebSocket server (Boost.Beast, header-only)
+  libboost-dev
   # bare-metal Zynq (Cortex-A9, newlib)
   gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib binutils-arm-none-eabi
   # ARM Linux: myRIO (soft-float ABI) and the hard-float cross-architecture tests

@@ -16,6 +16,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -24,8 +25,9 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+
+#include "apps/cli_conventions.hpp"
 
 #include "control/reference.hpp"
 #include "key_file.hpp"
@@ -41,7 +43,7 @@
 #include "station/link_session.hpp"
 #include "station/link_transport.hpp"
 #include "station/param_client.hpp"
-#include "station/plotjuggler.hpp"
+#include "station/live_outputs.hpp"
 #include "station/telemetry_view.hpp"
 #include "station/twin_process.hpp"
 
@@ -52,7 +54,7 @@ using nlohmann::json;
 using protocol::MsgType;
 using station::Outcome;
 
-constexpr int kExitOk = 0, kExitFailed = 1, kExitUsage = 2;
+constexpr int kExitOk = 0, kExitFailed = 1, kExitUsage = apps::kExitUsage;
 constexpr double kRadPerDeg = 0.017453292519943295;
 // Arrival of a goto: within these of the target, or its time plus kSettle_s has passed.
 constexpr double kArrivedM = 0.002, kArrivedRad = 0.0035;
@@ -67,7 +69,7 @@ constexpr int kInitWait_ms = 20000;
 volatile sig_atomic_t g_interrupted = 0;
 
 struct Options {
-  std::string udp, serial, twin_args, key_file, profile = "default", plotjuggler, record;
+  std::string udp, serial, twin_args, key_file, profile = "default", plotjuggler, foxglove, record;
   unsigned baud = station::kZynqLinkBaud;
   bool twin = false, unsigned_commands = false, json = false, yes = false, stay = false;
   int key_id = 1, sender = 1;
@@ -80,6 +82,23 @@ struct UsageError {
 };
 
 void print_json(const json& j) { std::printf("%s\n", j.dump().c_str()); }
+
+// --plotjuggler and --foxglove, fed from `s`. False (said on stderr) when one cannot open.
+bool open_live_outputs(const Options& o, station::LiveOutputs& live, station::LinkSession& s) {
+  std::string error;
+  if (!o.plotjuggler.empty() && !live.open_plotjuggler(o.plotjuggler, error)) throw UsageError{error};
+  if (!o.foxglove.empty()) {
+    if (!live.open_foxglove(o.foxglove, error)) {
+      std::fprintf(stderr, "stewartctl: %s\n", error.c_str());
+      return false;
+    }
+    std::fprintf(stderr, "stewartctl: Foxglove WebSocket on ws://%s:%u (%s)\n",
+                 o.foxglove.find(':') == std::string::npos ? "127.0.0.1" : o.foxglove.substr(0, o.foxglove.rfind(':')).c_str(),
+                 static_cast<unsigned>(live.foxglove()->port()), station::kFoxgloveSubprotocol);
+  }
+  if (live.active()) live.attach(s);
+  return true;
+}
 
 // The link, the signer and whatever started the twin, for the length of one verb.
 class Connection {
@@ -140,13 +159,8 @@ class Connection {
       }
       session_->set_tap(recorder_.get());
     }
-    if (!o_.plotjuggler.empty()) {
-      std::string error;
-      if (!plotjuggler_.open(o_.plotjuggler, error)) throw UsageError{error};
-      session_->set_telemetry_sink([](const protocol::Telemetry& t, void* ctx) {
-        static_cast<station::PlotJugglerSink*>(ctx)->send(t);
-      }, &plotjuggler_);
-    }
+    live_ = std::make_unique<station::LiveOutputs>(*profile_);
+    if (!open_live_outputs(o_, *live_, *session_)) return kExitFailed;
     return -1;
   }
 
@@ -219,7 +233,7 @@ class Connection {
   std::unique_ptr<station::Transport> transport_;
   std::unique_ptr<station::LinkSession> session_;
   std::unique_ptr<record::LinkRecorder> recorder_;
-  station::PlotJugglerSink plotjuggler_;
+  std::unique_ptr<station::LiveOutputs> live_;
 };
 
 protocol::Command command(MsgType t) {
@@ -584,6 +598,36 @@ int verb_calibrate(const Options& o, bool save) {
   return passed ? kExitOk : kExitFailed;
 }
 
+// Heartbeats one after another, each waiting for its ack: the command round trip.
+int verb_ping(const Options& o, int count) {
+  Connection c(o);
+  int rc = c.open();
+  if (rc < 0) rc = c.attach(false);
+  if (rc >= 0) return rc;
+  c.session().set_heartbeat(false);  // only the measured ones
+  std::vector<double> rtt;
+  int lost = 0;
+  for (int k = 0; k < count && g_interrupted == 0; ++k) {
+    const Outcome r = c.session().request(command(MsgType::heartbeat), c.timeout_ms());
+    if (r.acked()) {
+      rtt.push_back(r.rtt_ms);
+    } else {
+      ++lost;
+    }
+    c.session().poll(5);  // and whatever telemetry came meanwhile
+  }
+  std::sort(rtt.begin(), rtt.end());
+  const auto at = [&rtt](double q) { return rtt.empty() ? -1.0 : rtt[static_cast<std::size_t>(q * static_cast<double>(rtt.size() - 1))]; };
+  if (o.json) {
+    print_json({{"verb", "ping"}, {"result", lost == 0 ? "ack" : "lost"}, {"count", count}, {"lost", lost},
+                {"rtt_ms", {{"p50", at(0.5)}, {"p99", at(0.99)}, {"max", at(1.0)}}}});
+  } else {
+    std::printf("ping: %d of %d answered; round trip p50 %.3f ms, p99 %.3f ms, max %.3f ms\n", count - lost, count,
+                at(0.5), at(0.99), at(1.0));
+  }
+  return lost == 0 ? kExitOk : kExitFailed;
+}
+
 // ---- param --------------------------------------------------------------------------------
 
 int with_table(const Options& o, Connection& c, std::vector<station::ParamRow>& rows) {
@@ -819,14 +863,10 @@ int verb_replay(const Options& o, const std::string& file, double speed) {
     return kExitFailed;
   }
   station::LinkSession session(replay, nullptr);
-  station::PlotJugglerSink pj;
-  if (!o.plotjuggler.empty()) {
-    std::string error;
-    if (!pj.open(o.plotjuggler, error)) throw UsageError{error};
-    session.set_telemetry_sink([](const protocol::Telemetry& t, void* ctx) {
-      static_cast<station::PlotJugglerSink*>(ctx)->send(t);
-    }, &pj);
-  }
+  const params::Profile* profile = params::find_profile(o.profile.c_str());
+  if (profile == nullptr) throw UsageError{"unknown profile '" + o.profile + "' (paper or default)"};
+  station::LiveOutputs live(*profile);
+  if (!open_live_outputs(o, live, session)) return kExitFailed;
   if (!o.json) std::fprintf(stderr, "stewartctl: replaying %s (%.1f s at %gx); Ctrl-C stops\n", file.c_str(),
                             replay.duration_s(), speed);
   station::StatusView view{replay.name(), false, isatty(STDOUT_FILENO) != 0};
@@ -872,6 +912,7 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", o.timeout_s, "seconds to wait for an answer")->check(CLI::Range(0.05, 60.0))->capture_default_str();
   app.add_option("--plotjuggler", o.plotjuggler, "send telemetry to PlotJuggler's UDP server (JSON) at HOST:PORT");
   app.add_option("--record", o.record, "record whatever the verb does to FILE.mcap");
+  app.add_option("--foxglove", o.foxglove, "serve telemetry, pose and legs live to Foxglove on [HOST:]PORT (loopback by default)");
 
   auto* status = app.add_subcommand("status", "one screen: mode, faults, pose, legs, link health");
   auto* watch = app.add_subcommand("watch", "the status screen, live, until Ctrl-C");
@@ -936,19 +977,13 @@ int main(int argc, char** argv) {
   auto* replay = app.add_subcommand("replay", "play a recording back into the status screen and the live outputs");
   replay->add_option("file", replay_file, "FILE.mcap")->required()->check(CLI::ExistingFile);
   replay->add_option("--speed", speed, "1 is real time")->check(CLI::PositiveNumber)->capture_default_str();
+  int ping_count = 100;
+  auto* ping = app.add_subcommand("ping", "heartbeats one after another: the command round trip");
+  ping->add_option("--count", ping_count, "how many")->check(CLI::Range(1, 100000))->capture_default_str();
   auto* serve = app.add_subcommand("serve", "the browser HMI (not in this version)");
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "stewartctl: %s\n(stewartctl --help lists the verbs, stewartctl VERB --help its options)\n",
-                 e.what());
-    return kExitUsage;
-  }
+  const int parsed = apps::parse_command_line(app, argc, argv, "stewartctl");
+  if (parsed >= 0) return parsed;
   struct sigaction sa {};
   sa.sa_handler = [](int) { g_interrupted = 1; };
   sigemptyset(&sa.sa_mask);
@@ -977,6 +1012,7 @@ int main(int argc, char** argv) {
     if (*provision) return verb_provision(o, generate);
     if (*rec) return verb_record(o, record_file, record_s);
     if (*replay) return verb_replay(o, replay_file, speed);
+    if (*ping) return verb_ping(o, ping_count);
     if (*serve) {
       std::fprintf(stderr, "stewartctl: serve (the browser HMI) is not in this version; watch, record and --plotjuggler "
                            "are\n");

@@ -8,3 +8,16 @@ foreach(target hfi_a9 witmotion link link_messages pil signed slot_store)
   add_test(NAME ${STEWART_BUILD_NAME}.${target}
            COMMAND fuzz_${target} -runs=${STEWART_FUZZ_RUNS} -seed=1 -max_len=4096)
 endforeach()
+
+# The host tools' network decoders: what a Foxglove client sends stewartctl, and what a
+# platform sends a LinkSession (host_sim/station; nlohmann-json is header-only).
+set(STEWART_STATION_DIR ${PROJECT_SOURCE_DIR}/host_sim)
+add_executable(fuzz_foxglove_ops fuzz_foxglove_ops.cpp ${STEWART_STATION_DIR}/station/foxglove_protocol.cpp)
+add_executable(fuzz_link_session fuzz_link_session.cpp ${STEWART_STATION_DIR}/station/link_session.cpp)
+foreach(target foxglove_ops link_session)
+  target_include_directories(fuzz_${target} PRIVATE ${STEWART_STATION_DIR})
+  target_link_libraries(fuzz_${target} PRIVATE stewart_firmware)
+  target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  add_test(NAME ${STEWART_BUILD_NAME}.${target}
+           COMMAND fuzz_${target} -runs=${STEWART_FUZZ_RUNS} -seed=1 -max_len=4096)
+endforeach()

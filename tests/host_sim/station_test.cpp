@@ -18,6 +18,7 @@
 #include "protocol/link_messages.hpp"
 #include "record/mcap_reader.hpp"
 #include "record/mcap_writer.hpp"
+#include "station/foxglove_protocol.hpp"
 #include "station/link_session.hpp"
 #include "station/link_transport.hpp"
 #include "station/param_client.hpp"
@@ -209,6 +210,43 @@ TEST(PlotJuggler, FlatNumbersUnderTwoKilobytesOnALoopbackListener) {
   EXPECT_EQ(std::string(buf, static_cast<std::size_t>(n)), j);
   close(fd);
   EXPECT_FALSE(sink.open("nowhere", error));
+}
+
+TEST(FoxgloveProtocol, SubprotocolsFramesAndSubscriptions) {
+  EXPECT_EQ(choose_subprotocol("foxglove.sdk.v1, foxglove.websocket.v1"), kFoxgloveSubprotocol);
+  EXPECT_EQ(choose_subprotocol("foxglove.sdk.v1"), kFoxgloveSdkSubprotocol);
+  EXPECT_EQ(choose_subprotocol("something.else,foxglove.websocket.v2"), "");
+  // Message Data: 0x01, subscription u32 LE, timestamp u64 LE, payload.
+  const std::string m = message_data(0x04030201U, 0x0807060504030201ULL, "hi");
+  ASSERT_EQ(m.size(), 15U);
+  EXPECT_EQ(static_cast<unsigned char>(m[0]), 0x01);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(static_cast<unsigned char>(m[1 + i]), i + 1);
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(static_cast<unsigned char>(m[5 + i]), i + 1);
+  EXPECT_EQ(m.substr(13), "hi");
+
+  const std::vector<FoxgloveChannel> ch = {{1, "/telemetry", "json", "t", "{}", "jsonschema"},
+                                           {2, "/tf", "json", "f", "{}", "jsonschema"}};
+  FoxgloveSubscriptions subs;
+  auto r = subs.apply(R"({"op":"subscribe","subscriptions":[{"id":7,"channelId":1},{"id":8,"channelId":9}]})", ch);
+  EXPECT_TRUE(r.changed);
+  ASSERT_EQ(r.errors.size(), 1U) << "channel 9 was never advertised";
+  std::uint32_t id = 0;
+  EXPECT_TRUE(subs.subscription_for(1, id));
+  EXPECT_EQ(id, 7U);
+  r = subs.apply(R"({"op":"subscribe","subscriptions":[{"id":7,"channelId":2}]})", ch);
+  EXPECT_FALSE(r.changed) << "an id already in use";
+  EXPECT_FALSE(subs.subscription_for(2, id));
+  r = subs.apply(R"({"op":"unsubscribe","subscriptionIds":[7, 99]})", ch);
+  EXPECT_TRUE(r.changed);
+  EXPECT_EQ(r.errors.size(), 1U);
+  EXPECT_FALSE(subs.subscription_for(1, id));
+  for (const char* bad : {"", "[]", "{}", R"({"op":1})", R"({"op":"advertise","channels":[]})",
+                          R"({"op":"subscribe"})", R"({"op":"subscribe","subscriptions":[{"id":1.5,"channelId":1}]})",
+                          R"({"op":"subscribe","subscriptions":[{"id":4294967296,"channelId":1}]})"}) {
+    EXPECT_FALSE(subs.apply(bad, ch).errors.empty()) << bad;
+    EXPECT_EQ(subs.size(), 0U) << bad;
+  }
+  EXPECT_FALSE(subs.apply(std::string(kFoxgloveMaxClientMessage + 1, ' '), ch).errors.empty());
 }
 
 class Collect final : public record::McapVisitor {

@@ -4,10 +4,11 @@
 The twin starts without a key on loopback (a new platform); stewartctl provisions it,
 calibrates the twin's miscalibrated pots, sets, saves, backs up and restores a parameter,
 goes to a pose, runs the step while recording it, replays the recording, streams to a
-PlotJuggler listener, and loses the link on purpose. Each effect is checked in what
+PlotJuggler listener, serves Foxglove clients (Foxglove's own client package; one that
+never reads, one that sends garbage), and loses the link on purpose. Each effect is checked in what
 stewartctl prints (--json) and, for the recording, by the independent MCAP reader.
 
-  stewartctl_e2e.py BIN_DIR NODE_CHECKER   (about 60 s of real time)
+  stewartctl_e2e.py BIN_DIR NODE_CHECKER   (about 75 s of real time)
 """
 import json
 import os
@@ -31,6 +32,14 @@ def check(cond, what):
 
 def free_port():
     s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
+
+
+def free_tcp_port():
+    s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
     s.bind(("127.0.0.1", 0))
     port = s.getsockname()[1]
     s.close()
@@ -161,6 +170,43 @@ try:
     check(all(isinstance(v, (int, float)) for f in frames for v in f.values()) and "pose/z_m" in frames[-1]
           and abs(frames[-1]["timestamp"] - frames[0]["timestamp"] - 0.01 * (len(frames) - 1)) < 0.5,
           "PlotJuggler: flat numbers, a timestamp in seconds")
+
+    # Foxglove live: stewartctl records and serves at once; two clients read for 10 s while a
+    # third subscribes and never reads, and a hostile one tries everything malformed.
+    ws_port = free_tcp_port()
+    fox_rec = f"{tmp}/live.mcap"
+    server = subprocess.Popen([f"{BIN}/stewartctl", "--udp", link, "--json", "--foxglove", str(ws_port),
+                               "record", fox_rec, "--duration", "14"], env=env,
+                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    time.sleep(1.5)
+    url = f"ws://127.0.0.1:{ws_port}"
+    node_dir = os.path.dirname(CHECKER)
+    clients = [subprocess.Popen(["node", f"{node_dir}/foxglove_check.mjs", url, "10", "normal", f"{tmp}/ws{k}.txt"],
+                                stdout=subprocess.PIPE, text=True) for k in range(2)]
+    stalled = subprocess.Popen(["node", f"{node_dir}/foxglove_check.mjs", url, "10", "stall"], stdout=subprocess.PIPE, text=True)
+    hostile = subprocess.run(["node", f"{node_dir}/foxglove_check.mjs", url, "0", "hostile"], capture_output=True, text=True)
+    seen = [json.loads(c.communicate(timeout=30)[0]) for c in clients]
+    stalled.communicate(timeout=30)
+    server_err = server.communicate(timeout=30)[1]
+    check(server.returncode == 0, f"record with --foxglove: exit 0 ({server_err[-300:]})")
+    for k, s in enumerate(seen):
+        c = s["counts"]
+        # 100 Hz less what a busy two-core machine costs the twin (slips); the four channels of a
+        # frame go out together, so they differ by at most the frame the 10 s cut in two.
+        check(c["/telemetry"] >= 800 and all(abs(c[t] - c["/telemetry"]) <= 1 for t in ("/tf", "/tf_reference", "/legs")),
+              f"Foxglove client {k}: 100 Hz for 10 s beside a client that never reads ({c}, latency {s['latency_ms']})")
+    subprocess.run(["node", CHECKER, fox_rec, "/telemetry", f"{tmp}/rec.txt"], check=True, capture_output=True)
+    recorded = set(open(f"{tmp}/rec.txt").read().splitlines())
+    for k in range(2):
+        live = [l for l in open(f"{tmp}/ws{k}.txt").read().splitlines() if l]
+        check(live and all(l in recorded for l in live),
+              f"Foxglove client {k}: each of its {len(live)} telemetry messages is in the recording, byte for byte")
+    h = json.loads(hostile.stdout) if hostile.returncode == 0 else {}
+    check(len(h.get("statuses", [])) == 5 and h.get("still_open") is True,
+          f"malformed, unknown and binary client messages: an error Status each, still connected ({h.get('statuses')})")
+    check(h.get("oversized_close") == 1009, "a 200 KB client message: closed with 1009 (too big)")
+    check(h.get("wrong_subprotocol") == 400, "no foxglove subprotocol: HTTP 400 at the handshake")
+    check(h.get("broken_frame", {}).get("close_code") == 1002, "a broken frame: closed with 1002 (protocol error)")
 
     # Forced link loss: armed, then nobody sends heartbeats.
     rc, out, err = ctl("--yes", "arm", "--detach")
