@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include "apps/cli_conventions.hpp"
+
 #include "params/fastloop.hpp"
 #include "fastloop/signals.hpp"
 #include "params/param_table.hpp"
@@ -146,14 +148,16 @@ void parameters_page() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc == 2 && std::strcmp(argv[1], "faults") == 0) {
+  CLI::App app{"stewart_docs: writes the documentation pages generated from the firmware's tables"};
+  app.require_subcommand(1);
+  auto* faults = app.add_subcommand("faults", "docs/faults.md: faults, counters and thresholds");
+  app.add_subcommand("parameters", "docs/parameters.md: every runtime parameter of both profiles");
+  const int rc = apps::parse_command_line(app, argc, argv, "stewart_docs");
+  if (rc >= 0) return rc;
+  if (*faults) {
     faults_page();
-    return 0;
-  }
-  if (argc == 2 && std::strcmp(argv[1], "parameters") == 0) {
+  } else {
     parameters_page();
-    return 0;
   }
-  std::fprintf(stderr, "usage: stewart_docs faults|parameters\n");
-  return 2;
+  return 0;
 }

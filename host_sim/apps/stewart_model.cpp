@@ -25,7 +25,8 @@
 #include <string>
 #include <vector>
 
-#include "apps/cli.hpp"
+#include "apps/cli_conventions.hpp"
+#include "apps/parse_number.hpp"
 #include "apps/json.hpp"
 #include "control/lqr.hpp"
 #include "model/dynamics.hpp"
@@ -49,19 +50,9 @@ namespace {
 
 using namespace stewart;
 
-constexpr const char* kUsage =
-    "usage: stewart_model [--profile paper|default] COMMAND ARGS...\n"
-    "  ik X Y Z ROLL PITCH YAW\n"
-    "  fk S1 S2 S3 S4 S5 S6 [--guess X Y Z ROLL PITCH YAW]\n"
-    "  lqr [--design continuous|discrete]\n"
-    "  dynamics X Y Z ROLL PITCH YAW VX VY VZ WX WY WZ\n"
-    "  trajectory FILE.csv [--smoothing LAMBDA]\n"
-    "  imu-decode FILE [--format hfi-a9|witmotion]\n"
-    "  link-decode FILE\n";
-
 int fail(const std::string& msg) {
-  std::fprintf(stderr, "stewart_model: %s\n", msg.c_str());
-  return 2;
+  std::fprintf(stderr, "stewart_model: %s\n(stewart_model --help lists the commands)\n", msg.c_str());
+  return apps::kExitUsage;
 }
 
 // Reads `n` numbers from args[at..]; on error names the offending argument.
@@ -464,29 +455,56 @@ int cmd_link_decode(const std::vector<std::string>& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> args(argv + 1, argv + argc);
-  const params::Profile* profile = &params::kDefault;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] != "--profile") continue;
-    if (i + 1 >= args.size()) return fail("--profile needs paper or default");
-    profile = params::find_profile(args[i + 1].c_str());
-    if (profile == nullptr) return fail("unknown profile '" + args[i + 1] + "' (paper or default)");
-    args.erase(args.begin() + static_cast<std::ptrdiff_t>(i), args.begin() + static_cast<std::ptrdiff_t>(i) + 2);
-    break;
+  // CLI11 reads the line (options anywhere, --help on every command); each command then gets
+  // its arguments in one canonical order, numbers still as text so that their errors name
+  // the offending argument.
+  CLI::App app{"stewart_model: the platform model from the command line (JSON on stdout; m, rad, s)"};
+  app.require_subcommand(1);
+  std::string profile_name = "default";
+  app.add_option("--profile", profile_name, "paper or default")->capture_default_str();
+  std::vector<std::string> pose, lengths, guess, state;
+  std::string design, file, format = "hfi-a9", smoothing;
+  auto* ik = app.add_subcommand("ik", "leg lengths and the Jacobian at a pose");
+  ik->add_option("pose", pose, "X Y Z ROLL PITCH YAW")->required();
+  auto* fk = app.add_subcommand("fk", "the pose from six leg lengths (exit 1 if it does not converge)");
+  fk->add_option("lengths", lengths, "S1 .. S6")->required();
+  fk->add_option("--guess", guess, "X Y Z ROLL PITCH YAW to start from")->expected(6);
+  auto* lqr = app.add_subcommand("lqr", "the LQR gain of the profile");
+  lqr->add_option("--design", design, "continuous or discrete (default: the profile's)");
+  auto* dynamics = app.add_subcommand("dynamics", "M, C nu, G and H at a pose and twist (omega in {B})");
+  dynamics->add_option("state", state, "X Y Z ROLL PITCH YAW VX VY VZ WX WY WZ")->required();
+  auto* trajectory = app.add_subcommand("trajectory", "check a trajectory file and report its rates");
+  trajectory->add_option("file", file, "FILE.csv")->required();
+  trajectory->add_option("--smoothing", smoothing, "the spline's smoothing (0 interpolates)");
+  auto* imu = app.add_subcommand("imu-decode", "a captured IMU byte file as JSON lines");
+  imu->add_option("file", file, "FILE")->required();
+  imu->add_option("--format", format, "hfi-a9 or witmotion")->capture_default_str();
+  auto* link = app.add_subcommand("link-decode", "a captured link byte stream as JSON lines");
+  link->add_option("file", file, "FILE")->required();
+  const int rc = apps::parse_command_line(app, argc, argv, "stewart_model");
+  if (rc >= 0) return rc;
+  const params::Profile* profile = params::find_profile(profile_name.c_str());
+  if (profile == nullptr) return fail("unknown profile '" + profile_name + "' (paper or default)");
+  std::vector<std::string> rest;
+  if (*ik) return cmd_ik(*profile, pose);
+  if (*fk) {
+    rest = lengths;
+    if (!guess.empty()) {
+      rest.push_back("--guess");
+      rest.insert(rest.end(), guess.begin(), guess.end());
+    }
+    return cmd_fk(*profile, rest);
   }
-  if (args.empty() || args[0] == "--help" || args[0] == "help") {
-    std::fputs(kUsage, args.empty() ? stderr : stdout);
-    return args.empty() ? 2 : 0;
+  if (*lqr) {
+    if (!design.empty()) rest = {"--design", design};
+    return cmd_lqr(*profile, rest);
   }
-  const std::string cmd = args[0];
-  const std::vector<std::string> rest(args.begin() + 1, args.end());
-  if (cmd == "ik") return cmd_ik(*profile, rest);
-  if (cmd == "fk") return cmd_fk(*profile, rest);
-  if (cmd == "lqr") return cmd_lqr(*profile, rest);
-  if (cmd == "dynamics") return cmd_dynamics(*profile, rest);
-  if (cmd == "trajectory") return cmd_trajectory(rest);
-  if (cmd == "imu-decode") return cmd_imu_decode(rest);
-  if (cmd == "link-decode") return cmd_link_decode(rest);
-  std::fprintf(stderr, "stewart_model: unknown command '%s'\n%s", cmd.c_str(), kUsage);
-  return 2;
+  if (*dynamics) return cmd_dynamics(*profile, state);
+  if (*trajectory) {
+    rest = {file};
+    if (!smoothing.empty()) rest.insert(rest.end(), {"--smoothing", smoothing});
+    return cmd_trajectory(rest);
+  }
+  if (*imu) return cmd_imu_decode({file, "--format", format});
+  return cmd_link_decode({file});
 }

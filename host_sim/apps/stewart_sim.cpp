@@ -40,7 +40,8 @@
 #include <string>
 #include <vector>
 
-#include "apps/cli.hpp"
+#include "apps/cli_conventions.hpp"
+#include "apps/parse_number.hpp"
 #include "sil/fault_spec.hpp"
 #include "sil/ideal_spec.hpp"
 #include "sil/realtime_twin.hpp"
@@ -56,22 +57,9 @@ using namespace stewart;
 constexpr double kPotErrorOnCodes = 150.0;
 constexpr double kPotErrorOnSpan = 0.04;
 
-constexpr const char* kUsage =
-    "usage: stewart_sim [--scenario step|sine|sine-paper|hold | --trajectory FILE.csv]\n"
-    "                   [--duration S] [--seed N] [--controller fl-lqr|kinematic]\n"
-    "                   [--profile paper|default] [--payload-mass KG --payload-offset X,Y,Z]\n"
-    "                   [--faults SPEC] [--ideal LIST] [--pot-error off|on|CODES,FRACTION]\n"
-    "                   [--calibrate] [--pil IMAGE.elf] [--out DIR] [--quiet]\n"
-    "       stewart_sim --realtime [--link udp:HOST:PORT] [--link-peer HOST:PORT] [--key FILE]\n"
-    "                   [--key-id N] [--params FILE] [--insecure] [--duration S] [--seed N]\n"
-    "                   [--profile P] [--payload-mass KG --payload-offset X,Y,Z] [--faults SPEC]\n"
-    "                   [--ideal LIST] [--pot-error off|on|CODES,FRACTION]\n"
-    "  --ideal LIST  switch off simulated imperfections (comma-separated): adc_noise,\n"
-    "                gyro_noise, gyro_bias, euler_noise, euler_bias, backlash\n";
-
 int fail(const std::string& msg) {
-  std::fprintf(stderr, "stewart_sim: %s\n%s", msg.c_str(), kUsage);
-  return 2;
+  std::fprintf(stderr, "stewart_sim: %s\n(stewart_sim --help lists the options)\n", msg.c_str());
+  return apps::kExitUsage;
 }
 
 bool make_dir(const std::string& dir) {
@@ -111,142 +99,138 @@ int run_realtime(const sim::SilConfig& c, const sim::TwinConfig& t) {
 int main(int argc, char** argv) {
   sim::SilConfig c;
   sim::TwinConfig twin;
-  bool realtime = false;
-  std::string twin_only;   // the first twin option given (an error without --realtime)
-  std::string sil_only;    // the first option the twin does not take
-  bool quiet = false;
-  bool have_mass = false, have_offset = false;
-  bool pot_error_given = false;
-  std::vector<std::string> a(argv + 1, argv + argc);
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const std::string& opt = a[i];
-    const bool has_value = i + 1 < a.size();
-    const std::string value = has_value ? a[i + 1] : "";
-    double v = 0;
-    if (opt == "--quiet") {
-      quiet = true;
-      continue;
+  bool realtime = false, quiet = false, insecure = false, calibrate = false;
+  std::string scenario, trajectory, controller = "fl-lqr", profile = "default", payload_offset, faults, pot_error,
+      ideal, pil, out, link, link_peer, key, params;
+  double duration = 0.0, payload_mass = -1.0;
+  long long seed = 1, key_id = 1;
+  CLI::App app{"stewart_sim: the firmware in closed loop with the ODE plant (software in the loop), or the "
+               "real-time twin (--realtime) commanded over UDP"};
+  app.add_option("--scenario", scenario, "step, sine, sine-paper or hold");
+  app.add_option("--trajectory", trajectory, "stream this trajectory file (t,x,y,z,roll,pitch,yaw)");
+  app.add_option("--duration", duration, "seconds (default: the scenario's own length)");
+  app.add_option("--seed", seed, "the run's seed")->capture_default_str();
+  app.add_option("--controller", controller, "fl-lqr or kinematic")->capture_default_str();
+  app.add_option("--profile", profile, "paper or default")->capture_default_str();
+  app.add_option("--payload-mass", payload_mass, "a payload, 0..5 kg");
+  app.add_option("--payload-offset", payload_offset, "its centre of mass X,Y,Z in m (|each| <= 0.5)");
+  app.add_option("--faults", faults, "injected faults (host_sim/sil/fault_spec.hpp)");
+  app.add_option("--ideal", ideal,
+                 "switch off simulated imperfections (comma-separated): adc_noise, gyro_noise, gyro_bias, "
+                 "euler_noise, euler_bias, backlash");
+  app.add_option("--pot-error", pot_error, "off, on, or CODES,FRACTION (0-150 codes, 0-0.2 of the span)");
+  app.add_flag("--calibrate", calibrate, "calibrate first, then run the scenario with what was found");
+  app.add_option("--pil", pil, "run this zynq-pil image in QEMU instead of the firmware object");
+  app.add_option("--out", out, "write run.csv, run.mcap and summary.json here");
+  app.add_flag("--quiet", quiet, "no progress bar");
+  app.add_flag("--realtime", realtime, "the real-time twin: paced to the wall clock, commanded over UDP");
+  app.add_option("--link", link, "--realtime: udp:HOST:PORT to listen on (port 0: any free one)");
+  app.add_option("--link-peer", link_peer, "--realtime: send telemetry to this HOST:PORT only");
+  app.add_option("--key", key, "--realtime: provision this key file at start");
+  app.add_option("--key-id", key_id, "--realtime: its id, 0-255")->capture_default_str();
+  app.add_option("--params", params, "--realtime: keep the parameters in this file");
+  app.add_flag("--insecure", insecure, "--realtime: accept unsigned commands");
+  const int rc = apps::parse_command_line(app, argc, argv, "stewart_sim");
+  if (rc >= 0) return rc;
+
+  // The first option given of each kind, for the errors below.
+  std::string twin_only, sil_only;
+  for (const char* o : {"--link", "--link-peer", "--key", "--key-id", "--params", "--insecure"}) {
+    if (twin_only.empty() && app.count(o) > 0) twin_only = o;
+  }
+  for (const char* o : {"--scenario", "--trajectory", "--controller", "--pil", "--out", "--calibrate"}) {
+    if (sil_only.empty() && app.count(o) > 0) sil_only = o;
+  }
+  twin.insecure = insecure;
+  c.calibrate = calibrate;
+  if (!link.empty()) {
+    // udp:HOST:PORT; port 0 takes any free one (the JSON at the end names it).
+    char host[256];
+    const bool any_port = link.size() > 6 && link.compare(link.size() - 2, 2, ":0") == 0;
+    const std::string spec = any_port ? link.substr(4, link.size() - 6) + ":1" : link.substr(4);
+    if (link.rfind("udp:", 0) != 0 || !bsp::myrio::parse_host_port(spec.c_str(), host, sizeof host, twin.port)) {
+      return fail("--link wants udp:HOST:PORT, got '" + link + "'");
     }
-    if (opt == "--realtime") {
-      realtime = true;
-      continue;
+    if (any_port) twin.port = 0;
+    twin.bind_host = host;
+  }
+  if (!link_peer.empty()) {
+    char host[256];
+    if (!bsp::myrio::parse_host_port(link_peer.c_str(), host, sizeof host, twin.peer_port)) {
+      return fail("--link-peer wants HOST:PORT, got '" + link_peer + "'");
     }
-    if (opt == "--calibrate") {
-      c.calibrate = true;
-      if (sil_only.empty()) sil_only = opt;
-      continue;
-    }
-    if (opt == "--insecure") {
-      twin.insecure = true;
-      if (twin_only.empty()) twin_only = opt;
-      continue;
-    }
-    if (opt == "--help") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    if (!has_value) return fail(opt + " needs a value");
-    ++i;
-    if (opt == "--link" || opt == "--link-peer" || opt == "--key" || opt == "--key-id" || opt == "--params") {
-      if (twin_only.empty()) twin_only = opt;
-    }
-    if ((opt == "--scenario" || opt == "--trajectory" || opt == "--controller" || opt == "--pil" || opt == "--out") &&
-        sil_only.empty()) {
-      sil_only = opt;
-    }
-    if (opt == "--link") {
-      // udp:HOST:PORT; port 0 takes any free one (the JSON at the end names it).
-      char host[256];
-      const bool any_port = value.size() > 6 && value.compare(value.size() - 2, 2, ":0") == 0;
-      const std::string spec = any_port ? value.substr(4, value.size() - 6) + ":1" : value.substr(4);
-      if (value.rfind("udp:", 0) != 0 || !bsp::myrio::parse_host_port(spec.c_str(), host, sizeof host, twin.port)) {
-        return fail("--link wants udp:HOST:PORT, got '" + value + "'");
+    twin.peer_host = host;
+  }
+  twin.key_file = key;
+  if (key_id < 0 || key_id > 255) return fail("--key-id wants 0-255");
+  twin.key_id = static_cast<std::uint8_t>(key_id);
+  twin.params_file = params;
+  if (!scenario.empty() &&
+      (!control::parse_scenario(scenario.c_str(), c.scenario) || c.scenario == control::Scenario::stream)) {
+    return fail("unknown scenario '" + scenario + "' (step, sine, sine-paper, hold)");
+  }
+  c.trajectory_file = trajectory;
+  if (app.count("--duration") > 0) {
+    if (!(duration > 0.0) || !std::isfinite(duration)) return fail("--duration wants positive seconds");
+    c.duration_s = duration;
+  }
+  if (seed < 0) return fail("--seed wants a non-negative integer");
+  c.seed = static_cast<std::uint64_t>(seed);
+  if (controller != "fl-lqr" && controller != "kinematic") return fail("--controller is fl-lqr or kinematic");
+  c.kinematic = controller == "kinematic";
+  c.profile = params::find_profile(profile.c_str());
+  if (c.profile == nullptr) return fail("unknown profile '" + profile + "' (paper or default)");
+  const bool have_mass = app.count("--payload-mass") > 0;
+  const bool have_offset = app.count("--payload-offset") > 0;
+  if (have_mass) {
+    if (!(payload_mass >= 0.0 && payload_mass <= 5.0)) return fail("--payload-mass wants 0..5 kg");
+    c.payload.mass_kg = payload_mass;
+  }
+  if (have_offset) {
+    double xyz[3];
+    std::size_t start = 0;
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t comma = payload_offset.find(',', start);
+      if ((k < 2) != (comma != std::string::npos) ||
+          !apps::parse_number(payload_offset.substr(start, comma == std::string::npos ? std::string::npos : comma - start),
+                        xyz[k]) ||
+          std::fabs(xyz[k]) > 0.5) {
+        return fail("--payload-offset wants X,Y,Z in metres (|each| <= 0.5), got '" + payload_offset + "'");
       }
-      if (any_port) twin.port = 0;
-      twin.bind_host = host;
-    } else if (opt == "--link-peer") {
-      char host[256];
-      if (!bsp::myrio::parse_host_port(value.c_str(), host, sizeof host, twin.peer_port)) {
-        return fail("--link-peer wants HOST:PORT, got '" + value + "'");
-      }
-      twin.peer_host = host;
-    } else if (opt == "--key") {
-      twin.key_file = value;
-    } else if (opt == "--key-id") {
-      if (!apps::parse_number(value, v) || v < 0 || v > 255 || v != std::floor(v)) return fail("--key-id wants 0-255");
-      twin.key_id = static_cast<std::uint8_t>(v);
-    } else if (opt == "--params") {
-      twin.params_file = value;
-    } else if (opt == "--scenario") {
-      if (!control::parse_scenario(value.c_str(), c.scenario) || c.scenario == control::Scenario::stream) {
-        return fail("unknown scenario '" + value + "' (step, sine, sine-paper, hold)");
-      }
-    } else if (opt == "--trajectory") {
-      c.trajectory_file = value;
-    } else if (opt == "--duration") {
-      if (!apps::parse_number(value, v) || v <= 0) return fail("--duration wants positive seconds, got '" + value + "'");
-      c.duration_s = v;
-    } else if (opt == "--seed") {
-      if (!apps::parse_number(value, v) || v < 0 || v != std::floor(v)) return fail("--seed wants a non-negative integer");
-      c.seed = static_cast<std::uint64_t>(v);
-    } else if (opt == "--controller") {
-      if (value != "fl-lqr" && value != "kinematic") return fail("--controller is fl-lqr or kinematic");
-      c.kinematic = value == "kinematic";
-    } else if (opt == "--profile") {
-      c.profile = params::find_profile(value.c_str());
-      if (c.profile == nullptr) return fail("unknown profile '" + value + "' (paper or default)");
-    } else if (opt == "--payload-mass") {
-      if (!apps::parse_number(value, v) || v < 0 || v > 5) return fail("--payload-mass wants 0..5 kg");
-      c.payload.mass_kg = v;
-      have_mass = true;
-    } else if (opt == "--payload-offset") {
-      double xyz[3];
-      std::size_t start = 0;
-      for (int k = 0; k < 3; ++k) {
-        const std::size_t comma = value.find(',', start);
-        if ((k < 2) != (comma != std::string::npos) ||
-            !apps::parse_number(value.substr(start, comma == std::string::npos ? std::string::npos : comma - start), xyz[k]) ||
-            std::fabs(xyz[k]) > 0.5) {
-          return fail("--payload-offset wants X,Y,Z in metres (|each| <= 0.5), got '" + value + "'");
-        }
-        start = comma + 1;
-      }
-      c.payload.offset_m = model::Vec3(xyz[0], xyz[1], xyz[2]);
-      have_offset = true;
-    } else if (opt == "--faults") {
-      std::string err;
-      if (!sim::parse_fault_spec(value, c.faults, err)) return fail(err);
-    } else if (opt == "--pot-error") {
-      // CODES,FRACTION: the largest offset of a pot's retracted code and the largest error of
-      // its span, each drawn per leg from the seed; off is 0,0, on is kPotErrorOn.
-      pot_error_given = true;
-      const std::size_t comma = value.find(',');
-      double codes = 0, fraction = 0;
-      if (value == "off" || value == "on") {
-        c.sensors.pot_offset_max_codes = value == "on" ? kPotErrorOnCodes : 0.0;
-        c.sensors.pot_span_error_max = value == "on" ? kPotErrorOnSpan : 0.0;
-        continue;
-      }
-      if (comma == std::string::npos || !apps::parse_number(value.substr(0, comma), codes) ||
-          !apps::parse_number(value.substr(comma + 1), fraction) || codes < 0 || codes > 150 || fraction < 0 ||
-          fraction > 0.2) {
-        return fail("--pot-error wants off, on or CODES,FRACTION (0-150 codes, 0-0.2 of the span), got '" + value + "'");
-      }
+      start = comma + 1;
+    }
+    c.payload.offset_m = model::Vec3(xyz[0], xyz[1], xyz[2]);
+  }
+  if (!faults.empty()) {
+    std::string err;
+    if (!sim::parse_fault_spec(faults, c.faults, err)) return fail(err);
+  }
+  const bool pot_error_given = app.count("--pot-error") > 0;
+  if (pot_error_given) {
+    // CODES,FRACTION: the largest offset of a pot's retracted code and the largest error of
+    // its span, each drawn per leg from the seed; off is 0,0, on is kPotErrorOn.
+    const std::size_t comma = pot_error.find(',');
+    double codes = 0, fraction = 0;
+    if (pot_error == "off" || pot_error == "on") {
+      c.sensors.pot_offset_max_codes = pot_error == "on" ? kPotErrorOnCodes : 0.0;
+      c.sensors.pot_span_error_max = pot_error == "on" ? kPotErrorOnSpan : 0.0;
+    } else if (comma == std::string::npos || !apps::parse_number(pot_error.substr(0, comma), codes) ||
+               !apps::parse_number(pot_error.substr(comma + 1), fraction) || codes < 0 || codes > 150 || fraction < 0 ||
+               fraction > 0.2) {
+      return fail("--pot-error wants off, on or CODES,FRACTION (0-150 codes, 0-0.2 of the span), got '" + pot_error +
+                  "'");
+    } else {
       c.sensors.pot_offset_max_codes = codes;
       c.sensors.pot_span_error_max = fraction;
-    } else if (opt == "--ideal") {
-      std::string err;
-      if (!c.ideal.empty()) return fail("--ideal given twice");
-      if (!sim::apply_ideal_spec(value, c.sensors, c.plant, err)) return fail(err);
-      c.ideal = value;
-    } else if (opt == "--pil") {
-      c.pil_image = value;
-    } else if (opt == "--out") {
-      c.out_dir = value;
-    } else {
-      return fail("unknown option '" + opt + "'");
     }
   }
+  if (!ideal.empty()) {
+    std::string err;
+    if (!sim::apply_ideal_spec(ideal, c.sensors, c.plant, err)) return fail(err);
+    c.ideal = ideal;
+  }
+  c.pil_image = pil;
+  c.out_dir = out;
   if (have_offset && !have_mass) return fail("--payload-offset needs --payload-mass");
   if (!realtime && !twin_only.empty()) return fail(twin_only + " is an option of --realtime");
   if (realtime) {

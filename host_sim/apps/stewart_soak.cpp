@@ -21,7 +21,9 @@
 #include <thread>
 #include <vector>
 
-#include "apps/cli.hpp"
+#include <nlohmann/json.hpp>
+
+#include "apps/cli_conventions.hpp"
 #include "params/fastloop.hpp"
 #include "runtime/faults.hpp"
 #include "sil/fault_spec.hpp"
@@ -34,12 +36,6 @@ using namespace stewart;
 constexpr double kDetectionMargin_s = 0.020;
 constexpr double kMinRun_s = 5.0;
 constexpr double kMaxRun_s = 60.0;
-
-int fail(const std::string& msg) {
-  std::fprintf(stderr, "stewart_soak: %s\nusage: stewart_soak --hours H [--jobs N] [--seed S] [--faults random|none]\n",
-               msg.c_str());
-  return 2;
-}
 
 // How long after its start an injected fault must be detected, or a negative value when
 // the kind is not a fault (only counted) or the event is too short to reach its threshold.
@@ -109,30 +105,16 @@ int main(int argc, char** argv) {
   double hours = -1.0;
   int jobs = 2;
   std::uint64_t seed = 1;
-  bool faults = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string opt = argv[i];
-    if (i + 1 >= argc) return fail(opt + " needs a value");
-    const std::string v = argv[++i];
-    double x = 0.0;
-    const bool num = apps::parse_number(v, x);
-    if (opt == "--hours") {
-      if (!num || x <= 0.0 || x > 1000.0) return fail("--hours wants 0 < H <= 1000");
-      hours = x;
-    } else if (opt == "--jobs") {
-      if (!num || x < 1 || x > 64 || x != std::floor(x)) return fail("--jobs wants 1..64");
-      jobs = static_cast<int>(x);
-    } else if (opt == "--seed") {
-      if (!num || x < 0 || x != std::floor(x)) return fail("--seed wants a non-negative integer");
-      seed = static_cast<std::uint64_t>(x);
-    } else if (opt == "--faults") {
-      if (v != "random" && v != "none") return fail("--faults is random or none");
-      faults = v == "random";
-    } else {
-      return fail("unknown option '" + opt + "'");
-    }
-  }
-  if (hours <= 0.0) return fail("--hours is required");
+  std::string fault_mode = "none";
+  CLI::App app{"stewart_soak: hours of simulated operation, random scenarios back to back"};
+  app.add_option("--hours", hours, "simulated hours")->required()->check(CLI::Range(1e-6, 1000.0));
+  app.add_option("--jobs", jobs, "worker threads")->check(CLI::Range(1, 64))->capture_default_str();
+  app.add_option("--seed", seed, "the campaign's seed")->capture_default_str();
+  app.add_option("--faults", fault_mode, "one random injected fault per run, or none")
+      ->check(CLI::IsMember({"random", "none"}))->capture_default_str();
+  const int rc = apps::parse_command_line(app, argc, argv, "stewart_soak");
+  if (rc >= 0) return rc;
+  const bool faults = fault_mode == "random";
 
   const double budget_s = hours * 3600.0;
   std::atomic<double> claimed{0.0};
@@ -221,13 +203,21 @@ int main(int argc, char** argv) {
   const auto wall0 = std::chrono::steady_clock::now();
   for (std::thread& w : workers) w.join();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  std::printf("{\"sim_hours\":%.4f,\"wall_s\":%.2f,\"sim_hours_per_wall_hour\":%.1f,\"jobs\":%d,\"runs\":%ld,"
-              "\"faults_injected\":%ld,\"faults_detected\":%ld,\"worst_e_t_final\":%.5f,"
-              "\"worst_e_l_final\":%.5f,\"overruns\":%llu,\"injected_overruns\":%llu,\"fw_heap_allocs\":%llu,"
-              "\"non_finite\":%ld,\"problems\":%ld}\n",
-              t.sim_s / 3600.0, wall, wall > 0.0 ? t.sim_s / wall : 0.0, jobs, t.runs, t.injected, t.detected,
-              t.worst_e_t_final, t.worst_e_l_final, static_cast<unsigned long long>(t.overruns),
-              static_cast<unsigned long long>(t.injected_overruns),
-              static_cast<unsigned long long>(t.allocs), t.non_finite, t.problems);
+  nlohmann::ordered_json j;
+  j["sim_hours"] = t.sim_s / 3600.0;
+  j["wall_s"] = wall;
+  j["sim_hours_per_wall_hour"] = wall > 0.0 ? t.sim_s / wall : 0.0;
+  j["jobs"] = jobs;
+  j["runs"] = t.runs;
+  j["faults_injected"] = t.injected;
+  j["faults_detected"] = t.detected;
+  j["worst_e_t_final"] = t.worst_e_t_final;
+  j["worst_e_l_final"] = t.worst_e_l_final;
+  j["overruns"] = t.overruns;
+  j["injected_overruns"] = t.injected_overruns;
+  j["fw_heap_allocs"] = t.allocs;
+  j["non_finite"] = t.non_finite;
+  j["problems"] = t.problems;
+  std::printf("%s\n", j.dump().c_str());
   return t.problems == 0 ? 0 : 1;
 }

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "apps/cli.hpp"
+#include "apps/parse_number.hpp"
 #include "runtime/faults.hpp"
 
 namespace stewart::sim {

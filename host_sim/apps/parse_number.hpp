@@ -1,4 +1,5 @@
-// Command-line helpers shared by the host tools.
+// A number written in a command line's text (X,Y,Z lists, fault specs, numbers kept as text
+// so that an error can name the argument).
 #pragma once
 
 #include <cerrno>
