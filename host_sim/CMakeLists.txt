@@ -63,7 +63,7 @@ target_link_libraries(stewart_soak PRIVATE stewart_sil CLI11::CLI11 nlohmann_jso
 
 add_executable(stewart_model apps/stewart_model.cpp)
 target_include_directories(stewart_model PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(stewart_model PRIVATE stewart_scenarios stewart_firmware CLI11::CLI11 stewart_warnings)
+target_link_libraries(stewart_model PRIVATE stewart_scenarios stewart_station stewart_firmware CLI11::CLI11 stewart_warnings)
 
 add_executable(stewart_docs apps/stewart_docs.cpp)
 target_include_directories(stewart_docs PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

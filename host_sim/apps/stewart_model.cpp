@@ -25,9 +25,11 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
 #include "apps/cli_conventions.hpp"
 #include "apps/parse_number.hpp"
-#include "apps/json.hpp"
 #include "control/lqr.hpp"
 #include "model/dynamics.hpp"
 #include "model/forward_kinematics.hpp"
@@ -45,6 +47,7 @@
 #include "runtime/scenario_ids.hpp"
 #include "protocol/witmotion.hpp"
 #include "scenarios/trajectory.hpp"
+#include "station/telemetry_view.hpp"
 
 namespace {
 
@@ -77,7 +80,23 @@ model::Vec6 vec6(const double* v) {
   return x;
 }
 
-void emit(const apps::Json& j) { std::printf("%s\n", j.str().c_str()); }
+using Json = nlohmann::ordered_json;
+
+void emit(const Json& j) { std::printf("%s\n", j.dump().c_str()); }
+
+// A vector as an array, a matrix as an array of rows; non-finite values become null.
+template <class Derived>
+Json vector_json(const Eigen::MatrixBase<Derived>& v) {
+  Json a = Json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(static_cast<double>(v(i)));
+  return a;
+}
+template <class Derived>
+Json matrix_json(const Eigen::MatrixBase<Derived>& m) {
+  Json a = Json::array();
+  for (Eigen::Index r = 0; r < m.rows(); ++r) a.push_back(vector_json(m.row(r)));
+  return a;
+}
 
 int cmd_ik(const params::Profile& p, const std::vector<std::string>& a) {
   double v[6];
@@ -85,8 +104,9 @@ int cmd_ik(const params::Profile& p, const std::vector<std::string>& a) {
   if (!numbers(a, 0, 6, v, err) || a.size() != 6) return fail("ik: " + (err.empty() ? "expected 6 numbers" : err));
   model::Legs legs;
   model::inverse_kinematics(model::make_geometry(p.geometry), vec6(v), legs);
-  apps::Json j;
-  j.begin_object().key("legs_m").vector(legs.length_m).key("jacobian").matrix(legs.jacobian).end_object();
+  Json j;
+  j["legs_m"] = vector_json(legs.length_m);
+  j["jacobian"] = matrix_json(legs.jacobian);
   emit(j);
   return 0;
 }
@@ -104,14 +124,12 @@ int cmd_fk(const params::Profile& p, const std::vector<std::string>& a) {
     guess = vec6(g);
   }
   const model::FkResult r = model::forward_kinematics(model::make_geometry(p.geometry), p.fk, vec6(s), guess);
-  apps::Json j;
-  j.begin_object()
-      .key("pose").vector(r.pose)
-      .key("converged").boolean(r.converged())
-      .key("iterations").integer(r.iterations)
-      .key("residual_m").number(r.residual_m)
-      .key("status").string(model::to_string(r.status))
-      .end_object();
+  Json j;
+  j["pose"] = vector_json(r.pose);
+  j["converged"] = r.converged();
+  j["iterations"] = r.iterations;
+  j["residual_m"] = r.residual_m;
+  j["status"] = model::to_string(r.status);
   emit(j);
   return r.converged() ? 0 : 1;
 }
@@ -130,13 +148,11 @@ int cmd_lqr(const params::Profile& p, const std::vector<std::string>& a) {
   }
   const control::LqrDesign d = control::design_lqr(p, kind);
   if (!d.ok()) return fail("lqr: the Riccati solver did not converge");
-  apps::Json j;
-  j.begin_object()
-      .key("K").matrix(d.K)
-      .key("design").string(d.discrete ? "discrete" : "continuous")
-      .key("iterations").integer(d.iterations)
-      .key("residual").number(d.residual)
-      .end_object();
+  Json j;
+  j["K"] = matrix_json(d.K);
+  j["design"] = d.discrete ? "discrete" : "continuous";
+  j["iterations"] = d.iterations;
+  j["residual"] = d.residual;
   emit(j);
   return 0;
 }
@@ -150,8 +166,11 @@ int cmd_dynamics(const params::Profile& p, const std::vector<std::string>& a) {
   model::inverse_kinematics(m.geometry, vec6(v), legs);
   model::Dynamics d;
   model::compute_dynamics(m, vec6(v + 6), legs, d);
-  apps::Json j;
-  j.begin_object().key("M").matrix(d.M).key("C_nu").vector(d.C_nu).key("G").vector(d.G).key("H").matrix(d.H).end_object();
+  Json j;
+  j["M"] = matrix_json(d.M);
+  j["C_nu"] = vector_json(d.C_nu);
+  j["G"] = vector_json(d.G);
+  j["H"] = matrix_json(d.H);
   emit(j);
   return 0;
 }
@@ -177,14 +196,12 @@ int cmd_trajectory(const std::vector<std::string>& a) {
     max_rate = max_rate.cwiseMax(r.qdot.cwiseAbs());
     max_accel = max_accel.cwiseMax(r.qddot.cwiseAbs());
   }
-  apps::Json j;
-  j.begin_object()
-      .key("rows").integer(static_cast<long long>(t.rows()))
-      .key("start_s").number(t.start_s())
-      .key("end_s").number(t.end_s())
-      .key("max_rate").vector(max_rate)
-      .key("max_accel").vector(max_accel)
-      .end_object();
+  Json j;
+  j["rows"] = t.rows();
+  j["start_s"] = t.start_s();
+  j["end_s"] = t.end_s();
+  j["max_rate"] = vector_json(max_rate);
+  j["max_accel"] = vector_json(max_accel);
   emit(j);
   return 0;
 }
@@ -201,10 +218,10 @@ bool read_file(const std::string& path, std::vector<std::uint8_t>& out) {
 }
 
 template <int N>
-apps::Json& floats(apps::Json& j, const float* v) {
-  j.begin_array();
-  for (int i = 0; i < N; ++i) j.number(static_cast<double>(v[i]));
-  return j.end_array();
+Json floats(const float* v) {
+  Json a = Json::array();
+  for (int i = 0; i < N; ++i) a.push_back(static_cast<double>(v[i]));
+  return a;
 }
 
 int cmd_imu_decode(const std::vector<std::string>& a) {
@@ -218,191 +235,120 @@ int cmd_imu_decode(const std::vector<std::string>& a) {
   }
   std::vector<std::uint8_t> bytes;
   if (!read_file(a[0], bytes)) return fail("imu-decode: cannot read '" + a[0] + "'");
-  apps::Json summary;
+  Json summary;
   if (format == "hfi-a9") {
     protocol::HfiA9Decoder d;
     d.feed(bytes.data(), bytes.size(), [](const protocol::HfiFrame& f) {
-      apps::Json j;
-      j.begin_object();
+      Json j;
       if (f.type == protocol::HfiFrame::Type::gyro_accel_mag) {
-        j.key("type").string("gyro_accel_mag").key("stamp").integer(f.stamp);
-        floats<3>(j.key("gyro_rad_s"), f.value);
-        floats<3>(j.key("accel_g"), f.value + 3);
-        floats<3>(j.key("mag"), f.value + 6);
+        j["type"] = "gyro_accel_mag";
+        j["stamp"] = f.stamp;
+        j["gyro_rad_s"] = floats<3>(f.value);
+        j["accel_g"] = floats<3>(f.value + 3);
+        j["mag"] = floats<3>(f.value + 6);
       } else {
-        j.key("type").string("euler").key("stamp").integer(f.stamp);
-        floats<3>(j.key("euler_deg"), f.value);
+        j["type"] = "euler";
+        j["stamp"] = f.stamp;
+        j["euler_deg"] = floats<3>(f.value);
       }
-      emit(j.end_object());
+      emit(j);
     });
-    summary.begin_object()
-        .key("frames").integer(d.counters().frames)
-        .key("crc_errors").integer(d.counters().crc_errors)
-        .key("bytes_skipped").integer(d.counters().bytes_skipped)
-        .end_object();
+    summary["frames"] = d.counters().frames;
+    summary["crc_errors"] = d.counters().crc_errors;
+    summary["bytes_skipped"] = d.counters().bytes_skipped;
   } else {
     protocol::WitMotionDecoder d;
     d.feed(bytes.data(), bytes.size(), [](const protocol::WitPacket& p) {
-      apps::Json j;
-      j.begin_object();
+      Json j;
       switch (p.type) {
         case protocol::WitPacket::Type::accel:
-          floats<3>(j.key("type").string("accel").key("g"), p.value).key("temp_c").number(p.temp_c);
+          j["type"] = "accel";
+          j["g"] = floats<3>(p.value);
+          j["temp_c"] = p.temp_c;
           break;
         case protocol::WitPacket::Type::gyro:
-          floats<3>(j.key("type").string("gyro").key("deg_s"), p.value).key("temp_c").number(p.temp_c);
+          j["type"] = "gyro";
+          j["deg_s"] = floats<3>(p.value);
+          j["temp_c"] = p.temp_c;
           break;
         case protocol::WitPacket::Type::angle:
-          floats<3>(j.key("type").string("angle").key("deg"), p.value);
+          j["type"] = "angle";
+          j["deg"] = floats<3>(p.value);
           break;
       }
-      emit(j.end_object());
+      emit(j);
     });
-    summary.begin_object()
-        .key("frames").integer(d.counters().packets)
-        .key("crc_errors").integer(d.counters().checksum_errors)
-        .key("bytes_skipped").integer(d.counters().bytes_skipped)
-        .key("unknown_types").integer(d.counters().unknown_types)
-        .end_object();
+    summary["frames"] = d.counters().packets;
+    summary["crc_errors"] = d.counters().checksum_errors;
+    summary["bytes_skipped"] = d.counters().bytes_skipped;
+    summary["unknown_types"] = d.counters().unknown_types;
   }
   emit(summary);
   return 0;
 }
 
-const char* controller_name(std::uint8_t id) {
-  switch (static_cast<protocol::ControllerId>(id)) {
-    case protocol::ControllerId::fl_lqr: return "fl-lqr";
-    case protocol::ControllerId::kinematic: return "kinematic";
-  }
-  return "unknown";
-}
-
-const char* scenario_name(std::uint8_t id) {
-  control::Scenario s;
-  return runtime::scenario_from_id(id, s) ? control::to_string(s) : "unknown";
-}
-
-const char* mode_name(std::uint8_t m) {
-  return m <= static_cast<std::uint8_t>(runtime::Mode::calibrate) ? runtime::to_string(static_cast<runtime::Mode>(m))
-                                                              : "unknown";
-}
-
-// `trailer`: the signature of a signed command (nullptr for an unsigned one); the tag is
-// not checked here (no key), only shown to be there.
+// A signed command: its decoded fields (station/telemetry_view.hpp), and the trailer's key,
+// sender and stamp (the tag is not checked here: there is no key, only shown to be there).
 void emit_command(const protocol::Command& c, const std::uint8_t* trailer) {
-  apps::Json j;
-  j.begin_object().key("type").string(protocol::to_string(c.type)).key("seq").integer(c.seq);
+  Json j = station::command_json(c);
   if (trailer != nullptr) {
     long long stamp = 0;
     for (int i = 5; i >= 0; --i) stamp = (stamp << 8) | trailer[2 + i];
-    j.key("signed").begin_object().key("key_id").integer(trailer[0]).key("sender").integer(trailer[1]);
-    j.key("stamp").integer(stamp).end_object();
+    Json fields;
+    fields["type"] = j["type"];
+    fields["seq"] = j["seq"];
+    fields["signed"] = {{"key_id", trailer[0]}, {"sender", trailer[1]}, {"stamp", stamp}};
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      if (it.key() != "type" && it.key() != "seq") fields[it.key()] = it.value();
+    }
+    j = fields;
   }
-  switch (c.type) {
-    case protocol::MsgType::goto_pose:
-      floats<6>(j.key("pose"), c.pose).key("duration_ms").integer(c.duration_ms);
-      break;
-    case protocol::MsgType::stream_point:
-      j.key("t_ms").integer(c.t_ms);
-      floats<6>(j.key("pose"), c.pose);
-      floats<6>(j.key("rate"), c.rate);
-      floats<6>(j.key("accel"), c.accel);
-      break;
-    case protocol::MsgType::run_scenario: j.key("scenario").string(scenario_name(c.scenario)); break;
-    case protocol::MsgType::select_controller:
-      j.key("controller").string(controller_name(c.controller));
-      break;
-    case protocol::MsgType::param_list:
-      j.key("first").integer(c.param_first).key("count").integer(c.param_count);
-      break;
-    case protocol::MsgType::param_get:
-    case protocol::MsgType::param_reset: j.key("id").integer(c.param_id); break;
-    case protocol::MsgType::param_set: j.key("id").integer(c.param_id).key("value").number(c.param_value); break;
-    case protocol::MsgType::calibrate:
-      j.key("save").boolean((c.calibrate_flags & protocol::kCalibrateSave) != 0);
-      break;
-    default: break;
-  }
-  emit(j.end_object());
+  emit(j);
 }
 
 void emit_param_value(const protocol::ParamValue& v) {
-  apps::Json j;
   const params::ParamInfo* row = params::find_param(v.id);
-  j.begin_object().key("type").string("param_value").key("seq").integer(v.seq).key("command_seq").integer(v.command_seq);
-  j.key("id").integer(v.id).key("name").string(row != nullptr ? row->name : "unknown");
-  j.key("value").number(v.value).key("modified").boolean(v.modified != 0);
-  emit(j.end_object());
+  Json j;
+  j["type"] = "param_value";
+  j["seq"] = v.seq;
+  j["command_seq"] = v.command_seq;
+  j["id"] = v.id;
+  j["name"] = row != nullptr ? row->name : "unknown";
+  j["value"] = v.value;
+  j["modified"] = v.modified != 0;
+  emit(j);
 }
 
 void emit_param_page(const protocol::ParamPage& g) {
-  apps::Json j;
-  j.begin_object().key("type").string("param_page").key("seq").integer(g.seq).key("command_seq").integer(g.command_seq);
-  j.key("total").integer(g.total).key("first").integer(g.first).key("entries").begin_array();
-  for (int k = 0; k < g.count; ++k) {
+  Json j;
+  j["type"] = "param_page";
+  j["seq"] = g.seq;
+  j["command_seq"] = g.command_seq;
+  j["total"] = g.total;
+  j["first"] = g.first;
+  j["entries"] = Json::array();
+  for (int k = 0; k < g.count && k < protocol::kParamPageEntries; ++k) {
     const protocol::ParamEntry& e = g.entry[k];
-    j.begin_object().key("id").integer(e.id).key("name").string(e.name).key("unit").string(e.unit);
-    j.key("value").number(e.value).key("default").number(e.default_value).key("min").number(e.min);
-    j.key("max").number(e.max).key("modified").boolean(e.modified != 0).end_object();
+    Json x;
+    x["id"] = e.id;
+    x["name"] = std::string(e.name, strnlen(e.name, sizeof e.name));
+    x["unit"] = std::string(e.unit, strnlen(e.unit, sizeof e.unit));
+    x["value"] = e.value;
+    x["default"] = e.default_value;
+    x["min"] = e.min;
+    x["max"] = e.max;
+    x["modified"] = e.modified != 0;
+    j["entries"].push_back(x);
   }
-  j.end_array();
-  emit(j.end_object());
-}
-
-void emit_reply(const protocol::Reply& r) {
-  apps::Json j;
-  j.begin_object().key("type").string(protocol::to_string(r.type)).key("seq").integer(r.seq);
-  j.key("command").string(protocol::to_string(r.command)).key("command_seq").integer(r.command_seq);
-  if (r.type == protocol::MsgType::nack) j.key("reason").string(protocol::to_string(r.reason));
-  emit(j.end_object());
+  emit(j);
 }
 
 void emit_telemetry(const protocol::Telemetry& t) {
-  apps::Json j;
-  j.begin_object().key("type").string("telemetry").key("seq").integer(t.seq).key("time_ms").integer(t.time_ms);
-  j.key("mode").string(mode_name(t.mode)).key("controller").string(controller_name(t.controller));
-  j.key("scenario").string(scenario_name(t.scenario));
-  j.key("faults").begin_array();
-  for (std::uint32_t bit = 0; bit < 32; ++bit) {
-    if ((t.faults & (1U << bit)) == 0U) continue;
-    char name[32];
-    if (runtime::fault_name(bit, name, sizeof name)) {
-      j.string(name);
-    } else {
-      j.string(("bit_" + std::to_string(bit)).c_str());
-    }
-  }
-  j.end_array();
-  floats<12>(j.key("estimate"), t.estimate);
-  floats<12>(j.key("reference"), t.reference);
-  floats<6>(j.key("legs_m"), t.legs_m);
-  j.key("duty").begin_array();
-  for (std::int16_t d : t.duty_q15) j.number(d / 32768.0);
-  j.end_array();
-  floats<6>(j.key("force_n"), t.force_n);
-  j.key("counters").begin_object();
-  for (const runtime::CounterInfo& c : runtime::kCounterTable) j.key(c.name).integer(t.counters[c.id]);
-  j.end_object();
-  j.key("timing_ns").begin_object().key("fast_last").integer(t.fast_last_ns).key("fast_max").integer(t.fast_max_ns);
-  j.key("slow_last").integer(t.slow_last_ns).key("slow_max").integer(t.slow_max_ns).end_object();
-  j.key("link").begin_object().key("key").boolean((t.link_flags & protocol::kLinkFlagKey) != 0);
-  j.key("insecure").boolean((t.link_flags & protocol::kLinkFlagInsecure) != 0);
-  j.key("stopping").boolean((t.link_flags & protocol::kLinkFlagStopping) != 0);
-  j.key("link_loss_ms").integer(t.link_loss_ms).key("heartbeat_age_ms").integer(t.heartbeat_age_ms).end_object();
-  j.key("params").begin_object().key("load").string(runtime::to_string(static_cast<runtime::ImageLoad>(t.param_load)));
-  j.key("unsaved").boolean(t.params_unsaved != 0).key("seq").integer(t.param_seq).end_object();
-  j.key("calibration").begin_object();
-  j.key("phase").string(runtime::to_string(static_cast<runtime::CalPhase>(t.cal_phase)));
-  j.key("reason").string(runtime::to_string(static_cast<runtime::CalReason>(t.cal_reason)));
-  j.key("stopped").begin_array();
-  for (int i = 0; i < 6; ++i) j.boolean(((t.cal_stopped >> i) & 1U) != 0U);
-  j.end_array().key("legs").begin_array();
-  for (int i = 0; i < 6; ++i) {
-    j.begin_object().key("result").string(runtime::to_string(static_cast<runtime::CalLegResult>(t.cal_result[i])));
-    j.key("retracted_code").integer(t.cal_retracted[i]).key("extended_code").integer(t.cal_extended[i]).end_object();
-  }
-  j.end_array().end_object();
-  emit(j.end_object());
+  Json j;
+  j["type"] = "telemetry";
+  const Json fields = station::telemetry_json(t);  // kept: items() of a temporary would dangle
+  for (const auto& [k, v] : fields.items()) j[k] = v;
+  emit(j);
 }
 
 int cmd_link_decode(const std::vector<std::string>& a) {
@@ -426,7 +372,7 @@ int cmd_link_decode(const std::vector<std::string>& a) {
     protocol::ParamPage g{};
     if (protocol::decode_param_page(p, n, g) == protocol::LinkDecode::ok) return emit_param_page(g);
     const protocol::LinkDecode dr = protocol::decode_reply(p, n, r);
-    if (dr == protocol::LinkDecode::ok) return emit_reply(r);
+    if (dr == protocol::LinkDecode::ok) return emit(station::reply_json(r));
     const protocol::LinkDecode dt = protocol::decode_telemetry(p, n, t);
     if (dt == protocol::LinkDecode::ok) return emit_telemetry(t);
     // The decoder of the message's own kind says why.
@@ -434,20 +380,20 @@ int cmd_link_decode(const std::vector<std::string>& a) {
     if (dr != protocol::LinkDecode::unknown_type) why = dr;
     if (dt != protocol::LinkDecode::unknown_type) why = dt;
     ++undecodable;
-    apps::Json j;
-    j.begin_object().key("type").string("undecodable").key("reason").string(protocol::to_string(why));
-    j.key("first_byte").integer(n > 0 ? p[0] : -1).key("bytes").integer(static_cast<long long>(n));
-    emit(j.end_object());
+    Json j;
+    j["type"] = "undecodable";
+    j["reason"] = protocol::to_string(why);
+    j["first_byte"] = n > 0 ? p[0] : -1;
+    j["bytes"] = n;
+    emit(j);
   });
   const protocol::LinkCounters& k = d.counters();
-  apps::Json summary;
-  summary.begin_object()
-      .key("frames").integer(k.frames)
-      .key("crc_errors").integer(k.crc_errors)
-      .key("malformed").integer(k.malformed)
-      .key("oversized").integer(k.oversized)
-      .key("undecodable").integer(undecodable)
-      .end_object();
+  Json summary;
+  summary["frames"] = k.frames;
+  summary["crc_errors"] = k.crc_errors;
+  summary["malformed"] = k.malformed;
+  summary["oversized"] = k.oversized;
+  summary["undecodable"] = undecodable;
   emit(summary);
   return 0;
 }

@@ -50,7 +50,7 @@
 namespace {
 
 using namespace stewart;
-using nlohmann::json;
+using json = nlohmann::ordered_json;
 using protocol::MsgType;
 using station::Outcome;
 

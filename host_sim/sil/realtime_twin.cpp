@@ -1,18 +1,22 @@
 #include "sil/realtime_twin.hpp"
 
+
+
 #include <time.h>
 
 #include <algorithm>
 #include <memory>
 #include <vector>
 
-#include "apps/json.hpp"
+#include <nlohmann/json.hpp>
+
 #include "host_shell.hpp"
 #include "key_file.hpp"
 #include "param_file.hpp"
 #include "runtime/firmware.hpp"
 #include "sil/alloc_counter.hpp"
 #include "sil/sim_devices.hpp"
+#include "station/telemetry_view.hpp"
 #include "udp.hpp"
 
 namespace stewart::sim {
@@ -184,18 +188,18 @@ TwinStats run_twin(const SilConfig& c, const TwinConfig& t, const volatile std::
 }
 
 std::string twin_json(const TwinConfig& c, const TwinStats& s) {
-  apps::Json j;
-  j.begin_object().key("target").string("twin").key("ok").boolean(s.ok);
-  if (!s.ok) j.key("error").string(s.error.c_str());
-  j.key("link").string((c.bind_host + ":" + std::to_string(s.port)).c_str());
-  j.key("ticks").integer(static_cast<long long>(s.ticks)).key("slips").integer(static_cast<long long>(s.slips));
-  j.key("late_us").begin_object().key("p50").number(s.late_p50_us).key("p99").number(s.late_p99_us);
-  j.key("max").number(s.late_max_us).end_object();
-  fault_names(j.key("faults"), s.faults);
-  j.key("final_mode").string(s.final_mode.c_str());
-  j.key("fw_heap_allocs").integer(static_cast<long long>(s.fw_heap_allocs));
-  j.end_object();
-  return j.str();
+  nlohmann::ordered_json j;
+  j["target"] = "twin";
+  j["ok"] = s.ok;
+  if (!s.ok) j["error"] = s.error;
+  j["link"] = c.bind_host + ":" + std::to_string(s.port);
+  j["ticks"] = s.ticks;
+  j["slips"] = s.slips;
+  j["late_us"] = {{"p50", s.late_p50_us}, {"p99", s.late_p99_us}, {"max", s.late_max_us}};
+  j["faults"] = station::fault_names(s.faults);
+  j["final_mode"] = s.final_mode;
+  j["fw_heap_allocs"] = s.fw_heap_allocs;
+  return j.dump();
 }
 
 }  // namespace stewart::sim

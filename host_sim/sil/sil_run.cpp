@@ -1,13 +1,15 @@
 #include "sil/sil_run.hpp"
 
 
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <random>
 
-#include "apps/json.hpp"
+#include <nlohmann/json.hpp>
+
 #include "control/fl_lqr.hpp"
 #include "devices/sensors.hpp"
 #include "host_shell.hpp"
@@ -21,6 +23,7 @@
 #include "runtime/scenario_ids.hpp"
 #include "scenarios/trajectory.hpp"
 #include "station/command_signer.hpp"
+#include "station/telemetry_view.hpp"
 #include "pil/qemu_target.hpp"
 #include "sil/alloc_counter.hpp"
 #include "sil/sim_devices.hpp"
@@ -383,63 +386,62 @@ SilResult run_sil(const SilConfig& c) {
   return r;
 }
 
-void fault_names(apps::Json& j, std::uint32_t bits) {
-  j.begin_array();
-  for (std::uint32_t bit = 0; bit < 32; ++bit) {
-    if ((bits & (1U << bit)) == 0U) continue;
-    char name[32];
-    if (runtime::fault_name(bit, name, sizeof name)) j.string(name);
-  }
-  j.end_array();
-}
-
 std::string summary_json(const SilConfig& c, const SilResult& r) {
-  apps::Json j;
-  j.begin_object();
-  j.key("scenario").string(c.trajectory_file.empty() ? control::to_string(c.scenario) : c.trajectory_file.c_str());
-  j.key("controller").string(c.kinematic ? "kinematic" : "fl-lqr");
-  j.key("profile").string(c.profile->name);
-  j.key("seed").integer(static_cast<long long>(c.seed));
-  j.key("target").string(c.pil_image.empty() ? "sil" : "pil");
-  if (!c.ideal.empty()) j.key("ideal").string(c.ideal.c_str());
+  nlohmann::ordered_json j;
+  j["scenario"] = c.trajectory_file.empty() ? std::string(control::to_string(c.scenario)) : c.trajectory_file;
+  j["controller"] = c.kinematic ? "kinematic" : "fl-lqr";
+  j["profile"] = c.profile->name;
+  j["seed"] = c.seed;
+  j["target"] = c.pil_image.empty() ? "sil" : "pil";
+  if (!c.ideal.empty()) j["ideal"] = c.ideal;
   if (c.sensors.pot_offset_max_codes > 0.0 || c.sensors.pot_span_error_max > 0.0) {
-    j.key("pot_error").begin_object().key("offset_max_codes").number(c.sensors.pot_offset_max_codes);
-    j.key("span_error_max").number(c.sensors.pot_span_error_max).end_object();
+    j["pot_error"] = {{"offset_max_codes", c.sensors.pot_offset_max_codes},
+                      {"span_error_max", c.sensors.pot_span_error_max}};
   }
   if (r.calibration.run) {
     const CalibrationReport& cr = r.calibration;
-    j.key("calibration").begin_object().key("phase").string(cr.phase.c_str()).key("reason").string(cr.reason.c_str());
-    j.key("duration_s").number(cr.duration_s).key("max_error_codes").number(cr.max_error_codes);
-    j.key("legs").begin_array();
+    nlohmann::ordered_json cal;
+    cal["phase"] = cr.phase;
+    cal["reason"] = cr.reason;
+    cal["duration_s"] = cr.duration_s;
+    cal["max_error_codes"] = cr.max_error_codes;
+    cal["legs"] = nlohmann::ordered_json::array();
     for (int i = 0; i < 6; ++i) {
-      j.begin_object().key("result").string(cr.leg_result[i].c_str());
-      j.key("retracted").integer(cr.retracted[i]).key("true_retracted").number(cr.true_retracted[i]);
-      j.key("extended").integer(cr.extended[i]).key("true_extended").number(cr.true_extended[i]).end_object();
+      nlohmann::ordered_json leg;
+      leg["result"] = cr.leg_result[i];
+      leg["retracted"] = cr.retracted[i];
+      leg["true_retracted"] = cr.true_retracted[i];
+      leg["extended"] = cr.extended[i];
+      leg["true_extended"] = cr.true_extended[i];
+      cal["legs"].push_back(leg);
     }
-    j.end_array().end_object();
+    j["calibration"] = cal;
   }
-  j.key("ok").boolean(r.ok);
-  if (!r.ok) j.key("error").string(r.error.c_str());
-  j.key("boot_s").number(r.boot_s).key("sim_s").number(r.sim_s).key("wall_s").number(r.wall_s);
-  j.key("rtf").number(r.rtf);
-  j.key("e_t_final").number(r.e_t_final).key("e_l_final").number(r.e_l_final);
-  j.key("e_t_rms").number(r.e_t_rms).key("e_l_rms").number(r.e_l_rms);
-  j.key("max_error").begin_object();
+  j["ok"] = r.ok;
+  if (!r.ok) j["error"] = r.error;
+  j["boot_s"] = r.boot_s;
+  j["sim_s"] = r.sim_s;
+  j["wall_s"] = r.wall_s;
+  j["rtf"] = r.rtf;
+  j["e_t_final"] = r.e_t_final;
+  j["e_l_final"] = r.e_l_final;
+  j["e_t_rms"] = r.e_t_rms;
+  j["e_l_rms"] = r.e_l_rms;
+  nlohmann::ordered_json max_error;
   const char* axes[6] = {"x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad"};
-  for (int a = 0; a < 6; ++a) j.key(axes[a]).number(r.max_error[a]);
-  j.end_object();
-  j.key("deadline_overruns").integer(r.deadline_overruns);
-  j.key("fw_heap_allocs").integer(static_cast<long long>(r.fw_heap_allocs));
-  fault_names(j.key("faults"), r.faults_seen);
-  j.key("final_mode").string(r.final_mode.c_str());
-  j.key("non_finite").boolean(r.non_finite);
-  j.key("rate_bias_error_rad_s").number(r.rate_bias_error_rad_s);
+  for (int a = 0; a < 6; ++a) max_error[axes[a]] = r.max_error[a];
+  j["max_error"] = max_error;
+  j["deadline_overruns"] = r.deadline_overruns;
+  j["fw_heap_allocs"] = r.fw_heap_allocs;
+  j["faults"] = station::fault_names(r.faults_seen);
+  j["final_mode"] = r.final_mode;
+  j["non_finite"] = r.non_finite;
+  j["rate_bias_error_rad_s"] = r.rate_bias_error_rad_s;
   if (!c.pil_image.empty()) {
-    j.key("fast_tick_insns_max").integer(r.fast_tick_insns_max);
-    j.key("slow_step_insns_max").integer(r.slow_step_insns_max);
+    j["fast_tick_insns_max"] = r.fast_tick_insns_max;
+    j["slow_step_insns_max"] = r.slow_step_insns_max;
   }
-  j.end_object();
-  return j.str();
+  return j.dump();
 }
 
 }  // namespace stewart::sim

@@ -7,7 +7,6 @@
 #include <string>
 #include <vector>
 
-#include "apps/json.hpp"
 #include "control/reference.hpp"
 #include "params/profile.hpp"
 #include "plant/ode_plant.hpp"
@@ -77,8 +76,5 @@ SilResult run_sil(const SilConfig& c);
 
 // The summary as one line of JSON (the fields stewart_sim prints).
 std::string summary_json(const SilConfig& c, const SilResult& r);
-
-// The names of the fault bits set in `bits` (runtime/faults.hpp), as a JSON array of strings.
-void fault_names(apps::Json& j, std::uint32_t bits);
 
 }  // namespace stewart::sim

@@ -72,10 +72,10 @@ std::string modes_text(std::uint8_t modes) {
   return s;
 }
 
-nlohmann::json row_json(const ParamRow& r) {
+nlohmann::ordered_json row_json(const ParamRow& r) {
   // An integer row's numbers as integers, so a backup reads as the table does.
   const auto number = [&r](double v) {
-    return r.integer ? nlohmann::json(static_cast<long long>(std::llround(v))) : nlohmann::json(v);
+    return r.integer ? nlohmann::ordered_json(static_cast<long long>(std::llround(v))) : nlohmann::ordered_json(v);
   };
   return {{"id", r.id},
           {"name", r.name},
@@ -89,8 +89,8 @@ nlohmann::json row_json(const ParamRow& r) {
           {"settable", modes_text(r.modes)}};
 }
 
-nlohmann::json backup_json(const std::vector<ParamRow>& rows) {
-  nlohmann::json values = nlohmann::json::object();
+nlohmann::ordered_json backup_json(const std::vector<ParamRow>& rows) {
+  nlohmann::ordered_json values = nlohmann::ordered_json::object();
   for (const ParamRow& r : rows) {
     if (r.modes == 0) continue;
     if (r.integer) {
@@ -102,7 +102,7 @@ nlohmann::json backup_json(const std::vector<ParamRow>& rows) {
   return {{"format", "stewart-params"}, {"version", 1}, {"params", values}};
 }
 
-bool plan_restore(const nlohmann::json& backup, const std::vector<ParamRow>& rows, std::vector<RestoreStep>& steps,
+bool plan_restore(const nlohmann::ordered_json& backup, const std::vector<ParamRow>& rows, std::vector<RestoreStep>& steps,
                   std::vector<std::string>& problems) {
   steps.clear();
   problems.clear();
@@ -140,8 +140,8 @@ bool plan_restore(const nlohmann::json& backup, const std::vector<ParamRow>& row
     } else if (r->integer && x != std::floor(x)) {
       problems.push_back(name + ": an integer parameter, got " + v.dump());
     } else if (x < r->min || x > r->max) {
-      problems.push_back(name + ": " + v.dump() + " is outside " + nlohmann::json(r->min).dump() + " .. " +
-                         nlohmann::json(r->max).dump() + " " + r->unit);
+      problems.push_back(name + ": " + v.dump() + " is outside " + nlohmann::ordered_json(r->min).dump() + " .. " +
+                         nlohmann::ordered_json(r->max).dump() + " " + r->unit);
     } else if (x != r->value) {
       steps.push_back(RestoreStep{r, x});
     }

@@ -30,10 +30,10 @@ const ParamRow* find_row(const std::vector<ParamRow>& rows, const std::string& n
 // Where a set is accepted, in words ("idle, fault, boot, init", "any mode", "read-only").
 std::string modes_text(std::uint8_t modes);
 
-nlohmann::json row_json(const ParamRow& r);
+nlohmann::ordered_json row_json(const ParamRow& r);
 // A backup: {"format": "stewart-params", "version": 1, "params": {name: value, ...}} with
 // every row that can be set.
-nlohmann::json backup_json(const std::vector<ParamRow>& rows);
+nlohmann::ordered_json backup_json(const std::vector<ParamRow>& rows);
 
 struct RestoreStep {
   const ParamRow* row;
@@ -42,7 +42,7 @@ struct RestoreStep {
 // Checks a backup against the platform's table: the format, every name known and
 // settable, every value a number of the row's type inside its range. Returns the sets it
 // takes (values already equal are left out), or false with every problem in `problems`.
-bool plan_restore(const nlohmann::json& backup, const std::vector<ParamRow>& rows, std::vector<RestoreStep>& steps,
+bool plan_restore(const nlohmann::ordered_json& backup, const std::vector<ParamRow>& rows, std::vector<RestoreStep>& steps,
                   std::vector<std::string>& problems);
 
 }  // namespace stewart::station

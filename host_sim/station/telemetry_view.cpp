@@ -18,15 +18,15 @@ constexpr double kRadToDeg = 57.29577951308232;
 constexpr double kStaleMs = 100.0;
 
 template <std::size_t N, class T>
-nlohmann::json array_of(const T (&v)[N]) {
-  nlohmann::json a = nlohmann::json::array();
+nlohmann::ordered_json array_of(const T (&v)[N]) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < N; ++i) a.push_back(v[i]);
   return a;
 }
 
-nlohmann::json floats(const float* v, int n) {
-  nlohmann::json a = nlohmann::json::array();
-  for (int i = 0; i < n; ++i) a.push_back(std::isfinite(v[i]) ? nlohmann::json(static_cast<double>(v[i])) : nlohmann::json());
+nlohmann::ordered_json floats(const float* v, int n) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (int i = 0; i < n; ++i) a.push_back(std::isfinite(v[i]) ? nlohmann::ordered_json(static_cast<double>(v[i])) : nlohmann::ordered_json());
   return a;
 }
 
@@ -65,8 +65,8 @@ const char* scenario_name(std::uint8_t scenario) {
   return "unknown";
 }
 
-nlohmann::json fault_names(std::uint32_t bits) {
-  nlohmann::json a = nlohmann::json::array();
+nlohmann::ordered_json fault_names(std::uint32_t bits) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
   for (std::uint32_t bit = 0; bit < 32; ++bit) {
     if ((bits & (1U << bit)) == 0U) continue;
     char name[32];
@@ -75,8 +75,8 @@ nlohmann::json fault_names(std::uint32_t bits) {
   return a;
 }
 
-nlohmann::json telemetry_json(const protocol::Telemetry& t) {
-  nlohmann::json j;
+nlohmann::ordered_json telemetry_json(const protocol::Telemetry& t) {
+  nlohmann::ordered_json j;
   j["seq"] = t.seq;
   j["time_ms"] = t.time_ms;
   j["mode"] = mode_name(t.mode);
@@ -90,7 +90,7 @@ nlohmann::json telemetry_json(const protocol::Telemetry& t) {
   j["legs_m"] = floats(t.legs_m, 6);
   j["duty_q15"] = array_of(t.duty_q15);
   j["force_n"] = floats(t.force_n, 6);
-  nlohmann::json counters;
+  nlohmann::ordered_json counters;
   for (const runtime::CounterInfo& c : runtime::kCounterTable) counters[c.name] = t.counters[c.id];
   j["counters"] = counters;
   j["fast_ns"] = {{"last", t.fast_last_ns}, {"max", t.fast_max_ns}};
@@ -99,11 +99,11 @@ nlohmann::json telemetry_json(const protocol::Telemetry& t) {
                {"insecure", (t.link_flags & protocol::kLinkFlagInsecure) != 0},
                {"stopping", (t.link_flags & protocol::kLinkFlagStopping) != 0},
                {"link_loss_ms", t.link_loss_ms},
-               {"heartbeat_age_ms", t.heartbeat_age_ms == 0xFFFFFFFFU ? nlohmann::json() : nlohmann::json(t.heartbeat_age_ms)}};
+               {"heartbeat_age_ms", t.heartbeat_age_ms == 0xFFFFFFFFU ? nlohmann::ordered_json() : nlohmann::ordered_json(t.heartbeat_age_ms)}};
   j["params"] = {{"load", runtime::to_string(static_cast<runtime::ImageLoad>(t.param_load))},
                  {"unsaved", t.params_unsaved != 0},
                  {"seq", t.param_seq}};
-  nlohmann::json legs = nlohmann::json::array();
+  nlohmann::ordered_json legs = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < 6; ++i) legs.push_back(runtime::to_string(static_cast<runtime::CalLegResult>(t.cal_result[i])));
   j["calibration"] = {{"phase", runtime::to_string(static_cast<runtime::CalPhase>(t.cal_phase))},
                       {"reason", runtime::to_string(static_cast<runtime::CalReason>(t.cal_reason))},
@@ -114,9 +114,9 @@ nlohmann::json telemetry_json(const protocol::Telemetry& t) {
   return j;
 }
 
-nlohmann::json command_json(const protocol::Command& c) {
+nlohmann::ordered_json command_json(const protocol::Command& c) {
   using protocol::MsgType;
-  nlohmann::json j{{"type", protocol::to_string(c.type)}, {"seq", c.seq}};
+  nlohmann::ordered_json j{{"type", protocol::to_string(c.type)}, {"seq", c.seq}};
   switch (c.type) {
     case MsgType::goto_pose:
       j["pose"] = floats(c.pose, 6);
@@ -138,7 +138,7 @@ nlohmann::json command_json(const protocol::Command& c) {
     case MsgType::param_reset: j["id"] = c.param_id; break;
     case MsgType::param_set:
       j["id"] = c.param_id;
-      j["value"] = std::isfinite(c.param_value) ? nlohmann::json(c.param_value) : nlohmann::json();
+      j["value"] = std::isfinite(c.param_value) ? nlohmann::ordered_json(c.param_value) : nlohmann::ordered_json();
       break;
     case MsgType::calibrate: j["save"] = (c.calibrate_flags & protocol::kCalibrateSave) != 0; break;
     case MsgType::provision_key: j["key_id"] = c.key_id; break;  // never the key itself
@@ -147,8 +147,8 @@ nlohmann::json command_json(const protocol::Command& c) {
   return j;
 }
 
-nlohmann::json reply_json(const protocol::Reply& r) {
-  nlohmann::json j{{"type", protocol::to_string(r.type)},
+nlohmann::ordered_json reply_json(const protocol::Reply& r) {
+  nlohmann::ordered_json j{{"type", protocol::to_string(r.type)},
                    {"seq", r.seq},
                    {"command", protocol::to_string(r.command)},
                    {"command_seq", r.command_seq}};
@@ -159,11 +159,11 @@ nlohmann::json reply_json(const protocol::Reply& r) {
   return j;
 }
 
-nlohmann::json health_json(const LinkSession& s) {
+nlohmann::ordered_json health_json(const LinkSession& s) {
   const LinkHealth& h = s.health();
-  nlohmann::json j;
+  nlohmann::ordered_json j;
   j["telemetry"] = h.telemetry;
-  j["telemetry_age_ms"] = s.have_telemetry() ? nlohmann::json(s.telemetry_age_ms()) : nlohmann::json();
+  j["telemetry_age_ms"] = s.have_telemetry() ? nlohmann::ordered_json(s.telemetry_age_ms()) : nlohmann::ordered_json();
   j["telemetry_lost"] = h.telemetry_lost;
   j["frames"] = h.frames.frames;
   j["crc_errors"] = h.frames.crc_errors;
@@ -171,8 +171,8 @@ nlohmann::json health_json(const LinkSession& s) {
   j["heartbeats_sent"] = h.heartbeats_sent;
   j["heartbeat_acks"] = h.heartbeat_acks;
   if (h.heartbeat_nack != protocol::NackReason::none) j["heartbeat_nack"] = protocol::to_string(h.heartbeat_nack);
-  j["rtt_ms"] = {{"last", h.rtt_last_ms >= 0 ? nlohmann::json(h.rtt_last_ms) : nlohmann::json()},
-                 {"median", h.rtt_median_ms >= 0 ? nlohmann::json(h.rtt_median_ms) : nlohmann::json()}};
+  j["rtt_ms"] = {{"last", h.rtt_last_ms >= 0 ? nlohmann::ordered_json(h.rtt_last_ms) : nlohmann::ordered_json()},
+                 {"median", h.rtt_median_ms >= 0 ? nlohmann::ordered_json(h.rtt_median_ms) : nlohmann::ordered_json()}};
   if (!h.transport_error.empty()) j["transport_error"] = h.transport_error;
   return j;
 }

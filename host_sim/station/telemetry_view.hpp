@@ -15,14 +15,14 @@
 namespace stewart::station {
 
 // The fault bits as names ("pot_open_3", "link_loss").
-nlohmann::json fault_names(std::uint32_t bits);
+nlohmann::ordered_json fault_names(std::uint32_t bits);
 // Every field of a telemetry frame, decoded and named (units in the names: _m, _rad, _q15).
-nlohmann::json telemetry_json(const protocol::Telemetry& t);
+nlohmann::ordered_json telemetry_json(const protocol::Telemetry& t);
 // A command as sent (its fields by type, floats in SI units) and a reply, decoded.
-nlohmann::json command_json(const protocol::Command& c);
-nlohmann::json reply_json(const protocol::Reply& r);
+nlohmann::ordered_json command_json(const protocol::Command& c);
+nlohmann::ordered_json reply_json(const protocol::Reply& r);
 // The link's health: ages in ms, counts, round trips.
-nlohmann::json health_json(const LinkSession& s);
+nlohmann::ordered_json health_json(const LinkSession& s);
 
 struct StatusView {
   std::string link_name;

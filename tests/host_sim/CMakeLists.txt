@@ -47,9 +47,9 @@ add_test(NAME ${_n}.lqr_default_is_discrete COMMAND ${_m} lqr)
 set_tests_properties(${_n}.lqr_default_is_discrete PROPERTIES PASS_REGULAR_EXPRESSION "\"design\":\"discrete\"")
 add_test(NAME ${_n}.dynamics COMMAND ${_m} dynamics 0 0 0.32 0 0 0 0 0 0 0 0 0)
 set_tests_properties(${_n}.dynamics PROPERTIES PASS_REGULAR_EXPRESSION
-  "^\\{\"M\":\\[\\[.*\"C_nu\":\\[0,0,0,0,0,0\\],\"G\":\\[[-0-9.e]+,[-0-9.e]+,6\\.89[0-9]*,.*\"H\":\\[\\[")
+  "^\\{\"M\":\\[\\[.*\"C_nu\":\\[0\\.0,0\\.0,0\\.0,0\\.0,0\\.0,0\\.0\\],\"G\":\\[[-0-9.e]+,[-0-9.e]+,6\\.89[0-9]*,.*\"H\":\\[\\[")
 add_test(NAME ${_n}.trajectory COMMAND ${_m} trajectory ${CMAKE_CURRENT_SOURCE_DIR}/data/circle.csv)
-set_tests_properties(${_n}.trajectory PROPERTIES PASS_REGULAR_EXPRESSION "\"rows\":9,\"start_s\":0,\"end_s\":8")
+set_tests_properties(${_n}.trajectory PROPERTIES PASS_REGULAR_EXPRESSION "\"rows\":9,\"start_s\":0\\.0,\"end_s\":8\\.0")
 add_test(NAME ${_n}.trajectory_broken COMMAND ${_m} trajectory ${CMAKE_CURRENT_SOURCE_DIR}/data/broken.csv)
 set_tests_properties(${_n}.trajectory_broken PROPERTIES WILL_FAIL TRUE)
 add_test(NAME ${_n}.trajectory_broken_says_line COMMAND sh -c "${_m} trajectory ${CMAKE_CURRENT_SOURCE_DIR}/data/broken.csv 2>&1; true")
@@ -71,10 +71,10 @@ foreach(fmt hfi-a9 witmotion)
 endforeach()
 add_test(NAME ${_n}.imu_decode_hfi COMMAND ${_m} imu-decode ${CMAKE_CURRENT_BINARY_DIR}/hfi-a9.bin)
 set_tests_properties(${_n}.imu_decode_hfi PROPERTIES FIXTURES_REQUIRED capture_hfi-a9 PASS_REGULAR_EXPRESSION
-  "\\{\"type\":\"gyro_accel_mag\",\"stamp\":1000,\"gyro_rad_s\":\\[0\\.5,-0\\.25,0\\.125\\],\"accel_g\":\\[0,0,1\\],\"mag\":\\[0\\.2[0-9]*,0\\.3[0-9]*,0\\.4[0-9]*\\]\\}\n\\{\"type\":\"euler\",\"stamp\":2000,\"euler_deg\":\\[1\\.5,-2\\.5,90\\]\\}.*\\{\"frames\":5,\"crc_errors\":[1-9][0-9]*,\"bytes_skipped\":52\\}")
+  "\\{\"type\":\"gyro_accel_mag\",\"stamp\":1000,\"gyro_rad_s\":\\[0\\.5,-0\\.25,0\\.125\\],\"accel_g\":\\[0\\.0,0\\.0,1\\.0\\],\"mag\":\\[0\\.2[0-9]*,0\\.3[0-9]*,0\\.4[0-9]*\\]\\}\n\\{\"type\":\"euler\",\"stamp\":2000,\"euler_deg\":\\[1\\.5,-2\\.5,90\\.0\\]\\}.*\\{\"frames\":5,\"crc_errors\":[1-9][0-9]*,\"bytes_skipped\":52\\}")
 add_test(NAME ${_n}.imu_decode_witmotion COMMAND ${_m} imu-decode ${CMAKE_CURRENT_BINARY_DIR}/witmotion.bin --format witmotion)
 set_tests_properties(${_n}.imu_decode_witmotion PROPERTIES FIXTURES_REQUIRED capture_witmotion PASS_REGULAR_EXPRESSION
-  "\\{\"type\":\"accel\",\"g\":\\[0,0,1\\],\"temp_c\":25\\.1[0-9]*\\}\n\\{\"type\":\"gyro\",\"deg_s\":\\[1000,0,0\\],\"temp_c\":25\\}\n\\{\"type\":\"angle\",\"deg\":\\[45,0,-90\\]\\}\n\\{\"frames\":3,\"crc_errors\":[1-9][0-9]*,\"bytes_skipped\":14")
+  "\\{\"type\":\"accel\",\"g\":\\[0\\.0,0\\.0,1\\.0\\],\"temp_c\":25\\.1[0-9]*\\}\n\\{\"type\":\"gyro\",\"deg_s\":\\[1000\\.0,0\\.0,0\\.0\\],\"temp_c\":25\\.0\\}\n\\{\"type\":\"angle\",\"deg\":\\[45\\.0,0\\.0,-90\\.0\\]\\}\n\\{\"frames\":3,\"crc_errors\":[1-9][0-9]*,\"bytes_skipped\":14")
 add_test(NAME ${_n}.imu_decode_missing_file COMMAND ${_m} imu-decode /nonexistent.bin)
 set_tests_properties(${_n}.imu_decode_missing_file PROPERTIES WILL_FAIL TRUE)
 
@@ -85,7 +85,7 @@ add_test(NAME ${_n}.link_decode_capture COMMAND make_link_capture ${CMAKE_CURREN
 set_tests_properties(${_n}.link_decode_capture PROPERTIES FIXTURES_SETUP capture_link)
 add_test(NAME ${_n}.link_decode COMMAND ${_m} link-decode ${CMAKE_CURRENT_BINARY_DIR}/link.bin)
 set_tests_properties(${_n}.link_decode PROPERTIES FIXTURES_REQUIRED capture_link PASS_REGULAR_EXPRESSION
-  "\\{\"type\":\"telemetry\",\"seq\":0,\"time_ms\":10,\"mode\":\"init\".*\"type\":\"arm\",\"seq\":1,\"signed\":\\{\"key_id\":3,\"sender\":0,\"stamp\":[0-9]+\\}\\}\n\\{\"type\":\"ack\",\"seq\":[0-9]+,\"command\":\"arm\",\"command_seq\":1\\}.*\"type\":\"goto_pose\",\"seq\":2,\"signed\":\\{[^}]*\\},\"pose\":\\[0\\.00499.*\"duration_ms\":1000\\}.*\"type\":\"nack\",\"seq\":[0-9]+,\"command\":\"goto_pose\",\"command_seq\":3,\"reason\":\"too_fast\"\\}.*\"mode\":\"run\".*\\{\"type\":\"undecodable\",\"reason\":\"bad_version\",\"first_byte\":1,\"bytes\":4\\}.*\\{\"frames\":[0-9]+,\"crc_errors\":1,\"malformed\":1,\"oversized\":0,\"undecodable\":1\\}")
+  "\\{\"type\":\"telemetry\",\"seq\":0,\"time_ms\":10,\"mode\":\"init\".*\"type\":\"arm\",\"seq\":1,\"signed\":\\{\"key_id\":3,\"sender\":0,\"stamp\":[0-9]+\\}\\}\n\\{\"type\":\"ack\",\"seq\":[0-9]+,\"command\":\"arm\",\"command_seq\":1\\}.*\"type\":\"goto_pose\",\"seq\":2,\"signed\":\\{[^}]*\\},\"pose\":\\[0\\.00499.*\"duration_ms\":1000\\}.*\"type\":\"nack\",\"seq\":[0-9]+,\"command\":\"goto_pose\",\"command_seq\":3,\"reason\":\"too_fast\",\"meaning\":\"[^\"]*\"\\}.*\"mode\":\"run\".*\\{\"type\":\"undecodable\",\"reason\":\"bad_version\",\"first_byte\":1,\"bytes\":4\\}.*\\{\"frames\":[0-9]+,\"crc_errors\":1,\"malformed\":1,\"oversized\":0,\"undecodable\":1\\}")
 add_test(NAME ${_n}.link_decode_missing_file COMMAND ${_m} link-decode /nonexistent.bin)
 set_tests_properties(${_n}.link_decode_missing_file PROPERTIES WILL_FAIL TRUE)
 

@@ -154,9 +154,9 @@ TEST(ParamRestore, ChecksEverythingBeforeAnythingIsSent) {
   const std::vector<ParamRow> rows = table();
   std::vector<RestoreStep> steps;
   std::vector<std::string> problems;
-  const nlohmann::json good = backup_json(rows);
+  const nlohmann::ordered_json good = backup_json(rows);
   EXPECT_EQ(good["params"].size(), 1U) << "read-only rows are not backed up";
-  nlohmann::json changed = good;
+  nlohmann::ordered_json changed = good;
   changed["params"]["link_loss_timeout_ms"] = 800;
   ASSERT_TRUE(plan_restore(changed, rows, steps, problems));
   ASSERT_EQ(steps.size(), 1U);
@@ -164,7 +164,7 @@ TEST(ParamRestore, ChecksEverythingBeforeAnythingIsSent) {
   ASSERT_TRUE(plan_restore(good, rows, steps, problems));
   EXPECT_TRUE(steps.empty()) << "nothing to change";
 
-  nlohmann::json bad = good;
+  nlohmann::ordered_json bad = good;
   bad["params"]["link_loss_timeout_ms"] = 800.5;  // not an integer
   bad["params"]["nonsense"] = 1;
   bad["params"]["kv"] = 3.0;                      // read-only, and different
@@ -175,7 +175,7 @@ TEST(ParamRestore, ChecksEverythingBeforeAnythingIsSent) {
                            R"({"format":"stewart-params","version":1})", R"([1,2])",
                            R"({"format":"stewart-params","version":1,"params":{"link_loss_timeout_ms":"800"}})",
                            R"({"format":"stewart-params","version":1,"params":{"link_loss_timeout_ms":99999}})"}) {
-    EXPECT_FALSE(plan_restore(nlohmann::json::parse(text), rows, steps, problems)) << text;
+    EXPECT_FALSE(plan_restore(nlohmann::ordered_json::parse(text), rows, steps, problems)) << text;
     EXPECT_FALSE(problems.empty()) << text;
   }
 }
@@ -188,7 +188,7 @@ TEST(PlotJuggler, FlatNumbersUnderTwoKilobytesOnALoopbackListener) {
   t.estimate[4] = std::numeric_limits<float>::quiet_NaN();  // left out, JSON has no NaN
   const std::string j = plotjuggler_json(t);
   ASSERT_LT(j.size(), kPlotJugglerMaxDatagram);
-  const nlohmann::json parsed = nlohmann::json::parse(j);
+  const nlohmann::ordered_json parsed = nlohmann::ordered_json::parse(j);
   EXPECT_DOUBLE_EQ(parsed["timestamp"].get<double>(), 12.345);
   EXPECT_EQ(parsed.count("pose/pitch_rad"), 0U);
   EXPECT_DOUBLE_EQ(parsed["duty/1"].get<double>(), -1.0);
