@@ -51,8 +51,8 @@ enum class CalReason : std::uint8_t {
   disarm = 3,          // the operator stopped it
   link_lost = 4,       // no heartbeat for the link-loss timeout
   inconsistent = 5,    // the measured set broke a parameter rule (docs/parameters.md)
-  // A reported outcome (telemetry's cal_reason), not an exception: the firmware has none.
-  storage_failed = 6,  // passed and applied, but the save failed: the new codes are unsaved
+  // passed and applied, but the save failed (the new codes are unsaved):
+  storage_failed = 6,  // a value reported in telemetry's cal_reason, not an exception (none here)
 };
 const char* to_string(CalReason r) noexcept;
 

@@ -55,36 +55,42 @@ bool split_host_port(const std::string& text, std::string& host, std::uint16_t& 
   return true;
 }
 
-UdpTransport::~UdpTransport() {
-  if (fd_ >= 0) close(fd_);
-}
-
-bool UdpTransport::open(const std::string& host_port) {
-  name_ = "udp:" + host_port;
+int open_connected_udp(const std::string& host_port, bool nonblocking, std::string& error) {
   std::string host;
   std::uint16_t port = 0;
   if (!split_host_port(host_port, host, port)) {
-    error_ = "'" + host_port + "' is not HOST:PORT";
-    return false;
+    error = "'" + host_port + "' is not HOST:PORT";
+    return -1;
   }
   addrinfo hints{};
   hints.ai_family = AF_INET;
   hints.ai_socktype = SOCK_DGRAM;
   addrinfo* res = nullptr;
   if (getaddrinfo(host.c_str(), nullptr, &hints, &res) != 0 || res == nullptr) {
-    error_ = "cannot resolve '" + host + "'";
-    return false;
+    error = "cannot resolve '" + host + "'";
+    return -1;
   }
   sockaddr_in to{};
   std::memcpy(&to, res->ai_addr, sizeof to);
   freeaddrinfo(res);
   to.sin_port = htons(port);
-  fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-  if (fd_ < 0 || ::connect(fd_, reinterpret_cast<const sockaddr*>(&to), sizeof to) != 0) {
-    error_ = std::string("cannot open a UDP socket to ") + host_port + ": " + std::strerror(errno);
-    return false;
+  const int fd = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC | (nonblocking ? SOCK_NONBLOCK : 0), 0);
+  if (fd < 0 || ::connect(fd, reinterpret_cast<const sockaddr*>(&to), sizeof to) != 0) {
+    error = std::string("cannot open a UDP socket to ") + host_port + ": " + std::strerror(errno);
+    if (fd >= 0) close(fd);
+    return -1;
   }
-  return true;
+  return fd;
+}
+
+UdpTransport::~UdpTransport() {
+  if (fd_ >= 0) close(fd_);
+}
+
+bool UdpTransport::open(const std::string& host_port) {
+  name_ = "udp:" + host_port;
+  fd_ = open_connected_udp(host_port, false, error_);
+  return fd_ >= 0;
 }
 
 bool UdpTransport::write(const std::uint8_t* data, std::size_t n) {

@@ -66,4 +66,8 @@ class SerialTransport final : public Transport {
 // "HOST:PORT" with a port of 1-65535; false on anything else.
 bool split_host_port(const std::string& text, std::string& host, std::uint16_t& port);
 
+// A UDP socket connected to "HOST:PORT" (IPv4), close-on-exec, non-blocking if asked; -1
+// with `error` saying why.
+int open_connected_udp(const std::string& host_port, bool nonblocking, std::string& error);
+
 }  // namespace stewart::station

@@ -22,9 +22,11 @@ void LiveOutputs::publish(const protocol::Telemetry& t, std::int64_t host_ns) {
   const auto ts = static_cast<std::uint64_t>(host_ns);
   foxglove_->publish(kFoxTelemetry, ts, telemetry_json(t).dump());
   std::string text;
-  if (frame_transform_json(t.estimate, "platform", host_ns, text)) foxglove_->publish(kFoxTf, ts, text);
+  // As in the recording: no pose, no transform and no legs.
+  if (!frame_transform_json(t.estimate, "platform", host_ns, text)) return;
+  foxglove_->publish(kFoxTf, ts, text);
   if (frame_transform_json(t.reference, "platform_reference", host_ns, text)) foxglove_->publish(kFoxTfReference, ts, text);
-  if (frame_transform_json(t.estimate, "platform", host_ns, text)) foxglove_->publish(kFoxLegs, ts, legs_scene_json(geometry_, t, host_ns));
+  foxglove_->publish(kFoxLegs, ts, legs_scene_json(geometry_, t, host_ns));
 }
 
 void LiveOutputs::attach(LinkSession& s) {

@@ -1,13 +1,10 @@
 #include "station/plotjuggler.hpp"
 
-#include <arpa/inet.h>
-#include <netdb.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 
 #include "station/link_transport.hpp"
 
@@ -64,30 +61,10 @@ PlotJugglerSink::~PlotJugglerSink() {
 }
 
 bool PlotJugglerSink::open(const std::string& host_port, std::string& error) {
-  std::string host;
-  std::uint16_t port = 0;
-  if (!split_host_port(host_port, host, port)) {
-    error = "--plotjuggler wants HOST:PORT, got '" + host_port + "'";
-    return false;
-  }
-  addrinfo hints{};
-  hints.ai_family = AF_INET;
-  hints.ai_socktype = SOCK_DGRAM;
-  addrinfo* res = nullptr;
-  if (getaddrinfo(host.c_str(), nullptr, &hints, &res) != 0 || res == nullptr) {
-    error = "cannot resolve '" + host + "'";
-    return false;
-  }
-  sockaddr_in to{};
-  std::memcpy(&to, res->ai_addr, sizeof to);
-  freeaddrinfo(res);
-  to.sin_port = htons(port);
-  fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
-  if (fd_ < 0 || connect(fd_, reinterpret_cast<const sockaddr*>(&to), sizeof to) != 0) {
-    error = "cannot open a UDP socket to " + host_port;
-    return false;
-  }
-  return true;
+  // Non-blocking: a full socket buffer loses the frame, it never stalls the session.
+  fd_ = open_connected_udp(host_port, true, error);
+  if (fd_ < 0) error = "--plotjuggler: " + error;
+  return fd_ >= 0;
 }
 
 void PlotJugglerSink::send(const protocol::Telemetry& t) {

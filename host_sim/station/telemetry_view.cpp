@@ -8,6 +8,7 @@
 #include "runtime/faults.hpp"
 #include "runtime/firmware.hpp"
 #include "runtime/param_store.hpp"
+#include "runtime/scenario_ids.hpp"
 
 namespace stewart::station {
 
@@ -55,14 +56,8 @@ const char* mode_name(std::uint8_t mode) {
 }
 
 const char* scenario_name(std::uint8_t scenario) {
-  switch (static_cast<protocol::ScenarioId>(scenario)) {
-    case protocol::ScenarioId::hold: return "hold";
-    case protocol::ScenarioId::step: return "step";
-    case protocol::ScenarioId::sine: return "sine";
-    case protocol::ScenarioId::sine_paper: return "sine-paper";
-    case protocol::ScenarioId::stream: return "stream";
-  }
-  return "unknown";
+  control::Scenario s;
+  return runtime::scenario_from_id(scenario, s) ? control::to_string(s) : "unknown";
 }
 
 nlohmann::ordered_json fault_names(std::uint32_t bits) {

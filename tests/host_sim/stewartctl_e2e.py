@@ -30,16 +30,8 @@ def check(cond, what):
         failures.append(what)
 
 
-def free_port():
-    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
-
-
-def free_tcp_port():
-    s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+def free_port(kind=socket.SOCK_DGRAM):
+    s = socket.socket(socket.AF_INET, kind)
     s.bind(("127.0.0.1", 0))
     port = s.getsockname()[1]
     s.close()
@@ -173,7 +165,7 @@ try:
 
     # Foxglove live: stewartctl records and serves at once; two clients read for 10 s while a
     # third subscribes and never reads, and a hostile one tries everything malformed.
-    ws_port = free_tcp_port()
+    ws_port = free_port(socket.SOCK_STREAM)
     fox_rec = f"{tmp}/live.mcap"
     server = subprocess.Popen([f"{BIN}/stewartctl", "--udp", link, "--json", "--foxglove", str(ws_port),
                                "record", fox_rec, "--duration", "14"], env=env,
