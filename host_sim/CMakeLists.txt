@@ -39,9 +39,9 @@ find_package(Boost 1.74 REQUIRED)
 add_library(stewart_station STATIC station/link_transport.cpp station/link_session.cpp station/telemetry_view.cpp
             station/param_client.cpp station/key_store.cpp station/plotjuggler.cpp station/twin_process.cpp
             station/foxglove_protocol.cpp station/foxglove_messages.cpp station/foxglove_server.cpp
-            station/live_outputs.cpp)
+            station/live_outputs.cpp station/stream_feeder.cpp station/calibration_start.cpp)
 target_include_directories(stewart_station PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(stewart_station PUBLIC stewart_firmware stewart_process nlohmann_json::nlohmann_json
+target_link_libraries(stewart_station PUBLIC stewart_firmware stewart_process stewart_scenarios nlohmann_json::nlohmann_json
                       PRIVATE Boost::headers Threads::Threads stewart_warnings)
 
 # Recordings (MCAP) and their replay, for the host tools.
@@ -50,9 +50,16 @@ add_library(stewart_record STATIC record/mcap_writer.cpp record/mcap_reader.cpp 
 target_include_directories(stewart_record PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stewart_record PUBLIC stewart_firmware stewart_station PRIVATE stewart_warnings)
 
+# stewartctl serve: the browser HMI (its page in hmi/web, its libraries from npm there)
+add_library(stewart_hmi STATIC hmi/hmi_server.cpp hmi/hmi_requests.cpp hmi/hmi_tables.cpp hmi/hmi_bridge.cpp)
+target_include_directories(stewart_hmi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(stewart_hmi PUBLIC stewart_station stewart_record stewart_scenarios Boost::headers Threads::Threads
+                      PRIVATE stewart_warnings)
+target_compile_definitions(stewart_hmi PUBLIC STEWART_HMI_WEB_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/hmi/web")
+
 add_executable(stewartctl apps/stewartctl.cpp)
 target_include_directories(stewartctl PRIVATE ${CMAKE_SOURCE_DIR}/bsp/common)
-target_link_libraries(stewartctl PRIVATE stewart_station stewart_record stewart_scenarios CLI11::CLI11 stewart_warnings)
+target_link_libraries(stewartctl PRIVATE stewart_hmi stewart_station stewart_record stewart_scenarios CLI11::CLI11 stewart_warnings)
 
 add_executable(stewart_sim apps/stewart_sim.cpp)
 target_link_libraries(stewart_sim PRIVATE stewart_sil CLI11::CLI11 stewart_warnings)

@@ -33,23 +33,29 @@ packages=(
   # the independent readers and clients the host tools are tested against (tools/node);
   # npm comes as Debian's own package, or inside a nodejs from elsewhere (node_packages)
   nodejs
+  # the browser HMI's tests: Debian's Chromium, driven by playwright-core (tools/node),
+  # never a browser that a test tool downloads; fonts so that the screenshots have text
+  chromium fonts-dejavu-core
 )
 
-# The Node packages those tests use, exactly as tools/node/package-lock.json pins them;
-# installed again only when the lock file changes.
+# The Node packages, exactly as each folder's package-lock.json pins them: the tests' readers
+# and clients (tools/node) and the browser HMI's libraries, which stewartctl serves
+# (host_sim/hmi/web). Each is installed again only when its lock file changes.
 node_packages() {
-  local dir
-  dir="$(cd "$(dirname "$0")/.." && pwd)/tools/node"
-  if [[ -f $dir/node_modules/.package-lock.json ]] && cmp -s "$dir/package-lock.json" "$dir/node_modules/.stewart-lock"; then
-    return 0
-  fi
-  if ! command -v npm >/dev/null 2>&1; then
-    echo "deps: installing npm"
-    "${sudo[@]}" apt-get install -y -qq --no-install-recommends npm
-  fi
-  echo "deps: npm ci in tools/node"
-  npm ci --prefix "$dir" --no-audit --no-fund --loglevel=error
-  cp "$dir/package-lock.json" "$dir/node_modules/.stewart-lock"
+  local root dir
+  root="$(cd "$(dirname "$0")/.." && pwd)"
+  for dir in "$root/tools/node" "$root/host_sim/hmi/web"; do
+    if [[ -f $dir/node_modules/.package-lock.json ]] && cmp -s "$dir/package-lock.json" "$dir/node_modules/.stewart-lock"; then
+      continue
+    fi
+    if ! command -v npm >/dev/null 2>&1; then
+      echo "deps: installing npm"
+      "${sudo[@]}" apt-get install -y -qq --no-install-recommends npm
+    fi
+    echo "deps: npm ci in ${dir#"$root"/}"
+    npm ci --prefix "$dir" --no-audit --no-fund --loglevel=error
+    cp "$dir/package-lock.json" "$dir/node_modules/.stewart-lock"
+  done
 }
 
 if [[ $(id -u) -eq 0 ]]; then

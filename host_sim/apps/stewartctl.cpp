@@ -30,6 +30,8 @@
 #include "apps/cli_conventions.hpp"
 
 #include "control/reference.hpp"
+#include "hmi/hmi_bridge.hpp"
+#include "hmi/hmi_server.hpp"
 #include "key_file.hpp"
 #include "model/geometry.hpp"
 #include "params/profile.hpp"
@@ -39,10 +41,12 @@
 #include "runtime/firmware.hpp"
 #include "runtime/scenario_ids.hpp"
 #include "scenarios/trajectory.hpp"
+#include "station/calibration_start.hpp"
 #include "station/key_store.hpp"
 #include "station/link_session.hpp"
 #include "station/link_transport.hpp"
 #include "station/param_client.hpp"
+#include "station/stream_feeder.hpp"
 #include "station/live_outputs.hpp"
 #include "station/telemetry_view.hpp"
 #include "station/twin_process.hpp"
@@ -59,9 +63,6 @@ constexpr double kRadPerDeg = 0.017453292519943295;
 // Arrival of a goto: within these of the target, or its time plus kSettle_s has passed.
 constexpr double kArrivedM = 0.002, kArrivedRad = 0.0035;
 constexpr double kSettle_s = 2.0;
-// Streaming: points this far apart, kept this far ahead of the firmware (its queue holds
-// ReferenceGenerator::kStreamCapacity points; the host stays well inside it).
-constexpr double kStreamSpacing_s = 0.05, kStreamAhead_s = 0.5;
 constexpr int kWatchRefreshMs = 100;
 // The estimator's initialisation after boot or a calibration, with room to spare.
 constexpr int kInitWait_ms = 20000;
@@ -219,6 +220,7 @@ class Connection {
   int timeout_ms() const { return static_cast<int>(o_.timeout_s * 1000.0); }
   std::string name() const { return transport_ ? transport_->name() : ""; }
   const std::uint8_t (&key() const)[protocol::kKeySize] { return key_; }
+  station::LiveOutputs* live() { return live_ && live_->active() ? live_.get() : nullptr; }
 
  private:
   int transport_failed(const station::Transport& t) {
@@ -491,51 +493,26 @@ int verb_stream(const Options& o, const std::string& file, double smoothing) {
   }
   rc = ensure_armed(o, c);
   if (rc >= 0) return rc;
-  double next_s = 0.0;
-  std::uint32_t t0 = 0;
-  bool started = false;
-  std::uint32_t sent = 0, retries = 0;
-  // Bounded: every point is sent once it is due, or retried after a full queue until the
-  // firmware's time has passed the end of the file by kSettle_s.
-  while (g_interrupted == 0) {
-    const double fw_s = started ? (c.session().telemetry().time_ms - t0) * 1e-3 : 0.0;
-    if (started && fw_s > length_s + kSettle_s) break;
-    if (mode_of(c.session()) != runtime::Mode::run) break;
-    if (next_s <= length_s + 1e-9 && next_s <= fw_s + kStreamAhead_s) {
-      const control::Reference pt = traj.sample(traj.start_s() + next_s);
-      protocol::Command p = command(MsgType::stream_point);
-      p.t_ms = static_cast<std::uint32_t>(std::llround(next_s * 1000.0));
-      for (int i = 0; i < 6; ++i) {
-        p.pose[i] = static_cast<float>(pt.q(i));
-        p.rate[i] = static_cast<float>(pt.qdot(i));
-        p.accel[i] = static_cast<float>(pt.qddot(i));
-      }
-      const Outcome a = c.session().request(p, c.timeout_ms());
-      if (a.kind == Outcome::Kind::nack && a.reason == protocol::NackReason::queue_full) {
-        ++retries;
-        c.session().poll(20);
-        continue;
-      }
-      if (!a.acked()) {
-        std::fprintf(stderr, "stream: the point at %.3f s: %s\n", next_s, station::describe(a).c_str());
-        return end_motion(o, c, kExitFailed);
-      }
-      if (!started) {
-        started = true;
-        t0 = c.session().telemetry().time_ms;
-      }
-      ++sent;
-      next_s += kStreamSpacing_s;
-      continue;
-    }
-    c.session().poll(10);
+  station::StreamFeeder feeder(traj);
+  station::StreamFeeder::State state = station::StreamFeeder::State::feeding;
+  // Bounded: the feeder is done once the firmware's time has passed the end of the file
+  // by its settle time.
+  while (g_interrupted == 0 && state == station::StreamFeeder::State::feeding) {
+    state = feeder.step(c.session(), c.timeout_ms());
+    c.session().poll(feeder.sent() == 0 ? 0 : 10);
   }
   if (g_interrupted != 0) return interrupted(o, c);
-  const bool ran = mode_of(c.session()) == runtime::Mode::run;
+  if (state == station::StreamFeeder::State::failed) {
+    std::fprintf(stderr, "stream: %s\n", feeder.failure().c_str());
+    return end_motion(o, c, kExitFailed);
+  }
+  const bool ran = state == station::StreamFeeder::State::done;
   if (o.json) {
-    print_json({{"verb", "stream"}, {"result", ran ? "ack" : "stopped"}, {"points", sent}, {"queue_full_retries", retries}});
+    print_json({{"verb", "stream"}, {"result", ran ? "ack" : "stopped"}, {"points", feeder.sent()},
+                {"queue_full_retries", feeder.retries()}});
   } else {
-    std::printf("stream: %s; %u points sent (%u retried on a full queue)\n", ran ? "done" : "STOPPED", sent, retries);
+    std::printf("stream: %s; %u points sent (%u retried on a full queue)\n", ran ? "done" : "STOPPED", feeder.sent(),
+                feeder.retries());
   }
   return end_motion(o, c, ran ? kExitOk : kExitFailed);
 }
@@ -545,6 +522,12 @@ int verb_calibrate(const Options& o, bool save) {
   int rc = c.open();
   if (rc < 0) rc = c.attach();
   if (rc >= 0) return rc;
+  std::string far;
+  if (!station::calibration_may_start(c.session().telemetry(), c.profile(), far)) {
+    std::fprintf(stderr, "calibrate: not sent: %s\n", far.c_str());
+    if (o.json) print_json({{"verb", "calibrate"}, {"result", "refused"}, {"why", far}});
+    return kExitFailed;
+  }
   if (!confirm(o, "calibrate: every leg is driven to both ends of its stroke, slowly (about 20 s)")) return kExitFailed;
   protocol::Command cal = command(MsgType::calibrate);
   cal.calibrate_flags = save ? protocol::kCalibrateSave : 0;
@@ -888,6 +871,56 @@ int verb_replay(const Options& o, const std::string& file, double speed) {
   return kExitOk;
 }
 
+// ---- serve ---------------------------------------------------------------------------------
+
+struct ServeOptions {
+  std::string listen = "127.0.0.1:8080", recordings = "recordings", web_root = STEWART_HMI_WEB_ROOT;
+  bool allow_remote = false;
+};
+
+int verb_serve(const Options& o, const ServeOptions& so) {
+  hmi::HmiServerConfig sc;
+  sc.listen = so.listen;
+  sc.allow_remote = so.allow_remote;
+  sc.web_root = so.web_root;
+  sc.vendor_root = so.web_root + "/node_modules";
+  if (access((sc.web_root + "/index.html").c_str(), R_OK) != 0) {
+    throw UsageError{"serve: no page in " + sc.web_root + " (--web-root names the folder with index.html)"};
+  }
+  if (access((sc.vendor_root + "/three/build/three.module.js").c_str(), R_OK) != 0 ||
+      access((sc.vendor_root + "/uplot/dist/uPlot.esm.js").c_str(), R_OK) != 0) {
+    std::fprintf(stderr, "stewartctl: serve: the page's libraries are not in %s (toolchain/deps.sh installs them)\n",
+                 sc.vendor_root.c_str());
+    return kExitFailed;
+  }
+  Connection c(o);
+  int rc = c.open();
+  if (rc < 0) rc = c.attach();
+  if (rc >= 0) return rc;
+  // Served beyond loopback, every request needs this start's token (hmi_server.hpp).
+  const bool remote = so.allow_remote;
+  if (remote) sc.token = hmi::make_token();
+  hmi::HmiServer server;
+  std::string error;
+  if (!server.start(sc, error)) throw UsageError{error};
+  hmi::BridgeConfig bc;
+  bc.link_name = c.name();
+  bc.recordings_dir = so.recordings;
+  bc.timeout_ms = c.timeout_ms();
+  bc.live = c.live();
+  hmi::HmiBridge bridge(c.session(), server, c.profile(), bc);
+  std::fprintf(stderr, "stewartctl: the HMI is at %s%s\nstewartctl: Ctrl-C stops serving (a moving platform is disarmed)\n",
+               server.url().c_str(), remote ? "  (the token is this start's; anyone with this address can move the platform)" : "");
+  if (o.json) print_json({{"verb", "serve"}, {"url", server.url()}, {"port", server.port()}});
+  std::fflush(stdout);
+  while (g_interrupted == 0) bridge.step(5);
+  bridge.finish("interrupted");
+  // A moment for the last messages to reach the tabs.
+  c.session().poll(50);
+  server.stop();
+  return kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -980,7 +1013,16 @@ int main(int argc, char** argv) {
   int ping_count = 100;
   auto* ping = app.add_subcommand("ping", "heartbeats one after another: the command round trip");
   ping->add_option("--count", ping_count, "how many")->check(CLI::Range(1, 100000))->capture_default_str();
-  auto* serve = app.add_subcommand("serve", "the browser HMI (not in this version)");
+  ServeOptions serve_options;
+  auto* serve = app.add_subcommand("serve", "the browser HMI: the page on http://127.0.0.1:8080/, bridged to the link");
+  serve->add_option("--listen", serve_options.listen, "[HOST:]PORT to serve the page on (loopback unless --allow-remote)")
+      ->capture_default_str();
+  serve->add_flag("--allow-remote", serve_options.allow_remote,
+                  "serve to other hosts too (--listen 0.0.0.0:PORT), each request with this start's token");
+  serve->add_option("--recordings", serve_options.recordings, "the folder the page's recordings go to and replay from")
+      ->capture_default_str();
+  serve->add_option("--web-root", serve_options.web_root, "the page's folder (index.html, js/, css/, node_modules/)")
+      ->capture_default_str();
 
   const int parsed = apps::parse_command_line(app, argc, argv, "stewartctl");
   if (parsed >= 0) return parsed;
@@ -1013,11 +1055,7 @@ int main(int argc, char** argv) {
     if (*rec) return verb_record(o, record_file, record_s);
     if (*replay) return verb_replay(o, replay_file, speed);
     if (*ping) return verb_ping(o, ping_count);
-    if (*serve) {
-      std::fprintf(stderr, "stewartctl: serve (the browser HMI) is not in this version; watch, record and --plotjuggler "
-                           "are\n");
-      return kExitUsage;
-    }
+    if (*serve) return verb_serve(o, serve_options);
   } catch (const UsageError& e) {
     std::fprintf(stderr, "stewartctl: %s\n", e.message.c_str());
     return kExitUsage;

@@ -59,6 +59,7 @@ class LinkSession {
   LinkSession(Transport& transport, CommandSigner* signer) : transport_(transport), signer_(signer) {}
 
   void set_tap(LinkTap* tap) { tap_ = tap; }
+  LinkTap* tap() const { return tap_; }
   // Heartbeats every kHeartbeatPeriodMs while on (from the next poll).
   void set_heartbeat(bool on) { heartbeat_ = on; }
   bool heartbeat() const { return heartbeat_; }

@@ -1,0 +1,234 @@
+#include "hmi/hmi_requests.hpp"
+
+#include <cmath>
+
+namespace stewart::hmi {
+
+using json = nlohmann::json;
+
+namespace {
+
+struct OpName {
+  Op op;
+  const char* name;
+  bool control;
+};
+
+constexpr OpName kOps[] = {
+    {Op::alive, "alive", false},
+    {Op::take_control, "take_control", false},
+    {Op::release_control, "release_control", false},
+    {Op::arm, "arm", true},
+    {Op::disarm, "disarm", false},
+    {Op::hold, "hold", true},
+    {Op::clear, "clear", true},
+    {Op::go_to, "goto", true},
+    {Op::check_pose, "check_pose", false},
+    {Op::run, "run", true},
+    {Op::stream, "stream", true},
+    {Op::stop_stream, "stop_stream", true},
+    {Op::select_controller, "select_controller", true},
+    {Op::calibrate, "calibrate", true},
+    {Op::calibrate_save, "calibrate_save", true},
+    {Op::calibrate_discard, "calibrate_discard", true},
+    {Op::param_list, "param_list", false},
+    {Op::param_set, "param_set", true},
+    {Op::param_save, "param_save", true},
+    {Op::param_reset, "param_reset", true},
+    {Op::param_backup, "param_backup", false},
+    {Op::param_restore, "param_restore", true},
+    {Op::record_start, "record_start", false},
+    {Op::record_stop, "record_stop", false},
+    {Op::recordings, "recordings", false},
+    {Op::replay, "replay", false},
+    {Op::replay_stop, "replay_stop", false},
+};
+
+bool number(const json& j, const char* key, double& out, std::string& error) {
+  const auto it = j.find(key);
+  if (it == j.end() || !it->is_number()) {
+    error = std::string("'") + key + "' must be a number";
+    return false;
+  }
+  out = it->get<double>();
+  if (!std::isfinite(out)) {
+    error = std::string("'") + key + "' must be finite";
+    return false;
+  }
+  return true;
+}
+
+bool text(const json& j, const char* key, std::string& out, std::size_t max, std::string& error) {
+  const auto it = j.find(key);
+  if (it == j.end() || !it->is_string()) {
+    error = std::string("'") + key + "' must be a string";
+    return false;
+  }
+  out = it->get<std::string>();
+  if (out.size() > max) {
+    error = std::string("'") + key + "' is longer than " + std::to_string(max) + " bytes";
+    return false;
+  }
+  return true;
+}
+
+bool flag(const json& j, const char* key, bool& out, std::string& error) {
+  const auto it = j.find(key);
+  if (it == j.end()) return true;
+  if (!it->is_boolean()) {
+    error = std::string("'") + key + "' must be true or false";
+    return false;
+  }
+  out = it->get<bool>();
+  return true;
+}
+
+bool pose(const json& j, model::Vec6& out, std::string& error) {
+  const auto it = j.find("pose");
+  if (it == j.end() || !it->is_array() || it->size() != 6) {
+    error = "'pose' must be [x, y, z, roll, pitch, yaw] in m and rad";
+    return false;
+  }
+  for (int i = 0; i < 6; ++i) {
+    const json& v = (*it)[static_cast<std::size_t>(i)];
+    if (!v.is_number() || !std::isfinite(v.get<double>())) {
+      error = "'pose' must be six finite numbers";
+      return false;
+    }
+    out(i) = v.get<double>();
+  }
+  return true;
+}
+
+}  // namespace
+
+const char* to_string(Op op) {
+  for (const OpName& o : kOps) {
+    if (o.op == op) return o.name;
+  }
+  return "unknown";
+}
+
+bool needs_control(Op op) {
+  for (const OpName& o : kOps) {
+    if (o.op == op) return o.control;
+  }
+  return true;
+}
+
+bool recording_name_ok(const std::string& name) {
+  if (name.size() < 6 || name.size() > 100 || name[0] == '.' || name.compare(name.size() - 5, 5, ".mcap") != 0) return false;
+  for (const char ch : name) {
+    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '-' ||
+                    ch == '_' || ch == '.';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+bool parse_request(const std::string& body, Request& out, std::string& error) {
+  out = Request{};
+  const json j = json::parse(body, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) {
+    error = "not a JSON object";
+    return false;
+  }
+  const auto op = j.find("op");
+  if (op == j.end() || !op->is_string()) {
+    error = "no 'op'";
+    return false;
+  }
+  const std::string name = op->get<std::string>();
+  bool known = false;
+  for (const OpName& o : kOps) {
+    if (name == o.name) {
+      out.op = o.op;
+      known = true;
+    }
+  }
+  if (!known) {
+    error = "unknown op '" + name.substr(0, 40) + "'";
+    return false;
+  }
+  if (j.contains("id") && !number(j, "id", out.id, error)) return false;
+  if (!flag(j, "confirmed", out.confirmed, error) || !flag(j, "force", out.force, error) ||
+      !flag(j, "all", out.all, error) || !flag(j, "save", out.save, error)) {
+    return false;
+  }
+  switch (out.op) {
+    case Op::arm:
+    case Op::calibrate:
+      if (!out.confirmed) {
+        error = std::string(name) + " moves the platform: the operator must confirm it";
+        return false;
+      }
+      return true;
+    case Op::go_to:
+      if (!pose(j, out.pose, error) || !number(j, "duration_s", out.duration_s, error)) return false;
+      if (!(out.duration_s > 0.0) || out.duration_s > kMaxGotoS) {
+        error = "'duration_s' must be more than 0 and at most 600 s";
+        return false;
+      }
+      return true;
+    case Op::check_pose: return pose(j, out.pose, error);
+    case Op::run: {
+      std::string s;
+      if (!text(j, "scenario", s, 40, error)) return false;
+      if (!control::parse_scenario(s.c_str(), out.scenario) || out.scenario == control::Scenario::stream) {
+        error = "unknown scenario '" + s + "'";
+        return false;
+      }
+      return true;
+    }
+    case Op::stream:
+      if (!text(j, "csv", out.csv, kMaxCsvBytes, error)) return false;
+      if (j.contains("name") && !text(j, "name", out.name, 200, error)) return false;
+      if (j.contains("smoothing") && !number(j, "smoothing", out.smoothing, error)) return false;
+      if (out.smoothing < 0.0) {
+        error = "'smoothing' must be >= 0";
+        return false;
+      }
+      return true;
+    case Op::select_controller: {
+      std::string c;
+      if (!text(j, "controller", c, 20, error)) return false;
+      if (c == "fl-lqr") {
+        out.controller = protocol::ControllerId::fl_lqr;
+      } else if (c == "kinematic") {
+        out.controller = protocol::ControllerId::kinematic;
+      } else {
+        error = "unknown controller '" + c + "' (fl-lqr or kinematic)";
+        return false;
+      }
+      return true;
+    }
+    case Op::param_set: return text(j, "name", out.name, 64, error) && number(j, "value", out.value, error);
+    case Op::param_reset:
+      if (out.all) return true;
+      return text(j, "name", out.name, 64, error);
+    case Op::param_restore: {
+      const auto b = j.find("backup");
+      if (b == j.end() || !b->is_object()) {
+        error = "'backup' must be the backup file's JSON object";
+        return false;
+      }
+      out.backup = nlohmann::ordered_json::parse(b->dump());
+      return true;
+    }
+    case Op::replay:
+      if (!text(j, "file", out.file, 100, error)) return false;
+      if (!recording_name_ok(out.file)) {
+        error = "'file' must be the name of a recording in the recordings folder";
+        return false;
+      }
+      if (j.contains("speed") && !number(j, "speed", out.speed, error)) return false;
+      if (!(out.speed >= 0.1 && out.speed <= 20.0)) {
+        error = "'speed' must be 0.1 to 20";
+        return false;
+      }
+      return true;
+    default: return true;
+  }
+}
+
+}  // namespace stewart::hmi

@@ -1,0 +1,33 @@
+// What the page knows of the platform, sent to every tab when it connects: the firmware's
+// own tables (modes, faults with their meaning, action and clear, counters, nack reasons,
+// scenarios, controllers, calibration words, parameter meanings) and the geometry it draws
+// and checks poses against. Nothing of it is typed into the page's JavaScript.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "model/types.hpp"
+#include "params/profile.hpp"
+#include "runtime/command_check.hpp"
+
+namespace stewart::hmi {
+
+nlohmann::ordered_json protocol_tables_json();
+
+// Base and platform joints (m), the stroke and its soft limits, the home pose, and per
+// axis the range a pose may move from home along that axis alone (the sliders' ends).
+nlohmann::ordered_json geometry_json(const params::Profile& p, const runtime::CommandLimits& limits);
+
+// How far from `home` the pose may go along `axis` alone, each way, with check_pose still
+// accepting it: {low, high} (to 0.1 mm or 0.01 deg), and never more than the reach below.
+// check_pose knows the legs' lengths, not the joints' angles, so on a long-stroke profile
+// the yaw range is the reach itself.
+inline constexpr double kAxisReachM = 0.5;
+inline constexpr double kAxisReachRad = 1.5;
+void axis_range(const runtime::CommandLimits& limits, const model::Vec6& home, int axis, double& low, double& high);
+
+// A pose checked as the firmware checks a goto's target: its legs, whether each is inside
+// the soft limits, and the reason in words if not.
+nlohmann::ordered_json pose_check_json(const runtime::CommandLimits& limits, const model::Vec6& pose);
+
+}  // namespace stewart::hmi
