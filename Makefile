@@ -11,6 +11,8 @@
 #   make docs      regenerate the documentation pages generated from firmware tables
 #   make asan      the host tests under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make bench     the slow-loop and byte-level benchmarks (medians of 10 repetitions)
+#   make bench-hmi the browser HMI's latency, frame rate and memory (HMI_BENCH_SECONDS)
+#   make docs-hmi  the README's screenshot of the browser HMI, docs/hmi.png
 #   make fuzz      each fuzz target for FUZZ_SECONDS (default 60) with a kept corpus
 #   make clean     remove build/
 SHELL := /bin/bash
@@ -22,7 +24,7 @@ TEST_PRESETS := host host-asan armhf zynq zynq-pil myrio fuzz
 # CI builds with warnings as errors.
 export STEWART_WERROR ?= $(if $(CI),ON,OFF)
 
-.PHONY: all sim soak test firmware pil flash-zynq deploy-myrio golden docs asan bench bench-link fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
+.PHONY: all sim soak test firmware pil flash-zynq deploy-myrio golden docs docs-hmi asan bench bench-link bench-hmi fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
 
 all: test
 
@@ -105,6 +107,12 @@ LINK_BENCH_SECONDS ?= 60
 bench-link: build-host
 	@/usr/bin/python3 tools/link_bench.py build/host/bin $(LINK_BENCH_SECONDS)
 
+# The browser HMI's figures (tools/node/hmi_bench.mjs): telemetry-to-pixels latency, frame
+# rate with three tabs, the page's memory; HMI_BENCH_SECONDS=1800 (the default) for 30 minutes.
+HMI_BENCH_SECONDS ?= 1800
+bench-hmi: build-host
+	@node tools/node/hmi_bench.mjs build/host/bin/stewartctl $(HMI_BENCH_SECONDS)
+
 FUZZ_SECONDS ?= 60
 fuzz: build-fuzz
 	@for f in build/fuzz/bin/fuzz_*; do t=$${f##*/fuzz_}; \
@@ -118,6 +126,10 @@ docs: build-host
 	build/host/bin/stewart_docs faults > docs/faults.md
 	build/host/bin/stewart_docs parameters > docs/parameters.md
 	@echo "docs: review with git diff docs before committing"
+
+# The README's screenshot of the browser HMI, from the twin (tools/node/hmi_docs_shot.mjs).
+docs-hmi: build-host
+	node tools/node/hmi_docs_shot.mjs build/host/bin/stewartctl docs/hmi.png
 
 golden: build-host
 	build/host/bin/pi_trace > tests/golden/pi_trace.txt

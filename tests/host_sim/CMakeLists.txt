@@ -156,3 +156,18 @@ add_test(NAME ${STEWART_TEST_PREFIX}.stewartctl_e2e
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/stewartctl_e2e.py $<TARGET_FILE_DIR:stewartctl>
                  ${PROJECT_SOURCE_DIR}/tools/node/mcap_check.mjs)
 set_tests_properties(${STEWART_TEST_PREFIX}.stewartctl_e2e PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "all passed")
+
+# The browser HMI's server side: paths, access, requests, geometry, the tabs' queues.
+add_executable(hmi_tests hmi_test.cpp)
+target_link_libraries(hmi_tests PRIVATE stewart_hmi stewart_warnings ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
+add_test(NAME ${STEWART_TEST_PREFIX}.hmi COMMAND hmi_tests)
+
+# The page in Debian's Chromium against `stewartctl serve --twin` (about 90 s of real time),
+# screenshots in build/<preset>/hmi. Not under the sanitizers: the page and the browser are
+# what is tested, and the sanitized build runs the same server through hmi_tests.
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  add_test(NAME ${STEWART_TEST_PREFIX}.hmi_browser
+           COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/hmi_browser.mjs $<TARGET_FILE:stewartctl> ${CMAKE_BINARY_DIR}/hmi)
+  set_tests_properties(${STEWART_TEST_PREFIX}.hmi_browser PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE
+                       PASS_REGULAR_EXPRESSION "hmi browser: [1-9][0-9]* passed, 0 failed")
+endif()
