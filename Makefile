@@ -108,10 +108,12 @@ bench-link: build-host
 	@/usr/bin/python3 tools/link_bench.py build/host/bin $(LINK_BENCH_SECONDS)
 
 # The browser HMI's figures (tools/node/hmi_bench.mjs): telemetry-to-pixels latency, frame
-# rate with three tabs, the page's memory; HMI_BENCH_SECONDS=1800 (the default) for 30 minutes.
+# rate with three tabs, the page's memory; HMI_BENCH_SECONDS=1800 (the default) for 30 minutes,
+# HMI_BENCH_LAYOUT=windows for three windows that all draw (tabs: one in front).
 HMI_BENCH_SECONDS ?= 1800
+HMI_BENCH_LAYOUT ?= tabs
 bench-hmi: build-host
-	@node tools/node/hmi_bench.mjs build/host/bin/stewartctl $(HMI_BENCH_SECONDS)
+	@node tools/node/hmi_bench.mjs build/host/bin/stewartctl $(HMI_BENCH_SECONDS) $(HMI_BENCH_LAYOUT)
 
 FUZZ_SECONDS ?= 60
 fuzz: build-fuzz

@@ -10,16 +10,16 @@
 //   - the frames stewartctl dropped for slow tabs, and the telemetry frames each tab drew.
 // The last line is the JSON of it all.
 //
-//   node hmi_bench.mjs STEWARTCTL [SECONDS]
+//   node hmi_bench.mjs STEWARTCTL [SECONDS] [tabs|windows]
 import crypto from 'node:crypto';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { launchBrowser, serve, sleep, until, takeControlAndArm, percentile } from './hmi_driver.mjs';
 
-const [stewartctl, secondsArg] = process.argv.slice(2);
-if (!stewartctl) {
-  console.error('usage: node hmi_bench.mjs STEWARTCTL [SECONDS]');
+const [stewartctl, secondsArg, layout = 'tabs'] = process.argv.slice(2);
+if (!stewartctl || !['tabs', 'windows'].includes(layout)) {
+  console.error('usage: node hmi_bench.mjs STEWARTCTL [SECONDS] [tabs|windows]');
   process.exit(2);
 }
 const seconds = Number(secondsArg || 1800);
@@ -27,19 +27,29 @@ if (!(seconds >= 30)) {
   console.error('hmi_bench: SECONDS must be at least 30');
   process.exit(2);
 }
-const TABS = 3, SAMPLE_S = 10;
+// HMI_BENCH_TABS=1 gives the baseline of one tab alone.
+const TABS = Number(process.env.HMI_BENCH_TABS || 3), SAMPLE_S = 10;
+if (!(TABS >= 1 && TABS <= 8)) {
+  console.error('hmi_bench: HMI_BENCH_TABS must be 1 to 8');
+  process.exit(2);
+}
 
 const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'hmi-bench-'));
 const keyFile = path.join(tmp, 'key');
 fs.writeFileSync(keyFile, crypto.randomBytes(32).toString('hex') + '\n', { mode: 0o600 });
 const server = serve(stewartctl, { global: ['--key', keyFile, '--twin'], serveArgs: ['--recordings', tmp] });
-const browser = await launchBrowser(['--enable-precise-memory-info']);
+// tabs: three tabs of one window, as a browser has them: the last opened is in front, and the
+// browser throttles the two behind it. windows: three windows side by side, all drawing.
+const windows = layout === 'windows';
+const browser = await launchBrowser(['--enable-precise-memory-info', ...(windows ? ['--disable-renderer-backgrounding',
+  '--disable-backgrounding-occluded-windows', '--disable-background-timer-throttling'] : [])]);
 let status = 0;
 try {
   const url = await server.url;
-  const ctx = await browser.newContext({ viewport: { width: 1600, height: 1000 } });
   const tabs = [];
+  let ctx = null;
   for (let i = 0; i < TABS; ++i) {
+    if (windows || !ctx) ctx = await browser.newContext({ viewport: { width: 1600, height: 1000 } });
     const page = await ctx.newPage();
     await page.goto(url);
     if (!await until(async () => (await page.locator('#b-state').innerText()).endsWith('live'), 15000)) {
@@ -69,7 +79,7 @@ try {
         st.latencies.length = 0;
         return out;
       });
-      t.latencies.push(...s.lat);
+      for (const x of s.lat) t.latencies.push(x);  // not push(...): hundreds of thousands
       t.fps.push(s.fps);
       t.drawn = s.drawn;
       t.heapMb.push(await heap(t));
@@ -88,10 +98,10 @@ try {
   };
   const all = [];
   const perTab = tabs.map((t, i) => {
-    all.push(...t.latencies);
+    for (const x of t.latencies) all.push(x);
     const fps = t.fps.slice().sort((a, b) => a - b);
     return {
-      tab: i + 1, role: i === 0 ? 'in control' : 'watching',
+      tab: i + 1, role: `${i === 0 ? 'in control' : 'watching'}${!windows && i === TABS - 1 ? ', in front' : ''}`,
       latency_ms: summary(t.latencies),
       fps_median: percentile(fps, 0.5), fps_lowest: fps[0],
       heap_mb_at_1min: heapAtMinute ? heapAtMinute[i] : null, heap_mb_end: t.heapMb.at(-1), heap_mb_max: Math.max(...t.heapMb),
@@ -99,12 +109,12 @@ try {
     };
   });
   const result = {
-    bench: 'hmi', seconds, tabs: TABS, still_armed: mode === 'run',
+    bench: 'hmi', seconds, tabs: TABS, layout, still_armed: mode === 'run',
     latency_ms: summary(all), per_tab: perTab,
     frames_dropped_for_slow_tabs: st ? st.frames_dropped_for_slow_tabs : null,
   };
   const f = (x) => (x === null || x === undefined ? '-' : x.toFixed(1));
-  console.log(`hmi bench, ${TABS} tabs, ${seconds} s, sine scenario, software GL (SwiftShader)`);
+  console.log(`hmi bench, ${TABS} ${layout}, ${seconds} s, sine scenario, software GL (SwiftShader)`);
   console.log(`  telemetry to pixels: p50 ${f(result.latency_ms.p50)} ms, p99 ${f(result.latency_ms.p99)} ms, max ${f(result.latency_ms.max)} ms over ${all.length} frames`);
   for (const t of perTab) {
     console.log(`  tab ${t.tab} (${t.role}): p50 ${f(t.latency_ms.p50)} / p99 ${f(t.latency_ms.p99)} ms, ${f(t.fps_median)} fps ` +

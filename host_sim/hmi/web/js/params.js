@@ -43,17 +43,20 @@ export class Params {
       if (settable) {
         const input = el('input', { type: 'number', value: num(r.value), step: r.integer ? 1 : 'any', class: 'needs-control',
           'data-name': r.name, 'aria-label': r.name });
-        input.addEventListener('keydown', (e) => { if (e.key === 'Enter') this.set(r, input); });
+        // 'change' comes on Enter and on leaving the field: one send per edit.
         input.addEventListener('change', () => this.set(r, input));
         cell = el('td', {}, input);
       } else {
         cell = el('td', { text: num(r.value) });
       }
+      // The default is in the row's tooltip and on its reset button: the panel is narrow.
       const reset = settable && r.modified
-        ? el('button', { class: 'small needs-control', text: 'default', onclick: () => this.reset(r) }) : '';
-      const tr = el('tr', { class: `${r.modified ? 'modified' : ''} ${settable ? '' : 'readonly'}`, title: `${r.meaning || ''} (set in: ${r.modes_text})` },
+        ? el('button', { class: 'small needs-control', text: '↺', title: `back to the default, ${num(r.default)}`,
+          'aria-label': `reset ${r.name} to ${num(r.default)}`, onclick: () => this.reset(r) }) : '';
+      const tr = el('tr', { class: `${r.modified ? 'modified' : ''} ${settable ? '' : 'readonly'}`,
+        title: `${r.meaning || ''} (default ${num(r.default)}; set in: ${r.modes_text})` },
         el('td', { class: 'name', text: r.name }), cell, el('td', { text: r.unit }),
-        el('td', { class: 'range', text: `${num(r.min)} … ${num(r.max)}` }), el('td', { text: num(r.default) }), el('td', {}, reset));
+        el('td', { class: 'range', text: `${num(r.min)} … ${num(r.max)}` }), el('td', {}, reset));
       body.append(tr);
     }
     const modified = this.rows.filter((r) => r.modified).length;
@@ -67,8 +70,7 @@ export class Params {
     const v = Number(input.value);
     if (input.value === '' || !Number.isFinite(v)) { input.value = num(row.value); return; }
     if (v === row.value) return;
-    const r = await this.app.link.request('param_set', { name: row.name, value: v });
-    this.app.log.add(r.ok ? 'info' : 'warn', `param ${r.text}`);
+    const r = await this.app.link.request('param_set', { name: row.name, value: v });  // the event log has it
     this.lastAction = `${row.name}: ${r.text}`;
     if (!r.ok) input.value = num(row.value);
     this.render();
