@@ -128,7 +128,7 @@ export class Operate {
     for (const b of document.querySelectorAll('.scenario')) b.dataset.blocked = mode !== 'run' ? '1' : '';
     if (t && document.activeElement !== $('sel-controller')) $('sel-controller').value = t.controller;
     let hint = '';
-    if (!this.app.inControl) hint = 'Take control (top right) to command the platform; watching needs nothing.';
+    if (!this.app.inControl) hint = 'Take control (in the banner, above) to command the platform; watching needs nothing.';
     else if (mode === 'boot' || mode === 'init') hint = 'The estimator is initialising: keep the platform still.';
     else if (mode === 'idle') hint = 'Arm to hold the platform; then go to a pose or run a scenario.';
     else if (mode === 'fault') hint = 'Faults are latched: read them above, fix the cause, clear them.';
