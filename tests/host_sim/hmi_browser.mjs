@@ -2,8 +2,8 @@
 // SwiftShader) driven by playwright-core, against `stewartctl serve --twin`. It loads the
 // page, sees the banner go live, takes control, sees an injected fault named with its
 // meaning and clears it, arms through the confirmation, runs the step and sees the view,
-// the pose table and the charts follow the twin, disarms with Space, runs the calibration
-// wizard and discards its result, edits a parameter and restores it from a backup file,
+// the pose table and the charts follow the twin, disarms with Space, streams a trajectory
+// file, goes home from the pose fields, runs the calibration wizard and discards its result, edits a parameter and restores it from a backup file,
 // records and replays; a second tab watches and cannot command; a stopped twin makes the
 // page say the data is stale and grey its controls; without WebGL the page says so.
 // Screenshots of each state go to OUT_DIR, and each is checked not to be blank.
@@ -171,7 +171,15 @@ try {
   await page.click('[data-panel=operate]');
   await page.click('#btn-arm');
   await page.click('#confirm-ok');
-  check(await until(async () => (await mode(page)) === 'run', 3000), 'armed again to bring it home');
+  check(await until(async () => (await mode(page)) === 'run', 3000), 'armed again');
+  // A trajectory file from the page, streamed by stewartctl as `stewartctl stream` streams it.
+  await page.setInputFiles('#traj-file', path.join(here, 'data/circle.csv'));
+  await page.click('#btn-stream');
+  check(await until(async () => /^streaming circle\.csv: [0-9.]+ of 8\.0 s/.test(await text(page, '#stream-state')), 3000),
+    `a trajectory file streams, with its progress (${await text(page, '#stream-state')})`);
+  check(await until(async () => (await hmi(page, () => window.__hmi.telemetry.scenario)) === 'stream', 1000), 'the platform follows the stream');
+  check(await until(async () => /stream circle\.csv: done, [1-9][0-9]* points/.test(await text(page, '#log')), 25000),
+    'and the stream ends, every point taken');
   await page.click('#btn-goto-home');
   await page.fill('#goto-time', '6');
   check(await until(async () => page.locator('#btn-goto').isEnabled(), 3000),
@@ -250,7 +258,11 @@ try {
   await page.click('#rec-list button');
   check(await until(async () => page.locator('#replay-note').isVisible(), 3000), 'replay: the page says REPLAY');
   check(await until(async () => (await hmi(page, () => window.__hmi.stats.telemetry)) > 0, 3000), 'and draws the recording');
-  check(await until(async () => page.locator('#replay-note').isHidden(), 10000), 'and goes back to live at its end');
+  // At its end: the recording's own length (the log says it; how long the recording ran
+  // depends on how busy the machine was) and some margin.
+  const replayS = Number(((await text(page, '#log')).match(/replaying [^\n]*\(([0-9.]+) s\)/) || [0, 10])[1]);
+  check(await until(async () => page.locator('#replay-note').isHidden(), (replayS + 10) * 1000),
+    `and goes back to live at its end (${replayS} s)`);
 
   // ---- stale data ---------------------------------------------------------------------------
   const twin = twinPid(s.child.pid);
