@@ -10,16 +10,14 @@
 //
 //   node hmi_browser.mjs STEWARTCTL OUT_DIR      prints "hmi browser: N passed, M failed"
 import { spawn, execFileSync } from 'node:child_process';
-import crypto from 'node:crypto';
 import fs from 'node:fs';
 import http from 'node:http';
-import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const root = path.resolve(here, '../..');
-const { launchBrowser, serve: startServe, sleep, until } = await import(path.join(root, 'tools/node/hmi_driver.mjs'));
+const { launchBrowser, scratch, serve: startServe, sleep, until } = await import(path.join(root, 'tools/node/hmi_driver.mjs'));
 
 const [stewartctl, outDir] = process.argv.slice(2);
 if (!stewartctl || !outDir) {
@@ -27,9 +25,8 @@ if (!stewartctl || !outDir) {
   process.exit(2);
 }
 fs.mkdirSync(outDir, { recursive: true });
-const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'hmi-'));
-const keyFile = path.join(tmp, 'key');
-fs.writeFileSync(keyFile, crypto.randomBytes(32).toString('hex') + '\n', { mode: 0o600 });
+const work = scratch('hmi-');
+const tmp = work.dir, keyFile = work.keyFile;
 const recDir = path.join(tmp, 'recordings');
 
 let passed = 0, failed = 0;
@@ -337,6 +334,6 @@ try {
 }
 await t.stop();
 await browser.close();
-fs.rmSync(tmp, { recursive: true, force: true });
+work.remove();
 console.log(`hmi browser: ${passed} passed, ${failed} failed`);
 process.exit(failed === 0 ? 0 : 1);

@@ -11,11 +11,7 @@
 // The last line is the JSON of it all.
 //
 //   node hmi_bench.mjs STEWARTCTL [SECONDS] [tabs|windows]
-import crypto from 'node:crypto';
-import fs from 'node:fs';
-import os from 'node:os';
-import path from 'node:path';
-import { launchBrowser, serve, sleep, until, takeControlAndArm, percentile } from './hmi_driver.mjs';
+import { launchBrowser, scratch, serve, sleep, until, takeControlAndArm, percentile } from './hmi_driver.mjs';
 
 const [stewartctl, secondsArg, layout = 'tabs'] = process.argv.slice(2);
 if (!stewartctl || !['tabs', 'windows'].includes(layout)) {
@@ -34,10 +30,8 @@ if (!(TABS >= 1 && TABS <= 8)) {
   process.exit(2);
 }
 
-const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'hmi-bench-'));
-const keyFile = path.join(tmp, 'key');
-fs.writeFileSync(keyFile, crypto.randomBytes(32).toString('hex') + '\n', { mode: 0o600 });
-const server = serve(stewartctl, { global: ['--key', keyFile, '--twin'], serveArgs: ['--recordings', tmp] });
+const tmp = scratch('hmi-bench-');
+const server = serve(stewartctl, { global: ['--key', tmp.keyFile, '--twin'], serveArgs: ['--recordings', tmp.dir] });
 // tabs: three tabs of one window, as a browser has them: the last opened is in front, and the
 // browser throttles the two behind it. windows: three windows side by side, all drawing.
 const windows = layout === 'windows';
@@ -130,5 +124,5 @@ try {
 }
 await browser.close();
 await server.stop();
-fs.rmSync(tmp, { recursive: true, force: true });
+tmp.remove();
 process.exit(status);

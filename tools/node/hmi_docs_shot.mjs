@@ -3,21 +3,15 @@
 // view, the charts and the pose table all show motion.
 //
 //   node hmi_docs_shot.mjs STEWARTCTL OUT.png
-import crypto from 'node:crypto';
-import fs from 'node:fs';
-import os from 'node:os';
-import path from 'node:path';
-import { launchBrowser, serve, sleep, until, takeControlAndArm } from './hmi_driver.mjs';
+import { launchBrowser, scratch, serve, sleep, until, takeControlAndArm } from './hmi_driver.mjs';
 
 const [stewartctl, out] = process.argv.slice(2);
 if (!stewartctl || !out) {
   console.error('usage: node hmi_docs_shot.mjs STEWARTCTL OUT.png');
   process.exit(2);
 }
-const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'hmi-docs-'));
-const keyFile = path.join(tmp, 'key');
-fs.writeFileSync(keyFile, crypto.randomBytes(32).toString('hex') + '\n', { mode: 0o600 });
-const server = serve(stewartctl, { global: ['--key', keyFile, '--twin'], serveArgs: ['--recordings', tmp] });
+const tmp = scratch('hmi-docs-');
+const server = serve(stewartctl, { global: ['--key', tmp.keyFile, '--twin'], serveArgs: ['--recordings', tmp.dir] });
 const browser = await launchBrowser();
 let status = 0;
 try {
@@ -35,5 +29,5 @@ try {
 }
 await browser.close();
 await server.stop();
-fs.rmSync(tmp, { recursive: true, force: true });
+tmp.remove();
 process.exit(status);

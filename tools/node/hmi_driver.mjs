@@ -2,11 +2,23 @@
 // Chromium driven by playwright-core (never a browser it downloads), WebGL through
 // SwiftShader, and `stewartctl serve` started on a free port with the address it prints.
 import { spawn } from 'node:child_process';
+import crypto from 'node:crypto';
+import fs from 'node:fs';
+import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const { chromium } = await import(path.join(here, 'node_modules/playwright-core/index.mjs'));
+
+// A scratch folder with a fresh link key in it (mode 600, as stewartctl asks): `dir`,
+// `keyFile`, and `remove()` at the end.
+export function scratch(prefix) {
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), prefix));
+  const keyFile = path.join(dir, 'key');
+  fs.writeFileSync(keyFile, crypto.randomBytes(32).toString('hex') + '\n', { mode: 0o600 });
+  return { dir, keyFile, remove: () => fs.rmSync(dir, { recursive: true, force: true }) };
+}
 
 export const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
