@@ -1,6 +1,7 @@
 #include "control/actuator_map.hpp"
 
 #include "model/kinematics.hpp"
+#include "model/rotation.hpp"
 
 namespace stewart::control {
 
@@ -14,8 +15,43 @@ ActuatorMap make_actuator_map(const params::Profile& p) {
   lead_rate << c.command_lead_m_s, c.command_lead_m_s, c.command_lead_m_s, c.command_lead_rad_s,
       c.command_lead_rad_s, c.command_lead_rad_s;
   const params::Actuator& a = p.actuator;
+  Vec6 enter, enter_rate, leave;
+  enter << c.hold_enter_m, c.hold_enter_m, c.hold_enter_m, c.hold_enter_rad, c.hold_enter_rad,
+      c.hold_enter_rad;
+  enter_rate << c.hold_enter_m_s, c.hold_enter_m_s, c.hold_enter_m_s, c.hold_enter_rad_s,
+      c.hold_enter_rad_s, c.hold_enter_rad_s;
+  leave << c.hold_leave_m, c.hold_leave_m, c.hold_leave_m, c.hold_leave_rad, c.hold_leave_rad,
+      c.hold_leave_rad;
   return ActuatorMap{model::make_geometry(p.geometry), a, p.dt_s, lead, lead_rate,
-                     a.max_speed_m_s * (a.supply_v - a.bridge_drop_v) / a.supply_v};
+                     a.max_speed_m_s * (a.supply_v - a.bridge_drop_v) / a.supply_v,
+                     enter, enter_rate, leave};
+}
+
+bool update_hold(const ActuatorMap& m, CommandState& s, const model::Vec12& xi_hat, const Reference& ref) {
+  const bool at_rest = ref.qdot.isZero(0.0) && ref.qddot.isZero(0.0);
+  if (!at_rest || !xi_hat.allFinite() || !ref.q.allFinite()) {
+    s.holding = false;
+    return false;
+  }
+  Vec6 off_hat = xi_hat.head<6>() - ref.q;
+  Vec6 off_cmd = s.q - ref.q;
+  for (int a = model::idx::kRoll; a <= model::idx::kYaw; ++a) {
+    off_hat(a) = model::wrap_angle(off_hat(a));
+    off_cmd(a) = model::wrap_angle(off_cmd(a));
+  }
+  const auto within = [](const Vec6& v, const Vec6& band) { return (v.cwiseAbs().array() <= band.array()).all(); };
+  if (s.holding) {
+    // A reference that jumps (a step, at rest on both sides) is a new target, not a hold.
+    s.holding = s.q == ref.q && within(off_hat, m.hold_leave);
+  } else {
+    s.holding = within(off_hat, m.hold_enter) && within(off_cmd, m.hold_enter) &&
+                within(s.qdot, m.hold_enter_rate);
+  }
+  if (s.holding) {
+    s.q = ref.q;
+    s.qdot.setZero();
+  }
+  return s.holding;
 }
 
 LegCommand legs_for_pose(const ActuatorMap& m, const Vec6& q, const Vec6& qdot, const Vec6& force_n) {
@@ -71,6 +107,7 @@ LegCommand kinematic_baseline(const ActuatorMap& m, const Vec6& q_next, const Ve
 void reset_command(CommandState& s, const model::Vec12& xi_hat) {
   s.q = xi_hat.head<6>();
   s.qdot = xi_hat.tail<6>();
+  s.holding = false;
 }
 
 LegCommand legs_for_command(const ActuatorMap& m, CommandState& s, const model::Vec12& xi_hat,

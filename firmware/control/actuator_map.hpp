@@ -10,6 +10,7 @@
 
 #include "model/geometry.hpp"
 #include "model/types.hpp"
+#include "control/reference.hpp"
 #include "params/profile.hpp"
 
 namespace stewart::control {
@@ -30,6 +31,9 @@ struct ActuatorMap {
   model::Vec6 lead_limit;       // |q_cmd - q_hat| per axis
   model::Vec6 lead_rate_limit;  // |qdot_cmd - qdot_hat| per axis
   double max_leg_speed_m_s;     // loaded full-duty speed: no-load speed less the bridge drop
+  model::Vec6 hold_enter;       // |q - q_ref| per axis, estimate and command, to start a hold
+  model::Vec6 hold_enter_rate;  // |qdot_cmd| per axis to start a hold
+  model::Vec6 hold_leave;       // |q_hat - q_ref| per axis beyond which a hold ends
 };
 
 // The commanded state of FL-LQR: the virtual input v integrated as the double integrator
@@ -42,6 +46,7 @@ struct ActuatorMap {
 struct CommandState {
   model::Vec6 q = model::Vec6::Zero();
   model::Vec6 qdot = model::Vec6::Zero();
+  bool holding = false;  // the command is the reference's pose at rest (update_hold)
 };
 
 // Starts the commanded state at the estimate (on arming and after every fault).
@@ -59,6 +64,15 @@ LegCommand legs_for_pose(const ActuatorMap& m, const model::Vec6& q, const model
 // reference becomes a ramp the legs can follow instead of a tracking fault.
 LegCommand kinematic_baseline(const ActuatorMap& m, const model::Vec6& q_next,
                               const model::Vec6& qdot_next, model::Vec6& previous_target);
+
+// Whether FL-LQR holds the reference this step (params::Control's hold tolerances): a
+// reference at rest with the estimate and the command settled on it starts a hold; the
+// reference moving or the estimate leaving the leave band ends it. Holding, the command is
+// the reference's pose with zero rate, and legs_for_command is not called: the legs are told
+// to be exactly there, at rest, which lets them stop (a leg at rest in its band gets no
+// duty). Without a hold the estimate's noise, through the feedback, keeps every target
+// moving by tens of microns and the legs in motion.
+bool update_hold(const ActuatorMap& m, CommandState& s, const model::Vec12& xi_hat, const Reference& ref);
 
 // FL-LQR: advances the commanded state one period under v (q + dt qdot + dt^2 / 2 v, rate
 // qdot + dt v), bounds it against the estimate, and maps it. A non-finite input leaves the

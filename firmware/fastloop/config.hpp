@@ -32,6 +32,8 @@ struct FastConfig {
   Kv kv;
   Duty duty_limit;
   Duty duty_slew;              // per tick
+  Position hold_enter;
+  Position hold_leave;
   Position soft_min;
   Position soft_max;
   Position tracking_limit;
@@ -90,6 +92,8 @@ constexpr FastConfig make_fast_config(const params::FastLoop& p) {
   c.kv = fx::from_double<Kv>(p.kv_duty_per_m_s);
   c.duty_limit = fx::from_double<Duty>(p.duty_limit);
   c.duty_slew = fx::from_double<Duty>(p.duty_slew_per_s / p.tick_hz);
+  c.hold_enter = fx::from_double<Position>(p.hold_enter_m);
+  c.hold_leave = fx::from_double<Position>(p.hold_leave_m);
   c.soft_min = fx::from_double<Position>(p.soft_limit_margin_m);
   c.soft_max = fx::from_double<Position>(p.stroke_m - p.soft_limit_margin_m);
   c.tracking_limit = fx::from_double<Position>(p.tracking_error_limit_m);
@@ -125,6 +129,8 @@ constexpr bool fits(const params::FastLoop& p) {
          detail::representable<Kv>(p.kv_duty_per_m_s) && p.duty_limit > 0.0 &&
          p.duty_limit < 1.0 && p.duty_slew_per_s > 0.0 &&
          p.stroke_m > 2.0 * p.soft_limit_margin_m && p.stroke_m < 1.0 &&
+         p.hold_enter_m >= 0.0 && p.hold_leave_m >= p.hold_enter_m &&
+         p.hold_leave_m < p.tracking_error_limit_m &&
          p.soft_limit_margin_m >= 0.0 && p.tracking_error_limit_m > 0.0 && p.stall_duty > 0.0 &&
          p.stall_duty <= p.duty_limit && p.stall_travel_m > 0.0;
 }
@@ -147,6 +153,8 @@ struct Tuning {
   FilterCoef velocity_alpha;
   Kp kp;
   Ki ki;
+  Position hold_enter;
+  Position hold_leave;
   Position soft_min;
   Position soft_max;
   Position tracking_limit;
@@ -158,7 +166,7 @@ struct Tuning {
 
 constexpr Tuning tuning_of(const FastConfig& c) {
   return Tuning{c.cal,        c.position_alpha, c.velocity_alpha, c.kp,
-                c.ki,         c.soft_min,       c.soft_max,
+                c.ki,         c.hold_enter,     c.hold_leave,     c.soft_min,       c.soft_max,
                 c.tracking_limit, c.stall_duty, fx::convert<Duty>(-c.stall_duty), c.stall_travel,
                 c.tracking_ticks};
 }

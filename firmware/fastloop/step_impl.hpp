@@ -66,6 +66,7 @@ inline void follow_leg(ChannelState& ch) noexcept {
   ch.pi.integ = Integ{};
   ch.tracking_ticks = 0;
   ch.stall_ticks = 0;
+  ch.holding = false;
 }
 
 // The PI's gains and fixed output range: the same for every channel and tick.
@@ -74,7 +75,8 @@ inline Pi::gains pi_gains(const FastConfig& c, const Tuning& t) noexcept {
 }
 
 // Stage 5 for one channel, on this tick's error (soft-banded reference - position):
-// returns the duty, and reports which limits acted.
+// returns the duty, and reports which limits acted. A holding channel (ch.holding, decided
+// by the caller) keeps its integrator's duty instead of running the PI.
 inline Duty control(const FastConfig& __restrict c, const Tuning& t, const Pi::gains& g,
                     ChannelState& __restrict ch, Position error, bool& saturated, bool& soft_limited) noexcept {
   // kv is 0 in the default parameters (the slow loop's duty carries the leg rate). The term
@@ -99,6 +101,15 @@ inline Duty control(const FastConfig& __restrict c, const Tuning& t, const Pi::g
     lo = Duty{};
     if (hi < lo) hi = lo;
   }
+  if (ch.holding) {
+    // Held on the integrator alone, frozen: the duty that carried the leg's load as it
+    // arrived (zero for a screw that holds by itself), without the proportional term that
+    // would pass the position noise on and the integration that would wind against the
+    // friction; within the same limits as any other duty.
+    const Duty held = fx::clamp(fx::convert<Duty>(ch.pi.integ), lo, hi);
+    ch.duty = held;
+    return held;
+  }
   const Pi::output u = Pi::step(g, ch.pi, error, ff, lo, hi);
   saturated = u.saturated_high || u.saturated_low;
   soft_limited = (at_max && u.saturated_high && hi.raw() == 0) ||
@@ -117,6 +128,7 @@ inline void step(const FastConfig& __restrict c, const Tuning& t, FastState& __r
   out.invalid_code = 0U;
   out.saturated = 0U;
   out.soft_limited = 0U;
+  out.holding = 0U;
   out.primed = 0U;
   // The sampling, adopting and control loops are unrolled, so that each channel's
   // constants (calibration, bit masks, output slots) are immediates and its stages are
@@ -187,6 +199,9 @@ inline void step(const FastConfig& __restrict c, const Tuning& t, FastState& __r
       reference[i] = ch.reference;
       out.duty[i] = Duty{};
     } else {
+      ch.holding = ch.rate.raw() == 0 &&
+                   abs_position(error[i]) <= (ch.holding ? t.hold_leave : t.hold_enter);
+      if (ch.holding) out.holding |= bit(i);
       bool saturated = false;
       bool soft_limited = false;
       out.duty[i] = control(c, t, g, ch, error[i], saturated, soft_limited);

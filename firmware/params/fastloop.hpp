@@ -35,6 +35,12 @@ struct FastLoop {
   double duty_limit;            // |duty| at most this (L298N needs some off time)
   double duty_slew_per_s;       // |change of duty| per second
 
+  // Holding: a leg whose setpoint is at rest (rate exactly 0) and that comes within
+  // hold_enter_m of its reference is driven by its integrator alone, frozen, until it is
+  // more than hold_leave_m away or the setpoint moves.
+  double hold_enter_m;
+  double hold_leave_m;
+
   double soft_limit_margin_m;   // no push outwards within this of either end of the stroke
   double tracking_error_limit_m;   // |reference - position| beyond this ...
   int tracking_error_ticks;        // ... for this many ticks in a row: tracking fault
@@ -72,6 +78,13 @@ inline constexpr FastLoop kFastLoop{
             //   duty; the slow loop's duty feed-forward carries the leg rate
     0.95,   // L298N bootstrap / dead time margin
     50.0,   // full reversal in 40 ms: spares the lead screw and the supply
+    // Without a hold the PI hunts at rest: the 20 Hz-filtered ADC noise (~13 um rms)
+    // through kp crosses zero duty tens of times a second, and its integrator winds against
+    // the screw's friction until the leg slips (a stick-slip cycle at ~1 Hz even with
+    // noiseless sensors). Leaving at 100 um is 7 sigma of that noise; entering at 20 um
+    // stops a leg as it passes its target.
+    20e-6,
+    100e-6,
     0.002,  // 2 mm: beyond the 0.4 mm repeatability and 0.3 mm backlash, hardware.md
     0.010,  // 10 mm ...
     200,    // ... for 0.2 s: far beyond any tracking transient of a healthy leg

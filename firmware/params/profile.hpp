@@ -49,6 +49,17 @@ struct Control {
   double command_lead_rad;       // roll, pitch, yaw
   double command_lead_m_s;       // their rates
   double command_lead_rad_s;
+  // Holding a reference at rest: once the estimate and the commanded state are within
+  // hold_enter of the reference's pose (per axis) and the commanded rates within
+  // hold_enter_rate, the command is the reference's pose itself, at rest, and the legs may
+  // hold (the fast loop's hold band); a hold ends when the reference moves or the estimate
+  // leaves hold_leave of it.
+  double hold_enter_m;
+  double hold_enter_rad;
+  double hold_enter_m_s;
+  double hold_enter_rad_s;
+  double hold_leave_m;
+  double hold_leave_rad;
 };
 
 struct Estimation {

@@ -47,6 +47,19 @@ constexpr Actuator kActuator{
     0.046,    // no-load speed at 12 V, P16 datasheet 22:1
 };
 
+// Holding still, the same in both profiles. Within hold_enter of the reference the command
+// becomes the reference's pose at rest (the legs go there and stop), so the band sets only
+// when the feedback hands over, not how close the platform ends up. 0.6 mm and 3 mrad, with
+// the command's rates below 1 mm/s and 5 mrad/s: the step's last yaw step is then held
+// from 1-2 s after it settles (seeds 1-5; 0.3 mm and 1.5 mrad left seeds 1, 4 and 5 still
+// hunting 5 s after it, 1.0 mm and 4.5 mrad with 3 mm/s handed over mid-move and doubled
+// e_t_final). Leaving at 1 mm and 5 mrad: far beyond the estimate's noise at rest (~30 um
+// and ~0.2 mrad), so only a real disturbance (a payload set down, a push) ends a hold.
+struct HoldTolerances {
+  double enter_m, enter_rad, enter_m_s, enter_rad_s, leave_m, leave_rad;
+};
+constexpr HoldTolerances kHold{0.6e-3, 3e-3, 1e-3, 5e-3, 1e-3, 5e-3};
+
 constexpr ForwardKinematics kFk{
     50,       // Newton converges in < 10 from the home guess; 50 covers far guesses
     1e-11,    // leg residual, m: three orders below the 1e-9 m the tests demand
@@ -71,6 +84,8 @@ const Profile kPaper{
         // of lead (together at most ~8 mm on a leg, inside the 10 mm tracking watchdog),
         // 20 mm/s / 0.1 rad/s in rate.
         0.005, 0.02, 0.020, 0.10,
+        kHold.enter_m, kHold.enter_rad, kHold.enter_m_s, kHold.enter_rad_s, kHold.leave_m,
+        kHold.leave_rad,
     },
     Estimation{
         // The paper's pseudo-code uses V as the process noise and W as the measurement
@@ -108,6 +123,8 @@ const Profile kDefault{
         true,
         100.0,
         0.005, 0.02, 0.020, 0.10,  // as paper
+        kHold.enter_m, kHold.enter_rad, kHold.enter_m_s, kHold.enter_rad_s, kHold.leave_m,
+        kHold.leave_rad,
     },
     Estimation{
         // Changed: noise matched to the sensors instead of the paper's unit-scale values.

@@ -263,7 +263,14 @@ void Firmware::step_controller(std::uint32_t due_tick) noexcept {
     if (!f.valid) return;
     force_n_ = f.force_n;
     accel_cmd_ = f.accel_cmd;
-    cmd = control::legs_for_command(actuator_map_, command_, xi, f.accel_cmd, f.force_n);
+    if (control::update_hold(actuator_map_, command_, xi, reference_)) {
+      // At rest on the reference: no rate and no force feed-forward, so the legs may stop.
+      accel_cmd_.setZero();
+      force_n_.setZero();
+      cmd = control::legs_for_pose(actuator_map_, command_.q, command_.qdot, model::Vec6::Zero());
+    } else {
+      cmd = control::legs_for_command(actuator_map_, command_, xi, f.accel_cmd, f.force_n);
+    }
   } else {
     const control::Reference next = generator_.sample(t + dt_s_);
     hook(4);

@@ -108,6 +108,69 @@ struct MetricAccumulator {
   double max_error[6] = {};
 };
 
+// The hold figures of SilResult: how still the platform stands where it should. Fed every
+// tick with the scenario's reference, the true state and the duties applied.
+class HoldMeter {
+ public:
+  void add(const control::Reference& ref, const PlantState& truth, const Vec6& duty, double ts) {
+    const bool at_rest = ref.qdot.isZero(0.0) && ref.qddot.isZero(0.0);
+    if (!at_rest || !have_ref_ || ref.q != last_q_) rest_since_s_ = ts;
+    have_ref_ = true;
+    last_q_ = ref.q;
+    if (!at_rest || ts - rest_since_s_ < kHoldSettle_s) {
+      if (in_hold_) all_.end_stretch();
+      in_hold_ = false;
+      return;
+    }
+    if (!in_hold_) last_ = Sums{};  // a new stretch: the last one is this one
+    in_hold_ = true;
+    all_.add(truth, duty);
+    last_.add(truth, duty);
+  }
+
+  void finish(SilResult& r) const {
+    all_.finish(r.holds);
+    last_.finish(r.hold);
+  }
+
+ private:
+  struct Sums {
+    long ticks = 0;
+    int last_sign[6] = {};  // 0 at the start of a stretch: its first push is no reversal
+    long reversals[6] = {};
+    double rate_sq[6] = {};
+
+    void end_stretch() {
+      for (int& sg : last_sign) sg = 0;
+    }
+    void add(const PlantState& truth, const Vec6& duty) {
+      ++ticks;
+      for (int i = 0; i < 6; ++i) {
+        const int sign = duty(i) > 0.0 ? 1 : (duty(i) < 0.0 ? -1 : 0);
+        if (sign == 0) continue;  // a coasting tick is no reversal: the next push is compared
+        if (last_sign[i] != 0 && sign != last_sign[i]) ++reversals[i];
+        last_sign[i] = sign;
+      }
+      for (int a = 0; a < 6; ++a) rate_sq[a] += truth.qdot(a) * truth.qdot(a);
+    }
+    void finish(SilResult::HoldFigures& h) const {
+      if (ticks == 0) return;
+      h.duration_s = static_cast<double>(ticks) * kTick_s;
+      for (int i = 0; i < 6; ++i) h.sign_changes_per_s[i] = static_cast<double>(reversals[i]) / h.duration_s;
+      for (int a = 0; a < 6; ++a) {
+        const double rms = std::sqrt(rate_sq[a] / static_cast<double>(ticks));
+        double& worst = a < 3 ? h.rate_rms_m_s : h.rate_rms_rad_s;
+        worst = std::fmax(worst, rms);
+      }
+    }
+  };
+  bool have_ref_ = false;
+  bool in_hold_ = false;
+  Vec6 last_q_ = Vec6::Zero();
+  double rest_since_s_ = 0.0;
+  Sums all_, last_;
+};
+
 void write_csv_header(std::FILE* f) {
   std::fprintf(f, "t");
   const char* axes[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
@@ -189,6 +252,7 @@ SilResult run_sil(const SilConfig& c) {
   std::uint64_t start_tick = 0;
   const std::uint64_t boot_ticks = static_cast<std::uint64_t>(kBootLimit_s / kTick_s);
   MetricAccumulator m;
+  HoldMeter hold;
   r.injected = c.faults;
   r.detected_after_s.assign(c.faults.size(), -1.0);
   const std::uint64_t cal_ticks = c.calibrate ? static_cast<std::uint64_t>(kCalibrationLimit_s / kTick_s) : 0U;
@@ -282,10 +346,13 @@ SilResult run_sil(const SilConfig& c) {
       }
     }
 
+    const control::Reference ref_now = streaming ? traj.sample(traj.start_s() + ts) : gen.sample(ts);
+    hold.add(ref_now, truth, dev.duty(), ts);
+
     // Metrics at every slow step, against the scenario's own reference (not the
     // firmware's, which becomes a hold when it faults), sampled on the same time base.
     if ((k + 1) % static_cast<std::uint64_t>(params::kFastLoop.ticks_per_slow_step) != 0) continue;
-    const control::Reference ref = streaming ? traj.sample(traj.start_s() + ts) : gen.sample(ts);
+    const control::Reference& ref = ref_now;
     Vec12 xi;
     xi << truth.q, truth.qdot;
     const Vec12 xi_hat = fw->estimate();
@@ -340,6 +407,7 @@ SilResult run_sil(const SilConfig& c) {
   r.e_t_rms = m.n_rms > 0 ? std::sqrt(m.rms_t / m.n_rms) : 0.0;
   r.e_l_rms = m.n_rms > 0 ? std::sqrt(m.rms_l / m.n_rms) : 0.0;
   for (int a = 0; a < 6; ++a) r.max_error[a] = m.max_error[a];
+  hold.finish(r);
   r.deadline_overruns = fw->slow_overruns();
   r.fw_heap_allocs = fw->heap_allocs();
   r.fast_tick_insns_max = fw->fast_tick_insns_max();
@@ -431,6 +499,22 @@ std::string summary_json(const SilConfig& c, const SilResult& r) {
   const char* axes[6] = {"x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad"};
   for (int a = 0; a < 6; ++a) max_error[axes[a]] = r.max_error[a];
   j["max_error"] = max_error;
+  const auto hold_json = [](const SilResult::HoldFigures& h) {
+    nlohmann::ordered_json o;
+    o["duration_s"] = h.duration_s;
+    o["duty_sign_changes_per_s"] = nlohmann::ordered_json::array();
+    double worst = 0.0;
+    for (double v : h.sign_changes_per_s) {
+      o["duty_sign_changes_per_s"].push_back(v);
+      worst = std::fmax(worst, v);
+    }
+    o["duty_sign_changes_per_s_max"] = worst;
+    o["rate_rms_m_s"] = h.rate_rms_m_s;
+    o["rate_rms_rad_s"] = h.rate_rms_rad_s;
+    return o;
+  };
+  if (r.hold.duration_s > 0.0) j["hold"] = hold_json(r.hold);
+  if (r.holds.duration_s > 0.0) j["holds"] = hold_json(r.holds);
   j["deadline_overruns"] = r.deadline_overruns;
   j["fw_heap_allocs"] = r.fw_heap_allocs;
   j["faults"] = station::fault_names(r.faults_seen);

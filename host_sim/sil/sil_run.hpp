@@ -14,6 +14,10 @@
 
 namespace stewart::sim {
 
+// A hold is judged once the reference has been at rest this long: the step scenario's
+// last 5 s of each 10 s step, after its transient has settled.
+inline constexpr double kHoldSettle_s = 5.0;
+
 struct SilConfig {
   control::Scenario scenario = control::Scenario::step;
   std::string trajectory_file;     // streamed instead of a scenario when set
@@ -54,6 +58,16 @@ struct SilResult {
   double rtf = 0.0;
   double e_t_final = 0.0, e_l_final = 0.0, e_t_rms = 0.0, e_l_rms = 0.0;
   double max_error[6] = {};        // max |q - q_des| per axis after the first second
+  // Holding still (HoldMeter), over the ticks at which the reference has been at rest for
+  // kHoldSettle_s or more: `hold` over the run's last such stretch (the step scenario's
+  // last 5 s), `holds` over all of them. duration_s = 0 when the run has no such tick.
+  struct HoldFigures {
+    double duration_s = 0.0;
+    double sign_changes_per_s[6] = {};  // reversals of each leg's duty (+ to - or back)
+    double rate_rms_m_s = 0.0;          // true rate rms, worst of x, y, z
+    double rate_rms_rad_s = 0.0;        // true Euler-rate rms, worst of roll, pitch, yaw
+  };
+  HoldFigures hold, holds;
   std::uint32_t deadline_overruns = 0;
   std::uint64_t fw_heap_allocs = 0;
   std::uint32_t faults = 0;        // the firmware's fault bits at the end

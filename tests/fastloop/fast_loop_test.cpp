@@ -90,6 +90,60 @@ TEST(FastLoopConfig, ParametersConvertedExactlyEnough) {
   }
 }
 
+// The hold band: a setpoint at rest reached within hold_enter holds on the integrator
+// alone (no proportional term, no integration) while the position stays within
+// hold_leave, whatever it reads in between; beyond hold_leave, or with any rate in the
+// setpoint, the PI runs again.
+TEST(FastLoop, HoldsAtRestInsideTheBandAndLeavesBeyondIt) {
+  const double lsb = c.cal.gain[0].to_double();  // one code of stroke, ~49 um
+  ASSERT_LT(lsb, c.hold_leave.to_double());      // a code of noise stays inside the band
+  FastState s = initial_fast_state();
+  Legs legs(0.1);
+  FastInputs in{};
+  legs.fill(in);
+  fast_step(c, s, in);
+  // Closed loop onto a target half a millimetre away: it moves, then holds.
+  FastOutputs o = run_closed(s, legs, setpoint_at(0.1005), 2000);
+  ASSERT_EQ(o.holding, 0x3F);
+  const Integ integ = s.ch[0].pi.integ;
+  const Duty held = o.duty[0];
+  EXPECT_EQ(held.raw(), fx::convert<Duty>(integ).raw());
+  // The reading dithers by a code either way: the duty and the integrator do not move.
+  for (int k = 0; k < 200; ++k) {
+    in = FastInputs{};
+    for (int i = 0; i < kChannels; ++i) in.adc_code[i] = static_cast<std::uint16_t>(code_for(i, legs.x_m[i]) + (k % 3) - 1);
+    in.run = true;
+    in.has_setpoint = k % kInterpolationTicks == 0;
+    in.setpoint = setpoint_at(0.1005);
+    o = fast_step(c, s, in);
+    ASSERT_EQ(o.holding, 0x3F) << k;
+    ASSERT_EQ(o.duty[0].raw(), held.raw()) << k;
+    ASSERT_EQ(s.ch[0].pi.integ.raw(), integ.raw()) << k;
+  }
+  // Any rate in the setpoint ends the hold at once.
+  in.has_setpoint = true;
+  in.setpoint = setpoint_at(0.1005, 1e-6);
+  legs.fill(in);
+  o = fast_step(c, s, in);
+  EXPECT_EQ(o.holding, 0);
+  // Back at rest, then pushed 0.2 mm off (beyond hold_leave): the PI drives it back.
+  run_closed(s, legs, setpoint_at(0.1005), 1000);
+  for (double& x : legs.x_m) x += 2.0 * c.hold_leave.to_double();
+  for (int k = 0; k < 40; ++k) {
+    in = FastInputs{};
+    legs.fill(in);
+    in.run = true;
+    in.has_setpoint = k % kInterpolationTicks == 0;
+    in.setpoint = setpoint_at(0.1005);
+    o = fast_step(c, s, in);
+  }
+  EXPECT_EQ(o.holding, 0);
+  EXPECT_LT(o.duty[0].raw(), held.raw());  // pulling back in
+  o = run_closed(s, legs, setpoint_at(0.1005), 2000);
+  EXPECT_EQ(o.holding, 0x3F);
+  EXPECT_NEAR(legs.x_m[0], 0.1005, c.hold_leave.to_double());
+}
+
 TEST(FastLoop, PrimesOnFirstValidCodeAndIdlesWithZeroDuty) {
   FastState s = initial_fast_state();
   const FastOutputs o = fast_step(c, s, inputs_at(0.1, false));

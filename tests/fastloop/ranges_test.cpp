@@ -188,7 +188,11 @@ TEST(FastLoopRanges, WholeStepWithExtremeGainsSetpointsAndEveryCode) {
             if (p >= cfg.soft_max.to_double()) hi = 0.0;
             if (p <= cfg.soft_min.to_double()) lo = 0.0;
             const double u_unsat = cfg.kp.to_double() * e + integ0.to_double() + ffd;
-            const double u = u_unsat > hi ? hi : (u_unsat < lo ? lo : model_convert<Duty>(u_unsat));
+            // A setpoint at rest with the leg inside the hold band: the integrator's duty,
+            // limited, and the integrator left alone.
+            const bool hold = rate.raw() == 0 && std::fabs(e) <= cfg.hold_enter.to_double();
+            const double held = std::fmin(hi, std::fmax(lo, model_convert<Duty>(integ0.to_double())));
+            const double u = hold ? held : u_unsat > hi ? hi : (u_unsat < lo ? lo : model_convert<Duty>(u_unsat));
             ASSERT_EQ(o.position[0].to_double(), p) << code;
             ASSERT_EQ(o.velocity[0].to_double(), v) << code;
             ASSERT_EQ(o.reference[0].to_double(), r) << code;
@@ -196,7 +200,7 @@ TEST(FastLoopRanges, WholeStepWithExtremeGainsSetpointsAndEveryCode) {
                 << "code " << code << " target " << target.raw() << " rate " << rate.raw() << " ff "
                 << ff.raw() << " integ " << integ0.raw() << " e " << e << " ffd " << ffd;
             const bool winding = (u_unsat > hi && e > 0) || (u_unsat < lo && e < 0);
-            const double integ = winding ? integ0.to_double()
+            const double integ = winding || hold ? integ0.to_double()
                                          : std::fmin(cfg.duty_limit.to_double(),
                                                      std::fmax(-cfg.duty_limit.to_double(),
                                                                model_convert<Integ>(integ0.to_double() + cfg.ki.to_double() * e)));

@@ -12,7 +12,7 @@
 // One line per tick:
 //   <scenario> <tick> <run> <clear> <adc0..5> <has_setpoint> [<target0..5> <rate0..5> <ff0..5>]
 //   | <duty0..5> <position0..5> <velocity0..5> <reference0..5>
-//     <invalid> <open_pot> <tracking> <stale> <saturated> <soft_limited> <primed>
+//     <invalid> <open_pot> <tracking> <stale> <saturated> <soft_limited> <primed> <holding>
 // every fixed-point value as its raw integer.
 #include <cinttypes>
 #include <cmath>
@@ -46,10 +46,11 @@ void print_tick(std::FILE* f, int scenario, int tick, const Tick& t, const FastO
   for (int i = 0; i < kChannels; ++i) std::fprintf(f, " %" PRId64, o.position[i].raw());
   for (int i = 0; i < kChannels; ++i) std::fprintf(f, " %" PRId64, o.velocity[i].raw());
   for (int i = 0; i < kChannels; ++i) std::fprintf(f, " %" PRId64, o.reference[i].raw());
-  std::fprintf(f, " %u %u %u %u %u %u %u\n", static_cast<unsigned>(o.invalid_code),
+  std::fprintf(f, " %u %u %u %u %u %u %u %u\n", static_cast<unsigned>(o.invalid_code),
                static_cast<unsigned>(o.open_pot), static_cast<unsigned>(o.tracking),
                o.stale_setpoint ? 1U : 0U, static_cast<unsigned>(o.saturated),
-               static_cast<unsigned>(o.soft_limited), static_cast<unsigned>(o.primed));
+               static_cast<unsigned>(o.soft_limited), static_cast<unsigned>(o.primed),
+               static_cast<unsigned>(o.holding));
 }
 
 FastOutputs run_tick(FastState& s, const Tick& t) {
