@@ -33,6 +33,43 @@ BUDGET = ["", "gyro_noise", "adc_noise", "backlash", "adc_noise,backlash",
           "adc_noise,gyro_noise,gyro_bias,euler_noise,euler_bias,backlash"]
 
 
+def print_targets(results, seeds):
+    """Issue 16's table: the default profile's FL-LQR against its targets, seeds 1..N.
+    Hold figures over the step's last settled hold (stewart_sim's "hold"), the worst leg
+    and axis of each run; "all holds" over every settled hold of the step."""
+    def runs(scenario, controller="fl-lqr"):
+        return [results[((scenario, "default", controller, ""), s)] for s in range(1, seeds + 1)]
+    step, sine = runs("step"), runs("sine")
+    med = statistics.median
+
+    def hold(rs, key, field, scale=1.0):
+        values = [r[key][field] * scale for r in rs if key in r]
+        return f"{med(values):.3g} median, {max(values):.3g} worst" if values else "n/a"
+
+    rows = [
+        ("step e_t_final", f"{med(r['e_t_final'] for r in step):.4f} median, {max(r['e_t_final'] for r in step):.4f} worst",
+         "at most 0.002 for every seed"),
+        ("step e_l_final", f"{med(r['e_l_final'] for r in step):.4f} median", "at most 0.001 median"),
+        ("sine e_t_final", f"{med(r['e_t_final'] for r in sine):.4f} median, {max(r['e_t_final'] for r in sine):.4f} worst",
+         "at most 0.01"),
+        ("sine e_l_final", f"{med(r['e_l_final'] for r in sine):.4f} median, {max(r['e_l_final'] for r in sine):.4f} worst",
+         "at most 0.003 median; never above 0.0037"),
+        ("hold: duty sign changes per second, worst leg", hold(step, "hold", "duty_sign_changes_per_s_max"),
+         "at most 1"),
+        ("hold: true rate rms, translation (mm/s)", hold(step, "hold", "rate_rms_m_s", 1e3), "at most 0.1"),
+        ("hold: true rate rms, rotation (mrad/s)", hold(step, "hold", "rate_rms_rad_s", 1e3), "at most 0.3"),
+        ("all holds: duty sign changes per second", hold(step, "holds", "duty_sign_changes_per_s_max"), "(no target)"),
+        ("all holds: true rate rms, translation (mm/s)", hold(step, "holds", "rate_rms_m_s", 1e3), "(no target)"),
+        ("all holds: true rate rms, rotation (mrad/s)", hold(step, "holds", "rate_rms_rad_s", 1e3), "(no target)"),
+    ]
+    print(f"default profile, FL-LQR, seeds 1-{seeds} (the slow step and fast tick: make pil)")
+    print()
+    print("| figure | now | target |")
+    print("|---|---|---|")
+    for name, now, target in rows:
+        print(f"| {name} | {now} | {target} |")
+
+
 def run(sim, scenario, profile, controller, seed, ideal=""):
     cmd = [sim, "--scenario", scenario, "--profile", profile, "--controller", controller,
            "--seed", str(seed), "--quiet"] + (["--ideal", ideal] if ideal else [])
@@ -90,6 +127,8 @@ def main(argv):
               f"{span([r['e_l_final'] for r in rs])} | "
               f"{statistics.median(r['e_t_rms'] for r in rs):.4f} | "
               f"{statistics.median(r['e_l_rms'] for r in rs):.4f} | {paper_cell(combo)} |")
+    print()
+    print_targets(results, a.seeds)
     every = list(results.values())
     print()
     print(f"runs {len(every)}: with faults {sum(1 for r in every if r['faults'])}, "

@@ -97,8 +97,9 @@ void parameters_page() {
   std::printf("Rows marked \"never (compiled in)\" are listed and readable but refused with\n");
   std::printf("`read_only`: the drive's duty limit and slew (the L298N's and the lead screw's limits)\n");
   std::printf("and kv, which is off by design and whose test in every channel would take the Zynq\n");
-  std::printf("tick over its budget (`make pil`: 1,950 of 2,000 instructions as it is, 2,010 with kv\n");
-  std::printf("read at run time). Change them in `firmware/params/fastloop.hpp` and rebuild.\n\n");
+  std::printf("tick over its budget (`make pil`: 1,980 of 2,000 instructions as it is; kv read at\n");
+  std::printf("run time cost 60 more when it was measured). Change them in `firmware/params/fastloop.hpp`\n");
+  std::printf("and rebuild.\n\n");
   std::printf("Rules across parameters (the fast loop's formats, `fastloop/config.hpp`):\n\n");
   std::printf("- per leg, `adc_code_retracted_i` < `adc_code_extended_i`, and the span gives a\n");
   std::printf("  calibration gain (stroke / span) the gain's format holds: a span of at least %d codes;\n",

@@ -201,6 +201,61 @@ TEST(ActuatorMap, CommandStateIsBoundedAroundTheEstimate) {
   EXPECT_EQ(s.qdot, before.qdot);
 }
 
+// The settled hold: starts only with the reference at rest and both the estimate and the
+// command inside the enter band (the command slow as well), then pins the command to the
+// reference's pose at rest; it ends when the reference moves, jumps, or the estimate leaves
+// the leave band. NaN never holds.
+TEST(ActuatorMap, HoldStartsSettledAndEndsOnMotionJumpOrDisturbance) {
+  const control::ActuatorMap map = control::make_actuator_map(params::kDefault);
+  Vec12 xi = Vec12::Zero();
+  xi.head<6>() = model::home_pose(params::kDefault.geometry);
+  const Reference ref{0.0, xi.head<6>(), Vec6::Zero(), Vec6::Zero()};
+  control::CommandState s;
+  control::reset_command(s, xi);
+  ASSERT_GT(map.hold_leave(0), map.hold_enter(0));
+  // Off by more than the enter band in x: no hold, the command is left alone.
+  xi(0) += 1.5 * map.hold_enter(0);
+  s.q(0) = xi(0);
+  EXPECT_FALSE(control::update_hold(map, s, xi, ref));
+  EXPECT_EQ(s.q(0), xi(0));
+  // Inside it but the command still moving: no hold.
+  xi(0) = ref.q(0) + 0.5 * map.hold_enter(0);
+  s.q(0) = xi(0);
+  s.qdot(0) = 2.0 * map.hold_enter_rate(0);
+  EXPECT_FALSE(control::update_hold(map, s, xi, ref));
+  // Settled: holds, and the command is the reference at rest.
+  s.qdot(0) = 0.5 * map.hold_enter_rate(0);
+  EXPECT_TRUE(control::update_hold(map, s, xi, ref));
+  EXPECT_EQ(s.q, ref.q);
+  EXPECT_TRUE(s.qdot.isZero(0.0));
+  const control::LegCommand held = control::legs_for_pose(map, s.q, s.qdot, Vec6::Zero());
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(held.rate_m_s(i), 0.0);  // exactly: the fast loop's hold needs a zero rate
+    EXPECT_EQ(held.duty_ff(i), 0.0);
+  }
+  // The estimate wanders beyond the enter band but inside the leave band: still holding.
+  xi(0) = ref.q(0) + 0.5 * (map.hold_enter(0) + map.hold_leave(0));
+  EXPECT_TRUE(control::update_hold(map, s, xi, ref));
+  // Beyond the leave band (a push): the hold ends.
+  xi(0) = ref.q(0) + 1.1 * map.hold_leave(0);
+  EXPECT_FALSE(control::update_hold(map, s, xi, ref));
+  // Settled again, then the reference jumps a little (at rest on both sides): not the hold
+  // it was; the enter test decides again, against the new pose.
+  xi(0) = ref.q(0);
+  EXPECT_TRUE(control::update_hold(map, s, xi, ref));
+  Reference jumped = ref;
+  jumped.q(0) += 3.0 * map.hold_enter(0);
+  EXPECT_FALSE(control::update_hold(map, s, xi, jumped));
+  // A moving reference never holds, nor does a NaN estimate.
+  Reference moving = ref;
+  moving.qdot(3) = 1e-9;
+  EXPECT_TRUE(control::update_hold(map, s, xi, ref));
+  EXPECT_FALSE(control::update_hold(map, s, xi, moving));
+  xi(4) = NAN;
+  EXPECT_FALSE(control::update_hold(map, s, xi, ref));
+  EXPECT_FALSE(s.holding);
+}
+
 TEST(FlLqr, StepAllocatesNothing) {
   Fixture f;
   const control::ActuatorMap map = control::make_actuator_map(params::kDefault);
