@@ -129,12 +129,16 @@ void Ekf::update(const Measurements& z) {
   } else {
     model::Legs legs;
     model::inverse_kinematics(cfg_.geometry, xi_.head<6>(), legs);
-    Eigen::Matrix<double, 6, 12> h = Eigen::Matrix<double, 6, 12>::Zero();
+    Eigen::Matrix<double, 6, 12> h;
     leg_jacobian_ = model::leg_pose_jacobian(legs, xi_.segment<3>(idx::kRoll));
     h.leftCols<6>() = leg_jacobian_;
+    // The second-order term (d(J qdot)/dq tau) is left out: at the platform's rates it is
+    // below a micron.
+    h.rightCols<6>() = -cfg_.leg_delay_s * leg_jacobian_;
+    const Vec6 predicted = legs.length_m - cfg_.leg_delay_s * (leg_jacobian_ * xi_.tail<6>());
     const model::Mat6 rl = model::Mat6::Identity() * cfg_.leg_variance;
     const std::uint32_t gated_before = legs_.gated;
-    update_block<6>(z.legs_m - legs.length_m, h, rl, cfg_.gate_legs, legs_);
+    update_block<6>(z.legs_m - predicted, h, rl, cfg_.gate_legs, legs_);
     legs_gated_in_a_row_ = legs_.gated != gated_before ? legs_gated_in_a_row_ + 1 : 0;
     // The legs are the absolute reference of the pose: if they disagree with the estimate
     // for long, the estimate is what is wrong (an upset, a bad start). Re-anchor the pose
@@ -191,10 +195,11 @@ void Ekf::update(const Measurements& z) {
       // the measured rate is bias plus noise. Against the estimate instead, the estimate's
       // own slow leg-noise wander would be learned with it (~0.5 mrad/s on the ODE plant).
       rate_learn_sum_ += z.body_rate_rad_s;
-      rate_learn_variance_ += cfg_.rate_variance;
+      rate_learn_variance_ += cfg_.rate_variance / (z.rate_frames > 1 ? static_cast<double>(z.rate_frames) : 1.0);
       ++rate_learn_count_;
     } else {
-      const Vec3 var = cfg_.rate_variance + rate_bias_variance_;
+      const double frames = z.rate_frames > 1 ? static_cast<double>(z.rate_frames) : 1.0;
+      const Vec3 var = cfg_.rate_variance / frames + rate_bias_variance_;
       update_block<3>(innov, h, var.asDiagonal().toDenseMatrix(), cfg_.gate_rates, rates_);
     }
   }

@@ -1,7 +1,7 @@
 // The EKF of ARCHITECTURE.md section 3: 12 states xi = [q; qdot] (Euler rates), the paper's
 // sampled double integrator as process model (eq. 15), three measurement blocks with
 // analytic Jacobians, updated one after the other:
-//   legs    s(q), 6 values, Jacobian [J T(r), 0]
+//   legs    s(q) - tau J qdot, 6 values, Jacobian [J, -tau J] (J = ds/dq; tau: leg_delay_s)
 //   euler   [roll, pitch, yaw + yaw_offset] from the IMU, the yaw offset learned at init
 //   rates   omega_p = E_P(r) rdot + rate_bias, the IMU's body rates, the bias learned at init
 // A block that is absent or carries a non-finite value is skipped (and counted); one whose
@@ -33,6 +33,11 @@ struct EkfConfig {
   Vec6 accel_sigma_moving;     // ... at and above moving_leg_speed_m_s
   double moving_leg_speed_m_s; // <= 0: the rest sigma always
   double leg_variance;     // R of each leg
+  // How far behind the pose the measured legs are: the fast loop's position filter delays
+  // a leg moving at a constant rate by this much (fastloop::position_lag_s). The legs are
+  // predicted as s(q) - leg_delay_s J qdot, so that a moving platform is not estimated where
+  // it was (at 0.1 rad/s, the sine's rate, 7.5 ms are 0.75 mrad).
+  double leg_delay_s = 0.0;
   Vec3 euler_variance;
   Vec3 rate_variance;
   Vec12 initial_variance;  // diag(P_0)
@@ -50,7 +55,8 @@ Mat12 process_noise(const EkfConfig& c, double motion_weight);
 struct Measurements {
   Vec6 legs_m;
   Vec3 euler_rad;        // roll, pitch, yaw as the IMU reports them
-  Vec3 body_rate_rad_s;  // omega_p
+  Vec3 body_rate_rad_s;  // omega_p: the mean of rate_frames gyro frames
+  int rate_frames = 1;   // their number (the rate noise's variance is divided by it)
   bool has_legs = false;
   bool has_euler = false;
   bool has_rates = false;

@@ -108,6 +108,13 @@ constexpr FastConfig make_fast_config(const params::FastLoop& p) {
   return c;
 }
 
+// How far the filtered position trails a leg moving at a constant rate: (1 - a) / a ticks
+// for the first-order filter p += a (s - p) (its steady-state lag on a ramp).
+constexpr double position_lag_s(const FastConfig& c, int tick_hz) {
+  const double a = c.position_alpha.to_double();
+  return a > 0.0 ? (1.0 - a) / a / tick_hz : 0.0;
+}
+
 // The parameters must fit their formats (a saturated gain would be a different controller).
 constexpr bool fits(const params::FastLoop& p) {
   bool ok = p.tick_hz > 0 && p.tick_hz <= TickRate::highest().to_double() &&

@@ -67,11 +67,17 @@ inline constexpr FastLoop kFastLoop{
     {205, 205, 205, 205, 205, 205},        // 0.25 V: assumed until calibrated
     {3890, 3890, 3890, 3890, 3890, 3890},  // 4.75 V: assumed until calibrated
     20.0,   // ADC noise (1 LSB = 54 um rms) through kp would shake the legs; 20 Hz: 8 ms lag,
-            //   well inside the 29 rad/s position loop
+            //   well inside the position loop (the EKF models the lag: position_lag_s)
     30.0,   // differentiated 54 um steps at 1 kHz are 54 mm/s of noise; 30 Hz cuts it ~5x
-    800.0,  // full duty moves a leg ~36 mm/s: 800/m gives a ~29 rad/s position loop
-    200.0,  // integral zero at 0.25 rad/s. Stronger, it hunts across the screw's backlash:
-            //   on the ODE plant the step's e_t_final (seeds 1-3) is 0.0036-0.0048 at 4000,
+    400.0,  // full duty moves a leg ~36 mm/s: 400/m gives a ~14 rad/s position loop. The slow
+            //   loop's duty feed-forward carries the motion, so the loop only corrects; the
+            //   stiffer 800 passed twice the ADC noise into the legs and shook the sine
+            //   (e_l_final 0.0055 against 0.0041 here, seeds 1-5); 300 gives 0.0038 but
+            //   settles the step's last yaw step too slowly to hold still 5 s after it
+            //   (0.1 mm/s, 0.33 mrad/s), 500 gives 0.0046 (README, issue 16)
+    200.0,  // integral zero at 0.5 rad/s. Stronger, it hunts across the screw's backlash:
+            //   on the ODE plant, with kp 800 and before the hold band, the step's
+            //   e_t_final (seeds 1-3) was 0.0036-0.0048 at 4000,
             //   0.0020-0.0028 at 1000, 0.0014-0.0025 at 200 (load needs little: a load
             //   mostly slows a velocity-source leg, which the slow loop's duty covers)
     0.0,    // off: the differentiated ADC noise (~10 mm/s after its filter) would reach the
@@ -81,10 +87,11 @@ inline constexpr FastLoop kFastLoop{
     // Without a hold the PI hunts at rest: the 20 Hz-filtered ADC noise (~13 um rms)
     // through kp crosses zero duty tens of times a second, and its integrator winds against
     // the screw's friction until the leg slips (a stick-slip cycle at ~1 Hz even with
-    // noiseless sensors). Leaving at 100 um is 7 sigma of that noise; entering at 20 um
-    // stops a leg as it passes its target.
-    20e-6,
-    100e-6,
+    // noiseless sensors). Entering at 50 um (one code) stops a leg as it passes its target
+    // (at 20 um a leg crept the last microns against the friction on this kp); leaving at
+    // 150 um is 11 sigma of the noise, so only a real move or load takes it out.
+    50e-6,
+    150e-6,
     0.002,  // 2 mm: beyond the 0.4 mm repeatability and 0.3 mm backlash, hardware.md
     0.010,  // 10 mm ...
     200,    // ... for 0.2 s: far beyond any tracking transient of a healthy leg

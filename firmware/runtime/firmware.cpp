@@ -66,7 +66,7 @@ Firmware::Firmware(const params::Profile& profile, const Clock& clock) noexcept
       limits_(make_command_limits(profile)),
       leg_min_m_(profile.geometry.leg_min_m),
       dt_s_(profile.dt_s),
-      ekf_(estimation::make_ekf_config(profile)) {
+      ekf_(ekf_config()) {
   fast_state_.tune = fastloop::tuning_of(fastloop::make_fast_config(params_.values().fast));
   generator_.start(control::Scenario::hold, model::home_pose(profile.geometry));
   reference_ = generator_.sample(0.0);
@@ -212,12 +212,15 @@ void Firmware::step_estimator(const LegSample& legs) noexcept {
     for (int i = 0; i < 3; ++i) z.euler_rad(i) = static_cast<double>(last_euler_.value[i]) * kDegToRad;
     z.has_euler = true;
   }
-  if (gyro_new_) {
-    for (int i = 0; i < 3; ++i) z.body_rate_rad_s(i) = static_cast<double>(last_gyro_.value[i]);
+  if (gyro_new_ && gyro_frames_ > 0) {
+    for (int i = 0; i < 3; ++i) z.body_rate_rad_s(i) = gyro_sum_[i] / gyro_frames_;
+    z.rate_frames = gyro_frames_;
     z.has_rates = true;
   }
   euler_new_ = false;
   gyro_new_ = false;
+  for (double& v : gyro_sum_) v = 0.0;
+  gyro_frames_ = 0;
 
   const Mode m = mode();
   if (!ekf_.initialised()) {
@@ -348,7 +351,7 @@ void Firmware::step_calibration() noexcept {
 void Firmware::end_calibration() noexcept {
   cal_duty_box_.post(CalDuty{});
   link_watch_.disarm();
-  ekf_ = estimation::Ekf(estimation::make_ekf_config(profile_, params_.values().estimation));
+  ekf_ = estimation::Ekf(ekf_config());
   mode_.store(static_cast<std::uint8_t>(Mode::init), std::memory_order_release);
   if (cal_routine_.phase() != CalPhase::passed) return;
   std::uint16_t retracted[kCalLegs];
@@ -447,6 +450,8 @@ void Firmware::on_imu_bytes(const std::uint8_t* data, std::size_t n) noexcept {
     } else {
       last_gyro_ = f;
       gyro_new_ = true;
+      for (int i = 0; i < 3; ++i) gyro_sum_[i] += static_cast<double>(f.value[i]);
+      ++gyro_frames_;
     }
     last_imu_tick_.store(tick_.load(std::memory_order_acquire), std::memory_order_release);
   });
@@ -678,7 +683,7 @@ NackReason Firmware::apply(const protocol::Command& c) noexcept {
       // The supervisor leaves RUN before the faults go, so clearing never resumes driving.
       Mode next = Mode::idle;
       if ((f & (fault_mask(kFaultEkf) | fault_mask(kFaultFk))) != 0U || !ekf_.initialised()) {
-        ekf_ = estimation::Ekf(estimation::make_ekf_config(profile_, params_.values().estimation));
+        ekf_ = estimation::Ekf(ekf_config());
         next = Mode::init;
       }
       mode_.store(static_cast<std::uint8_t>(next), std::memory_order_release);
@@ -702,7 +707,14 @@ void Firmware::apply_params() noexcept {
   tuning_box_.post(fastloop::tuning_of(fastloop::make_fast_config(v.fast)));
   // Commands are judged against the same soft limits the fast loop holds the legs to.
   limits_ = make_command_limits(profile_, v.fast.soft_limit_margin_m);
-  ekf_.set_config(estimation::make_ekf_config(profile_, v.estimation));
+  ekf_.set_config(ekf_config());
+}
+
+estimation::EkfConfig Firmware::ekf_config() const noexcept {
+  const params::RuntimeParams& v = params_.values();
+  estimation::EkfConfig c = estimation::make_ekf_config(profile_, v.estimation);
+  c.leg_delay_s = fastloop::position_lag_s(fastloop::make_fast_config(v.fast), v.fast.tick_hz);
+  return c;
 }
 
 ImageLoad Firmware::load_params(const std::uint8_t* image, std::size_t n) noexcept {

@@ -212,6 +212,9 @@ class Firmware {
   // A changed parameter set into the parts built from it: the fast loop's tuning (adopted
   // by the tick, whole) and the EKF's noise figures.
   void apply_params() noexcept;
+  // The EKF's configuration for the current parameters: the estimator's noise figures and
+  // the delay of the fast loop's position filter.
+  estimation::EkfConfig ekf_config() const noexcept;
   // The link-loss failsafe's actions, in the slow step.
   void watch_link() noexcept;
   // The calibration routine's step, its aborts, and its result into the parameters.
@@ -285,6 +288,10 @@ class Firmware {
   protocol::HfiA9Decoder imu_;
   protocol::HfiFrame last_euler_{};
   protocol::HfiFrame last_gyro_{};
+  // Every gyro frame of the period, summed: the IMU sends ~1.5 per step, and their mean
+  // has a third less noise than the latest alone.
+  double gyro_sum_[3] = {};
+  int gyro_frames_ = 0;
   bool euler_new_ = false;
   bool gyro_new_ = false;
   bool euler_seen_ = false;

@@ -141,7 +141,9 @@ TEST(FastLoop, HoldsAtRestInsideTheBandAndLeavesBeyondIt) {
   EXPECT_LT(o.duty[0].raw(), held.raw());  // pulling back in
   o = run_closed(s, legs, setpoint_at(0.1005), 2000);
   EXPECT_EQ(o.holding, 0x3F);
-  EXPECT_NEAR(legs.x_m[0], 0.1005, c.hold_leave.to_double());
+  // Held inside the band as the pot reads it: this test's leg has no friction, so the
+  // integrator's small leftover duty walks it to the band's edge, where the PI takes over.
+  EXPECT_NEAR(legs.x_m[0], 0.1005, c.hold_leave.to_double() + c.cal.gain[0].to_double());
 }
 
 TEST(FastLoop, PrimesOnFirstValidCodeAndIdlesWithZeroDuty) {
@@ -182,7 +184,7 @@ TEST(FastLoop, InterpolationIsExactAtBothEndsAndMonotonic) {
   }
 }
 
-TEST(FastLoop, StepIsTrackedWithoutSteadyError) {
+TEST(FastLoop, StepIsTrackedIntoTheHoldBand) {
   FastState s = initial_fast_state();
   Legs legs(0.1);
   FastInputs in{};
@@ -191,10 +193,12 @@ TEST(FastLoop, StepIsTrackedWithoutSteadyError) {
   // 8 mm in one slow period: more than the slow loop ever asks (a leg moves 0.36 mm per
   // period at full duty), less than the tracking watchdog's 10 mm.
   const FastOutputs o = run_closed(s, legs, setpoint_at(0.108), 3000);
+  EXPECT_EQ(o.holding, 0x3F);
   for (int i = 0; i < kChannels; ++i) {
-    // Within one ADC code of the target: the loop cannot see finer.
-    EXPECT_NEAR(o.position[i].to_double(), 0.108, c.cal.gain[i].to_double()) << i;
-    EXPECT_NEAR(legs.x_m[i], 0.108, 1.5 * c.cal.gain[i].to_double()) << i;
+    // At rest on the target: inside the hold band, and the leg within one more ADC code of
+    // it (the loop cannot see finer).
+    EXPECT_NEAR(o.position[i].to_double(), 0.108, c.hold_leave.to_double()) << i;
+    EXPECT_NEAR(legs.x_m[i], 0.108, c.hold_leave.to_double() + 1.5 * c.cal.gain[i].to_double()) << i;
   }
   EXPECT_FALSE(o.fault());
 }
