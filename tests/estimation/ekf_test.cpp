@@ -228,6 +228,65 @@ TEST(Ekf, ProcessNoiseIsScheduledOnTheEstimatedLegSpeed) {
   EXPECT_EQ(weight_at(0.0), 0.0);
 }
 
+// Legs read through a filter that trails them (the fast loop's): a platform rolling at a
+// constant 0.1 rad/s, its legs measured tau late. Told the delay, the filter estimates the
+// roll where it is; not told, it trails by about rate x tau.
+TEST(Ekf, DelayedLegsAreModelledNotTrailed) {
+  constexpr double kRate = 0.1, kTau = 0.0075;
+  const auto run = [&](double leg_delay_s) {
+    Synthetic sim(params::kDefault, 7, 0.0);
+    sim.cfg.leg_delay_s = leg_delay_s;
+    Ekf ekf(sim.cfg);
+    sim.truth(9) = kRate;
+    Vec12 xi0 = sim.truth;
+    ekf.init_state(xi0, sim.cfg.initial_variance.asDiagonal().toDenseMatrix(), 0.0);
+    double sum = 0.0;
+    int n = 0;
+    for (int k = 0; k < 300; ++k) {
+      sim.truth.head<6>() += sim.cfg.dt_s * sim.truth.tail<6>();  // no process noise: a clean ramp
+      ekf.predict(Vec6::Zero());
+      Measurements z;
+      Vec6 lagged = sim.truth.head<6>() - kTau * sim.truth.tail<6>();
+      model::Legs legs;
+      model::inverse_kinematics(sim.cfg.geometry, lagged, legs);
+      z.legs_m = legs.length_m;
+      z.has_legs = true;  // the legs alone carry the pose here
+      ekf.update(z);
+      EXPECT_FALSE(ekf.fault());
+      if (k >= 200) {
+        sum += ekf.state()(3) - sim.truth(3);
+        ++n;
+      }
+    }
+    return sum / n;
+  };
+  const double modelled = run(kTau), ignored = run(0.0);
+  EXPECT_LT(std::fabs(modelled), 0.05 * kRate * kTau) << modelled;
+  EXPECT_NEAR(ignored, -kRate * kTau, 0.3 * kRate * kTau);
+}
+
+// The mean of n gyro frames weighs as n frames: after the same update, a four-frame mean
+// leaves the rate's variance smaller than a single frame does, and a zero or negative
+// count is taken as one.
+TEST(Ekf, AveragedGyroFramesCountAsSeveral) {
+  const auto posterior_roll_rate_variance = [](int frames) {
+    Synthetic sim(params::kDefault, 3, 0.0);
+    Ekf ekf(sim.cfg);
+    ekf.init_state(sim.truth, sim.cfg.initial_variance.asDiagonal().toDenseMatrix(), 0.0);
+    Measurements z;
+    z.body_rate_rad_s.setZero();
+    z.has_rates = true;
+    z.rate_frames = frames;
+    ekf.predict(Vec6::Zero());
+    ekf.update(z);
+    return ekf.covariance()(9, 9);
+  };
+  const double one = posterior_roll_rate_variance(1);
+  EXPECT_LT(posterior_roll_rate_variance(4), 0.5 * one);
+  EXPECT_EQ(posterior_roll_rate_variance(0), one);
+  EXPECT_EQ(posterior_roll_rate_variance(-3), one);
+}
+
 TEST(Ekf, ConvergesFromFiveCentimetresAndATenthOfARadian) {
   Synthetic sim(params::kDefault, 11, 0.3);
   Ekf ekf(sim.cfg);
