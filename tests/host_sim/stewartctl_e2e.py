@@ -186,11 +186,13 @@ try:
     server_err = server.communicate(timeout=30)[1]
     check(server.returncode == 0, f"record with --foxglove: exit 0 ({server_err[-300:]})")
     for k, s in enumerate(seen):
-        c = s["counts"]
+        c, a = s["counts"], s["aligned"]
         # 100 Hz less what a busy two-core machine costs the twin (slips); the four channels of a
-        # frame go out together, so they differ by at most the frame the 10 s cut in two.
-        check(c["/telemetry"] >= 800 and all(abs(c[t] - c["/telemetry"]) <= 1 for t in ("/tf", "/tf_reference", "/legs")),
-              f"Foxglove client {k}: 100 Hz for 10 s beside a client that never reads ({c}, latency {s['latency_ms']})")
+        # frame go out together, so over the stretch all four subscriptions cover (the client
+        # subscribes one at a time, and the 10 s end cuts a frame) every frame has all four.
+        check(c["/telemetry"] >= 800 and len(a) == 4 and a["/telemetry"] >= 800 and
+              all(a[t] == a["/telemetry"] for t in ("/tf", "/tf_reference", "/legs")),
+              f"Foxglove client {k}: 100 Hz for 10 s beside a client that never reads ({c}, aligned {a}, latency {s['latency_ms']})")
     subprocess.run(["node", CHECKER, fox_rec, "/telemetry", f"{tmp}/rec.txt"], check=True, capture_output=True)
     recorded = set(open(f"{tmp}/rec.txt").read().splitlines())
     for k in range(2):

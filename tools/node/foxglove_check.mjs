@@ -31,6 +31,7 @@ async function normal() {
   const { client } = connect();
   const topics = new Map();
   const counts = {};
+  const stamps = {};  // per topic, the log times received (ns, BigInt)
   const latencies = [];
   const telemetry = [];
   let serverName = null;
@@ -41,12 +42,14 @@ async function normal() {
     for (const c of channels) {
       topics.set(client.subscribe(c.id), c.topic);
       counts[c.topic] = 0;
+      stamps[c.topic] = [];
     }
   });
   client.on("status", () => { protocolErrors += 1; });
   client.on("message", ({ subscriptionId, timestamp, data }) => {
     const topic = topics.get(subscriptionId);
     counts[topic] += 1;
+    stamps[topic].push(timestamp);
     latencies.push(Number(nowNs() - timestamp) / 1e6);
     const text = decoder.decode(new Uint8Array(data.buffer, data.byteOffset, data.byteLength));
     JSON.parse(text);  // every payload is JSON
@@ -55,7 +58,17 @@ async function normal() {
   await new Promise((r) => setTimeout(r, seconds * 1000));
   client.close();
   if (dump) writeFileSync(dump, telemetry.join("\n") + "\n");
-  console.log(JSON.stringify({ server: serverName, counts, statusMessages: protocolErrors,
+  // The counts over the stretch every topic covers: the client subscribes to one channel at a
+  // time, so frames can reach the first subscription before the last one takes effect, and
+  // the end cuts a frame in two. Inside that stretch a frame's channels must all be there.
+  const seen = Object.values(stamps).filter((t) => t.length > 0);
+  const aligned = {};
+  if (seen.length === Object.keys(stamps).length && seen.length > 0) {
+    const lo = seen.map((t) => t[0]).reduce((a, b) => (b > a ? b : a));
+    const hi = seen.map((t) => t[t.length - 1]).reduce((a, b) => (b < a ? b : a));
+    for (const [topic, t] of Object.entries(stamps)) aligned[topic] = t.filter((x) => x >= lo && x <= hi).length;
+  }
+  console.log(JSON.stringify({ server: serverName, counts, aligned, statusMessages: protocolErrors,
     latency_ms: { p50: percentile(latencies, 0.5), p99: percentile(latencies, 0.99), n: latencies.length } }));
 }
 
