@@ -9,27 +9,24 @@ using model::Vec6;
 
 ActuatorMap make_actuator_map(const params::Profile& p) {
   const params::Control& c = p.control;
-  Vec6 lead, lead_rate;
-  lead << c.command_lead_m, c.command_lead_m, c.command_lead_m, c.command_lead_rad,
-      c.command_lead_rad, c.command_lead_rad;
-  lead_rate << c.command_lead_m_s, c.command_lead_m_s, c.command_lead_m_s, c.command_lead_rad_s,
-      c.command_lead_rad_s, c.command_lead_rad_s;
+  // A tolerance per axis: metres for x, y, z, radians for roll, pitch, yaw.
+  const auto per_axis = [](double m, double rad) {
+    Vec6 v;
+    v << m, m, m, rad, rad, rad;
+    return v;
+  };
   const params::Actuator& a = p.actuator;
-  Vec6 enter, enter_rate, leave;
-  enter << c.hold_enter_m, c.hold_enter_m, c.hold_enter_m, c.hold_enter_rad, c.hold_enter_rad,
-      c.hold_enter_rad;
-  enter_rate << c.hold_enter_m_s, c.hold_enter_m_s, c.hold_enter_m_s, c.hold_enter_rad_s,
-      c.hold_enter_rad_s, c.hold_enter_rad_s;
-  leave << c.hold_leave_m, c.hold_leave_m, c.hold_leave_m, c.hold_leave_rad, c.hold_leave_rad,
-      c.hold_leave_rad;
-  return ActuatorMap{model::make_geometry(p.geometry), a, p.dt_s, lead, lead_rate,
+  return ActuatorMap{model::make_geometry(p.geometry), a, p.dt_s,
+                     per_axis(c.command_lead_m, c.command_lead_rad),
+                     per_axis(c.command_lead_m_s, c.command_lead_rad_s),
                      a.max_speed_m_s * (a.supply_v - a.bridge_drop_v) / a.supply_v,
-                     enter, enter_rate, leave};
+                     per_axis(c.hold_enter_m, c.hold_enter_rad),
+                     per_axis(c.hold_enter_m_s, c.hold_enter_rad_s),
+                     per_axis(c.hold_leave_m, c.hold_leave_rad)};
 }
 
 bool update_hold(const ActuatorMap& m, CommandState& s, const model::Vec12& xi_hat, const Reference& ref) {
-  const bool at_rest = ref.qdot.isZero(0.0) && ref.qddot.isZero(0.0);
-  if (!at_rest || !xi_hat.allFinite() || !ref.q.allFinite()) {
+  if (!ref.at_rest() || !xi_hat.allFinite() || !ref.q.allFinite()) {
     s.holding = false;
     return false;
   }

@@ -14,6 +14,8 @@ struct Reference {
   model::Vec6 q;
   model::Vec6 qdot;
   model::Vec6 qddot;
+  // Exactly still: no rate and no acceleration (a hold, or a step's plateau).
+  bool at_rest() const { return qdot.isZero(0.0) && qddot.isZero(0.0); }
 };
 
 enum class Scenario {

@@ -190,16 +190,17 @@ void Ekf::update(const Measurements& z) {
     }
     h.block<3, 3>(0, idx::kRate + idx::kRoll) = model::euler_to_omega_platform(rr);
     const Vec3 innov = z.body_rate_rad_s - rate_bias_ - model::euler_to_omega_platform(rr) * rrdot;
+    // The mean of several frames has their noise over their number (a count below 1 is 1).
+    const Vec3 rate_variance = cfg_.rate_variance / (z.rate_frames > 1 ? static_cast<double>(z.rate_frames) : 1.0);
     if (learning_imu_offsets()) {
       // The platform rests while the offsets are learned (the drives are off in INIT), so
       // the measured rate is bias plus noise. Against the estimate instead, the estimate's
       // own slow leg-noise wander would be learned with it (~0.5 mrad/s on the ODE plant).
       rate_learn_sum_ += z.body_rate_rad_s;
-      rate_learn_variance_ += cfg_.rate_variance / (z.rate_frames > 1 ? static_cast<double>(z.rate_frames) : 1.0);
+      rate_learn_variance_ += rate_variance;
       ++rate_learn_count_;
     } else {
-      const double frames = z.rate_frames > 1 ? static_cast<double>(z.rate_frames) : 1.0;
-      const Vec3 var = cfg_.rate_variance / frames + rate_bias_variance_;
+      const Vec3 var = rate_variance + rate_bias_variance_;
       update_block<3>(innov, h, var.asDiagonal().toDenseMatrix(), cfg_.gate_rates, rates_);
     }
   }

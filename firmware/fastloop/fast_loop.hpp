@@ -6,8 +6,9 @@
 //      filtered velocity       v += a_v ((p - p_prev) f_tick - v)
 //   4. reference               interpolated from the previous to the latest slow-loop target
 //                              over ten ticks, then held; limited to the soft stroke band
-//   5. duty                    hold: 0 while the setpoint's rate is exactly 0 and |reference
-//                              - p| came within hold_enter and stayed within hold_leave;
+//   5. duty                    hold: the frozen integrator's duty (limited as below) while
+//                              the setpoint's rate is exactly 0 and |reference - p| came
+//                              within hold_enter and stayed within hold_leave;
 //                              otherwise PI on (reference - p) with clamping anti-windup, plus the
 //                              feed-forward duty_ff + kv (rate - v) from the slow loop;
 //                              limited to +-duty_limit, to duty_slew per tick, and to no
@@ -65,7 +66,7 @@ struct ChannelState {
   std::uint16_t stall_ticks;     // consecutive ticks pushing hard without moving
   Position stall_origin;         // where the current push started
   bool primed;               // a valid code has been seen
-  bool holding;              // at rest inside the hold band: no duty, integrator kept
+  bool holding;              // at rest inside the hold band: the integrator's duty, frozen
 };
 
 struct FastState {
@@ -91,7 +92,7 @@ struct FastOutputs {
   bool stale_setpoint;
   std::uint8_t saturated;         // bit i: channel i's duty was limited (any limit)
   std::uint8_t soft_limited;      // bit i: a soft stroke limit blocked channel i's push
-  std::uint8_t holding;           // bit i: channel i holds (no duty, at rest in its band)
+  std::uint8_t holding;           // bit i: channel i holds (at rest in its band)
   std::uint8_t primed;            // bit i: channel i has a position
   bool fault() const { return open_pot != 0U || tracking != 0U || stale_setpoint; }
 };

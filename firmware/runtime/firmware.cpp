@@ -212,13 +212,12 @@ void Firmware::step_estimator(const LegSample& legs) noexcept {
     for (int i = 0; i < 3; ++i) z.euler_rad(i) = static_cast<double>(last_euler_.value[i]) * kDegToRad;
     z.has_euler = true;
   }
-  if (gyro_new_ && gyro_frames_ > 0) {
+  if (gyro_frames_ > 0) {
     for (int i = 0; i < 3; ++i) z.body_rate_rad_s(i) = gyro_sum_[i] / gyro_frames_;
     z.rate_frames = gyro_frames_;
     z.has_rates = true;
   }
   euler_new_ = false;
-  gyro_new_ = false;
   for (double& v : gyro_sum_) v = 0.0;
   gyro_frames_ = 0;
 
@@ -448,8 +447,6 @@ void Firmware::on_imu_bytes(const std::uint8_t* data, std::size_t n) noexcept {
       euler_new_ = true;
       euler_seen_ = true;
     } else {
-      last_gyro_ = f;
-      gyro_new_ = true;
       for (int i = 0; i < 3; ++i) gyro_sum_[i] += static_cast<double>(f.value[i]);
       ++gyro_frames_;
     }

@@ -287,13 +287,11 @@ class Firmware {
   LegSample legs_{};
   protocol::HfiA9Decoder imu_;
   protocol::HfiFrame last_euler_{};
-  protocol::HfiFrame last_gyro_{};
   // Every gyro frame of the period, summed: the IMU sends ~1.5 per step, and their mean
   // has a third less noise than the latest alone.
   double gyro_sum_[3] = {};
   int gyro_frames_ = 0;
   bool euler_new_ = false;
-  bool gyro_new_ = false;
   bool euler_seen_ = false;
   protocol::LinkDecoder link_;
   std::uint32_t counters_bg_[kCounterCount] = {};

@@ -113,7 +113,7 @@ struct MetricAccumulator {
 class HoldMeter {
  public:
   void add(const control::Reference& ref, const PlantState& truth, const Vec6& duty, double ts) {
-    const bool at_rest = ref.qdot.isZero(0.0) && ref.qddot.isZero(0.0);
+    const bool at_rest = ref.at_rest();
     if (!at_rest || !have_ref_ || ref.q != last_q_) rest_since_s_ = ts;
     have_ref_ = true;
     last_q_ = ref.q;
