@@ -1,5 +1,7 @@
 #include "control/actuator_map.hpp"
 
+#include <cmath>
+
 #include "model/kinematics.hpp"
 #include "model/rotation.hpp"
 
@@ -66,8 +68,13 @@ LegCommand legs_for_pose(const ActuatorMap& m, const Vec6& q, const Vec6& qdot, 
       out.stroke_limited = static_cast<std::uint8_t>(out.stroke_limited | (1U << i));
     }
     out.target_m(i) = s;
+    // A load that pushes the way the leg moves cannot speed it up: the self-locking screw
+    // lets the leg go only as fast as the motor turns it, at its free speed. Against the
+    // load, the force-speed line.
+    const double f = force_n(i);
+    const bool carried = f * out.rate_m_s(i) < 0.0 && std::fabs(f) < a.backdrive_force_n;
     double duty =
-        (a.resistance_ohm * force_n(i) / a.force_constant_n_a + a.back_emf_v_s_m * out.rate_m_s(i)) /
+        ((carried ? 0.0 : a.resistance_ohm * f / a.force_constant_n_a) + a.back_emf_v_s_m * out.rate_m_s(i)) /
         volts;
     if (duty > 1.0 || duty < -1.0) {
       duty = duty > 1.0 ? 1.0 : -1.0;

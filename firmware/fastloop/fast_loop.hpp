@@ -6,7 +6,7 @@
 //      filtered velocity       v += a_v ((p - p_prev) f_tick - v)
 //   4. reference               interpolated from the previous to the latest slow-loop target
 //                              over ten ticks, then held; limited to the soft stroke band
-//   5. duty                    hold: the frozen integrator's duty (limited as below) while
+//   5. duty                    hold: zero (through the limits below; the integrator frozen) while
 //                              the setpoint's rate is exactly 0 and |reference - p| came
 //                              within hold_enter and stayed within hold_leave;
 //                              otherwise PI on (reference - p) with clamping anti-windup, plus the

@@ -102,11 +102,11 @@ inline Duty control(const FastConfig& __restrict c, const Tuning& t, const Pi::g
     if (hi < lo) hi = lo;
   }
   if (ch.holding) {
-    // Held on the integrator alone, frozen: the duty that carried the leg's load as it
-    // arrived (zero for a screw that holds by itself), without the proportional term that
-    // would pass the position noise on and the integration that would wind against the
-    // friction; within the same limits as any other duty.
-    const Duty held = fx::clamp(fx::convert<Duty>(ch.pi.integ), lo, hi);
+    // Held by the lead screw, which is self-locking (hardware.md): the duty goes to zero
+    // (through the same slew and limits as any duty) and the integrator is frozen for when
+    // the leg moves again. Any duty here would turn the motor and creep the leg out of the
+    // band; the proportional term would pass the position noise on, the integration wind.
+    const Duty held = fx::clamp(Duty{}, lo, hi);
     ch.duty = held;
     return held;
   }

@@ -36,8 +36,8 @@ struct FastLoop {
   double duty_slew_per_s;       // |change of duty| per second
 
   // Holding: a leg whose setpoint is at rest (rate exactly 0) and that comes within
-  // hold_enter_m of its reference is driven by its integrator alone, frozen, until it is
-  // more than hold_leave_m away or the setpoint moves.
+  // hold_enter_m of its reference gets zero duty (the self-locking screw holds it), its
+  // integrator frozen, until it is more than hold_leave_m away or the setpoint moves.
   double hold_enter_m;
   double hold_leave_m;
 
@@ -66,30 +66,28 @@ inline constexpr FastLoop kFastLoop{
     3,      // ARCHITECTURE.md 3
     {205, 205, 205, 205, 205, 205},        // 0.25 V: assumed until calibrated
     {3890, 3890, 3890, 3890, 3890, 3890},  // 4.75 V: assumed until calibrated
-    20.0,   // ADC noise (1 LSB = 54 um rms) through kp would shake the legs; 20 Hz: 8 ms lag,
-            //   well inside the position loop (the EKF models the lag: position_lag_s)
+    15.0,   // ADC noise (1 LSB = 54 um rms) through kp would shake the legs; 15 Hz: 10 ms
+            //   lag, inside the position loop (the EKF models the lag: position_lag_s)
     30.0,   // differentiated 54 um steps at 1 kHz are 54 mm/s of noise; 30 Hz cuts it ~5x
-    400.0,  // full duty moves a leg ~36 mm/s: 400/m gives a ~14 rad/s position loop. The slow
-            //   loop's duty feed-forward carries the motion, so the loop only corrects; the
-            //   stiffer 800 passed twice the ADC noise into the legs and shook the sine
-            //   (e_l_final 0.0055 against 0.0041 here, seeds 1-5); 300 gives 0.0038 but
-            //   settles the step's last yaw step too slowly to hold still 5 s after it
-            //   (0.1 mm/s, 0.33 mrad/s), 500 gives 0.0046 (README, issue 16)
-    200.0,  // integral zero at 0.5 rad/s. Stronger, it hunts across the screw's backlash:
-            //   on the ODE plant, with kp 800 and before the hold band, the step's
-            //   e_t_final (seeds 1-3) was 0.0036-0.0048 at 4000,
-            //   0.0020-0.0028 at 1000, 0.0014-0.0025 at 200 (load needs little: a load
-            //   mostly slows a velocity-source leg, which the slow loop's duty covers)
+    250.0,  // full duty moves a leg ~36 mm/s: 250/m gives a ~9 rad/s position loop. The slow
+            //   loop's duty feed-forward carries the motion, so this loop only corrects, and
+            //   every duty/m more passes more ADC noise into the legs. On the self-locking
+            //   plant, seeds 1-5, sine e_l_final median (worst): 600 0.0057, 400 0.0045
+            //   (0.0048), 300 0.0041 at 20 Hz and 0.0037 (0.0038) at 10 Hz, 250 at 15 Hz
+            //   0.0037 (0.0037); 200 gives 0.0034 but settles the step's last yaw step too
+            //   slowly to hold still 5 s after it (seed 2: 0.2 mm/s). README, issue 16
+    200.0,  // integral zero at 0.8 rad/s; it only trims what the feed-forward misses (the
+            //   self-locking screw holds a load without duty). 50 or 400 move no figure;
+            //   on the old back-drivable plant 4000 hunted across the screw's backlash
     0.0,    // off: the differentiated ADC noise (~10 mm/s after its filter) would reach the
             //   duty; the slow loop's duty feed-forward carries the leg rate
     0.95,   // L298N bootstrap / dead time margin
     50.0,   // full reversal in 40 ms: spares the lead screw and the supply
-    // Without a hold the PI hunts at rest: the 20 Hz-filtered ADC noise (~13 um rms)
-    // through kp crosses zero duty tens of times a second, and its integrator winds against
-    // the screw's friction until the leg slips (a stick-slip cycle at ~1 Hz even with
-    // noiseless sensors). Entering at 50 um (one code) stops a leg as it passes its target
-    // (at 20 um a leg crept the last microns against the friction on this kp); leaving at
-    // 150 um is 11 sigma of the noise, so only a real move or load takes it out.
+    // Without a hold the PI hunts at rest: the filtered ADC noise (~12 um rms) through kp
+    // crosses zero duty tens of times a second, and every reversal crosses the gearbox's
+    // backlash. Inside the band the duty is zero and the self-locking screw holds the leg.
+    // Entering at 50 um (one code) stops a leg as it passes its target; leaving at 150 um
+    // is 13 sigma of the noise, so only a real move or load takes it out.
     50e-6,
     150e-6,
     0.002,  // 2 mm: beyond the 0.4 mm repeatability and 0.3 mm backlash, hardware.md

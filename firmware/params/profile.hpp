@@ -88,6 +88,8 @@ struct Actuator {
   double back_emf_v_s_m;         // k_e, volts per (m/s) of leg speed
   double force_constant_n_a;     // k_f, newtons per ampere
   double max_speed_m_s;          // no-load speed at the supply voltage
+  double backdrive_force_n;      // axial load that turns the lead screw; below it the screw
+                                 //   is self-locking: a load never moves the leg by itself
 };
 
 struct ForwardKinematics {

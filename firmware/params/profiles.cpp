@@ -45,6 +45,7 @@ constexpr Actuator kActuator{
     261.0,    // k_e = 12 V / 0.046 m/s, hardware.md
     100.0,    // k_f = 100 N / 1 A, hardware.md
     0.046,    // no-load speed at 12 V, P16 datasheet 22:1
+    35.0,     // back-drive force, hardware.md (assumed there)
 };
 
 // Holding still, the same in both profiles. Within hold_enter of the reference the command

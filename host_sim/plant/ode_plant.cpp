@@ -77,27 +77,34 @@ struct OdePlant::Impl {
   dJointID universal[6] = {};
   dJointID slider[6] = {};
   dJointID ball[6] = {};
-  dJointID friction[6] = {};
+  dJointID screw[6] = {};
   Vec6 force_n = Vec6::Zero();
   bool pure_forces = false;
-  // Backlash: the nut's position in slider coordinates, the motor's free speed for the
-  // current duty, and whether the leg is jammed.
+  // What holds each leg this step. The lead screw is self-locking (hardware.md: 35 N
+  // back-drive force): the load never turns it, so a leg moves only when the motor turns
+  // the screw, and the motor turns it only once it has crossed the gear train's backlash.
+  //   kLocked  the motor is inside the backlash (or undriven): the screw holds the leg still
+  //   kDriving the motor drives the leg against its load: the datasheet's force-speed line
+  //   kCarried the motor drives the leg the way its load pushes: the screw lets the leg go
+  //            only as fast as it turns, the motor's free speed
+  //   kJammed  a stalled gearbox (fault injection): no motion whatever the drive
+  enum class Hold : std::uint8_t { kLocked, kDriving, kCarried, kJammed };
+  Hold hold[6] = {};
+  // The motor's side of the backlash, in slider coordinates, and the motor's free speed
+  // (the datasheet's no-load speed scaled with the voltage) for the current duty.
   double nut[6] = {};
   double v_free[6] = {};
   double f_stall[6] = {};  // the motor's force at zero speed for the current duty
-  bool bearing[6] = {};
   std::uint8_t stalled = 0;
   // The motor row is unbounded (solved with the joints, far cheaper for ODE's LCP than a
   // bounded row) while its force is within the bridge's limit, and bounded at that limit
-  // from the step after it went past until the load eases.
+  // from the step after it went past until the load eases. The screw row likewise, at the
+  // back-drive force: past it the load does turn the screw, from one 1 ms step late.
   bool limited[6] = {};
+  bool slipping[6] = {};
   dJointFeedback feedback[6] = {};
+  dJointFeedback screw_feedback[6] = {};
   std::uint32_t limited_steps = 0;
-  // Static friction the same way: a leg whose friction held it with margin in the last step
-  // is locked by an unbounded row this step; once the lock needs more than the friction
-  // the row is bounded at it again, and the leg slips from the next step (1 ms late).
-  bool stuck[6] = {};
-  dJointFeedback friction_feedback[6] = {};
 
   Impl(const params::Profile& p, const PlantParams& plant, const Payload& payload, const Vec6& q)
       : profile(p), pp(plant), geometry(model::make_geometry(p.geometry)) {
@@ -172,14 +179,15 @@ struct OdePlant::Impl {
       dJointSetSliderParam(slider[i], dParamStopCFM, pp.stop_cfm);
       dJointSetFeedback(slider[i], &feedback[i]);
 
-      // Lead-screw friction: a motor that wants zero relative speed, up to the friction.
-      friction[i] = dJointCreateLMotor(world, nullptr);
-      dJointAttach(friction[i], top[i], bottom[i]);
-      dJointSetLMotorNumAxes(friction[i], 1);
-      dJointSetLMotorAxis(friction[i], 0, 1, n.x(), n.y(), n.z());
-      dJointSetLMotorParam(friction[i], dParamVel, 0.0);
-      dJointSetLMotorParam(friction[i], dParamFMax, pp.friction_n);
-      dJointSetFeedback(friction[i], &friction_feedback[i]);
+      // The lead screw: a motor row between the leg's parts at the screw's speed (zero while
+      // it is locked), up to the back-drive force. Set per step (drive()).
+      screw[i] = dJointCreateLMotor(world, nullptr);
+      dJointAttach(screw[i], top[i], bottom[i]);
+      dJointSetLMotorNumAxes(screw[i], 1);
+      dJointSetLMotorAxis(screw[i], 0, 1, n.x(), n.y(), n.z());
+      dJointSetLMotorParam(screw[i], dParamVel, 0.0);
+      dJointSetLMotorParam(screw[i], dParamFMax, dInfinity);
+      dJointSetFeedback(screw[i], &screw_feedback[i]);
 
       ball[i] = dJointCreateBall(world, nullptr);
       dJointAttach(ball[i], top[i], platform);
@@ -240,19 +248,16 @@ struct OdePlant::Impl {
     for (int i = 0; i < 6; ++i) {
       const double d = std::fmax(-1.0, std::fmin(1.0, duty(i)));
       const double volts = d * (a.supply_v - a.bridge_drop_v);
-      // The datasheet line (46 mm/s free, 100 N stalled at 12 V) is what is left after the
-      // screw's friction, which is modelled separately: the motor's own line is that line
-      // raised by the friction, both ends scaled with the voltage.
+      // The datasheet line (46 mm/s free, 100 N stalled at 12 V) is the actuator's, the
+      // screw's friction included; both ends scale with the voltage.
       const double scale = volts / a.supply_v;
-      v_free[i] = scale * (a.max_speed_m_s + slope() * pp.friction_n);
-      f_stall[i] = std::fabs(scale) * (stall_n + pp.friction_n);
+      v_free[i] = scale * a.max_speed_m_s;
+      f_stall[i] = std::fabs(scale) * stall_n;
     }
   }
 
   // Closer than this to an end stop at the start of a step, the motor row is bounded.
   static constexpr double kStopMargin_m = 1e-4;
-  // Below this fraction of the friction the leg is taken as sticking (not about to slip).
-  static constexpr double kStickMargin = 0.9;
   // A bounded motor row is released once its force falls below this fraction of the limit.
   static constexpr double kLimitRelease = 0.95;
 
@@ -268,23 +273,44 @@ struct OdePlant::Impl {
     dJointGetSliderAxis(slider[i], axis);
     return along(feedback[i], axis);
   }
-  double friction_force(int i) const {
+  double screw_force(int i) const {
     dVector3 axis;
-    dJointGetLMotorAxis(friction[i], 0, axis);
-    return along(friction_feedback[i], axis);
+    dJointGetLMotorAxis(screw[i], 0, axis);
+    return along(screw_feedback[i], axis);
   }
 
+  // After a step, from the forces of the rows that held each leg: which way the load
+  // pushed decides between driving and carrying, and a row past its limit is bounded.
   void update_limits() {
     for (int i = 0; i < 6; ++i) {
-      const double ff = std::fabs(friction_force(i));
-      stuck[i] = stuck[i] ? ff <= pp.friction_n : ff < kStickMargin * pp.friction_n;
-      if (!bearing[i]) {
-        limited[i] = false;
-        continue;
+      const double k = v_free[i] > 0.0 ? 1.0 : -1.0;  // the way the motor turns the screw
+      switch (hold[i]) {
+        case Hold::kDriving: {
+          const double f = axial_force(i);
+          // Pulling the leg back means the load runs ahead of the motor: the screw carries it.
+          if (k * f < 0.0) hold[i] = Hold::kCarried;
+          limited[i] = limited[i] ? std::fabs(f) > kLimitRelease * bridge_force_n() : std::fabs(f) > bridge_force_n();
+          if (limited[i]) ++limited_steps;
+          break;
+        }
+        case Hold::kCarried: {
+          const double f = screw_force(i);
+          // The screw pushing the leg on means the load now resists: the motor drives it.
+          if (k * f > 0.0) hold[i] = Hold::kDriving;
+          limited[i] = false;
+          break;
+        }
+        case Hold::kLocked:
+        case Hold::kJammed:
+          limited[i] = false;
+          break;
       }
-      const double f = std::fabs(axial_force(i));
-      limited[i] = limited[i] ? f > kLimitRelease * bridge_force_n() : f > bridge_force_n();
-      if (limited[i]) ++limited_steps;
+      if (hold[i] == Hold::kLocked || hold[i] == Hold::kCarried) {
+        const double f = std::fabs(screw_force(i));
+        slipping[i] = slipping[i] ? f > kLimitRelease * profile.actuator.backdrive_force_n : f > profile.actuator.backdrive_force_n;
+      } else {
+        slipping[i] = false;
+      }
     }
   }
 
@@ -293,50 +319,69 @@ struct OdePlant::Impl {
     return a.resistance_ohm / (a.force_constant_n_a * a.back_emf_v_s_m);  // (m/s)/N
   }
 
-  // Per physics step: the nut moves through the backlash at the motor's free speed; only
-  // when it bears on the leg does the motor drive the leg (the slider's motor row).
+  // Per physics step: the motor crosses the backlash at its free speed with the leg locked;
+  // at the far side it turns the screw and moves the leg (driving or carrying).
   void drive(double dt) {
     const double h = 0.5 * pp.backlash_m;
     for (int i = 0; i < 6; ++i) {
       const double s = dJointGetSliderPosition(slider[i]);
-      dJointSetLMotorParam(friction[i], dParamFMax, stuck[i] ? dInfinity : pp.friction_n);
+      const double lock_n = slipping[i] ? profile.actuator.backdrive_force_n : dInfinity;
       if ((stalled >> i) & 1U) {
-        bearing[i] = false;
-        // A jammed gearbox: no motion whatever the drive.
+        hold[i] = Hold::kJammed;
         dJointSetSliderParam(slider[i], dParamVel, 0.0);
         dJointSetSliderParam(slider[i], dParamFMax, 1e4);
         dJointSetSliderParam(slider[i], dParamCFM, pp.cfm);
+        dJointSetLMotorParam(screw[i], dParamFMax, 0.0);
         nut[i] = std::fmax(s - h, std::fmin(s + h, nut[i]));
         continue;
       }
-      const double gap = nut[i] - s;  // in [-h, h]: +h bears outwards, -h inwards
-      bearing[i] = (v_free[i] > 0.0 && gap >= h - 1e-12) || (v_free[i] < 0.0 && gap <= -h + 1e-12);
-      if (bearing[i]) {
-        // The force-speed line holds in every quadrant (a leg back-driven against its drive
-        // draws more than the stall current) up to what the bridge can deliver.
-        // At an end stop ODE merges motor and stop into one row and pushes the motor's
-        // FMax into the stop as a plain force: there it must be the stall force.
-        const double lo = dJointGetSliderParam(slider[i], dParamLoStop);
-        const double hi = dJointGetSliderParam(slider[i], dParamHiStop);
-        const bool near_stop = s <= lo + kStopMargin_m || s >= hi - kStopMargin_m;
-        const double f = near_stop ? f_stall[i] : limited[i] ? bridge_force_n() : dInfinity;
-        dJointSetSliderParam(slider[i], dParamVel, v_free[i]);
-        dJointSetSliderParam(slider[i], dParamFMax, f);
-        dJointSetSliderParam(slider[i], dParamCFM, slope());
-      } else {
-        dJointSetSliderParam(slider[i], dParamFMax, 0.0);
-        nut[i] += v_free[i] * dt;
+      const double gap = nut[i] - s;  // in [-h, h]: at +h the motor turns the screw outwards
+      const bool engaged = (v_free[i] > 0.0 && gap >= h - 1e-12) || (v_free[i] < 0.0 && gap <= -h + 1e-12);
+      if (!engaged) {
+        hold[i] = Hold::kLocked;
+      } else if (hold[i] != Hold::kDriving && hold[i] != Hold::kCarried) {
+        hold[i] = Hold::kDriving;  // from the next step's forces on, whichever it is
+      }
+      switch (hold[i]) {
+        case Hold::kDriving: {
+          // The force-speed line holds up to what the bridge can deliver (a leg pushed back
+          // against its drive draws more than the stall current). At an end stop ODE merges
+          // motor and stop into one row and pushes the motor's FMax into the stop as a plain
+          // force: there it must be the stall force.
+          const double lo = dJointGetSliderParam(slider[i], dParamLoStop);
+          const double hi = dJointGetSliderParam(slider[i], dParamHiStop);
+          const bool near_stop = s <= lo + kStopMargin_m || s >= hi - kStopMargin_m;
+          const double f = near_stop ? f_stall[i] : limited[i] ? bridge_force_n() : dInfinity;
+          dJointSetSliderParam(slider[i], dParamVel, v_free[i]);
+          dJointSetSliderParam(slider[i], dParamFMax, f);
+          dJointSetSliderParam(slider[i], dParamCFM, slope());
+          dJointSetLMotorParam(screw[i], dParamFMax, 0.0);
+          break;
+        }
+        case Hold::kCarried:
+          dJointSetSliderParam(slider[i], dParamFMax, 0.0);
+          dJointSetLMotorParam(screw[i], dParamVel, v_free[i]);
+          dJointSetLMotorParam(screw[i], dParamFMax, lock_n);
+          break;
+        case Hold::kLocked:
+        case Hold::kJammed:
+          dJointSetSliderParam(slider[i], dParamFMax, 0.0);
+          dJointSetLMotorParam(screw[i], dParamVel, 0.0);
+          dJointSetLMotorParam(screw[i], dParamFMax, lock_n);
+          nut[i] += v_free[i] * dt;
+          break;
       }
     }
   }
 
-  // After a step the nut stays in contact with a driven leg and never passes through it.
+  // After a step the motor's side stays in contact with a leg it moved, and never passes
+  // through it (a load past the back-drive force drags it along).
   void follow_nuts() {
     const double h = 0.5 * pp.backlash_m;
     for (int i = 0; i < 6; ++i) {
       const double s = dJointGetSliderPosition(slider[i]);
-      if (bearing[i]) {
-        nut[i] = v_free[i] > 0.0 ? s + h : s - h;  // it drove the leg: still in contact
+      if (hold[i] == Hold::kDriving || hold[i] == Hold::kCarried) {
+        nut[i] = v_free[i] > 0.0 ? s + h : s - h;
       } else {
         nut[i] = std::fmax(s - h, std::fmin(s + h, nut[i]));
       }
@@ -348,7 +393,7 @@ struct OdePlant::Impl {
     force_n = f;
     for (int i = 0; i < 6; ++i) {
       dJointSetSliderParam(slider[i], dParamFMax, 0.0);
-      dJointSetLMotorParam(friction[i], dParamFMax, 0.0);
+      dJointSetLMotorParam(screw[i], dParamFMax, 0.0);
     }
   }
 

@@ -4,19 +4,20 @@
 // joint, a slider in each leg with end stops at the stroke, a ball joint at each platform
 // joint, gravity.
 //
-// Each slider is driven by its actuator: the DC motor through the L298N as a velocity
-// constraint softened by the motor's force-speed slope (ODE's joint motor with CFM, solved
-// implicitly, so the stiff electrical damping does not limit the step), and lead-screw
-// Coulomb friction as a zero-velocity motor with a force limit, and backlash: the nut
-// crosses the free play at the motor's free speed before it bears on the leg again. The
-// force-speed line is that of hardware.md: 46 mm/s unloaded, 100 N stalled at 12 V, and it
-// holds in every quadrant up to the L298N's 2 A; the motor row is left unbounded for ODE's
-// solver (a third faster than a bounded row) and bounded at the bridge's limit only while
-// a back-driving load pushes past it (PlantState::bridge_limited_steps counts those). The
-// friction row is likewise an unbounded lock while the last step's friction force was
-// below 90 % of the friction, and bounded at the friction otherwise: slip starts at most
-// one 1 ms step late, and the solver factors instead of pivoting (single-run real-time
-// factor 27.6 -> 30.8 on the step).
+// Each slider is driven by its actuator, whose lead screw is self-locking (hardware.md:
+// 35 N back-drive force): the load cannot turn the screw, so a leg moves only while its
+// motor turns the screw. The motor first crosses the gear train's backlash at its free
+// speed, the leg held still by the screw; then, driving the leg against its load, it
+// follows the force-speed line of hardware.md (46 mm/s unloaded, 100 N stalled at 12 V, up
+// to the L298N's 2 A): ODE's joint motor on the slider with the slope as CFM, solved
+// implicitly, so the stiff electrical damping does not limit the step. Driving the leg
+// the way its load pushes, the screw lets it go only at the motor's free speed. The screw
+// is a second motor row between the leg's parts, at zero speed or the free speed, up to
+// the back-drive force. Which row holds a leg follows from the forces of the step before
+// (one 1 ms step late), and each row is left unbounded for ODE's solver (a third faster
+// than a bounded row) until it goes past its limit (the bridge's, counted in
+// PlantState::bridge_limited_steps, or the back-drive force), bounded there until the load
+// eases.
 #pragma once
 
 #include <cstdint>
@@ -62,7 +63,7 @@ class OdePlant {
   // Per leg, the duty the H-bridge applies (-1..1); the motor model acts from the next
   // step. A stalled leg's motor holds it where it is whatever the duty.
   void set_duties(const model::Vec6& duty, std::uint8_t stalled_mask);
-  // Motors and friction off, and these pure forces along the legs instead (positive
+  // Motors and screws off, and these pure forces along the legs instead (positive
   // extends): for checking the analytic dynamics.
   void set_leg_forces(const model::Vec6& force_n);
 

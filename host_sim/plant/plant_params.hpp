@@ -1,5 +1,5 @@
 // Parameters of the simulated plant and devices that the firmware does not know: solver
-// settings, friction, sensor noise. Values from ../shared/reference/hardware.md where it
+// settings, the lead screw, sensor noise. Values from ../shared/reference/hardware.md where it
 // gives them (marked), otherwise assumed with the reason beside them.
 #pragma once
 
@@ -12,7 +12,6 @@ struct PlantParams {
   double erp;                 // joint error reduction per step
   double cfm;                 // constraint force mixing of the joints (m/N-ish, ODE units)
   double axial_inertia_fraction;  // leg axial inertia = this x transverse (the paper: 0)
-  double friction_n;          // lead-screw Coulomb friction (back-drive force)
   double backlash_m;          // free play between the nut and the leg
   double stop_erp;            // end stops of the sliders
   double stop_cfm;
@@ -29,10 +28,6 @@ inline constexpr PlantParams kPlantParams{
     1e-9,    // near-rigid joints; nonzero keeps the closed chains' LCP well conditioned
     1e-3,    // ODE needs a positive inertia about every axis; no leg can spin (the universal
              //   and slider joints lock it), so the value does not show in the motion
-    2.0,     // assumed. hardware.md's 35 N back-drive force makes the screw self-locking
-             //   for every load here (a few N per leg); as a Coulomb friction the motor
-             //   fights too, 35 N would add a deadband up to 1/3 duty that the datasheet's
-             //   force-speed line does not show. 2 N holds the platform undriven.
     0.3e-3,  // P16-P backlash, hardware.md
     0.8,     // end stops are hard
     1e-8,

@@ -90,10 +90,10 @@ TEST(FastLoopConfig, ParametersConvertedExactlyEnough) {
   }
 }
 
-// The hold band: a setpoint at rest reached within hold_enter holds on the integrator
-// alone (no proportional term, no integration) while the position stays within
-// hold_leave, whatever it reads in between; beyond hold_leave, or with any rate in the
-// setpoint, the PI runs again.
+// The hold band: a setpoint at rest reached within hold_enter gets zero duty (the
+// self-locking screw holds the leg; no proportional term, no integration) while the
+// position stays within hold_leave, whatever it reads in between; beyond hold_leave, or
+// with any rate in the setpoint, the PI runs again from the frozen integrator.
 TEST(FastLoop, HoldsAtRestInsideTheBandAndLeavesBeyondIt) {
   const double lsb = c.cal.gain[0].to_double();  // one code of stroke, ~49 um
   ASSERT_LT(lsb, c.hold_leave.to_double());      // a code of noise stays inside the band
@@ -107,7 +107,7 @@ TEST(FastLoop, HoldsAtRestInsideTheBandAndLeavesBeyondIt) {
   ASSERT_EQ(o.holding, 0x3F);
   const Integ integ = s.ch[0].pi.integ;
   const Duty held = o.duty[0];
-  EXPECT_EQ(held.raw(), fx::convert<Duty>(integ).raw());
+  EXPECT_EQ(held.raw(), 0);
   // The reading dithers by a code either way: the duty and the integrator do not move.
   for (int k = 0; k < 200; ++k) {
     in = FastInputs{};
@@ -141,9 +141,9 @@ TEST(FastLoop, HoldsAtRestInsideTheBandAndLeavesBeyondIt) {
   EXPECT_LT(o.duty[0].raw(), held.raw());  // pulling back in
   o = run_closed(s, legs, setpoint_at(0.1005), 2000);
   EXPECT_EQ(o.holding, 0x3F);
-  // Held inside the band as the pot reads it: this test's leg has no friction, so the
-  // integrator's small leftover duty walks it to the band's edge, where the PI takes over.
-  EXPECT_NEAR(legs.x_m[0], 0.1005, c.hold_leave.to_double() + c.cal.gain[0].to_double());
+  // Held where it entered the band: with zero duty this test's leg (a pure integrator of
+  // the duty) stays put, within hold_enter as the pot reads it.
+  EXPECT_NEAR(legs.x_m[0], 0.1005, c.hold_enter.to_double() + c.cal.gain[0].to_double());
 }
 
 TEST(FastLoop, PrimesOnFirstValidCodeAndIdlesWithZeroDuty) {

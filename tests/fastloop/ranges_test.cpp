@@ -188,10 +188,10 @@ TEST(FastLoopRanges, WholeStepWithExtremeGainsSetpointsAndEveryCode) {
             if (p >= cfg.soft_max.to_double()) hi = 0.0;
             if (p <= cfg.soft_min.to_double()) lo = 0.0;
             const double u_unsat = cfg.kp.to_double() * e + integ0.to_double() + ffd;
-            // A setpoint at rest with the leg inside the hold band: the integrator's duty,
-            // limited, and the integrator left alone.
+            // A setpoint at rest with the leg inside the hold band: zero duty, limited (the
+            // screw holds the leg), and the integrator left alone.
             const bool hold = rate.raw() == 0 && std::fabs(e) <= cfg.hold_enter.to_double();
-            const double held = std::fmin(hi, std::fmax(lo, model_convert<Duty>(integ0.to_double())));
+            const double held = std::fmin(hi, std::fmax(lo, 0.0));
             const double u = hold ? held : u_unsat > hi ? hi : (u_unsat < lo ? lo : model_convert<Duty>(u_unsat));
             ASSERT_EQ(o.position[0].to_double(), p) << code;
             ASSERT_EQ(o.velocity[0].to_double(), v) << code;

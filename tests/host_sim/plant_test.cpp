@@ -107,49 +107,50 @@ double steady_rate(double duty) {
   return plant.state().leg_rate_m_s.mean();
 }
 
-TEST(OdeActuator, SpeedFollowsTheDatasheetLineAndFrictionHolds) {
-  // Full duty: 46 mm/s at 12 V less the bridge drop (9.5 V) and the load (about 1.2 N of
-  // platform weight per leg, 0.55 mm/s on the 4.6e-4 (m/s)/N slope).
+TEST(OdeActuator, SpeedFollowsTheDatasheetLineAndTheScrewHolds) {
+  // Full duty out: 46 mm/s at 12 V less the bridge drop (9.5 V) and the load (about 1.2 N
+  // of platform weight per leg, 0.55 mm/s on the 4.6e-4 (m/s)/N slope).
+  const double free_m_s = 0.046 * 9.5 / 12.0;
   const double up = steady_rate(1.0);
-  EXPECT_NEAR(up, 0.046 * 9.5 / 12.0 - 4.6e-4 * 1.3, 1.5e-3);
+  EXPECT_NEAR(up, free_m_s - 4.6e-4 * 1.3, 1.5e-4);
+  // Full duty in, the weight pushing the way the legs go: the self-locking screw lets them
+  // go no faster than the motor turns it, its free speed (a back-drivable screw would run
+  // 0.55 mm/s faster).
   const double down = steady_rate(-1.0);
-  EXPECT_NEAR(down, -(0.046 * 9.5 / 12.0 + 4.6e-4 * 1.3), 1.5e-3);
-  // Undriven: the screw's friction holds the platform's weight.
-  EXPECT_LT(std::fabs(steady_rate(0.0)), 1e-5);
+  EXPECT_NEAR(down, -free_m_s, 1.5e-4);
+  // Undriven: the screw holds the platform's weight.
+  EXPECT_LT(std::fabs(steady_rate(0.0)), 1e-6);
 }
 
-TEST(OdeActuator, UndrivenLegsSlipOnceTheLoadExceedsTheFriction) {
-  // The platform's own weight (~1.2 N per leg) is held by the 2 N friction (the test
-  // above); 2 kg more (~3.5 N per leg) is not: the locked friction rows must let go.
-  Payload load;
-  load.mass_kg = 2.0;
-  OdePlant plant(params::kDefault, kPlantParams, load, model::home_pose(params::kDefault.geometry));
-  plant.set_duties(Vec6::Zero(), 0);
-  const Vec6 s0 = plant.state().legs_m;
-  for (int k = 0; k < 200; ++k) plant.step(1e-3);
-  EXPECT_LT((plant.state().legs_m - s0).maxCoeff(), -1e-3) << "stuck although overloaded";
-
-  OdePlant light(params::kDefault, kPlantParams, Payload{}, model::home_pose(params::kDefault.geometry));
-  light.set_duties(Vec6::Zero(), 0);
-  const Vec6 l0 = light.state().legs_m;
-  for (int k = 0; k < 200; ++k) light.step(1e-3);
-  EXPECT_LT((light.state().legs_m - l0).cwiseAbs().maxCoeff(), 1e-6) << "slipped under its own weight";
+TEST(OdeActuator, UndrivenLegsHoldUpToTheBackDriveForce) {
+  // 10 kg on the platform (~19 N per leg) is below the 35 N back-drive force: the screws
+  // hold it undriven. 30 kg (~54 N per leg) turns them: the locked rows must let go.
+  const auto travel = [](double mass_kg) {
+    Payload load;
+    load.mass_kg = mass_kg;
+    OdePlant plant(params::kDefault, kPlantParams, load, model::home_pose(params::kDefault.geometry));
+    plant.set_duties(Vec6::Zero(), 0);
+    const Vec6 s0 = plant.state().legs_m;
+    for (int k = 0; k < 200; ++k) plant.step(1e-3);
+    return (plant.state().legs_m - s0).eval();
+  };
+  EXPECT_LT(travel(10.0).cwiseAbs().maxCoeff(), 1e-6) << "slipped below the back-drive force";
+  EXPECT_LT(travel(30.0).maxCoeff(), -1e-3) << "held although past the back-drive force";
 }
 
 TEST(OdeActuator, ReversingCrossesTheBacklashFirst) {
-  // Driving out, then in: for the time the nut needs to cross the free play at its free
-  // speed the legs do not move (the screw's friction holds them), then they follow.
+  // Driving out, then in: for the time the motor needs to cross the free play at its free
+  // speed the legs do not move (the screw holds them), then they follow.
   OdePlant plant(params::kDefault, kPlantParams, Payload{}, model::home_pose(params::kDefault.geometry));
   plant.set_duties(Vec6::Constant(0.5), 0);
   for (int k = 0; k < 100; ++k) plant.step(1e-3);
   const double s0 = plant.state().legs_m(0);
   plant.set_duties(Vec6::Constant(-0.5), 0);
   const params::Actuator& a = params::kDefault.actuator;
-  const double v_nut = 0.5 * (a.supply_v - a.bridge_drop_v) / a.supply_v *
-                       (a.max_speed_m_s + a.resistance_ohm / (a.force_constant_n_a * a.back_emf_v_s_m) * kPlantParams.friction_n);
+  const double v_nut = 0.5 * (a.supply_v - a.bridge_drop_v) / a.supply_v * a.max_speed_m_s;
   const int dead_ms = static_cast<int>(kPlantParams.backlash_m / v_nut * 1000.0);
   for (int k = 0; k < dead_ms - 2; ++k) plant.step(1e-3);
-  EXPECT_NEAR(plant.state().legs_m(0), s0, 5e-6) << "moved inside the backlash (" << dead_ms << " ms)";
+  EXPECT_NEAR(plant.state().legs_m(0), s0, 1e-6) << "moved inside the backlash (" << dead_ms << " ms)";
   for (int k = 0; k < 100; ++k) plant.step(1e-3);
   EXPECT_LT(plant.state().legs_m(0), s0 - 1e-3);
 }

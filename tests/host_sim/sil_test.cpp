@@ -272,7 +272,7 @@ TEST(SilIdeal, SpecZeroesExactlyTheNamedImperfections) {
   EXPECT_EQ(s.rate_bias_deg_s, 0.0);
   EXPECT_EQ(s.euler_noise_deg, 0.0);
   EXPECT_EQ(s.euler_bias_deg, 0.0);
-  EXPECT_EQ(p.friction_n, kPlantParams.friction_n) << "nothing else is touched";
+  EXPECT_EQ(p.bridge_limit_a, kPlantParams.bridge_limit_a) << "nothing else is touched";
 }
 
 TEST(SilIdeal, SpecRejectsWithAReasonAndChangesNothing) {
