@@ -86,10 +86,12 @@ inline constexpr FastLoop kFastLoop{
     // Without a hold the PI hunts at rest: the filtered ADC noise (~12 um rms) through kp
     // crosses zero duty tens of times a second, and every reversal crosses the gearbox's
     // backlash. Inside the band the duty is zero and the self-locking screw holds the leg.
-    // Entering at 50 um (one code) stops a leg as it passes its target; leaving at 150 um
-    // is 13 sigma of the noise, so only a real move or load takes it out.
-    50e-6,
-    150e-6,
+    // Entering at 80 um (under two codes) stops a leg as it passes its target, before it
+    // hunts at the band's edge (at 50 um a leg under a 1 kg payload dithered 0.2 s and 14
+    // reversals before it got in; step e_t_final 0.0005 -> 0.0008 for it); leaving at
+    // 200 um is 17 sigma of the noise, so only a real move or load takes it out.
+    80e-6,
+    200e-6,
     0.002,  // 2 mm: beyond the 0.4 mm repeatability and 0.3 mm backlash, hardware.md
     0.010,  // 10 mm ...
     200,    // ... for 0.2 s: far beyond any tracking transient of a healthy leg

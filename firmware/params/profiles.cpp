@@ -114,7 +114,10 @@ const Profile kDefault{
     // Changed: the complete leg energy, with the bottom part's translation.
     mass_properties(true),
     Control{
-        {30, 30, 5, 30, 30, 200, 3, 3, 1, 3, 3, 20},
+        // Rate weights about a fifth of the pose's: damped enough that the step's last step
+        // (150 mrad of pitch and yaw at once) settles into the hold in ~4 s with 2 kg 5 cm
+        // off centre too (at half these it overshot 4.9 mrad and held only after ~5 s).
+        {30, 30, 5, 30, 30, 200, 6, 6, 2, 6, 6, 40},
         {10, 10, 10, 10, 10, 10},
         // Changed: the gain is designed for the sampled system the controller really is
         // (paper eq. 15), so it stays stabilising however the period changes.
