@@ -155,6 +155,34 @@ TEST(Sil, WithIdealSensorsAndNoBacklashHoldIsStill) {
   EXPECT_LT(r.e_l_final, 1e-4);
 }
 
+// Issue 16's hold targets with a payload: 1 kg (~1.7 N more per leg) is carried by the
+// self-locking screws, so holding still needs no duty and the legs stand. The hold figures
+// are over the stretch from 5 s at rest on (HoldMeter). The targets: at most one duty
+// reversal per leg and second, true rates below 0.1 mm/s and 0.3 mrad/s; this seed holds
+// with none and ~1e-6 mm/s (the README's table has seeds 1-5). Moving, the same payload is
+// tracked to the bound of the unloaded 10 s step (Sil.StepTracks...).
+TEST(Sil, APayloadIsCarriedAndHeldStill) {
+  SilConfig c;
+  c.scenario = control::Scenario::hold;
+  c.duration_s = 12.0;
+  c.payload.mass_kg = 1.0;
+  const SilResult r = run_sil(c);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.faults_seen, 0U);
+  ASSERT_GE(r.hold.duration_s, 5.0);
+  for (int i = 0; i < 6; ++i) EXPECT_LE(r.hold.sign_changes_per_s[i], 1.0) << i;
+  EXPECT_LT(r.hold.rate_rms_m_s, 1e-4);
+  EXPECT_LT(r.hold.rate_rms_rad_s, 3e-4);
+
+  SilConfig m = short_step(10.0);
+  m.payload.mass_kg = 1.0;
+  const SilResult moving = run_sil(m);
+  ASSERT_TRUE(moving.ok) << moving.error;
+  EXPECT_EQ(moving.faults_seen, 0U);
+  EXPECT_LT(moving.e_t_final, 0.01);
+  EXPECT_LT(moving.e_l_final, 0.01);
+}
+
 TEST(Sil, KinematicBaselineRunsToo) {
   SilConfig c = short_step(6.0);
   c.kinematic = true;
