@@ -26,6 +26,8 @@ packages=(
   clang libclang-rt-14-dev
   # running ARM code on the host
   qemu-user qemu-system-arm
+  # the Zynq's programmable logic (bsp/zynq/pl): RTL simulation and synthesis
+  verilator yosys
   # make flash-zynq (JTAG) and make deploy-myrio (scp, ssh)
   openocd openssh-client
   # tools/plot_run.py (the paper-style figures of a simulation run)

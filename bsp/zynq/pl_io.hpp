@@ -26,6 +26,7 @@ class PlIo {
   static constexpr std::uintptr_t kWatchdogUs = 0x54;
   static constexpr std::uint32_t kEnableDrives = 1U << 0;
   static constexpr std::uint32_t kKickWatchdog = 1U << 1;
+  static constexpr std::uint32_t kWatchdogExpired = 1U << 0;  // STATUS, latched; write 1 to clear
 
   // Drives off, the PWM period and the watchdog timeout set.
   static void configure(std::uint32_t pwm_period_clocks, std::uint32_t watchdog_us) noexcept {
@@ -38,16 +39,24 @@ class PlIo {
     for (int i = 0; i < 6; ++i) codes[i] = static_cast<std::uint16_t>(reg(kAdc0 + 4U * static_cast<std::uint32_t>(i)) & 0xFFFU);
   }
   // Duties, then enable: the watchdog is kicked only while the drives may run, so a fault
-  // or a tick that never comes lets it expire and the PL turns them off.
+  // or a tick that never comes lets it expire and the PL turns them off. The PL's watchdog
+  // starts expired and stays so after an expiry (docs/pl_io.md): it is cleared only here,
+  // as the drives are enabled after being off, never by the kick of a tick that came late.
   static void write(const std::int16_t duty_q15[6], bool drives_enabled) noexcept {
     for (int i = 0; i < 6; ++i) {
       reg(kDuty0 + 4U * static_cast<std::uint32_t>(i)) = static_cast<std::uint16_t>(drives_enabled ? duty_q15[i] : 0);
     }
+    if (drives_enabled && !enabled_) reg(kStatus) = kWatchdogExpired;
     reg(kControl) = drives_enabled ? (kEnableDrives | kKickWatchdog) : 0U;
+    enabled_ = drives_enabled;
   }
-  static void drives_off() noexcept { reg(kControl) = 0; }
+  static void drives_off() noexcept {
+    reg(kControl) = 0;
+    enabled_ = false;
+  }
 
  private:
+  static inline bool enabled_ = false;  // what the last write asked for
   static volatile std::uint32_t& reg(std::uintptr_t offset) noexcept { return mmio32(kPlIoBase + offset); }
 };
 

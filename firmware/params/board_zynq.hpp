@@ -28,7 +28,7 @@ inline constexpr ZynqBoard kZynqBoard{
     333333333,  // 666.67 MHz CPU clock of the Zynq-7010/7020 speed grade -1
     100000000,  // 100 MHz, the Xilinx default for UART_REF_CLK
     18, 5,      // 100 MHz / (18 * 6) = 925.9 kbaud for 921600 (+0.5 %, well inside 8N1's ~4 %)
-    100000000,  // 100 MHz FCLK0
+    50000000,   // 50 MHz FCLK0: the PL I/O block's clock (bsp/zynq/pl, docs/pl_io.md)
     20000,      // 20 kHz: above hearing, within the L298N's switching (hardware.md)
     3000,       // three missed ticks
     1,          // QSPI_REF 200 MHz (the FSBL's usual setting) / 4 = 50 MHz, within a READ
