@@ -14,6 +14,7 @@ inline constexpr std::uintptr_t kGicCpu = 0xF8F00100U;
 inline constexpr std::uint32_t kIrqPrivateTimer = 29;  // hardware.md
 inline constexpr std::uint32_t kIrqUart0 = 59;         // UG585 table 7-4
 inline constexpr std::uint32_t kIrqUart1 = 82;
+inline constexpr std::uint32_t kIrqPlTick = 61;        // IRQ_F2P[0], UG585 table 7-4
 inline constexpr std::uint32_t kIrqSpurious = 1023;
 
 class Gic {
@@ -32,6 +33,13 @@ class Gic {
     if (id >= 32U) set_byte(kGicDist + kDistTargets + word, shift, 0x01U);  // to CPU0
     mmio32(kGicDist + kDistSetEnable + (id / 32U) * 4U) = 1U << (id % 32U);
   }
+  // A shared peripheral interrupt as active-high level (ICDICFR field 0b01), as the PL's
+  // tick is: it stays high until its source is acknowledged.
+  static void level_high(std::uint32_t id) noexcept {
+    const std::uintptr_t reg = kGicDist + kDistConfig + (id / 16U) * 4U;
+    const std::uint32_t shift = (id % 16U) * 2U;
+    mmio32(reg) = (mmio32(reg) & ~(3U << shift)) | (1U << shift);
+  }
   static std::uint32_t acknowledge() noexcept { return mmio32(kGicCpu + kCpuAck); }
   static void end(std::uint32_t iar) noexcept { mmio32(kGicCpu + kCpuEoi) = iar; }
 
@@ -44,6 +52,7 @@ class Gic {
   static constexpr std::uintptr_t kDistSetEnable = 0x100;
   static constexpr std::uintptr_t kDistPriority = 0x400;
   static constexpr std::uintptr_t kDistTargets = 0x800;
+  static constexpr std::uintptr_t kDistConfig = 0xC00;
   static constexpr std::uintptr_t kCpuCtrl = 0x00;
   static constexpr std::uintptr_t kCpuPriorityMask = 0x04;
   static constexpr std::uintptr_t kCpuAck = 0x0C;

@@ -3,8 +3,10 @@
 //   boot        self tests (fixed-point PI trace, the slow loop on this FPU), reported on
 //               UART1 as text; the PL I/O block probed; GIC, tick and UARTs set up; the
 //               tick checked over its first periods; from then on UART1 is the link.
-//   interrupt   the 1 kHz private timer: ADC codes from the PL, on_tick, duties and the
-//               watchdog kick to the PL. UART0 (IMU) and UART1 (link): FIFOs <-> rings.
+//   interrupt   the 1 kHz tick: the PL I/O block's strobe (IRQ_F2P[0]) when the block is
+//               there, so that the codes are fresh (docs/pl_io.md), the private timer
+//               otherwise (QEMU); ADC codes from the PL, on_tick, duties and the watchdog
+//               kick to the PL. UART0 (IMU) and UART1 (link): FIFOs <-> rings.
 //   main loop   IMU and link bytes to the firmware, run_pending, link bytes out, one step
 //               of a parameter save to the QSPI flash; WFI when there is nothing to do.
 //
@@ -63,7 +65,11 @@ std::atomic<std::uint32_t> g_ticks{0};
 std::atomic<std::uint32_t> g_spurious{0};
 
 void on_tick() noexcept {
-  PrivateTimer::acknowledge();
+  if (g_pl_present) {
+    PlIo::acknowledge_tick();
+  } else {
+    PrivateTimer::acknowledge();
+  }
   runtime::TickInputs in{};
   if (g_pl_present) PlIo::read_codes(in.adc_code);
   const runtime::TickOutputs out = g_firmware.on_tick(in);
@@ -176,7 +182,7 @@ extern "C" void zynq_irq() {
     g_spurious.store(g_spurious.load(std::memory_order_relaxed) + 1U, std::memory_order_relaxed);
     return;  // no end of interrupt for a spurious one
   }
-  if (id == kIrqPrivateTimer) {
+  if (id == kIrqPrivateTimer || id == kIrqPlTick) {
     on_tick();
   } else if (id == kIrqUart0) {
     g_imu.on_interrupt();
@@ -206,10 +212,17 @@ extern "C" int main() {
   if (g_pl_present) PlIo::configure(kBoard.pl_clock_hz / kBoard.pwm_hz, kBoard.watchdog_us);
 
   Gic::init();
-  Gic::enable(kIrqPrivateTimer);
+  if (g_pl_present) {
+    // The PL's strobe is the tick: its codes are 9-35 us old at each interrupt.
+    PlIo::acknowledge_tick();
+    Gic::level_high(kIrqPlTick);
+    Gic::enable(kIrqPlTick);
+  } else {
+    Gic::enable(kIrqPrivateTimer);
+    PrivateTimer::start_periodic(kBoard.private_timer_hz / static_cast<std::uint32_t>(params::kFastLoop.tick_hz));
+  }
   Gic::enable(kIrqUart0);
   Gic::enable(kIrqUart1);
-  PrivateTimer::start_periodic(kBoard.private_timer_hz / static_cast<std::uint32_t>(params::kFastLoop.tick_hz));
   asm volatile("cpsie i" ::: "memory");
   if (!check_tick(console)) return 0;
 

@@ -27,6 +27,7 @@ class PlIo {
   static constexpr std::uint32_t kEnableDrives = 1U << 0;
   static constexpr std::uint32_t kKickWatchdog = 1U << 1;
   static constexpr std::uint32_t kWatchdogExpired = 1U << 0;  // STATUS, latched; write 1 to clear
+  static constexpr std::uint32_t kTickPending = 1U << 3;      // STATUS: IRQ_F2P[0]; write 1 to clear
 
   // Drives off, the PWM period and the watchdog timeout set.
   static void configure(std::uint32_t pwm_period_clocks, std::uint32_t watchdog_us) noexcept {
@@ -49,6 +50,13 @@ class PlIo {
     if (drives_enabled && !enabled_) reg(kStatus) = kWatchdogExpired;
     reg(kControl) = drives_enabled ? (kEnableDrives | kKickWatchdog) : 0U;
     enabled_ = drives_enabled;
+  }
+  // The strobe's interrupt is a level: acknowledged here, and read back so that the write
+  // has reached the PL before the GIC's end of interrupt (or it would fire again).
+  static void acknowledge_tick() noexcept {
+    reg(kStatus) = kTickPending;
+    const std::uint32_t settled = reg(kStatus);
+    static_cast<void>(settled);
   }
   static void drives_off() noexcept {
     reg(kControl) = 0;
