@@ -15,9 +15,9 @@ constexpr std::uint32_t kClockHz = 50000000;
 constexpr std::uint32_t kStrobeClocks = kClockHz / 1000;
 constexpr std::uint32_t kPeriod = 2500;  // 20 kHz at 50 MHz
 
-// The ADC128S022 as its data sheet has it: CS falling starts a frame that converts IN0;
-// DOUT shifts out 0000 and DB11-DB0 on SCLK's falling edges; DIN is latched on its rising
-// edges, bits 5-3 of the first byte the next frame's channel. The model also checks the
+// The ADC128S022 as its data sheet has it: CS falling starts a frame; DOUT shifts out 0000
+// and DB11-DB0 on SCLK's falling edges; DIN is latched on its rising edges, bits 5-3 of the
+// first byte the next conversion's channel, kept while CS is high (IN0 after power-up). The model also checks the
 // pins: SCLK within 0.8-3.2 MHz inside a frame, DIN stable at each rising edge.
 struct AdcModel {
   std::uint16_t value[8] = {};
@@ -25,6 +25,7 @@ struct AdcModel {
   int bit = 0;          // falling edges in the current frame
   int rises = 0;
   int channel = 0;      // converted in this frame
+  int pending = 0;      // the control register's address: the next conversion's channel
   std::uint8_t control = 0;
   std::uint16_t word = 0;
   std::uint64_t last_fall = 0, last_din_change = 0;
@@ -46,7 +47,7 @@ struct AdcModel {
     const bool cs_n = m.adc_cs_n, sclk = m.adc_sclk, din = m.adc_din;
     if (din != prev_din) last_din_change = now;
     if (prev_cs_n && !cs_n) {
-      channel = 0;
+      channel = pending;
       start_frame(now);
       dout = false;
     }
@@ -65,9 +66,9 @@ struct AdcModel {
       if (rises < 8) control = static_cast<std::uint8_t>((control << 1) | (din ? 1 : 0));
       ++rises;
       if (rises == 16) {
-        const int next = (control >> 3) & 7;
-        addresses.push_back(next);
-        channel = next;
+        pending = (control >> 3) & 7;
+        addresses.push_back(pending);
+        channel = pending;
         start_frame(now);  // the next frame (if CS stays low) converts it
       }
     }

@@ -3,9 +3,9 @@
 
 // The ADC128S022's scan: chip select low for six 16-clock frames, SPI mode 3 (SCLK idles
 // high; the ADC shifts DOUT out on falling edges and latches DIN on rising edges). Each
-// frame's DIN carries the address of the next frame's conversion (bits 5-3 of its first
-// byte); the first frame after CS falls converts IN0. So frame k returns IN k and sends
-// k + 1. DOUT is 4 zeros then DB11-DB0, taken here two clocks after each rising edge
+// frame's DIN carries the address of the next conversion (bits 5-3 of its first byte),
+// which the converter keeps while CS is high; after power-up it is IN0. The last frame asks
+// for IN0 again, so every scan starts there: frame k returns IN k and sends k + 1. DOUT is 4 zeros then DB11-DB0, taken here two clocks after each rising edge
 // (DOUT holds until the next falling edge, half an SCLK period later).
 module pl_io_adc #(
     parameter integer SCLK_DIV = 16
