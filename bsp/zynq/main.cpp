@@ -65,15 +65,16 @@ std::atomic<std::uint32_t> g_ticks{0};
 std::atomic<std::uint32_t> g_spurious{0};
 
 void on_tick() noexcept {
-  if (g_pl_present) {
+  runtime::TickInputs in{};
+  const bool pl = g_pl_present;  // the tick's source and its I/O: the PL's, or none (QEMU)
+  if (pl) {
     PlIo::acknowledge_tick();
+    PlIo::read_codes(in.adc_code);
   } else {
     PrivateTimer::acknowledge();
   }
-  runtime::TickInputs in{};
-  if (g_pl_present) PlIo::read_codes(in.adc_code);
   const runtime::TickOutputs out = g_firmware.on_tick(in);
-  if (g_pl_present) PlIo::write(out.duty_q15, out.drives_enabled);
+  if (pl) PlIo::write(out.duty_q15, out.drives_enabled);
   g_ticks.store(g_ticks.load(std::memory_order_relaxed) + 1U, std::memory_order_release);
 }
 

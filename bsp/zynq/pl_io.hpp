@@ -31,7 +31,7 @@ class PlIo {
 
   // Drives off, the PWM period and the watchdog timeout set.
   static void configure(std::uint32_t pwm_period_clocks, std::uint32_t watchdog_us) noexcept {
-    reg(kControl) = 0;
+    drives_off();
     for (int i = 0; i < 6; ++i) reg(kDuty0 + 4U * static_cast<std::uint32_t>(i)) = 0;
     reg(kPwmPeriod) = pwm_period_clocks;
     reg(kWatchdogUs) = watchdog_us;

@@ -69,9 +69,9 @@ LegCommand kinematic_baseline(const ActuatorMap& m, const model::Vec6& q_next,
 // reference at rest with the estimate and the command settled on it starts a hold; the
 // reference moving or the estimate leaving the leave band ends it. Holding, the command is
 // the reference's pose with zero rate, and legs_for_command is not called: the legs are told
-// to be exactly there, at rest, which lets them stop (a leg at rest in its band holds on its
-// integrator's duty, fastloop). Without a hold the estimate's noise, through the feedback, keeps every target
-// moving by tens of microns and the legs in motion.
+// to be exactly there, at rest, which lets them stop (a leg at rest in its band gets zero
+// duty and the self-locking screw holds it, fastloop). Without a hold the estimate's noise,
+// through the feedback, keeps every target moving by tens of microns and the legs in motion.
 bool update_hold(const ActuatorMap& m, CommandState& s, const model::Vec12& xi_hat, const Reference& ref);
 
 // FL-LQR: advances the commanded state one period under v (q + dt qdot + dt^2 / 2 v, rate

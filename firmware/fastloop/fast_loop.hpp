@@ -66,7 +66,7 @@ struct ChannelState {
   std::uint16_t stall_ticks;     // consecutive ticks pushing hard without moving
   Position stall_origin;         // where the current push started
   bool primed;               // a valid code has been seen
-  bool holding;              // at rest inside the hold band: the integrator's duty, frozen
+  bool holding;              // at rest inside the hold band: zero duty, integrator frozen
 };
 
 struct FastState {

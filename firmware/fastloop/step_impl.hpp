@@ -76,7 +76,7 @@ inline Pi::gains pi_gains(const FastConfig& c, const Tuning& t) noexcept {
 
 // Stage 5 for one channel, on this tick's error (soft-banded reference - position):
 // returns the duty, and reports which limits acted. A holding channel (ch.holding, decided
-// by the caller) keeps its integrator's duty instead of running the PI.
+// by the caller) gets zero duty, its integrator frozen, instead of running the PI.
 inline Duty control(const FastConfig& __restrict c, const Tuning& t, const Pi::gains& g,
                     ChannelState& __restrict ch, Position error, bool& saturated, bool& soft_limited) noexcept {
   // kv is 0 in the default parameters (the slow loop's duty carries the leg rate). The term
