@@ -136,6 +136,7 @@ docs-hmi: build-host
 golden: build-host
 	build/host/bin/pi_trace > tests/golden/pi_trace.txt
 	build/host/bin/fastloop_vectors --write > tests/golden/fastloop_vectors.txt
+	build/host/bin/pl_fastloop_params --write > bsp/zynq/pl/pl_fastloop_params.vh
 	@cat tests/golden/pi_trace.txt
 	@echo "golden: review with git diff tests/golden before committing"
 

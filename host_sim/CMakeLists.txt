@@ -26,9 +26,20 @@ add_library(stewart_sil STATIC sil/sil_run.cpp sil/fault_spec.cpp sil/ideal_spec
             pil/qemu_process.cpp pil/qemu_user_udp.cpp pil/qemu_target.cpp)
 target_include_directories(stewart_sil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stewart_sil PUBLIC stewart_process stewart_record stewart_devices stewart_bsp_host stewart_bsp_posix stewart_scenarios
-                      stewart_firmware PRIVATE stewart_warnings)
+                      stewart_firmware stewart_rtl PRIVATE stewart_warnings)
 
 find_package(Threads REQUIRED)
+
+# The fabric fast loop's RTL (bsp/zynq/pl/pl_fastloop.v) Verilated into the host build:
+# stewart_sim --fastloop rtl steps it in place of the C++ fast step, and tests/pl checks
+# it against that step bit for bit. Verilator is Debian's (toolchain/deps.sh).
+find_package(verilator REQUIRED HINTS /usr/share/verilator)
+add_library(stewart_rtl STATIC rtl/pl_fastloop_model.cpp)
+target_include_directories(stewart_rtl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(stewart_rtl PUBLIC stewart_firmware)
+verilate(stewart_rtl SOURCES ${PROJECT_SOURCE_DIR}/bsp/zynq/pl/pl_fastloop.v
+         INCLUDE_DIRS ${PROJECT_SOURCE_DIR}/bsp/zynq/pl TOP_MODULE pl_fastloop
+         VERILATOR_ARGS -Wall -O2)
 
 # The operator's side of the link (stewartctl): transports, the session, what is shown.
 # CLI11 and nlohmann-json are Debian's header-only packages.

@@ -11,8 +11,11 @@ work="${1:-$root/build/pl_synth}"
 mkdir -p "$work"
 pl="$root/bsp/zynq/pl"
 yosys -q -l "$work/yosys.log" -p "
-  read_verilog -defer $pl/pl_io.v $pl/pl_io_pwm.v $pl/pl_io_adc.v $pl/pl_io_watchdog.v
+  read_verilog -defer -I$pl $pl/pl_io.v $pl/pl_io_pwm.v $pl/pl_io_adc.v $pl/pl_io_watchdog.v \
+    $pl/pl_io_fastloop.v $pl/pl_fastloop.v
   synth_xilinx -top pl_io -family xc7 -flatten -noiopad
+  opt_merge -share_all
+  opt_clean
   tee -q -o $work/stat.txt stat
   write_json $work/pl_io.json"
 python3 - "$work/stat.txt" <<'PY'
@@ -26,10 +29,17 @@ def count(prefixes):
 # xc7z010 (Zynq-7010) programmable logic: 17,600 LUTs, 35,200 flip-flops, 80 DSP48E1,
 # 60 36 Kb block RAMs (Xilinx DS190).
 # Yosys leaves inverters as INV cells; Vivado folds most into the LUTs they feed, so the LUT
-# figure counts them too (an upper bound). No I/O buffers: the block sits inside the PS
+# figure counts them too (an upper bound). synth_xilinx gives every flip-flop's synchronous
+# reset its own inverter of rst_n; opt_merge -share_all (above) makes that one, as Vivado has it.
+# Of the 17,600 LUTs, 6,000 are in SLICEMs and can be distributed RAM (DS190). No I/O buffers: the block sits inside the PS
 # wrapper, behind GP0 (-noiopad).
+# Distributed RAM (the fast loop's channel records) takes LUTs of SLICEMs: four per
+# RAM32M, one per RAM32X1D / RAM64X1D half.
+lutram = 4 * count(["RAM32M", "RAM64M"]) + 2 * count(["RAM32X1D", "RAM64X1D"]) + count(["RAM32X1S", "RAM64X1S"])
 rows = [
-    ("LUTs (with INV)", count(["LUT", "INV"]), 17600),
+    ("LUTs, logic (with INV)", count(["LUT", "INV"]), 17600),
+    ("LUTs as RAM", lutram, 6000),
+    ("LUTs in all", count(["LUT", "INV"]) + lutram, 17600),
     ("flip-flops", count(["FD"]), 35200),
     ("DSP48E1", count(["DSP48"]), 80),
     ("block RAM (36 Kb)", count(["RAMB36"]) + 0.5 * count(["RAMB18"]), 60),

@@ -97,8 +97,10 @@ TickOutputs Firmware::on_tick(const TickInputs& in) noexcept {
   // New tuning (calibration, gains, ...) replaces the old whole, here between two steps.
   tuning_box_.take(fast_state_.tune, tuning_seq_seen_);
   // Looked at before it is taken: the exchange is a load-store loop, the load one instruction.
+  bool cleared = false;
   if (clear_requested_.load(std::memory_order_relaxed) && clear_requested_.exchange(false, std::memory_order_acq_rel)) {
     fastloop::clear_fast_faults(fast_state_);
+    cleared = true;
     overruns_in_a_row_ = 0;
     faults_.store(0U, std::memory_order_release);
   }
@@ -127,7 +129,11 @@ TickOutputs Firmware::on_tick(const TickInputs& in) noexcept {
   fastloop::FastInputs& fin = fast_in_;
   fin.run = stored == Mode::run && faults() == 0U;
   fin.has_setpoint = setpoint_box_.take(fin.setpoint, setpoint_seq_seen_);
-  fastloop::fast_step_built_in(fast_state_, in.adc_code, fin, fast_out_);
+  if (stepper_.step == nullptr) {
+    fastloop::fast_step_built_in(fast_state_, in.adc_code, fin, fast_out_);
+  } else {
+    stepper_.step(stepper_.ctx, fast_state_, in.adc_code, fin, fast_out_, cleared);
+  }
   const std::uint32_t fast_faults = fast_fault_bits(fast_out_);
   if (fast_faults != 0U) raise(fast_faults);
   if (fast_out_.invalid_code != 0U) bump(kInvalidAdcTicks);

@@ -87,9 +87,24 @@ struct TickOutputs {
   std::uint32_t faults;
 };
 
+// A fast step in place of fastloop::fast_step_built_in, for a board whose fast loop runs
+// elsewhere (the Zynq's fabric, bsp/zynq) or a simulator that steps its RTL there
+// (stewart_sim --fastloop rtl). Called where the tick would call fast_step_built_in, with
+// the same state (its run-time tuning in s.tune), codes and inputs, and must write every
+// field of `out` as that step does; `cleared` says that clear_fast_faults(s) ran just
+// before it, in this tick.
+struct FastStepper {
+  void (*step)(void* ctx, fastloop::FastState& s, const std::uint16_t (&code)[fastloop::kChannels],
+               const fastloop::FastInputs& in, fastloop::FastOutputs& out, bool cleared) noexcept;
+  void* ctx;
+};
+
 class Firmware {
  public:
   Firmware(const params::Profile& profile, const Clock& clock) noexcept;
+  // Before the first tick: the fast step runs through `s` from then on (s.step null: the
+  // CPU's own, the default).
+  void set_fast_stepper(const FastStepper& s) noexcept { stepper_ = s; }
   Firmware(const Firmware&) = delete;
   Firmware& operator=(const Firmware&) = delete;
 
@@ -236,6 +251,7 @@ class Firmware {
   Clock clock_;
   std::uint32_t tuning_seq_seen_ = 0;  // fast_state_.tune is replaced whole from tuning_box_
   fastloop::FastState fast_state_;
+  FastStepper stepper_{nullptr, nullptr};
   fastloop::FastOutputs fast_out_{};
   fastloop::FastInputs fast_in_{};
   std::uint32_t setpoint_seq_seen_ = 0;

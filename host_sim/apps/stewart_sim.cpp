@@ -4,7 +4,7 @@
 //               [--duration S] [--seed N] [--controller fl-lqr|kinematic]
 //               [--profile paper|default] [--payload-mass KG --payload-offset X,Y,Z]
 //               [--faults SPEC] [--ideal LIST] [--pot-error off|on|CODES,FRACTION] [--calibrate]
-//               [--pil IMAGE.elf] [--out DIR] [--quiet]
+//               [--pil IMAGE.elf | --fastloop cpu|rtl] [--out DIR] [--quiet]
 //   stewart_sim --realtime [--link udp:HOST:PORT] [--link-peer HOST:PORT] [--key FILE]
 //               [--key-id N] [--params FILE] [--insecure] [--duration S] [--seed N]
 //               [--profile ...] [--payload-mass ...] [--faults SPEC] [--ideal LIST]
@@ -23,6 +23,10 @@
 // --pil runs the cross-compiled zynq-pil image in QEMU instead of the firmware object
 // (processor in the loop, host_sim/pil/qemu_target.hpp); its summary adds the firmware's
 // own instruction counts, fast_tick_insns_max and slow_step_insns_max.
+//
+// --fastloop rtl steps the fabric fast loop's RTL (bsp/zynq/pl/pl_fastloop.v, Verilated) in
+// place of the C++ fast step, in the same tick: the same inputs give the same bits, so a run
+// gives the C++ run's figures exactly (host.sil_fastloop_rtl checks e_t_final).
 //
 // Writes DIR/run.csv, DIR/run.mcap (the link, record/link_recorder.hpp) and DIR/summary.json
 // when --out is given; the last line on stdout is
@@ -101,7 +105,7 @@ int main(int argc, char** argv) {
   sim::TwinConfig twin;
   bool realtime = false, quiet = false, insecure = false, calibrate = false;
   std::string scenario, trajectory, controller = "fl-lqr", profile = "default", payload_offset, faults, pot_error,
-      ideal, pil, out, link, link_peer, key, params;
+      ideal, pil, out, link, link_peer, key, params, fastloop = "cpu";
   double duration = 0.0, payload_mass = -1.0;
   long long seed = 1, key_id = 1;
   CLI::App app{"stewart_sim: the firmware in closed loop with the ODE plant (software in the loop), or the "
@@ -121,6 +125,7 @@ int main(int argc, char** argv) {
   app.add_option("--pot-error", pot_error, "off, on, or CODES,FRACTION (0-150 codes, 0-0.2 of the span)");
   app.add_flag("--calibrate", calibrate, "calibrate first, then run the scenario with what was found");
   app.add_option("--pil", pil, "run this zynq-pil image in QEMU instead of the firmware object");
+  app.add_option("--fastloop", fastloop, "cpu, or rtl: the fabric fast loop's Verilated RTL")->capture_default_str();
   app.add_option("--out", out, "write run.csv, run.mcap and summary.json here");
   app.add_flag("--quiet", quiet, "no progress bar");
   app.add_flag("--realtime", realtime, "the real-time twin: paced to the wall clock, commanded over UDP");
@@ -138,7 +143,7 @@ int main(int argc, char** argv) {
   for (const char* o : {"--link", "--link-peer", "--key", "--key-id", "--params", "--insecure"}) {
     if (twin_only.empty() && app.count(o) > 0) twin_only = o;
   }
-  for (const char* o : {"--scenario", "--trajectory", "--controller", "--pil", "--out", "--calibrate"}) {
+  for (const char* o : {"--scenario", "--trajectory", "--controller", "--pil", "--out", "--calibrate", "--fastloop"}) {
     if (sil_only.empty() && app.count(o) > 0) sil_only = o;
   }
   twin.insecure = insecure;
@@ -230,6 +235,11 @@ int main(int argc, char** argv) {
     c.ideal = ideal;
   }
   c.pil_image = pil;
+  if (fastloop != "cpu" && fastloop != "rtl") return fail("--fastloop: cpu or rtl, not '" + fastloop + "'");
+  c.rtl_fast_loop = fastloop == "rtl";
+  if (c.rtl_fast_loop && !c.pil_image.empty()) {
+    return fail("--fastloop rtl steps the RTL in the firmware object: it does not combine with --pil");
+  }
   c.out_dir = out;
   if (have_offset && !have_mass) return fail("--payload-offset needs --payload-mass");
   if (!realtime && !twin_only.empty()) return fail(twin_only + " is an option of --realtime");

@@ -25,6 +25,7 @@
 #include "station/command_signer.hpp"
 #include "station/telemetry_view.hpp"
 #include "pil/qemu_target.hpp"
+#include "rtl/pl_fastloop_model.hpp"
 #include "sil/alloc_counter.hpp"
 #include "sil/sim_devices.hpp"
 #include "sil/target.hpp"
@@ -59,12 +60,16 @@ std::uint32_t sim_clock(void* ctx) {
 // Software in the loop: the firmware object itself, through bsp/host's shell.
 class LocalTarget final : public Target {
  public:
-  LocalTarget(const params::Profile& p, bsp::HostDevices& dev)
+  LocalTarget(const params::Profile& p, bsp::HostDevices& dev, bool rtl_fast_loop)
       : fw_(std::make_unique<runtime::Firmware>(p, runtime::Clock{sim_clock, nullptr, 1000})),
         shell_(*fw_, dev, &allocation_count),
         leg_min_m_(p.geometry.leg_min_m) {
     // The local provisioning step a user does once; the shell stores it like a save.
     fw_->provision_key(kSimKeyId, kSimKey);
+    if (rtl_fast_loop) {
+      rtl_ = std::make_unique<PlFastLoop>();
+      fw_->set_fast_stepper(runtime::FastStepper{&PlFastLoop::step_for_firmware, rtl_.get()});
+    }
   }
 
   bool run_tick(bool run_background) override {
@@ -91,6 +96,7 @@ class LocalTarget final : public Target {
 
  private:
   std::unique_ptr<runtime::Firmware> fw_;  // large: on the heap, not the stack
+  std::unique_ptr<PlFastLoop> rtl_;        // --fastloop rtl: the fast step's RTL
   bsp::HostShell shell_;
   double leg_min_m_;
   std::string error_;
@@ -209,7 +215,7 @@ SilResult run_sil(const SilConfig& c) {
   SimDevices dev(plant, pots, imu);
   std::unique_ptr<Target> target;
   if (c.pil_image.empty()) {
-    target = std::make_unique<LocalTarget>(p, dev);
+    target = std::make_unique<LocalTarget>(p, dev, c.rtl_fast_loop);
   } else {
     auto q = std::make_unique<QemuTarget>(c.pil_image, dev, dev.telemetry);
     if (!q->started()) {
@@ -461,6 +467,7 @@ std::string summary_json(const SilConfig& c, const SilResult& r) {
   j["profile"] = c.profile->name;
   j["seed"] = c.seed;
   j["target"] = c.pil_image.empty() ? "sil" : "pil";
+  j["fastloop"] = c.rtl_fast_loop ? "rtl" : "cpu";
   if (!c.ideal.empty()) j["ideal"] = c.ideal;
   if (c.sensors.pot_offset_max_codes > 0.0 || c.sensors.pot_span_error_max > 0.0) {
     j["pot_error"] = {{"offset_max_codes", c.sensors.pot_offset_max_codes},

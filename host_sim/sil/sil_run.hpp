@@ -31,6 +31,8 @@ struct SilConfig {
   std::string ideal;               // the --ideal list applied to sensors and plant (summary)
   std::vector<FaultEvent> faults;
   std::string pil_image;           // set: the zynq-pil image in QEMU instead of SIL
+  // The fabric fast loop's RTL (Verilated, host_sim/rtl) in place of the C++ fast step.
+  bool rtl_fast_loop = false;
   std::string out_dir;             // run.csv and summary.json here when set
   bool progress = false;           // a progress bar on stderr (runs of 5 s or more)
   // Calibrate first (the calibrate command, saving), then run the scenario with what it

@@ -105,7 +105,8 @@ foreach(_bad "--scenario nope" "--duration -1" "--controller pid" "--profile fas
              "--key k" "--insecure" "--realtime --scenario step" "--realtime --out x"
              "--realtime --link tcp:127.0.0.1:5005" "--realtime --link udp:127.0.0.1" "--realtime --key-id 300"
              "--realtime --duration 1 --key /nonexistent/key" "--pot-error 200,0.01" "--pot-error 10"
-             "--pot-error 10,0.5" "--pot-error -1,0")
+             "--pot-error 10,0.5" "--pot-error -1,0" "--fastloop fpga" "--fastloop rtl --pil x.elf"
+             "--realtime --fastloop rtl")
   string(MAKE_C_IDENTIFIER "${_bad}" _id)
   separate_arguments(_args UNIX_COMMAND "${_bad}")
   add_test(NAME ${_n2}.rejects${_id} COMMAND ${_s} ${_args} --quiet)
@@ -118,6 +119,11 @@ set_tests_properties(${_n2}.realtime_reports_lateness PROPERTIES PASS_REGULAR_EX
   "\\{\"target\":\"twin\",\"ok\":true,\"link\":\"127\\.0\\.0\\.1:[1-9][0-9]*\",\"ticks\":1000,\"slips\":[0-9]+,\"late_us\":\\{\"p50\":")
 add_test(NAME ${_n2}.payload_and_faults
          COMMAND ${_s} --scenario hold --duration 2 --payload-mass 0.3 --payload-offset 0.02,0,0.01 --faults link_garbage@0.5+1 --quiet)
+
+# The closed loop with the fabric fast loop's RTL in it: the step scenario's figures equal
+# the C++ run's, bit for bit (issue 17; about 6 s).
+add_test(NAME ${_n2}.fastloop_rtl_same_bits
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fastloop_rtl_same_bits.py ${_s} step)
 
 # Ten simulated minutes of random scenarios with random faults over two workers.
 add_test(NAME ${STEWART_TEST_PREFIX}.soak_10_minutes

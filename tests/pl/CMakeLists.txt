@@ -8,7 +8,8 @@ if(NOT STEWART_VERILATOR OR NOT STEWART_YOSYS)
 endif()
 
 set(pl_dir ${PROJECT_SOURCE_DIR}/bsp/zynq/pl)
-set(pl_sources ${pl_dir}/pl_io.v ${pl_dir}/pl_io_pwm.v ${pl_dir}/pl_io_adc.v ${pl_dir}/pl_io_watchdog.v)
+set(pl_sources ${pl_dir}/pl_io.v ${pl_dir}/pl_io_pwm.v ${pl_dir}/pl_io_adc.v ${pl_dir}/pl_io_watchdog.v
+               ${pl_dir}/pl_io_fastloop.v ${pl_dir}/pl_fastloop.v ${pl_dir}/pl_fastloop_params.vh)
 set(pl_obj ${CMAKE_CURRENT_BINARY_DIR}/verilated)
 # -Wall: every Verilator lint warning fails the build.
 add_custom_command(
@@ -23,3 +24,21 @@ add_custom_target(pl_io_tb ALL DEPENDS ${pl_obj}/pl_io_tb)
 add_test(NAME ${STEWART_TEST_PREFIX}.pl_io_rtl COMMAND ${pl_obj}/pl_io_tb)
 add_test(NAME ${STEWART_TEST_PREFIX}.pl_io_synth
          COMMAND ${PROJECT_SOURCE_DIR}/tools/pl_synth.sh ${CMAKE_CURRENT_BINARY_DIR}/synth)
+
+# The fast loop in the fabric against the C++ step it must equal bit for bit: the golden
+# vectors and a random walk of 10^6 ticks (about 15 s), against the firmware's own
+# fast_step_built_in.
+# host_sim's stewart_rtl is the Verilated block (the same model stewart_sim --fastloop rtl
+# steps).
+add_executable(pl_fastloop_tb pl_fastloop_tb.cpp)
+target_link_libraries(pl_fastloop_tb PRIVATE stewart_rtl stewart_warnings)
+add_test(NAME ${STEWART_TEST_PREFIX}.pl_fastloop_rtl
+         COMMAND pl_fastloop_tb ${PROJECT_SOURCE_DIR}/tests/golden/fastloop_vectors.txt 1000000)
+
+# The RTL's compiled-in configuration is generated from kFastConfig (make golden): the test
+# fails when firmware/params changed and the .vh was not regenerated.
+add_executable(pl_fastloop_params pl_fastloop_params_main.cpp)
+target_include_directories(pl_fastloop_params PRIVATE ${PROJECT_SOURCE_DIR}/firmware)
+target_link_libraries(pl_fastloop_params PRIVATE fixedpoint stewart_warnings)
+add_test(NAME ${STEWART_TEST_PREFIX}.pl_fastloop_params
+         COMMAND pl_fastloop_params --check ${pl_dir}/pl_fastloop_params.vh)

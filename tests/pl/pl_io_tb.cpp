@@ -370,12 +370,129 @@ void adc_and_strobe(Bench& b) {
   b.write(kStatus, kTick);
 }
 
+// The fast loop in the fabric through its registers (docs/pl_io.md, "The fast loop in the
+// fabric"); its arithmetic is pl_fastloop_tb's, bit for bit against the C++. Here: the
+// feature bit, the tuning's reset values, whole-word writes, the step on every strobe and
+// its latency, a posted setpoint driving the PWM pins while DUTY0-5 say otherwise, the
+// tick IRQ at the step's end, and an open pot latched and cleared.
+constexpr std::uint32_t kFlControl = 0x100, kFlSteps = 0x104, kFlLatency = 0x108, kFlFlags0 = 0x10C,
+                        kFlFlags1 = 0x110, kFlTarget0 = 0x120, kFlRate0 = 0x140, kFlDutyFf0 = 0x160,
+                        kFlCalGain0 = 0x1A0, kFlKp = 0x1C8, kFlOutDuty0 = 0x200, kFlOutPosition0 = 0x220,
+                        kFlOutReference0 = 0x260;
+constexpr std::uint32_t kFabric = 1U << 0, kRun = 1U << 1, kClear = 1U << 2, kPost = 1U << 3;
+constexpr std::uint32_t kFastloopFeature = 1U << 8;
+
+// Runs to just after the next strobe's IRQ rise (acknowledging it); returns its clock.
+std::uint64_t next_tick(Bench& b) {
+  bool prev = b.m.irq_tick;
+  for (std::uint32_t k = 0; k < 2 * kStrobeClocks; ++k) {
+    b.tick();
+    if (!prev && b.m.irq_tick) {
+      const std::uint64_t at = b.now;
+      b.write(kStatus, kTick);
+      return at;
+    }
+    prev = b.m.irq_tick;
+  }
+  return 0;
+}
+
+void fabric_fast_loop(Bench& b) {
+  b.check((b.read(kStatus) & kFastloopFeature) != 0, "STATUS bit 8: this build has the fast loop in the fabric");
+  b.check(b.read(kFlControl) == 0, "FL_CONTROL resets to 0: the CPU's duties drive the PWM");
+  const std::uint32_t kp = b.read(kFlKp);
+  const std::uint32_t gain = b.read(kFlCalGain0);
+  b.check(kp == 8000 && gain == 116553, "the tuning resets to kFastConfig's (kp 250/m, gain 0.2 m / 3685 codes)");
+  b.write(kFlKp, 0x12345678U, 0x1);
+  b.check(b.read(kFlKp) == kp, "a write with a byte lane off is ignored (the fast loop's words are whole)");
+
+  // The pots stand at code 2000 from the first scan on (main), so the first step primes
+  // every channel at its stroke and the filter holds it there exactly.
+  std::uint64_t cpu_rise = 0;
+  for (int k = 0; k < 4; ++k) cpu_rise = next_tick(b);
+  const std::uint32_t steps0 = b.read(kFlSteps);
+  next_tick(b);
+  b.check(b.read(kFlSteps) == steps0 + 1, "one step per strobe");
+  const std::uint32_t flags1 = b.read(kFlFlags1);
+  b.check(((flags1 >> 16) & 0x3FU) == 0x3FU, "every channel primed from its code");
+  // convert<Position>((2000 - 205) * 116553 * 2^-31): round to nearest off 4 bits.
+  const std::int64_t stroke = ((2000 - 205) * 116553LL + 8) >> 4;
+  b.check(b.read(kFlOutPosition0) == static_cast<std::uint32_t>(stroke), "position = the calibrated stroke of the code");
+  b.check(b.read(kFlOutReference0) == static_cast<std::uint32_t>(stroke), "not running: the reference follows the leg");
+  const std::uint32_t latency = b.read(kFlLatency);
+  std::printf("fabric fast loop, not running: strobe to the step's end in %u clocks (%.2f us)\n", latency,
+              latency / 50.0);
+  b.check(latency > 0 && latency <= 200, "the step is done within 200 clocks (4 us) of the strobe");
+
+  // Hand the drives over: a setpoint 5 mm out on every leg, posted; DUTY0-5 say full
+  // reverse, and must not be what the pins do.
+  const std::uint32_t target = static_cast<std::uint32_t>(stroke + 671089);  // + 5 mm
+  for (int c = 0; c < 6; ++c) {
+    b.write(kFlTarget0 + 4U * c, target);
+    b.write(kFlRate0 + 4U * c, 0);
+    b.write(kFlDutyFf0 + 4U * c, 0);
+    b.write(kDuty0 + 4U * c, 0x8000);
+  }
+  b.write(kFlControl, kFabric | kRun | kPost);
+  b.check((b.read(kFlControl) & kPost) != 0, "POST reads 1 until the strobe takes the setpoint");
+  b.write(kPeriodReg, kPeriod);
+  b.write(kStatus, kWdExpired);
+  b.write(kControl, kEnable | kKick);
+  std::uint64_t fabric_rise = 0;
+  for (int k = 0; k < 6; ++k) {
+    fabric_rise = next_tick(b);
+    b.write(kControl, kEnable | kKick);
+  }
+  b.check((b.read(kFlControl) & kPost) == 0, "the strobe took the setpoint");
+  const long long shift = static_cast<long long>((fabric_rise - cpu_rise) % kStrobeClocks);
+  const std::uint32_t run_latency = b.read(kFlLatency);
+  std::printf("fabric fast loop, running: strobe to the last duty and the IRQ in %u clocks (%.2f us)\n",
+              run_latency, run_latency / 50.0);
+  b.check(shift == static_cast<long long>(run_latency) && run_latency <= 200,
+          "in fabric mode the tick IRQ rises when the step is done, within 200 clocks of the strobe");
+  const std::int32_t duty0 = static_cast<std::int32_t>(b.read(kFlOutDuty0));
+  b.check(duty0 > 0 && duty0 <= 31130, "the fabric drives channel 0 out, towards its target");
+  Bench::Drive d = b.watch(4 * kPeriod);
+  bool all_out = true;
+  for (int c = 0; c < 6; ++c) all_out = all_out && d.in1[c] && !d.in2[c] && d.en_clocks[c] > 0;
+  b.check(all_out, "the pins carry the fabric's duties (IN1, outwards), not DUTY0-5's full reverse");
+  b.check(!d.both && !d.en_without_direction, "fabric mode: never both inputs high, never EN without a direction");
+
+  // An open pot: latched after three invalid codes, every duty off; cleared by CLEAR.
+  b.adc.value[2] = 0;
+  for (int k = 0; k < 5; ++k) {
+    next_tick(b);
+    b.write(kControl, kEnable | kKick);
+  }
+  const std::uint32_t flags0 = b.read(kFlFlags0);
+  b.check(((flags0 >> 8) & 0x3FU) == 0x04U, "channel 2's open pot is latched in FL_FLAGS0");
+  bool off = true;
+  for (int c = 0; c < 6; ++c) off = off && b.read(kFlOutDuty0 + 4U * c) == 0;
+  b.run(2 * kPeriod);
+  b.check(off && b.m.drive_en == 0, "a fault: every fabric duty 0, no EN");
+  b.adc.value[2] = 2000;
+  next_tick(b);
+  b.check(((b.read(kFlFlags0) >> 8) & 0x3FU) == 0x04U, "a good code again does not clear the latch");
+  b.write(kFlControl, kFabric | kRun | kClear | kPost);
+  next_tick(b);
+  b.check((b.read(kFlFlags0) & 0x01FFFF00U) == 0, "CLEAR: the latched faults are gone at the next strobe");
+  b.check((b.read(kFlControl) & kClear) == 0, "CLEAR reads 0 once done");
+
+  b.write(kFlControl, 0);
+  b.write(kControl, 0);
+  b.check(b.outputs_all_low(), "handed back and disabled: every output low");
+  b.run(4 * kStrobeClocks);  // unkicked, the watchdog expires again for the next section
+  b.write(kStatus, kTick);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   Verilated::commandArgs(argc, argv);
   Bench b;
+  for (int c = 0; c < 8; ++c) b.adc.value[c] = 2000;
   registers(b);
+  fabric_fast_loop(b);
   pwm_and_watchdog(b);
   adc_and_strobe(b);
   std::printf("%d passed, %d failed (%llu clocks, %.1f ms of fabric time)\n", b.passed, b.failed,

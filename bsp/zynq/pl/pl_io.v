@@ -3,7 +3,8 @@
 //
 // One module per function and file, as LinuxCNC's hostmot2 does it: the AXI3 slave and
 // the registers here; pl_io_pwm.v (six PWM channels on one counter), pl_io_adc.v (the
-// ADC128S022 scan) and pl_io_watchdog.v. Everything runs on one clock (FCLK0, CLK_HZ) and one
+// ADC128S022 scan), pl_io_watchdog.v, and pl_io_fastloop.v (the fast loop in the fabric,
+// pl_fastloop.v, and its registers at 0x100-0x27F). Everything runs on one clock (FCLK0, CLK_HZ) and one
 // synchronous active-low reset (the PS's FCLK_RESET0_N).
 //
 // Verilog-2001, for Verilator and Yosys.
@@ -29,9 +30,7 @@ module pl_io #(
     input  wire               s_axi_awvalid,
     output reg                s_axi_awready,
     input  wire [31:0]        s_axi_wdata,
-    /* verilator lint_off UNUSEDSIGNAL */
-    input  wire [3:0]         s_axi_wstrb,  // bytes 2-3 of every register are read-only
-    /* verilator lint_on UNUSEDSIGNAL */
+    input  wire [3:0]         s_axi_wstrb,  // bytes 2-3 of 0x00-0x54 are read-only
     input  wire               s_axi_wlast,
     input  wire               s_axi_wvalid,
     output reg                s_axi_wready,
@@ -79,7 +78,7 @@ module pl_io #(
   localparam integer S_DRIVES_ON = 1;   // enable set and the watchdog not expired
   localparam integer S_ADC_VALID = 2;   // a whole scan has been latched since reset
   localparam integer S_TICK = 3;        // a strobe not yet acknowledged (= irq_tick); write 1 to clear
-  localparam integer S_FASTLOOP = 8;    // feature: the fast loop in the fabric (not in this build)
+  localparam integer S_FASTLOOP = 8;    // feature: the fast loop in the fabric (pl_io_fastloop.v)
 
   // ---------------------------------------------------------------- registers
   reg         ctrl_enable;
@@ -92,13 +91,15 @@ module pl_io #(
   reg         adc_valid;
 
   wire        wd_expired;
+  wire        fabric_drives;  // FL_CONTROL.FABRIC (pl_io_fastloop.v)
+  wire        fl_done;        // the fabric's step of this strobe is complete
   wire        drives_on = ctrl_enable & ~wd_expired;
 
   // Register writes of the AXI side, one word per clock (wr_*), decoded below.
   reg         wr_en;
   reg  [11:0] wr_addr;
   reg  [31:0] wr_data;
-  reg  [1:0]  wr_strb;
+  reg  [3:0]  wr_strb;
   wire        wr_control = wr_en && wr_addr == A_CONTROL && wr_strb[0];
   wire        wr_status = wr_en && wr_addr == A_STATUS && wr_strb[0];
   wire        kick = wr_control && wr_data[1];
@@ -151,11 +152,13 @@ module pl_io #(
       // clock as a new strobe leaves the new one pending.
       if (strobe) begin
         strobe_count <= strobe_count + 32'd1;
-        tick_pending <= 1'b1;
+        if (!fabric_drives) tick_pending <= 1'b1;
         if (scan_done) begin
           adc_valid <= 1'b1;
           for (i = 0; i < 6; i = i + 1) adc_code[i] <= scan_codes[12 * i +: 12];
         end
+      end else if (fl_done && fabric_drives) begin
+        tick_pending <= 1'b1;  // the fabric's step is done: its results are this strobe's
       end else if (ack_tick) begin
         tick_pending <= 1'b0;
       end
@@ -171,9 +174,13 @@ module pl_io #(
     status_word[S_DRIVES_ON] = drives_on;
     status_word[S_ADC_VALID] = adc_valid;
     status_word[S_TICK] = tick_pending;
-    status_word[S_FASTLOOP] = 1'b0;
+    status_word[S_FASTLOOP] = 1'b1;
   end
 
+  // The fast loop's registers (0x100-0x27F) read through pl_io_fastloop.v; the read
+  // channel below asks for one address at a time.
+  wire [11:0] rd_addr;
+  wire [31:0] fl_rd_data;
   function [31:0] read_word;
     input [11:0] a;
     begin
@@ -196,7 +203,7 @@ module pl_io #(
         A_DUTY0 + 12'h14: read_word = {{16{duty_q15[5][15]}}, duty_q15[5]};
         A_PWM_PERIOD: read_word = {16'd0, pwm_period};
         A_WATCHDOG_US: read_word = {16'd0, watchdog_us};
-        default: read_word = 32'd0;  // unmapped: reads 0, writes ignored (OKAY either way)
+        default: read_word = fl_rd_data;  // 0x100-0x27F; unmapped: reads 0, writes ignored
       endcase
     end
   endfunction
@@ -224,7 +231,7 @@ module pl_io #(
       wr_en <= 1'b0;
       wr_addr <= 12'd0;
       wr_data <= 32'd0;
-      wr_strb <= 2'd0;
+      wr_strb <= 4'd0;
     end else begin
       wr_en <= 1'b0;
       case (w_state)
@@ -244,7 +251,7 @@ module pl_io #(
             wr_en <= 1'b1;
             wr_addr <= w_addr;
             wr_data <= s_axi_wdata;
-            wr_strb <= s_axi_wstrb[1:0];
+            wr_strb <= s_axi_wstrb;
             if (w_burst == 2'b01) w_addr <= w_addr + 12'd4;
             if (s_axi_wlast) begin
               s_axi_wready <= 1'b0;
@@ -285,7 +292,7 @@ module pl_io #(
       if (s_axi_arvalid && s_axi_arready) begin
         s_axi_arready <= 1'b0;
         s_axi_rid <= s_axi_arid;
-        s_axi_rdata <= read_word({s_axi_araddr[11:2], 2'b00});
+        s_axi_rdata <= read_word(rd_addr);
         s_axi_rlast <= s_axi_arlen == 4'd0;
         s_axi_rvalid <= 1'b1;
         r_addr <= {s_axi_araddr[11:2], 2'b00} + ((s_axi_arburst == 2'b01) ? 12'd4 : 12'd0);
@@ -299,7 +306,7 @@ module pl_io #(
         s_axi_rlast <= 1'b0;
         r_busy <= 1'b0;
       end else begin
-        s_axi_rdata <= read_word(r_addr);
+        s_axi_rdata <= read_word(rd_addr);
         s_axi_rlast <= r_left == 4'd1;
         r_left <= r_left - 4'd1;
         if (r_burst == 2'b01) r_addr <= r_addr + 12'd4;
@@ -307,15 +314,34 @@ module pl_io #(
     end
   end
 
+  // The word the read channel takes this clock: the address phase's, or the burst's next.
+  assign rd_addr = r_busy ? r_addr : {s_axi_araddr[11:2], 2'b00};
+
   // ---------------------------------------------------------------- functions
   pl_io_watchdog #(.CLK_PER_US(CLK_PER_US)) watchdog (
       .clk(clk), .rst_n(rst_n), .timeout_us(watchdog_us), .kick(kick),
       .clear(clear_expired), .expired(wd_expired));
 
+  // The PWM's duties: the fabric fast loop's when FL_CONTROL.FABRIC, else DUTY0-5.
+  wire [95:0] fl_duty;
+  wire [15:0] pwm_duty [0:5];
+  genvar g;
+  generate
+    for (g = 0; g < 6; g = g + 1) begin : duty_source
+      assign pwm_duty[g] = fabric_drives ? fl_duty[16 * g +: 16] : duty_q15[g];
+    end
+  endgenerate
+
+  pl_io_fastloop fastloop (
+      .clk(clk), .rst_n(rst_n), .wr_en(wr_en), .wr_addr(wr_addr), .wr_data(wr_data),
+      .wr_strb(wr_strb), .rd_addr(rd_addr), .rd_data(fl_rd_data), .strobe(strobe),
+      .codes({adc_code[5], adc_code[4], adc_code[3], adc_code[2], adc_code[1], adc_code[0]}),
+      .fabric_drives(fabric_drives), .duty(fl_duty), .done(fl_done));
+
   pl_io_pwm pwm (
       .clk(clk), .rst_n(rst_n), .period(pwm_period), .drives_on(drives_on),
-      .duty0(duty_q15[0]), .duty1(duty_q15[1]), .duty2(duty_q15[2]),
-      .duty3(duty_q15[3]), .duty4(duty_q15[4]), .duty5(duty_q15[5]),
+      .duty0(pwm_duty[0]), .duty1(pwm_duty[1]), .duty2(pwm_duty[2]),
+      .duty3(pwm_duty[3]), .duty4(pwm_duty[4]), .duty5(pwm_duty[5]),
       .en(drive_en), .in1(drive_in1), .in2(drive_in2));
 
   pl_io_adc #(.SCLK_DIV(SCLK_DIV)) adc (
