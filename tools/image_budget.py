@@ -14,7 +14,7 @@ under BUILD_DIR) and follows every call from each stack's entry point:
     abt   zynq_exception: the report of an unexpected exception
 
 Indirect calls are bounded by the deepest function that can be called through a pointer
-in these images (the task clock and the static constructors); functions without a graph
+in these images (the task clock, the fabric fast step and the static constructors); functions without a graph
 (newlib and libgcc) by ASSUMED_LEAF bytes, libm's by ASSUMED_LIBM. Recursion or a dynamic frame is an
 error: neither has a bound. Prints one line per stack and exits 1 if one does not fit.
 """
@@ -33,9 +33,10 @@ IRQ_ENTRY_BYTES = 24 + 4 + 64 + 128 + 12
 ASSUMED_LEAF = 64
 ASSUMED_LIBM = 1024
 LIBM = {"sin", "cos", "tan", "exp", "log", "pow", "sqrt", "atan2", "asin", "acos", "atan", "remainder", "fmod"}
-# Functions called through pointers: the firmware's Clock callbacks (the bound of every
-# indirect call), and the static constructors, which only zynq_boot calls (from .init_array).
-CLOCKS = re.compile(r"(global_now|timer_now)")
+# Functions called through pointers: the firmware's Clock callbacks and the fabric fast
+# step (runtime::FastStepper, bsp/zynq/pl_fast_loop.hpp), the bound of every indirect
+# call; and the static constructors, which only zynq_boot calls (from .init_array).
+CLOCKS = re.compile(r"(global_now|timer_now|PlFastLoop4step)")
 CONSTRUCTORS = re.compile(r"^_GLOBAL__sub_I_")
 
 ROOTS = {"sys": "zynq_boot", "irq": "zynq_irq", "abt": "zynq_exception"}

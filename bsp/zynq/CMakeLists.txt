@@ -51,7 +51,7 @@ function(stewart_qemu_zynq_test name image until timeout pass fail)
     PASS_REGULAR_EXPRESSION "${pass}" FAIL_REGULAR_EXPRESSION "${fail}" TIMEOUT ${_limit})
 endfunction()
 stewart_qemu_zynq_test(qemu_boot_selftest stewart_fw "^tick_irq " 300
-  "pi_trace .*selftest=pass.*slow_loop .*selftest=pass.*tick_irq ticks=2[0-9] .*pl_io=absent faults=0x0000003f selftest=pass"
+  "pi_trace .*selftest=pass.*slow_loop .*selftest=pass.*tick_irq ticks=2[0-9] .*pl_io=absent fast_loop=cpu faults=0x0000003f selftest=pass"
   "selftest=FAIL")
 
 # make flash-zynq as DRY_RUN=1 prints it: OpenOCD loads this image and resumes at its entry.

@@ -6,7 +6,10 @@
 //   interrupt   the 1 kHz tick: the PL I/O block's strobe (IRQ_F2P[0]) when the block is
 //               there, so that the codes are fresh (docs/pl_io.md), the private timer
 //               otherwise (QEMU); ADC codes from the PL, on_tick, duties and the watchdog
-//               kick to the PL. UART0 (IMU) and UART1 (link): FIFOs <-> rings.
+//               kick to the PL. A block with the fast loop in the fabric (STATUS bit 8)
+//               steps it itself: the tick reads its results and posts the setpoint, the
+//               tuning and the run and clear requests (pl_fast_loop.hpp) instead of
+//               stepping the C++ fast loop. UART0 (IMU) and UART1 (link): FIFOs <-> rings.
 //   main loop   IMU and link bytes to the firmware, run_pending, link bytes out, one step
 //               of a parameter save to the QSPI flash; WFI when there is nothing to do.
 //
@@ -25,6 +28,7 @@
 #include "params/board_zynq.hpp"
 #include "params/fastloop.hpp"
 #include "params/profile.hpp"
+#include "pl_fast_loop.hpp"
 #include "pl_io.hpp"
 #include "probe.hpp"
 #include "qspi.hpp"
@@ -61,6 +65,7 @@ bool g_qspi_present = false;
 IrqUart g_imu(kUart0Base);
 IrqUart g_link(kUart1Base);
 bool g_pl_present = false;
+bool g_pl_fast_loop = false;  // the PL steps the fast loop (PlFastLoop), not the CPU
 std::atomic<std::uint32_t> g_ticks{0};
 std::atomic<std::uint32_t> g_spurious{0};
 
@@ -164,7 +169,8 @@ bool check_tick(Uart& console) {
   const std::uint32_t slack = nominal / 100U * kCheckTolerancePercent;
   const bool ok = seen - start >= kCheckTicks + 1U && period + slack >= nominal && period <= nominal + slack;
   w.text("tick_irq ticks=").decimal(seen - start).text(" period_counts=").decimal(period).text(" nominal=")
-      .decimal(nominal).text(" pl_io=").text(g_pl_present ? "present" : "absent").text(" faults=")
+      .decimal(nominal).text(" pl_io=").text(g_pl_present ? "present" : "absent")
+      .text(" fast_loop=").text(g_pl_fast_loop ? "fabric" : "cpu").text(" faults=")
       .hex32(g_firmware.faults()).text(ok ? " selftest=pass\n" : " selftest=FAIL\n");
   say(console, w, line);
   return ok;
@@ -174,6 +180,7 @@ bool check_tick(Uart& console) {
 
 extern "C" void zynq_drives_off() {
   if (g_pl_present) PlIo::drives_off();
+  if (g_pl_fast_loop) PlFastLoop::hand_back();
 }
 
 extern "C" void zynq_irq() {
@@ -211,10 +218,15 @@ extern "C" int main() {
   std::uint32_t id = 0;
   g_pl_present = probe_read32(kPlIoBase + PlIo::kId, id) && id == PlIo::kExpectedId;
   if (g_pl_present) PlIo::configure(kBoard.pl_clock_hz / kBoard.pwm_hz, kBoard.watchdog_us);
+  // A block with the fast loop in the fabric steps it; the CPU's step stays for a block
+  // without it and for QEMU (no block at all).
+  g_pl_fast_loop = g_pl_present && PlFastLoop::present();
+  if (g_pl_fast_loop) g_firmware.set_fast_stepper(runtime::FastStepper{&PlFastLoop::step, nullptr});
 
   Gic::init();
   if (g_pl_present) {
-    // The PL's strobe is the tick: its codes are 9-35 us old at each interrupt.
+    // The PL's strobe is the tick, raised as the fabric's step of it ends: its codes are
+    // 11-37 us old at each interrupt.
     PlIo::acknowledge_tick();
     Gic::level_high(kIrqPlTick);
     Gic::enable(kIrqPlTick);

@@ -51,7 +51,12 @@ constexpr int kStepClockLimit = 10000;
 
 }  // namespace
 
-PlFastLoop::PlFastLoop() : m_(std::make_unique<Vpl_fastloop>()) {
+PlFastLoop::PlFastLoop(std::uint32_t random_init_seed) {
+  if (random_init_seed != 0U) {
+    Verilated::randReset(2);
+    Verilated::randSeed(static_cast<int>(random_init_seed & 0x7FFFFFFFU));
+  }
+  m_ = std::make_unique<Vpl_fastloop>();
   reset();
   set_tuning(tuning_of(kFastConfig));
 }

@@ -14,7 +14,10 @@ namespace stewart::sim {
 
 class PlFastLoop {
  public:
-  PlFastLoop();
+  // random_init_seed non-zero: every register and memory bit of the model starts random
+  // (Verilator's randReset), as a real power-up would, instead of zero; what reset does not
+  // set must never reach an output.
+  explicit PlFastLoop(std::uint32_t random_init_seed = 0);
   ~PlFastLoop();
   PlFastLoop(const PlFastLoop&) = delete;
   PlFastLoop& operator=(const PlFastLoop&) = delete;

@@ -41,6 +41,8 @@ TEST(ZynqImage, BootsTicksAndAnswersOnTheLinkWithTheDrivesOffWithoutPl) {
   EXPECT_NE(text.find("params qspi_id=0x0020ba18 slots=empty slot=0 seq=0 load=missing key=none"), std::string::npos)
       << text;
   EXPECT_NE(line.find("pl_io=absent"), std::string::npos) << line;
+  // Without the block the CPU steps the fast loop (the fabric one needs the block).
+  EXPECT_NE(line.find("fast_loop=cpu"), std::string::npos) << line;
   EXPECT_NE(line.find("selftest=pass"), std::string::npos) << line;
 
   // A signed command over the link: this image has no key yet (none was provisioned into

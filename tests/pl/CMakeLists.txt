@@ -42,3 +42,9 @@ target_include_directories(pl_fastloop_params PRIVATE ${PROJECT_SOURCE_DIR}/firm
 target_link_libraries(pl_fastloop_params PRIVATE fixedpoint stewart_warnings)
 add_test(NAME ${STEWART_TEST_PREFIX}.pl_fastloop_params
          COMMAND pl_fastloop_params --check ${pl_dir}/pl_fastloop_params.vh)
+
+# The Zybo Z7-10 pin constraints of the Vivado build (bsp/zynq/pl/vivado) cover every pin of
+# the block once, on the Pmod pins they name.
+add_test(NAME ${STEWART_TEST_PREFIX}.pl_zybo_pins
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_xdc.py ${pl_dir}/pl_io.v
+                 ${pl_dir}/vivado/zybo_z7_10.xdc)

@@ -93,7 +93,7 @@ bool replay_vectors(const char* path, Counts& n, long& ticks, int& max_clocks) {
     std::printf("FAIL cannot open %s\n", path);
     return false;
   }
-  Rtl rtl;
+  Rtl rtl(0x1A2B3C);  // random power-up contents: reset and the masks must cover them
   const Tuning tune = tuning_of(kFastConfig);
   rtl.set_tuning(tune);
   FastState s = initial_fast_state();
@@ -229,7 +229,7 @@ struct WalkLeg {
 
 bool random_walk(long ticks_wanted, std::uint64_t seed, Counts& n, long& ticks, int& max_clocks) {
   Rng r{seed};
-  Rtl rtl;
+  Rtl rtl(0x4D5E6F);
   Tuning tune = tuning_of(kFastConfig);
   rtl.set_tuning(tune);
   FastState s = initial_fast_state();

@@ -200,6 +200,13 @@ constexpr std::uint32_t kId = 0x00, kControl = 0x04, kStatus = 0x08, kStrobes = 
 constexpr std::uint32_t kEnable = 1U << 0, kKick = 1U << 1;
 constexpr std::uint32_t kWdExpired = 1U << 0, kDrivesOn = 1U << 1, kAdcValid = 1U << 2, kTick = 1U << 3;
 
+constexpr std::uint32_t kFlControl = 0x100, kFlSteps = 0x104, kFlLatency = 0x108, kFlFlags0 = 0x10C,
+                        kFlFlags1 = 0x110, kFlTarget0 = 0x120, kFlRate0 = 0x140, kFlDutyFf0 = 0x160,
+                        kFlCalGain0 = 0x1A0, kFlKp = 0x1C8, kFlOutDuty0 = 0x200, kFlOutPosition0 = 0x220,
+                        kFlOutReference0 = 0x260;
+constexpr std::uint32_t kFabric = 1U << 0, kRun = 1U << 1, kClear = 1U << 2, kPost = 1U << 3;
+constexpr std::uint32_t kFastloopFeature = 1U << 8;
+
 void registers(Bench& b) {
   unsigned rid = 0;
   bool last = false;
@@ -355,6 +362,10 @@ void adc_and_strobe(Bench& b) {
     if (!prev && b.m.irq_tick) strobe_at = b.now;
     prev = b.m.irq_tick;
   }
+  // The IRQ rises as the fabric's step ends, FL_LATENCY clocks after the strobe.
+  const std::uint32_t step_clocks = b.read(kFlLatency);
+  b.check(step_clocks > 0 && step_clocks <= 200, "the IRQ follows the strobe by the step's latency");
+  strobe_at -= step_clocks;
   std::uint64_t worst_age = 0, best_age = ~0ULL;
   for (int c = 0; c < 6; ++c) {
     const std::uint64_t age = strobe_at - b.adc.sampled_at[c];
@@ -375,12 +386,6 @@ void adc_and_strobe(Bench& b) {
 // feature bit, the tuning's reset values, whole-word writes, the step on every strobe and
 // its latency, a posted setpoint driving the PWM pins while DUTY0-5 say otherwise, the
 // tick IRQ at the step's end, and an open pot latched and cleared.
-constexpr std::uint32_t kFlControl = 0x100, kFlSteps = 0x104, kFlLatency = 0x108, kFlFlags0 = 0x10C,
-                        kFlFlags1 = 0x110, kFlTarget0 = 0x120, kFlRate0 = 0x140, kFlDutyFf0 = 0x160,
-                        kFlCalGain0 = 0x1A0, kFlKp = 0x1C8, kFlOutDuty0 = 0x200, kFlOutPosition0 = 0x220,
-                        kFlOutReference0 = 0x260;
-constexpr std::uint32_t kFabric = 1U << 0, kRun = 1U << 1, kClear = 1U << 2, kPost = 1U << 3;
-constexpr std::uint32_t kFastloopFeature = 1U << 8;
 
 // Runs to just after the next strobe's IRQ rise (acknowledging it); returns its clock.
 std::uint64_t next_tick(Bench& b) {
@@ -410,6 +415,8 @@ void fabric_fast_loop(Bench& b) {
   // every channel at its stroke and the filter holds it there exactly.
   std::uint64_t cpu_rise = 0;
   for (int k = 0; k < 4; ++k) cpu_rise = next_tick(b);
+  // At the IRQ's rise this strobe's step is already counted: the tick reads its results.
+  b.check(b.read(kFlSteps) == b.read(kStrobes), "when the tick IRQ rises, the strobe's step is done");
   const std::uint32_t steps0 = b.read(kFlSteps);
   next_tick(b);
   b.check(b.read(kFlSteps) == steps0 + 1, "one step per strobe");
@@ -448,8 +455,8 @@ void fabric_fast_loop(Bench& b) {
   const std::uint32_t run_latency = b.read(kFlLatency);
   std::printf("fabric fast loop, running: strobe to the last duty and the IRQ in %u clocks (%.2f us)\n",
               run_latency, run_latency / 50.0);
-  b.check(shift == static_cast<long long>(run_latency) && run_latency <= 200,
-          "in fabric mode the tick IRQ rises when the step is done, within 200 clocks of the strobe");
+  b.check(shift == static_cast<long long>(run_latency) - static_cast<long long>(latency) && run_latency <= 200,
+          "the tick IRQ rises as the step ends (a longer step when running), within 200 clocks of the strobe");
   const std::int32_t duty0 = static_cast<std::int32_t>(b.read(kFlOutDuty0));
   b.check(duty0 > 0 && duty0 <= 31130, "the fabric drives channel 0 out, towards its target");
   Bench::Drive d = b.watch(4 * kPeriod);

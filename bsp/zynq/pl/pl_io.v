@@ -61,7 +61,7 @@ module pl_io #(
     output wire               adc_sclk,
     output wire               adc_din,
     input  wire               adc_dout,
-    // IRQ_F2P[0]: high from a strobe until the firmware acknowledges it (level).
+    // IRQ_F2P[0]: high from the end of a strobe's fast-loop step until acknowledged (level).
     output wire               irq_tick
 );
   localparam [31:0] ID_VALUE = 32'h53500001;  // "SP", interface version 1
@@ -148,17 +148,20 @@ module pl_io #(
           if (wr_strb[1]) duty_q15[i][15:8] <= wr_data[15:8];
         end
       end
-      // The strobe latches the scan that finished before it; an acknowledge in the same
-      // clock as a new strobe leaves the new one pending.
+      // The strobe latches the scan that finished before it.
       if (strobe) begin
         strobe_count <= strobe_count + 32'd1;
-        if (!fabric_drives) tick_pending <= 1'b1;
+
         if (scan_done) begin
           adc_valid <= 1'b1;
           for (i = 0; i < 6; i = i + 1) adc_code[i] <= scan_codes[12 * i +: 12];
         end
-      end else if (fl_done && fabric_drives) begin
-        tick_pending <= 1'b1;  // the fabric's step is done: its results are this strobe's
+      end
+      // The tick is raised when the fabric's step of this strobe is done (~2.5 us after
+      // it), so that whatever the tick reads, codes or the step's results, is this strobe's.
+      // An acknowledge in the same clock leaves the new tick pending.
+      if (fl_done) begin
+        tick_pending <= 1'b1;
       end else if (ack_tick) begin
         tick_pending <= 1'b0;
       end
