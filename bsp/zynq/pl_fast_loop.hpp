@@ -4,6 +4,10 @@
 // bit for bit (tests/pl); what differs is when the inputs arrive: a setpoint, a run or a
 // clear posted in tick k is stepped with at strobe k + 1, one millisecond later than the
 // CPU's own step takes it (the interpolation that follows spans ten).
+//
+// The register access is a parameter (Regs: read(offset), write(offset, value), made from
+// the stepper's ctx), so that tests/pl runs this very code against the Verilated block
+// over AXI; on the Zynq it is the PL's memory map (PlIoMmio).
 #pragma once
 
 #include <cstdint>
@@ -15,7 +19,15 @@
 
 namespace stewart::bsp::zynq {
 
-class PlFastLoop {
+// The block's registers at kPlIoBase, as the image reaches them.
+struct PlIoMmio {
+  explicit PlIoMmio(void* /*ctx*/) noexcept {}
+  std::uint32_t read(std::uintptr_t offset) const noexcept { return mmio32(kPlIoBase + offset); }
+  void write(std::uintptr_t offset, std::uint32_t value) const noexcept { mmio32(kPlIoBase + offset) = value; }
+};
+
+template <class Regs>
+class PlFastLoopT {
  public:
   static constexpr std::uint32_t kFeature = 1U << 8;  // STATUS: the block has the fast loop
   static constexpr std::uintptr_t kControl = 0x100, kFlags0 = 0x10C, kFlags1 = 0x110, kTarget0 = 0x120,
@@ -29,22 +41,23 @@ class PlFastLoop {
                                  kTune = 1U << 4;
 
   // The block answered its ID (PlIo) and reports the fast loop.
-  static bool present() noexcept { return (reg(PlIo::kStatus) & kFeature) != 0U; }
+  static bool present(void* ctx = nullptr) noexcept { return (Regs(ctx).read(PlIo::kStatus) & kFeature) != 0U; }
 
   // runtime::FastStepper::step. Reads this strobe's outputs, then writes the tuning when it
   // changed, the setpoint when one was posted, and the control word.
-  static void step(void* /*ctx*/, fastloop::FastState& s, const std::uint16_t (&/*code*/)[fastloop::kChannels],
+  static void step(void* ctx, fastloop::FastState& s, const std::uint16_t (&/*code*/)[fastloop::kChannels],
                    const fastloop::FastInputs& in, fastloop::FastOutputs& out, bool cleared) noexcept {
     using namespace fastloop;
+    const Regs r(ctx);
     for (int i = 0; i < kChannels; ++i) {
       const std::uintptr_t k = 4U * static_cast<std::uint32_t>(i);
-      out.duty[i] = Duty::from_raw(signed_word(kOutDuty0 + k));
-      out.position[i] = Position::from_raw(signed_word(kOutPosition0 + k));
-      out.velocity[i] = Velocity::from_raw(signed_word(kOutVelocity0 + k));
-      out.reference[i] = Position::from_raw(signed_word(kOutReference0 + k));
+      out.duty[i] = Duty::from_raw(signed_word(r.read(kOutDuty0 + k)));
+      out.position[i] = Position::from_raw(signed_word(r.read(kOutPosition0 + k)));
+      out.velocity[i] = Velocity::from_raw(signed_word(r.read(kOutVelocity0 + k)));
+      out.reference[i] = Position::from_raw(signed_word(r.read(kOutReference0 + k)));
     }
-    const std::uint32_t f0 = reg(kFlags0);
-    const std::uint32_t f1 = reg(kFlags1);
+    const std::uint32_t f0 = r.read(kFlags0);
+    const std::uint32_t f1 = r.read(kFlags1);
     out.invalid_code = static_cast<std::uint8_t>(f0 & 0x3FU);
     out.open_pot = static_cast<std::uint8_t>((f0 >> 8) & 0x3FU);
     out.tracking = static_cast<std::uint8_t>((f0 >> 16) & 0x3FU);
@@ -57,7 +70,7 @@ class PlFastLoop {
     std::uint32_t control = in.run ? (kFabric | kRun) : 0U;
     if (cleared) control |= kClear;
     if (!written_ || std::memcmp(&written_tune_, &s.tune, sizeof s.tune) != 0) {
-      write_tuning(s.tune);
+      write_tuning(r, s.tune);
       written_tune_ = s.tune;
       written_ = true;
       control |= kTune;
@@ -65,50 +78,56 @@ class PlFastLoop {
     if (in.has_setpoint) {
       for (int i = 0; i < kChannels; ++i) {
         const std::uintptr_t k = 4U * static_cast<std::uint32_t>(i);
-        reg(kTarget0 + k) = word(in.setpoint.target[i].raw());
-        reg(kRate0 + k) = word(in.setpoint.rate[i].raw());
-        reg(kDutyFf0 + k) = word(in.setpoint.duty_ff[i].raw());
+        r.write(kTarget0 + k, word(in.setpoint.target[i].raw()));
+        r.write(kRate0 + k, word(in.setpoint.rate[i].raw()));
+        r.write(kDutyFf0 + k, word(in.setpoint.duty_ff[i].raw()));
       }
       control |= kPost;
     }
-    reg(kControl) = control;
+    r.write(kControl, control);
   }
 
   // The CPU's duties drive the PWM again (the drives go off first, PlIo::drives_off).
-  static void hand_back() noexcept { reg(kControl) = 0U; }
+  static void hand_back(void* ctx = nullptr) noexcept { Regs(ctx).write(kControl, 0U); }
+
+  // The next step writes the whole tuning again (after the block was reset).
+  static void forget_tuning() noexcept { written_ = false; }
 
  private:
-  static void write_tuning(const fastloop::Tuning& t) noexcept {
+  static void write_tuning(const Regs& r, const fastloop::Tuning& t) noexcept {
     for (int i = 0; i < fastloop::kChannels; ++i) {
       const std::uintptr_t k = 4U * static_cast<std::uint32_t>(i);
-      reg(kCalOffset0 + k) = word(t.cal.offset[i].raw());
-      reg(kCalGain0 + k) = word(t.cal.gain[i].raw());
+      r.write(kCalOffset0 + k, word(t.cal.offset[i].raw()));
+      r.write(kCalGain0 + k, word(t.cal.gain[i].raw()));
     }
-    reg(kPositionAlpha) = word(t.position_alpha.raw());
-    reg(kVelocityAlpha) = word(t.velocity_alpha.raw());
-    reg(kKp) = word(t.kp.raw());
-    reg(kKi) = word(t.ki.raw());
-    reg(kHoldEnter) = word(t.hold_enter.raw());
-    reg(kHoldLeave) = word(t.hold_leave.raw());
-    reg(kSoftMin) = word(t.soft_min.raw());
-    reg(kSoftMax) = word(t.soft_max.raw());
-    reg(kTrackingLimit) = word(t.tracking_limit.raw());
-    reg(kStallDuty) = word(t.stall_duty.raw());
-    reg(kStallDutyNeg) = word(t.stall_duty_neg.raw());
-    reg(kStallTravel) = word(t.stall_travel.raw());
-    reg(kTrackingTicks) = t.tracking_ticks;
+    r.write(kPositionAlpha, word(t.position_alpha.raw()));
+    r.write(kVelocityAlpha, word(t.velocity_alpha.raw()));
+    r.write(kKp, word(t.kp.raw()));
+    r.write(kKi, word(t.ki.raw()));
+    r.write(kHoldEnter, word(t.hold_enter.raw()));
+    r.write(kHoldLeave, word(t.hold_leave.raw()));
+    r.write(kSoftMin, word(t.soft_min.raw()));
+    r.write(kSoftMax, word(t.soft_max.raw()));
+    r.write(kTrackingLimit, word(t.tracking_limit.raw()));
+    r.write(kStallDuty, word(t.stall_duty.raw()));
+    r.write(kStallDutyNeg, word(t.stall_duty_neg.raw()));
+    r.write(kStallTravel, word(t.stall_travel.raw()));
+    r.write(kTrackingTicks, t.tracking_ticks);
   }
   // A raw value as the register's two's complement bits (the PL keeps the format's width).
   static std::uint32_t word(std::int64_t raw) noexcept { return static_cast<std::uint32_t>(raw); }
   // The PL sign-extends every signed output to 32 bits.
-  static std::int32_t signed_word(std::uintptr_t offset) noexcept {
-    const std::uint32_t w = reg(offset);
+  static std::int32_t signed_word(std::uint32_t w) noexcept {
     return w <= 0x7FFFFFFFU ? static_cast<std::int32_t>(w) : -static_cast<std::int32_t>(~w) - 1;
   }
-  static volatile std::uint32_t& reg(std::uintptr_t offset) noexcept { return mmio32(kPlIoBase + offset); }
 
-  static inline fastloop::Tuning written_tune_{};  // what the PL's tuning registers hold
+  // What the PL's tuning registers hold. Compared as bytes: Tuning is copied whole (the
+  // mailbox, the assignment below), so its padding compares equal too; at worst a
+  // difference there writes the same tuning again.
+  static inline fastloop::Tuning written_tune_{};
   static inline bool written_ = false;
 };
+
+using PlFastLoop = PlFastLoopT<PlIoMmio>;
 
 }  // namespace stewart::bsp::zynq

@@ -8,20 +8,15 @@ if(NOT STEWART_VERILATOR OR NOT STEWART_YOSYS)
 endif()
 
 set(pl_dir ${PROJECT_SOURCE_DIR}/bsp/zynq/pl)
-set(pl_sources ${pl_dir}/pl_io.v ${pl_dir}/pl_io_pwm.v ${pl_dir}/pl_io_adc.v ${pl_dir}/pl_io_watchdog.v
-               ${pl_dir}/pl_io_fastloop.v ${pl_dir}/pl_fastloop.v ${pl_dir}/pl_fastloop_params.vh)
-set(pl_obj ${CMAKE_CURRENT_BINARY_DIR}/verilated)
-# -Wall: every Verilator lint warning fails the build.
-add_custom_command(
-  OUTPUT ${pl_obj}/pl_io_tb
-  COMMAND ${STEWART_VERILATOR} --cc --exe --build -j 2 -O2 -Wall -I${pl_dir} --top-module pl_io
-          ${pl_dir}/pl_io.v ${CMAKE_CURRENT_SOURCE_DIR}/pl_io_tb.cpp -Mdir ${pl_obj} -o pl_io_tb
-  DEPENDS ${pl_sources} ${CMAKE_CURRENT_SOURCE_DIR}/pl_io_tb.cpp
-  COMMENT "Verilating the PL I/O block and its testbench"
-  VERBATIM)
-add_custom_target(pl_io_tb ALL DEPENDS ${pl_obj}/pl_io_tb)
-
-add_test(NAME ${STEWART_TEST_PREFIX}.pl_io_rtl COMMAND ${pl_obj}/pl_io_tb)
+# The testbench compiles the image's fabric stepper (bsp/zynq/pl_fast_loop.hpp) and the
+# C++ fast loop it is checked against. Verilator's -Wall: every lint warning fails the build.
+# (Not stewart_warnings: the Verilated sources are in this target too.)
+add_executable(pl_io_tb pl_io_tb.cpp)
+target_include_directories(pl_io_tb PRIVATE ${PROJECT_SOURCE_DIR}/bsp/zynq)
+target_link_libraries(pl_io_tb PRIVATE stewart_firmware)
+verilate(pl_io_tb SOURCES ${pl_dir}/pl_io.v INCLUDE_DIRS ${pl_dir} TOP_MODULE pl_io
+         VERILATOR_ARGS -Wall -O2)
+add_test(NAME ${STEWART_TEST_PREFIX}.pl_io_rtl COMMAND pl_io_tb)
 add_test(NAME ${STEWART_TEST_PREFIX}.pl_io_synth
          COMMAND ${PROJECT_SOURCE_DIR}/tools/pl_synth.sh ${CMAKE_CURRENT_BINARY_DIR}/synth)
 

@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "Vpl_io.h"
+#include "fastloop/fast_loop.hpp"
+#include "pl_fast_loop.hpp"
 #include "verilated.h"
 
 namespace {
@@ -492,6 +494,104 @@ void fabric_fast_loop(Bench& b) {
   b.write(kStatus, kTick);
 }
 
+// The image's own fabric stepper (bsp/zynq/pl_fast_loop.hpp, the code the Zynq runs) over
+// AXI against the block, on a fresh block: every tick's outputs it reads must be those of
+// fast_step_built_in stepped on the codes the strobe latched, with what the stepper posted
+// one tick before (setpoints, run, clear, tuning). This proves the register protocol both
+// ways and the one-strobe delay docs/pl_io.md states.
+struct AxiRegs {
+  explicit AxiRegs(void* ctx) : bench(static_cast<Bench*>(ctx)) {}
+  std::uint32_t read(std::uintptr_t offset) const { return bench->read(static_cast<std::uint32_t>(offset)); }
+  void write(std::uintptr_t offset, std::uint32_t value) const {
+    bench->write(static_cast<std::uint32_t>(offset), value);
+  }
+  Bench* bench;
+};
+using Stepper = stewart::bsp::zynq::PlFastLoopT<AxiRegs>;
+
+bool same_outputs(const stewart::fastloop::FastOutputs& a, const stewart::fastloop::FastOutputs& b) {
+  bool same = a.invalid_code == b.invalid_code && a.open_pot == b.open_pot && a.tracking == b.tracking &&
+              a.stale_setpoint == b.stale_setpoint && a.saturated == b.saturated &&
+              a.soft_limited == b.soft_limited && a.primed == b.primed && a.holding == b.holding;
+  for (int i = 0; i < 6; ++i) {
+    same = same && a.duty[i] == b.duty[i] && a.position[i] == b.position[i] &&
+           a.velocity[i] == b.velocity[i] && a.reference[i] == b.reference[i];
+  }
+  return same;
+}
+
+void firmware_stepper(Bench& b) {
+  using namespace stewart::fastloop;
+  Stepper::forget_tuning();
+  b.check(Stepper::present(&b), "the image's stepper sees the fast-loop feature bit");
+  double leg_m[6];
+  for (int i = 0; i < 6; ++i) {
+    leg_m[i] = 0.05 + 0.02 * i;
+    b.adc.value[i] = static_cast<std::uint16_t>(205 + leg_m[i] / 0.2 * 3685 + 0.5);
+  }
+  FastState reference = initial_fast_state();  // the C++ step, one strobe behind the posts
+  FastState firmware = initial_fast_state();   // what the firmware hands the stepper
+  FastInputs posted{};                         // what the last tick posted (run off at first)
+  bool posted_clear = false;
+  Tuning posted_tune = reference.tune;
+  int matched = 0, ticks = 0, driven = 0, faults_seen = 0;
+  for (int k = 0; k < 300; ++k) {
+    if (next_tick(b) == 0) break;
+    std::uint16_t code[6];
+    for (int i = 0; i < 6; ++i) code[i] = static_cast<std::uint16_t>(b.read(kAdc0 + 4U * i));
+    // The C++ step of this strobe, on last tick's posts.
+    if (posted_clear) clear_fast_faults(reference);
+    reference.tune = posted_tune;
+    FastOutputs want{};
+    fast_step_built_in(reference, code, posted, want);
+
+    // This tick, as the firmware has it: run from tick 5, a setpoint every ten ticks (an
+    // 8 mm move at tick 100, from tick 240 a ramp inwards at 20 mm/s with its negative rate
+    // and feed-forward), a gain change at tick 150, a broken pot at ticks 200-205 and a
+    // clear at 230.
+    FastInputs in{};
+    in.run = k >= 5;
+    in.has_setpoint = in.run && k % 10 == 0;
+    const double ramp_m_s = k >= 240 ? -0.02 : 0.0;
+    for (int i = 0; i < 6 && in.has_setpoint; ++i) {
+      in.setpoint.target[i] = fx::from_double<Position>(0.05 + 0.02 * i + (k >= 100 ? 0.008 : 0.0) +
+                                                        ramp_m_s * (k - 240) * 1e-3);
+      in.setpoint.rate[i] = fx::from_double<Velocity>(ramp_m_s);
+      in.setpoint.duty_ff[i] = fx::from_double<Duty>(ramp_m_s / 0.036);
+    }
+    if (k == 150) firmware.tune.kp = fx::from_double<Kp>(400.0);
+    const bool clear = k == 230;
+    FastOutputs got{};
+    Stepper::step(&b, firmware, code, in, got, clear);
+    ++ticks;
+    if (same_outputs(want, got)) {
+      ++matched;
+    } else if (ticks - matched <= 3) {
+      std::printf("FAIL: tick %d: the stepper's outputs are not the C++ step's (duty0 %d vs %d, position0 %lld vs %lld)\n",
+                  k, static_cast<int>(got.duty[0].raw()), static_cast<int>(want.duty[0].raw()),
+                  static_cast<long long>(got.position[0].raw()), static_cast<long long>(want.position[0].raw()));
+    }
+    for (int i = 0; i < 6; ++i) driven += want.duty[i].raw() != 0;
+    faults_seen += want.fault();
+    posted = in;
+    posted_clear = clear;
+    posted_tune = firmware.tune;
+    // The legs follow the duties (the fabric's, as the pins carry them); a pot breaks for a while.
+    for (int i = 0; i < 6; ++i) {
+      leg_m[i] += got.duty[i].to_double() * 0.036 * 1e-3;
+      b.adc.value[i] = static_cast<std::uint16_t>(205 + leg_m[i] / 0.2 * 3685 + 0.5);
+    }
+    if (k >= 200 && k < 206) b.adc.value[3] = 0;
+    b.write(kControl, 0);  // no drives: the pins are not what this checks
+  }
+  std::printf("the image's fabric stepper: %d of %d ticks equal to the C++ step one strobe behind (%d channel-ticks driven, %d ticks in fault)\n",
+              matched, ticks, driven, faults_seen);
+  b.check(ticks == 300 && matched == ticks, "the firmware's stepper reads exactly the C++ step's outputs, its posts a strobe later");
+  b.check(driven > 500 && faults_seen > 0, "the stepper run drove the legs and went through a fault and its clear");
+  Stepper::hand_back(&b);
+  b.check(b.read(kFlControl) == 0, "hand_back: FL_CONTROL 0, the CPU's duties drive again");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -502,6 +602,12 @@ int main(int argc, char** argv) {
   fabric_fast_loop(b);
   pwm_and_watchdog(b);
   adc_and_strobe(b);
+  {
+    Bench fresh;  // a block just out of reset, as the image finds it
+    firmware_stepper(fresh);
+    b.passed += fresh.passed;
+    b.failed += fresh.failed;
+  }
   std::printf("%d passed, %d failed (%llu clocks, %.1f ms of fabric time)\n", b.passed, b.failed,
               static_cast<unsigned long long>(b.now), b.now / 50000.0);
   b.m.final();
