@@ -43,3 +43,36 @@ add_test(NAME ${STEWART_TEST_PREFIX}.pl_fastloop_params
 add_test(NAME ${STEWART_TEST_PREFIX}.pl_zybo_pins
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_xdc.py ${pl_dir}/pl_io.v
                  ${pl_dir}/vivado/zybo_z7_10.xdc)
+
+# The same testbench on a synthesised netlist: Yosys's reading of pl_fastloop.v, its
+# coarse optimisations, memory mapping and mapping to single-bit gates, Verilated at gate
+# level against the C++ step. A synthesis that read a width or a sign differently from
+# Verilator would fail here and not in host.pl_fastloop_rtl. Not `synth` itself: its
+# `opt -full` gives a netlist that does not reproduce the RTL under Verilator (docs/pl_io.md,
+# "What has and has not been run"). The golden vectors and a walk of 2,000 ticks: the
+# gate-level model is ~50 times slower.
+set(fl_netlist ${CMAKE_CURRENT_BINARY_DIR}/pl_fastloop_netlist.v)
+add_custom_command(
+  OUTPUT ${fl_netlist}
+  COMMAND ${STEWART_YOSYS} -q -p "read_verilog -I${pl_dir} ${pl_dir}/pl_fastloop.v$<SEMICOLON> hierarchy -top pl_fastloop$<SEMICOLON> proc$<SEMICOLON> flatten$<SEMICOLON> opt$<SEMICOLON> wreduce$<SEMICOLON> alumacc$<SEMICOLON> share$<SEMICOLON> opt$<SEMICOLON> memory$<SEMICOLON> opt$<SEMICOLON> techmap$<SEMICOLON> opt -fast$<SEMICOLON> write_verilog -noattr ${fl_netlist}"
+  DEPENDS ${pl_dir}/pl_fastloop.v ${pl_dir}/pl_fastloop_params.vh
+  COMMENT "Synthesising pl_fastloop.v to a gate-level netlist (Yosys)"
+  VERBATIM)
+# verilate() needs its sources when CMake configures; the netlist is made at build time, so
+# Verilator builds this testbench itself.
+set(fl_netlist_obj ${CMAKE_CURRENT_BINARY_DIR}/verilated_netlist)
+set(fl_netlist_cpp ${CMAKE_CURRENT_SOURCE_DIR}/pl_fastloop_tb.cpp ${PROJECT_SOURCE_DIR}/host_sim/rtl/pl_fastloop_model.cpp
+                   ${PROJECT_SOURCE_DIR}/firmware/fastloop/fast_loop.cpp
+                   ${PROJECT_SOURCE_DIR}/firmware/fastloop/fast_loop_built_in.cpp)
+add_custom_command(
+  OUTPUT ${fl_netlist_obj}/pl_fastloop_netlist_tb
+  COMMAND ${STEWART_VERILATOR} --cc --exe --build -j 2 -O1 -Wno-fatal -Wno-lint -Wno-style --top-module pl_fastloop
+          ${fl_netlist} ${fl_netlist_cpp}
+          -CFLAGS "-std=c++17 -O2 -I${PROJECT_SOURCE_DIR}/firmware -I${PROJECT_SOURCE_DIR}/fixedpoint/include -I${PROJECT_SOURCE_DIR}/host_sim"
+          -Mdir ${fl_netlist_obj} -o pl_fastloop_netlist_tb
+  DEPENDS ${fl_netlist} ${fl_netlist_cpp} ${PROJECT_SOURCE_DIR}/host_sim/rtl/pl_fastloop_model.hpp
+  COMMENT "Verilating the fast loop's netlist and its testbench"
+  VERBATIM)
+add_custom_target(pl_fastloop_netlist_tb ALL DEPENDS ${fl_netlist_obj}/pl_fastloop_netlist_tb)
+add_test(NAME ${STEWART_TEST_PREFIX}.pl_fastloop_netlist
+         COMMAND ${fl_netlist_obj}/pl_fastloop_netlist_tb ${PROJECT_SOURCE_DIR}/tests/golden/fastloop_vectors.txt 2000)
