@@ -11,7 +11,6 @@
 #pragma once
 
 #include <cstdint>
-#include <cstring>
 
 #include "fastloop/fast_loop.hpp"
 #include "mmio.hpp"
@@ -43,10 +42,12 @@ class PlFastLoopT {
   // The block answered its ID (PlIo) and reports the fast loop.
   static bool present(void* ctx = nullptr) noexcept { return (Regs(ctx).read(PlIo::kStatus) & kFeature) != 0U; }
 
-  // runtime::FastStepper::step. Reads this strobe's outputs, then writes the tuning when it
-  // changed, the setpoint when one was posted, and the control word.
+  // runtime::FastStepper::step. Reads this strobe's outputs, then writes the tuning when the
+  // firmware replaced it (and on the first step), the setpoint when one was posted, and the
+  // control word.
   static void step(void* ctx, fastloop::FastState& s, const std::uint16_t (&/*code*/)[fastloop::kChannels],
-                   const fastloop::FastInputs& in, fastloop::FastOutputs& out, bool cleared) noexcept {
+                   const fastloop::FastInputs& in, fastloop::FastOutputs& out, bool cleared,
+                   bool retuned) noexcept {
     using namespace fastloop;
     const Regs r(ctx);
     for (int i = 0; i < kChannels; ++i) {
@@ -69,9 +70,8 @@ class PlFastLoopT {
 
     std::uint32_t control = in.run ? (kFabric | kRun) : 0U;
     if (cleared) control |= kClear;
-    if (!written_ || std::memcmp(&written_tune_, &s.tune, sizeof s.tune) != 0) {
+    if (retuned || !written_) {
       write_tuning(r, s.tune);
-      written_tune_ = s.tune;
       written_ = true;
       control |= kTune;
     }
@@ -121,11 +121,7 @@ class PlFastLoopT {
     return w <= 0x7FFFFFFFU ? static_cast<std::int32_t>(w) : -static_cast<std::int32_t>(~w) - 1;
   }
 
-  // What the PL's tuning registers hold. Compared as bytes: Tuning is copied whole (the
-  // mailbox, the assignment below), so its padding compares equal too; at worst a
-  // difference there writes the same tuning again.
-  static inline fastloop::Tuning written_tune_{};
-  static inline bool written_ = false;
+  static inline bool written_ = false;  // the PL's tuning registers hold the firmware's
 };
 
 using PlFastLoop = PlFastLoopT<PlIoMmio>;

@@ -95,7 +95,7 @@ TickOutputs Firmware::on_tick(const TickInputs& in) noexcept {
   };
 
   // New tuning (calibration, gains, ...) replaces the old whole, here between two steps.
-  tuning_box_.take(fast_state_.tune, tuning_seq_seen_);
+  const bool retuned = tuning_box_.take(fast_state_.tune, tuning_seq_seen_);
   // Looked at before it is taken: the exchange is a load-store loop, the load one instruction.
   bool cleared = false;
   if (clear_requested_.load(std::memory_order_relaxed) && clear_requested_.exchange(false, std::memory_order_acq_rel)) {
@@ -132,7 +132,7 @@ TickOutputs Firmware::on_tick(const TickInputs& in) noexcept {
   if (stepper_.step == nullptr) {
     fastloop::fast_step_built_in(fast_state_, in.adc_code, fin, fast_out_);
   } else {
-    stepper_.step(stepper_.ctx, fast_state_, in.adc_code, fin, fast_out_, cleared);
+    stepper_.step(stepper_.ctx, fast_state_, in.adc_code, fin, fast_out_, cleared, retuned);
   }
   const std::uint32_t fast_faults = fast_fault_bits(fast_out_);
   if (fast_faults != 0U) raise(fast_faults);

@@ -92,10 +92,11 @@ struct TickOutputs {
 // (stewart_sim --fastloop rtl). Called where the tick would call fast_step_built_in, with
 // the same state (its run-time tuning in s.tune), codes and inputs, and must write every
 // field of `out` as that step does; `cleared` says that clear_fast_faults(s) ran just
-// before it, in this tick.
+// before it, in this tick, and `retuned` that s.tune was replaced in this tick.
 struct FastStepper {
   void (*step)(void* ctx, fastloop::FastState& s, const std::uint16_t (&code)[fastloop::kChannels],
-               const fastloop::FastInputs& in, fastloop::FastOutputs& out, bool cleared) noexcept;
+               const fastloop::FastInputs& in, fastloop::FastOutputs& out, bool cleared,
+               bool retuned) noexcept;
   void* ctx;
 };
 

@@ -138,10 +138,12 @@ int PlFastLoop::step(const std::uint16_t (&code)[kChannels], const FastInputs& i
 }
 
 void PlFastLoop::step_for_firmware(void* ctx, FastState& s, const std::uint16_t (&code)[kChannels],
-                                   const FastInputs& in, FastOutputs& out, bool cleared) noexcept {
+                                   const FastInputs& in, FastOutputs& out, bool cleared,
+                                   bool retuned) noexcept {
   auto* self = static_cast<PlFastLoop*>(ctx);
-  // The tuning is the firmware's, replaced whole between ticks as the C++ step has it.
-  self->set_tuning(s.tune);
+  // The tuning is the firmware's, replaced whole between ticks as the C++ step has it; the
+  // first step takes the one the firmware started with.
+  if (retuned || self->steps_ == 0) self->set_tuning(s.tune);
   if (self->step(code, in, cleared, out) < 0) {
     // A step that never ends is a broken RTL, not a condition the firmware could handle:
     // stop the run loudly rather than fly on made-up outputs.

@@ -36,7 +36,7 @@ class PlFastLoop {
   static void step_for_firmware(void* ctx, fastloop::FastState& s,
                                 const std::uint16_t (&code)[fastloop::kChannels],
                                 const fastloop::FastInputs& in, fastloop::FastOutputs& out,
-                                bool cleared) noexcept;
+                                bool cleared, bool retuned) noexcept;
 
  private:
   void clock();

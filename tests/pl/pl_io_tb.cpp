@@ -559,10 +559,11 @@ void firmware_stepper(Bench& b) {
       in.setpoint.rate[i] = fx::from_double<Velocity>(ramp_m_s);
       in.setpoint.duty_ff[i] = fx::from_double<Duty>(ramp_m_s / 0.036);
     }
-    if (k == 150) firmware.tune.kp = fx::from_double<Kp>(400.0);
+    const bool retuned = k == 150;
+    if (retuned) firmware.tune.kp = fx::from_double<Kp>(400.0);
     const bool clear = k == 230;
     FastOutputs got{};
-    Stepper::step(&b, firmware, code, in, got, clear);
+    Stepper::step(&b, firmware, code, in, got, clear, retuned);
     ++ticks;
     if (same_outputs(want, got)) {
       ++matched;
