@@ -30,8 +30,11 @@ packages=(
   verilator yosys
   # make flash-zynq (JTAG) and make deploy-myrio (scp, ssh)
   openocd openssh-client
-  # tools/plot_run.py (the paper-style figures of a simulation run)
+  # tools/plot_run.py (the paper-style figures of a simulation run) and the campaigns' reports
   python3 python3-matplotlib
+  # the campaigns' engines, tested for real: GNU parallel, and a one-node Slurm cluster
+  # (slurmctld and slurmd, with munge for its authentication)
+  parallel slurm-wlm munge
   # the independent readers and clients the host tools are tested against (tools/node);
   # npm comes as Debian's own package, or inside a nodejs from elsewhere (node_packages)
   nodejs

@@ -4,6 +4,7 @@
 //               [--duration S] [--seed N] [--controller fl-lqr|kinematic]
 //               [--profile paper|default] [--payload-mass KG --payload-offset X,Y,Z]
 //               [--faults SPEC] [--ideal LIST] [--pot-error off|on|CODES,FRACTION] [--calibrate]
+//               [--noise-scale K] [--backlash M] [--friction N]
 //               [--pil IMAGE.elf | --fastloop cpu|rtl] [--out DIR] [--quiet]
 //   stewart_sim --realtime [--link udp:HOST:PORT] [--link-peer HOST:PORT] [--key FILE]
 //               [--key-id N] [--params FILE] [--insecure] [--duration S] [--seed N]
@@ -19,6 +20,11 @@
 // twin, which stands for a platform that has not been calibrated yet). --calibrate sends the
 // calibrate command once the firmware is in IDLE, and runs the scenario with what it found;
 // the summary then has the found and the true codes.
+//
+// --noise-scale multiplies every sensor's noise and bias bound of hardware.md (2: twice the
+// datasheet's figures); --backlash sets the gear train's free play (hardware.md: 0.3 mm);
+// --friction adds Coulomb friction in each actuator beyond the datasheet's line (plant/
+// plant_params.hpp). Campaigns (tools/campaign) spread the platform with these.
 //
 // --pil runs the cross-compiled zynq-pil image in QEMU instead of the firmware object
 // (processor in the loop, host_sim/pil/qemu_target.hpp); its summary adds the firmware's
@@ -106,7 +112,7 @@ int main(int argc, char** argv) {
   bool realtime = false, quiet = false, insecure = false, calibrate = false;
   std::string scenario, trajectory, controller = "fl-lqr", profile = "default", payload_offset, faults, pot_error,
       ideal, pil, out, link, link_peer, key, params, fastloop = "cpu";
-  double duration = 0.0, payload_mass = -1.0;
+  double duration = 0.0, payload_mass = -1.0, noise_scale = 1.0, backlash = -1.0, friction = 0.0;
   long long seed = 1, key_id = 1;
   CLI::App app{"stewart_sim: the firmware in closed loop with the ODE plant (software in the loop), or the "
                "real-time twin (--realtime) commanded over UDP"};
@@ -123,6 +129,10 @@ int main(int argc, char** argv) {
                  "switch off simulated imperfections (comma-separated): adc_noise, gyro_noise, gyro_bias, "
                  "euler_noise, euler_bias, backlash");
   app.add_option("--pot-error", pot_error, "off, on, or CODES,FRACTION (0-150 codes, 0-0.2 of the span)");
+  app.add_option("--noise-scale", noise_scale, "multiply the sensors' noise and bias bounds, 0..10")
+      ->capture_default_str();
+  app.add_option("--backlash", backlash, "the gear train's free play, 0..0.005 m (default 0.0003)");
+  app.add_option("--friction", friction, "extra Coulomb friction per actuator, 0..100 N")->capture_default_str();
   app.add_flag("--calibrate", calibrate, "calibrate first, then run the scenario with what was found");
   app.add_option("--pil", pil, "run this zynq-pil image in QEMU instead of the firmware object");
   app.add_option("--fastloop", fastloop, "cpu, or rtl: the fabric fast loop's Verilated RTL")->capture_default_str();
@@ -229,6 +239,18 @@ int main(int argc, char** argv) {
       c.sensors.pot_span_error_max = fraction;
     }
   }
+  // Before --ideal, which switches imperfections off whatever these say.
+  if (!(noise_scale >= 0.0 && noise_scale <= 10.0)) return fail("--noise-scale wants 0..10");
+  for (double* v : {&c.sensors.adc_noise_lsb, &c.sensors.euler_noise_deg, &c.sensors.euler_bias_deg,
+                    &c.sensors.rate_noise_deg_s, &c.sensors.rate_bias_deg_s}) {
+    *v *= noise_scale;
+  }
+  if (app.count("--backlash") > 0) {
+    if (!(backlash >= 0.0 && backlash <= 0.005)) return fail("--backlash wants 0..0.005 m");
+    c.plant.backlash_m = backlash;
+  }
+  if (!(friction >= 0.0 && friction <= 100.0)) return fail("--friction wants 0..100 N");
+  c.plant.extra_friction_n = friction;
   if (!ideal.empty()) {
     std::string err;
     if (!sim::apply_ideal_spec(ideal, c.sensors, c.plant, err)) return fail(err);

@@ -24,8 +24,6 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/cli_conventions.hpp"
-#include "params/fastloop.hpp"
-#include "runtime/faults.hpp"
 #include "sil/fault_spec.hpp"
 #include "sil/sil_run.hpp"
 
@@ -33,36 +31,8 @@ namespace {
 
 using namespace stewart;
 
-constexpr double kDetectionMargin_s = 0.020;
 constexpr double kMinRun_s = 5.0;
 constexpr double kMaxRun_s = 60.0;
-
-// How long after its start an injected fault must be detected, or a negative value when
-// the kind is not a fault (only counted) or the event is too short to reach its threshold.
-double detection_deadline_s(const sim::FaultEvent& e) {
-  const params::FastLoop& f = params::kFastLoop;
-  double threshold = -1.0;
-  switch (e.kind) {
-    case sim::FaultKind::open_pot: threshold = f.open_pot_ticks * 1e-3; break;
-    case sim::FaultKind::imu_dropout: threshold = f.imu_timeout_ticks * 1e-3; break;
-    case sim::FaultKind::slow_overrun:
-      threshold = (f.slow_overruns_to_fault + 1) * f.ticks_per_slow_step * 1e-3;
-      break;
-    default: return -1.0;
-  }
-  if (e.duration_s >= 0.0 && e.duration_s < threshold + kDetectionMargin_s) return -1.0;
-  return threshold + kDetectionMargin_s;
-}
-
-// Faults an injected event may bring after its own (a stuck background stops reading the
-// IMU as well).
-std::uint32_t consequences(const sim::FaultEvent& e) {
-  if (e.kind == sim::FaultKind::slow_overrun) {
-    return runtime::fault_mask(runtime::kFaultImuTimeout) | runtime::fault_mask(runtime::kFaultStaleSetpoint);
-  }
-  if (e.kind == sim::FaultKind::imu_corrupt) return runtime::fault_mask(runtime::kFaultImuTimeout);
-  return 0U;
-}
 
 struct Totals {
   double sim_s = 0.0;
@@ -147,8 +117,8 @@ int main(int argc, char** argv) {
         for (std::size_t i = 0; i < r.injected.size(); ++i) {
           const sim::FaultEvent& e = r.injected[i];
           const int bit = sim::expected_fault_bit(e);
-          const double deadline = detection_deadline_s(e);
-          if (bit >= 0) allowed |= (1U << bit) | consequences(e);
+          const double deadline = sim::detection_deadline_s(e);
+          allowed |= sim::allowed_fault_bits(e);
           if (bit >= 0 && deadline > 0.0) {
             if (r.detected_after_s[i] < 0.0 || r.detected_after_s[i] > deadline) {
               problem = std::string(sim::to_string(e.kind)) + " not detected within " + std::to_string(deadline) + " s";
@@ -168,7 +138,7 @@ int main(int argc, char** argv) {
         t.wall_s += r.wall_s;
         ++t.runs;
         for (std::size_t i = 0; i < r.injected.size(); ++i) {
-          if (detection_deadline_s(r.injected[i]) > 0.0) {
+          if (sim::detection_deadline_s(r.injected[i]) > 0.0) {
             ++t.injected;
             if (r.detected_after_s[i] >= 0.0) ++t.detected;
           }

@@ -251,8 +251,11 @@ struct OdePlant::Impl {
       // The datasheet line (46 mm/s free, 100 N stalled at 12 V) is the actuator's, the
       // screw's friction included; both ends scale with the voltage.
       const double scale = volts / a.supply_v;
-      v_free[i] = scale * a.max_speed_m_s;
-      f_stall[i] = std::fabs(scale) * stall_n;
+      // Extra friction takes its force off both ends of the line: the free speed drops by
+      // the slope times it, and a motor weaker than it does not move the leg at all.
+      const double lost_m_s = std::fmin(std::fabs(scale) * a.max_speed_m_s, slope() * pp.extra_friction_n);
+      v_free[i] = scale * a.max_speed_m_s - std::copysign(lost_m_s, scale);
+      f_stall[i] = std::fmax(0.0, std::fabs(scale) * stall_n - pp.extra_friction_n);
     }
   }
 

@@ -16,6 +16,10 @@ struct PlantParams {
   double stop_erp;            // end stops of the sliders
   double stop_cfm;
   double bridge_limit_a;      // H-bridge current the motor's line holds up to
+  // Coulomb friction in each actuator beyond what the datasheet's force-speed line holds (a
+  // dry or worn screw, a stiff rod seal): the motor loses this much of its force, so its
+  // free speed drops by the line's slope times it. 0 is the datasheet's actuator.
+  double extra_friction_n;
 };
 
 inline constexpr PlantParams kPlantParams{
@@ -33,6 +37,7 @@ inline constexpr PlantParams kPlantParams{
     1e-8,
     2.0,     // L298N continuous current per channel, hardware.md: 200 N at k_f = 100 N/A,
              //   twice the stall force; only a leg back-driven against its drive gets there
+    0.0,     // the datasheet's actuator; campaigns spread it (stewart_sim --friction)
 };
 
 struct SensorParams {

@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "apps/parse_number.hpp"
+#include "params/fastloop.hpp"
 #include "runtime/faults.hpp"
 
 namespace stewart::sim {
@@ -91,6 +92,29 @@ int expected_fault_bit(const FaultEvent& e) {
     case FaultKind::slow_overrun: return runtime::kFaultSlowOverrun;
     default: return -1;
   }
+}
+
+double detection_deadline_s(const FaultEvent& e) {
+  const params::FastLoop& f = params::kFastLoop;
+  double threshold = -1.0;
+  switch (e.kind) {
+    case FaultKind::open_pot: threshold = f.open_pot_ticks * 1e-3; break;
+    case FaultKind::imu_dropout: threshold = f.imu_timeout_ticks * 1e-3; break;
+    case FaultKind::slow_overrun: threshold = (f.slow_overruns_to_fault + 1) * f.ticks_per_slow_step * 1e-3; break;
+    default: return -1.0;
+  }
+  if (e.duration_s >= 0.0 && e.duration_s < threshold + kDetectionMargin_s) return -1.0;
+  return threshold + kDetectionMargin_s;
+}
+
+std::uint32_t allowed_fault_bits(const FaultEvent& e) {
+  const int bit = expected_fault_bit(e);
+  std::uint32_t bits = bit >= 0 ? (1U << bit) : 0U;
+  if (e.kind == FaultKind::slow_overrun) {
+    bits |= runtime::fault_mask(runtime::kFaultImuTimeout) | runtime::fault_mask(runtime::kFaultStaleSetpoint);
+  }
+  if (e.kind == FaultKind::imu_corrupt) bits |= runtime::fault_mask(runtime::kFaultImuTimeout);
+  return bits;
 }
 
 }  // namespace stewart::sim

@@ -12,6 +12,7 @@
 // Times are seconds of scenario time (after boot); no duration means to the end of the run.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -35,5 +36,15 @@ bool parse_fault_spec(const std::string& spec, std::vector<FaultEvent>& out, std
 // The firmware fault bit an injected fault must raise, or -1 for the kinds that are only
 // counted.
 int expected_fault_bit(const FaultEvent& e);
+
+// How long after its start an injected fault must be detected (its own threshold plus
+// kDetectionMargin_s), or a negative value when the kind is only counted or the event is
+// too short to reach its threshold. stewart_soak and the campaigns judge by it.
+inline constexpr double kDetectionMargin_s = 0.020;
+double detection_deadline_s(const FaultEvent& e);
+
+// The fault bits an injected event may raise: its own and those it brings after it (a
+// stuck background stops reading the IMU as well).
+std::uint32_t allowed_fault_bits(const FaultEvent& e);
 
 }  // namespace stewart::sim

@@ -125,6 +125,18 @@ add_test(NAME ${_n2}.payload_and_faults
 add_test(NAME ${_n2}.fastloop_rtl_same_bits
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fastloop_rtl_same_bits.py ${_s} step)
 
+# Campaigns (tools/campaign): a small one planned, run whole, run as four shards under GNU
+# parallel and with a shard killed and resumed, all equal run for run; its report; what
+# must fail (about 20 s). Then the same campaign as a Slurm job array on a one-node cluster
+# that the test starts itself (slurmctld, slurmd and munged on localhost), skipped with its
+# reason where such a cluster cannot start. Not under the sanitizers: the runs are the same
+# stewart_sim paths the sanitizer build already runs.
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  add_test(NAME ${STEWART_TEST_PREFIX}.campaign_e2e
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign_e2e.py ${_s} ${CMAKE_CURRENT_BINARY_DIR}/campaign_e2e)
+  set_tests_properties(${STEWART_TEST_PREFIX}.campaign_e2e PROPERTIES PROCESSORS 2)
+endif()
+
 # Ten simulated minutes of random scenarios with random faults over two workers.
 add_test(NAME ${STEWART_TEST_PREFIX}.soak_10_minutes
          COMMAND $<TARGET_FILE:stewart_soak> --hours 0.1667 --jobs 2 --seed 1 --faults random)
