@@ -8,6 +8,8 @@
 #   make deploy-myrio HOST=...  copy, install at boot and start the myRIO binary; DRY_RUN=1
 #   make golden    regenerate the committed golden files from the host build
 #   make soak      HOURS of simulated operation with random faults (default 1)
+#   make campaign  the default Monte Carlo campaign (about 15 min on two cores) and its report
+#   make bench-plant  the plant's throughput against the reference plant (BENCH_HOURS each)
 #   make docs      regenerate the documentation pages generated from firmware tables
 #   make asan      the host tests under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make bench     the slow-loop and byte-level benchmarks (medians of 10 repetitions)
@@ -24,7 +26,7 @@ TEST_PRESETS := host host-asan armhf zynq zynq-pil myrio fuzz
 # CI builds with warnings as errors.
 export STEWART_WERROR ?= $(if $(CI),ON,OFF)
 
-.PHONY: all sim soak test firmware pil flash-zynq deploy-myrio golden docs docs-hmi asan bench bench-link bench-hmi fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
+.PHONY: all sim soak campaign bench-plant test firmware pil flash-zynq deploy-myrio golden docs docs-hmi asan bench bench-link bench-hmi fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
 
 all: test
 
@@ -52,6 +54,25 @@ sim: build-host
 HOURS ?= 1
 soak: build-host
 	build/host/bin/stewart_soak --hours $(HOURS) --jobs $(JOBS) --faults random
+
+# A campaign (tools/campaign, the README's "Campaigns"): plan the spec, run it JOBS runs at
+# a time, merge and report. Run again, it goes on where it stopped (finished runs are kept).
+CAMPAIGN_SPEC ?= tools/campaign/specs/default.toml
+CAMPAIGN_OUT ?= out/campaign/$(basename $(notdir $(CAMPAIGN_SPEC)))
+campaign: build-host
+	@build/host/bin/stewart_campaign plan $(CAMPAIGN_SPEC) --out $(CAMPAIGN_OUT)/manifest.jsonl
+	@build/host/bin/stewart_campaign run $(CAMPAIGN_OUT)/manifest.jsonl --jobs $(JOBS)
+	@build/host/bin/stewart_campaign merge $(CAMPAIGN_OUT)/manifest.jsonl
+
+# The plant's throughput: the same soak (seed, faults, JOBS workers) on the reference plant
+# (two bodies per leg, every step solved) and on the one the simulator uses, in one run.
+BENCH_HOURS ?= 0.5
+bench-plant: build-host
+	@mkdir -p out
+	@for plant in reference fast; do \
+	  build/host/bin/stewart_soak --hours $(BENCH_HOURS) --jobs $(JOBS) --seed 1 --faults random --plant $$plant \
+	    | tail -n 1 | sed "s/^/$$plant: /"; done | tee out/bench_plant.txt
+	@/usr/bin/python3 tools/plant_bench_ratio.py out/bench_plant.txt
 
 # Processor in the loop: the zynq-pil image in QEMU (-icount shift=0) in lockstep with the
 # plant, the paper's step scenario from boot (about 25 s); the summary JSON is the last line.

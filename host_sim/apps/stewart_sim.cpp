@@ -4,7 +4,7 @@
 //               [--duration S] [--seed N] [--controller fl-lqr|kinematic]
 //               [--profile paper|default] [--payload-mass KG --payload-offset X,Y,Z]
 //               [--faults SPEC] [--ideal LIST] [--pot-error off|on|CODES,FRACTION] [--calibrate]
-//               [--noise-scale K] [--backlash M] [--friction N]
+//               [--noise-scale K] [--backlash M] [--friction N] [--plant fast|reference]
 //               [--pil IMAGE.elf | --fastloop cpu|rtl] [--out DIR] [--quiet]
 //   stewart_sim --realtime [--link udp:HOST:PORT] [--link-peer HOST:PORT] [--key FILE]
 //               [--key-id N] [--params FILE] [--insecure] [--duration S] [--seed N]
@@ -25,6 +25,8 @@
 // datasheet's figures); --backlash sets the gear train's free play (hardware.md: 0.3 mm);
 // --friction adds Coulomb friction in each actuator beyond the datasheet's line (plant/
 // plant_params.hpp). Campaigns (tools/campaign) spread the platform with these.
+// --plant reference runs the reference plant (two bodies per leg, every step solved; the
+// simulator's own is the same dynamics 3-4 times faster, plant/ode_plant.hpp).
 //
 // --pil runs the cross-compiled zynq-pil image in QEMU instead of the firmware object
 // (processor in the loop, host_sim/pil/qemu_target.hpp); its summary adds the firmware's
@@ -111,7 +113,7 @@ int main(int argc, char** argv) {
   sim::TwinConfig twin;
   bool realtime = false, quiet = false, insecure = false, calibrate = false;
   std::string scenario, trajectory, controller = "fl-lqr", profile = "default", payload_offset, faults, pot_error,
-      ideal, pil, out, link, link_peer, key, params, fastloop = "cpu";
+      ideal, pil, out, link, link_peer, key, params, fastloop = "cpu", plant = "fast";
   double duration = 0.0, payload_mass = -1.0, noise_scale = 1.0, backlash = -1.0, friction = 0.0;
   long long seed = 1, key_id = 1;
   CLI::App app{"stewart_sim: the firmware in closed loop with the ODE plant (software in the loop), or the "
@@ -133,6 +135,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--backlash", backlash, "the gear train's free play, 0..0.005 m (default 0.0003)");
   app.add_option("--friction", friction, "extra Coulomb friction per actuator, 0..100 N")->capture_default_str();
+  app.add_option("--plant", plant, "fast, or reference: two bodies per leg, every step solved")->capture_default_str();
   app.add_flag("--calibrate", calibrate, "calibrate first, then run the scenario with what was found");
   app.add_option("--pil", pil, "run this zynq-pil image in QEMU instead of the firmware object");
   app.add_option("--fastloop", fastloop, "cpu, or rtl: the fabric fast loop's Verilated RTL")->capture_default_str();
@@ -250,6 +253,8 @@ int main(int argc, char** argv) {
     c.plant.backlash_m = backlash;
   }
   if (!(friction >= 0.0 && friction <= 100.0)) return fail("--friction wants 0..100 N");
+  if (plant != "fast" && plant != "reference") return fail("--plant: fast or reference, not '" + plant + "'");
+  if (plant == "reference") c.plant = sim::reference_plant(c.plant);
   c.plant.extra_friction_n = friction;
   if (!ideal.empty()) {
     std::string err;

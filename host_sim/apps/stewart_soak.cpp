@@ -1,6 +1,6 @@
 // stewart_soak: hours of simulated operation, random scenarios back to back.
 //
-//   stewart_soak --hours H [--jobs N] [--seed S] [--faults random|none]
+//   stewart_soak --hours H [--jobs N] [--seed S] [--faults random|none] [--plant fast|reference]
 //
 // N worker threads each run SIL scenarios (step, sine or hold, random length and seed)
 // until the simulated time is used up; with --faults random every run gets one random
@@ -76,12 +76,15 @@ int main(int argc, char** argv) {
   int jobs = 2;
   std::uint64_t seed = 1;
   std::string fault_mode = "none";
+  std::string plant = "fast";
   CLI::App app{"stewart_soak: hours of simulated operation, random scenarios back to back"};
   app.add_option("--hours", hours, "simulated hours")->required()->check(CLI::Range(1e-6, 1000.0));
   app.add_option("--jobs", jobs, "worker threads")->check(CLI::Range(1, 64))->capture_default_str();
   app.add_option("--seed", seed, "the campaign's seed")->capture_default_str();
   app.add_option("--faults", fault_mode, "one random injected fault per run, or none")
       ->check(CLI::IsMember({"random", "none"}))->capture_default_str();
+  app.add_option("--plant", plant, "fast, or reference: two bodies per leg, every step solved (make bench-plant)")
+      ->check(CLI::IsMember({"fast", "reference"}))->capture_default_str();
   const int rc = apps::parse_command_line(app, argc, argv, "stewart_soak");
   if (rc >= 0) return rc;
   const bool faults = fault_mode == "random";
@@ -102,6 +105,7 @@ int main(int argc, char** argv) {
         }
         if (before >= budget_s) return;
         sim::SilConfig c;
+        if (plant == "reference") c.plant = sim::reference_plant(c.plant);
         const control::Scenario scenarios[] = {control::Scenario::step, control::Scenario::sine,
                                                control::Scenario::hold};
         c.scenario = scenarios[rng() % 3];

@@ -72,8 +72,10 @@ struct OdePlant::Impl {
   dThreadingImplementationID threading = nullptr;
   dBodyID platform = nullptr;
   Vec3 com_offset = Vec3::Zero();  // platform CoM in {P} (payload included)
+  // The leg: the one body of a leg, or with two_body_legs its top part (and bottom[] its
+  // bottom part, universal[] the base joint, slider[] a slider instead of the PU joint).
+  dBodyID leg[6] = {};
   dBodyID bottom[6] = {};
-  dBodyID top[6] = {};
   dJointID universal[6] = {};
   dJointID slider[6] = {};
   dJointID ball[6] = {};
@@ -105,6 +107,8 @@ struct OdePlant::Impl {
   dJointFeedback feedback[6] = {};
   dJointFeedback screw_feedback[6] = {};
   std::uint32_t limited_steps = 0;
+  std::uint64_t rest_steps = 0;
+  bool settled = false;  // a step of ODE since the velocities or the forces were last set
 
   Impl(const params::Profile& p, const PlantParams& plant, const Payload& payload, const Vec6& q)
       : profile(p), pp(plant), geometry(model::make_geometry(p.geometry)) {
@@ -155,34 +159,53 @@ struct OdePlant::Impl {
       dMatrix3 Rl_ode;
       to_ode(Rl, Rl_ode);
 
-      // Each part: its CoM on the leg axis, its inertia diagonal in the leg frame.
-      bottom[i] = leg_part(mp.bottom_mass_kg, mp.bottom_inertia_kg_m2, Rl_ode, b + mp.bottom_com_m * n);
-      top[i] = leg_part(mp.top_mass_kg, mp.top_inertia_kg_m2, Rl_ode, pj - mp.top_com_m * n);
-
-      // Universal joint at the base: both axes across the leg.
-      universal[i] = dJointCreateUniversal(world, nullptr);
-      dJointAttach(universal[i], bottom[i], nullptr);
-      dJointSetUniversalAnchor(universal[i], b.x(), b.y(), b.z());
+      // The universal joint's axes: across the leg.
       const Vec3 a1 = Vec3::UnitZ().cross(n).normalized();
       const Vec3 a2 = n.cross(a1);
-      dJointSetUniversalAxis1(universal[i], a1.x(), a1.y(), a1.z());
-      dJointSetUniversalAxis2(universal[i], a2.x(), a2.y(), a2.z());
-
-      // Slider: body1 = top, so its position grows as the leg extends and a positive
-      // force pushes the top part out.
-      slider[i] = dJointCreateSlider(world, nullptr);
-      dJointAttach(slider[i], top[i], bottom[i]);
-      dJointSetSliderAxis(slider[i], n.x(), n.y(), n.z());
-      dJointSetSliderParam(slider[i], dParamLoStop, geometry.leg_min_m - s);
-      dJointSetSliderParam(slider[i], dParamHiStop, geometry.leg_max_m - s);
-      dJointSetSliderParam(slider[i], dParamStopERP, pp.stop_erp);
-      dJointSetSliderParam(slider[i], dParamStopCFM, pp.stop_cfm);
+      if (pp.two_body_legs) {
+        // Each part: its CoM on the leg axis, its inertia diagonal in the leg frame.
+        bottom[i] = leg_body(mp.bottom_mass_kg, mp.bottom_inertia_kg_m2, Rl_ode, b + mp.bottom_com_m * n);
+        leg[i] = leg_body(mp.top_mass_kg, mp.top_inertia_kg_m2, Rl_ode, pj - mp.top_com_m * n);
+        universal[i] = dJointCreateUniversal(world, nullptr);
+        dJointAttach(universal[i], bottom[i], nullptr);
+        dJointSetUniversalAnchor(universal[i], b.x(), b.y(), b.z());
+        dJointSetUniversalAxis1(universal[i], a1.x(), a1.y(), a1.z());
+        dJointSetUniversalAxis2(universal[i], a2.x(), a2.y(), a2.z());
+        // body1 = top, so its position grows as the leg extends and a positive force
+        // pushes the top part out.
+        slider[i] = dJointCreateSlider(world, nullptr);
+        dJointAttach(slider[i], leg[i], bottom[i]);
+        dJointSetSliderAxis(slider[i], n.x(), n.y(), n.z());
+      } else {
+        // One body per leg (see the top of ode_plant.hpp): the top part's mass at its CoM,
+        // and as its inertia the top part's about that CoM plus the bottom part's about the
+        // base joint. The bottom part only turns about the base joint, with the leg's
+        // angular velocity, so this is its whole kinetic energy; its weight is a torque
+        // (weight_torque).
+        const double transverse_kg_m2 = mp.top_inertia_kg_m2 + mp.bottom_inertia_kg_m2 +
+                                        mp.bottom_mass_kg * mp.bottom_com_m * mp.bottom_com_m;
+        leg[i] = leg_body(mp.top_mass_kg, transverse_kg_m2, Rl_ode, pj - mp.top_com_m * n);
+        // The base joint and the slide in one (prismatic-universal): the universal joint's
+        // axes across the leg, the prismatic along it. body1 = the leg, so its position
+        // grows as the leg extends and a positive force pushes it out.
+        slider[i] = dJointCreatePU(world, nullptr);
+        dJointAttach(slider[i], leg[i], nullptr);
+        dJointSetPUAnchor(slider[i], b.x(), b.y(), b.z());
+        dJointSetPUAxis1(slider[i], a1.x(), a1.y(), a1.z());
+        dJointSetPUAxis2(slider[i], a2.x(), a2.y(), a2.z());
+        dJointSetPUAxisP(slider[i], n.x(), n.y(), n.z());
+      }
+      set_slide(i, dParamLoStop, geometry.leg_min_m - s);
+      set_slide(i, dParamHiStop, geometry.leg_max_m - s);
+      set_slide(i, dParamStopERP, pp.stop_erp);
+      set_slide(i, dParamStopCFM, pp.stop_cfm);
       dJointSetFeedback(slider[i], &feedback[i]);
 
-      // The lead screw: a motor row between the leg's parts at the screw's speed (zero while
-      // it is locked), up to the back-drive force. Set per step (drive()).
+      // The lead screw: a motor row on the leg's slide at the screw's speed (zero while it
+      // is locked), up to the back-drive force. Set per step (drive()). Its own joint, not
+      // the slide's motor: at an end stop ODE turns a motor into a plain force.
       screw[i] = dJointCreateLMotor(world, nullptr);
-      dJointAttach(screw[i], top[i], bottom[i]);
+      dJointAttach(screw[i], leg[i], bottom[i]);
       dJointSetLMotorNumAxes(screw[i], 1);
       dJointSetLMotorAxis(screw[i], 0, 1, n.x(), n.y(), n.z());
       dJointSetLMotorParam(screw[i], dParamVel, 0.0);
@@ -190,12 +213,12 @@ struct OdePlant::Impl {
       dJointSetFeedback(screw[i], &screw_feedback[i]);
 
       ball[i] = dJointCreateBall(world, nullptr);
-      dJointAttach(ball[i], top[i], platform);
+      dJointAttach(ball[i], leg[i], platform);
       dJointSetBallAnchor(ball[i], pj.x(), pj.y(), pj.z());
     }
   }
 
-  dBodyID leg_part(double mass_kg, double transverse_kg_m2, const dMatrix3 R, const Vec3& com) {
+  dBodyID leg_body(double mass_kg, double transverse_kg_m2, const dMatrix3 R, const Vec3& com) {
     dBodyID body = dBodyCreate(world);
     dMass m;
     dMassSetParameters(&m, mass_kg, 0, 0, 0, transverse_kg_m2, transverse_kg_m2,
@@ -206,6 +229,28 @@ struct OdePlant::Impl {
     return body;
   }
 
+  // The slide's parameters, position and axis, on either joint.
+  void set_slide(int i, int param, double v) {
+    if (pp.two_body_legs) {
+      dJointSetSliderParam(slider[i], param, v);
+    } else {
+      dJointSetPUParam(slider[i], param + dParamGroup3, v);
+    }
+  }
+  double get_slide(int i, int param) const {
+    return pp.two_body_legs ? dJointGetSliderParam(slider[i], param) : dJointGetPUParam(slider[i], param + dParamGroup3);
+  }
+  double slide_position(int i) const {
+    return pp.two_body_legs ? dJointGetSliderPosition(slider[i]) : dJointGetPUPosition(slider[i]);
+  }
+  void slide_axis(int i, dVector3 axis) const {
+    if (pp.two_body_legs) {
+      dJointGetSliderAxis(slider[i], axis);
+    } else {
+      dJointGetPUAxisP(slider[i], axis);
+    }
+  }
+
   ~Impl() {
     dWorldSetStepThreadingImplementation(world, nullptr, nullptr);
     dThreadingFreeImplementation(threading);
@@ -213,6 +258,7 @@ struct OdePlant::Impl {
   }
 
   void set_velocity(const Vec6& nu) {
+    settled = false;
     const Vec3 tdot = nu.head<3>();
     const Vec3 w = nu.tail<3>();
     const Mat3 R = from_ode(dBodyGetRotation(platform));
@@ -231,12 +277,14 @@ struct OdePlant::Impl {
       const Vec3 vp = tdot + w.cross(arm);
       const double sdot = n.dot(vp);
       const Vec3 wl = n.cross(vp) / s;
-      const Vec3 vb = wl.cross(mp.bottom_com_m * n);
       const Vec3 vt = sdot * n + wl.cross((s - mp.top_com_m) * n);
-      dBodySetLinearVel(bottom[i], vb.x(), vb.y(), vb.z());
-      dBodySetAngularVel(bottom[i], wl.x(), wl.y(), wl.z());
-      dBodySetLinearVel(top[i], vt.x(), vt.y(), vt.z());
-      dBodySetAngularVel(top[i], wl.x(), wl.y(), wl.z());
+      dBodySetLinearVel(leg[i], vt.x(), vt.y(), vt.z());
+      dBodySetAngularVel(leg[i], wl.x(), wl.y(), wl.z());
+      if (bottom[i] != nullptr) {
+        const Vec3 vb = wl.cross(mp.bottom_com_m * n);
+        dBodySetLinearVel(bottom[i], vb.x(), vb.y(), vb.z());
+        dBodySetAngularVel(bottom[i], wl.x(), wl.y(), wl.z());
+      }
     }
   }
 
@@ -273,7 +321,7 @@ struct OdePlant::Impl {
   }
   double axial_force(int i) const {
     dVector3 axis;
-    dJointGetSliderAxis(slider[i], axis);
+    slide_axis(i, axis);
     return along(feedback[i], axis);
   }
   double screw_force(int i) const {
@@ -327,13 +375,13 @@ struct OdePlant::Impl {
   void drive(double dt) {
     const double h = 0.5 * pp.backlash_m;
     for (int i = 0; i < 6; ++i) {
-      const double s = dJointGetSliderPosition(slider[i]);
+      const double s = slide_position(i);
       const double lock_n = slipping[i] ? profile.actuator.backdrive_force_n : dInfinity;
       if ((stalled >> i) & 1U) {
         hold[i] = Hold::kJammed;
-        dJointSetSliderParam(slider[i], dParamVel, 0.0);
-        dJointSetSliderParam(slider[i], dParamFMax, 1e4);
-        dJointSetSliderParam(slider[i], dParamCFM, pp.cfm);
+        set_slide(i, dParamVel, 0.0);
+        set_slide(i, dParamFMax, 1e4);
+        set_slide(i, dParamCFM, pp.cfm);
         dJointSetLMotorParam(screw[i], dParamFMax, 0.0);
         nut[i] = std::fmax(s - h, std::fmin(s + h, nut[i]));
         continue;
@@ -351,24 +399,24 @@ struct OdePlant::Impl {
           // against its drive draws more than the stall current). At an end stop ODE merges
           // motor and stop into one row and pushes the motor's FMax into the stop as a plain
           // force: there it must be the stall force.
-          const double lo = dJointGetSliderParam(slider[i], dParamLoStop);
-          const double hi = dJointGetSliderParam(slider[i], dParamHiStop);
+          const double lo = get_slide(i, dParamLoStop);
+          const double hi = get_slide(i, dParamHiStop);
           const bool near_stop = s <= lo + kStopMargin_m || s >= hi - kStopMargin_m;
           const double f = near_stop ? f_stall[i] : limited[i] ? bridge_force_n() : dInfinity;
-          dJointSetSliderParam(slider[i], dParamVel, v_free[i]);
-          dJointSetSliderParam(slider[i], dParamFMax, f);
-          dJointSetSliderParam(slider[i], dParamCFM, slope());
+          set_slide(i, dParamVel, v_free[i]);
+          set_slide(i, dParamFMax, f);
+          set_slide(i, dParamCFM, slope());
           dJointSetLMotorParam(screw[i], dParamFMax, 0.0);
           break;
         }
         case Hold::kCarried:
-          dJointSetSliderParam(slider[i], dParamFMax, 0.0);
+          set_slide(i, dParamFMax, 0.0);
           dJointSetLMotorParam(screw[i], dParamVel, v_free[i]);
           dJointSetLMotorParam(screw[i], dParamFMax, lock_n);
           break;
         case Hold::kLocked:
         case Hold::kJammed:
-          dJointSetSliderParam(slider[i], dParamFMax, 0.0);
+          set_slide(i, dParamFMax, 0.0);
           dJointSetLMotorParam(screw[i], dParamVel, 0.0);
           dJointSetLMotorParam(screw[i], dParamFMax, lock_n);
           nut[i] += v_free[i] * dt;
@@ -382,7 +430,7 @@ struct OdePlant::Impl {
   void follow_nuts() {
     const double h = 0.5 * pp.backlash_m;
     for (int i = 0; i < 6; ++i) {
-      const double s = dJointGetSliderPosition(slider[i]);
+      const double s = slide_position(i);
       if (hold[i] == Hold::kDriving || hold[i] == Hold::kCarried) {
         nut[i] = v_free[i] > 0.0 ? s + h : s - h;
       } else {
@@ -392,24 +440,79 @@ struct OdePlant::Impl {
   }
 
   void set_leg_forces(const Vec6& f) {
+    settled = false;
     pure_forces = true;
     force_n = f;
     for (int i = 0; i < 6; ++i) {
-      dJointSetSliderParam(slider[i], dParamFMax, 0.0);
+      set_slide(i, dParamFMax, 0.0);
       dJointSetLMotorParam(screw[i], dParamFMax, 0.0);
+    }
+  }
+
+  // Every leg held by its screw (locked and not slipping, or jammed) and no body moving:
+  // a step that ODE would return unchanged (kPlantParams.rest_speed_m_s).
+  bool at_rest() const {
+    if (pp.rest_speed_m_s <= 0.0) return false;
+    for (int i = 0; i < 6; ++i) {
+      if (!(hold[i] == Hold::kLocked || hold[i] == Hold::kJammed) || slipping[i]) return false;
+    }
+    const auto fast = [&](dBodyID b) {
+      const Vec3 v = vec(dBodyGetLinearVel(b));
+      const Vec3 w = vec(dBodyGetAngularVel(b));
+      return v.squaredNorm() > pp.rest_speed_m_s * pp.rest_speed_m_s ||
+             w.squaredNorm() > pp.rest_rate_rad_s * pp.rest_rate_rad_s;
+    };
+    if (fast(platform)) return false;
+    for (int i = 0; i < 6; ++i) {
+      if (fast(leg[i]) || (bottom[i] != nullptr && fast(bottom[i]))) return false;
+    }
+    return true;
+  }
+
+  // The bottom part's weight as the torque it puts on the leg about the base joint (its
+  // force there goes to the ground).
+  void weight_torque() {
+    if (pp.two_body_legs) return;  // the bottom parts are bodies, ODE weighs them
+    const params::MassProperties& mp = profile.mass;
+    dVector3 g;
+    dWorldGetGravity(world, g);
+    const Vec3 weight = mp.bottom_mass_kg * vec(g);
+    for (int i = 0; i < 6; ++i) {
+      dVector3 axis;
+      slide_axis(i, axis);
+      const Vec3 tau = (mp.bottom_com_m * vec(axis)).cross(weight);
+      dBodyAddTorque(leg[i], tau.x(), tau.y(), tau.z());
     }
   }
 
   void step(double dt) {
     if (pure_forces) {
-      for (int i = 0; i < 6; ++i) dJointAddSliderForce(slider[i], force_n(i));
+      for (int i = 0; i < 6; ++i) {
+        if (pp.two_body_legs) {
+          dJointAddSliderForce(slider[i], force_n(i));
+          continue;
+        }
+        // Along the leg at its CoM, on its axis: the reaction on the base goes to the ground.
+        dVector3 axis;
+        slide_axis(i, axis);
+        dBodyAddForce(leg[i], force_n(i) * axis[0], force_n(i) * axis[1], force_n(i) * axis[2]);
+      }
     } else {
       drive(dt);
     }
-    if (pp.quickstep) {
-      dWorldQuickStep(world, dt);
+    // Only once a step of ODE has given the screws' forces at rest: a load beyond the
+    // back-drive force shows there first (slipping).
+    if (!pure_forces && settled && at_rest()) {
+      ++rest_steps;
     } else {
-      dWorldStep(world, dt);
+      // ODE clears the bodies' forces after its step: given only to a step that runs.
+      weight_torque();
+      if (pp.quickstep) {
+        dWorldQuickStep(world, dt);
+      } else {
+        dWorldStep(world, dt);
+      }
+      settled = true;
     }
     if (!pure_forces) {
       follow_nuts();
@@ -437,6 +540,7 @@ struct OdePlant::Impl {
       st.drive_force_n(i) = axial_force(i);
     }
     st.bridge_limited_steps = limited_steps;
+    st.rest_steps = rest_steps;
     return st;
   }
 };

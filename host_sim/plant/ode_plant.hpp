@@ -1,10 +1,20 @@
 // The platform as an Open Dynamics Engine multibody model, independent of the firmware's
-// analytic model (ARCHITECTURE.md 8): 13 bodies (the platform, and per leg a bottom part
-// and a top part with the paper's masses and inertias), a universal joint at each base
-// joint, a slider in each leg with end stops at the stroke, a ball joint at each platform
-// joint, gravity.
+// analytic model (ARCHITECTURE.md 8): 7 bodies, the platform and one per leg, with the
+// paper's masses and inertias; at each base joint a prismatic-universal joint (the
+// universal joint's two axes across the leg, the slide along it, end stops at the stroke),
+// a ball joint at each platform joint, gravity.
 //
-// Each slider is driven by its actuator, whose lead screw is self-locking (hardware.md:
+// A leg's two parts are one body. The bottom part only turns about the base joint, and
+// with the leg's own angular velocity (the universal and the slide lock the turn between
+// the parts), so its kinetic energy is a function of that velocity alone: its inertia
+// about the base joint, added to the top part's about its own CoM, is all of it, and its
+// weight acts on the motion as the torque about the base joint that weight_torque()
+// applies. The dynamics are the same as with two bodies and a slider between them (the
+// analytic model's accelerations agree to 1e-4, tests/host_sim/plant_test.cpp), with 7
+// constraint rows per leg instead of 12: ODE's direct solver costs the cube of the rows,
+// and one run goes about 3-4 times faster (stewart_sim's rtf; the note of issue 18).
+//
+// Each slide is driven by its actuator, whose lead screw is self-locking (hardware.md:
 // 35 N back-drive force): the load cannot turn the screw, so a leg moves only while its
 // motor turns the screw. The motor first crosses the gear train's backlash at its free
 // speed, the leg held still by the screw; then, driving the leg against its load, it
@@ -12,7 +22,7 @@
 // to the L298N's 2 A): ODE's joint motor on the slider with the slope as CFM, solved
 // implicitly, so the stiff electrical damping does not limit the step. Driving the leg
 // the way its load pushes, the screw lets it go only at the motor's free speed. The screw
-// is a second motor row between the leg's parts, at zero speed or the free speed, up to
+// is a second motor row on the slide, at zero speed or the free speed, up to
 // the back-drive force. Which row holds a leg follows from the forces of the step before
 // (one 1 ms step late), and each row is left unbounded for ODE's solver (a third faster
 // than a bounded row) until it goes past its limit (the bridge's, counted in
@@ -45,6 +55,7 @@ struct PlantState {
   model::Vec6 drive_force_n;        // the slider's axial force on each leg in the last step
                                     //   (motor and end stop; positive extends)
   std::uint32_t bridge_limited_steps;  // leg-steps driven at the bridge's current limit
+  std::uint64_t rest_steps;            // steps at rest, not given to ODE (PlantParams)
 };
 
 class OdePlant {

@@ -20,13 +20,25 @@ struct PlantParams {
   // dry or worn screw, a stiff rod seal): the motor loses this much of its force, so its
   // free speed drops by the line's slope times it. 0 is the datasheet's actuator.
   double extra_friction_n;
+  // A step in which every leg is held by its self-locking screw (or jammed) and no body
+  // moves faster than these is not given to ODE: nothing can move in it (the screws hold
+  // the weight, the motors are inside the backlash), so the plant keeps its state and only
+  // the motors' side of the backlash advances. The hold phases cost nothing then.
+  double rest_speed_m_s;       // <= 0: every step is given to ODE
+  double rest_rate_rad_s;
+  // The reference model: two bodies per leg, a universal joint at the base and a slider
+  // between the parts (12 constraint rows per leg), as the plant was before issue 18. The
+  // simulator's is one body per leg on a prismatic-universal joint (7 rows per leg), the
+  // same dynamics (ode_plant.hpp); tests and make bench-plant hold the two side by side.
+  bool two_body_legs;
 };
 
 inline constexpr PlantParams kPlantParams{
     1,       // 1 ms, the tick: the stiff parts (joints, the motor's 46 us electrical time
              //   constant) are constraints, solved implicitly, so the step is not limited
              //   by them; 2 substeps change the 10 s step run's e_t by 3 % (bench below)
-    false,   // dWorldStep: QuickStep at 20 iterations is as fast and differs by ~0.7 mm
+    false,   // dWorldStep: QuickStep (20 iterations) was no faster on the 13-body model and
+             //   left the step run's e_t_final 25 times larger
     20,
     0.2,     // ODE's recommended range 0.1-0.8; 0.2 removes drift over ~5 steps, no ringing
     1e-9,    // near-rigid joints; nonzero keeps the closed chains' LCP well conditioned
@@ -38,7 +50,18 @@ inline constexpr PlantParams kPlantParams{
     2.0,     // L298N continuous current per channel, hardware.md: 200 N at k_f = 100 N/A,
              //   twice the stall force; only a leg back-driven against its drive gets there
     0.0,     // the datasheet's actuator; campaigns spread it (stewart_sim --friction)
+    1e-7,    // 0.1 um/s, about 1e-4 of a pot code per second: a leg that creeps slower is
+    1e-6,    //   held, and the joints' residual error correction decays below it in a few steps
+    false,   // one body per leg
 };
+
+// The reference plant (two bodies per leg, every step solved) with p's other settings.
+constexpr PlantParams reference_plant(PlantParams p) {
+  p.two_body_legs = true;
+  p.rest_speed_m_s = 0.0;
+  p.rest_rate_rad_s = 0.0;
+  return p;
+}
 
 struct SensorParams {
   double adc_noise_lsb;        // potentiometer ADC noise, rms (hardware.md)

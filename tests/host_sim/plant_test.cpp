@@ -25,8 +25,8 @@ PlantParams exact_params() {
 }
 
 // Platform acceleration over one tiny step from (q, nu) under leg forces F.
-Vec6 ode_acceleration(const Vec6& q, const Vec6& nu, const Vec6& f) {
-  OdePlant plant(params::kDefault, exact_params(), Payload{}, q);
+Vec6 ode_acceleration(const Vec6& q, const Vec6& nu, const Vec6& f, const PlantParams& pp = exact_params()) {
+  OdePlant plant(params::kDefault, pp, Payload{}, q);
   plant.set_velocity(nu);
   plant.set_leg_forces(f);
   constexpr double kDt = 1e-6;
@@ -58,7 +58,19 @@ TEST(OdePlant, BuiltAtAPoseReportsThatPoseAtRest) {
   }
 }
 
-TEST(OdePlant, AccelerationsMatchTheAnalyticDynamicsWithinTwoPercent) {
+// Both models of the legs (plant_params.hpp): the simulator's one body per leg and the
+// reference's two.
+class BothLegModels : public ::testing::TestWithParam<bool> {
+ protected:
+  PlantParams params() const {
+    PlantParams pp = exact_params();
+    return GetParam() ? reference_plant(pp) : pp;
+  }
+};
+INSTANTIATE_TEST_SUITE_P(OdePlant, BothLegModels, ::testing::Values(false, true),
+                         [](const ::testing::TestParamInfo<bool>& i) { return i.param ? "TwoBodyLegs" : "OneBodyLegs"; });
+
+TEST_P(BothLegModels, AccelerationsMatchTheAnalyticDynamicsWithinTwoPercent) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> force(-30.0, 30.0);
   double worst = 0.0;
@@ -75,13 +87,13 @@ TEST(OdePlant, AccelerationsMatchTheAnalyticDynamicsWithinTwoPercent) {
     Vec6 f;
     for (int i = 0; i < 6; ++i) f(i) = force(rng);
     const Vec6 a_model = model_acceleration(q, nu, f);
-    const Vec6 a_ode = ode_acceleration(q, nu, f);
+    const Vec6 a_ode = ode_acceleration(q, nu, f, params());
     const double rel = (a_ode - a_model).norm() / a_model.norm();
     worst = std::fmax(worst, rel);
     EXPECT_LT(rel, 0.02) << k << "\n model " << a_model.transpose() << "\n ode   " << a_ode.transpose();
   }
   RecordProperty("worst_relative_error", std::to_string(worst));
-  std::printf("worst relative acceleration difference: %.3g\n", worst);
+  std::printf("worst relative acceleration difference (%s legs): %.3g\n", GetParam() ? "two-body" : "one-body", worst);
 }
 
 TEST(OdePlant, GravityAloneAcceleratesDownwardsAndTheStaticForcesHold) {
@@ -196,6 +208,69 @@ TEST(OdeActuator, EndStopsHoldTheStroke) {
   plant.set_duties(Vec6::Constant(-1.0), 0);
   for (int k = 0; k < 2000; ++k) plant.step(1e-3);
   EXPECT_GT(plant.state().legs_m.minCoeff(), params::kDefault.geometry.leg_min_m - 1e-3);
+}
+
+}  // namespace
+}  // namespace stewart::sim
+
+namespace stewart::sim {
+namespace {
+
+// The same drive on both leg models, and a payload off centre: the legs' lengths agree. The
+// one-body leg has the same dynamics (ode_plant.hpp); what differs is how ODE corrects the
+// joints' drift (other rows, other error terms) and round-off, and once a leg switches
+// between driving and carried a step apart on the two, up to one step of motion at the free
+// speed (46 um at full duty). 0.1 mm is four codes of the 10-bit pot over the 100 mm stroke.
+TEST(OdePlantLegModels, TheOneBodyLegsFollowTheTwoBodyReference) {
+  Payload load;
+  load.mass_kg = 1.5;
+  load.offset_m = model::Vec3(0.04, -0.02, 0.03);
+  const Vec6 home = model::home_pose(params::kDefault.geometry);
+  OdePlant fast(params::kDefault, kPlantParams, load, home);
+  OdePlant ref(params::kDefault, reference_plant(kPlantParams), load, home);
+  double worst_m = 0.0, travel_m = 0.0;
+  const Vec6 s0 = ref.state().legs_m;
+  for (int k = 0; k < 4000; ++k) {
+    Vec6 duty;
+    for (int i = 0; i < 6; ++i) duty(i) = 0.7 * std::sin(2.0 * M_PI * (0.4 + 0.13 * i) * k * 1e-3 + i);
+    fast.set_duties(duty, 0);
+    ref.set_duties(duty, 0);
+    fast.step(1e-3);
+    ref.step(1e-3);
+    worst_m = std::fmax(worst_m, (fast.state().legs_m - ref.state().legs_m).cwiseAbs().maxCoeff());
+    travel_m = std::fmax(travel_m, (ref.state().legs_m - s0).cwiseAbs().maxCoeff());
+  }
+  std::printf("largest leg length difference over 4 s: %.3g m (legs travel up to %.3g m)\n", worst_m, travel_m);
+  EXPECT_GT(travel_m, 0.01) << "the drive did not move the legs";
+  EXPECT_LT(worst_m, 1e-4);
+  const Vec6 dq = fast.state().q - ref.state().q;
+  EXPECT_LT(dq.head<3>().cwiseAbs().maxCoeff(), 1e-4);
+  EXPECT_LT(dq.tail<3>().cwiseAbs().maxCoeff(), 1e-3);
+}
+
+// Held by the screws and still, a step is not given to ODE and changes nothing; once a
+// motor turns its screw the plant steps again.
+TEST(OdePlantLegModels, StepsAtRestAreSkippedAndChangeNothing) {
+  OdePlant plant(params::kDefault, kPlantParams, Payload{}, model::home_pose(params::kDefault.geometry));
+  plant.set_duties(Vec6::Zero(), 0);
+  for (int k = 0; k < 20; ++k) plant.step(1e-3);
+  const PlantState held = plant.state();
+  for (int k = 0; k < 500; ++k) plant.step(1e-3);
+  const PlantState later = plant.state();
+  EXPECT_GE(later.rest_steps, held.rest_steps + 500U);
+  EXPECT_EQ(later.q, held.q);
+  EXPECT_EQ(later.legs_m, held.legs_m);
+  // Driven: the motors cross the backlash (0.15 mm at 17 mm/s, under 10 ms) with the legs
+  // still held, then the legs move and every step is solved.
+  plant.set_duties(Vec6::Constant(0.5), 0);
+  for (int k = 0; k < 100; ++k) plant.step(1e-3);
+  const PlantState moving = plant.state();
+  EXPECT_LT(moving.rest_steps, later.rest_steps + 15U);
+  EXPECT_GT(moving.legs_m.minCoeff() - later.legs_m.maxCoeff(), 1e-3);
+  // The reference never skips.
+  OdePlant ref(params::kDefault, reference_plant(kPlantParams), Payload{}, model::home_pose(params::kDefault.geometry));
+  for (int k = 0; k < 100; ++k) ref.step(1e-3);
+  EXPECT_EQ(ref.state().rest_steps, 0U);
 }
 
 }  // namespace
