@@ -17,7 +17,7 @@ DEFAULT_CRITERIA = {
     "no_unexpected_faults": True,
     "clean": True,
 }
-CRITERIA = ("completed", "tracking", "hold", "detection", "no_unexpected_faults", "clean")
+CRITERIA = ("completed", "tracking", "estimation", "hold", "detection", "no_unexpected_faults", "clean")
 
 
 def criteria_of(spec):
@@ -36,10 +36,10 @@ def judge(summary, crit):
     # Tracking and holding are judged on runs that no fault stopped.
     calm = not raised
     if calm and out["completed"]:
-        out["tracking"] = (summary["e_t_final"] <= crit["e_t_final_max"] and
-                           summary["e_l_final"] <= crit["e_l_final_max"])
+        out["tracking"] = summary["e_t_final"] <= crit["e_t_final_max"]
+        out["estimation"] = summary["e_l_final"] <= crit["e_l_final_max"]
     else:
-        out["tracking"] = None
+        out["tracking"] = out["estimation"] = None
     h = summary.get("hold")
     if calm and out["completed"] and h is not None:
         out["hold"] = (h["rate_rms_m_s"] <= crit["hold_rate_rms_m_s_max"] and

@@ -225,12 +225,14 @@ def _figures(out, sets, crit):
     names.append(("holds.png", "CDFs of the hold figures"))
 
     fig, ax = plt.subplots(figsize=(9, 3.8))
+    # Every kind that must raise a fault; the deadline where the firmware has one (a stall is
+    # found by the tracking check, which has none: its delay depends on the motion).
     kinds = sorted({e["kind"] for _, recs in sets for r in recs
-                    for e in (r.get("summary") or {}).get("injected", []) if e.get("deadline_s")})
+                    for e in (r.get("summary") or {}).get("injected", []) if e.get("expected")})
     for s, ((label, recs), colour) in enumerate(zip(sets, COLOURS)):
         for k, kind in enumerate(kinds):
             ds = [e["detected_after_s"] * 1e3 for r in recs for e in (r.get("summary") or {}).get("injected", [])
-                  if e["kind"] == kind and e.get("deadline_s") and e["detected_after_s"] is not None]
+                  if e["kind"] == kind and e["detected_after_s"] is not None]
             if ds:
                 y = k + (s - 0.5 * (len(sets) - 1)) * 0.25
                 ax.plot(ds, [y + 0.05 * ((i % 5) - 2) for i in range(len(ds))], "o", ms=3, alpha=0.5,
@@ -238,7 +240,8 @@ def _figures(out, sets, crit):
     for k, kind in enumerate(kinds):
         dl = [e["deadline_s"] * 1e3 for _, recs in sets for r in recs
               for e in (r.get("summary") or {}).get("injected", []) if e["kind"] == kind and e.get("deadline_s")]
-        ax.plot([max(dl)] * 2, [k - 0.4, k + 0.4], "k--", lw=1, label="deadline" if k == 0 else None)
+        if dl:
+            ax.plot([max(dl)] * 2, [k - 0.4, k + 0.4], "k--", lw=1, label="deadline" if k == 0 else None)
     ax.set_yticks(range(len(kinds)))
     ax.set_yticklabels(kinds)
     ax.set_xlabel("detection delay after injection (ms)")
@@ -306,18 +309,20 @@ def write_report(out, header, records, sim, label, other=None, other_label="othe
     pg.p(f"{n} runs, {passed} pass every criterion ({100.0 * passed / n:.1f} %). Manifest {campaign_spec.manifest_id(header)}.")
     span = (max(ends) - min(starts)) if starts else 0.0
     pg.table(["figure", "value"], [
-        ["simulated", f"{(sim_s + cal_s) / 3600:.2f} h (boot {sum((r.get('summary') or {}).get('boot_s', 0) for r in records) / 3600:.2f} h, calibration {cal_s / 3600:.2f} h)"],
-        ["run time, summed over runs", f"{run_wall / 3600:.3f} h: {(sim_s + cal_s) / max(run_wall, 1e-9):.1f} simulated hours per hour of one run slot"],
+        ["simulated", f"{sim_s / 3600:.2f} h, of which {cal_s / 3600:.2f} h calibrating (boot and calibration "
+                      "before each scenario included)"],
+        ["run time, summed over runs", f"{run_wall / 3600:.3f} h: {sim_s / max(run_wall, 1e-9):.1f} simulated hours per hour of one run slot"],
         ["first start to last end", f"{span / 60:.1f} min on {len(hosts)} host(s) ({', '.join(hosts[:4])}): "
-                                    f"{(sim_s + cal_s) / max(span, 1e-9):.1f} simulated hours per wall hour"],
+                                    f"{sim_s / max(span, 1e-9):.1f} simulated hours per wall hour"],
     ])
     pg.h(2, "Pass rates per criterion")
-    pg.p("A criterion applies to a run or not: tracking and hold to the runs no fault stopped, detection to the "
+    pg.p("A criterion applies to a run or not: tracking, estimation and hold to the runs no fault stopped, detection to the "
          "runs with a fault that must be detected by a deadline (its threshold plus 20 ms).")
     head = ["criterion", "what"] + [f"{lab}: passed/applicable" for lab, _ in sets]
     what = {
         "completed": "booted, armed, ran to the end (and calibrated when asked)",
-        "tracking": f"e_t_final <= {crit['e_t_final_max']:g}, e_l_final <= {crit['e_l_final_max']:g}",
+        "tracking": f"e_t_final <= {crit['e_t_final_max']:g} (m + rad)",
+        "estimation": f"e_l_final <= {crit['e_l_final_max']:g} (the EKF's error)",
         "hold": f"rate rms <= {crit['hold_rate_rms_m_s_max']:g} m/s and {crit['hold_rate_rms_rad_s_max']:g} rad/s, "
                 f"duty reversals <= {crit['hold_sign_changes_per_s_max']:g}/s",
         "detection": "each injected fault raised by its deadline, and first",
@@ -367,12 +372,13 @@ def write_report(out, header, records, sim, label, other=None, other_label="othe
             for kind in kinds:
                 ev = [e for r in records for e in (r.get("summary") or {}).get("injected", []) if e["kind"] == kind]
                 judged = [e for e in ev if e.get("deadline_s")]
-                ds = [e["detected_after_s"] * 1e3 for e in judged if e["detected_after_s"] is not None]
-                rows.append([kind, len(ev), f"{len(ds)}/{len(judged)}" if judged else "counted only",
+                must = [e for e in ev if e.get("expected")]
+                ds = [e["detected_after_s"] * 1e3 for e in must if e["detected_after_s"] is not None]
+                rows.append([kind, len(ev), f"{len(ds)}/{len(must)}" if must else "counted only",
                              _num(_quantile(ds, 0.5), " ms"), _num(_quantile(ds, 0.95), " ms"),
                              _num(max(ds) if ds else None, " ms"),
-                             _num(judged[0]["deadline_s"] * 1e3, " ms") if judged else "n/a"])
-            pg.table(["kind", "injected", "detected/judged", "median", "p95", "max", "deadline"], rows)
+                             _num(judged[0]["deadline_s"] * 1e3, " ms") if judged else "none"])
+            pg.table(["kind", "injected", "raised/must raise", "median", "p95", "max", "deadline"], rows)
         elif name == "pass_rates.png":
             pg.h(2, "Pass rates per slice")
             pg.img(f"figures/{name}", alt)
