@@ -322,6 +322,10 @@ SilResult run_sil(const SilConfig& c) {
         run.scenario = static_cast<std::uint8_t>(runtime::scenario_id(c.scenario));
         dev.send_command(run);
       }
+      // The firmware holds the pose it is at when the scenario starts (its estimate), not
+      // home: after a calibration, which leaves the legs mid-stroke, that is 73 mm above
+      // home. The metrics' hold reference is the true pose then.
+      if (!streaming && c.scenario == control::Scenario::hold) gen.start(c.scenario, truth.q);
       started = true;
       start_tick = k + 1;  // the commands are handled in the next millisecond
       continue;

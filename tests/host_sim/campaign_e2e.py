@@ -172,6 +172,7 @@ def main():
         "no runs": ('name = "x"\nruns = 0\n', "runs: an integer"),
         "kind": ('name = "x"\nruns = 2\n[faults]\nfraction = 0.5\nkinds = { meteor = 1 }\n', "unknown 'meteor'"),
         "TOML": ('name = \n', "not TOML"),
+        "scenario criteria": ('name = "x"\nruns = 2\n[criteria.sine]\ne_t_final = 0.1\n', "criteria.sine: unknown 'e_t_final'"),
     }
     for what, (text, msg) in bad_specs.items():
         path = os.path.join(work, "bad.toml")

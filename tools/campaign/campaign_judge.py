@@ -20,9 +20,13 @@ DEFAULT_CRITERIA = {
 CRITERIA = ("completed", "tracking", "estimation", "hold", "detection", "no_unexpected_faults", "clean")
 
 
-def criteria_of(spec):
+def criteria_of(spec, scenario=None):
+    """The criteria, with the scenario's own table ([criteria.sine]) over the common ones."""
+    given = spec.get("criteria", {})
     c = dict(DEFAULT_CRITERIA)
-    c.update(spec.get("criteria", {}))
+    c.update({k: v for k, v in given.items() if not isinstance(v, dict)})
+    if scenario is not None:
+        c.update(given.get(scenario, {}))
     return c
 
 

@@ -318,6 +318,10 @@ def write_report(out, header, records, sim, label, other=None, other_label="othe
     pg.h(2, "Pass rates per criterion")
     pg.p("A criterion applies to a run or not: tracking, estimation and hold to the runs no fault stopped, detection to the "
          "runs with a fault that must be detected by a deadline (its threshold plus 20 ms).")
+    own = {k: v for k, v in spec.get("criteria", {}).items() if isinstance(v, dict)}
+    if own:
+        pg.p("Per scenario: " + "; ".join(f"{sc}: " + ", ".join(f"{k} {v}" for k, v in sorted(t.items()))
+                                          for sc, t in sorted(own.items())) + ".")
     head = ["criterion", "what"] + [f"{lab}: passed/applicable" for lab, _ in sets]
     what = {
         "completed": "booted, armed, ran to the end (and calibrated when asked)",

@@ -15,7 +15,8 @@ Spec (tools/campaign/specs/default.toml is a commented example):
         "when_pot_error" (calibrate first when the pots are off the nominal calibration)
     [faults]                           fraction (of runs with one injected fault), kinds
                                        (weights), start_s (distribution), end_margin_s
-    [criteria]                         the pass criteria (campaign_judge.py)
+    [criteria]                         the pass criteria (campaign_judge.py); a table named
+                                       by a scenario ([criteria.sine]) overrides them there
 A distribution is a number (fixed), {min, max} (uniform), {values = [...], weights = [...]}
 (a choice) or {mean, sigma, min, max} (a normal clipped to [min, max]).
 """
@@ -178,14 +179,23 @@ def check_spec(spec):
     criteria = spec.get("criteria", {})
     if not isinstance(criteria, dict):
         raise SpecError("[criteria] must be a table")
-    for k, v in criteria.items():
-        if k not in CRITERIA_KEYS:
-            raise SpecError(f"criteria: unknown '{k}' ({', '.join(CRITERIA_KEYS)})")
-        if k.endswith("_max"):
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0:
-                raise SpecError(f"criteria.{k}: a positive number")
-        elif not isinstance(v, bool):
-            raise SpecError(f"criteria.{k}: true or false")
+    def check_criteria(where, table, nested):
+        for k, v in table.items():
+            if nested and k in SCENARIOS:
+                if not isinstance(v, dict):
+                    raise SpecError(f"{where}.{k}: a table of criteria for the {k} scenario")
+                check_criteria(f"{where}.{k}", v, False)
+                continue
+            if k not in CRITERIA_KEYS:
+                raise SpecError(f"{where}: unknown '{k}' ({', '.join(CRITERIA_KEYS)}"
+                                f"{', or a scenario' if nested else ''})")
+            if k.endswith("_max"):
+                if isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0:
+                    raise SpecError(f"{where}.{k}: a positive number")
+            elif not isinstance(v, bool):
+                raise SpecError(f"{where}.{k}: true or false")
+
+    check_criteria("criteria", criteria, True)
     return spec
 
 

@@ -194,7 +194,7 @@ def cmd_run(a):
     signal.signal(signal.SIGINT, on_signal)
     fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
     written = failed = 0
-    t0 = time.time()
+    t0 = last_report = time.time()
     pool = concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs)
     try:
         futures = [pool.submit(runner.run_one, mid, r) for r in todo]
@@ -207,6 +207,12 @@ def cmd_run(a):
             os.fsync(fd)
             written += 1
             failed += 1 if "error" in rec else 0
+            now = time.time()
+            if now - last_report >= 30.0 or written == len(todo):
+                last_report = now
+                left = (now - t0) / written * (len(todo) - written)
+                print(f"stewart_campaign: shard {k}/{n}: {len(mine) - len(todo) + written}/{len(mine)} runs, "
+                      f"{failed} did not complete, about {left / 60:.0f} min left", file=sys.stderr, flush=True)
     except KeyboardInterrupt:
         runner.stop()
         pool.shutdown(wait=True, cancel_futures=True)
@@ -254,12 +260,11 @@ def cmd_merge(a):
     out = a.out or os.path.join(os.path.dirname(os.path.abspath(a.manifest)), "report")
     os.makedirs(out, exist_ok=True)
     spec = header["spec"]
-    crit = campaign_judge.criteria_of(spec)
     records = []
     for r in runs:
         rec = dict(by_index[r["index"]][1])
         rec["run"] = r
-        rec["verdict"] = campaign_judge.judge(rec.get("summary"), crit)
+        rec["verdict"] = campaign_judge.judge(rec.get("summary"), campaign_judge.criteria_of(spec, r["scenario"]))
         rec["pass"] = campaign_judge.passed(rec["verdict"])
         records.append(rec)
     merged = os.path.join(out, "results.jsonl")
