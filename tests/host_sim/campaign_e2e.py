@@ -131,6 +131,30 @@ def main():
     p = sh(TOOL + ["run", manifest, "--out", kill + "/results", "--sim", sim])
     check("16 already in" in p.stderr and "0 to run" in p.stderr, "a finished shard started again runs nothing")
 
+    # Ctrl-C (SIGINT to the whole process group, the runs in flight included): the shard
+    # stops, records no run that was cut off, and resumed gives the same campaign.
+    intr = os.path.join(work, "interrupt")
+    os.makedirs(intr + "/results")
+    shard = intr + "/results/shard-1-of-1.jsonl"
+    proc = subprocess.Popen(TOOL + ["run", manifest, "--jobs", "2", "--out", intr + "/results", "--sim", sim],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    deadline = time.time() + 120
+    while time.time() < deadline:
+        if os.path.exists(shard) and sum(1 for _ in open(shard)) >= 4:
+            break
+        time.sleep(0.02)
+    os.killpg(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    with open(shard) as f:
+        cut = [json.loads(line) for line in f]
+    check(proc.returncode == 1 and "stopped after" in err and len(cut) < 16 and
+          all(r["summary"] is not None and r["exit_code"] in (0, 1) for r in cut),
+          f"Ctrl-C stops the shard ({len(cut)} runs kept, none of them cut off)")
+    sh(TOOL + ["run", manifest, "--jobs", "2", "--out", intr + "/results", "--sim", sim])
+    sh(TOOL + ["merge", manifest, "--results", intr + "/results", "--out", intr + "/report", "--sim", sim])
+    _, intr_records = comparable(intr + "/report/results.jsonl")
+    check(intr_records == ref_records, "the interrupted and resumed campaign equals the reference run for run")
+
     # Two campaigns side by side.
     cmp_dir = os.path.join(work, "compare")
     sh(TOOL + ["merge", manifest, "--results", par + "/results", "--out", cmp_dir, "--sim", sim, "--compare",

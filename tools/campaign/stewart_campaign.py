@@ -42,6 +42,7 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 # Summary fields that depend on the machine, not on the run: kept apart so that the same
 # run on two machines gives the same record.
 TIMING_FIELDS = ("wall_s", "rtf")
+INTERRUPTS = (signal.SIGINT, signal.SIGTERM, signal.SIGKILL, signal.SIGHUP)
 
 
 def default_sim():
@@ -122,7 +123,9 @@ class Runner:
         finally:
             with self.lock:
                 self.children.discard(p)
-        if self.stopping:
+        # Stopped from outside (Ctrl-C reaches the whole process group, Slurm's scancel sends
+        # SIGTERM): not a result. The run stays to do and runs when the shard is started again.
+        if self.stopping or (code is not None and code < 0 and -code in INTERRUPTS):
             return None
         summary = None
         lines = out.strip().split("\n") if out else []
