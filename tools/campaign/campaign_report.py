@@ -181,7 +181,7 @@ def _cdf(ax, xs, label, colour, log=True):
     ax.grid(True, alpha=0.3)
 
 
-def _figures(out, sets, crit):
+def _figures(out, sets, crit, spec_criteria):
     """sets: [(label, records)]; writes the PNGs, returns their names."""
     os.makedirs(os.path.join(out, "figures"), exist_ok=True)
     names = []
@@ -199,8 +199,11 @@ def _figures(out, sets, crit):
         axes[0][col].set_xscale("log")
         axes[0][col].set_ylabel("runs")
         axes[0][col].set_title(f"{key} of the runs no fault stopped ({unit})")
+        own = {sc: t[f"{key}_max"] for sc, t in spec_criteria.items() if isinstance(t, dict) and f"{key}_max" in t}
         for ax in (axes[0][col], axes[1][col]):
             ax.axvline(limit, color="k", ls="--", lw=1, label=f"criterion {limit:g}")
+            for sc, v in sorted(own.items()):
+                ax.axvline(v, color="k", ls=":", lw=1, label=f"criterion, {sc}: {v:g}")
             ax.legend(fontsize=8)
         axes[1][col].set_xlabel(f"{key} ({unit})")
     fig.tight_layout()
@@ -244,6 +247,7 @@ def _figures(out, sets, crit):
             ax.plot([max(dl)] * 2, [k - 0.4, k + 0.4], "k--", lw=1, label="deadline" if k == 0 else None)
     ax.set_yticks(range(len(kinds)))
     ax.set_yticklabels(kinds)
+    ax.set_xscale("log")  # 2 ms for an open pot, seconds for a stall
     ax.set_xlabel("detection delay after injection (ms)")
     ax.set_title("Fault detection delay per kind (each dot a run)")
     if kinds:
@@ -355,7 +359,7 @@ def write_report(out, header, records, sim, label, other=None, other_label="othe
              f"fail in {label}, {len(better)} the other way round" +
              (f" (first: {', '.join(worse[:5])})." if worse else "."))
     pg.h(2, "Tracking and holding")
-    for name, alt in _figures(out, sets, crit):
+    for name, alt in _figures(out, sets, crit, spec.get("criteria", {})):
         if name == "errors.png":
             pg.img(f"figures/{name}", alt)
             rows = []
