@@ -79,7 +79,8 @@ def read_results(path, mid, repair=False):
         except (json.JSONDecodeError, UnicodeDecodeError):
             raise SpecError(f"{path}: line {len(records) + 1} is not JSON: a damaged results file") from None
         if r.get("manifest") != mid:
-            raise SpecError(f"{path}: has results of {r.get('manifest')}, not of this manifest ({mid})")
+            raise SpecError(f"{path}: has results of {r.get('manifest')}, not of this manifest ({mid}): a changed "
+                            "spec plans other runs; move the old results away or give --out another directory")
         records.append(r)
         pos = good_end = nl + 1
     if good_end != len(data):
