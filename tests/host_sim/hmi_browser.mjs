@@ -279,7 +279,10 @@ try {
   await until(async () => (await mode(page)) === 'run', 3000);
   await page.close();
   check(await until(async () => (await mode(watcher)) === 'idle', 5000), 'the tab in control closes while armed: disarmed');
-  check((await text(watcher, '#log')).includes('was in control and closed: disarm ack'), 'and the other tab is told why');
+  // The event comes after the disarm's ack, which the telemetry's mode may beat to the page.
+  const told = await until(async () => (await text(watcher, '#log')).includes('was in control and closed: disarm ack'), 5000);
+  check(told, 'and the other tab is told why' +
+    (told ? '' : ` (its log ends: ${(await text(watcher, '#log')).trim().split('\n').slice(-3).join(' | ')})`));
   check(errors.length === 0, `no script errors on the page (${errors.join('; ')})`);
 
   // ---- no WebGL -----------------------------------------------------------------------------
