@@ -103,4 +103,9 @@ inline constexpr FastLoop kFastLoop{
     100,    // 0.1 s: the HFI-A9 sends at ~150 Hz, so ~15 frames missing
 };
 
+// The timing message (tick lateness and slow-step histograms) every this many slow steps:
+// once a second. Its histograms count since boot, so a lost message loses nothing, and a
+// second is fine enough for a figure that an operator reads, not a control loop.
+inline constexpr int kTimingPeriodSteps = 100;
+
 }  // namespace stewart::params

@@ -1,5 +1,7 @@
 #include "protocol/link_messages.hpp"
 
+#include <initializer_list>
+
 #include "protocol/bytes.hpp"
 
 namespace stewart::protocol {
@@ -63,6 +65,7 @@ const char* to_string(MsgType t) noexcept {
     case MsgType::provision_key: return "provision_key";
     case MsgType::param_page: return "param_page";
     case MsgType::param_value: return "param_value";
+    case MsgType::timing: return "timing";
   }
   return "unknown";
 }
@@ -138,6 +141,7 @@ std::size_t message_size(MsgType t) noexcept {
     case MsgType::param_set: return kHeader + 2 + 8;
     case MsgType::param_page: return kParamPageSize;
     case MsgType::param_value: return kParamValueSize;
+    case MsgType::timing: return kTimingSize;
   }
   return 0;
 }
@@ -256,6 +260,20 @@ std::size_t encode_param_value(const ParamValue& v, std::uint8_t* out, std::size
   w.u16(v.id);
   w.f64(v.value);
   w.u8(v.modified);
+  return w.size();
+}
+
+std::size_t encode_timing(const Timing& t, std::uint8_t* out, std::size_t size) noexcept {
+  if (out == nullptr || size < kTimingSize) return 0;
+  ByteWriter w(out);
+  header(w, MsgType::timing, t.seq);
+  w.u32(t.time_ms);
+  w.u8(t.tick_measured);
+  for (const TimingField* f : {&t.tick_late, &t.slow_run}) {
+    w.u32(f->count);
+    w.u32(f->max_ns);
+    for (std::uint32_t b : f->bucket) w.u32(b);
+  }
   return w.size();
 }
 
@@ -391,6 +409,23 @@ LinkDecode decode_param_value(const std::uint8_t* p, std::size_t n, ParamValue& 
   v.value = r.f64();
   v.modified = r.u8();
   out = v;
+  return LinkDecode::ok;
+}
+
+LinkDecode decode_timing(const std::uint8_t* p, std::size_t n, Timing& out) noexcept {
+  const LinkDecode d = check(p, n, [](MsgType t) { return t == MsgType::timing; });
+  if (d != LinkDecode::ok) return d;
+  ByteReader r(p + 2);
+  Timing t{};
+  t.seq = r.u16();
+  t.time_ms = r.u32();
+  t.tick_measured = r.u8();
+  for (TimingField* f : {&t.tick_late, &t.slow_run}) {
+    f->count = r.u32();
+    f->max_ns = r.u32();
+    for (std::uint32_t& b : f->bucket) b = r.u32();
+  }
+  out = t;
   return LinkDecode::ok;
 }
 

@@ -47,6 +47,7 @@ enum class MsgType : std::uint8_t {
   telemetry = 0x90,
   param_page = 0x93,         // answers param_list (before its ack)
   param_value = 0x94,        // answers param_get and param_set (before the ack)
+  timing = 0x95,             // once a second: tick lateness and slow-step histograms
 };
 
 const char* to_string(MsgType t) noexcept;
@@ -164,6 +165,25 @@ inline constexpr std::uint8_t kLinkFlagKey = 1U << 0;        // a signing key is
 inline constexpr std::uint8_t kLinkFlagInsecure = 1U << 1;   // started --insecure: unsigned accepted
 inline constexpr std::uint8_t kLinkFlagStopping = 1U << 2;   // the link-loss stop is under way
 
+// The timing message: the board's tick lateness (how long after its deadline the tick
+// thread woke) and the slow step's run time since boot, as histograms on the buckets of
+// runtime/timing_histogram.hpp (a 1-2-5 series of microseconds).
+inline constexpr int kTimingBuckets = 16;
+
+struct TimingField {
+  std::uint32_t count;   // samples since boot
+  std::uint32_t max_ns;
+  std::uint32_t bucket[kTimingBuckets];
+};
+
+struct Timing {
+  std::uint16_t seq;
+  std::uint32_t time_ms;        // since boot (tick count)
+  std::uint8_t tick_measured;   // 1: this board measures its tick's lateness (else tick_late is 0)
+  TimingField tick_late;
+  TimingField slow_run;
+};
+
 inline constexpr int kParamPageEntries = 6;
 inline constexpr std::size_t kParamNameField = 32;  // NUL-padded
 inline constexpr std::size_t kParamUnitField = 12;
@@ -206,6 +226,8 @@ inline constexpr std::size_t kTelemetrySize = 4 + 4 + 3 + 4 + 4 * (12 + 12 + 6) 
 inline constexpr std::size_t kParamEntrySize = 2 + 1 + 1 + 8 * 4 + 1 + kParamNameField + kParamUnitField;
 inline constexpr std::size_t kParamPageSize = 4 + 2 + 2 + 2 + 1 + kParamPageEntries * kParamEntrySize;
 inline constexpr std::size_t kParamValueSize = 4 + 2 + 2 + 8 + 1;
+inline constexpr std::size_t kTimingFieldSize = 4 + 4 + 4 * kTimingBuckets;
+inline constexpr std::size_t kTimingSize = 4 + 4 + 1 + 2 * kTimingFieldSize;
 
 // Each returns the payload length written, 0 if `size` is too small or the type is not of
 // that kind.
@@ -214,6 +236,7 @@ std::size_t encode_reply(const Reply& r, std::uint8_t* out, std::size_t size) no
 std::size_t encode_telemetry(const Telemetry& t, std::uint8_t* out, std::size_t size) noexcept;
 std::size_t encode_param_page(const ParamPage& p, std::uint8_t* out, std::size_t size) noexcept;
 std::size_t encode_param_value(const ParamValue& v, std::uint8_t* out, std::size_t size) noexcept;
+std::size_t encode_timing(const Timing& t, std::uint8_t* out, std::size_t size) noexcept;
 
 // The type and version checks, then the exact length; `out` is written only on ok. A
 // payload whose type is not a command (or reply, telemetry) is unknown_type to that
@@ -223,5 +246,6 @@ LinkDecode decode_reply(const std::uint8_t* p, std::size_t n, Reply& out) noexce
 LinkDecode decode_telemetry(const std::uint8_t* p, std::size_t n, Telemetry& out) noexcept;
 LinkDecode decode_param_page(const std::uint8_t* p, std::size_t n, ParamPage& out) noexcept;
 LinkDecode decode_param_value(const std::uint8_t* p, std::size_t n, ParamValue& out) noexcept;
+LinkDecode decode_timing(const std::uint8_t* p, std::size_t n, Timing& out) noexcept;
 
 }  // namespace stewart::protocol

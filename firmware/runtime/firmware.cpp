@@ -202,8 +202,15 @@ void Firmware::run_pending() noexcept {
   hook(5);
   sync_counters();
   send_telemetry();
+  if (--steps_to_timing_ <= 0) {
+    steps_to_timing_ = params::kTimingPeriodSteps;
+    send_timing();
+  }
   hook(6);
-  slow_stats_.record(elapsed(t0));
+  const std::uint32_t slow_counts = elapsed(t0);
+  slow_stats_.record(slow_counts);
+  const std::uint64_t slow_ns = static_cast<std::uint64_t>(slow_counts) * 1000U / clock_.counts_per_us;
+  slow_run_.record_ns(slow_ns > 0xFFFFFFFFU ? 0xFFFFFFFFU : static_cast<std::uint32_t>(slow_ns));
   hook(7);
   slow_running_.store(false, std::memory_order_release);
 }
@@ -438,6 +445,25 @@ void Firmware::send_telemetry() noexcept {
   std::uint8_t payload[protocol::kTelemetrySize];
   const std::size_t n = protocol::encode_telemetry(t, payload, sizeof payload);
   send(payload, n);
+}
+
+void Firmware::send_timing() noexcept {
+  static_assert(protocol::kTimingBuckets == kTimingBuckets, "the timing message carries every bucket");
+  protocol::Timing t{};
+  t.seq = tx_seq_++;
+  t.time_ms = legs_.tick;
+  const auto copy = [](const TimingSnapshot& s, protocol::TimingField& f) {
+    f.count = s.count;
+    f.max_ns = s.max_ns;
+    for (int k = 0; k < kTimingBuckets; ++k) f.bucket[k] = s.bucket[k];
+  };
+  if (tick_lateness_ != nullptr) {
+    t.tick_measured = 1;
+    copy(tick_lateness_->snapshot(), t.tick_late);
+  }
+  copy(slow_run_.snapshot(), t.slow_run);
+  std::uint8_t payload[protocol::kTimingSize];
+  send(payload, protocol::encode_timing(t, payload, sizeof payload));
 }
 
 // ---- bytes in and out -----------------------------------------------------------------

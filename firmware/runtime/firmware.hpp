@@ -49,6 +49,7 @@
 #include "runtime/link_watchdog.hpp"
 #include "runtime/mailbox.hpp"
 #include "runtime/param_store.hpp"
+#include "runtime/timing_histogram.hpp"
 
 namespace stewart::runtime {
 
@@ -106,6 +107,10 @@ class Firmware {
   // Before the first tick: the fast step runs through `s` from then on (s.step null: the
   // CPU's own, the default).
   void set_fast_stepper(const FastStepper& s) noexcept { stepper_ = s; }
+  // Before the first tick, by a shell that measures how late its tick wakes (the myRIO's
+  // thread, the real-time twin): the histogram it records into, which the timing message
+  // carries. Without one the message says the tick's lateness is not measured.
+  void attach_tick_lateness(const TimingHistogram* h) noexcept { tick_lateness_ = h; }
   Firmware(const Firmware&) = delete;
   Firmware& operator=(const Firmware&) = delete;
 
@@ -164,6 +169,7 @@ class Firmware {
   bool slow_step_due() const noexcept { return slow_due_.load(std::memory_order_acquire); }
   const TaskStats& fast_stats() const noexcept { return fast_stats_; }
   const TaskStats& slow_stats() const noexcept { return slow_stats_; }
+  const TimingHistogram& slow_run_histogram() const noexcept { return slow_run_; }
   const estimation::Ekf& ekf() const noexcept { return ekf_; }
   const control::Reference& reference() const noexcept { return reference_; }
   const control::ReferenceGenerator& generator() const noexcept { return generator_; }
@@ -214,6 +220,7 @@ class Firmware {
   void step_estimator(const LegSample& legs) noexcept;
   void step_controller(std::uint32_t due_tick) noexcept;
   void send_telemetry() noexcept;
+  void send_timing() noexcept;
   void sync_counters() noexcept;
 
   // Commands.
@@ -314,6 +321,9 @@ class Firmware {
   std::uint32_t counters_bg_[kCounterCount] = {};
   std::uint16_t tx_seq_ = 0;
   TaskStats slow_stats_;
+  TimingHistogram slow_run_;
+  const TimingHistogram* tick_lateness_ = nullptr;
+  int steps_to_timing_ = params::kTimingPeriodSteps;
   ImageLoad param_load_ = ImageLoad::missing;
   std::uint32_t param_seq_ = 0;
   bool params_unsaved_ = false;

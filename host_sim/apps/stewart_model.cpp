@@ -371,6 +371,16 @@ int cmd_link_decode(const std::vector<std::string>& a) {
     if (protocol::decode_param_value(p, n, v) == protocol::LinkDecode::ok) return emit_param_value(v);
     protocol::ParamPage g{};
     if (protocol::decode_param_page(p, n, g) == protocol::LinkDecode::ok) return emit_param_page(g);
+    protocol::Timing timing{};
+    const protocol::LinkDecode dg = protocol::decode_timing(p, n, timing);
+    if (dg == protocol::LinkDecode::ok) {
+      Json j;
+      j["type"] = "timing";
+      j["seq"] = timing.seq;
+      const Json fields = station::timing_json(timing);
+      for (const auto& [key, value] : fields.items()) j[key] = value;
+      return emit(j);
+    }
     const protocol::LinkDecode dr = protocol::decode_reply(p, n, r);
     if (dr == protocol::LinkDecode::ok) return emit(station::reply_json(r));
     const protocol::LinkDecode dt = protocol::decode_telemetry(p, n, t);
@@ -379,6 +389,7 @@ int cmd_link_decode(const std::vector<std::string>& a) {
     protocol::LinkDecode why = dc;
     if (dr != protocol::LinkDecode::unknown_type) why = dr;
     if (dt != protocol::LinkDecode::unknown_type) why = dt;
+    if (dg != protocol::LinkDecode::unknown_type) why = dg;
     ++undecodable;
     Json j;
     j["type"] = "undecodable";

@@ -328,6 +328,7 @@ void watch_loop(const Options& o, Connection& c, bool (*done)(void*), void* ctx)
     if (o.json) {
       json j{{"verb", "watch"}, {"link", station::health_json(c.session())}};
       if (c.session().have_telemetry()) j["telemetry"] = station::telemetry_json(c.session().telemetry());
+      if (c.session().have_timing()) j["timing"] = station::timing_json(c.session().timing());
       print_json(j);
     } else {
       std::printf("\033[H\033[2J%s(Ctrl-C to stop)\n", station::status_text(c.session(), view).c_str());
@@ -352,6 +353,28 @@ int verb_status(const Options& o) {
     std::fputs(station::status_text(c.session(), {c.name(), true, isatty(STDOUT_FILENO) != 0}).c_str(), stdout);
   }
   return rc >= 0 ? rc : kExitOk;
+}
+
+// The board's timing message comes once a second: wait for the next one (up to --timeout,
+// at least the message's period and a half).
+int verb_timing(const Options& o) {
+  Connection c(o);
+  int rc = c.open();
+  if (rc < 0) rc = c.attach();
+  if (rc >= 0) return rc;
+  const int wait_ms = std::max(c.timeout_ms(), 1500);
+  if (!c.session().wait_until([&] { return g_interrupted != 0 || c.session().have_timing(); }, wait_ms) ||
+      !c.session().have_timing()) {
+    std::fprintf(stderr, "stewartctl: no timing message within %.1f s (firmware older than this stewartctl?)\n",
+                 wait_ms * 1e-3);
+    return kExitFailed;
+  }
+  if (o.json) {
+    print_json({{"verb", "timing"}, {"timing", station::timing_json(c.session().timing())}});
+  } else {
+    std::fputs(station::timing_table(c.session().timing()).c_str(), stdout);
+  }
+  return kExitOk;
 }
 
 int verb_watch(const Options& o) {
@@ -949,6 +972,7 @@ int main(int argc, char** argv) {
 
   auto* status = app.add_subcommand("status", "one screen: mode, faults, pose, legs, link health");
   auto* watch = app.add_subcommand("watch", "the status screen, live, until Ctrl-C");
+  auto* timing = app.add_subcommand("timing", "the board's tick lateness and slow-step histograms since boot");
   bool detach = false;
   auto* arm = app.add_subcommand("arm", "arm and hold where the platform is, until Ctrl-C (disarms)");
   arm->add_flag("--detach", detach, "exit once armed (the link-loss failsafe then stops the platform)");
@@ -1036,6 +1060,7 @@ int main(int argc, char** argv) {
   try {
     if (*status) return verb_status(o);
     if (*watch) return verb_watch(o);
+    if (*timing) return verb_timing(o);
     if (*arm) return verb_arm(o, detach);
     if (*disarm) return verb_simple(o, MsgType::disarm, "disarm");
     if (*hold) return verb_simple(o, MsgType::hold, "hold");

@@ -21,6 +21,7 @@ bool LinkRecorder::open(const std::string& path, const std::string& library) {
   const std::uint16_t telemetry_schema = writer_.add_schema("stewart.Telemetry", "jsonschema", station::telemetry_schema());
   const std::uint16_t command_schema = writer_.add_schema("stewart.Command", "jsonschema", station::command_schema());
   const std::uint16_t reply_schema = writer_.add_schema("stewart.Reply", "jsonschema", station::reply_schema());
+  const std::uint16_t timing_schema = writer_.add_schema("stewart.Timing", "jsonschema", station::timing_schema());
   const std::uint16_t tf_schema = writer_.add_schema("foxglove.FrameTransform", "jsonschema", station::frame_transform_schema());
   const std::uint16_t scene_schema = writer_.add_schema("foxglove.SceneUpdate", "jsonschema", station::scene_update_schema());
   const std::map<std::string, std::string> none;
@@ -32,7 +33,8 @@ bool LinkRecorder::open(const std::string& path, const std::string& library) {
   tf_ = writer_.add_channel(tf_schema, "/tf", "json", none);
   tf_ref_ = writer_.add_channel(tf_schema, "/tf_reference", "json", none);
   legs_ = writer_.add_channel(scene_schema, "/legs", "json", none);
-  open_ = legs_ != 0;
+  timing_ = writer_.add_channel(timing_schema, "/timing", "json", none);
+  open_ = timing_ != 0;
   return open_;
 }
 
@@ -69,6 +71,12 @@ void LinkRecorder::on_payload(station::Direction d, const std::uint8_t* p, std::
   protocol::Reply r{};
   if (protocol::decode_reply(p, n, r) == protocol::LinkDecode::ok) {
     write_json(replies_, seq_replies_, host_ns, host_ns, station::reply_json(r).dump());
+    return;
+  }
+  protocol::Timing timing{};
+  if (protocol::decode_timing(p, n, timing) == protocol::LinkDecode::ok) {
+    write_json(timing_, seq_timing_, host_ns, static_cast<std::int64_t>(timing.time_ms) * 1000000,
+               station::timing_json(timing).dump());
     return;
   }
   protocol::Telemetry t{};

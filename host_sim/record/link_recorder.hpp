@@ -50,9 +50,9 @@ class LinkRecorder final : public station::LinkTap {
   McapWriter writer_;
   bool open_ = false;
   std::uint16_t raw_to_ = 0, raw_from_ = 0, telemetry_ = 0, commands_ = 0, replies_ = 0, tf_ = 0, tf_ref_ = 0,
-                legs_ = 0;
+                legs_ = 0, timing_ = 0;
   std::uint32_t seq_raw_to_ = 0, seq_raw_from_ = 0, seq_telemetry_ = 0, seq_commands_ = 0, seq_replies_ = 0,
-                seq_tf_ = 0, seq_tf_ref_ = 0, seq_legs_ = 0;
+                seq_tf_ = 0, seq_tf_ref_ = 0, seq_legs_ = 0, seq_timing_ = 0;
 };
 
 }  // namespace stewart::record

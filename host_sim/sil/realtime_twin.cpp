@@ -116,6 +116,10 @@ TwinStats run_twin(const SilConfig& c, const TwinConfig& t, const volatile std::
   s.port = udp.local_port();
 
   auto fw = std::make_unique<runtime::Firmware>(p, runtime::Clock{steady_ns, nullptr, 1000});
+  // The tick's lateness as a board measures it, for the timing message (its own finer
+  // histogram below gives the twin's summary).
+  auto tick_late = std::make_unique<runtime::TimingHistogram>();
+  fw->attach_tick_lateness(tick_late.get());
   TwinDevices dev(plant, pots, imu, udp, t);
   dev.attach(*fw);
   // The board's start: the stored parameters, then (the local step) the key.
@@ -163,6 +167,7 @@ TwinStats run_twin(const SilConfig& c, const TwinConfig& t, const volatile std::
     const long long late_ns = std::max(0LL, ns_of(now) - next_ns);
     late[std::min(kLateBins - 1, static_cast<std::size_t>(late_ns / 1000))] += 1U;
     max_late_ns = std::max<std::uint64_t>(max_late_ns, static_cast<std::uint64_t>(late_ns));
+    tick_late->record_ns(static_cast<std::uint32_t>(std::min<long long>(late_ns, 0xFFFFFFFFLL)));
     if (late_ns > kPeriod_ns) {
       ++s.slips;
       next_ns = ns_of(now);

@@ -19,6 +19,7 @@ using nlohmann::json;
 const char* kTelemetrySchemaText = R"({"title":"stewart.Telemetry","type":"object","description":"One telemetry frame of the Stewart platform firmware (docs/protocol.md), decoded. Poses are x y z in m and roll pitch yaw in rad; rates in m/s and rad/s.","properties":{"seq":{"type":"integer"},"time_ms":{"type":"integer","description":"firmware time since boot"},"mode":{"type":"string"},"controller":{"type":"string"},"scenario":{"type":"string"},"faults":{"type":"array","items":{"type":"string"}},"pose":{"type":"array","items":{"type":"number"}},"pose_rate":{"type":"array","items":{"type":"number"}},"reference":{"type":"array","items":{"type":"number"}},"reference_rate":{"type":"array","items":{"type":"number"}},"legs_m":{"type":"array","items":{"type":"number"}},"duty_q15":{"type":"array","items":{"type":"integer"}},"force_n":{"type":"array","items":{"type":"number"}},"counters":{"type":"object"},"fast_ns":{"type":"object"},"slow_ns":{"type":"object"},"link":{"type":"object"},"params":{"type":"object"},"calibration":{"type":"object"}}})";
 const char* kCommandSchemaText = R"({"title":"stewart.Command","type":"object","description":"A command sent to the platform, decoded (docs/protocol.md).","properties":{"type":{"type":"string"},"seq":{"type":"integer"}},"required":["type","seq"]})";
 const char* kReplySchemaText = R"({"title":"stewart.Reply","type":"object","description":"An ack or nack from the platform.","properties":{"type":{"type":"string","enum":["ack","nack"]},"seq":{"type":"integer"},"command":{"type":"string"},"command_seq":{"type":"integer"},"reason":{"type":"string"},"meaning":{"type":"string"}},"required":["type","command","command_seq"]})";
+const char* kTimingHistogramSchema = R"({"type":["object","null"],"properties":{"count":{"type":"integer"},"p50_le_us":{"type":["integer","null"]},"p99_le_us":{"type":["integer","null"]},"max_us":{"type":"number"},"buckets":{"type":"array","items":{"type":"object","properties":{"below_us":{"type":["integer","null"]},"count":{"type":"integer"}}}}}})";
 const char* kTimeSchema = R"({"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}}})";
 
 std::string make_frame_transform_schema() {
@@ -78,6 +79,12 @@ const std::string& command_schema() {
 }
 const std::string& reply_schema() {
   static const std::string s = kReplySchemaText;
+  return s;
+}
+const std::string& timing_schema() {
+  static const std::string s =
+      std::string(R"({"title":"stewart.Timing","type":"object","description":"The board's tick lateness and slow-step run time since boot, once a second (null tick_late: not measured by this board).","properties":{"time_ms":{"type":"integer"},"tick_late":)") +
+      kTimingHistogramSchema + R"(,"slow_run":)" + kTimingHistogramSchema + "}}";
   return s;
 }
 const std::string& frame_transform_schema() {

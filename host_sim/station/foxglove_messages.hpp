@@ -18,6 +18,7 @@ namespace stewart::station {
 const std::string& telemetry_schema();
 const std::string& command_schema();
 const std::string& reply_schema();
+const std::string& timing_schema();
 const std::string& frame_transform_schema();
 const std::string& scene_update_schema();
 

@@ -158,6 +158,13 @@ void LinkSession::handle(const std::uint8_t* p, std::size_t n, std::int64_t now_
   if (protocol::decode_param_page(p, n, page) == protocol::LinkDecode::ok) {
     note_seq(page.seq);
     if (Pending* q = find(page.command_seq)) q->pages.push_back(page);
+    return;
+  }
+  protocol::Timing timing{};
+  if (protocol::decode_timing(p, n, timing) == protocol::LinkDecode::ok) {
+    note_seq(timing.seq);
+    timing_ = timing;
+    have_timing_ = true;
   }
 }
 

@@ -86,6 +86,9 @@ class LinkSession {
 
   bool have_telemetry() const { return health_.telemetry > 0; }
   const protocol::Telemetry& telemetry() const { return telemetry_; }
+  // The last timing message (once a second: tick lateness and slow-step histograms).
+  bool have_timing() const { return have_timing_; }
+  const protocol::Timing& timing() const { return timing_; }
   // Milliseconds since the last telemetry (a large number when there was none).
   double telemetry_age_ms() const;
   const LinkHealth& health() const { return health_; }
@@ -120,6 +123,8 @@ class LinkSession {
   std::uint16_t next_seq_ = 1;
   protocol::LinkDecoder decoder_;
   protocol::Telemetry telemetry_{};
+  protocol::Timing timing_{};
+  bool have_timing_ = false;
   bool have_seq_ = false;
   std::uint16_t last_seq_ = 0;
   LinkHealth health_;

@@ -9,6 +9,7 @@
 #include "runtime/firmware.hpp"
 #include "runtime/param_store.hpp"
 #include "runtime/scenario_ids.hpp"
+#include "runtime/timing_histogram.hpp"
 
 namespace stewart::station {
 
@@ -154,6 +155,92 @@ nlohmann::ordered_json reply_json(const protocol::Reply& r) {
   return j;
 }
 
+namespace {
+
+runtime::TimingSnapshot snapshot_of(const protocol::TimingField& f) {
+  runtime::TimingSnapshot s;
+  s.count = f.count;
+  s.max_ns = f.max_ns;
+  for (int k = 0; k < runtime::kTimingBuckets; ++k) s.bucket[k] = f.bucket[k];
+  return s;
+}
+
+nlohmann::ordered_json bound_json(std::uint32_t us) {
+  return us == 0xFFFFFFFFU ? nlohmann::ordered_json() : nlohmann::ordered_json(us);
+}
+
+nlohmann::ordered_json histogram_json(const protocol::TimingField& f) {
+  const runtime::TimingSnapshot s = snapshot_of(f);
+  nlohmann::ordered_json j;
+  j["count"] = f.count;
+  j["p50_le_us"] = bound_json(runtime::timing_quantile_bound_us(s, 0.50));
+  j["p99_le_us"] = bound_json(runtime::timing_quantile_bound_us(s, 0.99));
+  j["max_us"] = f.max_ns * 1e-3;
+  nlohmann::ordered_json buckets = nlohmann::ordered_json::array();
+  for (int k = 0; k < runtime::kTimingBuckets; ++k) {
+    buckets.push_back({{"below_us", k < runtime::kTimingBuckets - 1 ? nlohmann::ordered_json(runtime::kTimingBoundUs[k])
+                                                                    : nlohmann::ordered_json()},
+                       {"count", f.bucket[k]}});
+  }
+  j["buckets"] = buckets;
+  return j;
+}
+
+void summary_line(std::string& o, const char* what, const char* unit, const protocol::TimingField& f) {
+  const runtime::TimingSnapshot s = snapshot_of(f);
+  const auto bound = [](std::uint32_t us) {
+    char b[24];
+    if (us == 0xFFFFFFFFU) {
+      std::snprintf(b, sizeof b, "> %u us", runtime::kTimingBoundUs[runtime::kTimingBuckets - 2]);
+    } else {
+      std::snprintf(b, sizeof b, "<= %u us", us);
+    }
+    return std::string(b);
+  };
+  appendf(o, "%-10s p50 %s  p99 %s  max %.1f us  (%u %s)\n", what, bound(runtime::timing_quantile_bound_us(s, 0.5)).c_str(),
+          bound(runtime::timing_quantile_bound_us(s, 0.99)).c_str(), f.max_ns * 1e-3, f.count, unit);
+}
+
+}  // namespace
+
+nlohmann::ordered_json timing_json(const protocol::Timing& t) {
+  nlohmann::ordered_json j;
+  j["time_ms"] = t.time_ms;
+  j["tick_late"] = t.tick_measured != 0 ? histogram_json(t.tick_late) : nlohmann::ordered_json();
+  j["slow_run"] = histogram_json(t.slow_run);
+  return j;
+}
+
+std::string timing_summary(const protocol::Timing& t) {
+  std::string o;
+  if (t.tick_measured != 0) {
+    summary_line(o, "tick late", "ticks", t.tick_late);
+  } else {
+    o += "tick late  not measured by this board\n";
+  }
+  summary_line(o, "slow step", "steps", t.slow_run);
+  return o;
+}
+
+std::string timing_table(const protocol::Timing& t) {
+  std::string o = timing_summary(t);
+  appendf(o, "%-14s %12s %12s\n", "bucket", "tick late", "slow step");
+  for (int k = 0; k < runtime::kTimingBuckets; ++k) {
+    char name[24];
+    if (k < runtime::kTimingBuckets - 1) {
+      std::snprintf(name, sizeof name, "< %u us", runtime::kTimingBoundUs[k]);
+    } else {
+      std::snprintf(name, sizeof name, ">= %u us", runtime::kTimingBoundUs[k - 1]);
+    }
+    if (t.tick_measured != 0) {
+      appendf(o, "%-14s %12u %12u\n", name, t.tick_late.bucket[k], t.slow_run.bucket[k]);
+    } else {
+      appendf(o, "%-14s %12s %12u\n", name, "-", t.slow_run.bucket[k]);
+    }
+  }
+  return o;
+}
+
 nlohmann::ordered_json health_json(const LinkSession& s) {
   const LinkHealth& h = s.health();
   nlohmann::ordered_json j;
@@ -239,6 +326,13 @@ std::string status_text(const LinkSession& s, const StatusView& v) {
   o += '\n';
   appendf(o, "%sloops%s     fast %.1f us (max %.1f)  slow %.2f ms (max %.2f)\n", bold, off, t.fast_last_ns * 1e-3,
           t.fast_max_ns * 1e-3, t.slow_last_ns * 1e-6, t.slow_max_ns * 1e-6);
+  if (s.have_timing()) {
+    const std::string lines = timing_summary(s.timing());
+    std::size_t start = 0;
+    for (std::size_t end; (end = lines.find('\n', start)) != std::string::npos; start = end + 1) {
+      appendf(o, "%s%-10s%s%s\n", bold, start == 0 ? "timing" : "", off, lines.substr(start, end - start).c_str());
+    }
+  }
   appendf(o, "%sparams%s    loaded %s, seq %u%s\n", bold, off,
           runtime::to_string(static_cast<runtime::ImageLoad>(t.param_load)), t.param_seq,
           t.params_unsaved != 0 ? ", UNSAVED changes" : "");

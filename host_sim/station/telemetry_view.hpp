@@ -18,6 +18,13 @@ namespace stewart::station {
 nlohmann::ordered_json fault_names(std::uint32_t bits);
 // Every field of a telemetry frame, decoded and named (units in the names: _m, _rad, _q15).
 nlohmann::ordered_json telemetry_json(const protocol::Telemetry& t);
+// The timing message: each histogram with its bucket bounds, p50/p99 (the bound of the
+// bucket that holds them) and the maximum, in microseconds.
+nlohmann::ordered_json timing_json(const protocol::Timing& t);
+// One line per histogram: "tick late  p50 <= 10 us  p99 <= 50 us  max 61.2 us  (12034 ticks)".
+std::string timing_summary(const protocol::Timing& t);
+// The whole histogram as a table, for `stewartctl timing`.
+std::string timing_table(const protocol::Timing& t);
 // A command as sent (its fields by type, floats in SI units) and a reply, decoded.
 nlohmann::ordered_json command_json(const protocol::Command& c);
 nlohmann::ordered_json reply_json(const protocol::Reply& r);

@@ -26,6 +26,7 @@
 #include "station/link_transport.hpp"
 #include "station/param_client.hpp"
 #include "station/plotjuggler.hpp"
+#include "station/telemetry_view.hpp"
 
 namespace stewart::station {
 namespace {
@@ -94,6 +95,48 @@ TEST(LinkSession, MatchesAnswersAndCountsWhatIsLostOrBroken) {
   const Outcome none = s.request(arm, 30);
   EXPECT_EQ(none.kind, Outcome::Kind::timeout);
   EXPECT_EQ(describe(none), "no answer (timeout)");
+}
+
+TEST(LinkSession, KeepsTheTimingMessageAndTheStatusShowsIt) {
+  ScriptedTransport t;
+  LinkSession s(t, nullptr);
+  protocol::Telemetry tel{};
+  tel.seq = 1;
+  std::uint8_t p[protocol::kTelemetrySize];
+  t.queue_payload(p, protocol::encode_telemetry(tel, p, sizeof p));
+  protocol::Timing m{};
+  m.seq = 2;
+  m.time_ms = 5000;
+  m.tick_measured = 1;
+  m.tick_late.count = 1000;
+  m.tick_late.max_ns = 61'200;
+  m.tick_late.bucket[4] = 600;  // 10-20 us
+  m.tick_late.bucket[5] = 395;  // 20-50 us
+  m.tick_late.bucket[6] = 5;    // 50-100 us
+  m.slow_run.count = 499;
+  m.slow_run.max_ns = 3'100'000;
+  m.slow_run.bucket[10] = 499;  // 1-2 ms
+  std::uint8_t q[protocol::kTimingSize];
+  t.queue_payload(q, protocol::encode_timing(m, q, sizeof q));
+  for (int k = 0; k < 3; ++k) s.poll(0);
+  ASSERT_TRUE(s.have_timing());
+  EXPECT_EQ(s.health().telemetry_lost, 0U) << "the timing message's seq counts as received";
+  EXPECT_EQ(timing_summary(s.timing()),
+            "tick late  p50 <= 20 us  p99 <= 50 us  max 61.2 us  (1000 ticks)\n"
+            "slow step  p50 <= 2000 us  p99 <= 2000 us  max 3100.0 us  (499 steps)\n");
+  const nlohmann::ordered_json j = timing_json(s.timing());
+  EXPECT_EQ(j["tick_late"]["p99_le_us"], 50);
+  EXPECT_EQ(j["tick_late"]["buckets"][5]["below_us"], 50);
+  EXPECT_EQ(j["tick_late"]["buckets"][5]["count"], 395);
+  EXPECT_TRUE(j["tick_late"]["buckets"][15]["below_us"].is_null());
+  EXPECT_NE(status_text(s, {"scripted", false, false}).find("timing    tick late  p50 <= 20 us"), std::string::npos)
+      << status_text(s, {"scripted", false, false});
+  // A board that does not measure its tick says so, in words and as null.
+  m.tick_measured = 0;
+  m.tick_late = {};
+  EXPECT_EQ(timing_summary(m).substr(0, 38), "tick late  not measured by this board\n");
+  EXPECT_TRUE(timing_json(m)["tick_late"].is_null());
+  EXPECT_NE(timing_table(m).find("< 2000 us"), std::string::npos);
 }
 
 TEST(SerialTransport, CarriesFramesOverAPseudoTerminal) {

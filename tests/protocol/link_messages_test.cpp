@@ -217,6 +217,44 @@ TEST(LinkMessages, ParameterRepliesRoundTripAndFitAFrame) {
   EXPECT_EQ(decode_param_value(vb, kParamValueSize, w), LinkDecode::bad_version);
 }
 
+TEST(LinkMessages, TimingRoundTripsAndIsRefusedWhenMalformed) {
+  Timing t{};
+  t.seq = 0xBEEF;
+  t.time_ms = 0x12345678;
+  t.tick_measured = 1;
+  t.tick_late.count = 1000;
+  t.tick_late.max_ns = 0xFFFFFFFFU;
+  t.slow_run.count = 99;
+  t.slow_run.max_ns = 4'500'000;
+  for (int k = 0; k < kTimingBuckets; ++k) {
+    t.tick_late.bucket[k] = static_cast<std::uint32_t>(k * 1000 + 1);
+    t.slow_run.bucket[k] = static_cast<std::uint32_t>(0xF0000000U + k);
+  }
+  std::uint8_t buf[kTimingSize + 1];
+  ASSERT_EQ(encode_timing(t, buf, sizeof buf), kTimingSize);
+  EXPECT_EQ(encode_timing(t, buf, kTimingSize - 1), 0U);
+  EXPECT_EQ(message_size(MsgType::timing), kTimingSize);
+  EXPECT_LE(kTimingSize + 2, kLinkMaxPayload);
+  Timing u{};
+  ASSERT_EQ(decode_timing(buf, kTimingSize, u), LinkDecode::ok);
+  EXPECT_EQ(u.seq, t.seq);
+  EXPECT_EQ(u.time_ms, t.time_ms);
+  EXPECT_EQ(u.tick_measured, 1U);
+  EXPECT_EQ(std::memcmp(&u.tick_late, &t.tick_late, sizeof t.tick_late), 0);
+  EXPECT_EQ(std::memcmp(&u.slow_run, &t.slow_run, sizeof t.slow_run), 0);
+  // Exact length, version, and kind; `out` untouched on a refusal.
+  Timing untouched{};
+  untouched.seq = 7;
+  EXPECT_EQ(decode_timing(buf, kTimingSize - 1, untouched), LinkDecode::bad_length);
+  EXPECT_EQ(decode_timing(buf, kTimingSize + 1, untouched), LinkDecode::bad_length);
+  EXPECT_EQ(decode_timing(buf, 3, untouched), LinkDecode::too_short);
+  Telemetry not_timing{};
+  EXPECT_EQ(decode_telemetry(buf, kTimingSize, not_timing), LinkDecode::unknown_type);
+  buf[1] = 1;
+  EXPECT_EQ(decode_timing(buf, kTimingSize, untouched), LinkDecode::bad_version);
+  EXPECT_EQ(untouched.seq, 7U);
+}
+
 TEST(LinkMessages, TelemetryThroughFramingSplitAtEveryByte) {
   Telemetry t{};
   t.seq = 3;

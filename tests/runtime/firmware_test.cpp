@@ -3,6 +3,7 @@
 // side, and no heap.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -377,10 +378,51 @@ TEST(Firmware, TelemetryCarriesStateCountersAndTiming) {
   EXPECT_GT(t.counters[kImuFrames], 200U);
   EXPECT_GT(t.fast_max_ns, 0U);
   EXPECT_GT(t.slow_max_ns, 0U);
-  // Sequence numbers increase by one per message (replies share the counter).
+  // Sequence numbers increase by one per message (replies and the timing message share
+  // the counter).
   for (std::size_t i = 1; i < b->telemetry.size(); ++i) {
-    EXPECT_EQ(static_cast<std::uint16_t>(b->telemetry[i].seq - b->telemetry[i - 1].seq), 1U);
+    const std::uint16_t prev = b->telemetry[i - 1].seq;
+    const bool timing_between = std::any_of(b->timing.begin(), b->timing.end(), [&](const protocol::Timing& m) {
+      return m.seq == static_cast<std::uint16_t>(prev + 1U);
+    });
+    EXPECT_EQ(static_cast<std::uint16_t>(b->telemetry[i].seq - prev), timing_between ? 2U : 1U);
   }
+}
+
+TEST(Firmware, TimingMessageOnceASecondWithTheShellsLateness) {
+  TimingHistogram tick_late;
+  auto b = std::make_unique<FwBench>();
+  b->fw.attach_tick_lateness(&tick_late);
+  for (std::uint32_t ns : {500U, 3'000U, 3'000U, 150'000U}) tick_late.record_ns(ns);
+  b->run_ms(3005);
+  // One every kTimingPeriodSteps slow steps: at 1 s, 2 s, 3 s.
+  ASSERT_EQ(b->timing.size(), 3U);
+  for (std::size_t i = 0; i < b->timing.size(); ++i) {
+    const protocol::Timing& m = b->timing[i];
+    EXPECT_EQ(m.time_ms, 1000U * (i + 1)) << i;  // the 100th, 200th, 300th slow step
+    EXPECT_EQ(m.tick_measured, 1U);
+    EXPECT_EQ(m.tick_late.count, 4U);
+    EXPECT_EQ(m.tick_late.max_ns, 150'000U);
+    EXPECT_EQ(m.tick_late.bucket[0], 1U);  // < 1 us
+    EXPECT_EQ(m.tick_late.bucket[2], 2U);  // 2-5 us
+    EXPECT_EQ(m.tick_late.bucket[7], 1U);  // 100-200 us
+    // The slow step's run time: every step before this one.
+    EXPECT_EQ(m.slow_run.count, 100U * (i + 1) - 1U) << i;
+    std::uint32_t sum = 0;
+    for (std::uint32_t c : m.slow_run.bucket) sum += c;
+    EXPECT_EQ(sum, m.slow_run.count);
+    EXPECT_GT(m.slow_run.max_ns, 0U);
+  }
+  EXPECT_EQ(b->fw.slow_run_histogram().snapshot().count, b->fw.slow_stats().runs);
+}
+
+TEST(Firmware, TimingMessageSaysWhenTheShellDoesNotMeasureTheTick) {
+  auto b = std::make_unique<FwBench>();
+  b->run_ms(1005);
+  ASSERT_EQ(b->timing.size(), 1U);
+  EXPECT_EQ(b->timing[0].tick_measured, 0U);
+  EXPECT_EQ(b->timing[0].tick_late.count, 0U);
+  EXPECT_EQ(b->timing[0].slow_run.count, 99U);
 }
 
 TEST(Firmware, TaskTimingFromTheShellClock) {
