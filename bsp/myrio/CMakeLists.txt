@@ -1,4 +1,4 @@
-add_executable(stewart_fw main.cpp board_loop.cpp myrio_io.cpp nifpga.cpp serial.cpp udp.cpp param_file.cpp)
+add_executable(stewart_fw main.cpp board_loop.cpp bench_check.cpp myrio_io.cpp nifpga.cpp serial.cpp udp.cpp param_file.cpp)
 target_include_directories(stewart_fw PRIVATE ${PROJECT_SOURCE_DIR}/bsp/common)
 find_package(Threads REQUIRED)
 target_link_libraries(stewart_fw PRIVATE stewart_firmware stewart_warnings Threads::Threads ${CMAKE_DL_LIBS})
@@ -18,6 +18,23 @@ foreach(_bad "--frobnicate 1" "--link-port 0" "--link-peer nohost" "--pil 1.2.3.
   add_test(NAME ${STEWART_BUILD_NAME}.rejects${_id} COMMAND stewart_fw ${_args})
   set_tests_properties(${STEWART_BUILD_NAME}.rejects${_id} PROPERTIES WILL_FAIL TRUE)
 endforeach()
+
+# A stand-in for NI's libNiFpga.so (tests/myrio/fake_nifpga.c), with and without the two
+# symbols NI's wrapper never loads, and the test that runs this binary on it under qemu-arm:
+# the open sequence, the registers written against NI's offsets, --check, the stops.
+foreach(_variant with_init_fini without_init_fini)
+  add_library(fake_nifpga_${_variant} SHARED ${PROJECT_SOURCE_DIR}/tests/myrio/fake_nifpga.c)
+  set_target_properties(fake_nifpga_${_variant} PROPERTIES OUTPUT_NAME NiFpga
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fake_nifpga/${_variant})
+  target_compile_options(fake_nifpga_${_variant} PRIVATE -Wall -Wextra $<$<BOOL:${STEWART_WERROR}>:-Werror>)
+  target_link_libraries(fake_nifpga_${_variant} PRIVATE Threads::Threads)
+endforeach()
+target_compile_definitions(fake_nifpga_with_init_fini PRIVATE FAKE_WITH_INIT_FINI=1)
+add_test(NAME ${STEWART_BUILD_NAME}.fake_nifpga
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/myrio/fake_nifpga_e2e.py
+                 --binary $<TARGET_FILE:stewart_fw> --runtime ${STEWART_MYRIO_RUNTIME}
+                 --fakes ${CMAKE_BINARY_DIR}/fake_nifpga --stewartctl ${PROJECT_SOURCE_DIR}/build/host/bin/stewartctl)
+set_tests_properties(${STEWART_BUILD_NAME}.fake_nifpga PROPERTIES TIMEOUT 600)
 
 # Processor in the loop: this binary under qemu-arm against the host plant over UDP, run by
 # the host build's test program (presets put it in build/host): SIL's trajectory bit for bit.

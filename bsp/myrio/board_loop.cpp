@@ -18,7 +18,10 @@
 #include "params/board_myrio.hpp"
 #include "params/profile.hpp"
 #include "runtime/firmware.hpp"
+#include "rt_thread.hpp"
+#include "runtime/timing_histogram.hpp"
 #include "serial.hpp"
+#include "tick_timer.hpp"
 #include "udp.hpp"
 
 namespace stewart::bsp::myrio {
@@ -52,33 +55,17 @@ struct Shared {
   std::atomic<std::uint32_t> ticks{0};
   std::atomic<std::uint32_t> overruns{0};
   std::atomic<std::uint32_t> imu_bytes{0};
+  runtime::TimingHistogram tick_late;  // the timing message's (Firmware::attach_tick_lateness)
 };
-
-void add_ns(timespec& t, long ns) {
-  t.tv_nsec += ns;
-  while (t.tv_nsec >= 1'000'000'000L) {
-    t.tv_nsec -= 1'000'000'000L;
-    ++t.tv_sec;
-  }
-}
-long diff_ns(const timespec& a, const timespec& b) {
-  return (a.tv_sec - b.tv_sec) * 1'000'000'000L + (a.tv_nsec - b.tv_nsec);
-}
 
 void* tick_thread(void* arg) {
   Shared& s = *static_cast<Shared*>(arg);
-  timespec next{};
-  clock_gettime(CLOCK_MONOTONIC, &next);
+  TickTimer timer(kPeriod_ns);
+  timer.start();
   while (!g_stop.load(std::memory_order_relaxed)) {
-    add_ns(next, kPeriod_ns);
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) == EINTR) {
-    }
-    timespec now{};
-    clock_gettime(CLOCK_MONOTONIC, &now);
-    if (diff_ns(now, next) > kPeriod_ns) {
-      s.overruns.fetch_add(1, std::memory_order_relaxed);
-      next = now;
-    }
+    bool overrun = false;
+    s.tick_late.record_ns(timer.wait(overrun));
+    if (overrun) s.overruns.fetch_add(1, std::memory_order_relaxed);
     runtime::TickInputs in{};
     s.io.read_codes(in.adc_code);
     const runtime::TickOutputs out = s.fw->on_tick(in);
@@ -152,24 +139,6 @@ void* background_thread(void* arg) {
   return nullptr;
 }
 
-bool start_thread(pthread_t& t, void* (*fn)(void*), void* arg, int priority, const char*& error) {
-  pthread_attr_t attr;
-  pthread_attr_init(&attr);
-  pthread_attr_setinheritsched(&attr, PTHREAD_EXPLICIT_SCHED);
-  pthread_attr_setschedpolicy(&attr, SCHED_FIFO);
-  sched_param sp{};
-  sp.sched_priority = priority;
-  pthread_attr_setschedparam(&attr, &sp);
-  const int rc = pthread_create(&t, &attr, fn, arg);
-  pthread_attr_destroy(&attr);
-  if (rc != 0) {
-    error = rc == EPERM ? "cannot start a SCHED_FIFO thread: run as root (or with CAP_SYS_NICE)"
-                        : "cannot start the real-time threads";
-    return false;
-  }
-  return true;
-}
-
 int fail(const char* what, const char* why) {
   std::fprintf(stderr, "stewart_fw: %s: %s\n", what, why);
   return 1;
@@ -185,6 +154,7 @@ int run_board(const BoardOptions& o, runtime::Firmware& fw) {
   const char* error = "";
   Shared& s = g_shared;
   s.fw = &fw;
+  fw.attach_tick_lateness(&s.tick_late);
   s.writer.path = o.param_path != nullptr ? o.param_path : kDefaultParamPath;
   if (!s.io.start(o.fpga_library, o.bitfile != nullptr ? o.bitfile : b.bitfile, error)) {
     return fail("FPGA", error);
@@ -207,13 +177,13 @@ int run_board(const BoardOptions& o, runtime::Firmware& fw) {
     s.io.stop();
     return fail("threads", "cannot start the parameter writer");
   }
-  if (!start_thread(tick, tick_thread, &s, b.fast_priority, error)) {
+  if (!start_fifo_thread(tick, tick_thread, &s, b.fast_priority, error)) {
     g_stop.store(true);
     pthread_join(writer, nullptr);
     s.io.stop();
     return fail("threads", error);
   }
-  if (!start_thread(background, background_thread, &s, b.slow_priority, error)) {
+  if (!start_fifo_thread(background, background_thread, &s, b.slow_priority, error)) {
     g_stop.store(true);
     pthread_join(tick, nullptr);
     pthread_join(writer, nullptr);
@@ -226,8 +196,12 @@ int run_board(const BoardOptions& o, runtime::Firmware& fw) {
   pthread_join(background, nullptr);
   pthread_join(writer, nullptr);
   s.io.stop();
-  std::fprintf(stderr, "stewart_fw: stopped, drives off (%u ticks, %u overruns, %u FPGA I/O errors)\n",
-               s.ticks.load(), s.overruns.load(), s.io.io_errors());
+  const runtime::TimingSnapshot late = s.tick_late.snapshot();
+  std::fprintf(stderr,
+               "stewart_fw: stopped, drives off (%u ticks, %u overruns, tick lateness p99 <= %u us, max %.1f us, "
+               "%u FPGA I/O errors)\n",
+               s.ticks.load(), s.overruns.load(), runtime::timing_quantile_bound_us(late, 0.99), late.max_ns * 1e-3,
+               s.io.io_errors());
   return 0;
 }
 

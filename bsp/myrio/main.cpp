@@ -8,6 +8,8 @@
 //   stewart_fw --pil HOST:PORT        processor in the loop: the host plant over UDP in place
 //                                     of the FPGA and the IMU (bsp/common/pil_shell.hpp); a
 //                                     lab mode that accepts unsigned commands
+//   stewart_fw --check [--imu PATH] [--fpga-lib PATH] [--bitfile PATH] [--log PATH]
+//              [--lateness-s N]       the bench check before the first motion (bench_check.hpp)
 //   stewart_fw --selftest             the boot self test; exit 0 on pass
 // Exit status: 0 after a clean stop or a passed self test, 1 when it could not run, 2 for
 // bad arguments.
@@ -19,6 +21,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "bench_check.hpp"
 #include "board_loop.hpp"
 #include "key_file.hpp"
 #include "param_file.hpp"
@@ -36,6 +39,7 @@ constexpr const char* kUsage =
     "usage: stewart_fw [--imu PATH] [--link-port N] [--link-peer HOST:PORT] [--fpga-lib PATH] [--bitfile PATH]\n"
     "                  [--params PATH] [--insecure]\n"
     "       stewart_fw --provision-key FILE [--key-id N] [--params PATH]\n"
+    "       stewart_fw --check [--imu PATH] [--fpga-lib PATH] [--bitfile PATH] [--log PATH] [--lateness-s N]\n"
     "       stewart_fw --pil HOST:PORT\n"
     "       stewart_fw --selftest\n";
 // The PIL host answers within milliseconds; this long without a frame, it has gone.
@@ -145,6 +149,8 @@ int main(int argc, char** argv) {
   static char pil_host[256];
   bool pil = false;
   bool insecure = false;
+  bool check = false;
+  bsp::myrio::CheckOptions check_options;
   std::uint16_t pil_port = 0;
   const char* key_path = nullptr;
   unsigned key_id = 1;
@@ -162,6 +168,10 @@ int main(int argc, char** argv) {
       insecure = true;
       continue;
     }
+    if (std::strcmp(a, "--check") == 0) {
+      check = true;
+      continue;
+    }
     if (i + 1 >= argc) return usage("an option needs a value");
     const char* v = argv[++i];
     if (std::strcmp(a, "--imu") == 0) {
@@ -177,6 +187,13 @@ int main(int argc, char** argv) {
         return usage("--link-peer wants HOST:PORT");
       }
       o.peer_host = peer_host;
+    } else if (std::strcmp(a, "--log") == 0) {
+      check_options.log_path = v;
+    } else if (std::strcmp(a, "--lateness-s") == 0) {
+      char* end = nullptr;
+      const long s = std::strtol(v, &end, 10);
+      if (end == v || *end != '\0' || s < 1 || s > 60) return usage("--lateness-s wants 1-60");
+      check_options.lateness_s = static_cast<int>(s);
     } else if (std::strcmp(a, "--params") == 0) {
       o.param_path = v;
     } else if (std::strcmp(a, "--provision-key") == 0) {
@@ -192,6 +209,16 @@ int main(int argc, char** argv) {
     } else {
       return usage("unknown option");
     }
+  }
+  if (check) {
+    if (pil || key_path != nullptr || insecure) return usage("--check takes only --imu, --fpga-lib, --bitfile, --log, --lateness-s");
+    check_options.fpga_library = o.fpga_library;
+    check_options.bitfile = o.bitfile;
+    check_options.imu_path = o.imu_path;
+    return bsp::myrio::run_check(check_options, g_firmware);
+  }
+  if (check_options.lateness_s != 0 || std::strcmp(check_options.log_path, bsp::myrio::CheckOptions{}.log_path) != 0) {
+    return usage("--log and --lateness-s belong to --check");
   }
   const char* params_path = o.param_path != nullptr ? o.param_path : bsp::myrio::kDefaultParamPath;
   if (key_path != nullptr) return provision(key_path, static_cast<std::uint8_t>(key_id), params_path);

@@ -3,13 +3,14 @@
 #include <time.h>
 
 #include "params/board_myrio.hpp"
+#include "params/fastloop.hpp"
 
 namespace stewart::bsp::myrio {
 namespace {
 
 constexpr const params::MyRioBoard& kBoard = params::kMyRioBoard;
-constexpr int kReadyPolls = 100;  // 10 ms apart: a second for the personality to start
-constexpr std::uint8_t kDirectionLines = 0x3F;  // DIO 0-5 of each connector
+constexpr int kReadyPoll_ms = 10;
+constexpr std::uint8_t kDirectionLines = 0x3F;  // DIO 0-5 of each connector: outputs; 6-7 inputs
 
 }  // namespace
 
@@ -21,25 +22,26 @@ void MyRioIo::write_u8(std::uint32_t reg, std::uint8_t v) noexcept {
 }
 
 bool MyRioIo::start(const char* library, const char* bitfile, const char*& error) noexcept {
-  if (!fpga_.open(library, bitfile, kBoard.signature, kBoard.resource, error)) return false;
+  if (!fpga_.open(library, bitfile, kBoard.signature, kBoard.resource, kBoard.open_no_run, error)) return false;
   bool ready = false;
-  for (int i = 0; i < kReadyPolls && !(fpga_.read_bool(kBoard.sysrdy, ready) && ready); ++i) {
-    const timespec ten_ms{0, 10'000'000};
-    nanosleep(&ten_ms, nullptr);
+  for (int waited = 0; waited <= kBoard.sysrdy_timeout_ms && !(fpga_.read_bool(kBoard.sysrdy, ready) && ready);
+       waited += kReadyPoll_ms) {
+    const timespec poll{0, kReadyPoll_ms * 1'000'000L};
+    nanosleep(&poll, nullptr);
   }
   if (!ready) {
-    error = "the FPGA personality did not report SYSRDY within 1 s";
+    error = "the FPGA personality did not report SYSRDY within 5 s of NiFpga_Run";
+    fpga_.close();
     return false;
   }
   started_ = true;
   drives_off();
   write_u8(kBoard.dio_a_dir, kDirectionLines);
   write_u8(kBoard.dio_b_dir, kDirectionLines);
-  for (std::uint32_t sel : {kBoard.sysselect_a, kBoard.sysselect_b}) {
-    std::uint8_t v = 0;
-    if (!fpga_.read_u8(sel, v)) ++io_errors_;
-    write_u8(sel, static_cast<std::uint8_t>(v | kBoard.sysselect_pwm_bits));
-  }
+  // Whole: PWM 0-2 on their pins and every other function of the connector (SPI, encoder,
+  // I2C) off, whatever the register held, so DIO 0-7 are the direction lines they are wired as.
+  write_u8(kBoard.sysselect_a, kBoard.sysselect_pwm_bits);
+  write_u8(kBoard.sysselect_b, kBoard.sysselect_pwm_bits);
   for (const params::MyRioPwm& p : kBoard.pwm) {
     write_u8(p.cnfg, kBoard.pwm_cnfg_enabled);
     write_u8(p.cs, kBoard.pwm_cs_div1);
@@ -48,9 +50,21 @@ bool MyRioIo::start(const char* library, const char* bitfile, const char*& error
   }
   if (io_errors_ != 0) {
     error = "configuring the PWM channels and direction lines failed";
+    stop();
     return false;
   }
   return true;
+}
+
+std::uint16_t MyRioIo::compare_value(std::int32_t duty_q15) noexcept {
+  const std::uint32_t mag = static_cast<std::uint32_t>(duty_q15 < 0 ? -duty_q15 : duty_q15);
+  // |duty| of 32768 is the whole period of MAX + 1 counts. NI's PWM.c: the output is set
+  // as the counter wraps to 0 and cleared when it equals CMP, so CMP = MAX + 1 (never
+  // reached) would hold it high; that rests on the counter never passing MAX, which only
+  // the bench shows, so CMP stays within 0..MAX: the top duty is 1999/2000 (a 50 ns low
+  // pulse in 50 us, shorter than the L298N's switching times).
+  const std::uint32_t cmp = mag * (kBoard.pwm_max + 1U) / 32768U;
+  return static_cast<std::uint16_t>(cmp > kBoard.pwm_max ? kBoard.pwm_max : cmp);
 }
 
 void MyRioIo::read_codes(std::uint16_t codes[6]) noexcept {
@@ -60,7 +74,9 @@ void MyRioIo::read_codes(std::uint16_t codes[6]) noexcept {
       ++io_errors_;
       v = 0;
     }
-    codes[i] = static_cast<std::uint16_t>(v & 0x0FFFU);
+    // A 12-bit converter's code past its top is not a code: clamped to the top (which the
+    // firmware's open-pot check sees), not wrapped round to a small one by a mask.
+    codes[i] = v > params::kFastLoop.adc_max_code ? static_cast<std::uint16_t>(params::kFastLoop.adc_max_code) : v;
   }
 }
 
@@ -68,10 +84,7 @@ void MyRioIo::apply(const runtime::TickOutputs& out) noexcept {
   std::uint8_t dir[2] = {0, 0};
   for (int i = 0; i < 6; ++i) {
     const int d = out.drives_enabled ? out.duty_q15[i] : 0;
-    const std::uint32_t mag = static_cast<std::uint32_t>(d < 0 ? -d : d);
-    // |duty| of 32768 is the whole period (MAX + 1 counts).
-    const auto cmp = static_cast<std::uint16_t>(mag * (kBoard.pwm_max + 1U) / 32768U);
-    write_u16(kBoard.pwm[i].cmp, cmp);
+    write_u16(kBoard.pwm[i].cmp, compare_value(d));
     const int bit = 2 * (i % 3);
     if (d > 0) dir[i / 3] = static_cast<std::uint8_t>(dir[i / 3] | (1U << bit));
     if (d < 0) dir[i / 3] = static_cast<std::uint8_t>(dir[i / 3] | (1U << (bit + 1)));

@@ -18,10 +18,12 @@ inline constexpr std::uint8_t kLedImu = 1U << 3;        // IMU frames are arrivi
 
 class MyRioIo {
  public:
-  // Opens the FPGA, waits for the personality to be ready, routes and configures the PWM
-  // channels and direction lines, drives off. False with a message on any failure.
+  // Opens the FPGA as NI's MyRio_Open does (NoRun, reset, run, up to 5 s for SYSRDY), writes
+  // the select registers whole, configures the PWM channels and direction lines, drives
+  // off. False with a message on any failure, and the session closed.
   bool start(const char* library, const char* bitfile, const char*& error) noexcept;
-  // Codes of the six pots; a failed read reports 0 (an open pot: the firmware faults).
+  // Codes of the six pots, at most 4095; a failed read reports 0 (an open pot: the firmware
+  // faults) and is counted.
   void read_codes(std::uint16_t codes[6]) noexcept;
   // Duties and directions; with the drives disabled, both direction lines low (coast).
   void apply(const runtime::TickOutputs& out) noexcept;
@@ -29,6 +31,10 @@ class MyRioIo {
   void leds(std::uint8_t bits) noexcept;
   void stop() noexcept;
   std::uint32_t io_errors() const noexcept { return io_errors_; }
+  bool started() const noexcept { return started_; }
+  NiFpga::Status last_status() const noexcept { return fpga_.last_status(); }
+  // The PWM compare value for a duty (sign ignored), within 0..MAX.
+  static std::uint16_t compare_value(std::int32_t duty_q15) noexcept;
 
  private:
   void write_u16(std::uint32_t reg, std::uint16_t v) noexcept;
