@@ -1,5 +1,5 @@
 // libFuzzer target for the link messages: any payload into every decoder (commands, replies,
-// telemetry, parameter pages and values; no crash or UB); whatever a decoder accepts must
+// telemetry, parameter pages and values, timing; no crash or UB); whatever a decoder accepts must
 // re-encode to exactly the bytes it came from, and a Firmware fed the bytes as link frames
 // must stay within its contract (a reply per frame, no fault from link input alone).
 #include <cstddef>
@@ -44,6 +44,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   ParamValue v{};
   if (decode_param_value(data, size, v) == LinkDecode::ok) {
     const std::size_t n = encode_param_value(v, again, sizeof again);
+    if (n != size || std::memcmp(again, data, n) != 0) std::abort();
+  }
+  Timing m{};
+  if (decode_timing(data, size, m) == LinkDecode::ok) {
+    const std::size_t n = encode_timing(m, again, sizeof again);
     if (n != size || std::memcmp(again, data, n) != 0) std::abort();
   }
   // The same bytes as one command frame to a firmware in BOOT: answered, nothing raised.
