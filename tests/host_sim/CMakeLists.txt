@@ -18,6 +18,17 @@ add_executable(board_files_tests board_files_test.cpp)
 target_link_libraries(board_files_tests PRIVATE stewart_bsp_posix stewart_warnings ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
 add_test(NAME ${STEWART_TEST_PREFIX}.board_files COMMAND board_files_tests)
 
+# The myRIO shell's FPGA I/O against the stand-in for NI's library, built for the host.
+add_library(fake_nifpga_host SHARED ${PROJECT_SOURCE_DIR}/tests/myrio/fake_nifpga.c)
+set_target_properties(fake_nifpga_host PROPERTIES OUTPUT_NAME NiFpga LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fake_nifpga)
+target_link_libraries(fake_nifpga_host PRIVATE Threads::Threads)
+add_executable(myrio_io_tests myrio_io_test.cpp ${PROJECT_SOURCE_DIR}/bsp/myrio/myrio_io.cpp ${PROJECT_SOURCE_DIR}/bsp/myrio/nifpga.cpp)
+target_include_directories(myrio_io_tests PRIVATE ${PROJECT_SOURCE_DIR}/bsp/myrio)
+target_compile_definitions(myrio_io_tests PRIVATE STEWART_FAKE_NIFPGA="$<TARGET_FILE:fake_nifpga_host>")
+target_link_libraries(myrio_io_tests PRIVATE stewart_firmware stewart_warnings ${CMAKE_DL_LIBS} ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
+add_dependencies(myrio_io_tests fake_nifpga_host)
+add_test(NAME ${STEWART_TEST_PREFIX}.myrio_io COMMAND myrio_io_tests)
+
 # The real-time twin over UDP on loopback (real time, about 9 s).
 add_executable(twin_tests twin_test.cpp)
 target_link_libraries(twin_tests PRIVATE stewart_sil stewart_warnings ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
