@@ -10,7 +10,7 @@ add_test(NAME ${STEWART_BUILD_NAME}.qemu_arm_selftest COMMAND stewart_fw --selft
 set_tests_properties(${STEWART_BUILD_NAME}.qemu_arm_selftest PROPERTIES PASS_REGULAR_EXPRESSION "pi_trace .*selftest=pass.*slow_loop .*selftest=pass")
 # Without NI's library (this machine), the board mode must say what is missing and stop.
 add_test(NAME ${STEWART_BUILD_NAME}.without_nifpga_says_so
-         COMMAND sh -c "qemu-arm -L ${STEWART_MYRIO_RUNTIME} $<TARGET_FILE:stewart_fw> --imu /dev/null 2>&1; test $? -eq 1")
+         COMMAND sh -c "qemu-arm -L ${STEWART_MYRIO_RUNTIME} $<TARGET_FILE:stewart_fw> --imu /dev/null --lock ${CMAKE_CURRENT_BINARY_DIR}/test.lock 2>&1; test $? -eq 1")
 set_tests_properties(${STEWART_BUILD_NAME}.without_nifpga_says_so PROPERTIES PASS_REGULAR_EXPRESSION "stewart_fw: FPGA: libNiFpga.so")
 foreach(_bad "--frobnicate 1" "--link-port 0" "--link-peer nohost" "--pil 1.2.3.4" "--selftest --imu x" "--imu")
   string(MAKE_C_IDENTIFIER "${_bad}" _id)

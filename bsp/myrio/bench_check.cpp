@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "instance_lock.hpp"
 #include "myrio_io.hpp"
 #include "params/board_myrio.hpp"
 #include "params/fastloop.hpp"
@@ -218,6 +219,11 @@ class BenchCheck {
               kBoard.resource);
     log_.line("Every output stays off except during a direction test; Ctrl-C stops with every output off.");
     const char* error = "";
+    if (!lock_.take(o_.lock_path != nullptr ? o_.lock_path : kBoard.lock_path, error)) {
+      log_.line("FAIL FPGA: %s", error);
+      ++failed_;
+      return 1;
+    }
     if (!io_.start(o_.fpga_library, bitfile(), error)) {
       log_.line("FAIL FPGA: %s", error);
       ++failed_;
@@ -484,6 +490,7 @@ class BenchCheck {
   const CheckOptions& o_;
   runtime::Firmware& fw_;
   CheckLog log_;
+  InstanceLock lock_;
   MyRioIo io_;
   int failed_ = 0;
   int unconfirmed_ = 0;

@@ -22,6 +22,7 @@ struct CheckOptions {
   const char* imu_path = "/dev/ttyUSB0";
   const char* log_path = "/var/log/stewart_check.log";
   int lateness_s = 0;                // params' if 0
+  const char* lock_path = nullptr;   // params' if unset
 };
 
 int run_check(const CheckOptions& o, runtime::Firmware& fw);

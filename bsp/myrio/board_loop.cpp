@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "instance_lock.hpp"
 #include "myrio_io.hpp"
 #include "param_file.hpp"
 #include "params/board_myrio.hpp"
@@ -156,6 +157,8 @@ int run_board(const BoardOptions& o, runtime::Firmware& fw) {
   s.fw = &fw;
   fw.attach_tick_lateness(&s.tick_late);
   s.writer.path = o.param_path != nullptr ? o.param_path : kDefaultParamPath;
+  static InstanceLock lock;
+  if (!lock.take(o.lock_path != nullptr ? o.lock_path : b.lock_path, error)) return fail("FPGA", error);
   if (!s.io.start(o.fpga_library, o.bitfile != nullptr ? o.bitfile : b.bitfile, error)) {
     return fail("FPGA", error);
   }

@@ -27,6 +27,7 @@ struct BoardOptions {
   const char* peer_host = nullptr;  // the last peer with an accepted command if unset
   std::uint16_t peer_port = 0;
   const char* param_path = nullptr;  // kDefaultParamPath if unset
+  const char* lock_path = nullptr;   // params' if unset
 };
 
 // Runs until a signal; the exit status (0 after a clean stop, 1 if it could not start).

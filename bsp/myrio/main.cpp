@@ -1,6 +1,6 @@
 // NI myRIO-1900 entry point (NI Linux Real-Time).
 //   stewart_fw [--imu PATH] [--link-port N] [--link-peer HOST:PORT] [--fpga-lib PATH]
-//              [--bitfile PATH] [--params PATH] [--insecure]
+//              [--bitfile PATH] [--params PATH] [--lock PATH] [--insecure]
 //                                     the firmware on the board (bsp/myrio/board_loop.hpp)
 //   stewart_fw --provision-key FILE [--key-id N] [--params PATH]
 //                                     the local provisioning step: the signing key into the
@@ -8,8 +8,8 @@
 //   stewart_fw --pil HOST:PORT        processor in the loop: the host plant over UDP in place
 //                                     of the FPGA and the IMU (bsp/common/pil_shell.hpp); a
 //                                     lab mode that accepts unsigned commands
-//   stewart_fw --check [--imu PATH] [--fpga-lib PATH] [--bitfile PATH] [--log PATH]
-//              [--lateness-s N]       the bench check before the first motion (bench_check.hpp)
+//   stewart_fw --check [--imu PATH] [--fpga-lib PATH] [--bitfile PATH] [--lock PATH]
+//              [--log PATH] [--lateness-s N]  the bench check before the first motion (bench_check.hpp)
 //   stewart_fw --selftest             the boot self test; exit 0 on pass
 // Exit status: 0 after a clean stop or a passed self test, 1 when it could not run, 2 for
 // bad arguments.
@@ -37,9 +37,10 @@ using namespace stewart;
 
 constexpr const char* kUsage =
     "usage: stewart_fw [--imu PATH] [--link-port N] [--link-peer HOST:PORT] [--fpga-lib PATH] [--bitfile PATH]\n"
-    "                  [--params PATH] [--insecure]\n"
+    "                  [--params PATH] [--lock PATH] [--insecure]\n"
     "       stewart_fw --provision-key FILE [--key-id N] [--params PATH]\n"
-    "       stewart_fw --check [--imu PATH] [--fpga-lib PATH] [--bitfile PATH] [--log PATH] [--lateness-s N]\n"
+    "       stewart_fw --check [--imu PATH] [--fpga-lib PATH] [--bitfile PATH] [--lock PATH] [--log PATH]\n"
+    "                  [--lateness-s N]\n"
     "       stewart_fw --pil HOST:PORT\n"
     "       stewart_fw --selftest\n";
 // The PIL host answers within milliseconds; this long without a frame, it has gone.
@@ -187,6 +188,8 @@ int main(int argc, char** argv) {
         return usage("--link-peer wants HOST:PORT");
       }
       o.peer_host = peer_host;
+    } else if (std::strcmp(a, "--lock") == 0) {
+      o.lock_path = v;
     } else if (std::strcmp(a, "--log") == 0) {
       check_options.log_path = v;
     } else if (std::strcmp(a, "--lateness-s") == 0) {
@@ -211,10 +214,11 @@ int main(int argc, char** argv) {
     }
   }
   if (check) {
-    if (pil || key_path != nullptr || insecure) return usage("--check takes only --imu, --fpga-lib, --bitfile, --log, --lateness-s");
+    if (pil || key_path != nullptr || insecure) return usage("--check takes only --imu, --fpga-lib, --bitfile, --lock, --log, --lateness-s");
     check_options.fpga_library = o.fpga_library;
     check_options.bitfile = o.bitfile;
     check_options.imu_path = o.imu_path;
+    check_options.lock_path = o.lock_path;
     return bsp::myrio::run_check(check_options, g_firmware);
   }
   if (check_options.lateness_s != 0 || std::strcmp(check_options.log_path, bsp::myrio::CheckOptions{}.log_path) != 0) {

@@ -49,6 +49,7 @@ struct MyRioBoard {
   int fast_priority;        // SCHED_FIFO: the tick
   int slow_priority;        // SCHED_FIFO: IMU, link and the slow step
   std::uint16_t link_port;  // UDP
+  const char* lock_path;    // held by whichever stewart_fw has the FPGA (bsp/myrio/instance_lock.hpp)
   MyRioCheck check;
 };
 
@@ -76,6 +77,7 @@ inline constexpr MyRioBoard kMyRioBoard{
     80,
     60,
     5005,
+    "/var/run/stewart_fw.lock",
     {
         8192,  // 25 %: a free leg moves ~9 mm/s, enough to see and to move its pot, little
                //   enough that a wrong direction stops short of the end in a 0.3 s pulse

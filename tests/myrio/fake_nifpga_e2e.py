@@ -149,11 +149,11 @@ def free_udp_port():
 
 
 class Run:
-    def __init__(self, args, tmp, name, lib, env=None, fw_args=(), stdin=subprocess.DEVNULL):
+    def __init__(self, args, tmp, name, lib, env=None, fw_args=(), stdin=subprocess.DEVNULL, lock="fpga.lock"):
         self.log = os.path.join(tmp, f"{name}.calls")
         e = dict(os.environ, FAKE_NIFPGA_LOG=self.log, **(env or {}))
         self.p = subprocess.Popen(["qemu-arm", "-L", args.runtime, args.binary, "--fpga-lib", f"{args.fakes}/{lib}/libNiFpga.so",
-                                   *fw_args], env=e, stdin=stdin, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                   "--lock", os.path.join(tmp, lock), *fw_args], env=e, stdin=stdin, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                                   bufsize=1)
         self.out = []
 
@@ -214,6 +214,12 @@ def test_start_and_stop(args, tmp, imu):
     timing = None
     try:
         time.sleep(2.0)
+        # A bench check while the firmware runs would reset the FPGA under it: refused.
+        other = check_run(args, tmp, "check_while_running", imu)
+        other.send("off\n")
+        rc_other = other.finish()
+        check(rc_other == 1 and "another stewart_fw holds the FPGA" in other.stdout and not other.calls(),
+              "--check refuses while the firmware holds the FPGA, and never opens it", other.stdout[-600:])
         if os.path.exists(args.stewartctl):
             r = subprocess.run([args.stewartctl, "--udp", f"127.0.0.1:{port}", "--unsigned", "--timeout", "10", "timing"],
                                capture_output=True, text=True, timeout=60)
