@@ -138,6 +138,31 @@ struct PotReading {
   int min = 0, max = 0;
 };
 
+// Durations in 1 us bins up to 2 ms (the last bin holds everything longer), with the exact
+// maximum: p50 and p99 to the microsecond, in 8 KiB whatever the run's length.
+struct MicrosecondHistogram {
+  static constexpr int kBins = 2001;
+  std::uint32_t bin[kBins] = {};
+  std::uint32_t count = 0;
+  std::uint32_t max_ns = 0;
+  void record(std::uint32_t ns) {
+    const std::uint32_t us = ns / 1000U;
+    ++bin[us < kBins - 1 ? us : kBins - 1];
+    ++count;
+    if (ns > max_ns) max_ns = ns;
+  }
+  // The p-quantile in us (the lower edge of its bin; kBins - 1 means "2 ms or more").
+  int quantile_us(double p) const {
+    const double rank = p * count;
+    std::uint64_t seen = 0;
+    for (int k = 0; k < kBins; ++k) {
+      seen += bin[k];
+      if (seen > 0 && static_cast<double>(seen) >= rank) return k;
+    }
+    return kBins - 1;
+  }
+};
+
 // The tick of the board (pots in, on_tick, outputs forced off) in the firmware's real-time
 // thread, for the lateness measurement.
 struct TickRun {
@@ -146,9 +171,8 @@ struct TickRun {
   int ticks = 0;
   int done = 0;
   std::uint32_t overruns = 0;
-  std::uint32_t late_ns[kMaxLateness_s * 1000] = {};
-  std::uint32_t work_ns[kMaxLateness_s * 1000] = {};
-  runtime::TimingHistogram late;
+  MicrosecondHistogram late_fine, work;
+  runtime::TimingHistogram late;  // the timing message's buckets, as telemetry will show them
 };
 
 std::uint32_t now_ns() {
@@ -171,8 +195,8 @@ void* tick_run_thread(void* arg) {
     runtime::TickOutputs out = r.fw->on_tick(in);
     out.drives_enabled = false;  // the check never drives from the firmware
     r.io->apply(out);
-    r.work_ns[k] = now_ns() - t0;
-    r.late_ns[k] = late;
+    r.work.record(now_ns() - t0);
+    r.late_fine.record(late);
     r.late.record_ns(late);
     if (overrun) ++r.overruns;
     r.done = k + 1;
@@ -181,13 +205,6 @@ void* tick_run_thread(void* arg) {
 }
 
 TickRun g_tick_run;
-
-std::uint32_t quantile(std::uint32_t* v, int n, double p) {
-  if (n <= 0) return 0;
-  const int k = std::min(n - 1, static_cast<int>(p * n));
-  std::nth_element(v, v + k, v + n);
-  return v[k];
-}
 
 class BenchCheck {
  public:
@@ -456,14 +473,13 @@ class BenchCheck {
       return true;
     }
     const runtime::TimingSnapshot h = r.late.snapshot();
-    const std::uint32_t late_max = *std::max_element(r.late_ns, r.late_ns + n);
-    const std::uint32_t work_max = *std::max_element(r.work_ns, r.work_ns + n);
-    const std::uint32_t late_p50 = quantile(r.late_ns, n, 0.50), late_p99 = quantile(r.late_ns, n, 0.99);
-    const std::uint32_t work_p50 = quantile(r.work_ns, n, 0.50), work_p99 = quantile(r.work_ns, n, 0.99);
+    const std::uint32_t late_max = r.late_fine.max_ns, work_max = r.work.max_ns;
+    const int late_p99 = r.late_fine.quantile_us(0.99);
     log_.line("  %d ticks, %u a whole period late", n, r.overruns);
-    log_.line("  wake-up lateness: p50 %.1f us, p99 %.1f us, max %.1f us", late_p50 * 1e-3, late_p99 * 1e-3, late_max * 1e-3);
-    log_.line("  tick work (pots, on_tick, outputs): p50 %.1f us, p99 %.1f us, max %.1f us", work_p50 * 1e-3,
-              work_p99 * 1e-3, work_max * 1e-3);
+    log_.line("  wake-up lateness: p50 %d us, p99 %d us, max %.1f us", r.late_fine.quantile_us(0.50), late_p99,
+              late_max * 1e-3);
+    log_.line("  tick work (pots, on_tick, outputs): p50 %d us, p99 %d us, max %.1f us", r.work.quantile_us(0.50),
+              r.work.quantile_us(0.99), work_max * 1e-3);
     log_.line("  lateness histogram:");
     for (int k = 0; k < runtime::kTimingBuckets; ++k) {
       if (h.bucket[k] == 0) continue;
@@ -481,7 +497,7 @@ class BenchCheck {
     if (!meets) ++failed_;
     log_.line("  %s", meets ? "meets the 1 kHz loop: the latest wake-up plus the longest tick ends before the next tick"
                             : "FAIL: does NOT meet the 1 kHz loop (a tick would still run at the next deadline)");
-    if (meets && late_p99 > static_cast<std::uint32_t>(kCheck.lateness_p99_warn_us) * 1000U) {
+    if (meets && late_p99 > kCheck.lateness_p99_warn_us) {
       log_.line("  note: p99 lateness above %d us: something else runs at a high priority", kCheck.lateness_p99_warn_us);
     }
     return true;
