@@ -29,6 +29,23 @@ def sh(args, expect=0, **kw):
     return p
 
 
+def start_and_signal(manifest, sim, results, jobs, lines, sig):
+    """A shard of the whole manifest started in its own process group and, once its file has
+    `lines` records, `sig` sent to the group (the runs in flight included); the process,
+    with stderr still to read."""
+    os.makedirs(results)
+    shard = results + "/shard-1-of-1.jsonl"
+    proc = subprocess.Popen(TOOL + ["run", manifest, "--jobs", str(jobs), "--out", results, "--sim", sim],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    deadline = time.time() + 120
+    while time.time() < deadline:
+        if os.path.exists(shard) and sum(1 for _ in open(shard)) >= lines:
+            break
+        time.sleep(0.02)
+    os.killpg(proc.pid, sig)
+    return proc, shard
+
+
 def comparable(path):
     """The merged records without what depends on the machine."""
     with open(path) as f:
@@ -101,17 +118,8 @@ def main():
     # A shard killed in the middle (SIGKILL, then a line cut short as a kill mid-write
     # leaves it) and started again.
     kill = os.path.join(work, "kill")
-    os.makedirs(kill + "/results")
-    shard = kill + "/results/shard-1-of-1.jsonl"
-    proc = subprocess.Popen(TOOL + ["run", manifest, "--jobs", "1", "--out", kill + "/results", "--sim", sim],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
-    deadline = time.time() + 120
-    while time.time() < deadline:
-        if os.path.exists(shard) and sum(1 for _ in open(shard)) >= 5:
-            break
-        time.sleep(0.02)
-    os.killpg(proc.pid, signal.SIGKILL)
-    proc.wait()
+    proc, shard = start_and_signal(manifest, sim, kill + "/results", 1, 5, signal.SIGKILL)
+    proc.communicate(timeout=60)
     with open(shard) as f:
         before = sum(1 for _ in f)
     check(5 <= before < 16, f"the shard was killed with {before} of 16 runs written")
@@ -134,16 +142,7 @@ def main():
     # Ctrl-C (SIGINT to the whole process group, the runs in flight included): the shard
     # stops, records no run that was cut off, and resumed gives the same campaign.
     intr = os.path.join(work, "interrupt")
-    os.makedirs(intr + "/results")
-    shard = intr + "/results/shard-1-of-1.jsonl"
-    proc = subprocess.Popen(TOOL + ["run", manifest, "--jobs", "2", "--out", intr + "/results", "--sim", sim],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True)
-    deadline = time.time() + 120
-    while time.time() < deadline:
-        if os.path.exists(shard) and sum(1 for _ in open(shard)) >= 4:
-            break
-        time.sleep(0.02)
-    os.killpg(proc.pid, signal.SIGINT)
+    proc, shard = start_and_signal(manifest, sim, intr + "/results", 2, 4, signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     with open(shard) as f:
         cut = [json.loads(line) for line in f]

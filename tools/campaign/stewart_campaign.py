@@ -299,20 +299,33 @@ def _check_shards(a, runs):
         raise SpecError("--jobs: at least 1")
 
 
+class _Launch:
+    """What both launchers (slurm, parallel) start from: the manifest checked against the
+    shard count, this tool and the simulator, and where results and the report go."""
+
+    def __init__(self, a):
+        self.header, runs = campaign_spec.read_manifest(a.manifest)
+        _check_shards(a, runs)
+        tool, self.sim = self_command(a.sim)
+        self.tool = " ".join(shlex.quote(x) for x in tool)
+        self.manifest = os.path.abspath(a.manifest)
+        self.out = _out_dir(a)
+        self.report = os.path.join(os.path.dirname(self.out), "report")
+
+    def merge_command(self):
+        return (f"{self.tool} merge {shlex.quote(self.manifest)} --results {shlex.quote(self.out)} "
+                f"--out {shlex.quote(self.report)} --sim {shlex.quote(self.sim)}")
+
+
 def cmd_slurm(a):
-    header, runs = campaign_spec.read_manifest(a.manifest)
-    _check_shards(a, runs)
-    tool, sim = self_command(a.sim)
-    manifest = os.path.abspath(a.manifest)
-    out = _out_dir(a)
+    launch = _Launch(a)
+    q, manifest, out, sim, report = launch.tool, launch.manifest, launch.out, launch.sim, launch.report
     scripts = os.path.abspath(a.scripts or os.path.dirname(manifest))
-    report = os.path.join(os.path.dirname(out), "report")
     os.makedirs(scripts, exist_ok=True)
-    name = header["campaign"]
+    name = launch.header["campaign"]
     extra = ""
     if a.partition:
         extra += f"#SBATCH --partition={a.partition}\n"
-    q = " ".join(shlex.quote(x) for x in tool)
     array = f"""#!/bin/bash
 # {name}: one Slurm array task per shard of {manifest}.
 # A task that is cancelled or requeued and runs again skips the runs its shard file has.
@@ -333,7 +346,7 @@ exec {q} run {shlex.quote(manifest)} --shard "$SLURM_ARRAY_TASK_ID/{a.shards}" \
 #SBATCH --time=00:30:00
 #SBATCH --output={scripts}/slurm-merge-%j.out
 {extra}set -euo pipefail
-exec {q} merge {shlex.quote(manifest)} --results {shlex.quote(out)} --out {shlex.quote(report)} --sim {shlex.quote(sim)}
+exec {launch.merge_command()}
 """
     submit = f"""#!/bin/bash
 # Submits the shards of {name} as a job array and the merge as a job that depends on it.
@@ -354,23 +367,16 @@ echo "array job $array ({a.shards} shards), merge job ${{merge%%;*}}; report in 
 
 
 def cmd_parallel(a):
-    header, runs = campaign_spec.read_manifest(a.manifest)
-    _check_shards(a, runs)
-    tool, sim = self_command(a.sim)
-    manifest = os.path.abspath(a.manifest)
-    out = _out_dir(a)
-    report = os.path.join(os.path.dirname(out), "report")
-    q = " ".join(shlex.quote(x) for x in tool)
+    launch = _Launch(a)
     par = ["parallel", "--halt", "never", "--line-buffer"]
     if a.sshlogin:
         # Every host sees the same paths (a shared file system), so the shards' files meet.
         par += ["--sshlogin", a.sshlogin, "--workdir", "."]
     par += ["--jobs", str(a.parallel_jobs)]
-    run = (f"{q} run {shlex.quote(manifest)} --shard {{}}/{a.shards} --jobs {a.jobs} "
-           f"--out {shlex.quote(out)} --sim {shlex.quote(sim)}")
-    merge = f"{q} merge {shlex.quote(manifest)} --results {shlex.quote(out)} --out {shlex.quote(report)} --sim {shlex.quote(sim)}"
+    run = (f"{launch.tool} run {shlex.quote(launch.manifest)} --shard {{}}/{a.shards} --jobs {a.jobs} "
+           f"--out {shlex.quote(launch.out)} --sim {shlex.quote(launch.sim)}")
     print(" ".join(shlex.quote(x) for x in par) + f" {shlex.quote(run)} ::: $(seq 1 {a.shards})" +
-          f" ; {merge}")
+          f" ; {launch.merge_command()}")
     return 0
 
 
