@@ -116,22 +116,19 @@ int main(int argc, char** argv) {
         const sim::SilResult r = sim::run_sil(c);
 
         std::string problem;
-        std::uint32_t allowed = 0;
         if (!r.ok) problem = r.error;
-        for (std::size_t i = 0; i < r.injected.size(); ++i) {
-          const sim::FaultEvent& e = r.injected[i];
-          const int bit = sim::expected_fault_bit(e);
-          const double deadline = sim::detection_deadline_s(e);
-          allowed |= sim::allowed_fault_bits(e);
-          if (bit >= 0 && deadline > 0.0) {
-            if (r.detected_after_s[i] < 0.0 || r.detected_after_s[i] > deadline) {
-              problem = std::string(sim::to_string(e.kind)) + " not detected within " + std::to_string(deadline) + " s";
-            } else if (r.first_faults != (1U << bit)) {
-              problem = std::string(sim::to_string(e.kind)) + " was not the first fault raised";
-            }
+        const sim::FaultJudgment judged = sim::judge_faults(r.injected, r.detected_after_s, r.first_faults, r.faults_seen);
+        for (std::size_t i = 0; i < judged.events.size(); ++i) {
+          const sim::EventJudgment& ev = judged.events[i];
+          if (!ev.judged()) continue;
+          if (!ev.on_time()) {
+            problem = std::string(sim::to_string(r.injected[i].kind)) + " not detected within " +
+                      std::to_string(ev.deadline_s) + " s";
+          } else if (!ev.first) {
+            problem = std::string(sim::to_string(r.injected[i].kind)) + " was not the first fault raised";
           }
         }
-        if ((r.faults_seen & ~allowed) != 0U) problem = "a fault nobody injected (bits " + std::to_string(r.faults_seen & ~allowed) + ")";
+        if (judged.unexpected_bits != 0U) problem = "a fault nobody injected (bits " + std::to_string(judged.unexpected_bits) + ")";
         if (r.non_finite) problem = "non-finite state";
         if (r.fw_heap_allocs != 0U) problem = "firmware heap allocation";
         const bool overrun_injected = !c.faults.empty() && c.faults[0].kind == sim::FaultKind::slow_overrun;
@@ -141,10 +138,10 @@ int main(int argc, char** argv) {
         t.sim_s += r.sim_s + r.boot_s;
         t.wall_s += r.wall_s;
         ++t.runs;
-        for (std::size_t i = 0; i < r.injected.size(); ++i) {
-          if (sim::detection_deadline_s(r.injected[i]) > 0.0) {
+        for (const sim::EventJudgment& ev : judged.events) {
+          if (ev.deadline_s > 0.0) {
             ++t.injected;
-            if (r.detected_after_s[i] >= 0.0) ++t.detected;
+            if (ev.detected_after_s >= 0.0) ++t.detected;
           }
         }
         t.allocs += r.fw_heap_allocs;

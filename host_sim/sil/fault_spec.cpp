@@ -117,4 +117,22 @@ std::uint32_t allowed_fault_bits(const FaultEvent& e) {
   return bits;
 }
 
+FaultJudgment judge_faults(const std::vector<FaultEvent>& injected, const std::vector<double>& detected_after_s,
+                           std::uint32_t first_faults, std::uint32_t faults_seen) {
+  FaultJudgment j;
+  std::uint32_t allowed = 0;
+  for (std::size_t i = 0; i < injected.size(); ++i) {
+    const FaultEvent& e = injected[i];
+    allowed |= allowed_fault_bits(e);
+    EventJudgment ev{};
+    ev.expected_bit = expected_fault_bit(e);
+    ev.deadline_s = detection_deadline_s(e);
+    ev.detected_after_s = i < detected_after_s.size() ? detected_after_s[i] : -1.0;
+    ev.first = ev.expected_bit >= 0 && first_faults == (1U << ev.expected_bit);
+    j.events.push_back(ev);
+  }
+  j.unexpected_bits = faults_seen & ~allowed;
+  return j;
+}
+
 }  // namespace stewart::sim

@@ -47,4 +47,22 @@ double detection_deadline_s(const FaultEvent& e);
 // stuck background stops reading the IMU as well).
 std::uint32_t allowed_fault_bits(const FaultEvent& e);
 
+// A run's faults judged against what was injected, once, for stewart_soak and the summary
+// that the campaigns read: per event, the fault it must raise, by when, when it was raised
+// and whether it was the first; and the faults no event explains.
+struct EventJudgment {
+  int expected_bit;         // -1: the kind is only counted
+  double deadline_s;        // < 0: no deadline (detection_deadline_s)
+  double detected_after_s;  // < 0: not raised
+  bool first;               // the run's first fault was this one alone
+  bool judged() const { return expected_bit >= 0 && deadline_s > 0.0; }
+  bool on_time() const { return detected_after_s >= 0.0 && detected_after_s <= deadline_s; }
+};
+struct FaultJudgment {
+  std::vector<EventJudgment> events;  // in the order injected
+  std::uint32_t unexpected_bits = 0;
+};
+FaultJudgment judge_faults(const std::vector<FaultEvent>& injected, const std::vector<double>& detected_after_s,
+                           std::uint32_t first_faults, std::uint32_t faults_seen);
+
 }  // namespace stewart::sim

@@ -531,30 +531,27 @@ std::string summary_json(const SilConfig& c, const SilResult& r) {
   j["faults"] = station::fault_names(r.faults_seen);
   // Each injected event judged as stewart_soak judges it: the fault it must raise, by when,
   // and when it was raised; and the faults that no injected event explains.
-  std::uint32_t allowed = 0;
+  const FaultJudgment judged = judge_faults(r.injected, r.detected_after_s, r.first_faults, r.faults_seen);
   if (!r.injected.empty()) {
     nlohmann::ordered_json events = nlohmann::ordered_json::array();
     for (std::size_t i = 0; i < r.injected.size(); ++i) {
       const FaultEvent& e = r.injected[i];
-      allowed |= allowed_fault_bits(e);
+      const EventJudgment& g = judged.events[i];
       nlohmann::ordered_json ev;
       ev["kind"] = to_string(e.kind);
       if (e.channel >= 0) ev["channel"] = e.channel;
       ev["start_s"] = e.start_s;
       ev["duration_s"] = e.duration_s >= 0.0 ? nlohmann::ordered_json(e.duration_s) : nlohmann::ordered_json();
-      const int bit = expected_fault_bit(e);
-      const nlohmann::ordered_json names = station::fault_names(bit >= 0 ? 1U << bit : 0U);
+      const nlohmann::ordered_json names = station::fault_names(g.expected_bit >= 0 ? 1U << g.expected_bit : 0U);
       ev["expected"] = names.empty() ? nlohmann::ordered_json() : names[0];
-      const double deadline = detection_deadline_s(e);
-      ev["deadline_s"] = deadline > 0.0 ? nlohmann::ordered_json(deadline) : nlohmann::ordered_json();
-      const double after = i < r.detected_after_s.size() ? r.detected_after_s[i] : -1.0;
-      ev["detected_after_s"] = after >= 0.0 ? nlohmann::ordered_json(after) : nlohmann::ordered_json();
-      ev["first"] = bit >= 0 && r.first_faults == (1U << bit);
+      ev["deadline_s"] = g.deadline_s > 0.0 ? nlohmann::ordered_json(g.deadline_s) : nlohmann::ordered_json();
+      ev["detected_after_s"] = g.detected_after_s >= 0.0 ? nlohmann::ordered_json(g.detected_after_s) : nlohmann::ordered_json();
+      ev["first"] = g.first;
       events.push_back(ev);
     }
     j["injected"] = events;
   }
-  j["unexpected_faults"] = station::fault_names(r.faults_seen & ~allowed);
+  j["unexpected_faults"] = station::fault_names(judged.unexpected_bits);
   j["final_mode"] = r.final_mode;
   j["non_finite"] = r.non_finite;
   j["rate_bias_error_rad_s"] = r.rate_bias_error_rad_s;
