@@ -248,7 +248,7 @@ class BenchCheck {
     }
     log_.line("FPGA open (NoRun, reset, run, SYSRDY); select registers 0x%02X; every output off", kBoard.sysselect_pwm_bits);
     if (ask(log_, "1. Is the motor supply OFF? Type 'off' when it is:", "off", nullptr) != Reply::yes) return kExitStopped;
-    if (!check_pots()) return kExitStopped;
+    if (!check_pots()) return faulted_ ? 1 : kExitStopped;
     const Reply on = ask(log_, "2. Switch the motor supply ON and type 'on' ('s' skips the motion tests):", "on", nullptr);
     if (on == Reply::quit) return kExitStopped;
     if (on == Reply::skip) {

@@ -21,6 +21,7 @@
  *   FAKE_NIFPGA_SYSRDY       "never": SYSRDY stays false
  *   FAKE_NIFPGA_REVERSED     leg (0-5) whose motor turns the other way
  *   FAKE_NIFPGA_FAIL_WRITE   register whose writes of a non-zero value fail (HardwareFault)
+ *   FAKE_NIFPGA_FAIL_READ    register whose reads fail (HardwareFault)
  * Built twice: with -DFAKE_WITH_INIT_FINI it also exports NiFpgaDll_Initialize and
  * NiFpgaDll_Finalize (logged if anything calls them; NI's wrapper never does). */
 #include <fcntl.h>
@@ -223,6 +224,8 @@ static Status read_reg(Session session, uint32_t reg, uint32_t* v, const char* w
   Status s = begin(session);
   uint32_t* r = reg_of(reg);
   if (s == 0 && r == NULL) s = kInvalidParameter;
+  const char* fail = getenv("FAKE_NIFPGA_FAIL_READ");
+  if (s == 0 && fail != NULL && strtoul(fail, NULL, 0) == reg) s = kHardwareFault;
   if (s == 0) {
     *v = *r;
     for (int i = 0; i < 6; ++i) {

@@ -414,6 +414,14 @@ def test_check_stops(args, tmp, imu):
     check("3.3a" not in run.stdout, "before the next test")
     outputs_off(run.calls(), "an FPGA fault")
 
+    # A pot that cannot be read (its AI register fails) while the pots are read.
+    run = check_run(args, tmp, "read_fault", imu, env={"FAKE_NIFPGA_FAIL_READ": str(AI[1])})
+    run.send("off\n")
+    rc = run.finish()
+    check(rc == 1 and "FAULT: an FPGA register access failed (status -52018)" in run.stdout and "2. Switch" not in run.stdout,
+          "an FPGA read that fails while the pots are read stops the check (1) before the motor supply", run.stdout[-600:])
+    outputs_off(run.calls(), "a read fault")
+
     # End of input at a question.
     run = check_run(args, tmp, "eof", imu)
     run.send("off\n")
