@@ -18,6 +18,7 @@
 #include "myrio_io.hpp"
 #include "params/board_myrio.hpp"
 #include "params/fastloop.hpp"
+#include "params/profile.hpp"
 #include "protocol/hfi_a9.hpp"
 #include "rt_thread.hpp"
 #include "runtime/timing_histogram.hpp"
@@ -190,11 +191,7 @@ void* tick_run_thread(void* arg) {
     bool overrun = false;
     const std::uint32_t late = timer.wait(overrun);
     const std::uint32_t t0 = now_ns();
-    runtime::TickInputs in{};
-    r.io->read_codes(in.adc_code);
-    runtime::TickOutputs out = r.fw->on_tick(in);
-    out.drives_enabled = false;  // the check never drives from the firmware
-    r.io->apply(out);
+    r.io->tick(*r.fw, false);  // the check never drives from the firmware
     r.work.record(now_ns() - t0);
     r.late_fine.record(late);
     r.late.record_ns(late);
@@ -304,7 +301,7 @@ class BenchCheck {
     log_.line("pots: %d readings each, 1 ms apart (0-5 V, 12 bit; plausible: %d < code < %d, noise <= %d codes)",
               kCheck.pot_samples, kFast.adc_open_low_code, kFast.adc_open_high_code, kCheck.pot_noise_max_codes);
     for (int i = 0; i < 6; ++i) {
-      const double volts = r[i].mean * 5.0 / kFast.adc_max_code;
+      const double volts = r[i].mean * kBoard.ai_full_scale_v / kFast.adc_max_code;
       const char* verdict = "plausible";
       if (r[i].min <= kFast.adc_open_low_code) {
         verdict = "IMPLAUSIBLE: at the bottom rail (wiper open, or no 5 V across the pot)";
@@ -329,7 +326,7 @@ class BenchCheck {
     runtime::TickOutputs out{};
     out.drives_enabled = true;
     out.duty_q15[leg] = static_cast<std::int16_t>(sign * kCheck.pulse_duty_q15);
-    const int bit = 2 * (leg % 3) + (sign > 0 ? 0 : 1);
+    const int bit = MyRioIo::direction_line(leg, sign);
     log_.line("  output: %s compare %u of %u (%.0f %%), DIO %c%d high, the other lines low, for %d ms", kPwmName[leg],
               static_cast<unsigned>(MyRioIo::compare_value(out.duty_q15[leg])), kBoard.pwm_max + 1U,
               100.0 * kCheck.pulse_duty_q15 / 32768.0, leg < 3 ? 'A' : 'B', bit, kCheck.pulse_ms);
@@ -355,11 +352,9 @@ class BenchCheck {
   }
 
   bool check_directions() {
-    const double codes_per_mm = static_cast<double>(kFast.adc_code_extended[0] - kFast.adc_code_retracted[0]) /
-                                (kFast.stroke_m * 1e3);
-    log_.line("direction tests: each leg out, then back, at %.0f %% duty for %d ms (about %.1f mm each way, free leg)",
+    log_.line("direction tests: each leg out, then back, at %.0f %% duty for %d ms (up to %.1f mm each way, free leg)",
               100.0 * kCheck.pulse_duty_q15 / 32768.0, kCheck.pulse_ms,
-              36.0 * kCheck.pulse_duty_q15 / 32768.0 * kCheck.pulse_ms * 1e-3);
+              params::kDefault.actuator.max_speed_m_s * 1e3 * kCheck.pulse_duty_q15 / 32768.0 * kCheck.pulse_ms * 1e-3);
     for (int leg = 0; leg < 6; ++leg) {
       if (!pot_ok_[leg]) {
         // Its pot cannot stop a pulse at the end of the stroke, nor show which way it went.
@@ -390,6 +385,9 @@ class BenchCheck {
           pot = "did NOT move: no motor supply, an open bridge, a stalled leg, or the wrong channel";
           ++failed_;
         }
+        // The nominal calibration's codes per mm: the board's own is not known before it is calibrated.
+        const double codes_per_mm =
+            static_cast<double>(kFast.adc_code_extended[leg] - kFast.adc_code_retracted[leg]) / (kFast.stroke_m * 1e3);
         log_.line("  leg %d pot changed by %+.1f codes (%+.2f mm): %s", leg + 1, moved, moved / codes_per_mm, pot);
         std::snprintf(q, sizeof q, "    Did leg %d %s (and no other leg move)? [y/n]:", leg + 1, way);
         const Reply seen = ask(log_, q, "y", "n");

@@ -67,10 +67,7 @@ void* tick_thread(void* arg) {
     bool overrun = false;
     s.tick_late.record_ns(timer.wait(overrun));
     if (overrun) s.overruns.fetch_add(1, std::memory_order_relaxed);
-    runtime::TickInputs in{};
-    s.io.read_codes(in.adc_code);
-    const runtime::TickOutputs out = s.fw->on_tick(in);
-    s.io.apply(out);
+    s.io.tick(*s.fw, true);
     s.ticks.fetch_add(1, std::memory_order_release);
   }
   s.io.drives_off();

@@ -151,6 +151,7 @@ int main(int argc, char** argv) {
   bool pil = false;
   bool insecure = false;
   bool check = false;
+  bool check_only_option = false;  // --log or --lateness-s, which mean nothing without --check
   bsp::myrio::CheckOptions check_options;
   std::uint16_t pil_port = 0;
   const char* key_path = nullptr;
@@ -192,11 +193,13 @@ int main(int argc, char** argv) {
       o.lock_path = v;
     } else if (std::strcmp(a, "--log") == 0) {
       check_options.log_path = v;
+      check_only_option = true;
     } else if (std::strcmp(a, "--lateness-s") == 0) {
       char* end = nullptr;
       const long s = std::strtol(v, &end, 10);
       if (end == v || *end != '\0' || s < 1 || s > 60) return usage("--lateness-s wants 1-60");
       check_options.lateness_s = static_cast<int>(s);
+      check_only_option = true;
     } else if (std::strcmp(a, "--params") == 0) {
       o.param_path = v;
     } else if (std::strcmp(a, "--provision-key") == 0) {
@@ -221,7 +224,7 @@ int main(int argc, char** argv) {
     check_options.lock_path = o.lock_path;
     return bsp::myrio::run_check(check_options, g_firmware);
   }
-  if (check_options.lateness_s != 0 || std::strcmp(check_options.log_path, bsp::myrio::CheckOptions{}.log_path) != 0) {
+  if (check_only_option) {
     return usage("--log and --lateness-s belong to --check");
   }
   const char* params_path = o.param_path != nullptr ? o.param_path : bsp::myrio::kDefaultParamPath;

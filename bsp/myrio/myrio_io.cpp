@@ -85,12 +85,19 @@ void MyRioIo::apply(const runtime::TickOutputs& out) noexcept {
   for (int i = 0; i < 6; ++i) {
     const int d = out.drives_enabled ? out.duty_q15[i] : 0;
     write_u16(kBoard.pwm[i].cmp, compare_value(d));
-    const int bit = 2 * (i % 3);
-    if (d > 0) dir[i / 3] = static_cast<std::uint8_t>(dir[i / 3] | (1U << bit));
-    if (d < 0) dir[i / 3] = static_cast<std::uint8_t>(dir[i / 3] | (1U << (bit + 1)));
+    if (d != 0) dir[i / 3] = static_cast<std::uint8_t>(dir[i / 3] | (1U << direction_line(i, d)));
   }
   write_u8(kBoard.dio_a_out, dir[0]);
   write_u8(kBoard.dio_b_out, dir[1]);
+}
+
+runtime::TickOutputs MyRioIo::tick(runtime::Firmware& fw, bool drives_allowed) noexcept {
+  runtime::TickInputs in{};
+  read_codes(in.adc_code);
+  runtime::TickOutputs out = fw.on_tick(in);
+  if (!drives_allowed) out.drives_enabled = false;
+  apply(out);
+  return out;
 }
 
 void MyRioIo::drives_off() noexcept {

@@ -27,6 +27,9 @@ class MyRioIo {
   void read_codes(std::uint16_t codes[6]) noexcept;
   // Duties and directions; with the drives disabled, both direction lines low (coast).
   void apply(const runtime::TickOutputs& out) noexcept;
+  // One tick of the board: the pots in, the firmware's on_tick, its outputs applied (held
+  // off unless `drives_allowed`: the bench check measures the loop without driving).
+  runtime::TickOutputs tick(runtime::Firmware& fw, bool drives_allowed) noexcept;
   void drives_off() noexcept;
   void leds(std::uint8_t bits) noexcept;
   void stop() noexcept;
@@ -35,6 +38,9 @@ class MyRioIo {
   NiFpga::Status last_status() const noexcept { return fpga_.last_status(); }
   // The PWM compare value for a duty (sign ignored), within 0..MAX.
   static std::uint16_t compare_value(std::int32_t duty_q15) noexcept;
+  // The DIO line (0-7 of the leg's connector: legs 0-2 on A, 3-5 on B) that a duty of this
+  // sign sets: IN1 (2 * (leg % 3)) to extend, IN2 (the next line) to retract.
+  static constexpr int direction_line(int leg, int duty_sign) noexcept { return 2 * (leg % 3) + (duty_sign > 0 ? 0 : 1); }
 
  private:
   void write_u16(std::uint32_t reg, std::uint16_t v) noexcept;

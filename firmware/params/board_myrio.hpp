@@ -33,6 +33,7 @@ struct MyRioBoard {
   const char* resource;
   // Potentiometers: AI A0-A3, B0-B1 (u16 raw codes, 12 bit, 0-5 V).
   std::uint32_t ai[6];
+  double ai_full_scale_v;   // the code adc_max_code reads this (hardware.md: 0-5 V)
   // PWM: A0-A2, B0-B2 (connector A serves legs 0-2, B legs 3-5).
   MyRioPwm pwm[6];
   std::uint32_t sysselect_a, sysselect_b;  // u8: route PWM to the MXP pins
@@ -58,6 +59,7 @@ inline constexpr MyRioBoard kMyRioBoard{
     "4FD386524972B31E3A4E27BD3AEC7690",
     "RIO0",
     {0x18252, 0x18242, 0x1823E, 0x1823A, 0x1822E, 0x1822A},
+    5.0,
     {{0x180FA, 0x180F2, 0x180EE, 0x180FE},
      {0x180E6, 0x180DE, 0x180DA, 0x180EA},
      {0x180D2, 0x180CA, 0x180C6, 0x180D6},
@@ -81,7 +83,8 @@ inline constexpr MyRioBoard kMyRioBoard{
     {
         8192,  // 25 %: a free leg moves ~9 mm/s, enough to see and to move its pot, little
                //   enough that a wrong direction stops short of the end in a 0.3 s pulse
-        300,   // ~2.7 mm of travel at 25 %: ~50 codes of a 200 mm, 3685-code pot
+        300,   // ~2.7 mm at 25 % under load (36 mm/s at full duty), up to 3.5 mm free (46 mm/s):
+               //   ~50-65 codes of a 200 mm, 3685-code pot
         100,
         8,     // the datasheet's noise is 1 LSB rms: 8 codes peak to peak is 3-4 sigma x 2
         10,    // a fifth of the ~50 codes a pulse moves a free leg, beyond the pot's noise

@@ -202,15 +202,12 @@ void Firmware::run_pending() noexcept {
   hook(5);
   sync_counters();
   send_telemetry();
-  if (--steps_to_timing_ <= 0) {
-    steps_to_timing_ = params::kTimingPeriodSteps;
-    send_timing();
-  }
+  // Every kTimingPeriodSteps-th step (slow_stats_ counts the steps before this one).
+  if ((slow_stats_.runs + 1U) % static_cast<std::uint32_t>(params::kTimingPeriodSteps) == 0U) send_timing();
   hook(6);
   const std::uint32_t slow_counts = elapsed(t0);
   slow_stats_.record(slow_counts);
-  const std::uint64_t slow_ns = static_cast<std::uint64_t>(slow_counts) * 1000U / clock_.counts_per_us;
-  slow_run_.record_ns(slow_ns > 0xFFFFFFFFU ? 0xFFFFFFFFU : static_cast<std::uint32_t>(slow_ns));
+  slow_run_.record_ns(ns_of(slow_counts));
   hook(7);
   slow_running_.store(false, std::memory_order_release);
 }
@@ -418,14 +415,10 @@ void Firmware::send_telemetry() noexcept {
   }
   static_assert(protocol::kTelemetryCounters == kCounterCount, "telemetry carries every counter");
   for (std::uint32_t c = 0; c < kCounterCount; ++c) t.counters[c] = counter(static_cast<Counter>(c));
-  const auto ns = [this](std::uint32_t counts) {
-    const std::uint64_t v = static_cast<std::uint64_t>(counts) * 1000U / clock_.counts_per_us;
-    return v > 0xFFFFFFFFU ? 0xFFFFFFFFU : static_cast<std::uint32_t>(v);
-  };
-  t.fast_last_ns = ns(legs_.fast_last);
-  t.fast_max_ns = ns(legs_.fast_max);
-  t.slow_last_ns = ns(slow_stats_.last);
-  t.slow_max_ns = ns(slow_stats_.max);
+  t.fast_last_ns = ns_of(legs_.fast_last);
+  t.fast_max_ns = ns_of(legs_.fast_max);
+  t.slow_last_ns = ns_of(slow_stats_.last);
+  t.slow_max_ns = ns_of(slow_stats_.max);
   t.link_flags = static_cast<std::uint8_t>((key_.present ? protocol::kLinkFlagKey : 0U) |
                                            (insecure_ ? protocol::kLinkFlagInsecure : 0U) |
                                            (link_watch_.stopping() ? protocol::kLinkFlagStopping : 0U));

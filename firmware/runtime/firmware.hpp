@@ -211,6 +211,11 @@ class Firmware {
     if (hook_ != nullptr) hook_(hook_ctx_, point);
   }
   std::uint32_t elapsed(std::uint32_t since) const noexcept { return clock_.now(clock_.ctx) - since; }
+  // Clock counts as nanoseconds, saturated at the u32 the link carries.
+  std::uint32_t ns_of(std::uint32_t counts) const noexcept {
+    const std::uint64_t v = static_cast<std::uint64_t>(counts) * 1000U / clock_.counts_per_us;
+    return v > 0xFFFFFFFFU ? 0xFFFFFFFFU : static_cast<std::uint32_t>(v);
+  }
   // Leg i of a sample, joint to joint, as the estimator and the telemetry carry it.
   float leg_length_m(const LegSample& s, int i) const noexcept {
     return static_cast<float>(leg_min_m_ + s.stroke[i].to_double());
@@ -323,7 +328,6 @@ class Firmware {
   TaskStats slow_stats_;
   TimingHistogram slow_run_;
   const TimingHistogram* tick_lateness_ = nullptr;
-  int steps_to_timing_ = params::kTimingPeriodSteps;
   ImageLoad param_load_ = ImageLoad::missing;
   std::uint32_t param_seq_ = 0;
   bool params_unsaved_ = false;
