@@ -120,6 +120,8 @@ void* background_thread(void* arg) {
       const std::uint32_t accepted = s.fw->accepted_commands();
       s.fw->on_link_bytes(buf, static_cast<std::size_t>(n));
       if (s.fw->accepted_commands() != accepted) s.link.adopt_last_sender();
+      std::uint8_t answer[protocol::kLinkMaxFrame];
+      if (const std::size_t k = s.fw->take_sender_answer(answer, sizeof answer)) s.link.answer_last_sender(answer, k);
     }
     s.fw->run_pending();
     service_save(s);

@@ -25,6 +25,7 @@
 #include "board_loop.hpp"
 #include "key_file.hpp"
 #include "param_file.hpp"
+#include "random_salt.hpp"
 #include "params/profile.hpp"
 #include "pil_shell.hpp"
 #include "runtime/firmware.hpp"
@@ -102,8 +103,13 @@ int provision(const char* key_path, std::uint8_t key_id, const char* params_path
     std::fprintf(stderr, "stewart_fw: --provision-key %s: %s\n", key_path, error);
     return 1;
   }
+  std::uint64_t salt = 0;
+  if (!bsp::random_salt(salt, error)) {
+    std::fprintf(stderr, "stewart_fw: --provision-key: %s\n", error);
+    return 1;
+  }
   if (!load_params(params_path)) return 1;
-  g_firmware.provision_key(key_id, key);
+  g_firmware.provision_key(key_id, key, salt);
   std::size_t n = 0;
   const std::uint8_t* image = g_firmware.save_request(n);
   if (image == nullptr || !bsp::myrio::write_param_file(params_path, image, n, error)) {
@@ -232,6 +238,9 @@ int main(int argc, char** argv) {
   if (pil) return run_pil(pil_host, pil_port);
   if (!load_params(params_path)) return 1;
   g_firmware.set_insecure(insecure);
+  // Over UDP the telemetry's peer is whoever last sent an accepted command; a refusal for
+  // another boot's session goes back to its own sender (after a restart there is no peer).
+  g_firmware.set_sender_answers(true);
   if (insecure) {
     std::fprintf(stderr, "stewart_fw: --insecure: unsigned commands are accepted (a lab setting; telemetry says so)\n");
   } else if (!g_firmware.has_key()) {

@@ -115,6 +115,18 @@ std::uint16_t UdpPort::local_port() const noexcept {
   return ntohs(a.sin_port);
 }
 
+void UdpPort::answer_last_sender(const std::uint8_t* data, std::size_t n) noexcept {
+  if (fixed_peer_) {
+    write(data, n);
+    return;
+  }
+  if (!have_last_from_ || n == 0 || n > kMaxDatagram) return;
+  if (sendto(fd_, data, n, 0, reinterpret_cast<const sockaddr*>(&last_from_), sizeof last_from_) !=
+      static_cast<ssize_t>(n)) {
+    dropped_ += static_cast<std::uint32_t>(n);
+  }
+}
+
 void UdpPort::adopt_last_sender() noexcept {
   if (fixed_peer_ || !have_last_from_) return;
   peer_ = last_from_;

@@ -35,6 +35,9 @@ class UdpPort {
   // Sends in datagrams; bytes to no peer yet are dropped (and counted).
   void write(const std::uint8_t* data, std::size_t n) noexcept;
   void adopt_last_sender() noexcept;
+  // Sends to the sender of the last datagram, whoever the peer is (with a fixed peer: to
+  // it), adopting nobody.
+  void answer_last_sender(const std::uint8_t* data, std::size_t n) noexcept;
   int fd() const noexcept { return fd_; }
   std::uint32_t dropped() const noexcept { return dropped_; }
 

@@ -102,6 +102,8 @@ const char* to_string(NackReason r) noexcept {
     case NackReason::link_lost: return "link_lost";
     case NackReason::key_present: return "key_present";
     case NackReason::not_local: return "not_local";
+    case NackReason::other_session: return "other_session";
+    case NackReason::session_unsaved: return "session_unsaved";
     case NackReason::pending: return "pending";
   }
   return "unknown";
@@ -129,9 +131,9 @@ std::size_t message_size(MsgType t) noexcept {
     case MsgType::run_scenario:
     case MsgType::select_controller:
     case MsgType::calibrate: return kHeader + 1;
-    case MsgType::provision_key: return kHeader + 1 + 32;
-    case MsgType::ack: return kHeader + 3;
-    case MsgType::nack: return kHeader + 4;
+    case MsgType::provision_key: return kHeader + 1 + 32 + 8;
+    case MsgType::ack: return kHeader + 3 + 4;
+    case MsgType::nack: return kHeader + 4 + 4;
     case MsgType::telemetry: return kTelemetrySize;
     case MsgType::param_save:
     case MsgType::heartbeat: return kHeader;
@@ -168,6 +170,7 @@ std::size_t encode_command(const Command& c, std::uint8_t* out, std::size_t size
     case MsgType::provision_key:
       w.u8(c.key_id);
       w.bytes(c.key, sizeof c.key);
+      w.u64(c.salt);
       break;
     case MsgType::param_list:
       w.u16(c.param_first);
@@ -192,6 +195,7 @@ std::size_t encode_reply(const Reply& r, std::uint8_t* out, std::size_t size) no
   w.u8(static_cast<std::uint8_t>(r.command));
   w.u16(r.command_seq);
   if (r.type == MsgType::nack) w.u8(static_cast<std::uint8_t>(r.reason));
+  w.u32(r.session);
   return w.size();
 }
 
@@ -226,6 +230,7 @@ std::size_t encode_telemetry(const Telemetry& t, std::uint8_t* out, std::size_t 
   for (std::uint8_t v : t.cal_result) w.u8(v);
   for (std::uint16_t v : t.cal_retracted) w.u16(v);
   for (std::uint16_t v : t.cal_extended) w.u16(v);
+  w.u32(t.session);
   return w.size();
 }
 
@@ -302,6 +307,7 @@ LinkDecode decode_command(const std::uint8_t* p, std::size_t n, Command& out) no
     case MsgType::provision_key:
       c.key_id = r.u8();
       r.bytes(c.key, sizeof c.key);
+      c.salt = r.u64();
       break;
     case MsgType::param_list:
       c.param_first = r.u16();
@@ -330,6 +336,7 @@ LinkDecode decode_reply(const std::uint8_t* p, std::size_t n, Reply& out) noexce
   m.command = static_cast<MsgType>(r.u8());
   m.command_seq = r.u16();
   m.reason = m.type == MsgType::nack ? static_cast<NackReason>(r.u8()) : NackReason::none;
+  m.session = r.u32();
   out = m;
   return LinkDecode::ok;
 }
@@ -367,6 +374,7 @@ LinkDecode decode_telemetry(const std::uint8_t* p, std::size_t n, Telemetry& out
   for (std::uint8_t& v : t.cal_result) v = r.u8();
   for (std::uint16_t& v : t.cal_retracted) v = r.u16();
   for (std::uint16_t& v : t.cal_extended) v = r.u16();
+  t.session = r.u32();
   out = t;
   return LinkDecode::ok;
 }

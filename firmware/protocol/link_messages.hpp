@@ -18,9 +18,11 @@ namespace stewart::protocol {
 // Version 2 added signed commands (every command carries the trailer of signed_command.hpp
 // after its body), the heartbeat, the parameter messages (0x10-0x14, 0x93, 0x94) and the
 // telemetry's parameter and link fields, the calibrate command and the telemetry's
-// calibration fields, and local key provisioning; a version-1 message is refused
-// (bad_version).
-inline constexpr std::uint8_t kLinkVersion = 2;
+// calibration fields, and local key provisioning. Version 3 put the platform's boot session
+// into every signature (signed_command.hpp) and every reply, and a salt into provision_key,
+// so that nothing signed in one boot is obeyed in another. A message of another version is
+// refused (bad_version).
+inline constexpr std::uint8_t kLinkVersion = 3;
 
 enum class MsgType : std::uint8_t {
   // host -> firmware
@@ -84,6 +86,8 @@ enum class NackReason : std::uint8_t {
   link_lost = 27,          // refused during the link-loss stop (disarm is still accepted)
   key_present = 28,        // provision_key: a key is already provisioned
   not_local = 29,          // provision_key over a network link: provision locally
+  other_session = 30,      // signed for another boot of the platform: this reply carries this boot's session
+  session_unsaved = 31,    // this boot's session is not stored yet (being written, or the store failed)
   // Never sent: inside the firmware, a command whose answer comes later (param_save).
   pending = 0xFF,
 };
@@ -113,9 +117,11 @@ struct Command {
   std::uint8_t param_count;
   // calibrate: kCalibrateSave, or 0 to apply a passed calibration without saving it.
   std::uint8_t calibrate_flags;
-  // provision_key: the key's id and its 32 bytes.
+  // provision_key: the key's id, its 32 bytes, and a random salt of the provisioner's
+  // (every boot session derives from it: signed_command.hpp).
   std::uint8_t key_id;
   std::uint8_t key[32];
+  std::uint64_t salt;
 };
 
 inline constexpr std::uint8_t kCalibrateSave = 1U << 0;
@@ -126,6 +132,9 @@ struct Reply {
   MsgType command;         // what it answers
   std::uint16_t command_seq;
   NackReason reason;       // none for an ack
+  // The platform's boot session (signed_command.hpp; 0 without a key), which a host's
+  // signer signs its next commands for.
+  std::uint32_t session;
 };
 
 inline constexpr int kTelemetryCounters = 20;
@@ -159,11 +168,14 @@ struct Telemetry {
   std::uint8_t cal_result[6];
   std::uint16_t cal_retracted[6];
   std::uint16_t cal_extended[6];
+  // This boot's session (signed_command.hpp; 0 without a key): what a host signs for.
+  std::uint32_t session;
 };
 
 inline constexpr std::uint8_t kLinkFlagKey = 1U << 0;        // a signing key is provisioned
 inline constexpr std::uint8_t kLinkFlagInsecure = 1U << 1;   // started --insecure: unsigned accepted
 inline constexpr std::uint8_t kLinkFlagStopping = 1U << 2;   // the link-loss stop is under way
+inline constexpr std::uint8_t kLinkFlagSessionStored = 1U << 3;  // this boot's session is stored: commands are taken
 
 // The timing message: the board's tick lateness (how long after its deadline the tick
 // thread woke) and the slow step's run time since boot, as histograms on the buckets of
@@ -222,7 +234,7 @@ const char* to_string(LinkDecode d) noexcept;
 std::size_t message_size(MsgType t) noexcept;
 inline constexpr std::size_t kTelemetrySize = 4 + 4 + 3 + 4 + 4 * (12 + 12 + 6) + 2 * 6 + 4 * 6 +
                                               4 * kTelemetryCounters + 4 * 4 + 1 + 4 + 4 + 1 + 1 + 4 +
-                                              3 + 6 + 2 * 6 + 2 * 6;
+                                              3 + 6 + 2 * 6 + 2 * 6 + 4;
 inline constexpr std::size_t kParamEntrySize = 2 + 1 + 1 + 8 * 4 + 1 + kParamNameField + kParamUnitField;
 inline constexpr std::size_t kParamPageSize = 4 + 2 + 2 + 2 + 1 + kParamPageEntries * kParamEntrySize;
 inline constexpr std::size_t kParamValueSize = 4 + 2 + 2 + 8 + 1;

@@ -3,6 +3,18 @@
 namespace stewart::protocol {
 namespace {
 
+// Offsets in the trailer.
+constexpr std::size_t kSessionAt = 2;
+constexpr std::size_t kStampAt = 6;
+constexpr std::size_t kTagAt = 12;
+static_assert(kTagAt + kTagSize == kSignatureSize, "trailer layout");
+
+std::uint32_t read_u32(const std::uint8_t* p) noexcept {
+  std::uint32_t v = 0;
+  for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(p[i]) << (8 * i);
+  return v;
+}
+
 std::uint64_t read_u48(const std::uint8_t* p) noexcept {
   std::uint64_t v = 0;
   for (int i = 0; i < 6; ++i) v |= static_cast<std::uint64_t>(p[i]) << (8 * i);
@@ -18,6 +30,8 @@ const char* to_string(AuthResult r) noexcept {
     case AuthResult::unknown_key: return "unknown_key";
     case AuthResult::bad_sender: return "bad_sender";
     case AuthResult::bad_signature: return "bad_signature";
+    case AuthResult::other_session: return "other_session";
+    case AuthResult::session_unsaved: return "session_unsaved";
     case AuthResult::replayed: return "replayed";
     case AuthResult::stale: return "stale";
   }
@@ -25,21 +39,38 @@ const char* to_string(AuthResult r) noexcept {
 }
 
 std::size_t sign_payload(std::uint8_t* buf, std::size_t n, std::size_t size, const HmacSha256& key,
-                         std::uint8_t key_id, std::uint8_t sender, std::uint64_t stamp) noexcept {
+                         std::uint8_t key_id, std::uint8_t sender, std::uint32_t session,
+                         std::uint64_t stamp) noexcept {
   if (buf == nullptr || size < n || size - n < kSignatureSize || sender >= kSenders || stamp > kStampMax) {
     return 0;
   }
   std::uint8_t* t = buf + n;
   t[0] = key_id;
   t[1] = sender;
-  for (int i = 0; i < 6; ++i) t[2 + i] = static_cast<std::uint8_t>(stamp >> (8 * i));
+  for (int i = 0; i < 4; ++i) t[kSessionAt + i] = static_cast<std::uint8_t>(session >> (8 * i));
+  for (int i = 0; i < 6; ++i) t[kStampAt + i] = static_cast<std::uint8_t>(stamp >> (8 * i));
   HmacSha256 mac = key;
   mac.begin();
-  mac.update(buf, n + 8);
+  mac.update(buf, n + kTagAt);
   std::uint8_t full[kSha256Size];
   mac.finish(full);
-  for (std::size_t i = 0; i < kTagSize; ++i) t[8 + i] = full[i];
+  for (std::size_t i = 0; i < kTagSize; ++i) t[kTagAt + i] = full[i];
   return n + kSignatureSize;
+}
+
+std::uint32_t derive_session(const HmacSha256& key, std::uint64_t salt, std::uint32_t boot) noexcept {
+  static constexpr char kLabel[] = "stewart boot session";
+  std::uint8_t input[sizeof kLabel - 1 + 8 + 4];
+  std::size_t k = 0;
+  for (std::size_t i = 0; i + 1 < sizeof kLabel; ++i) input[k++] = static_cast<std::uint8_t>(kLabel[i]);
+  for (int i = 0; i < 8; ++i) input[k++] = static_cast<std::uint8_t>(salt >> (8 * i));
+  for (int i = 0; i < 4; ++i) input[k++] = static_cast<std::uint8_t>(boot >> (8 * i));
+  HmacSha256 mac = key;
+  mac.begin();
+  mac.update(input, sizeof input);
+  std::uint8_t full[kSha256Size];
+  mac.finish(full);
+  return read_u32(full);
 }
 
 void CommandAuthenticator::set_key(std::uint8_t key_id, const std::uint8_t (&key)[kKeySize],
@@ -51,6 +82,13 @@ void CommandAuthenticator::set_key(std::uint8_t key_id, const std::uint8_t (&key
   newest_ = high_water;
   anchor_ = high_water;
   clock_known_ = false;
+  session_ = 0;
+  session_stored_ = false;
+}
+
+void CommandAuthenticator::start_session(std::uint64_t salt, std::uint32_t boot) noexcept {
+  session_ = has_key_ ? derive_session(mac_, salt, boot) : 0U;
+  session_stored_ = false;
 }
 
 AuthResult CommandAuthenticator::verify(const std::uint8_t* p, std::size_t n, std::uint32_t now_ms) noexcept {
@@ -64,13 +102,16 @@ AuthResult CommandAuthenticator::verify(const std::uint8_t* p, std::size_t n, st
   mac_.update(p, n - kTagSize);
   std::uint8_t full[kSha256Size];
   mac_.finish(full);
-  if (!equal_constant_time(full, t + 8, kTagSize)) return AuthResult::bad_signature;
-  const std::uint64_t stamp = read_u48(t + 2);
+  if (!equal_constant_time(full, t + kTagAt, kTagSize)) return AuthResult::bad_signature;
+  if (read_u32(t + kSessionAt) != session_) return AuthResult::other_session;
+  const std::uint64_t stamp = read_u48(t + kStampAt);
   if (stamp <= last_[sender]) return AuthResult::replayed;
   // The platform's now: before any command of this boot, the stored high-water stamp.
   std::uint64_t now = anchor_;
   if (clock_known_) now += static_cast<std::uint64_t>(now_ms - anchor_ms_) * kStampPerMs;
   if (stamp + kStaleWindow < now) return AuthResult::stale;
+  // Last: a command of this session, fine in every other respect, waits for the store.
+  if (!session_stored_) return AuthResult::session_unsaved;
   last_[sender] = stamp;
   last_sender_ = sender;
   if (stamp > newest_) newest_ = stamp;

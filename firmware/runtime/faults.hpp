@@ -139,7 +139,7 @@ inline constexpr CounterInfo kCounterTable[] = {
     {kUnsignedCommands, "unsigned_commands", "commands refused for carrying no signature"},
     {kBadSignatures, "bad_signatures",
      "commands refused for a wrong tag, another key id, a bad sender id or no key provisioned"},
-    {kReplayedCommands, "replayed_commands", "commands refused for a stamp not above their sender's last"},
+    {kReplayedCommands, "replayed_commands", "commands refused as replays: signed for another boot's session, or a stamp not above their sender's last"},
     {kStaleCommands, "stale_commands", "commands refused for a stamp more than 60 s behind the platform's clock"},
 };
 static_assert(sizeof kCounterTable / sizeof kCounterTable[0] == kCounterCount,

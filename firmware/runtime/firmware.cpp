@@ -421,12 +421,14 @@ void Firmware::send_telemetry() noexcept {
   t.slow_max_ns = ns_of(slow_stats_.max);
   t.link_flags = static_cast<std::uint8_t>((key_.present ? protocol::kLinkFlagKey : 0U) |
                                            (insecure_ ? protocol::kLinkFlagInsecure : 0U) |
-                                           (link_watch_.stopping() ? protocol::kLinkFlagStopping : 0U));
+                                           (link_watch_.stopping() ? protocol::kLinkFlagStopping : 0U) |
+                                           (auth_.session_is_stored() ? protocol::kLinkFlagSessionStored : 0U));
   t.link_loss_ms = link_loss_ms_;
   t.heartbeat_age_ms = link_watch_.age_ms(tick_count());
   t.param_load = static_cast<std::uint8_t>(param_load_);
   t.params_unsaved = params_unsaved_ ? 1U : 0U;
   t.param_seq = param_seq_;
+  t.session = auth_.session();
   t.cal_phase = static_cast<std::uint8_t>(cal_routine_.phase());
   t.cal_reason = static_cast<std::uint8_t>(cal_routine_.reason());
   t.cal_stopped = cal_routine_.stopped();
@@ -493,6 +495,14 @@ std::size_t Firmware::take_link_bytes(std::uint8_t* out, std::size_t size) noexc
   return n;
 }
 
+std::size_t Firmware::take_sender_answer(std::uint8_t* out, std::size_t size) noexcept {
+  const std::size_t n = sender_answer_len_;
+  sender_answer_len_ = 0;
+  if (out == nullptr || size < n) return 0;
+  for (std::size_t i = 0; i < n; ++i) out[i] = sender_answer_[i];
+  return n;
+}
+
 void Firmware::send(const std::uint8_t* payload, std::size_t n) noexcept {
   std::uint8_t frame[protocol::kLinkMaxFrame];
   const std::size_t len = protocol::encode_link_frame(payload, n, frame, sizeof frame);
@@ -507,10 +517,15 @@ void Firmware::send(const std::uint8_t* payload, std::size_t n) noexcept {
 void Firmware::reply(const protocol::Command& c, NackReason r) noexcept { reply(c.type, c.seq, r); }
 
 void Firmware::reply(MsgType type, std::uint16_t seq, NackReason r) noexcept {
-  protocol::Reply m{r == NackReason::none ? MsgType::ack : MsgType::nack, tx_seq_++, type, seq, r};
-  std::uint8_t payload[8];
-  send(payload, protocol::encode_reply(m, payload, sizeof payload));
+  protocol::Reply m{r == NackReason::none ? MsgType::ack : MsgType::nack, tx_seq_++, type, seq, r, auth_.session()};
+  std::uint8_t payload[16];
+  const std::size_t n = protocol::encode_reply(m, payload, sizeof payload);
   if (r != NackReason::none) count(kRejectedCommands);
+  if (sender_answers_ && (r == NackReason::other_session || r == NackReason::session_unsaved)) {
+    sender_answer_len_ = protocol::encode_link_frame(payload, n, sender_answer_, sizeof sender_answer_);
+    return;
+  }
+  send(payload, n);
 }
 
 void Firmware::handle_frame(const std::uint8_t* p, std::size_t n) noexcept {
@@ -557,21 +572,42 @@ NackReason Firmware::authenticate(const std::uint8_t* p, std::size_t n, bool is_
     case protocol::AuthResult::unknown_key: count(kBadSignatures); return NackReason::unknown_key;
     case protocol::AuthResult::bad_sender: count(kBadSignatures); return NackReason::bad_sender;
     case protocol::AuthResult::bad_signature: count(kBadSignatures); return NackReason::bad_signature;
+    // A genuine command of an earlier boot (or of another platform with this key) is a replay.
+    case protocol::AuthResult::other_session: count(kReplayedCommands); return NackReason::other_session;
     case protocol::AuthResult::replayed: count(kReplayedCommands); return NackReason::replayed;
     case protocol::AuthResult::stale: count(kStaleCommands); return NackReason::stale;
+    case protocol::AuthResult::session_unsaved:
+      // The boot's write failed (or is still under way): tried again, so that a store that
+      // failed once does not need a reboot.
+      if (!save_pending_ && session_fresh_) request_save(false, MsgType::param_save, 0);
+      return NackReason::session_unsaved;
   }
   return NackReason::bad_signature;
 }
 
-void Firmware::set_key(std::uint8_t key_id, const std::uint8_t (&key)[protocol::kKeySize]) noexcept {
+void Firmware::set_key(std::uint8_t key_id, const std::uint8_t (&key)[protocol::kKeySize],
+                       std::uint64_t salt) noexcept {
   key_.present = true;
   key_.key_id = key_id;
   for (std::size_t i = 0; i < protocol::kKeySize; ++i) key_.key[i] = key[i];
+  key_.salt = salt;
   auth_.set_key(key_id, key, auth_.high_water());
+  open_session();
 }
 
-void Firmware::provision_key(std::uint8_t key_id, const std::uint8_t (&key)[protocol::kKeySize]) noexcept {
-  set_key(key_id, key);
+void Firmware::open_session() noexcept {
+  if (!key_.present) return;
+  // The last boot count cannot be raised: no session of this key is new any more, so none is
+  // taken (provisioning again, with a new salt, starts the count again).
+  session_fresh_ = key_.boots != KeyRecord::kBootsMax;
+  if (session_fresh_) ++key_.boots;
+  auth_.start_session(key_.salt, key_.boots);
+}
+
+void Firmware::provision_key(std::uint8_t key_id, const std::uint8_t (&key)[protocol::kKeySize],
+                             std::uint64_t salt) noexcept {
+  key_.boots = 0;
+  set_key(key_id, key, salt);
   request_save(false, MsgType::provision_key, 0);
 }
 
@@ -587,9 +623,10 @@ void Firmware::provision_from_link(const protocol::Command& c) noexcept {
   ++accepted_commands_;
   std::uint8_t key[protocol::kKeySize];
   for (std::size_t i = 0; i < protocol::kKeySize; ++i) key[i] = c.key[i];
-  set_key(c.key_id, key);
-  // Answered once the store holds it (a shell that cannot store it answers storage_failed,
-  // and the key is still in use until a reboot).
+  key_.boots = 0;
+  set_key(c.key_id, key, c.salt);
+  // Answered once the store holds it (a shell that cannot store it answers storage_failed;
+  // the key then takes no command until a later save holds its session).
   request_save(true, c.type, c.seq);
   if (!save_pending_) reply(c, NackReason::storage_failed);
 }
@@ -744,7 +781,13 @@ ImageLoad Firmware::load_params(const std::uint8_t* image, std::size_t n) noexce
   param_load_ = params_.load_image(image, n, key_, seq);
   if (param_load_ == ImageLoad::ok) {
     param_seq_ = seq;
-    if (key_.present) auth_.set_key(key_.key_id, key_.key, key_.stamp_high_water);
+    if (key_.present) {
+      // A new boot: its session is stored (the same values, the boot count raised) before
+      // it takes a command, so that nothing signed in an earlier boot is obeyed in this one.
+      auth_.set_key(key_.key_id, key_.key, key_.stamp_high_water);
+      open_session();
+      if (session_fresh_) request_save(false, MsgType::param_save, 0);
+    }
   } else {
     count(kParamLoadFailures);
   }
@@ -790,6 +833,8 @@ void Firmware::save_done(bool ok) noexcept {
   if (ok) {
     param_seq_ = save_seq_;
     params_unsaved_ = false;
+    // Every image holds the key record as it is now: this boot's count among it.
+    if (key_.present && session_fresh_) auth_.session_stored();
   }
   if (cal_saving_ && !ok) cal_routine_.mark(CalReason::storage_failed);
   cal_saving_ = false;

@@ -129,21 +129,39 @@ class Firmware {
   void set_insecure(bool on) noexcept { insecure_ = on; }
   bool insecure() const noexcept { return insecure_; }
   // The local provisioning step (a serial console, a local socket, an offline tool; never
-  // the link): the platform's signing key. Requests a save of the store, which the shell
-  // writes like any other (save_request); no link reply is sent for it.
-  void provision_key(std::uint8_t key_id, const std::uint8_t (&key)[protocol::kKeySize]) noexcept;
+  // the link): the platform's signing key, and a random salt (a fresh one at every
+  // provisioning: the boot sessions derive from it). Requests a save of the store, which the
+  // shell writes like any other (save_request); no link reply is sent for it.
+  void provision_key(std::uint8_t key_id, const std::uint8_t (&key)[protocol::kKeySize],
+                     std::uint64_t salt) noexcept;
   bool has_key() const noexcept { return key_.present; }
+  // This boot's session (protocol/signed_command.hpp; 0 without a key), which every reply
+  // carries, and whether the store holds it yet: until then every signed command is
+  // session_unsaved.
+  std::uint32_t session() const noexcept { return auth_.session(); }
+  bool session_stored() const noexcept { return auth_.session_is_stored(); }
+  std::uint32_t boots() const noexcept { return key_.boots; }
   // A shell whose link is a local line (a serial cable, not a network) sets this before the
   // first tick: the link's provision_key message is then taken, unsigned, while the platform
   // has no key, and answered once the store holds it. Elsewhere it is refused (not_local).
   void set_local_provisioning(bool on) noexcept { local_provisioning_ = on; }
+  // A shell that serves several peers over a network (the myRIO's UDP, the twin) sets this
+  // before the first tick: a refusal only the command's own sender can act on (signed for
+  // another boot's session, or this boot's session not yet stored) is then kept for that
+  // sender (take_sender_answer) instead of going to the peer that receives telemetry, which
+  // after a restart is nobody, and is never a sender that has not proved it holds the key.
+  void set_sender_answers(bool on) noexcept { sender_answers_ = on; }
+  // The framed answer kept for the sender of the bytes last given to on_link_bytes (0 bytes:
+  // none), taken once.
+  std::size_t take_sender_answer(std::uint8_t* out, std::size_t size) noexcept;
   // Commands accepted so far (signed, or unsigned when insecure): a shell that serves
   // several peers compares it across a datagram to learn who may receive telemetry.
   std::uint32_t accepted_commands() const noexcept { return accepted_commands_; }
 
   // ---- parameter persistence (the shell owns the storage) ----
   // Once, before the first tick: the image the shell read at boot (nullptr or 0 bytes if
-  // there was none). Anything but ok loads the defaults and is counted.
+  // there was none). Anything but ok loads the defaults and is counted. An image with a key
+  // starts a new boot session and asks for its save at once (save_request).
   ImageLoad load_params(const std::uint8_t* image, std::size_t n) noexcept;
   // Instead of load_params, when the shell's storage had nothing it could use: `why`
   // (missing or corrupt) is what telemetry reports, and the defaults load, counted.
@@ -254,7 +272,9 @@ class Firmware {
   // `answer`: a command waits for the save (its type and seq), answered by save_done.
   void request_save(bool answer, protocol::MsgType command, std::uint16_t command_seq) noexcept;
   void provision_from_link(const protocol::Command& c) noexcept;
-  void set_key(std::uint8_t key_id, const std::uint8_t (&key)[protocol::kKeySize]) noexcept;
+  void set_key(std::uint8_t key_id, const std::uint8_t (&key)[protocol::kKeySize], std::uint64_t salt) noexcept;
+  // The boot count raised and the session derived from it (not yet stored).
+  void open_session() noexcept;
   std::uint8_t mode_bit() const noexcept { return static_cast<std::uint8_t>(1U << static_cast<unsigned>(mode())); }
   void send(const std::uint8_t* payload, std::size_t n) noexcept;
 
@@ -333,6 +353,10 @@ class Firmware {
   bool params_unsaved_ = false;
   KeyRecord key_;
   protocol::CommandAuthenticator auth_;
+  bool session_fresh_ = false;  // the boot count could be raised: a stored session may open
+  bool sender_answers_ = false;
+  std::uint8_t sender_answer_[32] = {};  // one framed reply (12 bytes before framing)
+  std::size_t sender_answer_len_ = 0;
   bool insecure_ = false;
   std::uint32_t accepted_commands_ = 0;
   LinkWatchdog link_watch_;

@@ -11,7 +11,8 @@ namespace {
 
 using protocol::NackReason;
 constexpr std::uint32_t kImageMagic = 0x50575453U;  // "STWP" little-endian
-constexpr std::uint16_t kImageFormat = 1;
+constexpr std::uint16_t kImageFormat = 2;
+constexpr std::uint16_t kImageFormatNoSession = 1;  // read, never written
 
 static_assert(params::kInBoot == 1U << 0 && params::kInRun == 1U << 3 && params::kInFault == 1U << 4 &&
                   params::kInCalibrate == 1U << 5,
@@ -116,6 +117,8 @@ std::size_t ParamStore::encode_image(std::uint32_t seq, const KeyRecord& key, st
   w.u8(key.key_id);
   for (std::uint8_t b : key.key) w.u8(key.present ? b : 0U);
   w.u64(key.stamp_high_water);
+  w.u64(key.present ? key.salt : 0U);
+  w.u32(key.present ? key.boots : 0U);
   protocol::Crc32 crc;
   crc.add(out, w.size());
   w.u32(crc.value());
@@ -127,15 +130,18 @@ ImageLoad ParamStore::load_image(const std::uint8_t* data, std::size_t n, KeyRec
   values_ = defaults();
   key = KeyRecord{};
   if (data == nullptr || n == 0) return ImageLoad::missing;
-  if (n < kImageHeader + kImageKey + 4 || n > kImageMax) return ImageLoad::corrupt;
+  if (n < kImageHeader + kImageKeyFormat1 + 4 || n > kImageMax) return ImageLoad::corrupt;
   protocol::Crc32 crc;
   crc.add(data, n - 4);
   if (crc.value() != get_u32(data + n - 4)) return ImageLoad::corrupt;
   protocol::ByteReader r(data);
-  if (r.u32() != kImageMagic || r.u16() != kImageFormat) return ImageLoad::corrupt;
+  if (r.u32() != kImageMagic) return ImageLoad::corrupt;
+  const std::uint16_t format = r.u16();
+  if (format != kImageFormat && format != kImageFormatNoSession) return ImageLoad::corrupt;
+  const std::size_t key_size = format == kImageFormat ? kImageKey : kImageKeyFormat1;
   const std::uint16_t count = r.u16();
   const std::uint32_t image_seq = r.u32();
-  if (n != kImageHeader + static_cast<std::size_t>(count) * (2 + 8) + kImageKey + 4) return ImageLoad::corrupt;
+  if (n != kImageHeader + static_cast<std::size_t>(count) * (2 + 8) + key_size + 4) return ImageLoad::corrupt;
   params::RuntimeParams next = defaults();
   for (std::uint16_t i = 0; i < count; ++i) {
     const std::uint16_t id = r.u16();
@@ -152,6 +158,10 @@ ImageLoad ParamStore::load_image(const std::uint8_t* data, std::size_t n, KeyRec
   k.key_id = r.u8();
   r.bytes(k.key, sizeof k.key);
   k.stamp_high_water = r.u64();
+  if (format == kImageFormat) {
+    k.salt = r.u64();
+    k.boots = r.u32();
+  }
   values_ = next;
   key = k;
   seq = image_seq;

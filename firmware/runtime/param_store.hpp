@@ -10,7 +10,8 @@
 // The image (docs/parameters.md has the bytes): magic, format version, a sequence number
 // the shell increments per save, every value by id, the signing key record, and a CRC-32
 // over all of it. A missing, short, corrupt or inconsistent image loads as the defaults
-// and says why; an id the firmware does not know (a newer image) is skipped.
+// and says why; an id the firmware does not know (a newer image) is skipped. Format 1 (a
+// key record without the salt and the boot count) still loads, as salt 0 and boot 0.
 #pragma once
 
 #include <cstddef>
@@ -30,6 +31,11 @@ struct KeyRecord {
   std::uint8_t key_id = 0;
   std::uint8_t key[32] = {};
   std::uint64_t stamp_high_water = 0;  // newest command stamp accepted when it was saved
+  // The boot sessions' inputs (protocol/signed_command.hpp): the provisioner's salt, and the
+  // boots since, raised and stored at every boot before the first command is taken.
+  std::uint64_t salt = 0;
+  std::uint32_t boots = 0;
+  static constexpr std::uint32_t kBootsMax = 0xFFFFFFFFU;
 };
 
 enum class ImageLoad : std::uint8_t {
@@ -62,7 +68,8 @@ class ParamStore {
                                        const std::uint16_t (&extended)[params::kFastChannels]) noexcept;
 
   static constexpr std::size_t kImageHeader = 4 + 2 + 2 + 4;
-  static constexpr std::size_t kImageKey = 1 + 1 + 32 + 8;
+  static constexpr std::size_t kImageKey = 1 + 1 + 32 + 8 + 8 + 4;
+  static constexpr std::size_t kImageKeyFormat1 = 1 + 1 + 32 + 8;
   static constexpr std::size_t kImageMax = kImageHeader + 64 * (2 + 8) + kImageKey + 4;
   // Returns the image length, 0 if `size` is too small.
   std::size_t encode_image(std::uint32_t seq, const KeyRecord& key, std::uint8_t* out,

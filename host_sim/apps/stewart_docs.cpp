@@ -118,14 +118,15 @@ void parameters_page() {
                 p.get(pap), m, p.meaning);
   }
   std::printf("\n## The stored image\n\n");
-  std::printf("What a board's shell writes on `param_save` and reads at boot (little-endian):\n\n");
+  std::printf("What a board's shell writes on `param_save`, at provisioning and at every boot of a\n");
+  std::printf("provisioned platform (its boot count raised), and reads at boot (little-endian):\n\n");
   std::printf("| bytes | field |\n|---|---|\n");
   std::printf("| 4 | magic `STWP` (0x50575453) |\n");
-  std::printf("| 2 | format (1) |\n");
+  std::printf("| 2 | format (2; format 1, without the last two key fields, still loads) |\n");
   std::printf("| 2 | count N of the entries below |\n");
   std::printf("| 4 | sequence number, one more per save |\n");
   std::printf("| N x 10 | u16 id, f64 value |\n");
-  std::printf("| 1 + 1 + 32 + 8 | key present, key id, the 32-byte signing key, newest accepted stamp |\n");
+  std::printf("| 1 + 1 + 32 + 8 + 8 + 4 | key present, key id, the 32-byte signing key, newest accepted stamp, the provisioning's salt, boots since (protocol.md, \"Signed commands\") |\n");
   std::printf("| 4 | CRC-32 (IEEE) of every byte before it |\n\n");
   std::printf("This firmware writes %zu entries (%zu bytes). A missing image, one whose magic,\n",
               params::kParamCount, params::kParamCount * 10 + runtime::ParamStore::kImageHeader +

@@ -33,6 +33,7 @@
 #include "hmi/hmi_bridge.hpp"
 #include "hmi/hmi_server.hpp"
 #include "key_file.hpp"
+#include "random_salt.hpp"
 #include "model/geometry.hpp"
 #include "params/profile.hpp"
 #include "record/link_recorder.hpp"
@@ -831,6 +832,12 @@ int verb_provision(const Options& o, bool generate) {
   protocol::Command p = command(MsgType::provision_key);
   p.key_id = static_cast<std::uint8_t>(o.key_id);
   for (std::size_t i = 0; i < protocol::kKeySize; ++i) p.key[i] = key[i];
+  // Fresh at every provisioning: the platform's boot sessions derive from it, so the same
+  // key provisioned again never opens a session it had before.
+  if (!bsp::random_salt(p.salt, error)) {
+    std::fprintf(stderr, "stewartctl: provision-key: %s\n", error);
+    return kExitFailed;
+  }
   const Outcome a = c.session().request(p, c.timeout_ms() * 3);
   return report(o, "provision-key", a, {{"key_id", o.key_id}, {"key_file", path}});
 }

@@ -13,6 +13,7 @@
 #include "host_shell.hpp"
 #include "key_file.hpp"
 #include "param_file.hpp"
+#include "random_salt.hpp"
 #include "runtime/firmware.hpp"
 #include "sil/alloc_counter.hpp"
 #include "sil/sim_devices.hpp"
@@ -45,12 +46,16 @@ class TwinDevices final : public SimDevices {
  public:
   TwinDevices(OdePlant& plant, Potentiometers& pots, ImuSim& imu, bsp::myrio::UdpPort& udp, const TwinConfig& c)
       : SimDevices(plant, pots, imu), udp_(udp), params_file_(c.params_file) {}
-  void attach(const runtime::Firmware& fw) { fw_ = &fw; }
+  void attach(runtime::Firmware& fw) {
+    fw_ = &fw;
+    fw.set_sender_answers(true);
+  }
 
   // One datagram per call. Before taking the next, the sender of the last one becomes the
   // peer if the firmware accepted a command from it, as the board's background does.
   std::size_t read_link(std::uint8_t* out, std::size_t size) override {
     adopt_if_accepted();
+    answer_sender();
     // Injected link garbage (the runner's queue) first, then the network.
     const std::size_t queued = SimDevices::read_link(out, size);
     if (queued > 0) return queued;
@@ -59,6 +64,7 @@ class TwinDevices final : public SimDevices {
   }
   void write_link(const std::uint8_t* data, std::size_t n) override {
     adopt_if_accepted();
+    answer_sender();
     udp_.write(data, n);
   }
   bool store_params(const std::uint8_t* image, std::size_t n) override {
@@ -77,9 +83,16 @@ class TwinDevices final : public SimDevices {
     accepted_seen_ = accepted;
   }
 
+  // The last datagram's answer for its sender alone (runtime::Firmware::set_sender_answers).
+  void answer_sender() {
+    if (fw_ == nullptr) return;
+    std::uint8_t answer[protocol::kLinkMaxFrame];
+    if (const std::size_t k = fw_->take_sender_answer(answer, sizeof answer)) udp_.answer_last_sender(answer, k);
+  }
+
   bsp::myrio::UdpPort& udp_;
   std::string params_file_;
-  const runtime::Firmware* fw_ = nullptr;
+  runtime::Firmware* fw_ = nullptr;
   std::uint32_t accepted_seen_ = 0;
 };
 
@@ -141,7 +154,12 @@ TwinStats run_twin(const SilConfig& c, const TwinConfig& t, const volatile std::
       s.error = t.key_file + ": " + error;
       return s;
     }
-    fw->provision_key(t.key_id, key);
+    std::uint64_t salt = 0;
+    if (!bsp::random_salt(salt, error)) {
+      s.error = error;
+      return s;
+    }
+    fw->provision_key(t.key_id, key, salt);
   }
   fw->set_insecure(t.insecure);
   // On loopback the link is as local as the Zynq's serial cable (only this machine reaches

@@ -65,7 +65,7 @@ class LocalTarget final : public Target {
         shell_(*fw_, dev, &allocation_count),
         leg_min_m_(p.geometry.leg_min_m) {
     // The local provisioning step a user does once; the shell stores it like a save.
-    fw_->provision_key(kSimKeyId, kSimKey);
+    fw_->provision_key(kSimKeyId, kSimKey, kSimSalt);
     if (rtl_fast_loop) {
       rtl_ = std::make_unique<PlFastLoop>();
       fw_->set_fast_stepper(runtime::FastStepper{&PlFastLoop::step_for_firmware, rtl_.get()});

@@ -26,6 +26,8 @@ inline constexpr std::uint8_t kSimKeyId = 1;
 inline constexpr std::uint8_t kSimKey[protocol::kKeySize] = {
     0x73, 0x69, 0x6d, 0x2d, 0x6b, 0x65, 0x79, 0x2d, 0x6e, 0x6f, 0x74, 0x2d, 0x61, 0x2d, 0x73, 0x65,
     0x63, 0x72, 0x65, 0x74, 0x2d, 0x75, 0x73, 0x65, 0x64, 0x2d, 0x69, 0x6e, 0x2d, 0x73, 0x69, 0x6c};
+// A fixed salt: a simulated run is the same for the same seed (a board's is random).
+inline constexpr std::uint64_t kSimSalt = 0x73696d2d73616c74ULL;
 inline constexpr std::uint64_t kSimStampBase = 100000ULL * 3600 * 24 * 365 * 10;  // ten years after 2015
 
 // The devices of a board, simulated: ADC and actuators on the plant, the IMU's UART, the
@@ -57,8 +59,12 @@ class SimDevices : public bsp::HostDevices {
     host_.feed(data, n, [this](const std::uint8_t* p, std::size_t len) {
       if (tap != nullptr) tap->on_payload(station::Direction::from_platform, p, len, tap_ns());
       protocol::Reply r{};
-      if (protocol::decode_reply(p, len, r) == protocol::LinkDecode::ok) replies.push_back(r);
-      protocol::decode_telemetry(p, len, telemetry);
+      if (protocol::decode_reply(p, len, r) == protocol::LinkDecode::ok) {
+        replies.push_back(r);
+        signer_.set_session(r.session);
+      }
+      // The runner signs for the session the platform announces, as a host tool does.
+      if (protocol::decode_telemetry(p, len, telemetry) == protocol::LinkDecode::ok) signer_.set_session(telemetry.session);
     });
   }
 

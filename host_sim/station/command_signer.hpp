@@ -1,7 +1,8 @@
 // The host's side of signed commands (firmware/protocol/signed_command.hpp): encodes a
-// command and signs it with the platform's key, as one sender, with a stamp that always
-// increases. Every host program that commands the platform (the simulator's runner, the
-// twin's tests, stewartctl) signs through this one class.
+// command and signs it with the platform's key, as one sender, for the platform's boot
+// session it last heard (every reply carries it), with a stamp that always increases. Every
+// host program that commands the platform (the simulator's runner, the twin's tests,
+// stewartctl) signs through this one class.
 #pragma once
 
 #include <chrono>
@@ -27,7 +28,7 @@ class CommandSigner {
     const std::size_t n = protocol::encode_command(c, out, size);
     if (n == 0) return 0;
     const std::uint64_t stamp = stamp_now > last_stamp_ ? stamp_now : last_stamp_ + 1U;
-    const std::size_t len = protocol::sign_payload(out, n, size, mac_, key_id_, sender_, stamp);
+    const std::size_t len = protocol::sign_payload(out, n, size, mac_, key_id_, sender_, session_, stamp);
     if (len != 0) last_stamp_ = stamp;
     return len;
   }
@@ -43,12 +44,16 @@ class CommandSigner {
   }
 
   std::uint64_t last_stamp() const noexcept { return last_stamp_; }
+  // The session the next commands are signed for: the platform's, from its last reply.
+  void set_session(std::uint32_t session) noexcept { session_ = session; }
+  std::uint32_t session() const noexcept { return session_; }
 
  private:
   protocol::HmacSha256 mac_;
   std::uint8_t key_id_;
   std::uint8_t sender_;
   std::uint64_t last_stamp_ = 0;
+  std::uint32_t session_ = 0;
 };
 
 }  // namespace stewart::station

@@ -56,6 +56,30 @@ bool LinkSession::send(protocol::Command c, std::uint16_t& seq) {
 }
 
 Outcome LinkSession::request(const protocol::Command& c, int timeout_ms) {
+  const std::int64_t end = host_now_ns() + static_cast<std::int64_t>(timeout_ms) * 1000000;
+  bool resent_for_session = false;
+  int sends = 0;
+  for (;;) {
+    const int left_ms = static_cast<int>(std::max<std::int64_t>(0, (end - host_now_ns()) / 1000000));
+    Outcome o = request_once(c, left_ms);
+    o.sends = ++sends;
+    if (o.kind != Outcome::Kind::nack || signer_ == nullptr) return o;
+    // The platform restarted (or this host never spoke to it): the nack taught the signer
+    // this boot's session, so the same command goes once more, signed for it.
+    if (o.reason == NackReason::other_session && !resent_for_session) {
+      resent_for_session = true;
+      continue;
+    }
+    // The platform is still storing its new session (a boot's first moments).
+    if (o.reason == NackReason::session_unsaved && (end - host_now_ns()) / 1000000 > kSessionWaitMs) {
+      wait_until([] { return false; }, kSessionWaitMs);
+      continue;
+    }
+    return o;
+  }
+}
+
+Outcome LinkSession::request_once(const protocol::Command& c, int timeout_ms) {
   Outcome o;
   if (!send(c, o.seq)) {
     o.kind = Outcome::Kind::send_failed;
@@ -124,6 +148,9 @@ void LinkSession::handle(const std::uint8_t* p, std::size_t n, std::int64_t now_
   if (protocol::decode_telemetry(p, n, t) == protocol::LinkDecode::ok) {
     note_seq(t.seq);
     telemetry_ = t;
+    // The session the platform announces: a host that hears telemetry signs its first
+    // command for this boot without a refusal first.
+    if (signer_ != nullptr) signer_->set_session(t.session);
     ++health_.telemetry;
     health_.last_telemetry_ns = now_ns;
     if (sink_ != nullptr) sink_(telemetry_, sink_ctx_);
@@ -137,6 +164,8 @@ void LinkSession::handle(const std::uint8_t* p, std::size_t n, std::int64_t now_
     q->answered = true;
     q->reply = r;
     q->answered_ns = now_ns;
+    // Only a reply to a command of ours: the session of the boot that answered it.
+    if (signer_ != nullptr) signer_->set_session(r.session);
     note_rtt(static_cast<double>(now_ns - q->sent_ns) * 1e-6);
     if (r.command == MsgType::heartbeat) {
       if (r.type == MsgType::ack) {
@@ -221,6 +250,8 @@ const char* meaning(NackReason r) {
     case NackReason::link_lost: return "refused during the link-loss stop (disarm is accepted)";
     case NackReason::key_present: return "the platform already has a key";
     case NackReason::not_local: return "keys are provisioned over a local line only";
+    case NackReason::other_session: return "signed for another boot of the platform (a recorded or replayed command)";
+    case NackReason::session_unsaved: return "the platform has not stored this boot's session yet (its parameter store failed?)";
     case NackReason::pending: return "pending";
   }
   return "an unknown reason";

@@ -41,7 +41,8 @@ struct Outcome {
   Kind kind = Kind::timeout;
   protocol::NackReason reason = protocol::NackReason::none;
   std::uint16_t seq = 0;
-  double rtt_ms = -1.0;
+  double rtt_ms = -1.0;                      // of the last send
+  int sends = 0;                             // 2: sent again, signed for a new boot session
   std::vector<protocol::ParamValue> values;  // param_get, param_set
   std::vector<protocol::ParamPage> pages;    // param_list
   bool acked() const { return kind == Kind::ack; }
@@ -67,8 +68,12 @@ class LinkSession {
   // Numbers, signs (unless provision_key, which is never signed) and sends `c`. Its seq is
   // returned through `seq`. False when the transport refused it.
   bool send(protocol::Command c, std::uint16_t& seq);
-  // Sends and pumps until the answer to it, or `timeout_ms`.
+  // Sends and pumps until the answer to it, or `timeout_ms`. A command refused for another
+  // boot session (the platform restarted) is sent once more, signed for the session its
+  // nack carried; one refused while the platform stores its session is sent again every
+  // kSessionWaitMs.
   Outcome request(const protocol::Command& c, int timeout_ms);
+  static constexpr int kSessionWaitMs = 50;
   // Receives for up to `timeout_ms` (returns early after a read that brought bytes), and
   // sends a heartbeat when one is due. False when the transport has failed.
   bool poll(int timeout_ms);
@@ -110,6 +115,7 @@ class LinkSession {
     std::vector<protocol::ParamValue> values;
     std::vector<protocol::ParamPage> pages;
   };
+  Outcome request_once(const protocol::Command& c, int timeout_ms);
   void handle(const std::uint8_t* p, std::size_t n, std::int64_t now_ns);
   Pending* find(std::uint16_t seq);
   void note_rtt(double ms);

@@ -94,6 +94,8 @@ nlohmann::ordered_json telemetry_json(const protocol::Telemetry& t) {
   j["link"] = {{"key", (t.link_flags & protocol::kLinkFlagKey) != 0},
                {"insecure", (t.link_flags & protocol::kLinkFlagInsecure) != 0},
                {"stopping", (t.link_flags & protocol::kLinkFlagStopping) != 0},
+               {"session", t.session},
+               {"session_stored", (t.link_flags & protocol::kLinkFlagSessionStored) != 0},
                {"link_loss_ms", t.link_loss_ms},
                {"heartbeat_age_ms", t.heartbeat_age_ms == 0xFFFFFFFFU ? nlohmann::ordered_json() : nlohmann::ordered_json(t.heartbeat_age_ms)}};
   j["params"] = {{"load", runtime::to_string(static_cast<runtime::ImageLoad>(t.param_load))},

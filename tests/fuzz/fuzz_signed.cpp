@@ -27,7 +27,7 @@ runtime::Firmware& keyed_firmware() {
   static runtime::Firmware* fw = [] {
     auto* f = new runtime::Firmware(params::kDefault, runtime::Clock{fake_clock, nullptr, 1});
     f->load_params(nullptr, 0);
-    f->provision_key(1, kKey);
+    f->provision_key(1, kKey, 0x1234U);
     f->save_done(true);
     return f;
   }();
@@ -64,7 +64,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     p[1] = kLinkVersion;
     HmacSha256 mac;
     mac.set_key(kKey, kKeySize);
-    const std::size_t n = sign_payload(p, size, sizeof p, mac, 1, 0, ++stamp);
+    const std::size_t n = sign_payload(p, size, sizeof p, mac, 1, 0, fw.session(), ++stamp);
     if (n == 0) return 0;
     fw.on_link_bytes(frame, encode_link_frame(p, n, frame, sizeof frame));
     if (replies_in(fw) > 2 || fw.faults() != 0U) std::abort();  // a save is answered later

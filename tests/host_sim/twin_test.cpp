@@ -54,9 +54,13 @@ class Client {
     std::uint8_t payload[protocol::kLinkMaxPayload];
     const std::size_t n = sign_ ? signer_.encode(c, station::CommandSigner::wall_stamp(), payload, sizeof payload)
                                 : protocol::encode_command(c, payload, sizeof payload);
+    if (recording) tape.emplace_back(payload, payload + n);
+    send_raw(payload, n);
+    return c.seq;
+  }
+  void send_raw(const std::uint8_t* payload, std::size_t n) {
     std::uint8_t frame[protocol::kLinkMaxFrame];
     udp_.write(frame, protocol::encode_link_frame(payload, n, frame, sizeof frame));
-    return c.seq;
   }
   static protocol::Command cmd(MsgType t) {
     protocol::Command c{};
@@ -78,25 +82,33 @@ class Client {
         protocol::Reply r{};
         protocol::Telemetry t{};
         protocol::ParamValue v{};
-        if (protocol::decode_reply(p, len, r) == protocol::LinkDecode::ok) replies.push_back(r);
+        // The platform's session, from every reply and telemetry frame, as docs/protocol.md says.
+        if (protocol::decode_reply(p, len, r) == protocol::LinkDecode::ok) {
+          replies.push_back(r);
+          signer_.set_session(r.session);
+        }
         if (protocol::decode_telemetry(p, len, t) == protocol::LinkDecode::ok) {
           last = t;
           ++telemetry;
+          signer_.set_session(t.session);
         }
         if (protocol::decode_param_value(p, len, v) == protocol::LinkDecode::ok) values.push_back(v);
       });
     }
   }
-  // Sends and waits (up to 2 s) for the reply to it.
-  protocol::Reply command(protocol::Command c) {
+  // Sends and waits (up to 2 s) for the reply to it; refused for another boot's session, sent
+  // once more, signed for the session the refusal carried.
+  protocol::Reply command(protocol::Command c, bool resend = true) {
     const std::uint16_t seq = send(c);
     for (int k = 0; k < 100; ++k) {
       pump(20);
       for (const protocol::Reply& r : replies) {
-        if (r.command_seq == seq && r.command == c.type) return r;
+        if (r.command_seq != seq || r.command != c.type) continue;
+        if (resend && r.reason == NackReason::other_session) return command(c, false);
+        return r;
       }
     }
-    return protocol::Reply{MsgType::telemetry, 0, MsgType::telemetry, 0, NackReason::none};
+    return protocol::Reply{MsgType::telemetry, 0, MsgType::telemetry, 0, NackReason::none, 0};
   }
   // Pumps until `pred(last)` holds (true) or `ms` pass (false).
   template <class Pred>
@@ -109,6 +121,8 @@ class Client {
   }
 
   bool heartbeats = true;
+  bool recording = false;  // keeps every payload sent, as anyone on the network can
+  std::vector<std::vector<std::uint8_t>> tape;
   std::vector<protocol::Reply> replies;
   std::vector<protocol::ParamValue> values;
   protocol::Telemetry last{};
@@ -140,7 +154,101 @@ struct Twin {
   volatile std::sig_atomic_t stop = 0;
   TwinStats stats;
   std::thread thread;
+
+  // Starts it; false if it did not come up.
+  bool start(const SilConfig& sim, const TwinConfig& cfg) {
+    thread = std::thread([this, sim, cfg] {
+      stats = run_twin(sim, cfg, stop, [](std::uint16_t p, void* ctx) { static_cast<Twin*>(ctx)->port.store(p); }, this);
+    });
+    for (int k = 0; k < 500 && port.load() == 0; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    return port.load() != 0;
+  }
+  // What SIGINT does to stewart_sim --realtime.
+  void halt() {
+    stop = 1;
+    if (thread.joinable()) thread.join();
+  }
 };
+
+// The attack, as someone on the lab's network would make it: record a signed session
+// on the twin, power-cycle it (the same parameter file), send the recording again.
+TEST(Twin, ASessionRecordedBeforeARestartIsRefusedAfterIt) {
+  char dir_template[] = "/tmp/stewart_twin_XXXXXX";
+  ASSERT_NE(mkdtemp(dir_template), nullptr);
+  const std::string dir = dir_template;
+  const std::string params_file = dir + "/params.bin";
+  SilConfig sim;  // --pot-error off
+  sim.sensors.pot_offset_max_codes = 0.0;
+  sim.sensors.pot_span_error_max = 0.0;
+  TwinConfig cfg;
+  cfg.port = 0;
+  cfg.params_file = params_file;
+
+  std::vector<std::vector<std::uint8_t>> tape;
+  float z_home = 0.0F;
+  {
+    Twin first;
+    ASSERT_TRUE(first.start(sim, cfg)) << first.stats.error;
+    Client c(first.port.load(), true);
+    // Provisioned over loopback, as over the Zynq's serial cable.
+    protocol::Command prov = Client::cmd(MsgType::provision_key);
+    prov.key_id = 1;
+    for (std::size_t i = 0; i < protocol::kKeySize; ++i) prov.key[i] = kKey[i];
+    prov.salt = 0x5a17ULL;
+    c.heartbeats = false;
+    EXPECT_EQ(c.command(prov).type, MsgType::ack);
+    c.heartbeats = true;
+    c.recording = true;
+    ASSERT_TRUE(c.wait_for([](const protocol::Telemetry& t) { return t.mode == 2; }, 4000)) << "IDLE";
+    z_home = c.last.estimate[2];
+    EXPECT_EQ(c.command(Client::cmd(MsgType::arm)).type, MsgType::ack);
+    protocol::Command go = Client::cmd(MsgType::goto_pose);
+    go.pose[2] = 0.36F;
+    go.duration_ms = 2000;
+    EXPECT_EQ(c.command(go).type, MsgType::ack);
+    EXPECT_TRUE(c.wait_for([](const protocol::Telemetry& t) { return std::fabs(t.estimate[2] - 0.36F) < 0.004F; }, 4000))
+        << "z " << c.last.estimate[2];
+    EXPECT_EQ(c.command(Client::cmd(MsgType::disarm)).type, MsgType::ack);
+    first.halt();
+    ASSERT_TRUE(first.stats.ok) << first.stats.error;
+    tape = c.tape;
+  }
+  ASSERT_GT(tape.size(), 10U);
+
+  Twin again;
+  ASSERT_TRUE(again.start(sim, cfg)) << again.stats.error;
+  Client attacker(again.port.load(), true);
+  attacker.heartbeats = false;
+  std::vector<protocol::Reply> refusals;
+  for (const std::vector<std::uint8_t>& p : tape) {
+    if (static_cast<MsgType>(p[0]) == MsgType::disarm) continue;  // the harmless one
+    attacker.send_raw(p.data(), p.size());
+    attacker.pump(15);
+  }
+  attacker.pump(500);
+  // Each was answered, to its sender, with its reason; none was taken.
+  std::size_t other_session = 0;
+  std::string reasons;
+  for (const protocol::Reply& r : attacker.replies) {
+    other_session += r.reason == NackReason::other_session ? 1U : 0U;
+    reasons += std::string(protocol::to_string(r.command)) + ":" + protocol::to_string(r.reason) + " ";
+  }
+  EXPECT_EQ(other_session, tape.size() - 1U) << "one refusal per recorded command: " << reasons;
+  EXPECT_EQ(attacker.telemetry, 0) << "no telemetry for a sender that was never accepted";
+  // The operator connects (its first command learns the new session) and sees nothing moved.
+  Client op(again.port.load(), true);
+  EXPECT_EQ(op.command(Client::cmd(MsgType::heartbeat)).type, MsgType::ack) << "no manual step after a restart";
+  ASSERT_TRUE(op.wait_for([](const protocol::Telemetry& t) { return t.mode == 2; }, 4000)) << "IDLE";
+  EXPECT_EQ(op.last.mode, 2) << "not armed";
+  EXPECT_LT(std::fabs(op.last.estimate[2] - z_home), 0.003F) << "z " << op.last.estimate[2] << " home " << z_home;
+  // Counted as replays (and so were the operator's first sends, signed for no session yet).
+  EXPECT_GE(op.last.counters[runtime::kReplayedCommands], tape.size() - 1U);
+  EXPECT_NE(op.last.link_flags & protocol::kLinkFlagSessionStored, 0U);
+  again.halt();
+  ASSERT_TRUE(again.stats.ok) << again.stats.error;
+  std::remove(params_file.c_str());
+  rmdir(dir.c_str());
+}
 
 TEST(Twin, AClientOperatesItOverUdp) {
   char dir_template[] = "/tmp/stewart_twin_XXXXXX";

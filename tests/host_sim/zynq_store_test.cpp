@@ -3,7 +3,9 @@
 // provisioned over the serial link, a parameter set and saved, QEMU restarted on the same
 // file and both found again; then the same file in the state a power cut leaves at each
 // step of a save (the target sector erased, then page by page), each booting on the set
-// before that save. Run by the zynq-pil build's ctest, which names the image.
+// before that save. And a signed session recorded on the serial line, replayed after QEMU
+// restarts on the same flash: refused, nothing changed. Run by the zynq-pil build's ctest,
+// which names the image.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -74,13 +76,34 @@ class Board {
     ok = true;
   }
 
-  // Sends `c` (signed with kKey unless `unsigned_`) until it is answered (up to 20 s).
+  // Sends `c` (signed with kKey unless `unsigned_`, for the session the board announces)
+  // until it is answered (up to 20 s); its payload is kept in last_payload.
   protocol::Reply command(protocol::Command c, bool unsigned_ = false) {
-    c.seq = seq_++;
-    std::uint8_t payload[protocol::kLinkMaxPayload], frame[protocol::kLinkMaxFrame];
-    const std::size_t len = unsigned_ ? protocol::encode_command(c, payload, sizeof payload)
-                                      : signer_.encode(c, station::CommandSigner::wall_stamp(), payload, sizeof payload);
-    const std::size_t flen = protocol::encode_link_frame(payload, len, frame, sizeof frame);
+    bool resent = false;
+    for (;;) {
+      c.seq = seq_++;
+      std::uint8_t payload[protocol::kLinkMaxPayload];
+      const std::size_t len = unsigned_ ? protocol::encode_command(c, payload, sizeof payload)
+                                        : signer_.encode(c, station::CommandSigner::wall_stamp(), payload, sizeof payload);
+      last_payload.assign(payload, payload + len);
+      const protocol::Reply r = send_raw(last_payload);
+      // Signed before the board announced its session (its refusal carries it), or the board
+      // is still storing it: signed again, as a host tool does.
+      if (r.reason == NackReason::other_session && !resent) {
+        resent = true;
+        continue;
+      }
+      if (r.reason != NackReason::session_unsaved) return r;
+      const long n = q_.receive(payload, sizeof payload, 100);
+      if (n > 0) feed(payload, static_cast<std::size_t>(n));
+    }
+  }
+  // Sends a payload as it is (a recording) until it is answered (up to 20 s).
+  protocol::Reply send_raw(const std::vector<std::uint8_t>& payload) {
+    std::uint8_t frame[protocol::kLinkMaxFrame];
+    const std::size_t flen = protocol::encode_link_frame(payload.data(), payload.size(), frame, sizeof frame);
+    const MsgType type = static_cast<MsgType>(payload[0]);
+    const std::uint16_t seq = static_cast<std::uint16_t>(payload[2] | (payload[3] << 8));
     // The first frames after boot may meet a receiver that is still starting: resent once
     // a second until answered.
     auto next = Clock::now();
@@ -95,10 +118,10 @@ class Board {
       if (n < 0) break;
       feed(buf, static_cast<std::size_t>(n));
       for (const protocol::Reply& r : replies_) {
-        if (r.command_seq == c.seq && r.command == c.type) return r;
+        if (r.command_seq == seq && r.command == type) return r;
       }
     }
-    return protocol::Reply{MsgType::telemetry, 0, MsgType::telemetry, 0, NackReason::none};
+    return protocol::Reply{MsgType::telemetry, 0, MsgType::telemetry, 0, NackReason::none, 0};
   }
   // Stops QEMU as a shutdown does, after the link has been quiet for a moment.
   void stop() { q_.stop(); }
@@ -107,6 +130,8 @@ class Board {
   std::string error;
   std::string params_line;
   std::vector<protocol::ParamValue> values;
+  std::vector<std::uint8_t> last_payload;
+  protocol::Telemetry last{};
 
  private:
   void feed(const std::uint8_t* p, std::size_t n) {
@@ -114,9 +139,17 @@ class Board {
       protocol::Reply r{};
       protocol::ParamValue v{};
       protocol::Telemetry t{};
-      if (protocol::decode_reply(m, len, r) == protocol::LinkDecode::ok) replies_.push_back(r);
+      // The board's boot session, from what it sends, as a host's signer learns it.
+      if (protocol::decode_reply(m, len, r) == protocol::LinkDecode::ok) {
+        replies_.push_back(r);
+        signer_.set_session(r.session);
+      }
       if (protocol::decode_param_value(m, len, v) == protocol::LinkDecode::ok) values.push_back(v);
-      if (protocol::decode_telemetry(m, len, t) == protocol::LinkDecode::ok) ++telemetry_;
+      if (protocol::decode_telemetry(m, len, t) == protocol::LinkDecode::ok) {
+        ++telemetry_;
+        last = t;
+        signer_.set_session(t.session);
+      }
     });
   }
   QemuProcess q_;
@@ -154,6 +187,7 @@ TEST(ZynqImage, QspiStoreKeepsTheKeyAndParametersAcrossARebootAndAnyPowerCut) {
     protocol::Command prov = cmd(MsgType::provision_key);
     prov.key_id = kKeyId;
     for (std::size_t i = 0; i < sizeof kKey; ++i) prov.key[i] = kKey[i];
+    prov.salt = 0x2a2a2a2aULL;
     EXPECT_EQ(b.command(prov, true).type, MsgType::ack);
     protocol::Reply again = b.command(prov, true);
     EXPECT_EQ(again.reason, NackReason::key_present);
@@ -169,11 +203,13 @@ TEST(ZynqImage, QspiStoreKeepsTheKeyAndParametersAcrossARebootAndAnyPowerCut) {
   {
     Board b(flash);
     ASSERT_TRUE(b.ok) << b.error;
-    // Provisioning wrote slot 1 (sequence 1), the save slot 2 (sequence 2).
+    // Provisioning wrote slot 1 (sequence 1), the save slot 2 (sequence 2); this boot's
+    // session goes to slot 1 (sequence 3) before the first command is taken.
     EXPECT_NE(b.params_line.find("slots=ok slot=2 seq=2 load=ok key=present"), std::string::npos) << b.params_line;
     protocol::Command get = cmd(MsgType::param_get);
     get.param_id = 70;
-    EXPECT_EQ(b.command(get).type, MsgType::ack) << "signed with the key from the flash";
+    const protocol::Reply got = b.command(get);
+    EXPECT_EQ(got.type, MsgType::ack) << "signed with the key from the flash: " << protocol::to_string(got.reason);
     ASSERT_FALSE(b.values.empty());
     EXPECT_EQ(b.values.back().value, 900.0);
     // One more save, of another value, for the power-cut states below.
@@ -187,14 +223,16 @@ TEST(ZynqImage, QspiStoreKeepsTheKeyAndParametersAcrossARebootAndAnyPowerCut) {
   }
   const std::vector<std::uint8_t> after = read_file(flash);
   ASSERT_EQ(after.size(), kBoard.qspi_flash_bytes);
-  // That save went to slot 1 again (sequence 3); its bytes as written.
-  const std::uint32_t base = kSlot[0];
+  // That save went to slot 2 again (sequence 4; the boot's session was 3, in slot 1); its
+  // bytes as written.
+  const std::uint32_t base = kSlot[1];
   std::size_t slot_len = 0;
   {
     const std::uint8_t* p = after.data() + base;
     const std::uint32_t len = p[8] | (p[9] << 8) | (p[10] << 16) | (static_cast<std::uint32_t>(p[11]) << 24);
     slot_len = runtime::SlotStore::kHeader + len + 4U;
-    ASSERT_EQ(p[4], 3);  // sequence 3
+    ASSERT_EQ(p[4], 4);  // sequence 4
+    ASSERT_EQ(after[kSlot[0] + 4], 3);
   }
   const std::size_t pages = (slot_len + kBoard.qspi_page_bytes - 1) / kBoard.qspi_page_bytes;
   // The states a cut leaves: the sector erased, then k pages programmed, or half of page k.
@@ -210,7 +248,7 @@ TEST(ZynqImage, QspiStoreKeepsTheKeyAndParametersAcrossARebootAndAnyPowerCut) {
       write_file(flash, cut);
       Board b(flash);
       ASSERT_TRUE(b.ok) << b.error;
-      EXPECT_NE(b.params_line.find("slots=ok slot=2 seq=2 load=ok key=present"), std::string::npos)
+      EXPECT_NE(b.params_line.find("slots=ok slot=1 seq=3 load=ok key=present"), std::string::npos)
           << "cut after " << k << " pages" << (half ? " and a half" : "") << ": " << b.params_line;
       b.stop();
     }
@@ -220,7 +258,59 @@ TEST(ZynqImage, QspiStoreKeepsTheKeyAndParametersAcrossARebootAndAnyPowerCut) {
   {
     Board b(flash);
     ASSERT_TRUE(b.ok) << b.error;
-    EXPECT_NE(b.params_line.find("slots=ok slot=1 seq=3 load=ok key=present"), std::string::npos) << b.params_line;
+    EXPECT_NE(b.params_line.find("slots=ok slot=2 seq=4 load=ok key=present"), std::string::npos) << b.params_line;
+    b.stop();
+  }
+  std::remove(flash.c_str());
+}
+
+// The replay after a restart, on the board's own image and flash: a session recorded on the
+// serial line (the key provisioned, a parameter set and saved, heartbeats, an arm), QEMU
+// stopped and started again on the same flash file, the recording sent again unchanged.
+TEST(ZynqImage, ASessionRecordedBeforeARebootIsRefusedAfterIt) {
+  const std::string flash = temp_flash();
+  std::vector<std::vector<std::uint8_t>> tape;
+  {
+    Board b(flash);
+    ASSERT_TRUE(b.ok) << b.error;
+    protocol::Command prov = cmd(MsgType::provision_key);
+    prov.key_id = kKeyId;
+    for (std::size_t i = 0; i < sizeof kKey; ++i) prov.key[i] = kKey[i];
+    prov.salt = 0x600dULL;
+    ASSERT_EQ(b.command(prov, true).type, MsgType::ack);
+    protocol::Command set = cmd(MsgType::param_set);
+    set.param_id = 70;  // link_loss_timeout_ms
+    set.param_value = 900.0;
+    ASSERT_EQ(b.command(set).type, MsgType::ack);
+    tape.push_back(b.last_payload);
+    ASSERT_EQ(b.command(cmd(MsgType::param_save)).type, MsgType::ack);
+    tape.push_back(b.last_payload);
+    // After the save: stamps above the stored one, the case a stamp alone lets through.
+    set.param_value = 1500.0;
+    ASSERT_EQ(b.command(set).type, MsgType::ack);
+    tape.push_back(b.last_payload);
+    ASSERT_EQ(b.command(cmd(MsgType::heartbeat)).type, MsgType::ack);
+    tape.push_back(b.last_payload);
+    b.command(cmd(MsgType::arm));  // whatever its answer on its merits, it was signed
+    tape.push_back(b.last_payload);
+    b.stop();
+  }
+  {
+    Board b(flash);
+    ASSERT_TRUE(b.ok) << b.error;
+    for (std::size_t k = 0; k < tape.size(); ++k) {
+      const protocol::Reply r = b.send_raw(tape[k]);
+      EXPECT_EQ(r.type, MsgType::nack) << k;
+      EXPECT_EQ(r.reason, NackReason::other_session) << k << ": " << protocol::to_string(r.reason);
+    }
+    // The operator's tool learns the new session and is obeyed: the value is the saved one.
+    protocol::Command get = cmd(MsgType::param_get);
+    get.param_id = 70;
+    b.values.clear();
+    EXPECT_EQ(b.command(get).type, MsgType::ack);
+    ASSERT_FALSE(b.values.empty());
+    EXPECT_EQ(b.values.back().value, 900.0) << "the replayed set changed nothing";
+    EXPECT_NE(b.last.mode, 3) << "not armed";
     b.stop();
   }
   std::remove(flash.c_str());

@@ -45,6 +45,7 @@ std::vector<Command> sample_commands() {
     if (t == MsgType::provision_key) {
       c.key_id = 0xA7;
       for (int i = 0; i < 32; ++i) c.key[i] = static_cast<std::uint8_t>(0xF0 - i);
+      c.salt = 0x0102030405060708ULL;
     }
     all.push_back(c);
   }
@@ -68,8 +69,8 @@ TEST(LinkMessages, EveryCommandRoundTripsBitForBit) {
 }
 
 TEST(LinkMessages, RepliesAndTelemetryRoundTrip) {
-  const Reply ack{MsgType::ack, 7, MsgType::arm, 9, NackReason::none};
-  const Reply nack{MsgType::nack, 8, MsgType::goto_pose, 10, NackReason::too_fast};
+  const Reply ack{MsgType::ack, 7, MsgType::arm, 9, NackReason::none, 0xA1B2C3D4U};
+  const Reply nack{MsgType::nack, 8, MsgType::goto_pose, 10, NackReason::too_fast, 5};
   for (const Reply& r : {ack, nack}) {
     std::uint8_t buf[16];
     const std::size_t n = encode_reply(r, buf, sizeof buf);
@@ -81,6 +82,7 @@ TEST(LinkMessages, RepliesAndTelemetryRoundTrip) {
     EXPECT_EQ(d.command, r.command);
     EXPECT_EQ(d.command_seq, r.command_seq);
     EXPECT_EQ(d.reason, r.reason);
+    EXPECT_EQ(d.session, r.session);
   }
   Telemetry t{};
   t.seq = 65535;
@@ -111,6 +113,7 @@ TEST(LinkMessages, RepliesAndTelemetryRoundTrip) {
     t.cal_retracted[i] = static_cast<std::uint16_t>(100 + i);
     t.cal_extended[i] = static_cast<std::uint16_t>(0xF000 + i);
   }
+  t.session = 0x0BADF00DU;
   std::uint8_t buf[kTelemetrySize];
   ASSERT_EQ(encode_telemetry(t, buf, sizeof buf), kTelemetrySize);
   EXPECT_LE(kTelemetrySize, kLinkMaxPayload);
@@ -156,7 +159,7 @@ TEST(LinkMessages, RejectionsSayWhy) {
   EXPECT_EQ(decode_telemetry(buf, 4, t), LinkDecode::unknown_type);
   EXPECT_EQ(decode_command(nullptr, 10, out), LinkDecode::too_short);
   // Encoders refuse the wrong kind.
-  Reply not_reply{MsgType::telemetry, 0, MsgType::arm, 0, NackReason::none};
+  Reply not_reply{MsgType::telemetry, 0, MsgType::arm, 0, NackReason::none, 0};
   EXPECT_EQ(encode_reply(not_reply, buf, sizeof buf), 0U);
   Command not_command{};
   not_command.type = MsgType::ack;
@@ -168,7 +171,7 @@ TEST(LinkMessages, NamesForEveryValue) {
     const MsgType m = static_cast<MsgType>(t);
     EXPECT_EQ(std::strcmp(to_string(m), "unknown") != 0, message_size(m) != 0) << t;
   }
-  for (int r = 0; r <= static_cast<int>(NackReason::not_local); ++r) {
+  for (int r = 0; r <= static_cast<int>(NackReason::session_unsaved); ++r) {
     EXPECT_STRNE(to_string(static_cast<NackReason>(r)), "unknown") << r;
   }
 }

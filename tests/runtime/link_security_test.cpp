@@ -1,7 +1,8 @@
 // Who may command the platform (protocol/signed_command.hpp through the Firmware): an
 // unsigned, forged, replayed or stale command is refused with its own reason, counted, and
 // changes nothing; a platform without a key refuses everything unless started insecure;
-// the key and the newest stamp survive a reboot through the parameter image.
+// the key and the newest stamp survive a reboot through the parameter image, and nothing
+// signed in one boot (or one provisioning) is obeyed in another.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -52,6 +53,7 @@ TEST(LinkSecurity, AForgedCommandIsRefused) {
   EXPECT_EQ(b.send_payload(q.data(), q.size(), 901).reason, NackReason::unknown_key);
   // A genuine command with any one byte changed: refused, whatever the byte.
   station::CommandSigner genuine(test::kBenchKey, test::kBenchKeyId, 5);
+  genuine.set_session(b.fw.session());
   protocol::Command go = b.goto_cmd(model::home_pose(b.profile.geometry), 2000);
   const std::vector<std::uint8_t> g = signed_payload(genuine, go, 902, test::kBenchStampBase + 2e9);
   for (std::size_t i = 0; i < g.size(); ++i) {
@@ -71,6 +73,7 @@ TEST(LinkSecurity, AReplayedCommandIsRefused) {
   FwBench b;
   ASSERT_TRUE(b.boot_to_idle());
   station::CommandSigner host(test::kBenchKey, test::kBenchKeyId, 2);
+  host.set_session(b.fw.session());
   const std::vector<std::uint8_t> arm = signed_payload(host, FwBench::cmd(MsgType::arm), 500, test::kBenchStampBase + b.ms * 100);
   ASSERT_EQ(b.send_payload(arm.data(), arm.size(), 500).type, MsgType::ack);
   b.run_ms(100);
@@ -88,6 +91,7 @@ TEST(LinkSecurity, AStaleCommandIsRefused) {
   ASSERT_TRUE(b.boot_to_idle());
   // A sender never seen before, stamped more than a minute behind the platform's clock.
   station::CommandSigner late(test::kBenchKey, test::kBenchKeyId, 9);
+  late.set_session(b.fw.session());
   const std::uint64_t now = test::kBenchStampBase + b.ms * protocol::kStampPerMs;
   const std::vector<std::uint8_t> p =
       signed_payload(late, FwBench::cmd(MsgType::arm), 600, now - 61000 * protocol::kStampPerMs);
@@ -133,6 +137,7 @@ TEST(LinkSecurity, TheKeyAndTheNewestStampSurviveAReboot) {
   FwBench b;
   ASSERT_TRUE(b.boot_to_idle());
   station::CommandSigner host(test::kBenchKey, test::kBenchKeyId, 4);
+  host.set_session(b.fw.session());
   const std::vector<std::uint8_t> get =
       signed_payload(host, FwBench::cmd(MsgType::param_save), 700, test::kBenchStampBase + b.ms * 100);
   b.send_payload(get.data(), get.size(), 700);  // answered once written
@@ -142,17 +147,26 @@ TEST(LinkSecurity, TheKeyAndTheNewestStampSurviveAReboot) {
   const std::vector<std::uint8_t> saved(image, image + n);
   b.fw.save_done(true);
 
-  // The next boot, from that image: the key is there (nothing re-provisioned), and the
-  // command captured before the save is a replay for any sender.
+  // The next boot, from that image: the key is there (nothing re-provisioned), its boot
+  // save stored, and the command captured before the save is refused.
   const Clock clock{[](void*) -> std::uint32_t { return 0; }, nullptr, 1};
   Firmware fw(params::kDefault, clock);
   ASSERT_EQ(fw.load_params(saved.data(), saved.size()), ImageLoad::ok);
   EXPECT_TRUE(fw.has_key());
+  ASSERT_NE(fw.save_request(n), nullptr);
+  fw.save_done(true);
   std::uint8_t frame[protocol::kLinkMaxFrame];
   fw.on_link_bytes(frame, protocol::encode_link_frame(get.data(), get.size(), frame, sizeof frame));
   EXPECT_EQ(fw.counter(kReplayedCommands), 1U);
   EXPECT_EQ(fw.accepted_commands(), 0U);
+  // Signed for this boot, but stamped at or below the stored stamp: still a replay.
   station::CommandSigner later(test::kBenchKey, test::kBenchKeyId, 4);
+  later.set_session(fw.session());
+  const std::vector<std::uint8_t> old_stamp =
+      signed_payload(later, FwBench::cmd(MsgType::param_save), 702, host.last_stamp());
+  fw.on_link_bytes(frame, protocol::encode_link_frame(old_stamp.data(), old_stamp.size(), frame, sizeof frame));
+  EXPECT_EQ(fw.counter(kReplayedCommands), 2U);
+  EXPECT_EQ(fw.accepted_commands(), 0U);
   const std::vector<std::uint8_t> fresh =
       signed_payload(later, FwBench::cmd(MsgType::param_save), 701, host.last_stamp() + 1);
   fw.on_link_bytes(frame, protocol::encode_link_frame(fresh.data(), fresh.size(), frame, sizeof frame));
@@ -176,17 +190,20 @@ struct Bare {
   }
   protocol::Reply drain(std::uint16_t want) {
     std::uint8_t out[2048];
-    protocol::Reply got{protocol::MsgType::telemetry, 0, protocol::MsgType::telemetry, 0, NackReason::none};
+    protocol::Reply got{protocol::MsgType::telemetry, 0, protocol::MsgType::telemetry, 0, NackReason::none, 0};
     d.feed(out, fw.take_link_bytes(out, sizeof out), [&](const std::uint8_t* q, std::size_t n) {
       protocol::Reply r{};
       if (protocol::decode_reply(q, n, r) == protocol::LinkDecode::ok && r.command_seq == want) got = r;
+      if (protocol::decode_reply(q, n, r) == protocol::LinkDecode::ok) signer.set_session(r.session);
     });
     return got;
   }
-  static protocol::Command provision(std::uint8_t id, const std::uint8_t (&key)[protocol::kKeySize]) {
+  static protocol::Command provision(std::uint8_t id, const std::uint8_t (&key)[protocol::kKeySize],
+                                     std::uint64_t salt = 77) {
     protocol::Command c = FwBench::cmd(MsgType::provision_key);
     c.key_id = id;
     std::memcpy(c.key, key, sizeof key);
+    c.salt = salt;
     return c;
   }
   Firmware fw;
@@ -216,7 +233,9 @@ TEST(LinkSecurity, AKeyIsProvisionedOverALocalLineOnlyAndOnlyOnce) {
   r = b.drain(b.seq);
   EXPECT_EQ(r.type, MsgType::ack);
   EXPECT_EQ(r.command, MsgType::provision_key);
-  // Commands are now judged by that key; a second provisioning is refused, signed or not.
+  // Commands are now judged by that key, for the session the ack carried; a second
+  // provisioning is refused, signed or not.
+  EXPECT_EQ(r.session, b.fw.session());
   EXPECT_EQ(b.send(FwBench::cmd(MsgType::param_list)).reason, NackReason::unsigned_command);
   EXPECT_EQ(b.send(FwBench::cmd(MsgType::heartbeat), true).type, MsgType::ack);
   const std::uint8_t other[protocol::kKeySize] = {9, 9, 9};
@@ -237,7 +256,15 @@ TEST(LinkSecurity, AProvisioningTheShellCannotStoreIsSaid) {
   const protocol::Reply r = b.drain(b.seq);
   EXPECT_EQ(r.type, MsgType::nack);
   EXPECT_EQ(r.reason, NackReason::storage_failed);
-  EXPECT_TRUE(b.fw.has_key()) << "in use until the next boot";
+  EXPECT_TRUE(b.fw.has_key());
+  // Its session is not stored, so nothing is taken yet; the refusal asks for the save again,
+  // and once that is written the key is in use.
+  b.signer.set_session(b.fw.session());
+  EXPECT_EQ(b.send(FwBench::cmd(MsgType::heartbeat), true).reason, NackReason::session_unsaved);
+  std::size_t n = 0;
+  ASSERT_NE(b.fw.save_request(n), nullptr) << "tried again";
+  b.fw.save_done(true);
+  EXPECT_EQ(b.send(FwBench::cmd(MsgType::heartbeat), true).type, MsgType::ack);
 }
 
 TEST(LinkSecurity, StorageWithNothingUsableBootsOnTheDefaultsAndSaysWhy) {

@@ -5,8 +5,9 @@
 // through the nominal calibration, an HFI-A9 IMU streaming attitude and rates every 7 ms,
 // and a link through which tests send commands and read replies and telemetry. It calls
 // the firmware as a shell does: on_tick, then the bytes, then run_pending, each millisecond.
-// The firmware is provisioned with kBenchKey; commands are signed with it (sender 0, stamps
-// on the bench's milliseconds), and a heartbeat goes every 200 ms unless a test stops it.
+// The firmware is provisioned with kBenchKey; commands are signed with it for the
+// firmware's boot session (sender 0, stamps on the bench's milliseconds), and a heartbeat
+// goes every 200 ms unless a test stops it.
 #pragma once
 
 #include <cmath>
@@ -34,10 +35,19 @@ inline constexpr std::uint8_t kBenchKey[protocol::kKeySize] = {
     0x10, 0x32, 0x54, 0x76, 0x98, 0xba, 0xdc, 0xfe, 0x01, 0x23, 0x45, 0x67, 0x89, 0xab, 0xcd, 0xef,
     0xf0, 0xe1, 0xd2, 0xc3, 0xb4, 0xa5, 0x96, 0x87, 0x78, 0x69, 0x5a, 0x4b, 0x3c, 0x2d, 0x1e, 0x0f};
 inline constexpr std::uint64_t kBenchStampBase = 5'000'000'000ULL;
+inline constexpr std::uint64_t kBenchSalt = 0x5eed5a17U;
 
 class FwBench {
  public:
-  explicit FwBench(const params::Profile& p = params::kDefault)
+  explicit FwBench(const params::Profile& p = params::kDefault) : FwBench(p, nullptr) {}
+  // The next boot of a bench's platform from `image` (what its shell stored): the key from
+  // the image, and the save of the new boot session written at once, as a shell's first
+  // pass writes it (stored_params then holds it).
+  explicit FwBench(const std::vector<std::uint8_t>& image, const params::Profile& p = params::kDefault)
+      : FwBench(p, &image) {}
+
+ private:
+  FwBench(const params::Profile& p, const std::vector<std::uint8_t>* image)
       : profile(p),
         geometry(model::make_geometry(p.geometry)),
         dynamics(model::make_dynamics_model(p)),
@@ -47,13 +57,21 @@ class FwBench {
       pot_extended[i] = params::kFastLoop.adc_code_extended[i];
     }
     set_pose(model::home_pose(p.geometry));
-    fw.provision_key(kBenchKeyId, kBenchKey);
+    if (image != nullptr) {
+      fw.load_params(image->data(), image->size());
+    } else {
+      fw.provision_key(kBenchKeyId, kBenchKey, kBenchSalt);
+    }
     std::size_t n = 0;
-    if (const std::uint8_t* image = fw.save_request(n)) {
-      stored_params.assign(image, image + n);
+    if (const std::uint8_t* saved = fw.save_request(n)) {
+      stored_params.assign(saved, saved + n);
       fw.save_done(true);
     }
+    // The host signs for the session the platform announces (every reply and telemetry).
+    signer.set_session(fw.session());
   }
+
+ public:
 
   void set_pose(const model::Vec6& q) {
     model::Legs legs;
@@ -105,7 +123,7 @@ class FwBench {
   protocol::Reply command(protocol::Command c) {
     c.seq = next_seq++;
     std::uint8_t payload[protocol::kLinkMaxPayload];
-    const std::size_t n = signer.encode(c, kBenchStampBase + ms * protocol::kStampPerMs, payload, sizeof payload);
+    const std::size_t n = signer.encode(c, stamp_base + ms * protocol::kStampPerMs, payload, sizeof payload);
     return send_payload(payload, n, c.seq);
   }
   // Unsigned, as an intruder or a version-1 host would send it.
@@ -129,7 +147,7 @@ class FwBench {
       if (r.command_seq == seq) return r;
     }
     return protocol::Reply{protocol::MsgType::telemetry, 0, protocol::MsgType::telemetry, 0,
-                           protocol::NackReason::none};  // no reply: the test fails on type
+                           protocol::NackReason::none, 0};  // no reply: the test fails on type
   }
   protocol::Reply param_set(std::uint16_t id, double value) {
     protocol::Command c = cmd(protocol::MsgType::param_set);
@@ -177,6 +195,7 @@ class FwBench {
   bool drain_link = true;  // false: leave outgoing bytes for the caller to take
   bool heartbeats = true;  // false: the host has gone (the link-loss failsafe)
   station::CommandSigner signer{kBenchKey, kBenchKeyId, 0};
+  std::uint64_t stamp_base = kBenchStampBase;  // the host's clock at the bench's millisecond 0
   std::vector<std::uint8_t> stored_params;
   std::uint16_t next_seq = 1;
   std::uint64_t fw_allocs = 0;  // heap allocations inside firmware calls
