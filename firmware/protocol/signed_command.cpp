@@ -1,5 +1,7 @@
 #include "protocol/signed_command.hpp"
 
+#include "protocol/bytes.hpp"
+
 namespace stewart::protocol {
 namespace {
 
@@ -8,12 +10,6 @@ constexpr std::size_t kSessionAt = 2;
 constexpr std::size_t kStampAt = 6;
 constexpr std::size_t kTagAt = 12;
 static_assert(kTagAt + kTagSize == kSignatureSize, "trailer layout");
-
-std::uint32_t read_u32(const std::uint8_t* p) noexcept {
-  std::uint32_t v = 0;
-  for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(p[i]) << (8 * i);
-  return v;
-}
 
 std::uint64_t read_u48(const std::uint8_t* p) noexcept {
   std::uint64_t v = 0;
@@ -47,7 +43,7 @@ std::size_t sign_payload(std::uint8_t* buf, std::size_t n, std::size_t size, con
   std::uint8_t* t = buf + n;
   t[0] = key_id;
   t[1] = sender;
-  for (int i = 0; i < 4; ++i) t[kSessionAt + i] = static_cast<std::uint8_t>(session >> (8 * i));
+  ByteWriter(t + kSessionAt).u32(session);
   for (int i = 0; i < 6; ++i) t[kStampAt + i] = static_cast<std::uint8_t>(stamp >> (8 * i));
   HmacSha256 mac = key;
   mac.begin();
@@ -59,18 +55,19 @@ std::size_t sign_payload(std::uint8_t* buf, std::size_t n, std::size_t size, con
 }
 
 std::uint32_t derive_session(const HmacSha256& key, std::uint64_t salt, std::uint32_t boot) noexcept {
-  static constexpr char kLabel[] = "stewart boot session";
-  std::uint8_t input[sizeof kLabel - 1 + 8 + 4];
-  std::size_t k = 0;
-  for (std::size_t i = 0; i + 1 < sizeof kLabel; ++i) input[k++] = static_cast<std::uint8_t>(kLabel[i]);
-  for (int i = 0; i < 8; ++i) input[k++] = static_cast<std::uint8_t>(salt >> (8 * i));
-  for (int i = 0; i < 4; ++i) input[k++] = static_cast<std::uint8_t>(boot >> (8 * i));
+  static constexpr std::uint8_t kLabel[] = {'s', 't', 'e', 'w', 'a', 'r', 't', ' ', 'b', 'o', 'o',
+                                             't', ' ', 's', 'e', 's', 's', 'i', 'o', 'n'};
+  std::uint8_t input[sizeof kLabel + 8 + 4];
+  ByteWriter w(input);
+  w.bytes(kLabel, sizeof kLabel);
+  w.u64(salt);
+  w.u32(boot);
   HmacSha256 mac = key;
   mac.begin();
-  mac.update(input, sizeof input);
+  mac.update(input, w.size());
   std::uint8_t full[kSha256Size];
   mac.finish(full);
-  return read_u32(full);
+  return ByteReader(full).u32();
 }
 
 void CommandAuthenticator::set_key(std::uint8_t key_id, const std::uint8_t (&key)[kKeySize],
@@ -103,7 +100,7 @@ AuthResult CommandAuthenticator::verify(const std::uint8_t* p, std::size_t n, st
   std::uint8_t full[kSha256Size];
   mac_.finish(full);
   if (!equal_constant_time(full, t + kTagAt, kTagSize)) return AuthResult::bad_signature;
-  if (read_u32(t + kSessionAt) != session_) return AuthResult::other_session;
+  if (ByteReader(t + kSessionAt).u32() != session_) return AuthResult::other_session;
   const std::uint64_t stamp = read_u48(t + kStampAt);
   if (stamp <= last_[sender]) return AuthResult::replayed;
   // The platform's now: before any command of this boot, the stored high-water stamp.
