@@ -58,11 +58,9 @@ bool LinkSession::send(protocol::Command c, std::uint16_t& seq) {
 Outcome LinkSession::request(const protocol::Command& c, int timeout_ms) {
   const std::int64_t end = host_now_ns() + static_cast<std::int64_t>(timeout_ms) * 1000000;
   bool resent_for_session = false;
-  int sends = 0;
   for (;;) {
     const int left_ms = static_cast<int>(std::max<std::int64_t>(0, (end - host_now_ns()) / 1000000));
     Outcome o = request_once(c, left_ms);
-    o.sends = ++sends;
     if (o.kind != Outcome::Kind::nack || signer_ == nullptr) return o;
     // The platform restarted (or this host never spoke to it): the nack taught the signer
     // this boot's session, so the same command goes once more, signed for it.

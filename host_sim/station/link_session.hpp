@@ -42,7 +42,6 @@ struct Outcome {
   protocol::NackReason reason = protocol::NackReason::none;
   std::uint16_t seq = 0;
   double rtt_ms = -1.0;                      // of the last send
-  int sends = 0;                             // 2: sent again, signed for a new boot session
   std::vector<protocol::ParamValue> values;  // param_get, param_set
   std::vector<protocol::ParamPage> pages;    // param_list
   bool acked() const { return kind == Kind::ack; }
