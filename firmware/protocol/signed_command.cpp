@@ -44,7 +44,7 @@ std::size_t sign_payload(std::uint8_t* buf, std::size_t n, std::size_t size, con
   t[0] = key_id;
   t[1] = sender;
   ByteWriter(t + kSessionAt).u32(session);
-  for (int i = 0; i < 6; ++i) t[kStampAt + i] = static_cast<std::uint8_t>(stamp >> (8 * i));
+  for (std::size_t i = 0; i < 6; ++i) t[kStampAt + i] = static_cast<std::uint8_t>(stamp >> (8 * i));
   HmacSha256 mac = key;
   mac.begin();
   mac.update(buf, n + kTagAt);

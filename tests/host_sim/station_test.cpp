@@ -80,9 +80,9 @@ TEST(LinkSession, MatchesAnswersAndCountsWhatIsLostOrBroken) {
   std::uint16_t seq = 0;
   ASSERT_TRUE(s.send(arm, seq));
   const protocol::Reply wrong{protocol::MsgType::nack, 9, protocol::MsgType::arm, static_cast<std::uint16_t>(seq + 7),
-                              protocol::NackReason::faulted};
+                              protocol::NackReason::faulted, 0};
   const protocol::Reply right{protocol::MsgType::nack, 10, protocol::MsgType::arm, static_cast<std::uint16_t>(seq + 1),
-                              protocol::NackReason::wrong_mode};
+                              protocol::NackReason::wrong_mode, 0};
   std::uint8_t p[32];
   t.queue_payload(p, protocol::encode_reply(wrong, p, sizeof p));
   t.queue_payload(p, protocol::encode_reply(right, p, sizeof p));
