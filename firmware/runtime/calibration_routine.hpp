@@ -1,25 +1,33 @@
 // The automatic potentiometer calibration (the `calibrate` command, ARCHITECTURE.md 11):
-// with the platform free, all six legs are driven together in open loop, slowly, into their
-// retracted end stops and then their extended ones; each stop is found from the pot codes
-// alone, and the code there becomes the leg's adc_code_retracted / adc_code_extended.
+// each stop is found from the pot codes alone, and the code there becomes the leg's
+// adc_code_retracted / adc_code_extended. It starts from wherever the platform stands and
+// carries whatever load is on it:
 //
-//   retracting  every leg at -duty (ramped up) until its codes stand still, then its code
-//               is averaged while it still pushes, and its drive goes off
-//   reversing   every drive off for a moment
-//   extending   the same at +duty
+//   retracting  every leg follows a target code that moves inwards from where it is; the
+//               six targets move together, so that the platform comes down level instead
+//               of tilting as the lighter legs outrun the loaded ones (the legs bind before
+//               their stops when it tilts); a leg standing still while far behind its
+//               target pushes against its stop: its code is averaged while it still pushes,
+//               then it is held just off the stop
+//   reversing   every leg held for a moment
+//   extending   the same outwards, from the six retracted stops (the same true length, so
+//               that equal steps of code keep the platform level up to the pots' mismatch)
 //   then each leg is judged: it stopped within the timeout, moved the right way, travelled,
-//   and its span lies in the datasheet's range; if one did not -> failed
-//   centring    all drives off for a moment, then every leg at -duty until its code is at
-//               the middle of its new span, so that the platform is left near its home pose
-//               rather than at the top of its travel -> passed
+//               and its span lies in the datasheet's range; if one did not -> failed
+//   homing      every leg to its home code by the new calibration, along a straight line
+//               in code that all six finish together, then the drives off: the platform
+//               is left at its home pose -> passed
 //
-// Each leg's codes pass a three-sample median first, which removes a lone spike of a dirty
-// wiper. A code outside the converter's valid band is left out here: an open pot is the fast
-// loop's to detect, and its fault aborts the run like any other. Anything else that
-// happens (a fault, a disarm, a lost link) is the Firmware's to notice:
-// it calls abort(), the duties are zero from then on, and the calibration in use stays.
-// Pure logic at the slow step's rate on raw codes, no clock and no I/O: the Firmware feeds
-// it the codes its tick sampled and applies the duties it returns (runtime/firmware.hpp).
+// Closed loop on the codes: a leg's duty is proportional to its lag behind its target and
+// never more than `duty`, so a loaded leg gets the duty its load needs; the targets wait for
+// a leg that falls behind. Each leg's codes pass a three-sample median first, which removes
+// a lone spike of a dirty wiper. A code outside the converter's valid band is left out
+// here: an open pot is the fast loop's to detect, and its fault aborts the run like any
+// other. Anything else that happens (a fault, a disarm, a lost link) is the Firmware's to
+// notice: it calls abort(), the duties are zero from then on, and the calibration in use
+// stays. Pure logic at the slow step's rate on raw codes, no clock and no I/O: the Firmware
+// feeds it the codes its tick sampled and applies the duties it returns
+// (runtime/firmware.hpp).
 #pragma once
 
 #include <cstdint>
@@ -36,7 +44,7 @@ enum class CalPhase : std::uint8_t {
   retracting = 1,
   reversing = 2,
   extending = 3,
-  centring = 4,
+  homing = 4,      // to the home pose by the new calibration
   passed = 5,      // every leg passed: the Firmware applied (and saves) the codes
   failed = 6,      // a leg failed (leg results say which and why): nothing applied
   aborted = 7,     // stopped early (reason says why): nothing applied
@@ -75,7 +83,8 @@ class CalibrationRoutine {
   explicit CalibrationRoutine(const params::CalibrationParams& p = params::kCalibration,
                               const params::FastLoop& f = params::kFastLoop) noexcept;
 
-  void start() noexcept;
+  // home_fraction[i]: leg i's length at the home pose as a fraction of its stroke, 0..1.
+  void start(const double (&home_fraction)[kCalLegs]) noexcept;
   // One slow step on the codes the tick sampled (raw register values): writes the duties
   // to drive. Outside a run they are zero.
   void step(const std::uint16_t (&code)[kCalLegs], CalDuty& out) noexcept;
@@ -86,7 +95,7 @@ class CalibrationRoutine {
 
   bool running() const noexcept {
     return phase_ == CalPhase::retracting || phase_ == CalPhase::reversing || phase_ == CalPhase::extending ||
-           phase_ == CalPhase::centring;
+           phase_ == CalPhase::homing;
   }
   CalPhase phase() const noexcept { return phase_; }
   CalReason reason() const noexcept { return reason_; }
@@ -102,6 +111,10 @@ class CalibrationRoutine {
   struct Leg {
     std::uint16_t recent[2];     // the two valid codes before this one (the median filter)
     std::uint8_t recent_n;
+    bool has_code;
+    double code;                 // the last filtered code
+    double target;               // the code it follows
+    double from;                 // homing: the code it started from
     std::int32_t window_sum;
     std::int32_t prev_window_sum;
     std::uint16_t window_n;
@@ -115,10 +128,16 @@ class CalibrationRoutine {
   };
 
   void begin_phase(CalPhase p) noexcept;
-  void step_leg(int i, std::uint16_t code) noexcept;
+  void filter(int i, std::uint16_t raw) noexcept;
+  void watch_stop(int i) noexcept;
   void judge() noexcept;
-  void step_centring(const std::uint16_t (&code)[kCalLegs], CalDuty& out) noexcept;
-  std::int16_t ramped_duty(std::uint32_t drive_steps) const noexcept;
+  void begin_homing() noexcept;
+  void step_homing() noexcept;
+  // Moves the targets of the legs still moving by one step along `sign`, unless one lags.
+  void advance(int sign) noexcept;
+  double speed() const noexcept;
+  bool lagging() const noexcept;
+  void drive(CalDuty& out) const noexcept;
   bool valid(int code) const noexcept { return code > open_low_ && code < open_high_; }
 
   params::CalibrationParams p_;
@@ -131,7 +150,10 @@ class CalibrationRoutine {
   std::uint16_t retracted_[kCalLegs] = {};
   std::uint16_t extended_[kCalLegs] = {};
   Leg leg_[kCalLegs] = {};
+  double home_fraction_[kCalLegs] = {};
+  double homing_s_ = 0.0;        // homing: how far along the line, 0..1
   std::uint32_t phase_steps_ = 0;
+  std::uint32_t moving_steps_ = 0;  // steps in this phase the targets moved
   std::uint32_t steps_ = 0;
 };
 

@@ -342,6 +342,15 @@ void Firmware::begin_soft_stop() noexcept {
   generator_.push(control::Reference{ramp_s, to, model::Vec6::Zero(), model::Vec6::Zero()});
 }
 
+// Where the calibration leaves each leg: its length at the home pose, on its stroke.
+const double (&Firmware::home_stroke_fraction() noexcept)[fastloop::kChannels] {
+  model::Legs legs;
+  model::inverse_kinematics(dynamics_.geometry, model::home_pose(profile_.geometry), legs);
+  const double stroke_m = profile_.geometry.leg_max_m - profile_.geometry.leg_min_m;
+  for (int i = 0; i < fastloop::kChannels; ++i) home_fraction_[i] = (legs.length_m(i) - leg_min_m_) / stroke_m;
+  return home_fraction_;
+}
+
 void Firmware::step_calibration() noexcept {
   if (!cal_routine_.running()) return;
   if (faults() != 0U) {
@@ -674,7 +683,7 @@ NackReason Firmware::apply(const protocol::Command& c) noexcept {
       if ((c.calibrate_flags & ~protocol::kCalibrateSave) != 0U) return NackReason::bad_argument;
       // Drives off until the routine's first step, before the tick sees the mode.
       cal_duty_box_.post(CalDuty{});
-      cal_routine_.start();
+      cal_routine_.start(home_stroke_fraction());
       cal_save_ = (c.calibrate_flags & protocol::kCalibrateSave) != 0U;
       link_watch_.arm(tick_count());
       mode_.store(static_cast<std::uint8_t>(Mode::calibrate), std::memory_order_release);

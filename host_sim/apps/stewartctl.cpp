@@ -552,7 +552,7 @@ int verb_calibrate(const Options& o, bool save) {
     if (o.json) print_json({{"verb", "calibrate"}, {"result", "refused"}, {"why", far}});
     return kExitFailed;
   }
-  if (!confirm(o, "calibrate: every leg is driven to both ends of its stroke, slowly (about 20 s)")) return kExitFailed;
+  if (!confirm(o, "calibrate: every leg is driven to both ends of its stroke, slowly, then home (about 40 s)")) return kExitFailed;
   protocol::Command cal = command(MsgType::calibrate);
   cal.calibrate_flags = save ? protocol::kCalibrateSave : 0;
   const Outcome a = c.session().request(cal, c.timeout_ms());
@@ -565,8 +565,9 @@ int verb_calibrate(const Options& o, bool save) {
             p == static_cast<std::uint8_t>(CalPhase::aborted)) &&
            mode_of(c.session()) != runtime::Mode::calibrate;
   };
-  // Bounded by the routine's own time-outs; a minute is three times its length.
-  for (int k = 0; k < 600 && g_interrupted == 0 && !finished(); ++k) {
+  // Bounded by the routine's own time-outs: two minutes is three times its length, and more
+  // than its three phases at their time-outs (75 s).
+  for (int k = 0; k < 1200 && g_interrupted == 0 && !finished(); ++k) {
     c.session().wait_until([] { return g_interrupted != 0; }, 100);
     const std::uint8_t p = c.session().telemetry().cal_phase;
     if (p != last_phase) {
@@ -581,6 +582,11 @@ int verb_calibrate(const Options& o, bool save) {
   }
   if (g_interrupted != 0) return interrupted(o, c);
   c.session().poll(50);
+  // A pass is saved by the platform's shell a moment later (a file, a flash slot).
+  if (save && c.session().telemetry().cal_phase == static_cast<std::uint8_t>(CalPhase::passed)) {
+    c.session().wait_until([&] { return c.session().telemetry().params_unsaved == 0 || g_interrupted != 0; },
+                           c.timeout_ms() * 3);
+  }
   const protocol::Telemetry& t = c.session().telemetry();
   const bool passed = t.cal_phase == static_cast<std::uint8_t>(CalPhase::passed) &&
                       t.cal_reason != static_cast<std::uint8_t>(runtime::CalReason::storage_failed);

@@ -125,9 +125,9 @@ try:
 
     rc, out, err = ctl("status")
     z = out[-1]["telemetry"]["pose"][2]
-    rc, out, err = ctl("--yes", "goto", "0", "0", f"{z - 0.02:.4f}", "0", "0", "2", "--time", "3")
-    check(rc == 0 and out[-1]["arrived"] is True, f"goto 20 mm down, yaw 2 deg: arrived ({rc} {err[-200:]})")
-    # Mid-stroke less 20 mm is about 50 mm above home: too far to calibrate from.
+    rc, out, err = ctl("--yes", "goto", "0", "0", f"{z + 0.05:.4f}", "0", "0", "2", "--time", "4")
+    check(rc == 0 and out[-1]["arrived"] is True, f"goto 50 mm up, yaw 2 deg: arrived ({rc} {err[-200:]})")
+    # The calibration ended at home: 50 mm above it is too far for the host's check.
     rc, out, err = ctl("--yes", "calibrate")
     check(rc == 1 and out[-1]["result"] == "refused" and "from home" in err,
           f"calibrate away from home: refused, saying how far ({rc} {err.strip()[-160:]})")

@@ -326,10 +326,11 @@ TEST(Twin, AClientOperatesItOverUdp) {
   };
   EXPECT_TRUE(c.wait_for(phase_is(runtime::CalPhase::retracting), 500));
   EXPECT_EQ(c.last.mode, static_cast<std::uint8_t>(runtime::Mode::calibrate));
-  EXPECT_TRUE(c.wait_for(phase_is(runtime::CalPhase::extending), 20000));
+  EXPECT_TRUE(c.wait_for(phase_is(runtime::CalPhase::extending), 30000));
   EXPECT_EQ(c.last.cal_stopped, 0U);
   for (int i = 0; i < 6; ++i) EXPECT_GT(c.last.cal_retracted[i], 0U) << i;
-  EXPECT_TRUE(c.wait_for(phase_is(runtime::CalPhase::passed), 25000))
+  EXPECT_TRUE(c.wait_for(phase_is(runtime::CalPhase::homing), 30000));
+  EXPECT_TRUE(c.wait_for(phase_is(runtime::CalPhase::passed), 30000))
       << "phase " << int{c.last.cal_phase} << " reason " << int{c.last.cal_reason};
   ASSERT_TRUE(c.wait_for([](const protocol::Telemetry& t) { return t.mode == 2 && t.params_unsaved == 0; }, 5000))
       << "IDLE again, saved";

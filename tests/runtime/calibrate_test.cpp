@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "model/geometry.hpp"
+#include "model/kinematics.hpp"
 #include "params/calibration.hpp"
 #include "support/fw_bench.hpp"
 
@@ -62,8 +64,14 @@ TEST(Calibrate, FindsThePotsAppliesAndSavesThem) {
   const int took = run_calibration(b);
   ASSERT_EQ(b.fw.calibration_routine().phase(), CalPhase::passed)
       << to_string(b.fw.calibration_routine().reason());
-  // Both directions of the 200 mm stroke at half duty, and the way back to the middle.
-  EXPECT_LT(took, 40000);
+  // Both directions of the 200 mm stroke at the routine's speed, and the way back home.
+  EXPECT_LT(took, 60000);
+  // The legs were left at the home pose: within home_tolerance_codes (0.16 mm) of it by the
+  // found calibration, which is within half a code (0.03 mm) of the truth. (The bench's legs
+  // are not self-locking: undriven, they sink under the load afterwards.)
+  model::Legs home;
+  model::inverse_kinematics(b.geometry, model::home_pose(b.profile.geometry), home);
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(b.legs_m(i), home.length_m(i), 0.25e-3) << i;
   for (int i = 0; i < 6; ++i) {
     // The bench's pots have no noise: the found code is the true one rounded.
     EXPECT_NEAR(param(b, static_cast<std::uint16_t>(i)), b.pot_retracted[i], 0.5 + 1e-9) << i;
@@ -82,8 +90,6 @@ TEST(Calibrate, FindsThePotsAppliesAndSavesThem) {
   ASSERT_NE(b.fw.save_request(n), nullptr);
   b.fw.save_done(true);
   ASSERT_TRUE(b.boot_to_idle(5000));
-  // The legs were left near the middle of their stroke.
-  for (int i = 0; i < 6; ++i) EXPECT_NEAR(b.legs_m(i) - b.profile.geometry.leg_min_m, 0.1, 0.01) << i;
   b.run_ms(20);
   const protocol::Telemetry& t = b.telemetry.back();
   EXPECT_EQ(t.cal_phase, static_cast<std::uint8_t>(CalPhase::passed));

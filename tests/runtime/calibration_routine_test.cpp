@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <cstdlib>
 #include <random>
 
@@ -13,6 +14,9 @@ namespace stewart::runtime {
 namespace {
 
 constexpr const params::CalibrationParams& kP = params::kCalibration;
+// The default profile's home pose puts every leg 14 % out; one leg differs here, so that a
+// routine that homed them all to one fraction would fail.
+constexpr double kHome[6] = {0.142, 0.142, 0.3, 0.142, 0.142, 0.142};
 
 struct Legs {
   double x[6] = {0.5, 0.5, 0.5, 0.5, 0.5, 0.5};  // stroke fraction, 0 = retracted
@@ -59,11 +63,11 @@ int run(CalibrationRoutine& r, Legs& legs, int limit = 20000) {
   return k;
 }
 
-TEST(CalibrationRoutine, FindsEveryStopWithinHalfACodeAndLeavesTheLegsInTheMiddle) {
+TEST(CalibrationRoutine, FindsEveryStopWithinHalfACodeAndLeavesTheLegsAtHome) {
   CalibrationRoutine r;
   Legs legs;
   EXPECT_EQ(r.phase(), CalPhase::none);
-  r.start();
+  r.start(kHome);
   EXPECT_TRUE(r.running());
   run(r, legs);
   ASSERT_EQ(r.phase(), CalPhase::passed) << to_string(r.reason());
@@ -74,8 +78,9 @@ TEST(CalibrationRoutine, FindsEveryStopWithinHalfACodeAndLeavesTheLegsInTheMiddl
     // rounding holds with a wide margin.
     EXPECT_NEAR(r.retracted_code(i), legs.retracted_code[i], 1.0) << i;
     EXPECT_NEAR(r.extended_code(i), legs.extended_code[i], 1.0) << i;
-    // Centring stops when a sample reaches the middle: one step of travel past it at most.
-    EXPECT_NEAR(legs.x[i], 0.5, 0.02) << i;
+    // Homing ends within home_tolerance_codes (3 of ~3600) of the home code by the found
+    // calibration, which is within a code of the true one.
+    EXPECT_NEAR(legs.x[i], kHome[i], 5.0 / 3600.0) << i;
   }
   CalDuty d;
   std::uint16_t c[6];
@@ -84,24 +89,74 @@ TEST(CalibrationRoutine, FindsEveryStopWithinHalfACodeAndLeavesTheLegsInTheMiddl
   for (std::int16_t v : d.duty_q15) EXPECT_EQ(v, 0);
 }
 
-TEST(CalibrationRoutine, RampsTheDutyUpAndDrivesInwardsFirst) {
+TEST(CalibrationRoutine, DrivesInwardsFirstWithoutAJolt) {
   CalibrationRoutine r;
   Legs legs;
-  r.start();
-  int last = 0;
-  for (int k = 0; k < kP.ramp_steps + 5; ++k) {
+  r.start(kHome);
+  int last[6] = {};
+  for (int k = 0; k < 3 * kP.ramp_steps; ++k) {
     std::uint16_t c[6];
     legs.codes(c);
     CalDuty d;
     r.step(c, d);
-    EXPECT_LE(d.duty_q15[0], 0) << k;               // retracting
-    EXPECT_GE(-d.duty_q15[0], last) << k;           // never less than the step before
-    EXPECT_LE(-d.duty_q15[0] - last, 32768 / kP.ramp_steps + 1) << k;
-    last = -d.duty_q15[0];
+    for (int i = 0; i < 6; ++i) {
+      EXPECT_LE(d.duty_q15[i], 1300) << k;  // inwards, but for the 1-code noise times the gain
+      // The targets speed up over ramp_steps: no step in the duty larger than the gain
+      // times a step's target travel and a few codes of noise.
+      EXPECT_LE(std::abs(d.duty_q15[i] - last[i]), static_cast<int>(32768 * kP.gain_duty_per_code * 6)) << k;
+      last[i] = d.duty_q15[i];
+    }
     legs.apply(d);
   }
-  EXPECT_EQ(last, static_cast<int>(kP.duty * 32768.0));
+  for (int i = 0; i < 6; ++i) EXPECT_LT(legs.x[i], 0.5) << i;
   EXPECT_EQ(r.phase(), CalPhase::retracting);
+}
+
+// The legs move together: with one leg that can only go at half the speed of the others
+// (60 %: a heavy load on it), the others wait for it rather than tilt the platform.
+TEST(CalibrationRoutine, TheLegsMoveTogetherWhenOneIsSlow) {
+  CalibrationRoutine r;
+  Legs legs;
+  double slow[6] = {1, 1, 1, 1, 0.6, 1};
+  r.start(kHome);
+  double worst = 0.0;
+  int k = 0;
+  for (; k < 20000 && r.running(); ++k) {
+    std::uint16_t c[6];
+    legs.codes(c);
+    CalDuty d;
+    r.step(c, d);
+    for (int i = 0; i < 6; ++i) d.duty_q15[i] = static_cast<std::int16_t>(d.duty_q15[i] * slow[i]);
+    legs.apply(d);
+    if (r.phase() == CalPhase::extending) {
+      const double lo = *std::min_element(legs.x, legs.x + 6);
+      const double hi = *std::max_element(legs.x, legs.x + 6);
+      // Until the first leg meets its stop: then the others catch up with it.
+      if (hi < 0.99) worst = std::fmax(worst, hi - lo);
+    }
+  }
+  ASSERT_EQ(r.phase(), CalPhase::passed) << to_string(r.reason());
+  // lag_codes of ~3600, and the mismatch of the pots' spans (3.7 % here: equal steps of code
+  // are unequal steps of stroke) over the stroke.
+  EXPECT_LT(worst, static_cast<double>(kP.lag_codes) / 3600.0 + 0.04);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(r.extended_code(i), legs.extended_code[i], 1.0) << i;
+    EXPECT_NEAR(legs.x[i], kHome[i], 5.0 / 3600.0) << i;
+  }
+}
+
+// A stop close to the edge of the valid band (4055) is found like any other: the leg still
+// gets far enough behind its target there to be seen pushing.
+TEST(CalibrationRoutine, FindsAStopNextToTheEdgeOfTheValidBand) {
+  CalibrationRoutine r;
+  Legs legs;
+  legs.extended_code[2] = 4045.0;
+  legs.retracted_code[4] = 50.0;
+  r.start(kHome);
+  run(r, legs);
+  ASSERT_EQ(r.phase(), CalPhase::passed) << to_string(r.reason());
+  EXPECT_NEAR(r.extended_code(2), 4045.0, 1.0);
+  EXPECT_NEAR(r.retracted_code(4), 50.0, 1.0);
 }
 
 TEST(CalibrationRoutine, NamesEachBadLegAndAppliesNothing) {
@@ -110,7 +165,7 @@ TEST(CalibrationRoutine, NamesEachBadLegAndAppliesNothing) {
   legs.sign[1] = -1;       // motor wires swapped
   legs.dead[2] = true;     // no motion
   legs.stop_at[4] = 0.8;   // jammed at 80 % of the stroke
-  r.start();
+  r.start(kHome);
   run(r, legs);
   EXPECT_EQ(r.phase(), CalPhase::failed);
   EXPECT_EQ(r.reason(), CalReason::legs);
@@ -127,7 +182,7 @@ TEST(CalibrationRoutine, ALegThatNeverStopsTimesOut) {
   CalibrationRoutine r;
   Legs legs;
   // A pot whose wiper slips: its code keeps moving though the leg is at its stop.
-  r.start();
+  r.start(kHome);
   int k = 0;
   for (; k < 20000 && r.running(); ++k) {
     std::uint16_t c[6];
@@ -138,6 +193,7 @@ TEST(CalibrationRoutine, ALegThatNeverStopsTimesOut) {
     legs.apply(d);
   }
   EXPECT_EQ(r.phase(), CalPhase::failed);
+  // The others wait for it (it never catches up with its target), so they may fail with it.
   EXPECT_EQ(r.result(3), CalLegResult::no_stop);
   EXPECT_EQ(r.retracted_code(3), 0);
   // Both directions ran to their timeout.
@@ -149,7 +205,7 @@ TEST(CalibrationRoutine, SpikesAndInvalidCodesAreLeftOut) {
   CalibrationRoutine r;
   Legs legs;
   legs.spike_every = 17;
-  r.start();
+  r.start(kHome);
   int k = 0;
   for (; k < 20000 && r.running(); ++k) {
     std::uint16_t c[6];
@@ -169,7 +225,7 @@ TEST(CalibrationRoutine, SpikesAndInvalidCodesAreLeftOut) {
 TEST(CalibrationRoutine, AbortStopsAtOnceAndKeepsItsReason) {
   CalibrationRoutine r;
   Legs legs;
-  r.start();
+  r.start(kHome);
   for (int k = 0; k < 300; ++k) {
     std::uint16_t c[6];
     legs.codes(c);
@@ -195,7 +251,7 @@ TEST(CalibrationRoutine, AbortStopsAtOnceAndKeepsItsReason) {
 TEST(CalibrationRoutine, AMarkAfterAPassSaysWhatBecameOfIt) {
   CalibrationRoutine r;
   Legs legs;
-  r.start();
+  r.start(kHome);
   run(r, legs);
   ASSERT_EQ(r.phase(), CalPhase::passed);
   r.mark(CalReason::storage_failed);
@@ -204,7 +260,7 @@ TEST(CalibrationRoutine, AMarkAfterAPassSaysWhatBecameOfIt) {
   r.mark(CalReason::inconsistent);
   EXPECT_EQ(r.phase(), CalPhase::failed);
   // A new run starts clean.
-  r.start();
+  r.start(kHome);
   EXPECT_EQ(r.phase(), CalPhase::retracting);
   EXPECT_EQ(r.reason(), CalReason::none);
   EXPECT_EQ(r.retracted_code(0), 0);

@@ -3,7 +3,7 @@
 // previous values aside when it started, and puts them back on discard).
 import { $, el } from './ui.js';
 
-const RUNNING = ['retracting', 'reversing', 'extending', 'centring'];
+const RUNNING = ['retracting', 'reversing', 'extending', 'homing'];
 const ENDS = ['passed', 'failed', 'aborted'];
 
 export class Calibrate {
