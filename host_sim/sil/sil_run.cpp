@@ -44,9 +44,17 @@ constexpr double kStreamSpacing_s = 0.05;  // a trajectory is streamed as points
 constexpr double kStreamAhead_s = 0.5;     // ... kept this far ahead of the firmware's time
 constexpr double kProgressAbove_s = 5.0;   // shorter runs need no progress bar
 constexpr std::uint64_t kHeartbeatTicks = 200;  // a heartbeat every 0.2 s, as a host sends them
-// Both directions at their timeout, and the rest: a calibration that takes longer is broken.
+// After a calibration, the move to the scenario's first pose: on average at most these
+// speeds (the goto's peak is 1.5 times its average: 19 mm/s, 70 % of the legs' top speed
+// that check_goto allows), at least this long, then this long to settle.
+constexpr double kApproachSpeed_m_s = 0.0125;
+constexpr double kApproachRate_rad_s = 0.1;
+constexpr double kApproachMin_s = 2.0;
+constexpr double kApproachSettle_s = 1.0;
+// Both directions and the way home at their timeout, and the rests: a calibration that takes
+// longer is broken.
 constexpr double kCalibrationLimit_s =
-    2.0 * params::kCalibration.phase_timeout_steps * 0.01 + 5.0;
+    3.0 * (params::kCalibration.phase_timeout_steps + params::kCalibration.rest_steps) * 0.01 + 5.0;
 
 
 std::uint32_t sim_clock(void* ctx) {
@@ -267,6 +275,7 @@ SilResult run_sil(const SilConfig& c) {
   // --calibrate: 0 not asked yet, 1 asked, 2 calibrating, 3 done (back in IDLE).
   int cal_state = 0;
   std::uint64_t cal_tick = 0;
+  std::uint64_t approach_end = 0;  // the tick at which the approach to the first pose is over
   int last_progress = -1;
   for (; k < total_limit; ++k) {
     const double t = static_cast<double>(k) * kTick_s;
@@ -300,6 +309,9 @@ SilResult run_sil(const SilConfig& c) {
         cal_state = 2;
       } else if (cal_state == 2 && mode != runtime::Mode::calibrate) {
         r.calibration.duration_s = static_cast<double>(k - cal_tick) * kTick_s;
+        const Vec6 off = truth.q - model::home_pose(p.geometry);
+        r.calibration.home_error_m = off.head<3>().norm();
+        r.calibration.home_error_rad = off.tail<3>().norm();
         cal_state = 3;
       } else if (cal_state == 1 && k - cal_tick > 100U) {
         break;  // never started: the nack is reported below
@@ -309,7 +321,7 @@ SilResult run_sil(const SilConfig& c) {
       }
       if (cal_state < 3 || mode != runtime::Mode::idle) continue;
     }
-    if (!started && fw->mode() == runtime::Mode::idle) {
+    if (!started && approach_end == 0U && fw->mode() == runtime::Mode::idle) {
       r.boot_s = t;
       if (c.kinematic) {
         protocol::Command sel = command(protocol::MsgType::select_controller);
@@ -317,20 +329,42 @@ SilResult run_sil(const SilConfig& c) {
         dev.send_command(sel);
       }
       dev.send_command(command(protocol::MsgType::arm));
+      // A calibration leaves the platform at home; the scenarios start at 0.4 m. The
+      // operator first moves it to the scenario's first pose, as a user would (the
+      // uncalibrated runs keep the paper's experiment: the step from home at t = 0).
+      if (r.calibration.run && !streaming && c.scenario != control::Scenario::hold) {
+        const Vec6 to = gen.sample(0.0).q;
+        const Vec6 d = to - truth.q;
+        const double move_s = std::fmax(kApproachMin_s, std::fmax(d.head<3>().norm() / kApproachSpeed_m_s,
+                                                                  d.tail<3>().norm() / kApproachRate_rad_s));
+        protocol::Command go = command(protocol::MsgType::goto_pose);
+        for (int i = 0; i < 6; ++i) go.pose[i] = static_cast<float>(to(i));
+        go.duration_ms = static_cast<std::uint32_t>(std::lround(move_s * 1000.0));
+        dev.send_command(go);
+        approach_end = k + static_cast<std::uint64_t>(std::llround((move_s + kApproachSettle_s) / kTick_s));
+        continue;
+      }
+    }
+    if (!started && (approach_end != 0U ? k >= approach_end : fw->mode() == runtime::Mode::idle)) {
       if (!streaming) {
         protocol::Command run = command(protocol::MsgType::run_scenario);
         run.scenario = static_cast<std::uint8_t>(runtime::scenario_id(c.scenario));
         dev.send_command(run);
       }
       // The firmware holds the pose it is at when the scenario starts (its estimate), not
-      // home: after a calibration, which leaves the legs mid-stroke, that is 73 mm above
-      // home. The metrics' hold reference is the true pose then.
+      // home: after a calibration, which ends at home, the two differ by what the homing
+      // left (a fraction of a millimetre). The metrics' hold reference is the true pose then.
       if (!streaming && c.scenario == control::Scenario::hold) gen.start(c.scenario, truth.q);
       started = true;
       start_tick = k + 1;  // the commands are handled in the next millisecond
       continue;
     }
-    if (!started) continue;
+    if (!started) {
+      if (approach_end != 0U && (approach_end - k) % kHeartbeatTicks == 0) {
+        dev.send_command(command(protocol::MsgType::heartbeat));
+      }
+      continue;
+    }
     if ((k - start_tick) % kHeartbeatTicks == 0) dev.send_command(command(protocol::MsgType::heartbeat));
 
     // A streamed trajectory: points a little ahead of the firmware, as a host would send.
@@ -484,6 +518,8 @@ std::string summary_json(const SilConfig& c, const SilResult& r) {
     cal["reason"] = cr.reason;
     cal["duration_s"] = cr.duration_s;
     cal["max_error_codes"] = cr.max_error_codes;
+    cal["home_error_m"] = cr.home_error_m;
+    cal["home_error_rad"] = cr.home_error_rad;
     cal["legs"] = nlohmann::ordered_json::array();
     for (int i = 0; i < 6; ++i) {
       nlohmann::ordered_json leg;

@@ -49,6 +49,9 @@ struct CalibrationReport {
   double true_retracted[6] = {}, true_extended[6] = {};  // the pots' own, without noise
   double max_error_codes = 0.0;    // largest |found - true| over both ends of every leg
   double duration_s = 0.0;         // from the command to the end of the routine
+  // Where it left the platform: the true pose then against home (-1: it did not end).
+  double home_error_m = -1.0;      // translation, norm
+  double home_error_rad = -1.0;    // Euler angles, norm
 };
 
 struct SilResult {

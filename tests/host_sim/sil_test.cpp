@@ -126,9 +126,12 @@ TEST(SilCalibrate, FindsTheSimulatedPotsAndTracksWithThem) {
   EXPECT_EQ(r.calibration.phase, "passed");
   EXPECT_LE(r.calibration.max_error_codes, 2.0);
   for (int i = 0; i < 6; ++i) EXPECT_EQ(r.calibration.leg_result[i], "ok") << i;
-  // Both directions at half duty, and back to the middle: about 21 s.
-  EXPECT_GT(r.calibration.duration_s, 10.0);
-  EXPECT_LT(r.calibration.duration_s, 40.0);
+  // Both directions at 13.6 mm/s, and back home: about 35 s.
+  EXPECT_GT(r.calibration.duration_s, 20.0);
+  EXPECT_LT(r.calibration.duration_s, 50.0);
+  // Home within the homing's 3 codes (0.16 mm) per leg, and the backlash the legs then settle in.
+  EXPECT_LT(r.calibration.home_error_m, 1e-3);
+  EXPECT_LT(r.calibration.home_error_rad, 5e-3);
   EXPECT_EQ(r.faults_seen, 0U);
   EXPECT_EQ(r.fw_heap_allocs, 0U);
   // The 10 s step's figures of the calibrated platform (the bound of Sil.StepTracks...),
@@ -137,6 +140,33 @@ TEST(SilCalibrate, FindsTheSimulatedPotsAndTracksWithThem) {
   EXPECT_LT(r.e_l_final, 0.01);
   ASSERT_TRUE(uncalibrated.ok) << uncalibrated.error;
   EXPECT_GT(uncalibrated.e_t_final, 10.0 * r.e_t_final);
+}
+
+// Issue 30: with 2 kg 3 cm off centre and a dry screw (10 N) the legs no longer share the
+// load, and a calibration that drove them open loop tilted the platform until a leg bound
+// short of its stop (617 of 815 such runs of the default campaign failed). The routine's
+// legs follow targets that move together: it finds every stop to within 2 codes, as
+// unloaded, and leaves the platform at home.
+TEST(SilCalibrate, CarriesTwoKilogramsOffCentreAndEndsAtHome) {
+  for (int seed : {1, 2}) {
+    SilConfig c;
+    c.scenario = control::Scenario::hold;
+    c.duration_s = 1.0;
+    c.seed = static_cast<std::uint64_t>(seed);
+    c.sensors.pot_offset_max_codes = 150.0;
+    c.sensors.pot_span_error_max = 0.04;
+    c.payload.mass_kg = 2.0;
+    c.payload.offset_m = model::Vec3(0.03, -0.03, 0.0);
+    c.plant.extra_friction_n = 10.0;
+    c.calibrate = true;
+    const SilResult r = run_sil(c);
+    ASSERT_TRUE(r.ok) << r.error;
+    EXPECT_EQ(r.calibration.phase, "passed") << seed;
+    EXPECT_LE(r.calibration.max_error_codes, 2.0) << seed;
+    EXPECT_LT(r.calibration.home_error_m, 1e-3) << seed;
+    EXPECT_LT(r.calibration.home_error_rad, 5e-3) << seed;
+    EXPECT_EQ(r.faults_seen, 0U) << seed;
+  }
 }
 
 TEST(Sil, WithIdealSensorsAndNoBacklashHoldIsStill) {
