@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
 
         std::string problem;
         if (!r.ok) problem = r.error;
-        const sim::FaultJudgment judged = sim::judge_faults(r.injected, r.detected_after_s, r.first_faults, r.faults_seen);
+        const sim::FaultJudgment judged = sim::judge_faults(r.injected, r.detected_after_s, r.due_after_s, r.first_faults, r.faults_seen);
         for (std::size_t i = 0; i < judged.events.size(); ++i) {
           const sim::EventJudgment& ev = judged.events[i];
           if (!ev.judged()) continue;

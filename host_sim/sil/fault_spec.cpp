@@ -94,17 +94,22 @@ int expected_fault_bit(const FaultEvent& e) {
   }
 }
 
-double detection_deadline_s(const FaultEvent& e) {
+double stall_due_error_m() { return params::kFastLoop.stall_duty / params::kFastLoop.kp_duty_per_m; }
+
+double detection_deadline_s(const FaultEvent& e, double due_after_s) {
   const params::FastLoop& f = params::kFastLoop;
   double threshold = -1.0;
   switch (e.kind) {
     case FaultKind::open_pot: threshold = f.open_pot_ticks * 1e-3; break;
     case FaultKind::imu_dropout: threshold = f.imu_timeout_ticks * 1e-3; break;
     case FaultKind::slow_overrun: threshold = (f.slow_overruns_to_fault + 1) * f.ticks_per_slow_step * 1e-3; break;
+    case FaultKind::stall: threshold = f.tracking_error_ticks * 1e-3 + kStallCommandLag_s; break;
     default: return -1.0;
   }
-  if (e.duration_s >= 0.0 && e.duration_s < threshold + kDetectionMargin_s) return -1.0;
-  return threshold + kDetectionMargin_s;
+  if (due_after_s < 0.0) return -1.0;
+  const double deadline = due_after_s + threshold + kDetectionMargin_s;
+  if (e.duration_s >= 0.0 && e.duration_s < deadline) return -1.0;
+  return deadline;
 }
 
 std::uint32_t allowed_fault_bits(const FaultEvent& e) {
@@ -118,7 +123,8 @@ std::uint32_t allowed_fault_bits(const FaultEvent& e) {
 }
 
 FaultJudgment judge_faults(const std::vector<FaultEvent>& injected, const std::vector<double>& detected_after_s,
-                           std::uint32_t first_faults, std::uint32_t faults_seen) {
+                           const std::vector<double>& due_after_s, std::uint32_t first_faults,
+                           std::uint32_t faults_seen) {
   FaultJudgment j;
   std::uint32_t allowed = 0;
   for (std::size_t i = 0; i < injected.size(); ++i) {
@@ -126,7 +132,7 @@ FaultJudgment judge_faults(const std::vector<FaultEvent>& injected, const std::v
     allowed |= allowed_fault_bits(e);
     EventJudgment ev{};
     ev.expected_bit = expected_fault_bit(e);
-    ev.deadline_s = detection_deadline_s(e);
+    ev.deadline_s = detection_deadline_s(e, i < due_after_s.size() ? due_after_s[i] : 0.0);
     ev.detected_after_s = i < detected_after_s.size() ? detected_after_s[i] : -1.0;
     ev.first = ev.expected_bit >= 0 && first_faults == (1U << ev.expected_bit);
     j.events.push_back(ev);

@@ -12,6 +12,8 @@
 
 #include "control/fl_lqr.hpp"
 #include "devices/sensors.hpp"
+#include "model/geometry.hpp"
+#include "model/kinematics.hpp"
 #include "host_shell.hpp"
 #include "protocol/link_frame.hpp"
 #include "record/link_recorder.hpp"
@@ -94,6 +96,14 @@ class LocalTarget final : public Target {
     return l;
   }
   Vec6 force_n() const override { return fw_->force_n(); }
+  bool leg_reference_m(Vec6& reference, Vec6& position) const override {
+    const fastloop::FastOutputs& o = fw_->last_fast_outputs();
+    for (int i = 0; i < 6; ++i) {
+      reference(i) = o.reference[i].to_double();
+      position(i) = o.position[i].to_double();
+    }
+    return true;
+  }
   std::uint32_t slow_overruns() const override { return fw_->counter(runtime::kSlowOverruns); }
   std::uint64_t heap_allocs() const override { return shell_.fw_heap_allocs(); }
   bool rate_bias(model::Vec3& out) const override {
@@ -269,6 +279,9 @@ SilResult run_sil(const SilConfig& c) {
   HoldMeter hold;
   r.injected = c.faults;
   r.detected_after_s.assign(c.faults.size(), -1.0);
+  r.due_after_s.assign(c.faults.size(), -1.0);
+  std::vector<double> jammed_leg_m(c.faults.size(), 0.0);
+  const model::JointGeometry joints = model::make_geometry(p.geometry);
   const std::uint64_t cal_ticks = c.calibrate ? static_cast<std::uint64_t>(kCalibrationLimit_s / kTick_s) : 0U;
   const std::uint64_t total_limit =
       boot_ticks + cal_ticks + static_cast<std::uint64_t>(std::llround(duration / kTick_s));
@@ -381,6 +394,30 @@ SilResult run_sil(const SilConfig& c) {
       next_point_s += kStreamSpacing_s;
     }
 
+    // When each fault became detectable: any at once but a stall, which is due once the
+    // firmware asks its leg to move stall_due_error_m (the fast loop's reference that far
+    // from the leg), or, on a target that does not show its fast loop, once the scenario's
+    // reference takes the leg that far from where it jammed.
+    for (std::size_t i = 0; i < c.faults.size(); ++i) {
+      const FaultEvent& e = c.faults[i];
+      if (r.due_after_s[i] >= 0.0 || ts < e.start_s) continue;
+      if (e.kind != FaultKind::stall) {
+        r.due_after_s[i] = 0.0;
+        continue;
+      }
+      if (jammed_leg_m[i] == 0.0) jammed_leg_m[i] = truth.legs_m(e.channel);
+      Vec6 leg_ref, leg_pos;
+      double asked_m = 0.0;
+      if (fw->leg_reference_m(leg_ref, leg_pos)) {
+        asked_m = leg_ref(e.channel) - leg_pos(e.channel);
+      } else {
+        const control::Reference ref_legs = streaming ? traj.sample(traj.start_s() + ts) : gen.sample(ts);
+        model::Legs asked;
+        model::inverse_kinematics(joints, ref_legs.q, asked);
+        asked_m = asked.length_m(e.channel) - jammed_leg_m[i];
+      }
+      if (std::fabs(asked_m) >= stall_due_error_m()) r.due_after_s[i] = ts - e.start_s;
+    }
     // Fault detection times.
     for (std::size_t i = 0; i < c.faults.size(); ++i) {
       const int bit = expected_fault_bit(c.faults[i]);
@@ -567,7 +604,7 @@ std::string summary_json(const SilConfig& c, const SilResult& r) {
   j["faults"] = station::fault_names(r.faults_seen);
   // Each injected event judged as stewart_soak judges it: the fault it must raise, by when,
   // and when it was raised; and the faults that no injected event explains.
-  const FaultJudgment judged = judge_faults(r.injected, r.detected_after_s, r.first_faults, r.faults_seen);
+  const FaultJudgment judged = judge_faults(r.injected, r.detected_after_s, r.due_after_s, r.first_faults, r.faults_seen);
   if (!r.injected.empty()) {
     nlohmann::ordered_json events = nlohmann::ordered_json::array();
     for (std::size_t i = 0; i < r.injected.size(); ++i) {
@@ -580,6 +617,8 @@ std::string summary_json(const SilConfig& c, const SilResult& r) {
       ev["duration_s"] = e.duration_s >= 0.0 ? nlohmann::ordered_json(e.duration_s) : nlohmann::ordered_json();
       const nlohmann::ordered_json names = station::fault_names(g.expected_bit >= 0 ? 1U << g.expected_bit : 0U);
       ev["expected"] = names.empty() ? nlohmann::ordered_json() : names[0];
+      ev["due_after_s"] = i < r.due_after_s.size() && r.due_after_s[i] >= 0.0 ? nlohmann::ordered_json(r.due_after_s[i])
+                                                                               : nlohmann::ordered_json();
       ev["deadline_s"] = g.deadline_s > 0.0 ? nlohmann::ordered_json(g.deadline_s) : nlohmann::ordered_json();
       ev["detected_after_s"] = g.detected_after_s >= 0.0 ? nlohmann::ordered_json(g.detected_after_s) : nlohmann::ordered_json();
       ev["first"] = g.first;

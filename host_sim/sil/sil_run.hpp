@@ -89,6 +89,7 @@ struct SilResult {
   CalibrationReport calibration;
   std::vector<FaultEvent> injected;
   std::vector<double> detected_after_s;  // per injected fault: detection delay (-1: none)
+  std::vector<double> due_after_s;       // ... and when it became detectable (fault_spec.hpp)
 };
 
 SilResult run_sil(const SilConfig& c);

@@ -28,6 +28,13 @@ class Target {
   virtual model::Vec6 force_n() const = 0;
   virtual std::uint32_t slow_overruns() const = 0;
   virtual std::uint64_t heap_allocs() const = 0;
+  // The fast loop's reference and position of each leg (m of stroke), when the target
+  // exposes them: what the firmware asks each leg to do.
+  virtual bool leg_reference_m(model::Vec6& reference, model::Vec6& position) const {
+    (void)reference;
+    (void)position;
+    return false;
+  }
   // The gyro bias the estimator learned, when the target exposes it.
   virtual bool rate_bias(model::Vec3& out) const = 0;
   // Instructions of the longest fast tick and slow step, when the target counts them

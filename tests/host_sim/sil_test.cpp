@@ -282,11 +282,25 @@ TEST(SilFaults, EachInjectedFaultIsDetectedInTimeAndStopsTheDrives) {
   }
 }
 
-TEST(SilFaults, StalledActuatorIsATrackingFault) {
-  // Stalled while z is climbing: its leg falls behind by 10 mm within a second.
+// A jammed leg is told from a self-locked one only once the firmware asks it to move: the
+// stall's deadline counts from then (issue 30: raised after 0.36 s median and up to 7.7 s
+// of the injection, it had none). Over the 211 stalls of the default campaign's manifest,
+// detected 0.096 s median and 0.175 s at most after that, against the deadline's 0.32 s.
+TEST(SilFaults, StalledActuatorIsATrackingFaultWithinItsDeadline) {
+  // Stalled while z is climbing: the fast loop's reference leaves the leg at once.
   const SilResult r = with_fault("stall:2@0.5");
   EXPECT_NE(r.faults_seen & (1U << (runtime::kFaultTracking0 + 2)), 0U);
   EXPECT_EQ(r.final_mode, "fault");
+  ASSERT_EQ(r.due_after_s.size(), 1U);
+  ASSERT_GE(r.due_after_s[0], 0.0);
+  const double deadline = detection_deadline_s(r.injected[0], r.due_after_s[0]);
+  EXPECT_NEAR(deadline - r.due_after_s[0], params::kFastLoop.tracking_error_ticks * 1e-3 + kStallCommandLag_s + kDetectionMargin_s, 1e-12);
+  EXPECT_GE(r.detected_after_s[0], r.due_after_s[0]);
+  EXPECT_LE(r.detected_after_s[0], deadline);
+  // Never asked to move, it is not judged; the others are due at once.
+  EXPECT_LT(detection_deadline_s(r.injected[0], -1.0), 0.0);
+  FaultEvent open{FaultKind::open_pot, 1, 1.0, -1.0};
+  EXPECT_NEAR(detection_deadline_s(open), params::kFastLoop.open_pot_ticks * 1e-3 + kDetectionMargin_s, 1e-12);
 }
 
 TEST(SilFaults, CountedNotFatal) {
