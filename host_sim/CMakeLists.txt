@@ -50,7 +50,7 @@ find_package(Boost 1.74 REQUIRED)
 add_library(stewart_station STATIC station/link_transport.cpp station/link_session.cpp station/telemetry_view.cpp
             station/param_client.cpp station/key_store.cpp station/plotjuggler.cpp station/twin_process.cpp
             station/foxglove_protocol.cpp station/foxglove_messages.cpp station/foxglove_server.cpp
-            station/live_outputs.cpp station/stream_feeder.cpp station/calibration_start.cpp)
+            station/live_outputs.cpp station/stream_feeder.cpp)
 target_include_directories(stewart_station PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stewart_station PUBLIC stewart_firmware stewart_process stewart_scenarios nlohmann_json::nlohmann_json
                       PRIVATE Boost::headers Threads::Threads stewart_warnings)

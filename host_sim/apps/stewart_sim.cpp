@@ -54,6 +54,7 @@
 
 #include "apps/cli_conventions.hpp"
 #include "apps/parse_number.hpp"
+#include "runtime/command_check.hpp"
 #include "sil/fault_spec.hpp"
 #include "sil/ideal_spec.hpp"
 #include "sil/realtime_twin.hpp"
@@ -72,6 +73,21 @@ constexpr double kPotErrorOnSpan = 0.04;
 int fail(const std::string& msg) {
   std::fprintf(stderr, "stewart_sim: %s\n(stewart_sim --help lists the options)\n", msg.c_str());
   return apps::kExitUsage;
+}
+
+// "A,B,..." with exactly n finite numbers.
+bool parse_numbers(const std::string& text, int n, double* out) {
+  std::size_t start = 0;
+  for (int k = 0; k < n; ++k) {
+    const std::size_t comma = text.find(',', start);
+    if ((k < n - 1) != (comma != std::string::npos) ||
+        !apps::parse_number(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start), out[k]) ||
+        !std::isfinite(out[k])) {
+      return false;
+    }
+    start = comma + 1;
+  }
+  return true;
 }
 
 bool make_dir(const std::string& dir) {
@@ -112,7 +128,7 @@ int main(int argc, char** argv) {
   sim::SilConfig c;
   sim::TwinConfig twin;
   bool realtime = false, quiet = false, insecure = false, calibrate = false;
-  std::string scenario, trajectory, controller = "fl-lqr", profile = "default", payload_offset, faults, pot_error,
+  std::string scenario, trajectory, controller = "fl-lqr", profile = "default", payload_offset, start_pose, faults, pot_error,
       ideal, pil, out, link, link_peer, key, params, fastloop = "cpu", plant = "fast";
   double duration = 0.0, payload_mass = -1.0, noise_scale = 1.0, backlash = -1.0, friction = 0.0;
   long long seed = 1, key_id = 1;
@@ -137,6 +153,7 @@ int main(int argc, char** argv) {
   app.add_option("--friction", friction, "extra Coulomb friction per actuator, 0..100 N")->capture_default_str();
   app.add_option("--plant", plant, "fast, or reference: two bodies per leg, every step solved")->capture_default_str();
   app.add_flag("--calibrate", calibrate, "calibrate first, then run the scenario with what was found");
+  app.add_option("--start-pose", start_pose, "start the plant at X,Y,Z,ROLL,PITCH,YAW (m, rad) instead of home");
   app.add_option("--pil", pil, "run this zynq-pil image in QEMU instead of the firmware object");
   app.add_option("--fastloop", fastloop, "cpu, or rtl: the fabric fast loop's Verilated RTL")->capture_default_str();
   app.add_option("--out", out, "write run.csv, run.mcap and summary.json here");
@@ -156,7 +173,8 @@ int main(int argc, char** argv) {
   for (const char* o : {"--link", "--link-peer", "--key", "--key-id", "--params", "--insecure"}) {
     if (twin_only.empty() && app.count(o) > 0) twin_only = o;
   }
-  for (const char* o : {"--scenario", "--trajectory", "--controller", "--pil", "--out", "--calibrate", "--fastloop"}) {
+  for (const char* o : {"--scenario", "--trajectory", "--controller", "--pil", "--out", "--calibrate", "--start-pose",
+                        "--fastloop"}) {
     if (sil_only.empty() && app.count(o) > 0) sil_only = o;
   }
   twin.insecure = insecure;
@@ -206,18 +224,24 @@ int main(int argc, char** argv) {
   }
   if (have_offset) {
     double xyz[3];
-    std::size_t start = 0;
-    for (int k = 0; k < 3; ++k) {
-      const std::size_t comma = payload_offset.find(',', start);
-      if ((k < 2) != (comma != std::string::npos) ||
-          !apps::parse_number(payload_offset.substr(start, comma == std::string::npos ? std::string::npos : comma - start),
-                        xyz[k]) ||
-          std::fabs(xyz[k]) > 0.5) {
-        return fail("--payload-offset wants X,Y,Z in metres (|each| <= 0.5), got '" + payload_offset + "'");
-      }
-      start = comma + 1;
+    if (!parse_numbers(payload_offset, 3, xyz) || std::fabs(xyz[0]) > 0.5 || std::fabs(xyz[1]) > 0.5 ||
+        std::fabs(xyz[2]) > 0.5) {
+      return fail("--payload-offset wants X,Y,Z in metres (|each| <= 0.5), got '" + payload_offset + "'");
     }
     c.payload.offset_m = model::Vec3(xyz[0], xyz[1], xyz[2]);
+  }
+  if (app.count("--start-pose") > 0) {
+    double q[6];
+    if (!parse_numbers(start_pose, 6, q)) {
+      return fail("--start-pose wants X,Y,Z,ROLL,PITCH,YAW in metres and radians, got '" + start_pose + "'");
+    }
+    model::Vec6 pose;
+    for (int i = 0; i < 6; ++i) pose(i) = q[i];
+    if (runtime::check_pose(runtime::make_command_limits(*c.profile), pose) != protocol::NackReason::none) {
+      return fail("--start-pose " + start_pose + " is outside the workspace (a leg beyond its soft limits)");
+    }
+    c.has_start_pose = true;
+    c.start_pose = pose;
   }
   if (!faults.empty()) {
     std::string err;

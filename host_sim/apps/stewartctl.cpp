@@ -42,7 +42,6 @@
 #include "runtime/firmware.hpp"
 #include "runtime/scenario_ids.hpp"
 #include "scenarios/trajectory.hpp"
-#include "station/calibration_start.hpp"
 #include "station/key_store.hpp"
 #include "station/link_session.hpp"
 #include "station/link_transport.hpp"
@@ -546,12 +545,6 @@ int verb_calibrate(const Options& o, bool save) {
   int rc = c.open();
   if (rc < 0) rc = c.attach();
   if (rc >= 0) return rc;
-  std::string far;
-  if (!station::calibration_may_start(c.session().telemetry(), c.profile(), far)) {
-    std::fprintf(stderr, "calibrate: not sent: %s\n", far.c_str());
-    if (o.json) print_json({{"verb", "calibrate"}, {"result", "refused"}, {"why", far}});
-    return kExitFailed;
-  }
   if (!confirm(o, "calibrate: every leg is driven to both ends of its stroke, slowly, then home (about 40 s)")) return kExitFailed;
   protocol::Command cal = command(MsgType::calibrate);
   cal.calibrate_flags = save ? protocol::kCalibrateSave : 0;
@@ -559,15 +552,21 @@ int verb_calibrate(const Options& o, bool save) {
   if (!a.acked()) return report(o, "calibrate", a);
   using runtime::CalPhase;
   std::uint8_t last_phase = 0xFF;
+  // The telemetry of the last run (passed, IDLE) may still be the latest when the ack comes:
+  // the end counts only once this run has been seen (or, if never, after a second).
+  bool seen_running = false;
+  int polls = 0;
   const auto finished = [&] {
     const std::uint8_t p = c.session().telemetry().cal_phase;
+    const bool calibrating = mode_of(c.session()) == runtime::Mode::calibrate;
+    seen_running = seen_running || calibrating;
     return (p == static_cast<std::uint8_t>(CalPhase::passed) || p == static_cast<std::uint8_t>(CalPhase::failed) ||
             p == static_cast<std::uint8_t>(CalPhase::aborted)) &&
-           mode_of(c.session()) != runtime::Mode::calibrate;
+           !calibrating && (seen_running || polls >= 10);
   };
   // Bounded by the routine's own time-outs: two minutes is three times its length, and more
   // than its three phases at their time-outs (75 s).
-  for (int k = 0; k < 1200 && g_interrupted == 0 && !finished(); ++k) {
+  for (; polls < 1200 && g_interrupted == 0 && !finished(); ++polls) {
     c.session().wait_until([] { return g_interrupted != 0; }, 100);
     const std::uint8_t p = c.session().telemetry().cal_phase;
     if (p != last_phase) {

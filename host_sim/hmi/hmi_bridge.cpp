@@ -11,7 +11,6 @@
 
 #include "hmi/hmi_tables.hpp"
 #include "runtime/calibration_routine.hpp"
-#include "station/calibration_start.hpp"
 #include "runtime/firmware.hpp"
 #include "runtime/scenario_ids.hpp"
 #include "station/telemetry_view.hpp"
@@ -331,11 +330,6 @@ void HmiBridge::on_request(std::uint64_t client, const Request& r) {
 void HmiBridge::do_calibration(std::uint64_t client, const Request& r) {
   std::string error;
   if (r.op == Op::calibrate) {
-    std::string far;
-    if (!station::calibration_may_start(session_.telemetry(), profile_, far)) {
-      answer(client, r, false, "not started: " + far);
-      return;
-    }
     // What the calibration replaces, so that "discard" can put it back.
     if (!refresh_table(error)) {
       answer(client, r, false, "not started: the parameter table: " + error);

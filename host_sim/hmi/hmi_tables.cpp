@@ -9,7 +9,6 @@
 #include "runtime/calibration_routine.hpp"
 #include "runtime/faults.hpp"
 #include "runtime/firmware.hpp"
-#include "station/calibration_start.hpp"
 #include "station/link_session.hpp"
 
 namespace stewart::hmi {
@@ -119,8 +118,6 @@ json geometry_json(const params::Profile& p, const runtime::CommandLimits& limit
           {"max_leg_speed_m_s", limits.max_leg_speed_m_s},
           {"home", h},
           {"axis_range", axes},
-          {"calibration_home_tolerance_m", station::kCalibrationHomeTolerance_m},
-          {"calibration_home_tolerance_rad", station::kCalibrationHomeTolerance_rad},
           {"euler", "R = Rz(yaw) Ry(pitch) Rx(roll), {P} to {B}"}};
 }
 

@@ -53,6 +53,10 @@ constexpr double kApproachSpeed_m_s = 0.0125;
 constexpr double kApproachRate_rad_s = 0.1;
 constexpr double kApproachMin_s = 2.0;
 constexpr double kApproachSettle_s = 1.0;
+double approach_time_s(const Vec6& d) {
+  return std::fmax(kApproachMin_s, std::fmax(d.head<3>().norm() / kApproachSpeed_m_s, d.tail<3>().norm() / kApproachRate_rad_s));
+}
+
 // Both directions and the way home at their timeout, and the rests: a calibration that takes
 // longer is broken.
 constexpr double kCalibrationLimit_s =
@@ -226,7 +230,7 @@ SilResult run_sil(const SilConfig& c) {
   }
   double next_point_s = 0.0;  // trajectory time of the next point to stream
   std::mt19937_64 seeds(c.seed);
-  OdePlant plant(p, c.plant, c.payload, model::home_pose(p.geometry));
+  OdePlant plant(p, c.plant, c.payload, c.has_start_pose ? c.start_pose : model::home_pose(p.geometry));
   Potentiometers pots(p, c.sensors, seeds());
   ImuSim imu(c.sensors, p.mass.gravity_m_s2, seeds());
   std::mt19937_64 garbage_rng(seeds());
@@ -347,9 +351,7 @@ SilResult run_sil(const SilConfig& c) {
       // uncalibrated runs keep the paper's experiment: the step from home at t = 0).
       if (r.calibration.run && !streaming && c.scenario != control::Scenario::hold) {
         const Vec6 to = gen.sample(0.0).q;
-        const Vec6 d = to - truth.q;
-        const double move_s = std::fmax(kApproachMin_s, std::fmax(d.head<3>().norm() / kApproachSpeed_m_s,
-                                                                  d.tail<3>().norm() / kApproachRate_rad_s));
+        const double move_s = approach_time_s(to - truth.q);
         protocol::Command go = command(protocol::MsgType::goto_pose);
         for (int i = 0; i < 6; ++i) go.pose[i] = static_cast<float>(to(i));
         go.duration_ms = static_cast<std::uint32_t>(std::lround(move_s * 1000.0));

@@ -38,6 +38,10 @@ struct SilConfig {
   // Calibrate first (the calibrate command, saving), then run the scenario with what it
   // found: as a user does on a platform whose pots the firmware does not know (--pot-error).
   bool calibrate = false;
+  // The plant starts here instead of at home: a platform powered up where it was left
+  // (--start-pose), for example to calibrate from anywhere in the workspace.
+  bool has_start_pose = false;
+  model::Vec6 start_pose = model::Vec6::Zero();
 };
 
 // What the calibration found against what the simulated pots are.

@@ -157,12 +157,9 @@ try {
   await page.click('[data-panel=calibrate]');
   check(await page.locator('#btn-cal-start').isDisabled(), 'calibration: Start waits for the checklist');
   for (const c of await page.locator('.cal-check').all()) await c.check();
-  // The step left the platform 80 mm up: the wizard asks for home, and so does stewartctl.
-  check(await page.locator('#btn-cal-start').isDisabled() && /mm and .* from home/.test(await text(page, '#cal-home')),
-    `away from home, Start stays disabled and the page says how far (${await text(page, '#cal-home')})`);
-  const far = await hmi(page, () => window.__hmi.link.request('calibrate', { confirmed: true }));
-  check(!far.ok && far.text.includes('from home'), `and stewartctl refuses it too (${far.text})`);
-  await shot(page, 'cal-far', 'the calibration wizard asking for the platform at home');
+  // The step left the platform 80 mm up: the calibration starts from anywhere (it ends at home).
+  check(await until(async () => page.locator('#btn-cal-start').isEnabled(), 3000),
+    'with the checklist ticked, Start is enabled, 80 mm above home too');
 
   // ---- goto home, from the Operate panel's fields ---------------------------------------------
   await page.click('[data-panel=operate]');
@@ -191,14 +188,14 @@ try {
   check(await until(async () => (await mode(page)) === 'idle', 3000), 'the DISARM button disarms');
   await page.click('[data-panel=calibrate]');
   check(await until(async () => page.locator('#btn-cal-start').isEnabled(), 3000),
-    `at home, with the checklist ticked, Start is enabled (${await text(page, '#cal-home')})`);
+    'at home, with the checklist ticked, Start is enabled');
   await page.click('#btn-cal-start');
   check(await until(async () => (await text(page, '#cal-steps')).length > 0 && (await mode(page)) === 'calibrate', 3000), 'calibration starts');
   let sawPhase = false;
   await until(async () => { sawPhase = sawPhase || (await page.locator('#cal-steps li.now').count()) > 0; return sawPhase; }, 5000);
   check(sawPhase, 'each phase is shown as it happens');
   await shot(page, 'calibrating', 'the calibration wizard, a phase running');
-  check(await until(async () => page.locator('#cal-result').isVisible(), 60000, 250), 'the result is shown');
+  check(await until(async () => page.locator('#cal-result').isVisible(), 90000, 250), 'the result is shown');
   const rows = await page.locator('#cal-rows tr').count();
   const summary = await text(page, '#cal-summary');
   check(rows === 6 && summary.includes('Every leg passed'), `a result per leg, passed (${rows} rows)`);

@@ -169,6 +169,36 @@ TEST(SilCalibrate, CarriesTwoKilogramsOffCentreAndEndsAtHome) {
   }
 }
 
+// From anywhere in the workspace, loaded: the host's tools asked for a start within 30 mm
+// and 5 degrees of home (from 80 mm up the legs bound before their stops when they were
+// driven open loop). Powered up 80 mm up, and off centre, tilted and turned, with 2 kg and
+// a dry screw: every stop within 2 codes, and home at the end.
+TEST(SilCalibrate, StartsFromAnywhereInTheWorkspace) {
+  model::Vec6 up, askew;
+  up << 0.0, 0.0, 0.40, 0.0, 0.0, 0.0;
+  askew << 0.06, 0.06, 0.42, 0.1, 0.1, 0.3;
+  for (const model::Vec6& from : {up, askew}) {
+    SilConfig c;
+    c.scenario = control::Scenario::hold;
+    c.duration_s = 1.0;
+    c.seed = 3;
+    c.sensors.pot_offset_max_codes = 150.0;
+    c.sensors.pot_span_error_max = 0.04;
+    c.payload.mass_kg = 2.0;
+    c.payload.offset_m = model::Vec3(0.03, -0.03, 0.0);
+    c.plant.extra_friction_n = 10.0;
+    c.has_start_pose = true;
+    c.start_pose = from;
+    c.calibrate = true;
+    const SilResult r = run_sil(c);
+    ASSERT_TRUE(r.ok) << r.error;
+    EXPECT_EQ(r.calibration.phase, "passed") << from.transpose();
+    EXPECT_LE(r.calibration.max_error_codes, 2.0) << from.transpose();
+    EXPECT_LT(r.calibration.home_error_m, 1e-3) << from.transpose();
+    EXPECT_EQ(r.faults_seen, 0U) << from.transpose();
+  }
+}
+
 TEST(Sil, WithIdealSensorsAndNoBacklashHoldIsStill) {
   // The error budget's floor: without sensor noise, IMU bias and backlash, holding the home
   // pose leaves nothing to estimate or correct (what remains in the other runs is theirs).

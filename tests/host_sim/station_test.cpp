@@ -20,7 +20,6 @@
 #include "record/mcap_reader.hpp"
 #include "record/mcap_writer.hpp"
 #include "model/geometry.hpp"
-#include "station/calibration_start.hpp"
 #include "station/foxglove_protocol.hpp"
 #include "station/link_session.hpp"
 #include "station/link_transport.hpp"
@@ -342,32 +341,6 @@ TEST(McapReader, ReadsOurFilesAndRefusesDamagedOnes) {
   EXPECT_FALSE(record::read_mcap(path, e, error));
   EXPECT_NE(error.find("not an MCAP"), std::string::npos) << error;
   std::remove(path.c_str());
-}
-
-TEST(CalibrationStart, OnlyNearHomeAndWithAFiniteEstimate) {
-  const params::Profile& p = *params::find_profile("default");
-  const model::Vec6 home = model::home_pose(p.geometry);
-  protocol::Telemetry t{};
-  const auto at = [&](double dz_m, double dyaw_rad) {
-    for (int i = 0; i < 6; ++i) t.estimate[i] = static_cast<float>(home(i));
-    t.estimate[2] += static_cast<float>(dz_m);
-    t.estimate[5] += static_cast<float>(dyaw_rad);
-  };
-  std::string why;
-  at(0.0, 0.0);
-  EXPECT_TRUE(calibration_may_start(t, p, why));
-  at(0.9 * kCalibrationHomeTolerance_m, 0.9 * kCalibrationHomeTolerance_rad);
-  EXPECT_TRUE(calibration_may_start(t, p, why));
-  at(0.080, 0.0);  // where the step leaves it
-  EXPECT_FALSE(calibration_may_start(t, p, why));
-  EXPECT_NE(why.find("80.0 mm"), std::string::npos) << why;
-  EXPECT_NE(why.find("bring it home first"), std::string::npos) << why;
-  at(0.0, 1.1 * kCalibrationHomeTolerance_rad);
-  EXPECT_FALSE(calibration_may_start(t, p, why));
-  at(0.0, 0.0);
-  t.estimate[0] = std::numeric_limits<float>::quiet_NaN();
-  EXPECT_FALSE(calibration_may_start(t, p, why));
-  EXPECT_NE(why.find("not finite"), std::string::npos) << why;
 }
 
 }  // namespace

@@ -127,10 +127,14 @@ try:
     z = out[-1]["telemetry"]["pose"][2]
     rc, out, err = ctl("--yes", "goto", "0", "0", f"{z + 0.05:.4f}", "0", "0", "2", "--time", "4")
     check(rc == 0 and out[-1]["arrived"] is True, f"goto 50 mm up, yaw 2 deg: arrived ({rc} {err[-200:]})")
-    # The calibration ended at home: 50 mm above it is too far for the host's check.
-    rc, out, err = ctl("--yes", "calibrate")
-    check(rc == 1 and out[-1]["result"] == "refused" and "from home" in err,
-          f"calibrate away from home: refused, saying how far ({rc} {err.strip()[-160:]})")
+    # From 50 mm above home, yawed 2 degrees: the legs move together, so the calibration starts from
+    # anywhere in the workspace and ends at home again.
+    rc, out, err = ctl("--yes", "calibrate", timeout=90)
+    check(rc == 0 and out[-1]["result"] == "passed" and out[-1]["saved"],
+          f"calibrate from 50 mm above home: passed and saved ({rc} {out[-1] if out else err[-200:]})")
+    rc, out, err = ctl("status")
+    z_home = out[-1]["telemetry"]["pose"][2] if rc == 0 else None
+    check(z_home is not None and abs(z_home - z) < 0.002, f"... and left the platform at home (z {z_home} against {z})")
 
     rec = f"{tmp}/step.mcap"
     rc, out, err = ctl("--yes", "--record", rec, "run", "step", "--for", "3")

@@ -79,31 +79,10 @@ export class Calibrate {
     }
   }
 
-  // All six legs are driven at once into their stops; from far from home the mechanism can
-  // bind first (station/calibration_start.hpp), so the page asks for home, and says how far.
-  atHome(t) {
-    const g = this.app.hello.geometry;
-    let m = 0, rad = 0;
-    for (let i = 0; i < 6; ++i) {
-      const d = t.pose[i] - g.home[i];
-      if (i < 3) m += d * d; else rad = Math.max(rad, Math.abs(d));
-    }
-    m = Math.sqrt(m);
-    const ok = m <= g.calibration_home_tolerance_m && rad <= g.calibration_home_tolerance_rad;
-    const li = $('cal-home');
-    li.className = `measured ${ok ? 'ok' : 'bad'}`;
-    li.textContent = ok
-      ? `The platform is at home (${(m * 1e3).toFixed(1)} mm, ${(rad * 180 / Math.PI).toFixed(1)}° away).`
-      : `The platform is ${(m * 1e3).toFixed(1)} mm and ${(rad * 180 / Math.PI).toFixed(1)}° from home: bring it home ` +
-        `first (Operate: arm, Home values, Go), or the legs can bind before their stops.`;
-    return ok;
-  }
-
   refresh() {
     const t = this.app.telemetry, s = this.app.status;
     const ticked = [...document.querySelectorAll('.cal-check')].every((c) => c.checked);
-    const home = !!t && !!this.app.hello && this.atHome(t);
-    $('btn-cal-start').dataset.blocked = !ticked || !home || !t || t.mode !== 'idle' ? '1' : '';
+    $('btn-cal-start').dataset.blocked = !ticked || !t || t.mode !== 'idle' ? '1' : '';
     const pending = !!(s && s.calibration_pending) && !this.decided;
     $('btn-cal-save').dataset.blocked = pending && t && t.calibration.phase === 'passed' ? '' : '1';
     $('btn-cal-discard').dataset.blocked = pending ? '' : '1';
