@@ -85,6 +85,11 @@ def main():
     head, ref_records = comparable(ref + "/report/results.jsonl")
     check(len(ref_records) == 16 and all(r["summary"] and r["summary"]["ok"] for r in ref_records),
           "every run of the reference completed")
+    calibrated = [r for r in ref_records if r["run"]["calibrate"]]
+    loaded = [r for r in calibrated if r["run"]["payload_mass_kg"] >= 2.0]
+    check(loaded and all(r["summary"]["calibration"]["phase"] == "passed" and
+                         r["summary"]["calibration"]["max_error_codes"] <= 2.0 for r in calibrated),
+          f"every calibration passed within 2 codes, {len(loaded)} of the {len(calibrated)} with 2 kg on the platform")
     for f in ("report.md", "report.html", "figures/errors.png", "figures/holds.png", "figures/detection.png",
               "figures/pass_rates.png"):
         check(os.path.getsize(os.path.join(ref, "report", f)) > 500, f"the report has {f}")

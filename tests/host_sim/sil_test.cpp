@@ -142,60 +142,55 @@ TEST(SilCalibrate, FindsTheSimulatedPotsAndTracksWithThem) {
   EXPECT_GT(uncalibrated.e_t_final, 10.0 * r.e_t_final);
 }
 
-// Issue 30: with 2 kg 3 cm off centre and a dry screw (10 N) the legs no longer share the
-// load, and a calibration that drove them open loop tilted the platform until a leg bound
-// short of its stop (617 of 815 such runs of the default campaign failed). The routine's
-// legs follow targets that move together: it finds every stop to within 2 codes, as
-// unloaded, and leaves the platform at home.
+// A calibration as the campaign's hardest platforms see it: pots off by up to 150 codes and
+// 4 % of span, 2 kg 3 cm off centre, a dry screw (10 N), started from `from` (home by
+// default). Judged: every stop within 2 codes, home at the end, no fault.
+void expect_loaded_calibration(std::uint64_t seed, const model::Vec6* from) {
+  SilConfig c;
+  c.scenario = control::Scenario::hold;
+  c.duration_s = 1.0;
+  c.seed = seed;
+  c.sensors.pot_offset_max_codes = 150.0;
+  c.sensors.pot_span_error_max = 0.04;
+  c.payload.mass_kg = 2.0;
+  c.payload.offset_m = model::Vec3(0.03, -0.03, 0.0);
+  c.plant.extra_friction_n = 10.0;
+  if (from != nullptr) {
+    c.has_start_pose = true;
+    c.start_pose = *from;
+  }
+  c.calibrate = true;
+  const SilResult r = run_sil(c);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.calibration.phase, "passed");
+  EXPECT_LE(r.calibration.max_error_codes, 2.0);
+  // Home within the homing's 3 codes (0.16 mm) per leg, and the backlash the legs then settle in.
+  EXPECT_LT(r.calibration.home_error_m, 1e-3);
+  EXPECT_LT(r.calibration.home_error_rad, 5e-3);
+  EXPECT_EQ(r.faults_seen, 0U);
+}
+
+// Issue 30: with 2 kg off centre the legs no longer share the load, and a calibration that
+// drove them open loop tilted the platform until a leg bound short of its stop (617 of 815
+// such runs of the default campaign failed). The routine's legs follow targets that move
+// together.
 TEST(SilCalibrate, CarriesTwoKilogramsOffCentreAndEndsAtHome) {
-  for (int seed : {1, 2}) {
-    SilConfig c;
-    c.scenario = control::Scenario::hold;
-    c.duration_s = 1.0;
-    c.seed = static_cast<std::uint64_t>(seed);
-    c.sensors.pot_offset_max_codes = 150.0;
-    c.sensors.pot_span_error_max = 0.04;
-    c.payload.mass_kg = 2.0;
-    c.payload.offset_m = model::Vec3(0.03, -0.03, 0.0);
-    c.plant.extra_friction_n = 10.0;
-    c.calibrate = true;
-    const SilResult r = run_sil(c);
-    ASSERT_TRUE(r.ok) << r.error;
-    EXPECT_EQ(r.calibration.phase, "passed") << seed;
-    EXPECT_LE(r.calibration.max_error_codes, 2.0) << seed;
-    EXPECT_LT(r.calibration.home_error_m, 1e-3) << seed;
-    EXPECT_LT(r.calibration.home_error_rad, 5e-3) << seed;
-    EXPECT_EQ(r.faults_seen, 0U) << seed;
+  for (std::uint64_t seed : {1U, 2U}) {
+    SCOPED_TRACE(seed);
+    expect_loaded_calibration(seed, nullptr);
   }
 }
 
 // From anywhere in the workspace, loaded: the host's tools asked for a start within 30 mm
 // and 5 degrees of home (from 80 mm up the legs bound before their stops when they were
-// driven open loop). Powered up 80 mm up, and off centre, tilted and turned, with 2 kg and
-// a dry screw: every stop within 2 codes, and home at the end.
+// driven open loop). Powered up 80 mm up, and off centre, tilted and turned.
 TEST(SilCalibrate, StartsFromAnywhereInTheWorkspace) {
   model::Vec6 up, askew;
   up << 0.0, 0.0, 0.40, 0.0, 0.0, 0.0;
   askew << 0.06, 0.06, 0.42, 0.1, 0.1, 0.3;
   for (const model::Vec6& from : {up, askew}) {
-    SilConfig c;
-    c.scenario = control::Scenario::hold;
-    c.duration_s = 1.0;
-    c.seed = 3;
-    c.sensors.pot_offset_max_codes = 150.0;
-    c.sensors.pot_span_error_max = 0.04;
-    c.payload.mass_kg = 2.0;
-    c.payload.offset_m = model::Vec3(0.03, -0.03, 0.0);
-    c.plant.extra_friction_n = 10.0;
-    c.has_start_pose = true;
-    c.start_pose = from;
-    c.calibrate = true;
-    const SilResult r = run_sil(c);
-    ASSERT_TRUE(r.ok) << r.error;
-    EXPECT_EQ(r.calibration.phase, "passed") << from.transpose();
-    EXPECT_LE(r.calibration.max_error_codes, 2.0) << from.transpose();
-    EXPECT_LT(r.calibration.home_error_m, 1e-3) << from.transpose();
-    EXPECT_EQ(r.faults_seen, 0U) << from.transpose();
+    SCOPED_TRACE(::testing::Message() << from.transpose());
+    expect_loaded_calibration(3, &from);
   }
 }
 
