@@ -228,27 +228,28 @@ def _figures(out, sets, crit, spec_criteria):
     names.append(("holds.png", "CDFs of the hold figures"))
 
     fig, ax = plt.subplots(figsize=(9, 3.8))
-    # Every kind that must raise a fault; the deadline where the firmware has one (a stall is
-    # found by the tracking check, which has none: its delay depends on the motion).
+    # Every kind that must raise a fault, its delay counted from when it became detectable
+    # (at once, but a stall: once the firmware asks its leg to move, fault_spec.hpp), and the
+    # deadline from then.
     kinds = sorted({e["kind"] for _, recs in sets for r in recs
                     for e in (r.get("summary") or {}).get("injected", []) if e.get("expected")})
     for s, ((label, recs), colour) in enumerate(zip(sets, COLOURS)):
         for k, kind in enumerate(kinds):
-            ds = [e["detected_after_s"] * 1e3 for r in recs for e in (r.get("summary") or {}).get("injected", [])
-                  if e["kind"] == kind and e["detected_after_s"] is not None]
+            ds = [_after_due(e) * 1e3 for r in recs for e in (r.get("summary") or {}).get("injected", [])
+                  if e["kind"] == kind and e["detected_after_s"] is not None and _after_due(e) is not None]
             if ds:
                 y = k + (s - 0.5 * (len(sets) - 1)) * 0.25
                 ax.plot(ds, [y + 0.05 * ((i % 5) - 2) for i in range(len(ds))], "o", ms=3, alpha=0.5,
                         color=colour, label=label if k == 0 else None)
     for k, kind in enumerate(kinds):
-        dl = [e["deadline_s"] * 1e3 for _, recs in sets for r in recs
+        dl = [(e["deadline_s"] - (e.get("due_after_s") or 0.0)) * 1e3 for _, recs in sets for r in recs
               for e in (r.get("summary") or {}).get("injected", []) if e["kind"] == kind and e.get("deadline_s")]
         if dl:
             ax.plot([max(dl)] * 2, [k - 0.4, k + 0.4], "k--", lw=1, label="deadline" if k == 0 else None)
     ax.set_yticks(range(len(kinds)))
     ax.set_yticklabels(kinds)
     ax.set_xscale("log")  # 2 ms for an open pot, seconds for a stall
-    ax.set_xlabel("detection delay after injection (ms)")
+    ax.set_xlabel("detection delay after the fault became detectable (ms)")
     ax.set_title("Fault detection delay per kind (each dot a run)")
     if kinds:
         ax.legend(fontsize=8)
@@ -282,6 +283,16 @@ def _figures(out, sets, crit, spec_criteria):
     plt.close(fig)
     names.append(("pass_rates.png", "Pass rate per slice"))
     return names
+
+
+def _after_due(e):
+    """Seconds from when an injected event became detectable to its detection (None: never due)."""
+    if e.get("detected_after_s") is None:
+        return None
+    due = e.get("due_after_s")
+    if due is None and e.get("deadline_s") is None:
+        return None
+    return e["detected_after_s"] - (due or 0.0)
 
 
 def reproduce(sim, rec):
@@ -381,12 +392,20 @@ def write_report(out, header, records, sim, label, other=None, other_label="othe
                 ev = [e for r in records for e in (r.get("summary") or {}).get("injected", []) if e["kind"] == kind]
                 judged = [e for e in ev if e.get("deadline_s")]
                 must = [e for e in ev if e.get("expected")]
-                ds = [e["detected_after_s"] * 1e3 for e in must if e["detected_after_s"] is not None]
-                rows.append([kind, len(ev), f"{len(ds)}/{len(must)}" if must else "counted only",
+                raised = [e for e in must if e["detected_after_s"] is not None]
+                on_time = [e for e in judged if e["detected_after_s"] is not None and
+                           e["detected_after_s"] <= e["deadline_s"]]
+                ds = [_after_due(e) * 1e3 for e in judged if e["detected_after_s"] is not None]
+                deadline = judged[0]["deadline_s"] - (judged[0].get("due_after_s") or 0.0) if judged else None
+                rows.append([kind, len(ev), f"{len(raised)}/{len(must)}" if must else "counted only",
+                             f"{len(on_time)}/{len(judged)}" if must else "",
                              _num(_quantile(ds, 0.5), " ms"), _num(_quantile(ds, 0.95), " ms"),
-                             _num(max(ds) if ds else None, " ms"),
-                             _num(judged[0]["deadline_s"] * 1e3, " ms") if judged else "none"])
-            pg.table(["kind", "injected", "raised/must raise", "median", "p95", "max", "deadline"], rows)
+                             _num(max(ds) if ds else None, " ms"), _num(deadline * 1e3, " ms") if judged else "none"])
+            pg.table(["kind", "injected", "raised/must raise", "on time/due", "median", "p95", "max",
+                      "deadline"], rows)
+            pg.p("Delays and deadlines count from when the fault became detectable: at once, but a stall "
+                 "once the firmware asks its jammed leg to move (2 mm); a stall never asked to move is "
+                 "not due, and is not judged.")
         elif name == "pass_rates.png":
             pg.h(2, "Pass rates per slice")
             pg.img(f"figures/{name}", alt)
