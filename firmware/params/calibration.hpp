@@ -45,8 +45,9 @@ inline constexpr CalibrationParams kCalibration{
     50,     // 0.5 s: the mean of 50 codes is good to 0.14 code rms
     20,     // 1.1 mm: off the stop, so that a held leg does not push while the others finish
     20,     // 0.2 s: no reversal of a loaded screw at speed
-    2500,   // 25 s: the full stroke (3685 codes) at the target speed is 15 s; the margin is
-            //   for the waits while a loaded leg catches up
+    4500,   // 45 s: the full stroke (3685 codes) at the target speed is 15 s; the margin is
+            //   for the waits while a loaded leg catches up (3 kg and 20 N of extra friction:
+            //   ~9 mm/s at `duty`, 25 s and more with the waits)
     3,      // 0.16 mm
     3317,   // the nominal span, 205 .. 3890 (0.25 .. 4.75 V of 5 V), is 3685 codes: +-10 %,
     4054,   //   well beyond the 1 % nonlinearity and what the end resistances of one part

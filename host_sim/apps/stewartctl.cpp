@@ -564,9 +564,9 @@ int verb_calibrate(const Options& o, bool save) {
             p == static_cast<std::uint8_t>(CalPhase::aborted)) &&
            !calibrating && (seen_running || polls >= 10);
   };
-  // Bounded by the routine's own time-outs: two minutes is three times its length, and more
-  // than its three phases at their time-outs (75 s).
-  for (; polls < 1200 && g_interrupted == 0 && !finished(); ++polls) {
+  // Bounded by the routine's own time-outs: three minutes is more than its three phases at
+  // their time-outs (2 min 15 s).
+  for (; polls < 1800 && g_interrupted == 0 && !finished(); ++polls) {
     c.session().wait_until([] { return g_interrupted != 0; }, 100);
     const std::uint8_t p = c.session().telemetry().cal_phase;
     if (p != last_phase) {
