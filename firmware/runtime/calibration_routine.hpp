@@ -44,7 +44,7 @@ enum class CalPhase : std::uint8_t {
   retracting = 1,
   reversing = 2,
   extending = 3,
-  homing = 4,      // to the home pose by the new calibration
+  homing = 4,      // to the home pose, by the codes this run found
   passed = 5,      // every leg passed: the Firmware applied (and saves) the codes
   failed = 6,      // a leg failed (leg results say which and why): nothing applied
   aborted = 7,     // stopped early (reason says why): nothing applied

@@ -343,12 +343,11 @@ void Firmware::begin_soft_stop() noexcept {
 }
 
 // Where the calibration leaves each leg: its length at the home pose, on its stroke.
-const double (&Firmware::home_stroke_fraction() noexcept)[fastloop::kChannels] {
+void Firmware::home_stroke_fraction(double (&out)[fastloop::kChannels]) const noexcept {
   model::Legs legs;
   model::inverse_kinematics(dynamics_.geometry, model::home_pose(profile_.geometry), legs);
   const double stroke_m = profile_.geometry.leg_max_m - profile_.geometry.leg_min_m;
-  for (int i = 0; i < fastloop::kChannels; ++i) home_fraction_[i] = (legs.length_m(i) - leg_min_m_) / stroke_m;
-  return home_fraction_;
+  for (int i = 0; i < fastloop::kChannels; ++i) out[i] = (legs.length_m(i) - leg_min_m_) / stroke_m;
 }
 
 void Firmware::step_calibration() noexcept {
@@ -677,17 +676,20 @@ NackReason Firmware::apply(const protocol::Command& c) noexcept {
       }
       link_watch_.disarm();
       return (stored == Mode::run || stored == Mode::idle) ? NackReason::none : NackReason::wrong_mode;
-    case MsgType::calibrate:
+    case MsgType::calibrate: {
       if (m == Mode::fault) return NackReason::faulted;
       if (m != Mode::idle) return NackReason::wrong_mode;
       if ((c.calibrate_flags & ~protocol::kCalibrateSave) != 0U) return NackReason::bad_argument;
       // Drives off until the routine's first step, before the tick sees the mode.
       cal_duty_box_.post(CalDuty{});
-      cal_routine_.start(home_stroke_fraction());
+      double home[fastloop::kChannels];
+      home_stroke_fraction(home);
+      cal_routine_.start(home);
       cal_save_ = (c.calibrate_flags & protocol::kCalibrateSave) != 0U;
       link_watch_.arm(tick_count());
       mode_.store(static_cast<std::uint8_t>(Mode::calibrate), std::memory_order_release);
       return NackReason::none;
+    }
     case MsgType::hold:
       if (!running) return m == Mode::fault ? NackReason::faulted : NackReason::wrong_mode;
       start_reference(control::Scenario::hold, reference_.q);

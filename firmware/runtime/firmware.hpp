@@ -265,7 +265,7 @@ class Firmware {
   void watch_link() noexcept;
   // The calibration routine's step, its aborts, and its result into the parameters.
   void step_calibration() noexcept;
-  const double (&home_stroke_fraction() noexcept)[fastloop::kChannels];
+  void home_stroke_fraction(double (&out)[fastloop::kChannels]) const noexcept;
   void end_calibration() noexcept;
   void begin_soft_stop() noexcept;
   // Refuses a command by its signature, counted; none if it may be applied.
@@ -362,7 +362,6 @@ class Firmware {
   std::uint32_t accepted_commands_ = 0;
   LinkWatchdog link_watch_;
   CalibrationRoutine cal_routine_;
-  double home_fraction_[fastloop::kChannels] = {};  // home_stroke_fraction()'s answer
   bool cal_save_ = false;       // the running calibration saves what it finds
   bool cal_saving_ = false;     // its save is being written
   std::uint32_t link_loss_ms_ = 0;
