@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -60,9 +61,16 @@ using station::Outcome;
 
 constexpr int kExitOk = 0, kExitFailed = 1, kExitUsage = apps::kExitUsage;
 constexpr double kRadPerDeg = 0.017453292519943295;
-// Arrival of a goto: within these of the target, or its time plus kSettle_s has passed.
+// Arrival of a goto: standing still within these of the target. Still is every leg held
+// (zero duty: the self-locking screws hold it), or the estimated pose staying for
+// kStillFor_ms within what the campaign's hold limits let it move in that time (its mean
+// rate, not the estimated rates, which carry the gyro's noise). Waited for up to the goto's
+// time plus kSettle_s: on the twin a 50 mm goto in 4 s overshoots ~7 mm and is back and
+// still ~5 s after its end (README, issue 30), so 10 s.
 constexpr double kArrivedM = 0.002, kArrivedRad = 0.0035;
-constexpr double kSettle_s = 2.0;
+constexpr double kStillM_s = 0.001, kStillRad_s = 0.005;
+constexpr std::uint32_t kStillFor_ms = 500;
+constexpr double kSettle_s = 10.0;
 constexpr int kWatchRefreshMs = 100;
 // The estimator's initialisation after boot or a calibration, with room to spare.
 constexpr int kInitWait_ms = 20000;
@@ -437,23 +445,62 @@ int verb_goto(const Options& o, const std::vector<double>& pose_in, double time_
   if (rc >= 0) return rc;
   const Outcome r = c.session().request(g, c.timeout_ms());
   if (!r.acked()) return end_motion(o, c, report(o, "goto", r));
-  const auto arrived = [&] {
-    const protocol::Telemetry& t = c.session().telemetry();
+  // The largest error along the position and the rotation axes, of the latest estimate.
+  const auto error_of = [&](const protocol::Telemetry& t, double& m, double& rad) {
+    m = 0.0;
+    rad = 0.0;
     for (int i = 0; i < 6; ++i) {
-      if (std::fabs(t.estimate[i] - g.pose[i]) > (i < 3 ? kArrivedM : kArrivedRad)) return false;
+      double& worst = i < 3 ? m : rad;
+      worst = std::fmax(worst, std::fabs(static_cast<double>(t.estimate[i]) - g.pose[i]));
+    }
+  };
+  const auto held = [](const protocol::Telemetry& t) {
+    for (std::int16_t d : t.duty_q15) {
+      if (d != 0) return false;
     }
     return true;
   };
-  const bool there = c.session().wait_until([&] { return g_interrupted != 0 || arrived(); },
+  float still_from[6] = {};  // the pose at the start of the still window
+  std::uint32_t still_since_ms = 0;
+  bool window_open = false;
+  bool still_now = false;
+  const auto settled = [&] {
+    const protocol::Telemetry& t = c.session().telemetry();
+    bool within = window_open;
+    for (int i = 0; i < 6 && within; ++i) {
+      const double band = (i < 3 ? kStillM_s : kStillRad_s) * kStillFor_ms * 1e-3;
+      within = std::fabs(static_cast<double>(t.estimate[i]) - still_from[i]) <= band;
+    }
+    if (!within) {
+      std::copy(std::begin(t.estimate), std::begin(t.estimate) + 6, still_from);
+      still_since_ms = t.time_ms;
+      window_open = true;
+    }
+    still_now = held(t) || (within && t.time_ms - still_since_ms >= kStillFor_ms);
+    double m = 0.0, rad = 0.0;
+    error_of(t, m, rad);
+    // Still but far off is a platform on its way (a goto starts from rest) or stuck: only
+    // standing within the tolerance ends the wait early.
+    return still_now && m <= kArrivedM && rad <= kArrivedRad;
+  };
+  const bool there = c.session().wait_until([&] { return g_interrupted != 0 || settled(); },
                                             static_cast<int>((time_s + kSettle_s) * 1000.0));
   if (g_interrupted != 0) return interrupted(o, c);
   const protocol::Telemetry& t = c.session().telemetry();
-  json j{{"verb", "goto"}, {"result", "ack"}, {"arrived", there}, {"pose", station::telemetry_json(t)["pose"]}};
+  double err_m = 0.0, err_rad = 0.0;
+  error_of(t, err_m, err_rad);
+  json j{{"verb", "goto"}, {"result", "ack"}, {"arrived", there}, {"standing_still", still_now},
+         {"error_m", err_m}, {"error_rad", err_rad}, {"pose", station::telemetry_json(t)["pose"]}};
   if (o.json) {
     print_json(j);
+  } else if (there) {
+    std::printf("goto: ack; arrived and standing still, %.2f mm / %.3f deg off (x %.1f y %.1f z %.1f mm)\n",
+                err_m * 1e3, err_rad / kRadPerDeg, t.estimate[0] * 1e3, t.estimate[1] * 1e3, t.estimate[2] * 1e3);
   } else {
-    std::printf("goto: ack; %s (x %.1f y %.1f z %.1f mm)\n", there ? "arrived" : "NOT within 2 mm / 0.2 deg in time",
-                t.estimate[0] * 1e3, t.estimate[1] * 1e3, t.estimate[2] * 1e3);
+    std::printf("goto: ack; NOT standing still within 2 mm / 0.2 deg in time: %.2f mm / %.3f deg off, %s (x %.1f y %.1f "
+                "z %.1f mm)\n",
+                err_m * 1e3, err_rad / kRadPerDeg, still_now ? "still" : "moving", t.estimate[0] * 1e3,
+                t.estimate[1] * 1e3, t.estimate[2] * 1e3);
   }
   return end_motion(o, c, there ? kExitOk : kExitFailed);
 }

@@ -126,7 +126,9 @@ try:
     rc, out, err = ctl("status")
     z = out[-1]["telemetry"]["pose"][2]
     rc, out, err = ctl("--yes", "goto", "0", "0", f"{z + 0.05:.4f}", "0", "0", "2", "--time", "4")
-    check(rc == 0 and out[-1]["arrived"] is True, f"goto 50 mm up, yaw 2 deg: arrived ({rc} {err[-200:]})")
+    check(rc == 0 and out[-1]["arrived"] is True and out[-1]["standing_still"] is True
+          and out[-1]["error_m"] <= 0.002, f"goto 50 mm up, yaw 2 deg: arrived, standing still "
+          f"({rc} {out[-1] if out else err[-200:]})")
     # From 50 mm above home, yawed 2 degrees: the legs move together, so the calibration starts from
     # anywhere in the workspace and ends at home again.
     rc, out, err = ctl("--yes", "calibrate", timeout=90)
