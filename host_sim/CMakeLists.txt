@@ -1,5 +1,5 @@
 # Everything that only exists on the host: scenarios, the simulator (later) and the apps.
-add_library(stewart_scenarios STATIC scenarios/trajectory.cpp)
+add_library(stewart_scenarios STATIC scenarios/trajectory.cpp scenarios/random_trajectory.cpp)
 target_include_directories(stewart_scenarios PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stewart_scenarios PUBLIC stewart_firmware PRIVATE stewart_warnings)
 

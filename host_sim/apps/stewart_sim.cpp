@@ -1,6 +1,7 @@
 // stewart_sim: the firmware in closed loop with the ODE plant (software in the loop).
 //
-//   stewart_sim [--scenario step|sine|sine-paper|hold | --trajectory FILE.csv]
+//   stewart_sim [--scenario step|sine|sine-paper|hold|random | --trajectory FILE.csv]
+//               [--trajectory-out FILE.csv]
 //               [--duration S] [--seed N] [--controller fl-lqr|kinematic]
 //               [--profile paper|default] [--payload-mass KG --payload-offset X,Y,Z]
 //               [--faults SPEC] [--ideal LIST] [--pot-error off|on|CODES,FRACTION] [--calibrate]
@@ -25,6 +26,9 @@
 // datasheet's figures); --backlash sets the gear train's free play (hardware.md: 0.3 mm);
 // --friction adds Coulomb friction in each actuator beyond the datasheet's line (plant/
 // plant_params.hpp). Campaigns (tools/campaign) spread the platform with these.
+// --scenario random streams a smooth trajectory in all six axes drawn from the seed
+// (scenarios/random_trajectory.hpp), as a user's own trajectory file is streamed; 20 s unless
+// --duration says otherwise. --trajectory-out writes it as a file (stewartctl stream takes it).
 // --plant reference runs the reference plant (two bodies per leg, every step solved; the
 // simulator's own is the same dynamics 3-4 times faster, plant/ode_plant.hpp).
 //
@@ -55,6 +59,7 @@
 #include "apps/cli_conventions.hpp"
 #include "apps/parse_number.hpp"
 #include "runtime/command_check.hpp"
+#include "scenarios/random_trajectory.hpp"
 #include "sil/fault_spec.hpp"
 #include "sil/ideal_spec.hpp"
 #include "sil/realtime_twin.hpp"
@@ -128,14 +133,15 @@ int main(int argc, char** argv) {
   sim::SilConfig c;
   sim::TwinConfig twin;
   bool realtime = false, quiet = false, insecure = false, calibrate = false;
-  std::string scenario, trajectory, controller = "fl-lqr", profile = "default", payload_offset, start_pose, faults, pot_error,
+  std::string scenario, trajectory, trajectory_out, controller = "fl-lqr", profile = "default", payload_offset, start_pose, faults, pot_error,
       ideal, pil, out, link, link_peer, key, params, fastloop = "cpu", plant = "fast";
   double duration = 0.0, payload_mass = -1.0, noise_scale = 1.0, backlash = -1.0, friction = 0.0;
   long long seed = 1, key_id = 1;
   CLI::App app{"stewart_sim: the firmware in closed loop with the ODE plant (software in the loop), or the "
                "real-time twin (--realtime) commanded over UDP"};
-  app.add_option("--scenario", scenario, "step, sine, sine-paper or hold");
+  app.add_option("--scenario", scenario, "step, sine, sine-paper, hold, or random (a smooth trajectory from the seed)");
   app.add_option("--trajectory", trajectory, "stream this trajectory file (t,x,y,z,roll,pitch,yaw)");
+  app.add_option("--trajectory-out", trajectory_out, "--scenario random: also write its trajectory to this file");
   app.add_option("--duration", duration, "seconds (default: the scenario's own length)");
   app.add_option("--seed", seed, "the run's seed")->capture_default_str();
   app.add_option("--controller", controller, "fl-lqr or kinematic")->capture_default_str();
@@ -173,7 +179,7 @@ int main(int argc, char** argv) {
   for (const char* o : {"--link", "--link-peer", "--key", "--key-id", "--params", "--insecure"}) {
     if (twin_only.empty() && app.count(o) > 0) twin_only = o;
   }
-  for (const char* o : {"--scenario", "--trajectory", "--controller", "--pil", "--out", "--calibrate", "--start-pose",
+  for (const char* o : {"--scenario", "--trajectory", "--trajectory-out", "--controller", "--pil", "--out", "--calibrate", "--start-pose",
                         "--fastloop"}) {
     if (sil_only.empty() && app.count(o) > 0) sil_only = o;
   }
@@ -201,10 +207,13 @@ int main(int argc, char** argv) {
   if (key_id < 0 || key_id > 255) return fail("--key-id wants 0-255");
   twin.key_id = static_cast<std::uint8_t>(key_id);
   twin.params_file = params;
-  if (!scenario.empty() &&
+  const bool random = scenario == "random";
+  if (!scenario.empty() && !random &&
       (!control::parse_scenario(scenario.c_str(), c.scenario) || c.scenario == control::Scenario::stream)) {
-    return fail("unknown scenario '" + scenario + "' (step, sine, sine-paper, hold)");
+    return fail("unknown scenario '" + scenario + "' (step, sine, sine-paper, hold, random)");
   }
+  if (random && !trajectory.empty()) return fail("--scenario random and --trajectory: one or the other");
+  if (!trajectory_out.empty() && !random) return fail("--trajectory-out wants --scenario random");
   c.trajectory_file = trajectory;
   if (app.count("--duration") > 0) {
     if (!(duration > 0.0) || !std::isfinite(duration)) return fail("--duration wants positive seconds");
@@ -216,6 +225,20 @@ int main(int argc, char** argv) {
   c.kinematic = controller == "kinematic";
   c.profile = params::find_profile(profile.c_str());
   if (c.profile == nullptr) return fail("unknown profile '" + profile + "' (paper or default)");
+  if (random) {
+    scenarios::RandomTrajectorySpec spec;
+    if (c.duration_s > 0.0) spec.duration_s = c.duration_s;
+    const scenarios::RandomTrajectory rt = scenarios::random_trajectory(*c.profile, c.seed, spec);
+    if (rt.csv.empty()) return fail("--scenario random: no trajectory for this duration");
+    c.trajectory_text = rt.csv;
+    c.trajectory_name = "random";
+    if (!trajectory_out.empty()) {
+      std::FILE* f = std::fopen(trajectory_out.c_str(), "w");
+      if (f == nullptr || std::fputs(rt.csv.c_str(), f) < 0 || std::fclose(f) != 0) {
+        return fail("--trajectory-out: cannot write " + trajectory_out);
+      }
+    }
+  }
   const bool have_mass = app.count("--payload-mass") > 0;
   const bool have_offset = app.count("--payload-offset") > 0;
   if (have_mass) {

@@ -220,11 +220,13 @@ SilResult run_sil(const SilConfig& c) {
   const auto wall0 = std::chrono::steady_clock::now();
   const params::Profile& p = *c.profile;
   scenarios::Trajectory traj;
-  const bool streaming = !c.trajectory_file.empty();
+  const bool streaming = !c.trajectory_file.empty() || !c.trajectory_text.empty();
   if (streaming) {
     scenarios::TrajectoryError err;
-    if (!traj.load(c.trajectory_file, 0.0, err)) {
-      r.error = c.trajectory_file + (err.line > 0 ? ":" + std::to_string(err.line) : std::string()) + ": " + err.message;
+    const bool text = !c.trajectory_text.empty();
+    if (!(text ? traj.parse(c.trajectory_text, 0.0, err) : traj.load(c.trajectory_file, 0.0, err))) {
+      const std::string& what = text ? c.trajectory_name : c.trajectory_file;
+      r.error = what + (err.line > 0 ? ":" + std::to_string(err.line) : std::string()) + ": " + err.message;
       return r;
     }
   }
@@ -382,8 +384,10 @@ SilResult run_sil(const SilConfig& c) {
     }
     if ((k - start_tick) % kHeartbeatTicks == 0) dev.send_command(command(protocol::MsgType::heartbeat));
 
-    // A streamed trajectory: points a little ahead of the firmware, as a host would send.
-    while (streaming && next_point_s <= std::fmax(ts, 0.0) + kStreamAhead_s && next_point_s <= duration) {
+    // A streamed trajectory: points a little ahead of the firmware, as a host would send,
+    // until the platform faults (a host stops there too: a faulted firmware refuses them).
+    while (streaming && fw->mode() != runtime::Mode::fault && next_point_s <= std::fmax(ts, 0.0) + kStreamAhead_s &&
+           next_point_s <= duration) {
       const control::Reference pt = traj.sample(traj.start_s() + next_point_s);
       protocol::Command sp = command(protocol::MsgType::stream_point);
       sp.t_ms = static_cast<std::uint32_t>(std::llround(next_point_s * 1000.0));
@@ -539,7 +543,9 @@ SilResult run_sil(const SilConfig& c) {
 
 std::string summary_json(const SilConfig& c, const SilResult& r) {
   nlohmann::ordered_json j;
-  j["scenario"] = c.trajectory_file.empty() ? std::string(control::to_string(c.scenario)) : c.trajectory_file;
+  j["scenario"] = !c.trajectory_text.empty() ? c.trajectory_name
+                 : c.trajectory_file.empty()  ? std::string(control::to_string(c.scenario))
+                                              : c.trajectory_file;
   j["controller"] = c.kinematic ? "kinematic" : "fl-lqr";
   j["profile"] = c.profile->name;
   j["seed"] = c.seed;

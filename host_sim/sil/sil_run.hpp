@@ -21,6 +21,10 @@ inline constexpr double kHoldSettle_s = 5.0;
 struct SilConfig {
   control::Scenario scenario = control::Scenario::step;
   std::string trajectory_file;     // streamed instead of a scenario when set
+  // Or the trajectory's CSV text itself (the random scenario, scenarios/random_trajectory.hpp),
+  // named in the summary by trajectory_name.
+  std::string trajectory_text;
+  std::string trajectory_name;
   double duration_s = 0.0;         // 0: the scenario's own length (hold: 10 s)
   std::uint64_t seed = 1;
   bool kinematic = false;          // the kinematic baseline instead of FL-LQR

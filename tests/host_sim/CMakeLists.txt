@@ -1,4 +1,4 @@
-add_executable(host_sim_tests trajectory_test.cpp)
+add_executable(host_sim_tests trajectory_test.cpp random_trajectory_test.cpp)
 target_link_libraries(host_sim_tests PRIVATE stewart_scenarios stewart_warnings
                       ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
 add_test(NAME ${STEWART_TEST_PREFIX}.host_sim COMMAND host_sim_tests)
@@ -117,12 +117,17 @@ foreach(_bad "--scenario nope" "--duration -1" "--controller pid" "--profile fas
              "--realtime --link tcp:127.0.0.1:5005" "--realtime --link udp:127.0.0.1" "--realtime --key-id 300"
              "--realtime --duration 1 --key /nonexistent/key" "--pot-error 200,0.01" "--pot-error 10"
              "--pot-error 10,0.5" "--pot-error -1,0" "--fastloop fpga" "--fastloop rtl --pil x.elf"
-             "--realtime --fastloop rtl")
+             "--realtime --fastloop rtl" "--scenario random --trajectory x.csv" "--trajectory-out x.csv"
+             "--scenario random --duration 1 --trajectory-out /nonexistent/dir/x.csv" "--realtime --scenario random")
   string(MAKE_C_IDENTIFIER "${_bad}" _id)
   separate_arguments(_args UNIX_COMMAND "${_bad}")
   add_test(NAME ${_n2}.rejects${_id} COMMAND ${_s} ${_args} --quiet)
   set_tests_properties(${_n2}.rejects${_id} PROPERTIES WILL_FAIL TRUE)
 endforeach()
+# The random scenario as a user calls it: run, and its trajectory written as a file that
+# stewartctl stream (and --trajectory) take.
+add_test(NAME ${_n2}.random_scenario_and_its_file
+         COMMAND sh -c "rm -f random.csv && ${_s} --scenario random --duration 3 --seed 4 --trajectory-out random.csv --quiet | tail -n 1 | grep -q '\"scenario\":\"random\".*\"ok\":true' && head -n 1 random.csv | grep -qx 't,x,y,z,roll,pitch,yaw' && ${_s} --trajectory random.csv --quiet | tail -n 1 | grep -q '\"ok\":true'")
 # The twin for a second, idle, on any free port (the host and sanitizer builds run this at
 # once): its lateness report as JSON.
 add_test(NAME ${_n2}.realtime_reports_lateness COMMAND ${_s} --realtime --link udp:127.0.0.1:0 --duration 1)

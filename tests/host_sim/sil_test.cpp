@@ -12,6 +12,7 @@
 #include "model/geometry.hpp"
 #include "params/fastloop.hpp"
 #include "runtime/faults.hpp"
+#include "scenarios/random_trajectory.hpp"
 #include "sil/fault_spec.hpp"
 #include "sil/ideal_spec.hpp"
 #include "sil/sil_run.hpp"
@@ -245,6 +246,38 @@ TEST(Sil, KinematicBaselineRunsToo) {
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_EQ(r.faults_seen, 0U);
   EXPECT_LT(r.e_t_final, 0.02);
+}
+
+// A user's own trajectory: the random scenario streams a smooth motion in all six axes from
+// home, judged as the campaign judges it, by the sine's criteria (tools/campaign/specs:
+// e_t_final 0.02, e_l_final 0.005). Seeds 1-5 on this build: e_t_final 0.002-0.008, e_l_final
+// 0.0028-0.0040 (stewart_sim --scenario random --seed N).
+TEST(Sil, ARandomTrajectoryIsTrackedAsTheSineIs) {
+  for (std::uint64_t seed : {1U, 2U}) {
+    SilConfig c;
+    c.seed = seed;
+    c.duration_s = 20.0;
+    const stewart::scenarios::RandomTrajectory rt =
+        stewart::scenarios::random_trajectory(*c.profile, seed, stewart::scenarios::RandomTrajectorySpec{});
+    c.trajectory_text = rt.csv;
+    c.trajectory_name = "random";
+    const SilResult r = run_sil(c);
+    ASSERT_TRUE(r.ok) << r.error;
+    EXPECT_NEAR(r.sim_s, 20.0, 0.01);
+    EXPECT_GT(r.max_error[5], 0.0);  // it moved, and was followed
+    EXPECT_EQ(r.faults_seen, 0U) << seed;
+    EXPECT_LT(r.e_t_final, 0.02) << seed;
+    EXPECT_LT(r.e_l_final, 0.005) << seed;
+    EXPECT_EQ(r.final_mode, "run");
+    EXPECT_EQ(r.fw_heap_allocs, 0U);
+  }
+  // A text that is not a trajectory is refused with its name, and nothing runs.
+  SilConfig bad;
+  bad.trajectory_text = "t,x\n1,2\n";
+  bad.trajectory_name = "random";
+  const SilResult r = run_sil(bad);
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.error.rfind("random", 0), 0U) << r.error;
 }
 
 TEST(Sil, ASeededRunReproducesBitForBit) {

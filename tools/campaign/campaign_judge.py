@@ -20,13 +20,18 @@ DEFAULT_CRITERIA = {
 CRITERIA = ("completed", "tracking", "estimation", "hold", "detection", "no_unexpected_faults", "clean")
 
 
+# A scenario without a criteria table of its own is judged like the one it resembles: the
+# random trajectories move all the time, as the sinusoid does.
+JUDGED_LIKE = {"random": "sine"}
+
+
 def criteria_of(spec, scenario=None):
     """The criteria, with the scenario's own table ([criteria.sine]) over the common ones."""
     given = spec.get("criteria", {})
     c = dict(DEFAULT_CRITERIA)
     c.update({k: v for k, v in given.items() if not isinstance(v, dict)})
     if scenario is not None:
-        c.update(given.get(scenario, {}))
+        c.update(given.get(scenario, given.get(JUDGED_LIKE.get(scenario, ""), {})))
     return c
 
 

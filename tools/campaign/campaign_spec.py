@@ -7,7 +7,8 @@ alone. The manifest is JSON lines: a header, then one line per run.
 Spec (tools/campaign/specs/default.toml is a commented example):
     name, runs, seed, profile          the campaign
     duration_s                         a number or a distribution (seconds per run)
-    [scenarios]                        weights: step, sine, sine-paper, hold
+    [scenarios]                        weights: step, sine, sine-paper, hold, random (a smooth
+                                       trajectory in six axes drawn from the run's seed)
     [controllers]                      weights: fl-lqr, kinematic
     [platform]                         distributions, each drawn once per run:
         payload_mass_kg, payload_offset_m (each axis), pot_offset_codes, pot_span_error,
@@ -16,7 +17,8 @@ Spec (tools/campaign/specs/default.toml is a commented example):
     [faults]                           fraction (of runs with one injected fault), kinds
                                        (weights), start_s (distribution), end_margin_s
     [criteria]                         the pass criteria (campaign_judge.py); a table named
-                                       by a scenario ([criteria.sine]) overrides them there
+                                       by a scenario ([criteria.sine]) overrides them there;
+                                       random runs take the sine's table unless they have one
 A distribution is a number (fixed), {min, max} (uniform), {values = [...], weights = [...]}
 (a choice) or {mean, sigma, min, max} (a normal clipped to [min, max]).
 """
@@ -26,7 +28,7 @@ import os
 import random
 import tomllib
 
-SCENARIOS = ("step", "sine", "sine-paper", "hold")
+SCENARIOS = ("step", "sine", "sine-paper", "hold", "random")
 CONTROLLERS = ("fl-lqr", "kinematic")
 FAULT_KINDS = ("imu_dropout", "imu_corrupt", "adc_spike", "open_pot", "stall", "slow_overrun", "link_garbage")
 CHANNEL_KINDS = ("adc_spike", "open_pot", "stall")

@@ -1,0 +1,120 @@
+#include "scenarios/random_trajectory.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "model/geometry.hpp"
+#include "model/kinematics.hpp"
+
+namespace stewart::scenarios {
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586;
+constexpr double kCheckStep_s = 0.01;  // the constraints are checked at the slow loop's period
+constexpr int kBisections = 30;        // the scale to ~1e-9
+
+struct Sinusoid {
+  double amplitude, omega_rad_s, phase_rad;
+};
+
+// Smoothstep: 0 with zero slope at 0, 1 with zero slope at fade.
+double fade_in(double t, double fade_s) {
+  if (t >= fade_s) return 1.0;
+  const double u = t / fade_s;
+  return u * u * (3.0 - 2.0 * u);
+}
+
+// The largest speed and the smallest stroke margin of any leg, over the trajectory at `scale`.
+void legs_figures(const model::JointGeometry& g, const std::vector<model::Vec6>& excursion, const model::Vec6& home,
+                  double scale, double& peak_speed_m_s, double& min_margin_m) {
+  peak_speed_m_s = 0.0;
+  min_margin_m = 1e9;
+  model::Legs legs;
+  model::Vec6 last = model::Vec6::Zero();
+  for (std::size_t k = 0; k < excursion.size(); ++k) {
+    model::inverse_kinematics(g, home + scale * excursion[k], legs);
+    for (int i = 0; i < 6; ++i) {
+      const double s = legs.length_m(i);
+      min_margin_m = std::fmin(min_margin_m, std::fmin(s - g.leg_min_m, g.leg_max_m - s));
+      if (k > 0) peak_speed_m_s = std::fmax(peak_speed_m_s, std::fabs(s - last(i)) / kCheckStep_s);
+    }
+    last = legs.length_m;
+  }
+}
+
+}  // namespace
+
+RandomTrajectory random_trajectory(const params::Profile& p, std::uint64_t seed, const RandomTrajectorySpec& spec) {
+  RandomTrajectory out;
+  if (!(spec.duration_s > 0.0) || !(spec.sample_s > 0.0) || !(spec.fade_s > 0.0) || !(spec.f_min_hz > 0.0) ||
+      !(spec.f_max_hz >= spec.f_min_hz) || spec.components < 1 || spec.components > 16 ||
+      !(spec.speed_fraction > 0.0) || !spec.amplitude_max.allFinite()) {
+    return out;
+  }
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<Sinusoid> axis[6];
+  for (int a = 0; a < 6; ++a) {
+    // Each axis its own share of its largest excursion, split among its components.
+    const double share = 0.3 + 0.7 * unit(rng);
+    double weight_sum = 0.0;
+    for (int k = 0; k < spec.components; ++k) {
+      const double f = spec.f_min_hz + (spec.f_max_hz - spec.f_min_hz) * unit(rng);
+      const double w = 0.2 + 0.8 * unit(rng);
+      axis[a].push_back(Sinusoid{w, kTwoPi * f, kTwoPi * unit(rng)});
+      weight_sum += w;
+    }
+    for (Sinusoid& s : axis[a]) s.amplitude *= share * spec.amplitude_max(a) / weight_sum;
+  }
+  // The fade is zero with zero slope at t = 0: the excursion starts at zero, at rest.
+  const auto excursion_at = [&](double t) {
+    model::Vec6 e;
+    for (int a = 0; a < 6; ++a) {
+      double v = 0.0;
+      for (const Sinusoid& s : axis[a]) v += s.amplitude * std::sin(s.omega_rad_s * t + s.phase_rad);
+      e(a) = fade_in(t, spec.fade_s) * v;
+    }
+    return e;
+  };
+
+  const model::JointGeometry g = model::make_geometry(p.geometry);
+  const model::Vec6 home = model::home_pose(p.geometry);
+  const params::Actuator& act = p.actuator;
+  const double speed_limit = spec.speed_fraction * act.max_speed_m_s * (act.supply_v - act.bridge_drop_v) / act.supply_v;
+  const auto steps = static_cast<std::size_t>(std::ceil(spec.duration_s / kCheckStep_s));
+  std::vector<model::Vec6> excursion;
+  excursion.reserve(steps + 1);
+  for (std::size_t k = 0; k <= steps; ++k) excursion.push_back(excursion_at(static_cast<double>(k) * kCheckStep_s));
+
+  const auto fits = [&](double scale) {
+    double speed = 0.0, margin = 0.0;
+    legs_figures(g, excursion, home, scale, speed, margin);
+    return speed <= speed_limit && margin >= spec.stroke_margin_m;
+  };
+  double lo = 0.0, hi = 1.0;
+  if (fits(hi)) {
+    lo = hi;
+  } else {
+    for (int i = 0; i < kBisections; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (fits(mid) ? lo : hi) = mid;
+    }
+  }
+  out.scale = lo;
+  legs_figures(g, excursion, home, lo, out.peak_leg_speed_m_s, out.min_stroke_margin_m);
+
+  out.csv = "t,x,y,z,roll,pitch,yaw\n";
+  const auto rows = static_cast<std::size_t>(std::floor(spec.duration_s / spec.sample_s + 1e-9));
+  char line[256];
+  for (std::size_t k = 0; k <= rows; ++k) {
+    const double t = static_cast<double>(k) * spec.sample_s;
+    const model::Vec6 q = home + lo * excursion_at(t);
+    std::snprintf(line, sizeof line, "%.3f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", t, q(0), q(1), q(2), q(3), q(4), q(5));
+    out.csv += line;
+  }
+  return out;
+}
+
+}  // namespace stewart::scenarios
