@@ -160,6 +160,7 @@ try {
   // The step left the platform 80 mm up: the calibration starts from anywhere (it ends at home).
   check(await until(async () => page.locator('#btn-cal-start').isEnabled(), 3000),
     'with the checklist ticked, Start is enabled, 80 mm above home too');
+  await shot(page, 'checklist', 'the calibration checklist ticked, 80 mm above home, Start enabled');
 
   // ---- goto home, from the Operate panel's fields ---------------------------------------------
   await page.click('[data-panel=operate]');
