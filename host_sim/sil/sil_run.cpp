@@ -531,6 +531,12 @@ SilResult run_sil(const SilConfig& c) {
     return r;
   }
   for (const protocol::Reply& rep : dev.replies) {
+    // Points already on their way when the platform faulted are refused as `faulted`: the
+    // fault is the run's result (judged as detected or unexpected), not a refused command.
+    if (rep.type == protocol::MsgType::nack && rep.command == protocol::MsgType::stream_point &&
+        rep.reason == protocol::NackReason::faulted) {
+      continue;
+    }
     if (rep.type == protocol::MsgType::nack) {
       r.error = std::string("the firmware refused ") + protocol::to_string(rep.command) + ": " +
                 protocol::to_string(rep.reason);
