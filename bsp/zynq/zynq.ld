@@ -10,8 +10,8 @@ MEMORY
 }
 
 SYS_STACK_SIZE = 36K;   /* boot (the LQR design: ~32 KiB), main loop and slow step */
-IRQ_STACK_SIZE = 4K;    /* the tick and the UARTs */
-ABT_STACK_SIZE = 2K;    /* abort, undefined, supervisor call: report and stop */
+IRQ_STACK_SIZE = 2K;    /* the tick and the UARTs: 584 B worst case (image_budget.py), 3.5x */
+ABT_STACK_SIZE = 1K;    /* abort, undefined, supervisor call: report and stop; 216 B worst */
 FIQ_STACK_SIZE = 256;   /* no FIQ is enabled: only the report of an unexpected one */
 
 SECTIONS

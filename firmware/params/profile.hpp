@@ -62,6 +62,15 @@ struct Control {
   double hold_leave_rad;
 };
 
+// The gyro's rate noise the estimator accepts, as a multiple of its configured standard
+// deviation (rate_variance_rad2_s2): measured at rest while the gyro bias is learned, a
+// spread beyond this raises imu_noisy instead of an estimate that cannot hold its figures.
+// Over the learning window's 100 samples the measured deviation is good to ~7 %. On the
+// simulator (stewart_sim --scenario hold --noise-scale K, seeds 1-40) the datasheet's gyro
+// measures ~1.15 of the configured figure, and imu_noisy is raised at K = 1 and 2 (the
+// default campaign's spread) in 0 of 40 boots, at 2.5 in 2, at 3 (the wide one's) in 35.
+inline constexpr double kMaxRateNoiseRatio = 3.0;
+
 struct Estimation {
   // Process noise Q = diag(process_diag) + white-noise-acceleration blocks with the
   // per-axis sigma (m/s^2, rad/s^2): [dt^4/4 dt^3/2; dt^3/2 dt^2] sigma^2. The sigma is

@@ -23,8 +23,9 @@ enum FaultBit : std::uint32_t {
   kFaultStaleSetpoint = 15,
   kFaultFk = 16,
   kFaultLinkLoss = 17,
+  kFaultImuNoisy = 18,
 };
-inline constexpr int kFaultBits = 18;
+inline constexpr int kFaultBits = 19;
 
 constexpr std::uint32_t fault_mask(std::uint32_t bit) { return std::uint32_t{1} << bit; }
 inline constexpr std::uint32_t kFaultPotOpenMask = 0x3FU << kFaultPotOpen0;
@@ -76,6 +77,11 @@ inline constexpr FaultInfo kFaultTable[] = {
      "link_loss_ms says when)",
      "the reference decelerates to rest and holds (1 s), then the drives are disarmed; "
      "FAULT", "clear_fault once valid heartbeats arrive again"},
+    {kFaultImuNoisy, 1, "imu_noisy",
+     "the gyro's rates, measured while the platform rested as the estimator learned their "
+     "bias, spread more than kMaxRateNoiseRatio times the noise the estimator is set for "
+     "(ekf_rate_variance_x/y/z): a sensor noisier than the estimate can use",
+     "FAULT; the estimator does not start", "clear_fault (it learns again, at rest)"},
 };
 
 // The name of fault bit `bit` ("pot_open_3", "imu_timeout"), written into `out` (at least

@@ -245,6 +245,12 @@ void Firmware::step_estimator(const LegSample& legs) noexcept {
   ekf_.update(z);
   if (ekf_.fault()) raise(fault_mask(kFaultEkf));
   if (m == Mode::init && !ekf_.learning_imu_offsets()) {
+    // A gyro noisier than the estimator is set for would be fused as motion: named here,
+    // before anything moves, rather than met as an estimate off its figures later.
+    if (ekf_.rate_noise_ratio() > params::kMaxRateNoiseRatio) {
+      raise(fault_mask(kFaultImuNoisy));
+      return;
+    }
     mode_.store(static_cast<std::uint8_t>(Mode::idle), std::memory_order_release);
   }
 }
@@ -752,7 +758,8 @@ NackReason Firmware::apply(const protocol::Command& c) noexcept {
       }
       // The supervisor leaves RUN before the faults go, so clearing never resumes driving.
       Mode next = Mode::idle;
-      if ((f & (fault_mask(kFaultEkf) | fault_mask(kFaultFk))) != 0U || !ekf_.initialised()) {
+      if ((f & (fault_mask(kFaultEkf) | fault_mask(kFaultFk) | fault_mask(kFaultImuNoisy))) != 0U ||
+          !ekf_.initialised()) {
         ekf_ = estimation::Ekf(ekf_config());
         next = Mode::init;
       }

@@ -60,6 +60,7 @@ void faults_page() {
   std::printf("| imu_timeout_ticks | %d |\n", p.imu_timeout_ticks);
   std::printf("| slow_overruns_to_fault | %d |\n", p.slow_overruns_to_fault);
   std::printf("| stale_setpoint_ticks | %d |\n", p.stale_setpoint_ticks);
+  std::printf("| kMaxRateNoiseRatio | %g (params/profile.hpp) |\n", params::kMaxRateNoiseRatio);
 }
 
 void modes(std::uint8_t m, char* out, std::size_t size) {

@@ -34,6 +34,7 @@ struct Synthetic {
   double yaw_offset;
   Eigen::LLT<Mat12> q_chol;
   Vec3 rate_bias = Vec3::Zero();  // the gyro's constant error
+  double rate_noise_scale = 1.0;  // the gyro's noise against the configured one
 
   Synthetic(const params::Profile& p, std::uint64_t seed, double yaw_offset_rad)
       : cfg(estimation::make_ekf_config(p)), rng(seed), truth(Vec12::Zero()),
@@ -61,7 +62,7 @@ struct Synthetic {
     for (int k = 0; k < 3; ++k) z.euler_rad(k) = r(k) + std::sqrt(cfg.euler_variance(k)) * gauss();
     z.euler_rad.z() = model::wrap_angle(z.euler_rad.z() + yaw_offset);
     const Vec3 wp = model::euler_to_omega_platform(r) * rdot;
-    for (int k = 0; k < 3; ++k) z.body_rate_rad_s(k) = wp(k) + rate_bias(k) + std::sqrt(cfg.rate_variance(k)) * gauss();
+    for (int k = 0; k < 3; ++k) z.body_rate_rad_s(k) = wp(k) + rate_bias(k) + rate_noise_scale * std::sqrt(cfg.rate_variance(k)) * gauss();
     z.has_legs = z.has_euler = z.has_rates = true;
     return z;
   }
@@ -151,6 +152,32 @@ TEST(Ekf, YawOffsetIsAveragedOverTheFirstSecond) {
   }
   // One sample has ~3 mrad of error (IMU noise plus the legs' yaw); 100 of them ~0.3 mrad.
   EXPECT_NEAR(ekf.yaw_offset_rad(), 1.2, 1e-3);
+}
+
+// The gyro's noise is measured in the same window as its bias: the spread of 100 samples at
+// rest against the configured standard deviation. Its own error is ~7 % (1/sqrt(2 * 99)), and
+// the largest of three axes is reported: the bounds are 4 sigma of that.
+TEST(Ekf, GyroNoiseIsMeasuredWhileTheBiasIsLearned) {
+  for (double scale : {1.0, 2.0, 4.0}) {
+    for (std::uint64_t seed : {3U, 4U, 5U}) {
+      Synthetic sim(params::kDefault, seed, 0.1);
+      sim.rate_bias = Vec3(8.7e-4, -5e-4, 3e-4);
+      sim.rate_noise_scale = scale;
+      Ekf ekf(sim.cfg);
+      const Measurements z0 = sim.measure();
+      ASSERT_EQ(ekf.init(z0.legs_m, z0.euler_rad), estimation::EkfInit::ok);
+      EXPECT_EQ(ekf.rate_noise_ratio(), 0.0);  // nothing measured yet
+      for (int k = 0; k < Ekf::kLearnSteps; ++k) {
+        ekf.predict(Vec6::Zero());
+        ekf.update(sim.measure());
+      }
+      ASSERT_FALSE(ekf.learning_imu_offsets());
+      EXPECT_GT(ekf.rate_noise_ratio(), scale * 0.85) << "scale " << scale << " seed " << seed;
+      EXPECT_LT(ekf.rate_noise_ratio(), scale * 1.3) << "scale " << scale << " seed " << seed;
+      // The firmware's bound lies between twice and four times the configured noise.
+      EXPECT_EQ(ekf.rate_noise_ratio() > params::kMaxRateNoiseRatio, scale > 3.0) << scale;
+    }
+  }
 }
 
 TEST(Ekf, GyroBiasIsLearnedOverTheFirstSecondAndRemoved) {

@@ -280,6 +280,23 @@ TEST(Sil, ARandomTrajectoryIsTrackedAsTheSineIs) {
   EXPECT_EQ(r.error.rfind("random", 0), 0U) << r.error;
 }
 
+// A gyro four times noisier than the datasheet's is named at boot (imu_noisy, measured while
+// the bias is learned) instead of running with an estimate off its figures; twice the
+// datasheet's, the campaigns' default spread, boots and runs.
+TEST(Sil, AGyroNoisierThanTheEstimatorCanUseIsNamedAtBoot) {
+  SilConfig noisy = short_step(3.0);
+  noisy.sensors.rate_noise_deg_s *= 4.0;
+  const SilResult r = run_sil(noisy);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.faults_seen & stewart::runtime::fault_mask(stewart::runtime::kFaultImuNoisy), 0U) << r.faults_seen;
+  EXPECT_EQ(r.final_mode, "fault");
+  SilConfig twice = short_step(3.0);
+  twice.sensors.rate_noise_deg_s *= 2.0;
+  const SilResult ok = run_sil(twice);
+  ASSERT_TRUE(ok.ok) << ok.error;
+  EXPECT_EQ(ok.faults_seen, 0U);
+}
+
 TEST(Sil, ASeededRunReproducesBitForBit) {
   const std::string a = ::testing::TempDir() + "/sil_a";
   const std::string b = ::testing::TempDir() + "/sil_b";
