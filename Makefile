@@ -8,7 +8,7 @@
 #   make deploy-myrio HOST=...  copy, install at boot and start the myRIO binary; DRY_RUN=1
 #   make golden    regenerate the committed golden files from the host build
 #   make soak      HOURS of simulated operation with random faults (default 1)
-#   make campaign  the default Monte Carlo campaign (about 17 min on two cores) and its report
+#   make campaign  the default Monte Carlo campaign (about 27 min on two cores) and its report
 #   make bench-plant  the plant's throughput against the reference plant (BENCH_HOURS each)
 #   make docs      regenerate the documentation pages generated from firmware tables
 #   make asan      the host tests under AddressSanitizer + UndefinedBehaviorSanitizer
