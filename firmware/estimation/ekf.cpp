@@ -218,17 +218,20 @@ void Ekf::finish_learning() {
     rate_bias_ = rate_learn_sum_ / m;
     rate_bias_variance_ = rate_learn_variance_ / (m * m);
   }
-  // The samples' spread about their mean against the variance configured for them (the
-  // mean of the per-sample variances). A lone sample has no spread to judge.
-  rate_noise_ratio_ = 0.0;
-  if (rate_learn_count_ > 1) {
-    const double m = static_cast<double>(rate_learn_count_);
-    for (int k = 0; k < 3; ++k) {
-      const double spread = (rate_learn_sq_sum_(k) - rate_learn_sum_(k) * rate_learn_sum_(k) / m) / (m - 1.0);
-      const double expected = rate_learn_variance_(k) / m;
-      if (expected > 0.0 && spread > 0.0) rate_noise_ratio_ = std::fmax(rate_noise_ratio_, std::sqrt(spread / expected));
-    }
+}
+
+// The window's samples' spread about their mean against the variance configured for them
+// (the mean of the per-sample variances). A lone sample has no spread to judge.
+double Ekf::rate_noise_ratio() const {
+  double ratio = 0.0;
+  if (learning_imu_offsets() || rate_learn_count_ < 2) return ratio;
+  const double m = static_cast<double>(rate_learn_count_);
+  for (int k = 0; k < 3; ++k) {
+    const double spread = (rate_learn_sq_sum_(k) - rate_learn_sum_(k) * rate_learn_sum_(k) / m) / (m - 1.0);
+    const double expected = rate_learn_variance_(k) / m;
+    if (expected > 0.0 && spread > 0.0) ratio = std::fmax(ratio, std::sqrt(spread / expected));
   }
+  return ratio;
 }
 
 void Ekf::reanchor(const Vec6& legs_m) {
@@ -263,7 +266,6 @@ void Ekf::start(const Vec12& xi, const Mat12& p, double yaw_offset_rad, const Ve
   rate_learn_sum_.setZero();
   rate_learn_sq_sum_.setZero();
   rate_learn_variance_.setZero();
-  rate_noise_ratio_ = 0.0;
   rate_bias_variance_.setZero();
   legs_ = euler_ = rates_ = BlockCounters{};
   legs_gated_in_a_row_ = 0;

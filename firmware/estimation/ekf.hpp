@@ -105,9 +105,9 @@ class Ekf {
   const Vec3& rate_bias_rad_s() const { return rate_bias_; }
   bool learning_imu_offsets() const { return yaw_learn_count_ < kLearnSteps; }
   // The gyro's spread over the learning window against the noise configured for it: the
-  // largest over the three axes of measured / configured standard deviation (0 until the
-  // window has closed with two or more rate samples).
-  double rate_noise_ratio() const { return rate_noise_ratio_; }
+  // largest over the three axes of measured / configured standard deviation (0 while the
+  // window is open, or when it closed with fewer than two rate samples).
+  double rate_noise_ratio() const;
   const BlockCounters& legs() const { return legs_; }
   const BlockCounters& euler() const { return euler_; }
   const BlockCounters& rates() const { return rates_; }
@@ -148,7 +148,6 @@ class Ekf {
   int rate_learn_count_ = 0;           // rate samples averaged in the learning window
   Vec3 rate_learn_sum_ = Vec3::Zero();       // sum of the measured body rates
   Vec3 rate_learn_sq_sum_ = Vec3::Zero();    // ... and of their squares
-  double rate_noise_ratio_ = 0.0;
   Vec3 rate_learn_variance_ = Vec3::Zero();  // sum of the samples' variances
   Vec3 rate_bias_variance_ = Vec3::Zero();   // added to R of the rates
   bool initialised_ = false;

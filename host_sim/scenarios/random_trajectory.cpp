@@ -7,6 +7,7 @@
 
 #include "model/geometry.hpp"
 #include "model/kinematics.hpp"
+#include "runtime/command_check.hpp"
 
 namespace stewart::scenarios {
 namespace {
@@ -27,17 +28,18 @@ double fade_in(double t, double fade_s) {
 }
 
 // The largest speed and the smallest stroke margin of any leg, over the trajectory at `scale`.
-void legs_figures(const model::JointGeometry& g, const std::vector<model::Vec6>& excursion, const model::Vec6& home,
+// `l`: the firmware's command limits with no soft margin, so its leg range is the stroke.
+void legs_figures(const runtime::CommandLimits& l, const std::vector<model::Vec6>& excursion, const model::Vec6& home,
                   double scale, double& peak_speed_m_s, double& min_margin_m) {
   peak_speed_m_s = 0.0;
   min_margin_m = 1e9;
   model::Legs legs;
   model::Vec6 last = model::Vec6::Zero();
   for (std::size_t k = 0; k < excursion.size(); ++k) {
-    model::inverse_kinematics(g, home + scale * excursion[k], legs);
+    model::inverse_kinematics(l.geometry, home + scale * excursion[k], legs);
     for (int i = 0; i < 6; ++i) {
       const double s = legs.length_m(i);
-      min_margin_m = std::fmin(min_margin_m, std::fmin(s - g.leg_min_m, g.leg_max_m - s));
+      min_margin_m = std::fmin(min_margin_m, std::fmin(s - l.leg_min_m, l.leg_max_m - s));
       if (k > 0) peak_speed_m_s = std::fmax(peak_speed_m_s, std::fabs(s - last(i)) / kCheckStep_s);
     }
     last = legs.length_m;
@@ -79,10 +81,10 @@ RandomTrajectory random_trajectory(const params::Profile& p, std::uint64_t seed,
     return e;
   };
 
-  const model::JointGeometry g = model::make_geometry(p.geometry);
+  // The speed the firmware judges too_fast against, and the stroke itself (no soft margin).
+  const runtime::CommandLimits limits = runtime::make_command_limits(p, 0.0);
   const model::Vec6 home = model::home_pose(p.geometry);
-  const params::Actuator& act = p.actuator;
-  const double speed_limit = spec.speed_fraction * act.max_speed_m_s * (act.supply_v - act.bridge_drop_v) / act.supply_v;
+  const double speed_limit = spec.speed_fraction * limits.max_leg_speed_m_s;
   const auto steps = static_cast<std::size_t>(std::ceil(spec.duration_s / kCheckStep_s));
   std::vector<model::Vec6> excursion;
   excursion.reserve(steps + 1);
@@ -90,7 +92,7 @@ RandomTrajectory random_trajectory(const params::Profile& p, std::uint64_t seed,
 
   const auto fits = [&](double scale) {
     double speed = 0.0, margin = 0.0;
-    legs_figures(g, excursion, home, scale, speed, margin);
+    legs_figures(limits, excursion, home, scale, speed, margin);
     return speed <= speed_limit && margin >= spec.stroke_margin_m;
   };
   double lo = 0.0, hi = 1.0;
@@ -103,7 +105,7 @@ RandomTrajectory random_trajectory(const params::Profile& p, std::uint64_t seed,
     }
   }
   out.scale = lo;
-  legs_figures(g, excursion, home, lo, out.peak_leg_speed_m_s, out.min_stroke_margin_m);
+  legs_figures(limits, excursion, home, lo, out.peak_leg_speed_m_s, out.min_stroke_margin_m);
 
   out.csv = "t,x,y,z,roll,pitch,yaw\n";
   const auto rows = static_cast<std::size_t>(std::floor(spec.duration_s / spec.sample_s + 1e-9));

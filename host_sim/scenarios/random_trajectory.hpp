@@ -6,7 +6,7 @@
 // starts at home, at rest, where a calibration leaves the platform). The whole excursion is
 // then scaled by the largest factor, at most 1, that keeps every leg inside its stroke less
 // stroke_margin_m and no faster than speed_fraction of the loaded actuator's speed (the
-// firmware's too_fast bound), found by bisection on the sampled trajectory. The result is the
+// firmware's too_fast bound, runtime::make_command_limits), found by bisection on the sampled trajectory. The result is the
 // CSV text of scenarios/trajectory.hpp, rows sample_s apart, streamed like any file.
 #pragma once
 

@@ -7,6 +7,7 @@
 #include "model/geometry.hpp"
 #include "model/kinematics.hpp"
 #include "params/profile.hpp"
+#include "runtime/command_check.hpp"
 #include "scenarios/trajectory.hpp"
 
 namespace {
@@ -20,10 +21,8 @@ using stewart::scenarios::TrajectoryError;
 namespace params = stewart::params;
 namespace model = stewart::model;
 
-double loaded_speed_m_s(const params::Profile& p) {
-  const params::Actuator& a = p.actuator;
-  return a.max_speed_m_s * (a.supply_v - a.bridge_drop_v) / a.supply_v;
-}
+// What the firmware judges too_fast against.
+double loaded_speed_m_s(const params::Profile& p) { return stewart::runtime::make_command_limits(p).max_leg_speed_m_s; }
 
 // The figures of the trajectory as the firmware receives it: the spline through the rows,
 // sampled at the slow loop's period.
