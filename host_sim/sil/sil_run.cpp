@@ -132,6 +132,7 @@ protocol::Command command(protocol::MsgType t) {
 
 struct MetricAccumulator {
   double final_t = 0, final_l = 0, rms_t = 0, rms_l = 0;
+  double final_pose = 0, final_linear_rate = 0, final_angular_rate = 0;
   int n_final = 0, n_rms = 0;
   double max_error[6] = {};
 };
@@ -450,6 +451,9 @@ SilResult run_sil(const SilConfig& c) {
     if (ts >= duration - kMetricWindow_s) {
       m.final_t += e_t;
       m.final_l += e_l;
+      m.final_pose += est_err.head<6>().norm();
+      m.final_linear_rate += est_err.segment<3>(6).norm();
+      m.final_angular_rate += est_err.tail<3>().norm();
       ++m.n_final;
     }
     if (ts >= kMetricWindow_s) {
@@ -491,6 +495,11 @@ SilResult run_sil(const SilConfig& c) {
   r.rtf = r.wall_s > 0.0 ? (r.boot_s + r.sim_s) / r.wall_s : 0.0;
   r.e_t_final = m.n_final > 0 ? m.final_t / m.n_final : 0.0;
   r.e_l_final = m.n_final > 0 ? m.final_l / m.n_final : 0.0;
+  if (m.n_final > 0) {
+    r.e_l_final_parts.pose = m.final_pose / m.n_final;
+    r.e_l_final_parts.linear_rate = m.final_linear_rate / m.n_final;
+    r.e_l_final_parts.angular_rate = m.final_angular_rate / m.n_final;
+  }
   r.e_t_rms = m.n_rms > 0 ? std::sqrt(m.rms_t / m.n_rms) : 0.0;
   r.e_l_rms = m.n_rms > 0 ? std::sqrt(m.rms_l / m.n_rms) : 0.0;
   for (int a = 0; a < 6; ++a) r.max_error[a] = m.max_error[a];
@@ -591,6 +600,9 @@ std::string summary_json(const SilConfig& c, const SilResult& r) {
   j["rtf"] = r.rtf;
   j["e_t_final"] = r.e_t_final;
   j["e_l_final"] = r.e_l_final;
+  j["e_l_final_parts"] = {{"pose", r.e_l_final_parts.pose},
+                          {"linear_rate", r.e_l_final_parts.linear_rate},
+                          {"angular_rate", r.e_l_final_parts.angular_rate}};
   j["e_t_rms"] = r.e_t_rms;
   j["e_l_rms"] = r.e_l_rms;
   nlohmann::ordered_json max_error;

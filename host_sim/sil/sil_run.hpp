@@ -70,6 +70,14 @@ struct SilResult {
   double wall_s = 0.0;
   double rtf = 0.0;
   double e_t_final = 0.0, e_l_final = 0.0, e_t_rms = 0.0, e_l_rms = 0.0;
+  // e_l_final's parts over the same window: the mean norm of the estimate's error in the
+  // pose (m and rad together, as e_l mixes them), the translation rates and the Euler rates.
+  // Each part is at most e_l_final, and e_l_final at most their sum: where the estimate
+  // fails, they say which sensor's information it lacks (the error budget of a slice).
+  struct EstimationParts {
+    double pose = 0.0, linear_rate = 0.0, angular_rate = 0.0;
+  };
+  EstimationParts e_l_final_parts;
   double max_error[6] = {};        // max |q - q_des| per axis after the first second
   // Holding still (HoldMeter), over the ticks at which the reference has been at rest for
   // kHoldSettle_s or more: `hold` over the run's last such stretch (the step scenario's

@@ -154,6 +154,10 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
   add_test(NAME ${STEWART_TEST_PREFIX}.campaign_slurm
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign_slurm.py ${_s} ${CMAKE_CURRENT_BINARY_DIR}/campaign_slurm)
   set_tests_properties(${STEWART_TEST_PREFIX}.campaign_slurm PROPERTIES PROCESSORS 2 SKIP_RETURN_CODE 77 TIMEOUT 600)
+  # The estimation budget of the smoke campaign's twice-noisy slice (3 runs x 3 variants).
+  add_test(NAME ${STEWART_TEST_PREFIX}.estimation_budget_e2e
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/estimation_budget_e2e.py ${_s} ${CMAKE_CURRENT_BINARY_DIR}/estimation_budget_e2e)
+  set_tests_properties(${STEWART_TEST_PREFIX}.estimation_budget_e2e PROPERTIES PROCESSORS 2)
 endif()
 
 # Ten simulated minutes of random scenarios with random faults over two workers.

@@ -297,6 +297,35 @@ TEST(Sil, AGyroNoisierThanTheEstimatorCanUseIsNamedAtBoot) {
   EXPECT_EQ(ok.faults_seen, 0U);
 }
 
+// e_l_final's parts say which information the estimate lacks. Each is a norm over part of
+// the error vector, so each is at most e_l_final and e_l_final at most their sum (per sample,
+// hence for the means). Twice the gyro's noise on the same seed moves the Euler-rate part,
+// which the gyro measures, by more than the other two together: on the sine, seed 1, it goes
+// from 3.0 to 5.5 mrad/s while the pose part moves by 0.05 and the linear-rate part by 0.13
+// (mm and mrad, mm/s).
+TEST(Sil, TheEstimationErrorsPartsNameTheSensor) {
+  SilConfig c;
+  c.scenario = control::Scenario::sine;
+  c.duration_s = 10.0;
+  const SilResult r = run_sil(c);
+  ASSERT_TRUE(r.ok) << r.error;
+  const SilResult::EstimationParts& p = r.e_l_final_parts;
+  for (double part : {p.pose, p.linear_rate, p.angular_rate}) {
+    EXPECT_GT(part, 0.0);
+    EXPECT_LE(part, r.e_l_final * (1.0 + 1e-12));
+  }
+  EXPECT_LE(r.e_l_final, (p.pose + p.linear_rate + p.angular_rate) * (1.0 + 1e-12));
+  SilConfig noisy = c;
+  noisy.sensors.rate_noise_deg_s *= 2.0;
+  const SilResult n = run_sil(noisy);
+  ASSERT_TRUE(n.ok) << n.error;
+  const double angular = n.e_l_final_parts.angular_rate - p.angular_rate;
+  const double others = std::fabs(n.e_l_final_parts.pose - p.pose) +
+                        std::fabs(n.e_l_final_parts.linear_rate - p.linear_rate);
+  EXPECT_GT(angular, 0.0);
+  EXPECT_GT(angular, others) << angular << " " << others;
+}
+
 TEST(Sil, ASeededRunReproducesBitForBit) {
   const std::string a = ::testing::TempDir() + "/sil_a";
   const std::string b = ::testing::TempDir() + "/sil_b";
