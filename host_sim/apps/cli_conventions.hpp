@@ -13,9 +13,20 @@ namespace stewart::apps {
 
 inline constexpr int kExitUsage = 2;
 
+// Every verb (and every verb's verb) takes its parents' options too, so that a program's
+// own options may come after the verb as well as before it (`stewart_model lqr --profile
+// paper`). Set here, once the verbs exist, so that no program can forget it.
+inline void let_options_fall_through(CLI::App& app) {
+  for (CLI::App* verb : app.get_subcommands([](CLI::App*) { return true; })) {
+    verb->fallthrough();
+    let_options_fall_through(*verb);
+  }
+}
+
 // Parses; -1 to go on, else the exit status (0 after --help, kExitUsage after an error,
 // which is said on stderr with where to find the help).
 inline int parse_command_line(CLI::App& app, int argc, char** argv, const char* program) {
+  let_options_fall_through(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -17,9 +17,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -60,6 +63,8 @@ using protocol::MsgType;
 using station::Outcome;
 
 constexpr int kExitOk = 0, kExitFailed = 1, kExitUsage = apps::kExitUsage;
+// What a missing key file's message names as its mend: a verb that needs no link.
+constexpr const char* kMakeAKey = " (stewartctl key generate makes one)";
 constexpr double kRadPerDeg = 0.017453292519943295;
 // Arrival of a goto: standing still within these of the target. Still is every leg held
 // (zero duty: the self-locking screws hold it), or the estimated pose staying for
@@ -120,12 +125,19 @@ class Connection {
     if (profile_ == nullptr) throw UsageError{"unknown profile '" + o_.profile + "' (paper or default)"};
     const int sources = (o_.udp.empty() ? 0 : 1) + (o_.serial.empty() ? 0 : 1) + (o_.twin ? 1 : 0);
     if (sources != 1) throw UsageError{"name the platform's link: one of --udp HOST:PORT, --serial DEVICE, --twin"};
-    const std::string key_path = o_.key_file.empty() ? station::default_key_path() : o_.key_file;
+    std::string key_path = o_.key_file.empty() ? station::default_key_path() : o_.key_file;
     if (need_key && !o_.unsigned_commands) {
+      // A twin that stewartctl starts is a first try, not a platform: without a key file of
+      // the operator's it gets a fresh key that lives as long as this program.
+      if (o_.twin && o_.key_file.empty() && access(key_path.c_str(), F_OK) != 0) {
+        const int rc = make_session_key(key_path);
+        if (rc >= 0) return rc;
+        key_path = session_key_path_;
+      }
       const char* error = "";
       if (!bsp::read_key_file(key_path.c_str(), key_, error)) {
         std::fprintf(stderr, "stewartctl: %s: %s%s\n", key_path.c_str(), error,
-                     access(key_path.c_str(), F_OK) != 0 ? " (stewartctl provision-key --generate makes one)" : "");
+                     access(key_path.c_str(), F_OK) != 0 ? kMakeAKey : "");
         return kExitFailed;
       }
       signer_ = std::make_unique<station::CommandSigner>(key_, static_cast<std::uint8_t>(o_.key_id),
@@ -220,7 +232,13 @@ class Connection {
     }
     return ok;
   }
-  ~Connection() { close_recording(); }
+  ~Connection() {
+    close_recording();
+    if (!session_key_path_.empty()) {
+      unlink(session_key_path_.c_str());
+      rmdir(session_key_path_.substr(0, session_key_path_.rfind('/')).c_str());
+    }
+  }
   std::uint64_t recorded() const { return recorder_ ? recorder_->messages() : 0; }
 
   station::LinkSession& session() { return *session_; }
@@ -231,6 +249,30 @@ class Connection {
   station::LiveOutputs* live() { return live_ && live_->active() ? live_.get() : nullptr; }
 
  private:
+  // A key for this session only, in a folder of its own (mode 0700) under TMPDIR; the
+  // destructor removes both.
+  int make_session_key(const std::string& missing) {
+    const char* tmp = std::getenv("TMPDIR");
+    std::string dir = std::string(tmp != nullptr && *tmp != '\0' ? tmp : "/tmp") + "/stewartctl-XXXXXX";
+    if (mkdtemp(dir.data()) == nullptr) {
+      std::fprintf(stderr, "stewartctl: cannot make a folder for the twin's session key in %s: %s\n",
+                   dir.c_str(), std::strerror(errno));
+      return kExitFailed;
+    }
+    std::string error;
+    std::uint8_t key[protocol::kKeySize];
+    if (!station::generate_key_file(dir + "/twin.key", key, error)) {
+      rmdir(dir.c_str());
+      std::fprintf(stderr, "stewartctl: %s\n", error.c_str());
+      return kExitFailed;
+    }
+    session_key_path_ = dir + "/twin.key";
+    if (!o_.json) {
+      std::fprintf(stderr, "stewartctl: no key file (%s): the twin gets a fresh key for this session only "
+                           "(stewartctl key generate makes a lasting one)\n", missing.c_str());
+    }
+    return -1;
+  }
   int transport_failed(const station::Transport& t) {
     std::fprintf(stderr, "stewartctl: %s\n", t.error().c_str());
     return kExitFailed;
@@ -239,6 +281,7 @@ class Connection {
   const params::Profile* profile_;
   std::uint8_t key_[protocol::kKeySize] = {};
   std::unique_ptr<station::CommandSigner> signer_;
+  std::string session_key_path_;  // the twin's key for this session, when it has one
   station::TwinProcess twin_;
   std::unique_ptr<station::Transport> transport_;
   std::unique_ptr<station::LinkSession> session_;
@@ -861,14 +904,17 @@ int verb_param_restore(const Options& o, const std::string& file, bool save) {
 // ---- provision-key, record, replay ------------------------------------------------------
 
 int verb_provision(const Options& o, bool generate) {
-  if (o.twin) throw UsageError{"provision-key: a twin started by stewartctl is provisioned from the key file"};
+  if (o.twin) {
+    throw UsageError{"provision-key: a twin started by stewartctl gets its key at start (the key file, or a fresh one "
+                     "for the session); stewartctl key generate makes a key file"};
+  }
   if (o.udp.empty() == o.serial.empty()) throw UsageError{"provision-key wants --serial DEVICE (or --udp to a twin on loopback)"};
   const std::string path = o.key_file.empty() ? station::default_key_path() : o.key_file;
   std::uint8_t key[protocol::kKeySize];
   const char* error = "";
   if (!bsp::read_key_file(path.c_str(), key, error)) {
     if (!generate || access(path.c_str(), F_OK) == 0) {
-      std::fprintf(stderr, "stewartctl: %s: %s%s\n", path.c_str(), error, generate ? "" : " (--generate makes a new key)");
+      std::fprintf(stderr, "stewartctl: %s: %s%s\n", path.c_str(), error, generate ? "" : kMakeAKey);
       return kExitFailed;
     }
     std::string gen_error;
@@ -892,6 +938,27 @@ int verb_provision(const Options& o, bool generate) {
   }
   const Outcome a = c.session().request(p, c.timeout_ms() * 3);
   return report(o, "provision-key", a, {{"key_id", o.key_id}, {"key_file", path}});
+}
+
+// A key file for a board, made here and nothing sent: `provision-key` gives it to the board.
+int verb_key_generate(const Options& o) {
+  const std::string path = o.key_file.empty() ? station::default_key_path() : o.key_file;
+  std::uint8_t key[protocol::kKeySize];
+  std::string error;
+  if (!station::generate_key_file(path, key, error)) {
+    // A key file is never replaced: the platform it was given to would stop obeying.
+    std::fprintf(stderr, "stewartctl: key generate: %s%s\n", error.c_str(),
+                 access(path.c_str(), F_OK) == 0 ? " (--key PATH makes one elsewhere)" : "");
+    return kExitFailed;
+  }
+  if (o.json) {
+    print_json({{"verb", "key generate"}, {"key_file", path}});
+  } else {
+    std::printf("a new key in %s (mode 600): keep it, it will be the platform's.\n"
+                "Give it to a Zynq over its serial line: stewartctl --serial DEVICE provision-key\n"
+                "(a myRIO: README, Provisioning a key)\n", path.c_str());
+  }
+  return kExitOk;
 }
 
 struct RecordStop {
@@ -1010,7 +1077,6 @@ int main(int argc, char** argv) {
   CLI::App app{"stewartctl: operate a Stewart platform over its link (the myRIO or the twin over UDP, the Zynq over serial)"};
   app.set_help_all_flag("--help-all", "every verb's help");
   app.require_subcommand(1);
-  app.fallthrough();  // the link options anywhere on the line, before or after the verb
   app.add_option("--udp", o.udp, "the myRIO or a twin: HOST:PORT");
   app.add_option("--serial", o.serial, "the Zynq's link: a serial device, e.g. /dev/ttyUSB1");
   app.add_option("--baud", o.baud, "the serial link's baud rate")->capture_default_str();
@@ -1083,6 +1149,9 @@ int main(int argc, char** argv) {
   bool generate = false;
   auto* provision = app.add_subcommand("provision-key", "give the platform its key, over a local line (Zynq serial)");
   provision->add_flag("--generate", generate, "make a new key file first if there is none");
+  auto* key = app.add_subcommand("key", "the operator's key file");
+  key->require_subcommand(1);
+  auto* key_generate = key->add_subcommand("generate", "make a new key file (--key PATH, or the default); nothing is sent");
   std::string record_file;
   double record_s = 0.0;
   auto* rec = app.add_subcommand("record", "record the link to an MCAP file until Ctrl-C");
@@ -1136,6 +1205,7 @@ int main(int argc, char** argv) {
     if (*pbackup) return verb_param_backup(o, pfile);
     if (*prestore) return verb_param_restore(o, pfile, restore_save);
     if (*provision) return verb_provision(o, generate);
+    if (*key_generate) return verb_key_generate(o);
     if (*rec) return verb_record(o, record_file, record_s);
     if (*replay) return verb_replay(o, replay_file, speed);
     if (*ping) return verb_ping(o, ping_count);

@@ -54,6 +54,9 @@ set_tests_properties(${_n}.fk_impossible PROPERTIES WILL_FAIL TRUE)
 add_test(NAME ${_n}.lqr_paper_is_continuous COMMAND ${_m} --profile paper lqr)
 set_tests_properties(${_n}.lqr_paper_is_continuous PROPERTIES PASS_REGULAR_EXPRESSION
   "^\\{\"K\":\\[\\[1\\.73205080756887[0-9]*,.*\"design\":\"continuous\"")
+# A program's own options after the verb, as a user types them (issue 31).
+add_test(NAME ${_n}.lqr_profile_after_the_verb COMMAND ${_m} lqr --profile paper)
+set_tests_properties(${_n}.lqr_profile_after_the_verb PROPERTIES PASS_REGULAR_EXPRESSION "\"design\":\"continuous\"")
 add_test(NAME ${_n}.lqr_default_is_discrete COMMAND ${_m} lqr)
 set_tests_properties(${_n}.lqr_default_is_discrete PROPERTIES PASS_REGULAR_EXPRESSION "\"design\":\"discrete\"")
 add_test(NAME ${_n}.dynamics COMMAND ${_m} dynamics 0 0 0.32 0 0 0 0 0 0 0 0 0)

@@ -58,7 +58,28 @@ try:
     time.sleep(0.5)
     # No key file: stewartctl says how to make one, and sends nothing.
     rc, out, err = ctl("status")
-    check(rc == 1 and "provision-key --generate" in err, f"status without a key file: exit 1, says what to do ({rc})")
+    check(rc == 1 and "stewartctl key generate makes one" in err, f"status without a key file: exit 1, names the mend ({rc})")
+
+    # A first run on a machine with no key: a twin that stewartctl starts answers with a key
+    # of its own for the session, which goes with stewartctl; the mend named above works and
+    # needs no link; a key file is never replaced.
+    fresh = tempfile.mkdtemp(prefix="stewartctl_fresh_")
+    fenv = dict(os.environ, XDG_CONFIG_HOME=fresh, TMPDIR=fresh)
+    r = subprocess.run([f"{BIN}/stewartctl", "--twin", "status", "--json"], env=fenv, capture_output=True,
+                       text=True, timeout=60, stdin=subprocess.DEVNULL)
+    lines = [json.loads(l) for l in r.stdout.splitlines() if l.startswith("{")]
+    check(r.returncode == 0 and lines and lines[-1]["telemetry"]["link"]["key"] is True,
+          f"--twin status with no key file: answers, signed ({r.returncode} {r.stderr.strip()[-300:]})")
+    check(sorted(os.listdir(fresh)) == [], f"the twin's session key went with stewartctl ({os.listdir(fresh)})")
+    r = subprocess.run([f"{BIN}/stewartctl", "key", "generate", "--json"], env=fenv, capture_output=True,
+                       text=True, timeout=10, stdin=subprocess.DEVNULL)
+    made = f"{fresh}/stewart/key"
+    check(r.returncode == 0 and json.loads(r.stdout)["key_file"] == made and
+          stat.S_IMODE(os.stat(made).st_mode) == 0o600, f"key generate: a key file of mode 600, no link ({r.returncode} {r.stderr})")
+    before = open(made).read()
+    r = subprocess.run([f"{BIN}/stewartctl", "key", "generate"], env=fenv, capture_output=True, text=True, timeout=10)
+    check(r.returncode == 1 and "--key PATH" in r.stderr and open(made).read() == before,
+          f"a second key generate replaces nothing and names the mend ({r.returncode} {r.stderr})")
     # A key file the platform does not have yet: it refuses, and stewartctl says why.
     key = f"{tmp}/stewart/key"
     os.makedirs(os.path.dirname(key), mode=0o700)
