@@ -63,3 +63,9 @@ if(STEWART_TARGET STREQUAL "host")
 endif()
 add_subdirectory(golden)
 add_subdirectory(firmware)
+
+# The repository stands alone: nothing refers outside it, every page's link resolves.
+if(STEWART_BUILD_NAME STREQUAL "host")
+  add_test(NAME ${STEWART_TEST_PREFIX}.repository_stands_alone
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/repo/stands_alone.py ${PROJECT_SOURCE_DIR})
+endif()

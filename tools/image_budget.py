@@ -4,7 +4,7 @@
     tools/image_budget.py BUILD_DIR IMAGE.elf [--nm arm-none-eabi-nm] [--verbose]
 
 The whole image (code, data, .bss, translation table and stacks, from 0x00100000 to
-__image_end) must fit the 256 KiB OCM (ARCHITECTURE.md 7); the linker script also asserts it.
+__image_end) must fit the 256 KiB OCM (docs/architecture.md 7); the linker script also asserts it.
 
 Reads GCC's call graphs with stack usage (-fcallgraph-info=su: one .ci file per object
 under BUILD_DIR) and follows every call from each stack's entry point:

@@ -8,7 +8,7 @@ reads DIR/run.csv (written by stewart_sim --out DIR) and writes into DIR:
     orientations.png   roll, pitch, yaw: the same
     velocities.png     the six pose rates, true and estimated
     forces.png         the commanded leg forces and the duties
-    errors.png         e_t and e_l (ARCHITECTURE.md 9)
+    errors.png         e_t and e_l (docs/architecture.md 9)
 Uses Debian's python3-matplotlib; no display needed.
 """
 import csv

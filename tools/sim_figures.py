@@ -113,7 +113,7 @@ def main(argv):
             for scenario in ("step", "sine"):
                 rs = [results[((scenario, "default", "fl-lqr", ideal), s)] for s in range(1, a.seeds + 1)]
                 cells += [span([r["e_t_final"] for r in rs]), span([r["e_l_final"] for r in rs])]
-            label = "all six" if ideal == BUDGET[-1] else ideal.replace(",", ", ") or "nothing (hardware.md)"
+            label = "all six" if ideal == BUDGET[-1] else ideal.replace(",", ", ") or "nothing (docs/hardware.md)"
             print(f"| {label} | {' | '.join(cells)} |")
         print()
         print("targets: step 0.002 / 0.001, sine 0.01 / 0.003 (e_t_final / e_l_final)")

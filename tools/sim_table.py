@@ -6,7 +6,7 @@
 import json
 import sys
 
-# The paper, section V (paper.tex): the step converged below r_t = 0.02 with e_l about
+# The paper, section V (docs/architecture.md names it): the step converged below r_t = 0.02 with e_l about
 # 0.0012; the sinusoid ended with e_t about 0.13 and e_l about 0.0037.
 PAPER = {
     "step": {"e_t_final": "< 0.02", "e_l_final": "0.0012"},

@@ -1,4 +1,4 @@
-// The myRIO's I/O for the firmware, through the default FPGA personality (hardware.md):
+// The myRIO's I/O for the firmware, through the default FPGA personality (docs/hardware.md):
 // six potentiometers on the MXP analog inputs, six PWM channels at 20 kHz with an L298N
 // direction pair each on the DIO lines, and the four LEDs for status.
 #pragma once

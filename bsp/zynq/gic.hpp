@@ -1,4 +1,4 @@
-// The Cortex-A9 MPCore GIC (PL390): distributor and CPU0's interface (bases in hardware.md;
+// The Cortex-A9 MPCore GIC (PL390): distributor and CPU0's interface (bases in docs/hardware.md;
 // register map from the GIC architecture specification v1). Every source used here has the
 // same priority, so nothing nests: the tick and the UARTs take turns.
 #pragma once
@@ -11,7 +11,7 @@ namespace stewart::bsp::zynq {
 
 inline constexpr std::uintptr_t kGicDist = 0xF8F01000U;
 inline constexpr std::uintptr_t kGicCpu = 0xF8F00100U;
-inline constexpr std::uint32_t kIrqPrivateTimer = 29;  // hardware.md
+inline constexpr std::uint32_t kIrqPrivateTimer = 29;  // docs/hardware.md
 inline constexpr std::uint32_t kIrqUart0 = 59;         // UG585 table 7-4
 inline constexpr std::uint32_t kIrqUart1 = 82;
 inline constexpr std::uint32_t kIrqPlTick = 61;        // IRQ_F2P[0], UG585 table 7-4

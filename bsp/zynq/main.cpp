@@ -1,4 +1,4 @@
-// Zynq bare-metal board image: the Firmware object on the hardware of hardware.md.
+// Zynq bare-metal board image: the Firmware object on the hardware of docs/hardware.md.
 //
 //   boot        self tests (fixed-point PI trace, the slow loop on this FPU), reported on
 //               UART1 as text; the PL I/O block probed; GIC, tick and UARTs set up; the

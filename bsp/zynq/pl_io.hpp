@@ -1,4 +1,4 @@
-// This project's PL I/O block (hardware.md): ADC codes latched on the PL's 1 kHz strobe,
+// This project's PL I/O block (docs/hardware.md): ADC codes latched on the PL's 1 kHz strobe,
 // signed Q1.15 duties, drive enable and a watchdog that turns the drives off by itself when
 // the processor stops kicking it.
 #pragma once

@@ -1,4 +1,4 @@
-// The Cortex-A9 MPCore timers of CPU0 (Cortex-A9 MPCore TRM 4.1-4.3; bases in hardware.md),
+// The Cortex-A9 MPCore timers of CPU0 (Cortex-A9 MPCore TRM 4.1-4.3; bases in docs/hardware.md),
 // both clocked at CPU/2 (333 MHz) on the board.
 //   PrivateTimer  counts down and reloads: the 1 kHz tick interrupt (ID 29), or a
 //                 free-running clock in the PIL image.

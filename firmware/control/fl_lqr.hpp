@@ -1,4 +1,4 @@
-// Feedback linearisation + LQR (paper eq. 10-13, in the twist form of ARCHITECTURE.md 5):
+// Feedback linearisation + LQR (paper eq. 10-13, in the twist form of docs/architecture.md 5):
 //   v = [qddot_des] - K (xi - xi_des)        Euler-rate acceleration (feed-forward optional)
 //   a = [v_t; E_B v_r + Edot_B rdot]         the same as a twist acceleration
 //   F = H^-1 (M a + C nu + G)                solved, never inverted

@@ -1,4 +1,4 @@
-// The EKF of ARCHITECTURE.md section 3: 12 states xi = [q; qdot] (Euler rates), the paper's
+// The EKF of docs/architecture.md section 3: 12 states xi = [q; qdot] (Euler rates), the paper's
 // sampled double integrator as process model (eq. 15), three measurement blocks with
 // analytic Jacobians, updated one after the other:
 //   legs    s(q) - tau J qdot, 6 values, Jacobian [J, -tau J] (J = ds/dq; tau: leg_delay_s)

@@ -1,4 +1,4 @@
-// The 1 kHz actuator loop (ARCHITECTURE.md 3): six channels in one pure step over
+// The 1 kHz actuator loop (docs/architecture.md 3): six channels in one pure step over
 // fixed-width integers, written so that it could move into programmable logic. Per channel:
 //   1. validate the ADC code (outside (open_low, open_high) for open_pot_ticks: open pot)
 //   2. calibrated stroke       s = (code - offset) * gain

@@ -102,7 +102,7 @@ inline Duty control(const FastConfig& __restrict c, const Tuning& t, const Pi::g
     if (hi < lo) hi = lo;
   }
   if (ch.holding) {
-    // Held by the lead screw, which is self-locking (hardware.md): the duty goes to zero
+    // Held by the lead screw, which is self-locking (docs/hardware.md): the duty goes to zero
     // (through the same slew and limits as any duty) and the integrator is frozen for when
     // the leg moves again. Any duty here would turn the motor and creep the leg out of the
     // band; the proportional term would pass the position noise on, the integration wind.

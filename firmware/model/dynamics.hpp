@@ -10,7 +10,7 @@
 //   T = 1/2 (m_t v_n^2 + mu(s) |v_perp|^2),
 //   mu(s) = m_t (1 - l_t/s)^2 + m_b (l_b/s)^2 + (I_t + I_b) / s^2
 // where the m_b term is the bottom part's translation, which the paper's printed energy
-// leaves out (profile `paper` reproduces that; ARCHITECTURE.md 5).
+// leaves out (profile `paper` reproduces that; docs/architecture.md 5).
 #pragma once
 
 #include "model/geometry.hpp"

@@ -1,5 +1,5 @@
 // The NI myRIO-1900 board's parameters (bsp/myrio): the default FPGA personality's facts
-// from hardware.md, the wiring this project proposes (README, "Wiring"), the real-time
+// from docs/hardware.md, the wiring this project proposes (README, "Wiring"), the real-time
 // settings and the bench check's (stewart_fw --check). Register offsets are the
 // personality's; the PWM and select bit values come from NI's myRIO C support code for that
 // personality (MyRio1900.h, PWM.c, DIO.c; README, "On the myRIO", says what only the bench
@@ -33,7 +33,7 @@ struct MyRioBoard {
   const char* resource;
   // Potentiometers: AI A0-A3, B0-B1 (u16 raw codes, 12 bit, 0-5 V).
   std::uint32_t ai[6];
-  double ai_full_scale_v;   // the code adc_max_code reads this (hardware.md: 0-5 V)
+  double ai_full_scale_v;   // the code adc_max_code reads this (docs/hardware.md: 0-5 V)
   // PWM: A0-A2, B0-B2 (connector A serves legs 0-2, B legs 3-5).
   MyRioPwm pwm[6];
   std::uint32_t sysselect_a, sysselect_b;  // u8: route PWM to the MXP pins
@@ -89,7 +89,7 @@ inline constexpr MyRioBoard kMyRioBoard{
         8,     // the datasheet's noise is 1 LSB rms: 8 codes peak to peak is 3-4 sigma x 2
         10,    // a fifth of the ~50 codes a pulse moves a free leg, beyond the pot's noise
         1000,
-        100,   // the HFI-A9 sends ~150 frames/s (hardware.md): 100 leaves room for a slow count
+        100,   // the HFI-A9 sends ~150 frames/s (docs/hardware.md): 100 leaves room for a slow count
         10,
         100,   // a tenth of the period
     },

@@ -1,7 +1,7 @@
 // Parameters of the automatic calibration (runtime/calibration_routine.hpp): how fast and
 // how hard it moves the legs, when it calls a leg stopped against its end, and what it
 // accepts as a potentiometer. The same in every profile: they belong to the actuators and
-// the converter of ../shared/reference/hardware.md. Codes of the 12-bit converter; times in
+// the converter of docs/hardware.md. Codes of the 12-bit converter; times in
 // slow steps of 10 ms (the routine runs in the slow step, on the codes the tick samples).
 #pragma once
 

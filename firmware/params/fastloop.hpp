@@ -1,6 +1,6 @@
 // Parameters of the 1 kHz actuator loop and the runtime around it. The paper has no fast
 // loop (it commanded the actuators from LabVIEW), so these are the same in every profile:
-// they belong to the hardware of ../shared/reference/hardware.md, not to the controller
+// they belong to the hardware of docs/hardware.md, not to the controller
 // design. constexpr, because fastloop/config.hpp converts them to their fixed-point types
 // at compile time. SI units; ADC values in codes of the 12-bit converter.
 #pragma once
@@ -57,13 +57,13 @@ struct FastLoop {
 };
 
 inline constexpr FastLoop kFastLoop{
-    1000,   // ARCHITECTURE.md 2
+    1000,   // docs/architecture.md 2
     10,     // 100 Hz slow loop: dt_s = 0.01 s of both profiles
-    0.20,   // P16-P 200 mm stroke, hardware.md
+    0.20,   // P16-P 200 mm stroke, docs/hardware.md
     4095,   // 12-bit converter
     40,     // within ~50 mV of 0 V: assumed, pot end resistance keeps a good wiper above
-    4055,   //   ~0.25 V and below ~4.75 V (hardware.md: 5 V across the pot)
-    3,      // ARCHITECTURE.md 3
+    4055,   //   ~0.25 V and below ~4.75 V (docs/hardware.md: 5 V across the pot)
+    3,      // docs/architecture.md 3
     {205, 205, 205, 205, 205, 205},        // 0.25 V: assumed until calibrated
     {3890, 3890, 3890, 3890, 3890, 3890},  // 4.75 V: assumed until calibrated
     15.0,   // ADC noise (1 LSB = 54 um rms) through kp would shake the legs; 15 Hz: 10 ms
@@ -92,14 +92,14 @@ inline constexpr FastLoop kFastLoop{
     // 200 um is 17 sigma of the noise, so only a real move or load takes it out.
     80e-6,
     200e-6,
-    0.002,  // 2 mm: beyond the 0.4 mm repeatability and 0.3 mm backlash, hardware.md
+    0.002,  // 2 mm: beyond the 0.4 mm repeatability and 0.3 mm backlash, docs/hardware.md
     0.010,  // 10 mm ...
     200,    // ... for 0.2 s: far beyond any tracking transient of a healthy leg
     0.5,    // half duty moves a free leg at 18 mm/s, 3.6 mm in 0.2 s ...
     0.0005, // ... so less than 0.5 mm (10 codes) in that time: jammed or overloaded
     50,     // five periods without a post: later than the overrun fault (at most four
             //   periods after the last step), so a stuck slow loop is named as such
-    3,      // ARCHITECTURE.md 2
+    3,      // docs/architecture.md 2
     100,    // 0.1 s: the HFI-A9 sends at ~150 Hz, so ~15 frames missing
 };
 

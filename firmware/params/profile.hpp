@@ -1,8 +1,8 @@
 // Every number of the platform, in one place, as two parameter profiles:
-//   paper    exactly the paper (values and design choices as printed, ARCHITECTURE.md 5-6)
+//   paper    exactly the paper (values and design choices as printed, docs/architecture.md 5-6)
 //   default  what this project recommends; each change from `paper` is marked and argued
 //            in profiles.cpp beside the value.
-// Values the paper does not give come from ../shared/reference/hardware.md, with the
+// Values the paper does not give come from docs/hardware.md, with the
 // source noted beside them. SI units throughout (m, rad, s, N, kg, V, ohm).
 #pragma once
 
@@ -33,7 +33,7 @@ struct MassProperties {
   double bottom_inertia_kg_m2;           // transverse inertia of each part about its CoM
   double top_inertia_kg_m2;              //   (axial inertia is zero in the model)
   double gravity_m_s2;
-  // The paper's printed leg kinetic energy omits 1/2 m_b v_b^T v_b (ARCHITECTURE.md 5).
+  // The paper's printed leg kinetic energy omits 1/2 m_b v_b^T v_b (docs/architecture.md 5).
   bool bottom_translational_energy;
 };
 

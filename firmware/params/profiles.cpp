@@ -6,14 +6,14 @@ namespace stewart::params {
 namespace {
 
 // Shared by both profiles: the platform as the paper describes it (section II, eq. 1) and
-// ARCHITECTURE.md section 5, plus the assumed values of hardware.md.
+// docs/architecture.md section 5, plus the assumed values of docs/hardware.md.
 constexpr Geometry kGeometry{
     0.20,                                   // r_b, paper
     0.16,                                   // r_p, paper
-    {-20.0, 20.0, 100.0, 140.0, 220.0, 260.0},  // ARCHITECTURE.md 5
-    {-40.0, 40.0, 80.0, 160.0, 200.0, 280.0},   // ARCHITECTURE.md 5
+    {-20.0, 20.0, 100.0, 140.0, 220.0, 260.0},  // docs/architecture.md 5
+    {-40.0, 40.0, 80.0, 160.0, 200.0, 280.0},   // docs/architecture.md 5
     0.32,                                   // paper section V, xi_0
-    0.30,                                   // assumed: hardware.md (retracted length)
+    0.30,                                   // assumed: docs/hardware.md (retracted length)
     0.50,                                   // assumed: retracted + 200 mm stroke
 };
 
@@ -26,7 +26,7 @@ constexpr MassProperties mass_properties(bool bottom_translational_energy) {
   return MassProperties{
       0.528,                                                  // m_p, paper
       {{0.03, 0.01, 0.01}, {0.01, 0.03, 0.01}, {0.01, 0.01, 0.02}},  // I_p, paper eq. 1
-      {0.0, 0.0, 0.0},                                        // c_p: assumed, hardware.md
+      {0.0, 0.0, 0.0},                                        // c_p: assumed, docs/hardware.md
       kBottomMass,
       kBottomCom,
       kTopMass,
@@ -40,12 +40,12 @@ constexpr MassProperties mass_properties(bool bottom_translational_energy) {
 
 constexpr Actuator kActuator{
     12.0,     // supply: the actuator's rated voltage (paper BoM: 6-16 V supply)
-    2.5,      // L298N drop at 1 A (1.35 V source + 1.2 V sink), hardware.md
-    12.0,     // R = 12 V / 1 A stall current, hardware.md
-    261.0,    // k_e = 12 V / 0.046 m/s, hardware.md
-    100.0,    // k_f = 100 N / 1 A, hardware.md
+    2.5,      // L298N drop at 1 A (1.35 V source + 1.2 V sink), docs/hardware.md
+    12.0,     // R = 12 V / 1 A stall current, docs/hardware.md
+    261.0,    // k_e = 12 V / 0.046 m/s, docs/hardware.md
+    100.0,    // k_f = 100 N / 1 A, docs/hardware.md
     0.046,    // no-load speed at 12 V, P16 datasheet 22:1
-    35.0,     // back-drive force, hardware.md (assumed there)
+    35.0,     // back-drive force, docs/hardware.md (assumed there)
 };
 
 // Holding still, the same in both profiles. Within hold_enter of the reference the command
@@ -79,7 +79,7 @@ const Profile kPaper{
         {10, 10, 10, 10, 10, 10},                     // O = 10 I
         false,                                        // continuous LQR (CARE), paper
         false,                                        // eq. 12 has no feed-forward
-        100.0,  // stall force at 12 V, hardware.md (assumed)
+        100.0,  // stall force at 12 V, docs/hardware.md (assumed)
         // The paper drove force (LabVIEW); our lead-screw legs are velocity sources, so
         // the commanded state is integrated (docs/model.md) and bounded: 5 mm / 0.02 rad
         // of lead (together at most ~8 mm on a leg, inside the 10 mm tracking watchdog),
@@ -90,7 +90,7 @@ const Profile kPaper{
     },
     Estimation{
         // The paper's pseudo-code uses V as the process noise and W as the measurement
-        // noise (ARCHITECTURE.md 5): Q = V, R = W.
+        // noise (docs/architecture.md 5): Q = V, R = W.
         {1, 1, 1, 1, 1, 1, 5, 5, 5, 5, 5, 5},
         {0, 0, 0, 0, 0, 0},
         {0, 0, 0, 0, 0, 0},  // the paper's Q is constant
@@ -148,10 +148,10 @@ const Profile kDefault{
         // Legs: 1 LSB (54 um) of ADC noise plus quantisation and the 100 Hz sampling of a
         // leg the fast loop moves: sigma 0.1 mm. With 0.5 mm the filter leaned on the
         // IMU's biased angles (0.35 mrad of pitch error on the ODE plant). A bench whose
-        // potentiometers keep their 1 % nonlinearity (hardware.md, up to 2 mm) after the
+        // potentiometers keep their 1 % nonlinearity (docs/hardware.md, up to 2 mm) after the
         // two-point calibration needs 0.5 mm here, or a calibration table.
         0.1e-3 * 0.1e-3,
-        // Euler: sigma 0.05 deg plus a bias of up to 0.1 deg (hardware.md): sigma 0.1 deg.
+        // Euler: sigma 0.05 deg plus a bias of up to 0.1 deg (docs/hardware.md): sigma 0.1 deg.
         {3.046e-6, 3.046e-6, 3.046e-6},
         // Rates: sigma 0.1 deg/s; the bias (up to 0.05 deg/s) is learned at init and its
         // remaining uncertainty added by the filter.

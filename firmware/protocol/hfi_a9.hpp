@@ -1,4 +1,4 @@
-// The HFI-A9 IMU's serial frames (../shared/reference/hardware.md), little endian:
+// The HFI-A9 IMU's serial frames (docs/hardware.md), little endian:
 //   0-2   AA 55 LEN            LEN = 0x2C (49-byte frame) or 0x14 (25-byte frame)
 //   3-6   unused
 //   7-10  u32 time stamp

@@ -1,4 +1,4 @@
-// WitMotion serial packets (the B6/B9 IMUs, ../shared/reference/hardware.md): 11 bytes,
+// WitMotion serial packets (the B6/B9 IMUs, docs/hardware.md): 11 bytes,
 //   0x55, type, four int16 little endian, checksum = low byte of the sum of bytes 0-9.
 //   0x51 accel  raw / 32768 * 16 g        0x52 gyro  raw / 32768 * 2000 deg/s
 //   0x53 angle  raw / 32768 * 180 deg     the fourth int16 of accel and gyro: temp / 100 degC

@@ -1,4 +1,4 @@
-// The automatic potentiometer calibration (the `calibrate` command, ARCHITECTURE.md 11):
+// The automatic potentiometer calibration (the `calibrate` command, docs/architecture.md 11):
 // each stop is found from the pot codes alone, and the code there becomes the leg's
 // adc_code_retracted / adc_code_extended. It starts from wherever the platform stands and
 // carries whatever load is on it:

@@ -1,4 +1,4 @@
-// The firmware's fault flags and event counters, defined once (ARCHITECTURE.md 4).
+// The firmware's fault flags and event counters, defined once (docs/architecture.md 4).
 //
 // A fault is a sticky bit: raised where it is detected, it puts the supervisor in FAULT
 // (duties zero in that very tick if the tick detects it, in the next tick otherwise) and

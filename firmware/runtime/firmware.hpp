@@ -1,4 +1,4 @@
-// The firmware core of ARCHITECTURE.md 2: one object that owns both loops, the mailboxes,
+// The firmware core of docs/architecture.md 2: one object that owns both loops, the mailboxes,
 // the supervisor, the decoders and every counter, and does no I/O. A shell (bsp/zynq,
 // bsp/myrio, host SIL) samples, calls and applies:
 //
@@ -12,7 +12,7 @@
 // correct whatever instruction the tick lands on. No heap, no globals: a host runs as many
 // instances as it likes, each statically or automatically allocated.
 //
-// Supervisor (ARCHITECTURE.md 4):
+// Supervisor (docs/architecture.md 4):
 //   BOOT  -> INIT   at the first slow step
 //   INIT  -> IDLE   legs valid and an IMU attitude seen: FK, EKF init, yaw offset learned
 //   IDLE  -> RUN    arm (tracking starts holding the current estimate)

@@ -1,4 +1,4 @@
-// The link-loss failsafe (ARCHITECTURE.md 11): the firmware trusts no peer to stay. While
+// The link-loss failsafe (docs/architecture.md 11): the firmware trusts no peer to stay. While
 // running, a valid signed heartbeat must arrive at least every link_loss_timeout_ms
 // (params/param_table.hpp); when none has, the firmware stops softly instead of dropping
 // the drives:

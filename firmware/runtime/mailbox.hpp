@@ -1,4 +1,4 @@
-// A sequence-numbered double buffer between the two loops (ARCHITECTURE.md 2): one writer,
+// A sequence-numbered double buffer between the two loops (docs/architecture.md 2): one writer,
 // one reader, either of which may preempt the other (the 1 kHz tick interrupts the slow
 // step; on a host both run in order).
 //

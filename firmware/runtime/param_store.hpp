@@ -1,4 +1,4 @@
-// The parameter store (ARCHITECTURE.md 11): the values of params::kParamTable the firmware
+// The parameter store (docs/architecture.md 11): the values of params::kParamTable the firmware
 // runs with, the rules a change must pass, and the byte image a board's shell persists.
 //
 // A set is judged whole before anything changes: a known id, a finite value, an integer

@@ -1,5 +1,5 @@
 // Two slots in a NOR flash for the parameter image (runtime/param_store.hpp), so that power
-// lost during a save keeps the previous set (ARCHITECTURE.md 11; the Zynq's QSPI flash).
+// lost during a save keeps the previous set (docs/architecture.md 11; the Zynq's QSPI flash).
 //
 // Each slot is one erase sector holding
 //   u32 magic "STWS" | u32 sequence | u32 length | image[length] | u32 CRC-32 of all before

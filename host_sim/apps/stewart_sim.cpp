@@ -22,8 +22,8 @@
 // calibrate command once the firmware is in IDLE, and runs the scenario with what it found;
 // the summary then has the found and the true codes.
 //
-// --noise-scale multiplies every sensor's noise and bias bound of hardware.md (2: twice the
-// datasheet's figures); --backlash sets the gear train's free play (hardware.md: 0.3 mm);
+// --noise-scale multiplies every sensor's noise and bias bound of docs/hardware.md (2: twice the
+// datasheet's figures); --backlash sets the gear train's free play (docs/hardware.md: 0.3 mm);
 // --friction adds Coulomb friction in each actuator beyond the datasheet's line (plant/
 // plant_params.hpp). Campaigns (tools/campaign) spread the platform with these.
 // --scenario random streams a smooth trajectory in all six axes drawn from the seed
@@ -70,7 +70,7 @@ namespace {
 
 using namespace stewart;
 
-// --pot-error on: the realistic spread of an uncalibrated pot (hardware.md's 5 V
+// --pot-error on: the realistic spread of an uncalibrated pot (docs/hardware.md's 5 V
 // divider with end resistances that vary from part to part).
 constexpr double kPotErrorOnCodes = 150.0;
 constexpr double kPotErrorOnSpan = 0.04;

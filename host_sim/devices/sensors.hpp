@@ -40,7 +40,7 @@ class Potentiometers {
 
 // The HFI-A9: a 0x2C frame (gyro, accel, mag) every 1/150 s and its 0x14 frame (Euler
 // angles) 3.4 ms later, each byte arriving at 921600 baud (10 bits per byte). Noise and a
-// constant bias per axis (drawn once from the seed) as hardware.md gives them.
+// constant bias per axis (drawn once from the seed) as docs/hardware.md gives them.
 class ImuSim {
  public:
   ImuSim(const SensorParams& s, double gravity_m_s2, std::uint64_t seed);

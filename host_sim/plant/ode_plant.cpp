@@ -82,7 +82,7 @@ struct OdePlant::Impl {
   dJointID screw[6] = {};
   Vec6 force_n = Vec6::Zero();
   bool pure_forces = false;
-  // What holds each leg this step. The lead screw is self-locking (hardware.md: 35 N
+  // What holds each leg this step. The lead screw is self-locking (docs/hardware.md: 35 N
   // back-drive force): the load never turns it, so a leg moves only when the motor turns
   // the screw, and the motor turns it only once it has crossed the gear train's backlash.
   //   kLocked  the motor is inside the backlash (or undriven): the screw holds the leg still

@@ -1,5 +1,5 @@
 // The platform as an Open Dynamics Engine multibody model, independent of the firmware's
-// analytic model (ARCHITECTURE.md 8): 7 bodies, the platform and one per leg, with the
+// analytic model (docs/architecture.md 8): 7 bodies, the platform and one per leg, with the
 // paper's masses and inertias; at each base joint a prismatic-universal joint (the
 // universal joint's two axes across the leg, the slide along it, end stops at the stroke),
 // a ball joint at each platform joint, gravity.
@@ -14,11 +14,11 @@
 // constraint rows per leg instead of 12: ODE's direct solver costs the cube of the rows,
 // and one run goes about 3-4 times faster (stewart_sim's rtf; the note of issue 18).
 //
-// Each slide is driven by its actuator, whose lead screw is self-locking (hardware.md:
+// Each slide is driven by its actuator, whose lead screw is self-locking (docs/hardware.md:
 // 35 N back-drive force): the load cannot turn the screw, so a leg moves only while its
 // motor turns the screw. The motor first crosses the gear train's backlash at its free
 // speed, the leg held still by the screw; then, driving the leg against its load, it
-// follows the force-speed line of hardware.md (46 mm/s unloaded, 100 N stalled at 12 V, up
+// follows the force-speed line of docs/hardware.md (46 mm/s unloaded, 100 N stalled at 12 V, up
 // to the L298N's 2 A): ODE's joint motor on the slider with the slope as CFM, solved
 // implicitly, so the stiff electrical damping does not limit the step. Driving the leg
 // the way its load pushes, the screw lets it go only at the motor's free speed. The screw

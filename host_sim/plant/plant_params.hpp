@@ -1,5 +1,5 @@
 // Parameters of the simulated plant and devices that the firmware does not know: solver
-// settings, the lead screw, sensor noise. Values from ../shared/reference/hardware.md where it
+// settings, the lead screw, sensor noise. Values from docs/hardware.md where it
 // gives them (marked), otherwise assumed with the reason beside them.
 #pragma once
 
@@ -44,10 +44,10 @@ inline constexpr PlantParams kPlantParams{
     1e-9,    // near-rigid joints; nonzero keeps the closed chains' LCP well conditioned
     1e-3,    // ODE needs a positive inertia about every axis; no leg can spin (the universal
              //   and slider joints lock it), so the value does not show in the motion
-    0.3e-3,  // P16-P backlash, hardware.md
+    0.3e-3,  // P16-P backlash, docs/hardware.md
     0.8,     // end stops are hard
     1e-8,
-    2.0,     // L298N continuous current per channel, hardware.md: 200 N at k_f = 100 N/A,
+    2.0,     // L298N continuous current per channel, docs/hardware.md: 200 N at k_f = 100 N/A,
              //   twice the stall force; only a leg back-driven against its drive gets there
     0.0,     // the datasheet's actuator; campaigns spread it (stewart_sim --friction)
     1e-7,    // 0.1 um/s, about 1e-4 of a pot code per second: a leg that creeps slower is
@@ -64,14 +64,14 @@ constexpr PlantParams reference_plant(PlantParams p) {
 }
 
 struct SensorParams {
-  double adc_noise_lsb;        // potentiometer ADC noise, rms (hardware.md)
-  double euler_noise_deg;      // IMU Euler angle noise sigma (hardware.md)
-  double euler_bias_deg;       // maximum constant bias per axis (hardware.md)
-  double rate_noise_deg_s;     // body-rate noise sigma (hardware.md)
-  double rate_bias_deg_s;      // maximum constant bias per axis (hardware.md)
-  double imu_rate_hz;          // frame pairs per second (hardware.md: about 150)
-  double imu_short_after_s;    // the 0x14 frame follows its 0x2C frame by this (hardware.md)
-  double imu_baud;             // serial rate (hardware.md)
+  double adc_noise_lsb;        // potentiometer ADC noise, rms (docs/hardware.md)
+  double euler_noise_deg;      // IMU Euler angle noise sigma (docs/hardware.md)
+  double euler_bias_deg;       // maximum constant bias per axis (docs/hardware.md)
+  double rate_noise_deg_s;     // body-rate noise sigma (docs/hardware.md)
+  double rate_bias_deg_s;      // maximum constant bias per axis (docs/hardware.md)
+  double imu_rate_hz;          // frame pairs per second (docs/hardware.md: about 150)
+  double imu_short_after_s;    // the 0x14 frame follows its 0x2C frame by this (docs/hardware.md)
+  double imu_baud;             // serial rate (docs/hardware.md)
   double mag_field[3];         // an Earth field in {B}, arbitrary units (not used by the EKF)
   // A potentiometer's calibration as the firmware does not know it: per leg, an offset of
   // the retracted code up to this many codes either way, and a span this fraction longer or

@@ -1,6 +1,6 @@
 // Imperfections of the simulated hardware that a SIL run can switch off, from an --ideal
 // list, to measure what each one costs (an error budget). A run with any of them off is no
-// longer the hardware of ../shared/reference/hardware.md; its summary names them.
+// longer the hardware of docs/hardware.md; its summary names them.
 //   LIST := NAME (',' NAME)*
 //   adc_noise   potentiometer ADC noise (quantisation stays)
 //   gyro_noise  IMU body-rate noise

@@ -41,7 +41,7 @@ using model::Vec12;
 constexpr double kTick_s = 1e-3;
 constexpr double kBootLimit_s = 5.0;
 constexpr double kHoldDuration_s = 10.0;
-constexpr double kMetricWindow_s = 1.0;  // ARCHITECTURE.md 9
+constexpr double kMetricWindow_s = 1.0;  // docs/architecture.md 9
 constexpr double kStreamSpacing_s = 0.05;  // a trajectory is streamed as points this far apart
 constexpr double kStreamAhead_s = 0.5;     // ... kept this far ahead of the firmware's time
 constexpr double kProgressAbove_s = 5.0;   // shorter runs need no progress bar

@@ -1,6 +1,6 @@
 // Software in the loop: the firmware (through bsp/host's shell) against the ODE plant and
 // the simulated devices, in lockstep at 1 kHz, deterministic for a seed. One call runs one
-// scenario from boot and returns the metrics of ARCHITECTURE.md 9.
+// scenario from boot and returns the metrics of docs/architecture.md 9.
 #pragma once
 
 #include <cstdint>

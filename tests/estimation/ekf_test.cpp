@@ -183,7 +183,7 @@ TEST(Ekf, GyroNoiseIsMeasuredWhileTheBiasIsLearned) {
 TEST(Ekf, GyroBiasIsLearnedOverTheFirstSecondAndRemoved) {
   // The platform rests (the truth is not stepped: no process noise moves it).
   Synthetic sim(params::kDefault, 9, 0.3);
-  sim.rate_bias = Vec3(8.7e-4, -5e-4, 3e-4);  // up to hardware.md's 0.05 deg/s
+  sim.rate_bias = Vec3(8.7e-4, -5e-4, 3e-4);  // up to docs/hardware.md's 0.05 deg/s
   Ekf ekf(sim.cfg);
   const Measurements z0 = sim.measure();
   ASSERT_EQ(ekf.init(z0.legs_m, z0.euler_rad), estimation::EkfInit::ok);

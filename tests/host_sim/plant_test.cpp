@@ -1,5 +1,5 @@
 // The ODE plant against the firmware's analytic dynamics (which validates both: they were
-// written independently), and the actuator's force-speed line against hardware.md.
+// written independently), and the actuator's force-speed line against docs/hardware.md.
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>

@@ -25,7 +25,7 @@ Vec6 lengths(const JointGeometry& g, const Vec6& q) {
 
 TEST(InverseKinematics, HandComputedLengths) {
   const JointGeometry g = make_geometry(kDefault.geometry);
-  // Computed by hand from l_i = t + R p_i - b_i with the joint angles of ARCHITECTURE.md 5
+  // Computed by hand from l_i = t + R p_i - b_i with the joint angles of docs/architecture.md 5
   // (e.g. leg 1 at x = 0.05: l = (-0.015372, -0.034442, 0.32), |l| = 0.322215).
   struct Case {
     Vec6 q;

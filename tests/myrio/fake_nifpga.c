@@ -3,7 +3,7 @@
  * file of the default personality (NiFpga_MyRio1900Fpga30), logging every call with its
  * arguments and status to $FAKE_NIFPGA_LOG, one line each.
  *
- * The offsets below are typed from NI's NiFpga_MyRio1900Fpga30.h (hardware.md's table),
+ * The offsets below are typed from NI's NiFpga_MyRio1900Fpga30.h (docs/hardware.md's table),
  * not taken from the firmware's parameters, so a test that reads this log checks the
  * firmware against NI's map.
  *

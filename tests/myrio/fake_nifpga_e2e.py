@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The myRIO binary under qemu-arm on a stand-in for NI's libNiFpga.so (fake_nifpga.c), which
 logs every call and register access. Checked against NI's own code (NiFpga.c, MyRio.c,
-PWM.c, DIO.c and NiFpga_MyRio1900Fpga30.h, whose offsets are typed below from hardware.md,
+PWM.c, DIO.c and NiFpga_MyRio1900Fpga30.h, whose offsets are typed below from docs/hardware.md,
 not read from the firmware's parameters):
 
 - start-up: Open with NoRun, Reset, Run, then SYSRDY polled; nothing asks the library for
@@ -31,7 +31,7 @@ import threading
 import time
 import tty
 
-# NI's offsets (NiFpga_MyRio1900Fpga30.h; hardware.md).
+# NI's offsets (NiFpga_MyRio1900Fpga30.h; docs/hardware.md).
 AI = [0x18252, 0x18242, 0x1823E, 0x1823A, 0x1822E, 0x1822A]
 PWM_CNFG = [0x180FA, 0x180E6, 0x180D2, 0x180BE, 0x180AA, 0x18096]
 PWM_CS = [0x180F2, 0x180DE, 0x180CA, 0x180B6, 0x180A2, 0x1808E]

@@ -8,7 +8,7 @@ functions stewart_soak judges by, host_sim/sil/fault_spec.hpp); here it is only 
 
 # Applied when the spec's [criteria] does not say otherwise.
 DEFAULT_CRITERIA = {
-    "e_t_final_max": 0.01,               # m + rad, ARCHITECTURE.md 9
+    "e_t_final_max": 0.01,               # m + rad, docs/architecture.md 9
     "e_l_final_max": 0.005,              # m
     "hold_rate_rms_m_s_max": 1e-3,
     "hold_rate_rms_rad_s_max": 5e-3,

@@ -1,5 +1,5 @@
 // The PL I/O block: the programmable-logic side of the Zynq image's contract
-// (docs/pl_io.md has the register map and every choice the map in hardware.md leaves open).
+// (docs/pl_io.md has the register map and every choice the map in docs/hardware.md leaves open).
 //
 // One module per function and file, as LinuxCNC's hostmot2 does it: the AXI3 slave and
 // the registers here; pl_io_pwm.v (six PWM channels on one counter), pl_io_adc.v (the
