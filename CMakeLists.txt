@@ -51,8 +51,21 @@ if(STEWART_FUZZ)
   return()
 endif()
 add_subdirectory(bsp)
+# The operator's side only (preset `station`): what a lab PC next to the board needs, built
+# and tested without the simulator's packages (ODE, QEMU, Verilator).
+option(STEWART_STATION_ONLY "Build the operator's side (station/) without the simulator" OFF)
 if(STEWART_TARGET STREQUAL "host")
-  add_subdirectory(host_sim)
+  # Debian's header-only libraries of the host programs (toolchain/deps.sh), found here so
+  # that the station and the simulator both see them: CLI11, nlohmann-json, and Boost.Beast
+  # for the Foxglove WebSocket and the HMI's server.
+  find_package(Threads REQUIRED)
+  find_package(CLI11 REQUIRED)
+  find_package(nlohmann_json 3.11 REQUIRED)
+  find_package(Boost 1.74 REQUIRED)
+  add_subdirectory(station)
+  if(NOT STEWART_STATION_ONLY)
+    add_subdirectory(host_sim)
+  endif()
 endif()
 if(STEWART_TARGET STREQUAL "host" OR STEWART_TARGET STREQUAL "armhf")
   add_subdirectory(tests)

@@ -11,6 +11,7 @@
 #   make campaign  the default Monte Carlo campaign (about 27 min on two cores) and its report
 #   make bench-plant  the plant's throughput against the reference plant (BENCH_HOURS each)
 #   make docs      regenerate the documentation pages generated from firmware tables
+#   make docs-site the documentation site of docs/ (MkDocs), in build/site/
 #   make asan      the host tests under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make bench     the slow-loop and byte-level benchmarks (medians of 10 repetitions)
 #   make bench-hmi the browser HMI's latency, frame rate and memory (HMI_BENCH_SECONDS)
@@ -20,13 +21,14 @@
 SHELL := /bin/bash
 .SHELLFLAGS := -eu -o pipefail -c
 JOBS ?= 2
-# Every build whose tests `make test` runs. host-asan is part of it: UB-clean is a promise;
+# Every build whose tests `make test` runs. station builds the operator's side alone, without
+# the simulator's packages; host-asan is part of it: UB-clean is a promise;
 # fuzz runs each libFuzzer target for a fixed number of inputs.
-TEST_PRESETS := host host-asan armhf zynq zynq-pil myrio fuzz
+TEST_PRESETS := host station host-asan armhf zynq zynq-pil myrio fuzz
 # CI builds with warnings as errors.
 export STEWART_WERROR ?= $(if $(CI),ON,OFF)
 
-.PHONY: all sim soak campaign bench-plant test firmware pil flash-zynq deploy-myrio golden docs docs-hmi asan bench bench-link bench-hmi fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
+.PHONY: all sim soak campaign bench-plant test firmware pil flash-zynq deploy-myrio golden docs docs-site docs-hmi asan bench bench-link bench-hmi fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
 
 all: test
 
@@ -151,6 +153,10 @@ docs: build-host
 	@echo "docs: review with git diff docs before committing"
 
 # The README's screenshot of the browser HMI, from the twin (tools/node/hmi_docs_shot.mjs).
+docs-site: deps
+	mkdocs build --strict -f mkdocs.yml
+	@echo "site: build/site/index.html"
+
 docs-hmi: build-host
 	node tools/node/hmi_docs_shot.mjs build/host/bin/stewartctl docs/hmi.png
 

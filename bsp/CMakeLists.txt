@@ -4,10 +4,11 @@ if(STEWART_TARGET STREQUAL "host")
   add_library(stewart_bsp_host STATIC host/host_shell.cpp)
   target_include_directories(stewart_bsp_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/host)
   target_link_libraries(stewart_bsp_host PUBLIC stewart_firmware PRIVATE stewart_warnings)
-  # The myRIO shell's POSIX parts (UDP link, parameter file, key file), which the host's
-  # real-time twin serves its link with, exactly as the board does.
-  add_library(stewart_bsp_posix STATIC myrio/udp.cpp myrio/param_file.cpp)
-  target_include_directories(stewart_bsp_posix PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/myrio ${CMAKE_CURRENT_SOURCE_DIR}/common)
+  # What a POSIX shell of the firmware needs (posix/: the UDP link, the parameter file, the
+  # key file, a random salt): the myRIO's shell, the host's real-time twin (which serves its
+  # link exactly as the board does) and the station's key handling share it.
+  add_library(stewart_bsp_posix STATIC posix/udp.cpp posix/param_file.cpp)
+  target_include_directories(stewart_bsp_posix PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/posix)
   target_link_libraries(stewart_bsp_posix PUBLIC stewart_firmware PRIVATE stewart_warnings)
 elseif(STEWART_TARGET STREQUAL "zynq")
   add_subdirectory(zynq)

@@ -43,9 +43,15 @@ endfunction()
 
 # Helpers every firmware test links: the allocation guard and the workspace sampler.
 add_library(stewart_test_support STATIC support/alloc_guard.cpp)
-# host_sim/station: the host's command signer, header-only, which the benches sign with.
-target_include_directories(stewart_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/host_sim)
+# station/link: the host's command signer, header-only, which the benches sign with.
+target_include_directories(stewart_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/station)
 target_link_libraries(stewart_test_support PUBLIC stewart_firmware)
+
+# The operator-only build tests the operator's side and nothing else.
+if(STEWART_STATION_ONLY)
+  add_subdirectory(station)
+  return()
+endif()
 
 add_subdirectory(fixedpoint)
 add_subdirectory(model)
@@ -55,6 +61,7 @@ add_subdirectory(protocol)
 add_subdirectory(fastloop)
 add_subdirectory(runtime)
 if(STEWART_TARGET STREQUAL "host")
+  add_subdirectory(station)
   add_subdirectory(host_sim)
   add_subdirectory(bench)
   if(STEWART_BUILD_NAME STREQUAL "host")
@@ -64,8 +71,12 @@ endif()
 add_subdirectory(golden)
 add_subdirectory(firmware)
 
-# The repository stands alone: nothing refers outside it, every page's link resolves.
+# The repository stands alone: nothing refers outside it, every page's link resolves; and
+# its pages build into the documentation site with MkDocs' --strict (a broken link, a page
+# or an image missing fails).
 if(STEWART_BUILD_NAME STREQUAL "host")
   add_test(NAME ${STEWART_TEST_PREFIX}.repository_stands_alone
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/repo/stands_alone.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME ${STEWART_TEST_PREFIX}.docs_site_builds_strict
+           COMMAND mkdocs build --strict -q -f ${PROJECT_SOURCE_DIR}/mkdocs.yml -d ${CMAKE_BINARY_DIR}/site)
 endif()

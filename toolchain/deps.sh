@@ -41,15 +41,17 @@ packages=(
   # the browser HMI's tests: Debian's Chromium, driven by playwright-core (tools/node),
   # never a browser that a test tool downloads; fonts so that the screenshots have text
   chromium fonts-dejavu-core
+  # the documentation site (docs/, mkdocs.yml): MkDocs and its Material theme
+  mkdocs mkdocs-material
 )
 
 # The Node packages, exactly as each folder's package-lock.json pins them: the tests' readers
 # and clients (tools/node) and the browser HMI's libraries, which stewartctl serves
-# (host_sim/hmi/web). Each is installed again only when its lock file changes.
+# (station/hmi/web). Each is installed again only when its lock file changes.
 node_packages() {
   local root dir
   root="$(cd "$(dirname "$0")/.." && pwd)"
-  for dir in "$root/tools/node" "$root/host_sim/hmi/web"; do
+  for dir in "$root/tools/node" "$root/station/hmi/web"; do
     if [[ -f $dir/node_modules/.package-lock.json ]] && cmp -s "$dir/package-lock.json" "$dir/node_modules/.stewart-lock"; then
       continue
     fi

@@ -3,7 +3,7 @@
 #   make flash-zynq [IMAGE=build/zynq/bin/stewart_fw.elf] [BITSTREAM=pl.bit]
 #                   [OPENOCD_INTERFACE=interface/ftdi/digilent-hs1.cfg] [DRY_RUN=1]
 # DDR must be up first: boot the board's first-stage boot loader (from SD or QSPI) and let it
-# hand over (README, "Flashing"). BITSTREAM, when given, configures the PL I/O block first.
+# hand over (docs/zynq.md, "Flashing"). BITSTREAM, when given, configures the PL I/O block first.
 # DRY_RUN=1 prints the exact command and changes nothing.
 set -euo pipefail
 image=${IMAGE:-build/zynq/bin/stewart_fw.elf}

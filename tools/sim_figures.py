@@ -1,11 +1,11 @@
 #!/usr/bin/python3
-"""The README's figures table: every scenario x profile x controller over seeds 1-5.
+"""The figures table of docs/simulation.md: every scenario x profile x controller over seeds 1-5.
 
     tools/sim_figures.py [--sim build/host/bin/stewart_sim] [--jobs 2] [--seeds 5] [--budget]
 
 Runs stewart_sim for each combination (--quiet), and prints the markdown table of the
 median (range) of e_t_final and e_l_final, the medians of e_t_rms and e_l_rms, then the
-totals the README quotes (faults, heap allocations, overruns, real-time factor).
+totals that page quotes (faults, heap allocations, overruns, real-time factor).
 
 --budget prints the error budget instead: the default profile's FL-LQR on both scenarios
 with simulated imperfections switched off (stewart_sim --ideal), one set per row.

@@ -1,5 +1,6 @@
-add_executable(stewart_fw main.cpp board_loop.cpp bench_check.cpp myrio_io.cpp nifpga.cpp serial.cpp udp.cpp param_file.cpp)
-target_include_directories(stewart_fw PRIVATE ${PROJECT_SOURCE_DIR}/bsp/common)
+add_executable(stewart_fw main.cpp board_loop.cpp bench_check.cpp myrio_io.cpp nifpga.cpp serial.cpp
+               ${PROJECT_SOURCE_DIR}/bsp/posix/udp.cpp ${PROJECT_SOURCE_DIR}/bsp/posix/param_file.cpp)
+target_include_directories(stewart_fw PRIVATE ${PROJECT_SOURCE_DIR}/bsp/common ${PROJECT_SOURCE_DIR}/bsp/posix)
 find_package(Threads REQUIRED)
 target_link_libraries(stewart_fw PRIVATE stewart_firmware stewart_warnings Threads::Threads ${CMAKE_DL_LIBS})
 stewart_golden_definition(stewart_fw)

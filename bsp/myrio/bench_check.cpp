@@ -36,7 +36,7 @@ constexpr int kMaxLateness_s = 60;
 constexpr int kSettleSamples = 20;  // pot readings averaged before and after a pulse
 constexpr int kExitStopped = 130;
 
-// Wiring (README, "Wiring"): legs 0-2 on MXP A, 3-5 on MXP B.
+// Wiring (docs/bringup.md, "Wiring"): legs 0-2 on MXP A, 3-5 on MXP B.
 constexpr const char* kAiName[6] = {"AI A0", "AI A1", "AI A2", "AI A3", "AI B0", "AI B1"};
 constexpr const char* kPwmName[6] = {"PWM A0", "PWM A1", "PWM A2", "PWM B0", "PWM B1", "PWM B2"};
 

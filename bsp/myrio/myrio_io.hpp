@@ -10,7 +10,7 @@
 
 namespace stewart::bsp::myrio {
 
-// LED meaning (README, "Status LEDs").
+// LED meaning (docs/bringup.md, "Status LEDs and faults").
 inline constexpr std::uint8_t kLedHeartbeat = 1U << 0;  // toggles every 500 ticks while the loop runs
 inline constexpr std::uint8_t kLedRun = 1U << 1;        // mode RUN: the drives may move
 inline constexpr std::uint8_t kLedFault = 1U << 2;      // a fault bit is set (telemetry names it)

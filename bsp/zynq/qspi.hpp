@@ -11,7 +11,7 @@
 // received bytes sit in the top of the RX word. Every wait is bounded: a controller or
 // flash that does not answer fails the call instead of hanging the main loop.
 //
-// Set up by the first-stage boot loader (a documented boot step, README "On the Zynq"):
+// Set up by the first-stage boot loader (a documented boot step, docs/zynq.md):
 // the QSPI reference clock (LQSPI_CLK_CTRL) and the MIO pins 1-6. The driver leaves linear
 // (memory-mapped) mode off, in case the boot ROM left it on.
 #pragma once

@@ -1,8 +1,8 @@
 // The NI myRIO-1900 board's parameters (bsp/myrio): the default FPGA personality's facts
-// from docs/hardware.md, the wiring this project proposes (README, "Wiring"), the real-time
+// from docs/hardware.md, the wiring this project proposes (docs/bringup.md, "Wiring"), the real-time
 // settings and the bench check's (stewart_fw --check). Register offsets are the
 // personality's; the PWM and select bit values come from NI's myRIO C support code for that
-// personality (MyRio1900.h, PWM.c, DIO.c; README, "On the myRIO", says what only the bench
+// personality (MyRio1900.h, PWM.c, DIO.c; docs/myrio.md says what only the bench
 // can confirm).
 #pragma once
 

@@ -22,7 +22,7 @@ struct FastLoop {
   int open_pot_ticks;
 
   // Nominal calibration per channel: the codes at the retracted and extended ends. A board
-  // is calibrated by replacing these (README, first power-up).
+  // is calibrated by replacing these (docs/bringup.md, "First power-up").
   int adc_code_retracted[kFastChannels];
   int adc_code_extended[kFastChannels];
 

@@ -49,7 +49,7 @@ inline constexpr std::uint8_t kNotRunning = kInBoot | kInInit | kInIdle | kInFau
 inline constexpr std::uint8_t kAnyMode = kNotRunning | kInRun | kInCalibrate;
 // Listed and readable, but compiled in: a set is refused (read_only). The drive's duty limit
 // and slew (the L298N's and the lead screw's) and kv (off by design; read at run time its
-// test costs the tick more than its budget has room for, README, make pil).
+// test costs the tick more than its budget has room for, docs/zynq.md, make pil).
 inline constexpr std::uint8_t kCompiledIn = 0;
 
 struct ParamInfo {

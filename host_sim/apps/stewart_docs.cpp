@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <cstring>
 
-#include "apps/cli_conventions.hpp"
+#include "cli/cli_conventions.hpp"
 
 #include "params/fastloop.hpp"
 #include "fastloop/signals.hpp"

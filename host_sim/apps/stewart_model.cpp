@@ -28,8 +28,8 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
-#include "apps/cli_conventions.hpp"
-#include "apps/parse_number.hpp"
+#include "cli/cli_conventions.hpp"
+#include "cli/parse_number.hpp"
 #include "control/lqr.hpp"
 #include "model/dynamics.hpp"
 #include "model/forward_kinematics.hpp"
@@ -46,8 +46,8 @@
 #include "runtime/firmware.hpp"
 #include "runtime/scenario_ids.hpp"
 #include "protocol/witmotion.hpp"
-#include "scenarios/trajectory.hpp"
-#include "station/telemetry_view.hpp"
+#include "trajectory/trajectory.hpp"
+#include "link/telemetry_view.hpp"
 
 namespace {
 

@@ -56,8 +56,8 @@
 #include <string>
 #include <vector>
 
-#include "apps/cli_conventions.hpp"
-#include "apps/parse_number.hpp"
+#include "cli/cli_conventions.hpp"
+#include "cli/parse_number.hpp"
 #include "runtime/command_check.hpp"
 #include "scenarios/random_trajectory.hpp"
 #include "sil/fault_spec.hpp"

@@ -23,7 +23,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "apps/cli_conventions.hpp"
+#include "cli/cli_conventions.hpp"
 #include "sil/fault_spec.hpp"
 #include "sil/sil_run.hpp"
 

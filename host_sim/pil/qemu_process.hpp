@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "pil/child_process.hpp"
+#include "process/child_process.hpp"
 #include "pil/pil_link.hpp"
 
 namespace stewart::sim {

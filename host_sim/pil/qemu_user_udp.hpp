@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "pil/child_process.hpp"
+#include "process/child_process.hpp"
 #include "pil/pil_link.hpp"
 
 namespace stewart::sim {

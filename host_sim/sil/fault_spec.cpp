@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "apps/parse_number.hpp"
+#include "cli/parse_number.hpp"
 #include "params/fastloop.hpp"
 #include "runtime/faults.hpp"
 

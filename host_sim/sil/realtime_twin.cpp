@@ -17,7 +17,7 @@
 #include "runtime/firmware.hpp"
 #include "sil/alloc_counter.hpp"
 #include "sil/sim_devices.hpp"
-#include "station/telemetry_view.hpp"
+#include "link/telemetry_view.hpp"
 #include "udp.hpp"
 
 namespace stewart::sim {

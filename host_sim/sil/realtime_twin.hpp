@@ -1,10 +1,10 @@
 // The real-time twin (`stewart_sim --realtime`): the firmware object on the ODE plant,
 // paced to the wall clock at 1 kHz, with its link on a UDP port served as the myRIO's shell
-// serves it (bsp/myrio/udp.hpp: the same framing, signing, heartbeat and telemetry; replies
+// serves it (bsp/posix/udp.hpp: the same framing, signing, heartbeat and telemetry; replies
 // and telemetry only to the peer whose datagram last carried an accepted command, or to a
 // fixed peer). It is commanded only over the link, so any host tool can be tested against
 // it exactly as against the board. Parameters persist in a file as on the myRIO
-// (bsp/myrio/param_file.hpp); the key is provisioned locally at start (--key), or, on
+// (bsp/posix/param_file.hpp); the key is provisioned locally at start (--key), or, on
 // loopback, by provision_key over the link, as over the Zynq's serial cable.
 //
 // Pacing: absolute deadlines on the monotonic clock, one per millisecond. A wake-up more
@@ -25,7 +25,7 @@ struct TwinConfig {
   std::uint16_t port = 5005;            // 0: any free port (tests)
   std::string peer_host;                // a fixed telemetry peer, like the board's --link-peer
   std::uint16_t peer_port = 0;
-  std::string key_file;                 // provisions this key at start (bsp/common/key_file.hpp)
+  std::string key_file;                 // provisions this key at start (bsp/posix/key_file.hpp)
   std::uint8_t key_id = 1;
   std::string params_file;              // the parameter store; empty: kept in memory
   bool insecure = false;

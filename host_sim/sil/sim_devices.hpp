@@ -15,8 +15,8 @@
 #include "protocol/link_frame.hpp"
 #include "protocol/link_messages.hpp"
 #include "sil/fault_spec.hpp"
-#include "station/command_signer.hpp"
-#include "station/link_tap.hpp"
+#include "link/command_signer.hpp"
+#include "link/link_tap.hpp"
 
 namespace stewart::sim {
 

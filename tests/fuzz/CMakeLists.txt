@@ -10,10 +10,10 @@ foreach(target hfi_a9 witmotion link link_messages pil signed slot_store)
 endforeach()
 
 # The host tools' network decoders: what a Foxglove client sends stewartctl, and what a
-# platform sends a LinkSession (host_sim/station; nlohmann-json is header-only).
-set(STEWART_STATION_DIR ${PROJECT_SOURCE_DIR}/host_sim)
-add_executable(fuzz_foxglove_ops fuzz_foxglove_ops.cpp ${STEWART_STATION_DIR}/station/foxglove_protocol.cpp)
-add_executable(fuzz_link_session fuzz_link_session.cpp ${STEWART_STATION_DIR}/station/link_session.cpp)
+# platform sends a LinkSession (station/; nlohmann-json is header-only).
+set(STEWART_STATION_DIR ${PROJECT_SOURCE_DIR}/station)
+add_executable(fuzz_foxglove_ops fuzz_foxglove_ops.cpp ${STEWART_STATION_DIR}/live/foxglove_protocol.cpp)
+add_executable(fuzz_link_session fuzz_link_session.cpp ${STEWART_STATION_DIR}/link/link_session.cpp)
 # And what a browser tab sends stewartctl serve.
 add_executable(fuzz_hmi_request fuzz_hmi_request.cpp ${STEWART_STATION_DIR}/hmi/hmi_requests.cpp)
 foreach(target foxglove_ops link_session hmi_request)

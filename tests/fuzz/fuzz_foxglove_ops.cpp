@@ -1,5 +1,5 @@
 // libFuzzer target for what a Foxglove client can send stewartctl's live server
-// (host_sim/station/foxglove_protocol.hpp): any bytes as one or more text messages. No crash
+// (station/live/foxglove_protocol.hpp): any bytes as one or more text messages. No crash
 // or UB; the subscription table keeps its rules whatever arrives: at most
 // kFoxgloveMaxSubscriptions, only advertised channels, one subscription per channel and per
 // id; every refusal has words; and a Status built from those words is valid JSON.
@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "station/foxglove_protocol.hpp"
+#include "live/foxglove_protocol.hpp"
 
 using namespace stewart::station;
 

@@ -1,4 +1,4 @@
-// libFuzzer target for what a browser tab can send stewartctl serve (host_sim/hmi/
+// libFuzzer target for what a browser tab can send stewartctl serve (station/hmi/
 // hmi_requests.hpp): any bytes as one request. No crash or UB; a refusal always has words;
 // an accepted request keeps the checks it was accepted under (an arm or a calibration is
 // confirmed, a goto's pose is finite and its duration in range, a replay names a recording

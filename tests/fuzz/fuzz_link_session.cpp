@@ -1,4 +1,4 @@
-// libFuzzer target for the host's side of the link (host_sim/station/link_session.hpp): any
+// libFuzzer target for the host's side of the link (station/link/link_session.hpp): any
 // bytes from a platform, in pieces of any size, into a LinkSession that has commands
 // waiting. No crash or UB; the counts stay consistent (telemetry received never exceeds the
 // good frames); an answer is only ever matched to a command that was sent.
@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "station/link_session.hpp"
+#include "link/link_session.hpp"
 
 using namespace stewart;
 using namespace stewart::station;

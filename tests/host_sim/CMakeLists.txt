@@ -1,4 +1,7 @@
-add_executable(host_sim_tests trajectory_test.cpp random_trajectory_test.cpp)
+# Trajectory files an operator streams (tests/station/data), which the simulator reads too.
+set(STEWART_TRAJECTORY_DATA ${PROJECT_SOURCE_DIR}/tests/station/data)
+
+add_executable(host_sim_tests random_trajectory_test.cpp)
 target_link_libraries(host_sim_tests PRIVATE stewart_scenarios stewart_warnings
                       ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
 add_test(NAME ${STEWART_TEST_PREFIX}.host_sim COMMAND host_sim_tests)
@@ -12,11 +15,6 @@ add_test(NAME ${STEWART_TEST_PREFIX}.plant COMMAND plant_tests)
 add_executable(sil_tests sil_test.cpp)
 target_link_libraries(sil_tests PRIVATE stewart_sil stewart_warnings ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
 add_test(NAME ${STEWART_TEST_PREFIX}.sil COMMAND sil_tests)
-
-# The myRIO shell's parameter and key files, on the host.
-add_executable(board_files_tests board_files_test.cpp)
-target_link_libraries(board_files_tests PRIVATE stewart_bsp_posix stewart_warnings ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
-add_test(NAME ${STEWART_TEST_PREFIX}.board_files COMMAND board_files_tests)
 
 # The myRIO shell's FPGA I/O against the stand-in for NI's library, built for the host.
 add_library(fake_nifpga_host SHARED ${PROJECT_SOURCE_DIR}/tests/myrio/fake_nifpga.c)
@@ -62,11 +60,11 @@ set_tests_properties(${_n}.lqr_default_is_discrete PROPERTIES PASS_REGULAR_EXPRE
 add_test(NAME ${_n}.dynamics COMMAND ${_m} dynamics 0 0 0.32 0 0 0 0 0 0 0 0 0)
 set_tests_properties(${_n}.dynamics PROPERTIES PASS_REGULAR_EXPRESSION
   "^\\{\"M\":\\[\\[.*\"C_nu\":\\[0\\.0,0\\.0,0\\.0,0\\.0,0\\.0,0\\.0\\],\"G\":\\[[-0-9.e]+,[-0-9.e]+,6\\.89[0-9]*,.*\"H\":\\[\\[")
-add_test(NAME ${_n}.trajectory COMMAND ${_m} trajectory ${CMAKE_CURRENT_SOURCE_DIR}/data/circle.csv)
+add_test(NAME ${_n}.trajectory COMMAND ${_m} trajectory ${STEWART_TRAJECTORY_DATA}/circle.csv)
 set_tests_properties(${_n}.trajectory PROPERTIES PASS_REGULAR_EXPRESSION "\"rows\":9,\"start_s\":0\\.0,\"end_s\":8\\.0")
-add_test(NAME ${_n}.trajectory_broken COMMAND ${_m} trajectory ${CMAKE_CURRENT_SOURCE_DIR}/data/broken.csv)
+add_test(NAME ${_n}.trajectory_broken COMMAND ${_m} trajectory ${STEWART_TRAJECTORY_DATA}/broken.csv)
 set_tests_properties(${_n}.trajectory_broken PROPERTIES WILL_FAIL TRUE)
-add_test(NAME ${_n}.trajectory_broken_says_line COMMAND sh -c "${_m} trajectory ${CMAKE_CURRENT_SOURCE_DIR}/data/broken.csv 2>&1; true")
+add_test(NAME ${_n}.trajectory_broken_says_line COMMAND sh -c "${_m} trajectory ${STEWART_TRAJECTORY_DATA}/broken.csv 2>&1; true")
 set_tests_properties(${_n}.trajectory_broken_says_line PROPERTIES PASS_REGULAR_EXPRESSION "broken.csv:3: expected 7 fields")
 foreach(bad "ik 1 2" "ik 0 0 0.32 0 0 nan" "fk 1 2 3 4 5 6 --guess 1" "lqr --design x" "--profile moon ik 0 0 0.3 0 0 0" "explode")
   string(REPLACE " " ";" _args "${bad}")
@@ -168,50 +166,9 @@ add_test(NAME ${STEWART_TEST_PREFIX}.soak_10_minutes
          COMMAND $<TARGET_FILE:stewart_soak> --hours 0.1667 --jobs 2 --seed 1 --faults random)
 set_tests_properties(${STEWART_TEST_PREFIX}.soak_10_minutes PROPERTIES PROCESSORS 2)
 add_test(NAME ${_n2}.streams_a_trajectory
-         COMMAND ${_s} --trajectory ${CMAKE_CURRENT_SOURCE_DIR}/data/circle.csv --quiet)
+         COMMAND ${_s} --trajectory ${STEWART_TRAJECTORY_DATA}/circle.csv --quiet)
 set_tests_properties(${_n2}.streams_a_trajectory PROPERTIES PASS_REGULAR_EXPRESSION "\"ok\":true.*\"faults\":\\[\\]")
 add_test(NAME ${_n2}.broken_trajectory_says_line
-         COMMAND sh -c "${_s} --trajectory ${CMAKE_CURRENT_SOURCE_DIR}/data/broken.csv --quiet 2>&1; test $? -eq 1")
+         COMMAND sh -c "${_s} --trajectory ${STEWART_TRAJECTORY_DATA}/broken.csv --quiet 2>&1; test $? -eq 1")
 set_tests_properties(${_n2}.broken_trajectory_says_line PROPERTIES PASS_REGULAR_EXPRESSION "broken\\.csv:3: ")
 
-# The MCAP writer against a reader written from the specification.
-add_executable(mcap_tests mcap_writer_test.cpp)
-target_link_libraries(mcap_tests PRIVATE stewart_record stewart_warnings ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
-add_test(NAME ${STEWART_TEST_PREFIX}.mcap COMMAND mcap_tests)
-
-# The same writer's file read by @mcap/core (tools/node, installed by toolchain/deps.sh):
-# indexed and streamed with CRC validation, every message found.
-add_executable(make_mcap_sample make_mcap_sample.cpp)
-target_link_libraries(make_mcap_sample PRIVATE stewart_record stewart_warnings)
-add_test(NAME ${STEWART_TEST_PREFIX}.mcap_independent_reader
-         COMMAND sh -c "$<TARGET_FILE:make_mcap_sample> $1 && node ${PROJECT_SOURCE_DIR}/tools/node/mcap_check.mjs $1"
-                 sh ${CMAKE_CURRENT_BINARY_DIR}/sample.mcap)
-set_tests_properties(${STEWART_TEST_PREFIX}.mcap_independent_reader PROPERTIES PASS_REGULAR_EXPRESSION
-  "\"indexed\":750,\"streamed\":750,\"perTopic\":\\{\"/sample/json\":500,\"/sample/raw\":250\\}")
-
-# The operator's side: transports, session, parameters, PlotJuggler, the MCAP reader.
-add_executable(station_tests station_test.cpp)
-target_link_libraries(station_tests PRIVATE stewart_station stewart_record stewart_warnings util
-                      ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
-add_test(NAME ${STEWART_TEST_PREFIX}.station COMMAND station_tests)
-
-# stewartctl and the twin as two processes, end to end (about 45 s of real time).
-add_test(NAME ${STEWART_TEST_PREFIX}.stewartctl_e2e
-         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/stewartctl_e2e.py $<TARGET_FILE_DIR:stewartctl>
-                 ${PROJECT_SOURCE_DIR}/tools/node/mcap_check.mjs)
-set_tests_properties(${STEWART_TEST_PREFIX}.stewartctl_e2e PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "all passed")
-
-# The browser HMI's server side: paths, access, requests, geometry, the tabs' queues.
-add_executable(hmi_tests hmi_test.cpp)
-target_link_libraries(hmi_tests PRIVATE stewart_hmi stewart_warnings ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
-add_test(NAME ${STEWART_TEST_PREFIX}.hmi COMMAND hmi_tests)
-
-# The page in Debian's Chromium against `stewartctl serve --twin` (about 90 s of real time),
-# screenshots in build/<preset>/hmi. Not under the sanitizers: the page and the browser are
-# what is tested, and the sanitized build runs the same server through hmi_tests.
-if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
-  add_test(NAME ${STEWART_TEST_PREFIX}.hmi_browser
-           COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/hmi_browser.mjs $<TARGET_FILE:stewartctl> ${CMAKE_BINARY_DIR}/hmi)
-  set_tests_properties(${STEWART_TEST_PREFIX}.hmi_browser PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE
-                       PASS_REGULAR_EXPRESSION "hmi browser: [1-9][0-9]* passed, 0 failed")
-endif()

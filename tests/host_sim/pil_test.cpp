@@ -11,7 +11,7 @@
 namespace stewart::sim {
 namespace {
 
-// The budgets of the issue (README: measured 1,860 and 135,210 over the 60 s step). Under
+// The budgets of the issue (docs/zynq.md: measured 1,860 and 135,210 over the 60 s step). Under
 // icount the counts are deterministic, so a run over a budget is a regression, not noise.
 constexpr long long kSlowStepBudget_insns = 150000;
 constexpr long long kFastTickBudget_insns = 2000;

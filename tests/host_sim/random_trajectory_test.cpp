@@ -8,7 +8,7 @@
 #include "model/kinematics.hpp"
 #include "params/profile.hpp"
 #include "runtime/command_check.hpp"
-#include "scenarios/trajectory.hpp"
+#include "trajectory/trajectory.hpp"
 
 namespace {
 

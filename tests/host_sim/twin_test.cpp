@@ -26,7 +26,7 @@
 #include "runtime/firmware.hpp"
 #include "runtime/param_store.hpp"
 #include "sil/realtime_twin.hpp"
-#include "station/command_signer.hpp"
+#include "link/command_signer.hpp"
 #include "udp.hpp"
 
 namespace stewart::sim {

@@ -15,7 +15,7 @@
 #include "zynq_boot_report.hpp"
 #include "protocol/link_frame.hpp"
 #include "protocol/link_messages.hpp"
-#include "station/command_signer.hpp"
+#include "link/command_signer.hpp"
 #include "runtime/faults.hpp"
 #include "runtime/firmware.hpp"
 

@@ -23,7 +23,7 @@
 #include "protocol/link_frame.hpp"
 #include "protocol/link_messages.hpp"
 #include "runtime/slot_store.hpp"
-#include "station/command_signer.hpp"
+#include "link/command_signer.hpp"
 
 namespace stewart::sim {
 namespace {

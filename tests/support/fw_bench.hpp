@@ -25,7 +25,7 @@
 #include "protocol/link_frame.hpp"
 #include "protocol/link_messages.hpp"
 #include "runtime/firmware.hpp"
-#include "station/command_signer.hpp"
+#include "link/command_signer.hpp"
 #include "support/alloc_guard.hpp"
 
 namespace stewart::test {

@@ -1,0 +1,634 @@
+#include "hmi/hmi_bridge.hpp"
+
+#include <dirent.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+
+#include "hmi/hmi_tables.hpp"
+#include "runtime/calibration_routine.hpp"
+#include "runtime/firmware.hpp"
+#include "runtime/scenario_ids.hpp"
+#include "link/telemetry_view.hpp"
+
+namespace stewart::hmi {
+
+using json = nlohmann::ordered_json;
+using protocol::MsgType;
+using runtime::Mode;
+using station::Outcome;
+
+namespace {
+
+protocol::Command plain(MsgType t) {
+  protocol::Command c{};
+  c.type = t;
+  return c;
+}
+
+model::Vec6 to_vec6(const float* v) {
+  model::Vec6 q;
+  for (int i = 0; i < 6; ++i) q(i) = static_cast<double>(v[i]);
+  return q;
+}
+
+json telemetry_message(const char* type, const protocol::Telemetry& t, std::int64_t host_ns) {
+  return {{"type", type}, {"host_ns", host_ns}, {"t", station::telemetry_json(t)}};
+}
+
+}  // namespace
+
+HmiBridge::HmiBridge(station::LinkSession& session, HmiServer& server, const params::Profile& profile, BridgeConfig config)
+    : session_(session), server_(server), profile_(profile), config_(std::move(config)),
+      limits_(runtime::make_command_limits(profile)) {
+  session_.set_telemetry_sink([](const protocol::Telemetry& t, void* ctx) { static_cast<HmiBridge*>(ctx)->on_telemetry(t); },
+                              this);
+}
+
+HmiBridge::~HmiBridge() { session_.set_telemetry_sink(nullptr, nullptr); }
+
+void HmiBridge::on_telemetry(const protocol::Telemetry& t) {
+  const std::int64_t now = station::host_now_ns();
+  if (config_.live != nullptr) config_.live->publish(t, now);
+  if (tabs_.empty()) return;
+  server_.broadcast(telemetry_message("telemetry", t, now).dump(), true);
+}
+
+std::string HmiBridge::who(std::uint64_t client) const {
+  const auto it = tabs_.find(client);
+  return "tab " + std::to_string(client) + (it == tabs_.end() ? "" : " (" + it->second.peer + ")");
+}
+
+void HmiBridge::event(const char* level, const std::string& text) {
+  std::fprintf(stderr, "stewartctl serve: %s\n", text.c_str());
+  server_.broadcast(json{{"type", "event"}, {"level", level}, {"host_ns", station::host_now_ns()}, {"text", text}}.dump());
+}
+
+void HmiBridge::answer(std::uint64_t client, const Request& r, bool ok, const std::string& text, json extra) {
+  json j{{"type", "result"}, {"id", r.id}, {"op", to_string(r.op)}, {"ok", ok}, {"text", text}};
+  for (auto it = extra.begin(); it != extra.end(); ++it) j[it.key()] = it.value();
+  server_.send(client, j.dump());
+}
+
+bool HmiBridge::moving() const {
+  const auto m = static_cast<Mode>(session_.telemetry().mode);
+  return m == Mode::run || m == Mode::calibrate;
+}
+
+void HmiBridge::stop_motion(const std::string& why) {
+  feeder_.reset();
+  const Outcome d = session_.request(plain(MsgType::disarm), config_.timeout_ms);
+  event(d.acked() ? "warn" : "error", why + ": disarm " + station::describe(d));
+}
+
+void HmiBridge::send_hello(std::uint64_t client) {
+  json hello{{"type", "hello"},
+             {"you", client},
+             {"server", "stewartctl serve"},
+             {"link_name", config_.link_name},
+             {"heartbeat_period_ms", station::LinkSession::kHeartbeatPeriodMs},
+             {"controller_silence_ms", kControllerSilenceMs},
+             {"profile", profile_.name},
+             {"tables", protocol_tables_json()},
+             {"geometry", geometry_json(profile_, limits_)}};
+  server_.send(client, hello.dump());
+}
+
+void HmiBridge::send_status() {
+  const HmiServerStats st = server_.stats();
+  json s{{"type", "status"},
+         {"host_ns", station::host_now_ns()},
+         {"link_name", config_.link_name},
+         {"link", station::health_json(session_)},
+         {"heartbeat", session_.heartbeat()},
+         {"controller", controller_},
+         {"tabs", tabs_.size()},
+         {"frames_dropped_for_slow_tabs", st.dropped}};
+  if (controller_ != 0) s["controller_peer"] = tabs_.count(controller_) != 0 ? tabs_.at(controller_).peer : "";
+  if (recorder_) {
+    s["recording"] = {{"file", recording_file_}, {"messages", recorder_->messages()}};
+  } else {
+    s["recording"] = nullptr;
+  }
+  if (feeder_) {
+    s["stream"] = {{"name", stream_name_}, {"progress_s", feeder_->progress_s()}, {"length_s", feeder_->length_s()},
+                   {"sent", feeder_->sent()}};
+  } else {
+    s["stream"] = nullptr;
+  }
+  s["calibration_pending"] = calibration_pending_;
+  server_.broadcast(s.dump());
+}
+
+bool HmiBridge::refresh_table(std::string& error) {
+  std::vector<station::ParamRow> rows;
+  if (!station::read_param_table(session_, config_.timeout_ms, rows, error)) return false;
+  rows_ = std::move(rows);
+  // Goto and the sliders are judged with the platform's own soft-limit margin.
+  if (const station::ParamRow* m = station::find_row(rows_, "soft_limit_margin_m")) {
+    limits_ = runtime::make_command_limits(profile_, m->value);
+  }
+  return true;
+}
+
+void HmiBridge::send_params(std::uint64_t client, bool to_all) {
+  json rows = json::array();
+  const json meanings = protocol_tables_json()["param_meanings"];
+  for (const station::ParamRow& r : rows_) {
+    json row = station::row_json(r);
+    row["modes_text"] = station::modes_text(r.modes);
+    if (meanings.contains(r.name)) row["meaning"] = meanings[r.name];
+    rows.push_back(row);
+  }
+  const std::string text = json{{"type", "params"}, {"rows", rows}, {"unsaved", session_.telemetry().params_unsaved != 0}}.dump();
+  if (to_all) {
+    server_.broadcast(text);
+  } else {
+    server_.send(client, text);
+  }
+}
+
+bool HmiBridge::command(std::uint64_t client, const Request& r, protocol::Command c) {
+  const Outcome o = session_.request(c, config_.timeout_ms);
+  json extra = json::object();
+  if (o.kind == Outcome::Kind::nack) {
+    extra["reason"] = protocol::to_string(o.reason);
+    extra["meaning"] = station::meaning(o.reason);
+  }
+  if (o.rtt_ms >= 0) extra["rtt_ms"] = o.rtt_ms;
+  const std::string text = station::describe(o);
+  answer(client, r, o.acked(), text, extra);
+  event(o.acked() ? "info" : "warn", who(client) + ": " + to_string(r.op) + ": " + text);
+  return o.acked();
+}
+
+void HmiBridge::on_event(const HmiEvent& e) {
+  const std::int64_t now = station::host_now_ns();
+  switch (e.kind) {
+    case HmiEvent::Kind::opened:
+      tabs_[e.client] = Tab{e.text, now};
+      send_hello(e.client);
+      event("info", who(e.client) + " opened the page");
+      next_status_ns_ = 0;
+      return;
+    case HmiEvent::Kind::closed: {
+      const std::string name = who(e.client);
+      tabs_.erase(e.client);
+      replays_.erase(e.client);
+      if (e.client == controller_) {
+        controller_ = 0;
+        if (moving()) {
+          stop_motion(name + " was in control and closed");
+        } else {
+          event("info", name + " was in control and closed: no tab is in control");
+        }
+      }
+      next_status_ns_ = 0;
+      return;
+    }
+    case HmiEvent::Kind::text: {
+      auto it = tabs_.find(e.client);
+      if (it == tabs_.end()) return;
+      it->second.last_seen_ns = now;
+      Request r;
+      std::string error;
+      if (!parse_request(e.text, r, error)) {
+        // The id, if there is one, so that the page can say which of its requests it was.
+        const nlohmann::json j = nlohmann::json::parse(e.text, nullptr, false);
+        r.id = j.is_object() && j.contains("id") && j["id"].is_number() ? j["id"].get<double>() : 0.0;
+        server_.send(e.client, json{{"type", "result"}, {"id", r.id}, {"ok", false}, {"text", "refused: " + error}}.dump());
+        return;
+      }
+      on_request(e.client, r);
+      return;
+    }
+  }
+}
+
+void HmiBridge::on_request(std::uint64_t client, const Request& r) {
+  if (needs_control(r.op) && client != controller_) {
+    answer(client, r, false,
+           controller_ == 0 ? "refused: take control first" : "refused: " + who(controller_) + " is in control");
+    return;
+  }
+  switch (r.op) {
+    case Op::alive: return;
+    case Op::take_control:
+      if (controller_ != 0 && controller_ != client && !r.force) {
+        answer(client, r, false, who(controller_) + " is in control; take it over only if that operator agrees",
+               {{"controller", controller_}});
+        return;
+      }
+      if (controller_ != 0 && controller_ != client) event("warn", who(client) + " took control from " + who(controller_));
+      else event("info", who(client) + " is in control");
+      controller_ = client;
+      answer(client, r, true, "in control");
+      next_status_ns_ = 0;
+      return;
+    case Op::release_control:
+      if (controller_ == client) {
+        controller_ = 0;
+        event("info", who(client) + " released control");
+      }
+      answer(client, r, true, "released");
+      next_status_ns_ = 0;
+      return;
+    case Op::disarm:
+      if (feeder_) feeder_.reset();
+      command(client, r, plain(MsgType::disarm));
+      return;
+    case Op::arm: command(client, r, plain(MsgType::arm)); return;
+    case Op::hold:
+      feeder_.reset();
+      command(client, r, plain(MsgType::hold));
+      return;
+    case Op::clear: command(client, r, plain(MsgType::clear_fault)); return;
+    case Op::check_pose: answer(client, r, true, "checked", {{"check", pose_check_json(limits_, r.pose)}}); return;
+    case Op::go_to: {
+      // The firmware checks again; this says why before anything is sent.
+      const protocol::NackReason pre = runtime::check_goto(limits_, to_vec6(session_.telemetry().reference), r.pose,
+                                                           r.duration_s);
+      if (pre != protocol::NackReason::none) {
+        answer(client, r, false, std::string("not sent: ") + protocol::to_string(pre) + " (" + station::meaning(pre) + ")",
+               {{"reason", protocol::to_string(pre)}, {"check", pose_check_json(limits_, r.pose)}});
+        return;
+      }
+      protocol::Command g = plain(MsgType::goto_pose);
+      for (int i = 0; i < 6; ++i) g.pose[i] = static_cast<float>(r.pose(i));
+      g.duration_ms = static_cast<std::uint32_t>(std::llround(r.duration_s * 1000.0));
+      feeder_.reset();
+      command(client, r, g);
+      return;
+    }
+    case Op::run: {
+      protocol::Command c = plain(MsgType::run_scenario);
+      c.scenario = static_cast<std::uint8_t>(runtime::scenario_id(r.scenario));
+      feeder_.reset();
+      command(client, r, c);
+      return;
+    }
+    case Op::select_controller: {
+      protocol::Command c = plain(MsgType::select_controller);
+      c.controller = static_cast<std::uint8_t>(r.controller);
+      command(client, r, c);
+      return;
+    }
+    case Op::stream: {
+      auto traj = std::make_unique<scenarios::Trajectory>();
+      scenarios::TrajectoryError err;
+      if (!traj->parse(r.csv, r.smoothing, err)) {
+        answer(client, r, false,
+               "not sent: " + r.name + (err.line > 0 ? ":" + std::to_string(err.line) : "") + ": " + err.message);
+        return;
+      }
+      if (static_cast<Mode>(session_.telemetry().mode) != Mode::run) {
+        answer(client, r, false, "not sent: arm first (the platform is " +
+                                     std::string(station::mode_name(session_.telemetry().mode)) + ")");
+        return;
+      }
+      feeder_.reset();
+      trajectory_ = std::move(traj);
+      feeder_ = std::make_unique<station::StreamFeeder>(*trajectory_);
+      stream_name_ = r.name.empty() ? "trajectory" : r.name;
+      stream_client_ = client;
+      char what[160];
+      std::snprintf(what, sizeof what, "streaming %s (%zu rows, %.1f s)", stream_name_.c_str(), trajectory_->rows(),
+                    feeder_->length_s());
+      answer(client, r, true, what, {{"rows", trajectory_->rows()}, {"length_s", feeder_->length_s()}});
+      event("info", who(client) + ": " + what);
+      return;
+    }
+    case Op::stop_stream:
+      if (feeder_) {
+        feeder_.reset();
+        command(client, r, plain(MsgType::hold));
+      } else {
+        answer(client, r, true, "no stream is running");
+      }
+      return;
+    case Op::calibrate:
+    case Op::calibrate_save:
+    case Op::calibrate_discard: do_calibration(client, r); return;
+    case Op::param_list:
+    case Op::param_set:
+    case Op::param_save:
+    case Op::param_reset:
+    case Op::param_backup:
+    case Op::param_restore: do_params(client, r); return;
+    case Op::record_start:
+    case Op::record_stop:
+    case Op::recordings:
+    case Op::replay:
+    case Op::replay_stop: do_recording(client, r); return;
+  }
+}
+
+void HmiBridge::do_calibration(std::uint64_t client, const Request& r) {
+  std::string error;
+  if (r.op == Op::calibrate) {
+    // What the calibration replaces, so that "discard" can put it back.
+    if (!refresh_table(error)) {
+      answer(client, r, false, "not started: the parameter table: " + error);
+      return;
+    }
+    before_calibration_ = rows_;
+    protocol::Command c = plain(MsgType::calibrate);
+    c.calibrate_flags = 0;  // applied, not saved, until the operator says
+    calibration_pending_ = command(client, r, c);
+    return;
+  }
+  if (!calibration_pending_) {
+    answer(client, r, false, "no calibration is waiting to be saved or discarded");
+    return;
+  }
+  if (r.op == Op::calibrate_save) {
+    const Outcome o = session_.request(plain(MsgType::param_save), config_.timeout_ms * 3);
+    if (o.acked()) calibration_pending_ = false;
+    answer(client, r, o.acked(), "save: " + station::describe(o));
+    event(o.acked() ? "info" : "warn", who(client) + ": calibration saved: " + station::describe(o));
+  } else {
+    if (!refresh_table(error)) {
+      answer(client, r, false, "the parameter table: " + error);
+      return;
+    }
+    int restored = 0, failed = 0;
+    for (const station::ParamRow& before : before_calibration_) {
+      const station::ParamRow* now = station::find_row(rows_, before.name);
+      if (now == nullptr || now->modes == 0 || now->value == before.value) continue;
+      protocol::Command s = plain(MsgType::param_set);
+      s.param_id = now->id;
+      s.param_value = before.value;
+      (session_.request(s, config_.timeout_ms).acked() ? restored : failed) += 1;
+    }
+    calibration_pending_ = failed != 0;
+    const std::string text = "discarded: " + std::to_string(restored) + " parameters put back" +
+                             (failed != 0 ? ", " + std::to_string(failed) + " refused" : "");
+    answer(client, r, failed == 0, text);
+    event(failed == 0 ? "info" : "warn", who(client) + ": calibration " + text);
+  }
+  if (refresh_table(error)) send_params(client, true);
+}
+
+void HmiBridge::do_params(std::uint64_t client, const Request& r) {
+  std::string error;
+  if (rows_.empty() || r.op == Op::param_list || r.op == Op::param_backup) {
+    if (!refresh_table(error)) {
+      answer(client, r, false, "the parameter table: " + error);
+      return;
+    }
+  }
+  switch (r.op) {
+    case Op::param_list:
+      send_params(client, false);
+      answer(client, r, true, std::to_string(rows_.size()) + " parameters");
+      return;
+    case Op::param_backup:
+      answer(client, r, true, std::to_string(rows_.size()) + " parameters", {{"backup", station::backup_json(rows_)}});
+      return;
+    case Op::param_set: {
+      const station::ParamRow* row = station::find_row(rows_, r.name);
+      if (row == nullptr) {
+        answer(client, r, false, "the platform has no parameter '" + r.name + "'");
+        return;
+      }
+      protocol::Command s = plain(MsgType::param_set);
+      s.param_id = row->id;
+      s.param_value = r.value;
+      const Outcome o = session_.request(s, config_.timeout_ms);
+      std::string text = row->name + " = " + json(r.value).dump() + " " + row->unit + ": " + station::describe(o);
+      if (o.kind == Outcome::Kind::nack && o.reason == protocol::NackReason::out_of_range) {
+        text += " (takes " + json(row->min).dump() + " .. " + json(row->max).dump() + ")";
+      }
+      answer(client, r, o.acked(), text);
+      event(o.acked() ? "info" : "warn", who(client) + ": param set " + text);
+      break;
+    }
+    case Op::param_save: command(client, r, plain(MsgType::param_save)); break;
+    case Op::param_reset: {
+      protocol::Command s = plain(MsgType::param_reset);
+      if (r.all) {
+        s.param_id = 0xFFFF;
+      } else {
+        const station::ParamRow* row = station::find_row(rows_, r.name);
+        if (row == nullptr) {
+          answer(client, r, false, "the platform has no parameter '" + r.name + "'");
+          return;
+        }
+        s.param_id = row->id;
+      }
+      command(client, r, s);
+      break;
+    }
+    case Op::param_restore: {
+      if (!refresh_table(error)) {
+        answer(client, r, false, "the parameter table: " + error);
+        return;
+      }
+      std::vector<station::RestoreStep> steps;
+      std::vector<std::string> problems;
+      if (!station::plan_restore(r.backup, rows_, steps, problems)) {
+        answer(client, r, false, "nothing was sent: " + std::to_string(problems.size()) + " problems in the backup",
+               {{"problems", problems}});
+        return;
+      }
+      int failed = 0;
+      std::vector<std::string> refused;
+      for (const station::RestoreStep& s : steps) {
+        protocol::Command set = plain(MsgType::param_set);
+        set.param_id = s.row->id;
+        set.param_value = s.value;
+        const Outcome o = session_.request(set, config_.timeout_ms);
+        if (!o.acked()) {
+          ++failed;
+          refused.push_back(s.row->name + ": " + station::describe(o));
+        }
+      }
+      std::string text = std::to_string(steps.size() - static_cast<std::size_t>(failed)) + " changed, " +
+                         std::to_string(failed) + " refused";
+      if (failed == 0 && r.save && !steps.empty()) {
+        const Outcome o = session_.request(plain(MsgType::param_save), config_.timeout_ms * 3);
+        text += ", save: " + station::describe(o);
+        if (!o.acked()) failed = 1;
+      }
+      answer(client, r, failed == 0, text, {{"problems", refused}});
+      event(failed == 0 ? "info" : "warn", who(client) + ": param restore: " + text);
+      break;
+    }
+    default: return;
+  }
+  if (refresh_table(error)) send_params(client, true);
+}
+
+void HmiBridge::do_recording(std::uint64_t client, const Request& r) {
+  const std::string& dir = config_.recordings_dir;
+  switch (r.op) {
+    case Op::record_start: {
+      if (recorder_) {
+        answer(client, r, false, "already recording to " + recording_file_);
+        return;
+      }
+      if (session_.tap() != nullptr) {
+        answer(client, r, false, "stewartctl is already recording this link (--record)");
+        return;
+      }
+      if (::mkdir(dir.c_str(), 0755) != 0 && errno != EEXIST) {
+        answer(client, r, false, "cannot make the folder " + dir + ": " + std::strerror(errno));
+        return;
+      }
+      char name[64];
+      const std::time_t now = std::time(nullptr);
+      std::tm tm{};
+      localtime_r(&now, &tm);
+      std::strftime(name, sizeof name, "stewart-%Y%m%d-%H%M%S.mcap", &tm);
+      auto rec = std::make_unique<record::LinkRecorder>(profile_);
+      if (!rec->open(dir + "/" + name, "stewartctl serve")) {
+        answer(client, r, false, "cannot record: " + rec->error());
+        return;
+      }
+      recorder_ = std::move(rec);
+      recording_file_ = name;
+      session_.set_tap(recorder_.get());
+      answer(client, r, true, "recording to " + dir + "/" + name, {{"file", name}});
+      event("info", who(client) + ": recording to " + dir + "/" + name);
+      next_status_ns_ = 0;
+      return;
+    }
+    case Op::record_stop: {
+      if (!recorder_) {
+        answer(client, r, false, "not recording");
+        return;
+      }
+      session_.set_tap(nullptr);
+      const bool ok = recorder_->close();
+      const std::string text = recording_file_ + ": " + std::to_string(recorder_->messages()) + " messages" +
+                               (ok ? "" : ", NOT closed: " + recorder_->error());
+      answer(client, r, ok, text, {{"file", recording_file_}, {"messages", recorder_->messages()}});
+      event(ok ? "info" : "error", who(client) + ": recording stopped: " + text);
+      recorder_.reset();
+      recording_file_.clear();
+      next_status_ns_ = 0;
+      return;
+    }
+    case Op::recordings: {
+      json files = json::array();
+      if (DIR* d = ::opendir(dir.c_str())) {
+        // Bounded: the first 500 entries of the folder.
+        for (int k = 0; k < 500; ++k) {
+          const dirent* e = ::readdir(d);
+          if (e == nullptr) break;
+          const std::string n = e->d_name;
+          struct stat st {};
+          if (!recording_name_ok(n) || ::stat((dir + "/" + n).c_str(), &st) != 0 || !S_ISREG(st.st_mode)) continue;
+          files.push_back({{"file", n}, {"bytes", st.st_size}, {"mtime", st.st_mtime}});
+        }
+        ::closedir(d);
+      }
+      std::sort(files.begin(), files.end(), [](const json& a, const json& b) { return a["file"] > b["file"]; });
+      answer(client, r, true, std::to_string(files.size()) + " recordings in " + dir, {{"files", files}, {"dir", dir}});
+      return;
+    }
+    case Op::replay: {
+      if (replays_.size() >= kMaxReplays && replays_.count(client) == 0) {
+        answer(client, r, false, "too many replays at once");
+        return;
+      }
+      if (r.file == recording_file_) {
+        answer(client, r, false, "that recording is still being written");
+        return;
+      }
+      Replay rp;
+      rp.transport = std::make_unique<record::ReplayTransport>();
+      if (!rp.transport->open(dir + "/" + r.file, r.speed)) {
+        answer(client, r, false, rp.transport->error());
+        return;
+      }
+      rp.session = std::make_unique<station::LinkSession>(*rp.transport, nullptr);
+      rp.file = r.file;
+      const double length = rp.transport->duration_s();
+      replays_[client] = std::move(rp);
+      answer(client, r, true, "replaying " + r.file, {{"duration_s", length}, {"file", r.file}});
+      return;
+    }
+    case Op::replay_stop:
+      replays_.erase(client);
+      answer(client, r, true, "replay stopped");
+      server_.send(client, json{{"type", "replay_end"}, {"why", "stopped"}}.dump());
+      return;
+    default: return;
+  }
+}
+
+void HmiBridge::watch_controller() {
+  if (controller_ == 0) return;
+  const auto it = tabs_.find(controller_);
+  if (it == tabs_.end()) return;
+  const std::int64_t silent_ms = (station::host_now_ns() - it->second.last_seen_ns) / 1000000;
+  // A still platform waits for its operator: a tab in the background or busy keeps control
+  // (a tab that has gone closes its WebSocket, or the WebSocket's keep-alive ends it).
+  if (silent_ms <= kControllerSilenceMs || !moving()) return;
+  const std::string name = who(controller_);
+  controller_ = 0;
+  next_status_ns_ = 0;
+  stop_motion(name + " was in control and has been silent for " + std::to_string(silent_ms) + " ms");
+}
+
+void HmiBridge::feed_stream() {
+  if (!feeder_) return;
+  const station::StreamFeeder::State s = feeder_->step(session_, config_.timeout_ms);
+  if (s == station::StreamFeeder::State::feeding) return;
+  const std::string text = s == station::StreamFeeder::State::done
+                               ? "done, " + std::to_string(feeder_->sent()) + " points"
+                               : s == station::StreamFeeder::State::stopped ? "stopped: the platform left RUN"
+                                                                             : feeder_->failure();
+  event(s == station::StreamFeeder::State::done ? "info" : "warn", "stream " + stream_name_ + ": " + text);
+  feeder_.reset();
+  next_status_ns_ = 0;
+}
+
+void HmiBridge::pump_replays() {
+  for (auto it = replays_.begin(); it != replays_.end();) {
+    Replay& rp = it->second;
+    const std::uint32_t before = rp.session->health().telemetry;
+    rp.session->poll(0);
+    if (rp.session->health().telemetry != before) {
+      server_.send(it->first, telemetry_message("replay", rp.session->telemetry(), station::host_now_ns()).dump(), true);
+    }
+    if (rp.transport->finished()) {
+      server_.send(it->first, json{{"type", "replay_end"}, {"why", "finished"}, {"file", rp.file}}.dump());
+      it = replays_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+void HmiBridge::step(int poll_ms) {
+  HmiEvent e;
+  for (int k = 0; k < kEventsPerStep && server_.pop(e); ++k) on_event(e);
+  watch_controller();
+  feed_stream();
+  pump_replays();
+  const std::int64_t now = station::host_now_ns();
+  if (now >= next_status_ns_) {
+    next_status_ns_ = now + static_cast<std::int64_t>(kStatusPeriodMs) * 1000000;
+    send_status();
+  }
+  session_.poll(feeder_ || !replays_.empty() ? std::min(poll_ms, 2) : poll_ms);
+}
+
+void HmiBridge::finish(const char* why) {
+  if (moving()) stop_motion(std::string("stewartctl serve is stopping (") + why + ")");
+  if (recorder_) {
+    session_.set_tap(nullptr);
+    recorder_->close();
+    event("info", "recording " + recording_file_ + " closed");
+    recorder_.reset();
+  }
+  server_.broadcast(json{{"type", "bye"}, {"why", why}}.dump());
+}
+
+}  // namespace stewart::hmi

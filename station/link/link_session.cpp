@@ -1,0 +1,269 @@
+#include "link/link_session.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+
+namespace stewart::station {
+
+using protocol::MsgType;
+using protocol::NackReason;
+
+namespace {
+
+// How many commands are remembered for their answers; a verb waits for one at a time, the
+// heartbeats run alongside.
+constexpr std::size_t kPendingKept = 64;
+
+}  // namespace
+
+std::int64_t host_now_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_REALTIME, &t);
+  return static_cast<std::int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
+}
+
+bool LinkSession::send(protocol::Command c, std::uint16_t& seq) {
+  c.seq = next_seq_++;
+  if (next_seq_ == 0) next_seq_ = 1;
+  seq = c.seq;
+  std::uint8_t payload[protocol::kLinkMaxPayload];
+  const bool sign = signer_ != nullptr && c.type != MsgType::provision_key;
+  const std::size_t n = sign ? signer_->encode(c, CommandSigner::wall_stamp(), payload, sizeof payload)
+                             : protocol::encode_command(c, payload, sizeof payload);
+  if (n == 0) {
+    health_.transport_error = "the command does not encode";
+    return false;
+  }
+  std::uint8_t frame[protocol::kLinkMaxFrame];
+  const std::size_t len = protocol::encode_link_frame(payload, n, frame, sizeof frame);
+  const std::int64_t now = host_now_ns();
+  if (tap_ != nullptr) {
+    tap_->on_payload(Direction::to_platform, payload, n, now);
+    tap_->on_bytes(Direction::to_platform, frame, len, now);
+  }
+  Pending pending;
+  pending.type = c.type;
+  pending.seq = c.seq;
+  pending.sent_ns = now;
+  pending_.push_back(std::move(pending));
+  if (pending_.size() > kPendingKept) pending_.pop_front();
+  if (!transport_.write(frame, len)) {
+    health_.transport_error = transport_.error();
+    return false;
+  }
+  return true;
+}
+
+Outcome LinkSession::request(const protocol::Command& c, int timeout_ms) {
+  const std::int64_t end = host_now_ns() + static_cast<std::int64_t>(timeout_ms) * 1000000;
+  bool resent_for_session = false;
+  for (;;) {
+    const int left_ms = static_cast<int>(std::max<std::int64_t>(0, (end - host_now_ns()) / 1000000));
+    Outcome o = request_once(c, left_ms);
+    if (o.kind != Outcome::Kind::nack || signer_ == nullptr) return o;
+    // The platform restarted (or this host never spoke to it): the nack taught the signer
+    // this boot's session, so the same command goes once more, signed for it.
+    if (o.reason == NackReason::other_session && !resent_for_session) {
+      resent_for_session = true;
+      continue;
+    }
+    // The platform is still storing its new session (a boot's first moments).
+    if (o.reason == NackReason::session_unsaved && (end - host_now_ns()) / 1000000 > kSessionWaitMs) {
+      wait_until([] { return false; }, kSessionWaitMs);
+      continue;
+    }
+    return o;
+  }
+}
+
+Outcome LinkSession::request_once(const protocol::Command& c, int timeout_ms) {
+  Outcome o;
+  if (!send(c, o.seq)) {
+    o.kind = Outcome::Kind::send_failed;
+    return o;
+  }
+  const std::uint16_t seq = o.seq;
+  wait_until([&] {
+    const Pending* p = find(seq);
+    return p == nullptr || p->answered;
+  }, timeout_ms);
+  Pending* p = find(seq);
+  if (p == nullptr || !p->answered) return o;  // timeout
+  o.kind = p->reply.type == MsgType::ack ? Outcome::Kind::ack : Outcome::Kind::nack;
+  o.reason = p->reply.reason;
+  o.rtt_ms = static_cast<double>(p->answered_ns - p->sent_ns) * 1e-6;
+  o.values = std::move(p->values);
+  o.pages = std::move(p->pages);
+  return o;
+}
+
+bool LinkSession::poll(int timeout_ms) {
+  const std::int64_t now = host_now_ns();
+  if (heartbeat_ && now >= next_heartbeat_ns_) {
+    next_heartbeat_ns_ = now + static_cast<std::int64_t>(kHeartbeatPeriodMs) * 1000000;
+    protocol::Command hb{};
+    hb.type = MsgType::heartbeat;
+    std::uint16_t seq = 0;
+    if (send(hb, seq)) ++health_.heartbeats_sent;
+  }
+  if (heartbeat_) {
+    const std::int64_t to_next = (next_heartbeat_ns_ - host_now_ns()) / 1000000;
+    timeout_ms = std::max(0, std::min<int>(timeout_ms, static_cast<int>(to_next)));
+  }
+  std::uint8_t buf[2048];
+  const long n = transport_.read(buf, sizeof buf, timeout_ms);
+  if (n < 0) {
+    health_.transport_error = transport_.error();
+    return false;
+  }
+  if (n == 0) return true;
+  const std::int64_t at = host_now_ns();
+  if (tap_ != nullptr) tap_->on_bytes(Direction::from_platform, buf, static_cast<std::size_t>(n), at);
+  decoder_.feed(buf, static_cast<std::size_t>(n), [&](const std::uint8_t* p, std::size_t len) {
+    if (tap_ != nullptr) tap_->on_payload(Direction::from_platform, p, len, at);
+    handle(p, len, at);
+  });
+  health_.frames = decoder_.counters();
+  return true;
+}
+
+void LinkSession::note_seq(std::uint16_t seq) {
+  // The platform numbers everything it sends (telemetry, replies, pages) from one counter,
+  // so a gap in it is a message this end never got. A gap of more than a minute of frames
+  // is a reboot, not a loss.
+  if (have_seq_) {
+    const std::uint16_t gap = static_cast<std::uint16_t>(seq - last_seq_ - 1U);
+    if (gap < 6000U) health_.telemetry_lost += gap;
+  }
+  have_seq_ = true;
+  last_seq_ = seq;
+}
+
+void LinkSession::handle(const std::uint8_t* p, std::size_t n, std::int64_t now_ns) {
+  health_.last_frame_ns = now_ns;
+  protocol::Telemetry t{};
+  if (protocol::decode_telemetry(p, n, t) == protocol::LinkDecode::ok) {
+    note_seq(t.seq);
+    telemetry_ = t;
+    // The session the platform announces: a host that hears telemetry signs its first
+    // command for this boot without a refusal first.
+    if (signer_ != nullptr) signer_->set_session(t.session);
+    ++health_.telemetry;
+    health_.last_telemetry_ns = now_ns;
+    if (sink_ != nullptr) sink_(telemetry_, sink_ctx_);
+    return;
+  }
+  protocol::Reply r{};
+  if (protocol::decode_reply(p, n, r) == protocol::LinkDecode::ok) {
+    note_seq(r.seq);
+    Pending* q = find(r.command_seq);
+    if (q == nullptr || q->type != r.command || q->answered) return;  // not ours, or a duplicate
+    q->answered = true;
+    q->reply = r;
+    q->answered_ns = now_ns;
+    // Only a reply to a command of ours: the session of the boot that answered it.
+    if (signer_ != nullptr) signer_->set_session(r.session);
+    note_rtt(static_cast<double>(now_ns - q->sent_ns) * 1e-6);
+    if (r.command == MsgType::heartbeat) {
+      if (r.type == MsgType::ack) {
+        ++health_.heartbeat_acks;
+        health_.heartbeat_nack = NackReason::none;
+      } else {
+        health_.heartbeat_nack = r.reason;
+      }
+    }
+    return;
+  }
+  protocol::ParamValue v{};
+  if (protocol::decode_param_value(p, n, v) == protocol::LinkDecode::ok) {
+    note_seq(v.seq);
+    if (Pending* q = find(v.command_seq)) q->values.push_back(v);
+    return;
+  }
+  protocol::ParamPage page{};
+  if (protocol::decode_param_page(p, n, page) == protocol::LinkDecode::ok) {
+    note_seq(page.seq);
+    if (Pending* q = find(page.command_seq)) q->pages.push_back(page);
+    return;
+  }
+  protocol::Timing timing{};
+  if (protocol::decode_timing(p, n, timing) == protocol::LinkDecode::ok) {
+    note_seq(timing.seq);
+    timing_ = timing;
+    have_timing_ = true;
+  }
+}
+
+LinkSession::Pending* LinkSession::find(std::uint16_t seq) {
+  for (auto it = pending_.rbegin(); it != pending_.rend(); ++it) {
+    if (it->seq == seq) return &*it;
+  }
+  return nullptr;
+}
+
+void LinkSession::note_rtt(double ms) {
+  health_.rtt_last_ms = ms;
+  rtts_.push_back(ms);
+  if (rtts_.size() > kRttWindow) rtts_.pop_front();
+  std::vector<double> sorted(rtts_.begin(), rtts_.end());
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+  health_.rtt_median_ms = sorted[sorted.size() / 2];
+}
+
+double LinkSession::telemetry_age_ms() const {
+  if (health_.last_telemetry_ns == 0) return 1e12;
+  return static_cast<double>(host_now_ns() - health_.last_telemetry_ns) * 1e-6;
+}
+
+const char* meaning(NackReason r) {
+  switch (r) {
+    case NackReason::none: return "accepted";
+    case NackReason::bad_length: return "the message has the wrong length for its type";
+    case NackReason::unknown_type: return "the platform does not know this command";
+    case NackReason::bad_version: return "the platform speaks another link version";
+    case NackReason::not_finite: return "a value is not a finite number";
+    case NackReason::outside_workspace: return "the pose is outside the workspace";
+    case NackReason::leg_out_of_range: return "a leg would leave its stroke (less the soft-limit margin)";
+    case NackReason::too_fast: return "a leg would move faster than its actuator can: give it more time";
+    case NackReason::wrong_mode: return "not allowed in the current mode";
+    case NackReason::queue_full: return "the stream queue is full";
+    case NackReason::not_in_order: return "a stream point not later than the one before";
+    case NackReason::bad_argument: return "an unknown scenario or controller, or a duration that is not positive";
+    case NackReason::faulted: return "a fault is latched: clear it first";
+    case NackReason::fault_persists: return "the fault's condition is still present";
+    case NackReason::unknown_param: return "no parameter has this id";
+    case NackReason::out_of_range: return "the value is outside the parameter's range";
+    case NackReason::inconsistent: return "the value would break a rule across parameters (docs/parameters.md)";
+    case NackReason::storage_failed: return "the platform could not store its parameters";
+    case NackReason::busy: return "a save is still being written";
+    case NackReason::read_only: return "this parameter is compiled into the firmware";
+    case NackReason::unsigned_command: return "the command is not signed and the platform wants signatures";
+    case NackReason::no_key: return "the platform has no key yet: provision one over a local line";
+    case NackReason::unknown_key: return "signed with another key id than the platform's";
+    case NackReason::bad_sender: return "a sender id the platform does not take";
+    case NackReason::bad_signature: return "the signature does not match: not the platform's key";
+    case NackReason::replayed: return "a stamp not above this sender's last: another program with the same sender id?";
+    case NackReason::stale: return "the stamp is too far behind the platform's clock";
+    case NackReason::link_lost: return "refused during the link-loss stop (disarm is accepted)";
+    case NackReason::key_present: return "the platform already has a key";
+    case NackReason::not_local: return "keys are provisioned over a local line only";
+    case NackReason::other_session: return "signed for another boot of the platform (a recorded or replayed command)";
+    case NackReason::session_unsaved: return "the platform has not stored this boot's session yet (its parameter store failed?)";
+    case NackReason::pending: return "pending";
+  }
+  return "an unknown reason";
+}
+
+std::string describe(const Outcome& o) {
+  switch (o.kind) {
+    case Outcome::Kind::ack: return "ack";
+    case Outcome::Kind::nack:
+      return std::string("nack: ") + protocol::to_string(o.reason) + " (" + meaning(o.reason) + ")";
+    case Outcome::Kind::timeout: return "no answer (timeout)";
+    case Outcome::Kind::send_failed: return "not sent (the link failed)";
+  }
+  return "?";
+}
+
+}  // namespace stewart::station

@@ -1,0 +1,48 @@
+// What the operator reads about the platform: the status screen of `stewartctl status` and
+// `watch`, and the same facts as JSON (--json, recordings, live streams). Names come from
+// the firmware's own tables (runtime/faults.hpp, the to_string of each enum), never from a
+// copy typed in here.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "protocol/link_messages.hpp"
+#include "link/link_session.hpp"
+
+namespace stewart::station {
+
+// The fault bits as names ("pot_open_3", "link_loss").
+nlohmann::ordered_json fault_names(std::uint32_t bits);
+// Every field of a telemetry frame, decoded and named (units in the names: _m, _rad, _q15).
+nlohmann::ordered_json telemetry_json(const protocol::Telemetry& t);
+// The timing message: each histogram with its bucket bounds, p50/p99 (the bound of the
+// bucket that holds them) and the maximum, in microseconds.
+nlohmann::ordered_json timing_json(const protocol::Timing& t);
+// One line per histogram: "tick late  p50 <= 10 us  p99 <= 50 us  max 61.2 us  (12034 ticks)".
+std::string timing_summary(const protocol::Timing& t);
+// The whole histogram as a table, for `stewartctl timing`.
+std::string timing_table(const protocol::Timing& t);
+// A command as sent (its fields by type, floats in SI units) and a reply, decoded.
+nlohmann::ordered_json command_json(const protocol::Command& c);
+nlohmann::ordered_json reply_json(const protocol::Reply& r);
+// The link's health: ages in ms, counts, round trips.
+nlohmann::ordered_json health_json(const LinkSession& s);
+
+struct StatusView {
+  std::string link_name;
+  bool heartbeat = false;
+  bool color = false;   // ANSI colours (a terminal)
+};
+
+// The one screen: mode, faults by name and meaning, pose against reference, legs, duties,
+// calibration, parameters, link health. Lines end in '\n'.
+std::string status_text(const LinkSession& s, const StatusView& v);
+
+// Words for telemetry's enums.
+const char* mode_name(std::uint8_t mode);
+const char* scenario_name(std::uint8_t scenario);
+
+}  // namespace stewart::station
