@@ -24,6 +24,7 @@ nav:
       - Status: status.md
       - Bringing up a platform: bringup.md
       - Building: building.md
+      - Contributing: contributing.md
   - Using it:
       - Simulation: simulation.md
       - Campaigns: campaigns.md

@@ -5,7 +5,6 @@
 namespace stewart::model {
 
 namespace {
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 }
 
 JointGeometry make_geometry(const params::Geometry& g) {

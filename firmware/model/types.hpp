@@ -18,6 +18,9 @@ using Mat6x12 = Eigen::Matrix<double, 6, 12>;
 // State xi = [q, qdot] with Euler rates. Twist nu = [tdot, omega], omega in {B}.
 // pi, for targets whose C library does not define M_PI (newlib in strict mode).
 inline constexpr double kPi = 3.14159265358979323846;
+// Degrees are for people (the IMU's Euler frames, the operator's poses); the code is in rad.
+inline constexpr double kDegToRad = kPi / 180.0;
+inline constexpr double kRadToDeg = 180.0 / kPi;
 
 namespace idx {
 inline constexpr int kX = 0, kY = 1, kZ = 2, kRoll = 3, kPitch = 4, kYaw = 5;

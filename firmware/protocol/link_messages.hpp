@@ -126,6 +126,13 @@ struct Command {
 
 inline constexpr std::uint8_t kCalibrateSave = 1U << 0;
 
+// A command of type t with every other field zero, for a sender to fill in.
+inline Command make_command(MsgType t) noexcept {
+  Command c{};
+  c.type = t;
+  return c;
+}
+
 struct Reply {
   MsgType type;            // ack or nack
   std::uint16_t seq;       // this message's own number

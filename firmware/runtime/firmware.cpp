@@ -17,7 +17,6 @@ using protocol::NackReason;
 
 constexpr const params::FastLoop& kFast = params::kFastLoop;
 constexpr double kTick_s = 1.0 / kFast.tick_hz;
-constexpr double kDegToRad = model::kPi / 180.0;
 
 constexpr std::uint32_t fast_fault_bits(const fastloop::FastOutputs& o) noexcept {
   return (static_cast<std::uint32_t>(o.open_pot) << kFaultPotOpen0) |
@@ -219,7 +218,7 @@ void Firmware::step_estimator(const LegSample& legs) noexcept {
   z.has_legs = legs_valid;
   if (legs_valid) last_legs_m_ = z.legs_m;
   if (euler_new_) {
-    for (int i = 0; i < 3; ++i) z.euler_rad(i) = static_cast<double>(last_euler_.value[i]) * kDegToRad;
+    for (int i = 0; i < 3; ++i) z.euler_rad(i) = static_cast<double>(last_euler_.value[i]) * model::kDegToRad;
     z.has_euler = true;
   }
   if (gyro_frames_ > 0) {
@@ -235,7 +234,7 @@ void Firmware::step_estimator(const LegSample& legs) noexcept {
   if (!ekf_.initialised()) {
     if (m == Mode::init && legs_valid && euler_seen_) {
       model::Vec3 euler;
-      for (int i = 0; i < 3; ++i) euler(i) = static_cast<double>(last_euler_.value[i]) * kDegToRad;
+      for (int i = 0; i < 3; ++i) euler(i) = static_cast<double>(last_euler_.value[i]) * model::kDegToRad;
       if (ekf_.init(z.legs_m, euler) == estimation::EkfInit::fk_failed) raise(fault_mask(kFaultFk));
     }
     return;

@@ -7,7 +7,6 @@
 
 namespace stewart::sim {
 namespace {
-constexpr double kRadToDeg = 180.0 / model::kPi;
 constexpr double kBitsPerByte = 10.0;  // 8N1
 }  // namespace
 
@@ -56,8 +55,8 @@ ImuSim::ImuSim(const SensorParams& s, double gravity_m_s2, std::uint64_t seed)
   std::uniform_real_distribution<double> eb(-s.euler_bias_deg, s.euler_bias_deg);
   std::uniform_real_distribution<double> rb(-s.rate_bias_deg_s, s.rate_bias_deg_s);
   for (int i = 0; i < 3; ++i) {
-    euler_bias_rad_(i) = eb(rng_) / kRadToDeg;
-    rate_bias_rad_s_(i) = rb(rng_) / kRadToDeg;
+    euler_bias_rad_(i) = eb(rng_) / model::kRadToDeg;
+    rate_bias_rad_s_(i) = rb(rng_) / model::kRadToDeg;
   }
 }
 
@@ -72,8 +71,8 @@ void ImuSim::emit(double t_s, const std::uint8_t* bytes, std::size_t n) {
 }
 
 void ImuSim::advance(double t_s, const PlantState& st) {
-  const double euler_sigma = s_.euler_noise_deg / kRadToDeg;
-  const double rate_sigma = s_.rate_noise_deg_s / kRadToDeg;
+  const double euler_sigma = s_.euler_noise_deg / model::kRadToDeg;
+  const double rate_sigma = s_.rate_noise_deg_s / model::kRadToDeg;
   std::normal_distribution<double> unit(0.0, 1.0);
   const auto euler_noise = [&](std::mt19937_64& g) { return euler_sigma > 0.0 ? euler_sigma * unit(g) : 0.0; };
   const auto rate_noise = [&](std::mt19937_64& g) { return rate_sigma > 0.0 ? rate_sigma * unit(g) : 0.0; };
@@ -110,7 +109,7 @@ void ImuSim::advance(double t_s, const PlantState& st) {
     if (!dropout) emit(next_sample_s_, buf, n);
     pending_.t_s = next_sample_s_ + s_.imu_short_after_s;
     for (int i = 0; i < 3; ++i) {
-      pending_.euler_deg(i) = (st.q(3 + i) + euler_bias_rad_(i) + euler_noise(rng_)) * kRadToDeg;
+      pending_.euler_deg(i) = (st.q(3 + i) + euler_bias_rad_(i) + euler_noise(rng_)) * model::kRadToDeg;
     }
     pending_.valid = true;
     next_sample_s_ += 1.0 / s_.imu_rate_hz;

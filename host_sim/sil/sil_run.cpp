@@ -23,6 +23,7 @@
 #include "runtime/faults.hpp"
 #include "runtime/firmware.hpp"
 #include "runtime/scenario_ids.hpp"
+#include "link/stream_feeder.hpp"
 #include "trajectory/trajectory.hpp"
 #include "link/command_signer.hpp"
 #include "link/telemetry_view.hpp"
@@ -42,8 +43,10 @@ constexpr double kTick_s = 1e-3;
 constexpr double kBootLimit_s = 5.0;
 constexpr double kHoldDuration_s = 10.0;
 constexpr double kMetricWindow_s = 1.0;  // docs/architecture.md 9
-constexpr double kStreamSpacing_s = 0.05;  // a trajectory is streamed as points this far apart
-constexpr double kStreamAhead_s = 0.5;     // ... kept this far ahead of the firmware's time
+// A trajectory is streamed as a host streams it (station::StreamFeeder): points this far
+// apart, kept this far ahead of the firmware's time.
+constexpr double kStreamSpacing_s = station::StreamFeeder::kStreamSpacing_s;
+constexpr double kStreamAhead_s = station::StreamFeeder::kStreamAhead_s;
 constexpr double kProgressAbove_s = 5.0;   // shorter runs need no progress bar
 constexpr std::uint64_t kHeartbeatTicks = 200;  // a heartbeat every 0.2 s, as a host sends them
 // After a calibration, the move to the scenario's first pose: on average at most these
@@ -123,12 +126,6 @@ class LocalTarget final : public Target {
   double leg_min_m_;
   std::string error_;
 };
-
-protocol::Command command(protocol::MsgType t) {
-  protocol::Command c{};
-  c.type = t;
-  return c;
-}
 
 struct MetricAccumulator {
   double final_t = 0, final_l = 0, rms_t = 0, rms_l = 0;
@@ -319,7 +316,7 @@ SilResult run_sil(const SilConfig& c) {
     if (!started && c.calibrate && cal_state < 3) {
       const runtime::Mode mode = fw->mode();
       if (cal_state == 0 && mode == runtime::Mode::idle) {
-        protocol::Command cal = command(protocol::MsgType::calibrate);
+        protocol::Command cal = protocol::make_command(protocol::MsgType::calibrate);
         cal.calibrate_flags = protocol::kCalibrateSave;
         dev.send_command(cal);
         cal_state = 1;
@@ -337,25 +334,25 @@ SilResult run_sil(const SilConfig& c) {
         break;  // never started: the nack is reported below
       }
       if (cal_state >= 1 && (k - cal_tick) % kHeartbeatTicks == 0) {
-        dev.send_command(command(protocol::MsgType::heartbeat));
+        dev.send_command(protocol::make_command(protocol::MsgType::heartbeat));
       }
       if (cal_state < 3 || mode != runtime::Mode::idle) continue;
     }
     if (!started && approach_end == 0U && fw->mode() == runtime::Mode::idle) {
       r.boot_s = t;
       if (c.kinematic) {
-        protocol::Command sel = command(protocol::MsgType::select_controller);
+        protocol::Command sel = protocol::make_command(protocol::MsgType::select_controller);
         sel.controller = static_cast<std::uint8_t>(protocol::ControllerId::kinematic);
         dev.send_command(sel);
       }
-      dev.send_command(command(protocol::MsgType::arm));
+      dev.send_command(protocol::make_command(protocol::MsgType::arm));
       // A calibration leaves the platform at home; the scenarios start at 0.4 m. The
       // operator first moves it to the scenario's first pose, as a user would (the
       // uncalibrated runs keep the paper's experiment: the step from home at t = 0).
       if (r.calibration.run && !streaming && c.scenario != control::Scenario::hold) {
         const Vec6 to = gen.sample(0.0).q;
         const double move_s = approach_time_s(to - truth.q);
-        protocol::Command go = command(protocol::MsgType::goto_pose);
+        protocol::Command go = protocol::make_command(protocol::MsgType::goto_pose);
         for (int i = 0; i < 6; ++i) go.pose[i] = static_cast<float>(to(i));
         go.duration_ms = static_cast<std::uint32_t>(std::lround(move_s * 1000.0));
         dev.send_command(go);
@@ -365,7 +362,7 @@ SilResult run_sil(const SilConfig& c) {
     }
     if (!started && (approach_end != 0U ? k >= approach_end : fw->mode() == runtime::Mode::idle)) {
       if (!streaming) {
-        protocol::Command run = command(protocol::MsgType::run_scenario);
+        protocol::Command run = protocol::make_command(protocol::MsgType::run_scenario);
         run.scenario = static_cast<std::uint8_t>(runtime::scenario_id(c.scenario));
         dev.send_command(run);
       }
@@ -379,25 +376,17 @@ SilResult run_sil(const SilConfig& c) {
     }
     if (!started) {
       if (approach_end != 0U && (approach_end - k) % kHeartbeatTicks == 0) {
-        dev.send_command(command(protocol::MsgType::heartbeat));
+        dev.send_command(protocol::make_command(protocol::MsgType::heartbeat));
       }
       continue;
     }
-    if ((k - start_tick) % kHeartbeatTicks == 0) dev.send_command(command(protocol::MsgType::heartbeat));
+    if ((k - start_tick) % kHeartbeatTicks == 0) dev.send_command(protocol::make_command(protocol::MsgType::heartbeat));
 
     // A streamed trajectory: points a little ahead of the firmware, as a host would send,
     // until the platform faults (a host stops there too: a faulted firmware refuses them).
     while (streaming && fw->mode() != runtime::Mode::fault && next_point_s <= std::fmax(ts, 0.0) + kStreamAhead_s &&
            next_point_s <= duration) {
-      const control::Reference pt = traj.sample(traj.start_s() + next_point_s);
-      protocol::Command sp = command(protocol::MsgType::stream_point);
-      sp.t_ms = static_cast<std::uint32_t>(std::llround(next_point_s * 1000.0));
-      for (int i = 0; i < 6; ++i) {
-        sp.pose[i] = static_cast<float>(pt.q(i));
-        sp.rate[i] = static_cast<float>(pt.qdot(i));
-        sp.accel[i] = static_cast<float>(pt.qddot(i));
-      }
-      dev.send_command(sp);
+      dev.send_command(station::stream_point_at(traj, next_point_s));
       next_point_s += kStreamSpacing_s;
     }
 

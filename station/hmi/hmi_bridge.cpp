@@ -24,12 +24,6 @@ using station::Outcome;
 
 namespace {
 
-protocol::Command plain(MsgType t) {
-  protocol::Command c{};
-  c.type = t;
-  return c;
-}
-
 model::Vec6 to_vec6(const float* v) {
   model::Vec6 q;
   for (int i = 0; i < 6; ++i) q(i) = static_cast<double>(v[i]);
@@ -81,7 +75,7 @@ bool HmiBridge::moving() const {
 
 void HmiBridge::stop_motion(const std::string& why) {
   feeder_.reset();
-  const Outcome d = session_.request(plain(MsgType::disarm), config_.timeout_ms);
+  const Outcome d = session_.request(protocol::make_command(MsgType::disarm), config_.timeout_ms);
   event(d.acked() ? "warn" : "error", why + ": disarm " + station::describe(d));
 }
 
@@ -239,14 +233,14 @@ void HmiBridge::on_request(std::uint64_t client, const Request& r) {
       return;
     case Op::disarm:
       if (feeder_) feeder_.reset();
-      command(client, r, plain(MsgType::disarm));
+      command(client, r, protocol::make_command(MsgType::disarm));
       return;
-    case Op::arm: command(client, r, plain(MsgType::arm)); return;
+    case Op::arm: command(client, r, protocol::make_command(MsgType::arm)); return;
     case Op::hold:
       feeder_.reset();
-      command(client, r, plain(MsgType::hold));
+      command(client, r, protocol::make_command(MsgType::hold));
       return;
-    case Op::clear: command(client, r, plain(MsgType::clear_fault)); return;
+    case Op::clear: command(client, r, protocol::make_command(MsgType::clear_fault)); return;
     case Op::check_pose: answer(client, r, true, "checked", {{"check", pose_check_json(limits_, r.pose)}}); return;
     case Op::go_to: {
       // The firmware checks again; this says why before anything is sent.
@@ -257,7 +251,7 @@ void HmiBridge::on_request(std::uint64_t client, const Request& r) {
                {{"reason", protocol::to_string(pre)}, {"check", pose_check_json(limits_, r.pose)}});
         return;
       }
-      protocol::Command g = plain(MsgType::goto_pose);
+      protocol::Command g = protocol::make_command(MsgType::goto_pose);
       for (int i = 0; i < 6; ++i) g.pose[i] = static_cast<float>(r.pose(i));
       g.duration_ms = static_cast<std::uint32_t>(std::llround(r.duration_s * 1000.0));
       feeder_.reset();
@@ -265,14 +259,14 @@ void HmiBridge::on_request(std::uint64_t client, const Request& r) {
       return;
     }
     case Op::run: {
-      protocol::Command c = plain(MsgType::run_scenario);
+      protocol::Command c = protocol::make_command(MsgType::run_scenario);
       c.scenario = static_cast<std::uint8_t>(runtime::scenario_id(r.scenario));
       feeder_.reset();
       command(client, r, c);
       return;
     }
     case Op::select_controller: {
-      protocol::Command c = plain(MsgType::select_controller);
+      protocol::Command c = protocol::make_command(MsgType::select_controller);
       c.controller = static_cast<std::uint8_t>(r.controller);
       command(client, r, c);
       return;
@@ -305,7 +299,7 @@ void HmiBridge::on_request(std::uint64_t client, const Request& r) {
     case Op::stop_stream:
       if (feeder_) {
         feeder_.reset();
-        command(client, r, plain(MsgType::hold));
+        command(client, r, protocol::make_command(MsgType::hold));
       } else {
         answer(client, r, true, "no stream is running");
       }
@@ -336,7 +330,7 @@ void HmiBridge::do_calibration(std::uint64_t client, const Request& r) {
       return;
     }
     before_calibration_ = rows_;
-    protocol::Command c = plain(MsgType::calibrate);
+    protocol::Command c = protocol::make_command(MsgType::calibrate);
     c.calibrate_flags = 0;  // applied, not saved, until the operator says
     calibration_pending_ = command(client, r, c);
     return;
@@ -346,7 +340,7 @@ void HmiBridge::do_calibration(std::uint64_t client, const Request& r) {
     return;
   }
   if (r.op == Op::calibrate_save) {
-    const Outcome o = session_.request(plain(MsgType::param_save), config_.timeout_ms * 3);
+    const Outcome o = session_.request(protocol::make_command(MsgType::param_save), config_.timeout_ms * 3);
     if (o.acked()) calibration_pending_ = false;
     answer(client, r, o.acked(), "save: " + station::describe(o));
     event(o.acked() ? "info" : "warn", who(client) + ": calibration saved: " + station::describe(o));
@@ -359,7 +353,7 @@ void HmiBridge::do_calibration(std::uint64_t client, const Request& r) {
     for (const station::ParamRow& before : before_calibration_) {
       const station::ParamRow* now = station::find_row(rows_, before.name);
       if (now == nullptr || now->modes == 0 || now->value == before.value) continue;
-      protocol::Command s = plain(MsgType::param_set);
+      protocol::Command s = protocol::make_command(MsgType::param_set);
       s.param_id = now->id;
       s.param_value = before.value;
       (session_.request(s, config_.timeout_ms).acked() ? restored : failed) += 1;
@@ -395,7 +389,7 @@ void HmiBridge::do_params(std::uint64_t client, const Request& r) {
         answer(client, r, false, "the platform has no parameter '" + r.name + "'");
         return;
       }
-      protocol::Command s = plain(MsgType::param_set);
+      protocol::Command s = protocol::make_command(MsgType::param_set);
       s.param_id = row->id;
       s.param_value = r.value;
       const Outcome o = session_.request(s, config_.timeout_ms);
@@ -407,9 +401,9 @@ void HmiBridge::do_params(std::uint64_t client, const Request& r) {
       event(o.acked() ? "info" : "warn", who(client) + ": param set " + text);
       break;
     }
-    case Op::param_save: command(client, r, plain(MsgType::param_save)); break;
+    case Op::param_save: command(client, r, protocol::make_command(MsgType::param_save)); break;
     case Op::param_reset: {
-      protocol::Command s = plain(MsgType::param_reset);
+      protocol::Command s = protocol::make_command(MsgType::param_reset);
       if (r.all) {
         s.param_id = 0xFFFF;
       } else {
@@ -437,20 +431,16 @@ void HmiBridge::do_params(std::uint64_t client, const Request& r) {
       }
       int failed = 0;
       std::vector<std::string> refused;
-      for (const station::RestoreStep& s : steps) {
-        protocol::Command set = plain(MsgType::param_set);
-        set.param_id = s.row->id;
-        set.param_value = s.value;
-        const Outcome o = session_.request(set, config_.timeout_ms);
-        if (!o.acked()) {
+      for (const station::RestoreResult& sent : station::send_restore(session_, steps, config_.timeout_ms)) {
+        if (!sent.outcome.acked()) {
           ++failed;
-          refused.push_back(s.row->name + ": " + station::describe(o));
+          refused.push_back(sent.row->name + ": " + station::describe(sent.outcome));
         }
       }
       std::string text = std::to_string(steps.size() - static_cast<std::size_t>(failed)) + " changed, " +
                          std::to_string(failed) + " refused";
       if (failed == 0 && r.save && !steps.empty()) {
-        const Outcome o = session_.request(plain(MsgType::param_save), config_.timeout_ms * 3);
+        const Outcome o = session_.request(protocol::make_command(MsgType::param_save), config_.timeout_ms * 3);
         text += ", save: " + station::describe(o);
         if (!o.acked()) failed = 1;
       }

@@ -17,6 +17,8 @@
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
 
+#include "live/tcp_listen.hpp"
+
 namespace stewart::hmi {
 
 namespace beast = boost::beast;
@@ -393,21 +395,10 @@ HmiServer::HmiServer() : impl_(std::make_unique<Impl>()) {}
 HmiServer::~HmiServer() { stop(); }
 
 bool HmiServer::start(const HmiServerConfig& config, std::string& error) {
-  const std::size_t colon = config.listen.rfind(':');
-  std::string host = colon == std::string::npos ? "127.0.0.1" : config.listen.substr(0, colon);
-  const std::string digits = colon == std::string::npos ? config.listen : config.listen.substr(colon + 1);
-  if (host == "localhost") host = "127.0.0.1";
-  if (host.empty() || digits.empty() || digits.size() > 5 || digits.find_first_not_of("0123456789") != std::string::npos ||
-      std::stol(digits) > 65535) {
-    error = "--listen wants PORT or HOST:PORT, got '" + config.listen + "'";
-    return false;
-  }
-  beast::error_code ec;
-  const net::ip::address address = net::ip::make_address(host, ec);
-  if (ec) {
-    error = "--listen: '" + host + "' is not an IP address";
-    return false;
-  }
+  net::ip::address address;
+  std::string host;
+  std::uint16_t port = 0;
+  if (!station::parse_listen_address(config.listen, "--listen", address, host, port, error)) return false;
   if (!address.is_loopback() && !config.allow_remote) {
     error = "--listen " + config.listen + " is not loopback: this page moves a machine; give --allow-remote to serve it "
             "to other hosts (with a token)";
@@ -418,15 +409,7 @@ bool HmiServer::start(const HmiServerConfig& config, std::string& error) {
     return false;
   }
   impl_->shared.config = config;
-  const tcp::endpoint endpoint(address, static_cast<std::uint16_t>(std::stol(digits)));
-  impl_->acceptor.open(endpoint.protocol(), ec);
-  if (!ec) impl_->acceptor.set_option(net::socket_base::reuse_address(true), ec);
-  if (!ec) impl_->acceptor.bind(endpoint, ec);
-  if (!ec) impl_->acceptor.listen(net::socket_base::max_listen_connections, ec);
-  if (ec) {
-    error = "--listen: cannot listen on " + config.listen + ": " + ec.message();
-    return false;
-  }
+  if (!station::listen_on(impl_->acceptor, tcp::endpoint(address, port), "--listen", config.listen, error)) return false;
   impl_->port = impl_->acceptor.local_endpoint().port();
   impl_->host = address.is_v6() ? "[" + host + "]" : host;
   impl_->accept();

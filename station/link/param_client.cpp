@@ -150,4 +150,16 @@ bool plan_restore(const nlohmann::ordered_json& backup, const std::vector<ParamR
   return problems.empty();
 }
 
+std::vector<RestoreResult> send_restore(LinkSession& s, const std::vector<RestoreStep>& steps, int timeout_ms) {
+  std::vector<RestoreResult> results;
+  results.reserve(steps.size());
+  for (const RestoreStep& step : steps) {
+    protocol::Command set = protocol::make_command(protocol::MsgType::param_set);
+    set.param_id = step.row->id;
+    set.param_value = step.value;
+    results.push_back({step.row, step.value, s.request(set, timeout_ms)});
+  }
+  return results;
+}
+
 }  // namespace stewart::station

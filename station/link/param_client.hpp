@@ -45,4 +45,14 @@ struct RestoreStep {
 bool plan_restore(const nlohmann::ordered_json& backup, const std::vector<ParamRow>& rows, std::vector<RestoreStep>& steps,
                   std::vector<std::string>& problems);
 
+// One step as sent, and the platform's answer.
+struct RestoreResult {
+  const ParamRow* row;
+  double value;
+  Outcome outcome;
+};
+// Sends each step's param_set in turn and waits for its answer; a refused step does not
+// stop the ones after it (every value that can be put back is).
+std::vector<RestoreResult> send_restore(LinkSession& s, const std::vector<RestoreStep>& steps, int timeout_ms);
+
 }  // namespace stewart::station

@@ -13,6 +13,10 @@
 
 namespace stewart::station {
 
+// The trajectory's point `t_s` after its start as a stream_point command: the pose with its
+// rates and accelerations, and t_ms, its time in the stream.
+protocol::Command stream_point_at(const scenarios::Trajectory& trajectory, double t_s);
+
 class StreamFeeder {
  public:
   static constexpr double kStreamSpacing_s = 0.05, kStreamAhead_s = 0.5;

@@ -4,6 +4,7 @@
 #include <cstdarg>
 #include <cstdio>
 
+#include "model/types.hpp"
 #include "runtime/calibration_routine.hpp"
 #include "runtime/faults.hpp"
 #include "runtime/firmware.hpp"
@@ -15,7 +16,6 @@ namespace stewart::station {
 
 namespace {
 
-constexpr double kRadToDeg = 57.29577951308232;
 // A frame older than this is stale: ten telemetry periods.
 constexpr double kStaleMs = 100.0;
 
@@ -314,6 +314,7 @@ std::string status_text(const LinkSession& s, const StatusView& v) {
     }
   }
   appendf(o, "%spose%s         x mm    y mm    z mm  roll deg pitch deg  yaw deg\n", bold, off);
+  using model::kRadToDeg;
   appendf(o, "  estimate %7.2f %7.2f %7.2f %9.3f %9.3f %8.3f\n", t.estimate[0] * 1e3, t.estimate[1] * 1e3,
           t.estimate[2] * 1e3, t.estimate[3] * kRadToDeg, t.estimate[4] * kRadToDeg, t.estimate[5] * kRadToDeg);
   appendf(o, "  reference%7.2f %7.2f %7.2f %9.3f %9.3f %8.3f\n", t.reference[0] * 1e3, t.reference[1] * 1e3,

@@ -12,6 +12,7 @@
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
 
+#include "live/tcp_listen.hpp"
 
 namespace stewart::station {
 
@@ -191,32 +192,12 @@ FoxgloveServer::FoxgloveServer() : impl_(std::make_unique<Impl>()) {}
 FoxgloveServer::~FoxgloveServer() { stop(); }
 
 bool FoxgloveServer::start(const std::string& where, const std::vector<FoxgloveChannel>& channels, std::string& error) {
-  // "PORT" on loopback, or "HOST:PORT"; port 0 takes any free one.
-  const std::size_t colon = where.rfind(':');
-  const std::string host = colon == std::string::npos ? "127.0.0.1" : where.substr(0, colon);
-  const std::string digits = colon == std::string::npos ? where : where.substr(colon + 1);
-  if (host.empty() || digits.empty() || digits.size() > 5 || digits.find_first_not_of("0123456789") != std::string::npos ||
-      std::stol(digits) > 65535) {
-    error = "--foxglove wants PORT or HOST:PORT, got '" + where + "'";
-    return false;
-  }
-  const auto port = static_cast<std::uint16_t>(std::stol(digits));
+  net::ip::address address;
+  std::string host;
+  std::uint16_t port = 0;
+  if (!parse_listen_address(where, "--foxglove", address, host, port, error)) return false;
   impl_->channels = channels;
-  beast::error_code ec;
-  const net::ip::address address = net::ip::make_address(host == "localhost" ? "127.0.0.1" : host, ec);
-  if (ec) {
-    error = "--foxglove: '" + host + "' is not an IP address";
-    return false;
-  }
-  const tcp::endpoint endpoint(address, port);
-  impl_->acceptor.open(endpoint.protocol(), ec);
-  if (!ec) impl_->acceptor.set_option(net::socket_base::reuse_address(true), ec);
-  if (!ec) impl_->acceptor.bind(endpoint, ec);
-  if (!ec) impl_->acceptor.listen(net::socket_base::max_listen_connections, ec);
-  if (ec) {
-    error = "--foxglove: cannot listen on " + where + ": " + ec.message();
-    return false;
-  }
+  if (!listen_on(impl_->acceptor, tcp::endpoint(address, port), "--foxglove", where, error)) return false;
   impl_->port = impl_->acceptor.local_endpoint().port();
   impl_->accept();
   impl_->thread = std::thread([this] { impl_->ioc.run(); });

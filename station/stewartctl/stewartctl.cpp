@@ -65,7 +65,6 @@ using station::Outcome;
 constexpr int kExitOk = 0, kExitFailed = 1, kExitUsage = apps::kExitUsage;
 // What a missing key file's message names as its mend: a verb that needs no link.
 constexpr const char* kMakeAKey = " (stewartctl key generate makes one)";
-constexpr double kRadPerDeg = 0.017453292519943295;
 // Arrival of a goto: standing still within these of the target. Still is every leg held
 // (zero duty: the self-locking screws hold it), or the estimated pose staying for
 // kStillFor_ms within what the campaign's hold limits let it move in that time (its mean
@@ -289,12 +288,6 @@ class Connection {
   std::unique_ptr<station::LiveOutputs> live_;
 };
 
-protocol::Command command(MsgType t) {
-  protocol::Command c{};
-  c.type = t;
-  return c;
-}
-
 runtime::Mode mode_of(const station::LinkSession& s) { return static_cast<runtime::Mode>(s.telemetry().mode); }
 
 // Prints the outcome of one command; returns its exit status.
@@ -327,7 +320,7 @@ bool confirm(const Options& o, const std::string& what) {
 
 // Ctrl-C during a motion: disarm, and say so.
 int interrupted(const Options& o, Connection& c) {
-  const Outcome r = c.session().request(command(MsgType::disarm), c.timeout_ms());
+  const Outcome r = c.session().request(protocol::make_command(MsgType::disarm), c.timeout_ms());
   std::fprintf(stderr, "stewartctl: interrupted: disarm %s\n", station::describe(r).c_str());
   if (o.json) print_json({{"result", "interrupted"}, {"disarm", r.acked() ? "ack" : station::describe(r)}});
   return kExitFailed;
@@ -352,7 +345,7 @@ int ensure_armed(const Options& o, Connection& c) {
                  m == runtime::Mode::fault ? " (stewartctl status shows the faults; clear them first)" : "");
     return kExitFailed;
   }
-  const Outcome r = c.session().request(command(MsgType::arm), c.timeout_ms());
+  const Outcome r = c.session().request(protocol::make_command(MsgType::arm), c.timeout_ms());
   if (!r.acked()) return report(o, "arm", r);
   if (!c.session().wait_until([&] { return mode_of(c.session()) == runtime::Mode::run; }, c.timeout_ms())) {
     std::fprintf(stderr, "stewartctl: armed, but telemetry does not show RUN\n");
@@ -367,7 +360,7 @@ int end_motion(const Options& o, Connection& c, int status) {
     std::fprintf(stderr, "stewartctl: holding; Ctrl-C disarms\n");
     c.session().wait_until([] { return g_interrupted != 0; }, 1 << 30);
   }
-  const Outcome r = c.session().request(command(MsgType::disarm), c.timeout_ms());
+  const Outcome r = c.session().request(protocol::make_command(MsgType::disarm), c.timeout_ms());
   if (!o.json) std::fprintf(stderr, "stewartctl: disarm: %s\n", station::describe(r).c_str());
   return r.acked() ? status : kExitFailed;
 }
@@ -442,7 +435,7 @@ int verb_simple(const Options& o, MsgType t, const char* verb) {
   int rc = c.open();
   if (rc < 0) rc = c.attach(false);
   if (rc >= 0) return rc;
-  return report(o, verb, c.session().request(command(t), c.timeout_ms()));
+  return report(o, verb, c.session().request(protocol::make_command(t), c.timeout_ms()));
 }
 
 int verb_arm(const Options& o, bool detach) {
@@ -451,7 +444,7 @@ int verb_arm(const Options& o, bool detach) {
   if (rc < 0) rc = c.attach();
   if (rc >= 0) return rc;
   if (!confirm(o, "arm: the legs are driven to hold the platform where it is")) return kExitFailed;
-  const Outcome r = c.session().request(command(MsgType::arm), c.timeout_ms());
+  const Outcome r = c.session().request(protocol::make_command(MsgType::arm), c.timeout_ms());
   rc = report(o, "arm", r);
   if (rc != kExitOk) return rc;
   if (detach) {
@@ -460,7 +453,7 @@ int verb_arm(const Options& o, bool detach) {
   }
   std::fprintf(stderr, "stewartctl: armed and holding; Ctrl-C disarms\n");
   watch_loop(o, c, nullptr, nullptr);
-  const Outcome d = c.session().request(command(MsgType::disarm), c.timeout_ms());
+  const Outcome d = c.session().request(protocol::make_command(MsgType::disarm), c.timeout_ms());
   std::fprintf(stderr, "stewartctl: disarm: %s\n", station::describe(d).c_str());
   return d.acked() ? kExitOk : kExitFailed;
 }
@@ -468,9 +461,9 @@ int verb_arm(const Options& o, bool detach) {
 int verb_goto(const Options& o, const std::vector<double>& pose_in, double time_s, bool radians) {
   if (pose_in.size() != 6) throw UsageError{"goto wants X Y Z ROLL PITCH YAW"};
   if (!(time_s > 0.0) || time_s > 600.0) throw UsageError{"--time wants 0 < S <= 600 seconds"};
-  protocol::Command g = command(MsgType::goto_pose);
+  protocol::Command g = protocol::make_command(MsgType::goto_pose);
   for (int i = 0; i < 6; ++i) {
-    const double v = i < 3 ? pose_in[i] : (radians ? pose_in[i] : pose_in[i] * kRadPerDeg);
+    const double v = i < 3 ? pose_in[i] : (radians ? pose_in[i] : pose_in[i] * model::kDegToRad);
     if (!std::isfinite(v)) throw UsageError{"goto: not a finite number"};
     g.pose[i] = static_cast<float>(v);
   }
@@ -481,8 +474,8 @@ int verb_goto(const Options& o, const std::vector<double>& pose_in, double time_
   if (rc >= 0) return rc;
   char what[200];
   std::snprintf(what, sizeof what, "goto x %.1f y %.1f z %.1f mm, roll %.2f pitch %.2f yaw %.2f deg in %.1f s",
-                g.pose[0] * 1e3, g.pose[1] * 1e3, g.pose[2] * 1e3, g.pose[3] / kRadPerDeg, g.pose[4] / kRadPerDeg,
-                g.pose[5] / kRadPerDeg, time_s);
+                g.pose[0] * 1e3, g.pose[1] * 1e3, g.pose[2] * 1e3, g.pose[3] / model::kDegToRad,
+                g.pose[4] / model::kDegToRad, g.pose[5] / model::kDegToRad, time_s);
   if (!confirm(o, what)) return kExitFailed;
   rc = ensure_armed(o, c);
   if (rc >= 0) return rc;
@@ -538,11 +531,11 @@ int verb_goto(const Options& o, const std::vector<double>& pose_in, double time_
     print_json(j);
   } else if (there) {
     std::printf("goto: ack; arrived and standing still, %.2f mm / %.3f deg off (x %.1f y %.1f z %.1f mm)\n",
-                err_m * 1e3, err_rad / kRadPerDeg, t.estimate[0] * 1e3, t.estimate[1] * 1e3, t.estimate[2] * 1e3);
+                err_m * 1e3, err_rad / model::kDegToRad, t.estimate[0] * 1e3, t.estimate[1] * 1e3, t.estimate[2] * 1e3);
   } else {
     std::printf("goto: ack; NOT standing still within 2 mm / 0.2 deg in time: %.2f mm / %.3f deg off, %s (x %.1f y %.1f "
                 "z %.1f mm)\n",
-                err_m * 1e3, err_rad / kRadPerDeg, still_now ? "still" : "moving", t.estimate[0] * 1e3,
+                err_m * 1e3, err_rad / model::kDegToRad, still_now ? "still" : "moving", t.estimate[0] * 1e3,
                 t.estimate[1] * 1e3, t.estimate[2] * 1e3);
   }
   return end_motion(o, c, there ? kExitOk : kExitFailed);
@@ -565,7 +558,7 @@ int verb_run(const Options& o, const std::string& name, double for_s) {
   }
   rc = ensure_armed(o, c);
   if (rc >= 0) return rc;
-  protocol::Command r = command(MsgType::run_scenario);
+  protocol::Command r = protocol::make_command(MsgType::run_scenario);
   r.scenario = static_cast<std::uint8_t>(runtime::scenario_id(s));
   const Outcome a = c.session().request(r, c.timeout_ms());
   if (!a.acked()) return end_motion(o, c, report(o, "run", a));
@@ -636,7 +629,7 @@ int verb_calibrate(const Options& o, bool save) {
   if (rc < 0) rc = c.attach();
   if (rc >= 0) return rc;
   if (!confirm(o, "calibrate: every leg is driven to both ends of its stroke, slowly, then home (about 40 s)")) return kExitFailed;
-  protocol::Command cal = command(MsgType::calibrate);
+  protocol::Command cal = protocol::make_command(MsgType::calibrate);
   cal.calibrate_flags = save ? protocol::kCalibrateSave : 0;
   const Outcome a = c.session().request(cal, c.timeout_ms());
   if (!a.acked()) return report(o, "calibrate", a);
@@ -710,7 +703,7 @@ int verb_ping(const Options& o, int count) {
   std::vector<double> rtt;
   int lost = 0;
   for (int k = 0; k < count && g_interrupted == 0; ++k) {
-    const Outcome r = c.session().request(command(MsgType::heartbeat), c.timeout_ms());
+    const Outcome r = c.session().request(protocol::make_command(MsgType::heartbeat), c.timeout_ms());
     if (r.acked()) {
       rtt.push_back(r.rtt_ms);
     } else {
@@ -805,7 +798,7 @@ int verb_param_set(const Options& o, const std::string& name, const std::string&
   const int rc = with_table(o, c, rows);
   if (rc >= 0) return rc;
   const station::ParamRow& r = need_row(rows, name);
-  protocol::Command s = command(MsgType::param_set);
+  protocol::Command s = protocol::make_command(MsgType::param_set);
   s.param_id = r.id;
   s.param_value = value;
   const Outcome a = c.session().request(s, c.timeout_ms());
@@ -825,7 +818,7 @@ int verb_param_reset(const Options& o, const std::string& name, bool all) {
   std::vector<station::ParamRow> rows;
   const int rc = with_table(o, c, rows);
   if (rc >= 0) return rc;
-  protocol::Command s = command(MsgType::param_reset);
+  protocol::Command s = protocol::make_command(MsgType::param_reset);
   s.param_id = all ? 0xFFFF : need_row(rows, name).id;
   return report(o, "param reset", c.session().request(s, c.timeout_ms()));
 }
@@ -875,21 +868,20 @@ int verb_param_restore(const Options& o, const std::string& file, bool save) {
     return kExitFailed;
   }
   int failed = 0;
-  for (const station::RestoreStep& s : steps) {
-    protocol::Command set = command(MsgType::param_set);
-    set.param_id = s.row->id;
-    set.param_value = s.value;
-    const Outcome a = c.session().request(set, c.timeout_ms());
-    if (!a.acked()) {
+  for (const station::RestoreResult& r : station::send_restore(c.session(), steps, c.timeout_ms())) {
+    if (!r.outcome.acked()) {
       ++failed;
-      std::fprintf(stderr, "param restore: %s = %g: %s\n", s.row->name.c_str(), s.value, station::describe(a).c_str());
+      std::fprintf(stderr, "param restore: %s = %g: %s\n", r.row->name.c_str(), r.value,
+                   station::describe(r.outcome).c_str());
     } else if (!o.json) {
-      std::printf("%s = %g %s\n", s.row->name.c_str(), s.value, s.row->unit.c_str());
+      std::printf("%s = %g %s\n", r.row->name.c_str(), r.value, r.row->unit.c_str());
     }
   }
   Outcome saved;
   saved.kind = Outcome::Kind::ack;
-  if (failed == 0 && save && !steps.empty()) saved = c.session().request(command(MsgType::param_save), c.timeout_ms() * 3);
+  if (failed == 0 && save && !steps.empty()) {
+    saved = c.session().request(protocol::make_command(MsgType::param_save), c.timeout_ms() * 3);
+  }
   if (o.json) {
     print_json({{"verb", "param restore"}, {"result", failed == 0 && saved.acked() ? "ack" : "nack"},
                 {"changed", steps.size() - static_cast<std::size_t>(failed)}, {"failed", failed},
@@ -927,7 +919,7 @@ int verb_provision(const Options& o, bool generate) {
   Connection c(o);
   const int rc = c.open(false);
   if (rc >= 0) return rc;
-  protocol::Command p = command(MsgType::provision_key);
+  protocol::Command p = protocol::make_command(MsgType::provision_key);
   p.key_id = static_cast<std::uint8_t>(o.key_id);
   for (std::size_t i = 0; i < protocol::kKeySize; ++i) p.key[i] = key[i];
   // Fresh at every provisioning: the platform's boot sessions derive from it, so the same

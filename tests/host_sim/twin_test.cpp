@@ -62,17 +62,12 @@ class Client {
     std::uint8_t frame[protocol::kLinkMaxFrame];
     udp_.write(frame, protocol::encode_link_frame(payload, n, frame, sizeof frame));
   }
-  static protocol::Command cmd(MsgType t) {
-    protocol::Command c{};
-    c.type = t;
-    return c;
-  }
-  // Receives for up to `ms`, sending a heartbeat every 200 ms while `heartbeats`.
+    // Receives for up to `ms`, sending a heartbeat every 200 ms while `heartbeats`.
   void pump(int ms) {
     const auto end = Clock::now() + std::chrono::milliseconds(ms);
     while (Clock::now() < end) {
       if (heartbeats && Clock::now() >= next_heartbeat_) {
-        send(cmd(MsgType::heartbeat));
+        send(protocol::make_command(MsgType::heartbeat));
         next_heartbeat_ = Clock::now() + std::chrono::milliseconds(200);
       }
       std::uint8_t buf[2048];
@@ -191,7 +186,7 @@ TEST(Twin, ASessionRecordedBeforeARestartIsRefusedAfterIt) {
     ASSERT_TRUE(first.start(sim, cfg)) << first.stats.error;
     Client c(first.port.load(), true);
     // Provisioned over loopback, as over the Zynq's serial cable.
-    protocol::Command prov = Client::cmd(MsgType::provision_key);
+    protocol::Command prov = protocol::make_command(MsgType::provision_key);
     prov.key_id = 1;
     for (std::size_t i = 0; i < protocol::kKeySize; ++i) prov.key[i] = kKey[i];
     prov.salt = 0x5a17ULL;
@@ -201,14 +196,14 @@ TEST(Twin, ASessionRecordedBeforeARestartIsRefusedAfterIt) {
     c.recording = true;
     ASSERT_TRUE(c.wait_for([](const protocol::Telemetry& t) { return t.mode == 2; }, 4000)) << "IDLE";
     z_home = c.last.estimate[2];
-    EXPECT_EQ(c.command(Client::cmd(MsgType::arm)).type, MsgType::ack);
-    protocol::Command go = Client::cmd(MsgType::goto_pose);
+    EXPECT_EQ(c.command(protocol::make_command(MsgType::arm)).type, MsgType::ack);
+    protocol::Command go = protocol::make_command(MsgType::goto_pose);
     go.pose[2] = 0.36F;
     go.duration_ms = 2000;
     EXPECT_EQ(c.command(go).type, MsgType::ack);
     EXPECT_TRUE(c.wait_for([](const protocol::Telemetry& t) { return std::fabs(t.estimate[2] - 0.36F) < 0.004F; }, 4000))
         << "z " << c.last.estimate[2];
-    EXPECT_EQ(c.command(Client::cmd(MsgType::disarm)).type, MsgType::ack);
+    EXPECT_EQ(c.command(protocol::make_command(MsgType::disarm)).type, MsgType::ack);
     first.halt();
     ASSERT_TRUE(first.stats.ok) << first.stats.error;
     tape = c.tape;
@@ -237,7 +232,7 @@ TEST(Twin, ASessionRecordedBeforeARestartIsRefusedAfterIt) {
   EXPECT_EQ(attacker.telemetry, 0) << "no telemetry for a sender that was never accepted";
   // The operator connects (its first command learns the new session) and sees nothing moved.
   Client op(again.port.load(), true);
-  EXPECT_EQ(op.command(Client::cmd(MsgType::heartbeat)).type, MsgType::ack) << "no manual step after a restart";
+  EXPECT_EQ(op.command(protocol::make_command(MsgType::heartbeat)).type, MsgType::ack) << "no manual step after a restart";
   ASSERT_TRUE(op.wait_for([](const protocol::Telemetry& t) { return t.mode == 2; }, 4000)) << "IDLE";
   EXPECT_EQ(op.last.mode, 2) << "not armed";
   EXPECT_LT(std::fabs(op.last.estimate[2] - z_home), 0.003F) << "z " << op.last.estimate[2] << " home " << z_home;
@@ -283,14 +278,14 @@ TEST(Twin, AClientOperatesItOverUdp) {
   Client c(twin.port.load(), true);
   ASSERT_TRUE(c.connected());
   // Connect: the first signed heartbeat makes this client the peer; telemetry follows.
-  EXPECT_EQ(c.command(Client::cmd(MsgType::heartbeat)).type, MsgType::ack);
+  EXPECT_EQ(c.command(protocol::make_command(MsgType::heartbeat)).type, MsgType::ack);
   ASSERT_TRUE(c.wait_for([](const protocol::Telemetry& t) { return t.mode == 2; }, 4000)) << "IDLE after boot";
   EXPECT_NE(c.last.link_flags & protocol::kLinkFlagKey, 0U) << "provisioned locally at start";
 
   // An intruder on another socket: unsigned, refused, counted, and no telemetry for it.
   Client intruder(twin.port.load(), false);
   intruder.heartbeats = false;
-  intruder.send(Client::cmd(MsgType::arm));
+  intruder.send(protocol::make_command(MsgType::arm));
   intruder.pump(300);
   c.pump(100);
   EXPECT_EQ(intruder.telemetry, 0);
@@ -300,7 +295,7 @@ TEST(Twin, AClientOperatesItOverUdp) {
 
   // Set and save a parameter; the file holds it.
   const protocol::Reply set = [&] {
-    protocol::Command s = Client::cmd(MsgType::param_set);
+    protocol::Command s = protocol::make_command(MsgType::param_set);
     s.param_id = 70;
     s.param_value = 800.0;
     return c.command(s);
@@ -308,7 +303,7 @@ TEST(Twin, AClientOperatesItOverUdp) {
   EXPECT_EQ(set.type, MsgType::ack);
   ASSERT_FALSE(c.values.empty());
   EXPECT_EQ(c.values.back().value, 800.0);
-  EXPECT_EQ(c.command(Client::cmd(MsgType::param_save)).type, MsgType::ack);
+  EXPECT_EQ(c.command(protocol::make_command(MsgType::param_save)).type, MsgType::ack);
   {
     runtime::ParamStore store(params::kDefault);
     runtime::KeyRecord key;
@@ -318,7 +313,7 @@ TEST(Twin, AClientOperatesItOverUdp) {
   }
 
   // Calibrate: each phase in the telemetry, then the codes applied, saved, and in the file.
-  protocol::Command cal = Client::cmd(MsgType::calibrate);
+  protocol::Command cal = protocol::make_command(MsgType::calibrate);
   cal.calibrate_flags = protocol::kCalibrateSave;
   EXPECT_EQ(c.command(cal).type, MsgType::ack);
   const auto phase_is = [](runtime::CalPhase p) {
@@ -347,16 +342,16 @@ TEST(Twin, AClientOperatesItOverUdp) {
   }
 
   // Arm, goto a pose, then the step scenario.
-  EXPECT_EQ(c.command(Client::cmd(MsgType::arm)).type, MsgType::ack);
+  EXPECT_EQ(c.command(protocol::make_command(MsgType::arm)).type, MsgType::ack);
   ASSERT_TRUE(c.wait_for([](const protocol::Telemetry& t) { return t.mode == 3; }, 500));
-  protocol::Command go = Client::cmd(MsgType::goto_pose);
+  protocol::Command go = protocol::make_command(MsgType::goto_pose);
   const float z_to = c.last.estimate[2] - 0.02F;  // 20 mm down from where the calibration left it
   go.pose[2] = z_to;
   go.duration_ms = 1000;
   EXPECT_EQ(c.command(go).reason, NackReason::none);
   EXPECT_TRUE(c.wait_for([z_to](const protocol::Telemetry& t) { return std::fabs(t.estimate[2] - z_to) < 0.002F; }, 2500))
       << "z " << c.last.estimate[2];
-  protocol::Command run = Client::cmd(MsgType::run_scenario);
+  protocol::Command run = protocol::make_command(MsgType::run_scenario);
   run.scenario = 1;
   EXPECT_EQ(c.command(run).type, MsgType::ack);
   // The step scenario's reference (paper eq. 16: z at 0.4 m) replaces the goto's.

@@ -160,12 +160,6 @@ class Board {
   std::uint16_t seq_ = 1;
 };
 
-protocol::Command cmd(MsgType t) {
-  protocol::Command c{};
-  c.type = t;
-  return c;
-}
-
 std::string temp_flash() {
   char path[] = "/tmp/stewart_qspi_XXXXXX";
   const int fd = mkstemp(path);
@@ -184,7 +178,7 @@ TEST(ZynqImage, QspiStoreKeepsTheKeyAndParametersAcrossARebootAndAnyPowerCut) {
     EXPECT_NE(b.params_line.find("load=missing key=none"), std::string::npos) << b.params_line;
     // The key over the serial line, unsigned (there is none to sign with), answered once
     // it is in the flash; a second one is refused.
-    protocol::Command prov = cmd(MsgType::provision_key);
+    protocol::Command prov = protocol::make_command(MsgType::provision_key);
     prov.key_id = kKeyId;
     for (std::size_t i = 0; i < sizeof kKey; ++i) prov.key[i] = kKey[i];
     prov.salt = 0x2a2a2a2aULL;
@@ -192,11 +186,11 @@ TEST(ZynqImage, QspiStoreKeepsTheKeyAndParametersAcrossARebootAndAnyPowerCut) {
     protocol::Reply again = b.command(prov, true);
     EXPECT_EQ(again.reason, NackReason::key_present);
     // Signed with it from now on: a parameter set and saved.
-    protocol::Command set = cmd(MsgType::param_set);
+    protocol::Command set = protocol::make_command(MsgType::param_set);
     set.param_id = 70;  // link_loss_timeout_ms
     set.param_value = 900.0;
     EXPECT_EQ(b.command(set).type, MsgType::ack);
-    EXPECT_EQ(b.command(cmd(MsgType::param_save)).type, MsgType::ack);
+    EXPECT_EQ(b.command(protocol::make_command(MsgType::param_save)).type, MsgType::ack);
     b.stop();
   }
   std::vector<std::uint8_t> saved_once;  // the file after the provisioning and the save
@@ -206,19 +200,19 @@ TEST(ZynqImage, QspiStoreKeepsTheKeyAndParametersAcrossARebootAndAnyPowerCut) {
     // Provisioning wrote slot 1 (sequence 1), the save slot 2 (sequence 2); this boot's
     // session goes to slot 1 (sequence 3) before the first command is taken.
     EXPECT_NE(b.params_line.find("slots=ok slot=2 seq=2 load=ok key=present"), std::string::npos) << b.params_line;
-    protocol::Command get = cmd(MsgType::param_get);
+    protocol::Command get = protocol::make_command(MsgType::param_get);
     get.param_id = 70;
     const protocol::Reply got = b.command(get);
     EXPECT_EQ(got.type, MsgType::ack) << "signed with the key from the flash: " << protocol::to_string(got.reason);
     ASSERT_FALSE(b.values.empty());
     EXPECT_EQ(b.values.back().value, 900.0);
     // One more save, of another value, for the power-cut states below.
-    protocol::Command set = cmd(MsgType::param_set);
+    protocol::Command set = protocol::make_command(MsgType::param_set);
     set.param_id = 70;
     set.param_value = 1200.0;
     EXPECT_EQ(b.command(set).type, MsgType::ack);
     saved_once = read_file(flash);
-    EXPECT_EQ(b.command(cmd(MsgType::param_save)).type, MsgType::ack);
+    EXPECT_EQ(b.command(protocol::make_command(MsgType::param_save)).type, MsgType::ack);
     b.stop();
   }
   const std::vector<std::uint8_t> after = read_file(flash);
@@ -273,25 +267,25 @@ TEST(ZynqImage, ASessionRecordedBeforeARebootIsRefusedAfterIt) {
   {
     Board b(flash);
     ASSERT_TRUE(b.ok) << b.error;
-    protocol::Command prov = cmd(MsgType::provision_key);
+    protocol::Command prov = protocol::make_command(MsgType::provision_key);
     prov.key_id = kKeyId;
     for (std::size_t i = 0; i < sizeof kKey; ++i) prov.key[i] = kKey[i];
     prov.salt = 0x600dULL;
     ASSERT_EQ(b.command(prov, true).type, MsgType::ack);
-    protocol::Command set = cmd(MsgType::param_set);
+    protocol::Command set = protocol::make_command(MsgType::param_set);
     set.param_id = 70;  // link_loss_timeout_ms
     set.param_value = 900.0;
     ASSERT_EQ(b.command(set).type, MsgType::ack);
     tape.push_back(b.last_payload);
-    ASSERT_EQ(b.command(cmd(MsgType::param_save)).type, MsgType::ack);
+    ASSERT_EQ(b.command(protocol::make_command(MsgType::param_save)).type, MsgType::ack);
     tape.push_back(b.last_payload);
     // After the save: stamps above the stored one, the case a stamp alone lets through.
     set.param_value = 1500.0;
     ASSERT_EQ(b.command(set).type, MsgType::ack);
     tape.push_back(b.last_payload);
-    ASSERT_EQ(b.command(cmd(MsgType::heartbeat)).type, MsgType::ack);
+    ASSERT_EQ(b.command(protocol::make_command(MsgType::heartbeat)).type, MsgType::ack);
     tape.push_back(b.last_payload);
-    b.command(cmd(MsgType::arm));  // whatever its answer on its merits, it was signed
+    b.command(protocol::make_command(MsgType::arm));  // whatever its answer on its merits, it was signed
     tape.push_back(b.last_payload);
     b.stop();
   }
@@ -304,7 +298,7 @@ TEST(ZynqImage, ASessionRecordedBeforeARebootIsRefusedAfterIt) {
       EXPECT_EQ(r.reason, NackReason::other_session) << k << ": " << protocol::to_string(r.reason);
     }
     // The operator's tool learns the new session and is obeyed: the value is the saved one.
-    protocol::Command get = cmd(MsgType::param_get);
+    protocol::Command get = protocol::make_command(MsgType::param_get);
     get.param_id = 70;
     b.values.clear();
     EXPECT_EQ(b.command(get).type, MsgType::ack);

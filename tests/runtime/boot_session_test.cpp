@@ -45,53 +45,53 @@ TEST(BootSession, EveryCommandTypeRecordedBeforeARestartIsRefusedAfterIt) {
   const std::uint32_t accepted_before = a.fw.accepted_commands();
   std::vector<std::vector<std::uint8_t>> tape;
   // A save first: the stamps recorded after it are all above the stored high-water stamp.
-  tape.push_back(record(a, FwBench::cmd(MsgType::param_save)));
+  tape.push_back(record(a, protocol::make_command(MsgType::param_save)));
   std::size_t n = 0;
   const std::uint8_t* saved = a.fw.save_request(n);
   ASSERT_NE(saved, nullptr);
   const std::vector<std::uint8_t> stored(saved, saved + n);
   a.fw.save_done(true);
   a.run_ms(20);
-  protocol::Command sel = FwBench::cmd(MsgType::select_controller);
+  protocol::Command sel = protocol::make_command(MsgType::select_controller);
   sel.controller = static_cast<std::uint8_t>(protocol::ControllerId::kinematic);
   tape.push_back(record(a, sel));
-  tape.push_back(record(a, FwBench::cmd(MsgType::select_controller)));  // back to FL-LQR
-  protocol::Command set = FwBench::cmd(MsgType::param_set);
+  tape.push_back(record(a, protocol::make_command(MsgType::select_controller)));  // back to FL-LQR
+  protocol::Command set = protocol::make_command(MsgType::param_set);
   set.param_id = 70;  // link_loss_timeout_ms
   set.param_value = 900;
   tape.push_back(record(a, set));
-  protocol::Command get = FwBench::cmd(MsgType::param_get);
+  protocol::Command get = protocol::make_command(MsgType::param_get);
   get.param_id = 70;
   tape.push_back(record(a, get));
-  protocol::Command reset = FwBench::cmd(MsgType::param_reset);
+  protocol::Command reset = protocol::make_command(MsgType::param_reset);
   reset.param_id = 70;
   tape.push_back(record(a, reset));
-  protocol::Command list = FwBench::cmd(MsgType::param_list);
+  protocol::Command list = protocol::make_command(MsgType::param_list);
   list.param_count = 6;
   tape.push_back(record(a, list));
-  tape.push_back(record(a, FwBench::cmd(MsgType::clear_fault)));
-  tape.push_back(record(a, FwBench::cmd(MsgType::heartbeat)));
-  protocol::Command cal = FwBench::cmd(MsgType::calibrate);
+  tape.push_back(record(a, protocol::make_command(MsgType::clear_fault)));
+  tape.push_back(record(a, protocol::make_command(MsgType::heartbeat)));
+  protocol::Command cal = protocol::make_command(MsgType::calibrate);
   tape.push_back(record(a, cal));
   a.run_ms(20);
-  tape.push_back(record(a, FwBench::cmd(MsgType::disarm)));  // stops the calibration
+  tape.push_back(record(a, protocol::make_command(MsgType::disarm)));  // stops the calibration
   ASSERT_TRUE(a.boot_to_idle());
-  tape.push_back(record(a, FwBench::cmd(MsgType::arm)));
+  tape.push_back(record(a, protocol::make_command(MsgType::arm)));
   a.run_ms(50);
   model::Vec6 up = model::home_pose(a.profile.geometry);
   up(2) += 0.02;
   tape.push_back(record(a, a.goto_cmd(up, 2000)));
   a.run_ms(50);
-  tape.push_back(record(a, FwBench::cmd(MsgType::hold)));
-  protocol::Command run = FwBench::cmd(MsgType::run_scenario);
+  tape.push_back(record(a, protocol::make_command(MsgType::hold)));
+  protocol::Command run = protocol::make_command(MsgType::run_scenario);
   run.scenario = static_cast<std::uint8_t>(protocol::ScenarioId::stream);
   tape.push_back(record(a, run));
-  protocol::Command point = FwBench::cmd(MsgType::stream_point);
+  protocol::Command point = protocol::make_command(MsgType::stream_point);
   point.t_ms = 100;
   for (int i = 0; i < 6; ++i) point.pose[i] = static_cast<float>(up(i));
   tape.push_back(record(a, point));
   a.run_ms(50);
-  tape.push_back(record(a, FwBench::cmd(MsgType::disarm)));
+  tape.push_back(record(a, protocol::make_command(MsgType::disarm)));
   // Every one of them was genuine in its boot (taken, whatever its answer on its merits).
   EXPECT_GE(a.fw.accepted_commands() - accepted_before, tape.size());
   EXPECT_EQ(a.fw.counter(kReplayedCommands), 0U);
@@ -132,7 +132,7 @@ TEST(BootSession, EveryCommandTypeRecordedBeforeARestartIsRefusedAfterIt) {
   EXPECT_EQ(max_duty, 0) << "no leg was driven";
   EXPECT_EQ(b.fw.setpoints_posted(), setpoints_before) << "no motion was planned";
   // The host that is really there signs for this boot (its reply told it) and is obeyed.
-  EXPECT_EQ(b.command(FwBench::cmd(MsgType::arm)).type, MsgType::ack);
+  EXPECT_EQ(b.command(protocol::make_command(MsgType::arm)).type, MsgType::ack);
 }
 
 // A firmware booted from a stored image, driven by hand.
@@ -177,20 +177,20 @@ TEST(BootSession, NothingIsTakenBeforeTheBootsSessionIsStored) {
   std::size_t n = 0;
   ASSERT_NE(p.fw.save_request(n), nullptr) << "the boot asks for its save at once";
   EXPECT_FALSE(p.fw.session_stored());
-  EXPECT_EQ(p.send(FwBench::cmd(MsgType::heartbeat), 1000).reason, NackReason::session_unsaved);
+  EXPECT_EQ(p.send(protocol::make_command(MsgType::heartbeat), 1000).reason, NackReason::session_unsaved);
   // The write fails: still nothing taken, and the next command asks for it again.
   p.fw.save_done(false);
   EXPECT_EQ(p.fw.save_request(n), nullptr);
-  EXPECT_EQ(p.send(FwBench::cmd(MsgType::heartbeat), 1001).reason, NackReason::session_unsaved);
+  EXPECT_EQ(p.send(protocol::make_command(MsgType::heartbeat), 1001).reason, NackReason::session_unsaved);
   ASSERT_NE(p.fw.save_request(n), nullptr);
   p.fw.save_done(true);
   EXPECT_TRUE(p.fw.session_stored());
-  EXPECT_EQ(p.send(FwBench::cmd(MsgType::heartbeat), 1002).type, MsgType::ack);
+  EXPECT_EQ(p.send(protocol::make_command(MsgType::heartbeat), 1002).type, MsgType::ack);
   EXPECT_EQ(p.fw.accepted_commands(), 1U);
   // An unsigned or forged command is refused for what it is, not for the session.
   Booted q(provisioned_image(5));
   q.signer = station::CommandSigner(test::kBenchKey, test::kBenchKeyId + 1, 1);
-  EXPECT_EQ(q.send(FwBench::cmd(MsgType::heartbeat), 1000).reason, NackReason::unknown_key);
+  EXPECT_EQ(q.send(protocol::make_command(MsgType::heartbeat), 1000).reason, NackReason::unknown_key);
 }
 
 TEST(BootSession, ACutPowerAnywhereInTheBootSaveStillRefusesTheOldSession) {
@@ -235,7 +235,7 @@ TEST(BootSession, ACutPowerAnywhereInTheBootSaveStillRefusesTheOldSession) {
       Booted a(boot_from(f, sa));
       run_save(a.fw, sa, f, true);
       ASSERT_TRUE(a.fw.session_stored());
-      protocol::Command hb = FwBench::cmd(MsgType::heartbeat);
+      protocol::Command hb = protocol::make_command(MsgType::heartbeat);
       hb.seq = 40;
       std::uint8_t rec[protocol::kLinkMaxPayload];
       a.signer.set_session(a.fw.session());
@@ -247,7 +247,7 @@ TEST(BootSession, ACutPowerAnywhereInTheBootSaveStillRefusesTheOldSession) {
       // Boot B: its save cut at `cut`; until then it took nothing.
       SlotStore sb(test::kSimFlashLayout);
       Booted b(boot_from(f, sb));
-      EXPECT_EQ(b.send(FwBench::cmd(MsgType::heartbeat), 600000).reason, NackReason::session_unsaved);
+      EXPECT_EQ(b.send(protocol::make_command(MsgType::heartbeat), 600000).reason, NackReason::session_unsaved);
       f.cut_after = f.ops + cut;
       f.cut_half = half;
       run_save(b.fw, sb, f, false);  // the power is gone: nobody hears how it ended
@@ -264,7 +264,7 @@ TEST(BootSession, ACutPowerAnywhereInTheBootSaveStillRefusesTheOldSession) {
       c.fw.on_link_bytes(frame, protocol::encode_link_frame(rec, rec_n, frame, sizeof frame));
       EXPECT_EQ(c.fw.accepted_commands(), 0U) << "cut " << cut << (half ? " half" : "");
       EXPECT_EQ(c.fw.counter(kReplayedCommands), 1U) << cut;
-      EXPECT_EQ(c.send(FwBench::cmd(MsgType::heartbeat), 700000).type, MsgType::ack) << cut;
+      EXPECT_EQ(c.send(protocol::make_command(MsgType::heartbeat), 700000).type, MsgType::ack) << cut;
     }
   }
 }
@@ -275,7 +275,7 @@ TEST(BootSession, TheSameKeyProvisionedAgainOpensNoOldSession) {
   std::size_t n = 0;
   a.fw.save_request(n);
   a.fw.save_done(true);
-  protocol::Command hb = FwBench::cmd(MsgType::heartbeat);
+  protocol::Command hb = protocol::make_command(MsgType::heartbeat);
   hb.seq = 7;
   std::uint8_t rec[protocol::kLinkMaxPayload];
   const std::size_t rec_n = a.signer.encode(hb, 9000, rec, sizeof rec);
@@ -308,7 +308,7 @@ TEST(BootSession, TheLastBootCountOpensNoSession) {
   ASSERT_EQ(p.last_load, ImageLoad::ok);
   std::size_t n = 0;
   EXPECT_EQ(p.fw.save_request(n), nullptr) << "no session to store";
-  EXPECT_EQ(p.send(FwBench::cmd(MsgType::heartbeat), 1000).reason, NackReason::session_unsaved);
+  EXPECT_EQ(p.send(protocol::make_command(MsgType::heartbeat), 1000).reason, NackReason::session_unsaved);
   EXPECT_EQ(p.fw.save_request(n), nullptr) << "and none asked for";
   EXPECT_EQ(p.fw.accepted_commands(), 0U);
 }
@@ -329,7 +329,7 @@ TEST(BootSession, AFormatOneImageKeepsItsKeyAndStartsCounting) {
   std::size_t n = 0;
   ASSERT_NE(p.fw.save_request(n), nullptr);
   p.fw.save_done(true);
-  EXPECT_EQ(p.send(FwBench::cmd(MsgType::heartbeat), 1000).type, MsgType::ack);
+  EXPECT_EQ(p.send(protocol::make_command(MsgType::heartbeat), 1000).type, MsgType::ack);
 }
 
 TEST(BootSession, OverANetworkTheRefusalGoesToItsSenderAlone) {
@@ -340,7 +340,7 @@ TEST(BootSession, OverANetworkTheRefusalGoesToItsSenderAlone) {
   p.fw.save_done(true);
   station::CommandSigner stale_host(test::kBenchKey, test::kBenchKeyId, 2);
   stale_host.set_session(p.fw.session() + 1U);  // an earlier boot's
-  protocol::Command hb = FwBench::cmd(MsgType::heartbeat);
+  protocol::Command hb = protocol::make_command(MsgType::heartbeat);
   hb.seq = 11;
   std::uint8_t payload[protocol::kLinkMaxPayload];
   const std::size_t len = stale_host.encode(hb, 4000, payload, sizeof payload);

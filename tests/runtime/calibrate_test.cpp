@@ -30,7 +30,7 @@ void miscalibrate(FwBench& b) {
 }
 
 protocol::Command calibrate_cmd(std::uint8_t flags = protocol::kCalibrateSave) {
-  protocol::Command c = FwBench::cmd(MsgType::calibrate);
+  protocol::Command c = protocol::make_command(MsgType::calibrate);
   c.calibrate_flags = flags;
   return c;
 }
@@ -101,7 +101,7 @@ TEST(Calibrate, FindsThePotsAppliesAndSavesThem) {
     EXPECT_EQ(t.cal_result[i], static_cast<std::uint8_t>(CalLegResult::ok));
   }
   // And now the legs read true: arm holds where the platform is.
-  ASSERT_EQ(b.command(FwBench::cmd(MsgType::arm)).type, MsgType::ack);
+  ASSERT_EQ(b.command(protocol::make_command(MsgType::arm)).type, MsgType::ack);
   b.run_ms(1000);
   EXPECT_EQ(b.fw.faults(), 0U);
   EXPECT_NEAR(b.fw.ekf().state()(2), b.pose(2), 0.5e-3);
@@ -151,7 +151,7 @@ TEST(Calibrate, IsRefusedOutsideIdleAndChangesNothing) {
   EXPECT_EQ(r.reason, NackReason::unsigned_command);
   b.tick();
   EXPECT_EQ(b.fw.mode(), Mode::idle);
-  ASSERT_EQ(b.command(FwBench::cmd(MsgType::arm)).type, MsgType::ack);
+  ASSERT_EQ(b.command(protocol::make_command(MsgType::arm)).type, MsgType::ack);
   b.run_ms(50);
   EXPECT_EQ(b.command(calibrate_cmd()).reason, NackReason::wrong_mode);
   EXPECT_EQ(b.fw.mode(), Mode::run);
@@ -167,7 +167,7 @@ TEST(Calibrate, WhileItRunsNothingElseMovesOrChangesTheParameters) {
   ASSERT_TRUE(b.boot_to_idle());
   ASSERT_EQ(b.command(calibrate_cmd()).type, MsgType::ack);
   b.run_ms(500);
-  EXPECT_EQ(b.command(FwBench::cmd(MsgType::arm)).reason, NackReason::wrong_mode);
+  EXPECT_EQ(b.command(protocol::make_command(MsgType::arm)).reason, NackReason::wrong_mode);
   EXPECT_EQ(b.command(b.goto_cmd(model::home_pose(b.profile.geometry), 1000)).reason, NackReason::wrong_mode);
   EXPECT_EQ(b.param_set(0, 300).reason, NackReason::wrong_mode);
   EXPECT_EQ(b.command(calibrate_cmd()).reason, NackReason::wrong_mode);
@@ -199,7 +199,7 @@ TEST(Calibrate, DisarmStopsItAtOnce) {
   b.run_ms(3000);
   ASSERT_TRUE(b.last.drives_enabled);
   const model::Vec6 legs_at = b.legs_m;
-  EXPECT_EQ(b.command(FwBench::cmd(MsgType::disarm)).type, MsgType::ack);
+  EXPECT_EQ(b.command(protocol::make_command(MsgType::disarm)).type, MsgType::ack);
   expect_aborted(b, CalReason::disarm);
   b.run_ms(100);
   EXPECT_LT((b.legs_m - legs_at).cwiseAbs().maxCoeff(), 1e-4);  // one tick of travel at most
@@ -221,7 +221,7 @@ TEST(Calibrate, AFaultStopsIt) {
   expect_aborted(b, CalReason::fault);
   b.adc_override[4] = -1;
   b.run_ms(10);
-  EXPECT_EQ(b.command(FwBench::cmd(MsgType::clear_fault)).type, MsgType::ack);
+  EXPECT_EQ(b.command(protocol::make_command(MsgType::clear_fault)).type, MsgType::ack);
   b.tick();
   EXPECT_EQ(b.fw.mode(), Mode::init);
 }

@@ -29,7 +29,7 @@ bool all_duties_zero(const TickOutputs& o) {
 std::unique_ptr<FwBench> armed_bench() {
   auto b = std::make_unique<FwBench>();
   EXPECT_TRUE(b->boot_to_idle());
-  EXPECT_EQ(b->command(FwBench::cmd(MsgType::arm)).type, MsgType::ack);
+  EXPECT_EQ(b->command(protocol::make_command(MsgType::arm)).type, MsgType::ack);
   b->run_ms(50);
   EXPECT_EQ(b->fw.mode(), Mode::run);
   return b;
@@ -68,16 +68,16 @@ TEST(Firmware, InconsistentLegsAtInitAreAnFkFaultAndClearRetriesFromInit) {
   b->run_ms(100);
   EXPECT_EQ(b->fw.faults(), fault_mask(kFaultFk));
   EXPECT_EQ(b->fw.mode(), Mode::fault);
-  EXPECT_EQ(b->command(FwBench::cmd(MsgType::arm)).reason, NackReason::faulted);
+  EXPECT_EQ(b->command(protocol::make_command(MsgType::arm)).reason, NackReason::faulted);
   // Cleared with the legs still wrong: back to INIT, and the fault again.
-  EXPECT_EQ(b->command(FwBench::cmd(MsgType::clear_fault)).type, MsgType::ack);
+  EXPECT_EQ(b->command(protocol::make_command(MsgType::clear_fault)).type, MsgType::ack);
   b->tick();
   EXPECT_EQ(b->fw.mode(), Mode::init);
   b->run_ms(50);
   EXPECT_EQ(b->fw.faults(), fault_mask(kFaultFk));
   // Wiring fixed: the next clear initialises and reaches IDLE.
   b->set_pose(model::home_pose(params::kDefault.geometry));
-  EXPECT_EQ(b->command(FwBench::cmd(MsgType::clear_fault)).type, MsgType::ack);
+  EXPECT_EQ(b->command(protocol::make_command(MsgType::clear_fault)).type, MsgType::ack);
   EXPECT_TRUE(b->boot_to_idle());
   EXPECT_EQ(b->fw.faults(), 0U);
 }
@@ -93,7 +93,7 @@ TEST(Firmware, ArmGotoTracksAndDisarmStops) {
   EXPECT_EQ(b->fw.faults(), 0U);
   EXPECT_LT((b->pose - target).head<3>().cwiseAbs().maxCoeff(), 3e-3);
   EXPECT_LT((b->pose - target).tail<3>().cwiseAbs().maxCoeff(), 1e-2);
-  EXPECT_EQ(b->command(FwBench::cmd(MsgType::disarm)).type, MsgType::ack);
+  EXPECT_EQ(b->command(protocol::make_command(MsgType::disarm)).type, MsgType::ack);
   b->tick();
   EXPECT_EQ(b->fw.mode(), Mode::idle);
   EXPECT_TRUE(all_duties_zero(b->tick()));
@@ -102,10 +102,10 @@ TEST(Firmware, ArmGotoTracksAndDisarmStops) {
 TEST(Firmware, KinematicBaselineTracksToo) {
   auto b = std::make_unique<FwBench>();
   ASSERT_TRUE(b->boot_to_idle());
-  protocol::Command sel = FwBench::cmd(MsgType::select_controller);
+  protocol::Command sel = protocol::make_command(MsgType::select_controller);
   sel.controller = static_cast<std::uint8_t>(protocol::ControllerId::kinematic);
   ASSERT_EQ(b->command(sel).type, MsgType::ack);
-  ASSERT_EQ(b->command(FwBench::cmd(MsgType::arm)).type, MsgType::ack);
+  ASSERT_EQ(b->command(protocol::make_command(MsgType::arm)).type, MsgType::ack);
   const model::Vec6 target = test::make_pose(-0.01, 0.01, 0.33, -0.02, 0.02, -0.03);
   ASSERT_EQ(b->command(b->goto_cmd(target, 3000)).type, MsgType::ack);
   b->run_ms(4000);
@@ -131,20 +131,20 @@ TEST(Firmware, RejectedCommandsAnswerTheReasonAndChangeNothing) {
   protocol::Command g = b->goto_cmd(test::make_pose(0, 0, 0.33, 0, 0, 0), 5000);
   g.pose[3] = nan;
   cases.push_back({g, NackReason::not_finite});
-  protocol::Command sp = FwBench::cmd(MsgType::stream_point);
+  protocol::Command sp = protocol::make_command(MsgType::stream_point);
   for (int i = 0; i < 6; ++i) sp.pose[i] = static_cast<float>(ref0(i));
   sp.rate[2] = 1.0F;  // 1 m/s vertically
   cases.push_back({sp, NackReason::too_fast});
   sp.rate[2] = 0.0F;
   sp.accel[0] = nan;
   cases.push_back({sp, NackReason::not_finite});
-  protocol::Command sc = FwBench::cmd(MsgType::run_scenario);
+  protocol::Command sc = protocol::make_command(MsgType::run_scenario);
   sc.scenario = 99;
   cases.push_back({sc, NackReason::bad_argument});
   sc.scenario = static_cast<std::uint8_t>(protocol::ScenarioId::stream);
   cases.push_back({sc, NackReason::bad_argument});
-  cases.push_back({FwBench::cmd(MsgType::arm), NackReason::wrong_mode});
-  protocol::Command sel = FwBench::cmd(MsgType::select_controller);
+  cases.push_back({protocol::make_command(MsgType::arm), NackReason::wrong_mode});
+  protocol::Command sel = protocol::make_command(MsgType::select_controller);
   cases.push_back({sel, NackReason::wrong_mode});  // only in IDLE
   int k = 0;
   for (const Case& c : cases) {
@@ -190,7 +190,7 @@ TEST(Firmware, LinkGarbageIsCountedAndCommandsStillWork) {
   b->run_ms(20);
   EXPECT_GT(b->fw.counter(kLinkCrcErrors) + b->fw.counter(kLinkMalformed), 0U);
   EXPECT_EQ(b->fw.mode(), Mode::idle);
-  EXPECT_EQ(b->command(FwBench::cmd(MsgType::arm)).type, MsgType::ack);
+  EXPECT_EQ(b->command(protocol::make_command(MsgType::arm)).type, MsgType::ack);
 }
 
 TEST(Firmware, OpenPotZeroesDutiesInTheDetectingTickAndClearsOnlyWhenGone) {
@@ -206,13 +206,13 @@ TEST(Firmware, OpenPotZeroesDutiesInTheDetectingTickAndClearsOnlyWhenGone) {
   EXPECT_EQ(o.faults, fault_mask(kFaultPotOpen0 + 3));
   EXPECT_EQ(b->fw.mode(), Mode::fault);
   // Still open: the clear is refused and nothing changes.
-  EXPECT_EQ(b->command(FwBench::cmd(MsgType::clear_fault)).reason, NackReason::fault_persists);
+  EXPECT_EQ(b->command(protocol::make_command(MsgType::clear_fault)).reason, NackReason::fault_persists);
   b->run_ms(5);
   EXPECT_EQ(b->fw.mode(), Mode::fault);
-  EXPECT_EQ(b->command(FwBench::cmd(MsgType::arm)).reason, NackReason::faulted);
+  EXPECT_EQ(b->command(protocol::make_command(MsgType::arm)).reason, NackReason::faulted);
   b->adc_override[3] = -1;
   b->run_ms(5);
-  EXPECT_EQ(b->command(FwBench::cmd(MsgType::clear_fault)).type, MsgType::ack);
+  EXPECT_EQ(b->command(protocol::make_command(MsgType::clear_fault)).type, MsgType::ack);
   b->tick();
   EXPECT_EQ(b->fw.faults(), 0U);
   EXPECT_EQ(b->fw.mode(), Mode::idle);  // never straight back to RUN
@@ -234,10 +234,10 @@ TEST(Firmware, ImuTimeoutWhileRunning) {
   // The last frame came at most 7 ms before the IMU stopped.
   EXPECT_GE(fault_tick, params::kFastLoop.imu_timeout_ticks - 7);
   EXPECT_LE(fault_tick, params::kFastLoop.imu_timeout_ticks + 1);
-  EXPECT_EQ(b->command(FwBench::cmd(MsgType::clear_fault)).reason, NackReason::fault_persists);
+  EXPECT_EQ(b->command(protocol::make_command(MsgType::clear_fault)).reason, NackReason::fault_persists);
   b->imu_enabled = true;
   b->run_ms(10);
-  EXPECT_EQ(b->command(FwBench::cmd(MsgType::clear_fault)).type, MsgType::ack);
+  EXPECT_EQ(b->command(protocol::make_command(MsgType::clear_fault)).type, MsgType::ack);
   b->run_ms(2);
   EXPECT_EQ(b->fw.mode(), Mode::idle);
 }
@@ -265,7 +265,7 @@ TEST(Firmware, SlowOverrunFaultsAtTheThirdOverrunInARow) {
   EXPECT_EQ(b->fw.counter(kSlowOverruns), 3U);
   b->run_slow = true;
   b->run_ms(10);
-  EXPECT_EQ(b->command(FwBench::cmd(MsgType::clear_fault)).type, MsgType::ack);
+  EXPECT_EQ(b->command(protocol::make_command(MsgType::clear_fault)).type, MsgType::ack);
   b->run_ms(2);
   EXPECT_EQ(b->fw.mode(), Mode::idle);
 }
@@ -457,17 +457,17 @@ TEST(Firmware, NoHeapInAnyEntryPoint) {
   // The bench counts allocations inside every firmware call (its own vectors may allocate).
   auto b = std::make_unique<FwBench>();
   ASSERT_TRUE(b->boot_to_idle());
-  b->command(FwBench::cmd(MsgType::arm));
+  b->command(protocol::make_command(MsgType::arm));
   b->command(b->goto_cmd(test::make_pose(0.0, 0.01, 0.33, 0, 0, 0.02), 1000));
   b->run_ms(1500);
-  protocol::Command sc = FwBench::cmd(MsgType::run_scenario);
+  protocol::Command sc = protocol::make_command(MsgType::run_scenario);
   sc.scenario = static_cast<std::uint8_t>(protocol::ScenarioId::hold);
   b->command(sc);
   b->adc_override[0] = 0;
   b->run_ms(10);
   b->adc_override[0] = -1;
   b->run_ms(5);
-  b->command(FwBench::cmd(MsgType::clear_fault));
+  b->command(protocol::make_command(MsgType::clear_fault));
   b->run_ms(10);
   EXPECT_GT(b->telemetry.size(), 100U);
   EXPECT_EQ(b->fw_allocs, 0U);

@@ -23,7 +23,7 @@ constexpr int kStop = static_cast<int>(LinkWatchdog::kStopRampMs + LinkWatchdog:
 // Booted, armed and running a goto that keeps the platform moving for a while.
 void run_moving(FwBench& b) {
   ASSERT_TRUE(b.boot_to_idle());
-  ASSERT_EQ(b.command(FwBench::cmd(MsgType::arm)).type, MsgType::ack);
+  ASSERT_EQ(b.command(protocol::make_command(MsgType::arm)).type, MsgType::ack);
   b.run_ms(300);
   model::Vec6 to = model::home_pose(b.profile.geometry);
   to(2) += 0.02;
@@ -82,10 +82,10 @@ TEST(LinkLoss, HeartbeatsThatStopBringAHoldARampAndADisarm) {
   b.run_ms(1);  // raised in the slow step: the drives are off from the next tick
   EXPECT_FALSE(b.last.drives_enabled);
   // A clear without heartbeats: the condition persists. With them: IDLE, never RUN.
-  EXPECT_EQ(b.command(FwBench::cmd(MsgType::clear_fault)).reason, NackReason::fault_persists);
+  EXPECT_EQ(b.command(protocol::make_command(MsgType::clear_fault)).reason, NackReason::fault_persists);
   b.heartbeats = true;
   b.run_ms(250);
-  EXPECT_EQ(b.command(FwBench::cmd(MsgType::clear_fault)).type, MsgType::ack);
+  EXPECT_EQ(b.command(protocol::make_command(MsgType::clear_fault)).type, MsgType::ack);
   b.run_ms(50);
   EXPECT_EQ(b.fw.mode(), Mode::idle);
   EXPECT_EQ(b.fw_allocs, 0U);
@@ -110,7 +110,7 @@ TEST(LinkLoss, LateHeartbeatsAreALostLink) {
   // Every 600 ms: each arrives, but after the 500 ms timeout.
   for (int k = 0; k < 4 && b.fw.mode() == Mode::run; ++k) {
     b.run_ms(600);
-    b.command(FwBench::cmd(MsgType::heartbeat));
+    b.command(protocol::make_command(MsgType::heartbeat));
   }
   b.run_ms(kStop + 100);
   EXPECT_EQ(b.fw.faults(), fault_mask(kFaultLinkLoss));
@@ -120,7 +120,7 @@ TEST(LinkLoss, ReplayedHeartbeatsDoNotKeepItRunning) {
   FwBench b;
   run_moving(b);
   b.heartbeats = false;
-  protocol::Command hb = FwBench::cmd(MsgType::heartbeat);
+  protocol::Command hb = protocol::make_command(MsgType::heartbeat);
   hb.seq = 4000;
   std::vector<std::uint8_t> p(protocol::kLinkMaxPayload);
   p.resize(b.signer.encode(hb, test::kBenchStampBase + b.ms * 100, p.data(), p.size()));
@@ -141,11 +141,11 @@ TEST(LinkLoss, DuringTheStopOnlyDisarmIsTaken) {
   b.run_ms(kTimeout + 20);
   ASSERT_NE(b.telemetry.back().link_flags & protocol::kLinkFlagStopping, 0U);
   EXPECT_EQ(b.command(b.goto_cmd(model::home_pose(b.profile.geometry), 2000)).reason, NackReason::link_lost);
-  EXPECT_EQ(b.command(FwBench::cmd(MsgType::hold)).reason, NackReason::link_lost);
-  protocol::Command run = FwBench::cmd(MsgType::run_scenario);
+  EXPECT_EQ(b.command(protocol::make_command(MsgType::hold)).reason, NackReason::link_lost);
+  protocol::Command run = protocol::make_command(MsgType::run_scenario);
   run.scenario = 1;
   EXPECT_EQ(b.command(run).reason, NackReason::link_lost);
-  EXPECT_EQ(b.command(FwBench::cmd(MsgType::disarm)).type, MsgType::ack);
+  EXPECT_EQ(b.command(protocol::make_command(MsgType::disarm)).type, MsgType::ack);
   b.run_ms(50);
   EXPECT_EQ(b.fw.mode(), Mode::idle);
   EXPECT_EQ(b.fw.faults(), 0U);  // the operator stopped it first: no fault
@@ -155,7 +155,7 @@ TEST(LinkLoss, TheTimeoutIsAParameter) {
   FwBench b;
   ASSERT_TRUE(b.boot_to_idle());
   ASSERT_EQ(b.param_set(70, 1500.0).type, MsgType::ack);
-  ASSERT_EQ(b.command(FwBench::cmd(MsgType::arm)).type, MsgType::ack);
+  ASSERT_EQ(b.command(protocol::make_command(MsgType::arm)).type, MsgType::ack);
   b.heartbeats = false;
   b.run_ms(1400);
   EXPECT_EQ(b.telemetry.back().link_flags & protocol::kLinkFlagStopping, 0U);

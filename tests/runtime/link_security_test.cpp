@@ -29,7 +29,7 @@ std::vector<std::uint8_t> signed_payload(station::CommandSigner& s, protocol::Co
 TEST(LinkSecurity, AnUnsignedCommandIsRefusedAndCounted) {
   FwBench b;
   ASSERT_TRUE(b.boot_to_idle());
-  const protocol::Reply r = b.unsigned_command(FwBench::cmd(MsgType::arm));
+  const protocol::Reply r = b.unsigned_command(protocol::make_command(MsgType::arm));
   EXPECT_EQ(r.type, MsgType::nack);
   EXPECT_EQ(r.reason, NackReason::unsigned_command);
   b.run_ms(50);
@@ -46,10 +46,10 @@ TEST(LinkSecurity, AForgedCommandIsRefused) {
   std::uint8_t other[protocol::kKeySize] = {};
   other[0] = 1;
   station::CommandSigner forger(other, test::kBenchKeyId, 0);
-  const std::vector<std::uint8_t> p = signed_payload(forger, FwBench::cmd(MsgType::arm), 900, test::kBenchStampBase + 1e9);
+  const std::vector<std::uint8_t> p = signed_payload(forger, protocol::make_command(MsgType::arm), 900, test::kBenchStampBase + 1e9);
   EXPECT_EQ(b.send_payload(p.data(), p.size(), 900).reason, NackReason::bad_signature);
   station::CommandSigner wrong_id(test::kBenchKey, test::kBenchKeyId + 1, 0);
-  const std::vector<std::uint8_t> q = signed_payload(wrong_id, FwBench::cmd(MsgType::arm), 901, test::kBenchStampBase + 1e9);
+  const std::vector<std::uint8_t> q = signed_payload(wrong_id, protocol::make_command(MsgType::arm), 901, test::kBenchStampBase + 1e9);
   EXPECT_EQ(b.send_payload(q.data(), q.size(), 901).reason, NackReason::unknown_key);
   // A genuine command with any one byte changed: refused, whatever the byte.
   station::CommandSigner genuine(test::kBenchKey, test::kBenchKeyId, 5);
@@ -74,10 +74,10 @@ TEST(LinkSecurity, AReplayedCommandIsRefused) {
   ASSERT_TRUE(b.boot_to_idle());
   station::CommandSigner host(test::kBenchKey, test::kBenchKeyId, 2);
   host.set_session(b.fw.session());
-  const std::vector<std::uint8_t> arm = signed_payload(host, FwBench::cmd(MsgType::arm), 500, test::kBenchStampBase + b.ms * 100);
+  const std::vector<std::uint8_t> arm = signed_payload(host, protocol::make_command(MsgType::arm), 500, test::kBenchStampBase + b.ms * 100);
   ASSERT_EQ(b.send_payload(arm.data(), arm.size(), 500).type, MsgType::ack);
   b.run_ms(100);
-  ASSERT_EQ(b.command(FwBench::cmd(MsgType::disarm)).type, MsgType::ack);
+  ASSERT_EQ(b.command(protocol::make_command(MsgType::disarm)).type, MsgType::ack);
   b.run_ms(50);
   // The captured arm, sent again by someone who saw it on the wire.
   EXPECT_EQ(b.send_payload(arm.data(), arm.size(), 500).reason, NackReason::replayed);
@@ -94,7 +94,7 @@ TEST(LinkSecurity, AStaleCommandIsRefused) {
   late.set_session(b.fw.session());
   const std::uint64_t now = test::kBenchStampBase + b.ms * protocol::kStampPerMs;
   const std::vector<std::uint8_t> p =
-      signed_payload(late, FwBench::cmd(MsgType::arm), 600, now - 61000 * protocol::kStampPerMs);
+      signed_payload(late, protocol::make_command(MsgType::arm), 600, now - 61000 * protocol::kStampPerMs);
   EXPECT_EQ(b.send_payload(p.data(), p.size(), 600).reason, NackReason::stale);
   EXPECT_EQ(b.fw.counter(kStaleCommands), 1U);
   b.run_ms(20);
@@ -106,7 +106,7 @@ TEST(LinkSecurity, WithoutAKeyEverythingIsRefusedUnlessInsecure) {
   Firmware fw(params::kDefault, clock);
   fw.load_params(nullptr, 0);
   station::CommandSigner host(test::kBenchKey, test::kBenchKeyId, 0);
-  std::vector<std::uint8_t> p = signed_payload(host, FwBench::cmd(MsgType::param_list), 1, 1000);
+  std::vector<std::uint8_t> p = signed_payload(host, protocol::make_command(MsgType::param_list), 1, 1000);
   protocol::LinkDecoder d;
   std::vector<protocol::Reply> replies;
   const auto send = [&](const std::vector<std::uint8_t>& payload) {
@@ -122,7 +122,7 @@ TEST(LinkSecurity, WithoutAKeyEverythingIsRefusedUnlessInsecure) {
   ASSERT_EQ(replies.size(), 1U);
   EXPECT_EQ(replies[0].reason, NackReason::no_key);
   std::vector<std::uint8_t> u(64);
-  protocol::Command c = FwBench::cmd(MsgType::param_get);
+  protocol::Command c = protocol::make_command(MsgType::param_get);
   c.param_id = 999;
   u.resize(protocol::encode_command(c, u.data(), u.size()));
   send(u);
@@ -139,7 +139,7 @@ TEST(LinkSecurity, TheKeyAndTheNewestStampSurviveAReboot) {
   station::CommandSigner host(test::kBenchKey, test::kBenchKeyId, 4);
   host.set_session(b.fw.session());
   const std::vector<std::uint8_t> get =
-      signed_payload(host, FwBench::cmd(MsgType::param_save), 700, test::kBenchStampBase + b.ms * 100);
+      signed_payload(host, protocol::make_command(MsgType::param_save), 700, test::kBenchStampBase + b.ms * 100);
   b.send_payload(get.data(), get.size(), 700);  // answered once written
   std::size_t n = 0;
   const std::uint8_t* image = b.fw.save_request(n);
@@ -163,12 +163,12 @@ TEST(LinkSecurity, TheKeyAndTheNewestStampSurviveAReboot) {
   station::CommandSigner later(test::kBenchKey, test::kBenchKeyId, 4);
   later.set_session(fw.session());
   const std::vector<std::uint8_t> old_stamp =
-      signed_payload(later, FwBench::cmd(MsgType::param_save), 702, host.last_stamp());
+      signed_payload(later, protocol::make_command(MsgType::param_save), 702, host.last_stamp());
   fw.on_link_bytes(frame, protocol::encode_link_frame(old_stamp.data(), old_stamp.size(), frame, sizeof frame));
   EXPECT_EQ(fw.counter(kReplayedCommands), 2U);
   EXPECT_EQ(fw.accepted_commands(), 0U);
   const std::vector<std::uint8_t> fresh =
-      signed_payload(later, FwBench::cmd(MsgType::param_save), 701, host.last_stamp() + 1);
+      signed_payload(later, protocol::make_command(MsgType::param_save), 701, host.last_stamp() + 1);
   fw.on_link_bytes(frame, protocol::encode_link_frame(fresh.data(), fresh.size(), frame, sizeof frame));
   EXPECT_EQ(fw.accepted_commands(), 1U);
 }
@@ -200,7 +200,7 @@ struct Bare {
   }
   static protocol::Command provision(std::uint8_t id, const std::uint8_t (&key)[protocol::kKeySize],
                                      std::uint64_t salt = 77) {
-    protocol::Command c = FwBench::cmd(MsgType::provision_key);
+    protocol::Command c = protocol::make_command(MsgType::provision_key);
     c.key_id = id;
     std::memcpy(c.key, key, sizeof key);
     c.salt = salt;
@@ -236,12 +236,12 @@ TEST(LinkSecurity, AKeyIsProvisionedOverALocalLineOnlyAndOnlyOnce) {
   // Commands are now judged by that key, for the session the ack carried; a second
   // provisioning is refused, signed or not.
   EXPECT_EQ(r.session, b.fw.session());
-  EXPECT_EQ(b.send(FwBench::cmd(MsgType::param_list)).reason, NackReason::unsigned_command);
-  EXPECT_EQ(b.send(FwBench::cmd(MsgType::heartbeat), true).type, MsgType::ack);
+  EXPECT_EQ(b.send(protocol::make_command(MsgType::param_list)).reason, NackReason::unsigned_command);
+  EXPECT_EQ(b.send(protocol::make_command(MsgType::heartbeat), true).type, MsgType::ack);
   const std::uint8_t other[protocol::kKeySize] = {9, 9, 9};
   EXPECT_EQ(b.send(Bare::provision(1, other)).reason, NackReason::key_present);
   EXPECT_EQ(b.send(Bare::provision(1, other), true).reason, NackReason::key_present);
-  EXPECT_EQ(b.send(FwBench::cmd(MsgType::heartbeat), true).type, MsgType::ack) << "the first key stands";
+  EXPECT_EQ(b.send(protocol::make_command(MsgType::heartbeat), true).type, MsgType::ack) << "the first key stands";
   // It is in the image the shell stored: the next boot has it.
   Firmware next(params::kDefault, Clock{[](void*) -> std::uint32_t { return 0; }, nullptr, 1});
   ASSERT_EQ(next.load_params(saved.data(), saved.size()), ImageLoad::ok);
@@ -260,11 +260,11 @@ TEST(LinkSecurity, AProvisioningTheShellCannotStoreIsSaid) {
   // Its session is not stored, so nothing is taken yet; the refusal asks for the save again,
   // and once that is written the key is in use.
   b.signer.set_session(b.fw.session());
-  EXPECT_EQ(b.send(FwBench::cmd(MsgType::heartbeat), true).reason, NackReason::session_unsaved);
+  EXPECT_EQ(b.send(protocol::make_command(MsgType::heartbeat), true).reason, NackReason::session_unsaved);
   std::size_t n = 0;
   ASSERT_NE(b.fw.save_request(n), nullptr) << "tried again";
   b.fw.save_done(true);
-  EXPECT_EQ(b.send(FwBench::cmd(MsgType::heartbeat), true).type, MsgType::ack);
+  EXPECT_EQ(b.send(protocol::make_command(MsgType::heartbeat), true).type, MsgType::ack);
 }
 
 TEST(LinkSecurity, StorageWithNothingUsableBootsOnTheDefaultsAndSaysWhy) {

@@ -293,7 +293,7 @@ TEST(FirmwareParams, TheFastLoopsTuningIsSetAtRunTime) {
   EXPECT_EQ(got.ki.raw(), fastloop::kFastConfig.ki.raw());  // the others as they were
   // The platform still runs on them (half the default kp: a softer position loop, so the
   // bench's quasi-static platform settles within a couple of millimetres).
-  ASSERT_EQ(b.command(test::FwBench::cmd(MsgType::arm)).type, MsgType::ack);
+  ASSERT_EQ(b.command(protocol::make_command(MsgType::arm)).type, MsgType::ack);
   model::Vec6 to = model::home_pose(b.profile.geometry);
   to(2) += 0.01;
   ASSERT_EQ(b.command(b.goto_cmd(to, 2000)).type, MsgType::ack);
@@ -310,11 +310,11 @@ TEST(FirmwareParams, TheSoftLimitMarginAlsoJudgesCommands) {
   to(2) = 0.46;  // every leg 0.466 m: 34 mm from its extended end (stewart_model ik)
   constexpr std::uint16_t kSoftMargin = 30;
   EXPECT_EQ(b.param_set(kSoftMargin, 0.05).type, MsgType::ack);
-  ASSERT_EQ(b.command(test::FwBench::cmd(MsgType::arm)).type, MsgType::ack);
+  ASSERT_EQ(b.command(protocol::make_command(MsgType::arm)).type, MsgType::ack);
   EXPECT_EQ(b.command(b.goto_cmd(to, 10000)).reason, NackReason::leg_out_of_range);
-  ASSERT_EQ(b.command(test::FwBench::cmd(MsgType::disarm)).type, MsgType::ack);
+  ASSERT_EQ(b.command(protocol::make_command(MsgType::disarm)).type, MsgType::ack);
   EXPECT_EQ(b.param_set(kSoftMargin, 0.002).type, MsgType::ack);
-  ASSERT_EQ(b.command(test::FwBench::cmd(MsgType::arm)).type, MsgType::ack);
+  ASSERT_EQ(b.command(protocol::make_command(MsgType::arm)).type, MsgType::ack);
   EXPECT_EQ(b.command(b.goto_cmd(to, 10000)).type, MsgType::ack);
 }
 
@@ -328,7 +328,7 @@ TEST(FirmwareParams, ARefusedSetIsNackedWithItsReasonAndChangesNothing) {
   EXPECT_EQ(b.param_set(999, 1.0).reason, NackReason::unknown_param);
   EXPECT_EQ(b.param_set(kRetracted0, 3950.0).reason, NackReason::inconsistent);
   EXPECT_EQ(b.param_set(kDutyLimit, 0.5).reason, NackReason::read_only);
-  ASSERT_EQ(b.command(test::FwBench::cmd(MsgType::arm)).type, MsgType::ack);
+  ASSERT_EQ(b.command(protocol::make_command(MsgType::arm)).type, MsgType::ack);
   EXPECT_EQ(b.param_set(kKp, 400.0).reason, NackReason::wrong_mode);
   EXPECT_EQ(b.param_set(kRetracted0, 300.0).reason, NackReason::wrong_mode);
   EXPECT_EQ(b.param_set(kLinkLoss, 1000.0).type, MsgType::ack);  // allowed while running
@@ -344,7 +344,7 @@ TEST(FirmwareParams, ListPagesThroughTheWholeTable) {
   ASSERT_TRUE(b.boot_to_idle());
   std::vector<protocol::ParamEntry> all;
   for (std::uint16_t first = 0; first < kParamCount; first += protocol::kParamPageEntries) {
-    protocol::Command c = test::FwBench::cmd(MsgType::param_list);
+    protocol::Command c = protocol::make_command(MsgType::param_list);
     c.param_first = first;
     c.param_count = protocol::kParamPageEntries;
     b.param_pages.clear();
@@ -363,14 +363,14 @@ TEST(FirmwareParams, ListPagesThroughTheWholeTable) {
     EXPECT_EQ(all[i].min, kParamTable[i].min);
     EXPECT_EQ(all[i].value, all[i].default_value);
   }
-  protocol::Command c = test::FwBench::cmd(MsgType::param_list);
+  protocol::Command c = protocol::make_command(MsgType::param_list);
   c.param_first = static_cast<std::uint16_t>(kParamCount);
   c.param_count = 1;
   EXPECT_EQ(b.command(c).reason, NackReason::bad_argument);
   c.param_first = 0;
   c.param_count = 0;
   EXPECT_EQ(b.command(c).reason, NackReason::bad_argument);
-  protocol::Command g = test::FwBench::cmd(MsgType::param_get);
+  protocol::Command g = protocol::make_command(MsgType::param_get);
   g.param_id = kLinkLoss;
   b.param_values.clear();
   ASSERT_EQ(b.command(g).type, MsgType::ack);
@@ -386,12 +386,12 @@ TEST(FirmwareParams, SaveIsAnsweredWhenTheShellHasWrittenIt) {
   std::size_t n = 0;
   EXPECT_EQ(b.fw.save_request(n), nullptr);
   const std::uint32_t seq_before = b.telemetry.back().param_seq;
-  const protocol::Reply none = b.command(test::FwBench::cmd(MsgType::param_save));
+  const protocol::Reply none = b.command(protocol::make_command(MsgType::param_save));
   EXPECT_EQ(none.type, MsgType::telemetry);  // no answer yet: the shell is writing
   const std::uint8_t* img = b.fw.save_request(n);
   ASSERT_NE(img, nullptr);
   const std::vector<std::uint8_t> saved(img, img + n);
-  EXPECT_EQ(b.command(test::FwBench::cmd(MsgType::param_save)).reason, NackReason::busy);
+  EXPECT_EQ(b.command(protocol::make_command(MsgType::param_save)).reason, NackReason::busy);
   b.replies.clear();
   b.fw.save_done(true);
   b.run_ms(20);
@@ -403,7 +403,7 @@ TEST(FirmwareParams, SaveIsAnsweredWhenTheShellHasWrittenIt) {
   EXPECT_EQ(b.fw.save_request(n), nullptr);
   // A failed write is a nack, and the values stay unsaved.
   ASSERT_EQ(b.param_set(kLegVar, 4.1e-8).type, MsgType::ack);
-  b.command(test::FwBench::cmd(MsgType::param_save));
+  b.command(protocol::make_command(MsgType::param_save));
   b.replies.clear();
   b.fw.save_done(false);
   b.run_ms(20);

@@ -105,7 +105,7 @@ class FwBench {
     }
     update_pose();
     if (imu_enabled && ms % 7 == 0) send_imu();
-    if (heartbeats && ms % 200 == 0) command(cmd(protocol::MsgType::heartbeat));
+    if (heartbeats && ms % 200 == 0) command(protocol::make_command(protocol::MsgType::heartbeat));
     if (run_slow) {
       AllocGuard g;
       fw.run_pending();
@@ -150,18 +150,13 @@ class FwBench {
                            protocol::NackReason::none, 0};  // no reply: the test fails on type
   }
   protocol::Reply param_set(std::uint16_t id, double value) {
-    protocol::Command c = cmd(protocol::MsgType::param_set);
+    protocol::Command c = protocol::make_command(protocol::MsgType::param_set);
     c.param_id = id;
     c.param_value = value;
     return command(c);
   }
-  static protocol::Command cmd(protocol::MsgType t) {
-    protocol::Command c{};
-    c.type = t;
-    return c;
-  }
-  protocol::Command goto_cmd(const model::Vec6& q, std::uint32_t ms_) {
-    protocol::Command c = cmd(protocol::MsgType::goto_pose);
+    protocol::Command goto_cmd(const model::Vec6& q, std::uint32_t ms_) {
+    protocol::Command c = protocol::make_command(protocol::MsgType::goto_pose);
     for (int i = 0; i < 6; ++i) c.pose[i] = static_cast<float>(q(i));
     c.duration_ms = ms_;
     return c;
@@ -238,7 +233,7 @@ class FwBench {
     protocol::HfiFrame e{};
     e.type = protocol::HfiFrame::Type::euler;
     e.stamp = ms;
-    for (int i = 0; i < 3; ++i) e.value[i] = static_cast<float>(pose(3 + i) * 180.0 / M_PI);
+    for (int i = 0; i < 3; ++i) e.value[i] = static_cast<float>(pose(3 + i) * model::kRadToDeg);
     std::size_t n = protocol::encode_hfi_frame(e, buf, sizeof buf);
     AllocGuard guard;
     fw.on_imu_bytes(buf, n);
