@@ -1,0 +1,149 @@
+// What stewartctl's parts share: its options, the connection a verb opens, the helpers
+// that answer in words or JSON, and the verbs, one family per file (verbs_*.cpp).
+#pragma once
+
+#include <signal.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/cli_conventions.hpp"
+#include "link/command_signer.hpp"
+#include "link/link_session.hpp"
+#include "link/link_transport.hpp"
+#include "link/twin_process.hpp"
+#include "live/live_outputs.hpp"
+#include "params/profile.hpp"
+#include "protocol/link_messages.hpp"
+#include "record/link_recorder.hpp"
+#include "runtime/firmware.hpp"
+
+namespace stewart::ctl {
+
+using json = nlohmann::ordered_json;
+using protocol::MsgType;
+using station::Outcome;
+
+inline constexpr int kExitOk = 0, kExitFailed = 1, kExitUsage = apps::kExitUsage;
+// What a missing key file's message names as its mend: a verb that needs no link.
+inline constexpr const char* kMakeAKey = " (stewartctl key generate makes one)";
+inline constexpr int kWatchRefreshMs = 100;
+// The estimator's initialisation after boot or a calibration, with room to spare.
+inline constexpr int kInitWait_ms = 20000;
+
+// Set by SIGINT and SIGTERM: every waiting loop ends on it.
+extern volatile sig_atomic_t g_interrupted;
+
+struct Options {
+  std::string udp, serial, twin_args, key_file, profile = "default", plotjuggler, foxglove, record;
+  unsigned baud = station::kZynqLinkBaud;
+  bool twin = false, unsigned_commands = false, json = false, yes = false, stay = false;
+  int key_id = 1, sender = 1;
+  double timeout_s = 2.0;
+};
+
+// A usage error found after parsing (exit 2).
+struct UsageError {
+  std::string message;
+};
+
+void print_json(const json& j);
+
+// --plotjuggler and --foxglove, fed from `s`. False (said on stderr) when one cannot open.
+bool open_live_outputs(const Options& o, station::LiveOutputs& live, station::LinkSession& s);
+
+// The link, the signer and whatever started the twin, for the length of one verb.
+class Connection {
+ public:
+  explicit Connection(const Options& o) : o_(o), profile_(params::find_profile(o.profile.c_str())) {}
+  ~Connection();
+  Connection(const Connection&) = delete;
+  Connection& operator=(const Connection&) = delete;
+
+  // Opens the transport (and the twin), reads the key. Returns an exit status, or -1 on
+  // success.
+  int open(bool need_key = true);
+  // The first heartbeat makes us the platform's peer (it sends telemetry to no one else);
+  // then the heartbeat keeps going. A twin just started gets a few seconds to come up.
+  int attach(bool want_telemetry = true);
+  // Closes the recording (--record); false with the reason on stderr if it could not be.
+  bool close_recording();
+  std::uint64_t recorded() const { return recorder_ ? recorder_->messages() : 0; }
+
+  station::LinkSession& session() { return *session_; }
+  const params::Profile& profile() const { return *profile_; }
+  int timeout_ms() const { return static_cast<int>(o_.timeout_s * 1000.0); }
+  std::string name() const { return transport_ ? transport_->name() : ""; }
+  const std::uint8_t (&key() const)[protocol::kKeySize] { return key_; }
+  station::LiveOutputs* live() { return live_ && live_->active() ? live_.get() : nullptr; }
+
+ private:
+  // A key for this session only, in a folder of its own (mode 0700) under TMPDIR; the
+  // destructor removes both.
+  int make_session_key(const std::string& missing);
+  int transport_failed(const station::Transport& t);
+
+  const Options& o_;
+  const params::Profile* profile_;
+  std::uint8_t key_[protocol::kKeySize] = {};
+  std::unique_ptr<station::CommandSigner> signer_;
+  std::string session_key_path_;  // the twin's key for this session, when it has one
+  station::TwinProcess twin_;
+  std::unique_ptr<station::Transport> transport_;
+  std::unique_ptr<station::LinkSession> session_;
+  std::unique_ptr<record::LinkRecorder> recorder_;
+  std::unique_ptr<station::LiveOutputs> live_;
+};
+
+runtime::Mode mode_of(const station::LinkSession& s);
+// Prints the outcome of one command; returns its exit status.
+int report(const Options& o, const char* verb, const Outcome& r, json extra = json::object());
+// Asks before a motion (unless --yes); throws UsageError off a terminal without --yes.
+bool confirm(const Options& o, const std::string& what);
+// Ctrl-C during a motion: disarm, and say so.
+int interrupted(const Options& o, Connection& c);
+// Arms from IDLE for a motion; leaves RUN as it is. -1 when armed, else an exit status.
+int ensure_armed(const Options& o, Connection& c);
+// The end of a motion: disarm, or (--stay) hold and keep the heartbeat until Ctrl-C.
+int end_motion(const Options& o, Connection& c, int status);
+// The status screen (or one JSON object per refresh) until Ctrl-C or done(ctx).
+void watch_loop(const Options& o, Connection& c, bool (*done)(void*), void* ctx);
+
+// The verbs (exit status 0, 1 or 2: cli_conventions.hpp), by family.
+// verbs_status.cpp
+int verb_status(const Options& o);
+int verb_timing(const Options& o);
+int verb_watch(const Options& o);
+int verb_ping(const Options& o, int count);
+// verbs_motion.cpp
+int verb_simple(const Options& o, MsgType t, const char* verb);
+int verb_arm(const Options& o, bool detach);
+int verb_goto(const Options& o, const std::vector<double>& pose_in, double time_s, bool radians);
+int verb_run(const Options& o, const std::string& name, double for_s);
+int verb_stream(const Options& o, const std::string& file, double smoothing);
+int verb_calibrate(const Options& o, bool save);
+// verbs_param.cpp
+int verb_param_list(const Options& o, bool modified_only);
+int verb_param_get(const Options& o, const std::string& name);
+int verb_param_set(const Options& o, const std::string& name, const std::string& value_text);
+int verb_param_reset(const Options& o, const std::string& name, bool all);
+int verb_param_backup(const Options& o, const std::string& file);
+int verb_param_restore(const Options& o, const std::string& file, bool save);
+// verbs_keys.cpp
+int verb_provision(const Options& o, bool generate);
+int verb_key_generate(const Options& o);
+// verbs_recording.cpp
+int verb_record(Options o, const std::string& file, double duration_s);
+int verb_replay(const Options& o, const std::string& file, double speed);
+// verbs_serve.cpp
+struct ServeOptions {
+  std::string listen = "127.0.0.1:8080", recordings = "recordings", web_root = STEWART_HMI_WEB_ROOT;
+  bool allow_remote = false;
+};
+int verb_serve(const Options& o, const ServeOptions& so);
+
+}  // namespace stewart::ctl

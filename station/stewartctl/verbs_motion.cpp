@@ -1,0 +1,298 @@
+// The verbs that move the platform: arm, disarm, hold, clear, goto, run, stream, calibrate.
+#include "stewartctl/ctl.hpp"
+
+#include <unistd.h>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "control/reference.hpp"
+#include "link/stream_feeder.hpp"
+#include "link/telemetry_view.hpp"
+#include "model/types.hpp"
+#include "runtime/calibration_routine.hpp"
+#include "runtime/scenario_ids.hpp"
+#include "trajectory/trajectory.hpp"
+
+namespace stewart::ctl {
+
+namespace {
+
+// Arrival of a goto: standing still within these of the target. Still is every leg held
+// (zero duty: the self-locking screws hold it), or the estimated pose staying for
+// kStillFor_ms within what the campaign's hold limits let it move in that time (its mean
+// rate, not the estimated rates, which carry the gyro's noise). Waited for up to the goto's
+// time plus kSettle_s: on the twin a 50 mm goto in 4 s overshoots ~7 mm and is back and
+// still ~5 s after its end (docs/campaigns.md, issue 30), so 10 s.
+constexpr double kArrivedM = 0.002, kArrivedRad = 0.0035;
+constexpr double kStillM_s = 0.001, kStillRad_s = 0.005;
+constexpr std::uint32_t kStillFor_ms = 500;
+constexpr double kSettle_s = 10.0;
+
+}  // namespace
+
+int verb_simple(const Options& o, MsgType t, const char* verb) {
+  Connection c(o);
+  int rc = c.open();
+  if (rc < 0) rc = c.attach(false);
+  if (rc >= 0) return rc;
+  return report(o, verb, c.session().request(protocol::make_command(t), c.timeout_ms()));
+}
+
+int verb_arm(const Options& o, bool detach) {
+  Connection c(o);
+  int rc = c.open();
+  if (rc < 0) rc = c.attach();
+  if (rc >= 0) return rc;
+  if (!confirm(o, "arm: the legs are driven to hold the platform where it is")) return kExitFailed;
+  const Outcome r = c.session().request(protocol::make_command(MsgType::arm), c.timeout_ms());
+  rc = report(o, "arm", r);
+  if (rc != kExitOk) return rc;
+  if (detach) {
+    std::fprintf(stderr, "stewartctl: detached: without a heartbeat the platform stops within its link-loss timeout\n");
+    return kExitOk;
+  }
+  std::fprintf(stderr, "stewartctl: armed and holding; Ctrl-C disarms\n");
+  watch_loop(o, c, nullptr, nullptr);
+  const Outcome d = c.session().request(protocol::make_command(MsgType::disarm), c.timeout_ms());
+  std::fprintf(stderr, "stewartctl: disarm: %s\n", station::describe(d).c_str());
+  return d.acked() ? kExitOk : kExitFailed;
+}
+
+int verb_goto(const Options& o, const std::vector<double>& pose_in, double time_s, bool radians) {
+  if (pose_in.size() != 6) throw UsageError{"goto wants X Y Z ROLL PITCH YAW"};
+  if (!(time_s > 0.0) || time_s > 600.0) throw UsageError{"--time wants 0 < S <= 600 seconds"};
+  protocol::Command g = protocol::make_command(MsgType::goto_pose);
+  for (int i = 0; i < 6; ++i) {
+    const double v = i < 3 ? pose_in[i] : (radians ? pose_in[i] : pose_in[i] * model::kDegToRad);
+    if (!std::isfinite(v)) throw UsageError{"goto: not a finite number"};
+    g.pose[i] = static_cast<float>(v);
+  }
+  g.duration_ms = static_cast<std::uint32_t>(std::llround(time_s * 1000.0));
+  Connection c(o);
+  int rc = c.open();
+  if (rc < 0) rc = c.attach();
+  if (rc >= 0) return rc;
+  char what[200];
+  std::snprintf(what, sizeof what, "goto x %.1f y %.1f z %.1f mm, roll %.2f pitch %.2f yaw %.2f deg in %.1f s",
+                g.pose[0] * 1e3, g.pose[1] * 1e3, g.pose[2] * 1e3, g.pose[3] / model::kDegToRad,
+                g.pose[4] / model::kDegToRad, g.pose[5] / model::kDegToRad, time_s);
+  if (!confirm(o, what)) return kExitFailed;
+  rc = ensure_armed(o, c);
+  if (rc >= 0) return rc;
+  const Outcome r = c.session().request(g, c.timeout_ms());
+  if (!r.acked()) return end_motion(o, c, report(o, "goto", r));
+  // The largest error along the position and the rotation axes, of the latest estimate.
+  const auto error_of = [&](const protocol::Telemetry& t, double& m, double& rad) {
+    m = 0.0;
+    rad = 0.0;
+    for (int i = 0; i < 6; ++i) {
+      double& worst = i < 3 ? m : rad;
+      worst = std::fmax(worst, std::fabs(static_cast<double>(t.estimate[i]) - g.pose[i]));
+    }
+  };
+  const auto held = [](const protocol::Telemetry& t) {
+    for (std::int16_t d : t.duty_q15) {
+      if (d != 0) return false;
+    }
+    return true;
+  };
+  float still_from[6] = {};  // the pose at the start of the still window
+  std::uint32_t still_since_ms = 0;
+  bool window_open = false;
+  bool still_now = false;
+  const auto settled = [&] {
+    const protocol::Telemetry& t = c.session().telemetry();
+    bool within = window_open;
+    for (int i = 0; i < 6 && within; ++i) {
+      const double band = (i < 3 ? kStillM_s : kStillRad_s) * kStillFor_ms * 1e-3;
+      within = std::fabs(static_cast<double>(t.estimate[i]) - still_from[i]) <= band;
+    }
+    if (!within) {
+      std::copy(std::begin(t.estimate), std::begin(t.estimate) + 6, still_from);
+      still_since_ms = t.time_ms;
+      window_open = true;
+    }
+    still_now = held(t) || (within && t.time_ms - still_since_ms >= kStillFor_ms);
+    double m = 0.0, rad = 0.0;
+    error_of(t, m, rad);
+    // Still but far off is a platform on its way (a goto starts from rest) or stuck: only
+    // standing within the tolerance ends the wait early.
+    return still_now && m <= kArrivedM && rad <= kArrivedRad;
+  };
+  const bool there = c.session().wait_until([&] { return g_interrupted != 0 || settled(); },
+                                            static_cast<int>((time_s + kSettle_s) * 1000.0));
+  if (g_interrupted != 0) return interrupted(o, c);
+  const protocol::Telemetry& t = c.session().telemetry();
+  double err_m = 0.0, err_rad = 0.0;
+  error_of(t, err_m, err_rad);
+  json j{{"verb", "goto"}, {"result", "ack"}, {"arrived", there}, {"standing_still", still_now},
+         {"error_m", err_m}, {"error_rad", err_rad}, {"pose", station::telemetry_json(t)["pose"]}};
+  if (o.json) {
+    print_json(j);
+  } else if (there) {
+    std::printf("goto: ack; arrived and standing still, %.2f mm / %.3f deg off (x %.1f y %.1f z %.1f mm)\n",
+                err_m * 1e3, err_rad / model::kDegToRad, t.estimate[0] * 1e3, t.estimate[1] * 1e3, t.estimate[2] * 1e3);
+  } else {
+    std::printf("goto: ack; NOT standing still within 2 mm / 0.2 deg in time: %.2f mm / %.3f deg off, %s (x %.1f y %.1f "
+                "z %.1f mm)\n",
+                err_m * 1e3, err_rad / model::kDegToRad, still_now ? "still" : "moving", t.estimate[0] * 1e3,
+                t.estimate[1] * 1e3, t.estimate[2] * 1e3);
+  }
+  return end_motion(o, c, there ? kExitOk : kExitFailed);
+}
+
+int verb_run(const Options& o, const std::string& name, double for_s) {
+  control::Scenario s;
+  if (!control::parse_scenario(name.c_str(), s) || s == control::Scenario::stream) {
+    throw UsageError{"unknown scenario '" + name + "' (hold, step, sine, sine-paper)"};
+  }
+  Connection c(o);
+  int rc = c.open();
+  if (rc < 0) rc = c.attach();
+  if (rc >= 0) return rc;
+  control::ReferenceGenerator gen;
+  gen.start(s, model::home_pose(c.profile().geometry));
+  const double duration_s = gen.duration_s();
+  if (!confirm(o, "run " + name + (std::isfinite(duration_s) ? " (" + std::to_string(duration_s).substr(0, 5) + " s)" : ""))) {
+    return kExitFailed;
+  }
+  rc = ensure_armed(o, c);
+  if (rc >= 0) return rc;
+  protocol::Command r = protocol::make_command(MsgType::run_scenario);
+  r.scenario = static_cast<std::uint8_t>(runtime::scenario_id(s));
+  const Outcome a = c.session().request(r, c.timeout_ms());
+  if (!a.acked()) return end_motion(o, c, report(o, "run", a));
+  const std::uint32_t t0 = c.session().telemetry().time_ms;
+  if (!o.json) std::fprintf(stderr, "run %s: ack; Ctrl-C disarms\n", name.c_str());
+  double run_s = std::isfinite(duration_s) ? duration_s : 0.0;
+  if (for_s > 0.0) run_s = std::isfinite(duration_s) ? std::fmin(for_s, duration_s) : for_s;
+  c.session().wait_until([&] {
+    return g_interrupted != 0 || (c.session().telemetry().time_ms - t0) * 1e-3 >= run_s ||
+           mode_of(c.session()) != runtime::Mode::run;
+  }, static_cast<int>((run_s + 5.0) * 1000.0));
+  if (g_interrupted != 0) return interrupted(o, c);
+  const protocol::Telemetry& t = c.session().telemetry();
+  const bool ran = t.mode == static_cast<std::uint8_t>(runtime::Mode::run);
+  if (o.json) {
+    print_json({{"verb", "run"}, {"result", ran ? "ack" : "stopped"}, {"scenario", name},
+                {"mode", station::mode_name(t.mode)}, {"faults", station::fault_names(t.faults)}});
+  } else {
+    std::printf("run %s: %s after %.1f s\n", name.c_str(), ran ? "done" : "STOPPED", (t.time_ms - t0) * 1e-3);
+  }
+  return end_motion(o, c, ran ? kExitOk : kExitFailed);
+}
+
+int verb_stream(const Options& o, const std::string& file, double smoothing) {
+  scenarios::Trajectory traj;
+  scenarios::TrajectoryError err;
+  if (!traj.load(file, smoothing, err)) {
+    throw UsageError{file + (err.line > 0 ? ":" + std::to_string(err.line) : "") + ": " + err.message};
+  }
+  Connection c(o);
+  int rc = c.open();
+  if (rc < 0) rc = c.attach();
+  if (rc >= 0) return rc;
+  const double length_s = traj.end_s() - traj.start_s();
+  if (!confirm(o, "stream " + file + " (" + std::to_string(traj.rows()) + " rows, " +
+                      std::to_string(length_s).substr(0, 5) + " s)")) {
+    return kExitFailed;
+  }
+  rc = ensure_armed(o, c);
+  if (rc >= 0) return rc;
+  station::StreamFeeder feeder(traj);
+  station::StreamFeeder::State state = station::StreamFeeder::State::feeding;
+  // Bounded: the feeder is done once the firmware's time has passed the end of the file
+  // by its settle time.
+  while (g_interrupted == 0 && state == station::StreamFeeder::State::feeding) {
+    state = feeder.step(c.session(), c.timeout_ms());
+    c.session().poll(feeder.sent() == 0 ? 0 : 10);
+  }
+  if (g_interrupted != 0) return interrupted(o, c);
+  if (state == station::StreamFeeder::State::failed) {
+    std::fprintf(stderr, "stream: %s\n", feeder.failure().c_str());
+    return end_motion(o, c, kExitFailed);
+  }
+  const bool ran = state == station::StreamFeeder::State::done;
+  if (o.json) {
+    print_json({{"verb", "stream"}, {"result", ran ? "ack" : "stopped"}, {"points", feeder.sent()},
+                {"queue_full_retries", feeder.retries()}});
+  } else {
+    std::printf("stream: %s; %u points sent (%u retried on a full queue)\n", ran ? "done" : "STOPPED", feeder.sent(),
+                feeder.retries());
+  }
+  return end_motion(o, c, ran ? kExitOk : kExitFailed);
+}
+
+int verb_calibrate(const Options& o, bool save) {
+  Connection c(o);
+  int rc = c.open();
+  if (rc < 0) rc = c.attach();
+  if (rc >= 0) return rc;
+  if (!confirm(o, "calibrate: every leg is driven to both ends of its stroke, slowly, then home (about 40 s)")) return kExitFailed;
+  protocol::Command cal = protocol::make_command(MsgType::calibrate);
+  cal.calibrate_flags = save ? protocol::kCalibrateSave : 0;
+  const Outcome a = c.session().request(cal, c.timeout_ms());
+  if (!a.acked()) return report(o, "calibrate", a);
+  using runtime::CalPhase;
+  std::uint8_t last_phase = 0xFF;
+  // The telemetry of the last run (passed, IDLE) may still be the latest when the ack comes:
+  // the end counts only once this run has been seen (or, if never, after a second).
+  bool seen_running = false;
+  int polls = 0;
+  const auto finished = [&] {
+    const std::uint8_t p = c.session().telemetry().cal_phase;
+    const bool calibrating = mode_of(c.session()) == runtime::Mode::calibrate;
+    seen_running = seen_running || calibrating;
+    return (p == static_cast<std::uint8_t>(CalPhase::passed) || p == static_cast<std::uint8_t>(CalPhase::failed) ||
+            p == static_cast<std::uint8_t>(CalPhase::aborted)) &&
+           !calibrating && (seen_running || polls >= 10);
+  };
+  // Bounded by the routine's own time-outs: three minutes is more than its three phases at
+  // their time-outs (2 min 15 s).
+  for (; polls < 1800 && g_interrupted == 0 && !finished(); ++polls) {
+    c.session().wait_until([] { return g_interrupted != 0; }, 100);
+    const std::uint8_t p = c.session().telemetry().cal_phase;
+    if (p != last_phase) {
+      last_phase = p;
+      if (o.json) {
+        print_json({{"verb", "calibrate"}, {"phase", runtime::to_string(static_cast<CalPhase>(p))}});
+      } else {
+        std::printf("calibrate: %s\n", runtime::to_string(static_cast<CalPhase>(p)));
+      }
+      std::fflush(stdout);
+    }
+  }
+  if (g_interrupted != 0) return interrupted(o, c);
+  c.session().poll(50);
+  // A pass is saved by the platform's shell a moment later (a file, a flash slot).
+  if (save && c.session().telemetry().cal_phase == static_cast<std::uint8_t>(CalPhase::passed)) {
+    c.session().wait_until([&] { return c.session().telemetry().params_unsaved == 0 || g_interrupted != 0; },
+                           c.timeout_ms() * 3);
+  }
+  const protocol::Telemetry& t = c.session().telemetry();
+  const bool passed = t.cal_phase == static_cast<std::uint8_t>(CalPhase::passed) &&
+                      t.cal_reason != static_cast<std::uint8_t>(runtime::CalReason::storage_failed);
+  const json tj = station::telemetry_json(t)["calibration"];
+  if (o.json) {
+    json j = tj;
+    j["verb"] = "calibrate";
+    j["result"] = passed ? "passed" : "failed";
+    j["saved"] = save && passed && t.params_unsaved == 0;
+    print_json(j);
+  } else {
+    std::printf("calibrate: %s%s\n", runtime::to_string(static_cast<CalPhase>(t.cal_phase)),
+                t.cal_reason != 0 ? (std::string(" (") + runtime::to_string(static_cast<runtime::CalReason>(t.cal_reason)) + ")").c_str() : "");
+    std::printf("  leg  retracted  extended  span   result\n");
+    for (int i = 0; i < 6; ++i) {
+      std::printf("  %d    %5u      %5u    %5d  %s\n", i + 1, t.cal_retracted[i], t.cal_extended[i],
+                  static_cast<int>(t.cal_extended[i]) - static_cast<int>(t.cal_retracted[i]),
+                  runtime::to_string(static_cast<runtime::CalLegResult>(t.cal_result[i])));
+    }
+    if (passed) std::printf("  %s\n", save ? (t.params_unsaved == 0 ? "saved" : "applied, the save is pending") : "applied, not saved (param save keeps it)");
+  }
+  return passed ? kExitOk : kExitFailed;
+}
+
+}  // namespace stewart::ctl
