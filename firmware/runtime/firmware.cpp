@@ -187,27 +187,27 @@ void Firmware::run_pending() noexcept {
   const std::uint32_t t0 = clock_.now(clock_.ctx);
   const std::uint32_t due_tick = slow_due_tick_.load(std::memory_order_acquire);
   if (tick_count() - due_tick > 1U) count(kSlowSlips);
-  hook(0);
+  hook(kHookStepStarted);
   legs_box_.take(legs_, legs_seq_seen_);
   if (mode_.load(std::memory_order_acquire) == static_cast<std::uint8_t>(Mode::boot)) {
     mode_.store(static_cast<std::uint8_t>(Mode::init), std::memory_order_release);
   }
-  hook(1);
+  hook(kHookLegsTaken);
   step_estimator(legs_);
-  hook(2);
+  hook(kHookEstimated);
   watch_link();
   step_calibration();
   step_controller(due_tick);
-  hook(5);
+  hook(kHookControlled);
   sync_counters();
   send_telemetry();
   // Every kTimingPeriodSteps-th step (slow_stats_ counts the steps before this one).
   if ((slow_stats_.runs + 1U) % static_cast<std::uint32_t>(params::kTimingPeriodSteps) == 0U) send_timing();
-  hook(6);
+  hook(kHookTelemetrySent);
   const std::uint32_t slow_counts = elapsed(t0);
   slow_stats_.record(slow_counts);
   slow_run_.record_ns(ns_of(slow_counts));
-  hook(7);
+  hook(kHookStepTimed);
   slow_running_.store(false, std::memory_order_release);
 }
 
@@ -240,7 +240,7 @@ void Firmware::step_estimator(const LegSample& legs) noexcept {
     return;
   }
   ekf_.predict(accel_cmd_);
-  hook(3);
+  hook(kHookEkfPredicted);
   ekf_.update(z);
   if (ekf_.fault()) raise(fault_mask(kFaultEkf));
   if (m == Mode::init && !ekf_.learning_imu_offsets()) {
@@ -274,7 +274,7 @@ void Firmware::step_controller(std::uint32_t due_tick) noexcept {
     model::Legs legs;
     model::inverse_kinematics(dynamics_.geometry, xi.head<6>(), legs);
     const control::ForceCommand f = control::fl_lqr(fl_lqr_, dynamics_, xi, reference_, legs);
-    hook(4);
+    hook(kHookControlComputed);
     // Nothing posted: the fast loop holds its last target and, if this persists, its
     // stale-setpoint watchdog faults.
     if (!f.valid) return;
@@ -290,7 +290,7 @@ void Firmware::step_controller(std::uint32_t due_tick) noexcept {
     }
   } else {
     const control::Reference next = generator_.sample(t + dt_s_);
-    hook(4);
+    hook(kHookControlComputed);
     cmd = control::kinematic_baseline(actuator_map_, next.q, next.qdot, kinematic_target_);
     accel_cmd_ = reference_.qddot;
     force_n_.setZero();
@@ -387,7 +387,7 @@ void Firmware::end_calibration() noexcept {
     return;
   }
   params_unsaved_ = true;
-  apply_params();
+  adopt_param_values();
   if (!cal_save_) return;
   request_save(false, MsgType::calibrate, 0);
   cal_saving_ = save_pending_;
@@ -569,7 +569,7 @@ void Firmware::handle_frame(const std::uint8_t* p, std::size_t n) noexcept {
     return;
   }
   ++accepted_commands_;
-  const NackReason r = apply(c);
+  const NackReason r = execute_command(c);
   if (r != NackReason::pending) reply(c, r);  // a save is answered once it is written
 }
 
@@ -651,7 +651,7 @@ void Firmware::start_reference(control::Scenario s, const model::Vec6& hold_pose
   reference_start_tick_ = tick_count();
 }
 
-NackReason Firmware::apply(const protocol::Command& c) noexcept {
+NackReason Firmware::execute_command(const protocol::Command& c) noexcept {
   const Mode m = mode();
   const Mode stored = static_cast<Mode>(mode_.load(std::memory_order_acquire));
   const bool running = m == Mode::run;
@@ -771,14 +771,14 @@ NackReason Firmware::apply(const protocol::Command& c) noexcept {
     case MsgType::param_get:
     case MsgType::param_set:
     case MsgType::param_save:
-    case MsgType::param_reset: return apply_param(c);
+    case MsgType::param_reset: return execute_param_command(c);
     default: return NackReason::unknown_type;
   }
 }
 
 // ---- parameters -----------------------------------------------------------------------
 
-void Firmware::apply_params() noexcept {
+void Firmware::adopt_param_values() noexcept {
   const params::RuntimeParams& v = params_.values();
   tuning_box_.post(fastloop::tuning_of(fastloop::make_fast_config(v.fast)));
   // Commands are judged against the same soft limits the fast loop holds the legs to.
@@ -809,7 +809,7 @@ ImageLoad Firmware::load_params(const std::uint8_t* image, std::size_t n) noexce
     count(kParamLoadFailures);
   }
   params_unsaved_ = false;
-  apply_params();
+  adopt_param_values();
   return param_load_;
 }
 
@@ -821,7 +821,7 @@ void Firmware::no_params(ImageLoad why) noexcept {
   param_load_ = why == ImageLoad::ok ? ImageLoad::missing : why;
   count(kParamLoadFailures);
   params_unsaved_ = false;
-  apply_params();
+  adopt_param_values();
 }
 
 const std::uint8_t* Firmware::save_request(std::size_t& n) const noexcept {
@@ -896,7 +896,7 @@ void Firmware::send_param_page(const protocol::Command& c) noexcept {
   send(payload, protocol::encode_param_page(page, payload, sizeof payload));
 }
 
-NackReason Firmware::apply_param(const protocol::Command& c) noexcept {
+NackReason Firmware::execute_param_command(const protocol::Command& c) noexcept {
   switch (c.type) {
     case MsgType::param_list:
       if (c.param_count == 0 || c.param_count > protocol::kParamPageEntries ||
@@ -915,7 +915,7 @@ NackReason Firmware::apply_param(const protocol::Command& c) noexcept {
       const NackReason r = params_.set(c.param_id, c.param_value, mode_bit());
       if (r != NackReason::none) return r;
       params_unsaved_ = true;
-      apply_params();
+      adopt_param_values();
       send_param_value(c, *params::find_param(c.param_id));
       return NackReason::none;
     }
@@ -923,7 +923,7 @@ NackReason Firmware::apply_param(const protocol::Command& c) noexcept {
       const NackReason r = params_.reset(c.param_id, mode_bit());
       if (r != NackReason::none) return r;
       params_unsaved_ = true;
-      apply_params();
+      adopt_param_values();
       return NackReason::none;
     }
     case MsgType::param_save:

@@ -199,6 +199,16 @@ class Firmware {
   // A test hook called at numbered points inside the slow step (0 .. kSlowHookPoints - 1
   // between its stages, kPostHookBase + k at step k of the setpoint post), so that a test
   // can run a tick there, as the interrupt would.
+  enum SlowHookPoint : int {
+    kHookStepStarted = 0,      // before the leg sample is taken
+    kHookLegsTaken = 1,        // the sample taken, before the estimator
+    kHookEstimated = 2,        // after the estimator, before the link watch and the controller
+    kHookEkfPredicted = 3,     // between the EKF's predict and update
+    kHookControlComputed = 4,  // the controller's command computed, before the actuator map
+    kHookControlled = 5,       // the setpoint posted, before the telemetry
+    kHookTelemetrySent = 6,    // telemetry (and timing) queued, before the step's own timing
+    kHookStepTimed = 7,        // the step's time recorded, the last point
+  };
   static constexpr int kSlowHookPoints = 8;
   static constexpr int kPostHookBase = 100;
   using SlowHook = void (*)(void* ctx, int point);
@@ -248,16 +258,17 @@ class Firmware {
 
   // Commands.
   void handle_frame(const std::uint8_t* p, std::size_t n) noexcept;
-  protocol::NackReason apply(const protocol::Command& c) noexcept;
+  // Judges a decoded command and carries it out: none (done), or why it was refused.
+  protocol::NackReason execute_command(const protocol::Command& c) noexcept;
   void start_reference(control::Scenario s, const model::Vec6& hold_pose) noexcept;
   void reply(const protocol::Command& c, protocol::NackReason r) noexcept;
   void reply(protocol::MsgType type, std::uint16_t seq, protocol::NackReason r) noexcept;
-  protocol::NackReason apply_param(const protocol::Command& c) noexcept;
+  protocol::NackReason execute_param_command(const protocol::Command& c) noexcept;
   void send_param_value(const protocol::Command& c, const params::ParamInfo& row) noexcept;
   void send_param_page(const protocol::Command& c) noexcept;
   // A changed parameter set into the parts built from it: the fast loop's tuning (adopted
   // by the tick, whole) and the EKF's noise figures.
-  void apply_params() noexcept;
+  void adopt_param_values() noexcept;
   // The EKF's configuration for the current parameters: the estimator's noise figures and
   // the delay of the fast loop's position filter.
   estimation::EkfConfig ekf_config() const noexcept;
