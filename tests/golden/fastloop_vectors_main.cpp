@@ -9,11 +9,7 @@
 // faults and their clearing. Only the inputs and fast_step's outputs are stored, so the
 // leg model here can change without touching what the check compares.
 //
-// One line per tick:
-//   <scenario> <tick> <run> <clear> <adc0..5> <has_setpoint> [<target0..5> <rate0..5> <ff0..5>]
-//   | <duty0..5> <position0..5> <velocity0..5> <reference0..5>
-//     <invalid> <open_pot> <tracking> <stale> <saturated> <soft_limited> <primed> <holding>
-// every fixed-point value as its raw integer.
+// The file's format is fastloop_vector_file.hpp's, which every bench that replays it reads.
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -21,6 +17,7 @@
 #include <cstring>
 
 #include "fastloop/fast_loop.hpp"
+#include "fastloop_vector_file.hpp"
 
 namespace {
 
@@ -33,24 +30,14 @@ struct Tick {
 };
 
 void print_tick(std::FILE* f, int scenario, int tick, const Tick& t, const FastOutputs& o) {
-  std::fprintf(f, "%d %d %d %d", scenario, tick, t.run ? 1 : 0, t.clear ? 1 : 0);
-  for (int i = 0; i < kChannels; ++i) std::fprintf(f, " %u", static_cast<unsigned>(t.in.adc_code[i]));
-  std::fprintf(f, " %d", t.in.has_setpoint ? 1 : 0);
-  if (t.in.has_setpoint) {
-    for (int i = 0; i < kChannels; ++i) std::fprintf(f, " %" PRId64, t.in.setpoint.target[i].raw());
-    for (int i = 0; i < kChannels; ++i) std::fprintf(f, " %" PRId64, t.in.setpoint.rate[i].raw());
-    for (int i = 0; i < kChannels; ++i) std::fprintf(f, " %" PRId64, t.in.setpoint.duty_ff[i].raw());
-  }
-  std::fprintf(f, " |");
-  for (int i = 0; i < kChannels; ++i) std::fprintf(f, " %" PRId64, o.duty[i].raw());
-  for (int i = 0; i < kChannels; ++i) std::fprintf(f, " %" PRId64, o.position[i].raw());
-  for (int i = 0; i < kChannels; ++i) std::fprintf(f, " %" PRId64, o.velocity[i].raw());
-  for (int i = 0; i < kChannels; ++i) std::fprintf(f, " %" PRId64, o.reference[i].raw());
-  std::fprintf(f, " %u %u %u %u %u %u %u %u\n", static_cast<unsigned>(o.invalid_code),
-               static_cast<unsigned>(o.open_pot), static_cast<unsigned>(o.tracking),
-               o.stale_setpoint ? 1U : 0U, static_cast<unsigned>(o.saturated),
-               static_cast<unsigned>(o.soft_limited), static_cast<unsigned>(o.primed),
-               static_cast<unsigned>(o.holding));
+  stewart::golden::FastVector v;
+  v.scenario = scenario;
+  v.tick = tick;
+  v.run = t.run;
+  v.clear = t.clear;
+  v.in = t.in;
+  v.out = o;
+  stewart::golden::write_fast_vector(f, v);
 }
 
 FastOutputs run_tick(FastState& s, const Tick& t) {
@@ -194,84 +181,42 @@ int write_vectors() {
 
 // ---- replay ----------------------------------------------------------------------------
 
-bool read_int(char*& p, long long& v) {
-  char* end = nullptr;
-  v = std::strtoll(p, &end, 10);
-  if (end == p) return false;
-  p = end;
-  return true;
-}
-
 int check_vectors(const char* path) {
-  std::FILE* f = std::fopen(path, "r");
-  if (f == nullptr) {
-    std::fprintf(stderr, "fastloop_vectors: cannot open %s\n", path);
+  stewart::golden::FastVectorReader reader(path);
+  if (!reader.opened()) {
+    std::fprintf(stderr, "fastloop_vectors: %s\n", reader.what());
     return 2;
   }
-  static char line[4096];
   FastState s = initial_fast_state();
   int scenario = -1;
   long ticks = 0;
-  long line_no = 0;
-  while (std::fgets(line, sizeof line, f) != nullptr) {
-    ++line_no;
-    if (line[0] == '#' || line[0] == '\n') continue;
-    char* p = line;
-    long long sc = 0, tick = 0, run = 0, clear = 0, v = 0;
-    Tick t;
-    bool ok = read_int(p, sc) && read_int(p, tick) && read_int(p, run) && read_int(p, clear);
-    for (int i = 0; ok && i < kChannels; ++i) {
-      ok = read_int(p, v) && v >= 0 && v <= 0xFFFF;
-      t.in.adc_code[i] = static_cast<std::uint16_t>(v);
-    }
-    long long has = 0;
-    ok = ok && read_int(p, has);
-    if (ok && has != 0) {
-      t.in.has_setpoint = true;
-      for (int i = 0; ok && i < kChannels; ++i) {
-        ok = read_int(p, v);
-        t.in.setpoint.target[i] = Position::from_raw(v);
-      }
-      for (int i = 0; ok && i < kChannels; ++i) {
-        ok = read_int(p, v);
-        t.in.setpoint.rate[i] = Velocity::from_raw(v);
-      }
-      for (int i = 0; ok && i < kChannels; ++i) {
-        ok = read_int(p, v);
-        t.in.setpoint.duty_ff[i] = Duty::from_raw(v);
-      }
-    }
-    while (ok && *p == ' ') ++p;
-    ok = ok && *p == '|';
-    if (!ok) {
-      std::fprintf(stderr, "fastloop_vectors: %s:%ld: malformed input\n", path, line_no);
-      std::fclose(f);
+  stewart::golden::FastVector v;
+  for (;;) {
+    const auto next = reader.next(v);
+    if (next == stewart::golden::FastVectorReader::Next::kEnd) break;
+    if (next == stewart::golden::FastVectorReader::Next::kMalformed) {
+      std::fprintf(stderr, "fastloop_vectors: %s\n", reader.what());
       return 2;
     }
-    ++p;
-    t.run = run != 0;
-    t.clear = clear != 0;
-    if (sc != scenario) {
-      scenario = static_cast<int>(sc);
+    if (v.scenario != scenario) {
+      scenario = v.scenario;
       s = initial_fast_state();
     }
+    Tick t;
+    t.run = v.run;
+    t.clear = v.clear;
+    t.in = v.in;
     const FastOutputs o = run_tick(s, t);
-    // Print what we got in the file's format and compare the output part as text: the
-    // numbers are integers, so equal text is equal bits.
-    static char mine[4096];
-    std::FILE* m = fmemopen(mine, sizeof mine, "w");
-    print_tick(m, scenario, static_cast<int>(tick), t, o);
-    std::fclose(m);
-    const char* bar = std::strchr(mine, '|');
-    if (bar == nullptr || std::strcmp(bar + 1, p) != 0) {
-      std::fprintf(stderr, "fastloop_vectors: %s:%ld: scenario %lld tick %lld differs\n  want:%s  got: %s",
-                   path, line_no, sc, tick, p, bar != nullptr ? bar + 1 : "?\n");
-      std::fclose(f);
+    if (!stewart::golden::same_outputs(o, v.out)) {
+      std::fprintf(stderr, "fastloop_vectors: %s: scenario %d tick %ld differs\n  want: ", path, v.scenario, v.tick);
+      stewart::golden::write_fast_vector(stderr, v);
+      v.out = o;
+      std::fprintf(stderr, "  got:  ");
+      stewart::golden::write_fast_vector(stderr, v);
       return 1;
     }
     ++ticks;
   }
-  std::fclose(f);
   if (ticks == 0) {
     std::fprintf(stderr, "fastloop_vectors: %s has no vectors (run `make golden`)\n", path);
     return 1;

@@ -26,7 +26,7 @@ add_test(NAME ${STEWART_TEST_PREFIX}.pl_io_synth
 # host_sim's stewart_rtl is the Verilated block (the same model stewart_sim --fastloop rtl
 # steps).
 add_executable(pl_fastloop_tb pl_fastloop_tb.cpp)
-target_link_libraries(pl_fastloop_tb PRIVATE stewart_rtl stewart_warnings)
+target_link_libraries(pl_fastloop_tb PRIVATE stewart_rtl stewart_fastloop_vector_file stewart_warnings)
 add_test(NAME ${STEWART_TEST_PREFIX}.pl_fastloop_rtl
          COMMAND pl_fastloop_tb ${PROJECT_SOURCE_DIR}/tests/golden/fastloop_vectors.txt 1000000)
 
@@ -62,15 +62,17 @@ add_custom_command(
 # Verilator builds this testbench itself.
 set(fl_netlist_obj ${CMAKE_CURRENT_BINARY_DIR}/verilated_netlist)
 set(fl_netlist_cpp ${CMAKE_CURRENT_SOURCE_DIR}/pl_fastloop_tb.cpp ${PROJECT_SOURCE_DIR}/host_sim/rtl/pl_fastloop_model.cpp
+                   ${PROJECT_SOURCE_DIR}/tests/golden/fastloop_vector_file.cpp
                    ${PROJECT_SOURCE_DIR}/firmware/fastloop/fast_loop.cpp
                    ${PROJECT_SOURCE_DIR}/firmware/fastloop/fast_loop_built_in.cpp)
 add_custom_command(
   OUTPUT ${fl_netlist_obj}/pl_fastloop_netlist_tb
   COMMAND ${STEWART_VERILATOR} --cc --exe --build -j 2 -O1 -Wno-fatal -Wno-lint -Wno-style --top-module pl_fastloop
           ${fl_netlist} ${fl_netlist_cpp}
-          -CFLAGS "-std=c++17 -O2 -I${PROJECT_SOURCE_DIR}/firmware -I${PROJECT_SOURCE_DIR}/fixedpoint/include -I${PROJECT_SOURCE_DIR}/host_sim"
+          -CFLAGS "-std=c++17 -O2 -I${PROJECT_SOURCE_DIR}/firmware -I${PROJECT_SOURCE_DIR}/fixedpoint/include -I${PROJECT_SOURCE_DIR}/host_sim -I${PROJECT_SOURCE_DIR}/tests"
           -Mdir ${fl_netlist_obj} -o pl_fastloop_netlist_tb
   DEPENDS ${fl_netlist} ${fl_netlist_cpp} ${PROJECT_SOURCE_DIR}/host_sim/rtl/pl_fastloop_model.hpp
+          ${PROJECT_SOURCE_DIR}/tests/golden/fastloop_vector_file.hpp
   COMMENT "Verilating the fast loop's netlist and its testbench"
   VERBATIM)
 add_custom_target(pl_fastloop_netlist_tb ALL DEPENDS ${fl_netlist_obj}/pl_fastloop_netlist_tb)

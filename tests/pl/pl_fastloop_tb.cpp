@@ -18,6 +18,7 @@
 #include <cstring>
 
 #include "fastloop/fast_loop.hpp"
+#include "golden/fastloop_vector_file.hpp"
 #include "rtl/pl_fastloop_model.hpp"
 
 namespace {
@@ -78,92 +79,43 @@ void compare(Counts& n, const char* what, long tick, const FastOutputs& want, co
   if (ok) ++n.passed; else ++n.failed;
 }
 
-bool read_int(char*& p, long long& v) {
-  char* end = nullptr;
-  v = std::strtoll(p, &end, 10);
-  if (end == p) return false;
-  p = end;
-  return true;
-}
-
 // Part 1: the golden vectors, with kFastConfig's tuning (what the file was written with).
 bool replay_vectors(const char* path, Counts& n, long& ticks, int& max_clocks) {
-  std::FILE* f = std::fopen(path, "r");
-  if (f == nullptr) {
-    std::printf("FAIL cannot open %s\n", path);
+  stewart::golden::FastVectorReader reader(path);
+  if (!reader.opened()) {
+    std::printf("FAIL %s\n", reader.what());
     return false;
   }
   Rtl rtl(0x1A2B3C);  // random power-up contents: reset and the masks must cover them
   const Tuning tune = tuning_of(kFastConfig);
   rtl.set_tuning(tune);
   FastState s = initial_fast_state();
-  long long scenario = -1;
-  static char line[4096];
-  long line_no = 0;
-  while (std::fgets(line, sizeof line, f) != nullptr) {
-    ++line_no;
-    if (line[0] == '#' || line[0] == '\n') continue;
-    char* p = line;
-    long long sc = 0, tick = 0, run = 0, clear = 0, v = 0, has = 0;
-    FastInputs in{};
-    bool ok = read_int(p, sc) && read_int(p, tick) && read_int(p, run) && read_int(p, clear);
-    for (int i = 0; ok && i < kChannels; ++i) {
-      ok = read_int(p, v);
-      in.adc_code[i] = static_cast<std::uint16_t>(v);
-    }
-    ok = ok && read_int(p, has);
-    in.has_setpoint = has != 0;
-    for (int i = 0; ok && in.has_setpoint && i < kChannels; ++i) ok = read_int(p, v), in.setpoint.target[i] = Position::from_raw(v);
-    for (int i = 0; ok && in.has_setpoint && i < kChannels; ++i) ok = read_int(p, v), in.setpoint.rate[i] = Velocity::from_raw(v);
-    for (int i = 0; ok && in.has_setpoint && i < kChannels; ++i) ok = read_int(p, v), in.setpoint.duty_ff[i] = Duty::from_raw(v);
-    while (ok && *p == ' ') ++p;
-    ok = ok && *p == '|';
-    if (!ok) {
-      std::printf("FAIL %s:%ld: malformed line\n", path, line_no);
-      std::fclose(f);
+  int scenario = -1;
+  stewart::golden::FastVector v;
+  for (;;) {
+    const auto next = reader.next(v);
+    if (next == stewart::golden::FastVectorReader::Next::kEnd) break;
+    if (next == stewart::golden::FastVectorReader::Next::kMalformed) {
+      std::printf("FAIL %s\n", reader.what());
       return false;
     }
-    ++p;
-    FastOutputs file{};
-    long long x[kChannels * 4 + 8];
-    for (long long& e : x) ok = ok && read_int(p, e);
-    if (!ok) {
-      std::printf("FAIL %s:%ld: malformed outputs\n", path, line_no);
-      std::fclose(f);
-      return false;
-    }
-    for (int i = 0; i < kChannels; ++i) {
-      file.duty[i] = Duty::from_raw(x[i]);
-      file.position[i] = Position::from_raw(x[kChannels + i]);
-      file.velocity[i] = Velocity::from_raw(x[2 * kChannels + i]);
-      file.reference[i] = Position::from_raw(x[3 * kChannels + i]);
-    }
-    const long long* fl = x + 4 * kChannels;
-    file.invalid_code = static_cast<std::uint8_t>(fl[0]);
-    file.open_pot = static_cast<std::uint8_t>(fl[1]);
-    file.tracking = static_cast<std::uint8_t>(fl[2]);
-    file.stale_setpoint = fl[3] != 0;
-    file.saturated = static_cast<std::uint8_t>(fl[4]);
-    file.soft_limited = static_cast<std::uint8_t>(fl[5]);
-    file.primed = static_cast<std::uint8_t>(fl[6]);
-    file.holding = static_cast<std::uint8_t>(fl[7]);
-    if (sc != scenario) {  // each scenario starts from the initial state
-      scenario = sc;
+    if (v.scenario != scenario) {  // each scenario starts from the initial state
+      scenario = v.scenario;
       s = initial_fast_state();
       rtl.reset();
     }
-    in.run = run != 0;
-    if (clear != 0) clear_fast_faults(s);
+    FastInputs in = v.in;
+    in.run = v.run;
+    if (v.clear) clear_fast_faults(s);
     FastOutputs cpp{};
     fast_step_built_in(s, in.adc_code, in, cpp);
     FastOutputs hw{};
-    const int clocks = rtl.step(in.adc_code, in, clear != 0, hw);
+    const int clocks = rtl.step(in.adc_code, in, v.clear, hw);
     if (clocks > max_clocks) max_clocks = clocks;
-    compare(n, "vectors (file)", ticks, file, hw);
+    compare(n, "vectors (file)", ticks, v.out, hw);
     compare(n, "vectors (C++)", ticks, cpp, hw);
     ++ticks;
   }
-  std::fclose(f);
   return ticks > 0;
 }
 
