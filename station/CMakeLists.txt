@@ -35,7 +35,8 @@ target_include_directories(stewart_record PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stewart_record PUBLIC stewart_firmware stewart_station PRIVATE stewart_warnings)
 
 # stewartctl serve: the browser HMI (its page in hmi/web, its libraries from npm there).
-add_library(stewart_hmi STATIC hmi/hmi_server.cpp hmi/hmi_requests.cpp hmi/hmi_tables.cpp hmi/hmi_bridge.cpp)
+add_library(stewart_hmi STATIC hmi/hmi_server.cpp hmi/hmi_requests.cpp hmi/hmi_tables.cpp hmi/control_arbiter.cpp
+            hmi/recordings.cpp hmi/hmi_bridge.cpp)
 target_include_directories(stewart_hmi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stewart_hmi PUBLIC stewart_station stewart_record stewart_trajectory Boost::headers Threads::Threads
                       PRIVATE stewart_warnings)

@@ -1,13 +1,7 @@
 #include "hmi/hmi_bridge.hpp"
 
-#include <dirent.h>
-#include <sys/stat.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <ctime>
 
 #include "hmi/hmi_tables.hpp"
 #include "runtime/calibration_routine.hpp"
@@ -30,15 +24,11 @@ model::Vec6 to_vec6(const float* v) {
   return q;
 }
 
-json telemetry_message(const char* type, const protocol::Telemetry& t, std::int64_t host_ns) {
-  return {{"type", type}, {"host_ns", host_ns}, {"t", station::telemetry_json(t)}};
-}
-
 }  // namespace
 
 HmiBridge::HmiBridge(station::LinkSession& session, HmiServer& server, const params::Profile& profile, BridgeConfig config)
     : session_(session), server_(server), profile_(profile), config_(std::move(config)),
-      limits_(runtime::make_command_limits(profile)) {
+      limits_(runtime::make_command_limits(profile)), recordings_(profile, config_.recordings_dir) {
   session_.set_telemetry_sink([](const protocol::Telemetry& t, void* ctx) { static_cast<HmiBridge*>(ctx)->on_telemetry(t); },
                               this);
 }
@@ -48,14 +38,11 @@ HmiBridge::~HmiBridge() { session_.set_telemetry_sink(nullptr, nullptr); }
 void HmiBridge::on_telemetry(const protocol::Telemetry& t) {
   const std::int64_t now = station::host_now_ns();
   if (config_.live != nullptr) config_.live->publish(t, now);
-  if (tabs_.empty()) return;
+  if (arbiter_.tabs() == 0) return;
   server_.broadcast(telemetry_message("telemetry", t, now).dump(), true);
 }
 
-std::string HmiBridge::who(std::uint64_t client) const {
-  const auto it = tabs_.find(client);
-  return "tab " + std::to_string(client) + (it == tabs_.end() ? "" : " (" + it->second.peer + ")");
-}
+std::string HmiBridge::who(std::uint64_t client) const { return arbiter_.who(client); }
 
 void HmiBridge::event(const char* level, const std::string& text) {
   std::fprintf(stderr, "stewartctl serve: %s\n", text.c_str());
@@ -99,15 +86,11 @@ void HmiBridge::send_status() {
          {"link_name", config_.link_name},
          {"link", station::health_json(session_)},
          {"heartbeat", session_.heartbeat()},
-         {"controller", controller_},
-         {"tabs", tabs_.size()},
+         {"controller", arbiter_.controller()},
+         {"tabs", arbiter_.tabs()},
          {"frames_dropped_for_slow_tabs", st.dropped}};
-  if (controller_ != 0) s["controller_peer"] = tabs_.count(controller_) != 0 ? tabs_.at(controller_).peer : "";
-  if (recorder_) {
-    s["recording"] = {{"file", recording_file_}, {"messages", recorder_->messages()}};
-  } else {
-    s["recording"] = nullptr;
-  }
+  if (arbiter_.controller() != 0) s["controller_peer"] = arbiter_.peer(arbiter_.controller());
+  s["recording"] = recordings_.status_json();
   if (feeder_) {
     s["stream"] = {{"name", stream_name_}, {"progress_s", feeder_->progress_s()}, {"length_s", feeder_->length_s()},
                    {"sent", feeder_->sent()}};
@@ -164,17 +147,15 @@ void HmiBridge::on_event(const HmiEvent& e) {
   const std::int64_t now = station::host_now_ns();
   switch (e.kind) {
     case HmiEvent::Kind::opened:
-      tabs_[e.client] = Tab{e.text, now};
+      arbiter_.opened(e.client, e.text, now);
       send_hello(e.client);
       event("info", who(e.client) + " opened the page");
       next_status_ns_ = 0;
       return;
     case HmiEvent::Kind::closed: {
       const std::string name = who(e.client);
-      tabs_.erase(e.client);
-      replays_.erase(e.client);
-      if (e.client == controller_) {
-        controller_ = 0;
+      recordings_.stop_replay(e.client);
+      if (arbiter_.closed(e.client)) {
         if (moving()) {
           stop_motion(name + " was in control and closed");
         } else {
@@ -185,9 +166,7 @@ void HmiBridge::on_event(const HmiEvent& e) {
       return;
     }
     case HmiEvent::Kind::text: {
-      auto it = tabs_.find(e.client);
-      if (it == tabs_.end()) return;
-      it->second.last_seen_ns = now;
+      if (!arbiter_.heard(e.client, now)) return;
       Request r;
       std::string error;
       if (!parse_request(e.text, r, error)) {
@@ -204,30 +183,30 @@ void HmiBridge::on_event(const HmiEvent& e) {
 }
 
 void HmiBridge::on_request(std::uint64_t client, const Request& r) {
-  if (needs_control(r.op) && client != controller_) {
+  if (needs_control(r.op) && !arbiter_.in_control(client)) {
     answer(client, r, false,
-           controller_ == 0 ? "refused: take control first" : "refused: " + who(controller_) + " is in control");
+           arbiter_.controller() == 0 ? "refused: take control first"
+                                      : "refused: " + who(arbiter_.controller()) + " is in control");
     return;
   }
   switch (r.op) {
     case Op::alive: return;
-    case Op::take_control:
-      if (controller_ != 0 && controller_ != client && !r.force) {
-        answer(client, r, false, who(controller_) + " is in control; take it over only if that operator agrees",
-               {{"controller", controller_}});
+    case Op::take_control: {
+      std::uint64_t previous = 0;
+      const ControlArbiter::Take took = arbiter_.take(client, r.force, previous);
+      if (took == ControlArbiter::Take::kRefused) {
+        answer(client, r, false, who(previous) + " is in control; take it over only if that operator agrees",
+               {{"controller", previous}});
         return;
       }
-      if (controller_ != 0 && controller_ != client) event("warn", who(client) + " took control from " + who(controller_));
+      if (took == ControlArbiter::Take::kTakenOver) event("warn", who(client) + " took control from " + who(previous));
       else event("info", who(client) + " is in control");
-      controller_ = client;
       answer(client, r, true, "in control");
       next_status_ns_ = 0;
       return;
+    }
     case Op::release_control:
-      if (controller_ == client) {
-        controller_ = 0;
-        event("info", who(client) + " released control");
-      }
+      if (arbiter_.release(client)) event("info", who(client) + " released control");
       answer(client, r, true, "released");
       next_status_ns_ = 0;
       return;
@@ -454,97 +433,36 @@ void HmiBridge::do_params(std::uint64_t client, const Request& r) {
 }
 
 void HmiBridge::do_recording(std::uint64_t client, const Request& r) {
-  const std::string& dir = config_.recordings_dir;
   switch (r.op) {
     case Op::record_start: {
-      if (recorder_) {
-        answer(client, r, false, "already recording to " + recording_file_);
-        return;
-      }
-      if (session_.tap() != nullptr) {
-        answer(client, r, false, "stewartctl is already recording this link (--record)");
-        return;
-      }
-      if (::mkdir(dir.c_str(), 0755) != 0 && errno != EEXIST) {
-        answer(client, r, false, "cannot make the folder " + dir + ": " + std::strerror(errno));
-        return;
-      }
-      char name[64];
-      const std::time_t now = std::time(nullptr);
-      std::tm tm{};
-      localtime_r(&now, &tm);
-      std::strftime(name, sizeof name, "stewart-%Y%m%d-%H%M%S.mcap", &tm);
-      auto rec = std::make_unique<record::LinkRecorder>(profile_);
-      if (!rec->open(dir + "/" + name, "stewartctl serve")) {
-        answer(client, r, false, "cannot record: " + rec->error());
-        return;
-      }
-      recorder_ = std::move(rec);
-      recording_file_ = name;
-      session_.set_tap(recorder_.get());
-      answer(client, r, true, "recording to " + dir + "/" + name, {{"file", name}});
-      event("info", who(client) + ": recording to " + dir + "/" + name);
+      const Recordings::Result res = recordings_.start(session_, "stewartctl serve");
+      answer(client, r, res.ok, res.text, res.extra);
+      if (!res.ok) return;
+      event("info", who(client) + ": " + res.text);
       next_status_ns_ = 0;
       return;
     }
     case Op::record_stop: {
-      if (!recorder_) {
-        answer(client, r, false, "not recording");
-        return;
-      }
-      session_.set_tap(nullptr);
-      const bool ok = recorder_->close();
-      const std::string text = recording_file_ + ": " + std::to_string(recorder_->messages()) + " messages" +
-                               (ok ? "" : ", NOT closed: " + recorder_->error());
-      answer(client, r, ok, text, {{"file", recording_file_}, {"messages", recorder_->messages()}});
-      event(ok ? "info" : "error", who(client) + ": recording stopped: " + text);
-      recorder_.reset();
-      recording_file_.clear();
+      const bool was_recording = recordings_.recording();
+      const Recordings::Result res = recordings_.stop(session_);
+      answer(client, r, res.ok, res.text, res.extra);
+      if (!was_recording) return;
+      event(res.ok ? "info" : "error", who(client) + ": recording stopped: " + res.text);
       next_status_ns_ = 0;
       return;
     }
     case Op::recordings: {
-      json files = json::array();
-      if (DIR* d = ::opendir(dir.c_str())) {
-        // Bounded: the first 500 entries of the folder.
-        for (int k = 0; k < 500; ++k) {
-          const dirent* e = ::readdir(d);
-          if (e == nullptr) break;
-          const std::string n = e->d_name;
-          struct stat st {};
-          if (!recording_name_ok(n) || ::stat((dir + "/" + n).c_str(), &st) != 0 || !S_ISREG(st.st_mode)) continue;
-          files.push_back({{"file", n}, {"bytes", st.st_size}, {"mtime", st.st_mtime}});
-        }
-        ::closedir(d);
-      }
-      std::sort(files.begin(), files.end(), [](const json& a, const json& b) { return a["file"] > b["file"]; });
-      answer(client, r, true, std::to_string(files.size()) + " recordings in " + dir, {{"files", files}, {"dir", dir}});
+      const Recordings::Result res = recordings_.list();
+      answer(client, r, res.ok, res.text, res.extra);
       return;
     }
     case Op::replay: {
-      if (replays_.size() >= kMaxReplays && replays_.count(client) == 0) {
-        answer(client, r, false, "too many replays at once");
-        return;
-      }
-      if (r.file == recording_file_) {
-        answer(client, r, false, "that recording is still being written");
-        return;
-      }
-      Replay rp;
-      rp.transport = std::make_unique<record::ReplayTransport>();
-      if (!rp.transport->open(dir + "/" + r.file, r.speed)) {
-        answer(client, r, false, rp.transport->error());
-        return;
-      }
-      rp.session = std::make_unique<station::LinkSession>(*rp.transport, nullptr);
-      rp.file = r.file;
-      const double length = rp.transport->duration_s();
-      replays_[client] = std::move(rp);
-      answer(client, r, true, "replaying " + r.file, {{"duration_s", length}, {"file", r.file}});
+      const Recordings::Result res = recordings_.replay(client, r.file, r.speed);
+      answer(client, r, res.ok, res.text, res.extra);
       return;
     }
     case Op::replay_stop:
-      replays_.erase(client);
+      recordings_.stop_replay(client);
       answer(client, r, true, "replay stopped");
       server_.send(client, json{{"type", "replay_end"}, {"why", "stopped"}}.dump());
       return;
@@ -553,17 +471,14 @@ void HmiBridge::do_recording(std::uint64_t client, const Request& r) {
 }
 
 void HmiBridge::watch_controller() {
-  if (controller_ == 0) return;
-  const auto it = tabs_.find(controller_);
-  if (it == tabs_.end()) return;
-  const std::int64_t silent_ms = (station::host_now_ns() - it->second.last_seen_ns) / 1000000;
   // A still platform waits for its operator: a tab in the background or busy keeps control
   // (a tab that has gone closes its WebSocket, or the WebSocket's keep-alive ends it).
-  if (silent_ms <= kControllerSilenceMs || !moving()) return;
-  const std::string name = who(controller_);
-  controller_ = 0;
+  if (!moving()) return;
+  std::uint64_t dropped = 0;
+  std::int64_t silent_ms = 0;
+  if (!arbiter_.drop_silent(station::host_now_ns(), kControllerSilenceMs, dropped, silent_ms)) return;
   next_status_ns_ = 0;
-  stop_motion(name + " was in control and has been silent for " + std::to_string(silent_ms) + " ms");
+  stop_motion(who(dropped) + " was in control and has been silent for " + std::to_string(silent_ms) + " ms");
 }
 
 void HmiBridge::feed_stream() {
@@ -579,45 +494,24 @@ void HmiBridge::feed_stream() {
   next_status_ns_ = 0;
 }
 
-void HmiBridge::pump_replays() {
-  for (auto it = replays_.begin(); it != replays_.end();) {
-    Replay& rp = it->second;
-    const std::uint32_t before = rp.session->health().telemetry;
-    rp.session->poll(0);
-    if (rp.session->health().telemetry != before) {
-      server_.send(it->first, telemetry_message("replay", rp.session->telemetry(), station::host_now_ns()).dump(), true);
-    }
-    if (rp.transport->finished()) {
-      server_.send(it->first, json{{"type", "replay_end"}, {"why", "finished"}, {"file", rp.file}}.dump());
-      it = replays_.erase(it);
-    } else {
-      ++it;
-    }
-  }
-}
-
 void HmiBridge::step(int poll_ms) {
   HmiEvent e;
   for (int k = 0; k < kEventsPerStep && server_.pop(e); ++k) on_event(e);
   watch_controller();
   feed_stream();
-  pump_replays();
+  recordings_.pump(server_);
   const std::int64_t now = station::host_now_ns();
   if (now >= next_status_ns_) {
     next_status_ns_ = now + static_cast<std::int64_t>(kStatusPeriodMs) * 1000000;
     send_status();
   }
-  session_.poll(feeder_ || !replays_.empty() ? std::min(poll_ms, 2) : poll_ms);
+  session_.poll(feeder_ || recordings_.replaying() ? std::min(poll_ms, 2) : poll_ms);
 }
 
 void HmiBridge::finish(const char* why) {
   if (moving()) stop_motion(std::string("stewartctl serve is stopping (") + why + ")");
-  if (recorder_) {
-    session_.set_tap(nullptr);
-    recorder_->close();
-    event("info", "recording " + recording_file_ + " closed");
-    recorder_.reset();
-  }
+  const std::string closed = recordings_.close(session_);
+  if (!closed.empty()) event("info", "recording " + closed + " closed");
   server_.broadcast(json{{"type", "bye"}, {"why", why}}.dump());
 }
 

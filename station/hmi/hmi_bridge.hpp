@@ -16,18 +16,17 @@
 #pragma once
 
 #include <cstdint>
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "hmi/control_arbiter.hpp"
 #include "hmi/hmi_requests.hpp"
 #include "hmi/hmi_server.hpp"
+#include "hmi/recordings.hpp"
 #include "params/profile.hpp"
-#include "record/link_recorder.hpp"
-#include "record/replay_transport.hpp"
 #include "runtime/command_check.hpp"
 #include "trajectory/trajectory.hpp"
 #include "link/link_session.hpp"
@@ -48,7 +47,6 @@ class HmiBridge {
  public:
   static constexpr int kControllerSilenceMs = 3000;
   static constexpr int kStatusPeriodMs = 100;
-  static constexpr std::size_t kMaxReplays = 4;
   static constexpr int kEventsPerStep = 64;
 
   HmiBridge(station::LinkSession& session, HmiServer& server, const params::Profile& profile, BridgeConfig config);
@@ -60,19 +58,9 @@ class HmiBridge {
   // At the end: disarms a moving platform, closes a recording, tells the tabs.
   void finish(const char* why);
 
-  std::uint64_t controller() const { return controller_; }
+  std::uint64_t controller() const { return arbiter_.controller(); }
 
  private:
-  struct Tab {
-    std::string peer;
-    std::int64_t last_seen_ns = 0;
-  };
-  struct Replay {
-    std::unique_ptr<record::ReplayTransport> transport;
-    std::unique_ptr<station::LinkSession> session;
-    std::string file;
-  };
-
   void on_telemetry(const protocol::Telemetry& t);
   void on_event(const HmiEvent& e);
   void on_request(std::uint64_t client, const Request& r);
@@ -88,7 +76,6 @@ class HmiBridge {
   bool moving() const;
   void watch_controller();
   void feed_stream();
-  void pump_replays();
   void do_params(std::uint64_t client, const Request& r);
   void do_calibration(std::uint64_t client, const Request& r);
   void do_recording(std::uint64_t client, const Request& r);
@@ -99,8 +86,7 @@ class HmiBridge {
   const params::Profile& profile_;
   BridgeConfig config_;
   runtime::CommandLimits limits_;
-  std::map<std::uint64_t, Tab> tabs_;
-  std::uint64_t controller_ = 0;
+  ControlArbiter arbiter_;
   std::int64_t next_status_ns_ = 0;
   std::vector<station::ParamRow> rows_;
   std::vector<station::ParamRow> before_calibration_;
@@ -109,9 +95,7 @@ class HmiBridge {
   std::unique_ptr<station::StreamFeeder> feeder_;
   std::string stream_name_;
   std::uint64_t stream_client_ = 0;
-  std::unique_ptr<record::LinkRecorder> recorder_;
-  std::string recording_file_;
-  std::map<std::uint64_t, Replay> replays_;
+  Recordings recordings_;
 };
 
 }  // namespace stewart::hmi

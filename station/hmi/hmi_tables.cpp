@@ -10,6 +10,7 @@
 #include "runtime/faults.hpp"
 #include "runtime/firmware.hpp"
 #include "link/link_session.hpp"
+#include "link/telemetry_view.hpp"
 
 namespace stewart::hmi {
 
@@ -27,6 +28,10 @@ json names(int first, int last) {
 }
 
 }  // namespace
+
+json telemetry_message(const char* type, const protocol::Telemetry& t, std::int64_t host_ns) {
+  return {{"type", type}, {"host_ns", host_ns}, {"t", station::telemetry_json(t)}};
+}
 
 json protocol_tables_json() {
   json t;

@@ -7,12 +7,16 @@
 #include <nlohmann/json.hpp>
 
 #include "model/types.hpp"
+#include "protocol/link_messages.hpp"
 #include "params/profile.hpp"
 #include "runtime/command_check.hpp"
 
 namespace stewart::hmi {
 
 nlohmann::ordered_json protocol_tables_json();
+
+// A telemetry frame as the page takes it, live ("telemetry") or from a replay ("replay").
+nlohmann::ordered_json telemetry_message(const char* type, const protocol::Telemetry& t, std::int64_t host_ns);
 
 // Base and platform joints (m), the stroke and its soft limits, the home pose, and per
 // axis the range a pose may move from home along that axis alone (the sliders' ends).

@@ -30,7 +30,7 @@ set_tests_properties(${STEWART_TEST_PREFIX}.mcap_independent_reader PROPERTIES P
   "\"indexed\":750,\"streamed\":750,\"perTopic\":\\{\"/sample/json\":500,\"/sample/raw\":250\\}")
 
 # The browser HMI's server side: paths, access, requests, geometry, the tabs' queues.
-add_executable(hmi_tests hmi_test.cpp)
+add_executable(hmi_tests hmi_test.cpp control_arbiter_test.cpp)
 target_link_libraries(hmi_tests PRIVATE stewart_hmi stewart_warnings ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
 add_test(NAME ${STEWART_TEST_PREFIX}.hmi COMMAND hmi_tests)
 
