@@ -10,7 +10,8 @@
 #   make soak      HOURS of simulated operation with random faults (default 1)
 #   make campaign  the default Monte Carlo campaign (about 27 min on two cores) and its report
 #   make bench-plant  the plant's throughput against the reference plant (BENCH_HOURS each)
-#   make docs      regenerate the documentation pages generated from firmware tables
+#   make docs      regenerate the documentation pages generated from firmware tables (faults,
+#                  parameters, the link tables of protocol.md)
 #   make docs-site the documentation site of docs/ (MkDocs), in build/site/
 #   make asan      the host tests under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make bench     the slow-loop and byte-level benchmarks (medians of 10 repetitions)
@@ -150,6 +151,7 @@ fuzz: build-fuzz
 docs: build-host
 	build/host/bin/stewart_docs faults > docs/faults.md
 	build/host/bin/stewart_docs parameters > docs/parameters.md
+	build/host/bin/stewart_docs protocol docs/protocol.md > build/protocol.md && mv build/protocol.md docs/protocol.md
 	@echo "docs: review with git diff docs before committing"
 
 # The README's screenshot of the browser HMI, from the twin (tools/node/hmi_docs_shot.mjs).

@@ -7,7 +7,7 @@
 namespace stewart::protocol {
 namespace {
 
-constexpr std::size_t kHeader = 4;  // type, version, seq
+constexpr std::size_t kHeader = kLinkHeaderSize;
 
 void header(ByteWriter& w, MsgType t, std::uint16_t seq) noexcept {
   w.u8(static_cast<std::uint8_t>(t));
@@ -44,67 +44,21 @@ void floats(ByteReader& r, float* v, int n) noexcept {
 
 const char* to_string(MsgType t) noexcept {
   switch (t) {
-    case MsgType::arm: return "arm";
-    case MsgType::disarm: return "disarm";
-    case MsgType::hold: return "hold";
-    case MsgType::goto_pose: return "goto_pose";
-    case MsgType::stream_point: return "stream_point";
-    case MsgType::run_scenario: return "run_scenario";
-    case MsgType::select_controller: return "select_controller";
-    case MsgType::clear_fault: return "clear_fault";
-    case MsgType::ack: return "ack";
-    case MsgType::nack: return "nack";
-    case MsgType::telemetry: return "telemetry";
-    case MsgType::param_list: return "param_list";
-    case MsgType::param_get: return "param_get";
-    case MsgType::param_set: return "param_set";
-    case MsgType::param_save: return "param_save";
-    case MsgType::param_reset: return "param_reset";
-    case MsgType::heartbeat: return "heartbeat";
-    case MsgType::calibrate: return "calibrate";
-    case MsgType::provision_key: return "provision_key";
-    case MsgType::param_page: return "param_page";
-    case MsgType::param_value: return "param_value";
-    case MsgType::timing: return "timing";
+#define STEWART_MSG_NAME(name, ...) \
+  case MsgType::name: return #name;
+    STEWART_LINK_COMMANDS(STEWART_MSG_NAME)
+    STEWART_LINK_REPORTS(STEWART_MSG_NAME)
+#undef STEWART_MSG_NAME
   }
   return "unknown";
 }
 
 const char* to_string(NackReason r) noexcept {
   switch (r) {
-    case NackReason::none: return "none";
-    case NackReason::bad_length: return "bad_length";
-    case NackReason::unknown_type: return "unknown_type";
-    case NackReason::bad_version: return "bad_version";
-    case NackReason::not_finite: return "not_finite";
-    case NackReason::outside_workspace: return "outside_workspace";
-    case NackReason::leg_out_of_range: return "leg_out_of_range";
-    case NackReason::too_fast: return "too_fast";
-    case NackReason::wrong_mode: return "wrong_mode";
-    case NackReason::queue_full: return "queue_full";
-    case NackReason::not_in_order: return "not_in_order";
-    case NackReason::bad_argument: return "bad_argument";
-    case NackReason::faulted: return "faulted";
-    case NackReason::fault_persists: return "fault_persists";
-    case NackReason::unknown_param: return "unknown_param";
-    case NackReason::out_of_range: return "out_of_range";
-    case NackReason::inconsistent: return "inconsistent";
-    case NackReason::storage_failed: return "storage_failed";
-    case NackReason::busy: return "busy";
-    case NackReason::read_only: return "read_only";
-    case NackReason::unsigned_command: return "unsigned_command";
-    case NackReason::no_key: return "no_key";
-    case NackReason::unknown_key: return "unknown_key";
-    case NackReason::bad_sender: return "bad_sender";
-    case NackReason::bad_signature: return "bad_signature";
-    case NackReason::replayed: return "replayed";
-    case NackReason::stale: return "stale";
-    case NackReason::link_lost: return "link_lost";
-    case NackReason::key_present: return "key_present";
-    case NackReason::not_local: return "not_local";
-    case NackReason::other_session: return "other_session";
-    case NackReason::session_unsaved: return "session_unsaved";
-    case NackReason::pending: return "pending";
+#define STEWART_NACK_NAME(name, code, meaning) \
+  case NackReason::name: return #name;
+    STEWART_NACK_REASONS(STEWART_NACK_NAME)
+#undef STEWART_NACK_NAME
   }
   return "unknown";
 }
@@ -120,33 +74,7 @@ const char* to_string(LinkDecode d) noexcept {
   return "unknown";
 }
 
-std::size_t message_size(MsgType t) noexcept {
-  switch (t) {
-    case MsgType::arm:
-    case MsgType::disarm:
-    case MsgType::hold:
-    case MsgType::clear_fault: return kHeader;
-    case MsgType::goto_pose: return kHeader + 4 * 6 + 4;
-    case MsgType::stream_point: return kHeader + 4 + 4 * 18;
-    case MsgType::run_scenario:
-    case MsgType::select_controller:
-    case MsgType::calibrate: return kHeader + 1;
-    case MsgType::provision_key: return kHeader + 1 + 32 + 8;
-    case MsgType::ack: return kHeader + 3 + 4;
-    case MsgType::nack: return kHeader + 4 + 4;
-    case MsgType::telemetry: return kTelemetrySize;
-    case MsgType::param_save:
-    case MsgType::heartbeat: return kHeader;
-    case MsgType::param_list: return kHeader + 2 + 1;
-    case MsgType::param_get:
-    case MsgType::param_reset: return kHeader + 2;
-    case MsgType::param_set: return kHeader + 2 + 8;
-    case MsgType::param_page: return kParamPageSize;
-    case MsgType::param_value: return kParamValueSize;
-    case MsgType::timing: return kTimingSize;
-  }
-  return 0;
-}
+std::size_t message_size(MsgType t) noexcept { return wire_size_of(t); }
 
 std::size_t encode_command(const Command& c, std::uint8_t* out, std::size_t size) noexcept {
   const std::size_t n = message_size(c.type);

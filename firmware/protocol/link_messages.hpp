@@ -2,8 +2,9 @@
 // starts with
 //   type u8 | version u8 | seq u16
 // then a body fixed by the type, little-endian, floats as IEEE-754 binary32. The sender
-// numbers its messages with seq; a reply echoes the command's type and seq. docs/protocol.md
-// has the byte tables.
+// numbers its messages with seq; a reply echoes the command's type and seq. The types, their
+// bodies and the nack reasons are declared once, in link_layout.hpp; docs/protocol.md's
+// tables are generated from it.
 //
 // Decoding checks type, version and exact length, and nothing else: the values of a
 // well-formed command are judged by the runtime (runtime/command_check.hpp), which answers
@@ -12,6 +13,9 @@
 
 #include <cstddef>
 #include <cstdint>
+
+#include "protocol/link_layout.hpp"
+#include "protocol/link_wire.hpp"
 
 namespace stewart::protocol {
 
@@ -24,72 +28,20 @@ namespace stewart::protocol {
 // refused (bad_version).
 inline constexpr std::uint8_t kLinkVersion = 3;
 
+// Commands (host -> firmware) below 0x80, reports (firmware -> host) from 0x80.
 enum class MsgType : std::uint8_t {
-  // host -> firmware
-  arm = 0x01,                // IDLE -> RUN, holding the current estimate
-  disarm = 0x02,             // RUN -> IDLE
-  hold = 0x03,               // hold the current reference pose
-  goto_pose = 0x04,          // move to a pose in a given time (at rest at both ends)
-  stream_point = 0x05,       // append a point to the streamed trajectory
-  run_scenario = 0x06,       // start a built-in scenario
-  select_controller = 0x07,  // FL-LQR or the kinematic baseline (IDLE only)
-  clear_fault = 0x08,
-  param_list = 0x10,         // one page of the parameter table, from an index
-  param_get = 0x11,          // one parameter's value
-  param_set = 0x12,          // change one parameter (judged like every command)
-  param_save = 0x13,         // persist the current values (acked once the shell has written)
-  param_reset = 0x14,        // one parameter, or all (id 0xFFFF), back to its default
-  heartbeat = 0x15,          // the host is there (the link-loss failsafe, runtime/link_watchdog.hpp)
-  calibrate = 0x16,          // IDLE -> CALIBRATE: find every pot's end codes (runtime/calibration_routine.hpp)
-  // Local lines only (the Zynq's serial link), unsigned, once: the platform's signing key.
-  provision_key = 0x20,
-  // firmware -> host
-  ack = 0x80,
-  nack = 0x81,
-  telemetry = 0x90,
-  param_page = 0x93,         // answers param_list (before its ack)
-  param_value = 0x94,        // answers param_get and param_set (before the ack)
-  timing = 0x95,             // once a second: tick lateness and slow-step histograms
+#define STEWART_MSG_ENUM(name, code, ...) name = code,
+  STEWART_LINK_COMMANDS(STEWART_MSG_ENUM) STEWART_LINK_REPORTS(STEWART_MSG_ENUM)
+#undef STEWART_MSG_ENUM
 };
 
 const char* to_string(MsgType t) noexcept;
 
+// pending is never sent: inside the firmware, a command whose answer comes later (param_save).
 enum class NackReason : std::uint8_t {
-  none = 0,
-  bad_length = 1,
-  unknown_type = 2,
-  bad_version = 3,
-  not_finite = 4,
-  outside_workspace = 5,   // no pose, or inverse kinematics fails
-  leg_out_of_range = 6,    // a leg outside the stroke (less the soft-limit margin)
-  too_fast = 7,            // a leg would move faster than the actuator can
-  wrong_mode = 8,          // not allowed in the current supervisor state
-  queue_full = 9,          // the stream queue has no room
-  not_in_order = 10,       // a stream point not later than the previous one
-  bad_argument = 11,       // an unknown scenario or controller, a non-positive duration
-  faulted = 12,            // a fault is latched (clear it first)
-  fault_persists = 13,     // clear_fault refused: the condition is still present
-  unknown_param = 14,      // no parameter has this id
-  out_of_range = 15,       // a parameter value outside its row's range
-  inconsistent = 16,       // the set would break a rule across parameters (docs/parameters.md)
-  storage_failed = 17,     // the shell could not persist the parameters
-  busy = 18,               // a save is still being written
-  read_only = 19,          // a parameter compiled into this build (docs/parameters.md)
-  // Signed commands (signed_command.hpp): each refusal counted, nothing else changes.
-  unsigned_command = 20,   // no signature, and the platform is not running --insecure
-  no_key = 21,             // the platform has no key yet: provision one locally
-  unknown_key = 22,        // signed with another key id
-  bad_sender = 23,         // a sender id beyond kSenders
-  bad_signature = 24,      // the tag does not match
-  replayed = 25,           // a stamp not above that sender's last
-  stale = 26,              // a stamp too far behind the platform's clock
-  link_lost = 27,          // refused during the link-loss stop (disarm is still accepted)
-  key_present = 28,        // provision_key: a key is already provisioned
-  not_local = 29,          // provision_key over a network link: provision locally
-  other_session = 30,      // signed for another boot of the platform: this reply carries this boot's session
-  session_unsaved = 31,    // this boot's session is not stored yet (being written, or the store failed)
-  // Never sent: inside the firmware, a command whose answer comes later (param_save).
-  pending = 0xFF,
+#define STEWART_NACK_ENUM(name, code, meaning) name = code,
+  STEWART_NACK_REASONS(STEWART_NACK_ENUM)
+#undef STEWART_NACK_ENUM
 };
 
 const char* to_string(NackReason r) noexcept;
@@ -237,16 +189,85 @@ struct ParamValue {
 enum class LinkDecode { ok, too_short, unknown_type, bad_version, bad_length };
 const char* to_string(LinkDecode d) noexcept;
 
-// The size of a message of this type, or 0 for an unknown type.
+inline constexpr std::size_t kLinkHeaderSize = 4;  // type, version, seq
+
+}  // namespace stewart::protocol
+
+// The struct fields, on the wire as their field lists (link_layout.hpp).
+namespace stewart::protocol::wire {
+
+template <>
+struct Fields<ParamEntry> {
+  static constexpr std::size_t size() noexcept {
+    const ParamEntry* msg = nullptr;
+    (void)msg;
+    return 0 STEWART_FIELDS_PARAM_ENTRY(STEWART_WIRE_SIZE);
+  }
+  static void put(ByteWriter& w, const ParamEntry& e) noexcept {
+    const ParamEntry* msg = &e;
+    STEWART_FIELDS_PARAM_ENTRY(STEWART_WIRE_PUT)
+  }
+  static void get(ByteReader& r, ParamEntry& e) noexcept {
+    ParamEntry* msg = &e;
+    STEWART_FIELDS_PARAM_ENTRY(STEWART_WIRE_GET)
+  }
+};
+
+template <>
+struct Fields<TimingField> {
+  static constexpr std::size_t size() noexcept {
+    const TimingField* msg = nullptr;
+    (void)msg;
+    return 0 STEWART_FIELDS_TIMING_FIELD(STEWART_WIRE_SIZE);
+  }
+  static void put(ByteWriter& w, const TimingField& f) noexcept {
+    const TimingField* msg = &f;
+    STEWART_FIELDS_TIMING_FIELD(STEWART_WIRE_PUT)
+  }
+  static void get(ByteReader& r, TimingField& f) noexcept {
+    TimingField* msg = &f;
+    STEWART_FIELDS_TIMING_FIELD(STEWART_WIRE_GET)
+  }
+};
+
+}  // namespace stewart::protocol::wire
+
+namespace stewart::protocol {
+
+// The size of a message of this type from its body (link_layout.hpp), or 0 for an unknown
+// type; message_size is the same, out of line.
+constexpr std::size_t wire_size_of(MsgType t) noexcept {
+  switch (t) {
+#define STEWART_COMMAND_SIZE(name, code, body, what) \
+  case MsgType::name: {                             \
+    const Command* msg = nullptr;                   \
+    (void)msg;                                      \
+    return kLinkHeaderSize + 0 body(STEWART_WIRE_SIZE); \
+  }
+    STEWART_LINK_COMMANDS(STEWART_COMMAND_SIZE)
+#undef STEWART_COMMAND_SIZE
+#define STEWART_REPORT_SIZE(name, code, S, body, what) \
+  case MsgType::name: {                               \
+    const S* msg = nullptr;                           \
+    (void)msg;                                        \
+    return kLinkHeaderSize + 0 body(STEWART_WIRE_SIZE); \
+  }
+    STEWART_LINK_REPORTS(STEWART_REPORT_SIZE)
+#undef STEWART_REPORT_SIZE
+  }
+  return 0;
+}
 std::size_t message_size(MsgType t) noexcept;
-inline constexpr std::size_t kTelemetrySize = 4 + 4 + 3 + 4 + 4 * (12 + 12 + 6) + 2 * 6 + 4 * 6 +
-                                              4 * kTelemetryCounters + 4 * 4 + 1 + 4 + 4 + 1 + 1 + 4 +
-                                              3 + 6 + 2 * 6 + 2 * 6 + 4;
-inline constexpr std::size_t kParamEntrySize = 2 + 1 + 1 + 8 * 4 + 1 + kParamNameField + kParamUnitField;
-inline constexpr std::size_t kParamPageSize = 4 + 2 + 2 + 2 + 1 + kParamPageEntries * kParamEntrySize;
-inline constexpr std::size_t kParamValueSize = 4 + 2 + 2 + 8 + 1;
-inline constexpr std::size_t kTimingFieldSize = 4 + 4 + 4 * kTimingBuckets;
-inline constexpr std::size_t kTimingSize = 4 + 4 + 1 + 2 * kTimingFieldSize;
+
+inline constexpr std::size_t kTelemetrySize = wire_size_of(MsgType::telemetry);
+inline constexpr std::size_t kParamEntrySize = wire::size<ParamEntry>();
+inline constexpr std::size_t kParamPageSize = wire_size_of(MsgType::param_page);
+inline constexpr std::size_t kParamValueSize = wire_size_of(MsgType::param_value);
+inline constexpr std::size_t kTimingFieldSize = wire::size<TimingField>();
+inline constexpr std::size_t kTimingSize = wire_size_of(MsgType::timing);
+// The sizes docs/protocol.md gives: a change of the wire is a change of the link's version.
+static_assert(kTelemetrySize == 319 && kParamPageSize == 497 && kParamValueSize == 17 && kTimingSize == 153,
+              "the wire changed: bump kLinkVersion and regenerate docs/protocol.md");
 
 // Each returns the payload length written, 0 if `size` is too small or the type is not of
 // that kind.

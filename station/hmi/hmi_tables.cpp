@@ -49,13 +49,11 @@ json protocol_tables_json() {
   json counters = json::array();
   for (const runtime::CounterInfo& c : runtime::kCounterTable) counters.push_back({{"name", c.name}, {"meaning", c.meaning}});
   t["counters"] = counters;
-  json nacks = json::object();
-  for (int r = 0; r < 64; ++r) {
-    const auto reason = static_cast<protocol::NackReason>(r);
-    const std::string name = protocol::to_string(reason);
-    if (name == "unknown") continue;
-    nacks[name] = station::meaning(reason);
-  }
+  json nacks = json::object();  // every reason the platform sends (pending stays inside it)
+#define STEWART_HMI_NACK(name, code, words) \
+  if (protocol::NackReason::name != protocol::NackReason::pending) nacks[#name] = words;
+  STEWART_NACK_REASONS(STEWART_HMI_NACK)
+#undef STEWART_HMI_NACK
   t["nack_reasons"] = nacks;
   json scenarios = json::array();
   for (const control::Scenario s : {control::Scenario::step, control::Scenario::sine, control::Scenario::sine_paper,

@@ -218,39 +218,10 @@ double LinkSession::telemetry_age_ms() const {
 
 const char* meaning(NackReason r) {
   switch (r) {
-    case NackReason::none: return "accepted";
-    case NackReason::bad_length: return "the message has the wrong length for its type";
-    case NackReason::unknown_type: return "the platform does not know this command";
-    case NackReason::bad_version: return "the platform speaks another link version";
-    case NackReason::not_finite: return "a value is not a finite number";
-    case NackReason::outside_workspace: return "the pose is outside the workspace";
-    case NackReason::leg_out_of_range: return "a leg would leave its stroke (less the soft-limit margin)";
-    case NackReason::too_fast: return "a leg would move faster than its actuator can: give it more time";
-    case NackReason::wrong_mode: return "not allowed in the current mode";
-    case NackReason::queue_full: return "the stream queue is full";
-    case NackReason::not_in_order: return "a stream point not later than the one before";
-    case NackReason::bad_argument: return "an unknown scenario or controller, or a duration that is not positive";
-    case NackReason::faulted: return "a fault is latched: clear it first";
-    case NackReason::fault_persists: return "the fault's condition is still present";
-    case NackReason::unknown_param: return "no parameter has this id";
-    case NackReason::out_of_range: return "the value is outside the parameter's range";
-    case NackReason::inconsistent: return "the value would break a rule across parameters (docs/parameters.md)";
-    case NackReason::storage_failed: return "the platform could not store its parameters";
-    case NackReason::busy: return "a save is still being written";
-    case NackReason::read_only: return "this parameter is compiled into the firmware";
-    case NackReason::unsigned_command: return "the command is not signed and the platform wants signatures";
-    case NackReason::no_key: return "the platform has no key yet: provision one over a local line";
-    case NackReason::unknown_key: return "signed with another key id than the platform's";
-    case NackReason::bad_sender: return "a sender id the platform does not take";
-    case NackReason::bad_signature: return "the signature does not match: not the platform's key";
-    case NackReason::replayed: return "a stamp not above this sender's last: another program with the same sender id?";
-    case NackReason::stale: return "the stamp is too far behind the platform's clock";
-    case NackReason::link_lost: return "refused during the link-loss stop (disarm is accepted)";
-    case NackReason::key_present: return "the platform already has a key";
-    case NackReason::not_local: return "keys are provisioned over a local line only";
-    case NackReason::other_session: return "signed for another boot of the platform (a recorded or replayed command)";
-    case NackReason::session_unsaved: return "the platform has not stored this boot's session yet (its parameter store failed?)";
-    case NackReason::pending: return "pending";
+#define STEWART_NACK_MEANING(name, code, words) \
+  case NackReason::name: return words;
+    STEWART_NACK_REASONS(STEWART_NACK_MEANING)
+#undef STEWART_NACK_MEANING
   }
   return "an unknown reason";
 }

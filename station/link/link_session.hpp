@@ -141,7 +141,7 @@ class LinkSession {
 
 // Words for an operator: "ack", "nack: wrong_mode (not allowed in this mode)", "timeout".
 std::string describe(const Outcome& o);
-// What a nack reason means, in a sentence (the comments of link_messages.hpp).
+// What a nack reason means, in a sentence (protocol/link_layout.hpp).
 const char* meaning(protocol::NackReason r);
 
 }  // namespace stewart::station

@@ -106,6 +106,14 @@ add_test(NAME ${STEWART_TEST_PREFIX}.docs_faults_current
          COMMAND sh -c "$<TARGET_FILE:stewart_docs> faults > faults.md && ${CMAKE_COMMAND} -E compare_files faults.md ${PROJECT_SOURCE_DIR}/docs/faults.md || { echo 'docs/faults.md is stale: run make docs'; exit 1; }")
 add_test(NAME ${STEWART_TEST_PREFIX}.docs_parameters_current
          COMMAND sh -c "$<TARGET_FILE:stewart_docs> parameters > parameters.md && ${CMAKE_COMMAND} -E compare_files parameters.md ${PROJECT_SOURCE_DIR}/docs/parameters.md || { echo 'docs/parameters.md is stale: run make docs'; exit 1; }")
+add_test(NAME ${STEWART_TEST_PREFIX}.docs_protocol_current
+         COMMAND sh -c "$<TARGET_FILE:stewart_docs> protocol ${PROJECT_SOURCE_DIR}/docs/protocol.md > protocol.md && ${CMAKE_COMMAND} -E compare_files protocol.md ${PROJECT_SOURCE_DIR}/docs/protocol.md || { echo 'docs/protocol.md is stale: run make docs'; exit 1; }")
+# A page without the markers is refused, in words, and nothing is printed of it.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/no_markers.md "# a page\n")
+add_test(NAME ${STEWART_TEST_PREFIX}.docs_protocol_needs_its_markers
+         COMMAND $<TARGET_FILE:stewart_docs> protocol ${CMAKE_CURRENT_BINARY_DIR}/no_markers.md)
+set_tests_properties(${STEWART_TEST_PREFIX}.docs_protocol_needs_its_markers PROPERTIES
+                     PASS_REGULAR_EXPRESSION "must hold the lines")
 
 # stewart_sim as a user calls it: the summary JSON last, plots from its output, clear errors.
 set(_s $<TARGET_FILE:stewart_sim>)
