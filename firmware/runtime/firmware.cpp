@@ -499,14 +499,7 @@ void Firmware::on_link_bytes(const std::uint8_t* data, std::size_t n) noexcept {
   link_.feed(data, n, [this](const std::uint8_t* p, std::size_t len) { handle_frame(p, len); });
 }
 
-std::size_t Firmware::take_link_bytes(std::uint8_t* out, std::size_t size) noexcept {
-  if (out == nullptr) return 0;
-  const std::size_t n = size < tx_len_ ? size : tx_len_;
-  for (std::size_t i = 0; i < n; ++i) out[i] = tx_[(tx_head_ + i) % kTxCapacity];
-  tx_head_ = (tx_head_ + n) % kTxCapacity;
-  tx_len_ -= n;
-  return n;
-}
+std::size_t Firmware::take_link_bytes(std::uint8_t* out, std::size_t size) noexcept { return tx_.take(out, size); }
 
 std::size_t Firmware::take_sender_answer(std::uint8_t* out, std::size_t size) noexcept {
   const std::size_t n = sender_answer_len_;
@@ -516,15 +509,10 @@ std::size_t Firmware::take_sender_answer(std::uint8_t* out, std::size_t size) no
   return n;
 }
 
-void Firmware::send(const std::uint8_t* payload, std::size_t n) noexcept {
-  std::uint8_t frame[protocol::kLinkMaxFrame];
-  const std::size_t len = protocol::encode_link_frame(payload, n, frame, sizeof frame);
-  if (len == 0 || kTxCapacity - tx_len_ < len) {
-    count(kTelemetryDropped);
-    return;
-  }
-  for (std::size_t i = 0; i < len; ++i) tx_[(tx_head_ + tx_len_ + i) % kTxCapacity] = frame[i];
-  tx_len_ += len;
+// One copy of the queue's framing for every sender (telemetry, replies, pages, timing): not
+// inlined into each of them, which would cost the image about 400 bytes.
+[[gnu::noinline]] void Firmware::send(const std::uint8_t* payload, std::size_t n) noexcept {
+  if (!tx_.push(payload, n)) count(kTelemetryDropped);
 }
 
 void Firmware::reply(const protocol::Command& c, NackReason r) noexcept { reply(c.type, c.seq, r); }

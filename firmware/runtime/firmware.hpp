@@ -50,6 +50,7 @@
 #include "runtime/mailbox.hpp"
 #include "runtime/param_store.hpp"
 #include "runtime/timing_histogram.hpp"
+#include "runtime/tx_queue.hpp"
 
 namespace stewart::runtime {
 
@@ -391,10 +392,7 @@ class Firmware {
   // Outgoing bytes: a FIFO of whole frames.
   // A telemetry frame (~300 bytes), a parameter page (~510) and replies fit many times
   // over; every shell drains it on each pass of its main loop.
-  static constexpr std::size_t kTxCapacity = 2048;
-  std::uint8_t tx_[kTxCapacity] = {};
-  std::size_t tx_head_ = 0;  // next byte to take
-  std::size_t tx_len_ = 0;
+  TxQueue tx_;
 };
 
 }  // namespace stewart::runtime
