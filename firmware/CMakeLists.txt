@@ -30,6 +30,8 @@ add_library(stewart_firmware STATIC
   runtime/faults.cpp
   runtime/command_check.cpp
   runtime/param_store.cpp
+  runtime/param_service.cpp
+  runtime/save_request.cpp
   runtime/calibration_routine.cpp
   runtime/slot_store.cpp
   runtime/firmware.cpp

@@ -386,12 +386,11 @@ void Firmware::end_calibration() noexcept {
     cal_routine_.mark(CalReason::inconsistent);
     return;
   }
-  params_unsaved_ = true;
   adopt_param_values();
   if (!cal_save_) return;
   request_save(false, MsgType::calibrate, 0);
-  cal_saving_ = save_pending_;
-  if (!save_pending_) cal_routine_.mark(CalReason::storage_failed);
+  cal_saving_ = save_.pending();
+  if (!save_.pending()) cal_routine_.mark(CalReason::storage_failed);
 }
 
 void Firmware::sync_counters() noexcept {
@@ -438,9 +437,9 @@ void Firmware::send_telemetry() noexcept {
                                            (auth_.session_is_stored() ? protocol::kLinkFlagSessionStored : 0U));
   t.link_loss_ms = link_loss_ms_;
   t.heartbeat_age_ms = link_watch_.age_ms(tick_count());
-  t.param_load = static_cast<std::uint8_t>(param_load_);
-  t.params_unsaved = params_unsaved_ ? 1U : 0U;
-  t.param_seq = param_seq_;
+  t.param_load = static_cast<std::uint8_t>(params_.load_result());
+  t.params_unsaved = params_.unsaved() ? 1U : 0U;
+  t.param_seq = params_.seq();
   t.session = auth_.session();
   t.cal_phase = static_cast<std::uint8_t>(cal_routine_.phase());
   t.cal_reason = static_cast<std::uint8_t>(cal_routine_.reason());
@@ -580,7 +579,7 @@ NackReason Firmware::authenticate(const std::uint8_t* p, std::size_t n, bool is_
     case protocol::AuthResult::session_unsaved:
       // The boot's write failed (or is still under way): tried again, so that a store that
       // failed once does not need a reboot.
-      if (!save_pending_ && session_fresh_) request_save(false, MsgType::param_save, 0);
+      if (!save_.pending() && session_fresh_) request_save(false, MsgType::param_save, 0);
       return NackReason::session_unsaved;
   }
   return NackReason::bad_signature;
@@ -629,7 +628,7 @@ void Firmware::provision_from_link(const protocol::Command& c) noexcept {
   // Answered once the store holds it (a shell that cannot store it answers storage_failed;
   // the key then takes no command until a later save holds its session).
   request_save(true, c.type, c.seq);
-  if (!save_pending_) reply(c, NackReason::storage_failed);
+  if (!save_.pending()) reply(c, NackReason::storage_failed);
 }
 
 void Firmware::start_reference(control::Scenario s, const model::Vec6& hold_pose) noexcept {
@@ -782,10 +781,8 @@ estimation::EkfConfig Firmware::ekf_config() const noexcept {
 }
 
 ImageLoad Firmware::load_params(const std::uint8_t* image, std::size_t n) noexcept {
-  std::uint32_t seq = 0;
-  param_load_ = params_.load_image(image, n, key_, seq);
-  if (param_load_ == ImageLoad::ok) {
-    param_seq_ = seq;
+  const ImageLoad load = params_.load(image, n, key_);
+  if (load == ImageLoad::ok) {
     if (key_.present) {
       // A new boot: its session is stored (the same values, the boot count raised) before
       // it takes a command, so that nothing signed in an earlier boot is obeyed in this one.
@@ -796,103 +793,55 @@ ImageLoad Firmware::load_params(const std::uint8_t* image, std::size_t n) noexce
   } else {
     count(kParamLoadFailures);
   }
-  params_unsaved_ = false;
   adopt_param_values();
-  return param_load_;
+  return load;
 }
 
 void Firmware::no_params(ImageLoad why) noexcept {
-  KeyRecord none;
-  std::uint32_t seq = 0;
-  params_.load_image(nullptr, 0, none, seq);  // the defaults
+  params_.load_defaults(why);
   key_ = KeyRecord{};
-  param_load_ = why == ImageLoad::ok ? ImageLoad::missing : why;
   count(kParamLoadFailures);
-  params_unsaved_ = false;
   adopt_param_values();
 }
 
-const std::uint8_t* Firmware::save_request(std::size_t& n) const noexcept {
-  n = save_pending_ ? save_len_ : 0U;
-  return save_pending_ ? save_image_ : nullptr;
-}
+const std::uint8_t* Firmware::save_request(std::size_t& n) const noexcept { return save_.image(n); }
 
 void Firmware::request_save(bool answer, MsgType command, std::uint16_t command_seq) noexcept {
-  // A provisioning while a save is being written: the newer image replaces it, and the
-  // command waiting for the older one is still answered by save_done.
   key_.stamp_high_water = auth_.high_water();
-  save_seq_ = param_seq_ + 1U;
-  save_len_ = params_.encode_image(save_seq_, key_, save_image_, sizeof save_image_);
-  if (save_len_ == 0) return;
-  save_pending_ = true;
-  save_answer_ = save_answer_ || answer;
-  if (answer) {
-    save_command_ = command;
-    save_command_seq_ = command_seq;
-  }
+  save_.request(params_.store(), key_, params_.seq() + 1U, answer, command, command_seq);
 }
 
 void Firmware::save_done(bool ok) noexcept {
-  if (!save_pending_) return;
-  save_pending_ = false;
+  const SaveRequest::Finished done = save_.finish();
+  if (!done.was_pending) return;
   if (ok) {
-    param_seq_ = save_seq_;
-    params_unsaved_ = false;
+    params_.saved(done.seq);
     // Every image holds the key record as it is now: this boot's count among it.
     if (key_.present && session_fresh_) auth_.session_stored();
   }
   if (cal_saving_ && !ok) cal_routine_.mark(CalReason::storage_failed);
   cal_saving_ = false;
-  if (save_answer_) {
-    save_answer_ = false;
-    reply(save_command_, save_command_seq_, ok ? NackReason::none : NackReason::storage_failed);
-  }
+  if (done.answer) reply(done.command, done.command_seq, ok ? NackReason::none : NackReason::storage_failed);
 }
 
 void Firmware::send_param_value(const protocol::Command& c, const params::ParamInfo& row) noexcept {
-  const protocol::ParamValue v{tx_seq_++, c.seq, row.id, row.get(params_.values()),
-                               static_cast<std::uint8_t>(params_.modified(row) ? 1U : 0U)};
   std::uint8_t payload[protocol::kParamValueSize];
-  send(payload, protocol::encode_param_value(v, payload, sizeof payload));
+  send(payload, params_.encode_value(c, row, tx_seq_++, payload, sizeof payload));
 }
 
 void Firmware::send_param_page(const protocol::Command& c) noexcept {
-  protocol::ParamPage page{};
-  page.seq = tx_seq_++;
-  page.command_seq = c.seq;
-  page.total = static_cast<std::uint16_t>(params::kParamCount);
-  page.first = c.param_first;
-  const params::RuntimeParams defaults = params_.defaults();
-  for (std::size_t k = 0; k < protocol::kParamPageEntries && k < c.param_count; ++k) {
-    const std::size_t index = static_cast<std::size_t>(c.param_first) + k;
-    if (index >= params::kParamCount) break;
-    const params::ParamInfo& row = params::kParamTable[index];
-    protocol::ParamEntry& e = page.entry[k];
-    e.id = row.id;
-    e.type = static_cast<std::uint8_t>(row.type);
-    e.modes = row.modes;
-    e.value = row.get(params_.values());
-    e.default_value = row.get(defaults);
-    e.min = row.min;
-    e.max = row.max;
-    e.modified = params_.modified(row) ? 1U : 0U;
-    std::strncpy(e.name, row.name, protocol::kParamNameField - 1);
-    std::strncpy(e.unit, row.unit, protocol::kParamUnitField - 1);
-    ++page.count;
-  }
   std::uint8_t payload[protocol::kParamPageSize];
-  send(payload, protocol::encode_param_page(page, payload, sizeof payload));
+  send(payload, params_.encode_page(c, tx_seq_++, payload, sizeof payload));
 }
 
 NackReason Firmware::execute_param_command(const protocol::Command& c) noexcept {
   switch (c.type) {
-    case MsgType::param_list:
-      if (c.param_count == 0 || c.param_count > protocol::kParamPageEntries ||
-          c.param_first >= params::kParamCount) {
-        return NackReason::bad_argument;
-      }
+    case MsgType::param_list: {
+      const NackReason r = ParamService::check_list(c);
+      if (r != NackReason::none) return r;
       send_param_page(c);
       return NackReason::none;
+    }
     case MsgType::param_get: {
       const params::ParamInfo* row = params::find_param(c.param_id);
       if (row == nullptr) return NackReason::unknown_param;
@@ -902,7 +851,6 @@ NackReason Firmware::execute_param_command(const protocol::Command& c) noexcept 
     case MsgType::param_set: {
       const NackReason r = params_.set(c.param_id, c.param_value, mode_bit());
       if (r != NackReason::none) return r;
-      params_unsaved_ = true;
       adopt_param_values();
       send_param_value(c, *params::find_param(c.param_id));
       return NackReason::none;
@@ -910,14 +858,13 @@ NackReason Firmware::execute_param_command(const protocol::Command& c) noexcept 
     case MsgType::param_reset: {
       const NackReason r = params_.reset(c.param_id, mode_bit());
       if (r != NackReason::none) return r;
-      params_unsaved_ = true;
       adopt_param_values();
       return NackReason::none;
     }
     case MsgType::param_save:
-      if (save_pending_) return NackReason::busy;
+      if (save_.pending()) return NackReason::busy;
       request_save(true, c.type, c.seq);
-      return save_pending_ ? NackReason::pending : NackReason::storage_failed;
+      return save_.pending() ? NackReason::pending : NackReason::storage_failed;
     default: return NackReason::unknown_type;
   }
 }

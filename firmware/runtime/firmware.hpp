@@ -48,7 +48,9 @@
 #include "runtime/faults.hpp"
 #include "runtime/link_watchdog.hpp"
 #include "runtime/mailbox.hpp"
+#include "runtime/param_service.hpp"
 #include "runtime/param_store.hpp"
+#include "runtime/save_request.hpp"
 #include "runtime/timing_histogram.hpp"
 #include "runtime/tx_queue.hpp"
 
@@ -171,7 +173,7 @@ class Firmware {
   // writes it (atomically) and reports with save_done, which answers the command.
   const std::uint8_t* save_request(std::size_t& n) const noexcept;
   void save_done(bool ok) noexcept;
-  const ParamStore& params() const noexcept { return params_; }
+  const ParamStore& params() const noexcept { return params_.store(); }
   // The calibration the fast loop stepped with in the last tick.
   const fastloop::Calibration& calibration() const noexcept { return fast_state_.tune.cal; }
   // All of the fast loop's run-time part (calibration, gains, filters, thresholds) it
@@ -325,7 +327,7 @@ class Firmware {
 
   // Configuration.
   const params::Profile& profile_;
-  ParamStore params_;
+  ParamService params_;
   model::DynamicsModel dynamics_;
   control::FlLqrConfig fl_lqr_;
   control::ActuatorMap actuator_map_;
@@ -361,9 +363,6 @@ class Firmware {
   TaskStats slow_stats_;
   TimingHistogram slow_run_;
   const TimingHistogram* tick_lateness_ = nullptr;
-  ImageLoad param_load_ = ImageLoad::missing;
-  std::uint32_t param_seq_ = 0;
-  bool params_unsaved_ = false;
   KeyRecord key_;
   protocol::CommandAuthenticator auth_;
   bool session_fresh_ = false;  // the boot count could be raised: a stored session may open
@@ -378,14 +377,8 @@ class Firmware {
   bool cal_saving_ = false;     // its save is being written
   std::uint32_t link_loss_ms_ = 0;
   // A param_save being written by the shell: its image and the command to answer.
-  bool save_pending_ = false;
-  bool save_answer_ = false;  // a command waits for it (param_save, a provisioning on the link)
-  protocol::MsgType save_command_ = protocol::MsgType::param_save;
-  std::uint16_t save_command_seq_ = 0;
   bool local_provisioning_ = false;
-  std::uint32_t save_seq_ = 0;
-  std::size_t save_len_ = 0;
-  std::uint8_t save_image_[ParamStore::kImageMax] = {};
+  SaveRequest save_;
   SlowHook hook_ = nullptr;
   void* hook_ctx_ = nullptr;
 
