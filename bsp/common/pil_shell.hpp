@@ -51,9 +51,8 @@ class PilShell {
     if (byte != 0) return;
     bool tick = false;
     for (std::size_t i = 0; i < raw_len_; ++i) {
-      if (splitter_.push(raw_[i]) &&
-          protocol::decode_sensor_frame(splitter_.payload(), splitter_.payload_size(), frame_) ==
-              protocol::PilDecode::ok) {
+      if (splitter_.push(raw_[i]) && protocol::decode_sensor_frame(splitter_.payload(), splitter_.payload_size(),
+                                                                   frame_) == protocol::PilDecode::ok) {
         tick = true;
       }
     }

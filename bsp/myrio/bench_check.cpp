@@ -80,8 +80,8 @@ class CheckLog {
     clock_gettime(CLOCK_REALTIME, &now);
     tm t{};
     gmtime_r(&now.tv_sec, &t);
-    std::fprintf(file_, "%04d-%02d-%02dT%02d:%02d:%02d.%03ldZ %s\n", t.tm_year + 1900, t.tm_mon + 1, t.tm_mday, t.tm_hour,
-                 t.tm_min, t.tm_sec, now.tv_nsec / 1'000'000L, text);
+    std::fprintf(file_, "%04d-%02d-%02dT%02d:%02d:%02d.%03ldZ %s\n", t.tm_year + 1900, t.tm_mon + 1, t.tm_mday,
+                 t.tm_hour, t.tm_min, t.tm_sec, now.tv_nsec / 1'000'000L, text);
     std::fflush(file_);
   }
 
@@ -222,7 +222,8 @@ class BenchCheck {
       return rc;
     }
     log_.line("RESULT: %s (%d failed, %d not confirmed); log in %s",
-              failed_ == 0 && unconfirmed_ == 0 && rc == 0 ? "PASS" : "CHECK FAILED", failed_, unconfirmed_, o_.log_path);
+              failed_ == 0 && unconfirmed_ == 0 && rc == 0 ? "PASS" : "CHECK FAILED", failed_, unconfirmed_,
+              o_.log_path);
     return failed_ == 0 && unconfirmed_ == 0 && rc == 0 ? 0 : 1;
   }
 
@@ -243,10 +244,13 @@ class BenchCheck {
       ++failed_;
       return 1;
     }
-    log_.line("FPGA open (NoRun, reset, run, SYSRDY); select registers 0x%02X; every output off", kBoard.sysselect_pwm_bits);
-    if (ask(log_, "1. Is the motor supply OFF? Type 'off' when it is:", "off", nullptr) != Reply::yes) return kExitStopped;
+    log_.line("FPGA open (NoRun, reset, run, SYSRDY); select registers 0x%02X; every output off",
+              kBoard.sysselect_pwm_bits);
+    if (ask(log_, "1. Is the motor supply OFF? Type 'off' when it is:", "off", nullptr) != Reply::yes)
+      return kExitStopped;
     if (!check_pots()) return faulted_ ? 1 : kExitStopped;
-    const Reply on = ask(log_, "2. Switch the motor supply ON and type 'on' ('s' skips the motion tests):", "on", nullptr);
+    const Reply on =
+        ask(log_, "2. Switch the motor supply ON and type 'on' ('s' skips the motion tests):", "on", nullptr);
     if (on == Reply::quit) return kExitStopped;
     if (on == Reply::skip) {
       log_.line("SKIPPED direction tests (not confirmed)");
@@ -435,9 +439,11 @@ class BenchCheck {
     const double rate = c.frames * 1000.0 / kCheck.imu_window_ms;
     const bool ok = rate >= kCheck.imu_min_frames_per_s && c.crc_errors * 100U <= c.frames;
     if (!ok) ++failed_;
-    log_.line("  %ld bytes, %u frames (%d gyro/accel, %d Euler) = %.0f frames/s, %u CRC errors, %u bytes skipped: %s",
-              bytes, c.frames, gyro, euler, rate, c.crc_errors, c.bytes_skipped,
-              ok ? "ok" : (c.frames == 0 ? "FAIL: no frames (cable, port, baud rate or power)" : "FAIL: too few or damaged frames"));
+    log_.line(
+        "  %ld bytes, %u frames (%d gyro/accel, %d Euler) = %.0f frames/s, %u CRC errors, %u bytes skipped: %s", bytes,
+        c.frames, gyro, euler, rate, c.crc_errors, c.bytes_skipped,
+        ok ? "ok"
+           : (c.frames == 0 ? "FAIL: no frames (cable, port, baud rate or power)" : "FAIL: too few or damaged frames"));
     if (euler > 0) {
       log_.line("  last attitude: roll %.2f, pitch %.2f, yaw %.2f deg (the platform level: roll and pitch near 0)",
                 static_cast<double>(last_euler.value[0]), static_cast<double>(last_euler.value[1]),
@@ -496,7 +502,8 @@ class BenchCheck {
     log_.line("  %s", meets ? "meets the 1 kHz loop: the latest wake-up plus the longest tick ends before the next tick"
                             : "FAIL: does NOT meet the 1 kHz loop (a tick would still run at the next deadline)");
     if (meets && late_p99 > kCheck.lateness_p99_warn_us) {
-      log_.line("  note: p99 lateness above %d us: something else runs at a high priority", kCheck.lateness_p99_warn_us);
+      log_.line("  note: p99 lateness above %d us: something else runs at a high priority",
+                kCheck.lateness_p99_warn_us);
     }
     return true;
   }
@@ -515,7 +522,7 @@ class BenchCheck {
 }  // namespace
 
 int run_check(const CheckOptions& o, runtime::Firmware& fw) {
-  struct sigaction sa{};
+  struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);

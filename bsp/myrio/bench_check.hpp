@@ -18,11 +18,11 @@ namespace stewart::bsp::myrio {
 
 struct CheckOptions {
   const char* fpga_library = "libNiFpga.so";
-  const char* bitfile = nullptr;     // params' if unset
+  const char* bitfile = nullptr;  // params' if unset
   const char* imu_path = "/dev/ttyUSB0";
   const char* log_path = "/var/log/stewart_check.log";
-  int lateness_s = 0;                // params' if 0
-  const char* lock_path = nullptr;   // params' if unset
+  int lateness_s = 0;               // params' if 0
+  const char* lock_path = nullptr;  // params' if unset
 };
 
 int run_check(const CheckOptions& o, runtime::Firmware& fw);

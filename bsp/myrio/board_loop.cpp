@@ -169,7 +169,7 @@ int run_board(const BoardOptions& o, runtime::Firmware& fw) {
     s.io.stop();
     return fail("link", error);
   }
-  struct sigaction sa{};
+  struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);

@@ -22,8 +22,8 @@ namespace stewart::bsp::myrio {
 struct BoardOptions {
   const char* imu_path = "/dev/ttyUSB0";
   const char* fpga_library = "libNiFpga.so";
-  const char* bitfile = nullptr;  // the personality's name from params if unset
-  std::uint16_t link_port = 0;    // params' port if 0
+  const char* bitfile = nullptr;    // the personality's name from params if unset
+  std::uint16_t link_port = 0;      // params' port if 0
   const char* peer_host = nullptr;  // the last peer with an accepted command if unset
   std::uint16_t peer_port = 0;
   const char* param_path = nullptr;  // kDefaultParamPath if unset

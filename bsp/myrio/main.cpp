@@ -73,7 +73,8 @@ int usage(const char* why) {
 
 int selftest() {
   char report[256];
-  const runtime::BootSelfTest t = runtime::run_boot_selftests(params::kDefault, STEWART_PI_TRACE_GOLDEN, report, sizeof report);
+  const runtime::BootSelfTest t =
+      runtime::run_boot_selftests(params::kDefault, STEWART_PI_TRACE_GOLDEN, report, sizeof report);
   write_all(1, report, t.length);
   return t.pass ? 0 : 1;
 }
@@ -223,7 +224,8 @@ int main(int argc, char** argv) {
     }
   }
   if (check) {
-    if (pil || key_path != nullptr || insecure) return usage("--check takes only --imu, --fpga-lib, --bitfile, --lock, --log, --lateness-s");
+    if (pil || key_path != nullptr || insecure)
+      return usage("--check takes only --imu, --fpga-lib, --bitfile, --lock, --log, --lateness-s");
     check_options.fpga_library = o.fpga_library;
     check_options.bitfile = o.bitfile;
     check_options.imu_path = o.imu_path;
@@ -244,8 +246,10 @@ int main(int argc, char** argv) {
   if (insecure) {
     std::fprintf(stderr, "stewart_fw: --insecure: unsigned commands are accepted (a lab setting; telemetry says so)\n");
   } else if (!g_firmware.has_key()) {
-    std::fprintf(stderr, "stewart_fw: no signing key in %s: every command is refused until one is provisioned "
-                         "(stewart_fw --provision-key FILE)\n", params_path);
+    std::fprintf(stderr,
+                 "stewart_fw: no signing key in %s: every command is refused until one is provisioned "
+                 "(stewart_fw --provision-key FILE)\n",
+                 params_path);
   }
   return bsp::myrio::run_board(o, g_firmware);
 }

@@ -40,7 +40,9 @@ class MyRioIo {
   static std::uint16_t compare_value(std::int32_t duty_q15) noexcept;
   // The DIO line (0-7 of the leg's connector: legs 0-2 on A, 3-5 on B) that a duty of this
   // sign sets: IN1 (2 * (leg % 3)) to extend, IN2 (the next line) to retract.
-  static constexpr int direction_line(int leg, int duty_sign) noexcept { return 2 * (leg % 3) + (duty_sign > 0 ? 0 : 1); }
+  static constexpr int direction_line(int leg, int duty_sign) noexcept {
+    return 2 * (leg % 3) + (duty_sign > 0 ? 0 : 1);
+  }
 
  private:
   void write_u16(std::uint32_t reg, std::uint16_t v) noexcept;

@@ -32,8 +32,8 @@ NiFpga::~NiFpga() { close(); }
 
 const char* NiFpga::failed(const char* step, Status s) noexcept {
   const char* m = meaning(s);
-  std::snprintf(message_, sizeof message_, "%s failed: status %d%s%s", step, static_cast<int>(s), *m != '\0' ? ", " : "",
-                m);
+  std::snprintf(message_, sizeof message_, "%s failed: status %d%s%s", step, static_cast<int>(s),
+                *m != '\0' ? ", " : "", m);
   return message_;
 }
 
@@ -92,7 +92,9 @@ void NiFpga::close() noexcept {
   }
 }
 
-bool NiFpga::read_u16(std::uint32_t reg, std::uint16_t& v) noexcept { return opened_ && ok(read_u16_(session_, reg, &v)); }
+bool NiFpga::read_u16(std::uint32_t reg, std::uint16_t& v) noexcept {
+  return opened_ && ok(read_u16_(session_, reg, &v));
+}
 bool NiFpga::read_u8(std::uint32_t reg, std::uint8_t& v) noexcept { return opened_ && ok(read_u8_(session_, reg, &v)); }
 bool NiFpga::read_bool(std::uint32_t reg, bool& v) noexcept {
   std::uint8_t b = 0;
@@ -100,7 +102,9 @@ bool NiFpga::read_bool(std::uint32_t reg, bool& v) noexcept {
   v = b != 0;
   return true;
 }
-bool NiFpga::write_u16(std::uint32_t reg, std::uint16_t v) noexcept { return opened_ && ok(write_u16_(session_, reg, v)); }
+bool NiFpga::write_u16(std::uint32_t reg, std::uint16_t v) noexcept {
+  return opened_ && ok(write_u16_(session_, reg, v));
+}
 bool NiFpga::write_u8(std::uint32_t reg, std::uint8_t v) noexcept { return opened_ && ok(write_u8_(session_, reg, v)); }
 
 }  // namespace stewart::bsp::myrio

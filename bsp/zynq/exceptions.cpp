@@ -44,8 +44,18 @@ extern "C" [[noreturn]] void zynq_exception(std::uint32_t kind, stewart::bsp::zy
 
   char line[160];
   stewart::protocol::TextWriter w(line, sizeof line);
-  w.text("\nfault: exception=").text(to_string(record->kind)).text(" pc=").hex32(record->pc).text(" lr=")
-      .hex32(record->lr).text(" sp=").hex32(record->sp).text(" address=").hex32(far).text(" status=").hex32(fsr)
+  w.text("\nfault: exception=")
+      .text(to_string(record->kind))
+      .text(" pc=")
+      .hex32(record->pc)
+      .text(" lr=")
+      .hex32(record->lr)
+      .text(" sp=")
+      .hex32(record->sp)
+      .text(" address=")
+      .hex32(far)
+      .text(" status=")
+      .hex32(fsr)
       .text(" drives=off\n");
   Uart(kUart1Base).write(line, w.finish());
   for (;;) asm volatile("wfi");

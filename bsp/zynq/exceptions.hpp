@@ -9,13 +9,20 @@
 
 namespace stewart::bsp::zynq {
 
-enum class ExceptionKind : std::uint32_t { none = 0, undefined = 1, svc = 2, prefetch_abort = 3, data_abort = 4, fiq = 5 };
+enum class ExceptionKind : std::uint32_t {
+  none = 0,
+  undefined = 1,
+  svc = 2,
+  prefetch_abort = 3,
+  data_abort = 4,
+  fiq = 5
+};
 
 struct FaultRecord {
-  std::uint32_t r[12];     // r0-r11
-  std::uint32_t sp, lr;    // of the interrupted (System mode) code
-  std::uint32_t pc;        // the instruction that faulted
-  std::uint32_t cpsr;      // its mode and flags
+  std::uint32_t r[12];   // r0-r11
+  std::uint32_t sp, lr;  // of the interrupted (System mode) code
+  std::uint32_t pc;      // the instruction that faulted
+  std::uint32_t cpsr;    // its mode and flags
   ExceptionKind kind;
   std::uint32_t fault_address;  // DFAR / IFAR for aborts
   std::uint32_t fault_status;   // DFSR / IFSR

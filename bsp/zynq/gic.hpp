@@ -14,7 +14,7 @@ inline constexpr std::uintptr_t kGicCpu = 0xF8F00100U;
 inline constexpr std::uint32_t kIrqPrivateTimer = 29;  // docs/hardware.md
 inline constexpr std::uint32_t kIrqUart0 = 59;         // UG585 table 7-4
 inline constexpr std::uint32_t kIrqUart1 = 82;
-inline constexpr std::uint32_t kIrqPlTick = 61;        // IRQ_F2P[0], UG585 table 7-4
+inline constexpr std::uint32_t kIrqPlTick = 61;  // IRQ_F2P[0], UG585 table 7-4
 inline constexpr std::uint32_t kIrqSpurious = 1023;
 
 class Gic {

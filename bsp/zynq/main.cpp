@@ -92,7 +92,8 @@ void say(Uart& console, protocol::TextWriter& w, char* line) {
 // off and does not start the loops).
 bool self_tests(Uart& console) {
   char report[256];
-  const runtime::BootSelfTest t = runtime::run_boot_selftests(params::kDefault, STEWART_PI_TRACE_GOLDEN, report, sizeof report);
+  const runtime::BootSelfTest t =
+      runtime::run_boot_selftests(params::kDefault, STEWART_PI_TRACE_GOLDEN, report, sizeof report);
   console.write(report, t.length);
   return t.pass;
 }
@@ -128,10 +129,19 @@ void load_params(Uart& console) {
   }
   char line[160];
   protocol::TextWriter w(line, sizeof line);
-  w.text("params qspi_id=").hex32(id).text(" slots=").text(g_qspi_present ? to_string(slots) : "absent")
-      .text(" slot=").decimal(static_cast<std::uint32_t>(g_store.newest_slot() + 1)).text(" seq=")
-      .decimal(g_store.newest_sequence()).text(" load=").text(runtime::to_string(load)).text(" key=")
-      .text(g_firmware.has_key() ? "present" : "none").text("\n");
+  w.text("params qspi_id=")
+      .hex32(id)
+      .text(" slots=")
+      .text(g_qspi_present ? to_string(slots) : "absent")
+      .text(" slot=")
+      .decimal(static_cast<std::uint32_t>(g_store.newest_slot() + 1))
+      .text(" seq=")
+      .decimal(g_store.newest_sequence())
+      .text(" load=")
+      .text(runtime::to_string(load))
+      .text(" key=")
+      .text(g_firmware.has_key() ? "present" : "none")
+      .text("\n");
   say(console, w, line);
 }
 
@@ -168,10 +178,19 @@ bool check_tick(Uart& console) {
   protocol::TextWriter w(line, sizeof line);
   const std::uint32_t slack = nominal / 100U * kCheckTolerancePercent;
   const bool ok = seen - start >= kCheckTicks + 1U && period + slack >= nominal && period <= nominal + slack;
-  w.text("tick_irq ticks=").decimal(seen - start).text(" period_counts=").decimal(period).text(" nominal=")
-      .decimal(nominal).text(" pl_io=").text(g_pl_present ? "present" : "absent")
-      .text(" fast_loop=").text(g_pl_fast_loop ? "fabric" : "cpu").text(" faults=")
-      .hex32(g_firmware.faults()).text(ok ? " selftest=pass\n" : " selftest=FAIL\n");
+  w.text("tick_irq ticks=")
+      .decimal(seen - start)
+      .text(" period_counts=")
+      .decimal(period)
+      .text(" nominal=")
+      .decimal(nominal)
+      .text(" pl_io=")
+      .text(g_pl_present ? "present" : "absent")
+      .text(" fast_loop=")
+      .text(g_pl_fast_loop ? "fabric" : "cpu")
+      .text(" faults=")
+      .hex32(g_firmware.faults())
+      .text(ok ? " selftest=pass\n" : " selftest=FAIL\n");
   say(console, w, line);
   return ok;
 }

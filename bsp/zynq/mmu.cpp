@@ -21,10 +21,10 @@ constexpr std::uintptr_t kSlcrUnlock = kSlcr + 0x008;
 constexpr std::uint32_t kSlcrUnlockKey = 0xDF0DU;
 constexpr std::uintptr_t kSlcrL2Latency = kSlcr + 0xA1C;  // UG585: 0x020202 before L2 is used
 constexpr std::uintptr_t kScuControl = 0xF8F00000U;
-constexpr std::uintptr_t kL2 = 0xF8F02000U;               // PL310
+constexpr std::uintptr_t kL2 = 0xF8F02000U;  // PL310
 constexpr std::uintptr_t kL2Control = kL2 + 0x100;
 constexpr std::uintptr_t kL2InvalidateWay = kL2 + 0x77C;
-constexpr std::uint32_t kL2AllWays = 0xFFU;                // 8 ways
+constexpr std::uint32_t kL2AllWays = 0xFFU;  // 8 ways
 constexpr std::uint32_t kMaxSpin = 1'000'000U;
 
 alignas(16384) std::uint32_t g_table[4096] __attribute__((section(".mmu_table")));
@@ -76,12 +76,13 @@ void mmu_and_caches_off() noexcept {
 }
 
 void mmu_and_caches_on() noexcept {
-  for (std::uint32_t mb = 0; mb < 4096U; ++mb) g_table[mb] = attributes_for(mb) == kFault ? 0U : ((mb << 20) | attributes_for(mb));
+  for (std::uint32_t mb = 0; mb < 4096U; ++mb)
+    g_table[mb] = attributes_for(mb) == kFault ? 0U : ((mb << 20) | attributes_for(mb));
 
-  asm volatile("mcr p15, 0, %0, c7, c5, 0" ::"r"(0U));   // ICIALLU
-  asm volatile("mcr p15, 0, %0, c7, c5, 6" ::"r"(0U));   // BPIALL
-  asm volatile("mcr p15, 0, %0, c8, c7, 0" ::"r"(0U));   // TLBIALL
-  l1d_by_set_way<SetWayOp::invalidate>();  // its contents at reset are undefined
+  asm volatile("mcr p15, 0, %0, c7, c5, 0" ::"r"(0U));  // ICIALLU
+  asm volatile("mcr p15, 0, %0, c7, c5, 6" ::"r"(0U));  // BPIALL
+  asm volatile("mcr p15, 0, %0, c8, c7, 0" ::"r"(0U));  // TLBIALL
+  l1d_by_set_way<SetWayOp::invalidate>();               // its contents at reset are undefined
 
   // Single core, but ACTLR.SMP must be set or the A9 treats shareable memory as
   // non-cacheable; FW broadcasts cache and TLB maintenance (harmless alone).
@@ -90,9 +91,9 @@ void mmu_and_caches_on() noexcept {
   actlr |= (1U << 6) | (1U << 0);
   asm volatile("mcr p15, 0, %0, c1, c0, 1" ::"r"(actlr));
 
-  asm volatile("mcr p15, 0, %0, c2, c0, 2" ::"r"(0U));                                    // TTBCR: TTBR0 only
+  asm volatile("mcr p15, 0, %0, c2, c0, 2" ::"r"(0U));                                         // TTBCR: TTBR0 only
   asm volatile("mcr p15, 0, %0, c2, c0, 0" ::"r"(reinterpret_cast<std::uintptr_t>(g_table)));  // TTBR0
-  asm volatile("mcr p15, 0, %0, c3, c0, 0" ::"r"(0x55555555U));                           // DACR: all client
+  asm volatile("mcr p15, 0, %0, c3, c0, 0" ::"r"(0x55555555U));                                // DACR: all client
   asm volatile("dsb\n isb" ::: "memory");
 
   std::uint32_t sctlr = 0;

@@ -29,15 +29,14 @@ template <class Regs>
 class PlFastLoopT {
  public:
   static constexpr std::uint32_t kFeature = 1U << 8;  // STATUS: the block has the fast loop
-  static constexpr std::uintptr_t kControl = 0x100, kFlags0 = 0x10C, kFlags1 = 0x110, kTarget0 = 0x120,
-                                  kRate0 = 0x140, kDutyFf0 = 0x160, kCalOffset0 = 0x180, kCalGain0 = 0x1A0,
-                                  kPositionAlpha = 0x1C0, kVelocityAlpha = 0x1C4, kKp = 0x1C8, kKi = 0x1CC,
-                                  kHoldEnter = 0x1D0, kHoldLeave = 0x1D4, kSoftMin = 0x1D8, kSoftMax = 0x1DC,
-                                  kTrackingLimit = 0x1E0, kStallDuty = 0x1E4, kStallDutyNeg = 0x1E8,
-                                  kStallTravel = 0x1EC, kTrackingTicks = 0x1F0, kOutDuty0 = 0x200,
-                                  kOutPosition0 = 0x220, kOutVelocity0 = 0x240, kOutReference0 = 0x260;
-  static constexpr std::uint32_t kFabric = 1U << 0, kRun = 1U << 1, kClear = 1U << 2, kPost = 1U << 3,
-                                 kTune = 1U << 4;
+  static constexpr std::uintptr_t kControl = 0x100, kFlags0 = 0x10C, kFlags1 = 0x110, kTarget0 = 0x120, kRate0 = 0x140,
+                                  kDutyFf0 = 0x160, kCalOffset0 = 0x180, kCalGain0 = 0x1A0, kPositionAlpha = 0x1C0,
+                                  kVelocityAlpha = 0x1C4, kKp = 0x1C8, kKi = 0x1CC, kHoldEnter = 0x1D0,
+                                  kHoldLeave = 0x1D4, kSoftMin = 0x1D8, kSoftMax = 0x1DC, kTrackingLimit = 0x1E0,
+                                  kStallDuty = 0x1E4, kStallDutyNeg = 0x1E8, kStallTravel = 0x1EC,
+                                  kTrackingTicks = 0x1F0, kOutDuty0 = 0x200, kOutPosition0 = 0x220,
+                                  kOutVelocity0 = 0x240, kOutReference0 = 0x260;
+  static constexpr std::uint32_t kFabric = 1U << 0, kRun = 1U << 1, kClear = 1U << 2, kPost = 1U << 3, kTune = 1U << 4;
 
   // The block answered its ID (PlIo) and reports the fast loop.
   static bool present(void* ctx = nullptr) noexcept { return (Regs(ctx).read(PlIo::kStatus) & kFeature) != 0U; }
@@ -46,8 +45,7 @@ class PlFastLoopT {
   // firmware replaced it (and on the first step), the setpoint when one was posted, and the
   // control word.
   static void step(void* ctx, fastloop::FastState& s, const std::uint16_t (&/*code*/)[fastloop::kChannels],
-                   const fastloop::FastInputs& in, fastloop::FastOutputs& out, bool cleared,
-                   bool retuned) noexcept {
+                   const fastloop::FastInputs& in, fastloop::FastOutputs& out, bool cleared, bool retuned) noexcept {
     using namespace fastloop;
     const Regs r(ctx);
     for (int i = 0; i < kChannels; ++i) {

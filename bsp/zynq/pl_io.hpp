@@ -20,7 +20,7 @@ class PlIo {
   static constexpr std::uintptr_t kId = 0x00;
   static constexpr std::uintptr_t kControl = 0x04;
   static constexpr std::uintptr_t kStatus = 0x08;
-  static constexpr std::uintptr_t kAdc0 = 0x10;    // channels 0-5, one word each
+  static constexpr std::uintptr_t kAdc0 = 0x10;  // channels 0-5, one word each
   static constexpr std::uintptr_t kDuty0 = 0x30;
   static constexpr std::uintptr_t kPwmPeriod = 0x50;
   static constexpr std::uintptr_t kWatchdogUs = 0x54;
@@ -37,7 +37,8 @@ class PlIo {
     reg(kWatchdogUs) = watchdog_us;
   }
   static void read_codes(std::uint16_t codes[6]) noexcept {
-    for (int i = 0; i < 6; ++i) codes[i] = static_cast<std::uint16_t>(reg(kAdc0 + 4U * static_cast<std::uint32_t>(i)) & 0xFFFU);
+    for (int i = 0; i < 6; ++i)
+      codes[i] = static_cast<std::uint16_t>(reg(kAdc0 + 4U * static_cast<std::uint32_t>(i)) & 0xFFFU);
   }
   // Duties, then enable: the watchdog is kicked only while the drives may run, so a fault
   // or a tick that never comes lets it expire and the PL turns them off. The PL's watchdog

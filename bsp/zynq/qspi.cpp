@@ -33,9 +33,7 @@ std::uint32_t Qspi::init() noexcept {
   return v == 0U || v == 0xFFFFFFU ? 0U : v;
 }
 
-void Qspi::select(bool on) noexcept {
-  reg(kConfig) = on ? (config_ & ~kCsFlash0) : config_;
-}
+void Qspi::select(bool on) noexcept { reg(kConfig) = on ? (config_ & ~kCsFlash0) : config_; }
 
 bool Qspi::word(const std::uint8_t* tx, std::uint8_t* rx, std::size_t n) noexcept {
   std::uint32_t w = 0;

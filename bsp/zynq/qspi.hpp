@@ -29,12 +29,12 @@ inline constexpr std::uintptr_t kQspiBase = 0xE000D000U;
 class Qspi final : public runtime::NorFlash {
  public:
   // Registers.
-  static constexpr std::uintptr_t kConfig = 0x00, kIntrStatus = 0x04, kIntrDisable = 0x0C, kEnable = 0x14,
-                                  kTxd0 = 0x1C, kRxData = 0x20, kTxThreshold = 0x28, kRxThreshold = 0x2C,
-                                  kTxd1 = 0x80, kTxd2 = 0x84, kTxd3 = 0x88, kLinearConfig = 0xA0;
+  static constexpr std::uintptr_t kConfig = 0x00, kIntrStatus = 0x04, kIntrDisable = 0x0C, kEnable = 0x14, kTxd0 = 0x1C,
+                                  kRxData = 0x20, kTxThreshold = 0x28, kRxThreshold = 0x2C, kTxd1 = 0x80, kTxd2 = 0x84,
+                                  kTxd3 = 0x88, kLinearConfig = 0xA0;
   // Config bits.
-  static constexpr std::uint32_t kIfMode = 1U << 31;        // flash memory interface
-  static constexpr std::uint32_t kHoldBDrive = 1U << 19;    // drive HOLD_B high (no pull-up needed)
+  static constexpr std::uint32_t kIfMode = 1U << 31;      // flash memory interface
+  static constexpr std::uint32_t kHoldBDrive = 1U << 19;  // drive HOLD_B high (no pull-up needed)
   static constexpr std::uint32_t kManualCs = 1U << 14;
   // Chip select, active low: bit 10 is the flash on the first select line. Bits 11-13 stay
   // set (reserved on the Zynq-7000; in QEMU's model they select further flashes).

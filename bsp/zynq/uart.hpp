@@ -15,13 +15,12 @@ inline constexpr std::uintptr_t kUart1Base = 0xE0001000U;
 
 // The register map, shared by both drivers.
 namespace cadence_uart {
-inline constexpr std::uintptr_t kControl = 0x00, kMode = 0x04, kIer = 0x08, kIdr = 0x0C, kImr = 0x10,
-                                kIsr = 0x14, kBaudGen = 0x18, kRxTimeout = 0x1C, kRxWatermark = 0x20,
-                                kStatus = 0x2C, kFifo = 0x30, kBaudDiv = 0x34;
+inline constexpr std::uintptr_t kControl = 0x00, kMode = 0x04, kIer = 0x08, kIdr = 0x0C, kImr = 0x10, kIsr = 0x14,
+                                kBaudGen = 0x18, kRxTimeout = 0x1C, kRxWatermark = 0x20, kStatus = 0x2C, kFifo = 0x30,
+                                kBaudDiv = 0x34;
 // Control
-inline constexpr std::uint32_t kRxReset = 1U << 0, kTxReset = 1U << 1, kRxEnable = 1U << 2,
-                               kRxDisable = 1U << 3, kTxEnable = 1U << 4, kTxDisable = 1U << 5,
-                               kRestartTimeout = 1U << 6;
+inline constexpr std::uint32_t kRxReset = 1U << 0, kTxReset = 1U << 1, kRxEnable = 1U << 2, kRxDisable = 1U << 3,
+                               kTxEnable = 1U << 4, kTxDisable = 1U << 5, kRestartTimeout = 1U << 6;
 inline constexpr std::uint32_t kMode8N1 = 0x4U << 3;  // PAR = 1xx: no parity; 8 data, 1 stop
 // Status
 inline constexpr std::uint32_t kRxEmpty = 1U << 1, kTxEmpty = 1U << 3, kTxFull = 1U << 4;

@@ -31,9 +31,7 @@ class ByteRing {
     tail_.store(t + 1U, std::memory_order_release);
     return true;
   }
-  bool empty() const noexcept {
-    return tail_.load(std::memory_order_acquire) == head_.load(std::memory_order_acquire);
-  }
+  bool empty() const noexcept { return tail_.load(std::memory_order_acquire) == head_.load(std::memory_order_acquire); }
 
  private:
   std::uint8_t buf_[N] = {};

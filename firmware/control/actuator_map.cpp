@@ -18,7 +18,9 @@ ActuatorMap make_actuator_map(const params::Profile& p) {
     return v;
   };
   const params::Actuator& a = p.actuator;
-  return ActuatorMap{model::make_geometry(p.geometry), a, p.dt_s,
+  return ActuatorMap{model::make_geometry(p.geometry),
+                     a,
+                     p.dt_s,
                      per_axis(c.command_lead_m, c.command_lead_rad),
                      per_axis(c.command_lead_m_s, c.command_lead_rad_s),
                      a.max_speed_m_s * (a.supply_v - a.bridge_drop_v) / a.supply_v,
@@ -43,8 +45,7 @@ bool update_hold(const ActuatorMap& m, CommandState& s, const model::Vec12& xi_h
     // A reference that jumps (a step, at rest on both sides) is a new target, not a hold.
     s.holding = s.q == ref.q && within(off_hat, m.hold_leave);
   } else {
-    s.holding = within(off_hat, m.hold_enter) && within(off_cmd, m.hold_enter) &&
-                within(s.qdot, m.hold_enter_rate);
+    s.holding = within(off_hat, m.hold_enter) && within(off_cmd, m.hold_enter) && within(s.qdot, m.hold_enter_rate);
   }
   if (s.holding) {
     s.q = ref.q;
@@ -74,8 +75,7 @@ LegCommand legs_for_pose(const ActuatorMap& m, const Vec6& q, const Vec6& qdot, 
     const double f = force_n(i);
     const bool carried = f * out.rate_m_s(i) < 0.0 && std::fabs(f) < a.backdrive_force_n;
     double duty =
-        ((carried ? 0.0 : a.resistance_ohm * f / a.force_constant_n_a) + a.back_emf_v_s_m * out.rate_m_s(i)) /
-        volts;
+        ((carried ? 0.0 : a.resistance_ohm * f / a.force_constant_n_a) + a.back_emf_v_s_m * out.rate_m_s(i)) / volts;
     if (duty > 1.0 || duty < -1.0) {
       duty = duty > 1.0 ? 1.0 : -1.0;
       out.duty_limited = static_cast<std::uint8_t>(out.duty_limited | (1U << i));
@@ -86,8 +86,7 @@ LegCommand legs_for_pose(const ActuatorMap& m, const Vec6& q, const Vec6& qdot, 
   return out;
 }
 
-LegCommand kinematic_baseline(const ActuatorMap& m, const Vec6& q_next, const Vec6& qdot_next,
-                              Vec6& previous_target) {
+LegCommand kinematic_baseline(const ActuatorMap& m, const Vec6& q_next, const Vec6& qdot_next, Vec6& previous_target) {
   LegCommand c = legs_for_pose(m, q_next, qdot_next, Vec6::Zero());
   if (!c.valid || !previous_target.allFinite()) return c;
   const double step = m.max_leg_speed_m_s * m.dt_s;
@@ -114,8 +113,8 @@ void reset_command(CommandState& s, const model::Vec12& xi_hat) {
   s.holding = false;
 }
 
-LegCommand legs_for_command(const ActuatorMap& m, CommandState& s, const model::Vec12& xi_hat,
-                            const Vec6& accel_cmd, const Vec6& force_n) {
+LegCommand legs_for_command(const ActuatorMap& m, CommandState& s, const model::Vec12& xi_hat, const Vec6& accel_cmd,
+                            const Vec6& force_n) {
   if (!xi_hat.allFinite() || !accel_cmd.allFinite() || !s.q.allFinite() || !s.qdot.allFinite()) {
     return LegCommand{Vec6::Zero(), Vec6::Zero(), Vec6::Zero(), 0U, 0U, false};
   }

@@ -16,12 +16,12 @@
 namespace stewart::control {
 
 struct LegCommand {
-  model::Vec6 target_m;     // leg lengths, limited to the stroke
-  model::Vec6 rate_m_s;     // leg rates at the target pose
-  model::Vec6 duty_ff;      // in [-1, 1]
+  model::Vec6 target_m;         // leg lengths, limited to the stroke
+  model::Vec6 rate_m_s;         // leg rates at the target pose
+  model::Vec6 duty_ff;          // in [-1, 1]
   std::uint8_t stroke_limited;  // bit i: target i was outside the stroke and was limited
   std::uint8_t duty_limited;    // bit i: duty i was outside [-1, 1] and was limited
-  bool valid;               // false: non-finite input; everything zero
+  bool valid;                   // false: non-finite input; everything zero
 };
 
 struct ActuatorMap {
@@ -62,8 +62,8 @@ LegCommand legs_for_pose(const ActuatorMap& m, const model::Vec6& q, const model
 // (no dynamics, no force feed-forward), each leg target moving at most the actuator's
 // loaded speed per period from `previous_target` (which it updates), so that a step in the
 // reference becomes a ramp the legs can follow instead of a tracking fault.
-LegCommand kinematic_baseline(const ActuatorMap& m, const model::Vec6& q_next,
-                              const model::Vec6& qdot_next, model::Vec6& previous_target);
+LegCommand kinematic_baseline(const ActuatorMap& m, const model::Vec6& q_next, const model::Vec6& qdot_next,
+                              model::Vec6& previous_target);
 
 // Whether FL-LQR holds the reference this step (params::Control's hold tolerances): a
 // reference at rest with the estimate and the command settled on it starts a hold; the

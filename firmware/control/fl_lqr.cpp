@@ -29,11 +29,10 @@ Vec12 state_error(const Vec12& xi, const Reference& ref) {
   return e;
 }
 
-ForceCommand fl_lqr(const FlLqrConfig& c, const model::DynamicsModel& m, const Vec12& xi_hat,
-                    const Reference& ref, const model::Legs& legs) {
+ForceCommand fl_lqr(const FlLqrConfig& c, const model::DynamicsModel& m, const Vec12& xi_hat, const Reference& ref,
+                    const model::Legs& legs) {
   ForceCommand out{Vec6::Zero(), Vec6::Zero(), Vec6::Zero(), 0U, false};
-  if (!xi_hat.allFinite() || !ref.q.allFinite() || !ref.qdot.allFinite() ||
-      !ref.qddot.allFinite()) {
+  if (!xi_hat.allFinite() || !ref.q.allFinite() || !ref.qdot.allFinite() || !ref.qddot.allFinite()) {
     return out;
   }
   Vec6 v = -c.K * state_error(xi_hat, ref);

@@ -16,11 +16,11 @@
 namespace stewart::control {
 
 struct ForceCommand {
-  model::Vec6 force_n;            // what to apply, limited
-  model::Vec6 force_request_n;    // before the limit
-  model::Vec6 accel_cmd;          // v, the virtual input (Euler-rate accelerations)
-  std::uint8_t clamped_legs;      // bit i set: leg i's force was limited
-  bool valid;                     // false: non-finite input or H (nearly) singular; F = 0
+  model::Vec6 force_n;          // what to apply, limited
+  model::Vec6 force_request_n;  // before the limit
+  model::Vec6 accel_cmd;        // v, the virtual input (Euler-rate accelerations)
+  std::uint8_t clamped_legs;    // bit i set: leg i's force was limited
+  bool valid;                   // false: non-finite input or H (nearly) singular; F = 0
 };
 
 struct FlLqrConfig {

@@ -27,12 +27,11 @@ void make_plant(const double (&state_weight)[12], const double (&input_weight)[6
   for (int i = 0; i < 6; ++i) p.o(i, i) = input_weight[i];
 }
 
-__attribute__((noinline)) LqrDesign design_discrete(const double (&state_weight)[12],
-                                                    const double (&input_weight)[6], double dt_s) {
+__attribute__((noinline)) LqrDesign design_discrete(const double (&state_weight)[12], const double (&input_weight)[6],
+                                                    double dt_s) {
   Plant p;
   make_plant(state_weight, input_weight, p);
-  const RiccatiResult<12, 6> r =
-      solve_dare<12, 6>(Mat12::Identity() + dt_s * p.a, dt_s * p.b, p.n * dt_s, p.o * dt_s);
+  const RiccatiResult<12, 6> r = solve_dare<12, 6>(Mat12::Identity() + dt_s * p.a, dt_s * p.b, p.n * dt_s, p.o * dt_s);
   return LqrDesign{r.K, r.status, r.iterations, r.residual, true};
 }
 
@@ -46,15 +45,12 @@ __attribute__((noinline)) LqrDesign design_continuous(const double (&state_weigh
 
 }  // namespace
 
-LqrDesign design_lqr(const double (&state_weight)[12], const double (&input_weight)[6],
-                     double dt_s, bool discrete) {
-  return discrete ? design_discrete(state_weight, input_weight, dt_s)
-                  : design_continuous(state_weight, input_weight);
+LqrDesign design_lqr(const double (&state_weight)[12], const double (&input_weight)[6], double dt_s, bool discrete) {
+  return discrete ? design_discrete(state_weight, input_weight, dt_s) : design_continuous(state_weight, input_weight);
 }
 
 LqrDesign design_lqr(const params::Profile& p, LqrKind kind) {
-  const bool discrete =
-      kind == LqrKind::profile ? p.control.discrete_lqr : kind == LqrKind::discrete;
+  const bool discrete = kind == LqrKind::profile ? p.control.discrete_lqr : kind == LqrKind::discrete;
   return design_lqr(p.control.state_weight, p.control.input_weight, p.dt_s, discrete);
 }
 

@@ -28,7 +28,6 @@ enum class LqrKind { continuous, discrete, profile };
 LqrDesign design_lqr(const params::Profile& p, LqrKind kind = LqrKind::profile);
 
 // The same with explicit weights and period (for tests and tools).
-LqrDesign design_lqr(const double (&state_weight)[12], const double (&input_weight)[6],
-                     double dt_s, bool discrete);
+LqrDesign design_lqr(const double (&state_weight)[12], const double (&input_weight)[6], double dt_s, bool discrete);
 
 }  // namespace stewart::control

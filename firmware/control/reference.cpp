@@ -11,12 +11,12 @@ namespace idx = model::idx;
 
 // Paper section V: z_des = 0.4 m throughout; each axis steps for ten seconds in turn.
 constexpr double kScenarioHeight = 0.4;
-constexpr double kStepSize = 0.075;      // m, x and y
-constexpr double kStepAngle = 0.15;      // rad, roll, pitch, yaw
+constexpr double kStepSize = 0.075;  // m, x and y
+constexpr double kStepAngle = 0.15;  // rad, roll, pitch, yaw
 constexpr double kStepDuration = 60.0;
-constexpr double kSineAmplitude = 0.1;   // rad
+constexpr double kSineAmplitude = 0.1;  // rad
 constexpr double kSineDuration = 20.0;
-constexpr double kPrintedZRate = 0.4;    // the printed zdot_des of eq. 17
+constexpr double kPrintedZRate = 0.4;  // the printed zdot_des of eq. 17
 
 Reference step(double t) {
   Reference r{t, Vec6::Zero(), Vec6::Zero(), Vec6::Zero()};
@@ -59,8 +59,7 @@ const char* to_string(Scenario s) {
 
 bool parse_scenario(const char* name, Scenario& out) {
   if (name == nullptr) return false;
-  const Scenario all[] = {Scenario::hold, Scenario::step, Scenario::sine, Scenario::sine_paper,
-                          Scenario::stream};
+  const Scenario all[] = {Scenario::hold, Scenario::step, Scenario::sine, Scenario::sine_paper, Scenario::stream};
   for (Scenario s : all) {
     if (std::strcmp(name, to_string(s)) == 0) {
       out = s;
@@ -89,8 +88,7 @@ double ReferenceGenerator::duration_s() const {
 
 bool ReferenceGenerator::push(const Reference& point) {
   if (scenario_ != Scenario::stream || count_ == kStreamCapacity) return false;
-  if (!std::isfinite(point.t_s) || !point.q.allFinite() || !point.qdot.allFinite() ||
-      !point.qddot.allFinite()) {
+  if (!std::isfinite(point.t_s) || !point.q.allFinite() || !point.qdot.allFinite() || !point.qddot.allFinite()) {
     return false;
   }
   if (count_ > 0 && !(point.t_s > at(count_ - 1).t_s)) return false;
@@ -134,10 +132,8 @@ Reference ReferenceGenerator::sample_stream(double t_s) {
   const double h = b.t_s - a.t_s;
   const double u = (t_s - a.t_s) / h;
   const double u2 = u * u, u3 = u2 * u;
-  const double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2,
-               h11 = u3 - u2;
-  const double d00 = 6 * u2 - 6 * u, d10 = 3 * u2 - 4 * u + 1, d01 = -6 * u2 + 6 * u,
-               d11 = 3 * u2 - 2 * u;
+  const double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
+  const double d00 = 6 * u2 - 6 * u, d10 = 3 * u2 - 4 * u + 1, d01 = -6 * u2 + 6 * u, d11 = 3 * u2 - 2 * u;
   Reference r{t_s, Vec6::Zero(), Vec6::Zero(), Vec6::Zero()};
   r.q = h00 * a.q + h10 * h * a.qdot + h01 * b.q + h11 * h * b.qdot;
   r.qdot = (d00 * a.q + d01 * b.q) / h + d10 * a.qdot + d11 * b.qdot;

@@ -42,8 +42,8 @@ bool symmetric_finite(const Mat& a) {
 // definite.
 template <int N, int M>
 bool prepare(const Eigen::Matrix<double, N, N>& A, const Eigen::Matrix<double, N, M>& B,
-             const Eigen::Matrix<double, N, N>& Q, const Eigen::Matrix<double, M, M>& R,
-             RiccatiResult<N, M>& out, Eigen::Matrix<double, N, N>& G) {
+             const Eigen::Matrix<double, N, N>& Q, const Eigen::Matrix<double, M, M>& R, RiccatiResult<N, M>& out,
+             Eigen::Matrix<double, N, N>& G) {
   out = RiccatiResult<N, M>{Eigen::Matrix<double, N, N>::Zero(), Eigen::Matrix<double, M, N>::Zero(),
                             RiccatiStatus::invalid_input, 0, INFINITY};
   if (!A.allFinite() || !B.allFinite() || !symmetric_finite(Q) || !symmetric_finite(R)) return false;
@@ -107,10 +107,8 @@ __attribute__((noinline)) void care_from_sign(const Eigen::Matrix<double, 2 * N,
 }  // namespace detail
 
 template <int N, int M>
-RiccatiResult<N, M> solve_care(const Eigen::Matrix<double, N, N>& A,
-                               const Eigen::Matrix<double, N, M>& B,
-                               const Eigen::Matrix<double, N, N>& Q,
-                               const Eigen::Matrix<double, M, M>& R,
+RiccatiResult<N, M> solve_care(const Eigen::Matrix<double, N, N>& A, const Eigen::Matrix<double, N, M>& B,
+                               const Eigen::Matrix<double, N, N>& Q, const Eigen::Matrix<double, M, M>& R,
                                const RiccatiOptions& opt = {}) {
   using MatN = Eigen::Matrix<double, N, N>;
   using Mat2N = Eigen::Matrix<double, 2 * N, 2 * N>;
@@ -138,10 +136,8 @@ RiccatiResult<N, M> solve_care(const Eigen::Matrix<double, N, N>& A,
 }
 
 template <int N, int M>
-RiccatiResult<N, M> solve_dare(const Eigen::Matrix<double, N, N>& A,
-                               const Eigen::Matrix<double, N, M>& B,
-                               const Eigen::Matrix<double, N, N>& Q,
-                               const Eigen::Matrix<double, M, M>& R,
+RiccatiResult<N, M> solve_dare(const Eigen::Matrix<double, N, N>& A, const Eigen::Matrix<double, N, M>& B,
+                               const Eigen::Matrix<double, N, N>& Q, const Eigen::Matrix<double, M, M>& R,
                                const RiccatiOptions& opt = {}) {
   using MatN = Eigen::Matrix<double, N, N>;
   RiccatiResult<N, M> out;
@@ -156,8 +152,8 @@ RiccatiResult<N, M> solve_dare(const Eigen::Matrix<double, N, N>& A,
       out.status = RiccatiStatus::singular;
       return out;
     }
-    const MatN w_a = w.solve(Ak);            // W^-1 A_k
-    const MatN w_g = w.solve(Gk);            // W^-1 G_k
+    const MatN w_a = w.solve(Ak);  // W^-1 A_k
+    const MatN w_g = w.solve(Gk);  // W^-1 G_k
     const MatN h_next = Hk + Ak.transpose() * Hk * w_a;
     Gk = Gk + Ak * w_g * Ak.transpose();
     Ak = Ak * w_a;
@@ -175,8 +171,7 @@ RiccatiResult<N, M> solve_dare(const Eigen::Matrix<double, N, N>& A,
   const model::SpdSolver<M> s_spd(s);
   out.X = X;
   out.K = s_spd.solve(Eigen::Matrix<double, M, N>(B.transpose() * X * A));
-  out.residual =
-      (A.transpose() * X * A - X - A.transpose() * X * B * out.K + Q).cwiseAbs().maxCoeff();
+  out.residual = (A.transpose() * X * A - X - A.transpose() * X * B * out.K + Q).cwiseAbs().maxCoeff();
   if (!X.allFinite()) out.status = RiccatiStatus::singular;
   return out;
 }

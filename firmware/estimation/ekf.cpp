@@ -27,8 +27,7 @@ EkfConfig make_ekf_config(const params::Profile& p, const params::Estimation& e)
   c.moving_leg_speed_m_s = e.moving_leg_speed_m_s;
   c.leg_variance = e.leg_variance_m2;
   c.euler_variance = Vec3(e.euler_variance_rad2[0], e.euler_variance_rad2[1], e.euler_variance_rad2[2]);
-  c.rate_variance =
-      Vec3(e.rate_variance_rad2_s2[0], e.rate_variance_rad2_s2[1], e.rate_variance_rad2_s2[2]);
+  c.rate_variance = Vec3(e.rate_variance_rad2_s2[0], e.rate_variance_rad2_s2[1], e.rate_variance_rad2_s2[2]);
   for (int i = 0; i < 12; ++i) c.initial_variance(i) = e.initial_variance[i];
   c.gate_legs = e.gate_legs;
   c.gate_euler = e.gate_euler;
@@ -60,8 +59,8 @@ EkfInit Ekf::init(const Vec6& legs_m, const Vec3& euler_rad) {
   if (!fk.converged()) return EkfInit::fk_failed;
   Vec12 xi = Vec12::Zero();
   xi.head<6>() = fk.pose;
-  start(xi, cfg_.initial_variance.asDiagonal(), model::wrap_angle(euler_rad.z() - fk.pose(idx::kYaw)),
-        Vec3::Zero(), true);
+  start(xi, cfg_.initial_variance.asDiagonal(), model::wrap_angle(euler_rad.z() - fk.pose(idx::kYaw)), Vec3::Zero(),
+        true);
   return EkfInit::ok;
 }
 
@@ -77,8 +76,8 @@ void Ekf::predict(const Vec6& accel_cmd) {
   xi_.tail<6>() += dt * u;
   // A_d P A_d^T with A_d = [I dt I; 0 I], by blocks: 6x6 products only.
   const model::Mat6 p12 = p_.topRightCorner<6, 6>() + dt * p_.bottomRightCorner<6, 6>();
-  p_.topLeftCorner<6, 6>() += dt * (p_.topRightCorner<6, 6>() + p_.bottomLeftCorner<6, 6>()) +
-                              dt * dt * p_.bottomRightCorner<6, 6>();
+  p_.topLeftCorner<6, 6>() +=
+      dt * (p_.topRightCorner<6, 6>() + p_.bottomLeftCorner<6, 6>()) + dt * dt * p_.bottomRightCorner<6, 6>();
   p_.topRightCorner<6, 6>() = p12;
   p_.bottomLeftCorner<6, 6>() = p12.transpose();
   // The leg speeds the estimate implies (the Jacobian is zero before the first legs update:
@@ -94,9 +93,8 @@ void Ekf::predict(const Vec6& accel_cmd) {
 }
 
 template <int M>
-void Ekf::update_block(const Eigen::Matrix<double, M, 1>& innovation,
-                       const Eigen::Matrix<double, M, 12>& h, const Eigen::Matrix<double, M, M>& r,
-                       double gate, BlockCounters& counters) {
+void Ekf::update_block(const Eigen::Matrix<double, M, 1>& innovation, const Eigen::Matrix<double, M, 12>& h,
+                       const Eigen::Matrix<double, M, M>& r, double gate, BlockCounters& counters) {
   const Eigen::Matrix<double, 12, M> ph = p_ * h.transpose();
   const Eigen::Matrix<double, M, M> s = h * ph + r;
   const model::SpdSolver<M> s_spd(s);
@@ -246,8 +244,7 @@ void Ekf::reanchor(const Vec6& legs_m) {
   ++reanchors_;
 }
 
-void Ekf::init_state(const Vec12& xi, const Mat12& p, double yaw_offset_rad,
-                     const Vec3& rate_bias_rad_s) {
+void Ekf::init_state(const Vec12& xi, const Mat12& p, double yaw_offset_rad, const Vec3& rate_bias_rad_s) {
   start(xi, 0.5 * (p + p.transpose()), yaw_offset_rad, rate_bias_rad_s, false);
   check_health();
 }

@@ -26,13 +26,13 @@ using model::Vec6;
 struct EkfConfig {
   model::JointGeometry geometry;
   params::ForwardKinematics fk;
-  model::Vec6 home_pose;   // the forward-kinematics guess at init
+  model::Vec6 home_pose;  // the forward-kinematics guess at init
   double dt_s;
-  Vec12 process_floor;         // diag part of Q
-  Vec6 accel_sigma;            // white-noise acceleration with the legs at rest
-  Vec6 accel_sigma_moving;     // ... at and above moving_leg_speed_m_s
-  double moving_leg_speed_m_s; // <= 0: the rest sigma always
-  double leg_variance;     // R of each leg
+  Vec12 process_floor;          // diag part of Q
+  Vec6 accel_sigma;             // white-noise acceleration with the legs at rest
+  Vec6 accel_sigma_moving;      // ... at and above moving_leg_speed_m_s
+  double moving_leg_speed_m_s;  // <= 0: the rest sigma always
+  double leg_variance;          // R of each leg
   // How far behind the pose the measured legs are: the fast loop's position filter delays
   // a leg moving at a constant rate by this much (fastloop::position_lag_s). The legs are
   // predicted as s(q) - leg_delay_s J qdot, so that a moving platform is not estimated where
@@ -89,8 +89,7 @@ class Ekf {
   EkfInit init(const Vec6& legs_m, const Vec3& euler_rad);
   // Starts from a given state and covariance (a restart from saved state, or a test that
   // needs a known initial error). A covariance that is not positive definite sets the fault.
-  void init_state(const Vec12& xi, const Mat12& p, double yaw_offset_rad,
-                  const Vec3& rate_bias_rad_s = Vec3::Zero());
+  void init_state(const Vec12& xi, const Mat12& p, double yaw_offset_rad, const Vec3& rate_bias_rad_s = Vec3::Zero());
   // xi = A_d xi + B_d u (u: commanded Euler-rate accelerations), P = A_d P A_d^T + Q, Q
   // interpolated between its rest and moving values by the fastest estimated leg speed.
   void predict(const Vec6& accel_cmd);
@@ -126,15 +125,13 @@ class Ekf {
 
  private:
   template <int M>
-  void update_block(const Eigen::Matrix<double, M, 1>& innovation,
-                    const Eigen::Matrix<double, M, 12>& h, const Eigen::Matrix<double, M, M>& r,
-                    double gate, BlockCounters& counters);
+  void update_block(const Eigen::Matrix<double, M, 1>& innovation, const Eigen::Matrix<double, M, 12>& h,
+                    const Eigen::Matrix<double, M, M>& r, double gate, BlockCounters& counters);
   void check_health();
   void reanchor(const Vec6& legs_m);
   void finish_learning();
   // Everything init and init_state set alike; learn_offsets opens the learning window.
-  void start(const Vec12& xi, const Mat12& p, double yaw_offset_rad, const Vec3& rate_bias_rad_s,
-             bool learn_offsets);
+  void start(const Vec12& xi, const Mat12& p, double yaw_offset_rad, const Vec3& rate_bias_rad_s, bool learn_offsets);
 
   EkfConfig cfg_;
   Vec12 xi_ = Vec12::Zero();
@@ -145,7 +142,7 @@ class Ekf {
   double yaw_learn_variance_ = 0.0;    // sum of the samples' variances
   double yaw_offset_variance_ = 0.0;   // added to R of the yaw measurement
   Vec3 rate_bias_ = Vec3::Zero();
-  int rate_learn_count_ = 0;           // rate samples averaged in the learning window
+  int rate_learn_count_ = 0;                 // rate samples averaged in the learning window
   Vec3 rate_learn_sum_ = Vec3::Zero();       // sum of the measured body rates
   Vec3 rate_learn_sq_sum_ = Vec3::Zero();    // ... and of their squares
   Vec3 rate_learn_variance_ = Vec3::Zero();  // sum of the samples' variances

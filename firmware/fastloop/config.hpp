@@ -15,13 +15,13 @@ inline constexpr int kChannels = params::kFastChannels;
 inline constexpr int kInterpolationTicks = params::kFastLoop.ticks_per_slow_step;
 
 struct Calibration {
-  AdcCode offset[kChannels];   // code at the retracted end
-  CalGain gain[kChannels];     // stroke per code
+  AdcCode offset[kChannels];  // code at the retracted end
+  CalGain gain[kChannels];    // stroke per code
 };
 
 struct FastConfig {
   Calibration cal;
-  AdcCode open_low;            // code <= open_low or >= open_high: invalid this tick
+  AdcCode open_low;  // code <= open_low or >= open_high: invalid this tick
   AdcCode open_high;
   std::uint8_t open_pot_ticks;
   FilterCoef position_alpha;
@@ -31,7 +31,7 @@ struct FastConfig {
   Ki ki;
   Kv kv;
   Duty duty_limit;
-  Duty duty_slew;              // per tick
+  Duty duty_slew;  // per tick
   Position hold_enter;
   Position hold_leave;
   Position soft_min;
@@ -78,8 +78,7 @@ constexpr FastConfig make_fast_config(const params::FastLoop& p) {
   FastConfig c{};
   for (int i = 0; i < kChannels; ++i) {
     c.cal.offset[i] = fx::from_int<AdcCode>(p.adc_code_retracted[i]);
-    c.cal.gain[i] =
-        fx::from_double<CalGain>(p.stroke_m / (p.adc_code_extended[i] - p.adc_code_retracted[i]));
+    c.cal.gain[i] = fx::from_double<CalGain>(p.stroke_m / (p.adc_code_extended[i] - p.adc_code_retracted[i]));
   }
   c.open_low = fx::from_int<AdcCode>(p.adc_open_low_code);
   c.open_high = fx::from_int<AdcCode>(p.adc_open_high_code);
@@ -102,8 +101,7 @@ constexpr FastConfig make_fast_config(const params::FastLoop& p) {
   c.tracking_ticks = static_cast<std::uint16_t>(p.tracking_error_ticks);
   c.stale_ticks = static_cast<std::uint16_t>(p.stale_setpoint_ticks);
   for (int k = 0; k <= kInterpolationTicks; ++k) {
-    c.weight[k] = fx::from_double<Weight>(static_cast<double>(kInterpolationTicks - k) /
-                                          kInterpolationTicks);
+    c.weight[k] = fx::from_double<Weight>(static_cast<double>(kInterpolationTicks - k) / kInterpolationTicks);
   }
   return c;
 }
@@ -118,26 +116,19 @@ constexpr double position_lag_s(const FastConfig& c, int tick_hz) {
 // The parameters must fit their formats (a saturated gain would be a different controller).
 constexpr bool fits(const params::FastLoop& p) {
   bool ok = p.tick_hz > 0 && p.tick_hz <= TickRate::highest().to_double() &&
-            p.ticks_per_slow_step == kInterpolationTicks && p.open_pot_ticks > 0 &&
-            p.open_pot_ticks < 256 && p.tracking_error_ticks > 0 &&
-            p.tracking_error_ticks < 65536 && p.stale_setpoint_ticks > 0 &&
-            p.stale_setpoint_ticks < 65536 && p.adc_open_low_code >= 0 &&
-            p.adc_open_low_code < p.adc_open_high_code && p.adc_open_high_code <= p.adc_max_code &&
-            p.adc_max_code <= AdcCode::highest().to_double();
+            p.ticks_per_slow_step == kInterpolationTicks && p.open_pot_ticks > 0 && p.open_pot_ticks < 256 &&
+            p.tracking_error_ticks > 0 && p.tracking_error_ticks < 65536 && p.stale_setpoint_ticks > 0 &&
+            p.stale_setpoint_ticks < 65536 && p.adc_open_low_code >= 0 && p.adc_open_low_code < p.adc_open_high_code &&
+            p.adc_open_high_code <= p.adc_max_code && p.adc_max_code <= AdcCode::highest().to_double();
   for (int i = 0; i < kChannels; ++i) {
-    ok = ok && p.adc_code_retracted[i] > p.adc_open_low_code &&
-         p.adc_code_extended[i] < p.adc_open_high_code &&
+    ok = ok && p.adc_code_retracted[i] > p.adc_open_low_code && p.adc_code_extended[i] < p.adc_open_high_code &&
          p.adc_code_retracted[i] < p.adc_code_extended[i] &&
-         detail::representable<CalGain>(p.stroke_m /
-                                        (p.adc_code_extended[i] - p.adc_code_retracted[i]));
+         detail::representable<CalGain>(p.stroke_m / (p.adc_code_extended[i] - p.adc_code_retracted[i]));
   }
-  return ok && detail::representable<Kp>(p.kp_duty_per_m) &&
-         detail::representable<Ki>(p.ki_duty_per_m_s / p.tick_hz) &&
-         detail::representable<Kv>(p.kv_duty_per_m_s) && p.duty_limit > 0.0 &&
-         p.duty_limit < 1.0 && p.duty_slew_per_s > 0.0 &&
-         p.stroke_m > 2.0 * p.soft_limit_margin_m && p.stroke_m < 1.0 &&
-         p.hold_enter_m >= 0.0 && p.hold_leave_m >= p.hold_enter_m &&
-         p.hold_leave_m < p.tracking_error_limit_m &&
+  return ok && detail::representable<Kp>(p.kp_duty_per_m) && detail::representable<Ki>(p.ki_duty_per_m_s / p.tick_hz) &&
+         detail::representable<Kv>(p.kv_duty_per_m_s) && p.duty_limit > 0.0 && p.duty_limit < 1.0 &&
+         p.duty_slew_per_s > 0.0 && p.stroke_m > 2.0 * p.soft_limit_margin_m && p.stroke_m < 1.0 &&
+         p.hold_enter_m >= 0.0 && p.hold_leave_m >= p.hold_enter_m && p.hold_leave_m < p.tracking_error_limit_m &&
          p.soft_limit_margin_m >= 0.0 && p.tracking_error_limit_m > 0.0 && p.stall_duty > 0.0 &&
          p.stall_duty <= p.duty_limit && p.stall_travel_m > 0.0;
 }
@@ -166,16 +157,16 @@ struct Tuning {
   Position soft_max;
   Position tracking_limit;
   Duty stall_duty;
-  Duty stall_duty_neg;         // -stall_duty, formed once here rather than in every tick
+  Duty stall_duty_neg;  // -stall_duty, formed once here rather than in every tick
   Position stall_travel;
   std::uint16_t tracking_ticks;
 };
 
 constexpr Tuning tuning_of(const FastConfig& c) {
-  return Tuning{c.cal,        c.position_alpha, c.velocity_alpha, c.kp,
-                c.ki,         c.hold_enter,     c.hold_leave,     c.soft_min,       c.soft_max,
-                c.tracking_limit, c.stall_duty, fx::convert<Duty>(-c.stall_duty), c.stall_travel,
-                c.tracking_ticks};
+  return Tuning{c.cal,          c.position_alpha, c.velocity_alpha, c.kp,
+                c.ki,           c.hold_enter,     c.hold_leave,     c.soft_min,
+                c.soft_max,     c.tracking_limit, c.stall_duty,     fx::convert<Duty>(-c.stall_duty),
+                c.stall_travel, c.tracking_ticks};
 }
 
 }  // namespace stewart::fastloop

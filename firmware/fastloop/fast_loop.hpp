@@ -43,38 +43,38 @@ struct Setpoint {
 
 struct FastInputs {
   std::uint16_t adc_code[kChannels];  // raw register values; above 4095 is invalid
-  bool run;                  // the supervisor is in RUN; otherwise duties are 0 and the
-                             // reference and integrator follow the legs (bumpless start)
-  bool has_setpoint;         // a freshly posted setpoint is adopted this tick
+  bool run;                           // the supervisor is in RUN; otherwise duties are 0 and the
+                                      // reference and integrator follow the legs (bumpless start)
+  bool has_setpoint;                  // a freshly posted setpoint is adopted this tick
   Setpoint setpoint;
 };
 
 struct ChannelState {
-  Position position;         // filtered
+  Position position;  // filtered
   Position position_prev;
-  Velocity velocity;         // filtered
-  Position reference;        // this tick's interpolated reference (before the soft band)
-  Position ref_from;         // interpolation endpoints
+  Velocity velocity;   // filtered
+  Position reference;  // this tick's interpolated reference (before the soft band)
+  Position ref_from;   // interpolation endpoints
   Position ref_to;
   Velocity rate;
   Duty duty_ff;
-  Duty duty;                 // last output (slew limit)
+  Duty duty;  // last output (slew limit)
   Pi::state pi;
-  std::uint8_t interp_tick;  // 0 .. kInterpolationTicks
-  std::uint8_t invalid_ticks;  // consecutive invalid codes
+  std::uint8_t interp_tick;      // 0 .. kInterpolationTicks
+  std::uint8_t invalid_ticks;    // consecutive invalid codes
   std::uint16_t tracking_ticks;  // consecutive ticks beyond the tracking limit
   std::uint16_t stall_ticks;     // consecutive ticks pushing hard without moving
   Position stall_origin;         // where the current push started
-  bool primed;               // a valid code has been seen
-  bool holding;              // at rest inside the hold band: zero duty, integrator frozen
+  bool primed;                   // a valid code has been seen
+  bool holding;                  // at rest inside the hold band: zero duty, integrator frozen
 };
 
 struct FastState {
   ChannelState ch[kChannels];
   std::uint16_t ticks_since_setpoint;
-  std::uint8_t open_pot;     // latched fault bits, one per channel
-  std::uint8_t tracking;     // latched fault bits, one per channel
-  bool stale_setpoint;       // latched
+  std::uint8_t open_pot;  // latched fault bits, one per channel
+  std::uint8_t tracking;  // latched fault bits, one per channel
+  bool stale_setpoint;    // latched
   // The tuning fast_step_built_in steps with (the parameter store's, replaced whole between
   // ticks). Kept with the state so that the 1 kHz step reaches both from one base register:
   // a separate reference costs the Cortex-A9 tick ~70 instructions of register spills.
@@ -83,17 +83,17 @@ struct FastState {
 
 struct FastOutputs {
   Duty duty[kChannels];
-  Position position[kChannels];   // filtered stroke (what the slow loop reads)
+  Position position[kChannels];  // filtered stroke (what the slow loop reads)
   Velocity velocity[kChannels];
   Position reference[kChannels];
-  std::uint8_t invalid_code;      // bit i: channel i's code was invalid this tick
-  std::uint8_t open_pot;          // latched faults, as in FastState
+  std::uint8_t invalid_code;  // bit i: channel i's code was invalid this tick
+  std::uint8_t open_pot;      // latched faults, as in FastState
   std::uint8_t tracking;
   bool stale_setpoint;
-  std::uint8_t saturated;         // bit i: channel i's duty was limited (any limit)
-  std::uint8_t soft_limited;      // bit i: a soft stroke limit blocked channel i's push
-  std::uint8_t holding;           // bit i: channel i holds (at rest in its band)
-  std::uint8_t primed;            // bit i: channel i has a position
+  std::uint8_t saturated;     // bit i: channel i's duty was limited (any limit)
+  std::uint8_t soft_limited;  // bit i: a soft stroke limit blocked channel i's push
+  std::uint8_t holding;       // bit i: channel i holds (at rest in its band)
+  std::uint8_t primed;        // bit i: channel i has a position
   bool fault() const { return open_pot != 0U || tracking != 0U || stale_setpoint; }
 };
 

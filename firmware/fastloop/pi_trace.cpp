@@ -29,13 +29,13 @@ constexpr std::int32_t kStepAmplitudeRaw = 6'000;  // 0.18 in Q1.15
 constexpr std::int32_t kSaturatingRaw = 30'000;    // 0.92, beyond the plant's stroke
 constexpr int kSineShift = 10;                     // Minsky circle, period ~ 2 pi 2^10 steps
 constexpr std::int32_t kSineAmplitudeRaw = 20'000;
-constexpr std::uint32_t kNoiseMask = 0x3FU;        // +-32 LSB of measurement noise
-constexpr int kPlantShift = 6;                     // plant gain 1/64 per step
-constexpr std::int64_t kPlantLimitRaw = 24'000;    // plant stroke +-0.73
-constexpr std::int64_t kKpRaw = 2'560;             // 2.5
-constexpr std::int64_t kKiRaw = 655;               // 0.01 per step
-constexpr std::int64_t kKbRaw = 6'554;             // 0.1 per step
-constexpr std::int64_t kOutLimitRaw = 29'491;      // +-0.9 duty
+constexpr std::uint32_t kNoiseMask = 0x3FU;      // +-32 LSB of measurement noise
+constexpr int kPlantShift = 6;                   // plant gain 1/64 per step
+constexpr std::int64_t kPlantLimitRaw = 24'000;  // plant stroke +-0.73
+constexpr std::int64_t kKpRaw = 2'560;           // 2.5
+constexpr std::int64_t kKiRaw = 655;             // 0.01 per step
+constexpr std::int64_t kKbRaw = 6'554;           // 0.1 per step
+constexpr std::int64_t kOutLimitRaw = 29'491;    // +-0.9 duty
 
 std::uint32_t xorshift32(std::uint32_t& s) noexcept {
   s ^= s << 13;
@@ -56,9 +56,7 @@ struct Reference {
       case 0:  // steps
         return ((t / kStepPeriod) % 2U == 0U) ? kStepAmplitudeRaw : -kStepAmplitudeRaw;
       case 1:  // a triangle over most of the range, slow enough to track
-        return static_cast<std::int64_t>(t % 40'000U < 20'000U ? t % 20'000U
-                                                               : 20'000U - t % 20'000U) -
-               10'000;
+        return static_cast<std::int64_t>(t % 40'000U < 20'000U ? t % 20'000U : 20'000U - t % 20'000U) - 10'000;
       case 2:  // far beyond what the plant can reach: long saturation, then back
         return (t < kPhaseSteps / 2U) ? kSaturatingRaw : -kSaturatingRaw / 8;
       default:  // sine (integer-only circle generator: same bits everywhere)
@@ -103,8 +101,8 @@ PiTrace run_pi_trace(std::uint32_t steps) noexcept {
   Out last_back{};
   for (std::uint32_t k = 0; k < steps; ++k) {
     const std::int64_t r = reference.next(k);
-    const std::int64_t n = static_cast<std::int64_t>(xorshift32(noise) & kNoiseMask) -
-                           static_cast<std::int64_t>(kNoiseMask / 2U);
+    const std::int64_t n =
+        static_cast<std::int64_t>(xorshift32(noise) & kNoiseMask) - static_cast<std::int64_t>(kNoiseMask / 2U);
     // Errors saturate into Q1.15, as the fast loop's error computation will.
     const Err e_clamp = fx::convert<Err>(WideErr::from_raw(r - plant_clamp.y + n));
     const Err e_back = fx::convert<Err>(WideErr::from_raw(r - plant_back.y + n));
@@ -131,7 +129,6 @@ PiTrace run_pi_trace(std::uint32_t steps) noexcept {
   trace.crc32 = crc.value();
   return trace;
 }
-
 
 std::size_t format_pi_trace_report(const PiTrace& trace, std::uint32_t golden_crc32, char* out,
                                    std::size_t size) noexcept {

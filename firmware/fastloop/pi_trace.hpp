@@ -12,8 +12,8 @@
 namespace stewart::fastloop {
 
 struct PiTrace {
-  std::uint32_t steps;   // steps run
-  std::uint32_t crc32;   // over (u, integrator) of both controllers, every step
+  std::uint32_t steps;            // steps run
+  std::uint32_t crc32;            // over (u, integrator) of both controllers, every step
   std::uint32_t saturated_steps;  // steps in which either controller clamped its output
 };
 

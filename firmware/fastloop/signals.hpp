@@ -51,7 +51,7 @@ using TickRate = fx::ufixed<11, 11, fx::q_mode::trn, fx::o_mode::sat>;
 
 struct SignalInfo {
   const char* name;
-  const char* type;     // as written in the table above
+  const char* type;  // as written in the table above
   int width;
   int iwidth;
   bool is_signed;
@@ -61,25 +61,18 @@ struct SignalInfo {
 };
 
 template <class T>
-constexpr SignalInfo signal_info(const char* name, const char* type, const char* unit,
-                                 const char* meaning) {
-  return SignalInfo{name, type, T::width, T::iwidth, T::is_signed,
-                    T::overflow != fx::o_mode::wrap, unit, meaning};
+constexpr SignalInfo signal_info(const char* name, const char* type, const char* unit, const char* meaning) {
+  return SignalInfo{name, type, T::width, T::iwidth, T::is_signed, T::overflow != fx::o_mode::wrap, unit, meaning};
 }
 
 inline constexpr SignalInfo kSignals[] = {
-    signal_info<AdcCode>("adc code", "ufixed<12,12>", "code",
-                         "converter output; codes above 4095 are invalid"),
-    signal_info<CalGain>("calibration gain", "ufixed<18,-13>", "m/code",
-                         "stroke per code, per channel"),
-    signal_info<Position>("position", "fixed<28,1> rnd", "m",
-                          "stroke, filtered stroke, reference, targets, errors"),
+    signal_info<AdcCode>("adc code", "ufixed<12,12>", "code", "converter output; codes above 4095 are invalid"),
+    signal_info<CalGain>("calibration gain", "ufixed<18,-13>", "m/code", "stroke per code, per channel"),
+    signal_info<Position>("position", "fixed<28,1> rnd", "m", "stroke, filtered stroke, reference, targets, errors"),
     signal_info<Velocity>("velocity", "fixed<28,4> rnd", "m/s",
                           "differentiated and filtered stroke, slow-loop leg rate"),
-    signal_info<FilterCoef>("filter coefficient", "ufixed<16,0>", "per tick",
-                            "1 - exp(-2 pi f_c / f_tick)"),
-    signal_info<Weight>("interp. weight", "ufixed<17,1>", "1",
-                        "share of the previous target left at tick k of 10"),
+    signal_info<FilterCoef>("filter coefficient", "ufixed<16,0>", "per tick", "1 - exp(-2 pi f_c / f_tick)"),
+    signal_info<Weight>("interp. weight", "ufixed<17,1>", "1", "share of the previous target left at tick k of 10"),
     signal_info<Kp>("kp", "ufixed<16,11>", "duty/m", "proportional gain"),
     signal_info<Ki>("ki", "ufixed<16,4>", "duty/(m tick)", "integral gain times the tick"),
     signal_info<Kv>("kv", "ufixed<16,8>", "duty/(m/s)", "gain on the leg-rate error"),

@@ -23,9 +23,7 @@ constexpr T saturating_increment(T n) noexcept {
   return n == static_cast<T>(~T{0}) ? n : static_cast<T>(n + 1U);
 }
 
-constexpr Position abs_position(Position x) noexcept {
-  return x.raw() < 0 ? fx::convert<Position>(-x) : x;
-}
+constexpr Position abs_position(Position x) noexcept { return x.raw() < 0 ? fx::convert<Position>(-x) : x; }
 
 // Stages 1-3: the code, the calibrated stroke, the filters. An invalid code leaves the
 // filters holding their last values.
@@ -49,8 +47,7 @@ inline void sample(const FastConfig& __restrict c, const Tuning& t, ChannelState
   }
   ch.position_prev = ch.position;
   ch.position = low_pass(ch.position, stroke, t.position_alpha);
-  ch.velocity =
-      low_pass(ch.velocity, differentiate(ch.position, ch.position_prev, c.tick_rate), t.velocity_alpha);
+  ch.velocity = low_pass(ch.velocity, differentiate(ch.position, ch.position_prev, c.tick_rate), t.velocity_alpha);
 }
 
 // Not tracking: no drive, and everything the controller remembers follows the leg, so that
@@ -77,14 +74,13 @@ inline Pi::gains pi_gains(const FastConfig& c, const Tuning& t) noexcept {
 // Stage 5 for one channel, on this tick's error (soft-banded reference - position):
 // returns the duty, and reports which limits acted. A holding channel (ch.holding, decided
 // by the caller) gets zero duty, its integrator frozen, instead of running the PI.
-inline Duty control(const FastConfig& __restrict c, const Tuning& t, const Pi::gains& g,
-                    ChannelState& __restrict ch, Position error, bool& saturated, bool& soft_limited) noexcept {
+inline Duty control(const FastConfig& __restrict c, const Tuning& t, const Pi::gains& g, ChannelState& __restrict ch,
+                    Position error, bool& saturated, bool& soft_limited) noexcept {
   // kv is 0 in the default parameters (the slow loop's duty carries the leg rate). The term
   // is then exactly duty_ff, which the compiler cannot see through the rounding of the sum.
   // kv stays compiled in (c, not t): read at run time, its test in every channel costs the
   // Zynq tick 40 instructions more than the budget has room for (make pil: 2,010).
-  const Duty ff = c.kv.raw() == 0 ? ch.duty_ff
-                                  : fx::convert<Duty>(ch.duty_ff + c.kv * (ch.rate - ch.velocity));
+  const Duty ff = c.kv.raw() == 0 ? ch.duty_ff : fx::convert<Duty>(ch.duty_ff + c.kv * (ch.rate - ch.velocity));
   Duty hi = fx::convert<Duty>(ch.duty + c.duty_slew);
   Duty lo = fx::convert<Duty>(ch.duty - c.duty_slew);
   if (hi > c.duty_limit) hi = c.duty_limit;
@@ -112,12 +108,10 @@ inline Duty control(const FastConfig& __restrict c, const Tuning& t, const Pi::g
   }
   const Pi::output u = Pi::step(g, ch.pi, error, ff, lo, hi);
   saturated = u.saturated_high || u.saturated_low;
-  soft_limited = (at_max && u.saturated_high && hi.raw() == 0) ||
-                 (at_min && u.saturated_low && lo.raw() == 0);
+  soft_limited = (at_max && u.saturated_high && hi.raw() == 0) || (at_min && u.saturated_low && lo.raw() == 0);
   ch.duty = u.u;
   return u.u;
 }
-
 
 // The whole step, for the configuration `c` with its tunable part `t`, on the ADC codes
 // `code` (in.adc_code, or the shell's own array: the firmware's tick saves the copy).
@@ -173,8 +167,8 @@ inline void step(const FastConfig& __restrict c, const Tuning& t, FastState& __r
       ch.tracking_ticks = far ? saturating_increment(ch.tracking_ticks) : std::uint16_t{0};
       // Stall: last tick's duty pushed hard towards the reference, and since the push
       // began the leg has not travelled stall_travel.
-      const bool pushing = (ch.duty >= t.stall_duty && error[i].raw() > 0) ||
-                           (ch.duty <= t.stall_duty_neg && error[i].raw() < 0);
+      const bool pushing =
+          (ch.duty >= t.stall_duty && error[i].raw() > 0) || (ch.duty <= t.stall_duty_neg && error[i].raw() < 0);
       if (!pushing) {
         ch.stall_ticks = 0;
       } else if (ch.stall_ticks == 0 ||
@@ -199,8 +193,7 @@ inline void step(const FastConfig& __restrict c, const Tuning& t, FastState& __r
       reference[i] = ch.reference;
       out.duty[i] = Duty{};
     } else {
-      ch.holding = ch.rate.raw() == 0 &&
-                   abs_position(error[i]) <= (ch.holding ? t.hold_leave : t.hold_enter);
+      ch.holding = ch.rate.raw() == 0 && abs_position(error[i]) <= (ch.holding ? t.hold_leave : t.hold_enter);
       if (ch.holding) out.holding |= bit(i);
       bool saturated = false;
       bool soft_limited = false;

@@ -9,8 +9,7 @@ DynamicsModel make_dynamics_model(const params::Profile& p) {
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) m.platform_inertia_kg_m2(r, c) = p.mass.platform_inertia_kg_m2[r][c];
   }
-  m.control_point_m = Vec3(p.mass.control_point_m[0], p.mass.control_point_m[1],
-                           p.mass.control_point_m[2]);
+  m.control_point_m = Vec3(p.mass.control_point_m[0], p.mass.control_point_m[1], p.mass.control_point_m[2]);
   m.top_mass_kg = p.mass.top_mass_kg;
   m.top_com_m = p.mass.top_com_m;
   m.bottom_mass_kg = p.mass.bottom_mass_kg;
@@ -25,8 +24,7 @@ void leg_inertia_coefficients(const DynamicsModel& m, double s, double& mu, doub
   const double inv = 1.0 / s;
   const double lever = 1.0 - m.top_com_m * inv;  // (s - l_t) / s
   mu = m.top_mass_kg * lever * lever + m.leg_inertia_kg_m2 * inv * inv;
-  dmu_ds = 2.0 * m.top_mass_kg * lever * m.top_com_m * inv * inv -
-           2.0 * m.leg_inertia_kg_m2 * inv * inv * inv;
+  dmu_ds = 2.0 * m.top_mass_kg * lever * m.top_com_m * inv * inv - 2.0 * m.leg_inertia_kg_m2 * inv * inv * inv;
   if (m.bottom_translational_energy) {
     const double lb = m.bottom_com_m * inv;
     mu += m.bottom_mass_kg * lb * lb;
@@ -72,14 +70,13 @@ void compute_dynamics(const DynamicsModel& m, const Vec6& nu, const Legs& legs, 
     const Vec3 vperp = vp - vn * n;
     const double vperp2 = vperp.squaredNorm();
     // Euler-Lagrange of the leg in its joint coordinates x_p: velocity-product terms...
-    const Vec3 c_leg =
-        n * (vperp2 * ((m.top_mass_kg - mu) / s - 0.5 * dmu)) + dmu * vn * vperp;
+    const Vec3 c_leg = n * (vperp2 * ((m.top_mass_kg - mu) / s - 0.5 * dmu)) + dmu * vn * vperp;
     // ...plus the leg inertia times the joint's centripetal acceleration omega x (omega x a).
     const Vec3 f_velocity = m_leg * w.cross(w.cross(a)) + c_leg;
     // Gravity on both parts: top CoM at x_p - l_t n, bottom CoM at b + l_b n.
     const Vec3 pez = proj * ez;
-    const Vec3 f_gravity = g * (m.top_mass_kg * (ez - (m.top_com_m / s) * pez) +
-                                m.bottom_mass_kg * (m.bottom_com_m / s) * pez);
+    const Vec3 f_gravity =
+        g * (m.top_mass_kg * (ez - (m.top_com_m / s) * pez) + m.bottom_mass_kg * (m.bottom_com_m / s) * pez);
 
     const Mat3 ax = skew(a);
     out.M.topLeftCorner<3, 3>() += m_leg;

@@ -27,7 +27,7 @@ struct DynamicsModel {
   Vec3 control_point_m;         // platform CoM in {P}
   double top_mass_kg, top_com_m;
   double bottom_mass_kg, bottom_com_m;
-  double leg_inertia_kg_m2;     // I_t + I_b, transverse
+  double leg_inertia_kg_m2;  // I_t + I_b, transverse
   double gravity_m_s2;
   bool bottom_translational_energy;
 };

@@ -24,8 +24,8 @@ double residual(const JointGeometry& g, const Vec6& q, const Vec6& target, Legs&
 
 }  // namespace
 
-FkResult forward_kinematics(const JointGeometry& g, const params::ForwardKinematics& opt,
-                            const Vec6& legs_m, const Vec6& guess) {
+FkResult forward_kinematics(const JointGeometry& g, const params::ForwardKinematics& opt, const Vec6& legs_m,
+                            const Vec6& guess) {
   FkResult result{guess, FkStatus::invalid_input, 0, 0.0};
   if (!legs_m.allFinite() || !guess.allFinite() || (legs_m.array() <= 0.0).any()) {
     result.residual_m = INFINITY;

@@ -18,15 +18,15 @@ enum class FkStatus {
 };
 
 struct FkResult {
-  Vec6 pose;          // the last iterate (meaningful only when converged)
+  Vec6 pose;  // the last iterate (meaningful only when converged)
   FkStatus status;
   int iterations;
   double residual_m;  // max |s_i(pose) - s_meas_i|
   bool converged() const { return status == FkStatus::converged; }
 };
 
-FkResult forward_kinematics(const JointGeometry& g, const params::ForwardKinematics& opt,
-                            const Vec6& legs_m, const Vec6& guess);
+FkResult forward_kinematics(const JointGeometry& g, const params::ForwardKinematics& opt, const Vec6& legs_m,
+                            const Vec6& guess);
 
 const char* to_string(FkStatus s);
 

@@ -4,8 +4,7 @@
 
 namespace stewart::model {
 
-namespace {
-}
+namespace {}
 
 JointGeometry make_geometry(const params::Geometry& g) {
   JointGeometry j{};
@@ -13,8 +12,7 @@ JointGeometry make_geometry(const params::Geometry& g) {
     const double ab = g.base_joint_angle_deg[i] * kDegToRad;
     const double ap = g.platform_joint_angle_deg[i] * kDegToRad;
     j.base[i] = Vec3(g.base_radius_m * std::cos(ab), g.base_radius_m * std::sin(ab), 0.0);
-    j.platform[i] =
-        Vec3(g.platform_radius_m * std::cos(ap), g.platform_radius_m * std::sin(ap), 0.0);
+    j.platform[i] = Vec3(g.platform_radius_m * std::cos(ap), g.platform_radius_m * std::sin(ap), 0.0);
   }
   j.leg_min_m = g.leg_min_m;
   j.leg_max_m = g.leg_max_m;

@@ -10,11 +10,11 @@
 namespace stewart::model {
 
 struct Legs {
-  Mat3 rotation;                   // R(r)
-  Vec3 arm[params::kLegs];         // R p_i, the platform joint relative to t, in {B}
-  Vec3 unit[params::kLegs];        // n_i
-  Vec6 length_m;                   // s_i
-  Mat6 jacobian;                   // J (sdot = J nu)
+  Mat3 rotation;             // R(r)
+  Vec3 arm[params::kLegs];   // R p_i, the platform joint relative to t, in {B}
+  Vec3 unit[params::kLegs];  // n_i
+  Vec6 length_m;             // s_i
+  Mat6 jacobian;             // J (sdot = J nu)
 };
 
 // Fills `out` for pose q. A degenerate leg (s_i = 0) gets n_i = 0; callers that need n_i

@@ -24,8 +24,8 @@ inline constexpr double kRadToDeg = 180.0 / kPi;
 
 namespace idx {
 inline constexpr int kX = 0, kY = 1, kZ = 2, kRoll = 3, kPitch = 4, kYaw = 5;
-inline constexpr int kPose = 0;   // xi.segment<6>(kPose) = q
-inline constexpr int kRate = 6;   // xi.segment<6>(kRate) = qdot
+inline constexpr int kPose = 0;  // xi.segment<6>(kPose) = q
+inline constexpr int kRate = 6;  // xi.segment<6>(kRate) = qdot
 }  // namespace idx
 
 inline Mat3 skew(const Vec3& v) {

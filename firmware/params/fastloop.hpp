@@ -10,9 +10,9 @@ namespace stewart::params {
 inline constexpr int kFastChannels = 6;
 
 struct FastLoop {
-  int tick_hz;                  // fast-loop rate
-  int ticks_per_slow_step;      // the slow step runs every this many ticks
-  double stroke_m;              // potentiometer travel, retracted (0) to extended
+  int tick_hz;              // fast-loop rate
+  int ticks_per_slow_step;  // the slow step runs every this many ticks
+  double stroke_m;          // potentiometer travel, retracted (0) to extended
 
   // ADC: a code at or beyond these for open_pot_ticks ticks in a row means a broken wiper or
   // reference wire (the pot never reaches the rails: its end resistance keeps it off them).
@@ -26,14 +26,14 @@ struct FastLoop {
   int adc_code_retracted[kFastChannels];
   int adc_code_extended[kFastChannels];
 
-  double position_filter_hz;    // first-order low-pass on the calibrated stroke
-  double velocity_filter_hz;    // first-order low-pass on the differentiated position
+  double position_filter_hz;  // first-order low-pass on the calibrated stroke
+  double velocity_filter_hz;  // first-order low-pass on the differentiated position
 
-  double kp_duty_per_m;         // PI on the position error
+  double kp_duty_per_m;  // PI on the position error
   double ki_duty_per_m_s;
-  double kv_duty_per_m_s;       // on (slow-loop leg rate - filtered leg rate)
-  double duty_limit;            // |duty| at most this (L298N needs some off time)
-  double duty_slew_per_s;       // |change of duty| per second
+  double kv_duty_per_m_s;  // on (slow-loop leg rate - filtered leg rate)
+  double duty_limit;       // |duty| at most this (L298N needs some off time)
+  double duty_slew_per_s;  // |change of duty| per second
 
   // Holding: a leg whose setpoint is at rest (rate exactly 0) and that comes within
   // hold_enter_m of its reference gets zero duty (the self-locking screw holds it), its
@@ -41,29 +41,29 @@ struct FastLoop {
   double hold_enter_m;
   double hold_leave_m;
 
-  double soft_limit_margin_m;   // no push outwards within this of either end of the stroke
-  double tracking_error_limit_m;   // |reference - position| beyond this ...
-  int tracking_error_ticks;        // ... for this many ticks in a row: tracking fault
+  double soft_limit_margin_m;     // no push outwards within this of either end of the stroke
+  double tracking_error_limit_m;  // |reference - position| beyond this ...
+  int tracking_error_ticks;       // ... for this many ticks in a row: tracking fault
   // A stall is the same fault: |duty| at least stall_duty pushing towards the reference
   // for tracking_error_ticks in a row while the leg travels less than stall_travel_m (the
   // slow loop bounds how far its targets lead, so a jammed leg need not show a large
   // position error; the differentiated velocity is too noisy to judge this by).
   double stall_duty;
   double stall_travel_m;
-  int stale_setpoint_ticks;     // running this long without a fresh setpoint: fault
+  int stale_setpoint_ticks;  // running this long without a fresh setpoint: fault
 
-  int slow_overruns_to_fault;   // slow steps still running at the next due tick, in a row
-  int imu_timeout_ticks;        // no IMU frame for this long while running: fault
+  int slow_overruns_to_fault;  // slow steps still running at the next due tick, in a row
+  int imu_timeout_ticks;       // no IMU frame for this long while running: fault
 };
 
 inline constexpr FastLoop kFastLoop{
-    1000,   // docs/architecture.md 2
-    10,     // 100 Hz slow loop: dt_s = 0.01 s of both profiles
-    0.20,   // P16-P 200 mm stroke, docs/hardware.md
-    4095,   // 12-bit converter
-    40,     // within ~50 mV of 0 V: assumed, pot end resistance keeps a good wiper above
-    4055,   //   ~0.25 V and below ~4.75 V (docs/hardware.md: 5 V across the pot)
-    3,      // docs/architecture.md 3
+    1000,                                  // docs/architecture.md 2
+    10,                                    // 100 Hz slow loop: dt_s = 0.01 s of both profiles
+    0.20,                                  // P16-P 200 mm stroke, docs/hardware.md
+    4095,                                  // 12-bit converter
+    40,                                    // within ~50 mV of 0 V: assumed, pot end resistance keeps a good wiper above
+    4055,                                  //   ~0.25 V and below ~4.75 V (docs/hardware.md: 5 V across the pot)
+    3,                                     // docs/architecture.md 3
     {205, 205, 205, 205, 205, 205},        // 0.25 V: assumed until calibrated
     {3890, 3890, 3890, 3890, 3890, 3890},  // 4.75 V: assumed until calibrated
     15.0,   // ADC noise (1 LSB = 54 um rms) through kp would shake the legs; 15 Hz: 10 ms
@@ -92,15 +92,15 @@ inline constexpr FastLoop kFastLoop{
     // 200 um is 17 sigma of the noise, so only a real move or load takes it out.
     80e-6,
     200e-6,
-    0.002,  // 2 mm: beyond the 0.4 mm repeatability and 0.3 mm backlash, docs/hardware.md
-    0.010,  // 10 mm ...
-    200,    // ... for 0.2 s: far beyond any tracking transient of a healthy leg
-    0.5,    // half duty moves a free leg at 18 mm/s, 3.6 mm in 0.2 s ...
-    0.0005, // ... so less than 0.5 mm (10 codes) in that time: jammed or overloaded
-    50,     // five periods without a post: later than the overrun fault (at most four
-            //   periods after the last step), so a stuck slow loop is named as such
-    3,      // docs/architecture.md 2
-    100,    // 0.1 s: the HFI-A9 sends at ~150 Hz, so ~15 frames missing
+    0.002,   // 2 mm: beyond the 0.4 mm repeatability and 0.3 mm backlash, docs/hardware.md
+    0.010,   // 10 mm ...
+    200,     // ... for 0.2 s: far beyond any tracking transient of a healthy leg
+    0.5,     // half duty moves a free leg at 18 mm/s, 3.6 mm in 0.2 s ...
+    0.0005,  // ... so less than 0.5 mm (10 codes) in that time: jammed or overloaded
+    50,      // five periods without a post: later than the overrun fault (at most four
+             //   periods after the last step), so a stuck slow loop is named as such
+    3,       // docs/architecture.md 2
+    100,     // 0.1 s: the HFI-A9 sends at ~150 Hz, so ~15 frames missing
 };
 
 // The timing message (tick lateness and slow-step histograms) every this many slow steps:

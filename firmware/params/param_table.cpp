@@ -8,31 +8,55 @@ namespace {
 // Accessors, one per field (per channel or axis by template), so that the table stays a
 // constant array of plain rows.
 template <int I>
-double get_retracted(const RuntimeParams& r) { return r.fast.adc_code_retracted[I]; }
+double get_retracted(const RuntimeParams& r) {
+  return r.fast.adc_code_retracted[I];
+}
 template <int I>
-void set_retracted(RuntimeParams& r, double v) { r.fast.adc_code_retracted[I] = static_cast<int>(v); }
+void set_retracted(RuntimeParams& r, double v) {
+  r.fast.adc_code_retracted[I] = static_cast<int>(v);
+}
 template <int I>
-double get_extended(const RuntimeParams& r) { return r.fast.adc_code_extended[I]; }
+double get_extended(const RuntimeParams& r) {
+  return r.fast.adc_code_extended[I];
+}
 template <int I>
-void set_extended(RuntimeParams& r, double v) { r.fast.adc_code_extended[I] = static_cast<int>(v); }
+void set_extended(RuntimeParams& r, double v) {
+  r.fast.adc_code_extended[I] = static_cast<int>(v);
+}
 template <int I>
-double get_accel_sigma(const RuntimeParams& r) { return r.estimation.process_accel_sigma[I]; }
+double get_accel_sigma(const RuntimeParams& r) {
+  return r.estimation.process_accel_sigma[I];
+}
 template <int I>
-void set_accel_sigma(RuntimeParams& r, double v) { r.estimation.process_accel_sigma[I] = v; }
+void set_accel_sigma(RuntimeParams& r, double v) {
+  r.estimation.process_accel_sigma[I] = v;
+}
 template <int I>
-double get_accel_sigma_moving(const RuntimeParams& r) { return r.estimation.process_accel_sigma_moving[I]; }
+double get_accel_sigma_moving(const RuntimeParams& r) {
+  return r.estimation.process_accel_sigma_moving[I];
+}
 template <int I>
-void set_accel_sigma_moving(RuntimeParams& r, double v) { r.estimation.process_accel_sigma_moving[I] = v; }
+void set_accel_sigma_moving(RuntimeParams& r, double v) {
+  r.estimation.process_accel_sigma_moving[I] = v;
+}
 template <int I>
-double get_euler_variance(const RuntimeParams& r) { return r.estimation.euler_variance_rad2[I]; }
+double get_euler_variance(const RuntimeParams& r) {
+  return r.estimation.euler_variance_rad2[I];
+}
 template <int I>
-void set_euler_variance(RuntimeParams& r, double v) { r.estimation.euler_variance_rad2[I] = v; }
+void set_euler_variance(RuntimeParams& r, double v) {
+  r.estimation.euler_variance_rad2[I] = v;
+}
 template <int I>
-double get_rate_variance(const RuntimeParams& r) { return r.estimation.rate_variance_rad2_s2[I]; }
+double get_rate_variance(const RuntimeParams& r) {
+  return r.estimation.rate_variance_rad2_s2[I];
+}
 template <int I>
-void set_rate_variance(RuntimeParams& r, double v) { r.estimation.rate_variance_rad2_s2[I] = v; }
+void set_rate_variance(RuntimeParams& r, double v) {
+  r.estimation.rate_variance_rad2_s2[I] = v;
+}
 
-#define STEWART_FIELD(path)                                                   \
+#define STEWART_FIELD(path)                                                     \
   [](const RuntimeParams& r) -> double { return static_cast<double>(r.path); }, \
       [](RuntimeParams& r, double v) { r.path = static_cast<decltype(r.path)>(v); }
 
@@ -53,18 +77,30 @@ RuntimeParams default_runtime_params(const Profile& profile) noexcept {
 
 // Ids are the link's: rows may be added, never renumbered.
 const ParamInfo kParamTable[] = {
-    {0, "adc_code_retracted_0", ParamType::integer, "code", kCodeMin, kCodeMax, kNotRunning, kRetracted, get_retracted<0>, set_retracted<0>},
-    {1, "adc_code_retracted_1", ParamType::integer, "code", kCodeMin, kCodeMax, kNotRunning, kRetracted, get_retracted<1>, set_retracted<1>},
-    {2, "adc_code_retracted_2", ParamType::integer, "code", kCodeMin, kCodeMax, kNotRunning, kRetracted, get_retracted<2>, set_retracted<2>},
-    {3, "adc_code_retracted_3", ParamType::integer, "code", kCodeMin, kCodeMax, kNotRunning, kRetracted, get_retracted<3>, set_retracted<3>},
-    {4, "adc_code_retracted_4", ParamType::integer, "code", kCodeMin, kCodeMax, kNotRunning, kRetracted, get_retracted<4>, set_retracted<4>},
-    {5, "adc_code_retracted_5", ParamType::integer, "code", kCodeMin, kCodeMax, kNotRunning, kRetracted, get_retracted<5>, set_retracted<5>},
-    {6, "adc_code_extended_0", ParamType::integer, "code", kCodeMin, kCodeMax, kNotRunning, kExtended, get_extended<0>, set_extended<0>},
-    {7, "adc_code_extended_1", ParamType::integer, "code", kCodeMin, kCodeMax, kNotRunning, kExtended, get_extended<1>, set_extended<1>},
-    {8, "adc_code_extended_2", ParamType::integer, "code", kCodeMin, kCodeMax, kNotRunning, kExtended, get_extended<2>, set_extended<2>},
-    {9, "adc_code_extended_3", ParamType::integer, "code", kCodeMin, kCodeMax, kNotRunning, kExtended, get_extended<3>, set_extended<3>},
-    {10, "adc_code_extended_4", ParamType::integer, "code", kCodeMin, kCodeMax, kNotRunning, kExtended, get_extended<4>, set_extended<4>},
-    {11, "adc_code_extended_5", ParamType::integer, "code", kCodeMin, kCodeMax, kNotRunning, kExtended, get_extended<5>, set_extended<5>},
+    {0, "adc_code_retracted_0", ParamType::integer, "code", kCodeMin, kCodeMax, kNotRunning, kRetracted,
+     get_retracted<0>, set_retracted<0>},
+    {1, "adc_code_retracted_1", ParamType::integer, "code", kCodeMin, kCodeMax, kNotRunning, kRetracted,
+     get_retracted<1>, set_retracted<1>},
+    {2, "adc_code_retracted_2", ParamType::integer, "code", kCodeMin, kCodeMax, kNotRunning, kRetracted,
+     get_retracted<2>, set_retracted<2>},
+    {3, "adc_code_retracted_3", ParamType::integer, "code", kCodeMin, kCodeMax, kNotRunning, kRetracted,
+     get_retracted<3>, set_retracted<3>},
+    {4, "adc_code_retracted_4", ParamType::integer, "code", kCodeMin, kCodeMax, kNotRunning, kRetracted,
+     get_retracted<4>, set_retracted<4>},
+    {5, "adc_code_retracted_5", ParamType::integer, "code", kCodeMin, kCodeMax, kNotRunning, kRetracted,
+     get_retracted<5>, set_retracted<5>},
+    {6, "adc_code_extended_0", ParamType::integer, "code", kCodeMin, kCodeMax, kNotRunning, kExtended, get_extended<0>,
+     set_extended<0>},
+    {7, "adc_code_extended_1", ParamType::integer, "code", kCodeMin, kCodeMax, kNotRunning, kExtended, get_extended<1>,
+     set_extended<1>},
+    {8, "adc_code_extended_2", ParamType::integer, "code", kCodeMin, kCodeMax, kNotRunning, kExtended, get_extended<2>,
+     set_extended<2>},
+    {9, "adc_code_extended_3", ParamType::integer, "code", kCodeMin, kCodeMax, kNotRunning, kExtended, get_extended<3>,
+     set_extended<3>},
+    {10, "adc_code_extended_4", ParamType::integer, "code", kCodeMin, kCodeMax, kNotRunning, kExtended, get_extended<4>,
+     set_extended<4>},
+    {11, "adc_code_extended_5", ParamType::integer, "code", kCodeMin, kCodeMax, kNotRunning, kExtended, get_extended<5>,
+     set_extended<5>},
     {20, "position_filter_hz", ParamType::real, "Hz", 1.0, 200.0, kNotRunning,
      "cut-off of the fast loop's low-pass on the calibrated stroke", STEWART_FIELD(fast.position_filter_hz)},
     {21, "velocity_filter_hz", ParamType::real, "Hz", 1.0, 200.0, kNotRunning,
@@ -75,10 +111,10 @@ const ParamInfo kParamTable[] = {
      "integral gain of the leg position loop", STEWART_FIELD(fast.ki_duty_per_m_s)},
     {24, "kv_duty_per_m_s", ParamType::real, "s/m", 0.0, 255.0, kCompiledIn,
      "gain on the slow loop's leg rate less the filtered leg rate", STEWART_FIELD(fast.kv_duty_per_m_s)},
-    {25, "duty_limit", ParamType::real, "1", 0.05, 0.99, kCompiledIn,
-     "largest |duty| the fast loop commands", STEWART_FIELD(fast.duty_limit)},
-    {26, "duty_slew_per_s", ParamType::real, "1/s", 1.0, 1000.0, kCompiledIn,
-     "largest change of duty per second", STEWART_FIELD(fast.duty_slew_per_s)},
+    {25, "duty_limit", ParamType::real, "1", 0.05, 0.99, kCompiledIn, "largest |duty| the fast loop commands",
+     STEWART_FIELD(fast.duty_limit)},
+    {26, "duty_slew_per_s", ParamType::real, "1/s", 1.0, 1000.0, kCompiledIn, "largest change of duty per second",
+     STEWART_FIELD(fast.duty_slew_per_s)},
     {30, "soft_limit_margin_m", ParamType::real, "m", 0.0, 0.05, kNotRunning,
      "no push outwards within this of either end of the stroke", STEWART_FIELD(fast.soft_limit_margin_m)},
     {31, "tracking_error_limit_m", ParamType::real, "m", 0.001, 0.1, kNotRunning,
@@ -89,8 +125,7 @@ const ParamInfo kParamTable[] = {
     {33, "stall_duty", ParamType::real, "1", 0.05, 0.99, kNotRunning,
      "a push at least this strong towards the reference ...", STEWART_FIELD(fast.stall_duty)},
     {34, "stall_travel_m", ParamType::real, "m", 0.0001, 0.02, kNotRunning,
-     "... that moves the leg less than this in tracking_error_ticks is a stall",
-     STEWART_FIELD(fast.stall_travel_m)},
+     "... that moves the leg less than this in tracking_error_ticks is a stall", STEWART_FIELD(fast.stall_travel_m)},
     {40, "ekf_leg_variance_m2", ParamType::real, "m^2", 1e-12, 100.0, kNotRunning,
      "EKF measurement noise of each leg length", STEWART_FIELD(estimation.leg_variance_m2)},
     {41, "ekf_euler_variance_roll", ParamType::real, "rad^2", 1e-12, 100.0, kNotRunning,
@@ -105,24 +140,35 @@ const ParamInfo kParamTable[] = {
      "EKF measurement noise of the gyro's y rate", get_rate_variance<1>, set_rate_variance<1>},
     {46, "ekf_rate_variance_z", ParamType::real, "rad^2/s^2", 1e-12, 100.0, kNotRunning,
      "EKF measurement noise of the gyro's z rate", get_rate_variance<2>, set_rate_variance<2>},
-    {50, "ekf_accel_sigma_x", ParamType::real, "m/s^2", 0.0, 100.0, kNotRunning, kSigma, get_accel_sigma<0>, set_accel_sigma<0>},
-    {51, "ekf_accel_sigma_y", ParamType::real, "m/s^2", 0.0, 100.0, kNotRunning, kSigma, get_accel_sigma<1>, set_accel_sigma<1>},
-    {52, "ekf_accel_sigma_z", ParamType::real, "m/s^2", 0.0, 100.0, kNotRunning, kSigma, get_accel_sigma<2>, set_accel_sigma<2>},
-    {53, "ekf_accel_sigma_roll", ParamType::real, "rad/s^2", 0.0, 1000.0, kNotRunning, kSigma, get_accel_sigma<3>, set_accel_sigma<3>},
-    {54, "ekf_accel_sigma_pitch", ParamType::real, "rad/s^2", 0.0, 1000.0, kNotRunning, kSigma, get_accel_sigma<4>, set_accel_sigma<4>},
-    {55, "ekf_accel_sigma_yaw", ParamType::real, "rad/s^2", 0.0, 1000.0, kNotRunning, kSigma, get_accel_sigma<5>, set_accel_sigma<5>},
-    {56, "ekf_accel_sigma_moving_x", ParamType::real, "m/s^2", 0.0, 100.0, kNotRunning, kSigmaMoving, get_accel_sigma_moving<0>, set_accel_sigma_moving<0>},
-    {57, "ekf_accel_sigma_moving_y", ParamType::real, "m/s^2", 0.0, 100.0, kNotRunning, kSigmaMoving, get_accel_sigma_moving<1>, set_accel_sigma_moving<1>},
-    {58, "ekf_accel_sigma_moving_z", ParamType::real, "m/s^2", 0.0, 100.0, kNotRunning, kSigmaMoving, get_accel_sigma_moving<2>, set_accel_sigma_moving<2>},
-    {59, "ekf_accel_sigma_moving_roll", ParamType::real, "rad/s^2", 0.0, 1000.0, kNotRunning, kSigmaMoving, get_accel_sigma_moving<3>, set_accel_sigma_moving<3>},
-    {60, "ekf_accel_sigma_moving_pitch", ParamType::real, "rad/s^2", 0.0, 1000.0, kNotRunning, kSigmaMoving, get_accel_sigma_moving<4>, set_accel_sigma_moving<4>},
-    {61, "ekf_accel_sigma_moving_yaw", ParamType::real, "rad/s^2", 0.0, 1000.0, kNotRunning, kSigmaMoving, get_accel_sigma_moving<5>, set_accel_sigma_moving<5>},
+    {50, "ekf_accel_sigma_x", ParamType::real, "m/s^2", 0.0, 100.0, kNotRunning, kSigma, get_accel_sigma<0>,
+     set_accel_sigma<0>},
+    {51, "ekf_accel_sigma_y", ParamType::real, "m/s^2", 0.0, 100.0, kNotRunning, kSigma, get_accel_sigma<1>,
+     set_accel_sigma<1>},
+    {52, "ekf_accel_sigma_z", ParamType::real, "m/s^2", 0.0, 100.0, kNotRunning, kSigma, get_accel_sigma<2>,
+     set_accel_sigma<2>},
+    {53, "ekf_accel_sigma_roll", ParamType::real, "rad/s^2", 0.0, 1000.0, kNotRunning, kSigma, get_accel_sigma<3>,
+     set_accel_sigma<3>},
+    {54, "ekf_accel_sigma_pitch", ParamType::real, "rad/s^2", 0.0, 1000.0, kNotRunning, kSigma, get_accel_sigma<4>,
+     set_accel_sigma<4>},
+    {55, "ekf_accel_sigma_yaw", ParamType::real, "rad/s^2", 0.0, 1000.0, kNotRunning, kSigma, get_accel_sigma<5>,
+     set_accel_sigma<5>},
+    {56, "ekf_accel_sigma_moving_x", ParamType::real, "m/s^2", 0.0, 100.0, kNotRunning, kSigmaMoving,
+     get_accel_sigma_moving<0>, set_accel_sigma_moving<0>},
+    {57, "ekf_accel_sigma_moving_y", ParamType::real, "m/s^2", 0.0, 100.0, kNotRunning, kSigmaMoving,
+     get_accel_sigma_moving<1>, set_accel_sigma_moving<1>},
+    {58, "ekf_accel_sigma_moving_z", ParamType::real, "m/s^2", 0.0, 100.0, kNotRunning, kSigmaMoving,
+     get_accel_sigma_moving<2>, set_accel_sigma_moving<2>},
+    {59, "ekf_accel_sigma_moving_roll", ParamType::real, "rad/s^2", 0.0, 1000.0, kNotRunning, kSigmaMoving,
+     get_accel_sigma_moving<3>, set_accel_sigma_moving<3>},
+    {60, "ekf_accel_sigma_moving_pitch", ParamType::real, "rad/s^2", 0.0, 1000.0, kNotRunning, kSigmaMoving,
+     get_accel_sigma_moving<4>, set_accel_sigma_moving<4>},
+    {61, "ekf_accel_sigma_moving_yaw", ParamType::real, "rad/s^2", 0.0, 1000.0, kNotRunning, kSigmaMoving,
+     get_accel_sigma_moving<5>, set_accel_sigma_moving<5>},
     {62, "ekf_moving_leg_speed_m_s", ParamType::real, "m/s", 0.0, 0.1, kNotRunning,
      "leg speed at which the EKF's process noise reaches its moving value",
      STEWART_FIELD(estimation.moving_leg_speed_m_s)},
     {70, "link_loss_timeout_ms", ParamType::integer, "ms", 100.0, 5000.0, kAnyMode,
-     "running without a valid heartbeat for this long: hold, ramp down, disarm",
-     STEWART_FIELD(link_loss_timeout_ms)},
+     "running without a valid heartbeat for this long: hold, ramp down, disarm", STEWART_FIELD(link_loss_timeout_ms)},
 };
 const std::size_t kParamCount = sizeof kParamTable / sizeof kParamTable[0];
 

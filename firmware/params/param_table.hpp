@@ -59,13 +59,13 @@ struct ParamInfo {
   const char* unit;
   double min;
   double max;
-  std::uint8_t modes;     // kIn* bits: where a set is accepted
+  std::uint8_t modes;  // kIn* bits: where a set is accepted
   const char* meaning;
   double (*get)(const RuntimeParams&);
   void (*set)(RuntimeParams&, double);
 };
 
-inline constexpr std::size_t kParamNameMax = 31;   // longest name, without the NUL
+inline constexpr std::size_t kParamNameMax = 31;  // longest name, without the NUL
 inline constexpr std::size_t kParamUnitMax = 11;
 
 extern const ParamInfo kParamTable[];

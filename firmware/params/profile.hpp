@@ -13,41 +13,41 @@ namespace stewart::params {
 inline constexpr int kLegs = 6;
 
 struct Geometry {
-  double base_radius_m;                 // r_b
-  double platform_radius_m;             // r_p
-  double base_joint_angle_deg[kLegs];   // b_i on {B}
+  double base_radius_m;                    // r_b
+  double platform_radius_m;                // r_p
+  double base_joint_angle_deg[kLegs];      // b_i on {B}
   double platform_joint_angle_deg[kLegs];  // p_i on {P}
-  double home_z_m;                      // home pose: platform parallel, centred, at this height
-  double leg_min_m;                     // joint to joint, fully retracted
-  double leg_max_m;                     // fully extended
+  double home_z_m;                         // home pose: platform parallel, centred, at this height
+  double leg_min_m;                        // joint to joint, fully retracted
+  double leg_max_m;                        // fully extended
 };
 
 struct MassProperties {
-  double platform_mass_kg;               // m_p
-  double platform_inertia_kg_m2[3][3];   // I_p about the platform origin, in {P}
-  double control_point_m[3];             // c_p in {P}
-  double bottom_mass_kg;                 // m_b, leg part fixed to the base joint
-  double bottom_com_m;                   // l_b, from the base joint
-  double top_mass_kg;                    // m_t, leg part fixed to the platform joint
-  double top_com_m;                      // l_t, from the platform joint
-  double bottom_inertia_kg_m2;           // transverse inertia of each part about its CoM
-  double top_inertia_kg_m2;              //   (axial inertia is zero in the model)
+  double platform_mass_kg;              // m_p
+  double platform_inertia_kg_m2[3][3];  // I_p about the platform origin, in {P}
+  double control_point_m[3];            // c_p in {P}
+  double bottom_mass_kg;                // m_b, leg part fixed to the base joint
+  double bottom_com_m;                  // l_b, from the base joint
+  double top_mass_kg;                   // m_t, leg part fixed to the platform joint
+  double top_com_m;                     // l_t, from the platform joint
+  double bottom_inertia_kg_m2;          // transverse inertia of each part about its CoM
+  double top_inertia_kg_m2;             //   (axial inertia is zero in the model)
   double gravity_m_s2;
   // The paper's printed leg kinetic energy omits 1/2 m_b v_b^T v_b (docs/architecture.md 5).
   bool bottom_translational_energy;
 };
 
 struct Control {
-  double state_weight[12];   // N = diag(...), over [q, qdot] with Euler rates
-  double input_weight[6];    // O = diag(...)
-  bool discrete_lqr;         // DARE on the sampled double integrator, else CARE
+  double state_weight[12];     // N = diag(...), over [q, qdot] with Euler rates
+  double input_weight[6];      // O = diag(...)
+  bool discrete_lqr;           // DARE on the sampled double integrator, else CARE
   bool reference_feedforward;  // add qddot_des to the virtual input
-  double force_limit_n;      // |F_i| the actuator can deliver
+  double force_limit_n;        // |F_i| the actuator can deliver
   // The commanded state (what the legs are told to do, integrated from the virtual input)
   // may lead the estimate by at most this much: the anti-windup of that integrator.
-  double command_lead_m;         // x, y, z
-  double command_lead_rad;       // roll, pitch, yaw
-  double command_lead_m_s;       // their rates
+  double command_lead_m;    // x, y, z
+  double command_lead_rad;  // roll, pitch, yaw
+  double command_lead_m_s;  // their rates
   double command_lead_rad_s;
   // Holding a reference at rest: once the estimate and the commanded state are within
   // hold_enter of the reference's pose (per axis) and the commanded rates within
@@ -81,35 +81,35 @@ struct Estimation {
   double process_accel_sigma[6];
   double process_accel_sigma_moving[6];
   double moving_leg_speed_m_s;
-  double leg_variance_m2;        // R of the leg-length block (each leg)
-  double euler_variance_rad2[3]; // R of the Euler-angle block
+  double leg_variance_m2;           // R of the leg-length block (each leg)
+  double euler_variance_rad2[3];    // R of the Euler-angle block
   double rate_variance_rad2_s2[3];  // R of the body-rate block
-  double initial_variance[12];   // P_0 = diag(...)
-  double gate_legs;              // chi-square gate, 6 degrees of freedom
-  double gate_euler;             // 3 degrees of freedom
-  double gate_rates;             // 3 degrees of freedom
+  double initial_variance[12];      // P_0 = diag(...)
+  double gate_legs;                 // chi-square gate, 6 degrees of freedom
+  double gate_euler;                // 3 degrees of freedom
+  double gate_rates;                // 3 degrees of freedom
 };
 
 struct Actuator {
-  double supply_v;               // H-bridge supply
-  double bridge_drop_v;          // L298N saturation drop at about 1 A
-  double resistance_ohm;         // motor terminal resistance R
-  double back_emf_v_s_m;         // k_e, volts per (m/s) of leg speed
-  double force_constant_n_a;     // k_f, newtons per ampere
-  double max_speed_m_s;          // no-load speed at the supply voltage
-  double backdrive_force_n;      // axial load that turns the lead screw; below it the screw
-                                 //   is self-locking: a load never moves the leg by itself
+  double supply_v;            // H-bridge supply
+  double bridge_drop_v;       // L298N saturation drop at about 1 A
+  double resistance_ohm;      // motor terminal resistance R
+  double back_emf_v_s_m;      // k_e, volts per (m/s) of leg speed
+  double force_constant_n_a;  // k_f, newtons per ampere
+  double max_speed_m_s;       // no-load speed at the supply voltage
+  double backdrive_force_n;   // axial load that turns the lead screw; below it the screw
+                              //   is self-locking: a load never moves the leg by itself
 };
 
 struct ForwardKinematics {
   int max_iterations;
-  double tolerance_m;            // converged when every |residual| is below this
-  double min_height_m;           // a solution below this z is the mirror pose: rejected
+  double tolerance_m;   // converged when every |residual| is below this
+  double min_height_m;  // a solution below this z is the mirror pose: rejected
 };
 
 struct Profile {
   const char* name;
-  double dt_s;                   // slow-loop period
+  double dt_s;  // slow-loop period
   Geometry geometry;
   MassProperties mass;
   Control control;

@@ -8,25 +8,25 @@ namespace {
 // Shared by both profiles: the platform as the paper describes it (section II, eq. 1) and
 // docs/architecture.md section 5, plus the assumed values of docs/hardware.md.
 constexpr Geometry kGeometry{
-    0.20,                                   // r_b, paper
-    0.16,                                   // r_p, paper
+    0.20,                                       // r_b, paper
+    0.16,                                       // r_p, paper
     {-20.0, 20.0, 100.0, 140.0, 220.0, 260.0},  // docs/architecture.md 5
     {-40.0, 40.0, 80.0, 160.0, 200.0, 280.0},   // docs/architecture.md 5
-    0.32,                                   // paper section V, xi_0
-    0.30,                                   // assumed: docs/hardware.md (retracted length)
-    0.50,                                   // assumed: retracted + 200 mm stroke
+    0.32,                                       // paper section V, xi_0
+    0.30,                                       // assumed: docs/hardware.md (retracted length)
+    0.50,                                       // assumed: retracted + 200 mm stroke
 };
 
-constexpr double kBottomMass = 0.1187;   // paper
-constexpr double kBottomCom = 0.13861;   // paper
-constexpr double kTopMass = 0.027;       // paper
-constexpr double kTopCom = 0.1;          // paper
+constexpr double kBottomMass = 0.1187;  // paper
+constexpr double kBottomCom = 0.13861;  // paper
+constexpr double kTopMass = 0.027;      // paper
+constexpr double kTopCom = 0.1;         // paper
 
 constexpr MassProperties mass_properties(bool bottom_translational_energy) {
   return MassProperties{
-      0.528,                                                  // m_p, paper
+      0.528,                                                         // m_p, paper
       {{0.03, 0.01, 0.01}, {0.01, 0.03, 0.01}, {0.01, 0.01, 0.02}},  // I_p, paper eq. 1
-      {0.0, 0.0, 0.0},                                        // c_p: assumed, docs/hardware.md
+      {0.0, 0.0, 0.0},                                               // c_p: assumed, docs/hardware.md
       kBottomMass,
       kBottomCom,
       kTopMass,
@@ -39,13 +39,13 @@ constexpr MassProperties mass_properties(bool bottom_translational_energy) {
 }
 
 constexpr Actuator kActuator{
-    12.0,     // supply: the actuator's rated voltage (paper BoM: 6-16 V supply)
-    2.5,      // L298N drop at 1 A (1.35 V source + 1.2 V sink), docs/hardware.md
-    12.0,     // R = 12 V / 1 A stall current, docs/hardware.md
-    261.0,    // k_e = 12 V / 0.046 m/s, docs/hardware.md
-    100.0,    // k_f = 100 N / 1 A, docs/hardware.md
-    0.046,    // no-load speed at 12 V, P16 datasheet 22:1
-    35.0,     // back-drive force, docs/hardware.md (assumed there)
+    12.0,   // supply: the actuator's rated voltage (paper BoM: 6-16 V supply)
+    2.5,    // L298N drop at 1 A (1.35 V source + 1.2 V sink), docs/hardware.md
+    12.0,   // R = 12 V / 1 A stall current, docs/hardware.md
+    261.0,  // k_e = 12 V / 0.046 m/s, docs/hardware.md
+    100.0,  // k_f = 100 N / 1 A, docs/hardware.md
+    0.046,  // no-load speed at 12 V, P16 datasheet 22:1
+    35.0,   // back-drive force, docs/hardware.md (assumed there)
 };
 
 // Holding still, the same in both profiles. Within hold_enter of the reference the command
@@ -62,9 +62,9 @@ struct HoldTolerances {
 constexpr HoldTolerances kHold{0.6e-3, 3e-3, 1e-3, 5e-3, 1e-3, 5e-3};
 
 constexpr ForwardKinematics kFk{
-    50,       // Newton converges in < 10 from the home guess; 50 covers far guesses
-    1e-11,    // leg residual, m: three orders below the 1e-9 m the tests demand
-    0.10,     // z below 10 cm cannot be reached (legs >= 0.30 m): the mirror solution
+    50,     // Newton converges in < 10 from the home guess; 50 covers far guesses
+    1e-11,  // leg residual, m: three orders below the 1e-9 m the tests demand
+    0.10,   // z below 10 cm cannot be reached (legs >= 0.30 m): the mirror solution
 };
 
 }  // namespace
@@ -79,13 +79,20 @@ const Profile kPaper{
         {10, 10, 10, 10, 10, 10},                     // O = 10 I
         false,                                        // continuous LQR (CARE), paper
         false,                                        // eq. 12 has no feed-forward
-        100.0,  // stall force at 12 V, docs/hardware.md (assumed)
+        100.0,                                        // stall force at 12 V, docs/hardware.md (assumed)
         // The paper drove force (LabVIEW); our lead-screw legs are velocity sources, so
         // the commanded state is integrated (docs/model.md) and bounded: 5 mm / 0.02 rad
         // of lead (together at most ~8 mm on a leg, inside the 10 mm tracking watchdog),
         // 20 mm/s / 0.1 rad/s in rate.
-        0.005, 0.02, 0.020, 0.10,
-        kHold.enter_m, kHold.enter_rad, kHold.enter_m_s, kHold.enter_rad_s, kHold.leave_m,
+        0.005,
+        0.02,
+        0.020,
+        0.10,
+        kHold.enter_m,
+        kHold.enter_rad,
+        kHold.enter_m_s,
+        kHold.enter_rad_s,
+        kHold.leave_m,
         kHold.leave_rad,
     },
     Estimation{
@@ -101,7 +108,9 @@ const Profile kPaper{
         {1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01},  // 1e-2 diag(100.., 1..)
         // Gates are this project's (the paper has none); with the paper's R they
         // practically never fire. 99.9 % chi-square quantiles.
-        22.458, 16.266, 16.266,
+        22.458,
+        16.266,
+        16.266,
     },
     kActuator,
     kFk,
@@ -126,8 +135,15 @@ const Profile kDefault{
         // lag eq. 12 leaves (the paper's 0.13 tracking error on the sinusoid).
         true,
         100.0,
-        0.005, 0.02, 0.020, 0.10,  // as paper
-        kHold.enter_m, kHold.enter_rad, kHold.enter_m_s, kHold.enter_rad_s, kHold.leave_m,
+        0.005,
+        0.02,
+        0.020,
+        0.10,  // as paper
+        kHold.enter_m,
+        kHold.enter_rad,
+        kHold.enter_m_s,
+        kHold.enter_rad_s,
+        kHold.leave_m,
         kHold.leave_rad,
     },
     Estimation{
@@ -159,7 +175,9 @@ const Profile kDefault{
         // The initial pose comes from forward kinematics of the measured legs: 1 cm and
         // 0.02 rad; the platform starts at rest: 0.05 m/s and 0.1 rad/s.
         {1e-4, 1e-4, 1e-4, 4e-4, 4e-4, 4e-4, 2.5e-3, 2.5e-3, 2.5e-3, 1e-2, 1e-2, 1e-2},
-        22.458, 16.266, 16.266,
+        22.458,
+        16.266,
+        16.266,
     },
     kActuator,
     kFk,

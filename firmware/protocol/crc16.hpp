@@ -16,8 +16,7 @@ namespace stewart::protocol {
 constexpr std::uint16_t crc16_modbus_update_bitwise(std::uint16_t crc, std::uint8_t b) noexcept {
   crc = static_cast<std::uint16_t>(crc ^ b);
   for (int bit = 0; bit < 8; ++bit) {
-    crc = (crc & 1U) != 0U ? static_cast<std::uint16_t>((crc >> 1) ^ 0xA001U)
-                           : static_cast<std::uint16_t>(crc >> 1);
+    crc = (crc & 1U) != 0U ? static_cast<std::uint16_t>((crc >> 1) ^ 0xA001U) : static_cast<std::uint16_t>(crc >> 1);
   }
   return crc;
 }

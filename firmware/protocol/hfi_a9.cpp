@@ -45,8 +45,7 @@ void HfiA9Decoder::skip_one() noexcept {
 bool HfiA9Decoder::scan(HfiFrame& out) noexcept {
   const ByteWindow<kHfiLongFrame>& w = window_;
   while (w.size() > 0) {  // each pass drops at least one byte or returns
-    if (w[0] != kSync0 || (w.size() >= 2 && w[1] != kSync1) ||
-        (w.size() >= 3 && frame_length(w[2]) == 0)) {
+    if (w[0] != kSync0 || (w.size() >= 2 && w[1] != kSync1) || (w.size() >= 3 && frame_length(w[2]) == 0)) {
       skip_one();
       continue;
     }

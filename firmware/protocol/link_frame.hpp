@@ -17,15 +17,14 @@ inline constexpr std::size_t kLinkMaxFrame = kLinkMaxPayload + 2 + (kLinkMaxPayl
 
 // Encodes one frame (delimiter included). Returns its length, or 0 if the payload is longer
 // than kLinkMaxPayload or `size` is too small.
-std::size_t encode_link_frame(const std::uint8_t* payload, std::size_t n, std::uint8_t* out,
-                              std::size_t size) noexcept;
+std::size_t encode_link_frame(const std::uint8_t* payload, std::size_t n, std::uint8_t* out, std::size_t size) noexcept;
 
 struct LinkCounters {
   std::uint32_t frames = 0;
   std::uint32_t crc_errors = 0;
-  std::uint32_t malformed = 0;   // COBS that cannot be decoded, or shorter than the CRC
-  std::uint32_t oversized = 0;   // more bytes than a frame can have before the delimiter
-  std::uint32_t empty = 0;       // delimiters with nothing before them (idle line)
+  std::uint32_t malformed = 0;  // COBS that cannot be decoded, or shorter than the CRC
+  std::uint32_t oversized = 0;  // more bytes than a frame can have before the delimiter
+  std::uint32_t empty = 0;      // delimiters with nothing before them (idle line)
 };
 
 class LinkDecoder {

@@ -16,8 +16,8 @@ void header(ByteWriter& w, MsgType t, std::uint16_t seq) noexcept {
 }
 
 bool is_command(MsgType t) noexcept {
-  return (t >= MsgType::arm && t <= MsgType::clear_fault) ||
-         (t >= MsgType::param_list && t <= MsgType::calibrate) || t == MsgType::provision_key;
+  return (t >= MsgType::arm && t <= MsgType::clear_fault) || (t >= MsgType::param_list && t <= MsgType::calibrate) ||
+         t == MsgType::provision_key;
 }
 
 bool is_reply(MsgType t) noexcept { return t == MsgType::ack || t == MsgType::nack; }

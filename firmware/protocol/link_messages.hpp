@@ -86,11 +86,11 @@ inline Command make_command(MsgType t) noexcept {
 }
 
 struct Reply {
-  MsgType type;            // ack or nack
-  std::uint16_t seq;       // this message's own number
-  MsgType command;         // what it answers
+  MsgType type;       // ack or nack
+  std::uint16_t seq;  // this message's own number
+  MsgType command;    // what it answers
   std::uint16_t command_seq;
-  NackReason reason;       // none for an ack
+  NackReason reason;  // none for an ack
   // The platform's boot session (signed_command.hpp; 0 without a key), which a host's
   // signer signs its next commands for.
   std::uint32_t session;
@@ -100,24 +100,24 @@ inline constexpr int kTelemetryCounters = 20;
 
 struct Telemetry {
   std::uint16_t seq;
-  std::uint32_t time_ms;        // since boot (tick count)
-  std::uint8_t mode;            // runtime::Mode
-  std::uint8_t controller;      // ControllerId
-  std::uint8_t scenario;        // ScenarioId
-  std::uint32_t faults;         // runtime::FaultBit flags
-  float estimate[12];           // xi_hat: pose (m, rad) and Euler rates
-  float reference[12];          // xi_des
-  float legs_m[6];              // measured (filtered) leg lengths
+  std::uint32_t time_ms;    // since boot (tick count)
+  std::uint8_t mode;        // runtime::Mode
+  std::uint8_t controller;  // ControllerId
+  std::uint8_t scenario;    // ScenarioId
+  std::uint32_t faults;     // runtime::FaultBit flags
+  float estimate[12];       // xi_hat: pose (m, rad) and Euler rates
+  float reference[12];      // xi_des
+  float legs_m[6];          // measured (filtered) leg lengths
   std::int16_t duty_q15[6];
-  float force_n[6];             // commanded leg forces (0 for the kinematic baseline)
+  float force_n[6];                            // commanded leg forces (0 for the kinematic baseline)
   std::uint32_t counters[kTelemetryCounters];  // runtime::Counter order
   std::uint32_t fast_last_ns, fast_max_ns, slow_last_ns, slow_max_ns;
-  std::uint8_t link_flags;      // kLinkFlag* below
-  std::uint32_t link_loss_ms;   // when the last link-loss stop began (time_ms; 0: never)
+  std::uint8_t link_flags;         // kLinkFlag* below
+  std::uint32_t link_loss_ms;      // when the last link-loss stop began (time_ms; 0: never)
   std::uint32_t heartbeat_age_ms;  // since the last valid heartbeat; 0xFFFFFFFF: none yet
-  std::uint8_t param_load;      // runtime::ImageLoad of the image read at boot
-  std::uint8_t params_unsaved;  // 1: a value changed since the last save (or load)
-  std::uint32_t param_seq;      // sequence number of the image last loaded or saved
+  std::uint8_t param_load;         // runtime::ImageLoad of the image read at boot
+  std::uint8_t params_unsaved;     // 1: a value changed since the last save (or load)
+  std::uint32_t param_seq;         // sequence number of the image last loaded or saved
   // The last calibration since boot (runtime/calibration_routine.hpp): CalPhase, CalReason,
   // bit i = leg i found its stop in the current direction, CalLegResult per leg, and the
   // codes measured at each end (0: not yet).
@@ -131,9 +131,9 @@ struct Telemetry {
   std::uint32_t session;
 };
 
-inline constexpr std::uint8_t kLinkFlagKey = 1U << 0;        // a signing key is provisioned
-inline constexpr std::uint8_t kLinkFlagInsecure = 1U << 1;   // started --insecure: unsigned accepted
-inline constexpr std::uint8_t kLinkFlagStopping = 1U << 2;   // the link-loss stop is under way
+inline constexpr std::uint8_t kLinkFlagKey = 1U << 0;            // a signing key is provisioned
+inline constexpr std::uint8_t kLinkFlagInsecure = 1U << 1;       // started --insecure: unsigned accepted
+inline constexpr std::uint8_t kLinkFlagStopping = 1U << 2;       // the link-loss stop is under way
 inline constexpr std::uint8_t kLinkFlagSessionStored = 1U << 3;  // this boot's session is stored: commands are taken
 
 // The timing message: the board's tick lateness (how long after its deadline the tick
@@ -142,15 +142,15 @@ inline constexpr std::uint8_t kLinkFlagSessionStored = 1U << 3;  // this boot's 
 inline constexpr int kTimingBuckets = 16;
 
 struct TimingField {
-  std::uint32_t count;   // samples since boot
+  std::uint32_t count;  // samples since boot
   std::uint32_t max_ns;
   std::uint32_t bucket[kTimingBuckets];
 };
 
 struct Timing {
   std::uint16_t seq;
-  std::uint32_t time_ms;        // since boot (tick count)
-  std::uint8_t tick_measured;   // 1: this board measures its tick's lateness (else tick_late is 0)
+  std::uint32_t time_ms;       // since boot (tick count)
+  std::uint8_t tick_measured;  // 1: this board measures its tick's lateness (else tick_late is 0)
   TimingField tick_late;
   TimingField slow_run;
 };
@@ -161,10 +161,10 @@ inline constexpr std::size_t kParamUnitField = 12;
 
 struct ParamEntry {
   std::uint16_t id;
-  std::uint8_t type;        // params::ParamType
-  std::uint8_t modes;       // params::kIn* bits
+  std::uint8_t type;   // params::ParamType
+  std::uint8_t modes;  // params::kIn* bits
   double value, default_value, min, max;
-  std::uint8_t modified;    // value != default
+  std::uint8_t modified;  // value != default
   char name[kParamNameField];
   char unit[kParamUnitField];
 };
@@ -172,9 +172,9 @@ struct ParamEntry {
 struct ParamPage {
   std::uint16_t seq;
   std::uint16_t command_seq;
-  std::uint16_t total;      // rows in the table
-  std::uint16_t first;      // index of entry[0]
-  std::uint8_t count;       // valid entries (the rest are zero)
+  std::uint16_t total;  // rows in the table
+  std::uint16_t first;  // index of entry[0]
+  std::uint8_t count;   // valid entries (the rest are zero)
   ParamEntry entry[kParamPageEntries];
 };
 
@@ -238,18 +238,18 @@ namespace stewart::protocol {
 // type; message_size is the same, out of line.
 constexpr std::size_t wire_size_of(MsgType t) noexcept {
   switch (t) {
-#define STEWART_COMMAND_SIZE(name, code, body, what) \
-  case MsgType::name: {                             \
-    const Command* msg = nullptr;                   \
-    (void)msg;                                      \
+#define STEWART_COMMAND_SIZE(name, code, body, what)    \
+  case MsgType::name: {                                 \
+    const Command* msg = nullptr;                       \
+    (void)msg;                                          \
     return kLinkHeaderSize + 0 body(STEWART_WIRE_SIZE); \
   }
     STEWART_LINK_COMMANDS(STEWART_COMMAND_SIZE)
 #undef STEWART_COMMAND_SIZE
-#define STEWART_REPORT_SIZE(name, code, S, body, what) \
-  case MsgType::name: {                               \
-    const S* msg = nullptr;                           \
-    (void)msg;                                        \
+#define STEWART_REPORT_SIZE(name, code, S, body, what)  \
+  case MsgType::name: {                                 \
+    const S* msg = nullptr;                             \
+    (void)msg;                                          \
     return kLinkHeaderSize + 0 body(STEWART_WIRE_SIZE); \
   }
     STEWART_LINK_REPORTS(STEWART_REPORT_SIZE)

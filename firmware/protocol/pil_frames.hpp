@@ -29,9 +29,9 @@ struct SensorFrame {
 struct ActuatorFrame {
   std::uint32_t tick;
   std::int16_t duty_q15[6];
-  std::uint32_t status;            // fault and mode flags, as the runtime defines them
-  std::uint32_t fast_tick_cost;    // last fast tick, in the board's clock units
-  std::uint32_t slow_step_cost;    // last slow step
+  std::uint32_t status;          // fault and mode flags, as the runtime defines them
+  std::uint32_t fast_tick_cost;  // last fast tick, in the board's clock units
+  std::uint32_t slow_step_cost;  // last slow step
 };
 
 // ActuatorFrame::status: bits 0-23 the runtime's fault bits, 24-26 its mode, 31 set while
@@ -53,7 +53,7 @@ enum class PilDecode {
   wrong_type,
   wrong_version,
   wrong_length,
-  out_of_range,   // an ADC code above 4095, or more IMU bytes than fit
+  out_of_range,  // an ADC code above 4095, or more IMU bytes than fit
 };
 
 const char* to_string(PilDecode r);

@@ -34,9 +34,8 @@ const char* to_string(AuthResult r) noexcept {
   return "unknown";
 }
 
-std::size_t sign_payload(std::uint8_t* buf, std::size_t n, std::size_t size, const HmacSha256& key,
-                         std::uint8_t key_id, std::uint8_t sender, std::uint32_t session,
-                         std::uint64_t stamp) noexcept {
+std::size_t sign_payload(std::uint8_t* buf, std::size_t n, std::size_t size, const HmacSha256& key, std::uint8_t key_id,
+                         std::uint8_t sender, std::uint32_t session, std::uint64_t stamp) noexcept {
   if (buf == nullptr || size < n || size - n < kSignatureSize || sender >= kSenders || stamp > kStampMax) {
     return 0;
   }
@@ -55,8 +54,8 @@ std::size_t sign_payload(std::uint8_t* buf, std::size_t n, std::size_t size, con
 }
 
 std::uint32_t derive_session(const HmacSha256& key, std::uint64_t salt, std::uint32_t boot) noexcept {
-  static constexpr std::uint8_t kLabel[] = {'s', 't', 'e', 'w', 'a', 'r', 't', ' ', 'b', 'o', 'o',
-                                             't', ' ', 's', 'e', 's', 's', 'i', 'o', 'n'};
+  static constexpr std::uint8_t kLabel[] = {'s', 't', 'e', 'w', 'a', 'r', 't', ' ', 'b', 'o',
+                                            'o', 't', ' ', 's', 'e', 's', 's', 'i', 'o', 'n'};
   std::uint8_t input[sizeof kLabel + 8 + 4];
   ByteWriter w(input);
   w.bytes(kLabel, sizeof kLabel);

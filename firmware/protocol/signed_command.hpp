@@ -43,21 +43,28 @@ inline constexpr std::size_t kTagSize = 16;
 inline constexpr std::size_t kSignatureSize = 1 + 1 + 4 + 6 + kTagSize;
 inline constexpr int kSenders = 16;
 inline constexpr std::uint64_t kStampMax = (std::uint64_t{1} << 48) - 1U;
-inline constexpr std::uint64_t kStampPerMs = 100;                 // 10 us units
+inline constexpr std::uint64_t kStampPerMs = 100;                    // 10 us units
 inline constexpr std::uint64_t kStaleWindow = 60000U * kStampPerMs;  // 60 s, as MAVLink
 
 // Appends the trailer to the `n`-byte payload in `buf` (of `size` bytes), signed with
 // `key` for `session`; returns the new length, or 0 if it does not fit, the sender is out of
 // range or the stamp has more than 48 bits.
-std::size_t sign_payload(std::uint8_t* buf, std::size_t n, std::size_t size, const HmacSha256& key,
-                         std::uint8_t key_id, std::uint8_t sender, std::uint32_t session,
-                         std::uint64_t stamp) noexcept;
+std::size_t sign_payload(std::uint8_t* buf, std::size_t n, std::size_t size, const HmacSha256& key, std::uint8_t key_id,
+                         std::uint8_t sender, std::uint32_t session, std::uint64_t stamp) noexcept;
 
 // The session of boot `boot` of a key provisioned with `salt` (above).
 std::uint32_t derive_session(const HmacSha256& key, std::uint64_t salt, std::uint32_t boot) noexcept;
 
 enum class AuthResult : std::uint8_t {
-  ok, no_key, unknown_key, bad_sender, bad_signature, other_session, replayed, stale, session_unsaved
+  ok,
+  no_key,
+  unknown_key,
+  bad_sender,
+  bad_signature,
+  other_session,
+  replayed,
+  stale,
+  session_unsaved
 };
 const char* to_string(AuthResult r) noexcept;
 
@@ -92,7 +99,7 @@ class CommandAuthenticator {
   std::uint32_t session_ = 0;
   bool session_stored_ = false;
   std::uint64_t last_[kSenders] = {};
-  std::uint64_t newest_ = 0;      // the newest stamp accepted (or loaded)
+  std::uint64_t newest_ = 0;  // the newest stamp accepted (or loaded)
   // The platform's clock in stamps: anchor_ at anchor_ms_, running on with the firmware's
   // milliseconds. Set by the first command accepted in this boot, moved on by any stamp
   // ahead of it.

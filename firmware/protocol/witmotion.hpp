@@ -25,7 +25,7 @@ struct WitPacket {
 struct WitCounters {
   std::uint32_t packets = 0;
   std::uint32_t checksum_errors = 0;
-  std::uint32_t unknown_types = 0;   // good checksum, a type this decoder does not use
+  std::uint32_t unknown_types = 0;  // good checksum, a type this decoder does not use
   std::uint32_t bytes_skipped = 0;
 };
 

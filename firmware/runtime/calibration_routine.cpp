@@ -215,9 +215,7 @@ void CalibrationRoutine::step(const std::uint16_t (&code)[kCalLegs], CalDuty& ou
     case CalPhase::reversing:
       if (phase_steps_ >= static_cast<std::uint32_t>(p_.rest_steps)) begin_phase(CalPhase::extending);
       break;
-    case CalPhase::homing:
-      step_homing();
-      break;
+    case CalPhase::homing: step_homing(); break;
     default: {
       for (int i = 0; i < kCalLegs; ++i) watch_stop(i);
       const bool all = stopped_ == (1U << kCalLegs) - 1U;

@@ -40,25 +40,25 @@ namespace stewart::runtime {
 inline constexpr int kCalLegs = params::kFastChannels;
 
 enum class CalPhase : std::uint8_t {
-  none = 0,        // never run since boot
+  none = 0,  // never run since boot
   retracting = 1,
   reversing = 2,
   extending = 3,
-  homing = 4,      // to the home pose, by the codes this run found
-  passed = 5,      // every leg passed: the Firmware applied (and saves) the codes
-  failed = 6,      // a leg failed (leg results say which and why): nothing applied
-  aborted = 7,     // stopped early (reason says why): nothing applied
+  homing = 4,   // to the home pose, by the codes this run found
+  passed = 5,   // every leg passed: the Firmware applied (and saves) the codes
+  failed = 6,   // a leg failed (leg results say which and why): nothing applied
+  aborted = 7,  // stopped early (reason says why): nothing applied
 };
 const char* to_string(CalPhase p) noexcept;
 
 // Why it ended other than passed, or what followed a pass.
 enum class CalReason : std::uint8_t {
   none = 0,
-  legs = 1,            // one or more legs failed
-  fault = 2,           // a fault was raised during the run
-  disarm = 3,          // the operator stopped it
-  link_lost = 4,       // no heartbeat for the link-loss timeout
-  inconsistent = 5,    // the measured set broke a parameter rule (docs/parameters.md)
+  legs = 1,          // one or more legs failed
+  fault = 2,         // a fault was raised during the run
+  disarm = 3,        // the operator stopped it
+  link_lost = 4,     // no heartbeat for the link-loss timeout
+  inconsistent = 5,  // the measured set broke a parameter rule (docs/parameters.md)
   // passed and applied, but the save failed (the new codes are unsaved):
   storage_failed = 6,  // a value reported in telemetry's cal_reason, not an exception (none here)
 };
@@ -67,10 +67,10 @@ const char* to_string(CalReason r) noexcept;
 enum class CalLegResult : std::uint8_t {
   pending = 0,
   ok = 1,
-  no_stop = 2,     // still moving when the phase timed out
-  no_travel = 3,   // the two stops are the same place: no motion (motor, wiring, supply)
-  reversed = 4,    // the code falls as the leg extends: motor or pot wires swapped
-  span = 5,        // the span is outside the datasheet's range
+  no_stop = 2,    // still moving when the phase timed out
+  no_travel = 3,  // the two stops are the same place: no motion (motor, wiring, supply)
+  reversed = 4,   // the code falls as the leg extends: motor or pot wires swapped
+  span = 5,       // the span is outside the datasheet's range
 };
 const char* to_string(CalLegResult r) noexcept;
 
@@ -109,16 +109,16 @@ class CalibrationRoutine {
 
  private:
   struct Leg {
-    std::uint16_t recent[2];     // the two valid codes before this one (the median filter)
+    std::uint16_t recent[2];  // the two valid codes before this one (the median filter)
     std::uint8_t recent_n;
     bool has_code;
-    double code;                 // the last filtered code
-    double target;               // the code it follows
-    double from;                 // homing: the code it started from
+    double code;    // the last filtered code
+    double target;  // the code it follows
+    double from;    // homing: the code it started from
     std::int32_t window_sum;
     std::int32_t prev_window_sum;
     std::uint16_t window_n;
-    std::uint16_t still;         // windows in a row without motion
+    std::uint16_t still;  // windows in a row without motion
     bool has_prev;
     bool measuring;
     bool done;
@@ -151,7 +151,7 @@ class CalibrationRoutine {
   std::uint16_t extended_[kCalLegs] = {};
   Leg leg_[kCalLegs] = {};
   double home_fraction_[kCalLegs] = {};
-  double homing_s_ = 0.0;        // homing: how far along the line, 0..1
+  double homing_s_ = 0.0;  // homing: how far along the line, 0..1
   std::uint32_t phase_steps_ = 0;
   std::uint32_t moving_steps_ = 0;  // steps in this phase the targets moved
   std::uint32_t steps_ = 0;

@@ -12,8 +12,7 @@ using protocol::NackReason;
 CommandLimits make_command_limits(const params::Profile& p, double soft_limit_margin_m) {
   const double margin = soft_limit_margin_m;
   const params::Actuator& a = p.actuator;
-  return CommandLimits{model::make_geometry(p.geometry), p.geometry.leg_min_m + margin,
-                       p.geometry.leg_max_m - margin,
+  return CommandLimits{model::make_geometry(p.geometry), p.geometry.leg_min_m + margin, p.geometry.leg_max_m - margin,
                        a.max_speed_m_s * (a.supply_v - a.bridge_drop_v) / a.supply_v};
 }
 
@@ -63,8 +62,7 @@ NackReason check_stream_point(const CommandLimits& l, const model::Vec6& q, cons
   const NackReason r = legs_of(l, q, legs);
   if (r != NackReason::none) return r;
   const model::Vec6 leg_rate = model::leg_pose_jacobian(legs, q.tail<3>()) * qdot;
-  return leg_rate.cwiseAbs().maxCoeff() <= l.max_leg_speed_m_s ? NackReason::none
-                                                               : NackReason::too_fast;
+  return leg_rate.cwiseAbs().maxCoeff() <= l.max_leg_speed_m_s ? NackReason::none : NackReason::too_fast;
 }
 
 }  // namespace stewart::runtime

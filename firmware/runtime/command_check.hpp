@@ -14,7 +14,7 @@ namespace stewart::runtime {
 
 struct CommandLimits {
   model::JointGeometry geometry;
-  double leg_min_m;        // inner limits: the stroke less the soft-limit margin
+  double leg_min_m;  // inner limits: the stroke less the soft-limit margin
   double leg_max_m;
   double max_leg_speed_m_s;  // loaded speed at full duty (supply less the bridge drop)
 };
@@ -32,7 +32,7 @@ protocol::NackReason check_goto(const CommandLimits& l, const model::Vec6& from,
                                 double duration_s) noexcept;
 
 // A streamed point: its pose, and its leg rates J(q) qdot within the speed.
-protocol::NackReason check_stream_point(const CommandLimits& l, const model::Vec6& q,
-                                        const model::Vec6& qdot, const model::Vec6& qddot) noexcept;
+protocol::NackReason check_stream_point(const CommandLimits& l, const model::Vec6& q, const model::Vec6& qdot,
+                                        const model::Vec6& qddot) noexcept;
 
 }  // namespace stewart::runtime

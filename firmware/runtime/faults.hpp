@@ -15,8 +15,8 @@
 namespace stewart::runtime {
 
 enum FaultBit : std::uint32_t {
-  kFaultPotOpen0 = 0,      // .. 5, one per channel
-  kFaultTracking0 = 6,     // .. 11, one per channel
+  kFaultPotOpen0 = 0,   // .. 5, one per channel
+  kFaultTracking0 = 6,  // .. 11, one per channel
   kFaultImuTimeout = 12,
   kFaultEkf = 13,
   kFaultSlowOverrun = 14,
@@ -33,11 +33,11 @@ inline constexpr std::uint32_t kFaultTrackingMask = 0x3FU << kFaultTracking0;
 
 struct FaultInfo {
   std::uint32_t first_bit;
-  std::uint32_t bits;      // 6 for the per-channel faults, else 1
-  const char* name;        // as in telemetry, JSON and the docs ("pot_open" -> pot_open_3)
+  std::uint32_t bits;  // 6 for the per-channel faults, else 1
+  const char* name;    // as in telemetry, JSON and the docs ("pot_open" -> pot_open_3)
   const char* meaning;
-  const char* action;      // what the firmware does when it is raised
-  const char* clear;       // how it is cleared
+  const char* action;  // what the firmware does when it is raised
+  const char* clear;   // how it is cleared
 };
 
 inline constexpr FaultInfo kFaultTable[] = {
@@ -52,12 +52,9 @@ inline constexpr FaultInfo kFaultTable[] = {
      "that long with less than stall_travel_m of motion): a jammed, overloaded, "
      "disconnected or reversed actuator",
      "all duties 0 in the detecting tick; FAULT", "clear_fault"},
-    {kFaultImuTimeout, 1, "imu_timeout",
-     "no valid IMU frame for imu_timeout_ticks ticks while IDLE or RUN",
-     "all duties 0 in the detecting tick; FAULT",
-     "clear_fault once frames arrive again"},
-    {kFaultEkf, 1, "ekf",
-     "the estimator's state became non-finite or its covariance stopped being positive definite",
+    {kFaultImuTimeout, 1, "imu_timeout", "no valid IMU frame for imu_timeout_ticks ticks while IDLE or RUN",
+     "all duties 0 in the detecting tick; FAULT", "clear_fault once frames arrive again"},
+    {kFaultEkf, 1, "ekf", "the estimator's state became non-finite or its covariance stopped being positive definite",
      "FAULT; the estimate is re-initialised from forward kinematics on clear",
      "clear_fault (the EKF restarts from the measured legs)"},
     {kFaultSlowOverrun, 1, "slow_overrun",
@@ -76,7 +73,8 @@ inline constexpr FaultInfo kFaultTable[] = {
      "running, and no valid signed heartbeat for link_loss_timeout_ms (telemetry's "
      "link_loss_ms says when)",
      "the reference decelerates to rest and holds (1 s), then the drives are disarmed; "
-     "FAULT", "clear_fault once valid heartbeats arrive again"},
+     "FAULT",
+     "clear_fault once valid heartbeats arrive again"},
     {kFaultImuNoisy, 1, "imu_noisy",
      "the gyro's rates, measured while the platform rested as the estimator learned their "
      "bias, spread more than kMaxRateNoiseRatio times the noise the estimator is set for "
@@ -135,8 +133,7 @@ inline constexpr CounterInfo kCounterTable[] = {
     {kRejectedCommands, "rejected_commands", "commands answered with a nack"},
     {kTelemetryDropped, "telemetry_dropped",
      "outgoing messages dropped because the shell did not take the bytes in time"},
-    {kSlowOverruns, "slow_overruns",
-     "due ticks at which the previous slow step was still running or had not started"},
+    {kSlowOverruns, "slow_overruns", "due ticks at which the previous slow step was still running or had not started"},
     {kSlowSlips, "slow_slips", "slow steps that started more than one tick after they were due"},
     {kInvalidAdcTicks, "invalid_adc_ticks", "ticks with at least one invalid ADC code"},
     {kParamLoadFailures, "param_load_failures",
@@ -145,10 +142,10 @@ inline constexpr CounterInfo kCounterTable[] = {
     {kUnsignedCommands, "unsigned_commands", "commands refused for carrying no signature"},
     {kBadSignatures, "bad_signatures",
      "commands refused for a wrong tag, another key id, a bad sender id or no key provisioned"},
-    {kReplayedCommands, "replayed_commands", "commands refused as replays: signed for another boot's session, or a stamp not above their sender's last"},
+    {kReplayedCommands, "replayed_commands",
+     "commands refused as replays: signed for another boot's session, or a stamp not above their sender's last"},
     {kStaleCommands, "stale_commands", "commands refused for a stamp more than 60 s behind the platform's clock"},
 };
-static_assert(sizeof kCounterTable / sizeof kCounterTable[0] == kCounterCount,
-              "every counter has a table row");
+static_assert(sizeof kCounterTable / sizeof kCounterTable[0] == kCounterCount, "every counter has a table row");
 
 }  // namespace stewart::runtime

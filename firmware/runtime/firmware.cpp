@@ -55,17 +55,11 @@ const char* to_string(Mode m) noexcept {
 static_assert(protocol::kParamPageSize <= protocol::kLinkMaxPayload, "a parameter page fits a frame");
 
 Firmware::Firmware(const params::Profile& profile, const Clock& clock) noexcept
-    : clock_(clock),
-      fast_state_(fastloop::initial_fast_state()),
-      profile_(profile),
-      params_(profile),
+    : clock_(clock), fast_state_(fastloop::initial_fast_state()), profile_(profile), params_(profile),
       dynamics_(model::make_dynamics_model(profile)),
       fl_lqr_(control::make_fl_lqr_config(profile, control::design_lqr(profile).K)),
-      actuator_map_(control::make_actuator_map(profile)),
-      limits_(make_command_limits(profile)),
-      leg_min_m_(profile.geometry.leg_min_m),
-      dt_s_(profile.dt_s),
-      ekf_(ekf_config()) {
+      actuator_map_(control::make_actuator_map(profile)), limits_(make_command_limits(profile)),
+      leg_min_m_(profile.geometry.leg_min_m), dt_s_(profile.dt_s), ekf_(ekf_config()) {
   fast_state_.tune = fastloop::tuning_of(fastloop::make_fast_config(params_.values().fast));
   generator_.start(control::Scenario::hold, model::home_pose(profile.geometry));
   reference_ = generator_.sample(0.0);
@@ -89,8 +83,7 @@ TickOutputs Firmware::on_tick(const TickInputs& in) noexcept {
   const std::uint32_t k = tick_.load(std::memory_order_relaxed) + 1U;
   tick_.store(k, std::memory_order_release);
   const auto bump = [this](Counter c) {
-    counters_tick_[c].store(counters_tick_[c].load(std::memory_order_relaxed) + 1U,
-                            std::memory_order_relaxed);
+    counters_tick_[c].store(counters_tick_[c].load(std::memory_order_relaxed) + 1U, std::memory_order_relaxed);
   };
 
   // New tuning (calibration, gains, ...) replaces the old whole, here between two steps.
@@ -532,9 +525,8 @@ void Firmware::handle_frame(const std::uint8_t* p, std::size_t n) noexcept {
   protocol::Command c{};
   // A signed command is a well-formed command followed by the trailer; the two lengths of
   // one type never coincide, so the length alone tells which it is.
-  const bool is_signed =
-      n >= protocol::kSignatureSize && protocol::decode_command(p, n - protocol::kSignatureSize, c) ==
-                                           protocol::LinkDecode::ok;
+  const bool is_signed = n >= protocol::kSignatureSize &&
+                         protocol::decode_command(p, n - protocol::kSignatureSize, c) == protocol::LinkDecode::ok;
   if (!is_signed) {
     const protocol::LinkDecode d = protocol::decode_command(p, n, c);
     if (d != protocol::LinkDecode::ok) {
@@ -613,8 +605,8 @@ void Firmware::provision_key(std::uint8_t key_id, const std::uint8_t (&key)[prot
 
 void Firmware::provision_from_link(const protocol::Command& c) noexcept {
   const NackReason r = !local_provisioning_ ? NackReason::not_local
-                       : key_.present        ? NackReason::key_present
-                                             : NackReason::none;
+                       : key_.present       ? NackReason::key_present
+                                            : NackReason::none;
   if (r != NackReason::none) {
     reply(c, r);
     return;
@@ -643,15 +635,12 @@ NackReason Firmware::execute_command(const protocol::Command& c) noexcept {
   const Mode stored = static_cast<Mode>(mode_.load(std::memory_order_acquire));
   const bool running = m == Mode::run;
   // The link-loss stop runs to its end: nothing but disarm (and the harmless) meanwhile.
-  if (link_watch_.stopping() &&
-      (c.type == MsgType::hold || c.type == MsgType::goto_pose || c.type == MsgType::stream_point ||
-       c.type == MsgType::run_scenario)) {
+  if (link_watch_.stopping() && (c.type == MsgType::hold || c.type == MsgType::goto_pose ||
+                                 c.type == MsgType::stream_point || c.type == MsgType::run_scenario)) {
     return NackReason::link_lost;
   }
   switch (c.type) {
-    case MsgType::heartbeat:
-      link_watch_.heartbeat(tick_count());
-      return NackReason::none;
+    case MsgType::heartbeat: link_watch_.heartbeat(tick_count()); return NackReason::none;
     case MsgType::arm:
       if (m == Mode::fault) return NackReason::faulted;
       if (m != Mode::idle) return NackReason::wrong_mode;
@@ -700,8 +689,8 @@ NackReason Firmware::execute_command(const protocol::Command& c) noexcept {
     }
     case MsgType::stream_point: {
       if (!running) return m == Mode::fault ? NackReason::faulted : NackReason::wrong_mode;
-      const control::Reference point{static_cast<double>(c.t_ms) * 1e-3, to_vec6(c.pose),
-                                     to_vec6(c.rate), to_vec6(c.accel)};
+      const control::Reference point{static_cast<double>(c.t_ms) * 1e-3, to_vec6(c.pose), to_vec6(c.rate),
+                                     to_vec6(c.accel)};
       const NackReason r = check_stream_point(limits_, point.q, point.qdot, point.qddot);
       if (r != NackReason::none) return r;
       const bool fresh = generator_.scenario() != control::Scenario::stream;
@@ -737,9 +726,8 @@ NackReason Firmware::execute_command(const protocol::Command& c) noexcept {
           link_watch_.age_ms(tick_count()) > static_cast<std::uint32_t>(params_.values().link_loss_timeout_ms)) {
         return NackReason::fault_persists;
       }
-      if ((f & fault_mask(kFaultImuTimeout)) != 0U &&
-          tick_count() - last_imu_tick_.load(std::memory_order_acquire) >
-              static_cast<std::uint32_t>(kFast.imu_timeout_ticks)) {
+      if ((f & fault_mask(kFaultImuTimeout)) != 0U && tick_count() - last_imu_tick_.load(std::memory_order_acquire) >
+                                                          static_cast<std::uint32_t>(kFast.imu_timeout_ticks)) {
         return NackReason::fault_persists;
       }
       // The supervisor leaves RUN before the faults go, so clearing never resumes driving.

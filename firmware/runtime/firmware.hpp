@@ -87,7 +87,7 @@ struct TickInputs {
 
 struct TickOutputs {
   std::int16_t duty_q15[fastloop::kChannels];  // sign = direction
-  bool drives_enabled;   // false: the shell disables the bridges (and lets the watchdog lapse)
+  bool drives_enabled;                         // false: the shell disables the bridges (and lets the watchdog lapse)
   std::uint32_t faults;
 };
 
@@ -99,8 +99,7 @@ struct TickOutputs {
 // before it, in this tick, and `retuned` that s.tune was replaced in this tick.
 struct FastStepper {
   void (*step)(void* ctx, fastloop::FastState& s, const std::uint16_t (&code)[fastloop::kChannels],
-               const fastloop::FastInputs& in, fastloop::FastOutputs& out, bool cleared,
-               bool retuned) noexcept;
+               const fastloop::FastInputs& in, fastloop::FastOutputs& out, bool cleared, bool retuned) noexcept;
   void* ctx;
 };
 
@@ -135,8 +134,7 @@ class Firmware {
   // the link): the platform's signing key, and a random salt (a fresh one at every
   // provisioning: the boot sessions derive from it). Requests a save of the store, which the
   // shell writes like any other (save_request); no link reply is sent for it.
-  void provision_key(std::uint8_t key_id, const std::uint8_t (&key)[protocol::kKeySize],
-                     std::uint64_t salt) noexcept;
+  void provision_key(std::uint8_t key_id, const std::uint8_t (&key)[protocol::kKeySize], std::uint64_t salt) noexcept;
   bool has_key() const noexcept { return key_.present; }
   // This boot's session (protocol/signed_command.hpp; 0 without a key), which every reply
   // carries, and whether the store holds it yet: until then every signed command is
@@ -227,16 +225,14 @@ class Firmware {
     // Filtered stroke in the fast loop's format: the tick copies it, and the slow step
     // converts it to leg lengths (leg_length_m), off the 1 kHz path.
     fastloop::Position stroke[fastloop::kChannels];
-    std::int16_t duty_q15[fastloop::kChannels];  // what the tick applied
+    std::int16_t duty_q15[fastloop::kChannels];   // what the tick applied
     std::uint16_t adc_code[fastloop::kChannels];  // this tick's raw codes (the calibration's)
     std::uint8_t primed;
-    std::uint32_t fast_last;                   // fast-tick execution time, clock counts
+    std::uint32_t fast_last;  // fast-tick execution time, clock counts
     std::uint32_t fast_max;
   };
 
-  void raise(std::uint32_t fault_bits) noexcept {
-    faults_.fetch_or(fault_bits, std::memory_order_acq_rel);
-  }
+  void raise(std::uint32_t fault_bits) noexcept { faults_.fetch_or(fault_bits, std::memory_order_acq_rel); }
   void count(Counter c, std::uint32_t n = 1) noexcept;
   void hook(int point) noexcept {
     if (hook_ != nullptr) hook_(hook_ctx_, point);
@@ -306,7 +302,7 @@ class Firmware {
   int overruns_in_a_row_ = 0;
   int ticks_to_slow_ = params::kFastLoop.ticks_per_slow_step;  // the slow step is due at 0
   TaskStats fast_stats_;
-  runtime::CalDuty cal_duty_{};   // CALIBRATE: the open-loop duties, from cal_duty_box_
+  runtime::CalDuty cal_duty_{};  // CALIBRATE: the open-loop duties, from cal_duty_box_
   std::uint32_t cal_duty_seq_seen_ = 0;
 
   // Shared between tick and background.
@@ -316,7 +312,7 @@ class Firmware {
   Mailbox<runtime::CalDuty> cal_duty_box_;
   std::atomic<std::uint32_t> tick_{0};
   std::atomic<std::uint32_t> faults_{0};
-  std::atomic<std::uint32_t> counters_tick_[kCounterCount] = {};   // written by the tick
+  std::atomic<std::uint32_t> counters_tick_[kCounterCount] = {};  // written by the tick
   std::atomic<bool> slow_due_{false};
   std::atomic<bool> slow_running_{false};
   std::atomic<std::uint32_t> slow_due_tick_{0};
@@ -373,8 +369,8 @@ class Firmware {
   std::uint32_t accepted_commands_ = 0;
   LinkWatchdog link_watch_;
   CalibrationRoutine cal_routine_;
-  bool cal_save_ = false;       // the running calibration saves what it finds
-  bool cal_saving_ = false;     // its save is being written
+  bool cal_save_ = false;    // the running calibration saves what it finds
+  bool cal_saving_ = false;  // its save is being written
   std::uint32_t link_loss_ms_ = 0;
   // A param_save being written by the shell: its image and the command to answer.
   bool local_provisioning_ = false;

@@ -40,9 +40,7 @@ const char* to_string(ImageLoad r) noexcept {
 ParamStore::ParamStore(const params::Profile& profile) noexcept
     : profile_(profile), values_(params::default_runtime_params(profile)) {}
 
-bool ParamStore::modified(const params::ParamInfo& p) const noexcept {
-  return p.get(values_) != p.get(defaults());
-}
+bool ParamStore::modified(const params::ParamInfo& p) const noexcept { return p.get(values_) != p.get(defaults()); }
 
 NackReason ParamStore::check(const params::ParamInfo& row, double value) const noexcept {
   if (!std::isfinite(value)) return NackReason::not_finite;
@@ -125,8 +123,7 @@ std::size_t ParamStore::encode_image(std::uint32_t seq, const KeyRecord& key, st
   return w.size();
 }
 
-ImageLoad ParamStore::load_image(const std::uint8_t* data, std::size_t n, KeyRecord& key,
-                                 std::uint32_t& seq) noexcept {
+ImageLoad ParamStore::load_image(const std::uint8_t* data, std::size_t n, KeyRecord& key, std::uint32_t& seq) noexcept {
   values_ = defaults();
   key = KeyRecord{};
   if (data == nullptr || n == 0) return ImageLoad::missing;

@@ -72,8 +72,7 @@ class ParamStore {
   static constexpr std::size_t kImageKeyFormat1 = 1 + 1 + 32 + 8;
   static constexpr std::size_t kImageMax = kImageHeader + 64 * (2 + 8) + kImageKey + 4;
   // Returns the image length, 0 if `size` is too small.
-  std::size_t encode_image(std::uint32_t seq, const KeyRecord& key, std::uint8_t* out,
-                           std::size_t size) const noexcept;
+  std::size_t encode_image(std::uint32_t seq, const KeyRecord& key, std::uint8_t* out, std::size_t size) const noexcept;
   // On ok the values (and `key`) are replaced; otherwise the defaults are loaded and `key`
   // is left absent. `seq` receives the image's sequence number on ok.
   ImageLoad load_image(const std::uint8_t* data, std::size_t n, KeyRecord& key, std::uint32_t& seq) noexcept;

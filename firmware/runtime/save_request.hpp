@@ -25,8 +25,8 @@ class SaveRequest {
 
   // Asks for image `seq` of these values and this key record; false (nothing asked) when
   // the image cannot be made. `answer`: `command` waits for the write.
-  bool request(const ParamStore& store, const KeyRecord& key, std::uint32_t seq, bool answer,
-               protocol::MsgType command, std::uint16_t command_seq) noexcept;
+  bool request(const ParamStore& store, const KeyRecord& key, std::uint32_t seq, bool answer, protocol::MsgType command,
+               std::uint16_t command_seq) noexcept;
   // The shell's write ended (ok or not).
   Finished finish() noexcept;
 

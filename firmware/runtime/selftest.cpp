@@ -15,8 +15,8 @@ namespace {
 // A pose away from home on every axis, inside the workspace.
 constexpr double kPose[6] = {0.02, -0.03, 0.38, 0.10, -0.05, 0.20};
 constexpr int kEkfSteps = 50;
-constexpr double kFkTolerance = 1e-9;        // m / rad
-constexpr double kEkfTolerance = 1e-4;       // m / rad after kEkfSteps on exact data
+constexpr double kFkTolerance = 1e-9;   // m / rad
+constexpr double kEkfTolerance = 1e-4;  // m / rad after kEkfSteps on exact data
 constexpr double kNanometresPerMetre = 1e9;
 }  // namespace
 

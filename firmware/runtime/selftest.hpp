@@ -14,11 +14,11 @@ namespace stewart::runtime {
 struct SlowLoopSelfTest {
   bool fk_ok;
   std::uint32_t fk_iterations;
-  std::uint32_t fk_error_nm;     // pose error of forward kinematics, nanometres (or urad)
+  std::uint32_t fk_error_nm;  // pose error of forward kinematics, nanometres (or urad)
   bool lqr_ok;
   std::uint32_t lqr_iterations;
-  bool ekf_ok;                   // no fault, estimate within 0.1 mm / 0.1 mrad of the pose
-  bool control_ok;               // valid, unclamped forces that hold the platform up
+  bool ekf_ok;      // no fault, estimate within 0.1 mm / 0.1 mrad of the pose
+  bool control_ok;  // valid, unclamped forces that hold the platform up
   bool pass() const { return fk_ok && lqr_ok && ekf_ok && control_ok; }
 };
 

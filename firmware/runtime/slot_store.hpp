@@ -82,8 +82,8 @@ class SlotStore {
   std::uint32_t newest_seq_ = 0;
   State state_ = State::idle;
   int target_ = 0;
-  std::size_t length_ = 0;    // bytes of buf_ to program
-  std::size_t offset_ = 0;    // next byte to program
+  std::size_t length_ = 0;  // bytes of buf_ to program
+  std::size_t offset_ = 0;  // next byte to program
   std::uint8_t buf_[kSlotMax] = {};
   std::uint8_t scratch_[kSlotMax] = {};
 };

@@ -20,8 +20,8 @@ namespace stewart::runtime {
 
 inline constexpr int kTimingBuckets = 16;
 // Upper bound of bucket k in microseconds (k < kTimingBuckets - 1); the last is open.
-inline constexpr std::uint32_t kTimingBoundUs[kTimingBuckets - 1] = {
-    1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000, 20000, 50000};
+inline constexpr std::uint32_t kTimingBoundUs[kTimingBuckets - 1] = {1,   2,    5,    10,   20,    50,    100,  200,
+                                                                     500, 1000, 2000, 5000, 10000, 20000, 50000};
 
 constexpr int timing_bucket(std::uint32_t ns) noexcept {
   int k = 0;
@@ -30,7 +30,7 @@ constexpr int timing_bucket(std::uint32_t ns) noexcept {
 }
 
 struct TimingSnapshot {
-  std::uint32_t count = 0;   // samples since start (wraps after 49 days at 1 kHz)
+  std::uint32_t count = 0;  // samples since start (wraps after 49 days at 1 kHz)
   std::uint32_t max_ns = 0;
   std::uint32_t bucket[kTimingBuckets] = {};
 };

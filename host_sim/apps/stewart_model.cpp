@@ -160,7 +160,8 @@ int cmd_lqr(const params::Profile& p, const std::vector<std::string>& a) {
 int cmd_dynamics(const params::Profile& p, const std::vector<std::string>& a) {
   double v[12];
   std::string err;
-  if (!numbers(a, 0, 12, v, err) || a.size() != 12) return fail("dynamics: " + (err.empty() ? "expected 12 numbers" : err));
+  if (!numbers(a, 0, 12, v, err) || a.size() != 12)
+    return fail("dynamics: " + (err.empty() ? "expected 12 numbers" : err));
   const model::DynamicsModel m = model::make_dynamics_model(p);
   model::Legs legs;
   model::inverse_kinematics(m.geometry, vec6(v), legs);

@@ -86,7 +86,8 @@ bool parse_numbers(const std::string& text, int n, double* out) {
   for (int k = 0; k < n; ++k) {
     const std::size_t comma = text.find(',', start);
     if ((k < n - 1) != (comma != std::string::npos) ||
-        !apps::parse_number(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start), out[k]) ||
+        !apps::parse_number(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start),
+                            out[k]) ||
         !std::isfinite(out[k])) {
       return false;
     }
@@ -117,11 +118,14 @@ int run_realtime(const sim::SilConfig& c, const sim::TwinConfig& t) {
   }
   std::signal(SIGINT, [](int) { g_stop = 1; });
   std::signal(SIGTERM, [](int) { g_stop = 1; });
-  const sim::TwinStats s = sim::run_twin(c, t, g_stop, [](std::uint16_t port, void* ctx) {
-    const auto* tc = static_cast<const sim::TwinConfig*>(ctx);
-    std::fprintf(stderr, "stewart_sim: real-time twin on udp:%s:%u%s; SIGINT stops\n", tc->bind_host.c_str(),
-                 static_cast<unsigned>(port), tc->insecure ? " (insecure: unsigned commands accepted)" : "");
-  }, const_cast<sim::TwinConfig*>(&t));
+  const sim::TwinStats s = sim::run_twin(
+      c, t, g_stop,
+      [](std::uint16_t port, void* ctx) {
+        const auto* tc = static_cast<const sim::TwinConfig*>(ctx);
+        std::fprintf(stderr, "stewart_sim: real-time twin on udp:%s:%u%s; SIGINT stops\n", tc->bind_host.c_str(),
+                     static_cast<unsigned>(port), tc->insecure ? " (insecure: unsigned commands accepted)" : "");
+      },
+      const_cast<sim::TwinConfig*>(&t));
   if (!s.ok) std::fprintf(stderr, "stewart_sim: %s\n", s.error.c_str());
   std::printf("%s\n", sim::twin_json(t, s).c_str());
   return s.ok ? 0 : 1;
@@ -133,12 +137,14 @@ int main(int argc, char** argv) {
   sim::SilConfig c;
   sim::TwinConfig twin;
   bool realtime = false, quiet = false, insecure = false, calibrate = false;
-  std::string scenario, trajectory, trajectory_out, controller = "fl-lqr", profile = "default", payload_offset, start_pose, faults, pot_error,
-      ideal, pil, out, link, link_peer, key, params, fastloop = "cpu", plant = "fast";
+  std::string scenario, trajectory, trajectory_out, controller = "fl-lqr", profile = "default", payload_offset,
+                                                    start_pose, faults, pot_error, ideal, pil, out, link, link_peer,
+                                                    key, params, fastloop = "cpu", plant = "fast";
   double duration = 0.0, payload_mass = -1.0, noise_scale = 1.0, backlash = -1.0, friction = 0.0;
   long long seed = 1, key_id = 1;
-  CLI::App app{"stewart_sim: the firmware in closed loop with the ODE plant (software in the loop), or the "
-               "real-time twin (--realtime) commanded over UDP"};
+  CLI::App app{
+      "stewart_sim: the firmware in closed loop with the ODE plant (software in the loop), or the "
+      "real-time twin (--realtime) commanded over UDP"};
   app.add_option("--scenario", scenario, "step, sine, sine-paper, hold, or random (a smooth trajectory from the seed)");
   app.add_option("--trajectory", trajectory, "stream this trajectory file (t,x,y,z,roll,pitch,yaw)");
   app.add_option("--trajectory-out", trajectory_out, "--scenario random: also write its trajectory to this file");
@@ -179,8 +185,8 @@ int main(int argc, char** argv) {
   for (const char* o : {"--link", "--link-peer", "--key", "--key-id", "--params", "--insecure"}) {
     if (twin_only.empty() && app.count(o) > 0) twin_only = o;
   }
-  for (const char* o : {"--scenario", "--trajectory", "--trajectory-out", "--controller", "--pil", "--out", "--calibrate", "--start-pose",
-                        "--fastloop"}) {
+  for (const char* o : {"--scenario", "--trajectory", "--trajectory-out", "--controller", "--pil", "--out",
+                        "--calibrate", "--start-pose", "--fastloop"}) {
     if (sil_only.empty() && app.count(o) > 0) sil_only = o;
   }
   twin.insecure = insecure;

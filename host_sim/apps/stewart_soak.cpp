@@ -51,15 +51,18 @@ struct Totals {
 };
 
 sim::FaultEvent random_fault(std::mt19937_64& rng, double run_s) {
-  static const sim::FaultKind kinds[] = {sim::FaultKind::imu_dropout, sim::FaultKind::imu_corrupt,
-                                         sim::FaultKind::adc_spike, sim::FaultKind::open_pot,
+  static const sim::FaultKind kinds[] = {sim::FaultKind::imu_dropout,  sim::FaultKind::imu_corrupt,
+                                         sim::FaultKind::adc_spike,    sim::FaultKind::open_pot,
                                          sim::FaultKind::slow_overrun, sim::FaultKind::link_garbage};
   std::uniform_int_distribution<int> pick(0, static_cast<int>(sizeof kinds / sizeof kinds[0]) - 1);
   std::uniform_int_distribution<int> channel(0, 5);
   std::uniform_real_distribution<double> start(1.0, std::fmax(1.5, run_s - 2.0));
   sim::FaultEvent e{kinds[pick(rng)], -1, start(rng), -1.0};
   switch (e.kind) {
-    case sim::FaultKind::adc_spike: e.channel = channel(rng); e.duration_s = 0.002; break;
+    case sim::FaultKind::adc_spike:
+      e.channel = channel(rng);
+      e.duration_s = 0.002;
+      break;
     case sim::FaultKind::open_pot: e.channel = channel(rng); break;
     case sim::FaultKind::imu_corrupt: e.duration_s = 0.05; break;
     case sim::FaultKind::link_garbage: e.duration_s = 1.0; break;
@@ -82,9 +85,11 @@ int main(int argc, char** argv) {
   app.add_option("--jobs", jobs, "worker threads")->check(CLI::Range(1, 64))->capture_default_str();
   app.add_option("--seed", seed, "the campaign's seed")->capture_default_str();
   app.add_option("--faults", fault_mode, "one random injected fault per run, or none")
-      ->check(CLI::IsMember({"random", "none"}))->capture_default_str();
+      ->check(CLI::IsMember({"random", "none"}))
+      ->capture_default_str();
   app.add_option("--plant", plant, "fast, or reference: two bodies per leg, every step solved (make bench-plant)")
-      ->check(CLI::IsMember({"fast", "reference"}))->capture_default_str();
+      ->check(CLI::IsMember({"fast", "reference"}))
+      ->capture_default_str();
   const int rc = apps::parse_command_line(app, argc, argv, "stewart_soak");
   if (rc >= 0) return rc;
   const bool faults = fault_mode == "random";
@@ -117,7 +122,8 @@ int main(int argc, char** argv) {
 
         std::string problem;
         if (!r.ok) problem = r.error;
-        const sim::FaultJudgment judged = sim::judge_faults(r.injected, r.detected_after_s, r.due_after_s, r.first_faults, r.faults_seen);
+        const sim::FaultJudgment judged =
+            sim::judge_faults(r.injected, r.detected_after_s, r.due_after_s, r.first_faults, r.faults_seen);
         for (std::size_t i = 0; i < judged.events.size(); ++i) {
           const sim::EventJudgment& ev = judged.events[i];
           if (!ev.judged()) continue;
@@ -128,7 +134,8 @@ int main(int argc, char** argv) {
             problem = std::string(sim::to_string(r.injected[i].kind)) + " was not the first fault raised";
           }
         }
-        if (judged.unexpected_bits != 0U) problem = "a fault nobody injected (bits " + std::to_string(judged.unexpected_bits) + ")";
+        if (judged.unexpected_bits != 0U)
+          problem = "a fault nobody injected (bits " + std::to_string(judged.unexpected_bits) + ")";
         if (r.non_finite) problem = "non-finite state";
         if (r.fw_heap_allocs != 0U) problem = "firmware heap allocation";
         const bool overrun_injected = !c.faults.empty() && c.faults[0].kind == sim::FaultKind::slow_overrun;
@@ -159,12 +166,12 @@ int main(int argc, char** argv) {
                        problem.c_str());
         }
         while (t.sim_s >= t.next_report_s) {
-          std::printf("hour %.0f: runs %ld, injected %ld detected %ld, worst e_t_final %.4f e_l_final %.4f, "
-                      "overruns %llu (injected %llu), heap %llu, non-finite %ld, problems %ld\n",
-                      t.next_report_s / 3600.0, t.runs, t.injected, t.detected, t.worst_e_t_final,
-                      t.worst_e_l_final, static_cast<unsigned long long>(t.overruns),
-                      static_cast<unsigned long long>(t.injected_overruns),
-                      static_cast<unsigned long long>(t.allocs), t.non_finite, t.problems);
+          std::printf(
+              "hour %.0f: runs %ld, injected %ld detected %ld, worst e_t_final %.4f e_l_final %.4f, "
+              "overruns %llu (injected %llu), heap %llu, non-finite %ld, problems %ld\n",
+              t.next_report_s / 3600.0, t.runs, t.injected, t.detected, t.worst_e_t_final, t.worst_e_l_final,
+              static_cast<unsigned long long>(t.overruns), static_cast<unsigned long long>(t.injected_overruns),
+              static_cast<unsigned long long>(t.allocs), t.non_finite, t.problems);
           std::fflush(stdout);
           t.next_report_s += 3600.0;
         }

@@ -27,8 +27,8 @@ class Potentiometers {
   double true_retracted_code(int i) const { return retracted_[i]; }
   double true_extended_code(int i) const { return extended_[i]; }
 
-  std::uint8_t open_mask = 0;    // these channels read 0 (a broken wiper)
-  std::uint8_t spike_mask = 0;   // these channels read a random code this sample
+  std::uint8_t open_mask = 0;   // these channels read 0 (a broken wiper)
+  std::uint8_t spike_mask = 0;  // these channels read a random code this sample
 
  private:
   double leg_min_m_;
@@ -52,8 +52,8 @@ class ImuSim {
   // The gyro's constant error drawn from the seed (what the firmware learns at init).
   const model::Vec3& rate_bias_rad_s() const { return rate_bias_rad_s_; }
 
-  bool dropout = false;     // frames are not produced
-  bool corrupt = false;     // one byte of every frame is flipped (CRC errors)
+  bool dropout = false;  // frames are not produced
+  bool corrupt = false;  // one byte of every frame is flipped (CRC errors)
 
  private:
   void emit(double t_s, const std::uint8_t* bytes, std::size_t n);
@@ -65,11 +65,11 @@ class ImuSim {
   model::Vec3 rate_bias_rad_s_;
   double next_sample_s_ = 0.0;
   std::uint32_t stamp_ = 0;
-  double line_free_s_ = 0.0;       // when the serial line has sent everything queued
+  double line_free_s_ = 0.0;  // when the serial line has sent everything queued
   model::Vec3 last_velocity_ = model::Vec3::Zero();
   double last_t_ = 0.0;
   struct Pending {
-    double t_s;         // when the 0x14 frame is due
+    double t_s;  // when the 0x14 frame is due
     model::Vec3 euler_deg;
     bool valid = false;
   } pending_;

@@ -27,8 +27,18 @@ bool QemuProcess::start(const std::string& image, bool icount, const std::vector
     close(in[1]);
     return fail(std::string("pipe: ") + std::strerror(errno));
   }
-  std::vector<const char*> argv = {"qemu-system-arm", "-M", "xilinx-zynq-a9", "-display", "none", "-monitor", "none",
-                                   "-serial", "null", "-serial", "chardev:uart1", "-chardev",
+  std::vector<const char*> argv = {"qemu-system-arm",
+                                   "-M",
+                                   "xilinx-zynq-a9",
+                                   "-display",
+                                   "none",
+                                   "-monitor",
+                                   "none",
+                                   "-serial",
+                                   "null",
+                                   "-serial",
+                                   "chardev:uart1",
+                                   "-chardev",
                                    "stdio,id=uart1,signal=off"};
   for (const std::string& a : extra) argv.push_back(a.c_str());
   argv.insert(argv.end(), {"-kernel", image.c_str()});

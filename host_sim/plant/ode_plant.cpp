@@ -129,8 +129,7 @@ struct OdePlant::Impl {
     // Platform (and payload): ODE wants the body origin at the centre of mass.
     dMass m;
     const double(&I)[3][3] = p.mass.platform_inertia_kg_m2;
-    dMassSetParameters(&m, p.mass.platform_mass_kg, 0, 0, 0, I[0][0], I[1][1], I[2][2], I[0][1],
-                       I[0][2], I[1][2]);
+    dMassSetParameters(&m, p.mass.platform_mass_kg, 0, 0, 0, I[0][0], I[1][1], I[2][2], I[0][1], I[0][2], I[1][2]);
     const Vec3 cp(p.mass.control_point_m[0], p.mass.control_point_m[1], p.mass.control_point_m[2]);
     dMassTranslate(&m, cp.x(), cp.y(), cp.z());
     if (payload.mass_kg > 0.0) {
@@ -182,8 +181,8 @@ struct OdePlant::Impl {
         // base joint. The bottom part only turns about the base joint, with the leg's
         // angular velocity, so this is its whole kinetic energy; its weight is a torque
         // (weight_torque).
-        const double transverse_kg_m2 = mp.top_inertia_kg_m2 + mp.bottom_inertia_kg_m2 +
-                                        mp.bottom_mass_kg * mp.bottom_com_m * mp.bottom_com_m;
+        const double transverse_kg_m2 =
+            mp.top_inertia_kg_m2 + mp.bottom_inertia_kg_m2 + mp.bottom_mass_kg * mp.bottom_com_m * mp.bottom_com_m;
         leg[i] = leg_body(mp.top_mass_kg, transverse_kg_m2, Rl_ode, pj - mp.top_com_m * n);
         // The base joint and the slide in one (prismatic-universal): the universal joint's
         // axes across the leg, the prismatic along it. body1 = the leg, so its position
@@ -238,7 +237,8 @@ struct OdePlant::Impl {
     }
   }
   double get_slide(int i, int param) const {
-    return pp.two_body_legs ? dJointGetSliderParam(slider[i], param) : dJointGetPUParam(slider[i], param + dParamGroup3);
+    return pp.two_body_legs ? dJointGetSliderParam(slider[i], param)
+                            : dJointGetPUParam(slider[i], param + dParamGroup3);
   }
   double slide_position(int i) const {
     return pp.two_body_legs ? dJointGetSliderPosition(slider[i]) : dJointGetPUPosition(slider[i]);
@@ -352,13 +352,12 @@ struct OdePlant::Impl {
           break;
         }
         case Hold::kLocked:
-        case Hold::kJammed:
-          limited[i] = false;
-          break;
+        case Hold::kJammed: limited[i] = false; break;
       }
       if (hold[i] == Hold::kLocked || hold[i] == Hold::kCarried) {
         const double f = std::fabs(screw_force(i));
-        slipping[i] = slipping[i] ? f > kLimitRelease * profile.actuator.backdrive_force_n : f > profile.actuator.backdrive_force_n;
+        slipping[i] = slipping[i] ? f > kLimitRelease * profile.actuator.backdrive_force_n
+                                  : f > profile.actuator.backdrive_force_n;
       } else {
         slipping[i] = false;
       }

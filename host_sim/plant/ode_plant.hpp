@@ -47,21 +47,20 @@ struct Payload {
 };
 
 struct PlantState {
-  model::Vec6 q;          // pose: x y z (m), roll pitch yaw (rad), ZYX as the firmware
-  model::Vec6 qdot;       // Euler rates
-  model::Vec6 nu;         // twist: tdot, omega in {B}
-  model::Vec6 legs_m;     // joint to joint
+  model::Vec6 q;       // pose: x y z (m), roll pitch yaw (rad), ZYX as the firmware
+  model::Vec6 qdot;    // Euler rates
+  model::Vec6 nu;      // twist: tdot, omega in {B}
+  model::Vec6 legs_m;  // joint to joint
   model::Vec6 leg_rate_m_s;
-  model::Vec6 drive_force_n;        // the slider's axial force on each leg in the last step
-                                    //   (motor and end stop; positive extends)
+  model::Vec6 drive_force_n;           // the slider's axial force on each leg in the last step
+                                       //   (motor and end stop; positive extends)
   std::uint32_t bridge_limited_steps;  // leg-steps driven at the bridge's current limit
   std::uint64_t rest_steps;            // steps at rest, not given to ODE (PlantParams)
 };
 
 class OdePlant {
  public:
-  OdePlant(const params::Profile& p, const PlantParams& pp, const Payload& payload,
-           const model::Vec6& pose);
+  OdePlant(const params::Profile& p, const PlantParams& pp, const Payload& payload, const model::Vec6& pose);
   ~OdePlant();
   OdePlant(const OdePlant&) = delete;
   OdePlant& operator=(const OdePlant&) = delete;

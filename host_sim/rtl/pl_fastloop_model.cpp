@@ -138,8 +138,7 @@ int PlFastLoop::step(const std::uint16_t (&code)[kChannels], const FastInputs& i
 }
 
 void PlFastLoop::step_for_firmware(void* ctx, FastState& s, const std::uint16_t (&code)[kChannels],
-                                   const FastInputs& in, FastOutputs& out, bool cleared,
-                                   bool retuned) noexcept {
+                                   const FastInputs& in, FastOutputs& out, bool cleared, bool retuned) noexcept {
   auto* self = static_cast<PlFastLoop*>(ctx);
   // The tuning is the firmware's, replaced whole between ticks as the C++ step has it; the
   // first step takes the one the firmware started with.

@@ -33,10 +33,9 @@ class PlFastLoop {
            fastloop::FastOutputs& out);
 
   // As a runtime::FastStepper for the firmware's tick (ctx: this object).
-  static void step_for_firmware(void* ctx, fastloop::FastState& s,
-                                const std::uint16_t (&code)[fastloop::kChannels],
-                                const fastloop::FastInputs& in, fastloop::FastOutputs& out,
-                                bool cleared, bool retuned) noexcept;
+  static void step_for_firmware(void* ctx, fastloop::FastState& s, const std::uint16_t (&code)[fastloop::kChannels],
+                                const fastloop::FastInputs& in, fastloop::FastOutputs& out, bool cleared,
+                                bool retuned) noexcept;
 
  private:
   void clock();

@@ -6,8 +6,8 @@
 // starts at home, at rest, where a calibration leaves the platform). The whole excursion is
 // then scaled by the largest factor, at most 1, that keeps every leg inside its stroke less
 // stroke_margin_m and no faster than speed_fraction of the loaded actuator's speed (the
-// firmware's too_fast bound, runtime::make_command_limits), found by bisection on the sampled trajectory. The result is the
-// CSV text of scenarios/trajectory.hpp, rows sample_s apart, streamed like any file.
+// firmware's too_fast bound, runtime::make_command_limits), found by bisection on the sampled trajectory. The result is
+// the CSV text of scenarios/trajectory.hpp, rows sample_s apart, streamed like any file.
 #pragma once
 
 #include <cstdint>
@@ -20,21 +20,21 @@ namespace stewart::scenarios {
 
 struct RandomTrajectorySpec {
   double duration_s = 20.0;
-  double sample_s = 0.05;           // rows of the CSV (the stream's own point spacing)
-  int components = 3;               // sinusoids per axis
+  double sample_s = 0.05;  // rows of the CSV (the stream's own point spacing)
+  int components = 3;      // sinusoids per axis
   double f_min_hz = 0.05;
-  double f_max_hz = 0.4;            // the sine scenario is 0.16 Hz
+  double f_max_hz = 0.4;  // the sine scenario is 0.16 Hz
   double fade_s = 2.0;
   // Largest excursion per axis before scaling, m and rad: about the sine scenario's 0.1 rad
   // of roll and pitch, and a few centimetres, which the stroke allows together near home.
   model::Vec6 amplitude_max = (model::Vec6() << 0.02, 0.02, 0.015, 0.08, 0.08, 0.1).finished();
-  double speed_fraction = 0.4;      // of the loaded leg speed; the sine asks ~0.3 of it
-  double stroke_margin_m = 0.01;    // kept from either end of each leg's stroke
+  double speed_fraction = 0.4;    // of the loaded leg speed; the sine asks ~0.3 of it
+  double stroke_margin_m = 0.01;  // kept from either end of each leg's stroke
 };
 
 struct RandomTrajectory {
-  std::string csv;      // t,x,y,z,roll,pitch,yaw
-  double scale = 0.0;   // the factor applied to the drawn excursion, 0..1
+  std::string csv;     // t,x,y,z,roll,pitch,yaw
+  double scale = 0.0;  // the factor applied to the drawn excursion, 0..1
   double peak_leg_speed_m_s = 0.0;
   double min_stroke_margin_m = 0.0;  // the closest any leg comes to an end of its stroke
 };

@@ -18,9 +18,12 @@ struct KindInfo {
 };
 
 constexpr KindInfo kKinds[] = {
-    {FaultKind::imu_dropout, "imu_dropout", false}, {FaultKind::imu_corrupt, "imu_corrupt", false},
-    {FaultKind::adc_spike, "adc_spike", true},      {FaultKind::open_pot, "open_pot", true},
-    {FaultKind::stall, "stall", true},              {FaultKind::slow_overrun, "slow_overrun", false},
+    {FaultKind::imu_dropout, "imu_dropout", false},
+    {FaultKind::imu_corrupt, "imu_corrupt", false},
+    {FaultKind::adc_spike, "adc_spike", true},
+    {FaultKind::open_pot, "open_pot", true},
+    {FaultKind::stall, "stall", true},
+    {FaultKind::slow_overrun, "slow_overrun", false},
     {FaultKind::link_garbage, "link_garbage", false},
 };
 

@@ -22,7 +22,7 @@ enum class FaultKind { imu_dropout, imu_corrupt, adc_spike, open_pot, stall, slo
 
 struct FaultEvent {
   FaultKind kind;
-  int channel;        // -1 when the kind has none
+  int channel;  // -1 when the kind has none
   double start_s;
   double duration_s;  // < 0: to the end
   bool active(double t_s) const { return t_s >= start_s && (duration_s < 0.0 || t_s < start_s + duration_s); }

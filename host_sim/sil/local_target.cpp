@@ -20,8 +20,7 @@ std::uint32_t sim_clock(void* ctx) {
 
 LocalTarget::LocalTarget(const params::Profile& p, bsp::HostDevices& dev, bool rtl_fast_loop)
     : fw_(std::make_unique<runtime::Firmware>(p, runtime::Clock{sim_clock, nullptr, 1000})),
-      shell_(*fw_, dev, &allocation_count),
-      leg_min_m_(p.geometry.leg_min_m) {
+      shell_(*fw_, dev, &allocation_count), leg_min_m_(p.geometry.leg_min_m) {
   // The local provisioning step a user does once; the shell stores it like a save.
   fw_->provision_key(kSimKeyId, kSimKey, kSimSalt);
   if (rtl_fast_loop) {

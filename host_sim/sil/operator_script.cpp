@@ -29,7 +29,8 @@ constexpr double kApproachSettle_s = 1.0;
 constexpr std::uint64_t kCalibrationStartTicks = 100;
 
 double approach_time_s(const Vec6& d) {
-  return std::fmax(kApproachMin_s, std::fmax(d.head<3>().norm() / kApproachSpeed_m_s, d.tail<3>().norm() / kApproachRate_rad_s));
+  return std::fmax(kApproachMin_s,
+                   std::fmax(d.head<3>().norm() / kApproachSpeed_m_s, d.tail<3>().norm() / kApproachRate_rad_s));
 }
 
 void send(SimDevices& dev, protocol::MsgType type) { dev.send_command(protocol::make_command(type)); }

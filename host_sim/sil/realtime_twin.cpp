@@ -1,7 +1,5 @@
 #include "sil/realtime_twin.hpp"
 
-
-
 #include <time.h>
 
 #include <algorithm>
@@ -139,7 +137,8 @@ TwinStats run_twin(const SilConfig& c, const TwinConfig& t, const volatile std::
   if (!t.params_file.empty()) {
     std::uint8_t image[runtime::ParamStore::kImageMax];
     std::size_t n = 0;
-    const bsp::myrio::ParamFileRead r = bsp::myrio::read_param_file(t.params_file.c_str(), image, sizeof image, n, error);
+    const bsp::myrio::ParamFileRead r =
+        bsp::myrio::read_param_file(t.params_file.c_str(), image, sizeof image, n, error);
     if (r == bsp::myrio::ParamFileRead::error) {
       s.error = t.params_file + ": " + error;
       return s;

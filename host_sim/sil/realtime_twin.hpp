@@ -25,19 +25,19 @@ struct TwinConfig {
   std::uint16_t port = 5005;            // 0: any free port (tests)
   std::string peer_host;                // a fixed telemetry peer, like the board's --link-peer
   std::uint16_t peer_port = 0;
-  std::string key_file;                 // provisions this key at start (bsp/posix/key_file.hpp)
+  std::string key_file;  // provisions this key at start (bsp/posix/key_file.hpp)
   std::uint8_t key_id = 1;
-  std::string params_file;              // the parameter store; empty: kept in memory
+  std::string params_file;  // the parameter store; empty: kept in memory
   bool insecure = false;
-  double duration_s = 0.0;              // 0: until stop
+  double duration_s = 0.0;  // 0: until stop
 };
 
 struct TwinStats {
   bool ok = false;
   std::string error;
-  std::uint16_t port = 0;               // the port it listened on
+  std::uint16_t port = 0;  // the port it listened on
   std::uint64_t ticks = 0;
-  std::uint64_t slips = 0;              // wake-ups more than one period late
+  std::uint64_t slips = 0;  // wake-ups more than one period late
   double late_p50_us = 0.0, late_p99_us = 0.0, late_max_us = 0.0;
   std::uint32_t faults = 0;
   std::string final_mode;

@@ -14,8 +14,8 @@ namespace stewart::sim {
 class RunCsv {
  public:
   struct Row {
-    double t_s = 0.0;                 // scenario time
-    model::Vec12 truth, estimate;     // pose then rates
+    double t_s = 0.0;              // scenario time
+    model::Vec12 truth, estimate;  // pose then rates
     model::Vec6 ref_q, ref_qdot;
     model::Vec6 legs_true_m, legs_measured_m;
     model::Vec6 duty, force_n;

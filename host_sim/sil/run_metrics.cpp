@@ -13,8 +13,7 @@ namespace {
 constexpr double kTick_s = 1e-3;
 }  // namespace
 
-ErrorMetrics::Sample ErrorMetrics::add(double ts, const Vec12& xi, const Vec12& xi_hat,
-                                       const control::Reference& ref) {
+ErrorMetrics::Sample ErrorMetrics::add(double ts, const Vec12& xi, const Vec12& xi_hat, const control::Reference& ref) {
   Sample s;
   s.e_t = control::state_error(xi, ref).norm();
   const Vec12 est_err = xi_hat - xi;
@@ -100,10 +99,7 @@ void HoldMeter::Sums::finish(SilResult::HoldFigures& h) const {
 }
 
 FaultTiming::FaultTiming(const std::vector<FaultEvent>& faults, const model::JointGeometry& joints)
-    : faults_(faults),
-      joints_(joints),
-      detected_after_s_(faults.size(), -1.0),
-      due_after_s_(faults.size(), -1.0),
+    : faults_(faults), joints_(joints), detected_after_s_(faults.size(), -1.0), due_after_s_(faults.size(), -1.0),
       jammed_leg_m_(faults.size(), 0.0) {}
 
 void FaultTiming::add(double ts, const PlantState& truth, const Target& fw, const control::Reference& ref) {

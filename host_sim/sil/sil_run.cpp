@@ -28,8 +28,8 @@
 namespace stewart::sim {
 namespace {
 
-using model::Vec6;
 using model::Vec12;
+using model::Vec6;
 
 constexpr double kTick_s = 1e-3;
 constexpr double kBootLimit_s = 5.0;
@@ -256,8 +256,8 @@ SilResult run_sil(const SilConfig& c) {
 
 std::string summary_json(const SilConfig& c, const SilResult& r) {
   nlohmann::ordered_json j;
-  j["scenario"] = !c.trajectory_text.empty() ? c.trajectory_name
-                 : c.trajectory_file.empty()  ? std::string(control::to_string(c.scenario))
+  j["scenario"] = !c.trajectory_text.empty()  ? c.trajectory_name
+                  : c.trajectory_file.empty() ? std::string(control::to_string(c.scenario))
                                               : c.trajectory_file;
   j["controller"] = c.kinematic ? "kinematic" : "fl-lqr";
   j["profile"] = c.profile->name;
@@ -328,7 +328,8 @@ std::string summary_json(const SilConfig& c, const SilResult& r) {
   j["faults"] = station::fault_names(r.faults_seen);
   // Each injected event judged as stewart_soak judges it: the fault it must raise, by when,
   // and when it was raised; and the faults that no injected event explains.
-  const FaultJudgment judged = judge_faults(r.injected, r.detected_after_s, r.due_after_s, r.first_faults, r.faults_seen);
+  const FaultJudgment judged =
+      judge_faults(r.injected, r.detected_after_s, r.due_after_s, r.first_faults, r.faults_seen);
   if (!r.injected.empty()) {
     nlohmann::ordered_json events = nlohmann::ordered_json::array();
     for (std::size_t i = 0; i < r.injected.size(); ++i) {
@@ -342,9 +343,10 @@ std::string summary_json(const SilConfig& c, const SilResult& r) {
       const nlohmann::ordered_json names = station::fault_names(g.expected_bit >= 0 ? 1U << g.expected_bit : 0U);
       ev["expected"] = names.empty() ? nlohmann::ordered_json() : names[0];
       ev["due_after_s"] = i < r.due_after_s.size() && r.due_after_s[i] >= 0.0 ? nlohmann::ordered_json(r.due_after_s[i])
-                                                                               : nlohmann::ordered_json();
+                                                                              : nlohmann::ordered_json();
       ev["deadline_s"] = g.deadline_s > 0.0 ? nlohmann::ordered_json(g.deadline_s) : nlohmann::ordered_json();
-      ev["detected_after_s"] = g.detected_after_s >= 0.0 ? nlohmann::ordered_json(g.detected_after_s) : nlohmann::ordered_json();
+      ev["detected_after_s"] =
+          g.detected_after_s >= 0.0 ? nlohmann::ordered_json(g.detected_after_s) : nlohmann::ordered_json();
       ev["first"] = g.first;
       events.push_back(ev);
     }

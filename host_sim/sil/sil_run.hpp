@@ -20,25 +20,25 @@ inline constexpr double kHoldSettle_s = 5.0;
 
 struct SilConfig {
   control::Scenario scenario = control::Scenario::step;
-  std::string trajectory_file;     // streamed instead of a scenario when set
+  std::string trajectory_file;  // streamed instead of a scenario when set
   // Or the trajectory's CSV text itself (the random scenario, scenarios/random_trajectory.hpp),
   // named in the summary by trajectory_name.
   std::string trajectory_text;
   std::string trajectory_name;
-  double duration_s = 0.0;         // 0: the scenario's own length (hold: 10 s)
+  double duration_s = 0.0;  // 0: the scenario's own length (hold: 10 s)
   std::uint64_t seed = 1;
-  bool kinematic = false;          // the kinematic baseline instead of FL-LQR
+  bool kinematic = false;  // the kinematic baseline instead of FL-LQR
   const params::Profile* profile = &params::kDefault;
   Payload payload;
   PlantParams plant = kPlantParams;
   SensorParams sensors = kSensorParams;
-  std::string ideal;               // the --ideal list applied to sensors and plant (summary)
+  std::string ideal;  // the --ideal list applied to sensors and plant (summary)
   std::vector<FaultEvent> faults;
-  std::string pil_image;           // set: the zynq-pil image in QEMU instead of SIL
+  std::string pil_image;  // set: the zynq-pil image in QEMU instead of SIL
   // The fabric fast loop's RTL (Verilated, host_sim/rtl) in place of the C++ fast step.
   bool rtl_fast_loop = false;
-  std::string out_dir;             // run.csv and summary.json here when set
-  bool progress = false;           // a progress bar on stderr (runs of 5 s or more)
+  std::string out_dir;    // run.csv and summary.json here when set
+  bool progress = false;  // a progress bar on stderr (runs of 5 s or more)
   // Calibrate first (the calibrate command, saving), then run the scenario with what it
   // found: as a user does on a platform whose pots the firmware does not know (--pot-error).
   bool calibrate = false;
@@ -51,22 +51,22 @@ struct SilConfig {
 // What the calibration found against what the simulated pots are.
 struct CalibrationReport {
   bool run = false;
-  std::string phase, reason;       // runtime::CalPhase / CalReason
-  std::string leg_result[6];       // runtime::CalLegResult
-  int retracted[6] = {}, extended[6] = {};          // found (codes)
+  std::string phase, reason;                             // runtime::CalPhase / CalReason
+  std::string leg_result[6];                             // runtime::CalLegResult
+  int retracted[6] = {}, extended[6] = {};               // found (codes)
   double true_retracted[6] = {}, true_extended[6] = {};  // the pots' own, without noise
-  double max_error_codes = 0.0;    // largest |found - true| over both ends of every leg
-  double duration_s = 0.0;         // from the command to the end of the routine
+  double max_error_codes = 0.0;                          // largest |found - true| over both ends of every leg
+  double duration_s = 0.0;                               // from the command to the end of the routine
   // Where it left the platform: the true pose then against home (-1: it did not end).
-  double home_error_m = -1.0;      // translation, norm
-  double home_error_rad = -1.0;    // Euler angles, norm
+  double home_error_m = -1.0;    // translation, norm
+  double home_error_rad = -1.0;  // Euler angles, norm
 };
 
 struct SilResult {
-  bool ok = false;                 // booted, armed and ran to the end
-  std::string error;               // why not
-  double sim_s = 0.0;              // scenario time simulated (after boot)
-  double boot_s = 0.0;             // time to IDLE
+  bool ok = false;      // booted, armed and ran to the end
+  std::string error;    // why not
+  double sim_s = 0.0;   // scenario time simulated (after boot)
+  double boot_s = 0.0;  // time to IDLE
   double wall_s = 0.0;
   double rtf = 0.0;
   double e_t_final = 0.0, e_l_final = 0.0, e_t_rms = 0.0, e_l_rms = 0.0;
@@ -78,7 +78,7 @@ struct SilResult {
     double pose = 0.0, linear_rate = 0.0, angular_rate = 0.0;
   };
   EstimationParts e_l_final_parts;
-  double max_error[6] = {};        // max |q - q_des| per axis after the first second
+  double max_error[6] = {};  // max |q - q_des| per axis after the first second
   // Holding still (HoldMeter), over the ticks at which the reference has been at rest for
   // kHoldSettle_s or more: `hold` over the run's last such stretch (the step scenario's
   // last 5 s), `holds` over all of them. duration_s = 0 when the run has no such tick.
@@ -95,7 +95,7 @@ struct SilResult {
   std::uint32_t faults_seen = 0;   // every bit raised during the run
   std::uint32_t first_faults = 0;  // the bits of the first tick that had any
   std::string final_mode;
-  bool non_finite = false;         // a NaN or infinity in the plant or the estimate
+  bool non_finite = false;  // a NaN or infinity in the plant or the estimate
   // Largest per-axis error of the gyro bias the firmware learned at init against the
   // simulated IMU's (rad/s); -1 when the estimator never initialised.
   double rate_bias_error_rad_s = -1.0;

@@ -34,8 +34,7 @@ inline constexpr std::uint64_t kSimStampBase = 100000ULL * 3600 * 24 * 365 * 10;
 // link (commands queued by the run, replies and telemetry decoded).
 class SimDevices : public bsp::HostDevices {
  public:
-  SimDevices(OdePlant& plant, Potentiometers& pots, ImuSim& imu)
-      : plant_(plant), pots_(pots), imu_(imu) {}
+  SimDevices(OdePlant& plant, Potentiometers& pots, ImuSim& imu) : plant_(plant), pots_(pots), imu_(imu) {}
 
   void sample_adc(std::uint16_t codes[6]) override { pots_.sample(plant_.state().legs_m, codes); }
   void apply(const runtime::TickOutputs& out) override {
@@ -64,7 +63,8 @@ class SimDevices : public bsp::HostDevices {
         signer_.set_session(r.session);
       }
       // The runner signs for the session the platform announces, as a host tool does.
-      if (protocol::decode_telemetry(p, len, telemetry) == protocol::LinkDecode::ok) signer_.set_session(telemetry.session);
+      if (protocol::decode_telemetry(p, len, telemetry) == protocol::LinkDecode::ok)
+        signer_.set_session(telemetry.session);
     });
   }
 
@@ -100,7 +100,7 @@ class SimDevices : public bsp::HostDevices {
   // simulated time: a lockstep run's recording is the same for the same seed.
   station::LinkTap* tap = nullptr;
   std::vector<protocol::Reply> replies;
-  protocol::Telemetry telemetry{};  // the last one decoded
+  protocol::Telemetry telemetry{};          // the last one decoded
   std::vector<std::uint8_t> stored_params;  // the board's parameter storage
 
  protected:
@@ -115,7 +115,6 @@ class SimDevices : public bsp::HostDevices {
   protocol::LinkDecoder host_;
   model::Vec6 duty_ = model::Vec6::Zero();
 };
-
 
 // Applies the faults active at scenario time `ts` (tick k) to the devices; false when the
 // firmware's main loop is to be left out this tick (slow_overrun).

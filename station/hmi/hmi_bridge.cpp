@@ -26,11 +26,12 @@ model::Vec6 to_vec6(const float* v) {
 
 }  // namespace
 
-HmiBridge::HmiBridge(station::LinkSession& session, HmiServer& server, const params::Profile& profile, BridgeConfig config)
+HmiBridge::HmiBridge(station::LinkSession& session, HmiServer& server, const params::Profile& profile,
+                     BridgeConfig config)
     : session_(session), server_(server), profile_(profile), config_(std::move(config)),
       limits_(runtime::make_command_limits(profile)), recordings_(profile, config_.recordings_dir) {
-  session_.set_telemetry_sink([](const protocol::Telemetry& t, void* ctx) { static_cast<HmiBridge*>(ctx)->on_telemetry(t); },
-                              this);
+  session_.set_telemetry_sink(
+      [](const protocol::Telemetry& t, void* ctx) { static_cast<HmiBridge*>(ctx)->on_telemetry(t); }, this);
 }
 
 HmiBridge::~HmiBridge() { session_.set_telemetry_sink(nullptr, nullptr); }
@@ -46,7 +47,8 @@ std::string HmiBridge::who(std::uint64_t client) const { return arbiter_.who(cli
 
 void HmiBridge::event(const char* level, const std::string& text) {
   std::fprintf(stderr, "stewartctl serve: %s\n", text.c_str());
-  server_.broadcast(json{{"type", "event"}, {"level", level}, {"host_ns", station::host_now_ns()}, {"text", text}}.dump());
+  server_.broadcast(
+      json{{"type", "event"}, {"level", level}, {"host_ns", station::host_now_ns()}, {"text", text}}.dump());
 }
 
 void HmiBridge::answer(std::uint64_t client, const Request& r, bool ok, const std::string& text, json extra) {
@@ -92,7 +94,9 @@ void HmiBridge::send_status() {
   if (arbiter_.controller() != 0) s["controller_peer"] = arbiter_.peer(arbiter_.controller());
   s["recording"] = recordings_.status_json();
   if (feeder_) {
-    s["stream"] = {{"name", stream_name_}, {"progress_s", feeder_->progress_s()}, {"length_s", feeder_->length_s()},
+    s["stream"] = {{"name", stream_name_},
+                   {"progress_s", feeder_->progress_s()},
+                   {"length_s", feeder_->length_s()},
                    {"sent", feeder_->sent()}};
   } else {
     s["stream"] = nullptr;
@@ -121,7 +125,8 @@ void HmiBridge::send_params(std::uint64_t client, bool to_all) {
     if (meanings.contains(r.name)) row["meaning"] = meanings[r.name];
     rows.push_back(row);
   }
-  const std::string text = json{{"type", "params"}, {"rows", rows}, {"unsaved", session_.telemetry().params_unsaved != 0}}.dump();
+  const std::string text =
+      json{{"type", "params"}, {"rows", rows}, {"unsaved", session_.telemetry().params_unsaved != 0}}.dump();
   if (to_all) {
     server_.broadcast(text);
   } else {
@@ -173,7 +178,8 @@ void HmiBridge::on_event(const HmiEvent& e) {
         // The id, if there is one, so that the page can say which of its requests it was.
         const nlohmann::json j = nlohmann::json::parse(e.text, nullptr, false);
         r.id = j.is_object() && j.contains("id") && j["id"].is_number() ? j["id"].get<double>() : 0.0;
-        server_.send(e.client, json{{"type", "result"}, {"id", r.id}, {"ok", false}, {"text", "refused: " + error}}.dump());
+        server_.send(e.client,
+                     json{{"type", "result"}, {"id", r.id}, {"ok", false}, {"text", "refused: " + error}}.dump());
         return;
       }
       on_request(e.client, r);
@@ -199,8 +205,10 @@ void HmiBridge::on_request(std::uint64_t client, const Request& r) {
                {{"controller", previous}});
         return;
       }
-      if (took == ControlArbiter::Take::kTakenOver) event("warn", who(client) + " took control from " + who(previous));
-      else event("info", who(client) + " is in control");
+      if (took == ControlArbiter::Take::kTakenOver)
+        event("warn", who(client) + " took control from " + who(previous));
+      else
+        event("info", who(client) + " is in control");
       answer(client, r, true, "in control");
       next_status_ns_ = 0;
       return;
@@ -223,10 +231,11 @@ void HmiBridge::on_request(std::uint64_t client, const Request& r) {
     case Op::check_pose: answer(client, r, true, "checked", {{"check", pose_check_json(limits_, r.pose)}}); return;
     case Op::go_to: {
       // The firmware checks again; this says why before anything is sent.
-      const protocol::NackReason pre = runtime::check_goto(limits_, to_vec6(session_.telemetry().reference), r.pose,
-                                                           r.duration_s);
+      const protocol::NackReason pre =
+          runtime::check_goto(limits_, to_vec6(session_.telemetry().reference), r.pose, r.duration_s);
       if (pre != protocol::NackReason::none) {
-        answer(client, r, false, std::string("not sent: ") + protocol::to_string(pre) + " (" + station::meaning(pre) + ")",
+        answer(client, r, false,
+               std::string("not sent: ") + protocol::to_string(pre) + " (" + station::meaning(pre) + ")",
                {{"reason", protocol::to_string(pre)}, {"check", pose_check_json(limits_, r.pose)}});
         return;
       }
@@ -259,8 +268,9 @@ void HmiBridge::on_request(std::uint64_t client, const Request& r) {
         return;
       }
       if (static_cast<Mode>(session_.telemetry().mode) != Mode::run) {
-        answer(client, r, false, "not sent: arm first (the platform is " +
-                                     std::string(station::mode_name(session_.telemetry().mode)) + ")");
+        answer(
+            client, r, false,
+            "not sent: arm first (the platform is " + std::string(station::mode_name(session_.telemetry().mode)) + ")");
         return;
       }
       feeder_.reset();
@@ -487,8 +497,8 @@ void HmiBridge::feed_stream() {
   if (s == station::StreamFeeder::State::feeding) return;
   const std::string text = s == station::StreamFeeder::State::done
                                ? "done, " + std::to_string(feeder_->sent()) + " points"
-                               : s == station::StreamFeeder::State::stopped ? "stopped: the platform left RUN"
-                                                                             : feeder_->failure();
+                           : s == station::StreamFeeder::State::stopped ? "stopped: the platform left RUN"
+                                                                        : feeder_->failure();
   event(s == station::StreamFeeder::State::done ? "info" : "warn", "stream " + stream_name_ + ": " + text);
   feeder_.reset();
   next_status_ns_ = 0;

@@ -117,7 +117,8 @@ bool needs_control(Op op) {
 }
 
 bool recording_name_ok(const std::string& name) {
-  if (name.size() < 6 || name.size() > 100 || name[0] == '.' || name.compare(name.size() - 5, 5, ".mcap") != 0) return false;
+  if (name.size() < 6 || name.size() > 100 || name[0] == '.' || name.compare(name.size() - 5, 5, ".mcap") != 0)
+    return false;
   for (const char ch : name) {
     const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '-' ||
                     ch == '_' || ch == '.';

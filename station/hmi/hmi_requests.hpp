@@ -16,32 +16,32 @@
 namespace stewart::hmi {
 
 enum class Op {
-  alive,             // the page is there (the in-control tab's own heartbeat)
-  take_control,      // force: take it from another tab
+  alive,         // the page is there (the in-control tab's own heartbeat)
+  take_control,  // force: take it from another tab
   release_control,
-  arm,               // confirmed must be true
-  disarm,            // from any tab, in control or not
+  arm,     // confirmed must be true
+  disarm,  // from any tab, in control or not
   hold,
   clear,
-  go_to,             // pose (SI), duration_s
-  check_pose,        // pose: the firmware's check and the legs, nothing sent
-  run,               // scenario
-  stream,            // name, csv, smoothing
+  go_to,       // pose (SI), duration_s
+  check_pose,  // pose: the firmware's check and the legs, nothing sent
+  run,         // scenario
+  stream,      // name, csv, smoothing
   stop_stream,
-  select_controller, // controller
-  calibrate,         // confirmed must be true; applied, not saved, until calibrate_save
+  select_controller,  // controller
+  calibrate,          // confirmed must be true; applied, not saved, until calibrate_save
   calibrate_save,
   calibrate_discard,
   param_list,
-  param_set,         // name, value
+  param_set,  // name, value
   param_save,
-  param_reset,       // name, or all
+  param_reset,  // name, or all
   param_backup,
-  param_restore,     // backup (object), save
+  param_restore,  // backup (object), save
   record_start,
   record_stop,
   recordings,
-  replay,            // file, speed
+  replay,  // file, speed
   replay_stop,
 };
 

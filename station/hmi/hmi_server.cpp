@@ -297,8 +297,9 @@ class HttpConnection : public std::enable_shared_from_this<HttpConnection> {
     res->set(http::field::cache_control, "no-cache");
     res->set("X-Content-Type-Options", "nosniff");
     res->set("X-Frame-Options", "DENY");
-    res->set("Content-Security-Policy",
-             "default-src 'self'; img-src 'self' data: blob:; style-src 'self' 'unsafe-inline'; frame-ancestors 'none'");
+    res->set(
+        "Content-Security-Policy",
+        "default-src 'self'; img-src 'self' data: blob:; style-src 'self' 'unsafe-inline'; frame-ancestors 'none'");
     if (!cookie.empty()) res->set(http::field::set_cookie, cookie);
     res->keep_alive(request_.keep_alive());
     res->body() = body;
@@ -400,7 +401,8 @@ bool HmiServer::start(const HmiServerConfig& config, std::string& error) {
   std::uint16_t port = 0;
   if (!station::parse_listen_address(config.listen, "--listen", address, host, port, error)) return false;
   if (!address.is_loopback() && !config.allow_remote) {
-    error = "--listen " + config.listen + " is not loopback: this page moves a machine; give --allow-remote to serve it "
+    error = "--listen " + config.listen +
+            " is not loopback: this page moves a machine; give --allow-remote to serve it "
             "to other hosts (with a token)";
     return false;
   }
@@ -409,7 +411,8 @@ bool HmiServer::start(const HmiServerConfig& config, std::string& error) {
     return false;
   }
   impl_->shared.config = config;
-  if (!station::listen_on(impl_->acceptor, tcp::endpoint(address, port), "--listen", config.listen, error)) return false;
+  if (!station::listen_on(impl_->acceptor, tcp::endpoint(address, port), "--listen", config.listen, error))
+    return false;
   impl_->port = impl_->acceptor.local_endpoint().port();
   impl_->host = address.is_v6() ? "[" + host + "]" : host;
   impl_->accept();

@@ -34,7 +34,7 @@ struct HmiEvent {
   enum class Kind { opened, text, closed };
   Kind kind = Kind::text;
   std::uint64_t client = 0;
-  std::string text;   // the message (text), or the peer's address (opened)
+  std::string text;  // the message (text), or the peer's address (opened)
 };
 
 struct HmiServerStats {
@@ -48,7 +48,7 @@ class HmiServer {
  public:
   // Messages a tab may have queued: droppable ones (telemetry) beyond kDroppableLimit are
   // dropped; beyond kQueueLimit the tab is disconnected.
-  static constexpr std::size_t kDroppableLimit = 50;   // half a second of telemetry
+  static constexpr std::size_t kDroppableLimit = 50;  // half a second of telemetry
   static constexpr std::size_t kQueueLimit = 2000;
   static constexpr std::size_t kInboxLimit = 1000;
   static constexpr std::size_t kMaxClientMessage = 4u << 20;  // a trajectory file or a backup

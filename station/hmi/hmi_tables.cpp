@@ -41,13 +41,14 @@ json protocol_tables_json() {
     for (std::uint32_t k = 0; k < f.bits; ++k) {
       char name[32];
       if (!runtime::fault_name(f.first_bit + k, name, sizeof name)) continue;
-      faults.push_back({{"bit", f.first_bit + k}, {"name", name}, {"meaning", f.meaning}, {"action", f.action},
-                        {"clear", f.clear}});
+      faults.push_back(
+          {{"bit", f.first_bit + k}, {"name", name}, {"meaning", f.meaning}, {"action", f.action}, {"clear", f.clear}});
     }
   }
   t["faults"] = faults;
   json counters = json::array();
-  for (const runtime::CounterInfo& c : runtime::kCounterTable) counters.push_back({{"name", c.name}, {"meaning", c.meaning}});
+  for (const runtime::CounterInfo& c : runtime::kCounterTable)
+    counters.push_back({{"name", c.name}, {"meaning", c.meaning}});
   t["counters"] = counters;
   json nacks = json::object();  // every reason the platform sends (pending stays inside it)
 #define STEWART_HMI_NACK(name, code, words) \
@@ -56,8 +57,8 @@ json protocol_tables_json() {
 #undef STEWART_HMI_NACK
   t["nack_reasons"] = nacks;
   json scenarios = json::array();
-  for (const control::Scenario s : {control::Scenario::step, control::Scenario::sine, control::Scenario::sine_paper,
-                                    control::Scenario::hold}) {
+  for (const control::Scenario s :
+       {control::Scenario::step, control::Scenario::sine, control::Scenario::sine_paper, control::Scenario::hold}) {
     control::ReferenceGenerator g;
     g.start(s, model::Vec6::Zero());
     const double d = g.duration_s();
@@ -69,7 +70,8 @@ json protocol_tables_json() {
   t["cal_reasons"] = names<runtime::CalReason>(0, static_cast<int>(runtime::CalReason::storage_failed));
   t["cal_results"] = names<runtime::CalLegResult>(0, static_cast<int>(runtime::CalLegResult::span));
   json meanings = json::object();
-  for (std::size_t i = 0; i < params::kParamCount; ++i) meanings[params::kParamTable[i].name] = params::kParamTable[i].meaning;
+  for (std::size_t i = 0; i < params::kParamCount; ++i)
+    meanings[params::kParamTable[i].name] = params::kParamTable[i].meaning;
   t["param_meanings"] = meanings;
   return t;
 }

@@ -36,9 +36,9 @@ class CommandSigner {
   // The system clock in the stamps' unit: 10 us since 2015-01-01 00:00 UTC (MAVLink's).
   static std::uint64_t wall_stamp() noexcept {
     constexpr std::int64_t kEpoch2015_s = 1420070400;
-    const auto us = std::chrono::duration_cast<std::chrono::microseconds>(
-                        std::chrono::system_clock::now().time_since_epoch())
-                        .count();
+    const auto us =
+        std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+            .count();
     const std::int64_t since = us / 10 - kEpoch2015_s * 100000;
     return since > 0 ? static_cast<std::uint64_t>(since) : 0U;
   }

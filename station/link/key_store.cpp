@@ -39,7 +39,8 @@ bool generate_key_file(const std::string& path, std::uint8_t (&key)[protocol::kK
   }
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
   if (fd < 0) {
-    error = errno == EEXIST ? path + " exists already: not replaced" : "cannot create " + path + ": " + std::strerror(errno);
+    error = errno == EEXIST ? path + " exists already: not replaced"
+                            : "cannot create " + path + ": " + std::strerror(errno);
     return false;
   }
   char text[2 * protocol::kKeySize + 1];

@@ -84,10 +84,12 @@ Outcome LinkSession::request_once(const protocol::Command& c, int timeout_ms) {
     return o;
   }
   const std::uint16_t seq = o.seq;
-  wait_until([&] {
-    const Pending* p = find(seq);
-    return p == nullptr || p->answered;
-  }, timeout_ms);
+  wait_until(
+      [&] {
+        const Pending* p = find(seq);
+        return p == nullptr || p->answered;
+      },
+      timeout_ms);
   Pending* p = find(seq);
   if (p == nullptr || !p->answered) return o;  // timeout
   o.kind = p->reply.type == MsgType::ack ? Outcome::Kind::ack : Outcome::Kind::nack;

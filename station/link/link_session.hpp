@@ -23,17 +23,17 @@
 namespace stewart::station {
 
 struct LinkHealth {
-  std::int64_t last_frame_ns = 0;       // host time of the last good frame (0: none yet)
+  std::int64_t last_frame_ns = 0;  // host time of the last good frame (0: none yet)
   std::int64_t last_telemetry_ns = 0;
-  std::uint32_t telemetry = 0;          // telemetry frames received
-  std::uint32_t telemetry_lost = 0;     // messages lost: gaps in the platform's numbering
+  std::uint32_t telemetry = 0;       // telemetry frames received
+  std::uint32_t telemetry_lost = 0;  // messages lost: gaps in the platform's numbering
   std::uint32_t heartbeats_sent = 0;
   std::uint32_t heartbeat_acks = 0;
   protocol::NackReason heartbeat_nack = protocol::NackReason::none;  // the last refusal
-  double rtt_last_ms = -1.0;            // command to its answer; -1: none measured yet
-  double rtt_median_ms = -1.0;          // over the last kRttWindow answers
-  protocol::LinkCounters frames;        // the decoder's: frames, CRC errors, malformed, oversized
-  std::string transport_error;          // the last failure of the transport, if any
+  double rtt_last_ms = -1.0;                                         // command to its answer; -1: none measured yet
+  double rtt_median_ms = -1.0;                                       // over the last kRttWindow answers
+  protocol::LinkCounters frames;  // the decoder's: frames, CRC errors, malformed, oversized
+  std::string transport_error;    // the last failure of the transport, if any
 };
 
 struct Outcome {
@@ -133,7 +133,7 @@ class LinkSession {
   bool have_seq_ = false;
   std::uint16_t last_seq_ = 0;
   LinkHealth health_;
-  std::deque<Pending> pending_;   // the last few commands sent, newest at the back
+  std::deque<Pending> pending_;  // the last few commands sent, newest at the back
   std::deque<double> rtts_;
   void (*sink_)(const protocol::Telemetry&, void*) = nullptr;
   void* sink_ctx_ = nullptr;

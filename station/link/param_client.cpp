@@ -102,8 +102,8 @@ nlohmann::ordered_json backup_json(const std::vector<ParamRow>& rows) {
   return {{"format", "stewart-params"}, {"version", 1}, {"params", values}};
 }
 
-bool plan_restore(const nlohmann::ordered_json& backup, const std::vector<ParamRow>& rows, std::vector<RestoreStep>& steps,
-                  std::vector<std::string>& problems) {
+bool plan_restore(const nlohmann::ordered_json& backup, const std::vector<ParamRow>& rows,
+                  std::vector<RestoreStep>& steps, std::vector<std::string>& problems) {
   steps.clear();
   problems.clear();
   if (!backup.is_object() || backup.value("format", "") != "stewart-params") {

@@ -17,7 +17,7 @@ namespace stewart::station {
 struct ParamRow {
   std::uint16_t id = 0;
   bool integer = false;
-  std::uint8_t modes = 0;   // params::kIn* bits; 0: read-only (compiled in)
+  std::uint8_t modes = 0;  // params::kIn* bits; 0: read-only (compiled in)
   double value = 0, default_value = 0, min = 0, max = 0;
   bool modified = false;
   std::string name, unit;
@@ -42,8 +42,8 @@ struct RestoreStep {
 // Checks a backup against the platform's table: the format, every name known and
 // settable, every value a number of the row's type inside its range. Returns the sets it
 // takes (values already equal are left out), or false with every problem in `problems`.
-bool plan_restore(const nlohmann::ordered_json& backup, const std::vector<ParamRow>& rows, std::vector<RestoreStep>& steps,
-                  std::vector<std::string>& problems);
+bool plan_restore(const nlohmann::ordered_json& backup, const std::vector<ParamRow>& rows,
+                  std::vector<RestoreStep>& steps, std::vector<std::string>& problems);
 
 // One step as sent, and the platform's answer.
 struct RestoreResult {

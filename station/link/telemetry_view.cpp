@@ -28,7 +28,8 @@ nlohmann::ordered_json array_of(const T (&v)[N]) {
 
 nlohmann::ordered_json floats(const float* v, int n) {
   nlohmann::ordered_json a = nlohmann::ordered_json::array();
-  for (int i = 0; i < n; ++i) a.push_back(std::isfinite(v[i]) ? nlohmann::ordered_json(static_cast<double>(v[i])) : nlohmann::ordered_json());
+  for (int i = 0; i < n; ++i)
+    a.push_back(std::isfinite(v[i]) ? nlohmann::ordered_json(static_cast<double>(v[i])) : nlohmann::ordered_json());
   return a;
 }
 
@@ -52,8 +53,9 @@ const runtime::FaultInfo* fault_info(std::uint32_t bit) {
 }  // namespace
 
 const char* mode_name(std::uint8_t mode) {
-  return mode <= static_cast<std::uint8_t>(runtime::Mode::calibrate) ? runtime::to_string(static_cast<runtime::Mode>(mode))
-                                                                     : "unknown";
+  return mode <= static_cast<std::uint8_t>(runtime::Mode::calibrate)
+             ? runtime::to_string(static_cast<runtime::Mode>(mode))
+             : "unknown";
 }
 
 const char* scenario_name(std::uint8_t scenario) {
@@ -76,7 +78,8 @@ nlohmann::ordered_json telemetry_json(const protocol::Telemetry& t) {
   j["seq"] = t.seq;
   j["time_ms"] = t.time_ms;
   j["mode"] = mode_name(t.mode);
-  j["controller"] = t.controller == static_cast<std::uint8_t>(protocol::ControllerId::kinematic) ? "kinematic" : "fl-lqr";
+  j["controller"] =
+      t.controller == static_cast<std::uint8_t>(protocol::ControllerId::kinematic) ? "kinematic" : "fl-lqr";
   j["scenario"] = scenario_name(t.scenario);
   j["faults"] = fault_names(t.faults);
   j["pose"] = floats(t.estimate, 6);           // x y z m, roll pitch yaw rad
@@ -97,12 +100,14 @@ nlohmann::ordered_json telemetry_json(const protocol::Telemetry& t) {
                {"session", t.session},
                {"session_stored", (t.link_flags & protocol::kLinkFlagSessionStored) != 0},
                {"link_loss_ms", t.link_loss_ms},
-               {"heartbeat_age_ms", t.heartbeat_age_ms == 0xFFFFFFFFU ? nlohmann::ordered_json() : nlohmann::ordered_json(t.heartbeat_age_ms)}};
+               {"heartbeat_age_ms", t.heartbeat_age_ms == 0xFFFFFFFFU ? nlohmann::ordered_json()
+                                                                      : nlohmann::ordered_json(t.heartbeat_age_ms)}};
   j["params"] = {{"load", runtime::to_string(static_cast<runtime::ImageLoad>(t.param_load))},
                  {"unsaved", t.params_unsaved != 0},
                  {"seq", t.param_seq}};
   nlohmann::ordered_json legs = nlohmann::ordered_json::array();
-  for (std::size_t i = 0; i < 6; ++i) legs.push_back(runtime::to_string(static_cast<runtime::CalLegResult>(t.cal_result[i])));
+  for (std::size_t i = 0; i < 6; ++i)
+    legs.push_back(runtime::to_string(static_cast<runtime::CalLegResult>(t.cal_result[i])));
   j["calibration"] = {{"phase", runtime::to_string(static_cast<runtime::CalPhase>(t.cal_phase))},
                       {"reason", runtime::to_string(static_cast<runtime::CalReason>(t.cal_reason))},
                       {"stopped", t.cal_stopped},
@@ -147,9 +152,9 @@ nlohmann::ordered_json command_json(const protocol::Command& c) {
 
 nlohmann::ordered_json reply_json(const protocol::Reply& r) {
   nlohmann::ordered_json j{{"type", protocol::to_string(r.type)},
-                   {"seq", r.seq},
-                   {"command", protocol::to_string(r.command)},
-                   {"command_seq", r.command_seq}};
+                           {"seq", r.seq},
+                           {"command", protocol::to_string(r.command)},
+                           {"command_seq", r.command_seq}};
   if (r.type == protocol::MsgType::nack) {
     j["reason"] = protocol::to_string(r.reason);
     j["meaning"] = meaning(r.reason);
@@ -199,7 +204,8 @@ void summary_line(std::string& o, const char* what, const char* unit, const prot
     }
     return std::string(b);
   };
-  appendf(o, "%-10s p50 %s  p99 %s  max %.1f us  (%u %s)\n", what, bound(runtime::timing_quantile_bound_us(s, 0.5)).c_str(),
+  appendf(o, "%-10s p50 %s  p99 %s  max %.1f us  (%u %s)\n", what,
+          bound(runtime::timing_quantile_bound_us(s, 0.5)).c_str(),
           bound(runtime::timing_quantile_bound_us(s, 0.99)).c_str(), f.max_ns * 1e-3, f.count, unit);
 }
 
@@ -278,9 +284,8 @@ std::string status_text(const LinkSession& s, const StatusView& v) {
     appendf(o, "%slast frame %.0f ms ago%s", stale ? red : green, age, off);
   }
   appendf(o, "  heartbeat %s\n", v.heartbeat ? "on (every 100 ms)" : "off");
-  appendf(o, "          crc errors %u  malformed %u  telemetry lost %u of %u",
-          h.frames.crc_errors, h.frames.malformed + h.frames.oversized, h.telemetry_lost,
-          h.telemetry + h.telemetry_lost);
+  appendf(o, "          crc errors %u  malformed %u  telemetry lost %u of %u", h.frames.crc_errors,
+          h.frames.malformed + h.frames.oversized, h.telemetry_lost, h.telemetry + h.telemetry_lost);
   if (h.rtt_median_ms >= 0) appendf(o, "  round trip %.1f ms (median %.1f)", h.rtt_last_ms, h.rtt_median_ms);
   o += '\n';
   if (h.heartbeat_nack != protocol::NackReason::none) {

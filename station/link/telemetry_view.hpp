@@ -34,7 +34,7 @@ nlohmann::ordered_json health_json(const LinkSession& s);
 struct StatusView {
   std::string link_name;
   bool heartbeat = false;
-  bool color = false;   // ANSI colours (a terminal)
+  bool color = false;  // ANSI colours (a terminal)
 };
 
 // The one screen: mode, faults by name and meaning, pose against reference, legs, duties,

@@ -16,11 +16,16 @@ using nlohmann::json;
 
 // The JSON Schemas of the decoded channels: what each field is, for a reader that has never
 // seen the format. Foxglove's own types are recognised by their schema name.
-const char* kTelemetrySchemaText = R"({"title":"stewart.Telemetry","type":"object","description":"One telemetry frame of the Stewart platform firmware (docs/protocol.md), decoded. Poses are x y z in m and roll pitch yaw in rad; rates in m/s and rad/s.","properties":{"seq":{"type":"integer"},"time_ms":{"type":"integer","description":"firmware time since boot"},"mode":{"type":"string"},"controller":{"type":"string"},"scenario":{"type":"string"},"faults":{"type":"array","items":{"type":"string"}},"pose":{"type":"array","items":{"type":"number"}},"pose_rate":{"type":"array","items":{"type":"number"}},"reference":{"type":"array","items":{"type":"number"}},"reference_rate":{"type":"array","items":{"type":"number"}},"legs_m":{"type":"array","items":{"type":"number"}},"duty_q15":{"type":"array","items":{"type":"integer"}},"force_n":{"type":"array","items":{"type":"number"}},"counters":{"type":"object"},"fast_ns":{"type":"object"},"slow_ns":{"type":"object"},"link":{"type":"object"},"params":{"type":"object"},"calibration":{"type":"object"}}})";
-const char* kCommandSchemaText = R"({"title":"stewart.Command","type":"object","description":"A command sent to the platform, decoded (docs/protocol.md).","properties":{"type":{"type":"string"},"seq":{"type":"integer"}},"required":["type","seq"]})";
-const char* kReplySchemaText = R"({"title":"stewart.Reply","type":"object","description":"An ack or nack from the platform.","properties":{"type":{"type":"string","enum":["ack","nack"]},"seq":{"type":"integer"},"command":{"type":"string"},"command_seq":{"type":"integer"},"reason":{"type":"string"},"meaning":{"type":"string"}},"required":["type","command","command_seq"]})";
-const char* kTimingHistogramSchema = R"({"type":["object","null"],"properties":{"count":{"type":"integer"},"p50_le_us":{"type":["integer","null"]},"p99_le_us":{"type":["integer","null"]},"max_us":{"type":"number"},"buckets":{"type":"array","items":{"type":"object","properties":{"below_us":{"type":["integer","null"]},"count":{"type":"integer"}}}}}})";
-const char* kTimeSchema = R"({"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}}})";
+const char* kTelemetrySchemaText =
+    R"({"title":"stewart.Telemetry","type":"object","description":"One telemetry frame of the Stewart platform firmware (docs/protocol.md), decoded. Poses are x y z in m and roll pitch yaw in rad; rates in m/s and rad/s.","properties":{"seq":{"type":"integer"},"time_ms":{"type":"integer","description":"firmware time since boot"},"mode":{"type":"string"},"controller":{"type":"string"},"scenario":{"type":"string"},"faults":{"type":"array","items":{"type":"string"}},"pose":{"type":"array","items":{"type":"number"}},"pose_rate":{"type":"array","items":{"type":"number"}},"reference":{"type":"array","items":{"type":"number"}},"reference_rate":{"type":"array","items":{"type":"number"}},"legs_m":{"type":"array","items":{"type":"number"}},"duty_q15":{"type":"array","items":{"type":"integer"}},"force_n":{"type":"array","items":{"type":"number"}},"counters":{"type":"object"},"fast_ns":{"type":"object"},"slow_ns":{"type":"object"},"link":{"type":"object"},"params":{"type":"object"},"calibration":{"type":"object"}}})";
+const char* kCommandSchemaText =
+    R"({"title":"stewart.Command","type":"object","description":"A command sent to the platform, decoded (docs/protocol.md).","properties":{"type":{"type":"string"},"seq":{"type":"integer"}},"required":["type","seq"]})";
+const char* kReplySchemaText =
+    R"({"title":"stewart.Reply","type":"object","description":"An ack or nack from the platform.","properties":{"type":{"type":"string","enum":["ack","nack"]},"seq":{"type":"integer"},"command":{"type":"string"},"command_seq":{"type":"integer"},"reason":{"type":"string"},"meaning":{"type":"string"}},"required":["type","command","command_seq"]})";
+const char* kTimingHistogramSchema =
+    R"({"type":["object","null"],"properties":{"count":{"type":"integer"},"p50_le_us":{"type":["integer","null"]},"p99_le_us":{"type":["integer","null"]},"max_us":{"type":"number"},"buckets":{"type":"array","items":{"type":"object","properties":{"below_us":{"type":["integer","null"]},"count":{"type":"integer"}}}}}})";
+const char* kTimeSchema =
+    R"({"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}}})";
 
 std::string make_frame_transform_schema() {
   return std::string(R"({"title":"foxglove.FrameTransform","type":"object","properties":{"timestamp":)") + kTimeSchema +
@@ -28,18 +33,24 @@ std::string make_frame_transform_schema() {
 }
 
 std::string make_scene_update_schema() {
-  const std::string vec3 = R"({"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}})";
-  const std::string color = R"({"type":"object","properties":{"r":{"type":"number"},"g":{"type":"number"},"b":{"type":"number"},"a":{"type":"number"}}})";
-  const std::string pose = R"({"type":"object","properties":{"position":)" + vec3 +
-                           R"(,"orientation":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"},"w":{"type":"number"}}}}})";
-  const std::string line = R"({"type":"object","properties":{"type":{"type":"integer","description":"0 LINE_STRIP, 1 LINE_LOOP, 2 LINE_LIST"},"pose":)" +
-                           pose + R"(,"thickness":{"type":"number"},"scale_invariant":{"type":"boolean"},"points":{"type":"array","items":)" +
-                           vec3 + R"(},"color":)" + color + R"(,"colors":{"type":"array","items":)" + color +
-                           R"(},"indices":{"type":"array","items":{"type":"integer"}}}})";
-  const std::string entity = std::string(R"({"type":"object","properties":{"timestamp":)") + kTimeSchema +
-                             R"(,"frame_id":{"type":"string"},"id":{"type":"string"},"lifetime":)" + kTimeSchema +
-                             R"(,"frame_locked":{"type":"boolean"},"metadata":{"type":"array"},"arrows":{"type":"array"},"cubes":{"type":"array"},"spheres":{"type":"array"},"cylinders":{"type":"array"},"lines":{"type":"array","items":)" +
-                             line + R"(},"triangles":{"type":"array"},"texts":{"type":"array"},"models":{"type":"array"}}})";
+  const std::string vec3 =
+      R"({"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}})";
+  const std::string color =
+      R"({"type":"object","properties":{"r":{"type":"number"},"g":{"type":"number"},"b":{"type":"number"},"a":{"type":"number"}}})";
+  const std::string pose =
+      R"({"type":"object","properties":{"position":)" + vec3 +
+      R"(,"orientation":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"},"w":{"type":"number"}}}}})";
+  const std::string line =
+      R"({"type":"object","properties":{"type":{"type":"integer","description":"0 LINE_STRIP, 1 LINE_LOOP, 2 LINE_LIST"},"pose":)" +
+      pose +
+      R"(,"thickness":{"type":"number"},"scale_invariant":{"type":"boolean"},"points":{"type":"array","items":)" +
+      vec3 + R"(},"color":)" + color + R"(,"colors":{"type":"array","items":)" + color +
+      R"(},"indices":{"type":"array","items":{"type":"integer"}}}})";
+  const std::string entity =
+      std::string(R"({"type":"object","properties":{"timestamp":)") + kTimeSchema +
+      R"(,"frame_id":{"type":"string"},"id":{"type":"string"},"lifetime":)" + kTimeSchema +
+      R"(,"frame_locked":{"type":"boolean"},"metadata":{"type":"array"},"arrows":{"type":"array"},"cubes":{"type":"array"},"spheres":{"type":"array"},"cylinders":{"type":"array"},"lines":{"type":"array","items":)" +
+      line + R"(},"triangles":{"type":"array"},"texts":{"type":"array"},"models":{"type":"array"}}})";
   return R"({"title":"foxglove.SceneUpdate","type":"object","properties":{"deletions":{"type":"array"},"entities":{"type":"array","items":)" +
          entity + "}}}";
 }
@@ -83,7 +94,8 @@ const std::string& reply_schema() {
 }
 const std::string& timing_schema() {
   static const std::string s =
-      std::string(R"({"title":"stewart.Timing","type":"object","description":"The board's tick lateness and slow-step run time since boot, once a second (null tick_late: not measured by this board).","properties":{"time_ms":{"type":"integer"},"tick_late":)") +
+      std::string(
+          R"({"title":"stewart.Timing","type":"object","description":"The board's tick lateness and slow-step run time since boot, once a second (null tick_late: not measured by this board).","properties":{"time_ms":{"type":"integer"},"tick_late":)") +
       kTimingHistogramSchema + R"(,"slow_run":)" + kTimingHistogramSchema + "}}";
   return s;
 }
@@ -111,20 +123,23 @@ std::string legs_scene_json(const model::JointGeometry& g, const protocol::Telem
   for (int i = 0; i < params::kLegs; ++i) {
     const model::Vec3 top = tr + rot * g.platform[i];
     const double stroke = (t.legs_m[i] - g.leg_min_m) / (g.leg_max_m - g.leg_min_m);
-    const double effort = std::isfinite(stroke) ? 1.0 - 2.0 * std::fmin(std::fabs(stroke), std::fabs(1.0 - stroke)) : 1.0;
+    const double effort =
+        std::isfinite(stroke) ? 1.0 - 2.0 * std::fmin(std::fabs(stroke), std::fabs(1.0 - stroke)) : 1.0;
     const json c{{"r", 0.2 + 0.8 * effort}, {"g", 0.8 - 0.6 * effort}, {"b", 0.2}, {"a", 1.0}};
     points.push_back({{"x", g.base[i].x()}, {"y", g.base[i].y()}, {"z", g.base[i].z()}});
     points.push_back({{"x", top.x()}, {"y", top.y()}, {"z", top.z()}});
     colors.push_back(c);
     colors.push_back(c);
   }
-  const json identity{{"position", {{"x", 0}, {"y", 0}, {"z", 0}}}, {"orientation", {{"x", 0}, {"y", 0}, {"z", 0}, {"w", 1}}}};
-  const json line{{"type", 2},  {"pose", identity}, {"thickness", 0.01}, {"scale_invariant", false},
-                  {"points", points}, {"color", {{"r", 0.2}, {"g", 0.8}, {"b", 0.2}, {"a", 1.0}}},
-                  {"colors", colors}, {"indices", json::array()}};
-  const json entity{{"timestamp", stamp(host_ns)}, {"frame_id", "base"}, {"id", "legs"},
-                    {"lifetime", stamp(0)},        {"frame_locked", false}, {"metadata", json::array()},
-                    {"arrows", json::array()},     {"cubes", json::array()}, {"spheres", json::array()},
+  const json identity{{"position", {{"x", 0}, {"y", 0}, {"z", 0}}},
+                      {"orientation", {{"x", 0}, {"y", 0}, {"z", 0}, {"w", 1}}}};
+  const json line{{"type", 2},         {"pose", identity},
+                  {"thickness", 0.01}, {"scale_invariant", false},
+                  {"points", points},  {"color", {{"r", 0.2}, {"g", 0.8}, {"b", 0.2}, {"a", 1.0}}},
+                  {"colors", colors},  {"indices", json::array()}};
+  const json entity{{"timestamp", stamp(host_ns)}, {"frame_id", "base"},           {"id", "legs"},
+                    {"lifetime", stamp(0)},        {"frame_locked", false},        {"metadata", json::array()},
+                    {"arrows", json::array()},     {"cubes", json::array()},       {"spheres", json::array()},
                     {"cylinders", json::array()},  {"lines", json::array({line})}, {"triangles", json::array()},
                     {"texts", json::array()},      {"models", json::array()}};
   return json{{"deletions", json::array()}, {"entities", json::array({entity})}}.dump();

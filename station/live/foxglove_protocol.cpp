@@ -69,7 +69,7 @@ std::string advertise_json(const std::vector<FoxgloveChannel>& channels) {
 
 std::string status_json(int level, const std::string& message) {
   return json{{"op", "status"}, {"level", level}, {"message", message}}.dump(-1, ' ', false,
-                                                                              json::error_handler_t::replace);
+                                                                             json::error_handler_t::replace);
 }
 
 std::string message_data(std::uint32_t subscription_id, std::uint64_t timestamp_ns, const std::string& payload) {

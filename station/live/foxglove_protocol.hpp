@@ -24,7 +24,7 @@ inline constexpr std::size_t kFoxgloveMaxSubscriptions = 64;
 struct FoxgloveChannel {
   std::uint32_t id;
   std::string topic;
-  std::string encoding;        // "json"
+  std::string encoding;  // "json"
   std::string schema_name;
   std::string schema;
   std::string schema_encoding;  // "jsonschema"

@@ -19,12 +19,12 @@
 namespace stewart::station {
 
 struct FoxgloveStats {
-  std::uint32_t clients = 0;          // connected now
-  std::uint64_t accepted = 0;         // connections that completed the handshake
-  std::uint64_t refused = 0;          // handshakes refused (no subprotocol of ours, not a WebSocket)
-  std::uint64_t sent = 0;             // Message Data frames queued to clients
-  std::uint64_t dropped = 0;          // ... dropped because a client's queue was full
-  std::uint64_t client_errors = 0;    // malformed client messages answered with a Status
+  std::uint32_t clients = 0;        // connected now
+  std::uint64_t accepted = 0;       // connections that completed the handshake
+  std::uint64_t refused = 0;        // handshakes refused (no subprotocol of ours, not a WebSocket)
+  std::uint64_t sent = 0;           // Message Data frames queued to clients
+  std::uint64_t dropped = 0;        // ... dropped because a client's queue was full
+  std::uint64_t client_errors = 0;  // malformed client messages answered with a Status
 };
 
 class FoxgloveServer {

@@ -25,14 +25,14 @@ void LiveOutputs::publish(const protocol::Telemetry& t, std::int64_t host_ns) {
   // As in the recording: no pose, no transform and no legs.
   if (!frame_transform_json(t.estimate, "platform", host_ns, text)) return;
   foxglove_->publish(kFoxTf, ts, text);
-  if (frame_transform_json(t.reference, "platform_reference", host_ns, text)) foxglove_->publish(kFoxTfReference, ts, text);
+  if (frame_transform_json(t.reference, "platform_reference", host_ns, text))
+    foxglove_->publish(kFoxTfReference, ts, text);
   foxglove_->publish(kFoxLegs, ts, legs_scene_json(geometry_, t, host_ns));
 }
 
 void LiveOutputs::attach(LinkSession& s) {
-  s.set_telemetry_sink([](const protocol::Telemetry& t, void* ctx) {
-    static_cast<LiveOutputs*>(ctx)->publish(t, host_now_ns());
-  }, this);
+  s.set_telemetry_sink(
+      [](const protocol::Telemetry& t, void* ctx) { static_cast<LiveOutputs*>(ctx)->publish(t, host_now_ns()); }, this);
 }
 
 }  // namespace stewart::station

@@ -19,8 +19,8 @@ inline bool parse_listen_address(const std::string& where, const std::string& op
   host = colon == std::string::npos ? "127.0.0.1" : where.substr(0, colon);
   const std::string digits = colon == std::string::npos ? where : where.substr(colon + 1);
   if (host == "localhost") host = "127.0.0.1";
-  if (host.empty() || digits.empty() || digits.size() > 5 || digits.find_first_not_of("0123456789") != std::string::npos ||
-      std::stol(digits) > 65535) {
+  if (host.empty() || digits.empty() || digits.size() > 5 ||
+      digits.find_first_not_of("0123456789") != std::string::npos || std::stol(digits) > 65535) {
     error = option + " wants PORT or HOST:PORT, got '" + where + "'";
     return false;
   }

@@ -19,8 +19,8 @@ ChildProcess::~ChildProcess() {
   }
 }
 
-bool ChildProcess::spawn(const char* const* argv, int stdin_fd, int stdout_fd, std::initializer_list<int> close_in_child,
-                         std::string& error) {
+bool ChildProcess::spawn(const char* const* argv, int stdin_fd, int stdout_fd,
+                         std::initializer_list<int> close_in_child, std::string& error) {
   // A write to a child that has exited must become an error, not kill the runner.
   signal(SIGPIPE, SIG_IGN);
   posix_spawn_file_actions_t fa;

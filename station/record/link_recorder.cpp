@@ -18,12 +18,15 @@ LinkRecorder::LinkRecorder(const params::Profile& profile)
 
 bool LinkRecorder::open(const std::string& path, const std::string& library) {
   if (!writer_.open(path, "", library)) return false;
-  const std::uint16_t telemetry_schema = writer_.add_schema("stewart.Telemetry", "jsonschema", station::telemetry_schema());
+  const std::uint16_t telemetry_schema =
+      writer_.add_schema("stewart.Telemetry", "jsonschema", station::telemetry_schema());
   const std::uint16_t command_schema = writer_.add_schema("stewart.Command", "jsonschema", station::command_schema());
   const std::uint16_t reply_schema = writer_.add_schema("stewart.Reply", "jsonschema", station::reply_schema());
   const std::uint16_t timing_schema = writer_.add_schema("stewart.Timing", "jsonschema", station::timing_schema());
-  const std::uint16_t tf_schema = writer_.add_schema("foxglove.FrameTransform", "jsonschema", station::frame_transform_schema());
-  const std::uint16_t scene_schema = writer_.add_schema("foxglove.SceneUpdate", "jsonschema", station::scene_update_schema());
+  const std::uint16_t tf_schema =
+      writer_.add_schema("foxglove.FrameTransform", "jsonschema", station::frame_transform_schema());
+  const std::uint16_t scene_schema =
+      writer_.add_schema("foxglove.SceneUpdate", "jsonschema", station::scene_update_schema());
   const std::map<std::string, std::string> none;
   raw_to_ = writer_.add_channel(0, "/link/to_platform", kLinkBytesEncoding, {{"direction", "host to platform"}});
   raw_from_ = writer_.add_channel(0, "/link/from_platform", kLinkBytesEncoding, {{"direction", "platform to host"}});

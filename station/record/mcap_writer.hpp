@@ -40,12 +40,12 @@ class McapWriter {
                             const std::map<std::string, std::string>& metadata = {});
   // False for an unknown channel or a closed writer (nothing written), or when the file
   // could not be written (error()).
-  bool write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time_ns,
-             std::uint64_t publish_time_ns, const std::uint8_t* data, std::size_t n);
-  bool write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time_ns,
-             std::uint64_t publish_time_ns, const std::string& data) {
-    return write(channel_id, sequence, log_time_ns, publish_time_ns,
-                 reinterpret_cast<const std::uint8_t*>(data.data()), data.size());
+  bool write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time_ns, std::uint64_t publish_time_ns,
+             const std::uint8_t* data, std::size_t n);
+  bool write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time_ns, std::uint64_t publish_time_ns,
+             const std::string& data) {
+    return write(channel_id, sequence, log_time_ns, publish_time_ns, reinterpret_cast<const std::uint8_t*>(data.data()),
+                 data.size());
   }
   // Writes the rest of the file and closes it; false (with error()) if a write failed.
   bool close();
@@ -78,8 +78,8 @@ class McapWriter {
   std::FILE* file_ = nullptr;
   std::string error_;
   std::size_t chunk_bytes_ = 0;
-  std::uint64_t offset_ = 0;      // bytes written so far
-  protocol::Crc32 crc_;           // of every byte written (the data section's, then reset)
+  std::uint64_t offset_ = 0;  // bytes written so far
+  protocol::Crc32 crc_;       // of every byte written (the data section's, then reset)
   std::vector<Schema> schemas_;
   std::vector<Channel> channels_;
   std::vector<bool> schema_in_file_;

@@ -26,7 +26,8 @@ class Collect final : public McapVisitor {
     if (c.topic == "/link/from_platform" && c.message_encoding == kLinkBytesEncoding) channel_ = c.id;
   }
   bool on_message(const McapMessage& m) override {
-    if (channel_ != 0 && m.channel_id == channel_) out_.emplace_back(m.log_time_ns, std::vector<std::uint8_t>(m.data, m.data + m.size));
+    if (channel_ != 0 && m.channel_id == channel_)
+      out_.emplace_back(m.log_time_ns, std::vector<std::uint8_t>(m.data, m.data + m.size));
     return true;
   }
   bool found() const { return channel_ != 0; }

@@ -58,11 +58,14 @@ int ensure_armed(const Options& o, Connection& c) {
   if (m == runtime::Mode::boot || m == runtime::Mode::init) {
     // After boot or a calibration the estimator learns the gyro's bias first (the platform
     // must be still); IDLE follows by itself.
-    if (!o.json) std::fprintf(stderr, "stewartctl: waiting for the estimator to initialise (%s)\n", runtime::to_string(m));
-    c.session().wait_until([&] {
-      const runtime::Mode now = mode_of(c.session());
-      return g_interrupted != 0 || (now != runtime::Mode::boot && now != runtime::Mode::init);
-    }, kInitWait_ms);
+    if (!o.json)
+      std::fprintf(stderr, "stewartctl: waiting for the estimator to initialise (%s)\n", runtime::to_string(m));
+    c.session().wait_until(
+        [&] {
+          const runtime::Mode now = mode_of(c.session());
+          return g_interrupted != 0 || (now != runtime::Mode::boot && now != runtime::Mode::init);
+        },
+        kInitWait_ms);
     m = mode_of(c.session());
   }
   if (m == runtime::Mode::run) return -1;

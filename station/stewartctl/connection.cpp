@@ -22,9 +22,10 @@ bool open_live_outputs(const Options& o, station::LiveOutputs& live, station::Li
       std::fprintf(stderr, "stewartctl: %s\n", error.c_str());
       return false;
     }
-    std::fprintf(stderr, "stewartctl: Foxglove WebSocket on ws://%s:%u (%s)\n",
-                 o.foxglove.find(':') == std::string::npos ? "127.0.0.1" : o.foxglove.substr(0, o.foxglove.rfind(':')).c_str(),
-                 static_cast<unsigned>(live.foxglove()->port()), station::kFoxgloveSubprotocol);
+    std::fprintf(
+        stderr, "stewartctl: Foxglove WebSocket on ws://%s:%u (%s)\n",
+        o.foxglove.find(':') == std::string::npos ? "127.0.0.1" : o.foxglove.substr(0, o.foxglove.rfind(':')).c_str(),
+        static_cast<unsigned>(live.foxglove()->port()), station::kFoxgloveSubprotocol);
   }
   if (live.active()) live.attach(s);
   return true;
@@ -52,7 +53,7 @@ int Connection::open(bool need_key) {
       return kExitFailed;
     }
     signer_ = std::make_unique<station::CommandSigner>(key_, static_cast<std::uint8_t>(o_.key_id),
-                                                      static_cast<std::uint8_t>(o_.sender));
+                                                       static_cast<std::uint8_t>(o_.sender));
   }
   if (o_.twin) {
     std::vector<std::string> extra;
@@ -116,15 +117,17 @@ int Connection::attach(bool want_telemetry) {
     }
     if (o.kind == Outcome::Kind::timeout && o_.serial.empty()) {
       // Over the network the platform answers no one whose command it did not accept.
-      std::fprintf(stderr, "stewartctl: over UDP the platform answers only commands it accepts: it is off, not at "
-                           "this address, has another key, or has none yet (provision-key)\n");
+      std::fprintf(stderr,
+                   "stewartctl: over UDP the platform answers only commands it accepts: it is off, not at "
+                   "this address, has another key, or has none yet (provision-key)\n");
     }
     if (o_.twin && twin_.exited()) std::fprintf(stderr, "stewartctl: the twin has exited (its messages are above)\n");
     return kExitFailed;
   }
   session_->set_heartbeat(true);
-  if (!o_.json) std::fprintf(stderr, "stewartctl: %s, heartbeat on every %d ms while stewartctl runs\n",
-                             transport_->name().c_str(), station::LinkSession::kHeartbeatPeriodMs);
+  if (!o_.json)
+    std::fprintf(stderr, "stewartctl: %s, heartbeat on every %d ms while stewartctl runs\n", transport_->name().c_str(),
+                 station::LinkSession::kHeartbeatPeriodMs);
   if (want_telemetry && !session_->wait_until([&] { return session_->have_telemetry(); }, timeout_ms())) {
     std::fprintf(stderr, "stewartctl: no telemetry within %.1f s\n", o_.timeout_s);
     return kExitFailed;
@@ -139,7 +142,8 @@ bool Connection::close_recording() {
   const bool ok = recorder_->close();
   if (!o_.json) {
     std::fprintf(stderr, "stewartctl: %s: %llu messages%s\n", o_.record.c_str(),
-                 static_cast<unsigned long long>(recorder_->messages()), ok ? "" : (", NOT closed: " + recorder_->error()).c_str());
+                 static_cast<unsigned long long>(recorder_->messages()),
+                 ok ? "" : (", NOT closed: " + recorder_->error()).c_str());
   }
   return ok;
 }
@@ -158,8 +162,8 @@ int Connection::make_session_key(const std::string& missing) {
   const char* tmp = std::getenv("TMPDIR");
   std::string dir = std::string(tmp != nullptr && *tmp != '\0' ? tmp : "/tmp") + "/stewartctl-XXXXXX";
   if (mkdtemp(dir.data()) == nullptr) {
-    std::fprintf(stderr, "stewartctl: cannot make a folder for the twin's session key in %s: %s\n",
-                 dir.c_str(), std::strerror(errno));
+    std::fprintf(stderr, "stewartctl: cannot make a folder for the twin's session key in %s: %s\n", dir.c_str(),
+                 std::strerror(errno));
     return kExitFailed;
   }
   std::string error;
@@ -171,8 +175,10 @@ int Connection::make_session_key(const std::string& missing) {
   }
   session_key_path_ = dir + "/twin.key";
   if (!o_.json) {
-    std::fprintf(stderr, "stewartctl: no key file (%s): the twin gets a fresh key for this session only "
-                         "(stewartctl key generate makes a lasting one)\n", missing.c_str());
+    std::fprintf(stderr,
+                 "stewartctl: no key file (%s): the twin gets a fresh key for this session only "
+                 "(stewartctl key generate makes a lasting one)\n",
+                 missing.c_str());
   }
   return -1;
 }

@@ -27,7 +27,8 @@ using namespace stewart::ctl;
 
 int main(int argc, char** argv) {
   Options o;
-  CLI::App app{"stewartctl: operate a Stewart platform over its link (the myRIO or the twin over UDP, the Zynq over serial)"};
+  CLI::App app{
+      "stewartctl: operate a Stewart platform over its link (the myRIO or the twin over UDP, the Zynq over serial)"};
   app.set_help_all_flag("--help-all", "every verb's help");
   app.require_subcommand(1);
   app.add_option("--udp", o.udp, "the myRIO or a twin: HOST:PORT");
@@ -38,15 +39,20 @@ int main(int argc, char** argv) {
   app.add_option("--key", o.key_file, "the key file (default " + station::default_key_path() + ")");
   app.add_option("--key-id", o.key_id, "the key's id")->check(CLI::Range(0, 255))->capture_default_str();
   app.add_option("--sender", o.sender, "this program's sender id (0-15; one per program commanding at once)")
-      ->check(CLI::Range(0, protocol::kSenders - 1))->capture_default_str();
+      ->check(CLI::Range(0, protocol::kSenders - 1))
+      ->capture_default_str();
   app.add_flag("--unsigned", o.unsigned_commands, "send unsigned commands (a platform started --insecure)");
-  app.add_option("--profile", o.profile, "the platform's profile (draws the legs in recordings)")->capture_default_str();
+  app.add_option("--profile", o.profile, "the platform's profile (draws the legs in recordings)")
+      ->capture_default_str();
   app.add_flag("--json", o.json, "machine-readable output: one JSON object per result on stdout");
   app.add_flag("-y,--yes", o.yes, "do not ask before moving the platform");
-  app.add_option("--timeout", o.timeout_s, "seconds to wait for an answer")->check(CLI::Range(0.05, 60.0))->capture_default_str();
+  app.add_option("--timeout", o.timeout_s, "seconds to wait for an answer")
+      ->check(CLI::Range(0.05, 60.0))
+      ->capture_default_str();
   app.add_option("--plotjuggler", o.plotjuggler, "send telemetry to PlotJuggler's UDP server (JSON) at HOST:PORT");
   app.add_option("--record", o.record, "record whatever the verb does to FILE.mcap");
-  app.add_option("--foxglove", o.foxglove, "serve telemetry, pose and legs live to Foxglove on [HOST:]PORT (loopback by default)");
+  app.add_option("--foxglove", o.foxglove,
+                 "serve telemetry, pose and legs live to Foxglove on [HOST:]PORT (loopback by default)");
 
   auto* status = app.add_subcommand("status", "one screen: mode, faults, pose, legs, link health");
   auto* watch = app.add_subcommand("watch", "the status screen, live, until Ctrl-C");
@@ -75,7 +81,8 @@ int main(int argc, char** argv) {
   auto* stream = app.add_subcommand("stream", "stream a trajectory file (t,x,y,z,roll,pitch,yaw; s, m, rad)");
   stream->add_option("file", stream_file, "the CSV file")->required()->check(CLI::ExistingFile);
   stream->add_option("--smoothing", smoothing, "the spline's smoothing (0 interpolates)")->capture_default_str();
-  for (CLI::App* m : {go, run, stream}) m->add_flag("--stay", o.stay, "hold at the end until Ctrl-C instead of disarming");
+  for (CLI::App* m : {go, run, stream})
+    m->add_flag("--stay", o.stay, "hold at the end until Ctrl-C instead of disarming");
   bool no_save = false;
   auto* calibrate = app.add_subcommand("calibrate", "find every pot's end codes, and save them");
   calibrate->add_flag("--no-save", no_save, "apply what is found without saving it");
@@ -104,7 +111,8 @@ int main(int argc, char** argv) {
   provision->add_flag("--generate", generate, "make a new key file first if there is none");
   auto* key = app.add_subcommand("key", "the operator's key file");
   key->require_subcommand(1);
-  auto* key_generate = key->add_subcommand("generate", "make a new key file (--key PATH, or the default); nothing is sent");
+  auto* key_generate =
+      key->add_subcommand("generate", "make a new key file (--key PATH, or the default); nothing is sent");
   std::string record_file;
   double record_s = 0.0;
   auto* rec = app.add_subcommand("record", "record the link to an MCAP file until Ctrl-C");
@@ -120,7 +128,9 @@ int main(int argc, char** argv) {
   ping->add_option("--count", ping_count, "how many")->check(CLI::Range(1, 100000))->capture_default_str();
   ServeOptions serve_options;
   auto* serve = app.add_subcommand("serve", "the browser HMI: the page on http://127.0.0.1:8080/, bridged to the link");
-  serve->add_option("--listen", serve_options.listen, "[HOST:]PORT to serve the page on (loopback unless --allow-remote)")
+  serve
+      ->add_option("--listen", serve_options.listen,
+                   "[HOST:]PORT to serve the page on (loopback unless --allow-remote)")
       ->capture_default_str();
   serve->add_flag("--allow-remote", serve_options.allow_remote,
                   "serve to other hosts too (--listen 0.0.0.0:PORT), each request with this start's token");

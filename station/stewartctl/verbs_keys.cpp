@@ -12,10 +12,12 @@ namespace stewart::ctl {
 
 int verb_provision(const Options& o, bool generate) {
   if (o.twin) {
-    throw UsageError{"provision-key: a twin started by stewartctl gets its key at start (the key file, or a fresh one "
-                     "for the session); stewartctl key generate makes a key file"};
+    throw UsageError{
+        "provision-key: a twin started by stewartctl gets its key at start (the key file, or a fresh one "
+        "for the session); stewartctl key generate makes a key file"};
   }
-  if (o.udp.empty() == o.serial.empty()) throw UsageError{"provision-key wants --serial DEVICE (or --udp to a twin on loopback)"};
+  if (o.udp.empty() == o.serial.empty())
+    throw UsageError{"provision-key wants --serial DEVICE (or --udp to a twin on loopback)"};
   const std::string path = o.key_file.empty() ? station::default_key_path() : o.key_file;
   std::uint8_t key[protocol::kKeySize];
   const char* error = "";
@@ -61,9 +63,11 @@ int verb_key_generate(const Options& o) {
   if (o.json) {
     print_json({{"verb", "key generate"}, {"key_file", path}});
   } else {
-    std::printf("a new key in %s (mode 600): keep it, it will be the platform's.\n"
-                "Give it to a Zynq over its serial line: stewartctl --serial DEVICE provision-key\n"
-                "(a myRIO: docs/operating.md, Provisioning a key)\n", path.c_str());
+    std::printf(
+        "a new key in %s (mode 600): keep it, it will be the platform's.\n"
+        "Give it to a Zynq over its serial line: stewartctl --serial DEVICE provision-key\n"
+        "(a myRIO: docs/operating.md, Provisioning a key)\n",
+        path.c_str());
   }
   return kExitOk;
 }

@@ -127,18 +127,24 @@ int verb_goto(const Options& o, const std::vector<double>& pose_in, double time_
   const protocol::Telemetry& t = c.session().telemetry();
   double err_m = 0.0, err_rad = 0.0;
   error_of(t, err_m, err_rad);
-  json j{{"verb", "goto"}, {"result", "ack"}, {"arrived", there}, {"standing_still", still_now},
-         {"error_m", err_m}, {"error_rad", err_rad}, {"pose", station::telemetry_json(t)["pose"]}};
+  json j{{"verb", "goto"},
+         {"result", "ack"},
+         {"arrived", there},
+         {"standing_still", still_now},
+         {"error_m", err_m},
+         {"error_rad", err_rad},
+         {"pose", station::telemetry_json(t)["pose"]}};
   if (o.json) {
     print_json(j);
   } else if (there) {
     std::printf("goto: ack; arrived and standing still, %.2f mm / %.3f deg off (x %.1f y %.1f z %.1f mm)\n",
                 err_m * 1e3, err_rad / model::kDegToRad, t.estimate[0] * 1e3, t.estimate[1] * 1e3, t.estimate[2] * 1e3);
   } else {
-    std::printf("goto: ack; NOT standing still within 2 mm / 0.2 deg in time: %.2f mm / %.3f deg off, %s (x %.1f y %.1f "
-                "z %.1f mm)\n",
-                err_m * 1e3, err_rad / model::kDegToRad, still_now ? "still" : "moving", t.estimate[0] * 1e3,
-                t.estimate[1] * 1e3, t.estimate[2] * 1e3);
+    std::printf(
+        "goto: ack; NOT standing still within 2 mm / 0.2 deg in time: %.2f mm / %.3f deg off, %s (x %.1f y %.1f "
+        "z %.1f mm)\n",
+        err_m * 1e3, err_rad / model::kDegToRad, still_now ? "still" : "moving", t.estimate[0] * 1e3,
+        t.estimate[1] * 1e3, t.estimate[2] * 1e3);
   }
   return end_motion(o, c, there ? kExitOk : kExitFailed);
 }
@@ -155,7 +161,8 @@ int verb_run(const Options& o, const std::string& name, double for_s) {
   control::ReferenceGenerator gen;
   gen.start(s, model::home_pose(c.profile().geometry));
   const double duration_s = gen.duration_s();
-  if (!confirm(o, "run " + name + (std::isfinite(duration_s) ? " (" + std::to_string(duration_s).substr(0, 5) + " s)" : ""))) {
+  if (!confirm(o, "run " + name +
+                      (std::isfinite(duration_s) ? " (" + std::to_string(duration_s).substr(0, 5) + " s)" : ""))) {
     return kExitFailed;
   }
   rc = ensure_armed(o, c);
@@ -168,16 +175,21 @@ int verb_run(const Options& o, const std::string& name, double for_s) {
   if (!o.json) std::fprintf(stderr, "run %s: ack; Ctrl-C disarms\n", name.c_str());
   double run_s = std::isfinite(duration_s) ? duration_s : 0.0;
   if (for_s > 0.0) run_s = std::isfinite(duration_s) ? std::fmin(for_s, duration_s) : for_s;
-  c.session().wait_until([&] {
-    return g_interrupted != 0 || (c.session().telemetry().time_ms - t0) * 1e-3 >= run_s ||
-           mode_of(c.session()) != runtime::Mode::run;
-  }, static_cast<int>((run_s + 5.0) * 1000.0));
+  c.session().wait_until(
+      [&] {
+        return g_interrupted != 0 || (c.session().telemetry().time_ms - t0) * 1e-3 >= run_s ||
+               mode_of(c.session()) != runtime::Mode::run;
+      },
+      static_cast<int>((run_s + 5.0) * 1000.0));
   if (g_interrupted != 0) return interrupted(o, c);
   const protocol::Telemetry& t = c.session().telemetry();
   const bool ran = t.mode == static_cast<std::uint8_t>(runtime::Mode::run);
   if (o.json) {
-    print_json({{"verb", "run"}, {"result", ran ? "ack" : "stopped"}, {"scenario", name},
-                {"mode", station::mode_name(t.mode)}, {"faults", station::fault_names(t.faults)}});
+    print_json({{"verb", "run"},
+                {"result", ran ? "ack" : "stopped"},
+                {"scenario", name},
+                {"mode", station::mode_name(t.mode)},
+                {"faults", station::fault_names(t.faults)}});
   } else {
     std::printf("run %s: %s after %.1f s\n", name.c_str(), ran ? "done" : "STOPPED", (t.time_ms - t0) * 1e-3);
   }
@@ -216,7 +228,9 @@ int verb_stream(const Options& o, const std::string& file, double smoothing) {
   }
   const bool ran = state == station::StreamFeeder::State::done;
   if (o.json) {
-    print_json({{"verb", "stream"}, {"result", ran ? "ack" : "stopped"}, {"points", feeder.sent()},
+    print_json({{"verb", "stream"},
+                {"result", ran ? "ack" : "stopped"},
+                {"points", feeder.sent()},
                 {"queue_full_retries", feeder.retries()}});
   } else {
     std::printf("stream: %s; %u points sent (%u retried on a full queue)\n", ran ? "done" : "STOPPED", feeder.sent(),
@@ -230,7 +244,8 @@ int verb_calibrate(const Options& o, bool save) {
   int rc = c.open();
   if (rc < 0) rc = c.attach();
   if (rc >= 0) return rc;
-  if (!confirm(o, "calibrate: every leg is driven to both ends of its stroke, slowly, then home (about 40 s)")) return kExitFailed;
+  if (!confirm(o, "calibrate: every leg is driven to both ends of its stroke, slowly, then home (about 40 s)"))
+    return kExitFailed;
   protocol::Command cal = protocol::make_command(MsgType::calibrate);
   cal.calibrate_flags = save ? protocol::kCalibrateSave : 0;
   const Outcome a = c.session().request(cal, c.timeout_ms());
@@ -282,15 +297,20 @@ int verb_calibrate(const Options& o, bool save) {
     j["saved"] = save && passed && t.params_unsaved == 0;
     print_json(j);
   } else {
-    std::printf("calibrate: %s%s\n", runtime::to_string(static_cast<CalPhase>(t.cal_phase)),
-                t.cal_reason != 0 ? (std::string(" (") + runtime::to_string(static_cast<runtime::CalReason>(t.cal_reason)) + ")").c_str() : "");
+    std::printf(
+        "calibrate: %s%s\n", runtime::to_string(static_cast<CalPhase>(t.cal_phase)),
+        t.cal_reason != 0
+            ? (std::string(" (") + runtime::to_string(static_cast<runtime::CalReason>(t.cal_reason)) + ")").c_str()
+            : "");
     std::printf("  leg  retracted  extended  span   result\n");
     for (int i = 0; i < 6; ++i) {
       std::printf("  %d    %5u      %5u    %5d  %s\n", i + 1, t.cal_retracted[i], t.cal_extended[i],
                   static_cast<int>(t.cal_extended[i]) - static_cast<int>(t.cal_retracted[i]),
                   runtime::to_string(static_cast<runtime::CalLegResult>(t.cal_result[i])));
     }
-    if (passed) std::printf("  %s\n", save ? (t.params_unsaved == 0 ? "saved" : "applied, the save is pending") : "applied, not saved (param save keeps it)");
+    if (passed)
+      std::printf("  %s\n", save ? (t.params_unsaved == 0 ? "saved" : "applied, the save is pending")
+                                 : "applied, not saved (param save keeps it)");
   }
   return passed ? kExitOk : kExitFailed;
 }

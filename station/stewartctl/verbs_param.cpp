@@ -97,7 +97,9 @@ int verb_param_set(const Options& o, const std::string& name, const std::string&
     std::fprintf(stderr, "%s takes %g .. %g %s\n", r.name.c_str(), r.min, r.max, r.unit.c_str());
   }
   const int status = report(o, "param set", a, extra);
-  if (a.acked() && !o.json) std::printf("%s = %g %s (not saved: stewartctl param save)\n", r.name.c_str(), a.values.empty() ? value : a.values.back().value, r.unit.c_str());
+  if (a.acked() && !o.json)
+    std::printf("%s = %g %s (not saved: stewartctl param save)\n", r.name.c_str(),
+                a.values.empty() ? value : a.values.back().value, r.unit.c_str());
   return status;
 }
 
@@ -172,12 +174,15 @@ int verb_param_restore(const Options& o, const std::string& file, bool save) {
     saved = c.session().request(protocol::make_command(MsgType::param_save), c.timeout_ms() * 3);
   }
   if (o.json) {
-    print_json({{"verb", "param restore"}, {"result", failed == 0 && saved.acked() ? "ack" : "nack"},
-                {"changed", steps.size() - static_cast<std::size_t>(failed)}, {"failed", failed},
+    print_json({{"verb", "param restore"},
+                {"result", failed == 0 && saved.acked() ? "ack" : "nack"},
+                {"changed", steps.size() - static_cast<std::size_t>(failed)},
+                {"failed", failed},
                 {"saved", save && saved.acked() && failed == 0}});
   } else {
-    std::printf("param restore: %zu changed, %d refused%s\n", steps.size() - static_cast<std::size_t>(failed), failed,
-                failed == 0 && save ? (saved.acked() ? ", saved" : (", save: " + station::describe(saved)).c_str()) : "");
+    std::printf(
+        "param restore: %zu changed, %d refused%s\n", steps.size() - static_cast<std::size_t>(failed), failed,
+        failed == 0 && save ? (saved.acked() ? ", saved" : (", save: " + station::describe(saved)).c_str()) : "");
   }
   return failed == 0 && saved.acked() ? kExitOk : kExitFailed;
 }

@@ -40,8 +40,10 @@ int verb_serve(const Options& o, const ServeOptions& so) {
   bc.timeout_ms = c.timeout_ms();
   bc.live = c.live();
   hmi::HmiBridge bridge(c.session(), server, c.profile(), bc);
-  std::fprintf(stderr, "stewartctl: the HMI is at %s%s\nstewartctl: Ctrl-C stops serving (a moving platform is disarmed)\n",
-               server.url().c_str(), remote ? "  (the token is this start's; anyone with this address can move the platform)" : "");
+  std::fprintf(stderr,
+               "stewartctl: the HMI is at %s%s\nstewartctl: Ctrl-C stops serving (a moving platform is disarmed)\n",
+               server.url().c_str(),
+               remote ? "  (the token is this start's; anyone with this address can move the platform)" : "");
   if (o.json) print_json({{"verb", "serve"}, {"url", server.url()}, {"port", server.port()}});
   std::fflush(stdout);
   while (g_interrupted == 0) bridge.step(5);

@@ -76,9 +76,14 @@ int verb_ping(const Options& o, int count) {
     c.session().poll(5);  // and whatever telemetry came meanwhile
   }
   std::sort(rtt.begin(), rtt.end());
-  const auto at = [&rtt](double q) { return rtt.empty() ? -1.0 : rtt[static_cast<std::size_t>(q * static_cast<double>(rtt.size() - 1))]; };
+  const auto at = [&rtt](double q) {
+    return rtt.empty() ? -1.0 : rtt[static_cast<std::size_t>(q * static_cast<double>(rtt.size() - 1))];
+  };
   if (o.json) {
-    print_json({{"verb", "ping"}, {"result", lost == 0 ? "ack" : "lost"}, {"count", count}, {"lost", lost},
+    print_json({{"verb", "ping"},
+                {"result", lost == 0 ? "ack" : "lost"},
+                {"count", count},
+                {"lost", lost},
                 {"rtt_ms", {{"p50", at(0.5)}, {"p99", at(0.99)}, {"max", at(1.0)}}}});
   } else {
     std::printf("ping: %d of %d answered; round trip p50 %.3f ms, p99 %.3f ms, max %.3f ms\n", count - lost, count,

@@ -30,8 +30,8 @@ bool parse_number(const std::string& field, double& out) {
 
 // Solves A x = b for a symmetric positive definite pentadiagonal A given by its diagonal d,
 // first off-diagonal e and second off-diagonal f (LDL^T without pivoting).
-std::vector<double> solve_pentadiagonal(std::vector<double> d, std::vector<double> e,
-                                        std::vector<double> f, std::vector<double> b) {
+std::vector<double> solve_pentadiagonal(std::vector<double> d, std::vector<double> e, std::vector<double> f,
+                                        std::vector<double> b) {
   const std::size_t n = d.size();
   // L has unit diagonal and two sub-diagonals l1, l2; D on the diagonal.
   std::vector<double> D(n), l1(n, 0.0), l2(n, 0.0);
@@ -115,8 +115,7 @@ bool Trajectory::parse(const std::string& csv, double smoothing, TrajectoryError
     for (int k = 0; k < 7; ++k) {
       if (!parse_number(fields[static_cast<std::size_t>(k)], v[k])) {
         err = TrajectoryError{line_no, "field " + std::to_string(k + 1) + " ('" +
-                                           trim(fields[static_cast<std::size_t>(k)]) +
-                                           "') is not a finite number"};
+                                           trim(fields[static_cast<std::size_t>(k)]) + "') is not a finite number"};
         return false;
       }
     }
@@ -134,8 +133,8 @@ bool Trajectory::parse(const std::string& csv, double smoothing, TrajectoryError
     return false;
   }
   if (times.size() < kMinRows) {
-    err = TrajectoryError{line_no, "need at least " + std::to_string(kMinRows) + " rows, found " +
-                                       std::to_string(times.size())};
+    err = TrajectoryError{line_no,
+                          "need at least " + std::to_string(kMinRows) + " rows, found " + std::to_string(times.size())};
     return false;
   }
   t_ = times;
@@ -184,7 +183,7 @@ void Trajectory::fit(const std::vector<model::Vec6>& poses, double smoothing) {
 control::Reference Trajectory::sample(double t_s) const {
   control::Reference r{t_s, model::Vec6::Zero(), model::Vec6::Zero(), model::Vec6::Zero()};
   if (t_.empty()) return r;
-  const bool before = t_s < t_.front(), after = t_s > t_.back();
+  const bool before = t_s<t_.front(), after = t_s> t_.back();
   const double t = before ? t_.front() : (after ? t_.back() : t_s);
   // The knot interval containing t (binary search).
   std::size_t lo = 0, hi = t_.size() - 1;

@@ -14,8 +14,8 @@
 namespace stewart::scenarios {
 
 struct TrajectoryError {
-  int line = 0;          // 1-based line of the file; 0 when the file itself is the problem
-  std::string message;   // empty when there is no error
+  int line = 0;         // 1-based line of the file; 0 when the file itself is the problem
+  std::string message;  // empty when there is no error
   bool ok() const { return message.empty(); }
 };
 

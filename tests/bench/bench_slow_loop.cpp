@@ -22,8 +22,7 @@ using namespace stewart;
 
 struct SlowLoop {
   model::DynamicsModel model = model::make_dynamics_model(params::kDefault);
-  control::FlLqrConfig ctrl =
-      control::make_fl_lqr_config(params::kDefault, control::design_lqr(params::kDefault).K);
+  control::FlLqrConfig ctrl = control::make_fl_lqr_config(params::kDefault, control::design_lqr(params::kDefault).K);
   control::ActuatorMap map = control::make_actuator_map(params::kDefault);
   control::CommandState command;
   estimation::Ekf ekf{estimation::make_ekf_config(params::kDefault)};

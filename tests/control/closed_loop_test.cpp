@@ -65,8 +65,8 @@ struct Plant {
 enum class Law { fl_lqr, kinematic };
 
 struct RunMetrics {
-  double e_t_final;  // mean of e_t over the last second
-  double e_t_rms;    // after the first second
+  double e_t_final;     // mean of e_t over the last second
+  double e_t_rms;       // after the first second
   double e_t_rms_late;  // over the last 10 s
   double max_force;
 };
@@ -152,8 +152,8 @@ RunMetrics run(const params::Profile& p, Law law, control::Scenario scenario) {
 }
 
 void print(const char* what, const RunMetrics& m) {
-  std::printf("%-24s e_t_final %.5f  e_t_rms %.5f  last 10 s %.5f  max |F| %.1f N\n", what,
-              m.e_t_final, m.e_t_rms, m.e_t_rms_late, m.max_force);
+  std::printf("%-24s e_t_final %.5f  e_t_rms %.5f  last 10 s %.5f  max |F| %.1f N\n", what, m.e_t_final, m.e_t_rms,
+              m.e_t_rms_late, m.max_force);
 }
 
 TEST(ClosedLoop, FlLqrTracksTheStepScenario) {

@@ -40,8 +40,7 @@ TEST(FlLqr, ForcesLineariseTheModel) {
   for (int k = 0; k < 300; ++k) {
     Vec12 xi;
     xi << test::random_pose(rng), test::random_twist(rng, 0.1, 0.5);
-    Reference ref{0.0, test::random_pose(rng), test::random_twist(rng, 0.1, 0.5),
-                  test::random_twist(rng, 0.5, 2.0)};
+    Reference ref{0.0, test::random_pose(rng), test::random_twist(rng, 0.1, 0.5), test::random_twist(rng, 0.5, 2.0)};
     const ForceCommand c = run(f, f.cfg, xi, ref);
     ASSERT_TRUE(c.valid);
     model::Legs legs;
@@ -91,8 +90,7 @@ TEST(FlLqr, ClampsToTheForceLimitAndReportsWhichLegs) {
 
 TEST(FlLqr, PaperProfileHasNoFeedForward) {
   Fixture f;
-  const control::FlLqrConfig paper =
-      control::make_fl_lqr_config(params::kPaper, control::design_lqr(params::kPaper).K);
+  const control::FlLqrConfig paper = control::make_fl_lqr_config(params::kPaper, control::design_lqr(params::kPaper).K);
   EXPECT_FALSE(paper.feedforward);
   Vec12 xi = Vec12::Zero();
   xi.head<6>() = model::home_pose(params::kPaper.geometry);

@@ -37,8 +37,8 @@ struct Synthetic {
   double rate_noise_scale = 1.0;  // the gyro's noise against the configured one
 
   Synthetic(const params::Profile& p, std::uint64_t seed, double yaw_offset_rad)
-      : cfg(estimation::make_ekf_config(p)), rng(seed), truth(Vec12::Zero()),
-        yaw_offset(yaw_offset_rad), q_chol(estimation::process_noise(cfg, 0.0)) {
+      : cfg(estimation::make_ekf_config(p)), rng(seed), truth(Vec12::Zero()), yaw_offset(yaw_offset_rad),
+        q_chol(estimation::process_noise(cfg, 0.0)) {
     truth.head<6>() = cfg.home_pose;
   }
   double gauss() { return std::normal_distribution<double>(0.0, 1.0)(rng); }
@@ -62,7 +62,8 @@ struct Synthetic {
     for (int k = 0; k < 3; ++k) z.euler_rad(k) = r(k) + std::sqrt(cfg.euler_variance(k)) * gauss();
     z.euler_rad.z() = model::wrap_angle(z.euler_rad.z() + yaw_offset);
     const Vec3 wp = model::euler_to_omega_platform(r) * rdot;
-    for (int k = 0; k < 3; ++k) z.body_rate_rad_s(k) = wp(k) + rate_bias(k) + rate_noise_scale * std::sqrt(cfg.rate_variance(k)) * gauss();
+    for (int k = 0; k < 3; ++k)
+      z.body_rate_rad_s(k) = wp(k) + rate_bias(k) + rate_noise_scale * std::sqrt(cfg.rate_variance(k)) * gauss();
     z.has_legs = z.has_euler = z.has_rates = true;
     return z;
   }
@@ -122,8 +123,8 @@ TEST(Ekf, NeesIsInsideTheChiSquareBand) {
     mean += m / (kSteps - kSkip);
   }
   const double fraction = static_cast<double>(inside) / (kSteps - kSkip);
-  std::printf("nees: mean %.2f (12 expected), band [%.2f, %.2f], %.1f %% of steps inside\n", mean,
-              lo, hi, 100.0 * fraction);
+  std::printf("nees: mean %.2f (12 expected), band [%.2f, %.2f], %.1f %% of steps inside\n", mean, lo, hi,
+              100.0 * fraction);
   EXPECT_GT(fraction, 0.85);  // 95 % expected; successive steps are correlated
   EXPECT_NEAR(mean, 12.0, 1.0);
 }
@@ -420,8 +421,8 @@ TEST(Ekf, OutliersAreGatedAndCounted) {
     ekf.predict(Vec6::Zero());
     Measurements z = sim.measure();
     if (k % 10 == 5) {
-      z.legs_m(1) += 0.02;       // a 2 cm spike on one potentiometer
-      z.euler_rad(1) += 0.2;     // a 0.2 rad glitch of the IMU
+      z.legs_m(1) += 0.02;    // a 2 cm spike on one potentiometer
+      z.euler_rad(1) += 0.2;  // a 0.2 rad glitch of the IMU
     }
     ekf.update(z);
   }
@@ -446,8 +447,7 @@ TEST(Ekf, BrokenCovarianceRaisesTheFault) {
   const Vec12 frozen = ekf.state();
   ekf.update(sim.measure());  // a faulted filter changes nothing until re-initialised
   EXPECT_EQ(ekf.state(), frozen);
-  ASSERT_EQ(Ekf(estimation::make_ekf_config(params::kDefault)).init(z0.legs_m, z0.euler_rad),
-            estimation::EkfInit::ok);
+  ASSERT_EQ(Ekf(estimation::make_ekf_config(params::kDefault)).init(z0.legs_m, z0.euler_rad), estimation::EkfInit::ok);
 }
 
 TEST(Ekf, PaperProfileRunsOnTheSameData) {

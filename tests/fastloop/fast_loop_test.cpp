@@ -83,9 +83,9 @@ TEST(FastLoopConfig, ParametersConvertedExactlyEnough) {
     const double gain = p.stroke_m / (p.adc_code_extended[i] - p.adc_code_retracted[i]);
     EXPECT_NEAR(c.cal.gain[i].to_double(), gain, CalGain::epsilon().to_double() / 2);
     // The calibrated ends land on the stroke's ends within one gain LSB times the code.
-    EXPECT_NEAR(calibrate(static_cast<std::uint16_t>(p.adc_code_extended[i]), c.cal.offset[i], c.cal.gain[i])
-                    .to_double(),
-                p.stroke_m, 4096 * CalGain::epsilon().to_double());
+    EXPECT_NEAR(
+        calibrate(static_cast<std::uint16_t>(p.adc_code_extended[i]), c.cal.offset[i], c.cal.gain[i]).to_double(),
+        p.stroke_m, 4096 * CalGain::epsilon().to_double());
     EXPECT_EQ(calibrate(static_cast<std::uint16_t>(p.adc_code_retracted[i]), c.cal.offset[i], c.cal.gain[i]).raw(), 0);
   }
 }
@@ -111,7 +111,8 @@ TEST(FastLoop, HoldsAtRestInsideTheBandAndLeavesBeyondIt) {
   // The reading dithers by a code either way: the duty and the integrator do not move.
   for (int k = 0; k < 200; ++k) {
     in = FastInputs{};
-    for (int i = 0; i < kChannels; ++i) in.adc_code[i] = static_cast<std::uint16_t>(code_for(i, legs.x_m[i]) + (k % 3) - 1);
+    for (int i = 0; i < kChannels; ++i)
+      in.adc_code[i] = static_cast<std::uint16_t>(code_for(i, legs.x_m[i]) + (k % 3) - 1);
     in.run = true;
     in.has_setpoint = k % kInterpolationTicks == 0;
     in.setpoint = setpoint_at(0.1005);
@@ -328,8 +329,8 @@ TEST(FastLoop, SoftLimitAllowsInwardAtOnce) {
 }
 
 TEST(FastLoop, OpenPotFaultsOnThirdInvalidTickWithDutiesZeroInThatTick) {
-  for (const std::uint16_t bad : {std::uint16_t{0}, std::uint16_t{40}, std::uint16_t{4055},
-                                  std::uint16_t{4095}, std::uint16_t{4096}, std::uint16_t{0xFFFF}}) {
+  for (const std::uint16_t bad : {std::uint16_t{0}, std::uint16_t{40}, std::uint16_t{4055}, std::uint16_t{4095},
+                                  std::uint16_t{4096}, std::uint16_t{0xFFFF}}) {
     FastState s = initial_fast_state();
     Legs legs(0.1);
     FastInputs in{};
@@ -493,74 +494,74 @@ TEST(FastLoop, BumplessStartFromIdle) {
 // every channel, and with every other tunable moved (gains, filters, soft limits, the
 // tracking and stall thresholds).
 TEST(FastLoop, BuiltInConfigurationStepsExactlyLikeTheRuntimeOne) {
- for (int variant = 0; variant < 3; ++variant) {
-  params::FastLoop p = params::kFastLoop;
-  if (variant >= 1) {
-    for (int i = 0; i < kChannels; ++i) {
-      p.adc_code_retracted[i] = 150 + 17 * i;
-      p.adc_code_extended[i] = 3950 - 23 * i;
+  for (int variant = 0; variant < 3; ++variant) {
+    params::FastLoop p = params::kFastLoop;
+    if (variant >= 1) {
+      for (int i = 0; i < kChannels; ++i) {
+        p.adc_code_retracted[i] = 150 + 17 * i;
+        p.adc_code_extended[i] = 3950 - 23 * i;
+      }
     }
-  }
-  if (variant == 2) {
-    p.position_filter_hz = 35.0;
-    p.velocity_filter_hz = 12.0;
-    p.kp_duty_per_m = 650.0;
-    p.ki_duty_per_m_s = 900.0;
-    p.soft_limit_margin_m = 0.004;
-    p.tracking_error_limit_m = 0.02;
-    p.tracking_error_ticks = 120;
-    p.stall_duty = 0.4;
-    p.stall_travel_m = 0.001;
-  }
-  ASSERT_TRUE(fits(p));
-  const FastConfig rc = make_fast_config(p);
-  FastState a = initial_fast_state();
-  FastState b = initial_fast_state();
-  Legs legs(0.05);
-  int ticks = 0;
-  const auto same = [&](const FastOutputs& x, const FastOutputs& y) {
-    for (int i = 0; i < kChannels; ++i) {
-      ASSERT_EQ(x.duty[i].raw(), y.duty[i].raw()) << "tick " << ticks << " ch " << i;
-      ASSERT_EQ(x.position[i].raw(), y.position[i].raw()) << ticks;
-      ASSERT_EQ(x.velocity[i].raw(), y.velocity[i].raw()) << ticks;
-      ASSERT_EQ(x.reference[i].raw(), y.reference[i].raw()) << ticks;
-      ASSERT_EQ(a.ch[i].pi.integ.raw(), b.ch[i].pi.integ.raw()) << ticks;
-      ASSERT_EQ(a.ch[i].stall_ticks, b.ch[i].stall_ticks) << ticks;
-      ASSERT_EQ(a.ch[i].tracking_ticks, b.ch[i].tracking_ticks) << ticks;
+    if (variant == 2) {
+      p.position_filter_hz = 35.0;
+      p.velocity_filter_hz = 12.0;
+      p.kp_duty_per_m = 650.0;
+      p.ki_duty_per_m_s = 900.0;
+      p.soft_limit_margin_m = 0.004;
+      p.tracking_error_limit_m = 0.02;
+      p.tracking_error_ticks = 120;
+      p.stall_duty = 0.4;
+      p.stall_travel_m = 0.001;
     }
-    ASSERT_EQ(x.invalid_code, y.invalid_code) << ticks;
-    ASSERT_EQ(x.saturated, y.saturated) << ticks;
-    ASSERT_EQ(x.soft_limited, y.soft_limited) << ticks;
-    ASSERT_EQ(x.primed, y.primed) << ticks;
-    ASSERT_EQ(x.fault(), y.fault()) << ticks;
-  };
-  const struct {
-    double target_m;
-    bool run;
-    int ticks;
-    bool open_pot;
-  } phases[] = {{0.05, false, 30, false}, {0.09, true, 900, false}, {0.199, true, 600, false},
-                {0.001, true, 600, false}, {0.10, true, 200, true},  {0.10, false, 50, false}};
-  for (const auto& ph : phases) {
-    const Setpoint sp = setpoint_at(ph.target_m, 0.01, 0.2);
-    for (int k = 0; k < ph.ticks; ++k, ++ticks) {
-      FastInputs in{};
-      legs.fill(in);
-      if (ph.open_pot && k > 100) in.adc_code[2] = 0;
-      in.run = ph.run;
-      in.has_setpoint = k % kInterpolationTicks == 0;
-      in.setpoint = sp;
-      FastOutputs ox;
-      FastOutputs oy;
-      fast_step(rc, a, in, ox);
-      b.tune = tuning_of(rc);
-      fast_step_built_in(b, in.adc_code, in, oy);
-      same(ox, oy);
-      legs.apply(ox);
+    ASSERT_TRUE(fits(p));
+    const FastConfig rc = make_fast_config(p);
+    FastState a = initial_fast_state();
+    FastState b = initial_fast_state();
+    Legs legs(0.05);
+    int ticks = 0;
+    const auto same = [&](const FastOutputs& x, const FastOutputs& y) {
+      for (int i = 0; i < kChannels; ++i) {
+        ASSERT_EQ(x.duty[i].raw(), y.duty[i].raw()) << "tick " << ticks << " ch " << i;
+        ASSERT_EQ(x.position[i].raw(), y.position[i].raw()) << ticks;
+        ASSERT_EQ(x.velocity[i].raw(), y.velocity[i].raw()) << ticks;
+        ASSERT_EQ(x.reference[i].raw(), y.reference[i].raw()) << ticks;
+        ASSERT_EQ(a.ch[i].pi.integ.raw(), b.ch[i].pi.integ.raw()) << ticks;
+        ASSERT_EQ(a.ch[i].stall_ticks, b.ch[i].stall_ticks) << ticks;
+        ASSERT_EQ(a.ch[i].tracking_ticks, b.ch[i].tracking_ticks) << ticks;
+      }
+      ASSERT_EQ(x.invalid_code, y.invalid_code) << ticks;
+      ASSERT_EQ(x.saturated, y.saturated) << ticks;
+      ASSERT_EQ(x.soft_limited, y.soft_limited) << ticks;
+      ASSERT_EQ(x.primed, y.primed) << ticks;
+      ASSERT_EQ(x.fault(), y.fault()) << ticks;
+    };
+    const struct {
+      double target_m;
+      bool run;
+      int ticks;
+      bool open_pot;
+    } phases[] = {{0.05, false, 30, false},  {0.09, true, 900, false}, {0.199, true, 600, false},
+                  {0.001, true, 600, false}, {0.10, true, 200, true},  {0.10, false, 50, false}};
+    for (const auto& ph : phases) {
+      const Setpoint sp = setpoint_at(ph.target_m, 0.01, 0.2);
+      for (int k = 0; k < ph.ticks; ++k, ++ticks) {
+        FastInputs in{};
+        legs.fill(in);
+        if (ph.open_pot && k > 100) in.adc_code[2] = 0;
+        in.run = ph.run;
+        in.has_setpoint = k % kInterpolationTicks == 0;
+        in.setpoint = sp;
+        FastOutputs ox;
+        FastOutputs oy;
+        fast_step(rc, a, in, ox);
+        b.tune = tuning_of(rc);
+        fast_step_built_in(b, in.adc_code, in, oy);
+        same(ox, oy);
+        legs.apply(ox);
+      }
     }
+    EXPECT_TRUE(a.open_pot != 0U) << "the open-pot phase must have latched its fault";
   }
-  EXPECT_TRUE(a.open_pot != 0U) << "the open-pot phase must have latched its fault";
- }
 }
 
 TEST(FastLoop, NoHeap) {

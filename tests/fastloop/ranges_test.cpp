@@ -42,8 +42,8 @@ double model_convert(double v) {
 
 template <class T>
 std::vector<T> extremes() {
-  std::vector<T> v = {T::lowest(), fx::convert<T>(T::lowest() + T::epsilon()), T{}, T::epsilon(),
-                      fx::convert<T>(T::highest() - T::epsilon()), T::highest()};
+  std::vector<T> v = {T::lowest(),  fx::convert<T>(T::lowest() + T::epsilon()),  T{},
+                      T::epsilon(), fx::convert<T>(T::highest() - T::epsilon()), T::highest()};
   if (T::is_signed) v.push_back(fx::convert<T>(T{} - T::epsilon()));
   // And a spread of values in between.
   for (int k = 1; k < 16; ++k) {
@@ -172,14 +172,16 @@ TEST(FastLoopRanges, WholeStepWithExtremeGainsSetpointsAndEveryCode) {
             }
             const FastOutputs o = fast_step(cfg, s, in);
             // The model of channel 0.
-            const double stroke = model_convert<Position>((code - cfg.cal.offset[0].to_double()) * cfg.cal.gain[0].to_double());
-            const double p = model_convert<Position>(before.position.to_double() +
-                                                     cfg.position_alpha.to_double() * (stroke - before.position.to_double()));
+            const double stroke =
+                model_convert<Position>((code - cfg.cal.offset[0].to_double()) * cfg.cal.gain[0].to_double());
+            const double p = model_convert<Position>(
+                before.position.to_double() + cfg.position_alpha.to_double() * (stroke - before.position.to_double()));
             const double v_raw = model_convert<Velocity>((p - before.position.to_double()) * cfg.tick_rate.to_double());
-            const double v = model_convert<Velocity>(before.velocity.to_double() +
-                                                     cfg.velocity_alpha.to_double() * (v_raw - before.velocity.to_double()));
+            const double v = model_convert<Velocity>(
+                before.velocity.to_double() + cfg.velocity_alpha.to_double() * (v_raw - before.velocity.to_double()));
             const double w = cfg.weight[1].to_double();
-            const double r_raw = model_convert<Position>(target.to_double() - (target.to_double() - before.reference.to_double()) * w);
+            const double r_raw =
+                model_convert<Position>(target.to_double() - (target.to_double() - before.reference.to_double()) * w);
             const double r = std::fmin(cfg.soft_max.to_double(), std::fmax(cfg.soft_min.to_double(), r_raw));
             const double e = model_convert<Position>(r - p);
             const double ffd = model_convert<Duty>(ff.to_double() + cfg.kv.to_double() * (rate.to_double() - v));
@@ -197,13 +199,15 @@ TEST(FastLoopRanges, WholeStepWithExtremeGainsSetpointsAndEveryCode) {
             ASSERT_EQ(o.velocity[0].to_double(), v) << code;
             ASSERT_EQ(o.reference[0].to_double(), r) << code;
             ASSERT_EQ(o.duty[0].to_double(), u)
-                << "code " << code << " target " << target.raw() << " rate " << rate.raw() << " ff "
-                << ff.raw() << " integ " << integ0.raw() << " e " << e << " ffd " << ffd;
+                << "code " << code << " target " << target.raw() << " rate " << rate.raw() << " ff " << ff.raw()
+                << " integ " << integ0.raw() << " e " << e << " ffd " << ffd;
             const bool winding = (u_unsat > hi && e > 0) || (u_unsat < lo && e < 0);
-            const double integ = winding || hold ? integ0.to_double()
-                                         : std::fmin(cfg.duty_limit.to_double(),
-                                                     std::fmax(-cfg.duty_limit.to_double(),
-                                                               model_convert<Integ>(integ0.to_double() + cfg.ki.to_double() * e)));
+            const double integ =
+                winding || hold
+                    ? integ0.to_double()
+                    : std::fmin(cfg.duty_limit.to_double(),
+                                std::fmax(-cfg.duty_limit.to_double(),
+                                          model_convert<Integ>(integ0.to_double() + cfg.ki.to_double() * e)));
             ASSERT_EQ(s.ch[0].pi.integ.to_double(), integ) << code;
             ++checks;
           }
@@ -235,8 +239,8 @@ std::string format_row(const SignalInfo& s) {
   const double lo = s.is_signed ? -std::ldexp(1.0, s.iwidth - 1) : 0.0;
   const double top = s.is_signed ? std::ldexp(1.0, s.iwidth - 1) : std::ldexp(1.0, s.iwidth);
   const double hi = lsb_v >= 1.0 ? top - lsb_v : top;
-  return "| " + std::string(s.name) + " | " + s.type + " | " + number(lo) + " .. " + number(hi) +
-         " | " + number(lsb_v) + " | " + s.unit + " |";
+  return "| " + std::string(s.name) + " | " + s.type + " | " + number(lo) + " .. " + number(hi) + " | " +
+         number(lsb_v) + " | " + s.unit + " |";
 }
 
 TEST(FastLoopSignals, TableMatchesTheTypesAndEverySignalSaturates) {

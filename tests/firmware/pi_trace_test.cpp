@@ -38,12 +38,10 @@ TEST(PiTraceReport, FormatsPassAndFail) {
   const PiTrace t{1200000U, 0x95d875a4U, 7U};
   char buf[96];
   const std::size_t n = format_pi_trace_report(t, 0x95d875a4U, buf, sizeof buf);
-  EXPECT_EQ(std::string(buf),
-            "pi_trace steps=1200000 crc32=0x95d875a4 golden=0x95d875a4 selftest=pass\n");
+  EXPECT_EQ(std::string(buf), "pi_trace steps=1200000 crc32=0x95d875a4 golden=0x95d875a4 selftest=pass\n");
   EXPECT_EQ(n, std::strlen(buf));
   format_pi_trace_report(t, 0x12345678U, buf, sizeof buf);
-  EXPECT_EQ(std::string(buf),
-            "pi_trace steps=1200000 crc32=0x95d875a4 golden=0x12345678 selftest=FAIL\n");
+  EXPECT_EQ(std::string(buf), "pi_trace steps=1200000 crc32=0x95d875a4 golden=0x12345678 selftest=FAIL\n");
   const PiTrace zero{0U, 0U, 0U};
   format_pi_trace_report(zero, 0U, buf, sizeof buf);
   EXPECT_EQ(std::string(buf), "pi_trace steps=0 crc32=0x00000000 golden=0x00000000 selftest=pass\n");

@@ -113,8 +113,7 @@ void edge_pairs() {
       const std::int64_t sa = ra * ref::ipow2(Sum::fwidth - A::fwidth);
       const std::int64_t sb = rb * ref::ipow2(Sum::fwidth - B::fwidth);
       FX_CHECK_EQ((a + b).raw(), sa + sb, ctx() + " a+b");
-      FX_CHECK_EQ((a - b).raw(), ra * ref::ipow2(Diff::fwidth - A::fwidth) -
-                                     rb * ref::ipow2(Diff::fwidth - B::fwidth),
+      FX_CHECK_EQ((a - b).raw(), ra * ref::ipow2(Diff::fwidth - A::fwidth) - rb * ref::ipow2(Diff::fwidth - B::fwidth),
                   ctx() + " a-b");
       FX_CHECK_EQ((a * b).raw(), ra * rb, ctx() + " a*b");
       FX_CHECK_EQ(a < b, sa < sb, ctx() + " <");
@@ -150,8 +149,7 @@ struct AddRoundedEveryPair {
         const T y = T::from_raw(ry);
         const X t = X::from_raw(rt);
         FX_CHECK_EQ(fx::add_rounded(y, t).raw(), fx::convert<T>(y + t).raw(),
-                    ref::describe(ref::format_of<T>()) + " raw " + std::to_string(ry) + " + " +
-                        value_name<X>(rt));
+                    ref::describe(ref::format_of<T>()) + " raw " + std::to_string(ry) + " + " + value_name<X>(rt));
       }
     }
   }
@@ -185,8 +183,7 @@ struct DivEveryPair {
           if (den < 0) num = -num, den = -den;
           want = ref::round_and_fit(num, den, f);
         }
-        FX_CHECK_EQ(q.raw(), want,
-                    value_name<A>(ra) + " / " + value_name<B>(rb) + " -> " + ref::describe(f));
+        FX_CHECK_EQ(q.raw(), want, value_name<A>(ra) + " / " + value_name<B>(rb) + " -> " + ref::describe(f));
       }
     }
   }

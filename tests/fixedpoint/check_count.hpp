@@ -24,12 +24,12 @@ inline void report(const char* what, long long got, long long want, const std::s
 
 // Records one check. The context is an expression evaluated only on a mismatch, so the
 // passing path costs a compare and an increment.
-#define FX_CHECK_EQ(got, want, context)                                                   \
-  do {                                                                                    \
-    const long long fx_got_ = static_cast<long long>(got);                                \
-    const long long fx_want_ = static_cast<long long>(want);                              \
-    ++::fxtest::check_count();                                                            \
-    if (fx_got_ != fx_want_) ::fxtest::report(#got, fx_got_, fx_want_, (context));        \
+#define FX_CHECK_EQ(got, want, context)                                            \
+  do {                                                                             \
+    const long long fx_got_ = static_cast<long long>(got);                         \
+    const long long fx_want_ = static_cast<long long>(want);                       \
+    ++::fxtest::check_count();                                                     \
+    if (fx_got_ != fx_want_) ::fxtest::report(#got, fx_got_, fx_want_, (context)); \
   } while (0)
 
 }  // namespace fxtest

@@ -23,8 +23,7 @@ TEST(Clamp, EveryValueEveryBand) {
       for (std::int64_t x = T::min_raw; x <= T::max_raw; ++x) {
         const std::int64_t want = lo > hi ? lo : (x < lo ? lo : (x > hi ? hi : x));
         FX_CHECK_EQ(fx::clamp(T::from_raw(x), T::from_raw(lo), T::from_raw(hi)).raw(), want,
-                    "clamp " + std::to_string(x) + " to [" + std::to_string(lo) + ", " +
-                        std::to_string(hi) + "]");
+                    "clamp " + std::to_string(x) + " to [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
       }
     }
   }
@@ -36,13 +35,10 @@ TEST(RateLimit, EveryTargetEveryPrevious) {
   for (std::int64_t step : {0, 1, 3, 16, 63}) {
     for (std::int64_t prev = T::min_raw; prev <= T::max_raw; ++prev) {
       for (std::int64_t target = T::min_raw; target <= T::max_raw; ++target) {
-        const std::int64_t want =
-            target > prev + step ? prev + step : (target < prev - step ? prev - step : target);
-        FX_CHECK_EQ(
-            fx::rate_limit(T::from_raw(target), T::from_raw(prev), Step::from_raw(step)).raw(),
-            want,
-            "rate_limit step " + std::to_string(step) + " from " + std::to_string(prev) + " to " +
-                std::to_string(target));
+        const std::int64_t want = target > prev + step ? prev + step : (target < prev - step ? prev - step : target);
+        FX_CHECK_EQ(fx::rate_limit(T::from_raw(target), T::from_raw(prev), Step::from_raw(step)).raw(), want,
+                    "rate_limit step " + std::to_string(step) + " from " + std::to_string(prev) + " to " +
+                        std::to_string(target));
       }
     }
   }
@@ -60,16 +56,14 @@ using PiBack = fx::pi<Err, Out, Integ, Kp, Ki, fx::anti_windup::back_calculation
 
 template <class Pi>
 typename Pi::gains make_gains(double kp, double ki, double kb, double limit) {
-  return typename Pi::gains{fx::from_double<Kp>(kp), fx::from_double<Ki>(ki),
-                            fx::from_double<Kb>(kb), fx::from_double<Out>(-limit),
-                            fx::from_double<Out>(limit)};
+  return typename Pi::gains{fx::from_double<Kp>(kp), fx::from_double<Ki>(ki), fx::from_double<Kb>(kb),
+                            fx::from_double<Out>(-limit), fx::from_double<Out>(limit)};
 }
 
 // Drives a PI with a constant error the "plant" never removes, then reverses the error and
 // counts the steps until the output leaves saturation.
 template <class Pi>
-int steps_to_recover(const typename Pi::gains& g, double e_hold, double e_back, int hold_steps,
-                     double* integ_max) {
+int steps_to_recover(const typename Pi::gains& g, double e_hold, double e_back, int hold_steps, double* integ_max) {
   typename Pi::state s{};
   *integ_max = 0.0;
   for (int k = 0; k < hold_steps; ++k) {
@@ -89,20 +83,15 @@ TEST(Pi, IntegratorBoundedAndFastRecoveryWithBothAntiWindups) {
   // output stays saturated until ki*e has paid it back.
   const double naive_recovery = (2.0 - kp * e - limit) / (ki * e);  // 8500 steps
   double integ_max = 0.0;
-  const int clamp_steps =
-      steps_to_recover<PiClamp>(make_gains<PiClamp>(kp, ki, kb, limit), e, -e, 200000, &integ_max);
+  const int clamp_steps = steps_to_recover<PiClamp>(make_gains<PiClamp>(kp, ki, kb, limit), e, -e, 200000, &integ_max);
   // Clamping holds the integrator where the output first saturated: limit - kp e = 0.65.
-  FX_CHECK_EQ(integ_max <= limit - kp * e + 2 * ki * e, true,
-              "clamping integrator max " + std::to_string(integ_max));
-  FX_CHECK_EQ(clamp_steps >= 0 && clamp_steps <= 1, true,
-              "clamping recovery " + std::to_string(clamp_steps));
-  const int back_steps =
-      steps_to_recover<PiBack>(make_gains<PiBack>(kp, ki, kb, limit), e, -e, 200000, &integ_max);
+  FX_CHECK_EQ(integ_max <= limit - kp * e + 2 * ki * e, true, "clamping integrator max " + std::to_string(integ_max));
+  FX_CHECK_EQ(clamp_steps >= 0 && clamp_steps <= 1, true, "clamping recovery " + std::to_string(clamp_steps));
+  const int back_steps = steps_to_recover<PiBack>(make_gains<PiBack>(kp, ki, kb, limit), e, -e, 200000, &integ_max);
   // Back-calculation settles where ki e balances kb (u_sat - u): limit - kp e + ki e / kb.
   FX_CHECK_EQ(integ_max <= limit - kp * e + ki * e / kb + 1e-4, true,
               "back-calculation integrator max " + std::to_string(integ_max));
-  FX_CHECK_EQ(back_steps >= 0 && back_steps <= 1, true,
-              "back-calculation recovery " + std::to_string(back_steps));
+  FX_CHECK_EQ(back_steps >= 0 && back_steps <= 1, true, "back-calculation recovery " + std::to_string(back_steps));
   EXPECT_GT(naive_recovery, 100.0 * (clamp_steps + back_steps + 1));
 }
 
@@ -190,13 +179,13 @@ std::int64_t on_grid(std::int64_t raw, int frac_bits) { return raw * ref::ipow2(
 struct RationalPi {
   std::int64_t kp, ki, kb, lo, hi;  // raw values in Kp / Ki / Kb / Out formats
   bool back_calculation;
-  std::int64_t integ = 0;           // raw Integ
+  std::int64_t integ = 0;  // raw Integ
 
   std::int64_t step(std::int64_t e, std::int64_t ff) {  // raw Err and Out -> raw Out
     constexpr ref::format out_f = ref::format_of<Out>();
     constexpr ref::format integ_f = ref::format_of<Integ>();
-    const std::int64_t u_unsat = on_grid(kp * e, Kp::fwidth + Err::fwidth) +
-                                 on_grid(integ, Integ::fwidth) + on_grid(ff, Out::fwidth);
+    const std::int64_t u_unsat =
+        on_grid(kp * e, Kp::fwidth + Err::fwidth) + on_grid(integ, Integ::fwidth) + on_grid(ff, Out::fwidth);
     const bool high = u_unsat > on_grid(hi, Out::fwidth);
     const bool low = u_unsat < on_grid(lo, Out::fwidth);
     const std::int64_t u = high ? hi : (low ? lo : ref::assign(u_unsat, out_f, kGrid));
@@ -209,11 +198,9 @@ struct RationalPi {
         integ = i < ilo ? ilo : (i > ihi ? ihi : i);
       }
     } else {
-      const std::int64_t excess =
-          ref::assign(on_grid(u, Out::fwidth) - u_unsat, integ_f, kGrid);
+      const std::int64_t excess = ref::assign(on_grid(u, Out::fwidth) - u_unsat, integ_f, kGrid);
       // kb * excess has 46 fractional bits: still on the 48-bit grid.
-      integ = ref::assign(on_grid(integ, Integ::fwidth) + inc +
-                              on_grid(kb * excess, Kb::fwidth + Integ::fwidth),
+      integ = ref::assign(on_grid(integ, Integ::fwidth) + inc + on_grid(kb * excess, Kb::fwidth + Integ::fwidth),
                           integ_f, kGrid);
     }
     return u;
@@ -224,8 +211,7 @@ template <class Pi>
 void check_against_rational(bool back_calculation) {
   const auto g = make_gains<Pi>(3.7, 0.0123, 0.07, 0.8);
   typename Pi::state s{};
-  RationalPi model{g.kp.raw(), g.ki.raw(), g.kb.raw(), g.out_min.raw(), g.out_max.raw(),
-                   back_calculation};
+  RationalPi model{g.kp.raw(), g.ki.raw(), g.kb.raw(), g.out_min.raw(), g.out_max.raw(), back_calculation};
   std::uint32_t seed = 99U;
   std::int64_t e_raw = 0;
   for (int k = 0; k < 200000; ++k) {

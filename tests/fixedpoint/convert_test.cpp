@@ -25,8 +25,7 @@ struct ConvertEverySource {
       const Dst y = fx::convert<Dst>(Src::from_raw(raw));
       const std::int64_t want = ref::assign(ref::scaled(raw, Src::width, Src::iwidth), f);
       FX_CHECK_EQ(y.raw(), want,
-                  ref::describe(ref::format_of<Src>()) + " raw " + std::to_string(raw) + " -> " +
-                      ref::describe(f));
+                  ref::describe(ref::format_of<Src>()) + " raw " + std::to_string(raw) + " -> " + ref::describe(f));
     }
   }
 };
@@ -96,17 +95,14 @@ TEST(Convert, WideExtremes) {
   FX_CHECK_EQ(fx::convert<Huge>(fixed<8, 4>::from_raw(-128)).raw(), 0, "-8 rounds to 0");
   using HugeTrn = fixed<8, 900, fx::q_mode::trn>;
   using TinyWrap = fixed<8, -900, fx::q_mode::trn, fx::o_mode::wrap>;
-  FX_CHECK_EQ(fx::convert<HugeTrn>(fixed<8, 4>::from_raw(-1)).raw(), -1,
-              "floor of a tiny negative is -1 LSB");
-  FX_CHECK_EQ(fx::convert<TinyWrap>(fixed<8, 4>::from_raw(3)).raw(), 0,
-              "wrap of a huge shift keeps no bits");
+  FX_CHECK_EQ(fx::convert<HugeTrn>(fixed<8, 4>::from_raw(-1)).raw(), -1, "floor of a tiny negative is -1 LSB");
+  FX_CHECK_EQ(fx::convert<TinyWrap>(fixed<8, 4>::from_raw(3)).raw(), 0, "wrap of a huge shift keeps no bits");
 }
 
 // Sources too wide to walk: every value around each rounding boundary and range limit that
 // matters, plus a deterministic spread, every mode. The pairs cover each path convert
 // takes: the split in 32 or 64 bits, the range check in 32 or 64 bits, and no rounding.
-std::vector<std::int64_t> probe_raws(int w, bool s, int d, std::int64_t dst_lo_src,
-                                     std::int64_t dst_hi_src) {
+std::vector<std::int64_t> probe_raws(int w, bool s, int d, std::int64_t dst_lo_src, std::int64_t dst_hi_src) {
   const std::int64_t lo = fx::detail::min_raw(w, s);
   const std::int64_t hi = fx::detail::max_raw(w, s);
   std::vector<std::int64_t> anchors{lo, hi, 0, 1, -1, dst_lo_src, dst_hi_src};
@@ -153,12 +149,11 @@ struct ConvertProbes {
       const std::int64_t v = dst_raw * ref::ipow2(d);
       return v < Src::min_raw ? Src::min_raw : (v > Src::max_raw ? Src::max_raw : v);
     };
-    for (const std::int64_t raw : probe_raws(Src::width, Src::is_signed, d, in_src(Dst::min_raw),
-                                             in_src(Dst::max_raw))) {
+    for (const std::int64_t raw :
+         probe_raws(Src::width, Src::is_signed, d, in_src(Dst::min_raw), in_src(Dst::max_raw))) {
       const Dst y = fx::convert<Dst>(Src::from_raw(raw));
       FX_CHECK_EQ(y.raw(), ref::round_and_fit(raw, ref::ipow2(d), f),
-                  ref::describe(ref::format_of<Src>()) + " raw " + std::to_string(raw) + " -> " +
-                      ref::describe(f));
+                  ref::describe(ref::format_of<Src>()) + " raw " + std::to_string(raw) + " -> " + ref::describe(f));
     }
   }
 };

@@ -56,8 +56,7 @@ static_assert(via_double<fixed<4, 6, q_mode::rnd>>(10.0) == 12.0);
 static_assert(fx::from_double<fixed<8, 4>>(__builtin_nan("")).raw() == 0);
 static_assert(fx::from_double<fixed<8, 4>>(__builtin_inf()).raw() == 127);
 static_assert(fx::from_double<fixed<8, 4>>(-__builtin_inf()).raw() == -128);
-static_assert(fx::from_double<fixed<8, 4, q_mode::trn, o_mode::sat_sym>>(-__builtin_inf()).raw() ==
-              -127);
+static_assert(fx::from_double<fixed<8, 4, q_mode::trn, o_mode::sat_sym>>(-__builtin_inf()).raw() == -127);
 static_assert(fx::from_double<fixed<8, 4, q_mode::trn>>(-0.0).raw() == 0);
 
 // Result types follow ap_fixed.
@@ -92,12 +91,10 @@ static_assert((-a).to_double() == 3.25);
 static_assert(a < b && b > a && a != b && !(a == b) && a <= a && b >= b);
 static_assert(fx::from_double<fixed<4, 2>>(1.5) == fx::from_double<fixed<16, 9>>(1.5));
 static_assert(fx::shl<2>(b).to_double() == 7.0 && fx::shr<2>(b).to_double() == 0.4375);
-static_assert(fx::div<fixed<8, 4, q_mode::rnd>>(fx::from_double<fixed<8, 4>>(1.0),
-                                                 fx::from_double<fixed<8, 4>>(3.0))
+static_assert(fx::div<fixed<8, 4, q_mode::rnd>>(fx::from_double<fixed<8, 4>>(1.0), fx::from_double<fixed<8, 4>>(3.0))
                   .to_double() == 0.3125);
-static_assert(fx::div<fixed<8, 4, q_mode::trn, o_mode::sat>>(fx::from_double<fixed<8, 4>>(-1.0),
-                                                             fixed<8, 4>{})
-                  .raw() == -128);
+static_assert(fx::div<fixed<8, 4, q_mode::trn, o_mode::sat>>(fx::from_double<fixed<8, 4>>(-1.0), fixed<8, 4>{}).raw() ==
+              -128);
 static_assert(fixed<4, 4>::from_raw(9).raw() == -7 && ufixed<4, 4>::from_raw(-1).raw() == 15);
 
 // The same examples evaluated at run time: the compiler's constant evaluator and the

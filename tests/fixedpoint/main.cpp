@@ -27,8 +27,7 @@ int main(int argc, char** argv) {
   const std::uint64_t n = fxtest::check_count();
   std::printf("fixedpoint: %llu checks run\n", static_cast<unsigned long long>(n));
   if (!filtered && n < kMinimumChecks) {
-    std::printf("fixedpoint: FAILED, fewer than %llu checks\n",
-                static_cast<unsigned long long>(kMinimumChecks));
+    std::printf("fixedpoint: FAILED, fewer than %llu checks\n", static_cast<unsigned long long>(kMinimumChecks));
     return 1;
   }
   return rc;

@@ -60,9 +60,7 @@ constexpr std::int64_t round_and_fit(std::int64_t num, std::int64_t den, const f
       case fx::q_mode::rnd_zero: v = above ? q + 1 : (below ? q : (neg ? q + 1 : q)); break;
       case fx::q_mode::rnd_min_inf: v = above ? q + 1 : q; break;
       case fx::q_mode::rnd_inf: v = above ? q + 1 : (below ? q : (neg ? q : q + 1)); break;
-      case fx::q_mode::rnd_conv:
-        v = above ? q + 1 : (below ? q : (q % 2 == 0 ? q : q + 1));
-        break;
+      case fx::q_mode::rnd_conv: v = above ? q + 1 : (below ? q : (q % 2 == 0 ? q : q + 1)); break;
     }
   }
   const std::int64_t span = ipow2(f.w);
@@ -113,24 +111,20 @@ inline const char* name(fx::o_mode o) {
 }
 
 inline std::string describe(const format& f) {
-  return std::string(f.s ? "fixed<" : "ufixed<") + std::to_string(f.w) + "," +
-         std::to_string(f.i) + "," + name(f.q) + "," + name(f.o) + ">";
+  return std::string(f.s ? "fixed<" : "ufixed<") + std::to_string(f.w) + "," + std::to_string(f.i) + "," + name(f.q) +
+         "," + name(f.o) + ">";
 }
 
 // Every quantisation and overflow mode, for tests that sweep all 28 combinations.
-inline constexpr fx::q_mode kAllQ[] = {fx::q_mode::trn,         fx::q_mode::trn_zero,
-                                       fx::q_mode::rnd,         fx::q_mode::rnd_zero,
-                                       fx::q_mode::rnd_min_inf, fx::q_mode::rnd_inf,
+inline constexpr fx::q_mode kAllQ[] = {fx::q_mode::trn,      fx::q_mode::trn_zero,    fx::q_mode::rnd,
+                                       fx::q_mode::rnd_zero, fx::q_mode::rnd_min_inf, fx::q_mode::rnd_inf,
                                        fx::q_mode::rnd_conv};
-inline constexpr fx::o_mode kAllO[] = {fx::o_mode::wrap, fx::o_mode::sat, fx::o_mode::sat_zero,
-                                       fx::o_mode::sat_sym};
+inline constexpr fx::o_mode kAllO[] = {fx::o_mode::wrap, fx::o_mode::sat, fx::o_mode::sat_zero, fx::o_mode::sat_sym};
 
 // Calls fn.template operator()<Q, O>() for all 7 x 4 modes.
 template <class Fn, std::size_t... Qi, std::size_t... Oi>
 void for_all_modes_impl(Fn& fn, std::index_sequence<Qi...>, std::index_sequence<Oi...> oi) {
-  auto per_q = [&](auto qc) {
-    (fn.template operator()<kAllQ[decltype(qc)::value], kAllO[Oi]>(), ...);
-  };
+  auto per_q = [&](auto qc) { (fn.template operator()<kAllQ[decltype(qc)::value], kAllO[Oi]>(), ...); };
   (per_q(std::integral_constant<std::size_t, Qi>{}), ...);
   (void)oi;
 }

@@ -20,7 +20,7 @@ using namespace stewart::protocol;
 
 namespace {
 std::uint32_t fake_clock(void*) { return 0; }
-constexpr std::uint8_t kKey[kKeySize] = {7, 7, 7, 7, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12,
+constexpr std::uint8_t kKey[kKeySize] = {7,  7,  7,  7,  1,  2,  3,  4,  5,  6,  7,  8,  9,  10, 11, 12,
                                          13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28};
 
 runtime::Firmware& keyed_firmware() {

@@ -30,8 +30,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (!seen) std::abort();
     });
   }
-  const std::size_t accounted =
-      packet_bytes + d.counters().bytes_skipped + kWitPacket * d.counters().unknown_types;
+  const std::size_t accounted = packet_bytes + d.counters().bytes_skipped + kWitPacket * d.counters().unknown_types;
   if (accounted > size - 1 || size - 1 - accounted > kWitPacket) std::abort();
   return 0;
 }

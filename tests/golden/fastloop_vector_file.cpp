@@ -24,10 +24,9 @@ void write_fast_vector(std::FILE* f, const FastVector& v) {
   for (int i = 0; i < kChannels; ++i) std::fprintf(f, " %" PRId64, o.velocity[i].raw());
   for (int i = 0; i < kChannels; ++i) std::fprintf(f, " %" PRId64, o.reference[i].raw());
   std::fprintf(f, " %u %u %u %u %u %u %u %u\n", static_cast<unsigned>(o.invalid_code),
-               static_cast<unsigned>(o.open_pot), static_cast<unsigned>(o.tracking),
-               o.stale_setpoint ? 1U : 0U, static_cast<unsigned>(o.saturated),
-               static_cast<unsigned>(o.soft_limited), static_cast<unsigned>(o.primed),
-               static_cast<unsigned>(o.holding));
+               static_cast<unsigned>(o.open_pot), static_cast<unsigned>(o.tracking), o.stale_setpoint ? 1U : 0U,
+               static_cast<unsigned>(o.saturated), static_cast<unsigned>(o.soft_limited),
+               static_cast<unsigned>(o.primed), static_cast<unsigned>(o.holding));
 }
 
 bool same_outputs(const FastOutputs& a, const FastOutputs& b) {
@@ -38,8 +37,8 @@ bool same_outputs(const FastOutputs& a, const FastOutputs& b) {
     }
   }
   return a.invalid_code == b.invalid_code && a.open_pot == b.open_pot && a.tracking == b.tracking &&
-         a.stale_setpoint == b.stale_setpoint && a.saturated == b.saturated &&
-         a.soft_limited == b.soft_limited && a.primed == b.primed && a.holding == b.holding;
+         a.stale_setpoint == b.stale_setpoint && a.saturated == b.saturated && a.soft_limited == b.soft_limited &&
+         a.primed == b.primed && a.holding == b.holding;
 }
 
 namespace {
@@ -114,9 +113,8 @@ bool read_outputs(const char*& p, FastOutputs& o) {
   }
   std::uint8_t stale = 0;
   const bool ok = read_mask(p, o.invalid_code, 0x3F) && read_mask(p, o.open_pot, 0x3F) &&
-                  read_mask(p, o.tracking, 0x3F) && read_mask(p, stale, 1) &&
-                  read_mask(p, o.saturated, 0x3F) && read_mask(p, o.soft_limited, 0x3F) &&
-                  read_mask(p, o.primed, 0x3F) && read_mask(p, o.holding, 0x3F);
+                  read_mask(p, o.tracking, 0x3F) && read_mask(p, stale, 1) && read_mask(p, o.saturated, 0x3F) &&
+                  read_mask(p, o.soft_limited, 0x3F) && read_mask(p, o.primed, 0x3F) && read_mask(p, o.holding, 0x3F);
   o.stale_setpoint = stale != 0;
   if (!ok) return false;
   while (*p == ' ' || *p == '\r') ++p;

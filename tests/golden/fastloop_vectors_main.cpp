@@ -50,7 +50,7 @@ FastOutputs run_tick(FastState& s, const Tick& t) {
 // ---- the generator's leg and scenarios -------------------------------------------------
 
 constexpr double kStroke = stewart::params::kFastLoop.stroke_m;
-constexpr double kFullDutySpeed_m_s = 0.036;   // 46 mm/s less the L298N drop
+constexpr double kFullDutySpeed_m_s = 0.036;  // 46 mm/s less the L298N drop
 constexpr double kTick_s = 1e-3;
 
 std::uint32_t xorshift(std::uint32_t& s) {
@@ -85,8 +85,7 @@ struct Scenario {
 };
 
 constexpr Scenario kScenarios[] = {
-    {"step", 250}, {"ramp", 200}, {"saturation", 450}, {"soft_limits", 200},
-    {"faults", 720}, {"noise", 300},
+    {"step", 250}, {"ramp", 200}, {"saturation", 450}, {"soft_limits", 200}, {"faults", 720}, {"noise", 300},
 };
 
 Setpoint hold_setpoint(const double target_m[kChannels], double rate_m_s, double duty_ff) {
@@ -141,9 +140,8 @@ Tick make_tick(int sc, int k, Leg legs[kChannels], std::uint32_t& rng) {
       break;
   }
   for (int i = 0; i < kChannels; ++i) {
-    const int noise = noise_amplitude == 0
-                          ? 0
-                          : static_cast<int>(xorshift(rng) % (2U * noise_amplitude + 1U)) - noise_amplitude;
+    const int noise =
+        noise_amplitude == 0 ? 0 : static_cast<int>(xorshift(rng) % (2U * noise_amplitude + 1U)) - noise_amplitude;
     t.in.adc_code[i] = legs[i].code(i, noise);
   }
   if (sc == 4 && k >= 100 && k < 102) t.in.adc_code[0] = 0;     // glitch: no fault
@@ -221,8 +219,7 @@ int check_vectors(const char* path) {
     std::fprintf(stderr, "fastloop_vectors: %s has no vectors (run `make golden`)\n", path);
     return 1;
   }
-  std::printf("fastloop_vectors: %ld ticks over %d scenarios match %s bit for bit\n", ticks,
-              scenario + 1, path);
+  std::printf("fastloop_vectors: %ld ticks over %d scenarios match %s bit for bit\n", ticks, scenario + 1, path);
   return 0;
 }
 

@@ -28,15 +28,13 @@ int main(int argc, char** argv) {
     }
   }
   const stewart::fastloop::PiTrace t = stewart::fastloop::run_pi_trace(steps);
-  std::printf("pi_trace steps=%lu crc32=0x%08lx saturated_steps=%lu\n",
-              static_cast<unsigned long>(t.steps), static_cast<unsigned long>(t.crc32),
-              static_cast<unsigned long>(t.saturated_steps));
+  std::printf("pi_trace steps=%lu crc32=0x%08lx saturated_steps=%lu\n", static_cast<unsigned long>(t.steps),
+              static_cast<unsigned long>(t.crc32), static_cast<unsigned long>(t.saturated_steps));
   if (expect != nullptr) {
     char* end = nullptr;
     const unsigned long want = std::strtoul(expect, &end, 16);
     if (end == nullptr || *end != '\0' || end == expect) {
-      std::fprintf(stderr, "pi_trace: golden CRC is '%s', not a hex number (run `make golden`)\n",
-                   expect);
+      std::fprintf(stderr, "pi_trace: golden CRC is '%s', not a hex number (run `make golden`)\n", expect);
       return 1;
     }
     if (want != t.crc32) {

@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
   auto b = std::make_unique<test::FwBench>();
   b->drain_link = false;
   b->heartbeats = false;  // the capture holds only what it shows (1.5 s, inside the timeout)
-  run(*b, 1200);  // boot to IDLE: 120 telemetry messages
+  run(*b, 1200);          // boot to IDLE: 120 telemetry messages
   command(*b, protocol::make_command(protocol::MsgType::arm));
   const model::Vec6 target = test::make_pose(0.005, 0.0, 0.33, 0.0, 0.0, 0.01);
   protocol::Command g = b->goto_cmd(target, 1000);

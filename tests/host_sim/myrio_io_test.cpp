@@ -28,7 +28,7 @@ std::string read_all(const std::string& path) {
 TEST(MyRioIo, CompareValueStaysWithinZeroToMax) {
   const std::uint16_t max = params::kMyRioBoard.pwm_max;
   EXPECT_EQ(MyRioIo::compare_value(0), 0U);
-  EXPECT_EQ(MyRioIo::compare_value(16), 0U);       // below one count of 2000
+  EXPECT_EQ(MyRioIo::compare_value(16), 0U);  // below one count of 2000
   EXPECT_EQ(MyRioIo::compare_value(17), 1U);
   EXPECT_EQ(MyRioIo::compare_value(8192), 500U);   // 25 %
   EXPECT_EQ(MyRioIo::compare_value(-8192), 500U);  // the sign is the direction lines'

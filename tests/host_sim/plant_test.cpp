@@ -68,7 +68,9 @@ class BothLegModels : public ::testing::TestWithParam<bool> {
   }
 };
 INSTANTIATE_TEST_SUITE_P(OdePlant, BothLegModels, ::testing::Values(false, true),
-                         [](const ::testing::TestParamInfo<bool>& i) { return i.param ? "TwoBodyLegs" : "OneBodyLegs"; });
+                         [](const ::testing::TestParamInfo<bool>& i) {
+                           return i.param ? "TwoBodyLegs" : "OneBodyLegs";
+                         });
 
 TEST_P(BothLegModels, AccelerationsMatchTheAnalyticDynamicsWithinTwoPercent) {
   std::mt19937_64 rng(5);

@@ -90,7 +90,7 @@ std::string slurp(const std::string& path) {
 TEST(Sil, StepTracksWithoutHeapOverrunsOrFaults) {
   const SilResult r = run_sil(short_step(10.0));
   ASSERT_TRUE(r.ok) << r.error;
-  EXPECT_GT(r.boot_s, 0.9);   // the yaw offset and gyro bias take a second to learn
+  EXPECT_GT(r.boot_s, 0.9);  // the yaw offset and gyro bias take a second to learn
   EXPECT_LT(r.boot_s, 1.5);
   // About 100 gyro samples of 1.75 mrad/s noise: 0.18 mrad/s per axis (1 sigma); the
   // simulated bias is up to 0.87 mrad/s (0.68 on x for this seed).
@@ -320,8 +320,8 @@ TEST(Sil, TheEstimationErrorsPartsNameTheSensor) {
   const SilResult n = run_sil(noisy);
   ASSERT_TRUE(n.ok) << n.error;
   const double angular = n.e_l_final_parts.angular_rate - p.angular_rate;
-  const double others = std::fabs(n.e_l_final_parts.pose - p.pose) +
-                        std::fabs(n.e_l_final_parts.linear_rate - p.linear_rate);
+  const double others =
+      std::fabs(n.e_l_final_parts.pose - p.pose) + std::fabs(n.e_l_final_parts.linear_rate - p.linear_rate);
   EXPECT_GT(angular, 0.0);
   EXPECT_GT(angular, others) << angular << " " << others;
 }
@@ -362,8 +362,7 @@ double fault_deadline_s(const FaultEvent& e) {
   switch (e.kind) {
     case FaultKind::open_pot: return f.open_pot_ticks * 1e-3 + kMargin;
     case FaultKind::imu_dropout: return f.imu_timeout_ticks * 1e-3 + kMargin;
-    case FaultKind::slow_overrun:
-      return (f.slow_overruns_to_fault + 1) * f.ticks_per_slow_step * 1e-3 + kMargin;
+    case FaultKind::slow_overrun: return (f.slow_overruns_to_fault + 1) * f.ticks_per_slow_step * 1e-3 + kMargin;
     default: return 1e9;
   }
 }
@@ -398,7 +397,8 @@ TEST(SilFaults, StalledActuatorIsATrackingFaultWithinItsDeadline) {
   ASSERT_EQ(r.due_after_s.size(), 1U);
   ASSERT_GE(r.due_after_s[0], 0.0);
   const double deadline = detection_deadline_s(r.injected[0], r.due_after_s[0]);
-  EXPECT_NEAR(deadline - r.due_after_s[0], params::kFastLoop.tracking_error_ticks * 1e-3 + kStallCommandLag_s + kDetectionMargin_s, 1e-12);
+  EXPECT_NEAR(deadline - r.due_after_s[0],
+              params::kFastLoop.tracking_error_ticks * 1e-3 + kStallCommandLag_s + kDetectionMargin_s, 1e-12);
   EXPECT_GE(r.detected_after_s[0], r.due_after_s[0]);
   EXPECT_LE(r.detected_after_s[0], deadline);
   // Never asked to move, it is not judged; the others are due at once.
@@ -423,8 +423,8 @@ TEST(SilFaults, SpecParserRejectsWithAReason) {
   ASSERT_EQ(ev.size(), 3U);
   EXPECT_EQ(ev[0].channel, 3);
   EXPECT_EQ(ev[1].duration_s, 1.5);
-  for (const char* bad : {"", "open_pot@1", "imu_dropout:2@1", "open_pot:6@1", "melt@1", "stall:1@-1",
-                          "stall:1", "imu_dropout@1+0", "imu_dropout@x"}) {
+  for (const char* bad : {"", "open_pot@1", "imu_dropout:2@1", "open_pot:6@1", "melt@1", "stall:1@-1", "stall:1",
+                          "imu_dropout@1+0", "imu_dropout@x"}) {
     std::vector<FaultEvent> keep = ev;
     EXPECT_FALSE(parse_fault_spec(bad, keep, err)) << bad;
     EXPECT_FALSE(err.empty());
@@ -453,8 +453,8 @@ TEST(SilIdeal, SpecZeroesExactlyTheNamedImperfections) {
 
 TEST(SilIdeal, SpecRejectsWithAReasonAndChangesNothing) {
   std::string err;
-  for (const char* bad : {"", "adc", "adc_noise,", ",adc_noise", "adc_noise,adc_noise", "backlash,friction",
-                          "Backlash", "adc_noise backlash"}) {
+  for (const char* bad : {"", "adc", "adc_noise,", ",adc_noise", "adc_noise,adc_noise", "backlash,friction", "Backlash",
+                          "adc_noise backlash"}) {
     SensorParams s = kSensorParams;
     PlantParams p = kPlantParams;
     err.clear();

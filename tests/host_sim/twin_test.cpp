@@ -36,9 +36,9 @@ using protocol::MsgType;
 using protocol::NackReason;
 using Clock = std::chrono::steady_clock;
 
-constexpr std::uint8_t kKey[protocol::kKeySize] = {
-    0xa1, 0xb2, 0xc3, 0xd4, 0xe5, 0xf6, 0x07, 0x18, 0x29, 0x3a, 0x4b, 0x5c, 0x6d, 0x7e, 0x8f, 0x90,
-    0x01, 0x12, 0x23, 0x34, 0x45, 0x56, 0x67, 0x78, 0x89, 0x9a, 0xab, 0xbc, 0xcd, 0xde, 0xef, 0xf0};
+constexpr std::uint8_t kKey[protocol::kKeySize] = {0xa1, 0xb2, 0xc3, 0xd4, 0xe5, 0xf6, 0x07, 0x18, 0x29, 0x3a, 0x4b,
+                                                   0x5c, 0x6d, 0x7e, 0x8f, 0x90, 0x01, 0x12, 0x23, 0x34, 0x45, 0x56,
+                                                   0x67, 0x78, 0x89, 0x9a, 0xab, 0xbc, 0xcd, 0xde, 0xef, 0xf0};
 
 // What an operator's tool does, in miniature: signs, sends, collects replies and telemetry.
 class Client {
@@ -62,7 +62,7 @@ class Client {
     std::uint8_t frame[protocol::kLinkMaxFrame];
     udp_.write(frame, protocol::encode_link_frame(payload, n, frame, sizeof frame));
   }
-    // Receives for up to `ms`, sending a heartbeat every 200 ms while `heartbeats`.
+  // Receives for up to `ms`, sending a heartbeat every 200 ms while `heartbeats`.
   void pump(int ms) {
     const auto end = Clock::now() + std::chrono::milliseconds(ms);
     while (Clock::now() < end) {
@@ -153,7 +153,8 @@ struct Twin {
   // Starts it; false if it did not come up.
   bool start(const SilConfig& sim, const TwinConfig& cfg) {
     thread = std::thread([this, sim, cfg] {
-      stats = run_twin(sim, cfg, stop, [](std::uint16_t p, void* ctx) { static_cast<Twin*>(ctx)->port.store(p); }, this);
+      stats = run_twin(
+          sim, cfg, stop, [](std::uint16_t p, void* ctx) { static_cast<Twin*>(ctx)->port.store(p); }, this);
     });
     for (int k = 0; k < 500 && port.load() == 0; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     return port.load() != 0;
@@ -201,7 +202,8 @@ TEST(Twin, ASessionRecordedBeforeARestartIsRefusedAfterIt) {
     go.pose[2] = 0.36F;
     go.duration_ms = 2000;
     EXPECT_EQ(c.command(go).type, MsgType::ack);
-    EXPECT_TRUE(c.wait_for([](const protocol::Telemetry& t) { return std::fabs(t.estimate[2] - 0.36F) < 0.004F; }, 4000))
+    EXPECT_TRUE(
+        c.wait_for([](const protocol::Telemetry& t) { return std::fabs(t.estimate[2] - 0.36F) < 0.004F; }, 4000))
         << "z " << c.last.estimate[2];
     EXPECT_EQ(c.command(protocol::make_command(MsgType::disarm)).type, MsgType::ack);
     first.halt();
@@ -232,7 +234,8 @@ TEST(Twin, ASessionRecordedBeforeARestartIsRefusedAfterIt) {
   EXPECT_EQ(attacker.telemetry, 0) << "no telemetry for a sender that was never accepted";
   // The operator connects (its first command learns the new session) and sees nothing moved.
   Client op(again.port.load(), true);
-  EXPECT_EQ(op.command(protocol::make_command(MsgType::heartbeat)).type, MsgType::ack) << "no manual step after a restart";
+  EXPECT_EQ(op.command(protocol::make_command(MsgType::heartbeat)).type, MsgType::ack)
+      << "no manual step after a restart";
   ASSERT_TRUE(op.wait_for([](const protocol::Telemetry& t) { return t.mode == 2; }, 4000)) << "IDLE";
   EXPECT_EQ(op.last.mode, 2) << "not armed";
   EXPECT_LT(std::fabs(op.last.estimate[2] - z_home), 0.003F) << "z " << op.last.estimate[2] << " home " << z_home;
@@ -268,9 +271,8 @@ TEST(Twin, AClientOperatesItOverUdp) {
   cfg.params_file = params_file;
   Twin twin;
   twin.thread = std::thread([&] {
-    twin.stats = run_twin(sim, cfg, twin.stop, [](std::uint16_t p, void* ctx) {
-      static_cast<Twin*>(ctx)->port.store(p);
-    }, &twin);
+    twin.stats = run_twin(
+        sim, cfg, twin.stop, [](std::uint16_t p, void* ctx) { static_cast<Twin*>(ctx)->port.store(p); }, &twin);
   });
   for (int k = 0; k < 500 && twin.port.load() == 0; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   ASSERT_NE(twin.port.load(), 0) << twin.stats.error;
@@ -349,23 +351,24 @@ TEST(Twin, AClientOperatesItOverUdp) {
   go.pose[2] = z_to;
   go.duration_ms = 1000;
   EXPECT_EQ(c.command(go).reason, NackReason::none);
-  EXPECT_TRUE(c.wait_for([z_to](const protocol::Telemetry& t) { return std::fabs(t.estimate[2] - z_to) < 0.002F; }, 2500))
+  EXPECT_TRUE(
+      c.wait_for([z_to](const protocol::Telemetry& t) { return std::fabs(t.estimate[2] - z_to) < 0.002F; }, 2500))
       << "z " << c.last.estimate[2];
   protocol::Command run = protocol::make_command(MsgType::run_scenario);
   run.scenario = 1;
   EXPECT_EQ(c.command(run).type, MsgType::ack);
   // The step scenario's reference (paper eq. 16: z at 0.4 m) replaces the goto's.
-  EXPECT_TRUE(c.wait_for([](const protocol::Telemetry& t) {
-    return t.scenario == 1 && std::fabs(t.reference[2] - 0.4F) < 1e-4F;
-  }, 2000)) << "scenario " << int{c.last.scenario} << " z_ref " << c.last.reference[2];
+  EXPECT_TRUE(c.wait_for(
+      [](const protocol::Telemetry& t) { return t.scenario == 1 && std::fabs(t.reference[2] - 0.4F) < 1e-4F; }, 2000))
+      << "scenario " << int{c.last.scenario} << " z_ref " << c.last.reference[2];
 
   // Lose the heartbeat: the stop, then the link_loss fault (800 ms timeout + 1 s stop).
   c.heartbeats = false;
-  EXPECT_TRUE(c.wait_for([](const protocol::Telemetry& t) { return (t.link_flags & protocol::kLinkFlagStopping) != 0; },
-                         1500));
-  EXPECT_TRUE(c.wait_for([](const protocol::Telemetry& t) {
-    return (t.faults & runtime::fault_mask(runtime::kFaultLinkLoss)) != 0U;
-  }, 1500));
+  EXPECT_TRUE(
+      c.wait_for([](const protocol::Telemetry& t) { return (t.link_flags & protocol::kLinkFlagStopping) != 0; }, 1500));
+  EXPECT_TRUE(c.wait_for(
+      [](const protocol::Telemetry& t) { return (t.faults & runtime::fault_mask(runtime::kFaultLinkLoss)) != 0U; },
+      1500));
   EXPECT_EQ(c.last.mode, 4);
   EXPECT_NE(c.last.link_loss_ms, 0U);
 

@@ -94,8 +94,9 @@ TEST(ZynqImage, BootsTicksAndAnswersOnTheLinkWithTheDrivesOffWithoutPl) {
   std::printf("zynq image: reply after %d send(s), %d telemetry frames\n", sends, telemetry);
   EXPECT_GE(telemetry, 20) << "telemetry at 100 Hz from the slow loop";
   ASSERT_TRUE(replied) << "no reply to the arm command; the image's link counters: frames "
-                       << last.counters[runtime::kLinkFrames] << ", crc errors " << last.counters[runtime::kLinkCrcErrors]
-                       << ", malformed " << last.counters[runtime::kLinkMalformed] << ", rejected "
+                       << last.counters[runtime::kLinkFrames] << ", crc errors "
+                       << last.counters[runtime::kLinkCrcErrors] << ", malformed "
+                       << last.counters[runtime::kLinkMalformed] << ", rejected "
                        << last.counters[runtime::kRejectedCommands] << ", telemetry dropped "
                        << last.counters[runtime::kTelemetryDropped] << "; host decoder: frames "
                        << dec.counters().frames << ", crc errors " << dec.counters().crc_errors;

@@ -32,9 +32,9 @@ using Clock = std::chrono::steady_clock;
 using protocol::MsgType;
 using protocol::NackReason;
 
-constexpr std::uint8_t kKey[protocol::kKeySize] = {
-    0x5a, 0x11, 0x22, 0x33, 0x44, 0x55, 0x66, 0x77, 0x88, 0x99, 0xaa, 0xbb, 0xcc, 0xdd, 0xee, 0xff,
-    0x0f, 0x1e, 0x2d, 0x3c, 0x4b, 0x5a, 0x69, 0x78, 0x87, 0x96, 0xa5, 0xb4, 0xc3, 0xd2, 0xe1, 0xf0};
+constexpr std::uint8_t kKey[protocol::kKeySize] = {0x5a, 0x11, 0x22, 0x33, 0x44, 0x55, 0x66, 0x77, 0x88, 0x99, 0xaa,
+                                                   0xbb, 0xcc, 0xdd, 0xee, 0xff, 0x0f, 0x1e, 0x2d, 0x3c, 0x4b, 0x5a,
+                                                   0x69, 0x78, 0x87, 0x96, 0xa5, 0xb4, 0xc3, 0xd2, 0xe1, 0xf0};
 constexpr std::uint8_t kKeyId = 4;
 constexpr const params::ZynqBoard& kBoard = params::kZynqBoard;
 const std::uint32_t kSlot[2] = {kBoard.qspi_flash_bytes - 2U * kBoard.qspi_sector_bytes,
@@ -83,8 +83,9 @@ class Board {
     for (;;) {
       c.seq = seq_++;
       std::uint8_t payload[protocol::kLinkMaxPayload];
-      const std::size_t len = unsigned_ ? protocol::encode_command(c, payload, sizeof payload)
-                                        : signer_.encode(c, station::CommandSigner::wall_stamp(), payload, sizeof payload);
+      const std::size_t len = unsigned_
+                                  ? protocol::encode_command(c, payload, sizeof payload)
+                                  : signer_.encode(c, station::CommandSigner::wall_stamp(), payload, sizeof payload);
       last_payload.assign(payload, payload + len);
       const protocol::Reply r = send_raw(last_payload);
       // Signed before the board announced its session (its refusal carries it), or the board

@@ -128,7 +128,8 @@ TEST(Dynamics, PaperProfileLacksOnlyTheBottomTranslation) {
   constexpr double h = 1e-6;
   const Bodies a = bodies(full, q + h * qdot), b = bodies(full, q - h * qdot);
   double tb = 0.0;
-  for (int i = 0; i < 6; ++i) tb += 0.5 * full.bottom_mass_kg * ((a.bottom_com[i] - b.bottom_com[i]) / (2 * h)).squaredNorm();
+  for (int i = 0; i < 6; ++i)
+    tb += 0.5 * full.bottom_mass_kg * ((a.bottom_com[i] - b.bottom_com[i]) / (2 * h)).squaredNorm();
   EXPECT_NEAR(diff, tb, 1e-10 + 1e-8 * tb);
   EXPECT_GT(tb, 0.0);
 }

@@ -38,8 +38,8 @@ TEST(ForwardKinematics, HundredThousandRandomPosesFromHome) {
   EXPECT_EQ(failures, 0);
   EXPECT_LE(worst_residual, 1e-9);
   EXPECT_LE(worst_pose_error, 1e-8);
-  std::printf("fk: %d poses, worst residual %.3g m, worst pose error %.3g\nfk iterations:",
-              kPoses, worst_residual, worst_pose_error);
+  std::printf("fk: %d poses, worst residual %.3g m, worst pose error %.3g\nfk iterations:", kPoses, worst_residual,
+              worst_pose_error);
   for (int i = 0; i < 64; ++i) {
     if (histogram[i] != 0) std::printf(" %d:%d", i, histogram[i]);
   }

@@ -32,8 +32,7 @@ TEST(InverseKinematics, HandComputedLengths) {
     double s[6];
   };
   const Case cases[] = {
-      {make_pose(0, 0, 0.32, 0, 0, 0),
-       {0.328419963, 0.328419963, 0.328419963, 0.328419963, 0.328419963, 0.328419963}},
+      {make_pose(0, 0, 0.32, 0, 0, 0), {0.328419963, 0.328419963, 0.328419963, 0.328419963, 0.328419963, 0.328419963}},
       {make_pose(0.05, 0, 0.32, 0, 0, 0),
        {0.322215038, 0.322215038, 0.341483538, 0.332634152, 0.332634152, 0.341483538}},
       {make_pose(0, 0, 0.4, 0, 0, 0.15),
@@ -62,8 +61,7 @@ TEST(LegJacobian, MatchesFiniteDifferencesOfTwistMotion) {
     inverse_kinematics(g, q, legs);
     // Move the platform along nu: t += v h, R = exp([w] h) R; measure the leg lengths.
     const auto moved = [&](double h) {
-      const Mat3 r = Eigen::AngleAxisd(nu.tail<3>().norm() * h, nu.tail<3>().normalized())
-                         .toRotationMatrix() *
+      const Mat3 r = Eigen::AngleAxisd(nu.tail<3>().norm() * h, nu.tail<3>().normalized()).toRotationMatrix() *
                      rotation(q.tail<3>());
       Vec6 s;
       for (int i = 0; i < 6; ++i) {
@@ -99,8 +97,7 @@ TEST(EulerMaps, OmegaMatchesRotationDerivative) {
   for (int trial = 0; trial < 200; ++trial) {
     const Vec3 r(ang(rng), ang(rng), ang(rng));
     const Vec3 rdot(ang(rng), ang(rng), ang(rng));
-    const Mat3 rdot_fd =
-        (rotation(r + kFdStep * rdot) - rotation(r - kFdStep * rdot)) / (2 * kFdStep);
+    const Mat3 rdot_fd = (rotation(r + kFdStep * rdot) - rotation(r - kFdStep * rdot)) / (2 * kFdStep);
     // [omega]x = Rdot R^T in {B}; [omega_p]x = R^T Rdot in {P}.
     const Mat3 wb = rdot_fd * rotation(r).transpose();
     const Mat3 wp = rotation(r).transpose() * rdot_fd;
@@ -108,8 +105,8 @@ TEST(EulerMaps, OmegaMatchesRotationDerivative) {
     const Vec3 omega_p(wp(2, 1), wp(0, 2), wp(1, 0));
     EXPECT_LT((euler_to_omega_base(r) * rdot - omega_b).norm(), kFdTol);
     EXPECT_LT((euler_to_omega_platform(r) * rdot - omega_p).norm(), kFdTol);
-    EXPECT_LT((euler_to_omega_platform(r) -
-               rotation(r).transpose() * euler_to_omega_base(r)).cwiseAbs().maxCoeff(), 1e-15);
+    EXPECT_LT((euler_to_omega_platform(r) - rotation(r).transpose() * euler_to_omega_base(r)).cwiseAbs().maxCoeff(),
+              1e-15);
   }
 }
 
@@ -123,13 +120,12 @@ TEST(EulerMaps, PartialsAndRateMatchFiniteDifferences) {
       Vec3 dr = Vec3::Zero();
       dr(k) = kFdStep;
       const Mat3 fd_b = (euler_to_omega_base(r + dr) - euler_to_omega_base(r - dr)) / (2 * kFdStep);
-      const Mat3 fd_p =
-          (euler_to_omega_platform(r + dr) - euler_to_omega_platform(r - dr)) / (2 * kFdStep);
+      const Mat3 fd_p = (euler_to_omega_platform(r + dr) - euler_to_omega_platform(r - dr)) / (2 * kFdStep);
       EXPECT_LT((euler_to_omega_base_partial(r, k) - fd_b).cwiseAbs().maxCoeff(), kFdTol);
       EXPECT_LT((euler_to_omega_platform_partial(r, k) - fd_p).cwiseAbs().maxCoeff(), kFdTol);
     }
-    const Mat3 fd_rate = (euler_to_omega_base(r + kFdStep * rdot) -
-                          euler_to_omega_base(r - kFdStep * rdot)) / (2 * kFdStep);
+    const Mat3 fd_rate =
+        (euler_to_omega_base(r + kFdStep * rdot) - euler_to_omega_base(r - kFdStep * rdot)) / (2 * kFdStep);
     EXPECT_LT((euler_to_omega_base_rate(r, rdot) - fd_rate).cwiseAbs().maxCoeff(), kFdTol);
   }
 }

@@ -16,8 +16,7 @@ using stewart::model::positive_definite;
 
 // Q diag(eigenvalues) Q^T with a random orthogonal Q (QR of a Gaussian matrix).
 template <int N>
-Eigen::Matrix<double, N, N> with_eigenvalues(const Eigen::Matrix<double, N, 1>& eigenvalues,
-                                             std::mt19937& rng) {
+Eigen::Matrix<double, N, N> with_eigenvalues(const Eigen::Matrix<double, N, 1>& eigenvalues, std::mt19937& rng) {
   std::normal_distribution<double> g(0.0, 1.0);
   Eigen::Matrix<double, N, N> m;
   for (int i = 0; i < N; ++i) {

@@ -31,8 +31,8 @@ struct Counts {
   int reported = 0;
   // Coverage of the random walk: channel-ticks (or ticks) in which the C++ step took each
   // path. A path the walk never reaches is a failure: its bits would be unchecked.
-  long invalid = 0, open_pot = 0, tracking = 0, stale = 0, saturated = 0, soft_limited = 0,
-       holding = 0, unprimed = 0, driven = 0, faulted = 0;
+  long invalid = 0, open_pot = 0, tracking = 0, stale = 0, saturated = 0, soft_limited = 0, holding = 0, unprimed = 0,
+       driven = 0, faulted = 0;
 };
 
 int popcount6(unsigned v) { return __builtin_popcount(v & 0x3FU); }
@@ -76,7 +76,10 @@ void compare(Counts& n, const char* what, long tick, const FastOutputs& want, co
   eq("soft_limited", 0, want.soft_limited, got.soft_limited);
   eq("primed", 0, want.primed, got.primed);
   eq("holding", 0, want.holding, got.holding);
-  if (ok) ++n.passed; else ++n.failed;
+  if (ok)
+    ++n.passed;
+  else
+    ++n.failed;
 }
 
 // Part 1: the golden vectors, with kFastConfig's tuning (what the file was written with).
@@ -225,9 +228,11 @@ bool random_walk(long ticks_wanted, std::uint64_t seed, Counts& n, long& ticks, 
           sp.target[i] = any<Position>(r);
         }
         const int rk = r.below(100);
-        sp.rate[i] = rk < 50 ? Velocity{} : (rk < 95 ? fx::from_double<Velocity>((r.below(2001) - 1000) * 5e-5) : any<Velocity>(r));
+        sp.rate[i] = rk < 50 ? Velocity{}
+                             : (rk < 95 ? fx::from_double<Velocity>((r.below(2001) - 1000) * 5e-5) : any<Velocity>(r));
         const int fk = r.below(100);
-        sp.duty_ff[i] = fk < 40 ? Duty{} : (fk < 95 ? fx::from_double<Duty>((r.below(2001) - 1000) * 5e-4) : any<Duty>(r));
+        sp.duty_ff[i] =
+            fk < 40 ? Duty{} : (fk < 95 ? fx::from_double<Duty>((r.below(2001) - 1000) * 5e-4) : any<Duty>(r));
       }
       in.setpoint = sp;
     }
@@ -241,10 +246,14 @@ bool random_walk(long ticks_wanted, std::uint64_t seed, Counts& n, long& ticks, 
       if (code < 0) code = 0;
       if (code > 4095) code = 4095;
       const int bad = r.below(1000);
-      if (bad < 3) code = r.below(41);                  // at or below open_low
-      else if (bad < 6) code = 4055 + r.below(41);      // at or above open_high
-      else if (bad < 8) code = r.range(4096, 65535);    // beyond 12 bits
-      else if (bad < 9) code = r.below(65536);          // anything
+      if (bad < 3)
+        code = r.below(41);  // at or below open_low
+      else if (bad < 6)
+        code = 4055 + r.below(41);  // at or above open_high
+      else if (bad < 8)
+        code = r.range(4096, 65535);  // beyond 12 bits
+      else if (bad < 9)
+        code = r.below(65536);  // anything
       in.adc_code[i] = static_cast<std::uint16_t>(code);
     }
     if (clear) clear_fast_faults(s);
@@ -277,15 +286,16 @@ int main(int argc, char** argv) {
   random_walk(random_ticks, 0x5EED5EEDULL, n, walk_ticks, max_clocks);
   std::printf("golden vectors: %ld ticks, each against the file and the C++ step\n", vector_ticks);
   std::printf("random walk: %ld ticks against fast_step_built_in\n", walk_ticks);
-  std::printf("values compared: %ld; latency start to done: at most %d clocks (%.2f us at 50 MHz)\n",
-              n.values, max_clocks, max_clocks / 50.0);
-  std::printf("random walk coverage (channel-ticks, or ticks for the latched faults): driven %ld,"
-              " saturated %ld, soft-limited %ld, holding %ld, invalid code %ld, unprimed %ld;"
-              " open pot %ld, tracking %ld, stale setpoint %ld, any fault %ld\n",
-              n.driven, n.saturated, n.soft_limited, n.holding, n.invalid, n.unprimed, n.open_pot,
-              n.tracking, n.stale, n.faulted);
-  const long paths[] = {n.driven, n.saturated, n.soft_limited, n.holding, n.invalid,
-                        n.unprimed, n.open_pot, n.tracking, n.stale};
+  std::printf("values compared: %ld; latency start to done: at most %d clocks (%.2f us at 50 MHz)\n", n.values,
+              max_clocks, max_clocks / 50.0);
+  std::printf(
+      "random walk coverage (channel-ticks, or ticks for the latched faults): driven %ld,"
+      " saturated %ld, soft-limited %ld, holding %ld, invalid code %ld, unprimed %ld;"
+      " open pot %ld, tracking %ld, stale setpoint %ld, any fault %ld\n",
+      n.driven, n.saturated, n.soft_limited, n.holding, n.invalid, n.unprimed, n.open_pot, n.tracking, n.stale,
+      n.faulted);
+  const long paths[] = {n.driven,   n.saturated, n.soft_limited, n.holding, n.invalid,
+                        n.unprimed, n.open_pot,  n.tracking,     n.stale};
   for (long p : paths) {
     if (random_ticks >= 10000 && p == 0) {
       std::printf("FAIL the random walk never took one of the step's paths (a zero above)\n");

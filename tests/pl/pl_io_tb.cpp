@@ -24,17 +24,17 @@ constexpr std::uint32_t kPeriod = 2500;  // 20 kHz at 50 MHz
 struct AdcModel {
   std::uint16_t value[8] = {};
   bool prev_cs_n = true, prev_sclk = true, prev_din = false;
-  int bit = 0;          // falling edges in the current frame
+  int bit = 0;  // falling edges in the current frame
   int rises = 0;
-  int channel = 0;      // converted in this frame
-  int pending = 0;      // the control register's address: the next conversion's channel
+  int channel = 0;  // converted in this frame
+  int pending = 0;  // the control register's address: the next conversion's channel
   std::uint8_t control = 0;
   std::uint16_t word = 0;
   std::uint64_t last_fall = 0, last_din_change = 0;
   std::uint64_t min_fall_gap = ~0ULL, max_fall_gap = 0;
   int din_violations = 0, frames = 0;
-  std::vector<int> addresses;              // every frame's DIN address
-  std::uint64_t sampled_at[8] = {};        // clock each channel was last converted at
+  std::vector<int> addresses;        // every frame's DIN address
+  std::uint64_t sampled_at[8] = {};  // clock each channel was last converted at
   bool dout = false;
 
   void start_frame(std::uint64_t now) {
@@ -63,7 +63,7 @@ struct AdcModel {
       ++bit;
       dout = (word >> (16 - bit)) & 1U;
     }
-    if (!cs_n && !prev_sclk && sclk) {  // rising edge
+    if (!cs_n && !prev_sclk && sclk) {                  // rising edge
       if (now - last_din_change < 2) ++din_violations;  // DIN changed at the edge itself
       if (rises < 8) control = static_cast<std::uint8_t>((control << 1) | (din ? 1 : 0));
       ++rises;
@@ -197,15 +197,14 @@ struct Bench {
   bool outputs_all_low() const { return m.drive_en == 0 && m.drive_in1 == 0 && m.drive_in2 == 0; }
 };
 
-constexpr std::uint32_t kId = 0x00, kControl = 0x04, kStatus = 0x08, kStrobes = 0x0C, kAdc0 = 0x10,
-                        kDuty0 = 0x30, kPeriodReg = 0x50, kWatchdogUs = 0x54;
+constexpr std::uint32_t kId = 0x00, kControl = 0x04, kStatus = 0x08, kStrobes = 0x0C, kAdc0 = 0x10, kDuty0 = 0x30,
+                        kPeriodReg = 0x50, kWatchdogUs = 0x54;
 constexpr std::uint32_t kEnable = 1U << 0, kKick = 1U << 1;
 constexpr std::uint32_t kWdExpired = 1U << 0, kDrivesOn = 1U << 1, kAdcValid = 1U << 2, kTick = 1U << 3;
 
-constexpr std::uint32_t kFlControl = 0x100, kFlSteps = 0x104, kFlLatency = 0x108, kFlFlags0 = 0x10C,
-                        kFlFlags1 = 0x110, kFlTarget0 = 0x120, kFlRate0 = 0x140, kFlDutyFf0 = 0x160,
-                        kFlCalGain0 = 0x1A0, kFlKp = 0x1C8, kFlOutDuty0 = 0x200, kFlOutPosition0 = 0x220,
-                        kFlOutReference0 = 0x260;
+constexpr std::uint32_t kFlControl = 0x100, kFlSteps = 0x104, kFlLatency = 0x108, kFlFlags0 = 0x10C, kFlFlags1 = 0x110,
+                        kFlTarget0 = 0x120, kFlRate0 = 0x140, kFlDutyFf0 = 0x160, kFlCalGain0 = 0x1A0, kFlKp = 0x1C8,
+                        kFlOutDuty0 = 0x200, kFlOutPosition0 = 0x220, kFlOutReference0 = 0x260;
 constexpr std::uint32_t kFabric = 1U << 0, kRun = 1U << 1, kClear = 1U << 2, kPost = 1U << 3;
 constexpr std::uint32_t kFastloopFeature = 1U << 8;
 
@@ -263,7 +262,7 @@ void pwm_and_watchdog(Bench& b) {
 
   // A duty written in the middle of a period: every pulse is the old one or the new one,
   // never cut short, and from the next period on the new one.
-  b.run(700);  // somewhere inside the on-time of channel 0
+  b.run(700);             // somewhere inside the on-time of channel 0
   b.write(kDuty0, 8192);  // 625 clocks
   std::vector<std::uint32_t> widths;
   std::uint32_t run = 0;
@@ -426,7 +425,8 @@ void fabric_fast_loop(Bench& b) {
   b.check(((flags1 >> 16) & 0x3FU) == 0x3FU, "every channel primed from its code");
   // convert<Position>((2000 - 205) * 116553 * 2^-31): round to nearest off 4 bits.
   const std::int64_t stroke = ((2000 - 205) * 116553LL + 8) >> 4;
-  b.check(b.read(kFlOutPosition0) == static_cast<std::uint32_t>(stroke), "position = the calibrated stroke of the code");
+  b.check(b.read(kFlOutPosition0) == static_cast<std::uint32_t>(stroke),
+          "position = the calibrated stroke of the code");
   b.check(b.read(kFlOutReference0) == static_cast<std::uint32_t>(stroke), "not running: the reference follows the leg");
   const std::uint32_t latency = b.read(kFlLatency);
   std::printf("fabric fast loop, not running: strobe to the step's end in %u clocks (%.2f us)\n", latency,
@@ -455,8 +455,8 @@ void fabric_fast_loop(Bench& b) {
   b.check((b.read(kFlControl) & kPost) == 0, "the strobe took the setpoint");
   const long long shift = static_cast<long long>((fabric_rise - cpu_rise) % kStrobeClocks);
   const std::uint32_t run_latency = b.read(kFlLatency);
-  std::printf("fabric fast loop, running: strobe to the last duty and the IRQ in %u clocks (%.2f us)\n",
-              run_latency, run_latency / 50.0);
+  std::printf("fabric fast loop, running: strobe to the last duty and the IRQ in %u clocks (%.2f us)\n", run_latency,
+              run_latency / 50.0);
   b.check(shift == static_cast<long long>(run_latency) - static_cast<long long>(latency) && run_latency <= 200,
           "the tick IRQ rises as the step ends (a longer step when running), within 200 clocks of the strobe");
   const std::int32_t duty0 = static_cast<std::int32_t>(b.read(kFlOutDuty0));
@@ -511,11 +511,11 @@ using Stepper = stewart::bsp::zynq::PlFastLoopT<AxiRegs>;
 
 bool same_outputs(const stewart::fastloop::FastOutputs& a, const stewart::fastloop::FastOutputs& b) {
   bool same = a.invalid_code == b.invalid_code && a.open_pot == b.open_pot && a.tracking == b.tracking &&
-              a.stale_setpoint == b.stale_setpoint && a.saturated == b.saturated &&
-              a.soft_limited == b.soft_limited && a.primed == b.primed && a.holding == b.holding;
+              a.stale_setpoint == b.stale_setpoint && a.saturated == b.saturated && a.soft_limited == b.soft_limited &&
+              a.primed == b.primed && a.holding == b.holding;
   for (int i = 0; i < 6; ++i) {
-    same = same && a.duty[i] == b.duty[i] && a.position[i] == b.position[i] &&
-           a.velocity[i] == b.velocity[i] && a.reference[i] == b.reference[i];
+    same = same && a.duty[i] == b.duty[i] && a.position[i] == b.position[i] && a.velocity[i] == b.velocity[i] &&
+           a.reference[i] == b.reference[i];
   }
   return same;
 }
@@ -554,8 +554,8 @@ void firmware_stepper(Bench& b) {
     in.has_setpoint = in.run && k % 10 == 0;
     const double ramp_m_s = k >= 240 ? -0.02 : 0.0;
     for (int i = 0; i < 6 && in.has_setpoint; ++i) {
-      in.setpoint.target[i] = fx::from_double<Position>(0.05 + 0.02 * i + (k >= 100 ? 0.008 : 0.0) +
-                                                        ramp_m_s * (k - 240) * 1e-3);
+      in.setpoint.target[i] =
+          fx::from_double<Position>(0.05 + 0.02 * i + (k >= 100 ? 0.008 : 0.0) + ramp_m_s * (k - 240) * 1e-3);
       in.setpoint.rate[i] = fx::from_double<Velocity>(ramp_m_s);
       in.setpoint.duty_ff[i] = fx::from_double<Duty>(ramp_m_s / 0.036);
     }
@@ -568,9 +568,10 @@ void firmware_stepper(Bench& b) {
     if (same_outputs(want, got)) {
       ++matched;
     } else if (ticks - matched <= 3) {
-      std::printf("FAIL: tick %d: the stepper's outputs are not the C++ step's (duty0 %d vs %d, position0 %lld vs %lld)\n",
-                  k, static_cast<int>(got.duty[0].raw()), static_cast<int>(want.duty[0].raw()),
-                  static_cast<long long>(got.position[0].raw()), static_cast<long long>(want.position[0].raw()));
+      std::printf(
+          "FAIL: tick %d: the stepper's outputs are not the C++ step's (duty0 %d vs %d, position0 %lld vs %lld)\n", k,
+          static_cast<int>(got.duty[0].raw()), static_cast<int>(want.duty[0].raw()),
+          static_cast<long long>(got.position[0].raw()), static_cast<long long>(want.position[0].raw()));
     }
     for (int i = 0; i < 6; ++i) driven += want.duty[i].raw() != 0;
     faults_seen += want.fault();
@@ -585,9 +586,12 @@ void firmware_stepper(Bench& b) {
     if (k >= 200 && k < 206) b.adc.value[3] = 0;
     b.write(kControl, 0);  // no drives: the pins are not what this checks
   }
-  std::printf("the image's fabric stepper: %d of %d ticks equal to the C++ step one strobe behind (%d channel-ticks driven, %d ticks in fault)\n",
-              matched, ticks, driven, faults_seen);
-  b.check(ticks == 300 && matched == ticks, "the firmware's stepper reads exactly the C++ step's outputs, its posts a strobe later");
+  std::printf(
+      "the image's fabric stepper: %d of %d ticks equal to the C++ step one strobe behind (%d channel-ticks driven, %d "
+      "ticks in fault)\n",
+      matched, ticks, driven, faults_seen);
+  b.check(ticks == 300 && matched == ticks,
+          "the firmware's stepper reads exactly the C++ step's outputs, its posts a strobe later");
   b.check(driven > 500 && faults_seen > 0, "the stepper run drove the legs and went through a fault and its clear");
   Stepper::hand_back(&b);
   b.check(b.read(kFlControl) == 0, "hand_back: FL_CONTROL 0, the CPU's duties drive again");

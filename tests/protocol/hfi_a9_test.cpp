@@ -15,7 +15,8 @@ using namespace stewart::protocol;
 
 HfiFrame long_frame(std::uint32_t stamp) {
   HfiFrame f{HfiFrame::Type::gyro_accel_mag, stamp, {}};
-  for (int i = 0; i < 9; ++i) f.value[i] = 0.125F * static_cast<float>(i + 1) - 0.4F + 1e-3F * static_cast<float>(stamp % 97);
+  for (int i = 0; i < 9; ++i)
+    f.value[i] = 0.125F * static_cast<float>(i + 1) - 0.4F + 1e-3F * static_cast<float>(stamp % 97);
   return f;
 }
 HfiFrame euler_frame(std::uint32_t stamp) {
@@ -111,7 +112,8 @@ TEST(HfiA9, GarbageBadCrcAndTruncationAreSkippedAndCounted) {
   bad[12] ^= 0x40;  // corrupt a payload byte: CRC mismatch
   auto truncated = bytes_of(long_frame(3));
   truncated.resize(30);
-  for (const std::vector<std::uint8_t>* part : {&good, &bad, &truncated, &good}) stream.insert(stream.end(), part->begin(), part->end());
+  for (const std::vector<std::uint8_t>* part : {&good, &bad, &truncated, &good})
+    stream.insert(stream.end(), part->begin(), part->end());
   HfiA9Decoder d;
   Collect c;
   c.feed(d, stream);

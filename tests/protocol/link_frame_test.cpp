@@ -79,8 +79,8 @@ TEST(LinkFrame, CorruptionCostsOnlyTheFrameItHits) {
   Bytes bad = frame_of(b);
   bad[5] = static_cast<std::uint8_t>(bad[5] == 0x7F ? 0x7E : 0x7F);  // a flipped byte
   Bytes truncated = frame_of(c);
-  truncated.erase(truncated.begin() + 3, truncated.begin() + 9);      // bytes lost
-  Bytes s = {0x00, 0x00};                                             // idle delimiters
+  truncated.erase(truncated.begin() + 3, truncated.begin() + 9);  // bytes lost
+  Bytes s = {0x00, 0x00};                                         // idle delimiters
   for (const Bytes* part : {&bad, &truncated}) s.insert(s.end(), part->begin(), part->end());
   const Bytes fa = frame_of(a);
   s.insert(s.end(), fa.begin(), fa.end());

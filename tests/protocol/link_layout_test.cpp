@@ -45,28 +45,29 @@ std::vector<std::uint8_t> write_by_layout(MsgType t, const S& s, Body body) {
 }
 
 #define LAYOUT_READER(BODY) []([[maybe_unused]] ByteReader& r, [[maybe_unused]] auto* msg) { BODY(STEWART_WIRE_GET) }
-#define LAYOUT_WRITER(BODY) []([[maybe_unused]] ByteWriter& w, [[maybe_unused]] const auto* msg) { BODY(STEWART_WIRE_PUT) }
+#define LAYOUT_WRITER(BODY) \
+  []([[maybe_unused]] ByteWriter& w, [[maybe_unused]] const auto* msg) { BODY(STEWART_WIRE_PUT) }
 
 TEST(LinkLayout, EveryCommandEncodesAndDecodesAsItsBodyDeclares) {
   std::mt19937 rng(1);
   int types = 0;
-#define CHECK_COMMAND(name, code, body, what)                                                         \
-  {                                                                                                   \
-    ++types;                                                                                          \
-    for (int k = 0; k < kBodiesPerType; ++k) {                                                        \
-      const std::vector<std::uint8_t> m = random_message(MsgType::name, rng);                         \
-      Command c{};                                                                                    \
-      c.type = MsgType::name;                                                                         \
-      read_by_layout(m, c, LAYOUT_READER(body));                                                      \
-      std::vector<std::uint8_t> encoded(m.size() + 8, 0xA5);                                          \
-      ASSERT_EQ(encode_command(c, encoded.data(), encoded.size()), m.size()) << #name;                \
-      encoded.resize(m.size());                                                                       \
-      ASSERT_EQ(encoded, m) << #name << ": encode_command differs from the layout";                    \
-      Command d{};                                                                                    \
-      ASSERT_EQ(decode_command(m.data(), m.size(), d), LinkDecode::ok) << #name;                      \
-      ASSERT_EQ(write_by_layout(MsgType::name, d, LAYOUT_WRITER(body)), m)                            \
-          << #name << ": decode_command differs from the layout";                                     \
-    }                                                                                                 \
+#define CHECK_COMMAND(name, code, body, what)                                          \
+  {                                                                                    \
+    ++types;                                                                           \
+    for (int k = 0; k < kBodiesPerType; ++k) {                                         \
+      const std::vector<std::uint8_t> m = random_message(MsgType::name, rng);          \
+      Command c{};                                                                     \
+      c.type = MsgType::name;                                                          \
+      read_by_layout(m, c, LAYOUT_READER(body));                                       \
+      std::vector<std::uint8_t> encoded(m.size() + 8, 0xA5);                           \
+      ASSERT_EQ(encode_command(c, encoded.data(), encoded.size()), m.size()) << #name; \
+      encoded.resize(m.size());                                                        \
+      ASSERT_EQ(encoded, m) << #name << ": encode_command differs from the layout";    \
+      Command d{};                                                                     \
+      ASSERT_EQ(decode_command(m.data(), m.size(), d), LinkDecode::ok) << #name;       \
+      ASSERT_EQ(write_by_layout(MsgType::name, d, LAYOUT_WRITER(body)), m)             \
+          << #name << ": decode_command differs from the layout";                      \
+    }                                                                                  \
   }
   STEWART_LINK_COMMANDS(CHECK_COMMAND)
 #undef CHECK_COMMAND
@@ -97,24 +98,24 @@ void fix_random_body(std::vector<std::uint8_t>& m, MsgType t) {
 TEST(LinkLayout, EveryReportEncodesAndDecodesAsItsBodyDeclares) {
   std::mt19937 rng(2);
   int types = 0;
-#define CHECK_REPORT(name, code, S, body, what)                                                       \
-  {                                                                                                   \
-    ++types;                                                                                          \
-    for (int k = 0; k < kBodiesPerType; ++k) {                                                        \
-      std::vector<std::uint8_t> m = random_message(MsgType::name, rng);                               \
-      fix_random_body(m, MsgType::name);                                                              \
-      S s{};                                                                                          \
-      prepare(s, MsgType::name);                                                                      \
-      read_by_layout(m, s, LAYOUT_READER(body));                                                      \
-      std::vector<std::uint8_t> encoded(m.size() + 8, 0xA5);                                          \
-      ASSERT_EQ(encode(s, encoded.data(), encoded.size()), m.size()) << #name;                        \
-      encoded.resize(m.size());                                                                       \
-      ASSERT_EQ(encoded, m) << #name << ": the firmware's encoder differs from the layout";           \
-      S d{};                                                                                          \
-      ASSERT_EQ(decode(m.data(), m.size(), d), LinkDecode::ok) << #name;                              \
-      ASSERT_EQ(write_by_layout(MsgType::name, d, LAYOUT_WRITER(body)), m)                            \
-          << #name << ": the firmware's decoder differs from the layout";                             \
-    }                                                                                                 \
+#define CHECK_REPORT(name, code, S, body, what)                                             \
+  {                                                                                         \
+    ++types;                                                                                \
+    for (int k = 0; k < kBodiesPerType; ++k) {                                              \
+      std::vector<std::uint8_t> m = random_message(MsgType::name, rng);                     \
+      fix_random_body(m, MsgType::name);                                                    \
+      S s{};                                                                                \
+      prepare(s, MsgType::name);                                                            \
+      read_by_layout(m, s, LAYOUT_READER(body));                                            \
+      std::vector<std::uint8_t> encoded(m.size() + 8, 0xA5);                                \
+      ASSERT_EQ(encode(s, encoded.data(), encoded.size()), m.size()) << #name;              \
+      encoded.resize(m.size());                                                             \
+      ASSERT_EQ(encoded, m) << #name << ": the firmware's encoder differs from the layout"; \
+      S d{};                                                                                \
+      ASSERT_EQ(decode(m.data(), m.size(), d), LinkDecode::ok) << #name;                    \
+      ASSERT_EQ(write_by_layout(MsgType::name, d, LAYOUT_WRITER(body)), m)                  \
+          << #name << ": the firmware's decoder differs from the layout";                   \
+    }                                                                                       \
   }
   STEWART_LINK_REPORTS(CHECK_REPORT)
 #undef CHECK_REPORT
@@ -124,7 +125,7 @@ TEST(LinkLayout, EveryReportEncodesAndDecodesAsItsBodyDeclares) {
 TEST(LinkLayout, NamesAndCodesComeFromTheLists) {
   int n = 0;
   // Commands below 0x80, reports from 0x80: the direction is in the code.
-#define CHECK_NAME(name, code, ...)                                \
+#define CHECK_NAME(name, code, ...)                                 \
   EXPECT_STREQ(to_string(static_cast<MsgType>(code)), #name);       \
   EXPECT_GT(message_size(static_cast<MsgType>(code)), 0U) << #name; \
   ++n;
@@ -148,10 +149,10 @@ TEST(LinkLayout, NamesAndCodesComeFromTheLists) {
   }
   EXPECT_EQ(unknown, 256 - 22);
   int reasons = 0;
-#define CHECK_NACK(name, code, words)                                 \
-  EXPECT_STREQ(to_string(NackReason::name), #name);                   \
-  EXPECT_EQ(static_cast<int>(NackReason::name), (code));              \
-  EXPECT_GT(std::strlen(words), 0U) << #name;                         \
+#define CHECK_NACK(name, code, words)                    \
+  EXPECT_STREQ(to_string(NackReason::name), #name);      \
+  EXPECT_EQ(static_cast<int>(NackReason::name), (code)); \
+  EXPECT_GT(std::strlen(words), 0U) << #name;            \
   ++reasons;
   STEWART_NACK_REASONS(CHECK_NACK)
 #undef CHECK_NACK

@@ -13,11 +13,10 @@ namespace {
 
 std::vector<Command> sample_commands() {
   std::vector<Command> all;
-  for (MsgType t : {MsgType::arm, MsgType::disarm, MsgType::hold, MsgType::goto_pose, MsgType::stream_point,
-                    MsgType::run_scenario, MsgType::select_controller, MsgType::clear_fault,
-                    MsgType::param_list, MsgType::param_get, MsgType::param_set, MsgType::param_save,
-                    MsgType::param_reset, MsgType::heartbeat, MsgType::calibrate,
-                    MsgType::provision_key}) {
+  for (MsgType t :
+       {MsgType::arm, MsgType::disarm, MsgType::hold, MsgType::goto_pose, MsgType::stream_point, MsgType::run_scenario,
+        MsgType::select_controller, MsgType::clear_fault, MsgType::param_list, MsgType::param_get, MsgType::param_set,
+        MsgType::param_save, MsgType::param_reset, MsgType::heartbeat, MsgType::calibrate, MsgType::provision_key}) {
     Command c{};
     c.type = t;
     c.seq = static_cast<std::uint16_t>(0xA500 + static_cast<int>(t));

@@ -23,9 +23,7 @@ SensorFrame sensor(std::uint8_t imu_len) {
   return f;
 }
 
-ActuatorFrame actuator() {
-  return ActuatorFrame{42U, {-32768, -1, 0, 1, 16384, 32767}, 0x80000001U, 1234U, 98765U};
-}
+ActuatorFrame actuator() { return ActuatorFrame{42U, {-32768, -1, 0, 1, 16384, 32767}, 0x80000001U, 1234U, 98765U}; }
 
 TEST(PilFrames, SensorRoundTripForEveryImuLength) {
   for (std::size_t len = 0; len <= kPilMaxImuBytes; ++len) {
@@ -47,7 +45,7 @@ TEST(PilFrames, LayoutIsLittleEndianAfterTypeAndVersion) {
   ASSERT_EQ(encode_actuator_frame(actuator(), buf, sizeof buf), kActuatorFrameSize);
   EXPECT_EQ(buf[0], kActuatorFrameType);
   EXPECT_EQ(buf[1], kPilVersion);
-  EXPECT_EQ(buf[2], 42);  // tick
+  EXPECT_EQ(buf[2], 42);    // tick
   EXPECT_EQ(buf[6], 0x00);  // duty 0 = -32768 = 0x8000, low byte first
   EXPECT_EQ(buf[7], 0x80);
   ActuatorFrame g{};

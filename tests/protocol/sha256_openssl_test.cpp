@@ -40,8 +40,7 @@ TEST(HmacSha256VsOpenSsl, RandomKeysAndMessages) {
     hmac_sha256(key.data(), key.size(), m.data(), m.size(), ours);
     unsigned char theirs[EVP_MAX_MD_SIZE];
     unsigned int len = 0;
-    ASSERT_NE(HMAC(EVP_sha256(), key.data(), static_cast<int>(key.size()), m.data(), m.size(), theirs, &len),
-              nullptr);
+    ASSERT_NE(HMAC(EVP_sha256(), key.data(), static_cast<int>(key.size()), m.data(), m.size(), theirs, &len), nullptr);
     ASSERT_EQ(len, kSha256Size);
     ASSERT_TRUE(std::equal(ours, ours + kSha256Size, theirs)) << "key " << key.size() << " msg " << m.size();
   }

@@ -24,22 +24,22 @@ std::vector<WitPacket> decode(WitMotionDecoder& d, const std::vector<std::uint8_
 }
 
 TEST(WitMotion, ScalesFollowTheProtocol) {
-  std::vector<std::uint8_t> s = packet(0x51, 16384, -32768, 2048, 2512);   // accel
-  const auto g = packet(0x52, 16384, -1638, 0, -150);                      // gyro
-  const auto a = packet(0x53, 16384, -8192, 32767, 0);                     // angle
+  std::vector<std::uint8_t> s = packet(0x51, 16384, -32768, 2048, 2512);  // accel
+  const auto g = packet(0x52, 16384, -1638, 0, -150);                     // gyro
+  const auto a = packet(0x53, 16384, -8192, 32767, 0);                    // angle
   s.insert(s.end(), g.begin(), g.end());
   s.insert(s.end(), a.begin(), a.end());
   WitMotionDecoder d;
   const auto p = decode(d, s);
   ASSERT_EQ(p.size(), 3U);
   EXPECT_EQ(p[0].type, WitPacket::Type::accel);
-  EXPECT_FLOAT_EQ(p[0].value[0], 8.0F);     // 16384 / 32768 * 16 g
+  EXPECT_FLOAT_EQ(p[0].value[0], 8.0F);  // 16384 / 32768 * 16 g
   EXPECT_FLOAT_EQ(p[0].value[1], -16.0F);
   EXPECT_FLOAT_EQ(p[0].value[2], 1.0F);
   EXPECT_FLOAT_EQ(p[0].temp_c, 25.12F);
   EXPECT_FLOAT_EQ(p[1].value[0], 1000.0F);  // deg/s
   EXPECT_FLOAT_EQ(p[1].temp_c, -1.5F);
-  EXPECT_FLOAT_EQ(p[2].value[0], 90.0F);    // deg
+  EXPECT_FLOAT_EQ(p[2].value[0], 90.0F);  // deg
   EXPECT_FLOAT_EQ(p[2].value[1], -45.0F);
   EXPECT_EQ(p[2].raw[2], 32767);
   EXPECT_EQ(d.counters().packets, 3U);

@@ -137,7 +137,8 @@ TEST(BootSession, EveryCommandTypeRecordedBeforeARestartIsRefusedAfterIt) {
 
 // A firmware booted from a stored image, driven by hand.
 struct Booted {
-  explicit Booted(const std::vector<std::uint8_t>& image) : fw(params::kDefault, Clock{[](void*) -> std::uint32_t { return 0; }, nullptr, 1}) {
+  explicit Booted(const std::vector<std::uint8_t>& image)
+      : fw(params::kDefault, Clock{[](void*) -> std::uint32_t { return 0; }, nullptr, 1}) {
     last_load = fw.load_params(image.empty() ? nullptr : image.data(), image.size());
     signer.set_session(fw.session());
   }
@@ -321,7 +322,8 @@ TEST(BootSession, AFormatOneImageKeepsItsKeyAndStartsCounting) {
   protocol::Crc32 crc;
   crc.add(img.data(), img.size() - 4);
   const std::uint32_t c = crc.value();
-  for (int i = 0; i < 4; ++i) img[img.size() - 4 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(c >> (8 * i));
+  for (int i = 0; i < 4; ++i)
+    img[img.size() - 4 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(c >> (8 * i));
   Booted p(img);
   ASSERT_EQ(p.last_load, ImageLoad::ok);
   EXPECT_TRUE(p.fw.has_key());

@@ -62,8 +62,7 @@ TEST(Calibrate, FindsThePotsAppliesAndSavesThem) {
   EXPECT_EQ(b.telemetry.back().cal_phase, static_cast<std::uint8_t>(CalPhase::retracting));
 
   const int took = run_calibration(b);
-  ASSERT_EQ(b.fw.calibration_routine().phase(), CalPhase::passed)
-      << to_string(b.fw.calibration_routine().reason());
+  ASSERT_EQ(b.fw.calibration_routine().phase(), CalPhase::passed) << to_string(b.fw.calibration_routine().reason());
   // Both directions of the 200 mm stroke at the routine's speed, and the way back home.
   EXPECT_LT(took, 60000);
   // The legs were left at the home pose: within home_tolerance_codes (0.16 mm) of it by the

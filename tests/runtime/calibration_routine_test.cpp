@@ -22,13 +22,13 @@ struct Legs {
   double x[6] = {0.5, 0.5, 0.5, 0.5, 0.5, 0.5};  // stroke fraction, 0 = retracted
   double retracted_code[6] = {320, 210, 95, 150, 260, 180};
   double extended_code[6] = {3950, 3900, 3700, 3870, 4000, 3800};
-  double speed_per_duty = 0.09 * 2.0;  // stroke per second at full duty (a 200 mm leg: 36 mm/s)
+  double speed_per_duty = 0.09 * 2.0;      // stroke per second at full duty (a 200 mm leg: 36 mm/s)
   double stop_at[6] = {1, 1, 1, 1, 1, 1};  // a jam: the leg cannot extend beyond this
   int sign[6] = {1, 1, 1, 1, 1, 1};        // -1: motor wires swapped
   bool dead[6] = {};                       // no motion at all
   double noise_codes = 1.0;
   std::mt19937 rng{7};
-  int spike_every = 0;                     // a random code every this many samples (0: none)
+  int spike_every = 0;  // a random code every this many samples (0: none)
   int samples = 0;
 
   void apply(const CalDuty& d) {
@@ -162,9 +162,9 @@ TEST(CalibrationRoutine, FindsAStopNextToTheEdgeOfTheValidBand) {
 TEST(CalibrationRoutine, NamesEachBadLegAndAppliesNothing) {
   CalibrationRoutine r;
   Legs legs;
-  legs.sign[1] = -1;       // motor wires swapped
-  legs.dead[2] = true;     // no motion
-  legs.stop_at[4] = 0.8;   // jammed at 80 % of the stroke
+  legs.sign[1] = -1;      // motor wires swapped
+  legs.dead[2] = true;    // no motion
+  legs.stop_at[4] = 0.8;  // jammed at 80 % of the stroke
   r.start(kHome);
   run(r, legs);
   EXPECT_EQ(r.phase(), CalPhase::failed);

@@ -27,8 +27,8 @@ TEST(CommandCheck, HomeAndRandomWorkspacePosesAreAccepted) {
     const model::Vec6 q = test::random_pose(rng);
     model::Legs legs;
     model::inverse_kinematics(limits().geometry, q, legs);
-    const bool inside = legs.length_m.minCoeff() >= limits().leg_min_m &&
-                        legs.length_m.maxCoeff() <= limits().leg_max_m;
+    const bool inside =
+        legs.length_m.minCoeff() >= limits().leg_min_m && legs.length_m.maxCoeff() <= limits().leg_max_m;
     EXPECT_EQ(check_pose(limits(), q) == NackReason::none, inside) << k;
     accepted += inside ? 1 : 0;
   }

@@ -299,8 +299,8 @@ TEST(Firmware, StalledActuatorRaisesItsTrackingFault) {
 // preempting tick raises is not undone by the step it interrupted.
 struct Preempter {
   FwBench* bench;
-  int point;        // where to run the extra ticks
-  int ticks = 1;    // how many
+  int point;             // where to run the extra ticks
+  int ticks = 1;         // how many
   int bad_channel = -1;  // an invalid code on this channel during them
   bool fired = false;
   TickOutputs out{};

@@ -46,10 +46,12 @@ TEST(LinkSecurity, AForgedCommandIsRefused) {
   std::uint8_t other[protocol::kKeySize] = {};
   other[0] = 1;
   station::CommandSigner forger(other, test::kBenchKeyId, 0);
-  const std::vector<std::uint8_t> p = signed_payload(forger, protocol::make_command(MsgType::arm), 900, test::kBenchStampBase + 1e9);
+  const std::vector<std::uint8_t> p =
+      signed_payload(forger, protocol::make_command(MsgType::arm), 900, test::kBenchStampBase + 1e9);
   EXPECT_EQ(b.send_payload(p.data(), p.size(), 900).reason, NackReason::bad_signature);
   station::CommandSigner wrong_id(test::kBenchKey, test::kBenchKeyId + 1, 0);
-  const std::vector<std::uint8_t> q = signed_payload(wrong_id, protocol::make_command(MsgType::arm), 901, test::kBenchStampBase + 1e9);
+  const std::vector<std::uint8_t> q =
+      signed_payload(wrong_id, protocol::make_command(MsgType::arm), 901, test::kBenchStampBase + 1e9);
   EXPECT_EQ(b.send_payload(q.data(), q.size(), 901).reason, NackReason::unknown_key);
   // A genuine command with any one byte changed: refused, whatever the byte.
   station::CommandSigner genuine(test::kBenchKey, test::kBenchKeyId, 5);
@@ -59,7 +61,8 @@ TEST(LinkSecurity, AForgedCommandIsRefused) {
   for (std::size_t i = 0; i < g.size(); ++i) {
     std::vector<std::uint8_t> bad = g;
     bad[i] ^= 0x40;
-    const protocol::Reply r = b.send_payload(bad.data(), bad.size(), static_cast<std::uint16_t>(i == 2 || i == 3 ? (bad[2] | (bad[3] << 8)) : 902));
+    const protocol::Reply r = b.send_payload(
+        bad.data(), bad.size(), static_cast<std::uint16_t>(i == 2 || i == 3 ? (bad[2] | (bad[3] << 8)) : 902));
     EXPECT_EQ(r.type, MsgType::nack) << i;
   }
   b.run_ms(50);
@@ -74,7 +77,8 @@ TEST(LinkSecurity, AReplayedCommandIsRefused) {
   ASSERT_TRUE(b.boot_to_idle());
   station::CommandSigner host(test::kBenchKey, test::kBenchKeyId, 2);
   host.set_session(b.fw.session());
-  const std::vector<std::uint8_t> arm = signed_payload(host, protocol::make_command(MsgType::arm), 500, test::kBenchStampBase + b.ms * 100);
+  const std::vector<std::uint8_t> arm =
+      signed_payload(host, protocol::make_command(MsgType::arm), 500, test::kBenchStampBase + b.ms * 100);
   ASSERT_EQ(b.send_payload(arm.data(), arm.size(), 500).type, MsgType::ack);
   b.run_ms(100);
   ASSERT_EQ(b.command(protocol::make_command(MsgType::disarm)).type, MsgType::ack);
@@ -272,7 +276,7 @@ TEST(LinkSecurity, StorageWithNothingUsableBootsOnTheDefaultsAndSaysWhy) {
   b.fw.no_params(ImageLoad::corrupt);
   EXPECT_FALSE(b.fw.has_key());
   EXPECT_EQ(b.fw.counter(kParamLoadFailures), 2U);  // the constructor's load_params, and this
-  b.fw.no_params(ImageLoad::ok);  // not a reason: reported as missing
+  b.fw.no_params(ImageLoad::ok);                    // not a reason: reported as missing
   EXPECT_EQ(b.fw.counter(kParamLoadFailures), 3U);
 }
 

@@ -146,7 +146,8 @@ TEST(SlotStore, TheSequenceMayWrap) {
   protocol::Crc32 crc;
   crc.add(p, SlotStore::kHeader + len);
   const std::uint32_t c = crc.value();
-  for (int i = 0; i < 4; ++i) p[SlotStore::kHeader + len + static_cast<std::uint32_t>(i)] = static_cast<std::uint8_t>(c >> (8 * i));
+  for (int i = 0; i < 4; ++i)
+    p[SlotStore::kHeader + len + static_cast<std::uint32_t>(i)] = static_cast<std::uint8_t>(c >> (8 * i));
   SlotStore s2(kLayout);
   ASSERT_EQ(reload(s2, f), SlotLoad::ok);
   EXPECT_EQ(s2.newest_sequence(), 0xFFFFFFFFU);

@@ -25,9 +25,9 @@ TEST(TimingHistogram, EveryBucketEdgeFallsOnItsSide) {
 TEST(TimingHistogram, QuantileBoundsAreTheBucketsThatHoldThem) {
   TimingHistogram h;
   EXPECT_EQ(timing_quantile_bound_us(h.snapshot(), 0.5), 0U);  // nothing recorded
-  for (int i = 0; i < 98; ++i) h.record_ns(15'000);             // 10-20 us
-  h.record_ns(70'000);                                          // 50-100 us
-  h.record_ns(60'000'000);                                      // the open top bucket
+  for (int i = 0; i < 98; ++i) h.record_ns(15'000);            // 10-20 us
+  h.record_ns(70'000);                                         // 50-100 us
+  h.record_ns(60'000'000);                                     // the open top bucket
   const TimingSnapshot s = h.snapshot();
   EXPECT_EQ(s.count, 100U);
   EXPECT_EQ(s.max_ns, 60'000'000U);

@@ -20,8 +20,7 @@ std::vector<std::uint8_t> payload_of(std::size_t n, std::uint8_t seed) {
 std::vector<std::vector<std::uint8_t>> decode_all(const std::vector<std::uint8_t>& bytes) {
   std::vector<std::vector<std::uint8_t>> out;
   protocol::LinkDecoder d;
-  d.feed(bytes.data(), bytes.size(),
-         [&](const std::uint8_t* p, std::size_t n) { out.emplace_back(p, p + n); });
+  d.feed(bytes.data(), bytes.size(), [&](const std::uint8_t* p, std::size_t n) { out.emplace_back(p, p + n); });
   return out;
 }
 

@@ -107,7 +107,7 @@ TEST_F(KeyFile, ReadsSixtyFourHexDigitsFromAPrivateFile) {
   EXPECT_EQ(key[31], 0xAF);
   EXPECT_EQ(key[0], 0x00);
   for (const std::string& bad : {std::string(63, '1'), std::string(65, '1'), std::string(63, '1') + "g",
-                                std::string(64, '1') + "\n\n", std::string()}) {
+                                 std::string(64, '1') + "\n\n", std::string()}) {
     write_raw(path, bad, 0600);
     EXPECT_FALSE(read_key_file(path.c_str(), key, error)) << bad;
   }

@@ -332,12 +332,14 @@ class HmiServerQueues : public ::testing::Test {
   std::uint64_t next_opened() {
     HmiEvent e;
     std::uint64_t id = 0;
-    wait_for([&] {
-      while (server.pop(e)) {
-        if (e.kind == HmiEvent::Kind::opened) id = e.client;
-      }
-      return id != 0;
-    }, 2000);
+    wait_for(
+        [&] {
+          while (server.pop(e)) {
+            if (e.kind == HmiEvent::Kind::opened) id = e.client;
+          }
+          return id != 0;
+        },
+        2000);
     return id;
   }
   HmiServer server;

@@ -78,9 +78,11 @@ TEST(LinkSession, MatchesAnswersAndCountsWhatIsLostOrBroken) {
   arm.type = protocol::MsgType::arm;
   std::uint16_t seq = 0;
   ASSERT_TRUE(s.send(arm, seq));
-  const protocol::Reply wrong{protocol::MsgType::nack, 9, protocol::MsgType::arm, static_cast<std::uint16_t>(seq + 7),
+  const protocol::Reply wrong{protocol::MsgType::nack,       9,
+                              protocol::MsgType::arm,        static_cast<std::uint16_t>(seq + 7),
                               protocol::NackReason::faulted, 0};
-  const protocol::Reply right{protocol::MsgType::nack, 10, protocol::MsgType::arm, static_cast<std::uint16_t>(seq + 1),
+  const protocol::Reply right{protocol::MsgType::nack,          10,
+                              protocol::MsgType::arm,           static_cast<std::uint16_t>(seq + 1),
                               protocol::NackReason::wrong_mode, 0};
   std::uint8_t p[32];
   t.queue_payload(p, protocol::encode_reply(wrong, p, sizeof p));
@@ -212,14 +214,15 @@ TEST(ParamRestore, ChecksEverythingBeforeAnythingIsSent) {
   nlohmann::ordered_json bad = good;
   bad["params"]["link_loss_timeout_ms"] = 800.5;  // not an integer
   bad["params"]["nonsense"] = 1;
-  bad["params"]["kv"] = 3.0;                      // read-only, and different
+  bad["params"]["kv"] = 3.0;  // read-only, and different
   EXPECT_FALSE(plan_restore(bad, rows, steps, problems));
   EXPECT_EQ(problems.size(), 3U);
   EXPECT_TRUE(steps.empty());
-  for (const char* text : {R"({"format":"other","version":1,"params":{}})", R"({"format":"stewart-params","version":2,"params":{}})",
-                           R"({"format":"stewart-params","version":1})", R"([1,2])",
-                           R"({"format":"stewart-params","version":1,"params":{"link_loss_timeout_ms":"800"}})",
-                           R"({"format":"stewart-params","version":1,"params":{"link_loss_timeout_ms":99999}})"}) {
+  for (const char* text :
+       {R"({"format":"other","version":1,"params":{}})", R"({"format":"stewart-params","version":2,"params":{}})",
+        R"({"format":"stewart-params","version":1})", R"([1,2])",
+        R"({"format":"stewart-params","version":1,"params":{"link_loss_timeout_ms":"800"}})",
+        R"({"format":"stewart-params","version":1,"params":{"link_loss_timeout_ms":99999}})"}) {
     EXPECT_FALSE(plan_restore(nlohmann::ordered_json::parse(text), rows, steps, problems)) << text;
     EXPECT_FALSE(problems.empty()) << text;
   }
@@ -285,8 +288,8 @@ TEST(FoxgloveProtocol, SubprotocolsFramesAndSubscriptions) {
   EXPECT_TRUE(r.changed);
   EXPECT_EQ(r.errors.size(), 1U);
   EXPECT_FALSE(subs.subscription_for(1, id));
-  for (const char* bad : {"", "[]", "{}", R"({"op":1})", R"({"op":"advertise","channels":[]})",
-                          R"({"op":"subscribe"})", R"({"op":"subscribe","subscriptions":[{"id":1.5,"channelId":1}]})",
+  for (const char* bad : {"", "[]", "{}", R"({"op":1})", R"({"op":"advertise","channels":[]})", R"({"op":"subscribe"})",
+                          R"({"op":"subscribe","subscriptions":[{"id":1.5,"channelId":1}]})",
                           R"({"op":"subscribe","subscriptions":[{"id":4294967296,"channelId":1}]})"}) {
     EXPECT_FALSE(subs.apply(bad, ch).errors.empty()) << bad;
     EXPECT_EQ(subs.size(), 0U) << bad;
@@ -309,7 +312,8 @@ TEST(McapReader, ReadsOurFilesAndRefusesDamagedOnes) {
   record::McapWriter w;
   ASSERT_TRUE(w.open(path, "", "test", 256));  // small chunks: several of them
   const std::uint16_t ch = w.add_channel(0, "/raw", "stewart.link-bytes");
-  for (std::uint32_t i = 0; i < 100; ++i) ASSERT_TRUE(w.write(ch, i, i * 1000, i * 1000, "message " + std::to_string(i)));
+  for (std::uint32_t i = 0; i < 100; ++i)
+    ASSERT_TRUE(w.write(ch, i, i * 1000, i * 1000, "message " + std::to_string(i)));
   ASSERT_TRUE(w.close());
   Collect c;
   std::string error;

@@ -26,8 +26,7 @@ std::string csv_of(double (*f)(double), double dt, int rows) {
 TEST(Trajectory, InterpolatingSplineReproducesASmoothSignal) {
   Trajectory tr;
   TrajectoryError err;
-  ASSERT_TRUE(tr.parse(csv_of([](double t) { return 0.05 * std::sin(t); }, 0.05, 201), 0.0, err))
-      << err.message;
+  ASSERT_TRUE(tr.parse(csv_of([](double t) { return 0.05 * std::sin(t); }, 0.05, 201), 0.0, err)) << err.message;
   EXPECT_EQ(tr.rows(), 201U);
   // Natural-spline error on sin with h = 0.05: ~h^4/384 |f''''| in the value, h^2 in the
   // second derivative away from the free ends; check the middle of the record.
@@ -108,9 +107,10 @@ TEST(Trajectory, MalformedFilesAreRejectedWithTheLineNumber) {
 TEST(Trajectory, CommentsBlankLinesAndSpacesAreAccepted) {
   Trajectory tr;
   TrajectoryError err;
-  EXPECT_TRUE(tr.parse("# made by hand\nt, x, y, z, roll, pitch, yaw\n\n0, 0, 0, 0.3, 0, 0, 0\r\n"
-                       "1,0,0,0.3,0,0,0\n2,0,0,0.3,0,0,0\n# end\n3,0,0,0.3,0,0,0\n",
-                       0.0, err))
+  EXPECT_TRUE(
+      tr.parse("# made by hand\nt, x, y, z, roll, pitch, yaw\n\n0, 0, 0, 0.3, 0, 0, 0\r\n"
+               "1,0,0,0.3,0,0,0\n2,0,0,0.3,0,0,0\n# end\n3,0,0,0.3,0,0,0\n",
+               0.0, err))
       << err.line << ": " << err.message;
   EXPECT_EQ(tr.rows(), 4U);
 }
@@ -127,8 +127,8 @@ TEST(Trajectory, StreamedIntoTheFirmwareGeneratorItMatchesTheSpline) {
   s << "t,x,y,z,roll,pitch,yaw\n";
   for (int i = 0; i <= 40; ++i) {
     const double t = 0.25 * i;
-    s << t << "," << 0.03 * std::sin(0.8 * t) << "," << 0.02 * std::cos(0.5 * t) << ",0.38,"
-      << 0.1 * std::sin(t) << ",0," << 0.05 * t << "\n";
+    s << t << "," << 0.03 * std::sin(0.8 * t) << "," << 0.02 * std::cos(0.5 * t) << ",0.38," << 0.1 * std::sin(t)
+      << ",0," << 0.05 * t << "\n";
   }
   Trajectory tr;
   TrajectoryError err;

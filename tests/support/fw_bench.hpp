@@ -48,9 +48,7 @@ class FwBench {
 
  private:
   FwBench(const params::Profile& p, const std::vector<std::uint8_t>* image)
-      : profile(p),
-        geometry(model::make_geometry(p.geometry)),
-        dynamics(model::make_dynamics_model(p)),
+      : profile(p), geometry(model::make_geometry(p.geometry)), dynamics(model::make_dynamics_model(p)),
         fw(p, runtime::Clock{&FwBench::clock_now, this, 1}) {
     for (int i = 0; i < 6; ++i) {
       pot_retracted[i] = params::kFastLoop.adc_code_retracted[i];
@@ -72,7 +70,6 @@ class FwBench {
   }
 
  public:
-
   void set_pose(const model::Vec6& q) {
     model::Legs legs;
     model::inverse_kinematics(geometry, q, legs);
@@ -84,7 +81,8 @@ class FwBench {
   // The ADC codes of the legs now (with the overrides).
   runtime::TickInputs inputs() const {
     runtime::TickInputs in{};
-    for (int i = 0; i < 6; ++i) in.adc_code[i] = adc_override[i] >= 0 ? static_cast<std::uint16_t>(adc_override[i]) : code(i);
+    for (int i = 0; i < 6; ++i)
+      in.adc_code[i] = adc_override[i] >= 0 ? static_cast<std::uint16_t>(adc_override[i]) : code(i);
     return in;
   }
 
@@ -147,7 +145,7 @@ class FwBench {
       if (r.command_seq == seq) return r;
     }
     return protocol::Reply{protocol::MsgType::telemetry, 0, protocol::MsgType::telemetry, 0,
-                           protocol::NackReason::none, 0};  // no reply: the test fails on type
+                           protocol::NackReason::none,   0};  // no reply: the test fails on type
   }
   protocol::Reply param_set(std::uint16_t id, double value) {
     protocol::Command c = protocol::make_command(protocol::MsgType::param_set);
@@ -155,7 +153,7 @@ class FwBench {
     c.param_value = value;
     return command(c);
   }
-    protocol::Command goto_cmd(const model::Vec6& q, std::uint32_t ms_) {
+  protocol::Command goto_cmd(const model::Vec6& q, std::uint32_t ms_) {
     protocol::Command c = protocol::make_command(protocol::MsgType::goto_pose);
     for (int i = 0; i < 6; ++i) c.pose[i] = static_cast<float>(q(i));
     c.duration_ms = ms_;

@@ -55,9 +55,9 @@ class SimFlash final : public runtime::NorFlash {
   }
 
   std::vector<std::uint8_t> mem;
-  int ops = 0;                 // erases and programs started
-  int cut_after = -1;          // the power goes after this many (-1: never)
-  bool cut_half = false;       // ... the last one half done
+  int ops = 0;            // erases and programs started
+  int cut_after = -1;     // the power goes after this many (-1: never)
+  bool cut_half = false;  // ... the last one half done
   bool fail_reads = false;
   bool fail_program = false;
   bool fail_busy = false;

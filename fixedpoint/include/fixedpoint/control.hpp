@@ -44,19 +44,17 @@ enum class anti_windup {
 // Internal widths are the template parameters: Err (error), Out (output, saturating),
 // Integ (integrator, saturating), Kp / Ki / Kb (gains). The only rounding points are the
 // conversions into Out and Integ, done with their modes; products and sums are exact.
-template <class Err, class Out, class Integ, class Kp, class Ki,
-          anti_windup AW = anti_windup::clamping, class Kb = Ki>
+template <class Err, class Out, class Integ, class Kp, class Ki, anti_windup AW = anti_windup::clamping, class Kb = Ki>
 struct pi {
   static_assert(Out::overflow != o_mode::wrap && Integ::overflow != o_mode::wrap,
                 "fx::pi: output and integrator must saturate, not wrap");
-  static_assert(Integ::fwidth >= Out::fwidth && Integ::iwidth >= Out::iwidth &&
-                    (Integ::is_signed || !Out::is_signed),
+  static_assert(Integ::fwidth >= Out::fwidth && Integ::iwidth >= Out::iwidth && (Integ::is_signed || !Out::is_signed),
                 "fx::pi: the integrator must hold every output value exactly");
 
   struct gains {
     Kp kp;
-    Ki ki;    // integral gain times the step period
-    Kb kb;    // back-calculation gain per step (Ts / Tt); unused by clamping
+    Ki ki;  // integral gain times the step period
+    Kb kb;  // back-calculation gain per step (Ts / Tt); unused by clamping
     Out out_min;
     Out out_max;
   };

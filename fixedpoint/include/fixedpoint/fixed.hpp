@@ -79,9 +79,7 @@ constexpr std::int64_t min_raw(int w, bool s) noexcept {
 // uint64 -> int64 by two's complement, defined for every input (a plain cast is only
 // implementation-defined in C++17, but we promise the same bits everywhere).
 constexpr std::int64_t to_signed(std::uint64_t u) noexcept {
-  return u <= static_cast<std::uint64_t>(INT64_MAX)
-             ? static_cast<std::int64_t>(u)
-             : -static_cast<std::int64_t>(~u) - 1;
+  return u <= static_cast<std::uint64_t>(INT64_MAX) ? static_cast<std::int64_t>(u) : -static_cast<std::int64_t>(~u) - 1;
 }
 
 // floor(r / 2^d) for 0 <= d below T's width, without right-shifting a negative number;
@@ -117,8 +115,7 @@ constexpr std::uint64_t shl_bits(std::int64_t r, int k) noexcept {
 constexpr bool fits_int32(int w, bool s) noexcept { return s ? w <= 32 : w <= 31; }
 
 constexpr std::int32_t to_signed32(std::uint32_t u) noexcept {
-  return u <= static_cast<std::uint32_t>(INT32_MAX) ? static_cast<std::int32_t>(u)
-                                                    : -static_cast<std::int32_t>(~u) - 1;
+  return u <= static_cast<std::uint32_t>(INT32_MAX) ? static_cast<std::int32_t>(u) : -static_cast<std::int32_t>(~u) - 1;
 }
 
 // A real value seen from the destination's LSB: floor part plus what the fraction is.
@@ -335,9 +332,8 @@ class basic_fixed {
   static constexpr std::int64_t min_raw = detail::min_raw(W, S);
 
   // W <= 32 is stored in 32 bits: state structs stay compact and ARM does 32-bit maths.
-  using storage_type = std::conditional_t<
-      (W <= 32), std::conditional_t<S, std::int32_t, std::uint32_t>,
-      std::conditional_t<S, std::int64_t, std::uint64_t>>;
+  using storage_type = std::conditional_t<(W <= 32), std::conditional_t<S, std::int32_t, std::uint32_t>,
+                                          std::conditional_t<S, std::int64_t, std::uint64_t>>;
 
   constexpr basic_fixed() noexcept = default;
 
@@ -396,18 +392,17 @@ constexpr Dst convert(basic_fixed<W, I, S, Q, O> src) noexcept {
   using Src = basic_fixed<W, I, S, Q, O>;
   constexpr int d = Src::fwidth - Dst::fwidth;  // bits rounded off
   if constexpr (detail::widens<Dst, Src>()) {
-    return Dst::from_fitting_raw(
-        detail::to_signed(detail::shl_bits(src.raw(), Dst::fwidth - Src::fwidth)));
+    return Dst::from_fitting_raw(detail::to_signed(detail::shl_bits(src.raw(), Dst::fwidth - Src::fwidth)));
   } else if constexpr (detail::fits_int32(W, S) && d == 0) {
-    return Dst::from_fitting_raw(detail::fit_raw32<Dst::width, Dst::is_signed, Dst::overflow>(
-        static_cast<std::int32_t>(src.raw())));
+    return Dst::from_fitting_raw(
+        detail::fit_raw32<Dst::width, Dst::is_signed, Dst::overflow>(static_cast<std::int32_t>(src.raw())));
   } else if constexpr (d >= 1) {
     return Dst::from_fitting_raw(
-        detail::quantise_down<Dst::width, Dst::iwidth, Dst::is_signed, Dst::quantisation,
-                              Dst::overflow, d, W, S>(src.raw()));
+        detail::quantise_down<Dst::width, Dst::iwidth, Dst::is_signed, Dst::quantisation, Dst::overflow, d, W, S>(
+            src.raw()));
   } else {
-    return Dst::from_fitting_raw(detail::quantise<Dst::width, Dst::iwidth, Dst::is_signed,
-                                                  Dst::quantisation, Dst::overflow>(src.raw(), W - I));
+    return Dst::from_fitting_raw(
+        detail::quantise<Dst::width, Dst::iwidth, Dst::is_signed, Dst::quantisation, Dst::overflow>(src.raw(), W - I));
   }
 }
 
@@ -415,8 +410,7 @@ constexpr Dst convert(basic_fixed<W, I, S, Q, O> src) noexcept {
 template <class Dst>
 constexpr Dst from_int(std::int64_t v) noexcept {
   return Dst::from_fitting_raw(
-      detail::quantise<Dst::width, Dst::iwidth, Dst::is_signed, Dst::quantisation, Dst::overflow>(
-          v, 0));
+      detail::quantise<Dst::width, Dst::iwidth, Dst::is_signed, Dst::quantisation, Dst::overflow>(v, 0));
 }
 
 // Exact under Dst's modes, using only integer operations on the double's bits. NaN gives 0;
@@ -438,8 +432,8 @@ constexpr Dst from_double(double v) noexcept {
   const std::int64_t m = static_cast<std::int64_t>(exponent == 0 ? mantissa : (mantissa | (std::uint64_t{1} << 52)));
   const int e = (exponent == 0 ? 1 : exponent) - 1075;
   return Dst::from_fitting_raw(
-      detail::quantise<Dst::width, Dst::iwidth, Dst::is_signed, Dst::quantisation, Dst::overflow>(
-          negative ? -m : m, -e));
+      detail::quantise<Dst::width, Dst::iwidth, Dst::is_signed, Dst::quantisation, Dst::overflow>(negative ? -m : m,
+                                                                                                  -e));
 }
 
 // ---- result types of exact arithmetic (ap_fixed's rules) ----------------------------
@@ -497,15 +491,13 @@ constexpr std::uint32_t align32(X x, int f) noexcept {
 }
 }  // namespace detail
 
-template <int W1, int I1, bool S1, q_mode Q1, o_mode O1, int W2, int I2, bool S2, q_mode Q2,
-          o_mode O2>
-constexpr auto operator*(basic_fixed<W1, I1, S1, Q1, O1> a,
-                         basic_fixed<W2, I2, S2, Q2, O2> b) noexcept {
+template <int W1, int I1, bool S1, q_mode Q1, o_mode O1, int W2, int I2, bool S2, q_mode Q2, o_mode O2>
+constexpr auto operator*(basic_fixed<W1, I1, S1, Q1, O1> a, basic_fixed<W2, I2, S2, Q2, O2> b) noexcept {
   using R = mult_t<basic_fixed<W1, I1, S1, Q1, O1>, basic_fixed<W2, I2, S2, Q2, O2>>;
   if constexpr (detail::fits_int32(R::width, R::is_signed)) {
     // The exact product fits 32 bits, so its low 32 bits are it.
-    return R::from_fitting_raw(detail::to_signed32(static_cast<std::uint32_t>(a.raw()) *
-                                                   static_cast<std::uint32_t>(b.raw())));
+    return R::from_fitting_raw(
+        detail::to_signed32(static_cast<std::uint32_t>(a.raw()) * static_cast<std::uint32_t>(b.raw())));
   } else {
     // |a * b| < 2^63 for every pair the width bound admits. Operands that fit int32 go in
     // as int32: a 32 x 32 -> 64 multiply is one instruction on a 32-bit core when both are
@@ -514,27 +506,21 @@ constexpr auto operator*(basic_fixed<W1, I1, S1, Q1, O1> a,
   }
 }
 
-template <int W1, int I1, bool S1, q_mode Q1, o_mode O1, int W2, int I2, bool S2, q_mode Q2,
-          o_mode O2>
-constexpr auto operator+(basic_fixed<W1, I1, S1, Q1, O1> a,
-                         basic_fixed<W2, I2, S2, Q2, O2> b) noexcept {
+template <int W1, int I1, bool S1, q_mode Q1, o_mode O1, int W2, int I2, bool S2, q_mode Q2, o_mode O2>
+constexpr auto operator+(basic_fixed<W1, I1, S1, Q1, O1> a, basic_fixed<W2, I2, S2, Q2, O2> b) noexcept {
   using R = plus_t<basic_fixed<W1, I1, S1, Q1, O1>, basic_fixed<W2, I2, S2, Q2, O2>>;
   if constexpr (detail::fits_int32(R::width, R::is_signed)) {
-    return R::from_fitting_raw(
-        detail::to_signed32(detail::align32(a, R::fwidth) + detail::align32(b, R::fwidth)));
+    return R::from_fitting_raw(detail::to_signed32(detail::align32(a, R::fwidth) + detail::align32(b, R::fwidth)));
   } else {
     return R::from_fitting_raw(detail::align(a, R::fwidth) + detail::align(b, R::fwidth));
   }
 }
 
-template <int W1, int I1, bool S1, q_mode Q1, o_mode O1, int W2, int I2, bool S2, q_mode Q2,
-          o_mode O2>
-constexpr auto operator-(basic_fixed<W1, I1, S1, Q1, O1> a,
-                         basic_fixed<W2, I2, S2, Q2, O2> b) noexcept {
+template <int W1, int I1, bool S1, q_mode Q1, o_mode O1, int W2, int I2, bool S2, q_mode Q2, o_mode O2>
+constexpr auto operator-(basic_fixed<W1, I1, S1, Q1, O1> a, basic_fixed<W2, I2, S2, Q2, O2> b) noexcept {
   using R = minus_t<basic_fixed<W1, I1, S1, Q1, O1>, basic_fixed<W2, I2, S2, Q2, O2>>;
   if constexpr (detail::fits_int32(R::width, R::is_signed)) {
-    return R::from_fitting_raw(
-        detail::to_signed32(detail::align32(a, R::fwidth) - detail::align32(b, R::fwidth)));
+    return R::from_fitting_raw(detail::to_signed32(detail::align32(a, R::fwidth) - detail::align32(b, R::fwidth)));
   } else {
     return R::from_fitting_raw(detail::align(a, R::fwidth) - detail::align(b, R::fwidth));
   }
@@ -557,14 +543,12 @@ namespace detail {
 // the raw values compare directly (in 32 bits when both fit).
 template <class A, class B>
 constexpr bool aligns() noexcept {
-  return A::fwidth >= B::fwidth ? B::width + (A::fwidth - B::fwidth) <= 63
-                                : A::width + (B::fwidth - A::fwidth) <= 63;
+  return A::fwidth >= B::fwidth ? B::width + (A::fwidth - B::fwidth) <= 63 : A::width + (B::fwidth - A::fwidth) <= 63;
 }
 template <class A, class B>
 constexpr bool aligns32() noexcept {
   constexpr int f = max_int(A::fwidth, B::fwidth);
-  return fits_int32(A::width + (f - A::fwidth), A::is_signed) &&
-         fits_int32(B::width + (f - B::fwidth), B::is_signed);
+  return fits_int32(A::width + (f - A::fwidth), A::is_signed) && fits_int32(B::width + (f - B::fwidth), B::is_signed);
 }
 template <class A, class B, class Op>
 constexpr bool compare_aligned(A a, B b, Op op) noexcept {
@@ -589,18 +573,16 @@ constexpr int compare(A a, B b) noexcept {
   }
 }
 
-#define FX_COMPARISON(op)                                                                      \
-  template <int W1, int I1, bool S1, q_mode Q1, o_mode O1, int W2, int I2, bool S2, q_mode Q2, \
-            o_mode O2>                                                                         \
-  constexpr bool operator op(basic_fixed<W1, I1, S1, Q1, O1> a,                                \
-                             basic_fixed<W2, I2, S2, Q2, O2> b) noexcept {                     \
-    using A = basic_fixed<W1, I1, S1, Q1, O1>;                                                 \
-    using B = basic_fixed<W2, I2, S2, Q2, O2>;                                                 \
-    if constexpr (detail::aligns<A, B>()) {                                                    \
-      return detail::compare_aligned(a, b, [](auto x, auto y) { return x op y; });             \
-    } else {                                                                                   \
-      return compare(a, b) op 0;                                                               \
-    }                                                                                          \
+#define FX_COMPARISON(op)                                                                                     \
+  template <int W1, int I1, bool S1, q_mode Q1, o_mode O1, int W2, int I2, bool S2, q_mode Q2, o_mode O2>     \
+  constexpr bool operator op(basic_fixed<W1, I1, S1, Q1, O1> a, basic_fixed<W2, I2, S2, Q2, O2> b) noexcept { \
+    using A = basic_fixed<W1, I1, S1, Q1, O1>;                                                                \
+    using B = basic_fixed<W2, I2, S2, Q2, O2>;                                                                \
+    if constexpr (detail::aligns<A, B>()) {                                                                   \
+      return detail::compare_aligned(a, b, [](auto x, auto y) { return x op y; });                            \
+    } else {                                                                                                  \
+      return compare(a, b) op 0;                                                                              \
+    }                                                                                                         \
   }
 FX_COMPARISON(==)
 FX_COMPARISON(!=)
@@ -621,8 +603,8 @@ FX_COMPARISON(>=)
 template <class T, class X>
 constexpr T add_rounded(T y, X t) noexcept {
   static_assert(is_fixed_v<T> && is_fixed_v<X>, "fx::add_rounded: fx types only");
-  constexpr bool commutes = T::quantisation == q_mode::trn || T::quantisation == q_mode::rnd ||
-                            T::quantisation == q_mode::rnd_min_inf;
+  constexpr bool commutes =
+      T::quantisation == q_mode::trn || T::quantisation == q_mode::rnd || T::quantisation == q_mode::rnd_min_inf;
   constexpr bool saturates = T::overflow == o_mode::sat || T::overflow == o_mode::sat_sym;
   if constexpr (commutes && saturates && T::is_signed && T::width < max_width_signed) {
     using Step = fixed<T::width + 1, T::iwidth + 1, T::quantisation, o_mode::sat>;
@@ -657,8 +639,7 @@ constexpr Dst div(A a, B b) noexcept {
   constexpr int s = B::fwidth - A::fwidth + Dst::fwidth;
   constexpr int sn = s > 0 ? s : 0;
   constexpr int sd = s < 0 ? -s : 0;
-  static_assert(A::width + sn <= 62 && B::width + sd <= 62,
-                "fx::div: the scaled operands need more than 62 bits");
+  static_assert(A::width + sn <= 62 && B::width + sd <= 62, "fx::div: the scaled operands need more than 62 bits");
   constexpr bool symmetric = Dst::is_signed && Dst::overflow == o_mode::sat_sym;
   const std::int64_t ra = a.raw();
   const std::int64_t rb = b.raw();
@@ -676,11 +657,11 @@ constexpr Dst div(A a, B b) noexcept {
   const std::int64_t rem = un % ud;
   const int half = rem < ud - rem ? -1 : (rem > ud - rem ? 1 : 0);  // rem/ud against 1/2
   // A negative quotient -(q + f) is (-q - 1) + (1 - f).
-  const detail::split v = !negative ? detail::split{q, rem == 0, half}
+  const detail::split v = !negative  ? detail::split{q, rem == 0, half}
                           : rem == 0 ? detail::split{-q, true, -1}
                                      : detail::split{-q - 1, false, -half};
-  return Dst::from_fitting_raw(detail::fit_raw<Dst::width, Dst::is_signed, Dst::overflow>(
-      detail::round_split<Dst::quantisation>(v)));
+  return Dst::from_fitting_raw(
+      detail::fit_raw<Dst::width, Dst::is_signed, Dst::overflow>(detail::round_split<Dst::quantisation>(v)));
 }
 
 }  // namespace fx
