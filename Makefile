@@ -18,6 +18,7 @@
 #   make bench-hmi the browser HMI's latency, frame rate and memory (HMI_BENCH_SECONDS)
 #   make docs-hmi  the README's screenshot of the browser HMI, docs/hmi.png
 #   make fuzz      each fuzz target for FUZZ_SECONDS (default 60) with a kept corpus
+#   make format    format every C++ file by .clang-format (make test checks it)
 #   make clean     remove build/
 SHELL := /bin/bash
 .SHELLFLAGS := -eu -o pipefail -c
@@ -29,7 +30,7 @@ TEST_PRESETS := host station host-asan armhf zynq zynq-pil myrio fuzz
 # CI builds with warnings as errors.
 export STEWART_WERROR ?= $(if $(CI),ON,OFF)
 
-.PHONY: all sim soak campaign bench-plant test firmware pil flash-zynq deploy-myrio golden docs docs-site docs-hmi asan bench bench-link bench-hmi fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
+.PHONY: format all sim soak campaign bench-plant test firmware pil flash-zynq deploy-myrio golden docs docs-site docs-hmi asan bench bench-link bench-hmi fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
 
 all: test
 
@@ -168,6 +169,9 @@ golden: build-host
 	build/host/bin/pl_fastloop_params --write > bsp/zynq/pl/pl_fastloop_params.vh
 	@cat tests/golden/pi_trace.txt
 	@echo "golden: review with git diff tests/golden before committing"
+
+format: deps
+	tools/check_format.sh --fix
 
 clean:
 	rm -rf build

@@ -77,6 +77,8 @@ add_subdirectory(firmware)
 if(STEWART_BUILD_NAME STREQUAL "host")
   add_test(NAME ${STEWART_TEST_PREFIX}.repository_stands_alone
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/repo/stands_alone.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME ${STEWART_TEST_PREFIX}.code_is_formatted COMMAND ${PROJECT_SOURCE_DIR}/tools/check_format.sh)
+  set_tests_properties(${STEWART_TEST_PREFIX}.code_is_formatted PROPERTIES PASS_REGULAR_EXPRESSION "files follow")
   add_test(NAME ${STEWART_TEST_PREFIX}.docs_site_builds_strict
            COMMAND mkdocs build --strict -q -f ${PROJECT_SOURCE_DIR}/mkdocs.yml -d ${CMAKE_BINARY_DIR}/site)
 endif()

@@ -22,8 +22,9 @@ packages=(
   gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib binutils-arm-none-eabi
   # ARM Linux: myRIO (soft-float ABI) and the hard-float cross-architecture tests
   g++-arm-linux-gnueabi g++-arm-linux-gnueabihf libc6-armel-cross libc6-armhf-cross
-  # fuzzing the decoders (libFuzzer comes with clang's runtime)
-  clang libclang-rt-14-dev
+  # fuzzing the decoders (libFuzzer comes with clang's runtime), and the house style of the
+  # C++ (.clang-format, tools/check_format.sh)
+  clang libclang-rt-14-dev clang-format
   # running ARM code on the host
   qemu-user qemu-system-arm
   # the Zynq's programmable logic (bsp/zynq/pl): RTL simulation and synthesis
