@@ -18,6 +18,29 @@ namespace stewart::station {
 nlohmann::ordered_json fault_names(std::uint32_t bits);
 // Every field of a telemetry frame, decoded and named (units in the names: _m, _rad, _q15).
 nlohmann::ordered_json telemetry_json(const protocol::Telemetry& t);
+
+// The keys of telemetry_json, in order, with their JSON type (an array's: of its items) and
+// what each is where its name does not say. The JSON Schema of the recordings' and the live
+// channel's telemetry is made from this list (live/foxglove_messages.cpp), and a test holds
+// telemetry_json to it: the host's names for a frame are written here once.
+struct TelemetryViewField {
+  const char* key;
+  const char* type;
+  const char* items;        // an array's items, nullptr otherwise
+  const char* description;  // nullptr: the name says it
+};
+inline constexpr TelemetryViewField kTelemetryView[] = {
+    {"seq", "integer", nullptr, nullptr},        {"time_ms", "integer", nullptr, "firmware time since boot"},
+    {"mode", "string", nullptr, nullptr},        {"controller", "string", nullptr, nullptr},
+    {"scenario", "string", nullptr, nullptr},    {"faults", "array", "string", nullptr},
+    {"pose", "array", "number", nullptr},        {"pose_rate", "array", "number", nullptr},
+    {"reference", "array", "number", nullptr},   {"reference_rate", "array", "number", nullptr},
+    {"legs_m", "array", "number", nullptr},      {"duty_q15", "array", "integer", nullptr},
+    {"force_n", "array", "number", nullptr},     {"counters", "object", nullptr, nullptr},
+    {"fast_ns", "object", nullptr, nullptr},     {"slow_ns", "object", nullptr, nullptr},
+    {"link", "object", nullptr, nullptr},        {"params", "object", nullptr, nullptr},
+    {"calibration", "object", nullptr, nullptr},
+};
 // The timing message: each histogram with its bucket bounds, p50/p99 (the bound of the
 // bucket that holds them) and the maximum, in microseconds.
 nlohmann::ordered_json timing_json(const protocol::Timing& t);

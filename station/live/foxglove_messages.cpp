@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "model/rotation.hpp"
+#include "link/telemetry_view.hpp"
 #include "params/profile.hpp"
 
 namespace stewart::station {
@@ -16,8 +17,6 @@ using nlohmann::json;
 
 // The JSON Schemas of the decoded channels: what each field is, for a reader that has never
 // seen the format. Foxglove's own types are recognised by their schema name.
-const char* kTelemetrySchemaText =
-    R"({"title":"stewart.Telemetry","type":"object","description":"One telemetry frame of the Stewart platform firmware (docs/protocol.md), decoded. Poses are x y z in m and roll pitch yaw in rad; rates in m/s and rad/s.","properties":{"seq":{"type":"integer"},"time_ms":{"type":"integer","description":"firmware time since boot"},"mode":{"type":"string"},"controller":{"type":"string"},"scenario":{"type":"string"},"faults":{"type":"array","items":{"type":"string"}},"pose":{"type":"array","items":{"type":"number"}},"pose_rate":{"type":"array","items":{"type":"number"}},"reference":{"type":"array","items":{"type":"number"}},"reference_rate":{"type":"array","items":{"type":"number"}},"legs_m":{"type":"array","items":{"type":"number"}},"duty_q15":{"type":"array","items":{"type":"integer"}},"force_n":{"type":"array","items":{"type":"number"}},"counters":{"type":"object"},"fast_ns":{"type":"object"},"slow_ns":{"type":"object"},"link":{"type":"object"},"params":{"type":"object"},"calibration":{"type":"object"}}})";
 const char* kCommandSchemaText =
     R"({"title":"stewart.Command","type":"object","description":"A command sent to the platform, decoded (docs/protocol.md).","properties":{"type":{"type":"string"},"seq":{"type":"integer"}},"required":["type","seq"]})";
 const char* kReplySchemaText =
@@ -78,10 +77,30 @@ bool finite_pose(const float* pose) {
   return true;
 }
 
+// From the telemetry view's list (link/telemetry_view.hpp), so that the schema names what
+// telemetry_json writes.
+std::string make_telemetry_schema() {
+  nlohmann::ordered_json properties = nlohmann::ordered_json::object();
+  for (const TelemetryViewField& f : kTelemetryView) {
+    nlohmann::ordered_json p{{"type", f.type}};
+    if (f.items != nullptr) p["items"] = {{"type", f.items}};
+    if (f.description != nullptr) p["description"] = f.description;
+    properties[f.key] = p;
+  }
+  return nlohmann::ordered_json{
+      {"title", "stewart.Telemetry"},
+      {"type", "object"},
+      {"description",
+       "One telemetry frame of the Stewart platform firmware (docs/protocol.md), decoded. Poses "
+       "are x y z in m and roll pitch yaw in rad; rates in m/s and rad/s."},
+      {"properties", properties}}
+      .dump();
+}
+
 }  // namespace
 
 const std::string& telemetry_schema() {
-  static const std::string s = kTelemetrySchemaText;
+  static const std::string s = make_telemetry_schema();
   return s;
 }
 const std::string& command_schema() {

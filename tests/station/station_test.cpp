@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <iterator>
 #include <limits>
 #include <string>
 #include <vector>
@@ -26,6 +27,7 @@
 #include "link/param_client.hpp"
 #include "live/plotjuggler.hpp"
 #include "link/telemetry_view.hpp"
+#include "live/foxglove_messages.hpp"
 
 namespace stewart::station {
 namespace {
@@ -53,6 +55,35 @@ class ScriptedTransport final : public Transport {
   std::vector<std::uint8_t> written, inbox;
   std::string name_ = "scripted";
 };
+
+// The host's names for a frame are its view's list (telemetry_view.hpp): telemetry_json
+// writes exactly those keys in that order, and the recordings' schema describes each.
+TEST(TelemetryView, TheJsonAndTheSchemaHaveTheViewsKeysInOrder) {
+  protocol::Telemetry t{};
+  t.faults = 0x5U;
+  const nlohmann::ordered_json j = telemetry_json(t);
+  const nlohmann::ordered_json schema = nlohmann::ordered_json::parse(telemetry_schema());
+  ASSERT_EQ(j.size(), std::size(kTelemetryView));
+  ASSERT_EQ(schema["properties"].size(), std::size(kTelemetryView));
+  std::size_t i = 0;
+  auto prop = schema["properties"].begin();
+  for (auto it = j.begin(); it != j.end(); ++it, ++prop, ++i) {
+    const TelemetryViewField& f = kTelemetryView[i];
+    EXPECT_EQ(it.key(), f.key);
+    EXPECT_EQ(prop.key(), f.key);
+    // The JSON type the view says is what telemetry_json writes.
+    const std::string type = f.type;
+    const nlohmann::ordered_json& v = it.value();
+    const bool as_said = type == "integer"  ? v.is_number_integer()
+                         : type == "string" ? v.is_string()
+                         : type == "object" ? v.is_object()
+                         : type == "array"  ? v.is_array()
+                                            : false;
+    EXPECT_TRUE(as_said) << f.key << " is not " << type;
+    EXPECT_EQ(prop.value()["type"], type) << f.key;
+  }
+  EXPECT_EQ(schema["title"], "stewart.Telemetry");
+}
 
 TEST(LinkSession, MatchesAnswersAndCountsWhatIsLostOrBroken) {
   ScriptedTransport t;
