@@ -196,39 +196,28 @@ inline constexpr std::size_t kLinkHeaderSize = 4;  // type, version, seq
 // The struct fields, on the wire as their field lists (link_layout.hpp).
 namespace stewart::protocol::wire {
 
-template <>
-struct Fields<ParamEntry> {
-  static constexpr std::size_t size() noexcept {
-    const ParamEntry* msg = nullptr;
-    (void)msg;
-    return 0 STEWART_FIELDS_PARAM_ENTRY(STEWART_WIRE_SIZE);
-  }
-  static void put(ByteWriter& w, const ParamEntry& e) noexcept {
-    const ParamEntry* msg = &e;
-    STEWART_FIELDS_PARAM_ENTRY(STEWART_WIRE_PUT)
-  }
-  static void get(ByteReader& r, ParamEntry& e) noexcept {
-    ParamEntry* msg = &e;
-    STEWART_FIELDS_PARAM_ENTRY(STEWART_WIRE_GET)
-  }
-};
+// A struct S that travels as its field list LIST (link_wire.hpp's Fields<S>).
+#define STEWART_WIRE_STRUCT(S, LIST)                      \
+  template <>                                             \
+  struct Fields<S> {                                      \
+    static constexpr std::size_t size() noexcept {        \
+      const S* msg = nullptr;                             \
+      (void)msg;                                          \
+      return 0 LIST(STEWART_WIRE_SIZE);                   \
+    }                                                     \
+    static void put(ByteWriter& w, const S& v) noexcept { \
+      const S* msg = &v;                                  \
+      LIST(STEWART_WIRE_PUT)                              \
+    }                                                     \
+    static void get(ByteReader& r, S& v) noexcept {       \
+      S* msg = &v;                                        \
+      LIST(STEWART_WIRE_GET)                              \
+    }                                                     \
+  };
 
-template <>
-struct Fields<TimingField> {
-  static constexpr std::size_t size() noexcept {
-    const TimingField* msg = nullptr;
-    (void)msg;
-    return 0 STEWART_FIELDS_TIMING_FIELD(STEWART_WIRE_SIZE);
-  }
-  static void put(ByteWriter& w, const TimingField& f) noexcept {
-    const TimingField* msg = &f;
-    STEWART_FIELDS_TIMING_FIELD(STEWART_WIRE_PUT)
-  }
-  static void get(ByteReader& r, TimingField& f) noexcept {
-    TimingField* msg = &f;
-    STEWART_FIELDS_TIMING_FIELD(STEWART_WIRE_GET)
-  }
-};
+STEWART_WIRE_STRUCT(ParamEntry, STEWART_FIELDS_PARAM_ENTRY)
+STEWART_WIRE_STRUCT(TimingField, STEWART_FIELDS_TIMING_FIELD)
+#undef STEWART_WIRE_STRUCT
 
 }  // namespace stewart::protocol::wire
 
