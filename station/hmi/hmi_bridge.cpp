@@ -338,14 +338,16 @@ void HmiBridge::do_calibration(std::uint64_t client, const Request& r) {
       answer(client, r, false, "the parameter table: " + error);
       return;
     }
-    int restored = 0, failed = 0;
+    // What changed since the calibration began, put back as a restore puts a backup back.
+    std::vector<station::RestoreStep> steps;
     for (const station::ParamRow& before : before_calibration_) {
       const station::ParamRow* now = station::find_row(rows_, before.name);
       if (now == nullptr || now->modes == 0 || now->value == before.value) continue;
-      protocol::Command s = protocol::make_command(MsgType::param_set);
-      s.param_id = now->id;
-      s.param_value = before.value;
-      (session_.request(s, config_.timeout_ms).acked() ? restored : failed) += 1;
+      steps.push_back({now, before.value});
+    }
+    int restored = 0, failed = 0;
+    for (const station::RestoreResult& sent : station::send_restore(session_, steps, config_.timeout_ms)) {
+      (sent.outcome.acked() ? restored : failed) += 1;
     }
     calibration_pending_ = failed != 0;
     const std::string text = "discarded: " + std::to_string(restored) + " parameters put back" +
