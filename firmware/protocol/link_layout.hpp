@@ -130,7 +130,7 @@
     "one page of the parameter table: answered by a param_page, then the ack")                                         \
   X(param_get, 0x11, STEWART_BODY_PARAM_GET, "one parameter's value: answered by a param_value, then the ack")         \
   X(param_set, 0x12, STEWART_BODY_PARAM_SET,                                                                           \
-    "change one parameter, judged like every command: on success a param_value (the new value), then the ack")         \
+    "change one parameter, judged like every command: on success a param_value (the value it now has), then the ack")  \
   X(param_save, 0x13, STEWART_BODY_NONE,                                                                               \
     "persist the current values: the ack (or nack storage_failed) comes once the board's shell has written the image") \
   X(param_reset, 0x14, STEWART_BODY_PARAM_RESET, "back to the default (not saved)")                                    \
