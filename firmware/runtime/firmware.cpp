@@ -424,16 +424,16 @@ void Firmware::send_telemetry() noexcept {
   t.fast_max_ns = ns_of(legs_.fast_max);
   t.slow_last_ns = ns_of(slow_stats_.last);
   t.slow_max_ns = ns_of(slow_stats_.max);
-  t.link_flags = static_cast<std::uint8_t>((key_.present ? protocol::kLinkFlagKey : 0U) |
-                                           (insecure_ ? protocol::kLinkFlagInsecure : 0U) |
+  t.link_flags = static_cast<std::uint8_t>((keys_.has_key() ? protocol::kLinkFlagKey : 0U) |
+                                           (keys_.insecure() ? protocol::kLinkFlagInsecure : 0U) |
                                            (link_watch_.stopping() ? protocol::kLinkFlagStopping : 0U) |
-                                           (auth_.session_is_stored() ? protocol::kLinkFlagSessionStored : 0U));
+                                           (keys_.session_stored() ? protocol::kLinkFlagSessionStored : 0U));
   t.link_loss_ms = link_loss_ms_;
   t.heartbeat_age_ms = link_watch_.age_ms(tick_count());
   t.param_load = static_cast<std::uint8_t>(params_.load_result());
   t.params_unsaved = params_.unsaved() ? 1U : 0U;
   t.param_seq = params_.seq();
-  t.session = auth_.session();
+  t.session = keys_.session();
   t.cal_phase = static_cast<std::uint8_t>(cal_routine_.phase());
   t.cal_reason = static_cast<std::uint8_t>(cal_routine_.reason());
   t.cal_stopped = cal_routine_.stopped();
@@ -494,11 +494,7 @@ void Firmware::on_link_bytes(const std::uint8_t* data, std::size_t n) noexcept {
 std::size_t Firmware::take_link_bytes(std::uint8_t* out, std::size_t size) noexcept { return tx_.take(out, size); }
 
 std::size_t Firmware::take_sender_answer(std::uint8_t* out, std::size_t size) noexcept {
-  const std::size_t n = sender_answer_len_;
-  sender_answer_len_ = 0;
-  if (out == nullptr || size < n) return 0;
-  for (std::size_t i = 0; i < n; ++i) out[i] = sender_answer_[i];
-  return n;
+  return keys_.take_sender_answer(out, size);
 }
 
 // One copy of the queue's framing for every sender (telemetry, replies, pages, timing): not
@@ -510,14 +506,11 @@ std::size_t Firmware::take_sender_answer(std::uint8_t* out, std::size_t size) no
 void Firmware::reply(const protocol::Command& c, NackReason r) noexcept { reply(c.type, c.seq, r); }
 
 void Firmware::reply(MsgType type, std::uint16_t seq, NackReason r) noexcept {
-  protocol::Reply m{r == NackReason::none ? MsgType::ack : MsgType::nack, tx_seq_++, type, seq, r, auth_.session()};
+  protocol::Reply m{r == NackReason::none ? MsgType::ack : MsgType::nack, tx_seq_++, type, seq, r, keys_.session()};
   std::uint8_t payload[16];
   const std::size_t n = protocol::encode_reply(m, payload, sizeof payload);
   if (r != NackReason::none) count(kRejectedCommands);
-  if (sender_answers_ && (r == NackReason::other_session || r == NackReason::session_unsaved)) {
-    sender_answer_len_ = protocol::encode_link_frame(payload, n, sender_answer_, sizeof sender_answer_);
-    return;
-  }
+  if (keys_.keep_for_sender(r, payload, n)) return;
   send(payload, n);
 }
 
@@ -553,12 +546,12 @@ void Firmware::handle_frame(const std::uint8_t* p, std::size_t n) noexcept {
 }
 
 NackReason Firmware::authenticate(const std::uint8_t* p, std::size_t n, bool is_signed) noexcept {
-  if (insecure_) return NackReason::none;
+  if (keys_.insecure()) return NackReason::none;
   if (!is_signed) {
     count(kUnsignedCommands);
     return NackReason::unsigned_command;
   }
-  switch (auth_.verify(p, n, tick_count())) {
+  switch (keys_.verify(p, n, tick_count())) {
     case protocol::AuthResult::ok: return NackReason::none;
     case protocol::AuthResult::no_key: count(kBadSignatures); return NackReason::no_key;
     case protocol::AuthResult::unknown_key: count(kBadSignatures); return NackReason::unknown_key;
@@ -571,41 +564,21 @@ NackReason Firmware::authenticate(const std::uint8_t* p, std::size_t n, bool is_
     case protocol::AuthResult::session_unsaved:
       // The boot's write failed (or is still under way): tried again, so that a store that
       // failed once does not need a reboot.
-      if (!save_.pending() && session_fresh_) request_save(false, MsgType::param_save, 0);
+      if (!save_.pending() && keys_.session_fresh()) request_save(false, MsgType::param_save, 0);
       return NackReason::session_unsaved;
   }
   return NackReason::bad_signature;
 }
 
-void Firmware::set_key(std::uint8_t key_id, const std::uint8_t (&key)[protocol::kKeySize],
-                       std::uint64_t salt) noexcept {
-  key_.present = true;
-  key_.key_id = key_id;
-  for (std::size_t i = 0; i < protocol::kKeySize; ++i) key_.key[i] = key[i];
-  key_.salt = salt;
-  auth_.set_key(key_id, key, auth_.high_water());
-  open_session();
-}
-
-void Firmware::open_session() noexcept {
-  if (!key_.present) return;
-  // The last boot count cannot be raised: no session of this key is new any more, so none is
-  // taken (provisioning again, with a new salt, starts the count again).
-  session_fresh_ = key_.boots != KeyRecord::kBootsMax;
-  if (session_fresh_) ++key_.boots;
-  auth_.start_session(key_.salt, key_.boots);
-}
-
 void Firmware::provision_key(std::uint8_t key_id, const std::uint8_t (&key)[protocol::kKeySize],
                              std::uint64_t salt) noexcept {
-  key_.boots = 0;
-  set_key(key_id, key, salt);
+  keys_.provision(key_id, key, salt);
   request_save(false, MsgType::provision_key, 0);
 }
 
 void Firmware::provision_from_link(const protocol::Command& c) noexcept {
   const NackReason r = !local_provisioning_ ? NackReason::not_local
-                       : key_.present       ? NackReason::key_present
+                       : keys_.has_key()    ? NackReason::key_present
                                             : NackReason::none;
   if (r != NackReason::none) {
     reply(c, r);
@@ -615,8 +588,7 @@ void Firmware::provision_from_link(const protocol::Command& c) noexcept {
   ++accepted_commands_;
   std::uint8_t key[protocol::kKeySize];
   for (std::size_t i = 0; i < protocol::kKeySize; ++i) key[i] = c.key[i];
-  key_.boots = 0;
-  set_key(c.key_id, key, c.salt);
+  keys_.provision(c.key_id, key, c.salt);
   // Answered once the store holds it (a shell that cannot store it answers storage_failed;
   // the key then takes no command until a later save holds its session).
   request_save(true, c.type, c.seq);
@@ -769,15 +741,11 @@ estimation::EkfConfig Firmware::ekf_config() const noexcept {
 }
 
 ImageLoad Firmware::load_params(const std::uint8_t* image, std::size_t n) noexcept {
-  const ImageLoad load = params_.load(image, n, key_);
+  const ImageLoad load = params_.load(image, n, keys_.record_to_load());
   if (load == ImageLoad::ok) {
-    if (key_.present) {
-      // A new boot: its session is stored (the same values, the boot count raised) before
-      // it takes a command, so that nothing signed in an earlier boot is obeyed in this one.
-      auth_.set_key(key_.key_id, key_.key, key_.stamp_high_water);
-      open_session();
-      if (session_fresh_) request_save(false, MsgType::param_save, 0);
-    }
+    // A new boot: its session is stored (the same values, the boot count raised) before it
+    // takes a command, so that nothing signed in an earlier boot is obeyed in this one.
+    if (keys_.resume_loaded()) request_save(false, MsgType::param_save, 0);
   } else {
     count(kParamLoadFailures);
   }
@@ -787,7 +755,7 @@ ImageLoad Firmware::load_params(const std::uint8_t* image, std::size_t n) noexce
 
 void Firmware::no_params(ImageLoad why) noexcept {
   params_.load_defaults(why);
-  key_ = KeyRecord{};
+  keys_.forget();
   count(kParamLoadFailures);
   adopt_param_values();
 }
@@ -795,8 +763,7 @@ void Firmware::no_params(ImageLoad why) noexcept {
 const std::uint8_t* Firmware::save_request(std::size_t& n) const noexcept { return save_.image(n); }
 
 void Firmware::request_save(bool answer, MsgType command, std::uint16_t command_seq) noexcept {
-  key_.stamp_high_water = auth_.high_water();
-  save_.request(params_.store(), key_, params_.seq() + 1U, answer, command, command_seq);
+  save_.request(params_.store(), keys_.record_to_save(), params_.seq() + 1U, answer, command, command_seq);
 }
 
 void Firmware::save_done(bool ok) noexcept {
@@ -805,7 +772,7 @@ void Firmware::save_done(bool ok) noexcept {
   if (ok) {
     params_.saved(done.seq);
     // Every image holds the key record as it is now: this boot's count among it.
-    if (key_.present && session_fresh_) auth_.session_stored();
+    keys_.saved();
   }
   if (cal_saving_ && !ok) cal_routine_.mark(CalReason::storage_failed);
   cal_saving_ = false;

@@ -46,6 +46,7 @@
 #include "runtime/calibration_routine.hpp"
 #include "runtime/command_check.hpp"
 #include "runtime/faults.hpp"
+#include "runtime/key_service.hpp"
 #include "runtime/link_watchdog.hpp"
 #include "runtime/mailbox.hpp"
 #include "runtime/param_service.hpp"
@@ -125,23 +126,23 @@ class Firmware {
   // outgoing buffer were dropped whole and counted (telemetry_dropped).
   std::size_t take_link_bytes(std::uint8_t* out, std::size_t size) noexcept;
 
-  // ---- who may command it (protocol/signed_command.hpp) ----
+  // ---- who may command it (runtime/key_service.hpp, protocol/signed_command.hpp) ----
   // A lab flag, set by the shell before the first tick: accept unsigned commands (and
   // verify no signature). Telemetry reports it.
-  void set_insecure(bool on) noexcept { insecure_ = on; }
-  bool insecure() const noexcept { return insecure_; }
+  void set_insecure(bool on) noexcept { keys_.set_insecure(on); }
+  bool insecure() const noexcept { return keys_.insecure(); }
   // The local provisioning step (a serial console, a local socket, an offline tool; never
   // the link): the platform's signing key, and a random salt (a fresh one at every
   // provisioning: the boot sessions derive from it). Requests a save of the store, which the
   // shell writes like any other (save_request); no link reply is sent for it.
   void provision_key(std::uint8_t key_id, const std::uint8_t (&key)[protocol::kKeySize], std::uint64_t salt) noexcept;
-  bool has_key() const noexcept { return key_.present; }
+  bool has_key() const noexcept { return keys_.has_key(); }
   // This boot's session (protocol/signed_command.hpp; 0 without a key), which every reply
   // carries, and whether the store holds it yet: until then every signed command is
   // session_unsaved.
-  std::uint32_t session() const noexcept { return auth_.session(); }
-  bool session_stored() const noexcept { return auth_.session_is_stored(); }
-  std::uint32_t boots() const noexcept { return key_.boots; }
+  std::uint32_t session() const noexcept { return keys_.session(); }
+  bool session_stored() const noexcept { return keys_.session_stored(); }
+  std::uint32_t boots() const noexcept { return keys_.boots(); }
   // A shell whose link is a local line (a serial cable, not a network) sets this before the
   // first tick: the link's provision_key message is then taken, unsigned, while the platform
   // has no key, and answered once the store holds it. Elsewhere it is refused (not_local).
@@ -151,7 +152,7 @@ class Firmware {
   // another boot's session, or this boot's session not yet stored) is then kept for that
   // sender (take_sender_answer) instead of going to the peer that receives telemetry, which
   // after a restart is nobody, and is never a sender that has not proved it holds the key.
-  void set_sender_answers(bool on) noexcept { sender_answers_ = on; }
+  void set_sender_answers(bool on) noexcept { keys_.set_sender_answers(on); }
   // The framed answer kept for the sender of the bytes last given to on_link_bytes (0 bytes:
   // none), taken once.
   std::size_t take_sender_answer(std::uint8_t* out, std::size_t size) noexcept;
@@ -283,9 +284,6 @@ class Firmware {
   // `answer`: a command waits for the save (its type and seq), answered by save_done.
   void request_save(bool answer, protocol::MsgType command, std::uint16_t command_seq) noexcept;
   void provision_from_link(const protocol::Command& c) noexcept;
-  void set_key(std::uint8_t key_id, const std::uint8_t (&key)[protocol::kKeySize], std::uint64_t salt) noexcept;
-  // The boot count raised and the session derived from it (not yet stored).
-  void open_session() noexcept;
   std::uint8_t mode_bit() const noexcept { return static_cast<std::uint8_t>(1U << static_cast<unsigned>(mode())); }
   void send(const std::uint8_t* payload, std::size_t n) noexcept;
 
@@ -359,13 +357,7 @@ class Firmware {
   TaskStats slow_stats_;
   TimingHistogram slow_run_;
   const TimingHistogram* tick_lateness_ = nullptr;
-  KeyRecord key_;
-  protocol::CommandAuthenticator auth_;
-  bool session_fresh_ = false;  // the boot count could be raised: a stored session may open
-  bool sender_answers_ = false;
-  std::uint8_t sender_answer_[32] = {};  // one framed reply (12 bytes before framing)
-  std::size_t sender_answer_len_ = 0;
-  bool insecure_ = false;
+  KeyService keys_;
   std::uint32_t accepted_commands_ = 0;
   LinkWatchdog link_watch_;
   CalibrationRoutine cal_routine_;
