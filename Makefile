@@ -37,12 +37,15 @@ all: test
 deps:
 	@bash toolchain/deps.sh
 
+# The operator-only build is configured and built with the simulator's packages hidden
+# (tools/without_simulator.sh): what it proves is that a lab PC needs none of them.
+HIDE_SIMULATOR_station := bash tools/without_simulator.sh
 # Configuring again is cheap when nothing changed; it keeps presets and cache in step.
 $(addprefix build-,$(TEST_PRESETS)): build-%: deps
 	@echo "== build $*"
-	@cmake --preset $* --log-level=WARNING > build-$*.log 2>&1 || { cat build-$*.log; rm -f build-$*.log; exit 1; }
+	@$(HIDE_SIMULATOR_$*) cmake --preset $* --log-level=WARNING > build-$*.log 2>&1 || { cat build-$*.log; rm -f build-$*.log; exit 1; }
 	@rm -f build-$*.log
-	@cmake --build --preset $* -j $(JOBS)
+	@$(HIDE_SIMULATOR_$*) cmake --build --preset $* -j $(JOBS)
 
 # The main job: the paper's step scenario in closed loop with the ODE plant (default
 # profile), its figures next to the paper's, and the plots in out/step/. Debian's python3
