@@ -156,6 +156,7 @@ docs: build-host
 	build/host/bin/stewart_docs faults > docs/faults.md
 	build/host/bin/stewart_docs parameters > docs/parameters.md
 	build/host/bin/stewart_docs protocol docs/protocol.md > build/protocol.md && mv build/protocol.md docs/protocol.md
+	build/host/bin/stewart_docs controllers docs/controllers.md > build/controllers.md && mv build/controllers.md docs/controllers.md
 	@echo "docs: review with git diff docs before committing"
 
 # The README's screenshot of the browser HMI, from the twin (tools/node/hmi_docs_shot.mjs).

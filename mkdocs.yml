@@ -37,6 +37,7 @@ nav:
       - Architecture: architecture.md
       - Hardware: hardware.md
       - Model, control and estimation: model.md
+      - Controllers: controllers.md
       - Protocol: protocol.md
       - Fixed point: fixedpoint.md
       - Faults: faults.md

@@ -28,7 +28,7 @@
   F(rate, "m/s and Euler rates rad/s")   \
   F(accel, "the rates' derivatives")
 #define STEWART_BODY_RUN_SCENARIO(F) F(scenario, "0 hold, 1 step, 2 sine, 3 sine-paper")
-#define STEWART_BODY_SELECT_CONTROLLER(F) F(controller, "0 fl-lqr, 1 kinematic")
+#define STEWART_BODY_SELECT_CONTROLLER(F) F(controller, "a controller id, as controllers.md lists them")
 #define STEWART_BODY_PARAM_LIST(F)     \
   F(param_first, "index in the table") \
   F(param_count, "1-6")
@@ -55,7 +55,7 @@
 #define STEWART_BODY_TELEMETRY(F)                                                                                     \
   F(time_ms, "since boot, in ticks")                                                                                  \
   F(mode, "0 boot, 1 init, 2 idle, 3 run, 4 fault, 5 calibrate")                                                      \
-  F(controller, "0 fl-lqr, 1 kinematic")                                                                              \
+  F(controller, "a controller id, as controllers.md lists them")                                                      \
   F(scenario, "0 hold, 1 step, 2 sine, 3 sine-paper, 4 stream")                                                       \
   F(faults, "fault bits, faults.md")                                                                                  \
   F(estimate, "the estimated state: pose in m and rad, then its rates")                                               \

@@ -47,7 +47,6 @@ enum class NackReason : std::uint8_t {
 const char* to_string(NackReason r) noexcept;
 
 enum class ScenarioId : std::uint8_t { hold = 0, step = 1, sine = 2, sine_paper = 3, stream = 4 };
-enum class ControllerId : std::uint8_t { fl_lqr = 0, kinematic = 1 };
 
 struct Command {
   MsgType type;

@@ -56,10 +56,9 @@ static_assert(protocol::kParamPageSize <= protocol::kLinkMaxPayload, "a paramete
 
 Firmware::Firmware(const params::Profile& profile, const Clock& clock) noexcept
     : clock_(clock), fast_state_(fastloop::initial_fast_state()), profile_(profile), params_(profile),
-      dynamics_(model::make_dynamics_model(profile)),
-      fl_lqr_(control::make_fl_lqr_config(profile, control::design_lqr(profile).K)),
-      actuator_map_(control::make_actuator_map(profile)), limits_(make_command_limits(profile)),
-      leg_min_m_(profile.geometry.leg_min_m), dt_s_(profile.dt_s), ekf_(ekf_config()) {
+      dynamics_(model::make_dynamics_model(profile)), actuator_map_(control::make_actuator_map(profile)),
+      limits_(make_command_limits(profile)), leg_min_m_(profile.geometry.leg_min_m), dt_s_(profile.dt_s),
+      ekf_(ekf_config()), controllers_(profile) {
   fast_state_.tune = fastloop::tuning_of(fastloop::make_fast_config(params_.values().fast));
   generator_.start(control::Scenario::hold, model::home_pose(profile.geometry));
   reference_ = generator_.sample(0.0);
@@ -250,44 +249,25 @@ void Firmware::step_estimator(const LegSample& legs) noexcept {
 void Firmware::step_controller(std::uint32_t due_tick) noexcept {
   const Mode m = mode();
   const model::Vec12& xi = ekf_.state();
-  if (m != Mode::run || !ekf_.initialised()) {
-    // Not tracking: the reference is wherever the estimate is, at rest, and so is the
-    // commanded state when tracking starts.
-    control::reset_command(command_, xi);
-    kinematic_target_ = last_legs_m_;
+  const bool tracking = m == Mode::run && ekf_.initialised();
+  const double t = tracking ? static_cast<double>(due_tick - reference_start_tick_) * kTick_s : 0.0;
+  if (tracking) reference_ = generator_.sample(t);
+  const control::ControlInputs in{
+      xi,           ekf_.covariance(), reference_,    control::ReferencePreview(generator_, t),
+      last_legs_m_, dynamics_,         actuator_map_, dt_s_};
+  if (!tracking) {
+    // Not tracking: the reference is wherever the estimate is, at rest, and every
+    // controller follows, so that tracking starts from there.
+    controllers_.follow(in);
     reference_ = control::Reference{due_tick * kTick_s, xi.head<6>(), model::Vec6::Zero(), model::Vec6::Zero()};
     accel_cmd_.setZero();
     force_n_.setZero();
     return;
   }
-  const double t = static_cast<double>(due_tick - reference_start_tick_) * kTick_s;
-  reference_ = generator_.sample(t);
   control::LegCommand cmd{};
-  if (controller_ == protocol::ControllerId::fl_lqr) {
-    model::Legs legs;
-    model::inverse_kinematics(dynamics_.geometry, xi.head<6>(), legs);
-    const control::ForceCommand f = control::fl_lqr(fl_lqr_, dynamics_, xi, reference_, legs);
-    hook(kHookControlComputed);
-    // Nothing posted: the fast loop holds its last target and, if this persists, its
-    // stale-setpoint watchdog faults.
-    if (!f.valid) return;
-    force_n_ = f.force_n;
-    accel_cmd_ = f.accel_cmd;
-    if (control::update_hold(actuator_map_, command_, xi, reference_)) {
-      // At rest on the reference: no rate and no force feed-forward, so the legs may stop.
-      accel_cmd_.setZero();
-      force_n_.setZero();
-      cmd = control::legs_for_pose(actuator_map_, command_.q, command_.qdot, model::Vec6::Zero());
-    } else {
-      cmd = control::legs_for_command(actuator_map_, command_, xi, f.accel_cmd, f.force_n);
-    }
-  } else {
-    const control::Reference next = generator_.sample(t + dt_s_);
-    hook(kHookControlComputed);
-    cmd = control::kinematic_baseline(actuator_map_, next.q, next.qdot, kinematic_target_);
-    accel_cmd_ = reference_.qddot;
-    force_n_.setZero();
-  }
+  control::ControlOutputs out{cmd, accel_cmd_, force_n_};
+  controllers_.step(controller_, in, out);
+  hook(kHookControlComputed);
   if (!cmd.valid) return;
   fastloop::Setpoint sp{};
   for (int i = 0; i < fastloop::kChannels; ++i) {
@@ -598,7 +578,7 @@ void Firmware::provision_from_link(const protocol::Command& c) noexcept {
 void Firmware::start_reference(control::Scenario s, const model::Vec6& hold_pose) noexcept {
   generator_.start(s, hold_pose);
   scenario_ = scenario_id(s);
-  control::reset_command(command_, ekf_.state());
+  controllers_.restart(ekf_.state());
   reference_start_tick_ = tick_count();
 }
 
@@ -683,10 +663,8 @@ NackReason Firmware::execute_command(const protocol::Command& c) noexcept {
     }
     case MsgType::select_controller:
       if (m != Mode::idle && m != Mode::init) return NackReason::wrong_mode;
-      if (c.controller > static_cast<std::uint8_t>(protocol::ControllerId::kinematic)) {
-        return NackReason::bad_argument;
-      }
-      controller_ = static_cast<protocol::ControllerId>(c.controller);
+      if (!control::is_controller(c.controller)) return NackReason::bad_argument;
+      controller_ = static_cast<control::ControllerId>(c.controller);
       return NackReason::none;
     case MsgType::clear_fault: {
       const std::uint32_t f = faults();

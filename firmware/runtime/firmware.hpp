@@ -32,7 +32,7 @@
 #include <cstdint>
 
 #include "control/actuator_map.hpp"
-#include "control/fl_lqr.hpp"
+#include "control/controller_table.hpp"
 #include "control/reference.hpp"
 #include "estimation/ekf.hpp"
 #include "fastloop/fast_loop.hpp"
@@ -193,7 +193,8 @@ class Firmware {
   const estimation::Ekf& ekf() const noexcept { return ekf_; }
   const control::Reference& reference() const noexcept { return reference_; }
   const control::ReferenceGenerator& generator() const noexcept { return generator_; }
-  protocol::ControllerId controller() const noexcept { return controller_; }
+  control::ControllerId controller() const noexcept { return controller_; }
+  const control::ControllerBank& controllers() const noexcept { return controllers_; }
   const model::Vec6& force_n() const noexcept { return force_n_; }
   std::uint32_t setpoints_posted() const noexcept { return setpoint_box_.sequence(); }
   const fastloop::FastOutputs& last_fast_outputs() const noexcept { return fast_out_; }
@@ -206,7 +207,7 @@ class Firmware {
     kHookLegsTaken = 1,        // the sample taken, before the estimator
     kHookEstimated = 2,        // after the estimator, before the link watch and the controller
     kHookEkfPredicted = 3,     // between the EKF's predict and update
-    kHookControlComputed = 4,  // the controller's command computed, before the actuator map
+    kHookControlComputed = 4,  // the controller has stepped, before its legs become the setpoint
     kHookControlled = 5,       // the setpoint posted, before the telemetry
     kHookTelemetrySent = 6,    // telemetry (and timing) queued, before the step's own timing
     kHookStepTimed = 7,        // the step's time recorded, the last point
@@ -323,7 +324,6 @@ class Firmware {
   const params::Profile& profile_;
   ParamService params_;
   model::DynamicsModel dynamics_;
-  control::FlLqrConfig fl_lqr_;
   control::ActuatorMap actuator_map_;
   CommandLimits limits_;
   double leg_min_m_;
@@ -333,12 +333,11 @@ class Firmware {
   estimation::Ekf ekf_;
   control::ReferenceGenerator generator_;
   control::Reference reference_{};
-  protocol::ControllerId controller_ = protocol::ControllerId::fl_lqr;
+  control::ControllerId controller_ = control::ControllerId::fl_lqr;
   protocol::ScenarioId scenario_ = protocol::ScenarioId::hold;
   std::uint32_t reference_start_tick_ = 0;
-  control::CommandState command_;
-  model::Vec6 kinematic_target_ = model::Vec6::Zero();  // last leg targets of the baseline
-  model::Vec6 accel_cmd_ = model::Vec6::Zero();
+  control::ControllerBank controllers_;
+  model::Vec6 accel_cmd_ = model::Vec6::Zero();  // the controller's, for the EKF and telemetry
   model::Vec6 force_n_ = model::Vec6::Zero();
   model::Vec6 last_legs_m_ = model::Vec6::Zero();
   std::uint32_t legs_seq_seen_ = 0;

@@ -2,7 +2,7 @@
 //
 //   stewart_sim [--scenario step|sine|sine-paper|hold|random | --trajectory FILE.csv]
 //               [--trajectory-out FILE.csv]
-//               [--duration S] [--seed N] [--controller fl-lqr|kinematic]
+//               [--duration S] [--seed N] [--controller NAME]
 //               [--profile paper|default] [--payload-mass KG --payload-offset X,Y,Z]
 //               [--faults SPEC] [--ideal LIST] [--pot-error off|on|CODES,FRACTION] [--calibrate]
 //               [--noise-scale K] [--backlash M] [--friction N] [--plant fast|reference]
@@ -58,6 +58,7 @@
 
 #include "cli/cli_conventions.hpp"
 #include "cli/parse_number.hpp"
+#include "link/telemetry_view.hpp"
 #include "runtime/command_check.hpp"
 #include "scenarios/random_trajectory.hpp"
 #include "sil/fault_spec.hpp"
@@ -150,7 +151,8 @@ int main(int argc, char** argv) {
   app.add_option("--trajectory-out", trajectory_out, "--scenario random: also write its trajectory to this file");
   app.add_option("--duration", duration, "seconds (default: the scenario's own length)");
   app.add_option("--seed", seed, "the run's seed")->capture_default_str();
-  app.add_option("--controller", controller, "fl-lqr or kinematic")->capture_default_str();
+  const std::string controllers = station::controller_names();
+  app.add_option("--controller", controller, controllers)->capture_default_str();
   app.add_option("--profile", profile, "paper or default")->capture_default_str();
   app.add_option("--payload-mass", payload_mass, "a payload, 0..5 kg");
   app.add_option("--payload-offset", payload_offset, "its centre of mass X,Y,Z in m (|each| <= 0.5)");
@@ -227,8 +229,9 @@ int main(int argc, char** argv) {
   }
   if (seed < 0) return fail("--seed wants a non-negative integer");
   c.seed = static_cast<std::uint64_t>(seed);
-  if (controller != "fl-lqr" && controller != "kinematic") return fail("--controller is fl-lqr or kinematic");
-  c.kinematic = controller == "kinematic";
+  if (!control::parse_controller(controller.c_str(), c.controller)) {
+    return fail("unknown controller '" + controller + "' (" + station::controller_names() + ")");
+  }
   c.profile = params::find_profile(profile.c_str());
   if (c.profile == nullptr) return fail("unknown profile '" + profile + "' (paper or default)");
   if (random) {

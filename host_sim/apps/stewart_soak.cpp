@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
         c.scenario = scenarios[rng() % 3];
         c.duration_s = run_s;
         c.seed = rng();
-        c.kinematic = rng() % 4 == 0;
+        c.controller = rng() % 4 == 0 ? control::ControllerId::kinematic : control::ControllerId::fl_lqr;
         if (faults) c.faults.push_back(random_fault(rng, run_s));
         const sim::SilResult r = sim::run_sil(c);
 

@@ -74,9 +74,10 @@ OperatorScript::Next OperatorScript::before_start(std::uint64_t k, double t, run
   }
   if (approach_end_ == 0U && mode == runtime::Mode::idle) {
     r.boot_s = t;
-    if (c_.kinematic) {
+    // The firmware boots with FL-LQR; any other is selected, as an operator would.
+    if (c_.controller != control::ControllerId::fl_lqr) {
       protocol::Command sel = protocol::make_command(protocol::MsgType::select_controller);
-      sel.controller = static_cast<std::uint8_t>(protocol::ControllerId::kinematic);
+      sel.controller = static_cast<std::uint8_t>(c_.controller);
       dev.send_command(sel);
     }
     send(dev, protocol::MsgType::arm);

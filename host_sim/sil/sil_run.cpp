@@ -259,7 +259,7 @@ std::string summary_json(const SilConfig& c, const SilResult& r) {
   j["scenario"] = !c.trajectory_text.empty()  ? c.trajectory_name
                   : c.trajectory_file.empty() ? std::string(control::to_string(c.scenario))
                                               : c.trajectory_file;
-  j["controller"] = c.kinematic ? "kinematic" : "fl-lqr";
+  j["controller"] = control::controller_name(c.controller);
   j["profile"] = c.profile->name;
   j["seed"] = c.seed;
   j["target"] = c.pil_image.empty() ? "sil" : "pil";

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "control/controller_table.hpp"
 #include "control/reference.hpp"
 #include "params/profile.hpp"
 #include "plant/ode_plant.hpp"
@@ -27,7 +28,7 @@ struct SilConfig {
   std::string trajectory_name;
   double duration_s = 0.0;  // 0: the scenario's own length (hold: 10 s)
   std::uint64_t seed = 1;
-  bool kinematic = false;  // the kinematic baseline instead of FL-LQR
+  control::ControllerId controller = control::ControllerId::fl_lqr;  // control/controller_table.hpp
   const params::Profile* profile = &params::kDefault;
   Payload payload;
   PlantParams plant = kPlantParams;

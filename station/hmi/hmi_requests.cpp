@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "link/telemetry_view.hpp"
+
 namespace stewart::hmi {
 
 using json = nlohmann::json;
@@ -193,12 +195,8 @@ bool parse_request(const std::string& body, Request& out, std::string& error) {
     case Op::select_controller: {
       std::string c;
       if (!text(j, "controller", c, 20, error)) return false;
-      if (c == "fl-lqr") {
-        out.controller = protocol::ControllerId::fl_lqr;
-      } else if (c == "kinematic") {
-        out.controller = protocol::ControllerId::kinematic;
-      } else {
-        error = "unknown controller '" + c + "' (fl-lqr or kinematic)";
+      if (!control::parse_controller(c.c_str(), out.controller)) {
+        error = "unknown controller '" + c + "' (" + station::controller_names() + ")";
         return false;
       }
       return true;

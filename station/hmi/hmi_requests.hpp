@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "control/controller_table.hpp"
 #include "control/reference.hpp"
 #include "model/types.hpp"
 #include "protocol/link_messages.hpp"
@@ -56,7 +57,7 @@ struct Request {
   model::Vec6 pose = model::Vec6::Zero();
   double duration_s = 0, smoothing = 0, value = 0, speed = 1;
   control::Scenario scenario = control::Scenario::hold;
-  protocol::ControllerId controller = protocol::ControllerId::fl_lqr;
+  control::ControllerId controller = control::ControllerId::fl_lqr;
   std::string name, csv, file;
   nlohmann::ordered_json backup;
 };

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "control/controller_table.hpp"
 #include "control/reference.hpp"
 #include "model/geometry.hpp"
 #include "model/kinematics.hpp"
@@ -65,7 +66,11 @@ json protocol_tables_json() {
     scenarios.push_back({{"name", control::to_string(s)}, {"duration_s", std::isfinite(d) ? json(d) : json()}});
   }
   t["scenarios"] = scenarios;
-  t["controllers"] = json::array({"fl-lqr", "kinematic"});
+  json controllers = json::array();
+  for (const control::ControllerInfo& c : control::kControllerTable) {
+    controllers.push_back({{"id", static_cast<int>(c.id)}, {"name", c.name}, {"about", c.about}});
+  }
+  t["controllers"] = controllers;
   t["cal_phases"] = names<runtime::CalPhase>(0, static_cast<int>(runtime::CalPhase::aborted));
   t["cal_reasons"] = names<runtime::CalReason>(0, static_cast<int>(runtime::CalReason::storage_failed));
   t["cal_results"] = names<runtime::CalLegResult>(0, static_cast<int>(runtime::CalLegResult::span));

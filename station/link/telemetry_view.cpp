@@ -63,6 +63,18 @@ const char* scenario_name(std::uint8_t scenario) {
   return runtime::scenario_from_id(scenario, s) ? control::to_string(s) : "unknown";
 }
 
+const char* controller_name(std::uint8_t controller) {
+  const control::ControllerInfo* c = control::controller_info(controller);
+  return c != nullptr ? c->name : "unknown";
+}
+
+std::string controller_names() {
+  std::string all;
+  for (const control::ControllerInfo& c : control::kControllerTable)
+    all += (all.empty() ? "" : ", ") + std::string(c.name);
+  return all;
+}
+
 nlohmann::ordered_json fault_names(std::uint32_t bits) {
   nlohmann::ordered_json a = nlohmann::ordered_json::array();
   for (std::uint32_t bit = 0; bit < 32; ++bit) {
@@ -78,8 +90,7 @@ nlohmann::ordered_json telemetry_json(const protocol::Telemetry& t) {
   j["seq"] = t.seq;
   j["time_ms"] = t.time_ms;
   j["mode"] = mode_name(t.mode);
-  j["controller"] =
-      t.controller == static_cast<std::uint8_t>(protocol::ControllerId::kinematic) ? "kinematic" : "fl-lqr";
+  j["controller"] = controller_name(t.controller);
   j["scenario"] = scenario_name(t.scenario);
   j["faults"] = fault_names(t.faults);
   j["pose"] = floats(t.estimate, 6);           // x y z m, roll pitch yaw rad
@@ -132,7 +143,7 @@ nlohmann::ordered_json command_json(const protocol::Command& c) {
       j["accel"] = floats(c.accel, 6);
       break;
     case MsgType::run_scenario: j["scenario"] = scenario_name(c.scenario); break;
-    case MsgType::select_controller: j["controller"] = c.controller == 1 ? "kinematic" : "fl-lqr"; break;
+    case MsgType::select_controller: j["controller"] = controller_name(c.controller); break;
     case MsgType::param_list:
       j["first"] = c.param_first;
       j["count"] = c.param_count;
@@ -299,9 +310,8 @@ std::string status_text(const LinkSession& s, const StatusView& v) {
   const protocol::Telemetry& t = s.telemetry();
   const bool faulted = t.mode == static_cast<std::uint8_t>(runtime::Mode::fault);
   appendf(o, "%smode%s      %s%s%s  controller %s  scenario %s  time %.3f s  key %s%s\n", bold, off,
-          faulted ? red : green, mode_name(t.mode), off,
-          t.controller == static_cast<std::uint8_t>(protocol::ControllerId::kinematic) ? "kinematic" : "fl-lqr",
-          scenario_name(t.scenario), t.time_ms * 1e-3, (t.link_flags & protocol::kLinkFlagKey) != 0 ? "yes" : "NONE",
+          faulted ? red : green, mode_name(t.mode), off, controller_name(t.controller), scenario_name(t.scenario),
+          t.time_ms * 1e-3, (t.link_flags & protocol::kLinkFlagKey) != 0 ? "yes" : "NONE",
           (t.link_flags & protocol::kLinkFlagInsecure) != 0 ? "  INSECURE" : "");
   if ((t.link_flags & protocol::kLinkFlagStopping) != 0) {
     appendf(o, "          %slink-loss stop under way%s\n", yellow, off);

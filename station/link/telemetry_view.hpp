@@ -67,5 +67,9 @@ std::string status_text(const LinkSession& s, const StatusView& v);
 // Words for telemetry's enums.
 const char* mode_name(std::uint8_t mode);
 const char* scenario_name(std::uint8_t scenario);
+// The controller's name from the firmware's table (control/controller_table.hpp).
+const char* controller_name(std::uint8_t controller);
+// Every controller's name, in the table's order, joined by ", " (for help and errors).
+std::string controller_names();
 
 }  // namespace stewart::station

@@ -126,6 +126,8 @@ int verb_goto(const Options& o, const std::vector<double>& pose_in, double time_
 int verb_run(const Options& o, const std::string& name, double for_s);
 int verb_stream(const Options& o, const std::string& file, double smoothing);
 int verb_calibrate(const Options& o, bool save);
+// Without a name: the controllers this stewartctl knows; with one: select it (IDLE only).
+int verb_controller(const Options& o, const std::string& name);
 // verbs_param.cpp
 int verb_param_list(const Options& o, bool modified_only);
 int verb_param_get(const Options& o, const std::string& name);

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "link/key_store.hpp"
+#include "link/telemetry_view.hpp"
 #include "stewartctl/ctl.hpp"
 
 using namespace stewart;
@@ -70,6 +71,9 @@ int main(int argc, char** argv) {
   go->add_option("pose", pose, "X Y Z ROLL PITCH YAW")->expected(6)->required()->allow_extra_args(false);
   go->add_option("--time", goto_time, "seconds for the move")->capture_default_str();
   go->add_flag("--rad", radians, "the angles are in radians");
+  std::string controller_name;
+  auto* controller = app.add_subcommand("controller", "the firmware's controllers, or select one by name (IDLE only)");
+  controller->add_option("name", controller_name, station::controller_names());
   std::string scenario;
   auto* run = app.add_subcommand("run", "run a built-in scenario: hold, step, sine, sine-paper");
   run->add_option("scenario", scenario, "the scenario")->required();
@@ -157,6 +161,7 @@ int main(int argc, char** argv) {
     if (*hold) return verb_simple(o, MsgType::hold, "hold");
     if (*clear) return verb_simple(o, MsgType::clear_fault, "clear");
     if (*go) return verb_goto(o, pose, goto_time, radians);
+    if (*controller) return verb_controller(o, controller_name);
     if (*run) return verb_run(o, scenario, run_for);
     if (*stream) return verb_stream(o, stream_file, smoothing);
     if (*calibrate) return verb_calibrate(o, !no_save);

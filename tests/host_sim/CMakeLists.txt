@@ -108,11 +108,17 @@ add_test(NAME ${STEWART_TEST_PREFIX}.docs_parameters_current
          COMMAND sh -c "$<TARGET_FILE:stewart_docs> parameters > parameters.md && ${CMAKE_COMMAND} -E compare_files parameters.md ${PROJECT_SOURCE_DIR}/docs/parameters.md || { echo 'docs/parameters.md is stale: run make docs'; exit 1; }")
 add_test(NAME ${STEWART_TEST_PREFIX}.docs_protocol_current
          COMMAND sh -c "$<TARGET_FILE:stewart_docs> protocol ${PROJECT_SOURCE_DIR}/docs/protocol.md > protocol.md && ${CMAKE_COMMAND} -E compare_files protocol.md ${PROJECT_SOURCE_DIR}/docs/protocol.md || { echo 'docs/protocol.md is stale: run make docs'; exit 1; }")
+add_test(NAME ${STEWART_TEST_PREFIX}.docs_controllers_current
+         COMMAND sh -c "$<TARGET_FILE:stewart_docs> controllers ${PROJECT_SOURCE_DIR}/docs/controllers.md > controllers.md && ${CMAKE_COMMAND} -E compare_files controllers.md ${PROJECT_SOURCE_DIR}/docs/controllers.md || { echo 'docs/controllers.md is stale: run make docs'; exit 1; }")
 # A page without the markers is refused, in words, and nothing is printed of it.
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/no_markers.md "# a page\n")
 add_test(NAME ${STEWART_TEST_PREFIX}.docs_protocol_needs_its_markers
          COMMAND $<TARGET_FILE:stewart_docs> protocol ${CMAKE_CURRENT_BINARY_DIR}/no_markers.md)
 set_tests_properties(${STEWART_TEST_PREFIX}.docs_protocol_needs_its_markers PROPERTIES
+                     PASS_REGULAR_EXPRESSION "must hold the lines")
+add_test(NAME ${STEWART_TEST_PREFIX}.docs_controllers_needs_its_markers
+         COMMAND $<TARGET_FILE:stewart_docs> controllers ${CMAKE_CURRENT_BINARY_DIR}/no_markers.md)
+set_tests_properties(${STEWART_TEST_PREFIX}.docs_controllers_needs_its_markers PROPERTIES
                      PASS_REGULAR_EXPRESSION "must hold the lines")
 
 # stewart_sim as a user calls it: the summary JSON last, plots from its output, clear errors.
@@ -168,6 +174,10 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/estimation_budget_e2e.py ${_s} ${CMAKE_CURRENT_BINARY_DIR}/estimation_budget_e2e)
   set_tests_properties(${STEWART_TEST_PREFIX}.estimation_budget_e2e PROPERTIES PROCESSORS 2)
 endif()
+# The campaign tool reads the controllers' names from the firmware's table, as compiled.
+add_test(NAME ${STEWART_TEST_PREFIX}.campaign_controllers_are_the_tables
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign_controllers.py ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:stewart_docs>)
 
 # Ten simulated minutes of random scenarios with random faults over two workers.
 add_test(NAME ${STEWART_TEST_PREFIX}.soak_10_minutes

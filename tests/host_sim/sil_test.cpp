@@ -241,7 +241,7 @@ TEST(Sil, APayloadIsCarriedAndHeldStill) {
 
 TEST(Sil, KinematicBaselineRunsToo) {
   SilConfig c = short_step(6.0);
-  c.kinematic = true;
+  c.controller = control::ControllerId::kinematic;
   const SilResult r = run_sil(c);
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_EQ(r.faults_seen, 0U);

@@ -53,7 +53,7 @@ TEST(BootSession, EveryCommandTypeRecordedBeforeARestartIsRefusedAfterIt) {
   a.fw.save_done(true);
   a.run_ms(20);
   protocol::Command sel = protocol::make_command(MsgType::select_controller);
-  sel.controller = static_cast<std::uint8_t>(protocol::ControllerId::kinematic);
+  sel.controller = static_cast<std::uint8_t>(control::ControllerId::kinematic);
   tape.push_back(record(a, sel));
   tape.push_back(record(a, protocol::make_command(MsgType::select_controller)));  // back to FL-LQR
   protocol::Command set = protocol::make_command(MsgType::param_set);

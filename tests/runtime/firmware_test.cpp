@@ -103,7 +103,7 @@ TEST(Firmware, KinematicBaselineTracksToo) {
   auto b = std::make_unique<FwBench>();
   ASSERT_TRUE(b->boot_to_idle());
   protocol::Command sel = protocol::make_command(MsgType::select_controller);
-  sel.controller = static_cast<std::uint8_t>(protocol::ControllerId::kinematic);
+  sel.controller = static_cast<std::uint8_t>(control::ControllerId::kinematic);
   ASSERT_EQ(b->command(sel).type, MsgType::ack);
   ASSERT_EQ(b->command(protocol::make_command(MsgType::arm)).type, MsgType::ack);
   const model::Vec6 target = test::make_pose(-0.01, 0.01, 0.33, -0.02, 0.02, -0.03);

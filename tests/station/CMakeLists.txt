@@ -39,6 +39,9 @@ add_test(NAME ${STEWART_TEST_PREFIX}.stewartctl_key_generate
          COMMAND sh -c "rm -rf \"$1\" && XDG_CONFIG_HOME=\"$1\" \"$2\" key generate --json && test \"$(stat -c %a \"$1/stewart/key\")\" = 600 && ! XDG_CONFIG_HOME=\"$1\" \"$2\" key generate"
                  sh ${CMAKE_CURRENT_BINARY_DIR}/key_generate $<TARGET_FILE:stewartctl>)
 set_tests_properties(${STEWART_TEST_PREFIX}.stewartctl_key_generate PROPERTIES PASS_REGULAR_EXPRESSION "\"key_file\":")
+add_test(NAME ${STEWART_TEST_PREFIX}.stewartctl_controller_list COMMAND stewartctl --json controller)
+set_tests_properties(${STEWART_TEST_PREFIX}.stewartctl_controller_list PROPERTIES
+                     PASS_REGULAR_EXPRESSION "\"id\":0,\"name\":\"fl-lqr\".*\"id\":1,\"name\":\"kinematic\"")
 
 # The build itself: the operator's side configured without the simulator's packages.
 if(STEWART_STATION_ONLY)

@@ -106,7 +106,7 @@ TEST(HmiRequests, TheGoodOnesWithTheirFields) {
   EXPECT_EQ(parse_ok(R"({"op":"arm","confirmed":true})").op, Op::arm);
   EXPECT_EQ(parse_ok(R"({"op":"run","scenario":"sine-paper"})").scenario, control::Scenario::sine_paper);
   EXPECT_EQ(parse_ok(R"({"op":"select_controller","controller":"kinematic"})").controller,
-            protocol::ControllerId::kinematic);
+            control::ControllerId::kinematic);
   r = parse_ok(R"({"op":"param_set","name":"tracking_error_limit_m","value":0.02})");
   EXPECT_EQ(r.name, "tracking_error_limit_m");
   EXPECT_DOUBLE_EQ(r.value, 0.02);
@@ -145,7 +145,7 @@ TEST(HmiRequests, BadOnesAreRefusedInWords) {
   EXPECT_NE(parse_error(R"({"op":"param_set","name":"x","id":"seven","value":1})").find("'id'"), std::string::npos);
   EXPECT_NE(parse_error(R"({"op":"run","scenario":"stream"})").find("unknown scenario"), std::string::npos);
   EXPECT_NE(parse_error(R"({"op":"run","scenario":"dance"})").find("unknown scenario"), std::string::npos);
-  EXPECT_NE(parse_error(R"({"op":"select_controller","controller":"pid"})").find("fl-lqr or kinematic"),
+  EXPECT_NE(parse_error(R"({"op":"select_controller","controller":"pid"})").find("fl-lqr, kinematic"),
             std::string::npos);
   EXPECT_NE(parse_error(R"({"op":"stream","csv":"t\n","smoothing":-1})").find(">= 0"), std::string::npos);
   EXPECT_NE(parse_error(R"({"op":"param_restore","backup":[1]})").find("'backup'"), std::string::npos);

@@ -113,6 +113,17 @@ try:
     check(rc == 2, "goto with three numbers: exit 2")
     rc, out, err = ctl("param", "set", "no_such_param", "1")
     check(rc == 2 and "no parameter" in err, "param set of an unknown name: exit 2")
+    rc, out, err = ctl("controller", "pid")
+    check(rc == 2 and "(fl-lqr, kinematic" in err, "controller of an unknown name: exit 2, names the known ones")
+
+    # The controller, by the table's name: telemetry reports it, and IDLE is where it changes.
+    rc, out, err = ctl("controller", "kinematic")
+    check(rc == 0, f"controller kinematic in IDLE: ack ({rc} {err[-200:]})")
+    rc, out, err = ctl("status")
+    check(out[-1]["telemetry"]["controller"] == "kinematic", "status: the kinematic baseline selected")
+    rc, out, err = ctl("controller", "fl-lqr")
+    rc, out, err = ctl("status")
+    check(rc == 0 and out[-1]["telemetry"]["controller"] == "fl-lqr", "status: FL-LQR selected again")
 
     rc, out, err = ctl("--yes", "calibrate", timeout=90)
     check(rc == 0 and out[-1]["result"] == "passed" and out[-1]["saved"] is True,

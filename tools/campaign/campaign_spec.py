@@ -9,7 +9,8 @@ Spec (tools/campaign/specs/default.toml is a commented example):
     duration_s                         a number or a distribution (seconds per run)
     [scenarios]                        weights: step, sine, sine-paper, hold, random (a smooth
                                        trajectory in six axes drawn from the run's seed)
-    [controllers]                      weights: fl-lqr, kinematic
+    [controllers]                      weights by name: the firmware's controller table
+                                       (firmware/control/controller_table.hpp)
     [platform]                         distributions, each drawn once per run:
         payload_mass_kg, payload_offset_m (each axis), pot_offset_codes, pot_span_error,
         noise_scale, backlash_m, friction_n; calibrate = "never" | "always" |
@@ -26,10 +27,27 @@ import hashlib
 import json
 import os
 import random
+import re
 import tomllib
 
 SCENARIOS = ("step", "sine", "sine-paper", "hold", "random")
-CONTROLLERS = ("fl-lqr", "kinematic")
+
+
+def controller_names(table_path=None):
+    """The controllers' names, in id order, from the firmware's one list of them
+    (`X(id, member, Class, "name", ...)` lines of STEWART_CONTROLLERS)."""
+    if table_path is None:
+        table_path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "firmware", "control",
+                                  "controller_table.hpp")
+    with open(table_path, encoding="utf-8") as f:
+        text = f.read()
+    rows = re.findall(r'^\s*X\(\s*(\d+)\s*,\s*\w+\s*,\s*\w+\s*,\s*"([^"]+)"', text, re.MULTILINE)
+    if not rows or [int(i) for i, _ in rows] != list(range(len(rows))):
+        raise RuntimeError(f"{table_path}: no controller list of ids 0, 1, 2, ... found")
+    return tuple(name for _, name in rows)
+
+
+CONTROLLERS = controller_names()
 FAULT_KINDS = ("imu_dropout", "imu_corrupt", "adc_spike", "open_pot", "stall", "slow_overrun", "link_garbage")
 CHANNEL_KINDS = ("adc_spike", "open_pot", "stall")
 # How long each kind lasts once injected (None: to the end), as stewart_soak injects them: a

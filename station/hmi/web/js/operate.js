@@ -37,7 +37,7 @@ export class Operate {
     });
     this.setPose(g.home);
     const sel = $('sel-controller');
-    sel.replaceChildren(...m.tables.controllers.map((c) => el('option', { value: c, text: c })));
+    sel.replaceChildren(...m.tables.controllers.map((c) => el('option', { value: c.name, text: c.name, title: c.about })));
     const sc = $('scenarios');
     sc.replaceChildren(...m.tables.scenarios.map((s) => el('button', {
       class: 'needs-control scenario', 'data-scenario': s.name,

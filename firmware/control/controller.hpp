@@ -1,0 +1,59 @@
+// The controller plug-in point: what the slow step gives a controller and what it returns.
+// Every controller of the table (controller_table.hpp) is a class with
+//
+//   explicit C(const params::Profile& p) noexcept;          its design, from the profile
+//   void follow(const ControlInputs& in) noexcept;           every step while not tracking
+//   void restart(const model::Vec12& state) noexcept;        a new reference starts
+//   void step(const ControlInputs& in, ControlOutputs& out) noexcept;   tracking (RUN)
+//
+// No heap, no exceptions, every loop bounded. The Firmware holds one instance of each, and
+// a controller's state lives in its instance: a second Firmware in the same process (the
+// soak's threads) has controllers of its own. The firmware checks what comes out (a leg
+// command that is not valid posts nothing: the fast loop holds its last target, and its
+// stale-setpoint watchdog faults if that persists), and the fast loop limits every leg.
+#pragma once
+
+#include "control/actuator_map.hpp"
+#include "control/reference.hpp"
+#include "model/dynamics.hpp"
+#include "model/types.hpp"
+
+namespace stewart::control {
+
+// The reference at later times than this step's, for a controller that looks ahead (the
+// kinematic baseline commands where the reference will be one period on).
+class ReferencePreview {
+ public:
+  ReferencePreview(ReferenceGenerator& generator, double t_s) noexcept : generator_(generator), t_s_(t_s) {}
+  Reference ahead(double dt_s) const noexcept { return generator_.sample(t_s_ + dt_s); }
+
+ private:
+  ReferenceGenerator& generator_;
+  double t_s_;
+};
+
+struct ControlInputs {
+  const model::Vec12& state;       // the estimate [q; qdot]: pose (m, rad) and Euler rates
+  const model::Mat12& covariance;  // the estimate's covariance
+  const Reference& reference;      // at this step's time, with rates and accelerations
+  ReferencePreview preview;        // the reference later on
+  const model::Vec6& legs_m;       // the legs measured in this step, joint to joint
+  const model::DynamicsModel& dynamics;
+  const ActuatorMap& actuators;  // geometry, stroke, speeds: pose to leg command
+  double dt_s;                   // the slow step's period
+};
+
+// Where a controller writes its command: references into the slow step's own storage, so
+// that nothing is copied on the way to the fast loop.
+struct ControlOutputs {
+  // For the fast loop: leg targets, rates and duty feed-forward. Invalid on entry; a
+  // controller that leaves it so posts nothing this step.
+  LegCommand& legs;
+  // For the estimator's prediction and for telemetry: the commanded Euler-rate acceleration
+  // and the leg forces. They hold the last step's values on entry: a controller that
+  // computes none this step leaves them.
+  model::Vec6& accel_cmd;
+  model::Vec6& force_n;
+};
+
+}  // namespace stewart::control
