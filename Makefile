@@ -82,13 +82,13 @@ bench-plant: build-host
 	@/usr/bin/python3 tools/plant_bench_ratio.py out/bench_plant.txt
 
 # Processor in the loop: the zynq-pil image in QEMU (-icount shift=0) in lockstep with the
-# plant, the paper's step scenario from boot (about 25 s); the summary JSON is the last line.
+# plant, the paper's step scenario from boot, once per controller of the firmware's table
+# (about a minute each), and each one's instruction counts against the budgets.
 PIL_OUT ?= out/pil
 pil: build-host build-zynq-pil
-	@mkdir -p $(PIL_OUT)
-	build/host/bin/stewart_sim --scenario step --pil build/zynq-pil/bin/stewart_fw_pil.elf --out $(PIL_OUT) --quiet > $(PIL_OUT)/stdout.txt
-	@/usr/bin/python3 tools/sim_table.py $(PIL_OUT)/summary.json
-	@tail -n 1 $(PIL_OUT)/stdout.txt
+	@/usr/bin/python3 tools/pil_budget.py --sim build/host/bin/stewart_sim \
+	   --image build/zynq-pil/bin/stewart_fw_pil.elf --out $(PIL_OUT)
+	@/usr/bin/python3 tools/sim_table.py $(PIL_OUT)/fl-lqr/summary.json
 
 flash-zynq: build-zynq
 	@bash tools/flash_zynq.sh

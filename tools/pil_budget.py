@@ -1,0 +1,62 @@
+#!/usr/bin/python3
+"""make pil: the step scenario on the zynq-pil image in QEMU, once per controller of the
+firmware's table, and each one's instruction counts against the budgets.
+
+    tools/pil_budget.py --sim build/host/bin/stewart_sim --image build/zynq-pil/bin/stewart_fw_pil.elf --out out/pil
+
+Each run's files go to OUT/<controller>/ (run.csv, run.mcap, summary.json, stdout.txt).
+The counts come from QEMU's private timer, one count per 10 instructions under -icount
+shift=0: a figure is good to 10 instructions, and the same image gives maxima up to three
+counts apart from run to run (docs/zynq.md). Exits 1 if a run fails or a count is over
+its budget.
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "campaign"))
+from campaign_spec import controller_names  # noqa: E402
+
+FAST_BUDGET = 2000  # instructions per 1 kHz tick (docs/zynq.md)
+SLOW_BUDGET = 150000  # instructions per 100 Hz slow step
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sim", required=True, help="the stewart_sim program")
+    ap.add_argument("--image", required=True, help="the zynq-pil image")
+    ap.add_argument("--out", required=True, help="a folder per controller goes here")
+    ap.add_argument("--scenario", default="step")
+    a = ap.parse_args()
+    rows, failed = [], False
+    for name in controller_names():
+        out = os.path.join(a.out, name)
+        os.makedirs(out, exist_ok=True)
+        with open(os.path.join(out, "stdout.txt"), "w") as log:
+            r = subprocess.run([a.sim, "--scenario", a.scenario, "--controller", name, "--pil", a.image, "--out", out,
+                                "--quiet"], stdout=log, stderr=subprocess.PIPE, text=True)
+        try:
+            with open(os.path.join(out, "summary.json")) as f:
+                s = json.load(f)
+        except (OSError, ValueError):
+            print(f"pil: {name}: no summary (exit {r.returncode}): {r.stderr.strip()[-300:]}", file=sys.stderr)
+            failed = True
+            continue
+        fast, slow = s.get("fast_tick_insns_max", -1), s.get("slow_step_insns_max", -1)
+        over = [] if 0 <= fast <= FAST_BUDGET and 0 <= slow <= SLOW_BUDGET else ["over budget"]
+        if not s.get("ok") or r.returncode != 0:
+            over.append("run failed")
+        failed = failed or bool(over)
+        rows.append((name, fast, slow, s.get("e_t_final", float("nan")), ", ".join(over) or "ok"))
+    print(f"{a.scenario} scenario on the Zynq image in QEMU (make pil), instructions, maxima over the run")
+    print(f"{'controller':<14}{'fast tick':>11}{'slow step':>12}{'e_t_final':>11}  verdict")
+    print(f"{'budget':<14}{FAST_BUDGET:>11,}{SLOW_BUDGET:>12,}")
+    for name, fast, slow, e_t, verdict in rows:
+        print(f"{name:<14}{fast:>11,}{slow:>12,}{e_t:>11.4f}  {verdict}")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
