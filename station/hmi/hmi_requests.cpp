@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "link/telemetry_view.hpp"
+#include "link/controller_names.hpp"
 
 namespace stewart::hmi {
 

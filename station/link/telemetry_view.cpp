@@ -63,18 +63,6 @@ const char* scenario_name(std::uint8_t scenario) {
   return runtime::scenario_from_id(scenario, s) ? control::to_string(s) : "unknown";
 }
 
-const char* controller_name(std::uint8_t controller) {
-  const control::ControllerInfo* c = control::controller_info(controller);
-  return c != nullptr ? c->name : "unknown";
-}
-
-std::string controller_names() {
-  std::string all;
-  for (const control::ControllerInfo& c : control::kControllerTable)
-    all += (all.empty() ? "" : ", ") + std::string(c.name);
-  return all;
-}
-
 nlohmann::ordered_json fault_names(std::uint32_t bits) {
   nlohmann::ordered_json a = nlohmann::ordered_json::array();
   for (std::uint32_t bit = 0; bit < 32; ++bit) {

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "protocol/link_messages.hpp"
+#include "link/controller_names.hpp"
 #include "link/link_session.hpp"
 
 namespace stewart::station {
@@ -67,9 +68,5 @@ std::string status_text(const LinkSession& s, const StatusView& v);
 // Words for telemetry's enums.
 const char* mode_name(std::uint8_t mode);
 const char* scenario_name(std::uint8_t scenario);
-// The controller's name from the firmware's table (control/controller_table.hpp).
-const char* controller_name(std::uint8_t controller);
-// Every controller's name, in the table's order, joined by ", " (for help and errors).
-std::string controller_names();
 
 }  // namespace stewart::station

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "control/controller_table.hpp"
+#include "link/controller_names.hpp"
 #include "link/telemetry_view.hpp"
 #include "stewartctl/ctl.hpp"
 
