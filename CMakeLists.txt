@@ -23,6 +23,12 @@ if(STEWART_CCACHE AND NOT STEWART_TARGET STREQUAL "zynq")
   set(CMAKE_CXX_COMPILER_LAUNCHER ${STEWART_CCACHE})
 endif()
 
+# The Zynq runs its tick's path from the OCM (bsp/zynq/zynq.ld): its code and data carry
+# sections of their own (firmware/runtime/tick_path.hpp).
+if(STEWART_TARGET STREQUAL "zynq")
+  add_compile_definitions(STEWART_TICK_SECTIONS)
+endif()
+
 # The warning set every file of ours compiles cleanly with (fixedpoint, firmware, bsp, tests).
 add_library(stewart_warnings INTERFACE)
 target_compile_options(stewart_warnings INTERFACE

@@ -1,10 +1,13 @@
 #!/usr/bin/python3
-"""What a bare-metal Zynq image needs: worst-case stacks against the reserved ones, and OCM.
+"""What a bare-metal Zynq image needs: worst-case stacks against the reserved ones, DDR and OCM.
 
     tools/image_budget.py BUILD_DIR IMAGE.elf [--nm arm-none-eabi-nm] [--verbose]
 
-The whole image (code, data, .bss, translation table and stacks, from 0x00100000 to
-__image_end) must fit the 256 KiB OCM (docs/architecture.md 7); the linker script also asserts it.
+The image runs from DDR (0x00100000 to __image_end: code, data, .bss, translation table and
+the System-mode stack) except for the tick's path, which runs from the high OCM
+(0xFFFF0000 to __ocm_end, of 0xFE00 bytes: bsp/zynq/zynq.ld). Every function the interrupt
+handler can reach must be there: one left in DDR is named, and fails the check (a library
+function without a call graph is named too, as a warning: it cannot be placed by name).
 
 Reads GCC's call graphs with stack usage (-fcallgraph-info=su: one .ci file per object
 under BUILD_DIR) and follows every call from each stack's entry point:
@@ -44,7 +47,7 @@ STACK_SYMBOLS = {  # (bottom, top) symbols from zynq.ld
     "fiq": ("__stack_start", "__fiq_stack_top"),
     "abt": ("__fiq_stack_top", "__abt_stack_top"),
     "irq": ("__abt_stack_top", "__irq_stack_top"),
-    "sys": ("__irq_stack_top", "__sys_stack_top"),
+    "sys": ("__sys_stack_bottom", "__sys_stack_top"),
 }
 
 NODE = re.compile(r'node: \{ title: "([^"]+)" label: "([^"]*)"')
@@ -87,7 +90,7 @@ def resolve(name, frame):
     return local[0] if local else None
 
 
-def worst(root, frame, calls, dynamic, indirect_bound, unknown):
+def worst(root, frame, calls, dynamic, indirect_bound, unknown, reached=None):
     memo, active, via = {}, set(), {}
 
     def depth(fn):
@@ -96,7 +99,11 @@ def worst(root, frame, calls, dynamic, indirect_bound, unknown):
             return indirect_bound
         if key is None:
             unknown.add(plain(fn))
+            if reached is not None:
+                reached.add(plain(fn))
             return ASSUMED_LIBM if plain(fn) in LIBM else ASSUMED_LEAF
+        if reached is not None:
+            reached.add(plain(key))
         if key in dynamic:
             raise RuntimeError(f"{plain(key)} has a dynamic stack frame: no bound")
         if key in memo:
@@ -122,8 +129,10 @@ def worst(root, frame, calls, dynamic, indirect_bound, unknown):
     return total, path
 
 
-OCM_BYTES = 256 * 1024
 IMAGE_BASE = 0x00100000
+DDR_BYTES = 255 * 1024 * 1024
+OCM_BASE = 0xFFFF0000
+OCM_BYTES = 0xFE00
 
 
 def symbols(elf, nm):
@@ -157,12 +166,14 @@ def main(argv):
         if boot is not None:
             calls.setdefault(boot, set()).update(k for k in frame if CONSTRUCTORS.search(plain(k)))
         ok = True
+        tick_reached = set()
         for stack, root in ROOTS.items():
             if resolve(root, frame) is None:
                 print(f"stack {stack}: entry point {root} not found in the call graphs")
                 ok = False
                 continue
-            need, path = worst(root, frame, calls, dynamic, indirect_bound, unknown)
+            need, path = worst(root, frame, calls, dynamic, indirect_bound, unknown,
+                               tick_reached if stack == "irq" else None)
             if stack == "irq":
                 need += IRQ_ENTRY_BYTES
             have = sizes[stack]
@@ -176,10 +187,21 @@ def main(argv):
         print(f"image_budget: {e}", file=sys.stderr)
         return 1
     image = addr["__image_end"] - IMAGE_BASE
-    fits_ocm = image <= OCM_BYTES
-    ok &= fits_ocm
-    print(f"image {image} bytes with its stacks and translation table, of the {OCM_BYTES} of OCM "
-          f"({100.0 * image / OCM_BYTES:.0f} %){'' if fits_ocm else '  DOES NOT FIT'}")
+    ocm = addr["__ocm_end"] - OCM_BASE
+    fits_ocm = ocm <= OCM_BYTES
+    ok &= fits_ocm and image <= DDR_BYTES
+    print(f"DDR {image} bytes from 0x{IMAGE_BASE:08x}: code, data, translation table and the System stack")
+    print(f"OCM {ocm} bytes of the {OCM_BYTES} at 0x{OCM_BASE:08x} ({100.0 * ocm / OCM_BYTES:.0f} %): "
+          f"the tick's code and data, the IRQ, FIQ and abort stacks{'' if fits_ocm else '  DOES NOT FIT'}")
+    in_ddr = sorted(f for f in tick_reached if f in addr and not OCM_BASE <= addr[f] < OCM_BASE + OCM_BYTES)
+    no_graph = sorted(f for f in tick_reached if f not in addr or f in unknown)
+    if in_ddr:
+        ok = False
+        print(f"tick path: {len(in_ddr)} of {len(tick_reached)} functions the interrupt reaches are in DDR, "
+              f"not the OCM: {', '.join(in_ddr)}")
+    else:
+        print(f"tick path: all {len(tick_reached)} functions the interrupt reaches are in the OCM"
+              + (f" (library, placed by the linker: {', '.join(no_graph)})" if no_graph else ""))
     if unknown:
         print(f"(no call graph, assumed {ASSUMED_LIBM} bytes for libm and {ASSUMED_LEAF} for the rest: "
               f"{', '.join(sorted(unknown))})")

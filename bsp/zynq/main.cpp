@@ -36,6 +36,7 @@
 #include "runtime/firmware.hpp"
 #include "runtime/selftest.hpp"
 #include "runtime/slot_store.hpp"
+#include "runtime/tick_path.hpp"
 #include "timers.hpp"
 #include "uart.hpp"
 #include "uart_irq.hpp"
@@ -54,22 +55,22 @@ constexpr std::uint32_t kCheckSpin = 200'000'000U;
 
 std::uint32_t global_now(void*) { return GlobalTimer::now(); }
 
-runtime::Firmware g_firmware(params::kDefault,
-                             runtime::Clock{global_now, nullptr, kBoard.private_timer_hz / 1'000'000U});
+STEWART_TICK_DATA runtime::Firmware g_firmware(params::kDefault, runtime::Clock{global_now, nullptr,
+                                                                                kBoard.private_timer_hz / 1'000'000U});
 Qspi g_qspi(kBoard.qspi_baud_div_code, kBoard.qspi_flash_bytes);
 runtime::SlotStore g_store(runtime::SlotLayout{
     {kBoard.qspi_flash_bytes - 2U * kBoard.qspi_sector_bytes, kBoard.qspi_flash_bytes - kBoard.qspi_sector_bytes},
     kBoard.qspi_sector_bytes,
     kBoard.qspi_page_bytes});
 bool g_qspi_present = false;
-IrqUart g_imu(kUart0Base);
-IrqUart g_link(kUart1Base);
+STEWART_TICK_DATA IrqUart g_imu(kUart0Base);
+STEWART_TICK_DATA IrqUart g_link(kUart1Base);
 bool g_pl_present = false;
 bool g_pl_fast_loop = false;  // the PL steps the fast loop (PlFastLoop), not the CPU
-std::atomic<std::uint32_t> g_ticks{0};
-std::atomic<std::uint32_t> g_spurious{0};
+STEWART_TICK_DATA std::atomic<std::uint32_t> g_ticks{0};
+STEWART_TICK_DATA std::atomic<std::uint32_t> g_spurious{0};
 
-void on_tick() noexcept {
+STEWART_TICK_CODE void on_tick() noexcept {
   runtime::TickInputs in{};
   const bool pl = g_pl_present;  // the tick's source and its I/O: the PL's, or none (QEMU)
   if (pl) {
@@ -202,7 +203,7 @@ extern "C" void zynq_drives_off() {
   if (g_pl_fast_loop) PlFastLoop::hand_back();
 }
 
-extern "C" void zynq_irq() {
+extern "C" STEWART_TICK_CODE void zynq_irq() {
   const std::uint32_t iar = Gic::acknowledge();
   const std::uint32_t id = iar & 0x3FFU;
   if (id == kIrqSpurious) {

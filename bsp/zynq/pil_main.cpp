@@ -11,6 +11,7 @@
 #include "params/profile.hpp"
 #include "pil_shell.hpp"
 #include "runtime/firmware.hpp"
+#include "runtime/tick_path.hpp"
 #include "timers.hpp"
 #include "uart.hpp"
 
@@ -24,7 +25,7 @@ constexpr std::uint32_t kTimerCountsPerUs = 100;
 
 std::uint32_t timer_now(void*) { return PrivateTimer::now(); }
 
-runtime::Firmware g_firmware(params::kDefault, runtime::Clock{timer_now, nullptr, kTimerCountsPerUs});
+STEWART_TICK_DATA runtime::Firmware g_firmware(params::kDefault, runtime::Clock{timer_now, nullptr, kTimerCountsPerUs});
 bsp::zynq::Uart g_uart(bsp::zynq::kUart1Base);
 bsp::PilShell<bsp::zynq::Uart> g_shell(g_firmware, g_uart);
 
@@ -32,7 +33,7 @@ bsp::PilShell<bsp::zynq::Uart> g_shell(g_firmware, g_uart);
 
 // No interrupt is enabled in the PIL image: the host paces it. One that arrives anyway is
 // acknowledged and ended so that it cannot repeat.
-extern "C" void zynq_irq() {
+extern "C" STEWART_TICK_CODE void zynq_irq() {
   const std::uint32_t iar = bsp::zynq::Gic::acknowledge();
   if ((iar & 0x3FFU) != bsp::zynq::kIrqSpurious) bsp::zynq::Gic::end(iar);
 }

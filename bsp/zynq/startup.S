@@ -1,5 +1,6 @@
 /* Zynq-7000 bare-metal entry: vector table, CPU0-only boot, one stack per processor mode,
- * VFP/NEON on, a loader's MMU and caches off, .data copied and .bss cleared, then zynq_boot() (C++: MMU and caches,
+ * VFP/NEON on, a loader's MMU and caches off, .data copied and .bss cleared, the tick's path
+ * copied into the OCM and the vectors set there, then zynq_boot() (C++: MMU and caches,
  * static constructors, main). CPU1 parks in WFE.
  *
  * IRQ: the handler saves what AAPCS lets a C++ function clobber, VFP included (the tick
@@ -43,8 +44,6 @@ _vectors:
     .global _reset
 _reset:
     cpsid   aif
-    ldr     r0, =_vectors
-    mcr     p15, 0, r0, c12, c0, 0  /* VBAR */
 
     mrc     p15, 0, r0, c0, c0, 5   /* MPIDR: only CPU0 runs the firmware */
     ands    r0, r0, #3
@@ -92,12 +91,32 @@ _reset:
     strlo   r2, [r0], #4
     blo     3b
 
+    /* The tick's path into the OCM (zynq.ld): loaded in DDR with the rest, run from the
+     * OCM. The vectors are part of it, so VBAR points at them only once they are there. */
+    ldr     r0, =__tick_text_start
+    ldr     r1, =__tick_text_end
+    ldr     r2, =__tick_text_load
+5:  cmp     r0, r1
+    ldrlo   r3, [r2], #4
+    strlo   r3, [r0], #4
+    blo     5b
+    ldr     r0, =__tick_bss_start
+    ldr     r1, =__tick_bss_end
+    mov     r2, #0
+6:  cmp     r0, r1
+    strlo   r2, [r0], #4
+    blo     6b
+    ldr     r0, =_vectors
+    mcr     p15, 0, r0, c12, c0, 0  /* VBAR */
+    isb
+
     bl      zynq_boot               /* never returns */
 _park:
     wfe
     b       _park
 
 /* ---- IRQ ------------------------------------------------------------------------- */
+    .section .text.tick.entry, "ax"  /* with the vectors, in the OCM (zynq.ld) */
 _irq:
     sub     lr, lr, #4              /* return address */
     push    {r0-r3, r12, lr}

@@ -8,6 +8,7 @@
 #include "model/kinematics.hpp"
 #include "params/fastloop.hpp"
 #include "runtime/scenario_ids.hpp"
+#include "runtime/tick_path.hpp"
 
 namespace stewart::runtime {
 namespace {
@@ -77,7 +78,7 @@ void Firmware::count(Counter c, std::uint32_t n) noexcept { counters_bg_[c] += n
 
 // ---- the tick -------------------------------------------------------------------------
 
-TickOutputs Firmware::on_tick(const TickInputs& in) noexcept {
+STEWART_TICK_CODE TickOutputs Firmware::on_tick(const TickInputs& in) noexcept {
   const std::uint32_t t0 = clock_.now(clock_.ctx);
   const std::uint32_t k = tick_.load(std::memory_order_relaxed) + 1U;
   tick_.store(k, std::memory_order_release);
