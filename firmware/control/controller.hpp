@@ -14,6 +14,7 @@
 #pragma once
 
 #include "control/actuator_map.hpp"
+#include "control/controller_table.hpp"
 #include "control/reference.hpp"
 #include "model/dynamics.hpp"
 #include "model/types.hpp"
@@ -41,6 +42,9 @@ struct ControlInputs {
   const model::DynamicsModel& dynamics;
   const ActuatorMap& actuators;  // geometry, stroke, speeds: pose to leg command
   double dt_s;                   // the slow step's period
+  // Every controller's parameters (controller_table.hpp), as the parameter table holds them
+  // now: a controller reads its own, params.<its member>.
+  const ControllerParams& params;
 };
 
 // Where a controller writes its command: references into the slow step's own storage, so

@@ -1,31 +1,42 @@
 // Every controller the firmware can run, declared once. The link's controller id, the names
-// stewartctl, the HMI, the simulator and the campaigns take, telemetry's name and
-// docs/controllers.md all come from this list; nothing else keeps one.
+// stewartctl, the HMI, the simulator and the campaigns take, telemetry's name, each
+// controller's parameters (their rows in the parameter table) and docs/controllers.md all
+// come from this list; nothing else keeps one.
+//
+// Light on purpose (no Eigen, no controller code): the station's programs and the parameter
+// table include it. The controllers themselves are in control/controller_bank.hpp.
 //
 // To add a controller: its class (controller.hpp says what it must offer) in
-// control/controllers/, its header below, and one line in the list with the next free id.
+// control/controllers/ and its header in controller_bank.hpp; its parameters, if it has
+// any, in params/controllers/ and that header below; one line in the list with the next
+// free id. docs/controllers.md walks through it.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
 
-#include "control/controller.hpp"
-#include "control/controllers/fl_lqr_controller.hpp"
-#include "control/controllers/kinematic_controller.hpp"
-#include "params/profile.hpp"
+#include "params/controllers/pid.hpp"
 
-// X(id, member, Class, "name", "what it is, in a line")
-#define STEWART_CONTROLLERS(X)                                                                       \
-  X(0, fl_lqr, FlLqrController, "fl-lqr",                                                            \
-    "feedback linearisation on the platform's dynamic model with an LQR on the error (the paper's)") \
-  X(1, kinematic, KinematicController, "kinematic",                                                  \
-    "the reference's inverse kinematics one period ahead, rate-limited: no model, no force feed-forward")
+// X(id, member, Class, "name", "what it is, in a line", PARAMS)
+// PARAMS is the controller's list of parameters (params/controllers/), or STEWART_NO_PARAMS.
+#define STEWART_CONTROLLERS(X)                                                                            \
+  X(0, fl_lqr, FlLqrController, "fl-lqr",                                                                 \
+    "feedback linearisation on the platform's dynamic model with an LQR on the error (the paper's)",      \
+    STEWART_NO_PARAMS)                                                                                    \
+  X(1, kinematic, KinematicController, "kinematic",                                                       \
+    "the reference's inverse kinematics one period ahead, rate-limited: no model, no force feed-forward", \
+    STEWART_NO_PARAMS)                                                                                    \
+  X(2, pid, PidController, "pid",                                                                         \
+    "PID on the pose error in task space, with the model's gravity as the only force feed-forward",       \
+    STEWART_PID_PARAMS)
+
+#define STEWART_NO_PARAMS(X)
 
 namespace stewart::control {
 
 enum class ControllerId : std::uint8_t {
-#define STEWART_CONTROLLER_ENUM(id, member, Class, name, about) member = id,
+#define STEWART_CONTROLLER_ENUM(id, member, Class, name, about, param_list) member = id,
   STEWART_CONTROLLERS(STEWART_CONTROLLER_ENUM)
 #undef STEWART_CONTROLLER_ENUM
 };
@@ -37,7 +48,7 @@ struct ControllerInfo {
 };
 
 inline constexpr ControllerInfo kControllerTable[] = {
-#define STEWART_CONTROLLER_INFO(id, member, Class, name, about) {ControllerId::member, name, about},
+#define STEWART_CONTROLLER_INFO(id, member, Class, name, about, param_list) {ControllerId::member, name, about},
     STEWART_CONTROLLERS(STEWART_CONTROLLER_INFO)
 #undef STEWART_CONTROLLER_INFO
 };
@@ -70,53 +81,35 @@ inline bool parse_controller(const char* name, ControllerId& out) {
   return false;
 }
 
-// One instance of every controller, and the switch that calls the selected one (a switch,
-// not pointers: the compiler sees every call and the slow step pays no indirection).
-class ControllerBank {
- public:
-  explicit ControllerBank(const params::Profile& p) noexcept
-      : profile_(p)
-#define STEWART_CONTROLLER_INIT(id, member, Class, name, about) , member##_(p)
-            STEWART_CONTROLLERS(STEWART_CONTROLLER_INIT)
-#undef STEWART_CONTROLLER_INIT
-  {
-  }
-
-  // Every controller, selected or not, follows the platform while nothing is tracked, so
-  // that whichever is selected next starts from where the platform is.
-  void follow(const ControlInputs& in) noexcept {
-#define STEWART_CONTROLLER_FOLLOW(id, member, Class, name, about) member##_.follow(in);
-    STEWART_CONTROLLERS(STEWART_CONTROLLER_FOLLOW)
-#undef STEWART_CONTROLLER_FOLLOW
-  }
-  // A new reference starts: every controller, for the same reason.
-  void restart(const model::Vec12& state) noexcept {
-#define STEWART_CONTROLLER_RESTART(id, member, Class, name, about) member##_.restart(state);
-    STEWART_CONTROLLERS(STEWART_CONTROLLER_RESTART)
-#undef STEWART_CONTROLLER_RESTART
-  }
-  // The selected one, tracking.
-  void step(ControllerId which, const ControlInputs& in, ControlOutputs& out) noexcept {
-    switch (which) {
-#define STEWART_CONTROLLER_STEP(id, member, Class, name, about) \
-  case ControllerId::member: member##_.step(in, out); break;
-      STEWART_CONTROLLERS(STEWART_CONTROLLER_STEP)
-#undef STEWART_CONTROLLER_STEP
-    }
-  }
-
-#define STEWART_CONTROLLER_GET(id, member, Class, name, about) \
-  const Class& member() const noexcept { return member##_; }
-  STEWART_CONTROLLERS(STEWART_CONTROLLER_GET)
-#undef STEWART_CONTROLLER_GET
-
-  const params::Profile& profile() const noexcept { return profile_; }
-
- private:
-  const params::Profile& profile_;  // what every controller was designed for
-#define STEWART_CONTROLLER_MEMBER(id, member, Class, name, about) Class member##_;
-  STEWART_CONTROLLERS(STEWART_CONTROLLER_MEMBER)
-#undef STEWART_CONTROLLER_MEMBER
+// Every controller's parameters, each controller's under its member name
+// (params.pid.kp_translation), with the defaults of its list. A controller reads its own
+// from ControlInputs::params; the parameter table sets and persists them.
+struct ControllerParams {
+#define STEWART_CONTROLLER_PARAM_FIELD(controller, index, field, name, unit, min, max, value, meaning) \
+  double field = value;
+#define STEWART_CONTROLLER_PARAM_GROUP(id, member, Class, name, about, param_list) \
+  struct {                                                                         \
+    param_list(STEWART_CONTROLLER_PARAM_FIELD)                                     \
+  } member;
+  STEWART_CONTROLLERS(STEWART_CONTROLLER_PARAM_GROUP)
+#undef STEWART_CONTROLLER_PARAM_GROUP
+#undef STEWART_CONTROLLER_PARAM_FIELD
 };
+
+// A controller parameter's link id: a block of kControllerParamStride ids per controller
+// from kControllerParamBase, the row's index within it.
+inline constexpr std::uint16_t kControllerParamBase = 200;
+inline constexpr std::uint16_t kControllerParamStride = 20;
+constexpr std::uint16_t controller_param_id(ControllerId c, int index) {
+  return static_cast<std::uint16_t>(kControllerParamBase + kControllerParamStride * static_cast<int>(c) + index);
+}
+#define STEWART_CONTROLLER_PARAM_INDEX_CHECK(controller, index, field, name, unit, min, max, value, meaning) \
+  static_assert((index) >= 0 && (index) < kControllerParamStride, "a controller has at most 20 parameters"); \
+  static_assert((min) <= (value) && (value) <= (max), name ": default outside its range");
+#define STEWART_CONTROLLER_PARAM_CHECKS(id, member, Class, name, about, param_list) \
+  param_list(STEWART_CONTROLLER_PARAM_INDEX_CHECK)
+STEWART_CONTROLLERS(STEWART_CONTROLLER_PARAM_CHECKS)
+#undef STEWART_CONTROLLER_PARAM_CHECKS
+#undef STEWART_CONTROLLER_PARAM_INDEX_CHECK
 
 }  // namespace stewart::control

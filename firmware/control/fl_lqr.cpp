@@ -11,14 +11,8 @@ using model::Vec12;
 using model::Vec3;
 using model::Vec6;
 
-namespace {
-// H = J^T loses rank only near a singular pose; well inside the workspace its reciprocal
-// condition number is ~0.1, so 1e-6 flags true singularities without false alarms.
-constexpr double kMinRcond = 1e-6;
-}  // namespace
-
 FlLqrConfig make_fl_lqr_config(const params::Profile& p, const Gain& K) {
-  return FlLqrConfig{K, p.control.reference_feedforward, p.control.force_limit_n, kMinRcond};
+  return FlLqrConfig{K, p.control.reference_feedforward, p.control.force_limit_n, kSingularRcond};
 }
 
 Vec12 state_error(const Vec12& xi, const Reference& ref) {

@@ -23,6 +23,11 @@ struct ForceCommand {
   bool valid;                   // false: non-finite input or H (nearly) singular; F = 0
 };
 
+// H = J^T loses rank only near a singular pose; well inside the workspace its reciprocal
+// condition number is ~0.1, so below 1e-6 a pose is treated as singular: true
+// singularities, without false alarms.
+inline constexpr double kSingularRcond = 1e-6;
+
 struct FlLqrConfig {
   Gain K;
   bool feedforward;

@@ -72,7 +72,7 @@ constexpr const char* kSigmaMoving = "EKF process noise: acceleration sigma with
 }  // namespace
 
 RuntimeParams default_runtime_params(const Profile& profile) noexcept {
-  return RuntimeParams{kFastLoop, profile.estimation, kLinkLossTimeoutMs};
+  return RuntimeParams{kFastLoop, profile.estimation, kLinkLossTimeoutMs, control::ControllerParams{}};
 }
 
 // Ids are the link's: rows may be added, never renumbered.
@@ -169,6 +169,22 @@ const ParamInfo kParamTable[] = {
      STEWART_FIELD(estimation.moving_leg_speed_m_s)},
     {70, "link_loss_timeout_ms", ParamType::integer, "ms", 100.0, 5000.0, kAnyMode,
      "running without a valid heartbeat for this long: hold, ramp down, disarm", STEWART_FIELD(link_loss_timeout_ms)},
+// Every controller's parameters, from its list (params/controllers/), changeable in IDLE.
+#define STEWART_CONTROLLER_PARAM_ROW(controller, index, field, name, unit, min, max, value, meaning) \
+  {control::controller_param_id(control::ControllerId::controller, index),                           \
+   name,                                                                                             \
+   ParamType::real,                                                                                  \
+   unit,                                                                                             \
+   min,                                                                                              \
+   max,                                                                                              \
+   kNotRunning,                                                                                      \
+   meaning,                                                                                          \
+   STEWART_FIELD(controllers.controller.field)},
+#define STEWART_CONTROLLER_PARAM_ROWS(id, member, Class, name, about, param_list) \
+  param_list(STEWART_CONTROLLER_PARAM_ROW)
+    STEWART_CONTROLLERS(STEWART_CONTROLLER_PARAM_ROWS)
+#undef STEWART_CONTROLLER_PARAM_ROWS
+#undef STEWART_CONTROLLER_PARAM_ROW
 };
 const std::size_t kParamCount = sizeof kParamTable / sizeof kParamTable[0];
 

@@ -17,6 +17,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "control/controller_table.hpp"
 #include "params/fastloop.hpp"
 #include "params/profile.hpp"
 
@@ -31,6 +32,7 @@ struct RuntimeParams {
   FastLoop fast;
   Estimation estimation;
   std::int32_t link_loss_timeout_ms;
+  control::ControllerParams controllers;  // each controller's gains (params/controllers/)
 };
 
 RuntimeParams default_runtime_params(const Profile& profile) noexcept;

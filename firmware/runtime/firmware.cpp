@@ -253,9 +253,15 @@ void Firmware::step_controller(std::uint32_t due_tick) noexcept {
   const bool tracking = m == Mode::run && ekf_.initialised();
   const double t = tracking ? static_cast<double>(due_tick - reference_start_tick_) * kTick_s : 0.0;
   if (tracking) reference_ = generator_.sample(t);
-  const control::ControlInputs in{
-      xi,           ekf_.covariance(), reference_,    control::ReferencePreview(generator_, t),
-      last_legs_m_, dynamics_,         actuator_map_, dt_s_};
+  const control::ControlInputs in{xi,
+                                  ekf_.covariance(),
+                                  reference_,
+                                  control::ReferencePreview(generator_, t),
+                                  last_legs_m_,
+                                  dynamics_,
+                                  actuator_map_,
+                                  dt_s_,
+                                  params_.values().controllers};
   if (!tracking) {
     // Not tracking: the reference is wherever the estimate is, at rest, and every
     // controller follows, so that tracking starts from there.

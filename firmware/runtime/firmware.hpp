@@ -32,7 +32,7 @@
 #include <cstdint>
 
 #include "control/actuator_map.hpp"
-#include "control/controller_table.hpp"
+#include "control/controller_bank.hpp"
 #include "control/reference.hpp"
 #include "estimation/ekf.hpp"
 #include "fastloop/fast_loop.hpp"

@@ -249,9 +249,18 @@ constexpr const char* kControllersEnd = "<!-- end of the generated table -->";
 
 std::string controller_table() {
   std::ostringstream o;
-  o << "| id | name | what it is |\n|---|---|---|\n";
+  o << "| id | name | what it is | its parameters (docs/parameters.md) |\n|---|---|---|---|\n";
   for (const control::ControllerInfo& c : control::kControllerTable) {
-    o << "| " << static_cast<int>(c.id) << " | `" << c.name << "` | " << c.about << " |\n";
+    o << "| " << static_cast<int>(c.id) << " | `" << c.name << "` | " << c.about << " | ";
+    const std::uint16_t first = control::controller_param_id(c.id, 0);
+    std::string names;
+    for (std::size_t i = 0; i < params::kParamCount; ++i) {
+      const params::ParamInfo& p = params::kParamTable[i];
+      if (p.id >= first && p.id < first + control::kControllerParamStride) {
+        names += (names.empty() ? "`" : ", `") + std::string(p.name) + "`";
+      }
+    }
+    o << (names.empty() ? "none" : names) << " |\n";
   }
   return o.str();
 }

@@ -6,7 +6,8 @@
 #include <set>
 #include <string>
 
-#include "control/controller_table.hpp"
+#include "control/controller_bank.hpp"
+#include "control_scene.hpp"
 #include "control/fl_lqr.hpp"
 #include "control/lqr.hpp"
 #include "model/geometry.hpp"
@@ -29,37 +30,13 @@ TEST(ControllerTable, IdsAreRowsAndNamesAreUniqueAndParseBack) {
     EXPECT_EQ(controller_info(static_cast<std::uint8_t>(i)), &c);
   }
   ControllerId unchanged = ControllerId::kinematic;
-  EXPECT_FALSE(parse_controller("pid", unchanged));
+  EXPECT_FALSE(parse_controller("no-such-controller", unchanged));
   EXPECT_FALSE(parse_controller("", unchanged));
   EXPECT_FALSE(parse_controller(nullptr, unchanged));
   EXPECT_EQ(unchanged, ControllerId::kinematic);
   EXPECT_FALSE(is_controller(static_cast<std::uint8_t>(kControllerCount)));
   EXPECT_EQ(controller_info(255), nullptr);
 }
-
-struct Scene {
-  const params::Profile& p = params::kDefault;
-  model::DynamicsModel dynamics = model::make_dynamics_model(p);
-  ActuatorMap actuators = make_actuator_map(p);
-  ReferenceGenerator generator;
-  model::Vec12 state = model::Vec12::Zero();
-  model::Mat12 covariance = model::Mat12::Identity() * 1e-6;
-  model::Vec6 legs_m;
-  Reference reference{};
-  Scene() {
-    state.head<6>() = model::home_pose(p.geometry);
-    state(2) += 0.004;  // 4 mm above home, at rest
-    model::Legs l;
-    model::inverse_kinematics(dynamics.geometry, state.head<6>(), l);
-    legs_m = l.length_m;
-    generator.start(Scenario::step, model::home_pose(p.geometry));
-    reference = generator.sample(0.5);
-  }
-  ControlInputs inputs(double t_s) {
-    return ControlInputs{state,  covariance, reference, ReferencePreview(generator, t_s),
-                         legs_m, dynamics,   actuators, p.dt_s};
-  }
-};
 
 TEST(ControllerBank, FlLqrCommandsWhatTheFunctionsItWrapsCommand) {
   Scene s;

@@ -126,7 +126,7 @@ set(_s $<TARGET_FILE:stewart_sim>)
 set(_n2 ${STEWART_TEST_PREFIX}.stewart_sim)
 add_test(NAME ${_n2}.short_step_and_plots
          COMMAND sh -c "rm -rf sim_out && ${_s} --scenario step --duration 3 --seed 7 --out sim_out --quiet | tail -n 1 | grep -q '\"ok\":true' && cmp -s sim_out/summary.json sim_out/summary.json && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/plot_run.py sim_out && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/sim_table.py sim_out/summary.json && ls sim_out/positions.png sim_out/orientations.png sim_out/velocities.png sim_out/forces.png sim_out/errors.png")
-foreach(_bad "--scenario nope" "--duration -1" "--controller pid" "--profile fast" "--faults melt@1"
+foreach(_bad "--scenario nope" "--duration -1" "--controller nope" "--profile fast" "--faults melt@1"
              "--payload-offset 0,0,0.1" "--payload-mass 1 --payload-offset 1,2" "--seed" "--frobnicate 1"
              "--key k" "--insecure" "--realtime --scenario step" "--realtime --out x"
              "--realtime --link tcp:127.0.0.1:5005" "--realtime --link udp:127.0.0.1" "--realtime --key-id 300"

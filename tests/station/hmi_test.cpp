@@ -145,7 +145,7 @@ TEST(HmiRequests, BadOnesAreRefusedInWords) {
   EXPECT_NE(parse_error(R"({"op":"param_set","name":"x","id":"seven","value":1})").find("'id'"), std::string::npos);
   EXPECT_NE(parse_error(R"({"op":"run","scenario":"stream"})").find("unknown scenario"), std::string::npos);
   EXPECT_NE(parse_error(R"({"op":"run","scenario":"dance"})").find("unknown scenario"), std::string::npos);
-  EXPECT_NE(parse_error(R"({"op":"select_controller","controller":"pid"})").find("fl-lqr, kinematic"),
+  EXPECT_NE(parse_error(R"({"op":"select_controller","controller":"nope"})").find("fl-lqr, kinematic, pid"),
             std::string::npos);
   EXPECT_NE(parse_error(R"({"op":"stream","csv":"t\n","smoothing":-1})").find(">= 0"), std::string::npos);
   EXPECT_NE(parse_error(R"({"op":"param_restore","backup":[1]})").find("'backup'"), std::string::npos);

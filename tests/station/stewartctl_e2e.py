@@ -113,8 +113,8 @@ try:
     check(rc == 2, "goto with three numbers: exit 2")
     rc, out, err = ctl("param", "set", "no_such_param", "1")
     check(rc == 2 and "no parameter" in err, "param set of an unknown name: exit 2")
-    rc, out, err = ctl("controller", "pid")
-    check(rc == 2 and "(fl-lqr, kinematic" in err, "controller of an unknown name: exit 2, names the known ones")
+    rc, out, err = ctl("controller", "no-such-controller")
+    check(rc == 2 and "(fl-lqr, kinematic, pid" in err, "controller of an unknown name: exit 2, names the known ones")
 
     # The controller, by the table's name: telemetry reports it, and IDLE is where it changes.
     rc, out, err = ctl("controller", "kinematic")

@@ -1,0 +1,65 @@
+// One instance of every controller of the table (controller_table.hpp), and the switch that
+// calls the selected one. The firmware's slow step includes it; nothing on the station does.
+//
+// A new controller's header goes in the list of includes below.
+#pragma once
+
+#include "control/controller.hpp"
+#include "control/controller_table.hpp"
+#include "control/controllers/fl_lqr_controller.hpp"
+#include "control/controllers/kinematic_controller.hpp"
+#include "control/controllers/pid_controller.hpp"
+#include "params/profile.hpp"
+
+namespace stewart::control {
+
+// One instance of every controller, and the switch that calls the selected one (a switch,
+// not pointers: the compiler sees every call and the slow step pays no indirection).
+class ControllerBank {
+ public:
+  explicit ControllerBank(const params::Profile& p) noexcept
+      : profile_(p)
+#define STEWART_CONTROLLER_INIT(id, member, Class, name, about, param_list) , member##_(p)
+            STEWART_CONTROLLERS(STEWART_CONTROLLER_INIT)
+#undef STEWART_CONTROLLER_INIT
+  {
+  }
+
+  // Every controller, selected or not, follows the platform while nothing is tracked, so
+  // that whichever is selected next starts from where the platform is.
+  void follow(const ControlInputs& in) noexcept {
+#define STEWART_CONTROLLER_FOLLOW(id, member, Class, name, about, param_list) member##_.follow(in);
+    STEWART_CONTROLLERS(STEWART_CONTROLLER_FOLLOW)
+#undef STEWART_CONTROLLER_FOLLOW
+  }
+  // A new reference starts: every controller, for the same reason.
+  void restart(const model::Vec12& state) noexcept {
+#define STEWART_CONTROLLER_RESTART(id, member, Class, name, about, param_list) member##_.restart(state);
+    STEWART_CONTROLLERS(STEWART_CONTROLLER_RESTART)
+#undef STEWART_CONTROLLER_RESTART
+  }
+  // The selected one, tracking.
+  void step(ControllerId which, const ControlInputs& in, ControlOutputs& out) noexcept {
+    switch (which) {
+#define STEWART_CONTROLLER_STEP(id, member, Class, name, about, param_list) \
+  case ControllerId::member: member##_.step(in, out); break;
+      STEWART_CONTROLLERS(STEWART_CONTROLLER_STEP)
+#undef STEWART_CONTROLLER_STEP
+    }
+  }
+
+#define STEWART_CONTROLLER_GET(id, member, Class, name, about, param_list) \
+  const Class& member() const noexcept { return member##_; }
+  STEWART_CONTROLLERS(STEWART_CONTROLLER_GET)
+#undef STEWART_CONTROLLER_GET
+
+  const params::Profile& profile() const noexcept { return profile_; }
+
+ private:
+  const params::Profile& profile_;  // what every controller was designed for
+#define STEWART_CONTROLLER_MEMBER(id, member, Class, name, about, param_list) Class member##_;
+  STEWART_CONTROLLERS(STEWART_CONTROLLER_MEMBER)
+#undef STEWART_CONTROLLER_MEMBER
+};
+
+}  // namespace stewart::control
