@@ -9,6 +9,7 @@
 #include "control/controllers/fl_lqr_controller.hpp"
 #include "control/controllers/kinematic_controller.hpp"
 #include "control/controllers/pid_controller.hpp"
+#include "control/controllers/smc_controller.hpp"
 #include "params/profile.hpp"
 
 namespace stewart::control {

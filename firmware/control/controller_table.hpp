@@ -17,19 +17,23 @@
 #include <cstring>
 
 #include "params/controllers/pid.hpp"
+#include "params/controllers/smc.hpp"
 
 // X(id, member, Class, "name", "what it is, in a line", PARAMS)
 // PARAMS is the controller's list of parameters (params/controllers/), or STEWART_NO_PARAMS.
-#define STEWART_CONTROLLERS(X)                                                                            \
-  X(0, fl_lqr, FlLqrController, "fl-lqr",                                                                 \
-    "feedback linearisation on the platform's dynamic model with an LQR on the error (the paper's)",      \
-    STEWART_NO_PARAMS)                                                                                    \
-  X(1, kinematic, KinematicController, "kinematic",                                                       \
-    "the reference's inverse kinematics one period ahead, rate-limited: no model, no force feed-forward", \
-    STEWART_NO_PARAMS)                                                                                    \
-  X(2, pid, PidController, "pid",                                                                         \
-    "PID on the pose error in task space, with the model's gravity as the only force feed-forward",       \
-    STEWART_PID_PARAMS)
+#define STEWART_CONTROLLERS(X)                                                                             \
+  X(0, fl_lqr, FlLqrController, "fl-lqr",                                                                  \
+    "feedback linearisation on the platform's dynamic model with an LQR on the error (the paper's)",       \
+    STEWART_NO_PARAMS)                                                                                     \
+  X(1, kinematic, KinematicController, "kinematic",                                                        \
+    "the reference's inverse kinematics one period ahead, rate-limited: no model, no force feed-forward",  \
+    STEWART_NO_PARAMS)                                                                                     \
+  X(2, pid, PidController, "pid",                                                                          \
+    "PID on the pose error in task space, with the model's gravity as the only force feed-forward",        \
+    STEWART_PID_PARAMS)                                                                                    \
+  X(3, smc, SmcController, "smc",                                                                          \
+    "sliding mode on the model's inverse dynamics, with a boundary layer: robust to what the model lacks", \
+    STEWART_SMC_PARAMS)
 
 #define STEWART_NO_PARAMS(X)
 

@@ -41,6 +41,14 @@ FlLqrConfig make_fl_lqr_config(const params::Profile& p, const Gain& K);
 // xi - xi_des with the angle components wrapped to (-pi, pi].
 model::Vec12 state_error(const model::Vec12& xi, const Reference& ref);
 
+// The leg forces that give the platform the Euler-rate acceleration v at the estimate:
+// F = H^-1 (M a + C nu + G), each limited to force_limit_n (the feedback linearisation,
+// shared by every controller that uses the model's inverse dynamics). Invalid, F = 0, at
+// a pose where H's reciprocal condition number is below min_rcond or on a non-finite
+// result. `legs` must be inverse_kinematics(xi_hat's pose); xi_hat and v must be finite.
+ForceCommand inverse_dynamics(double force_limit_n, double min_rcond, const model::DynamicsModel& m,
+                              const model::Vec12& xi_hat, const model::Vec6& v, const model::Legs& legs);
+
 // `legs` must be inverse_kinematics(xi_hat's pose).
 ForceCommand fl_lqr(const FlLqrConfig& c, const model::DynamicsModel& m, const model::Vec12& xi_hat,
                     const Reference& ref, const model::Legs& legs);
