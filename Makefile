@@ -9,6 +9,7 @@
 #   make golden    regenerate the committed golden files from the host build
 #   make soak      HOURS of simulated operation with random faults (default 1)
 #   make campaign  the default Monte Carlo campaign (about 27 min on two cores) and its report
+#   make compare   every controller on the same 150 spread platforms, side by side (about 6 min)
 #   make bench-plant  the plant's throughput against the reference plant (BENCH_HOURS each)
 #   make docs      regenerate the documentation pages generated from firmware tables (faults,
 #                  parameters, the link tables of protocol.md)
@@ -30,7 +31,7 @@ TEST_PRESETS := host station host-asan armhf zynq zynq-pil myrio fuzz
 # CI builds with warnings as errors.
 export STEWART_WERROR ?= $(if $(CI),ON,OFF)
 
-.PHONY: format all sim soak campaign bench-plant test firmware pil flash-zynq deploy-myrio golden docs docs-site docs-hmi asan bench bench-link bench-hmi fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
+.PHONY: format all sim soak campaign compare bench-plant test firmware pil flash-zynq deploy-myrio golden docs docs-site docs-hmi asan bench bench-link bench-hmi fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
 
 all: test
 
@@ -70,6 +71,11 @@ campaign: build-host
 	@build/host/bin/stewart_campaign plan $(CAMPAIGN_SPEC) --out $(CAMPAIGN_OUT)/manifest.jsonl
 	@build/host/bin/stewart_campaign run $(CAMPAIGN_OUT)/manifest.jsonl --jobs $(JOBS)
 	@build/host/bin/stewart_campaign merge $(CAMPAIGN_OUT)/manifest.jsonl
+
+# Every controller of the firmware's table on the same spread platforms, side by side
+# (tools/campaign/specs/controllers.toml; the report's "Controllers side by side").
+compare: build-host
+	@$(MAKE) --no-print-directory campaign CAMPAIGN_SPEC=tools/campaign/specs/controllers.toml
 
 # The plant's throughput: the same soak (seed, faults, JOBS workers) on the reference plant
 # (two bodies per leg, every step solved) and on the one the simulator uses, in one run.

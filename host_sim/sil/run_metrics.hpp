@@ -3,6 +3,7 @@
 // when each injected fault became detectable and was detected.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -63,6 +64,24 @@ class HoldMeter {
   model::Vec6 last_q_ = model::Vec6::Zero();
   double rest_since_s_ = 0.0;
   Sums all_, last_;
+};
+
+// The control effort: the rms of the six duties applied, over every tick of the scenario
+// (the duty is what the supply delivers: a controller that asks less of it wears the drives
+// and the screws less and leaves more headroom).
+class EffortMeter {
+ public:
+  void add(const model::Vec6& duty) {
+    sum_sq_ += duty.squaredNorm();
+    ++ticks_;
+  }
+  void finish(SilResult& r) const {
+    r.duty_rms = ticks_ > 0 ? std::sqrt(sum_sq_ / (6.0 * static_cast<double>(ticks_))) : 0.0;
+  }
+
+ private:
+  double sum_sq_ = 0.0;
+  long ticks_ = 0;
 };
 
 // Per injected fault: when it became detectable (fault_spec.hpp: a stall once the firmware

@@ -121,6 +121,7 @@ SilResult run_sil(const SilConfig& c) {
   const std::uint64_t boot_ticks = static_cast<std::uint64_t>(kBootLimit_s / kTick_s);
   ErrorMetrics errors(duration);
   HoldMeter hold;
+  EffortMeter effort;
   const model::JointGeometry joints = model::make_geometry(p.geometry);
   FaultTiming fault_timing(c.faults, joints);
   const std::uint64_t cal_ticks =
@@ -168,6 +169,7 @@ SilResult run_sil(const SilConfig& c) {
       const control::Reference ref = streaming ? traj.sample(traj.start_s() + ts) : gen.sample(ts);
       fault_timing.add(ts, truth, *fw, ref);
       hold.add(ref, truth, dev.duty(), ts);
+      effort.add(dev.duty());
 
       // The errors at every slow step.
       if ((k + 1) % static_cast<std::uint64_t>(params::kFastLoop.ticks_per_slow_step) != 0) continue;
@@ -201,6 +203,7 @@ SilResult run_sil(const SilConfig& c) {
   r.rtf = r.wall_s > 0.0 ? (r.boot_s + r.sim_s) / r.wall_s : 0.0;
   errors.finish(r);
   hold.finish(r);
+  effort.finish(r);
   fault_timing.finish(r);
   r.deadline_overruns = fw->slow_overruns();
   r.fw_heap_allocs = fw->heap_allocs();
@@ -303,6 +306,7 @@ std::string summary_json(const SilConfig& c, const SilResult& r) {
                           {"angular_rate", r.e_l_final_parts.angular_rate}};
   j["e_t_rms"] = r.e_t_rms;
   j["e_l_rms"] = r.e_l_rms;
+  j["duty_rms"] = r.duty_rms;
   nlohmann::ordered_json max_error;
   const char* axes[6] = {"x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad"};
   for (int a = 0; a < 6; ++a) max_error[axes[a]] = r.max_error[a];

@@ -71,6 +71,7 @@ struct SilResult {
   double wall_s = 0.0;
   double rtf = 0.0;
   double e_t_final = 0.0, e_l_final = 0.0, e_t_rms = 0.0, e_l_rms = 0.0;
+  double duty_rms = 0.0;  // the six duties' rms over the scenario (run_metrics.hpp, EffortMeter)
   // e_l_final's parts over the same window: the mean norm of the estimate's error in the
   // pose (m and rad together, as e_l mixes them), the translation rates and the Euler rates.
   // Each part is at most e_l_final, and e_l_final at most their sum: where the estimate

@@ -174,6 +174,12 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/estimation_budget_e2e.py ${_s} ${CMAKE_CURRENT_BINARY_DIR}/estimation_budget_e2e)
   set_tests_properties(${STEWART_TEST_PREFIX}.estimation_budget_e2e PROPERTIES PROCESSORS 2)
 endif()
+# Every controller on the same platforms: the comparison's plan, its refusals, and a small
+# one run whole into its side-by-side report (8 runs of 3 s, about 15 s).
+add_test(NAME ${STEWART_TEST_PREFIX}.campaign_compare
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign_compare.py $<TARGET_FILE:stewart_sim>
+                 ${CMAKE_CURRENT_BINARY_DIR}/campaign_compare)
+set_tests_properties(${STEWART_TEST_PREFIX}.campaign_compare PROPERTIES PROCESSORS 2)
 # The campaign tool reads the controllers' names from the firmware's table, as compiled.
 add_test(NAME ${STEWART_TEST_PREFIX}.campaign_controllers_are_the_tables
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign_controllers.py ${PROJECT_SOURCE_DIR}

@@ -285,6 +285,83 @@ def _figures(out, sets, crit, spec_criteria):
     return names
 
 
+def _controllers(pg, out, records, spec, crit):
+    """Every controller of the campaign side by side: its pass rates, errors, effort and
+    faults, per slice of the spread, and the distributions drawn over each other."""
+    names = []
+    for r in records:
+        if r["run"]["controller"] not in names:
+            names.append(r["run"]["controller"])
+    if len(names) < 2:
+        return
+    by = {c: [r for r in records if r["run"]["controller"] == c] for c in names}
+    pg.h(2, "Controllers side by side")
+    if spec.get("compare_controllers"):
+        pg.p(f"Every platform was run once by each controller, with the same seed, scenario, platform and fault: "
+             f"{len(records) // len(names)} platforms, so the columns differ by the controller alone.")
+    else:
+        pg.p("The controller was drawn per run: the columns see different platforms (compare_controllers = true in "
+             "the spec runs each platform by every controller).")
+
+    def q(recs, key, p, held=False):
+        xs = _held(recs, key) if held else _tracked(recs, key)
+        xs = [x for x in xs if x is not None]
+        return _quantile(xs, p) if xs else None
+
+    def effort(recs, p):
+        xs = [r["summary"]["duty_rms"] for r in recs if r.get("summary") and "duty_rms" in r["summary"]]
+        return _quantile(xs, p) if xs else None
+
+    rows = [["runs"] + [str(len(by[c])) for c in names],
+            ["pass every criterion"] + [_rate(sum(1 for r in by[c] if r["pass"]), len(by[c])) for c in names]]
+    for cr in ("tracking", "estimation", "hold", "detection", "no_unexpected_faults"):
+        row = [cr]
+        for c in names:
+            app = [r for r in by[c] if r["verdict"].get(cr) is not None]
+            row.append(_rate(sum(1 for r in app if r["verdict"][cr]), len(app)))
+        rows.append(row)
+    for key in ("e_t_final", "e_t_rms", "e_l_final"):
+        rows.append([f"{key} median / p95"] + [f"{_num(q(by[c], key, 0.5))} / {_num(q(by[c], key, 0.95))}"
+                                                for c in names])
+    rows.append(["duty rms median / p95 (effort)"] + [f"{_num(effort(by[c], 0.5))} / {_num(effort(by[c], 0.95))}"
+                                                      for c in names])
+    rows.append(["hold: rate rms median (m/s)"] + [_num(q(by[c], "rate_rms_m_s", 0.5, held=True)) for c in names])
+    rows.append(["runs with an unexpected fault"] + [
+        _rate(sum(1 for r in by[c] if (r.get("summary") or {}).get("unexpected_faults")), len(by[c])) for c in names])
+    pg.table(["figure"] + [f"`{c}`" for c in names], rows)
+
+    pg.p("Pass rates (every criterion) per slice of the spread:")
+    rows = []
+    for sname, labels in _slices(records):
+        if sname == "controller":
+            continue
+        for lab in sorted(set(labels)):
+            row = [sname, lab]
+            for c in names:
+                recs = [r for r, l in zip(records, labels) if l == lab and r["run"]["controller"] == c]
+                row.append(_rate(sum(1 for r in recs if r["pass"]), len(recs)) if recs else "-")
+            rows.append(row)
+    pg.table(["slice", "value"] + [f"`{c}`" for c in names], rows)
+
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
+    colours = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#17becf"]
+    for k, c in enumerate(names):
+        col = colours[k % len(colours)]
+        _cdf(axes[0], _tracked(by[c], "e_t_final"), c, col)
+        _cdf(axes[1], _tracked(by[c], "e_t_rms"), c, col)
+        _cdf(axes[2], [r["summary"]["duty_rms"] for r in by[c] if r.get("summary") and "duty_rms" in r["summary"]],
+             c, col, log=False)
+    axes[0].axvline(crit["e_t_final_max"], color="k", ls="--", lw=0.8)
+    for ax, title in zip(axes, ("e_t_final (m + rad)", "e_t_rms (m + rad)", "duty rms (effort)")):
+        ax.set_title(title)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    os.makedirs(os.path.join(out, "figures"), exist_ok=True)
+    fig.savefig(os.path.join(out, "figures", "controllers.png"), dpi=110)
+    plt.close(fig)
+    pg.img("figures/controllers.png", "the distributions of e_t_final, e_t_rms and duty rms, per controller")
+
+
 def _after_due(e):
     """Seconds from when an injected event became detectable to its detection (None: never due)."""
     if e.get("detected_after_s") is None:
@@ -369,6 +446,7 @@ def write_report(out, header, records, sim, label, other=None, other_label="othe
         pg.p(f"Run for run over the {len(common)} runs both campaigns have: {len(worse)} pass in {other_label} and "
              f"fail in {label}, {len(better)} the other way round" +
              (f" (first: {', '.join(worse[:5])})." if worse else "."))
+    _controllers(pg, out, records, spec, crit)
     pg.h(2, "Tracking and holding")
     for name, alt in _figures(out, sets, crit, spec.get("criteria", {})):
         if name == "errors.png":

@@ -11,6 +11,10 @@ Spec (tools/campaign/specs/default.toml is a commented example):
                                        trajectory in six axes drawn from the run's seed)
     [controllers]                      weights by name: the firmware's controller table
                                        (firmware/control/controller_table.hpp)
+    compare_controllers                true: every platform drawn is run once by each
+                                       controller of [controllers] (weights ignored), with the
+                                       same seed, scenario, platform and fault: a comparison.
+                                       runs counts every run, so it is a multiple of their number
     [platform]                         distributions, each drawn once per run:
         payload_mass_kg, payload_offset_m (each axis), pot_offset_codes, pot_span_error,
         noise_scale, backlash_m, friction_n; calibrate = "never" | "always" |
@@ -152,7 +156,7 @@ def load_spec(path):
 
 def check_spec(spec):
     known = {"name", "description", "runs", "seed", "profile", "duration_s", "scenarios", "controllers",
-             "platform", "faults", "criteria"}
+             "compare_controllers", "platform", "faults", "criteria"}
     for k in spec:
         if k not in known:
             raise SpecError(f"unknown key '{k}' ({', '.join(sorted(known))})")
@@ -170,6 +174,14 @@ def check_spec(spec):
     _check_dist("duration_s", spec.get("duration_s", 10.0), 0.5, 3600.0)
     _check_weights("scenarios", spec.get("scenarios", {"step": 1}), SCENARIOS)
     _check_weights("controllers", spec.get("controllers", {"fl-lqr": 1}), CONTROLLERS)
+    compare = spec.get("compare_controllers", False)
+    if not isinstance(compare, bool):
+        raise SpecError("compare_controllers: true or false")
+    if compare:
+        n = len(spec.get("controllers", {"fl-lqr": 1}))
+        if n < 2 or runs % n != 0:
+            raise SpecError(f"compare_controllers: [controllers] names at least two, and runs ({runs}) is a "
+                            f"multiple of their number ({n})")
     platform = spec.get("platform", {})
     if not isinstance(platform, dict):
         raise SpecError("[platform] must be a table")
@@ -220,13 +232,19 @@ def check_spec(spec):
 
 
 def plan_run(spec, index):
-    """Every value of run `index`, from the campaign seed and the index alone."""
-    rng = random.Random(spec.get("seed", 1) * 1_000_003 + index)
+    """Every value of run `index`, from the campaign seed and the index alone. Comparing
+    controllers, runs k n .. k n + n - 1 are platform k, one per controller: drawn from k."""
+    ctl = spec.get("controllers", {"fl-lqr": 1})
+    compare = spec.get("compare_controllers", False)
+    draw = index // len(ctl) if compare else index
+    rng = random.Random(spec.get("seed", 1) * 1_000_003 + draw)
     duration = _draw(rng, _check_dist("duration_s", spec.get("duration_s", 10.0), None, None))
     scen = spec.get("scenarios", {"step": 1})
     scenario = rng.choices(list(scen), weights=list(scen.values()))[0]
-    ctl = spec.get("controllers", {"fl-lqr": 1})
-    controller = rng.choices(list(ctl), weights=list(ctl.values()))[0]
+    if compare:
+        controller = list(ctl)[index % len(ctl)]
+    else:
+        controller = rng.choices(list(ctl), weights=list(ctl.values()))[0]
     platform = spec.get("platform", {})
     p = {}
     for k, default in PLATFORM_DEFAULTS.items():
@@ -238,6 +256,8 @@ def plan_run(spec, index):
     run = {"index": index, "id": f"{spec['name']}-{index:06d}", "scenario": scenario,
            "controller": controller, "duration_s": round(duration, 3), "seed": rng.getrandbits(31)}
     run.update(p)
+    if compare:
+        run["platform_index"] = draw
     cal = platform.get("calibrate", "when_pot_error")
     run["calibrate"] = cal == "always" or (cal == "when_pot_error" and (p["pot_offset_codes"] > 0 or
                                                                         p["pot_span_error"] > 0))
