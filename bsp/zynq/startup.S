@@ -27,6 +27,29 @@
     .equ EXC_DATA, 4
     .equ EXC_FIQ, 5
 
+    /* [start, end) from its load address, a word at a time (nothing when they are the
+     * same: loaded where it runs), and [start, end) cleared. r0-r3. */
+    .macro copy_words start, end, load
+    ldr     r0, =\start
+    ldr     r1, =\end
+    ldr     r2, =\load
+    cmp     r0, r2
+    beq     9f
+8:  cmp     r0, r1
+    ldrlo   r3, [r2], #4
+    strlo   r3, [r0], #4
+    blo     8b
+9:
+    .endm
+    .macro zero_words start, end
+    ldr     r0, =\start
+    ldr     r1, =\end
+    mov     r2, #0
+8:  cmp     r0, r1
+    strlo   r2, [r0], #4
+    blo     8b
+    .endm
+
     .section .vectors, "ax"
     .align 5                        /* VBAR needs 32-byte alignment */
     .global _vectors
@@ -74,38 +97,13 @@ _reset:
 
     /* .data from its load address (the same as its run address when loaded by JTAG or
      * QEMU; different when an image in flash or OCM is copied to DDR). */
-    ldr     r0, =__data_start
-    ldr     r1, =__data_end
-    ldr     r2, =__data_load
-    cmp     r0, r2
-    beq     2f
-1:  cmp     r0, r1
-    ldrlo   r3, [r2], #4
-    strlo   r3, [r0], #4
-    blo     1b
-2:
-    ldr     r0, =__bss_start
-    ldr     r1, =__bss_end
-    mov     r2, #0
-3:  cmp     r0, r1
-    strlo   r2, [r0], #4
-    blo     3b
+    copy_words __data_start, __data_end, __data_load
+    zero_words __bss_start, __bss_end
 
     /* The tick's path into the OCM (zynq.ld): loaded in DDR with the rest, run from the
      * OCM. The vectors are part of it, so VBAR points at them only once they are there. */
-    ldr     r0, =__tick_text_start
-    ldr     r1, =__tick_text_end
-    ldr     r2, =__tick_text_load
-5:  cmp     r0, r1
-    ldrlo   r3, [r2], #4
-    strlo   r3, [r0], #4
-    blo     5b
-    ldr     r0, =__tick_bss_start
-    ldr     r1, =__tick_bss_end
-    mov     r2, #0
-6:  cmp     r0, r1
-    strlo   r2, [r0], #4
-    blo     6b
+    copy_words __tick_text_start, __tick_text_end, __tick_text_load
+    zero_words __tick_bss_start, __tick_bss_end
     ldr     r0, =_vectors
     mcr     p15, 0, r0, c12, c0, 0  /* VBAR */
     isb

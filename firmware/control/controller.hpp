@@ -60,4 +60,13 @@ struct ControlOutputs {
   model::Vec6& force_n;
 };
 
+// A hold (update_hold said so this step): the legs are told to be at the commanded pose, at
+// rest, with no rate and no force feed-forward, so that they may stop and their
+// self-locking screws carry the weight. Every controller that holds holds so.
+inline void hold_outputs(const ActuatorMap& m, const CommandState& s, ControlOutputs& out) noexcept {
+  out.accel_cmd.setZero();
+  out.force_n.setZero();
+  out.legs = legs_for_pose(m, s.q, s.qdot, model::Vec6::Zero());
+}
+
 }  // namespace stewart::control

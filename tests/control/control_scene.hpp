@@ -38,4 +38,21 @@ struct Scene {
   }
 };
 
+// What one step of a controller wrote. The force and acceleration start at 7 so that a test
+// sees whether the step left them.
+struct Step {
+  LegCommand legs{};
+  model::Vec6 accel = model::Vec6::Constant(7.0);
+  model::Vec6 force = model::Vec6::Constant(7.0);
+};
+
+// One step of `controller` on the scene at time 0.
+template <class C>
+Step step(C& controller, Scene& s) {
+  Step r;
+  ControlOutputs out{r.legs, r.accel, r.force};
+  controller.step(s.inputs(0.0), out);
+  return r;
+}
+
 }  // namespace stewart::control

@@ -28,19 +28,6 @@ model::Vec6 gravity_forces(const Scene& s) {
   return d.H.partialPivLu().solve(d.G);
 }
 
-struct Step {
-  LegCommand legs{};
-  model::Vec6 accel = model::Vec6::Constant(7.0);
-  model::Vec6 force = model::Vec6::Constant(7.0);
-};
-
-Step step(PidController& pid, Scene& s) {
-  Step r;
-  ControlOutputs out{r.legs, r.accel, r.force};
-  pid.step(s.inputs(0.0), out);
-  return r;
-}
-
 TEST(PidController, CommandsThePidLawWithGravityAsItsForce) {
   Scene s = moving_scene();
   PidController pid(s.p);

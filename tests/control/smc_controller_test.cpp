@@ -22,19 +22,6 @@ Scene off_reference(double dz_m, double vz_m_s) {
   return s;
 }
 
-struct Step {
-  LegCommand legs{};
-  model::Vec6 accel = model::Vec6::Constant(7.0);
-  model::Vec6 force = model::Vec6::Constant(7.0);
-};
-
-Step step(SmcController& smc, Scene& s) {
-  Step r;
-  ControlOutputs out{r.legs, r.accel, r.force};
-  smc.step(s.inputs(0.0), out);
-  return r;
-}
-
 TEST(SmcController, OutsideTheLayerItSwitchesWithItsGain) {
   Scene s = off_reference(0.004, 0.001);  // s = 0.001 + 1.5 * 0.004 = 0.007 m/s > 0.003
   SmcController smc(s.p);

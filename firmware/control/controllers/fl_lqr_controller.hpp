@@ -29,10 +29,7 @@ class FlLqrController {
     out.force_n = f.force_n;
     out.accel_cmd = f.accel_cmd;
     if (update_hold(in.actuators, command_, in.state, in.reference)) {
-      // At rest on the reference: no rate and no force feed-forward, so the legs may stop.
-      out.accel_cmd.setZero();
-      out.force_n.setZero();
-      out.legs = legs_for_pose(in.actuators, command_.q, command_.qdot, model::Vec6::Zero());
+      hold_outputs(in.actuators, command_, out);
     } else {
       out.legs = legs_for_command(in.actuators, command_, in.state, f.accel_cmd, f.force_n);
     }

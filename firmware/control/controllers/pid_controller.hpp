@@ -42,11 +42,7 @@ class PidController {
     model::Vec6 force_n;
     if (!gravity_forces(in, force_n)) return;
     if (update_hold(in.actuators, command_, in.state, in.reference)) {
-      // At rest on the reference: no rate and no force feed-forward, so that the legs may
-      // stop and their self-locking screws carry the weight (as FL-LQR holds).
-      out.accel_cmd.setZero();
-      out.force_n.setZero();
-      out.legs = legs_for_pose(in.actuators, command_.q, command_.qdot, model::Vec6::Zero());
+      hold_outputs(in.actuators, command_, out);
       return;
     }
     const auto& g = in.params.pid;

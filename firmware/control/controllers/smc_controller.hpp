@@ -51,10 +51,7 @@ class SmcController {
     const ForceCommand f = inverse_dynamics(force_limit_n_, kSingularRcond, in.dynamics, in.state, v, legs);
     if (!f.valid) return;
     if (update_hold(in.actuators, command_, in.state, in.reference)) {
-      // At rest on the reference: no rate and no force feed-forward, so the legs may stop.
-      out.accel_cmd.setZero();
-      out.force_n.setZero();
-      out.legs = legs_for_pose(in.actuators, command_.q, command_.qdot, model::Vec6::Zero());
+      hold_outputs(in.actuators, command_, out);
       return;
     }
     out.accel_cmd = f.accel_cmd;
