@@ -38,6 +38,10 @@ all: test
 deps:
 	@bash toolchain/deps.sh
 
+# ccache keys on paths relative to the checkout, so that a second checkout of the same
+# sources (a worktree, the controller guide's test) finds the objects of the first.
+export CCACHE_BASEDIR := $(CURDIR)
+
 # The operator-only build is configured and built with the simulator's packages hidden
 # (tools/without_simulator.sh): what it proves is that a lab PC needs none of them.
 HIDE_SIMULATOR_station := bash tools/without_simulator.sh
@@ -158,7 +162,12 @@ fuzz: build-fuzz
 	     build/fuzz/corpus/$$t 2>&1 | grep -E "stat::number_of_executed_units|stat::peak_rss|ERROR|SUMMARY" ; \
 	 done
 
-docs: build-host
+# Only the page generator is built (from a configured or a fresh host build), so that a
+# table's change is a page's change in seconds.
+docs:
+	@cmake --preset host --log-level=WARNING > build-docs.log 2>&1 || { cat build-docs.log; rm -f build-docs.log; exit 1; }
+	@rm -f build-docs.log
+	@cmake --build --preset host -j $(JOBS) --target stewart_docs
 	build/host/bin/stewart_docs faults > docs/faults.md
 	build/host/bin/stewart_docs parameters > docs/parameters.md
 	build/host/bin/stewart_docs protocol docs/protocol.md > build/protocol.md && mv build/protocol.md docs/protocol.md

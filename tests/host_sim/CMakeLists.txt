@@ -180,6 +180,13 @@ add_test(NAME ${STEWART_TEST_PREFIX}.campaign_compare
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign_compare.py $<TARGET_FILE:stewart_sim>
                  ${CMAKE_CURRENT_BINARY_DIR}/campaign_compare)
 set_tests_properties(${STEWART_TEST_PREFIX}.campaign_compare PROPERTIES PROCESSORS 2)
+# docs/controllers.md's guide, followed on a copy of the repository: a new controller from
+# the template, its unit tests, the SIL, the docs (a host build of three targets in the copy;
+# ccache finds what the guide leaves unchanged).
+add_test(NAME ${STEWART_TEST_PREFIX}.controller_guide
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/controller_guide.py ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/controller_guide)
+set_tests_properties(${STEWART_TEST_PREFIX}.controller_guide PROPERTIES PROCESSORS 2 TIMEOUT 900)
 # The campaign tool reads the controllers' names from the firmware's table, as compiled.
 add_test(NAME ${STEWART_TEST_PREFIX}.campaign_controllers_are_the_tables
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign_controllers.py ${PROJECT_SOURCE_DIR}
