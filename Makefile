@@ -9,7 +9,8 @@
 #   make golden    regenerate the committed golden files from the host build
 #   make soak      HOURS of simulated operation with random faults (default 1)
 #   make campaign  the default Monte Carlo campaign (about 27 min on two cores) and its report
-#   make compare   every controller on the same 150 spread platforms, side by side (about 6 min)
+#   make compare   every controller, then every estimator, on the same 150 spread platforms,
+#                  side by side (about 9 min)
 #   make bench-plant  the plant's throughput against the reference plant (BENCH_HOURS each)
 #   make docs      regenerate the documentation pages generated from firmware tables (faults,
 #                  parameters, the link tables of protocol.md)
@@ -77,9 +78,11 @@ campaign: build-host
 	@build/host/bin/stewart_campaign merge $(CAMPAIGN_OUT)/manifest.jsonl
 
 # Every controller of the firmware's table on the same spread platforms, side by side
-# (tools/campaign/specs/controllers.toml; the report's "Controllers side by side").
+# (tools/campaign/specs/controllers.toml; the report's "Controllers side by side"), then
+# every estimator likewise (specs/estimators.toml, with FL-LQR).
 compare: build-host
 	@$(MAKE) --no-print-directory campaign CAMPAIGN_SPEC=tools/campaign/specs/controllers.toml
+	@$(MAKE) --no-print-directory campaign CAMPAIGN_SPEC=tools/campaign/specs/estimators.toml
 
 # The plant's throughput: the same soak (seed, faults, JOBS workers) on the reference plant
 # (two bodies per leg, every step solved) and on the one the simulator uses, in one run.
@@ -172,6 +175,7 @@ docs:
 	build/host/bin/stewart_docs parameters > docs/parameters.md
 	build/host/bin/stewart_docs protocol docs/protocol.md > build/protocol.md && mv build/protocol.md docs/protocol.md
 	build/host/bin/stewart_docs controllers docs/controllers.md > build/controllers.md && mv build/controllers.md docs/controllers.md
+	build/host/bin/stewart_docs estimators docs/estimators.md > build/estimators.md && mv build/estimators.md docs/estimators.md
 	@echo "docs: review with git diff docs before committing"
 
 # The README's screenshot of the browser HMI, from the twin (tools/node/hmi_docs_shot.mjs).

@@ -38,6 +38,7 @@ nav:
       - Hardware: hardware.md
       - Model, control and estimation: model.md
       - Controllers: controllers.md
+      - Estimators: estimators.md
       - Protocol: protocol.md
       - Fixed point: fixedpoint.md
       - Faults: faults.md

@@ -26,6 +26,7 @@ add_library(stewart_firmware STATIC
   control/reference.cpp
   control/actuator_map.cpp
   estimation/ekf.cpp
+  estimation/estimators/complementary_estimator.cpp
   runtime/selftest.cpp
   runtime/faults.cpp
   runtime/command_check.cpp

@@ -45,7 +45,7 @@ target_compile_definitions(stewart_hmi PUBLIC STEWART_HMI_WEB_ROOT="${CMAKE_CURR
 # stewartctl: its options and connection (ctl.hpp, connection.cpp, common.cpp), its verbs a
 # family per file, and main.cpp, which declares the command line.
 add_executable(stewartctl stewartctl/main.cpp stewartctl/connection.cpp stewartctl/common.cpp
-               stewartctl/verbs_status.cpp stewartctl/verbs_motion.cpp stewartctl/verbs_controller.cpp
+               stewartctl/verbs_status.cpp stewartctl/verbs_motion.cpp stewartctl/verbs_plugin.cpp
                stewartctl/verbs_param.cpp stewartctl/verbs_keys.cpp stewartctl/verbs_recording.cpp
                stewartctl/verbs_serve.cpp)
 target_link_libraries(stewartctl PRIVATE stewart_hmi stewart_station stewart_record stewart_trajectory stewart_bsp_posix

@@ -76,12 +76,12 @@ def main(argv):
 
     # The table: the parameters' include after the last one, the row after the last row.
     includes = list(re.finditer(r'^#include "params/controllers/\w+\.hpp"\n', table, re.M))
-    last_rows = re.search(r"(\n    STEWART_\w+\))\n\n#define STEWART_NO_PARAMS", table)
+    last_rows = re.search(r"(\n    STEWART_\w+\))\n\nnamespace stewart::control", table)
     if not includes or last_rows is None:
         fail(f"{table_path}: not the layout this tool knows (an include per parameter list, rows ending in their list)")
     at = includes[-1].end()
     table = table[:at] + f'#include "params/controllers/{member}.hpp"\n' + table[at:]
-    last_rows = re.search(r"(\n    STEWART_\w+\))\n\n#define STEWART_NO_PARAMS", table)
+    last_rows = re.search(r"(\n    STEWART_\w+\))\n\nnamespace stewart::control", table)
     row = (f' \\\n  X({next_id}, {member}, {cls}, "{name}", \\\n    "{about}", \\\n    {macro})')
     table = table[:last_rows.end(1)] + row + table[last_rows.end(1):]
 

@@ -1,10 +1,12 @@
 #!/usr/bin/python3
 """make pil: the step scenario on the zynq-pil image in QEMU, once per controller of the
-firmware's table, and each one's instruction counts against the budgets.
+firmware's table (with the EKF) and once per other estimator of its table (with FL-LQR),
+and each one's instruction counts against the budgets.
 
     tools/pil_budget.py --sim build/host/bin/stewart_sim --image build/zynq-pil/bin/stewart_fw_pil.elf --out out/pil
 
-Each run's files go to OUT/<controller>/ (run.csv, run.mcap, summary.json, stdout.txt).
+Each run's files go to OUT/<controller>/ or OUT/<controller>+<estimator>/ (run.csv, run.mcap,
+summary.json, stdout.txt).
 The counts come from QEMU's private timer, one count per 10 instructions under -icount
 shift=0: a figure is good to 10 instructions, and the same image gives maxima up to three
 counts apart from run to run (docs/zynq.md). Exits 1 if a run fails or a count is over
@@ -17,7 +19,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "campaign"))
-from campaign_spec import controller_names  # noqa: E402
+from campaign_spec import controller_names, estimator_names  # noqa: E402
 
 FAST_BUDGET = 2000  # instructions per 1 kHz tick (docs/zynq.md)
 SLOW_BUDGET = 150000  # instructions per 100 Hz slow step
@@ -31,12 +33,16 @@ def main():
     ap.add_argument("--scenario", default="step")
     a = ap.parse_args()
     rows, failed = [], False
-    for name in controller_names():
+    estimators = estimator_names()
+    runs = [(c, estimators[0]) for c in controller_names()] + [(controller_names()[0], e) for e in estimators[1:]]
+    for controller, estimator in runs:
+        name = controller if estimator == estimators[0] else f"{controller}+{estimator}"
         out = os.path.join(a.out, name)
         os.makedirs(out, exist_ok=True)
         with open(os.path.join(out, "stdout.txt"), "w") as log:
-            r = subprocess.run([a.sim, "--scenario", a.scenario, "--controller", name, "--pil", a.image, "--out", out,
-                                "--quiet"], stdout=log, stderr=subprocess.PIPE, text=True)
+            r = subprocess.run([a.sim, "--scenario", a.scenario, "--controller", controller, "--estimator", estimator,
+                                "--pil", a.image, "--out", out, "--quiet"], stdout=log, stderr=subprocess.PIPE,
+                               text=True)
         try:
             with open(os.path.join(out, "summary.json")) as f:
                 s = json.load(f)
@@ -51,10 +57,10 @@ def main():
         failed = failed or bool(over)
         rows.append((name, fast, slow, s.get("e_t_final", float("nan")), ", ".join(over) or "ok"))
     print(f"{a.scenario} scenario on the Zynq image in QEMU (make pil), instructions, maxima over the run")
-    print(f"{'controller':<14}{'fast tick':>11}{'slow step':>12}{'e_t_final':>11}  verdict")
-    print(f"{'budget':<14}{FAST_BUDGET:>11,}{SLOW_BUDGET:>12,}")
+    print(f"{'controller':<24}{'fast tick':>11}{'slow step':>12}{'e_t_final':>11}  verdict")
+    print(f"{'budget':<24}{FAST_BUDGET:>11,}{SLOW_BUDGET:>12,}")
     for name, fast, slow, e_t, verdict in rows:
-        print(f"{name:<14}{fast:>11,}{slow:>12,}{e_t:>11.4f}  {verdict}")
+        print(f"{name:<24}{fast:>11,}{slow:>12,}{e_t:>11.4f}  {verdict}")
     return 1 if failed else 0
 
 

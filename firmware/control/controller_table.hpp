@@ -14,10 +14,10 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 
 #include "params/controllers/pid.hpp"
 #include "params/controllers/smc.hpp"
+#include "params/plugin_rows.hpp"
 
 // X(id, member, Class, "name", "what it is, in a line", PARAMS)
 // PARAMS is the controller's list of parameters (params/controllers/), or STEWART_NO_PARAMS.
@@ -34,8 +34,6 @@
   X(3, smc, SmcController, "smc",                                                                          \
     "sliding mode on the model's inverse dynamics, with a boundary layer: robust to what the model lacks", \
     STEWART_SMC_PARAMS)
-
-#define STEWART_NO_PARAMS(X)
 
 namespace stewart::control {
 
@@ -58,14 +56,7 @@ inline constexpr ControllerInfo kControllerTable[] = {
 };
 inline constexpr std::size_t kControllerCount = sizeof kControllerTable / sizeof kControllerTable[0];
 
-// The table's ids are 0 .. kControllerCount - 1, in order: an id is its row.
-constexpr bool controller_ids_are_rows() {
-  for (std::size_t i = 0; i < kControllerCount; ++i) {
-    if (static_cast<std::size_t>(kControllerTable[i].id) != i) return false;
-  }
-  return true;
-}
-static_assert(controller_ids_are_rows(), "controller ids must be 0, 1, 2, ... in the order of the list");
+static_assert(params::ids_are_rows(kControllerTable), "controller ids must be 0, 1, 2, ... in the order of the list");
 
 // Whether a link's byte names a controller.
 constexpr bool is_controller(std::uint8_t id) { return id < kControllerCount; }
@@ -76,44 +67,33 @@ constexpr const ControllerInfo* controller_info(std::uint8_t id) {
 inline const char* controller_name(ControllerId id) { return kControllerTable[static_cast<std::size_t>(id)].name; }
 // The controller of this name; false if there is none.
 inline bool parse_controller(const char* name, ControllerId& out) {
-  for (const ControllerInfo& c : kControllerTable) {
-    if (name != nullptr && std::strcmp(name, c.name) == 0) {
-      out = c.id;
-      return true;
-    }
-  }
-  return false;
+  const ControllerInfo* c = params::row_named(kControllerTable, name);
+  if (c != nullptr) out = c->id;
+  return c != nullptr;
 }
 
 // Every controller's parameters, each controller's under its member name
 // (params.pid.kp_translation), with the defaults of its list. A controller reads its own
 // from ControlInputs::params; the parameter table sets and persists them.
 struct ControllerParams {
-#define STEWART_CONTROLLER_PARAM_FIELD(controller, index, field, name, unit, min, max, value, meaning) \
-  double field = value;
 #define STEWART_CONTROLLER_PARAM_GROUP(id, member, Class, name, about, param_list) \
   struct {                                                                         \
-    param_list(STEWART_CONTROLLER_PARAM_FIELD)                                     \
+    param_list(STEWART_PLUGIN_PARAM_FIELD)                                         \
   } member;
   STEWART_CONTROLLERS(STEWART_CONTROLLER_PARAM_GROUP)
 #undef STEWART_CONTROLLER_PARAM_GROUP
-#undef STEWART_CONTROLLER_PARAM_FIELD
 };
 
-// A controller parameter's link id: a block of kControllerParamStride ids per controller
-// from kControllerParamBase, the row's index within it.
-inline constexpr std::uint16_t kControllerParamBase = 200;
-inline constexpr std::uint16_t kControllerParamStride = 20;
+// A controller parameter's link id: its controller's block, the row's index within it.
 constexpr std::uint16_t controller_param_id(ControllerId c, int index) {
-  return static_cast<std::uint16_t>(kControllerParamBase + kControllerParamStride * static_cast<int>(c) + index);
+  return params::plugin_param_id(params::kControllerParamBase, static_cast<int>(c), index);
 }
-#define STEWART_CONTROLLER_PARAM_INDEX_CHECK(controller, index, field, name, unit, min, max, value, meaning) \
-  static_assert((index) >= 0 && (index) < kControllerParamStride, "a controller has at most 20 parameters"); \
-  static_assert((min) <= (value) && (value) <= (max), name ": default outside its range");
+static_assert(params::kControllerParamBase + params::kPluginParamStride * kControllerCount <=
+                  params::kEstimatorParamBase,
+              "the controllers' parameter ids reach the estimators'");
 #define STEWART_CONTROLLER_PARAM_CHECKS(id, member, Class, name, about, param_list) \
-  param_list(STEWART_CONTROLLER_PARAM_INDEX_CHECK)
+  param_list(STEWART_PLUGIN_PARAM_CHECK)
 STEWART_CONTROLLERS(STEWART_CONTROLLER_PARAM_CHECKS)
 #undef STEWART_CONTROLLER_PARAM_CHECKS
-#undef STEWART_CONTROLLER_PARAM_INDEX_CHECK
 
 }  // namespace stewart::control

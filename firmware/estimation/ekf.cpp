@@ -49,19 +49,19 @@ Mat12 process_noise(const EkfConfig& c, double motion_weight) {
   return q;
 }
 
-EkfInit Ekf::init(const Vec6& legs_m, const Vec3& euler_rad) {
-  if (!legs_m.allFinite() || !euler_rad.allFinite()) return EkfInit::invalid_input;
+EstimatorInit Ekf::init(const Vec6& legs_m, const Vec3& euler_rad) {
+  if (!legs_m.allFinite() || !euler_rad.allFinite()) return EstimatorInit::invalid_input;
   // Lengths the actuators cannot have are a sensor fault, not a pose to estimate.
   const double lo = cfg_.geometry.leg_min_m - kStrokeTolerance_m;
   const double hi = cfg_.geometry.leg_max_m + kStrokeTolerance_m;
-  if ((legs_m.array() < lo).any() || (legs_m.array() > hi).any()) return EkfInit::invalid_input;
+  if ((legs_m.array() < lo).any() || (legs_m.array() > hi).any()) return EstimatorInit::invalid_input;
   const model::FkResult fk = model::forward_kinematics(cfg_.geometry, cfg_.fk, legs_m, cfg_.home_pose);
-  if (!fk.converged()) return EkfInit::fk_failed;
+  if (!fk.converged()) return EstimatorInit::fk_failed;
   Vec12 xi = Vec12::Zero();
   xi.head<6>() = fk.pose;
   start(xi, cfg_.initial_variance.asDiagonal(), model::wrap_angle(euler_rad.z() - fk.pose(idx::kYaw)), Vec3::Zero(),
         true);
-  return EkfInit::ok;
+  return EstimatorInit::ok;
 }
 
 void Ekf::predict(const Vec6& accel_cmd) {
@@ -194,10 +194,7 @@ void Ekf::update(const Measurements& z) {
       // The platform rests while the offsets are learned (the drives are off in INIT), so
       // the measured rate is bias plus noise. Against the estimate instead, the estimate's
       // own slow leg-noise wander would be learned with it (~0.5 mrad/s on the ODE plant).
-      rate_learn_sum_ += z.body_rate_rad_s;
-      rate_learn_sq_sum_ += z.body_rate_rad_s.cwiseAbs2();
-      rate_learn_variance_ += rate_variance;
-      ++rate_learn_count_;
+      rate_window_.add(z.body_rate_rad_s, rate_variance);
     } else {
       const Vec3 var = rate_variance + rate_bias_variance_;
       update_block<3>(innov, h, var.asDiagonal().toDenseMatrix(), cfg_.gate_rates, rates_);
@@ -211,26 +208,10 @@ void Ekf::finish_learning() {
   yaw_offset_ = model::wrap_angle(yaw_offset_ + yaw_learn_sum_ / n);
   yaw_offset_variance_ = yaw_learn_variance_ / (n * n);
   // Rate samples may have been missing (an IMU sending Euler frames only): no bias then.
-  if (rate_learn_count_ > 0) {
-    const double m = static_cast<double>(rate_learn_count_);
-    rate_bias_ = rate_learn_sum_ / m;
-    rate_bias_variance_ = rate_learn_variance_ / (m * m);
-  }
+  rate_window_.close(rate_bias_, rate_bias_variance_);
 }
 
-// The window's samples' spread about their mean against the variance configured for them
-// (the mean of the per-sample variances). A lone sample has no spread to judge.
-double Ekf::rate_noise_ratio() const {
-  double ratio = 0.0;
-  if (learning_imu_offsets() || rate_learn_count_ < 2) return ratio;
-  const double m = static_cast<double>(rate_learn_count_);
-  for (int k = 0; k < 3; ++k) {
-    const double spread = (rate_learn_sq_sum_(k) - rate_learn_sum_(k) * rate_learn_sum_(k) / m) / (m - 1.0);
-    const double expected = rate_learn_variance_(k) / m;
-    if (expected > 0.0 && spread > 0.0) ratio = std::fmax(ratio, std::sqrt(spread / expected));
-  }
-  return ratio;
-}
+double Ekf::rate_noise_ratio() const { return learning_imu_offsets() ? 0.0 : rate_window_.noise_ratio(); }
 
 void Ekf::reanchor(const Vec6& legs_m) {
   legs_gated_in_a_row_ = 0;
@@ -259,10 +240,7 @@ void Ekf::start(const Vec12& xi, const Mat12& p, double yaw_offset_rad, const Ve
   yaw_learn_variance_ = 0.0;
   yaw_offset_variance_ = 0.0;
   rate_bias_ = rate_bias_rad_s;
-  rate_learn_count_ = 0;
-  rate_learn_sum_.setZero();
-  rate_learn_sq_sum_.setZero();
-  rate_learn_variance_.setZero();
+  rate_window_.clear();
   rate_bias_variance_.setZero();
   legs_ = euler_ = rates_ = BlockCounters{};
   legs_gated_in_a_row_ = 0;

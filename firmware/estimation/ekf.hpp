@@ -12,6 +12,9 @@
 
 #include <cstdint>
 
+#include "estimation/estimator.hpp"
+#include "estimation/measurements.hpp"
+#include "estimation/rate_bias_window.hpp"
 #include "model/geometry.hpp"
 #include "model/types.hpp"
 #include "params/profile.hpp"
@@ -52,27 +55,6 @@ EkfConfig make_ekf_config(const params::Profile& p, const params::Estimation& e)
 // block of sigma = (1 - w) accel_sigma + w accel_sigma_moving.
 Mat12 process_noise(const EkfConfig& c, double motion_weight);
 
-struct Measurements {
-  Vec6 legs_m;
-  Vec3 euler_rad;        // roll, pitch, yaw as the IMU reports them
-  Vec3 body_rate_rad_s;  // omega_p: the mean of rate_frames gyro frames
-  int rate_frames = 1;   // their number (the rate noise's variance is divided by it)
-  bool has_legs = false;
-  bool has_euler = false;
-  bool has_rates = false;
-};
-
-struct BlockCounters {
-  std::uint32_t updates = 0;     // accepted
-  std::uint32_t gated = 0;       // innovation beyond the gate
-  std::uint32_t non_finite = 0;  // measurement rejected for a NaN or infinity
-  std::uint32_t absent = 0;      // no measurement this step
-  double last_nis = 0.0;         // normalised innovation squared of the last attempt
-};
-
-// invalid_input: a non-finite value, or a leg outside the stroke (beyond tolerance).
-enum class EkfInit { ok, invalid_input, fk_failed };
-
 class Ekf {
  public:
   explicit Ekf(const EkfConfig& c) : cfg_(c) {}
@@ -86,7 +68,7 @@ class Ekf {
   // nor rates are fused meanwhile (the legs carry the pose); afterwards each offset's
   // remaining uncertainty is added to its measurement variance. A gyro bias left in the
   // rates would be fused as motion the legs deny: a constant rate error in the estimate.
-  EkfInit init(const Vec6& legs_m, const Vec3& euler_rad);
+  EstimatorInit init(const Vec6& legs_m, const Vec3& euler_rad);
   // Starts from a given state and covariance (a restart from saved state, or a test that
   // needs a known initial error). A covariance that is not positive definite sets the fault.
   void init_state(const Vec12& xi, const Mat12& p, double yaw_offset_rad, const Vec3& rate_bias_rad_s = Vec3::Zero());
@@ -121,7 +103,7 @@ class Ekf {
   static constexpr int kLearnSteps = 100;         // 1 s at 100 Hz
   // How far outside the stroke an initial leg length may read (calibration error) before
   // init refuses it.
-  static constexpr double kStrokeTolerance_m = 0.01;
+  static constexpr double kStrokeTolerance_m = kInitStrokeTolerance_m;
 
  private:
   template <int M>
@@ -142,11 +124,8 @@ class Ekf {
   double yaw_learn_variance_ = 0.0;    // sum of the samples' variances
   double yaw_offset_variance_ = 0.0;   // added to R of the yaw measurement
   Vec3 rate_bias_ = Vec3::Zero();
-  int rate_learn_count_ = 0;                 // rate samples averaged in the learning window
-  Vec3 rate_learn_sum_ = Vec3::Zero();       // sum of the measured body rates
-  Vec3 rate_learn_sq_sum_ = Vec3::Zero();    // ... and of their squares
-  Vec3 rate_learn_variance_ = Vec3::Zero();  // sum of the samples' variances
-  Vec3 rate_bias_variance_ = Vec3::Zero();   // added to R of the rates
+  RateBiasWindow rate_window_;              // the rates measured in the learning window
+  Vec3 rate_bias_variance_ = Vec3::Zero();  // added to R of the rates
   bool initialised_ = false;
   bool fault_ = false;
   BlockCounters legs_, euler_, rates_;

@@ -72,7 +72,8 @@ constexpr const char* kSigmaMoving = "EKF process noise: acceleration sigma with
 }  // namespace
 
 RuntimeParams default_runtime_params(const Profile& profile) noexcept {
-  return RuntimeParams{kFastLoop, profile.estimation, kLinkLossTimeoutMs, control::ControllerParams{}};
+  return RuntimeParams{kFastLoop, profile.estimation, kLinkLossTimeoutMs, control::ControllerParams{},
+                       estimation::EstimatorParams{}};
 }
 
 // Ids are the link's: rows may be added, never renumbered.
@@ -185,8 +186,26 @@ const ParamInfo kParamTable[] = {
     STEWART_CONTROLLERS(STEWART_CONTROLLER_PARAM_ROWS)
 #undef STEWART_CONTROLLER_PARAM_ROWS
 #undef STEWART_CONTROLLER_PARAM_ROW
+// Every estimator's parameters, from its list (params/estimators/), changeable when not
+// running: the selected estimator takes them at once, its state kept.
+#define STEWART_ESTIMATOR_PARAM_ROW(estimator, index, field, name, unit, min, max, value, meaning) \
+  {estimation::estimator_param_id(estimation::EstimatorId::estimator, index),                      \
+   name,                                                                                           \
+   ParamType::real,                                                                                \
+   unit,                                                                                           \
+   min,                                                                                            \
+   max,                                                                                            \
+   kNotRunning,                                                                                    \
+   meaning,                                                                                        \
+   STEWART_FIELD(estimators.estimator.field)},
+#define STEWART_ESTIMATOR_PARAM_ROWS(id, member, Class, name, about, param_list) param_list(STEWART_ESTIMATOR_PARAM_ROW)
+        STEWART_ESTIMATORS(STEWART_ESTIMATOR_PARAM_ROWS)
+#undef STEWART_ESTIMATOR_PARAM_ROWS
+#undef STEWART_ESTIMATOR_PARAM_ROW
 };
 const std::size_t kParamCount = sizeof kParamTable / sizeof kParamTable[0];
+static_assert(sizeof kParamTable / sizeof kParamTable[0] == kParamRowCount,
+              "kFixedParamCount (param_table.hpp) is not the number of fixed rows");
 
 #undef STEWART_FIELD
 

@@ -18,6 +18,7 @@
 #include <cstdint>
 
 #include "control/controller_table.hpp"
+#include "estimation/estimator_table.hpp"
 #include "params/fastloop.hpp"
 #include "params/profile.hpp"
 
@@ -32,7 +33,8 @@ struct RuntimeParams {
   FastLoop fast;
   Estimation estimation;
   std::int32_t link_loss_timeout_ms;
-  control::ControllerParams controllers;  // each controller's gains (params/controllers/)
+  control::ControllerParams controllers;   // each controller's gains (params/controllers/)
+  estimation::EstimatorParams estimators;  // each estimator's own (params/estimators/)
 };
 
 RuntimeParams default_runtime_params(const Profile& profile) noexcept;
@@ -72,6 +74,17 @@ inline constexpr std::size_t kParamUnitMax = 11;
 
 extern const ParamInfo kParamTable[];
 extern const std::size_t kParamCount;
+
+// The table's rows counted at compile time, so that what is sized by them (the stored image,
+// runtime/param_store.hpp) grows with a plug-in's parameters: the fixed rows, then every
+// controller's and estimator's list. param_table.cpp checks the sum against the table.
+inline constexpr std::size_t kFixedParamCount = 45;
+#define STEWART_COUNT_PARAM(...) +1
+#define STEWART_COUNT_PLUGIN_PARAMS(id, member, Class, name, about, param_list) param_list(STEWART_COUNT_PARAM)
+inline constexpr std::size_t kParamRowCount =
+    kFixedParamCount STEWART_CONTROLLERS(STEWART_COUNT_PLUGIN_PARAMS) STEWART_ESTIMATORS(STEWART_COUNT_PLUGIN_PARAMS);
+#undef STEWART_COUNT_PLUGIN_PARAMS
+#undef STEWART_COUNT_PARAM
 
 // The row with this id, or nullptr.
 const ParamInfo* find_param(std::uint16_t id) noexcept;

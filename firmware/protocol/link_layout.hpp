@@ -29,6 +29,7 @@
   F(accel, "the rates' derivatives")
 #define STEWART_BODY_RUN_SCENARIO(F) F(scenario, "0 hold, 1 step, 2 sine, 3 sine-paper")
 #define STEWART_BODY_SELECT_CONTROLLER(F) F(controller, "a controller id, as controllers.md lists them")
+#define STEWART_BODY_SELECT_ESTIMATOR(F) F(estimator, "an estimator id, as estimators.md lists them")
 #define STEWART_BODY_PARAM_LIST(F)     \
   F(param_first, "index in the table") \
   F(param_count, "1-6")
@@ -56,6 +57,7 @@
   F(time_ms, "since boot, in ticks")                                                                                  \
   F(mode, "0 boot, 1 init, 2 idle, 3 run, 4 fault, 5 calibrate")                                                      \
   F(controller, "a controller id, as controllers.md lists them")                                                      \
+  F(estimator, "an estimator id, as estimators.md lists them")                                                        \
   F(scenario, "0 hold, 1 step, 2 sine, 3 sine-paper, 4 stream")                                                       \
   F(faults, "fault bits, faults.md")                                                                                  \
   F(estimate, "the estimated state: pose in m and rad, then its rates")                                               \
@@ -126,6 +128,7 @@
   X(run_scenario, 0x06, STEWART_BODY_RUN_SCENARIO, "start a built-in scenario")                                        \
   X(select_controller, 0x07, STEWART_BODY_SELECT_CONTROLLER, "IDLE only")                                              \
   X(clear_fault, 0x08, STEWART_BODY_NONE, "clear the latched faults whose condition has gone")                         \
+  X(select_estimator, 0x09, STEWART_BODY_SELECT_ESTIMATOR, "IDLE (or INIT) only: the estimator starts again, in INIT") \
   X(param_list, 0x10, STEWART_BODY_PARAM_LIST,                                                                         \
     "one page of the parameter table: answered by a param_page, then the ack")                                         \
   X(param_get, 0x11, STEWART_BODY_PARAM_GET, "one parameter's value: answered by a param_value, then the ack")         \
@@ -167,7 +170,7 @@
   X(wrong_mode, 8, "not allowed in the current mode")                                                         \
   X(queue_full, 9, "the stream queue is full")                                                                \
   X(not_in_order, 10, "a stream point not later than the one before")                                         \
-  X(bad_argument, 11, "an unknown scenario or controller, or a duration that is not positive")                \
+  X(bad_argument, 11, "an unknown scenario, controller or estimator, or a duration that is not positive")     \
   X(faulted, 12, "a fault is latched: clear it first")                                                        \
   X(fault_persists, 13, "the fault's condition is still present")                                             \
   X(unknown_param, 14, "no parameter has this id")                                                            \

@@ -16,8 +16,8 @@ void header(ByteWriter& w, MsgType t, std::uint16_t seq) noexcept {
 }
 
 bool is_command(MsgType t) noexcept {
-  return (t >= MsgType::arm && t <= MsgType::clear_fault) || (t >= MsgType::param_list && t <= MsgType::calibrate) ||
-         t == MsgType::provision_key;
+  return (t >= MsgType::arm && t <= MsgType::select_estimator) ||
+         (t >= MsgType::param_list && t <= MsgType::calibrate) || t == MsgType::provision_key;
 }
 
 bool is_reply(MsgType t) noexcept { return t == MsgType::ack || t == MsgType::nack; }
@@ -94,6 +94,7 @@ std::size_t encode_command(const Command& c, std::uint8_t* out, std::size_t size
       break;
     case MsgType::run_scenario: w.u8(c.scenario); break;
     case MsgType::select_controller: w.u8(c.controller); break;
+    case MsgType::select_estimator: w.u8(c.estimator); break;
     case MsgType::calibrate: w.u8(c.calibrate_flags); break;
     case MsgType::provision_key:
       w.u8(c.key_id);
@@ -134,6 +135,7 @@ std::size_t encode_telemetry(const Telemetry& t, std::uint8_t* out, std::size_t 
   w.u32(t.time_ms);
   w.u8(t.mode);
   w.u8(t.controller);
+  w.u8(t.estimator);
   w.u8(t.scenario);
   w.u32(t.faults);
   floats(w, t.estimate, 12);
@@ -231,6 +233,7 @@ LinkDecode decode_command(const std::uint8_t* p, std::size_t n, Command& out) no
       break;
     case MsgType::run_scenario: c.scenario = r.u8(); break;
     case MsgType::select_controller: c.controller = r.u8(); break;
+    case MsgType::select_estimator: c.estimator = r.u8(); break;
     case MsgType::calibrate: c.calibrate_flags = r.u8(); break;
     case MsgType::provision_key:
       c.key_id = r.u8();
@@ -278,6 +281,7 @@ LinkDecode decode_telemetry(const std::uint8_t* p, std::size_t n, Telemetry& out
   t.time_ms = r.u32();
   t.mode = r.u8();
   t.controller = r.u8();
+  t.estimator = r.u8();
   t.scenario = r.u8();
   t.faults = r.u32();
   floats(r, t.estimate, 12);

@@ -26,7 +26,7 @@ namespace stewart::protocol {
 // into every signature (signed_command.hpp) and every reply, and a salt into provision_key,
 // so that nothing signed in one boot is obeyed in another. A message of another version is
 // refused (bad_version).
-inline constexpr std::uint8_t kLinkVersion = 3;
+inline constexpr std::uint8_t kLinkVersion = 4;
 
 // Commands (host -> firmware) below 0x80, reports (firmware -> host) from 0x80.
 enum class MsgType : std::uint8_t {
@@ -53,7 +53,7 @@ struct Command {
   std::uint16_t seq;
   // goto_pose: pose and duration_ms. stream_point: t_ms (since the stream started), pose,
   // rate, accel (Euler-rate derivatives). run_scenario: scenario. select_controller:
-  // controller. Unused fields are zero.
+  // controller. select_estimator: estimator. Unused fields are zero.
   float pose[6];
   float rate[6];
   float accel[6];
@@ -61,6 +61,7 @@ struct Command {
   std::uint32_t t_ms;
   std::uint8_t scenario;
   std::uint8_t controller;
+  std::uint8_t estimator;
   // param_get, param_set, param_reset: id. param_set: value. param_list: first, count.
   std::uint16_t param_id;
   double param_value;
@@ -102,6 +103,7 @@ struct Telemetry {
   std::uint32_t time_ms;    // since boot (tick count)
   std::uint8_t mode;        // runtime::Mode
   std::uint8_t controller;  // ControllerId
+  std::uint8_t estimator;   // EstimatorId
   std::uint8_t scenario;    // ScenarioId
   std::uint32_t faults;     // runtime::FaultBit flags
   float estimate[12];       // xi_hat: pose (m, rad) and Euler rates
@@ -254,7 +256,7 @@ inline constexpr std::size_t kParamValueSize = wire_size_of(MsgType::param_value
 inline constexpr std::size_t kTimingFieldSize = wire::size<TimingField>();
 inline constexpr std::size_t kTimingSize = wire_size_of(MsgType::timing);
 // The sizes docs/protocol.md gives: a change of the wire is a change of the link's version.
-static_assert(kTelemetrySize == 319 && kParamPageSize == 497 && kParamValueSize == 17 && kTimingSize == 153,
+static_assert(kTelemetrySize == 320 && kParamPageSize == 497 && kParamValueSize == 17 && kTimingSize == 153,
               "the wire changed: bump kLinkVersion and regenerate docs/protocol.md");
 
 // Each returns the payload length written, 0 if `size` is too small or the type is not of

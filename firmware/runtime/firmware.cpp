@@ -59,7 +59,7 @@ Firmware::Firmware(const params::Profile& profile, const Clock& clock) noexcept
     : clock_(clock), fast_state_(fastloop::initial_fast_state()), profile_(profile), params_(profile),
       dynamics_(model::make_dynamics_model(profile)), actuator_map_(control::make_actuator_map(profile)),
       limits_(make_command_limits(profile)), leg_min_m_(profile.geometry.leg_min_m), dt_s_(profile.dt_s),
-      ekf_(ekf_config()), controllers_(profile) {
+      estimators_(estimator_setup()), controllers_(profile) {
   fast_state_.tune = fastloop::tuning_of(fastloop::make_fast_config(params_.values().fast));
   generator_.start(control::Scenario::hold, model::home_pose(profile.geometry));
   reference_ = generator_.sample(0.0);
@@ -224,22 +224,22 @@ void Firmware::step_estimator(const LegSample& legs) noexcept {
   gyro_frames_ = 0;
 
   const Mode m = mode();
-  if (!ekf_.initialised()) {
+  if (!estimators_.initialised()) {
     if (m == Mode::init && legs_valid && euler_seen_) {
       model::Vec3 euler;
       for (int i = 0; i < 3; ++i) euler(i) = static_cast<double>(last_euler_.value[i]) * model::kDegToRad;
-      if (ekf_.init(z.legs_m, euler) == estimation::EkfInit::fk_failed) raise(fault_mask(kFaultFk));
+      if (estimators_.init(z.legs_m, euler) == estimation::EstimatorInit::fk_failed) raise(fault_mask(kFaultFk));
     }
     return;
   }
-  ekf_.predict(accel_cmd_);
+  estimators_.predict(accel_cmd_);
   hook(kHookEkfPredicted);
-  ekf_.update(z);
-  if (ekf_.fault()) raise(fault_mask(kFaultEkf));
-  if (m == Mode::init && !ekf_.learning_imu_offsets()) {
+  estimators_.update(z);
+  if (estimators_.fault()) raise(fault_mask(kFaultEkf));
+  if (m == Mode::init && !estimators_.learning_imu_offsets()) {
     // A gyro noisier than the estimator is set for would be fused as motion: named here,
     // before anything moves, rather than met as an estimate off its figures later.
-    if (ekf_.rate_noise_ratio() > params::kMaxRateNoiseRatio) {
+    if (estimators_.rate_noise_ratio() > params::kMaxRateNoiseRatio) {
       raise(fault_mask(kFaultImuNoisy));
       return;
     }
@@ -249,12 +249,12 @@ void Firmware::step_estimator(const LegSample& legs) noexcept {
 
 void Firmware::step_controller(std::uint32_t due_tick) noexcept {
   const Mode m = mode();
-  const model::Vec12& xi = ekf_.state();
-  const bool tracking = m == Mode::run && ekf_.initialised();
+  const model::Vec12& xi = estimators_.state();
+  const bool tracking = m == Mode::run && estimators_.initialised();
   const double t = tracking ? static_cast<double>(due_tick - reference_start_tick_) * kTick_s : 0.0;
   if (tracking) reference_ = generator_.sample(t);
   const control::ControlInputs in{xi,
-                                  ekf_.covariance(),
+                                  estimators_.covariance(),
                                   reference_,
                                   control::ReferencePreview(generator_, t),
                                   last_legs_m_,
@@ -353,7 +353,7 @@ void Firmware::step_calibration() noexcept {
 void Firmware::end_calibration() noexcept {
   cal_duty_box_.post(CalDuty{});
   link_watch_.disarm();
-  ekf_ = estimation::Ekf(ekf_config());
+  estimators_.restart(estimator_setup());
   mode_.store(static_cast<std::uint8_t>(Mode::init), std::memory_order_release);
   if (cal_routine_.phase() != CalPhase::passed) return;
   std::uint16_t retracted[kCalLegs];
@@ -378,10 +378,11 @@ void Firmware::sync_counters() noexcept {
   counters_bg_[kImuCrcErrors] = imu.crc_errors;
   counters_bg_[kImuBytesSkipped] = imu.bytes_skipped;
   counters_bg_[kImuFrames] = imu.frames;
-  counters_bg_[kGatedLegs] = ekf_.legs().gated;
-  counters_bg_[kGatedEuler] = ekf_.euler().gated;
-  counters_bg_[kGatedRates] = ekf_.rates().gated;
-  counters_bg_[kEkfReanchors] = ekf_.reanchors();
+  const estimation::EstimatorHealth health = estimators_.health();
+  counters_bg_[kGatedLegs] = health.gated_legs;
+  counters_bg_[kGatedEuler] = health.gated_euler;
+  counters_bg_[kGatedRates] = health.gated_rates;
+  counters_bg_[kEkfReanchors] = health.reanchors;
   const protocol::LinkCounters& link = link_.counters();
   counters_bg_[kLinkFrames] = link.frames;
   counters_bg_[kLinkCrcErrors] = link.crc_errors;
@@ -394,9 +395,10 @@ void Firmware::send_telemetry() noexcept {
   t.time_ms = legs_.tick;
   t.mode = static_cast<std::uint8_t>(mode());
   t.controller = static_cast<std::uint8_t>(controller_);
+  t.estimator = static_cast<std::uint8_t>(estimators_.selected());
   t.scenario = static_cast<std::uint8_t>(scenario_);
   t.faults = faults();
-  const model::Vec12& xi = ekf_.state();
+  const model::Vec12& xi = estimators_.state();
   for (int i = 0; i < 12; ++i) t.estimate[i] = static_cast<float>(xi(i));
   for (int i = 0; i < 6; ++i) {
     t.reference[i] = static_cast<float>(reference_.q(i));
@@ -585,7 +587,7 @@ void Firmware::provision_from_link(const protocol::Command& c) noexcept {
 void Firmware::start_reference(control::Scenario s, const model::Vec6& hold_pose) noexcept {
   generator_.start(s, hold_pose);
   scenario_ = scenario_id(s);
-  controllers_.restart(ekf_.state());
+  controllers_.restart(estimators_.state());
   reference_start_tick_ = tick_count();
 }
 
@@ -603,7 +605,7 @@ NackReason Firmware::execute_command(const protocol::Command& c) noexcept {
     case MsgType::arm:
       if (m == Mode::fault) return NackReason::faulted;
       if (m != Mode::idle) return NackReason::wrong_mode;
-      start_reference(control::Scenario::hold, ekf_.state().head<6>());
+      start_reference(control::Scenario::hold, estimators_.state().head<6>());
       link_watch_.arm(tick_count());
       mode_.store(static_cast<std::uint8_t>(Mode::run), std::memory_order_release);
       return NackReason::none;
@@ -665,13 +667,20 @@ NackReason Firmware::execute_command(const protocol::Command& c) noexcept {
       control::Scenario s;
       // A stream starts with its first point, not by name.
       if (!scenario_from_id(c.scenario, s) || s == control::Scenario::stream) return NackReason::bad_argument;
-      start_reference(s, ekf_.state().head<6>());
+      start_reference(s, estimators_.state().head<6>());
       return NackReason::none;
     }
     case MsgType::select_controller:
       if (m != Mode::idle && m != Mode::init) return NackReason::wrong_mode;
       if (!control::is_controller(c.controller)) return NackReason::bad_argument;
       controller_ = static_cast<control::ControllerId>(c.controller);
+      return NackReason::none;
+    case MsgType::select_estimator:
+      // Another estimator starts from its init, at rest: INIT again, as after a calibration.
+      if (m != Mode::idle && m != Mode::init) return NackReason::wrong_mode;
+      if (!estimation::is_estimator(c.estimator)) return NackReason::bad_argument;
+      estimators_.select(static_cast<estimation::EstimatorId>(c.estimator), estimator_setup());
+      mode_.store(static_cast<std::uint8_t>(Mode::init), std::memory_order_release);
       return NackReason::none;
     case MsgType::clear_fault: {
       const std::uint32_t f = faults();
@@ -690,12 +699,12 @@ NackReason Firmware::execute_command(const protocol::Command& c) noexcept {
       // The supervisor leaves RUN before the faults go, so clearing never resumes driving.
       Mode next = Mode::idle;
       if ((f & (fault_mask(kFaultEkf) | fault_mask(kFaultFk) | fault_mask(kFaultImuNoisy))) != 0U ||
-          !ekf_.initialised()) {
-        ekf_ = estimation::Ekf(ekf_config());
+          !estimators_.initialised()) {
+        estimators_.restart(estimator_setup());
         next = Mode::init;
       }
       mode_.store(static_cast<std::uint8_t>(next), std::memory_order_release);
-      start_reference(control::Scenario::hold, ekf_.state().head<6>());
+      start_reference(control::Scenario::hold, estimators_.state().head<6>());
       clear_requested_.store(true, std::memory_order_release);
       return NackReason::none;
     }
@@ -715,14 +724,14 @@ void Firmware::adopt_param_values() noexcept {
   tuning_box_.post(fastloop::tuning_of(fastloop::make_fast_config(v.fast)));
   // Commands are judged against the same soft limits the fast loop holds the legs to.
   limits_ = make_command_limits(profile_, v.fast.soft_limit_margin_m);
-  ekf_.set_config(ekf_config());
+  estimators_.configure(estimator_setup());
 }
 
-estimation::EkfConfig Firmware::ekf_config() const noexcept {
+estimation::EstimatorSetup Firmware::estimator_setup() const noexcept {
   const params::RuntimeParams& v = params_.values();
-  estimation::EkfConfig c = estimation::make_ekf_config(profile_, v.estimation);
-  c.leg_delay_s = fastloop::position_lag_s(fastloop::make_fast_config(v.fast), v.fast.tick_hz);
-  return c;
+  return estimation::EstimatorSetup{profile_, v.estimation,
+                                    fastloop::position_lag_s(fastloop::make_fast_config(v.fast), v.fast.tick_hz),
+                                    v.estimators};
 }
 
 ImageLoad Firmware::load_params(const std::uint8_t* image, std::size_t n) noexcept {

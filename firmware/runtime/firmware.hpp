@@ -34,7 +34,7 @@
 #include "control/actuator_map.hpp"
 #include "control/controller_bank.hpp"
 #include "control/reference.hpp"
-#include "estimation/ekf.hpp"
+#include "estimation/estimator_bank.hpp"
 #include "fastloop/fast_loop.hpp"
 #include "model/dynamics.hpp"
 #include "params/fastloop.hpp"
@@ -190,7 +190,10 @@ class Firmware {
   const TaskStats& fast_stats() const noexcept { return fast_stats_; }
   const TaskStats& slow_stats() const noexcept { return slow_stats_; }
   const TimingHistogram& slow_run_histogram() const noexcept { return slow_run_; }
-  const estimation::Ekf& ekf() const noexcept { return ekf_; }
+  // The selected estimator's, and the bank for one in particular (estimators().ekf()).
+  const model::Vec12& estimate() const noexcept { return estimators_.state(); }
+  const estimation::EstimatorBank& estimators() const noexcept { return estimators_; }
+  estimation::EstimatorId estimator() const noexcept { return estimators_.selected(); }
   const control::Reference& reference() const noexcept { return reference_; }
   const control::ReferenceGenerator& generator() const noexcept { return generator_; }
   control::ControllerId controller() const noexcept { return controller_; }
@@ -206,7 +209,7 @@ class Firmware {
     kHookStepStarted = 0,      // before the leg sample is taken
     kHookLegsTaken = 1,        // the sample taken, before the estimator
     kHookEstimated = 2,        // after the estimator, before the link watch and the controller
-    kHookEkfPredicted = 3,     // between the EKF's predict and update
+    kHookEkfPredicted = 3,     // between the estimator's predict and update
     kHookControlComputed = 4,  // the controller has stepped, before its legs become the setpoint
     kHookControlled = 5,       // the setpoint posted, before the telemetry
     kHookTelemetrySent = 6,    // telemetry (and timing) queued, before the step's own timing
@@ -268,11 +271,11 @@ class Firmware {
   void send_param_value(const protocol::Command& c, const params::ParamInfo& row) noexcept;
   void send_param_page(const protocol::Command& c) noexcept;
   // A changed parameter set into the parts built from it: the fast loop's tuning (adopted
-  // by the tick, whole) and the EKF's noise figures.
+  // by the tick, whole) and the estimators' noise figures and parameters.
   void adopt_param_values() noexcept;
-  // The EKF's configuration for the current parameters: the estimator's noise figures and
-  // the delay of the fast loop's position filter.
-  estimation::EkfConfig ekf_config() const noexcept;
+  // What the estimators are built from with the current parameters: the noise figures,
+  // their own parameters, and the delay of the fast loop's position filter.
+  estimation::EstimatorSetup estimator_setup() const noexcept;
   // The link-loss failsafe's actions, in the slow step.
   void watch_link() noexcept;
   // The calibration routine's step, its aborts, and its result into the parameters.
@@ -330,7 +333,7 @@ class Firmware {
   double dt_s_;
 
   // Background-owned.
-  estimation::Ekf ekf_;
+  estimation::EstimatorBank estimators_;
   control::ReferenceGenerator generator_;
   control::Reference reference_{};
   control::ControllerId controller_ = control::ControllerId::fl_lqr;

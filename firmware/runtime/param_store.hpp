@@ -70,7 +70,8 @@ class ParamStore {
   static constexpr std::size_t kImageHeader = 4 + 2 + 2 + 4;
   static constexpr std::size_t kImageKey = 1 + 1 + 32 + 8 + 8 + 4;
   static constexpr std::size_t kImageKeyFormat1 = 1 + 1 + 32 + 8;
-  static constexpr std::size_t kImageMax = kImageHeader + 64 * (2 + 8) + kImageKey + 4;
+  // Every row of the table, 2 bytes of id and 8 of value each.
+  static constexpr std::size_t kImageMax = kImageHeader + params::kParamRowCount * (2 + 8) + kImageKey + 4;
   // Returns the image length, 0 if `size` is too small.
   std::size_t encode_image(std::uint32_t seq, const KeyRecord& key, std::uint8_t* out, std::size_t size) const noexcept;
   // On ok the values (and `key`) are replaced; otherwise the defaults are loaded and `key`

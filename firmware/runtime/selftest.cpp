@@ -46,7 +46,7 @@ SlowLoopSelfTest run_slow_loop_selftest(const params::Profile& p) noexcept {
   z.euler_rad = q.tail<3>();
   z.body_rate_rad_s = model::Vec3::Zero();
   z.has_legs = z.has_euler = z.has_rates = true;
-  bool ekf_ok = ekf.init(z.legs_m, z.euler_rad) == estimation::EkfInit::ok;
+  bool ekf_ok = ekf.init(z.legs_m, z.euler_rad) == estimation::EstimatorInit::ok;
   for (int k = 0; k < kEkfSteps && ekf_ok; ++k) {
     ekf.predict(model::Vec6::Zero());
     ekf.update(z);

@@ -2,7 +2,7 @@
 //
 //   stewart_sim [--scenario step|sine|sine-paper|hold|random | --trajectory FILE.csv]
 //               [--trajectory-out FILE.csv]
-//               [--duration S] [--seed N] [--controller NAME]
+//               [--duration S] [--seed N] [--controller NAME] [--estimator NAME]
 //               [--profile paper|default] [--payload-mass KG --payload-offset X,Y,Z]
 //               [--faults SPEC] [--ideal LIST] [--pot-error off|on|CODES,FRACTION] [--calibrate]
 //               [--noise-scale K] [--backlash M] [--friction N] [--plant fast|reference]
@@ -138,9 +138,9 @@ int main(int argc, char** argv) {
   sim::SilConfig c;
   sim::TwinConfig twin;
   bool realtime = false, quiet = false, insecure = false, calibrate = false;
-  std::string scenario, trajectory, trajectory_out, controller = "fl-lqr", profile = "default", payload_offset,
-                                                    start_pose, faults, pot_error, ideal, pil, out, link, link_peer,
-                                                    key, params, fastloop = "cpu", plant = "fast";
+  std::string scenario, trajectory, trajectory_out, controller = "fl-lqr", estimator = "ekf", profile = "default",
+                                                    payload_offset, start_pose, faults, pot_error, ideal, pil, out,
+                                                    link, link_peer, key, params, fastloop = "cpu", plant = "fast";
   double duration = 0.0, payload_mass = -1.0, noise_scale = 1.0, backlash = -1.0, friction = 0.0;
   long long seed = 1, key_id = 1;
   CLI::App app{
@@ -153,6 +153,7 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "the run's seed")->capture_default_str();
   const std::string controllers = station::controller_names();
   app.add_option("--controller", controller, controllers)->capture_default_str();
+  app.add_option("--estimator", estimator, station::estimator_names())->capture_default_str();
   app.add_option("--profile", profile, "paper or default")->capture_default_str();
   app.add_option("--payload-mass", payload_mass, "a payload, 0..5 kg");
   app.add_option("--payload-offset", payload_offset, "its centre of mass X,Y,Z in m (|each| <= 0.5)");
@@ -187,8 +188,8 @@ int main(int argc, char** argv) {
   for (const char* o : {"--link", "--link-peer", "--key", "--key-id", "--params", "--insecure"}) {
     if (twin_only.empty() && app.count(o) > 0) twin_only = o;
   }
-  for (const char* o : {"--scenario", "--trajectory", "--trajectory-out", "--controller", "--pil", "--out",
-                        "--calibrate", "--start-pose", "--fastloop"}) {
+  for (const char* o : {"--scenario", "--trajectory", "--trajectory-out", "--controller", "--estimator", "--pil",
+                        "--out", "--calibrate", "--start-pose", "--fastloop"}) {
     if (sil_only.empty() && app.count(o) > 0) sil_only = o;
   }
   twin.insecure = insecure;
@@ -231,6 +232,9 @@ int main(int argc, char** argv) {
   c.seed = static_cast<std::uint64_t>(seed);
   if (!control::parse_controller(controller.c_str(), c.controller)) {
     return fail("unknown controller '" + controller + "' (" + station::controller_names() + ")");
+  }
+  if (!estimation::parse_estimator(estimator.c_str(), c.estimator)) {
+    return fail("unknown estimator '" + estimator + "' (" + station::estimator_names() + ")");
   }
   c.profile = params::find_profile(profile.c_str());
   if (c.profile == nullptr) return fail("unknown profile '" + profile + "' (paper or default)");

@@ -50,8 +50,8 @@ bool LocalTarget::leg_reference_m(model::Vec6& reference, model::Vec6& position)
 }
 
 bool LocalTarget::rate_bias(model::Vec3& out) const {
-  if (!fw_->ekf().initialised()) return false;
-  out = fw_->ekf().rate_bias_rad_s();
+  if (!fw_->estimators().initialised()) return false;
+  out = fw_->estimators().rate_bias_rad_s();
   return true;
 }
 

@@ -21,7 +21,7 @@ class LocalTarget final : public Target {
   const std::string& error() const override { return error_; }
   runtime::Mode mode() const override { return fw_->mode(); }
   std::uint32_t faults() const override { return fw_->faults(); }
-  model::Vec12 estimate() const override { return fw_->ekf().state(); }
+  model::Vec12 estimate() const override { return fw_->estimate(); }
   model::Vec6 legs_measured_m() const override;
   model::Vec6 force_n() const override { return fw_->force_n(); }
   bool leg_reference_m(model::Vec6& reference, model::Vec6& position) const override;

@@ -72,7 +72,18 @@ OperatorScript::Next OperatorScript::before_start(std::uint64_t k, double t, run
     }
     if (calibration_ != Calibration::kDone || mode != runtime::Mode::idle) return Next::kWait;
   }
-  if (approach_end_ == 0U && mode == runtime::Mode::idle) {
+  // The firmware boots with the EKF; another estimator is selected in IDLE, and the platform
+  // initialises again with it (INIT, at rest) before anything else.
+  if (!estimator_selected_ && mode == runtime::Mode::idle) {
+    estimator_selected_ = true;
+    if (c_.estimator != estimation::EstimatorId::ekf) {
+      protocol::Command sel = protocol::make_command(protocol::MsgType::select_estimator);
+      sel.estimator = static_cast<std::uint8_t>(c_.estimator);
+      dev.send_command(sel);
+      return Next::kWait;
+    }
+  }
+  if (approach_end_ == 0U && estimator_selected_ && mode == runtime::Mode::idle) {
     r.boot_s = t;
     // The firmware boots with FL-LQR; any other is selected, as an operator would.
     if (c_.controller != control::ControllerId::fl_lqr) {

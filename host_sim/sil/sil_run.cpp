@@ -263,6 +263,7 @@ std::string summary_json(const SilConfig& c, const SilResult& r) {
                   : c.trajectory_file.empty() ? std::string(control::to_string(c.scenario))
                                               : c.trajectory_file;
   j["controller"] = control::controller_name(c.controller);
+  j["estimator"] = estimation::estimator_name(c.estimator);
   j["profile"] = c.profile->name;
   j["seed"] = c.seed;
   j["target"] = c.pil_image.empty() ? "sil" : "pil";

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "control/controller_table.hpp"
+#include "estimation/estimator_table.hpp"
 #include "control/reference.hpp"
 #include "params/profile.hpp"
 #include "plant/ode_plant.hpp"
@@ -29,6 +30,7 @@ struct SilConfig {
   double duration_s = 0.0;  // 0: the scenario's own length (hold: 10 s)
   std::uint64_t seed = 1;
   control::ControllerId controller = control::ControllerId::fl_lqr;  // control/controller_table.hpp
+  estimation::EstimatorId estimator = estimation::EstimatorId::ekf;  // estimation/estimator_table.hpp
   const params::Profile* profile = &params::kDefault;
   Payload payload;
   PlantParams plant = kPlantParams;

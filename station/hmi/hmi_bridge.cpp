@@ -259,6 +259,12 @@ void HmiBridge::on_request(std::uint64_t client, const Request& r) {
       command(client, r, c);
       return;
     }
+    case Op::select_estimator: {
+      protocol::Command c = protocol::make_command(MsgType::select_estimator);
+      c.estimator = static_cast<std::uint8_t>(r.estimator);
+      command(client, r, c);
+      return;
+    }
     case Op::stream: {
       auto traj = std::make_unique<scenarios::Trajectory>();
       scenarios::TrajectoryError err;

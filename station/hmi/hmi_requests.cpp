@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "link/controller_names.hpp"
+#include "link/plugin_names.hpp"
 
 namespace stewart::hmi {
 
@@ -30,6 +30,7 @@ constexpr OpName kOps[] = {
     {Op::stream, "stream", true},
     {Op::stop_stream, "stop_stream", true},
     {Op::select_controller, "select_controller", true},
+    {Op::select_estimator, "select_estimator", true},
     {Op::calibrate, "calibrate", true},
     {Op::calibrate_save, "calibrate_save", true},
     {Op::calibrate_discard, "calibrate_discard", true},
@@ -197,6 +198,15 @@ bool parse_request(const std::string& body, Request& out, std::string& error) {
       if (!text(j, "controller", c, 20, error)) return false;
       if (!control::parse_controller(c.c_str(), out.controller)) {
         error = "unknown controller '" + c + "' (" + station::controller_names() + ")";
+        return false;
+      }
+      return true;
+    }
+    case Op::select_estimator: {
+      std::string e;
+      if (!text(j, "estimator", e, 20, error)) return false;
+      if (!estimation::parse_estimator(e.c_str(), out.estimator)) {
+        error = "unknown estimator '" + e + "' (" + station::estimator_names() + ")";
         return false;
       }
       return true;

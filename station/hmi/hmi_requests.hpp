@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "control/controller_table.hpp"
+#include "estimation/estimator_table.hpp"
 #include "control/reference.hpp"
 #include "model/types.hpp"
 #include "protocol/link_messages.hpp"
@@ -30,6 +31,7 @@ enum class Op {
   stream,      // name, csv, smoothing
   stop_stream,
   select_controller,  // controller
+  select_estimator,   // estimator
   calibrate,          // confirmed must be true; applied, not saved, until calibrate_save
   calibrate_save,
   calibrate_discard,
@@ -58,6 +60,7 @@ struct Request {
   double duration_s = 0, smoothing = 0, value = 0, speed = 1;
   control::Scenario scenario = control::Scenario::hold;
   control::ControllerId controller = control::ControllerId::fl_lqr;
+  estimation::EstimatorId estimator = estimation::EstimatorId::ekf;
   std::string name, csv, file;
   nlohmann::ordered_json backup;
 };

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "control/controller_table.hpp"
+#include "estimation/estimator_table.hpp"
 #include "control/reference.hpp"
 #include "model/geometry.hpp"
 #include "model/kinematics.hpp"
@@ -71,6 +72,11 @@ json protocol_tables_json() {
     controllers.push_back({{"id", static_cast<int>(c.id)}, {"name", c.name}, {"about", c.about}});
   }
   t["controllers"] = controllers;
+  json estimators = json::array();
+  for (const estimation::EstimatorInfo& e : estimation::kEstimatorTable) {
+    estimators.push_back({{"id", static_cast<int>(e.id)}, {"name", e.name}, {"about", e.about}});
+  }
+  t["estimators"] = estimators;
   t["cal_phases"] = names<runtime::CalPhase>(0, static_cast<int>(runtime::CalPhase::aborted));
   t["cal_reasons"] = names<runtime::CalReason>(0, static_cast<int>(runtime::CalReason::storage_failed));
   t["cal_results"] = names<runtime::CalLegResult>(0, static_cast<int>(runtime::CalLegResult::span));

@@ -79,6 +79,7 @@ nlohmann::ordered_json telemetry_json(const protocol::Telemetry& t) {
   j["time_ms"] = t.time_ms;
   j["mode"] = mode_name(t.mode);
   j["controller"] = controller_name(t.controller);
+  j["estimator"] = estimator_name(t.estimator);
   j["scenario"] = scenario_name(t.scenario);
   j["faults"] = fault_names(t.faults);
   j["pose"] = floats(t.estimate, 6);           // x y z m, roll pitch yaw rad
@@ -132,6 +133,7 @@ nlohmann::ordered_json command_json(const protocol::Command& c) {
       break;
     case MsgType::run_scenario: j["scenario"] = scenario_name(c.scenario); break;
     case MsgType::select_controller: j["controller"] = controller_name(c.controller); break;
+    case MsgType::select_estimator: j["estimator"] = estimator_name(c.estimator); break;
     case MsgType::param_list:
       j["first"] = c.param_first;
       j["count"] = c.param_count;
@@ -297,9 +299,9 @@ std::string status_text(const LinkSession& s, const StatusView& v) {
 
   const protocol::Telemetry& t = s.telemetry();
   const bool faulted = t.mode == static_cast<std::uint8_t>(runtime::Mode::fault);
-  appendf(o, "%smode%s      %s%s%s  controller %s  scenario %s  time %.3f s  key %s%s\n", bold, off,
-          faulted ? red : green, mode_name(t.mode), off, controller_name(t.controller), scenario_name(t.scenario),
-          t.time_ms * 1e-3, (t.link_flags & protocol::kLinkFlagKey) != 0 ? "yes" : "NONE",
+  appendf(o, "%smode%s      %s%s%s  controller %s  estimator %s  scenario %s  time %.3f s  key %s%s\n", bold, off,
+          faulted ? red : green, mode_name(t.mode), off, controller_name(t.controller), estimator_name(t.estimator),
+          scenario_name(t.scenario), t.time_ms * 1e-3, (t.link_flags & protocol::kLinkFlagKey) != 0 ? "yes" : "NONE",
           (t.link_flags & protocol::kLinkFlagInsecure) != 0 ? "  INSECURE" : "");
   if ((t.link_flags & protocol::kLinkFlagStopping) != 0) {
     appendf(o, "          %slink-loss stop under way%s\n", yellow, off);

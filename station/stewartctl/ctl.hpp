@@ -128,6 +128,8 @@ int verb_stream(const Options& o, const std::string& file, double smoothing);
 int verb_calibrate(const Options& o, bool save);
 // Without a name: the controllers this stewartctl knows; with one: select it (IDLE only).
 int verb_controller(const Options& o, const std::string& name);
+// Likewise the estimators (IDLE only; the platform starts INIT again with the new one).
+int verb_estimator(const Options& o, const std::string& name);
 // verbs_param.cpp
 int verb_param_list(const Options& o, bool modified_only);
 int verb_param_get(const Options& o, const std::string& name);

@@ -74,6 +74,10 @@ int main(int argc, char** argv) {
   std::string controller_name;
   auto* controller = app.add_subcommand("controller", "the firmware's controllers, or select one by name (IDLE only)");
   controller->add_option("name", controller_name, station::controller_names());
+  std::string estimator_name;
+  auto* estimator = app.add_subcommand(
+      "estimator", "the firmware's estimators, or select one by name (IDLE only: the platform starts INIT again)");
+  estimator->add_option("name", estimator_name, station::estimator_names());
   std::string scenario;
   auto* run = app.add_subcommand("run", "run a built-in scenario: hold, step, sine, sine-paper");
   run->add_option("scenario", scenario, "the scenario")->required();
@@ -162,6 +166,7 @@ int main(int argc, char** argv) {
     if (*clear) return verb_simple(o, MsgType::clear_fault, "clear");
     if (*go) return verb_goto(o, pose, goto_time, radians);
     if (*controller) return verb_controller(o, controller_name);
+    if (*estimator) return verb_estimator(o, estimator_name);
     if (*run) return verb_run(o, scenario, run_for);
     if (*stream) return verb_stream(o, stream_file, smoothing);
     if (*calibrate) return verb_calibrate(o, !no_save);

@@ -134,7 +134,7 @@ TEST(Ekf, InitLearnsTheYawOffsetAndStartsAtRest) {
   sim.truth(5) = 0.1;
   Ekf ekf(sim.cfg);
   const Measurements z = sim.measure();
-  ASSERT_EQ(ekf.init(z.legs_m, z.euler_rad), estimation::EkfInit::ok);
+  ASSERT_EQ(ekf.init(z.legs_m, z.euler_rad), estimation::EstimatorInit::ok);
   EXPECT_NEAR(ekf.yaw_offset_rad(), -2.5, 0.01);
   EXPECT_LT((ekf.state().head<6>() - sim.truth.head<6>()).cwiseAbs().maxCoeff(), 0.01);
   EXPECT_EQ(ekf.state().tail<6>(), Vec6::Zero());
@@ -144,7 +144,7 @@ TEST(Ekf, YawOffsetIsAveragedOverTheFirstSecond) {
   Synthetic sim(params::kDefault, 8, 1.2);
   Ekf ekf(sim.cfg);
   const Measurements z0 = sim.measure();
-  ASSERT_EQ(ekf.init(z0.legs_m, z0.euler_rad), estimation::EkfInit::ok);
+  ASSERT_EQ(ekf.init(z0.legs_m, z0.euler_rad), estimation::EstimatorInit::ok);
   for (int k = 0; k < Ekf::kLearnSteps + 20; ++k) {
     EXPECT_EQ(ekf.learning_imu_offsets(), k < Ekf::kLearnSteps);
     sim.step(Vec6::Zero());
@@ -166,7 +166,7 @@ TEST(Ekf, GyroNoiseIsMeasuredWhileTheBiasIsLearned) {
       sim.rate_noise_scale = scale;
       Ekf ekf(sim.cfg);
       const Measurements z0 = sim.measure();
-      ASSERT_EQ(ekf.init(z0.legs_m, z0.euler_rad), estimation::EkfInit::ok);
+      ASSERT_EQ(ekf.init(z0.legs_m, z0.euler_rad), estimation::EstimatorInit::ok);
       EXPECT_EQ(ekf.rate_noise_ratio(), 0.0);  // nothing measured yet
       for (int k = 0; k < Ekf::kLearnSteps; ++k) {
         ekf.predict(Vec6::Zero());
@@ -187,7 +187,7 @@ TEST(Ekf, GyroBiasIsLearnedOverTheFirstSecondAndRemoved) {
   sim.rate_bias = Vec3(8.7e-4, -5e-4, 3e-4);  // up to docs/hardware.md's 0.05 deg/s
   Ekf ekf(sim.cfg);
   const Measurements z0 = sim.measure();
-  ASSERT_EQ(ekf.init(z0.legs_m, z0.euler_rad), estimation::EkfInit::ok);
+  ASSERT_EQ(ekf.init(z0.legs_m, z0.euler_rad), estimation::EstimatorInit::ok);
   for (int k = 0; k < Ekf::kLearnSteps; ++k) {
     ekf.predict(Vec6::Zero());
     ekf.update(sim.measure());
@@ -229,7 +229,7 @@ TEST(Ekf, ProcessNoiseIsScheduledOnTheEstimatedLegSpeed) {
   Synthetic sim(params::kDefault, 10, 0.0);
   Ekf ekf(cfg);
   const Measurements z0 = sim.measure();
-  ASSERT_EQ(ekf.init(z0.legs_m, z0.euler_rad), estimation::EkfInit::ok);
+  ASSERT_EQ(ekf.init(z0.legs_m, z0.euler_rad), estimation::EstimatorInit::ok);
   ekf.predict(Vec6::Zero());
   EXPECT_EQ(ekf.motion_weight(), 0.0) << "before any legs update the platform is at rest";
 
@@ -362,7 +362,7 @@ TEST(Ekf, ImuDropoutKeepsTrackingOnTheLegs) {
   Synthetic sim(params::kDefault, 13, 0.2);
   Ekf ekf(sim.cfg);
   const Measurements z0 = sim.measure();
-  ASSERT_EQ(ekf.init(z0.legs_m, z0.euler_rad), estimation::EkfInit::ok);
+  ASSERT_EQ(ekf.init(z0.legs_m, z0.euler_rad), estimation::EstimatorInit::ok);
   double worst = 0.0;
   for (int k = 0; k < 300; ++k) {
     const Vec6 u = excitation(ekf.state(), sim.cfg.home_pose, k * sim.cfg.dt_s);
@@ -389,7 +389,7 @@ TEST(Ekf, NonFiniteMeasurementsAreRejectedAndChangeNothing) {
   Synthetic sim(params::kDefault, 14, 0.0);
   Ekf ekf(sim.cfg);
   const Measurements z0 = sim.measure();
-  ASSERT_EQ(ekf.init(z0.legs_m, z0.euler_rad), estimation::EkfInit::ok);
+  ASSERT_EQ(ekf.init(z0.legs_m, z0.euler_rad), estimation::EstimatorInit::ok);
   ekf.predict(Vec6::Zero());
   const Vec12 before = ekf.state();
   const Mat12 p_before = ekf.covariance();
@@ -406,16 +406,16 @@ TEST(Ekf, NonFiniteMeasurementsAreRejectedAndChangeNothing) {
   ekf.predict(Vec6::Constant(NAN));
   EXPECT_EQ(ekf.rejected_inputs(), 1U);
   EXPECT_TRUE(ekf.state().allFinite());
-  EXPECT_EQ(ekf.init(Vec6::Constant(NAN), Vec3::Zero()), estimation::EkfInit::invalid_input);
-  EXPECT_EQ(ekf.init(Vec6::Constant(5.0), Vec3::Zero()), estimation::EkfInit::invalid_input);
-  EXPECT_EQ(ekf.init(Vec6::Constant(0.2), Vec3::Zero()), estimation::EkfInit::invalid_input);
+  EXPECT_EQ(ekf.init(Vec6::Constant(NAN), Vec3::Zero()), estimation::EstimatorInit::invalid_input);
+  EXPECT_EQ(ekf.init(Vec6::Constant(5.0), Vec3::Zero()), estimation::EstimatorInit::invalid_input);
+  EXPECT_EQ(ekf.init(Vec6::Constant(0.2), Vec3::Zero()), estimation::EstimatorInit::invalid_input);
 }
 
 TEST(Ekf, OutliersAreGatedAndCounted) {
   Synthetic sim(params::kDefault, 15, 0.0);
   Ekf ekf(sim.cfg);
   const Measurements z0 = sim.measure();
-  ASSERT_EQ(ekf.init(z0.legs_m, z0.euler_rad), estimation::EkfInit::ok);
+  ASSERT_EQ(ekf.init(z0.legs_m, z0.euler_rad), estimation::EstimatorInit::ok);
   for (int k = 0; k < 100; ++k) {
     sim.step(Vec6::Zero());
     ekf.predict(Vec6::Zero());
@@ -440,21 +440,22 @@ TEST(Ekf, BrokenCovarianceRaisesTheFault) {
   Synthetic sim(params::kDefault, 16, 0.0);
   Ekf ekf(cfg);
   const Measurements z0 = sim.measure();
-  ASSERT_EQ(ekf.init(z0.legs_m, z0.euler_rad), estimation::EkfInit::ok);
+  ASSERT_EQ(ekf.init(z0.legs_m, z0.euler_rad), estimation::EstimatorInit::ok);
   EXPECT_FALSE(ekf.fault());
   ekf.predict(Vec6::Zero());
   EXPECT_TRUE(ekf.fault());
   const Vec12 frozen = ekf.state();
   ekf.update(sim.measure());  // a faulted filter changes nothing until re-initialised
   EXPECT_EQ(ekf.state(), frozen);
-  ASSERT_EQ(Ekf(estimation::make_ekf_config(params::kDefault)).init(z0.legs_m, z0.euler_rad), estimation::EkfInit::ok);
+  ASSERT_EQ(Ekf(estimation::make_ekf_config(params::kDefault)).init(z0.legs_m, z0.euler_rad),
+            estimation::EstimatorInit::ok);
 }
 
 TEST(Ekf, PaperProfileRunsOnTheSameData) {
   Synthetic sim(params::kDefault, 17, 0.0);
   Ekf ekf(estimation::make_ekf_config(params::kPaper));
   const Measurements z0 = sim.measure();
-  ASSERT_EQ(ekf.init(z0.legs_m, z0.euler_rad), estimation::EkfInit::ok);
+  ASSERT_EQ(ekf.init(z0.legs_m, z0.euler_rad), estimation::EstimatorInit::ok);
   for (int k = 0; k < 200; ++k) {
     const Vec6 u = excitation(ekf.state(), sim.cfg.home_pose, k * sim.cfg.dt_s);
     sim.step(u);
@@ -470,7 +471,7 @@ TEST(Ekf, PredictAndUpdateAllocateNothing) {
   Synthetic sim(params::kDefault, 18, 0.0);
   Ekf ekf(sim.cfg);
   const Measurements z = sim.measure();
-  ASSERT_EQ(ekf.init(z.legs_m, z.euler_rad), estimation::EkfInit::ok);
+  ASSERT_EQ(ekf.init(z.legs_m, z.euler_rad), estimation::EstimatorInit::ok);
   stewart::test::AllocGuard guard;
   for (int k = 0; k < 10; ++k) {
     ekf.predict(Vec6::Zero());

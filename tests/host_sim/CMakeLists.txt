@@ -110,6 +110,8 @@ add_test(NAME ${STEWART_TEST_PREFIX}.docs_protocol_current
          COMMAND sh -c "$<TARGET_FILE:stewart_docs> protocol ${PROJECT_SOURCE_DIR}/docs/protocol.md > protocol.md && ${CMAKE_COMMAND} -E compare_files protocol.md ${PROJECT_SOURCE_DIR}/docs/protocol.md || { echo 'docs/protocol.md is stale: run make docs'; exit 1; }")
 add_test(NAME ${STEWART_TEST_PREFIX}.docs_controllers_current
          COMMAND sh -c "$<TARGET_FILE:stewart_docs> controllers ${PROJECT_SOURCE_DIR}/docs/controllers.md > controllers.md && ${CMAKE_COMMAND} -E compare_files controllers.md ${PROJECT_SOURCE_DIR}/docs/controllers.md || { echo 'docs/controllers.md is stale: run make docs'; exit 1; }")
+add_test(NAME ${STEWART_TEST_PREFIX}.docs_estimators_current
+         COMMAND sh -c "$<TARGET_FILE:stewart_docs> estimators ${PROJECT_SOURCE_DIR}/docs/estimators.md > estimators.md && ${CMAKE_COMMAND} -E compare_files estimators.md ${PROJECT_SOURCE_DIR}/docs/estimators.md || { echo 'docs/estimators.md is stale: run make docs'; exit 1; }")
 # A page without the markers is refused, in words, and nothing is printed of it.
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/no_markers.md "# a page\n")
 add_test(NAME ${STEWART_TEST_PREFIX}.docs_protocol_needs_its_markers
@@ -187,7 +189,7 @@ add_test(NAME ${STEWART_TEST_PREFIX}.controller_guide
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/controller_guide.py ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/controller_guide)
 set_tests_properties(${STEWART_TEST_PREFIX}.controller_guide PROPERTIES PROCESSORS 2 TIMEOUT 900)
-# The campaign tool reads the controllers' names from the firmware's table, as compiled.
+# The campaign tool reads the controllers' and estimators' names from the firmware's tables, as compiled.
 add_test(NAME ${STEWART_TEST_PREFIX}.campaign_controllers_are_the_tables
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign_controllers.py ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE:stewart_docs>)

@@ -71,7 +71,7 @@ TEST(LinkLayout, EveryCommandEncodesAndDecodesAsItsBodyDeclares) {
   }
   STEWART_LINK_COMMANDS(CHECK_COMMAND)
 #undef CHECK_COMMAND
-  EXPECT_EQ(types, 16);
+  EXPECT_EQ(types, 17);
 }
 
 // The firmware's encoder and decoder of each report, by name.
@@ -138,7 +138,7 @@ TEST(LinkLayout, NamesAndCodesComeFromTheLists) {
 #undef CHECK_NAME
 #undef CHECK_COMMAND_CODE
 #undef CHECK_REPORT_CODE
-  EXPECT_EQ(n, 22);
+  EXPECT_EQ(n, 23);
   // Every other code is unknown: no size, no name.
   int unknown = 0;
   for (int code = 0; code < 256; ++code) {
@@ -147,7 +147,7 @@ TEST(LinkLayout, NamesAndCodesComeFromTheLists) {
       EXPECT_STREQ(to_string(static_cast<MsgType>(code)), "unknown") << code;
     }
   }
-  EXPECT_EQ(unknown, 256 - 22);
+  EXPECT_EQ(unknown, 256 - 23);
   int reasons = 0;
 #define CHECK_NACK(name, code, words)                    \
   EXPECT_STREQ(to_string(NackReason::name), #name);      \

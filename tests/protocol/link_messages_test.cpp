@@ -13,10 +13,10 @@ namespace {
 
 std::vector<Command> sample_commands() {
   std::vector<Command> all;
-  for (MsgType t :
-       {MsgType::arm, MsgType::disarm, MsgType::hold, MsgType::goto_pose, MsgType::stream_point, MsgType::run_scenario,
-        MsgType::select_controller, MsgType::clear_fault, MsgType::param_list, MsgType::param_get, MsgType::param_set,
-        MsgType::param_save, MsgType::param_reset, MsgType::heartbeat, MsgType::calibrate, MsgType::provision_key}) {
+  for (MsgType t : {MsgType::arm, MsgType::disarm, MsgType::hold, MsgType::goto_pose, MsgType::stream_point,
+                    MsgType::run_scenario, MsgType::select_controller, MsgType::clear_fault, MsgType::select_estimator,
+                    MsgType::param_list, MsgType::param_get, MsgType::param_set, MsgType::param_save,
+                    MsgType::param_reset, MsgType::heartbeat, MsgType::calibrate, MsgType::provision_key}) {
     Command c{};
     c.type = t;
     c.seq = static_cast<std::uint16_t>(0xA500 + static_cast<int>(t));
@@ -34,6 +34,7 @@ std::vector<Command> sample_commands() {
     }
     if (t == MsgType::run_scenario) c.scenario = 3;
     if (t == MsgType::select_controller) c.controller = 1;
+    if (t == MsgType::select_estimator) c.estimator = 1;
     if (t == MsgType::param_list) {
       c.param_first = 0x1234;
       c.param_count = 6;
@@ -142,7 +143,7 @@ TEST(LinkMessages, RejectionsSayWhy) {
   // Every type byte that is not a command.
   for (int t = 0; t < 256; ++t) {
     buf[0] = static_cast<std::uint8_t>(t);
-    const bool command = (t >= 0x01 && t <= 0x08) || (t >= 0x10 && t <= 0x16) || t == 0x20;
+    const bool command = (t >= 0x01 && t <= 0x09) || (t >= 0x10 && t <= 0x16) || t == 0x20;
     const std::size_t len = command ? message_size(static_cast<MsgType>(t)) : n;
     const LinkDecode d = decode_command(buf, len, out);
     EXPECT_EQ(d == LinkDecode::ok, command) << t;

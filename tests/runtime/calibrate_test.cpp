@@ -103,7 +103,7 @@ TEST(Calibrate, FindsThePotsAppliesAndSavesThem) {
   ASSERT_EQ(b.command(protocol::make_command(MsgType::arm)).type, MsgType::ack);
   b.run_ms(1000);
   EXPECT_EQ(b.fw.faults(), 0U);
-  EXPECT_NEAR(b.fw.ekf().state()(2), b.pose(2), 0.5e-3);
+  EXPECT_NEAR(b.fw.estimate()(2), b.pose(2), 0.5e-3);
   EXPECT_EQ(b.fw_allocs, 0U);
 }
 

@@ -46,7 +46,7 @@ TEST(Firmware, BootsThroughInitToIdleWithAnEstimateOfThePose) {
   // INIT lasts the yaw-offset learning (1 s) plus the wait for the first samples.
   EXPECT_GE(b->ms, 1000U);
   EXPECT_LE(b->ms, 1100U);
-  EXPECT_LT((b->fw.ekf().state().head<6>() - b->pose).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_LT((b->fw.estimate().head<6>() - b->pose).cwiseAbs().maxCoeff(), 1e-3);
   EXPECT_EQ(b->fw.faults(), 0U);
   for (int k = 0; k < 100; ++k) EXPECT_TRUE(all_duties_zero(b->tick()));
 }
@@ -99,18 +99,53 @@ TEST(Firmware, ArmGotoTracksAndDisarmStops) {
   EXPECT_TRUE(all_duties_zero(b->tick()));
 }
 
+// Armed from IDLE, a 3 s goto off home is reached within 5 mm + rad a second later.
+void arm_and_go(FwBench& b) {
+  ASSERT_EQ(b.command(protocol::make_command(MsgType::arm)).type, MsgType::ack);
+  const model::Vec6 target = test::make_pose(-0.01, 0.01, 0.33, -0.02, 0.02, -0.03);
+  ASSERT_EQ(b.command(b.goto_cmd(target, 3000)).type, MsgType::ack);
+  b.run_ms(4000);
+  EXPECT_EQ(b.fw.faults(), 0U);
+  EXPECT_LT((b.pose - target).cwiseAbs().maxCoeff(), 5e-3);
+}
+
 TEST(Firmware, KinematicBaselineTracksToo) {
   auto b = std::make_unique<FwBench>();
   ASSERT_TRUE(b->boot_to_idle());
   protocol::Command sel = protocol::make_command(MsgType::select_controller);
   sel.controller = static_cast<std::uint8_t>(control::ControllerId::kinematic);
   ASSERT_EQ(b->command(sel).type, MsgType::ack);
-  ASSERT_EQ(b->command(protocol::make_command(MsgType::arm)).type, MsgType::ack);
-  const model::Vec6 target = test::make_pose(-0.01, 0.01, 0.33, -0.02, 0.02, -0.03);
-  ASSERT_EQ(b->command(b->goto_cmd(target, 3000)).type, MsgType::ack);
-  b->run_ms(4000);
-  EXPECT_EQ(b->fw.faults(), 0U);
-  EXPECT_LT((b->pose - target).cwiseAbs().maxCoeff(), 5e-3);
+  arm_and_go(*b);
+}
+
+// Another estimator in IDLE: INIT again (the estimate starts from the legs, at rest), the
+// telemetry names it, and the platform tracks on it; an id no estimator has changes nothing.
+TEST(Firmware, SelectingAnEstimatorStartsInitAgainAndTracksOnIt) {
+  auto b = std::make_unique<FwBench>();
+  ASSERT_TRUE(b->boot_to_idle());
+  protocol::Command bad = protocol::make_command(MsgType::select_estimator);
+  bad.estimator = static_cast<std::uint8_t>(estimation::kEstimatorCount);
+  const protocol::Reply refused = b->command(bad);
+  EXPECT_EQ(refused.type, MsgType::nack);
+  EXPECT_EQ(refused.reason, NackReason::bad_argument);
+  EXPECT_EQ(b->fw.mode(), Mode::idle);
+  EXPECT_EQ(b->fw.estimator(), estimation::EstimatorId::ekf);
+
+  protocol::Command sel = protocol::make_command(MsgType::select_estimator);
+  sel.estimator = static_cast<std::uint8_t>(estimation::EstimatorId::complementary);
+  ASSERT_EQ(b->command(sel).type, MsgType::ack);
+  EXPECT_EQ(b->fw.estimator(), estimation::EstimatorId::complementary);
+  b->tick();
+  EXPECT_EQ(b->fw.mode(), Mode::init);
+  EXPECT_EQ(b->command(protocol::make_command(MsgType::arm)).reason, NackReason::wrong_mode);  // not before IDLE
+  ASSERT_TRUE(b->boot_to_idle());
+  ASSERT_TRUE(b->fw.estimators().complementary().initialised());
+  EXPECT_FALSE(b->fw.estimators().complementary().learning_imu_offsets());
+  ASSERT_FALSE(b->telemetry.empty());
+  EXPECT_EQ(b->telemetry.back().estimator, static_cast<std::uint8_t>(estimation::EstimatorId::complementary));
+  EXPECT_LT((b->fw.estimate().head<6>() - b->pose).cwiseAbs().maxCoeff(), 1e-3);
+
+  arm_and_go(*b);
 }
 
 TEST(Firmware, RejectedCommandsAnswerTheReasonAndChangeNothing) {
@@ -146,6 +181,9 @@ TEST(Firmware, RejectedCommandsAnswerTheReasonAndChangeNothing) {
   cases.push_back({protocol::make_command(MsgType::arm), NackReason::wrong_mode});
   protocol::Command sel = protocol::make_command(MsgType::select_controller);
   cases.push_back({sel, NackReason::wrong_mode});  // only in IDLE
+  protocol::Command est = protocol::make_command(MsgType::select_estimator);
+  est.estimator = static_cast<std::uint8_t>(estimation::EstimatorId::complementary);
+  cases.push_back({est, NackReason::wrong_mode});  // only in IDLE: the estimate is what RUN drives on
   int k = 0;
   for (const Case& c : cases) {
     const protocol::Reply r = b->command(c.c);

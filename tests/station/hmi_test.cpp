@@ -107,6 +107,8 @@ TEST(HmiRequests, TheGoodOnesWithTheirFields) {
   EXPECT_EQ(parse_ok(R"({"op":"run","scenario":"sine-paper"})").scenario, control::Scenario::sine_paper);
   EXPECT_EQ(parse_ok(R"({"op":"select_controller","controller":"kinematic"})").controller,
             control::ControllerId::kinematic);
+  EXPECT_EQ(parse_ok(R"({"op":"select_estimator","estimator":"complementary"})").estimator,
+            estimation::EstimatorId::complementary);
   r = parse_ok(R"({"op":"param_set","name":"tracking_error_limit_m","value":0.02})");
   EXPECT_EQ(r.name, "tracking_error_limit_m");
   EXPECT_DOUBLE_EQ(r.value, 0.02);
@@ -147,6 +149,9 @@ TEST(HmiRequests, BadOnesAreRefusedInWords) {
   EXPECT_NE(parse_error(R"({"op":"run","scenario":"dance"})").find("unknown scenario"), std::string::npos);
   EXPECT_NE(parse_error(R"({"op":"select_controller","controller":"nope"})").find("fl-lqr, kinematic, pid"),
             std::string::npos);
+  EXPECT_NE(parse_error(R"({"op":"select_estimator","estimator":"ukf"})").find("ekf, complementary"),
+            std::string::npos);
+  EXPECT_NE(parse_error(R"({"op":"select_estimator"})").find("'estimator'"), std::string::npos);
   EXPECT_NE(parse_error(R"({"op":"stream","csv":"t\n","smoothing":-1})").find(">= 0"), std::string::npos);
   EXPECT_NE(parse_error(R"({"op":"param_restore","backup":[1]})").find("'backup'"), std::string::npos);
   for (const char* f : {"../secret.mcap", "/etc/passwd", "a.mcap/x", ".hidden.mcap", "run.txt", "a b.mcap", ".mcap"}) {
@@ -162,8 +167,9 @@ TEST(HmiRequests, WhatAWatchingTabMayDo) {
                       Op::replay, Op::take_control}) {
     EXPECT_FALSE(needs_control(op)) << to_string(op);
   }
-  for (const Op op : {Op::arm, Op::hold, Op::clear, Op::go_to, Op::run, Op::stream, Op::select_controller,
-                      Op::calibrate, Op::calibrate_save, Op::param_set, Op::param_save, Op::param_restore}) {
+  for (const Op op :
+       {Op::arm, Op::hold, Op::clear, Op::go_to, Op::run, Op::stream, Op::select_controller, Op::select_estimator,
+        Op::calibrate, Op::calibrate_save, Op::param_set, Op::param_save, Op::param_restore}) {
     EXPECT_TRUE(needs_control(op)) << to_string(op);
   }
 }

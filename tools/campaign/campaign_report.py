@@ -73,6 +73,8 @@ def _slices(records):
     runs = [r["run"] for r in records]
     sl = [("scenario", [r["scenario"] for r in runs]),
           ("controller", [r["controller"] for r in runs])]
+    if len({r.get("estimator", "ekf") for r in runs}) > 1:
+        sl.append(("estimator", [r.get("estimator", "ekf") for r in runs]))
 
     def spread(key, edges, fmt):
         vals = [r[key] for r in runs]
@@ -285,23 +287,38 @@ def _figures(out, sets, crit, spec_criteria):
     return names
 
 
-def _controllers(pg, out, records, spec, crit):
-    """Every controller of the campaign side by side: its pass rates, errors, effort and
-    faults, per slice of the spread, and the distributions drawn over each other."""
+def _variant_axes(records):
+    """Which of the controller and the estimator differ between the campaign's runs."""
+    runs = [r["run"] for r in records]
+    return [axis for axis in ("controller", "estimator") if len({r.get(axis, "ekf") for r in runs}) > 1]
+
+
+def _variant(run, axes):
+    """A run's column in the side-by-side section: its controller, its estimator, or both."""
+    return " + ".join(run.get(axis, "ekf") for axis in axes)
+
+
+def _side_by_side(pg, out, records, spec, crit):
+    """Every controller (or estimator, or pair) of the campaign side by side: its pass rates,
+    errors, effort and faults, per slice of the spread, and the distributions drawn over
+    each other."""
+    varying = _variant_axes(records)
+    if not varying:
+        return
     names = []
     for r in records:
-        if r["run"]["controller"] not in names:
-            names.append(r["run"]["controller"])
-    if len(names) < 2:
-        return
-    by = {c: [r for r in records if r["run"]["controller"] == c] for c in names}
-    pg.h(2, "Controllers side by side")
-    if spec.get("compare_controllers"):
-        pg.p(f"Every platform was run once by each controller, with the same seed, scenario, platform and fault: "
-             f"{len(records) // len(names)} platforms, so the columns differ by the controller alone.")
+        if _variant(r["run"], varying) not in names:
+            names.append(_variant(r["run"], varying))
+    by = {c: [r for r in records if _variant(r["run"], varying) == c] for c in names}
+    what = " and ".join(f"{a}s" for a in varying)
+    pg.h(2, f"{what[0].upper()}{what[1:]} side by side")
+    if all(spec.get(f"compare_{a}s") for a in varying):
+        pg.p(f"Every platform was run once by each {' + '.join(varying)}, with the same seed, scenario, platform and "
+             f"fault: {len(records) // len(names)} platforms, so the columns differ by the {' and '.join(varying)} "
+             f"alone.")
     else:
-        pg.p("The controller was drawn per run: the columns see different platforms (compare_controllers = true in "
-             "the spec runs each platform by every controller).")
+        pg.p(f"The {' and '.join(varying)} were drawn per run: the columns see different platforms (compare_"
+             f"{varying[0]}s = true in the spec runs each platform by every one).")
 
     def q(recs, key, p, held=False):
         xs = _held(recs, key) if held else _tracked(recs, key)
@@ -333,33 +350,36 @@ def _controllers(pg, out, records, spec, crit):
     pg.p("Pass rates (every criterion) per slice of the spread:")
     rows = []
     for sname, labels in _slices(records):
-        if sname == "controller":
+        if sname in varying:
             continue
         for lab in sorted(set(labels)):
             row = [sname, lab]
             for c in names:
-                recs = [r for r, l in zip(records, labels) if l == lab and r["run"]["controller"] == c]
+                recs = [r for r, l in zip(records, labels) if l == lab and _variant(r["run"], varying) == c]
                 row.append(_rate(sum(1 for r in recs if r["pass"]), len(recs)) if recs else "-")
             rows.append(row)
     pg.table(["slice", "value"] + [f"`{c}`" for c in names], rows)
 
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
     colours = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#17becf"]
+    # Estimators differ in what they estimate: their panels are the estimation error's.
+    first = "e_l" if "estimator" in varying else "e_t"
     for k, c in enumerate(names):
         col = colours[k % len(colours)]
-        _cdf(axes[0], _tracked(by[c], "e_t_final"), c, col)
-        _cdf(axes[1], _tracked(by[c], "e_t_rms"), c, col)
+        _cdf(axes[0], _tracked(by[c], f"{first}_final"), c, col)
+        _cdf(axes[1], _tracked(by[c], f"{first}_rms"), c, col)
         _cdf(axes[2], [r["summary"]["duty_rms"] for r in by[c] if r.get("summary") and "duty_rms" in r["summary"]],
              c, col, log=False)
-    axes[0].axvline(crit["e_t_final_max"], color="k", ls="--", lw=0.8)
-    for ax, title in zip(axes, ("e_t_final (m + rad)", "e_t_rms (m + rad)", "duty rms (effort)")):
+    axes[0].axvline(crit[f"{first}_final_max"], color="k", ls="--", lw=0.8)
+    for ax, title in zip(axes, (f"{first}_final (m + rad)", f"{first}_rms (m + rad)", "duty rms (effort)")):
         ax.set_title(title)
         ax.legend(fontsize=8)
     fig.tight_layout()
     os.makedirs(os.path.join(out, "figures"), exist_ok=True)
-    fig.savefig(os.path.join(out, "figures", "controllers.png"), dpi=110)
+    figure = f"figures/{'_'.join(f'{a}s' for a in varying)}.png"
+    fig.savefig(os.path.join(out, figure), dpi=110)
     plt.close(fig)
-    pg.img("figures/controllers.png", "the distributions of e_t_final, e_t_rms and duty rms, per controller")
+    pg.img(figure, f"the distributions of {first}_final, {first}_rms and duty rms, per {' + '.join(varying)}")
 
 
 def _after_due(e):
@@ -446,7 +466,7 @@ def write_report(out, header, records, sim, label, other=None, other_label="othe
         pg.p(f"Run for run over the {len(common)} runs both campaigns have: {len(worse)} pass in {other_label} and "
              f"fail in {label}, {len(better)} the other way round" +
              (f" (first: {', '.join(worse[:5])})." if worse else "."))
-    _controllers(pg, out, records, spec, crit)
+    _side_by_side(pg, out, records, spec, crit)
     pg.h(2, "Tracking and holding")
     for name, alt in _figures(out, sets, crit, spec.get("criteria", {})):
         if name == "errors.png":

@@ -15,6 +15,9 @@ Spec (tools/campaign/specs/default.toml is a commented example):
                                        controller of [controllers] (weights ignored), with the
                                        same seed, scenario, platform and fault: a comparison.
                                        runs counts every run, so it is a multiple of their number
+    [estimators], compare_estimators   likewise the estimators (firmware/estimation/
+                                       estimator_table.hpp; default ekf). Comparing both, each
+                                       platform is run by every pair, controllers fastest
     [platform]                         distributions, each drawn once per run:
         payload_mass_kg, payload_offset_m (each axis), pot_offset_codes, pot_span_error,
         noise_scale, backlash_m, friction_n; calibrate = "never" | "always" |
@@ -37,21 +40,32 @@ import tomllib
 SCENARIOS = ("step", "sine", "sine-paper", "hold", "random")
 
 
-def controller_names(table_path=None):
-    """The controllers' names, in id order, from the firmware's one list of them
-    (`X(id, member, Class, "name", ...)` lines of STEWART_CONTROLLERS)."""
-    if table_path is None:
-        table_path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "firmware", "control",
-                                  "controller_table.hpp")
+def _table_names(table_path, what):
+    """The names of a firmware plug-in table, in id order, from its one list
+    (`X(id, member, Class, "name", ...)` lines)."""
     with open(table_path, encoding="utf-8") as f:
         text = f.read()
     rows = re.findall(r'^\s*X\(\s*(\d+)\s*,\s*\w+\s*,\s*\w+\s*,\s*"([^"]+)"', text, re.MULTILINE)
     if not rows or [int(i) for i, _ in rows] != list(range(len(rows))):
-        raise RuntimeError(f"{table_path}: no controller list of ids 0, 1, 2, ... found")
+        raise RuntimeError(f"{table_path}: no {what} list of ids 0, 1, 2, ... found")
     return tuple(name for _, name in rows)
 
 
+_FIRMWARE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "firmware")
+
+
+def controller_names(table_path=None):
+    """The controllers' names, from STEWART_CONTROLLERS (control/controller_table.hpp)."""
+    return _table_names(table_path or os.path.join(_FIRMWARE, "control", "controller_table.hpp"), "controller")
+
+
+def estimator_names(table_path=None):
+    """The estimators' names, from STEWART_ESTIMATORS (estimation/estimator_table.hpp)."""
+    return _table_names(table_path or os.path.join(_FIRMWARE, "estimation", "estimator_table.hpp"), "estimator")
+
+
 CONTROLLERS = controller_names()
+ESTIMATORS = estimator_names()
 FAULT_KINDS = ("imu_dropout", "imu_corrupt", "adc_spike", "open_pot", "stall", "slow_overrun", "link_garbage")
 CHANNEL_KINDS = ("adc_spike", "open_pot", "stall")
 # How long each kind lasts once injected (None: to the end), as stewart_soak injects them: a
@@ -156,7 +170,7 @@ def load_spec(path):
 
 def check_spec(spec):
     known = {"name", "description", "runs", "seed", "profile", "duration_s", "scenarios", "controllers",
-             "compare_controllers", "platform", "faults", "criteria"}
+             "compare_controllers", "estimators", "compare_estimators", "platform", "faults", "criteria"}
     for k in spec:
         if k not in known:
             raise SpecError(f"unknown key '{k}' ({', '.join(sorted(known))})")
@@ -174,14 +188,17 @@ def check_spec(spec):
     _check_dist("duration_s", spec.get("duration_s", 10.0), 0.5, 3600.0)
     _check_weights("scenarios", spec.get("scenarios", {"step": 1}), SCENARIOS)
     _check_weights("controllers", spec.get("controllers", {"fl-lqr": 1}), CONTROLLERS)
-    compare = spec.get("compare_controllers", False)
-    if not isinstance(compare, bool):
-        raise SpecError("compare_controllers: true or false")
-    if compare:
-        n = len(spec.get("controllers", {"fl-lqr": 1}))
-        if n < 2 or runs % n != 0:
-            raise SpecError(f"compare_controllers: [controllers] names at least two, and runs ({runs}) is a "
-                            f"multiple of their number ({n})")
+    _check_weights("estimators", spec.get("estimators", {"ekf": 1}), ESTIMATORS)
+    for axis in ("controllers", "estimators"):
+        compare = spec.get(f"compare_{axis}", False)
+        if not isinstance(compare, bool):
+            raise SpecError(f"compare_{axis}: true or false")
+        if compare and len(spec.get(axis, DEFAULT_CHOICE[axis])) < 2:
+            raise SpecError(f"compare_{axis}: [{axis}] names at least two")
+    n = variants_per_platform(spec)
+    if runs % n != 0:
+        axes = " and ".join(f"compare_{a}" for a in ("controllers", "estimators") if spec.get(f"compare_{a}"))
+        raise SpecError(f"{axes}: runs ({runs}) is a multiple of the variants compared on each platform ({n})")
     platform = spec.get("platform", {})
     if not isinstance(platform, dict):
         raise SpecError("[platform] must be a table")
@@ -231,18 +248,36 @@ def check_spec(spec):
     return spec
 
 
+DEFAULT_CHOICE = {"controllers": {"fl-lqr": 1}, "estimators": {"ekf": 1}}
+
+
+def variants_per_platform(spec):
+    """How many runs each platform drawn has: the product of the compared axes' sizes."""
+    n = 1
+    for axis in ("controllers", "estimators"):
+        if spec.get(f"compare_{axis}", False):
+            n *= len(spec.get(axis, DEFAULT_CHOICE[axis]))
+    return n
+
+
 def plan_run(spec, index):
-    """Every value of run `index`, from the campaign seed and the index alone. Comparing
-    controllers, runs k n .. k n + n - 1 are platform k, one per controller: drawn from k."""
+    """Every value of run `index`, from the campaign seed and the index alone. Comparing, runs
+    k n .. k n + n - 1 are platform k, one per variant (controllers fastest, then
+    estimators): all drawn from k."""
     ctl = spec.get("controllers", {"fl-lqr": 1})
+    est = spec.get("estimators", {"ekf": 1})
     compare = spec.get("compare_controllers", False)
-    draw = index // len(ctl) if compare else index
+    compare_est = spec.get("compare_estimators", False)
+    n = variants_per_platform(spec)
+    draw = index // n if compare or compare_est else index
+    variant = index % n
     rng = random.Random(spec.get("seed", 1) * 1_000_003 + draw)
     duration = _draw(rng, _check_dist("duration_s", spec.get("duration_s", 10.0), None, None))
     scen = spec.get("scenarios", {"step": 1})
     scenario = rng.choices(list(scen), weights=list(scen.values()))[0]
     if compare:
-        controller = list(ctl)[index % len(ctl)]
+        controller = list(ctl)[variant % len(ctl)]
+        variant //= len(ctl)
     else:
         controller = rng.choices(list(ctl), weights=list(ctl.values()))[0]
     platform = spec.get("platform", {})
@@ -256,7 +291,7 @@ def plan_run(spec, index):
     run = {"index": index, "id": f"{spec['name']}-{index:06d}", "scenario": scenario,
            "controller": controller, "duration_s": round(duration, 3), "seed": rng.getrandbits(31)}
     run.update(p)
-    if compare:
+    if compare or compare_est:
         run["platform_index"] = draw
     cal = platform.get("calibrate", "when_pot_error")
     run["calibrate"] = cal == "always" or (cal == "when_pot_error" and (p["pot_offset_codes"] > 0 or
@@ -273,6 +308,13 @@ def plan_run(spec, index):
         if FAULT_DURATION_S.get(kind) is not None:
             ev += f"+{FAULT_DURATION_S[kind]}"
         run["fault"] = ev
+    # Drawn last, and only when there is a choice: a spec without estimators plans as before.
+    if compare_est:
+        run["estimator"] = list(est)[variant % len(est)]
+    elif len(est) > 1:
+        run["estimator"] = rng.choices(list(est), weights=list(est.values()))[0]
+    else:
+        run["estimator"] = next(iter(est))
     run["args"] = sim_args(spec, run)
     return run
 
@@ -281,6 +323,8 @@ def sim_args(spec, run):
     """The stewart_sim arguments that run `run` (without the program's own path)."""
     a = ["--scenario", run["scenario"], "--duration", f"{run['duration_s']:g}", "--seed", str(run["seed"]),
          "--controller", run["controller"], "--profile", spec.get("profile", "default")]
+    if run.get("estimator", "ekf") != "ekf":
+        a += ["--estimator", run["estimator"]]
     if run["payload_mass_kg"] > 0:
         a += ["--payload-mass", f"{run['payload_mass_kg']:g}",
               "--payload-offset", ",".join(f"{x:g}" for x in run["payload_offset_m"])]

@@ -37,6 +37,7 @@ export class Banner {
       m.textContent = t.mode.toUpperCase() + (t.mode === 'run' ? ` · ${t.scenario}` : '');
       m.className = `mode-${t.mode}`;
       $('b-controller').textContent = t.controller;
+      $('b-estimator').textContent = t.estimator;
       this.faults(t);
     }
   }

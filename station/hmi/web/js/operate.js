@@ -1,4 +1,4 @@
-// Operate: arm behind a confirmation, hold, the controller (IDLE only), goto a pose with a
+// Operate: arm behind a confirmation, hold, the controller and the estimator (IDLE only), goto a pose with a
 // slider and a number per axis (checked by stewartctl against the firmware's workspace
 // check as they move, and again by the firmware), the scenarios, a trajectory file.
 import { $, el, confirmDialog, fmt, RAD } from './ui.js';
@@ -19,6 +19,7 @@ export class Operate {
     $('btn-stream').onclick = () => this.stream();
     $('btn-stream-stop').onclick = () => this.send('stop_stream');
     $('sel-controller').onchange = (e) => this.send('select_controller', { controller: e.target.value });
+    $('sel-estimator').onchange = (e) => this.send('select_estimator', { estimator: e.target.value });
   }
 
   onHello(m) {
@@ -38,6 +39,7 @@ export class Operate {
     this.setPose(g.home);
     const sel = $('sel-controller');
     sel.replaceChildren(...m.tables.controllers.map((c) => el('option', { value: c.name, text: c.name, title: c.about })));
+    $('sel-estimator').replaceChildren(...m.tables.estimators.map((e) => el('option', { value: e.name, text: e.name, title: e.about })));
     const sc = $('scenarios');
     sc.replaceChildren(...m.tables.scenarios.map((s) => el('button', {
       class: 'needs-control scenario', 'data-scenario': s.name,
@@ -125,8 +127,10 @@ export class Operate {
     block('btn-goto', mode !== 'run' || !this.checkOk);
     block('btn-stream', mode !== 'run');
     block('sel-controller', mode !== 'idle' && mode !== 'init');
+    block('sel-estimator', mode !== 'idle' && mode !== 'init');
     for (const b of document.querySelectorAll('.scenario')) b.dataset.blocked = mode !== 'run' ? '1' : '';
     if (t && document.activeElement !== $('sel-controller')) $('sel-controller').value = t.controller;
+    if (t && document.activeElement !== $('sel-estimator')) $('sel-estimator').value = t.estimator;
     let hint = '';
     if (!this.app.inControl) hint = 'Take control (in the banner, above) to command the platform; watching needs nothing.';
     else if (mode === 'boot' || mode === 'init') hint = 'The estimator is initialising: keep the platform still.';
