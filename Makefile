@@ -11,6 +11,7 @@
 #   make campaign  the default Monte Carlo campaign (about 27 min on two cores) and its report
 #   make compare   every controller, then every estimator, on the same 150 spread platforms,
 #                  side by side (about 9 min)
+#   make frf       the closed loop's frequency response per axis and controller, Bode plots
 #   make bench-plant  the plant's throughput against the reference plant (BENCH_HOURS each)
 #   make docs      regenerate the documentation pages generated from firmware tables (faults,
 #                  parameters, the link tables of protocol.md)
@@ -32,7 +33,7 @@ TEST_PRESETS := host station host-asan armhf zynq zynq-pil myrio fuzz
 # CI builds with warnings as errors.
 export STEWART_WERROR ?= $(if $(CI),ON,OFF)
 
-.PHONY: format all sim soak campaign compare bench-plant test firmware pil flash-zynq deploy-myrio golden docs docs-site docs-hmi asan bench bench-link bench-hmi fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
+.PHONY: format all sim soak campaign compare frf bench-plant test firmware pil flash-zynq deploy-myrio golden docs docs-site docs-hmi asan bench bench-link bench-hmi fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
 
 all: test
 
@@ -83,6 +84,17 @@ campaign: build-host
 compare: build-host
 	@$(MAKE) --no-print-directory campaign CAMPAIGN_SPEC=tools/campaign/specs/controllers.toml
 	@$(MAKE) --no-print-directory campaign CAMPAIGN_SPEC=tools/campaign/specs/estimators.toml
+
+# The closed loop's frequency response per axis and per controller (tools/frf.py): the
+# multisine scenario on the SIL once per controller of the table, side by side in
+# $(FRF_OUT)/bode.png and table.md.
+FRF_OUT ?= out/frf
+frf: build-host
+	@mkdir -p $(FRF_OUT)
+	@runs=""; for c in $$(/usr/bin/python3 -c "import sys; sys.path.insert(0, 'tools/campaign'); import campaign_spec; print(' '.join(campaign_spec.CONTROLLERS))"); do \
+	  build/host/bin/stewart_sim --scenario multisine --controller $$c --out $(FRF_OUT)/$$c --quiet > $(FRF_OUT)/$$c.json || exit 1; \
+	  runs="$$runs $$c=$(FRF_OUT)/$$c"; done; \
+	/usr/bin/python3 tools/frf.py $$runs --out $(FRF_OUT)
 
 # The plant's throughput: the same soak (seed, faults, JOBS workers) on the reference plant
 # (two bodies per leg, every step solved) and on the one the simulator uses, in one run.

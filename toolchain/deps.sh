@@ -31,8 +31,9 @@ packages=(
   verilator yosys
   # make flash-zynq (JTAG) and make deploy-myrio (scp, ssh)
   openocd openssh-client
-  # tools/plot_run.py (the paper-style figures of a simulation run) and the campaigns' reports
-  python3 python3-matplotlib
+  # tools/plot_run.py (the paper-style figures of a simulation run), the campaigns' reports
+  # and tools/frf.py (the frequency response, on numpy)
+  python3 python3-matplotlib python3-numpy
   # the campaigns' engines, tested for real: GNU parallel, and a one-node Slurm cluster
   # (slurmctld and slurmd, with munge for its authentication)
   parallel slurm-wlm munge

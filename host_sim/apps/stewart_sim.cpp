@@ -50,6 +50,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -146,9 +147,12 @@ int main(int argc, char** argv) {
   CLI::App app{
       "stewart_sim: the firmware in closed loop with the ODE plant (software in the loop), or the "
       "real-time twin (--realtime) commanded over UDP"};
-  app.add_option("--scenario", scenario, "step, sine, sine-paper, hold, or random (a smooth trajectory from the seed)");
+  app.add_option("--scenario", scenario,
+                 "step, sine, sine-paper, hold, random (a smooth trajectory from the seed), or multisine (the "
+                 "frequency response's excitation, tools/frf.py)");
   app.add_option("--trajectory", trajectory, "stream this trajectory file (t,x,y,z,roll,pitch,yaw)");
-  app.add_option("--trajectory-out", trajectory_out, "--scenario random: also write its trajectory to this file");
+  app.add_option("--trajectory-out", trajectory_out,
+                 "--scenario random or multisine: also write its trajectory to this file");
   app.add_option("--duration", duration, "seconds (default: the scenario's own length)");
   app.add_option("--seed", seed, "the run's seed")->capture_default_str();
   const std::string controllers = station::controller_names();
@@ -216,13 +220,14 @@ int main(int argc, char** argv) {
   if (key_id < 0 || key_id > 255) return fail("--key-id wants 0-255");
   twin.key_id = static_cast<std::uint8_t>(key_id);
   twin.params_file = params;
-  const bool random = scenario == "random";
+  const bool multisine = scenario == "multisine";
+  const bool random = scenario == "random" || multisine;
   if (!scenario.empty() && !random &&
       (!control::parse_scenario(scenario.c_str(), c.scenario) || c.scenario == control::Scenario::stream)) {
-    return fail("unknown scenario '" + scenario + "' (step, sine, sine-paper, hold, random)");
+    return fail("unknown scenario '" + scenario + "' (step, sine, sine-paper, hold, random, multisine)");
   }
-  if (random && !trajectory.empty()) return fail("--scenario random and --trajectory: one or the other");
-  if (!trajectory_out.empty() && !random) return fail("--trajectory-out wants --scenario random");
+  if (random && !trajectory.empty()) return fail("--scenario " + scenario + " and --trajectory: one or the other");
+  if (!trajectory_out.empty() && !random) return fail("--trajectory-out wants --scenario random or multisine");
   c.trajectory_file = trajectory;
   if (app.count("--duration") > 0) {
     if (!(duration > 0.0) || !std::isfinite(duration)) return fail("--duration wants positive seconds");
@@ -239,12 +244,21 @@ int main(int argc, char** argv) {
   c.profile = params::find_profile(profile.c_str());
   if (c.profile == nullptr) return fail("unknown profile '" + profile + "' (paper or default)");
   if (random) {
-    scenarios::RandomTrajectorySpec spec;
-    if (c.duration_s > 0.0) spec.duration_s = c.duration_s;
-    const scenarios::RandomTrajectory rt = scenarios::random_trajectory(*c.profile, c.seed, spec);
-    if (rt.csv.empty()) return fail("--scenario random: no trajectory for this duration");
+    scenarios::RandomTrajectory rt;
+    if (multisine) {
+      // --duration in whole periods, at least two (the first fades in).
+      scenarios::MultisineSpec spec;
+      if (c.duration_s > 0.0) spec.periods = std::max(2, static_cast<int>(std::lround(c.duration_s / spec.period_s)));
+      rt = scenarios::multisine_trajectory(*c.profile, spec);
+      c.duration_s = spec.period_s * spec.periods;
+    } else {
+      scenarios::RandomTrajectorySpec spec;
+      if (c.duration_s > 0.0) spec.duration_s = c.duration_s;
+      rt = scenarios::random_trajectory(*c.profile, c.seed, spec);
+    }
+    if (rt.csv.empty()) return fail("--scenario " + scenario + ": no trajectory for this duration");
     c.trajectory_text = rt.csv;
-    c.trajectory_name = "random";
+    c.trajectory_name = scenario;
     if (!trajectory_out.empty()) {
       std::FILE* f = std::fopen(trajectory_out.c_str(), "w");
       if (f == nullptr || std::fputs(rt.csv.c_str(), f) < 0 || std::fclose(f) != 0) {

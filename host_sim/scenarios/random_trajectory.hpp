@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "model/types.hpp"
 #include "params/profile.hpp"
@@ -42,5 +43,34 @@ struct RandomTrajectory {
 // Deterministic in (profile, seed, spec). spec must hold positive times, f_min <= f_max and
 // 1 <= components <= 16; otherwise the result's csv is empty.
 RandomTrajectory random_trajectory(const params::Profile& p, std::uint64_t seed, const RandomTrajectorySpec& spec);
+
+// The `multisine` scenario, for the frequency response (tools/frf.py): `lines` sinusoids on
+// the harmonics of 1 / period_s, log-spaced from f_min_hz to f_max_hz, zipped over the axes
+// asked for (line i to the i-th of them, round and round: no two axes share a line, so one
+// run measures every axis's response at its own lines), with Schroeder's phases and a
+// spectrum flat to corner_hz and falling as 1 / f above it. The first period fades in (an
+// analysis drops it); `periods` in all. Scaled as the random scenario is: the largest factor
+// at most 1 that keeps every leg stroke_margin_m from its ends and below speed_fraction of
+// the loaded leg speed, for the whole excitation at once.
+struct MultisineSpec {
+  double period_s = 20.0;  // the lines' spacing is 1 / period_s
+  int periods = 5;         // the first fades in
+  double f_min_hz = 0.05;
+  double f_max_hz = 8.0;
+  int lines = 150;         // before rounding to harmonics (each at most once)
+  unsigned axes = 0x3F;    // bit a: axis a (x y z roll pitch yaw) is excited
+  double corner_hz = 0.3;  // the spectrum falls as 1 / f above it
+  double sample_s = 0.02;  // rows of the CSV
+  model::Vec6 amplitude_max = (model::Vec6() << 0.01, 0.01, 0.008, 0.04, 0.04, 0.05).finished();
+  double speed_fraction = 0.4;
+  double stroke_margin_m = 0.01;
+};
+
+struct Multisine : RandomTrajectory {
+  std::vector<double> lines_hz[6];  // each axis's lines
+};
+
+// Empty csv for a spec out of its ranges (periods 2..100, lines 1..240, f_min < f_max, an axis).
+Multisine multisine_trajectory(const params::Profile& p, const MultisineSpec& spec);
 
 }  // namespace stewart::scenarios

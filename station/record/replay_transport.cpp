@@ -65,6 +65,12 @@ bool ReplayTransport::open(const std::string& mcap_path, double speed) {
   return true;
 }
 
+std::vector<std::uint8_t> ReplayTransport::all_bytes() const {
+  std::vector<std::uint8_t> all;
+  for (const Chunk& c : chunks_) all.insert(all.end(), c.bytes.begin(), c.bytes.end());
+  return all;
+}
+
 double ReplayTransport::duration_s() const {
   return chunks_.empty() ? 0.0 : static_cast<double>(chunks_.back().log_ns - chunks_.front().log_ns) * 1e-9;
 }

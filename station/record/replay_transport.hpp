@@ -24,6 +24,8 @@ class ReplayTransport final : public station::Transport {
   bool finished() const { return next_ >= chunks_.size(); }
   double duration_s() const;
   std::size_t chunks() const { return chunks_.size(); }
+  // Every byte the platform sent, in order, at once (an export needs no pacing).
+  std::vector<std::uint8_t> all_bytes() const;
 
  private:
   struct Chunk {

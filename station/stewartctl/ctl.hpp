@@ -143,6 +143,9 @@ int verb_key_generate(const Options& o);
 // verbs_recording.cpp
 int verb_record(Options o, const std::string& file, double duration_s);
 int verb_replay(const Options& o, const std::string& file, double speed);
+// Every telemetry frame of a recording as a CSV row (the columns of stewart_sim's run.csv
+// where they mean the same), for analysis off line; "-" writes to stdout.
+int verb_export(const Options& o, const std::string& file, const std::string& csv_path);
 // verbs_serve.cpp
 struct ServeOptions {
   std::string listen = "127.0.0.1:8080", recordings = "recordings", web_root = STEWART_HMI_WEB_ROOT;

@@ -131,6 +131,10 @@ int main(int argc, char** argv) {
   auto* replay = app.add_subcommand("replay", "play a recording back into the status screen and the live outputs");
   replay->add_option("file", replay_file, "FILE.mcap")->required()->check(CLI::ExistingFile);
   replay->add_option("--speed", speed, "1 is real time")->check(CLI::PositiveNumber)->capture_default_str();
+  std::string export_file, export_csv;
+  auto* export_ = app.add_subcommand("export", "every telemetry frame of a recording as CSV (the columns of run.csv)");
+  export_->add_option("file", export_file, "FILE.mcap")->required()->check(CLI::ExistingFile);
+  export_->add_option("--csv", export_csv, "OUT.csv, or - for stdout")->required();
   int ping_count = 100;
   auto* ping = app.add_subcommand("ping", "heartbeats one after another: the command round trip");
   ping->add_option("--count", ping_count, "how many")->check(CLI::Range(1, 100000))->capture_default_str();
@@ -181,6 +185,7 @@ int main(int argc, char** argv) {
     if (*key_generate) return verb_key_generate(o);
     if (*rec) return verb_record(o, record_file, record_s);
     if (*replay) return verb_replay(o, replay_file, speed);
+    if (*export_) return verb_export(o, export_file, export_csv);
     if (*ping) return verb_ping(o, ping_count);
     if (*serve) return verb_serve(o, serve_options);
   } catch (const UsageError& e) {

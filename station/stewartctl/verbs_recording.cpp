@@ -1,10 +1,15 @@
 // Recordings: the link to an MCAP file, and a recording played back into the status screen.
 #include "stewartctl/ctl.hpp"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <string>
 
+#include "link/plugin_names.hpp"
 #include "link/telemetry_view.hpp"
+#include "protocol/link_frame.hpp"
+#include "protocol/link_messages.hpp"
 #include "record/replay_transport.hpp"
 
 namespace stewart::ctl {
@@ -80,6 +85,73 @@ int verb_replay(const Options& o, const std::string& file, double speed) {
     std::fprintf(stderr, "stewartctl: replayed %u telemetry frames\n", h.telemetry);
   }
   return kExitOk;
+}
+
+int verb_export(const Options& o, const std::string& file, const std::string& csv_path) {
+  record::ReplayTransport replay;
+  if (!replay.open(file, 1.0)) {
+    std::fprintf(stderr, "stewartctl: %s\n", replay.error().c_str());
+    return kExitFailed;
+  }
+  FILE* out = csv_path == "-" ? stdout : std::fopen(csv_path.c_str(), "w");
+  if (out == nullptr) {
+    std::fprintf(stderr, "stewartctl: %s: %s\n", csv_path.c_str(), std::strerror(errno));
+    return kExitFailed;
+  }
+  // The column names of stewart_sim's run.csv where they mean the same (est_*, ref_*), so
+  // that a tool reads a simulation and a recording alike.
+  static const char* const kAxes[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+  std::fprintf(out, "t,mode,controller,estimator,scenario,faults");
+  for (const char* prefix : {"est", "ref"}) {
+    for (const char* a : kAxes) std::fprintf(out, ",%s_%s", prefix, a);
+    for (const char* a : kAxes) std::fprintf(out, ",%s_%s_rate", prefix, a);
+  }
+  for (const char* col : {"leg%d_meas", "duty%d", "force%d"}) {
+    for (int i = 0; i < 6; ++i) {
+      std::fputc(',', out);
+      std::fprintf(out, col, i);
+    }
+  }
+  std::fputc('\n', out);
+  std::uint64_t frames = 0, others = 0;
+  protocol::LinkDecoder decoder;
+  const std::vector<std::uint8_t> bytes = replay.all_bytes();
+  decoder.feed(bytes.data(), bytes.size(), [&](const std::uint8_t* p, std::size_t n) {
+    protocol::Telemetry t{};
+    if (protocol::decode_telemetry(p, n, t) != protocol::LinkDecode::ok) {
+      ++others;
+      return;
+    }
+    ++frames;
+    std::fprintf(out, "%.3f,%s,%s,%s,%s,%u", t.time_ms * 1e-3, station::mode_name(t.mode),
+                 station::controller_name(t.controller), station::estimator_name(t.estimator),
+                 station::scenario_name(t.scenario), t.faults);
+    for (const float v : t.estimate) std::fprintf(out, ",%.9g", static_cast<double>(v));
+    for (const float v : t.reference) std::fprintf(out, ",%.9g", static_cast<double>(v));
+    for (const float v : t.legs_m) std::fprintf(out, ",%.9g", static_cast<double>(v));
+    for (const std::int16_t v : t.duty_q15) std::fprintf(out, ",%.6f", v / 32768.0);
+    for (const float v : t.force_n) std::fprintf(out, ",%.9g", static_cast<double>(v));
+    std::fputc('\n', out);
+  });
+  const bool written = std::ferror(out) == 0 && (out == stdout || std::fclose(out) == 0);
+  const protocol::LinkCounters& c = decoder.counters();
+  if (o.json) {
+    print_json({{"verb", "export"},
+                {"result", written ? "ack" : "failed"},
+                {"file", csv_path},
+                {"telemetry", frames},
+                {"other_messages", others},
+                {"crc_errors", c.crc_errors}});
+  } else {
+    std::fprintf(stderr, "stewartctl: %llu telemetry frames of %s into %s (%llu other messages, %u CRC errors)\n",
+                 static_cast<unsigned long long>(frames), file.c_str(), csv_path.c_str(),
+                 static_cast<unsigned long long>(others), c.crc_errors);
+  }
+  if (!written) {
+    std::fprintf(stderr, "stewartctl: %s: could not be written\n", csv_path.c_str());
+    return kExitFailed;
+  }
+  return frames > 0 ? kExitOk : kExitFailed;
 }
 
 }  // namespace stewart::ctl

@@ -189,6 +189,10 @@ add_test(NAME ${STEWART_TEST_PREFIX}.controller_guide
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/controller_guide.py ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/controller_guide)
 set_tests_properties(${STEWART_TEST_PREFIX}.controller_guide PROPERTIES PROCESSORS 2 TIMEOUT 900)
+# tools/frf.py on a known lag, on bad inputs, and on the multisine run and its recording.
+add_test(NAME ${STEWART_TEST_PREFIX}.frf
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/frf_test.py $<TARGET_FILE:stewart_sim>
+                 $<TARGET_FILE:stewartctl> ${CMAKE_CURRENT_BINARY_DIR}/frf)
 # The campaign tool reads the controllers' and estimators' names from the firmware's tables, as compiled.
 add_test(NAME ${STEWART_TEST_PREFIX}.campaign_controllers_are_the_tables
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign_controllers.py ${PROJECT_SOURCE_DIR}

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "model/geometry.hpp"
 #include "model/kinematics.hpp"
@@ -121,3 +123,61 @@ TEST(RandomTrajectory, ASpecWithoutMeaningGivesNothing) {
 }
 
 }  // namespace
+
+// The multisine: every line a harmonic of the period, no two axes sharing one, every axis
+// with lines across the band; inside the stroke and the speed as the random scenario is; the
+// same every time; nothing for a spec out of its ranges.
+TEST(Multisine, ZipsHarmonicsOverTheAxesInsideTheStrokeAndSpeed) {
+  using stewart::scenarios::Multisine;
+  using stewart::scenarios::multisine_trajectory;
+  using stewart::scenarios::MultisineSpec;
+  const params::Profile& p = params::kDefault;
+  const MultisineSpec spec;
+  const Multisine ms = multisine_trajectory(p, spec);
+  ASSERT_FALSE(ms.csv.empty());
+  std::vector<double> all;
+  for (int a = 0; a < 6; ++a) {
+    ASSERT_GE(ms.lines_hz[a].size(), 8U) << a;
+    EXPECT_LT(ms.lines_hz[a].front(), 0.5) << a;  // low lines and high ones on every axis
+    EXPECT_GT(ms.lines_hz[a].back(), 4.0) << a;
+    for (const double f : ms.lines_hz[a]) {
+      const double k = f * spec.period_s;
+      EXPECT_NEAR(k, std::round(k), 1e-9) << "axis " << a << " line " << f;
+      all.push_back(f);
+    }
+  }
+  std::sort(all.begin(), all.end());
+  EXPECT_EQ(std::adjacent_find(all.begin(), all.end()), all.end()) << "a line on two axes";
+  Trajectory tr;
+  TrajectoryError err;
+  ASSERT_TRUE(tr.parse(ms.csv, 0.0, err)) << err.message;
+  EXPECT_NEAR(tr.end_s(), spec.period_s * spec.periods, 1e-9);
+  EXPECT_LT((tr.sample(0.0).q - model::home_pose(p.geometry)).cwiseAbs().maxCoeff(), 1e-12);
+  const Figures f = figures_of(p, tr);
+  EXPECT_LE(f.peak_leg_speed_m_s, 1.02 * spec.speed_fraction * loaded_speed_m_s(p));
+  EXPECT_GE(f.min_margin_m, 0.98 * spec.stroke_margin_m);
+  EXPECT_GT(ms.scale, 0.0);
+  EXPECT_LE(ms.scale, 1.0);
+  EXPECT_EQ(multisine_trajectory(p, spec).csv, ms.csv);
+
+  // One axis alone: all the lines are its own.
+  MultisineSpec z = spec;
+  z.axes = 1U << 2;
+  const Multisine mz = multisine_trajectory(p, z);
+  ASSERT_FALSE(mz.csv.empty());
+  for (int a = 0; a < 6; ++a) EXPECT_EQ(mz.lines_hz[a].empty(), a != 2) << a;
+
+  const auto empty = [&](MultisineSpec s) { return multisine_trajectory(p, s).csv.empty(); };
+  MultisineSpec s = spec;
+  s.periods = 1;  // nothing left after the fade
+  EXPECT_TRUE(empty(s));
+  s = spec;
+  s.axes = 0;
+  EXPECT_TRUE(empty(s));
+  s = spec;
+  s.f_max_hz = s.f_min_hz;
+  EXPECT_TRUE(empty(s));
+  s = spec;
+  s.amplitude_max(4) = std::nan("");
+  EXPECT_TRUE(empty(s));
+}
