@@ -156,17 +156,46 @@ struct Tuning {
   Position soft_min;
   Position soft_max;
   Position tracking_limit;
+  // -tracking_limit, formed once (derive_negatives) rather than in every tick: a position
+  // error e is far when e > tracking_limit or e < tracking_limit_neg, which is
+  // |e| > tracking_limit with |e| saturated (at the largest limit the lowest error is not
+  // far either).
+  Position tracking_limit_neg;
   Duty stall_duty;
-  Duty stall_duty_neg;  // -stall_duty, formed once here rather than in every tick
+  Duty stall_duty_neg;  // -stall_duty, likewise
   Position stall_travel;
+  Position stall_travel_neg;  // -stall_travel, likewise
   std::uint16_t tracking_ticks;
 };
 
+// The fields the fast step forms from others, the negatives of the tracking limit and the
+// stall travel, set from them (after a change to either). The fabric's fast loop has no
+// registers for them: it forms the magnitudes instead.
+constexpr void derive_negatives(Tuning& t) {
+  t.tracking_limit_neg =
+      t.tracking_limit == Position::highest() ? Position::lowest() : fx::convert<Position>(-t.tracking_limit);
+  t.stall_travel_neg = fx::convert<Position>(-t.stall_travel);
+}
+
 constexpr Tuning tuning_of(const FastConfig& c) {
-  return Tuning{c.cal,          c.position_alpha, c.velocity_alpha, c.kp,
-                c.ki,           c.hold_enter,     c.hold_leave,     c.soft_min,
-                c.soft_max,     c.tracking_limit, c.stall_duty,     fx::convert<Duty>(-c.stall_duty),
-                c.stall_travel, c.tracking_ticks};
+  Tuning t{c.cal,
+           c.position_alpha,
+           c.velocity_alpha,
+           c.kp,
+           c.ki,
+           c.hold_enter,
+           c.hold_leave,
+           c.soft_min,
+           c.soft_max,
+           c.tracking_limit,
+           Position{},
+           c.stall_duty,
+           fx::convert<Duty>(-c.stall_duty),
+           c.stall_travel,
+           Position{},
+           c.tracking_ticks};
+  derive_negatives(t);
+  return t;
 }
 
 }  // namespace stewart::fastloop

@@ -25,6 +25,14 @@ constexpr T saturating_increment(T n) noexcept {
 
 constexpr Position abs_position(Position x) noexcept { return x.raw() < 0 ? fx::convert<Position>(-x) : x; }
 
+// |to - from| >= d, for d >= 0 and neg_d = -d: what abs_position of the saturated difference
+// says (a difference of two Positions fits 32 bits, and saturating it to 28 cannot take it
+// below d), in two comparisons of the raw difference.
+constexpr bool moved_at_least(Position to, Position from, Position d, Position neg_d) noexcept {
+  const std::int32_t diff = static_cast<std::int32_t>(to.raw() - from.raw());
+  return diff >= d.raw() || diff <= neg_d.raw();
+}
+
 // Stages 1-3: the code, the calibrated stroke, the filters. An invalid code leaves the
 // filters holding their last values.
 inline void sample(const FastConfig& __restrict c, const Tuning& t, ChannelState& __restrict ch, int i,
@@ -113,6 +121,41 @@ inline Duty control(const FastConfig& __restrict c, const Tuning& t, const Pi::g
   return u.u;
 }
 
+// Stage 4's interpolation, the soft band and the error, and (Watch: while running) stage 6,
+// the tracking and stall watchdogs, for every channel. One instance for each, rather than a
+// test of the run flag in every channel (register-starved on the Cortex-A9, make pil).
+template <bool Watch>
+inline void advance(const FastConfig& __restrict c, const Tuning& t, FastState& __restrict s,
+                    FastOutputs& __restrict out, std::int32_t (&__restrict error_raw)[kChannels]) noexcept {
+  for (int i = 0; i < kChannels; ++i) {
+    ChannelState& ch = s.ch[i];
+    if (ch.interp_tick < kInterpolationTicks) ++ch.interp_tick;
+    ch.reference = interpolate(ch.ref_from, ch.ref_to, c.weight[ch.interp_tick]);
+    out.reference[i] = fx::clamp(ch.reference, t.soft_min, t.soft_max);
+    const Position error = fx::convert<Position>(out.reference[i] - ch.position);
+    error_raw[i] = static_cast<std::int32_t>(error.raw());
+    // Stage 6: the tracking watchdog, on the reference the PI actually chases.
+    if (Watch && ch.primed) {
+      const bool far = error > t.tracking_limit || error < t.tracking_limit_neg;
+      ch.tracking_ticks = far ? saturating_increment(ch.tracking_ticks) : std::uint16_t{0};
+      // Stall: last tick's duty pushed hard towards the reference, and since the push
+      // began the leg has not travelled stall_travel.
+      const bool pushing =
+          (ch.duty >= t.stall_duty && error.raw() > 0) || (ch.duty <= t.stall_duty_neg && error.raw() < 0);
+      if (!pushing) {
+        ch.stall_ticks = 0;
+      } else if (ch.stall_ticks == 0 ||
+                 moved_at_least(ch.position, ch.stall_origin, t.stall_travel, t.stall_travel_neg)) {
+        ch.stall_origin = ch.position;  // a push begins, or it moved: count again from here
+        ch.stall_ticks = 1;
+      } else {
+        ch.stall_ticks = saturating_increment(ch.stall_ticks);
+      }
+      if (ch.tracking_ticks >= t.tracking_ticks || ch.stall_ticks > t.tracking_ticks) s.tracking |= bit(i);
+    }
+  }
+}
+
 // The whole step, for the configuration `c` with its tunable part `t`, on the ADC codes
 // `code` (in.adc_code, or the shell's own array: the firmware's tick saves the copy).
 inline void step(const FastConfig& __restrict c, const Tuning& t, FastState& __restrict s,
@@ -139,8 +182,11 @@ inline void step(const FastConfig& __restrict c, const Tuning& t, FastState& __r
   if (in.run && !setpoint) s.ticks_since_setpoint = saturating_increment(s.ticks_since_setpoint);
   if (in.run && s.ticks_since_setpoint > c.stale_ticks) s.stale_setpoint = true;
 
-  Position reference[kChannels];
-  Position error[kChannels];  // formed once: the watchdogs and the PI both use it
+  // This tick's error (soft-banded reference - position), formed once: the watchdogs and the
+  // PI both use it. Raw, because an array of Position is zeroed every tick (its default
+  // constructor is zero) before the loop below writes it: a dozen stores for nothing. The
+  // soft-banded reference goes straight to out.reference for the same reason.
+  std::int32_t error_raw[kChannels];
   // Adopted in a loop of its own: inside the next one, the compiler would give the
   // adopting path its own constant weight, and the merged weight is then too wide for a
   // single 32 x 32 -> 64 multiply on the Cortex-A9.
@@ -155,31 +201,10 @@ inline void step(const FastConfig& __restrict c, const Tuning& t, FastState& __r
       ch.interp_tick = 0U;
     }
   }
-  for (int i = 0; i < kChannels; ++i) {
-    ChannelState& ch = s.ch[i];
-    if (ch.interp_tick < kInterpolationTicks) ++ch.interp_tick;
-    ch.reference = interpolate(ch.ref_from, ch.ref_to, c.weight[ch.interp_tick]);
-    reference[i] = fx::clamp(ch.reference, t.soft_min, t.soft_max);
-    error[i] = fx::convert<Position>(reference[i] - ch.position);
-    // Stage 6: the tracking watchdog, on the reference the PI actually chases.
-    if (in.run && ch.primed) {
-      const bool far = abs_position(error[i]) > t.tracking_limit;
-      ch.tracking_ticks = far ? saturating_increment(ch.tracking_ticks) : std::uint16_t{0};
-      // Stall: last tick's duty pushed hard towards the reference, and since the push
-      // began the leg has not travelled stall_travel.
-      const bool pushing =
-          (ch.duty >= t.stall_duty && error[i].raw() > 0) || (ch.duty <= t.stall_duty_neg && error[i].raw() < 0);
-      if (!pushing) {
-        ch.stall_ticks = 0;
-      } else if (ch.stall_ticks == 0 ||
-                 abs_position(fx::convert<Position>(ch.position - ch.stall_origin)) >= t.stall_travel) {
-        ch.stall_origin = ch.position;  // a push begins, or it moved: count again from here
-        ch.stall_ticks = 1;
-      } else {
-        ch.stall_ticks = saturating_increment(ch.stall_ticks);
-      }
-      if (ch.tracking_ticks >= t.tracking_ticks || ch.stall_ticks > t.tracking_ticks) s.tracking |= bit(i);
-    }
+  if (in.run) {
+    advance<true>(c, t, s, out, error_raw);
+  } else {
+    advance<false>(c, t, s, out, error_raw);
   }
 
   const bool fault = s.open_pot != 0U || s.tracking != 0U || s.stale_setpoint;
@@ -190,20 +215,20 @@ inline void step(const FastConfig& __restrict c, const Tuning& t, FastState& __r
     if (ch.primed) out.primed |= bit(i);
     if (!in.run || fault || !ch.primed) {
       follow_leg(ch);
-      reference[i] = ch.reference;
+      out.reference[i] = ch.reference;
       out.duty[i] = Duty{};
     } else {
-      ch.holding = ch.rate.raw() == 0 && abs_position(error[i]) <= (ch.holding ? t.hold_leave : t.hold_enter);
+      const Position error = Position::from_fitting_raw(error_raw[i]);
+      ch.holding = ch.rate.raw() == 0 && abs_position(error) <= (ch.holding ? t.hold_leave : t.hold_enter);
       if (ch.holding) out.holding |= bit(i);
       bool saturated = false;
       bool soft_limited = false;
-      out.duty[i] = control(c, t, g, ch, error[i], saturated, soft_limited);
+      out.duty[i] = control(c, t, g, ch, error, saturated, soft_limited);
       if (saturated) out.saturated |= bit(i);
       if (soft_limited) out.soft_limited |= bit(i);
     }
     out.position[i] = ch.position;
     out.velocity[i] = ch.velocity;
-    out.reference[i] = reference[i];
   }
   if (!in.run) s.ticks_since_setpoint = 0U;
   out.open_pot = s.open_pot;

@@ -173,6 +173,7 @@ Tuning random_tuning(Rng& r) {
   t.stall_duty_neg = r.chance(900) ? fx::convert<Duty>(-t.stall_duty) : any<Duty>(r);
   if (r.chance(300)) t.stall_travel = wild ? any<Position>(r) : pos(0.0, 0.002);
   if (r.chance(300)) t.tracking_ticks = static_cast<std::uint16_t>(r.chance(500) ? r.range(0, 300) : r.range(0, 65535));
+  derive_negatives(t);  // as the firmware's Tuning always has them (the fabric has no such registers)
   return t;
 }
 
