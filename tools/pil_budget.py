@@ -1,11 +1,13 @@
 #!/usr/bin/python3
 """make pil: the step scenario on the zynq-pil image in QEMU, once per controller of the
-firmware's table (with the EKF) and once per other estimator of its table (with FL-LQR),
-and each one's instruction counts against the budgets.
+firmware's table (with the EKF), once per other estimator of its table (with FL-LQR), and
+once with FL-LQR's weights set in IDLE (its gain redesigned before the arm), and each one's
+instruction counts against the budgets.
 
     tools/pil_budget.py --sim build/host/bin/stewart_sim --image build/zynq-pil/bin/stewart_fw_pil.elf --out out/pil
 
-Each run's files go to OUT/<controller>/ or OUT/<controller>+<estimator>/ (run.csv, run.mcap,
+Each run's files go to OUT/<controller>/, OUT/<controller>+<estimator>/ or OUT/fl-lqr,redesigned/
+(run.csv, run.mcap,
 summary.json, stdout.txt).
 The counts come from QEMU's private timer, one count per 10 instructions under -icount
 shift=0: a figure is good to 10 instructions, and the same image gives maxima up to three
@@ -23,6 +25,7 @@ from campaign_spec import controller_names, estimator_names  # noqa: E402
 
 FAST_BUDGET = 2000  # instructions per 1 kHz tick (docs/zynq.md)
 SLOW_BUDGET = 150000  # instructions per 100 Hz slow step
+REDESIGN = ["lqr_q_x=120", "lqr_r_yaw=2.5"]  # FL-LQR's weights, set in IDLE
 
 
 def main():
@@ -34,14 +37,21 @@ def main():
     a = ap.parse_args()
     rows, failed = [], False
     estimators = estimator_names()
-    runs = [(c, estimators[0]) for c in controller_names()] + [(controller_names()[0], e) for e in estimators[1:]]
-    for controller, estimator in runs:
+    runs = [(c, estimators[0], []) for c in controller_names()] + \
+        [(controller_names()[0], e, []) for e in estimators[1:]]
+    # FL-LQR with a weight set in IDLE: its gain redesigned a Riccati iteration per slow step
+    # before the arm (the run's maximum covers those steps too).
+    runs.append((controller_names()[0], estimators[0], REDESIGN))
+    for controller, estimator, sets in runs:
         name = controller if estimator == estimators[0] else f"{controller}+{estimator}"
+        if sets:
+            name += ",redesigned"
         out = os.path.join(a.out, name)
         os.makedirs(out, exist_ok=True)
         with open(os.path.join(out, "stdout.txt"), "w") as log:
             r = subprocess.run([a.sim, "--scenario", a.scenario, "--controller", controller, "--estimator", estimator,
-                                "--pil", a.image, "--out", out, "--quiet"], stdout=log, stderr=subprocess.PIPE,
+                                "--pil", a.image, "--out", out, "--quiet"] + [x for v in sets for x in ("--set", v)],
+                               stdout=log, stderr=subprocess.PIPE,
                                text=True)
         try:
             with open(os.path.join(out, "summary.json")) as f:

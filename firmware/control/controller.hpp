@@ -6,6 +6,11 @@
 //   void restart(const model::Vec12& state) noexcept;        a new reference starts
 //   void step(const ControlInputs& in, ControlOutputs& out) noexcept;   tracking (RUN)
 //
+// and, if it prepares something from its parameters (FL-LQR designing its gain), may offer
+//
+//   void configure(const ControllerParams& p) noexcept;      as parameters are set or loaded
+//   bool ready() const noexcept;                              false: the firmware will not arm on it
+//
 // No heap, no exceptions, every loop bounded. The Firmware holds one instance of each, and
 // a controller's state lives in its instance: a second Firmware in the same process (the
 // soak's threads) has controllers of its own. The firmware checks what comes out (a leg

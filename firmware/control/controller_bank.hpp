@@ -14,6 +14,27 @@
 
 namespace stewart::control {
 
+namespace detail {
+// A controller may offer configure(const ControllerParams&) (new parameters, taken as they
+// are set) and ready() (false while what they ask for is still being prepared: FL-LQR
+// designing its gain). One that offers neither reads its parameters each step and is always
+// ready.
+template <class C>
+auto configure(C& c, const ControllerParams& p, int) noexcept -> decltype(c.configure(p)) {
+  c.configure(p);
+}
+template <class C>
+void configure(C&, const ControllerParams&, long) noexcept {}
+template <class C>
+auto ready(const C& c, int) noexcept -> decltype(c.ready()) {
+  return c.ready();
+}
+template <class C>
+bool ready(const C&, long) noexcept {
+  return true;
+}
+}  // namespace detail
+
 // One instance of every controller, and the switch that calls the selected one (a switch,
 // not pointers: the compiler sees every call and the slow step pays no indirection).
 class ControllerBank {
@@ -38,6 +59,22 @@ class ControllerBank {
 #define STEWART_CONTROLLER_RESTART(id, member, Class, name, about, param_list) member##_.restart(state);
     STEWART_CONTROLLERS(STEWART_CONTROLLER_RESTART)
 #undef STEWART_CONTROLLER_RESTART
+  }
+  // The parameter table's values, as they are set (and at boot, as they are loaded).
+  void configure(const ControllerParams& p) noexcept {
+#define STEWART_CONTROLLER_CONFIGURE(id, member, Class, name, about, param_list) detail::configure(member##_, p, 0);
+    STEWART_CONTROLLERS(STEWART_CONTROLLER_CONFIGURE)
+#undef STEWART_CONTROLLER_CONFIGURE
+  }
+  // Whether this one may track now (the firmware arms and selects only one that is).
+  bool ready(ControllerId which) const noexcept {
+    switch (which) {
+#define STEWART_CONTROLLER_READY(id, member, Class, name, about, param_list) \
+  case ControllerId::member: return detail::ready(member##_, 0);
+      STEWART_CONTROLLERS(STEWART_CONTROLLER_READY)
+#undef STEWART_CONTROLLER_READY
+    }
+    return false;
   }
   // The selected one, tracking.
   void step(ControllerId which, const ControlInputs& in, ControlOutputs& out) noexcept {

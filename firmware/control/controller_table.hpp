@@ -15,6 +15,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "params/controllers/fl_lqr.hpp"
 #include "params/controllers/pid.hpp"
 #include "params/controllers/smc.hpp"
 #include "params/plugin_rows.hpp"
@@ -24,7 +25,7 @@
 #define STEWART_CONTROLLERS(X)                                                                             \
   X(0, fl_lqr, FlLqrController, "fl-lqr",                                                                  \
     "feedback linearisation on the platform's dynamic model with an LQR on the error (the paper's)",       \
-    STEWART_NO_PARAMS)                                                                                     \
+    STEWART_FL_LQR_PARAMS)                                                                                 \
   X(1, kinematic, KinematicController, "kinematic",                                                        \
     "the reference's inverse kinematics one period ahead, rate-limited: no model, no force feed-forward",  \
     STEWART_NO_PARAMS)                                                                                     \

@@ -1,57 +1,76 @@
 #include "control/lqr.hpp"
 
+#include <cmath>
+
 namespace stewart::control {
 namespace {
 
-using model::Mat12;
-using Mat12x6 = Eigen::Matrix<double, 12, 6>;
+using Mat2 = Eigen::Matrix<double, 2, 2>;
+using Vec2 = Eigen::Matrix<double, 2, 1>;
+using Mat1 = Eigen::Matrix<double, 1, 1>;
 
-// The double integrator and its weights, for either design. Each design is out of line so
-// that its operands live only in its own frame (the boot-time design is the deepest stack
-// of the Zynq image, make firmware).
-struct Plant {
-  Mat12 a;
-  Mat12x6 b;
-  Mat12 n;
-  model::Mat6 o;
-};
-
-void make_plant(const double (&state_weight)[12], const double (&input_weight)[6], Plant& p) {
-  p.a = Mat12::Zero();
-  p.a.topRightCorner<6, 6>().setIdentity();
-  p.b = Mat12x6::Zero();
-  p.b.bottomRows<6>().setIdentity();
-  p.n = Mat12::Zero();
-  p.o = model::Mat6::Zero();
-  for (int i = 0; i < 12; ++i) p.n(i, i) = state_weight[i];
-  for (int i = 0; i < 6; ++i) p.o(i, i) = input_weight[i];
+// An axis's result into the whole design: its two gains, and the worst status, the most
+// iterations and the largest residual so far.
+void merge_axis(const RiccatiResult<2, 1>& r, int axis, LqrDesign& d) {
+  d.K(axis, axis) = r.K(0, 0);
+  d.K(axis, axis + 6) = r.K(0, 1);
+  if (r.status != RiccatiStatus::converged && d.status == RiccatiStatus::converged) d.status = r.status;
+  if (r.iterations > d.iterations) d.iterations = r.iterations;
+  d.residual = std::fmax(d.residual, r.residual);
 }
 
-__attribute__((noinline)) LqrDesign design_discrete(const double (&state_weight)[12], const double (&input_weight)[6],
-                                                    double dt_s) {
-  Plant p;
-  make_plant(state_weight, input_weight, p);
-  const RiccatiResult<12, 6> r = solve_dare<12, 6>(Mat12::Identity() + dt_s * p.a, dt_s * p.b, p.n * dt_s, p.o * dt_s);
-  return LqrDesign{r.K, r.status, r.iterations, r.residual, true};
-}
-
-__attribute__((noinline)) LqrDesign design_continuous(const double (&state_weight)[12],
-                                                      const double (&input_weight)[6]) {
-  Plant p;
-  make_plant(state_weight, input_weight, p);
-  const RiccatiResult<12, 6> r = solve_care<12, 6>(p.a, p.b, p.n, p.o);
-  return LqrDesign{r.K, r.status, r.iterations, r.residual, false};
-}
+LqrDesign empty_design(bool discrete) { return LqrDesign{Gain::Zero(), RiccatiStatus::converged, 0, 0.0, discrete}; }
 
 }  // namespace
 
+RiccatiResult<2, 1> design_lqr_axis(double pose_weight, double rate_weight, double input_weight, double dt_s,
+                                    bool discrete) {
+  Mat2 a = Mat2::Zero();
+  a(0, 1) = 1.0;
+  const Vec2 b(0.0, 1.0);
+  Mat2 n = Mat2::Zero();
+  n(0, 0) = pose_weight;
+  n(1, 1) = rate_weight;
+  Mat1 o;
+  o(0, 0) = input_weight;
+  if (discrete) return solve_dare<2, 1>(Mat2::Identity() + dt_s * a, dt_s * b, n * dt_s, o * dt_s);
+  return solve_care<2, 1>(a, b, n, o);
+}
+
 LqrDesign design_lqr(const double (&state_weight)[12], const double (&input_weight)[6], double dt_s, bool discrete) {
-  return discrete ? design_discrete(state_weight, input_weight, dt_s) : design_continuous(state_weight, input_weight);
+  LqrDesign d = empty_design(discrete);
+  for (int i = 0; i < 6; ++i) {
+    merge_axis(design_lqr_axis(state_weight[i], state_weight[i + 6], input_weight[i], dt_s, discrete), i, d);
+  }
+  return d;
 }
 
 LqrDesign design_lqr(const params::Profile& p, LqrKind kind) {
   const bool discrete = kind == LqrKind::profile ? p.control.discrete_lqr : kind == LqrKind::discrete;
   return design_lqr(p.control.state_weight, p.control.input_weight, p.dt_s, discrete);
+}
+
+void LqrRedesign::start(const double (&state_weight)[12], const double (&input_weight)[6], double dt_s,
+                        bool discrete) noexcept {
+  for (int i = 0; i < 12; ++i) state_weight_[i] = state_weight[i];
+  for (int i = 0; i < 6; ++i) input_weight_[i] = input_weight[i];
+  dt_s_ = dt_s;
+  axis_ = 0;
+  result_ = empty_design(discrete);
+  state_ = State::designing;
+}
+
+LqrRedesign::State LqrRedesign::step() noexcept {
+  if (state_ != State::designing) return state_;
+  const int i = axis_++;
+  merge_axis(design_lqr_axis(state_weight_[i], state_weight_[i + 6], input_weight_[i], dt_s_, result_.discrete), i,
+             result_);
+  if (!result_.ok()) {
+    state_ = State::failed;
+  } else if (axis_ == 6) {
+    state_ = State::done;
+  }
+  return state_;
 }
 
 }  // namespace stewart::control

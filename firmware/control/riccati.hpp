@@ -58,10 +58,10 @@ bool prepare(const Eigen::Matrix<double, N, N>& A, const Eigen::Matrix<double, N
 // c = |det Z|^(-1/K), with `change` the largest change of an entry; false if Z is singular.
 // The inverse is formed a column at a time (as Lu::inverse does, so the result is the
 // same bits) and each column of Z replaced as soon as its inverse column is known: beside
-// Z only the LU lives, not a K x K inverse and the next iterate (4.5 KiB each for the
-// 24 x 24 Hamiltonian). Out of line, so the LU does not share the caller's frame either.
-// The boot-time design is the deepest stack of the Zynq image, which must fit the 256 KiB
-// OCM (make firmware).
+// Z only the LU lives, not a K x K inverse and the next iterate (4.5 KiB each for a
+// 24 x 24 Hamiltonian). Out of line, so the LU does not share the caller's frame either:
+// a solve of 12 states on the Zynq's stack must fit it (the firmware's own design solves
+// 2-state axes, control/lqr.hpp).
 template <int K>
 __attribute__((noinline)) bool sign_step(Eigen::Matrix<double, K, K>& Z, double& change) {
   const model::Lu<K> lu(Z);

@@ -72,8 +72,11 @@ constexpr const char* kSigmaMoving = "EKF process noise: acceleration sigma with
 }  // namespace
 
 RuntimeParams default_runtime_params(const Profile& profile) noexcept {
-  return RuntimeParams{kFastLoop, profile.estimation, kLinkLossTimeoutMs, control::ControllerParams{},
-                       estimation::EstimatorParams{}};
+  RuntimeParams v{kFastLoop, profile.estimation, kLinkLossTimeoutMs, control::ControllerParams{},
+                  estimation::EstimatorParams{}};
+  // FL-LQR's weights are the profile's (the paper's profile has its own).
+  set_lqr_weights(v.controllers.fl_lqr, profile.control.state_weight, profile.control.input_weight);
+  return v;
 }
 
 // Ids are the link's: rows may be added, never renumbered.

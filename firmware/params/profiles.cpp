@@ -1,5 +1,7 @@
 #include "params/profile.hpp"
 
+#include "params/controllers/fl_lqr.hpp"
+
 #include <cstring>
 
 namespace stewart::params {
@@ -123,11 +125,12 @@ const Profile kDefault{
     // Changed: the complete leg energy, with the bottom part's translation.
     mass_properties(true),
     Control{
-        // Rate weights about a fifth of the pose's: damped enough that the step's last step
-        // (150 mrad of pitch and yaw at once) settles into the hold in ~4 s with 2 kg 5 cm
-        // off centre too (at half these it overshot 4.9 mrad and held only after ~5 s).
-        {30, 30, 5, 30, 30, 200, 6, 6, 2, 6, 6, 40},
-        {10, 10, 10, 10, 10, 10},
+        // Changed: rate weights about a fifth of the pose's (params/controllers/fl_lqr.hpp).
+        {kLqrPoseWeight[0], kLqrPoseWeight[1], kLqrPoseWeight[2], kLqrPoseWeight[3], kLqrPoseWeight[4],
+         kLqrPoseWeight[5], kLqrRateWeight[0], kLqrRateWeight[1], kLqrRateWeight[2], kLqrRateWeight[3],
+         kLqrRateWeight[4], kLqrRateWeight[5]},
+        {kLqrInputWeight[0], kLqrInputWeight[1], kLqrInputWeight[2], kLqrInputWeight[3], kLqrInputWeight[4],
+         kLqrInputWeight[5]},
         // Changed: the gain is designed for the sampled system the controller really is
         // (paper eq. 15), so it stays stabilising however the period changes.
         true,

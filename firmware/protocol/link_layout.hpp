@@ -158,37 +158,39 @@
     "bucket 15 from 50 ms up")
 
 // ---- nack reasons: X(name, code, "what it means to the operator") ---------------------------
-#define STEWART_NACK_REASONS(X)                                                                               \
-  X(none, 0, "accepted")                                                                                      \
-  X(bad_length, 1, "the message has the wrong length for its type")                                           \
-  X(unknown_type, 2, "the platform does not know this command")                                               \
-  X(bad_version, 3, "the platform speaks another link version")                                               \
-  X(not_finite, 4, "a value is not a finite number")                                                          \
-  X(outside_workspace, 5, "the pose is outside the workspace")                                                \
-  X(leg_out_of_range, 6, "a leg would leave its stroke (less the soft-limit margin)")                         \
-  X(too_fast, 7, "a leg would move faster than its actuator can: give it more time")                          \
-  X(wrong_mode, 8, "not allowed in the current mode")                                                         \
-  X(queue_full, 9, "the stream queue is full")                                                                \
-  X(not_in_order, 10, "a stream point not later than the one before")                                         \
-  X(bad_argument, 11, "an unknown scenario, controller or estimator, or a duration that is not positive")     \
-  X(faulted, 12, "a fault is latched: clear it first")                                                        \
-  X(fault_persists, 13, "the fault's condition is still present")                                             \
-  X(unknown_param, 14, "no parameter has this id")                                                            \
-  X(out_of_range, 15, "the value is outside the parameter's range")                                           \
-  X(inconsistent, 16, "the value would break a rule across parameters (docs/parameters.md)")                  \
-  X(storage_failed, 17, "the platform could not store its parameters")                                        \
-  X(busy, 18, "a save is still being written")                                                                \
-  X(read_only, 19, "this parameter is compiled into the firmware")                                            \
-  X(unsigned_command, 20, "the command is not signed and the platform wants signatures")                      \
-  X(no_key, 21, "the platform has no key yet: provision one over a local line")                               \
-  X(unknown_key, 22, "signed with another key id than the platform's")                                        \
-  X(bad_sender, 23, "a sender id the platform does not take")                                                 \
-  X(bad_signature, 24, "the signature does not match: not the platform's key")                                \
-  X(replayed, 25, "a stamp not above this sender's last: another program with the same sender id?")           \
-  X(stale, 26, "the stamp is too far behind the platform's clock")                                            \
-  X(link_lost, 27, "refused during the link-loss stop (disarm is accepted)")                                  \
-  X(key_present, 28, "the platform already has a key")                                                        \
-  X(not_local, 29, "keys are provisioned over a local line only")                                             \
-  X(other_session, 30, "signed for another boot of the platform (a recorded or replayed command)")            \
-  X(session_unsaved, 31, "the platform has not stored this boot's session yet (its parameter store failed?)") \
+#define STEWART_NACK_REASONS(X)                                                                                \
+  X(none, 0, "accepted")                                                                                       \
+  X(bad_length, 1, "the message has the wrong length for its type")                                            \
+  X(unknown_type, 2, "the platform does not know this command")                                                \
+  X(bad_version, 3, "the platform speaks another link version")                                                \
+  X(not_finite, 4, "a value is not a finite number")                                                           \
+  X(outside_workspace, 5, "the pose is outside the workspace")                                                 \
+  X(leg_out_of_range, 6, "a leg would leave its stroke (less the soft-limit margin)")                          \
+  X(too_fast, 7, "a leg would move faster than its actuator can: give it more time")                           \
+  X(wrong_mode, 8, "not allowed in the current mode")                                                          \
+  X(queue_full, 9, "the stream queue is full")                                                                 \
+  X(not_in_order, 10, "a stream point not later than the one before")                                          \
+  X(bad_argument, 11, "an unknown scenario, controller or estimator, or a duration that is not positive")      \
+  X(faulted, 12, "a fault is latched: clear it first")                                                         \
+  X(fault_persists, 13, "the fault's condition is still present")                                              \
+  X(unknown_param, 14, "no parameter has this id")                                                             \
+  X(out_of_range, 15, "the value is outside the parameter's range")                                            \
+  X(inconsistent, 16, "the value would break a rule across parameters (docs/parameters.md)")                   \
+  X(storage_failed, 17, "the platform could not store its parameters")                                         \
+  X(busy, 18, "a save is still being written")                                                                 \
+  X(read_only, 19, "this parameter is compiled into the firmware")                                             \
+  X(unsigned_command, 20, "the command is not signed and the platform wants signatures")                       \
+  X(no_key, 21, "the platform has no key yet: provision one over a local line")                                \
+  X(unknown_key, 22, "signed with another key id than the platform's")                                         \
+  X(bad_sender, 23, "a sender id the platform does not take")                                                  \
+  X(bad_signature, 24, "the signature does not match: not the platform's key")                                 \
+  X(replayed, 25, "a stamp not above this sender's last: another program with the same sender id?")            \
+  X(stale, 26, "the stamp is too far behind the platform's clock")                                             \
+  X(link_lost, 27, "refused during the link-loss stop (disarm is accepted)")                                   \
+  X(key_present, 28, "the platform already has a key")                                                         \
+  X(not_local, 29, "keys are provisioned over a local line only")                                              \
+  X(other_session, 30, "signed for another boot of the platform (a recorded or replayed command)")             \
+  X(session_unsaved, 31, "the platform has not stored this boot's session yet (its parameter store failed?)")  \
+  X(controller_not_ready, 32,                                                                                  \
+    "the controller is still designing its gains from new parameters (a few steps), or could not: set others") \
   X(pending, 0xFF, "pending")

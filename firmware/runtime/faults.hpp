@@ -54,9 +54,12 @@ inline constexpr FaultInfo kFaultTable[] = {
      "all duties 0 in the detecting tick; FAULT", "clear_fault"},
     {kFaultImuTimeout, 1, "imu_timeout", "no valid IMU frame for imu_timeout_ticks ticks while IDLE or RUN",
      "all duties 0 in the detecting tick; FAULT", "clear_fault once frames arrive again"},
-    {kFaultEkf, 1, "ekf", "the estimator's state became non-finite or its covariance stopped being positive definite",
+    {kFaultEkf, 1, "ekf",
+     "the selected estimator failed: its state became non-finite, the EKF's covariance stopped "
+     "being positive definite, or the complementary estimator's forward kinematics failed 10 "
+     "steps in a row (docs/estimators.md)",
      "FAULT; the estimate is re-initialised from forward kinematics on clear",
-     "clear_fault (the EKF restarts from the measured legs)"},
+     "clear_fault (the estimator restarts from the measured legs)"},
     {kFaultSlowOverrun, 1, "slow_overrun",
      "the slow step was still running (or had not started) at slow_overruns_to_fault due "
      "ticks in a row",

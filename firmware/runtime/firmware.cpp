@@ -605,6 +605,7 @@ NackReason Firmware::execute_command(const protocol::Command& c) noexcept {
     case MsgType::arm:
       if (m == Mode::fault) return NackReason::faulted;
       if (m != Mode::idle) return NackReason::wrong_mode;
+      if (!controllers_.ready(controller_)) return NackReason::controller_not_ready;
       start_reference(control::Scenario::hold, estimators_.state().head<6>());
       link_watch_.arm(tick_count());
       mode_.store(static_cast<std::uint8_t>(Mode::run), std::memory_order_release);
@@ -725,6 +726,7 @@ void Firmware::adopt_param_values() noexcept {
   // Commands are judged against the same soft limits the fast loop holds the legs to.
   limits_ = make_command_limits(profile_, v.fast.soft_limit_margin_m);
   estimators_.configure(estimator_setup());
+  controllers_.configure(v.controllers);
 }
 
 estimation::EstimatorSetup Firmware::estimator_setup() const noexcept {

@@ -119,7 +119,9 @@ void parameters_page() {
               static_cast<int>(std::ceil(params::kFastLoop.stroke_m / fastloop::CalGain::highest().to_double())));
   std::printf("- `stall_duty` <= `duty_limit`; the stroke keeps more than twice `soft_limit_margin_m`;\n");
   std::printf("- `ki_duty_per_m_s` / tick rate, `kp_duty_per_m` and `kv_duty_per_m_s` fit their formats.\n\n");
-  std::printf("Defaults: the compiled-in parameters; the EKF's depend on the profile (default / paper).\n\n");
+  std::printf(
+      "Defaults: the compiled-in parameters; the EKF's noise and FL-LQR's weights depend on the profile (default / "
+      "paper).\n\n");
   std::printf("| id | name | type | unit | min | max | default | paper | may change in | meaning |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (std::size_t i = 0; i < params::kParamCount; ++i) {

@@ -60,6 +60,7 @@
 #include "cli/cli_conventions.hpp"
 #include "cli/parse_number.hpp"
 #include "link/telemetry_view.hpp"
+#include "params/param_table.hpp"
 #include "runtime/command_check.hpp"
 #include "scenarios/random_trajectory.hpp"
 #include "sil/fault_spec.hpp"
@@ -159,6 +160,9 @@ int main(int argc, char** argv) {
   app.add_option("--controller", controller, controllers)->capture_default_str();
   app.add_option("--estimator", estimator, station::estimator_names())->capture_default_str();
   app.add_option("--profile", profile, "paper or default")->capture_default_str();
+  std::vector<std::string> sets;
+  app.add_option("--set", sets,
+                 "NAME=VALUE: set this parameter in IDLE before arming (repeatable; docs/parameters.md)");
   app.add_option("--payload-mass", payload_mass, "a payload, 0..5 kg");
   app.add_option("--payload-offset", payload_offset, "its centre of mass X,Y,Z in m (|each| <= 0.5)");
   app.add_option("--faults", faults, "injected faults (host_sim/sil/fault_spec.hpp)");
@@ -193,7 +197,7 @@ int main(int argc, char** argv) {
     if (twin_only.empty() && app.count(o) > 0) twin_only = o;
   }
   for (const char* o : {"--scenario", "--trajectory", "--trajectory-out", "--controller", "--estimator", "--pil",
-                        "--out", "--calibrate", "--start-pose", "--fastloop"}) {
+                        "--out", "--calibrate", "--start-pose", "--fastloop", "--set"}) {
     if (sil_only.empty() && app.count(o) > 0) sil_only = o;
   }
   twin.insecure = insecure;
@@ -240,6 +244,23 @@ int main(int argc, char** argv) {
   }
   if (!estimation::parse_estimator(estimator.c_str(), c.estimator)) {
     return fail("unknown estimator '" + estimator + "' (" + station::estimator_names() + ")");
+  }
+  for (const std::string& set : sets) {
+    const std::size_t eq = set.find('=');
+    const std::string name = set.substr(0, eq);
+    const params::ParamInfo* row = params::find_param(name.c_str());
+    if (eq == std::string::npos || row == nullptr) {
+      return fail("--set wants NAME=VALUE with a parameter's name (docs/parameters.md), got '" + set + "'");
+    }
+    double value = 0.0;
+    if (!apps::parse_number(set.substr(eq + 1), value)) return fail("--set " + name + ": not a number");
+    if (row->modes == params::kCompiledIn) return fail("--set " + name + ": compiled into the firmware");
+    if (value < row->min || value > row->max) {
+      char range[96];
+      std::snprintf(range, sizeof range, ": outside %g .. %g", row->min, row->max);
+      return fail("--set " + name + range);
+    }
+    c.param_sets.push_back({row->id, row->name, value});
   }
   c.profile = params::find_profile(profile.c_str());
   if (c.profile == nullptr) return fail("unknown profile '" + profile + "' (paper or default)");

@@ -25,6 +25,9 @@ constexpr double kApproachSpeed_m_s = 0.0125;
 constexpr double kApproachRate_rad_s = 0.1;
 constexpr double kApproachMin_s = 2.0;
 constexpr double kApproachSettle_s = 1.0;
+// Parameters set in IDLE have taken effect after this many ticks (0.1 s: FL-LQR's redesign,
+// six slow steps, tests/runtime/firmware_test.cpp).
+constexpr std::uint64_t kParamSettleTicks = 100;
 // A calibrate command the firmware has not started after this many ticks was refused.
 constexpr std::uint64_t kCalibrationStartTicks = 100;
 
@@ -83,6 +86,20 @@ OperatorScript::Next OperatorScript::before_start(std::uint64_t k, double t, run
       return Next::kWait;
     }
   }
+  // The parameters asked for, in IDLE, once: a controller may take a few steps to take them
+  // (FL-LQR redesigns its gain an axis per step, and refuses to arm before), so the arm
+  // waits that long.
+  if (!c_.param_sets.empty() && params_settled_ == 0U && estimator_selected_ && mode == runtime::Mode::idle) {
+    for (const SilConfig::ParamSet& set : c_.param_sets) {
+      protocol::Command c = protocol::make_command(protocol::MsgType::param_set);
+      c.param_id = set.id;
+      c.param_value = set.value;
+      dev.send_command(c);
+    }
+    params_settled_ = k + kParamSettleTicks;
+    return Next::kWait;
+  }
+  if (k < params_settled_) return Next::kWait;
   if (approach_end_ == 0U && estimator_selected_ && mode == runtime::Mode::idle) {
     r.boot_s = t;
     // The firmware boots with FL-LQR; any other is selected, as an operator would.

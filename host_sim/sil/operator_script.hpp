@@ -1,6 +1,6 @@
 // What a user does at the console in a SIL run, as commands over the link (SimDevices):
 // wait for IDLE after boot, calibrate when asked (saving what it finds), select the
-// estimator and the controller when asked, arm, after a calibration move to the scenario's first
+// estimator, the parameters and the controller when asked, arm, after a calibration move to the scenario's first
 // pose, start the scenario or stream the trajectory, and send heartbeats throughout.
 #pragma once
 
@@ -51,9 +51,10 @@ class OperatorScript {
   const scenarios::Trajectory* traj_;
   Calibration calibration_ = Calibration::kNotAsked;
   std::uint64_t cal_tick_ = 0;
-  std::uint64_t approach_end_ = 0;   // the tick at which the approach to the first pose is over
-  double next_point_s_ = 0.0;        // trajectory time of the next point to stream
-  bool estimator_selected_ = false;  // the estimator asked for is the firmware's
+  std::uint64_t approach_end_ = 0;    // the tick at which the approach to the first pose is over
+  double next_point_s_ = 0.0;         // trajectory time of the next point to stream
+  bool estimator_selected_ = false;   // the estimator asked for is the firmware's
+  std::uint64_t params_settled_ = 0;  // the tick after which the parameters set have taken effect
 };
 
 }  // namespace stewart::sim

@@ -269,6 +269,7 @@ std::string summary_json(const SilConfig& c, const SilResult& r) {
   j["target"] = c.pil_image.empty() ? "sil" : "pil";
   j["fastloop"] = c.rtl_fast_loop ? "rtl" : "cpu";
   if (!c.ideal.empty()) j["ideal"] = c.ideal;
+  for (const SilConfig::ParamSet& set : c.param_sets) j["params"][set.name] = set.value;
   if (c.sensors.pot_offset_max_codes > 0.0 || c.sensors.pot_span_error_max > 0.0) {
     j["pot_error"] = {{"offset_max_codes", c.sensors.pot_offset_max_codes},
                       {"span_error_max", c.sensors.pot_span_error_max}};

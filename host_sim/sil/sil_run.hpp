@@ -32,6 +32,14 @@ struct SilConfig {
   control::ControllerId controller = control::ControllerId::fl_lqr;  // control/controller_table.hpp
   estimation::EstimatorId estimator = estimation::EstimatorId::ekf;  // estimation/estimator_table.hpp
   const params::Profile* profile = &params::kDefault;
+  // Parameters the operator sets in IDLE before anything else (stewart_sim --set), by their
+  // rows in the parameter table (params/param_table.hpp).
+  struct ParamSet {
+    std::uint16_t id;
+    std::string name;
+    double value;
+  };
+  std::vector<ParamSet> param_sets;
   Payload payload;
   PlantParams plant = kPlantParams;
   SensorParams sensors = kSensorParams;

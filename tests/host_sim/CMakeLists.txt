@@ -135,7 +135,9 @@ foreach(_bad "--scenario nope" "--duration -1" "--controller nope" "--profile fa
              "--realtime --duration 1 --key /nonexistent/key" "--pot-error 200,0.01" "--pot-error 10"
              "--pot-error 10,0.5" "--pot-error -1,0" "--fastloop fpga" "--fastloop rtl --pil x.elf"
              "--realtime --fastloop rtl" "--scenario random --trajectory x.csv" "--trajectory-out x.csv"
-             "--scenario random --duration 1 --trajectory-out /nonexistent/dir/x.csv" "--realtime --scenario random")
+             "--scenario random --duration 1 --trajectory-out /nonexistent/dir/x.csv" "--realtime --scenario random"
+             "--set lqr_q_x" "--set nope=1" "--set lqr_q_x=0" "--set lqr_q_x=1e9" "--set lqr_q_x=nan"
+             "--set duty_limit=0.5" "--realtime --set lqr_q_x=50")
   string(MAKE_C_IDENTIFIER "${_bad}" _id)
   separate_arguments(_args UNIX_COMMAND "${_bad}")
   add_test(NAME ${_n2}.rejects${_id} COMMAND ${_s} ${_args} --quiet)
@@ -145,6 +147,10 @@ endforeach()
 # stewartctl stream (and --trajectory) take.
 add_test(NAME ${_n2}.random_scenario_and_its_file
          COMMAND sh -c "rm -f random.csv && ${_s} --scenario random --duration 3 --seed 4 --trajectory-out random.csv --quiet | tail -n 1 | grep -q '\"scenario\":\"random\".*\"ok\":true' && head -n 1 random.csv | grep -qx 't,x,y,z,roll,pitch,yaw' && ${_s} --trajectory random.csv --quiet | tail -n 1 | grep -q '\"ok\":true'")
+# A parameter set in IDLE before the run (FL-LQR's weight: its gain redesigned before the
+# arm), named in the summary.
+add_test(NAME ${_n2}.set_a_parameter_before_the_run
+         COMMAND sh -c "${_s} --scenario step --duration 3 --set lqr_q_x=120 --set lqr_r_yaw=2.5 --quiet | tail -n 1 | grep -q '\"params\":{\"lqr_q_x\":120.0,\"lqr_r_yaw\":2.5}.*\"ok\":true'")
 # The twin for a second, idle, on any free port (the host and sanitizer builds run this at
 # once): its lateness report as JSON.
 add_test(NAME ${_n2}.realtime_reports_lateness COMMAND ${_s} --realtime --link udp:127.0.0.1:0 --duration 1)

@@ -148,6 +148,69 @@ TEST(Firmware, SelectingAnEstimatorStartsInitAgainAndTracksOnIt) {
   arm_and_go(*b);
 }
 
+// FL-LQR's weights are parameters: a set in IDLE starts the gain's redesign, an axis per
+// slow step, and until it is done the platform refuses to arm on it (another
+// controller arms meanwhile). The new gain is the one design_lqr gives the same weights, bit
+// for bit; the default weights back give the boot's gain at once.
+TEST(Firmware, AnLqrWeightSetInIdleRedesignsTheGainBeforeItArms) {
+  auto b = std::make_unique<FwBench>();
+  ASSERT_TRUE(b->boot_to_idle());
+  const control::FlLqrController& lqr = b->fw.controllers().fl_lqr();
+  const control::Gain boot_gain = lqr.config().K;
+  const params::ParamInfo* q_x = params::find_param("lqr_q_x");
+  const params::ParamInfo* r_yaw = params::find_param("lqr_r_yaw");
+  ASSERT_NE(q_x, nullptr);
+  ASSERT_NE(r_yaw, nullptr);
+
+  // Out of range or not a number: refused, nothing starts.
+  EXPECT_EQ(b->param_set(q_x->id, 0.0).reason, NackReason::out_of_range);
+  EXPECT_EQ(b->param_set(q_x->id, std::nan("")).reason, NackReason::not_finite);
+  EXPECT_TRUE(b->fw.controllers().ready(control::ControllerId::fl_lqr));
+
+  ASSERT_EQ(b->param_set(q_x->id, 120.0).type, MsgType::ack);
+  ASSERT_EQ(b->param_set(r_yaw->id, 2.5).type, MsgType::ack);
+  EXPECT_FALSE(b->fw.controllers().ready(control::ControllerId::fl_lqr));
+  const protocol::Reply refused = b->command(protocol::make_command(MsgType::arm));
+  EXPECT_EQ(refused.type, MsgType::nack);
+  EXPECT_EQ(refused.reason, NackReason::controller_not_ready);
+  EXPECT_EQ(b->fw.mode(), Mode::idle);
+
+  int steps = 0;
+  while (!b->fw.controllers().ready(control::ControllerId::fl_lqr) && steps < 60) {
+    b->run_ms(10);
+    ++steps;
+  }
+  ASSERT_TRUE(b->fw.controllers().ready(control::ControllerId::fl_lqr));
+  EXPECT_LE(steps, 7);  // six axes, and the step the set came in
+  double n[12];
+  double o[6];
+  params::lqr_weights(b->fw.params().values().controllers.fl_lqr, n, o);
+  EXPECT_EQ(n[0], 120.0);
+  EXPECT_EQ(o[5], 2.5);
+  const control::LqrDesign want = control::design_lqr(n, o, params::kDefault.dt_s, true);
+  ASSERT_TRUE(want.ok());
+  EXPECT_TRUE(lqr.config().K == want.K);
+  EXPECT_GT(lqr.config().K(0, 0), boot_gain(0, 0));  // a heavier x weight, a stiffer x
+  arm_and_go(*b);
+  ASSERT_EQ(b->command(protocol::make_command(MsgType::disarm)).type, MsgType::ack);
+  b->run_ms(20);
+
+  // Back to the defaults: redesigned step by step, the gain is the boot's to the bit.
+  ASSERT_EQ(b->param_set(q_x->id, params::kLqrPoseWeight[0]).type, MsgType::ack);
+  ASSERT_EQ(b->param_set(r_yaw->id, params::kLqrInputWeight[5]).type, MsgType::ack);
+  EXPECT_FALSE(b->fw.controllers().ready(control::ControllerId::fl_lqr));
+  b->run_ms(100);
+  ASSERT_TRUE(b->fw.controllers().ready(control::ControllerId::fl_lqr));
+  EXPECT_TRUE(lqr.config().K == boot_gain);
+
+  // While FL-LQR redesigns, another controller arms.
+  ASSERT_EQ(b->param_set(q_x->id, 50.0).type, MsgType::ack);
+  protocol::Command sel = protocol::make_command(MsgType::select_controller);
+  sel.controller = static_cast<std::uint8_t>(control::ControllerId::pid);
+  ASSERT_EQ(b->command(sel).type, MsgType::ack);
+  EXPECT_EQ(b->command(protocol::make_command(MsgType::arm)).type, MsgType::ack);
+}
+
 TEST(Firmware, RejectedCommandsAnswerTheReasonAndChangeNothing) {
   auto b = armed_bench();
   const std::uint32_t rejected0 = b->fw.counter(kRejectedCommands);

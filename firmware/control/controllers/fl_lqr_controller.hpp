@@ -11,15 +11,48 @@
 #include "control/fl_lqr.hpp"
 #include "control/lqr.hpp"
 #include "model/kinematics.hpp"
+#include "params/controllers/fl_lqr.hpp"
 #include "params/profile.hpp"
 
 namespace stewart::control {
 
 class FlLqrController {
  public:
-  explicit FlLqrController(const params::Profile& p) noexcept : config_(make_fl_lqr_config(p, design_lqr(p).K)) {}
+  explicit FlLqrController(const params::Profile& p) noexcept
+      : config_(make_fl_lqr_config(p, design_lqr(p).K)), dt_s_(p.dt_s), discrete_(p.control.discrete_lqr) {
+    for (int i = 0; i < 12; ++i) designed_state_weight_[i] = p.control.state_weight[i];
+    for (int i = 0; i < 6; ++i) designed_input_weight_[i] = p.control.input_weight[i];
+  }
+  // New parameters: weights other than the gain's start its redesign, which follow() then
+  // carries an axis per slow step (control/lqr.hpp); until it is done the gain is the last
+  // one and ready() is false. Weights the gain already has cancel a redesign in progress.
+  void configure(const ControllerParams& params) noexcept {
+    double state[12];
+    double input[6];
+    params::lqr_weights(params.fl_lqr, state, input);
+    if (same(state, input, designed_state_weight_, designed_input_weight_)) {
+      redesign_.cancel();
+      return;
+    }
+    if (redesign_.busy() && same(state, input, target_state_weight_, target_input_weight_)) return;
+    for (int i = 0; i < 12; ++i) target_state_weight_[i] = state[i];
+    for (int i = 0; i < 6; ++i) target_input_weight_[i] = input[i];
+    redesign_.start(state, input, dt_s_, discrete_);
+  }
+  // The gain is the one its weights ask for: false while it is being designed, and after a
+  // design that failed (the last gain kept; other weights start again).
+  bool ready() const noexcept { return redesign_.state() != LqrRedesign::State::failed && !redesign_.busy(); }
   // Not tracking: the commanded state is wherever the estimate is.
-  void follow(const ControlInputs& in) noexcept { reset_command(command_, in.state); }
+  void follow(const ControlInputs& in) noexcept {
+    reset_command(command_, in.state);
+    if (!redesign_.busy()) return;
+    if (redesign_.step() == LqrRedesign::State::done) {
+      config_.K = redesign_.result().K;
+      for (int i = 0; i < 12; ++i) designed_state_weight_[i] = target_state_weight_[i];
+      for (int i = 0; i < 6; ++i) designed_input_weight_[i] = target_input_weight_[i];
+      redesign_.cancel();
+    }
+  }
   void restart(const model::Vec12& state) noexcept { reset_command(command_, state); }
   void step(const ControlInputs& in, ControlOutputs& out) noexcept {
     model::Legs legs;
@@ -36,10 +69,29 @@ class FlLqrController {
   }
 
   const FlLqrConfig& config() const noexcept { return config_; }
+  const LqrRedesign& redesign() const noexcept { return redesign_; }
 
  private:
+  static bool same(const double (&a)[12], const double (&b)[6], const double (&c)[12], const double (&d)[6]) noexcept {
+    for (int i = 0; i < 12; ++i) {
+      if (a[i] != c[i]) return false;
+    }
+    for (int i = 0; i < 6; ++i) {
+      if (b[i] != d[i]) return false;
+    }
+    return true;
+  }
+
   FlLqrConfig config_;
   CommandState command_;
+  double dt_s_;
+  bool discrete_;
+  // The weights config_.K was designed for, and those a redesign in progress is for.
+  double designed_state_weight_[12];
+  double designed_input_weight_[6];
+  double target_state_weight_[12] = {};
+  double target_input_weight_[6] = {};
+  LqrRedesign redesign_;
 };
 
 }  // namespace stewart::control

@@ -31,23 +31,22 @@ inline constexpr double kLqrWeightMax = 1e4;
 
 }  // namespace stewart::params
 
-#define STEWART_LQR_POSE_WEIGHT(X, i, axis)                                                                 \
-  X(fl_lqr, i, q_##axis, "lqr_q_" #axis, "1/s^4", ::stewart::params::kLqrWeightMin,                         \
-    ::stewart::params::kLqrWeightMax, ::stewart::params::kLqrPoseWeight[i], "FL-LQR: N's weight on the " #axis \
-                                                                             " error")
+#define STEWART_LQR_POSE_WEIGHT(X, i, axis)                                                                           \
+  X(fl_lqr, i, q_##axis, "lqr_q_" #axis, "1/s^4", ::stewart::params::kLqrWeightMin, ::stewart::params::kLqrWeightMax, \
+    ::stewart::params::kLqrPoseWeight[i], "FL-LQR: N's weight on the " #axis " error")
 #define STEWART_LQR_RATE_WEIGHT(X, i, axis)                                                         \
   X(fl_lqr, 6 + (i), q_rate_##axis, "lqr_q_rate_" #axis, "1/s^2", ::stewart::params::kLqrWeightMin, \
     ::stewart::params::kLqrWeightMax, ::stewart::params::kLqrRateWeight[i],                         \
     "FL-LQR: N's weight on the " #axis " rate error")
-#define STEWART_LQR_INPUT_WEIGHT(X, i, axis)                                                     \
-  X(fl_lqr, 12 + (i), r_##axis, "lqr_r_" #axis, "1", ::stewart::params::kLqrWeightMin,           \
-    ::stewart::params::kLqrWeightMax, ::stewart::params::kLqrInputWeight[i],                     \
+#define STEWART_LQR_INPUT_WEIGHT(X, i, axis)                                           \
+  X(fl_lqr, 12 + (i), r_##axis, "lqr_r_" #axis, "1", ::stewart::params::kLqrWeightMin, \
+    ::stewart::params::kLqrWeightMax, ::stewart::params::kLqrInputWeight[i],           \
     "FL-LQR: O's weight on the " #axis " acceleration")
 #define STEWART_LQR_AXES(X, W) W(X, 0, x) W(X, 1, y) W(X, 2, z) W(X, 3, roll) W(X, 4, pitch) W(X, 5, yaw)
 
-#define STEWART_FL_LQR_PARAMS(X)                   \
-  STEWART_LQR_AXES(X, STEWART_LQR_POSE_WEIGHT)     \
-  STEWART_LQR_AXES(X, STEWART_LQR_RATE_WEIGHT)     \
+#define STEWART_FL_LQR_PARAMS(X)               \
+  STEWART_LQR_AXES(X, STEWART_LQR_POSE_WEIGHT) \
+  STEWART_LQR_AXES(X, STEWART_LQR_RATE_WEIGHT) \
   STEWART_LQR_AXES(X, STEWART_LQR_INPUT_WEIGHT)
 
 namespace stewart::params {
@@ -58,10 +57,10 @@ namespace stewart::params {
 template <class P>
 void lqr_weights(const P& p, double (&state)[12], double (&input)[6]) noexcept {
 #define STEWART_LQR_GET(plugin, index, field, name, unit, min, max, value, meaning) \
-  if ((index) < 12) {                                                              \
-    state[(index) % 12] = p.field;                                                 \
-  } else {                                                                         \
-    input[((index)-12) % 6] = p.field;                                             \
+  if ((index) < 12) {                                                               \
+    state[(index) % 12] = p.field;                                                  \
+  } else {                                                                          \
+    input[((index)-12) % 6] = p.field;                                              \
   }
   STEWART_FL_LQR_PARAMS(STEWART_LQR_GET)
 #undef STEWART_LQR_GET
