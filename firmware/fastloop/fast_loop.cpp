@@ -23,6 +23,10 @@ void clear_fast_faults(FastState& s) noexcept {
   }
 }
 
+void rebase_stall_windows(FastState& s) noexcept {
+  for (ChannelState& ch : s.ch) step_impl::set_stall_window(ch, s.tune);
+}
+
 void fast_step(const FastConfig& c, FastState& s, const FastInputs& in, FastOutputs& out) noexcept {
   step_impl::step(c, tuning_of(c), s, in.adc_code, in, out);
 }

@@ -65,8 +65,12 @@ struct ChannelState {
   std::uint16_t tracking_ticks;  // consecutive ticks beyond the tracking limit
   std::uint16_t stall_ticks;     // consecutive ticks pushing hard without moving
   Position stall_origin;         // where the current push started
-  bool primed;                   // a valid code has been seen
-  bool holding;                  // at rest inside the hold band: zero duty, integrator frozen
+  // stall_origin + stall_travel and + stall_travel_neg (raw): the window a push stays in while
+  // the leg has not moved, formed when the push starts and when the tuning changes.
+  std::int32_t stall_above_raw;
+  std::int32_t stall_below_raw;
+  bool primed;   // a valid code has been seen
+  bool holding;  // at rest inside the hold band: zero duty, integrator frozen
 };
 
 struct FastState {
@@ -78,8 +82,13 @@ struct FastState {
   // The tuning fast_step_built_in steps with (the parameter store's, replaced whole between
   // ticks). Kept with the state so that the 1 kHz step reaches both from one base register:
   // a separate reference costs the Cortex-A9 tick ~70 instructions of register spills.
+  // Whoever replaces it calls rebase_stall_windows() after: the stall windows follow the new travel.
   Tuning tune;
 };
+
+// After s.tune changed: each channel's stall window from its origin and the new travel, as
+// the fabric's fast loop, which keeps the origin, judges a push under the new tuning.
+void rebase_stall_windows(FastState& s) noexcept;
 
 struct FastOutputs {
   Duty duty[kChannels];

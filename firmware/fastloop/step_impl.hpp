@@ -25,12 +25,13 @@ constexpr T saturating_increment(T n) noexcept {
 
 constexpr Position abs_position(Position x) noexcept { return x.raw() < 0 ? fx::convert<Position>(-x) : x; }
 
-// |to - from| >= d, for d >= 0 and neg_d = -d: what abs_position of the saturated difference
-// says (a difference of two Positions fits 32 bits, and saturating it to 28 cannot take it
-// below d), in two comparisons of the raw difference.
-constexpr bool moved_at_least(Position to, Position from, Position d, Position neg_d) noexcept {
-  const std::int32_t diff = static_cast<std::int32_t>(to.raw() - from.raw());
-  return diff >= d.raw() || diff <= neg_d.raw();
+// The window a push stays in while its leg has not moved stall_travel: a position p has moved
+// when p >= above or p <= below, which is |p - origin| >= stall_travel with the difference
+// saturated (two Positions' difference fits 32 bits, and saturating it to 28 cannot take it
+// below the travel), in two comparisons per tick instead of a difference and a magnitude.
+inline void set_stall_window(ChannelState& ch, const Tuning& t) noexcept {
+  ch.stall_above_raw = static_cast<std::int32_t>(ch.stall_origin.raw() + t.stall_travel.raw());
+  ch.stall_below_raw = static_cast<std::int32_t>(ch.stall_origin.raw() + t.stall_travel_neg.raw());
 }
 
 // Stages 1-3: the code, the calibrated stroke, the filters. An invalid code leaves the
@@ -144,9 +145,10 @@ inline void advance(const FastConfig& __restrict c, const Tuning& t, FastState& 
           (ch.duty >= t.stall_duty && error.raw() > 0) || (ch.duty <= t.stall_duty_neg && error.raw() < 0);
       if (!pushing) {
         ch.stall_ticks = 0;
-      } else if (ch.stall_ticks == 0 ||
-                 moved_at_least(ch.position, ch.stall_origin, t.stall_travel, t.stall_travel_neg)) {
+      } else if (ch.stall_ticks == 0 || ch.position.raw() >= ch.stall_above_raw ||
+                 ch.position.raw() <= ch.stall_below_raw) {
         ch.stall_origin = ch.position;  // a push begins, or it moved: count again from here
+        set_stall_window(ch, t);
         ch.stall_ticks = 1;
       } else {
         ch.stall_ticks = saturating_increment(ch.stall_ticks);

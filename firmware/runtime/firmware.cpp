@@ -88,6 +88,7 @@ STEWART_TICK_CODE TickOutputs Firmware::on_tick(const TickInputs& in) noexcept {
 
   // New tuning (calibration, gains, ...) replaces the old whole, here between two steps.
   const bool retuned = tuning_box_.take(fast_state_.tune, tuning_seq_seen_);
+  if (retuned) fastloop::rebase_stall_windows(fast_state_);
   // Looked at before it is taken: the exchange is a load-store loop, the load one instruction.
   bool cleared = false;
   if (clear_requested_.load(std::memory_order_relaxed) && clear_requested_.exchange(false, std::memory_order_acq_rel)) {

@@ -190,6 +190,7 @@ bool random_walk(long ticks_wanted, std::uint64_t seed, Counts& n, long& ticks, 
   rtl.set_tuning(tune);
   FastState s = initial_fast_state();
   s.tune = tune;
+  rebase_stall_windows(s);
   WalkLeg legs[kChannels];
   FastOutputs last{};
   bool run = false;
@@ -201,11 +202,13 @@ bool random_walk(long ticks_wanted, std::uint64_t seed, Counts& n, long& ticks, 
     if (r.chance(1)) {
       s = initial_fast_state();
       s.tune = tune;
+      rebase_stall_windows(s);
       rtl.reset();
     }
     if (r.chance(2)) {
       tune = random_tuning(r);
       s.tune = tune;
+      rebase_stall_windows(s);
       rtl.set_tuning(tune);
     }
     if (r.chance(3)) run = !run;

@@ -560,7 +560,10 @@ void firmware_stepper(Bench& b) {
       in.setpoint.duty_ff[i] = fx::from_double<Duty>(ramp_m_s / 0.036);
     }
     const bool retuned = k == 150;
-    if (retuned) firmware.tune.kp = fx::from_double<Kp>(400.0);
+    if (retuned) {
+      firmware.tune.kp = fx::from_double<Kp>(400.0);
+      stewart::fastloop::rebase_stall_windows(firmware);
+    }
     const bool clear = k == 230;
     FastOutputs got{};
     Stepper::step(&b, firmware, code, in, got, clear, retuned);
