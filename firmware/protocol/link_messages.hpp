@@ -45,6 +45,17 @@ enum class NackReason : std::uint8_t {
 };
 
 const char* to_string(NackReason r) noexcept;
+// What a reason means, in words (the table's): for the station's programs and the docs.
+// Inline, so that the firmware's image, which never says it, holds none of the words.
+inline const char* meaning(NackReason r) noexcept {
+  switch (r) {
+#define STEWART_NACK_MEANING(name, code, words) \
+  case NackReason::name: return words;
+    STEWART_NACK_REASONS(STEWART_NACK_MEANING)
+#undef STEWART_NACK_MEANING
+  }
+  return "an unknown reason";
+}
 
 enum class ScenarioId : std::uint8_t { hold = 0, step = 1, sine = 2, sine_paper = 3, stream = 4 };
 

@@ -58,9 +58,9 @@
 #include <vector>
 
 #include "cli/cli_conventions.hpp"
+#include "cli/param_assignment.hpp"
 #include "cli/parse_number.hpp"
 #include "link/telemetry_view.hpp"
-#include "params/param_table.hpp"
 #include "runtime/command_check.hpp"
 #include "scenarios/random_trajectory.hpp"
 #include "sil/fault_spec.hpp"
@@ -245,25 +245,18 @@ int main(int argc, char** argv) {
   if (!estimation::parse_estimator(estimator.c_str(), c.estimator)) {
     return fail("unknown estimator '" + estimator + "' (" + station::estimator_names() + ")");
   }
-  for (const std::string& set : sets) {
-    const std::size_t eq = set.find('=');
-    const std::string name = set.substr(0, eq);
-    const params::ParamInfo* row = params::find_param(name.c_str());
-    if (eq == std::string::npos || row == nullptr) {
-      return fail("--set wants NAME=VALUE with a parameter's name (docs/parameters.md), got '" + set + "'");
-    }
-    double value = 0.0;
-    if (!apps::parse_number(set.substr(eq + 1), value)) return fail("--set " + name + ": not a number");
-    if (row->modes == params::kCompiledIn) return fail("--set " + name + ": compiled into the firmware");
-    if (value < row->min || value > row->max) {
-      char range[96];
-      std::snprintf(range, sizeof range, ": outside %g .. %g", row->min, row->max);
-      return fail("--set " + name + range);
-    }
-    c.param_sets.push_back({row->id, row->name, value});
-  }
   c.profile = params::find_profile(profile.c_str());
   if (c.profile == nullptr) return fail("unknown profile '" + profile + "' (paper or default)");
+  {
+    // Judged as the firmware's store judges them in IDLE, together.
+    runtime::ParamStore store(*c.profile);
+    for (const std::string& set : sets) {
+      apps::ParamAssignment a;
+      std::string err;
+      if (!apps::assign_param(store, set, a, err)) return fail(err);
+      c.param_sets.push_back({a.id, a.name, a.value});
+    }
+  }
   if (random) {
     scenarios::RandomTrajectory rt;
     if (multisine) {

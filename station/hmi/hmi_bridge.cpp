@@ -139,7 +139,7 @@ bool HmiBridge::command(std::uint64_t client, const Request& r, protocol::Comman
   json extra = json::object();
   if (o.kind == Outcome::Kind::nack) {
     extra["reason"] = protocol::to_string(o.reason);
-    extra["meaning"] = station::meaning(o.reason);
+    extra["meaning"] = protocol::meaning(o.reason);
   }
   if (o.rtt_ms >= 0) extra["rtt_ms"] = o.rtt_ms;
   const std::string text = station::describe(o);
@@ -235,7 +235,7 @@ void HmiBridge::on_request(std::uint64_t client, const Request& r) {
           runtime::check_goto(limits_, to_vec6(session_.telemetry().reference), r.pose, r.duration_s);
       if (pre != protocol::NackReason::none) {
         answer(client, r, false,
-               std::string("not sent: ") + protocol::to_string(pre) + " (" + station::meaning(pre) + ")",
+               std::string("not sent: ") + protocol::to_string(pre) + " (" + protocol::meaning(pre) + ")",
                {{"reason", protocol::to_string(pre)}, {"check", pose_check_json(limits_, r.pose)}});
         return;
       }

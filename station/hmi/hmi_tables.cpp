@@ -154,7 +154,7 @@ json pose_check_json(const runtime::CommandLimits& limits, const model::Vec6& po
   json j{{"ok", r == protocol::NackReason::none}, {"legs_m", legs}, {"inside", inside}};
   if (r != protocol::NackReason::none) {
     j["reason"] = protocol::to_string(r);
-    j["meaning"] = station::meaning(r);
+    j["meaning"] = protocol::meaning(r);
   }
   return j;
 }

@@ -218,16 +218,6 @@ double LinkSession::telemetry_age_ms() const {
   return static_cast<double>(host_now_ns() - health_.last_telemetry_ns) * 1e-6;
 }
 
-const char* meaning(NackReason r) {
-  switch (r) {
-#define STEWART_NACK_MEANING(name, code, words) \
-  case NackReason::name: return words;
-    STEWART_NACK_REASONS(STEWART_NACK_MEANING)
-#undef STEWART_NACK_MEANING
-  }
-  return "an unknown reason";
-}
-
 std::string describe(const Outcome& o) {
   switch (o.kind) {
     case Outcome::Kind::ack: return "ack";

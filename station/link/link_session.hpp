@@ -141,7 +141,5 @@ class LinkSession {
 
 // Words for an operator: "ack", "nack: wrong_mode (not allowed in this mode)", "timeout".
 std::string describe(const Outcome& o);
-// What a nack reason means, in a sentence (protocol/link_layout.hpp).
-const char* meaning(protocol::NackReason r);
 
 }  // namespace stewart::station

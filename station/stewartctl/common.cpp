@@ -23,7 +23,7 @@ int report(const Options& o, const char* verb, const Outcome& r, json extra) {
     extra["result"] = r.acked() ? "ack" : r.kind == Outcome::Kind::nack ? "nack" : "timeout";
     if (r.kind == Outcome::Kind::nack) {
       extra["reason"] = protocol::to_string(r.reason);
-      extra["meaning"] = station::meaning(r.reason);
+      extra["meaning"] = protocol::meaning(r.reason);
     }
     if (r.rtt_ms >= 0) extra["rtt_ms"] = r.rtt_ms;
     print_json(extra);
