@@ -88,13 +88,17 @@ compare: build-host
 # The closed loop's frequency response per axis and per controller (tools/frf.py): the
 # multisine scenario on the SIL once per controller of the table, side by side in
 # $(FRF_OUT)/bode.png and table.md.
+# Each beside its linearised loop's model (tools/frf_model.py, dashed). FRF_SIM_ARGS goes to
+# every run: FRF_SIM_ARGS="--ideal backlash" FRF_OUT=out/frf-ideal is where the model holds
+# (docs/controllers_bode_ideal.png; docs/controllers_bode.png is the default platform's).
 FRF_OUT ?= out/frf
+FRF_SIM_ARGS ?=
 frf: build-host
 	@mkdir -p $(FRF_OUT)
 	@runs=""; for c in $$(/usr/bin/python3 -c "import sys; sys.path.insert(0, 'tools/campaign'); import campaign_spec; print(' '.join(campaign_spec.CONTROLLERS))"); do \
-	  build/host/bin/stewart_sim --scenario multisine --controller $$c --out $(FRF_OUT)/$$c --quiet > $(FRF_OUT)/$$c.json || exit 1; \
+	  build/host/bin/stewart_sim --scenario multisine --controller $$c $(FRF_SIM_ARGS) --out $(FRF_OUT)/$$c --quiet > $(FRF_OUT)/$$c.json || exit 1; \
 	  runs="$$runs $$c=$(FRF_OUT)/$$c"; done; \
-	/usr/bin/python3 tools/frf.py $$runs --out $(FRF_OUT)
+	/usr/bin/python3 tools/frf.py $$runs --out $(FRF_OUT) --model
 
 # The plant's throughput: the same soak (seed, faults, JOBS workers) on the reference plant
 # (two bodies per leg, every step solved) and on the one the simulator uses, in one run.

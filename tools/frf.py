@@ -4,6 +4,7 @@ phase of the platform's pose against its reference) at the excited lines, its co
 the -3 dB bandwidth and the peak, as JSON and as Bode plots (PNG).
 
     tools/frf.py RUN [RUN ...] --out DIR [--period-s 20] [--signal true|est]
+                 [--model [--model-controller NAME] [--model-to-hz 5]]
 
 Each RUN is LABEL=PATH or PATH: a stewart_sim --out folder (its run.csv) or a CSV written by
 `stewartctl export REC.mcap --csv FILE` from a recording (of the twin or a board). The
@@ -18,6 +19,12 @@ above 1 % of its largest); H = mean(Y_p) / mean(U_p); the coherence
 |sum Y_p U_p*|^2 / (sum |U_p|^2 sum |Y_p|^2), 1 for an output that repeats every period.
 The bandwidth is the lowest frequency at which |H| falls below -3 dB (interpolated between
 lines in log frequency), absent if it never does within the lines.
+
+--model draws beside each run the FRF of the linearised closed loop (tools/frf_model.py, on
+the numbers `stewart_model loop` gives for the run's controller, profile and --set
+parameters, read from the run's summary.json; a run without one, an export, takes
+--model-controller) and reports how far the measured FRF is from it at the lines up to
+--model-to-hz: the largest gain difference in dB and phase difference in degrees.
 """
 import argparse
 import csv
@@ -26,11 +33,17 @@ import math
 import os
 import sys
 
+import subprocess
+
 import numpy as np
+
+import frf_model
 
 AXES = ("x", "y", "z", "roll", "pitch", "yaw")
 LINE_THRESHOLD = 0.01  # a line is the reference's where its amplitude is above this share of the largest
 MIN_PERIODS = 2
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+STEWART_MODEL = os.path.join(ROOT, "build", "host", "bin", "stewart_model")
 
 
 class FrfError(Exception):
@@ -130,6 +143,68 @@ def analyse(path, period_s, signal):
     return out
 
 
+def model_of(path, controller, loops):
+    """The run's controller's law and its loop's numbers: from the run's summary.json, or
+    `controller` (the default profile) for a file that has none. `loops` caches
+    stewart_model's answers by profile and parameters."""
+    summary = os.path.join(path, "summary.json") if os.path.isdir(path) else None
+    profile, sets = "default", {}
+    if summary and os.path.exists(summary):
+        with open(summary) as f:
+            s = json.load(f)
+        controller, profile, sets = s["controller"], s.get("profile", "default"), s.get("params", {})
+    elif controller is None:
+        raise FrfError(f"{path}: no summary.json to say which controller ran: --model-controller NAME")
+    key = (profile, tuple(sorted(sets.items())))
+    if key not in loops:
+        cmd = [os.environ.get("STEWART_MODEL", STEWART_MODEL), "--profile", profile, "loop"]
+        for name, value in sorted(sets.items()):
+            cmd += ["--set", f"{name}={value!r}"]
+        try:
+            p = subprocess.run(cmd, capture_output=True, text=True)
+        except OSError as e:
+            raise FrfError(f"{cmd[0]}: {e.strerror} (build it: make build-host, or set STEWART_MODEL)") from e
+        if p.returncode != 0:
+            raise FrfError(f"stewart_model loop: {p.stderr.strip()}")
+        loops[key] = json.loads(p.stdout)
+    loop = loops[key]
+    if controller not in loop["controllers"]:
+        raise FrfError(f"{path}: no controller '{controller}' in the firmware's table")
+    law = loop["controllers"][controller]
+    if law is None:
+        raise FrfError(f"{path}: the controller '{controller}' offers no linear law (controller.hpp: linearised)")
+    return controller, loop, law
+
+
+def add_model(r, controller, loop, law, to_hz):
+    """The model's FRF at the run's lines, its bandwidth, and the gaps to it up to to_hz."""
+    r["model"] = {"controller": controller, "to_hz": to_hz}
+    for k, a in enumerate(AXES):
+        d = r["axes"].get(a)
+        if d is None:
+            continue
+        al = frf_model.axis_law(law, k)
+        f = np.array(d["f_hz"])
+        try:
+            h = frf_model.response(loop, al, f)
+            top = float(f[-1])
+            dense = np.geomspace(float(f[0]), top, 400)
+            hd = frf_model.response(loop, al, dense)
+            bw = frf_model.bandwidth_hz(loop, al, 2 * top)
+        except frf_model.ModelError as e:
+            raise FrfError(f"{r['file']}: {a}: {e}") from e
+        measured = np.array([10 ** (g / 20) * np.exp(1j * math.radians(ph)) for g, ph in zip(d["gain_db"], d["phase_deg"])])
+        ratio = measured / h
+        near = f <= to_hz
+        d["model"] = {"gain_db": (20 * np.log10(np.abs(h))).tolist(),
+                      "phase_deg": np.degrees(np.unwrap(np.angle(h))).tolist(),
+                      "dense_f_hz": dense.tolist(), "dense_gain_db": (20 * np.log10(np.abs(hd))).tolist(),
+                      "dense_phase_deg": np.degrees(np.unwrap(np.angle(hd))).tolist(),
+                      "bandwidth_hz": bw,
+                      "gap_db": float(np.abs(20 * np.log10(np.abs(ratio[near]))).max()) if near.any() else None,
+                      "gap_deg": float(np.abs(np.degrees(np.angle(ratio[near]))).max()) if near.any() else None}
+
+
 def bode(results, out_png):
     import matplotlib
     matplotlib.use("Agg")
@@ -142,16 +217,19 @@ def bode(results, out_png):
             d = r["axes"].get(a)
             if d is None:
                 continue
-            bw = d["bandwidth_hz"]
-            ax[0, k].semilogx(d["f_hz"], d["gain_db"], "o-", ms=3, color=c,
-                              label=f"{label}: {'bw %.2f Hz' % bw if bw else 'bw > lines'}, peak {d['peak_db']:+.1f} dB")
+            ax[0, k].semilogx(d["f_hz"], d["gain_db"], "o-", ms=3, color=c, label=label)
             ax[1, k].semilogx(d["f_hz"], d["phase_deg"], "o-", ms=3, color=c)
+            m = d.get("model")
+            if m is not None:
+                ax[0, k].semilogx(m["dense_f_hz"], m["dense_gain_db"], "--", lw=1.2, color=c, label=f"{label}, model")
+                # The model's phase on the measured one's branch (both unwrapped from their first line).
+                shift = 360 * round((d["phase_deg"][0] - m["phase_deg"][0]) / 360)
+                ax[1, k].semilogx(m["dense_f_hz"], np.array(m["dense_phase_deg"]) + shift, "--", lw=1.2, color=c)
             ax[2, k].semilogx(d["f_hz"], d["coherence"], "o", ms=3, color=c)
     for k, a in enumerate(AXES):
         ax[0, k].set_title(a)
         ax[0, k].axhline(-3, color="k", ls="--", lw=0.7)
         ax[0, k].axhline(0, color="k", lw=0.5)
-        ax[0, k].legend(fontsize=7, loc="lower left")
         ax[2, k].set_ylim(0, 1.05)
         ax[2, k].set_xlabel("Hz")
         for row in ax[:, k]:
@@ -159,8 +237,14 @@ def bode(results, out_png):
     ax[0, 0].set_ylabel("gain (dB)")
     ax[1, 0].set_ylabel("phase (deg)")
     ax[2, 0].set_ylabel("coherence")
-    fig.suptitle("closed-loop frequency response: pose against reference, per axis")
-    fig.tight_layout()
+    modelled = any("model" in r for _, r in results)
+    fig.suptitle("closed-loop frequency response: pose against reference, per axis" +
+                 (" (dashed: the linearised loop's model)" if modelled else "") +
+                 "; bandwidths and peaks in table.md")
+    # One legend for the figure, under it: in the panels it would hide the curves.
+    handles, labels = ax[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=min(len(labels), 8), fontsize=9, frameon=False)
+    fig.tight_layout(rect=(0, 0.05, 1, 1))
     fig.savefig(out_png, dpi=90)
     plt.close(fig)
 
@@ -171,15 +255,25 @@ def main(argv):
     ap.add_argument("--out", required=True, help="frf.json, bode.png and table.md go here")
     ap.add_argument("--period-s", type=float, default=20.0, help="the multisine's period (its default)")
     ap.add_argument("--signal", choices=("true", "est"), default="true")
+    ap.add_argument("--model", action="store_true", help="draw the linearised loop's FRF beside each run's")
+    ap.add_argument("--model-controller", help="the controller of a run without a summary.json (an export)")
+    ap.add_argument("--model-to-hz", type=float, default=5.0, help="the gaps to the model up to this frequency")
     a = ap.parse_args(argv)
     if not a.period_s > 0:
         print("frf: --period-s wants positive seconds", file=sys.stderr)
         return 2
+    if not a.model_to_hz > 0:
+        print("frf: --model-to-hz wants a positive frequency", file=sys.stderr)
+        return 2
     results = []
+    loops = {}
     try:
         for spec in a.runs:
             label, _, path = spec.rpartition("=")
-            results.append((label or os.path.basename(os.path.normpath(path)), analyse(path, a.period_s, a.signal)))
+            r = analyse(path, a.period_s, a.signal)
+            if a.model:
+                add_model(r, *model_of(path, a.model_controller, loops), a.model_to_hz)
+            results.append((label or os.path.basename(os.path.normpath(path)), r))
     except FrfError as e:
         print(f"frf: {e}", file=sys.stderr)
         return 1
@@ -187,14 +281,24 @@ def main(argv):
     with open(os.path.join(a.out, "frf.json"), "w") as f:
         json.dump({label: r for label, r in results}, f, indent=1)
     bode(results, os.path.join(a.out, "bode.png"))
-    lines = ["| run | axis | bandwidth (Hz) | peak (dB at Hz) | gain at the lowest line (dB) | coherence min |",
-             "|---|---|---|---|---|---|"]
+    head = "| run | axis | bandwidth (Hz) | peak (dB at Hz) | gain at the lowest line (dB) | coherence min |"
+    rule = "|---|---|---|---|---|---|"
+    if a.model:
+        head += f" model's bandwidth (Hz) | from the model to {a.model_to_hz:g} Hz (dB, deg) |"
+        rule += "---|---|"
+    lines = [head, rule]
     for label, r in results:
         for ax, d in r["axes"].items():
             bw = d["bandwidth_hz"]
-            lines.append(f"| {label} | {ax} | {'%.2f' % bw if bw else '> %.2f' % d['f_hz'][-1]} | "
-                         f"{d['peak_db']:+.2f} at {d['peak_hz']:.2f} | {d['gain_db'][0]:+.2f} | "
-                         f"{min(d['coherence']):.3f} |")
+            row = (f"| {label} | {ax} | {'%.2f' % bw if bw else '> %.2f' % d['f_hz'][-1]} | "
+                   f"{d['peak_db']:+.2f} at {d['peak_hz']:.2f} | {d['gain_db'][0]:+.2f} | "
+                   f"{min(d['coherence']):.3f} |")
+            m = d.get("model")
+            if m is not None:
+                mbw = m["bandwidth_hz"]
+                gaps = "-" if m["gap_db"] is None else f"{m['gap_db']:.2f}, {m['gap_deg']:.1f}"
+                row += f" {'%.2f' % mbw if mbw else '> %.1f' % (2 * d['f_hz'][-1])} | {gaps} |"
+            lines.append(row)
     table = "\n".join(lines) + "\n"
     with open(os.path.join(a.out, "table.md"), "w") as f:
         f.write(table)

@@ -11,12 +11,19 @@
 //   void configure(const ControllerParams& p) noexcept;      as parameters are set or loaded
 //   bool ready() const noexcept;                              false: the firmware will not arm on it
 //
+// and, for the closed loop's model (stewart_model loop, tools/frf.py --model: its frequency
+// response drawn beside the measured one), its law near the reference (LinearLaw below):
+//
+//   bool linearised(const ControllerParams& p, LinearLaw& out) const noexcept;
+//
 // No heap, no exceptions, every loop bounded. The Firmware holds one instance of each, and
 // a controller's state lives in its instance: a second Firmware in the same process (the
 // soak's threads) has controllers of its own. The firmware checks what comes out (a leg
 // command that is not valid posts nothing: the fast loop holds its last target, and its
 // stale-setpoint watchdog faults if that persists), and the fast loop limits every leg.
 #pragma once
+
+#include <cstdint>
 
 #include "control/actuator_map.hpp"
 #include "control/controller_table.hpp"
@@ -36,6 +43,21 @@ class ReferencePreview {
  private:
   ReferenceGenerator& generator_;
   double t_s_;
+};
+
+// A controller's law near a reference it tracks, per axis, as the closed loop's model takes
+// it (tools/frf_model.py), with e = estimate - reference (angles wrapped):
+//   commanded  the commanded state that legs_for_command advances, driven by
+//              accel = (feedforward ? qddot_ref : 0) - kp e - kd e_rate - ki integral(e dt),
+//              with a force that meets the load (what the model assumes of it)
+//   ahead      the legs told the reference one period ahead, with its rate
+struct LinearLaw {
+  enum class Kind : std::uint8_t { commanded, ahead };
+  Kind kind = Kind::ahead;
+  bool feedforward = false;
+  model::Vec6 kp = model::Vec6::Zero();  // 1/s^2
+  model::Vec6 kd = model::Vec6::Zero();  // 1/s
+  model::Vec6 ki = model::Vec6::Zero();  // 1/s^3
 };
 
 struct ControlInputs {

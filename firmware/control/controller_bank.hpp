@@ -33,6 +33,16 @@ template <class C>
 bool ready(const C&, long) noexcept {
   return true;
 }
+// A controller may offer linearised(const ControllerParams&, LinearLaw&) (its law near the
+// reference, for the closed loop's model); one that does not has no model.
+template <class C>
+auto linearised(const C& c, const ControllerParams& p, LinearLaw& out, int) noexcept -> decltype(c.linearised(p, out)) {
+  return c.linearised(p, out);
+}
+template <class C>
+bool linearised(const C&, const ControllerParams&, LinearLaw&, long) noexcept {
+  return false;
+}
 }  // namespace detail
 
 // One instance of every controller, and the switch that calls the selected one (a switch,
@@ -73,6 +83,17 @@ class ControllerBank {
   case ControllerId::member: return detail::ready(member##_, 0);
       STEWART_CONTROLLERS(STEWART_CONTROLLER_READY)
 #undef STEWART_CONTROLLER_READY
+    }
+    return false;
+  }
+  // Its law near the reference with these parameters (controller.hpp); false for one that
+  // offers none, or whose parameters give none (a gain that cannot be designed).
+  bool linearised(ControllerId which, const ControllerParams& p, LinearLaw& out) const noexcept {
+    switch (which) {
+#define STEWART_CONTROLLER_LINEARISED(id, member, Class, name, about, param_list) \
+  case ControllerId::member: return detail::linearised(member##_, p, out, 0);
+      STEWART_CONTROLLERS(STEWART_CONTROLLER_LINEARISED)
+#undef STEWART_CONTROLLER_LINEARISED
     }
     return false;
   }

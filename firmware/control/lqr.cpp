@@ -50,10 +50,8 @@ LqrDesign design_lqr(const params::Profile& p, LqrKind kind) {
   return design_lqr(p.control.state_weight, p.control.input_weight, p.dt_s, discrete);
 }
 
-void LqrRedesign::start(const double (&state_weight)[12], const double (&input_weight)[6], double dt_s,
-                        bool discrete) noexcept {
-  for (int i = 0; i < 12; ++i) state_weight_[i] = state_weight[i];
-  for (int i = 0; i < 6; ++i) input_weight_[i] = input_weight[i];
+void LqrRedesign::start(const LqrWeights& weights, double dt_s, bool discrete) noexcept {
+  weights_ = weights;
   dt_s_ = dt_s;
   axis_ = 0;
   result_ = empty_design(discrete);
@@ -63,7 +61,7 @@ void LqrRedesign::start(const double (&state_weight)[12], const double (&input_w
 LqrRedesign::State LqrRedesign::step() noexcept {
   if (state_ != State::designing) return state_;
   const int i = axis_++;
-  merge_axis(design_lqr_axis(state_weight_[i], state_weight_[i + 6], input_weight_[i], dt_s_, result_.discrete), i,
+  merge_axis(design_lqr_axis(weights_.state[i], weights_.state[i + 6], weights_.input[i], dt_s_, result_.discrete), i,
              result_);
   if (!result_.ok()) {
     state_ = State::failed;

@@ -21,6 +21,22 @@ namespace stewart::control {
 
 using Gain = model::Mat6x12;  // v = -K (xi - xi_des)
 
+// The diagonals of N (the pose's six, then the rates') and of O: what a gain is designed for.
+struct LqrWeights {
+  double state[12];
+  double input[6];
+};
+inline bool operator==(const LqrWeights& a, const LqrWeights& b) noexcept {
+  for (int i = 0; i < 12; ++i) {
+    if (a.state[i] != b.state[i]) return false;
+  }
+  for (int i = 0; i < 6; ++i) {
+    if (a.input[i] != b.input[i]) return false;
+  }
+  return true;
+}
+inline bool operator!=(const LqrWeights& a, const LqrWeights& b) noexcept { return !(a == b); }
+
 struct LqrDesign {
   Gain K;
   RiccatiStatus status;  // the worst axis's
@@ -49,10 +65,12 @@ class LqrRedesign {
   enum class State : std::uint8_t { idle, designing, done, failed };
 
   // Begins a design for these weights (idle, done or failed before: it starts again).
-  void start(const double (&state_weight)[12], const double (&input_weight)[6], double dt_s, bool discrete) noexcept;
+  void start(const LqrWeights& weights, double dt_s, bool discrete) noexcept;
   // The next axis; the state after it (done after the sixth, failed at an axis that fails).
   State step() noexcept;
   State state() const noexcept { return state_; }
+  // The weights of the design begun last.
+  const LqrWeights& weights() const noexcept { return weights_; }
   bool busy() const noexcept { return state_ == State::designing; }
   // After done: the design (ok()); after failed: why not, the gain incomplete.
   const LqrDesign& result() const noexcept { return result_; }
@@ -60,8 +78,7 @@ class LqrRedesign {
   void cancel() noexcept { state_ = State::idle; }
 
  private:
-  double state_weight_[12] = {};
-  double input_weight_[6] = {};
+  LqrWeights weights_ = {};
   double dt_s_ = 0.0;
   State state_ = State::idle;
   int axis_ = 0;  // the next axis step() designs

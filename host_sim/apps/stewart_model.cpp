@@ -6,6 +6,8 @@
 //   fk S1..S6 [--guess X Y Z ROLL PITCH YAW] -> {"pose":[6],"converged":b,"iterations":n,
 //                                               "residual_m":r,"status":s}   (exit 1 if not converged)
 //   lqr [--design continuous|discrete]      -> {"K":[[12]x6],"design":..,"iterations":n,"residual":r}
+//   loop [--set NAME=VALUE]...             -> {"dt_s":..,"fast":{..},"duty_per_m_s":..,
+//                                              "controllers":{"NAME":{"kind":..,"kp":[6],..}|null}}
 //   dynamics X Y Z ROLL PITCH YAW VX VY VZ WX WY WZ
 //                                           -> {"M":[[6]x6],"C_nu":[6],"G":[6],"H":[[6]x6]}
 //   trajectory FILE.csv [--smoothing L]     -> {"rows":n,"start_s":a,"end_s":b,"max_rate":[6],...}
@@ -29,8 +31,12 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_conventions.hpp"
+#include "cli/param_assignment.hpp"
 #include "cli/parse_number.hpp"
+#include "control/controller_bank.hpp"
 #include "control/lqr.hpp"
+#include "fastloop/config.hpp"
+#include "link/stream_feeder.hpp"
 #include "model/dynamics.hpp"
 #include "model/forward_kinematics.hpp"
 #include "model/kinematics.hpp"
@@ -153,6 +159,59 @@ int cmd_lqr(const params::Profile& p, const std::vector<std::string>& a) {
   j["design"] = d.discrete ? "discrete" : "continuous";
   j["iterations"] = d.iterations;
   j["residual"] = d.residual;
+  emit(j);
+  return 0;
+}
+
+// The closed loop's linear model in numbers, for tools/frf_model.py: the fast loop's as the
+// firmware runs them (its fixed-point coefficients), the leg's speed per unit of duty (the
+// datasheet's line at the bridge's voltage), the duty the feed-forward asks per m/s, and
+// every controller's law near the reference (null for one that offers none), all for the
+// parameters as they would be after the sets.
+int cmd_loop(const params::Profile& p, const std::vector<std::string>& sets) {
+  runtime::ParamStore store(p);
+  Json applied = Json::object();
+  for (const std::string& s : sets) {
+    apps::ParamAssignment a;
+    std::string err;
+    if (!apps::assign_param(store, s, a, err)) return fail("loop: " + err);
+    applied[a.name] = a.value;
+  }
+  const params::RuntimeParams& v = store.values();
+  const fastloop::FastConfig c = fastloop::make_fast_config(v.fast);
+  const params::Actuator& act = p.actuator;
+  Json j;
+  j["profile"] = p.name;
+  j["params"] = applied;
+  j["dt_s"] = p.dt_s;
+  j["fast"] = {{"tick_hz", v.fast.tick_hz},
+               {"ticks_per_slow_step", v.fast.ticks_per_slow_step},
+               {"position_alpha", c.position_alpha.to_double()},
+               {"kp", c.kp.to_double()},
+               {"ki_per_tick", c.ki.to_double()},
+               {"kv", c.kv.to_double()},
+               {"speed_per_duty_m_s", act.max_speed_m_s * (act.supply_v - act.bridge_drop_v) / act.supply_v}};
+  j["duty_per_m_s"] = act.back_emf_v_s_m / (act.supply_v - act.bridge_drop_v);
+  // A streamed reference's points are this far apart; the firmware interpolates their
+  // accelerations linearly between them (control/reference.cpp).
+  j["stream_spacing_s"] = station::StreamFeeder::kStreamSpacing_s;
+  const control::ControllerBank bank(p);
+  Json laws = Json::object();
+  for (const control::ControllerInfo& info : control::kControllerTable) {
+    control::LinearLaw law;
+    if (!bank.linearised(info.id, v.controllers, law)) {
+      laws[info.name] = nullptr;
+      continue;
+    }
+    Json l;
+    l["kind"] = law.kind == control::LinearLaw::Kind::ahead ? "ahead" : "commanded";
+    l["feedforward"] = law.feedforward;
+    l["kp"] = std::vector<double>(law.kp.data(), law.kp.data() + 6);
+    l["kd"] = std::vector<double>(law.kd.data(), law.kd.data() + 6);
+    l["ki"] = std::vector<double>(law.ki.data(), law.ki.data() + 6);
+    laws[info.name] = l;
+  }
+  j["controllers"] = laws;
   emit(j);
   return 0;
 }
@@ -429,6 +488,10 @@ int main(int argc, char** argv) {
   fk->add_option("--guess", guess, "X Y Z ROLL PITCH YAW to start from")->expected(6);
   auto* lqr = app.add_subcommand("lqr", "the LQR gain of the profile");
   lqr->add_option("--design", design, "continuous or discrete (default: the profile's)");
+  std::vector<std::string> sets;
+  auto* loop =
+      app.add_subcommand("loop", "the closed loop's linear model: the fast loop's and each controller's numbers");
+  loop->add_option("--set", sets, "NAME=VALUE: a parameter as set in IDLE (docs/parameters.md); repeatable");
   auto* dynamics = app.add_subcommand("dynamics", "M, C nu, G and H at a pose and twist (omega in {B})");
   dynamics->add_option("state", state, "X Y Z ROLL PITCH YAW VX VY VZ WX WY WZ")->required();
   auto* trajectory = app.add_subcommand("trajectory", "check a trajectory file and report its rates");
@@ -458,6 +521,7 @@ int main(int argc, char** argv) {
     return cmd_lqr(*profile, rest);
   }
   if (*dynamics) return cmd_dynamics(*profile, state);
+  if (*loop) return cmd_loop(*profile, sets);
   if (*trajectory) {
     rest = {file};
     if (!smoothing.empty()) rest.insert(rest.end(), {"--smoothing", smoothing});

@@ -70,10 +70,17 @@ TEST(Lqr, DiscreteGainTendsToTheContinuousOneAsDtShrinks) {
   EXPECT_LT(previous, 0.02);
 }
 
+LqrWeights weights(const double (&n)[12], const double (&o)[6]) {
+  LqrWeights w;
+  for (int i = 0; i < 12; ++i) w.state[i] = n[i];
+  for (int i = 0; i < 6; ++i) w.input[i] = o[i];
+  return w;
+}
+
 // A design an axis per step is the design at once, bit for bit, for either kind, in six steps.
 LqrDesign redesign(const double (&n)[12], const double (&o)[6], double dt_s, bool discrete, int& steps) {
   LqrRedesign r;
-  r.start(n, o, dt_s, discrete);
+  r.start(weights(n, o), dt_s, discrete);
   steps = 0;
   while (r.busy() && steps < 200) {
     r.step();
@@ -140,7 +147,7 @@ TEST(LqrRedesign, UnfitWeightsFailWithTheirReason) {
   for (double& v : o) v = 1.0;
   o[2] = -1.0;
   LqrRedesign r;
-  r.start(n, o, 0.01, true);
+  r.start(weights(n, o), 0.01, true);
   EXPECT_EQ(r.step(), LqrRedesign::State::designing);
   EXPECT_EQ(r.step(), LqrRedesign::State::designing);
   EXPECT_EQ(r.step(), LqrRedesign::State::failed);  // axis 2
@@ -148,7 +155,7 @@ TEST(LqrRedesign, UnfitWeightsFailWithTheirReason) {
   EXPECT_EQ(r.step(), LqrRedesign::State::failed);  // nothing more to do
   o[2] = 1.0;
   n[4 + 6] = NAN;
-  r.start(n, o, 0.01, false);
+  r.start(weights(n, o), 0.01, false);
   int steps = 0;
   while (r.busy() && steps < 10) {
     r.step();

@@ -66,7 +66,18 @@ add_test(NAME ${_n}.trajectory_broken COMMAND ${_m} trajectory ${STEWART_TRAJECT
 set_tests_properties(${_n}.trajectory_broken PROPERTIES WILL_FAIL TRUE)
 add_test(NAME ${_n}.trajectory_broken_says_line COMMAND sh -c "${_m} trajectory ${STEWART_TRAJECTORY_DATA}/broken.csv 2>&1; true")
 set_tests_properties(${_n}.trajectory_broken_says_line PROPERTIES PASS_REGULAR_EXPRESSION "broken.csv:3: expected 7 fields")
-foreach(bad "ik 1 2" "ik 0 0 0.32 0 0 nan" "fk 1 2 3 4 5 6 --guess 1" "lqr --design x" "--profile moon ik 0 0 0.3 0 0 0" "explode")
+# The closed loop's linear model's numbers: every controller's law, and the parameters as set.
+add_test(NAME ${_n}.loop COMMAND ${_m} loop)
+set_tests_properties(${_n}.loop PROPERTIES PASS_REGULAR_EXPRESSION
+  "\"controllers\":\\{\"fl-lqr\":\\{\"kind\":\"commanded\",\"feedforward\":true,\"kp\":\\[1\\.71467968[0-9]*,.*\"kd\":\\[2\\.01293318[0-9]*,.*\"kinematic\":\\{\"kind\":\"ahead\".*\"pid\":\\{\"kind\":\"commanded\".*\"smc\":\\{\"kind\":\"commanded\"")
+add_test(NAME ${_n}.loop_with_sets COMMAND ${_m} loop --set kp_duty_per_m=100 --set lqr_q_x=3000)
+set_tests_properties(${_n}.loop_with_sets PROPERTIES PASS_REGULAR_EXPRESSION
+  "\"params\":\\{\"kp_duty_per_m\":100\\.0,\"lqr_q_x\":3000\\.0\\}.*\"kp\":100\\.0,")
+add_test(NAME ${_n}.loop_refusal_in_the_firmwares_words COMMAND sh -c "${_m} loop --set lqr_q_x=1e9 2>&1; true")
+set_tests_properties(${_n}.loop_refusal_in_the_firmwares_words PROPERTIES PASS_REGULAR_EXPRESSION
+  "lqr_q_x=1e9: refused, out_of_range \\(the value is outside the parameter's range\\)")
+foreach(bad "ik 1 2" "ik 0 0 0.32 0 0 nan" "fk 1 2 3 4 5 6 --guess 1" "lqr --design x" "--profile moon ik 0 0 0.3 0 0 0" "explode"
+            "loop --set nope=1" "loop --set lqr_q_x" "loop --set lqr_q_x=0" "loop --set lqr_q_x=nan" "loop --set duty_limit=0.5")
   string(REPLACE " " ";" _args "${bad}")
   string(MAKE_C_IDENTIFIER "${bad}" _id)
   add_test(NAME ${_n}.rejects_${_id} COMMAND ${_m} ${_args})
@@ -195,10 +206,11 @@ add_test(NAME ${STEWART_TEST_PREFIX}.controller_guide
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/controller_guide.py ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/controller_guide)
 set_tests_properties(${STEWART_TEST_PREFIX}.controller_guide PROPERTIES PROCESSORS 2 TIMEOUT 900)
-# tools/frf.py on a known lag, on bad inputs, and on the multisine run and its recording.
+# tools/frf.py on a known lag, on bad inputs, on the multisine run and its recording, and
+# beside the linearised loop's model (with and without backlash).
 add_test(NAME ${STEWART_TEST_PREFIX}.frf
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/frf_test.py $<TARGET_FILE:stewart_sim>
-                 $<TARGET_FILE:stewartctl> ${CMAKE_CURRENT_BINARY_DIR}/frf)
+                 $<TARGET_FILE:stewartctl> $<TARGET_FILE:stewart_model> ${CMAKE_CURRENT_BINARY_DIR}/frf)
 # The campaign tool reads the controllers' and estimators' names from the firmware's tables, as compiled.
 add_test(NAME ${STEWART_TEST_PREFIX}.campaign_controllers_are_the_tables
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign_controllers.py ${PROJECT_SOURCE_DIR}

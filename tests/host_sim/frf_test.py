@@ -2,9 +2,11 @@
 """tools/frf.py: on a known linear system its FRF is the system's (gain, phase, bandwidth);
 bad inputs are refused in words; and end to end, the multisine scenario on the SIL and the
 same run's recording exported by stewartctl give each axis's response with a coherence near
-one and the loop's gain near 0 dB at the slow lines.
+one and the loop's gain near 0 dB at the slow lines; and the linearised loop's model
+(--model) agrees with the SIL where the model holds (no backlash), while the default
+platform's backlash holds its bandwidth far below the model's.
 
-    frf_test.py STEWART_SIM STEWARTCTL WORKDIR
+    frf_test.py STEWART_SIM STEWARTCTL STEWART_MODEL WORKDIR
 """
 import cmath
 import csv
@@ -37,7 +39,8 @@ def write(path, t, u, y):
             w.writerow([f"{t[k]:.3f}"] + [repr(float(v)) for v in u[k]] + [repr(float(v)) for v in y[k]])
 
 
-sim, ctl, work = sys.argv[1:4]
+sim, ctl, model, work = sys.argv[1:5]
+os.environ["STEWART_MODEL"] = model
 shutil.rmtree(work, ignore_errors=True)
 os.makedirs(work)
 
@@ -125,4 +128,67 @@ for ax in AXES:
     # Below 1 Hz the estimate follows the pose: the two FRFs agree within 1 dB.
     gap = max(abs(d["gain_db"][i] - e["gain_db"][i]) for i in low)
     check(d["f_hz"] == e["f_hz"] and gap < 1.0, f"{ax}: the recording's FRF within {gap:.2f} dB of the truth's to 1 Hz")
+
+# The model beside the measurement. On the default platform the gearbox's backlash (0.3 mm
+# a leg) is the loop's limit, which no linear model has: every axis's bandwidth is well
+# below the model's.
+p = subprocess.run(FRF + [f"sil={run}", "--out", f"{work}/model_default", "--model"], capture_output=True, text=True)
+check(p.returncode == 0, f"frf.py --model on the default platform ({p.stderr.strip()[-300:]})")
+res = json.load(open(f"{work}/model_default/frf.json"))["sil"]
+check(res["model"]["controller"] == "fl-lqr", "the model is the run's controller's (its summary.json)")
+for ax in AXES:
+    d = res["axes"][ax]
+    bw, mbw = d["bandwidth_hz"], d["model"]["bandwidth_hz"]
+    check(bw is not None and mbw is not None and bw < 0.7 * mbw,
+          f"{ax}: with backlash {bw:.2f} Hz, below 0.7 of the model's {mbw:.2f} Hz")
+check(os.path.getsize(f"{work}/model_default/bode.png") > 20000, "the Bode plots with the model are drawn")
+
+# Without backlash the model holds. Its tolerance: the model leaves out the estimator (it
+# takes the estimate for the pose), the load's force that a controller's feed-forward does
+# not meet, and the kinematics' curvature; measured, the gaps up to 5 Hz are at most 0.35 dB
+# and 5 degrees for the controllers that feed the load's force forward, growing with
+# frequency as an unmodelled delay of a few milliseconds would. One line an axis may stand
+# out (a distortion product of the other axes' lines falling on it repeats every period, so
+# its coherence is 1: yaw's at 2.25 Hz, 1.1 dB and 9 degrees), within 1.5 dB and 10 degrees.
+# The kinematic baseline sends no force, and the weight it leaves to the PI slows the legs
+# against it only: its gaps are larger (0.8 dB, 6.5 degrees), its own bound 1 dB and 8.
+bounds = {"fl-lqr": (0.35, 5.5), "pid": (0.35, 5.5), "smc": (0.4, 5.5), "kinematic": (1.0, 8.0)}
+runs = []
+for c in bounds:
+    out = os.path.join(work, f"ideal_{c}")
+    p = subprocess.run([sim, "--scenario", "multisine", "--controller", c, "--ideal", "backlash", "--out", out,
+                        "--quiet"], capture_output=True, text=True)
+    check(p.returncode == 0 and json.loads(p.stdout.strip().splitlines()[-1])["ok"], f"{c}: the multisine without backlash")
+    runs.append(f"{c}={out}")
+p = subprocess.run(FRF + runs + ["--out", f"{work}/model_ideal", "--model", "--model-to-hz", "5"], capture_output=True,
+                   text=True)
+check(p.returncode == 0, f"frf.py --model without backlash ({p.stderr.strip()[-300:]})")
+res = json.load(open(f"{work}/model_ideal/frf.json"))
+for c, (tol_db, tol_deg) in bounds.items():
+    for ax in AXES:
+        d = res[c]["axes"][ax]
+        m = d["model"]
+        near = [i for i, f in enumerate(d["f_hz"]) if f <= 5.0]
+        gap = [(abs(d["gain_db"][i] - m["gain_db"][i]),
+                abs((d["phase_deg"][i] - m["phase_deg"][i] + 180) % 360 - 180)) for i in near]
+        out = [g for g in gap if g[0] > tol_db or g[1] > tol_deg]
+        check(len(near) >= 8 and len(out) <= 1 and all(g[0] < 1.5 and g[1] < 10 for g in out),
+              f"{c} {ax}: to 5 Hz the model within {tol_db} dB and {tol_deg} deg at {len(near) - len(out)} of "
+              f"{len(near)} lines (worst {max(g[0] for g in gap):.2f} dB, {max(g[1] for g in gap):.1f} deg)")
+        check(abs(m["gap_db"] - max(g[0] for g in gap)) < 1e-9, f"{c} {ax}: the table's gap is the largest")
+        bw, mbw = d["bandwidth_hz"], m["bandwidth_hz"]
+        if bw is not None and c != "kinematic":
+            check(abs(bw - mbw) / mbw < 0.05, f"{c} {ax}: bandwidth {bw:.2f} Hz, the model's {mbw:.2f} Hz")
+
+# A file without a summary names its controller, one the table has, with a linear law.
+p = subprocess.run(FRF + [f"{work}/recorded.csv", "--out", f"{work}/m_none", "--model"], capture_output=True, text=True)
+check(p.returncode == 1 and "--model-controller" in p.stderr and not os.path.exists(f"{work}/m_none"),
+      f"an export without --model-controller: refused ({p.stderr.strip()})")
+p = subprocess.run(FRF + [f"{work}/recorded.csv", "--out", f"{work}/m_nope", "--model", "--model-controller", "nope"],
+                   capture_output=True, text=True)
+check(p.returncode == 1 and "no controller 'nope'" in p.stderr, f"an unknown controller: refused ({p.stderr.strip()})")
+p = subprocess.run(FRF + [f"{work}/recorded.csv", "--out", f"{work}/m_rec", "--model", "--model-controller", "fl-lqr"],
+                   capture_output=True, text=True)
+check(p.returncode == 0 and json.load(open(f"{work}/m_rec/frf.json"))["recorded.csv"]["model"]["controller"] == "fl-lqr",
+      "an export with --model-controller: modelled")
 print("all passed")

@@ -20,24 +20,21 @@ class FlLqrController {
  public:
   explicit FlLqrController(const params::Profile& p) noexcept
       : config_(make_fl_lqr_config(p, design_lqr(p).K)), dt_s_(p.dt_s), discrete_(p.control.discrete_lqr) {
-    for (int i = 0; i < 12; ++i) designed_state_weight_[i] = p.control.state_weight[i];
-    for (int i = 0; i < 6; ++i) designed_input_weight_[i] = p.control.input_weight[i];
+    for (int i = 0; i < 12; ++i) designed_.state[i] = p.control.state_weight[i];
+    for (int i = 0; i < 6; ++i) designed_.input[i] = p.control.input_weight[i];
   }
   // New parameters: weights other than the gain's start its redesign, which follow() then
   // carries an axis per slow step (control/lqr.hpp); until it is done the gain is the last
   // one and ready() is false. Weights the gain already has cancel a redesign in progress.
   void configure(const ControllerParams& params) noexcept {
-    double state[12];
-    double input[6];
-    params::lqr_weights(params.fl_lqr, state, input);
-    if (same(state, input, designed_state_weight_, designed_input_weight_)) {
+    LqrWeights w;
+    params::lqr_weights(params.fl_lqr, w.state, w.input);
+    if (w == designed_) {
       redesign_.cancel();
       return;
     }
-    if (redesign_.busy() && same(state, input, target_state_weight_, target_input_weight_)) return;
-    for (int i = 0; i < 12; ++i) target_state_weight_[i] = state[i];
-    for (int i = 0; i < 6; ++i) target_input_weight_[i] = input[i];
-    redesign_.start(state, input, dt_s_, discrete_);
+    if (redesign_.busy() && w == redesign_.weights()) return;
+    redesign_.start(w, dt_s_, discrete_);
   }
   // The gain is the one its weights ask for: false while it is being designed, and after a
   // design that failed (the last gain kept; other weights start again).
@@ -48,8 +45,7 @@ class FlLqrController {
     if (!redesign_.busy()) return;
     if (redesign_.step() == LqrRedesign::State::done) {
       config_.K = redesign_.result().K;
-      for (int i = 0; i < 12; ++i) designed_state_weight_[i] = target_state_weight_[i];
-      for (int i = 0; i < 6; ++i) designed_input_weight_[i] = target_input_weight_[i];
+      designed_ = redesign_.weights();
       redesign_.cancel();
     }
   }
@@ -71,26 +67,30 @@ class FlLqrController {
   const FlLqrConfig& config() const noexcept { return config_; }
   const LqrRedesign& redesign() const noexcept { return redesign_; }
 
- private:
-  static bool same(const double (&a)[12], const double (&b)[6], const double (&c)[12], const double (&d)[6]) noexcept {
-    for (int i = 0; i < 12; ++i) {
-      if (a[i] != c[i]) return false;
-    }
-    for (int i = 0; i < 6; ++i) {
-      if (b[i] != d[i]) return false;
+  // Near the reference, the law is the LQR's PD on the error with the reference's
+  // acceleration fed forward, and the force meets the load (feedback linearisation): for
+  // the gain these parameters ask for, designed here (the tools' model; not the slow step's).
+  bool linearised(const ControllerParams& params, LinearLaw& out) const noexcept {
+    LqrWeights w;
+    params::lqr_weights(params.fl_lqr, w.state, w.input);
+    const LqrDesign d = design_lqr(w.state, w.input, dt_s_, discrete_);
+    if (!d.ok()) return false;
+    out.kind = LinearLaw::Kind::commanded;
+    out.feedforward = config_.feedforward;
+    for (int a = 0; a < 6; ++a) {
+      out.kp(a) = d.K(a, a);
+      out.kd(a) = d.K(a, a + 6);
+      out.ki(a) = 0.0;
     }
     return true;
   }
 
+ private:
   FlLqrConfig config_;
   CommandState command_;
   double dt_s_;
   bool discrete_;
-  // The weights config_.K was designed for, and those a redesign in progress is for.
-  double designed_state_weight_[12];
-  double designed_input_weight_[6];
-  double target_state_weight_[12] = {};
-  double target_input_weight_[6] = {};
+  LqrWeights designed_;  // those config_.K was designed for (a redesign's are its own)
   LqrRedesign redesign_;
 };
 

@@ -21,6 +21,13 @@ class KinematicController {
     out.accel_cmd = in.reference.qddot;
     out.force_n.setZero();
   }
+  // Its law is its definition; the weight it does not feed forward is what the model leaves
+  // out (tools/frf_model.py: it shows as the model's lead over the measured response).
+  bool linearised(const ControllerParams&, LinearLaw& out) const noexcept {
+    out = LinearLaw{};
+    out.kind = LinearLaw::Kind::ahead;
+    return true;
+  }
 
  private:
   model::Vec6 target_m_ = model::Vec6::Zero();  // the last leg targets

@@ -64,6 +64,21 @@ class PidController {
 
   const model::Vec6& integral() const noexcept { return integral_; }
 
+  // Within the integral's limits the law is linear as it stands; its force is the weight's
+  // only, so the model's assumption that the force meets the load leaves out the inertia.
+  bool linearised(const ControllerParams& params, LinearLaw& out) const noexcept {
+    const auto& g = params.pid;
+    out.kind = LinearLaw::Kind::commanded;
+    out.feedforward = true;
+    for (int a = 0; a < 6; ++a) {
+      const bool linear = a < 3;
+      out.kp(a) = linear ? g.kp_translation : g.kp_rotation;
+      out.kd(a) = linear ? g.kd_translation : g.kd_rotation;
+      out.ki(a) = linear ? g.ki_translation : g.ki_rotation;
+    }
+    return true;
+  }
+
  private:
   // The leg forces that carry the platform's weight at the estimated pose: H F = G. False
   // at a pose where H is (nearly) singular.

@@ -59,6 +59,26 @@ class SmcController {
     out.legs = legs_for_command(in.actuators, command_, in.state, f.accel_cmd, f.force_n);
   }
 
+  // Inside the boundary layer (|s| < phi) the switch is linear and the law a PD:
+  // v = qddot_ref - (lambda + k / phi) e_rate - (lambda k / phi) e. Outside it the push is k
+  // whatever the error, which no linear model has: the model holds for motions whose
+  // surface stays within the layer.
+  bool linearised(const ControllerParams& params, LinearLaw& out) const noexcept {
+    const auto& g = params.smc;
+    out.kind = LinearLaw::Kind::commanded;
+    out.feedforward = true;
+    for (int a = 0; a < 6; ++a) {
+      const bool linear = a < 3;
+      const double lambda = linear ? g.lambda_translation : g.lambda_rotation;
+      const double per_s =
+          (linear ? g.gain_translation : g.gain_rotation) / (linear ? g.layer_translation : g.layer_rotation);
+      out.kp(a) = lambda * per_s;
+      out.kd(a) = lambda + per_s;
+      out.ki(a) = 0.0;
+    }
+    return true;
+  }
+
  private:
   double force_limit_n_;
   CommandState command_;
