@@ -25,9 +25,11 @@ constexpr double kApproachSpeed_m_s = 0.0125;
 constexpr double kApproachRate_rad_s = 0.1;
 constexpr double kApproachMin_s = 2.0;
 constexpr double kApproachSettle_s = 1.0;
-// Parameters set in IDLE have taken effect after this many ticks (0.1 s: FL-LQR's redesign,
-// six slow steps, tests/runtime/firmware_test.cpp).
-constexpr std::uint64_t kParamSettleTicks = 100;
+// After parameters are set, a controller may be preparing them (FL-LQR redesigns its gain an
+// axis per slow step) and refuse to arm (controller_not_ready): the arm is asked again a slow
+// step later, at most this many times (1 s; the redesign takes six).
+constexpr int kArmTries = 100;
+constexpr std::uint64_t kArmRetryTicks = 10;
 // A calibrate command the firmware has not started after this many ticks was refused.
 constexpr std::uint64_t kCalibrationStartTicks = 100;
 
@@ -86,21 +88,38 @@ OperatorScript::Next OperatorScript::before_start(std::uint64_t k, double t, run
       return Next::kWait;
     }
   }
-  // The parameters asked for, in IDLE, once: a controller may take a few steps to take them
-  // (FL-LQR redesigns its gain an axis per step, and refuses to arm before), so the arm
-  // waits that long.
-  if (!c_.param_sets.empty() && params_settled_ == 0U && estimator_selected_ && mode == runtime::Mode::idle) {
+  // The parameters asked for, in IDLE, once.
+  const bool sets = !c_.param_sets.empty();
+  if (sets && !params_sent_ && estimator_selected_ && mode == runtime::Mode::idle) {
     for (const SilConfig::ParamSet& set : c_.param_sets) {
       protocol::Command c = protocol::make_command(protocol::MsgType::param_set);
       c.param_id = set.id;
       c.param_value = set.value;
       dev.send_command(c);
     }
-    params_settled_ = k + kParamSettleTicks;
+    params_sent_ = true;
     return Next::kWait;
   }
-  if (k < params_settled_) return Next::kWait;
-  if (approach_end_ == 0U && estimator_selected_ && mode == runtime::Mode::idle) {
+  // After sets, the arm is taken when its ack comes (asked again while the controller is
+  // not ready). Without them it is sent with what follows in the same tick, as it always was.
+  if (sets && arm_sent_ && !armed_) {
+    const protocol::Reply* a = dev.reply_to(arm_seq_);
+    if (a == nullptr && k >= arm_retry_at_) return Next::kStop;  // never answered
+    if (a == nullptr) return Next::kWait;
+    if (a->type == protocol::MsgType::ack) {
+      armed_ = true;
+    } else if (a->reason != protocol::NackReason::controller_not_ready) {
+      return Next::kStop;  // its nack is in the replies
+    } else if (k < arm_retry_at_) {
+      return Next::kWait;
+    } else {
+      if (++arm_tries_ >= kArmTries) return Next::kStop;
+      arm_seq_ = dev.send_command(protocol::make_command(protocol::MsgType::arm));
+      arm_retry_at_ = k + kArmRetryTicks;
+      return Next::kWait;
+    }
+  }
+  if (!arm_sent_ && estimator_selected_ && mode == runtime::Mode::idle) {
     r.boot_s = t;
     // The firmware boots with FL-LQR; any other is selected, as an operator would.
     if (c_.controller != control::ControllerId::fl_lqr) {
@@ -108,7 +127,16 @@ OperatorScript::Next OperatorScript::before_start(std::uint64_t k, double t, run
       sel.controller = static_cast<std::uint8_t>(c_.controller);
       dev.send_command(sel);
     }
-    send(dev, protocol::MsgType::arm);
+    arm_seq_ = dev.send_command(protocol::make_command(protocol::MsgType::arm));
+    arm_sent_ = true;
+    if (sets) {
+      arm_retry_at_ = k + kArmRetryTicks;
+      return Next::kWait;
+    }
+    armed_ = true;
+  }
+  if (armed_ && !approach_decided_) {
+    approach_decided_ = true;
     // A calibration leaves the platform at home; the scenarios start at 0.4 m. The
     // operator first moves it to the scenario's first pose, as a user would (the
     // uncalibrated runs keep the paper's experiment: the step from home at t = 0).
@@ -123,7 +151,7 @@ OperatorScript::Next OperatorScript::before_start(std::uint64_t k, double t, run
       return Next::kWait;
     }
   }
-  if (approach_end_ != 0U ? k >= approach_end_ : mode == runtime::Mode::idle) {
+  if (approach_end_ != 0U ? k >= approach_end_ : armed_) {
     if (!streaming) {
       protocol::Command run = protocol::make_command(protocol::MsgType::run_scenario);
       run.scenario = static_cast<std::uint8_t>(runtime::scenario_id(c_.scenario));

@@ -23,7 +23,7 @@ class OperatorScript {
   enum class Next {
     kWait,   // not started yet
     kStart,  // the scenario starts (its commands are handled in the next millisecond)
-    kStop,   // give up: the calibration never started (its nack is in the replies)
+    kStop,   // give up: the calibration never started, or the arm was refused (the nack is in the replies)
   };
 
   // traj: the streamed trajectory, nullptr for a scenario.
@@ -51,10 +51,16 @@ class OperatorScript {
   const scenarios::Trajectory* traj_;
   Calibration calibration_ = Calibration::kNotAsked;
   std::uint64_t cal_tick_ = 0;
-  std::uint64_t approach_end_ = 0;    // the tick at which the approach to the first pose is over
-  double next_point_s_ = 0.0;         // trajectory time of the next point to stream
-  bool estimator_selected_ = false;   // the estimator asked for is the firmware's
-  std::uint64_t params_settled_ = 0;  // the tick after which the parameters set have taken effect
+  std::uint64_t approach_end_ = 0;   // the tick at which the approach to the first pose is over
+  double next_point_s_ = 0.0;        // trajectory time of the next point to stream
+  bool estimator_selected_ = false;  // the estimator asked for is the firmware's
+  bool params_sent_ = false;         // the --set parameters
+  bool arm_sent_ = false;
+  bool armed_ = false;             // its ack seen (after sets), or sent (without: the same tick)
+  bool approach_decided_ = false;  // the move to the first pose started, or not needed
+  std::uint16_t arm_seq_ = 0;      // the last arm's, whose reply is awaited after sets
+  int arm_tries_ = 0;
+  std::uint64_t arm_retry_at_ = 0;  // the tick to ask again (or to give up on a reply)
 };
 
 }  // namespace stewart::sim

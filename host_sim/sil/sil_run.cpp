@@ -237,6 +237,14 @@ SilResult run_sil(const SilConfig& c) {
   }
   if (!r.error.empty()) return r;
   if (!started) {
+    // The operator gave up on a refused command (the last nack says which), or waited for
+    // IDLE in vain.
+    for (auto rep = dev.replies.rbegin(); rep != dev.replies.rend(); ++rep) {
+      if (rep->type != protocol::MsgType::nack) continue;
+      r.error = std::string("the run never started: the firmware refused ") + protocol::to_string(rep->command) + ": " +
+                protocol::to_string(rep->reason) + " (" + protocol::meaning(rep->reason) + ")";
+      return r;
+    }
     r.error = "the firmware did not reach IDLE within 5 s of boot (mode " + r.final_mode + ")";
     return r;
   }
@@ -245,6 +253,12 @@ SilResult run_sil(const SilConfig& c) {
     // fault is the run's result (judged as detected or unexpected), not a refused command.
     if (rep.type == protocol::MsgType::nack && rep.command == protocol::MsgType::stream_point &&
         rep.reason == protocol::NackReason::faulted) {
+      continue;
+    }
+    // An arm asked for while the controller prepared its parameters, asked again until it
+    // was taken (the run started, so it was).
+    if (rep.type == protocol::MsgType::nack && rep.command == protocol::MsgType::arm &&
+        rep.reason == protocol::NackReason::controller_not_ready) {
       continue;
     }
     if (rep.type == protocol::MsgType::nack) {

@@ -73,7 +73,8 @@ class SimDevices : public bsp::HostDevices {
     return true;
   }
 
-  void send_command(protocol::Command c) {
+  // Returns the command's seq, which its reply echoes.
+  std::uint16_t send_command(protocol::Command c) {
     c.seq = next_seq_++;
     std::uint8_t payload[protocol::kLinkMaxPayload];
     std::uint8_t frame[protocol::kLinkMaxFrame];
@@ -85,6 +86,14 @@ class SimDevices : public bsp::HostDevices {
       tap->on_payload(station::Direction::to_platform, payload, n, tap_ns());
       tap->on_bytes(station::Direction::to_platform, frame, len, tap_ns());
     }
+    return c.seq;
+  }
+  // The reply to the command numbered `seq`, nullptr while there is none.
+  const protocol::Reply* reply_to(std::uint16_t seq) const {
+    for (const protocol::Reply& r : replies) {
+      if (r.command_seq == seq) return &r;
+    }
+    return nullptr;
   }
   void send_garbage(std::mt19937_64& rng, std::size_t n) {
     const std::size_t from = link_in_.size();
