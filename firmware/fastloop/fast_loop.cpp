@@ -27,8 +27,17 @@ void rebase_stall_windows(FastState& s) noexcept {
   for (ChannelState& ch : s.ch) step_impl::set_stall_window(ch, s.tune);
 }
 
+void retune(FastState& s, const Tuning& t) noexcept {
+  s.tune = t;
+  rebase_stall_windows(s);
+}
+
 void fast_step(const FastConfig& c, FastState& s, const FastInputs& in, FastOutputs& out) noexcept {
-  step_impl::step(c, tuning_of(c), s, in.adc_code, in, out);
+  // The configuration may differ from the last call's (the tests change it between ticks):
+  // the windows of a push in progress are rebased on it, as a retune would rebase them.
+  const Tuning t = tuning_of(c);
+  for (ChannelState& ch : s.ch) step_impl::set_stall_window(ch, t);
+  step_impl::step(c, t, s, in.adc_code, in, out);
 }
 
 }  // namespace stewart::fastloop

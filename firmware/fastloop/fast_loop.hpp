@@ -82,13 +82,15 @@ struct FastState {
   // The tuning fast_step_built_in steps with (the parameter store's, replaced whole between
   // ticks). Kept with the state so that the 1 kHz step reaches both from one base register:
   // a separate reference costs the Cortex-A9 tick ~70 instructions of register spills.
-  // Whoever replaces it calls rebase_stall_windows() after: the stall windows follow the new travel.
+  // Replaced by retune() (or, where the copy matters, in place and then rebase_stall_windows()).
   Tuning tune;
 };
 
 // After s.tune changed: each channel's stall window from its origin and the new travel, as
 // the fabric's fast loop, which keeps the origin, judges a push under the new tuning.
 void rebase_stall_windows(FastState& s) noexcept;
+// New tuning for the state: replaced whole, and the stall windows rebased on it.
+void retune(FastState& s, const Tuning& t) noexcept;
 
 struct FastOutputs {
   Duty duty[kChannels];

@@ -189,8 +189,7 @@ bool random_walk(long ticks_wanted, std::uint64_t seed, Counts& n, long& ticks, 
   Tuning tune = tuning_of(kFastConfig);
   rtl.set_tuning(tune);
   FastState s = initial_fast_state();
-  s.tune = tune;
-  rebase_stall_windows(s);
+  retune(s, tune);
   WalkLeg legs[kChannels];
   FastOutputs last{};
   bool run = false;
@@ -201,14 +200,12 @@ bool random_walk(long ticks_wanted, std::uint64_t seed, Counts& n, long& ticks, 
     // Episodes: now and then a fresh start, new tuning, a stop or a run, a fault clear.
     if (r.chance(1)) {
       s = initial_fast_state();
-      s.tune = tune;
-      rebase_stall_windows(s);
+      retune(s, tune);
       rtl.reset();
     }
     if (r.chance(2)) {
       tune = random_tuning(r);
-      s.tune = tune;
-      rebase_stall_windows(s);
+      retune(s, tune);
       rtl.set_tuning(tune);
     }
     if (r.chance(3)) run = !run;
