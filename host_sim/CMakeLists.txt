@@ -1,7 +1,7 @@
 # The simulator: everything that stands in for the hardware (the plant, the devices, SIL,
 # PIL, the twin, the fabric loop's RTL), its scenarios and its programs. It may use the
 # operator's side (station/: the twin speaks its link); the station never uses this.
-add_library(stewart_scenarios STATIC scenarios/random_trajectory.cpp)
+add_library(stewart_scenarios STATIC scenarios/streamed_scenarios.cpp)
 target_include_directories(stewart_scenarios PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stewart_scenarios PUBLIC stewart_trajectory stewart_firmware PRIVATE stewart_warnings)
 

@@ -8,7 +8,7 @@ the -3 dB bandwidth and the peak, as JSON and as Bode plots (PNG).
 
 Each RUN is LABEL=PATH or PATH: a stewart_sim --out folder (its run.csv) or a CSV written by
 `stewartctl export REC.mcap --csv FILE` from a recording (of the twin or a board). The
-excitation is `stewart_sim --scenario multisine` (host_sim/scenarios/random_trajectory.hpp):
+excitation is `stewart_sim --scenario multisine` (host_sim/scenarios/streamed_scenarios.hpp):
 lines on the harmonics of 1 / period, zipped over the axes, the first period fading in.
 The output is the true pose where the file has it (a simulation) and the estimate
 otherwise (`--signal est` asks for the estimate in a simulation too).

@@ -27,7 +27,7 @@
 // --friction adds Coulomb friction in each actuator beyond the datasheet's line (plant/
 // plant_params.hpp). Campaigns (tools/campaign) spread the platform with these.
 // --scenario random streams a smooth trajectory in all six axes drawn from the seed
-// (scenarios/random_trajectory.hpp), as a user's own trajectory file is streamed; 20 s unless
+// (scenarios/streamed_scenarios.hpp), as a user's own trajectory file is streamed; 20 s unless
 // --duration says otherwise. --trajectory-out writes it as a file (stewartctl stream takes it).
 // --plant reference runs the reference plant (two bodies per leg, every step solved; the
 // simulator's own is the same dynamics 3-4 times faster, plant/ode_plant.hpp).
@@ -62,7 +62,7 @@
 #include "cli/parse_number.hpp"
 #include "link/telemetry_view.hpp"
 #include "runtime/command_check.hpp"
-#include "scenarios/random_trajectory.hpp"
+#include "scenarios/streamed_scenarios.hpp"
 #include "sil/fault_spec.hpp"
 #include "sil/ideal_spec.hpp"
 #include "sil/realtime_twin.hpp"

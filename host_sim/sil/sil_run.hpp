@@ -23,7 +23,7 @@ inline constexpr double kHoldSettle_s = 5.0;
 struct SilConfig {
   control::Scenario scenario = control::Scenario::step;
   std::string trajectory_file;  // streamed instead of a scenario when set
-  // Or the trajectory's CSV text itself (the random scenario, scenarios/random_trajectory.hpp),
+  // Or the trajectory's CSV text itself (the random scenario, scenarios/streamed_scenarios.hpp),
   // named in the summary by trajectory_name.
   std::string trajectory_text;
   std::string trajectory_name;

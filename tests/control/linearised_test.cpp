@@ -54,8 +54,8 @@ TEST(Linearised, EveryOfferedLawIsTheStepNearTheReference) {
       const model::Vec12 e = state_error(s.state, s.reference);
       for (int a = 0; a < 6; ++a) {
         // The first step's integral is the error times the period.
-        const double want = (law.feedforward ? s.reference.qddot(a) : 0.0) - law.kp(a) * e(a) -
-                            law.kd(a) * e(6 + a) - law.ki(a) * e(a) * s.p.dt_s;
+        const double want = (law.feedforward ? s.reference.qddot(a) : 0.0) - law.kp(a) * e(a) - law.kd(a) * e(6 + a) -
+                            law.ki(a) * e(a) * s.p.dt_s;
         EXPECT_NEAR(accel(a), want, 1e-12) << "axis " << a;
       }
       // Not a zero law passing by accident: the feedback moves the command off qddot_ref.

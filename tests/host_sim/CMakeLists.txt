@@ -1,7 +1,7 @@
 # Trajectory files an operator streams (tests/station/data), which the simulator reads too.
 set(STEWART_TRAJECTORY_DATA ${PROJECT_SOURCE_DIR}/tests/station/data)
 
-add_executable(host_sim_tests random_trajectory_test.cpp)
+add_executable(host_sim_tests streamed_scenarios_test.cpp)
 target_link_libraries(host_sim_tests PRIVATE stewart_scenarios stewart_warnings
                       ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
 add_test(NAME ${STEWART_TEST_PREFIX}.host_sim COMMAND host_sim_tests)

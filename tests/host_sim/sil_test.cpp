@@ -12,7 +12,7 @@
 #include "model/geometry.hpp"
 #include "params/fastloop.hpp"
 #include "runtime/faults.hpp"
-#include "scenarios/random_trajectory.hpp"
+#include "scenarios/streamed_scenarios.hpp"
 #include "sil/fault_spec.hpp"
 #include "sil/ideal_spec.hpp"
 #include "sil/sil_run.hpp"

@@ -1,4 +1,4 @@
-#include "scenarios/random_trajectory.hpp"
+#include "scenarios/streamed_scenarios.hpp"
 
 #include <algorithm>
 #include <cmath>

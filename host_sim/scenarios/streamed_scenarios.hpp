@@ -1,5 +1,7 @@
-// The `random` scenario: a smooth trajectory in all six axes drawn from a seed, as a user's
-// own streamed trajectory would be, instead of one of the firmware's built-in scenarios.
+// The simulator's scenarios that are streamed trajectories, as a user's own file is streamed,
+// rather than the firmware's built-in ones: `random` and `multisine` (below), scaled alike.
+//
+// `random`: a smooth trajectory in all six axes drawn from a seed.
 //
 // Each axis is a sum of `components` sinusoids with random frequencies (f_min_hz..f_max_hz),
 // phases and weights, about the home pose, faded in over fade_s (smoothstep: the trajectory
