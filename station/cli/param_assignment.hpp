@@ -21,8 +21,7 @@ struct ParamAssignment {
 
 // Parses `arg` and sets it in `store` (which keeps the ones before it: the rules across
 // values see them together). False with `error` in words, the store unchanged.
-inline bool assign_param(runtime::ParamStore& store, const std::string& arg, ParamAssignment& out,
-                         std::string& error) {
+inline bool assign_param(runtime::ParamStore& store, const std::string& arg, ParamAssignment& out, std::string& error) {
   const std::size_t eq = arg.find('=');
   const std::string name = arg.substr(0, eq);
   const params::ParamInfo* row = params::find_param(name.c_str());
