@@ -20,16 +20,16 @@ target_include_directories(stewart_cli INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stewart_cli INTERFACE CLI11::CLI11)
 
 # The link (link/) and what is served from it live (live/).
-add_library(stewart_station STATIC link/link_transport.cpp link/link_session.cpp link/telemetry_view.cpp
+add_library(stewart_station STATIC link/link_transport.cpp link/link_session.cpp link/platform_link.cpp link/arrival.cpp link/telemetry_view.cpp
             link/param_client.cpp link/key_store.cpp link/twin_process.cpp link/stream_feeder.cpp
             live/plotjuggler.cpp live/foxglove_protocol.cpp live/foxglove_messages.cpp live/foxglove_server.cpp
             live/live_outputs.cpp)
 target_include_directories(stewart_station PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(stewart_station PUBLIC stewart_firmware stewart_process stewart_trajectory nlohmann_json::nlohmann_json
+target_link_libraries(stewart_station PUBLIC stewart_firmware stewart_process stewart_trajectory stewart_bsp_posix nlohmann_json::nlohmann_json
                       PRIVATE Boost::headers Threads::Threads stewart_warnings)
 
 # Recordings (MCAP) and their replay.
-add_library(stewart_record STATIC record/mcap_writer.cpp record/mcap_reader.cpp record/link_recorder.cpp
+add_library(stewart_record STATIC record/mcap_writer.cpp record/mcap_reader.cpp record/link_recorder.cpp record/recorded_telemetry.cpp
             record/replay_transport.cpp)
 target_include_directories(stewart_record PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stewart_record PUBLIC stewart_firmware stewart_station PRIVATE stewart_warnings)

@@ -40,14 +40,18 @@ std::string own_folder() {
   return s.substr(0, s.rfind('/') + 1);
 }
 
-bool TwinProcess::start(const std::string& key_file, const std::vector<std::string>& extra, std::string& error) {
+bool TwinProcess::start(const std::string& key_file, const std::vector<std::string>& extra, std::string& error,
+                        const std::string& program_path) {
   port_ = free_udp_port();
   if (port_ == 0) {
     error = "no free UDP port on loopback for the twin";
     return false;
   }
-  std::string program = own_folder() + "stewart_sim";
-  if (access(program.c_str(), X_OK) != 0) program = "stewart_sim";
+  std::string program = program_path;
+  if (program.empty()) {
+    program = own_folder() + "stewart_sim";
+    if (access(program.c_str(), X_OK) != 0) program = "stewart_sim";
+  }
   std::vector<std::string> args = {program, "--realtime", "--link", "udp:127.0.0.1:" + std::to_string(port_)};
   if (!key_file.empty()) {
     args.push_back("--key");

@@ -14,9 +14,10 @@ namespace stewart::station {
 
 class TwinProcess {
  public:
-  // `stewart_sim` is looked for next to this program first, then on PATH. `extra` are more
-  // options for it (--seed 3, --pot-error off, --params FILE ...).
-  bool start(const std::string& key_file, const std::vector<std::string>& extra, std::string& error);
+  // `stewart_sim` is `program` if given, else looked for next to this program first, then on
+  // PATH. `extra` are more options for it (--seed 3, --pot-error off, --params FILE ...).
+  bool start(const std::string& key_file, const std::vector<std::string>& extra, std::string& error,
+             const std::string& program = "");
   std::uint16_t port() const { return port_; }
   std::string host_port() const { return "127.0.0.1:" + std::to_string(port_); }
   bool exited() { return child_.exited(); }

@@ -12,10 +12,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_conventions.hpp"
-#include "link/command_signer.hpp"
 #include "link/link_session.hpp"
-#include "link/link_transport.hpp"
-#include "link/twin_process.hpp"
+#include "link/platform_link.hpp"
 #include "live/live_outputs.hpp"
 #include "params/profile.hpp"
 #include "protocol/link_messages.hpp"
@@ -74,27 +72,18 @@ class Connection {
   bool close_recording();
   std::uint64_t recorded() const { return recorder_ ? recorder_->messages() : 0; }
 
-  station::LinkSession& session() { return *session_; }
+  station::LinkSession& session() { return link_.session(); }
   const params::Profile& profile() const { return *profile_; }
   int timeout_ms() const { return static_cast<int>(o_.timeout_s * 1000.0); }
-  std::string name() const { return transport_ ? transport_->name() : ""; }
-  const std::uint8_t (&key() const)[protocol::kKeySize] { return key_; }
+  std::string name() const { return link_.name(); }
+  const std::uint8_t (&key() const)[protocol::kKeySize] { return link_.key(); }
   station::LiveOutputs* live() { return live_ && live_->active() ? live_.get() : nullptr; }
 
  private:
-  // A key for this session only, in a folder of its own (mode 0700) under TMPDIR; the
-  // destructor removes both.
-  int make_session_key(const std::string& missing);
-  int transport_failed(const station::Transport& t);
-
   const Options& o_;
   const params::Profile* profile_;
-  std::uint8_t key_[protocol::kKeySize] = {};
-  std::unique_ptr<station::CommandSigner> signer_;
-  std::string session_key_path_;  // the twin's key for this session, when it has one
-  station::TwinProcess twin_;
-  std::unique_ptr<station::Transport> transport_;
-  std::unique_ptr<station::LinkSession> session_;
+  // Declared before what uses its session, so that they go first.
+  station::PlatformLink link_;
   std::unique_ptr<record::LinkRecorder> recorder_;
   std::unique_ptr<station::LiveOutputs> live_;
 };

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "control/reference.hpp"
+#include "link/arrival.hpp"
 #include "link/stream_feeder.hpp"
 #include "link/telemetry_view.hpp"
 #include "model/types.hpp"
@@ -16,21 +17,6 @@
 #include "trajectory/trajectory.hpp"
 
 namespace stewart::ctl {
-
-namespace {
-
-// Arrival of a goto: standing still within these of the target. Still is every leg held
-// (zero duty: the self-locking screws hold it), or the estimated pose staying for
-// kStillFor_ms within what the campaign's hold limits let it move in that time (its mean
-// rate, not the estimated rates, which carry the gyro's noise). Waited for up to the goto's
-// time plus kSettle_s: on the twin a 50 mm goto in 4 s overshoots ~7 mm and is back and
-// still ~5 s after its end (docs/campaigns.md, issue 30), so 10 s.
-constexpr double kArrivedM = 0.002, kArrivedRad = 0.0035;
-constexpr double kStillM_s = 0.001, kStillRad_s = 0.005;
-constexpr std::uint32_t kStillFor_ms = 500;
-constexpr double kSettle_s = 10.0;
-
-}  // namespace
 
 int verb_simple(const Options& o, MsgType t, const char* verb) {
   Connection c(o);
@@ -83,54 +69,18 @@ int verb_goto(const Options& o, const std::vector<double>& pose_in, double time_
   if (rc >= 0) return rc;
   const Outcome r = c.session().request(g, c.timeout_ms());
   if (!r.acked()) return end_motion(o, c, report(o, "goto", r));
-  // The largest error along the position and the rotation axes, of the latest estimate.
-  const auto error_of = [&](const protocol::Telemetry& t, double& m, double& rad) {
-    m = 0.0;
-    rad = 0.0;
-    for (int i = 0; i < 6; ++i) {
-      double& worst = i < 3 ? m : rad;
-      worst = std::fmax(worst, std::fabs(static_cast<double>(t.estimate[i]) - g.pose[i]));
-    }
-  };
-  const auto held = [](const protocol::Telemetry& t) {
-    for (std::int16_t d : t.duty_q15) {
-      if (d != 0) return false;
-    }
-    return true;
-  };
-  float still_from[6] = {};  // the pose at the start of the still window
-  std::uint32_t still_since_ms = 0;
-  bool window_open = false;
-  bool still_now = false;
-  const auto settled = [&] {
-    const protocol::Telemetry& t = c.session().telemetry();
-    bool within = window_open;
-    for (int i = 0; i < 6 && within; ++i) {
-      const double band = (i < 3 ? kStillM_s : kStillRad_s) * kStillFor_ms * 1e-3;
-      within = std::fabs(static_cast<double>(t.estimate[i]) - still_from[i]) <= band;
-    }
-    if (!within) {
-      std::copy(std::begin(t.estimate), std::begin(t.estimate) + 6, still_from);
-      still_since_ms = t.time_ms;
-      window_open = true;
-    }
-    still_now = held(t) || (within && t.time_ms - still_since_ms >= kStillFor_ms);
-    double m = 0.0, rad = 0.0;
-    error_of(t, m, rad);
-    // Still but far off is a platform on its way (a goto starts from rest) or stuck: only
-    // standing within the tolerance ends the wait early.
-    return still_now && m <= kArrivedM && rad <= kArrivedRad;
-  };
-  const bool there = c.session().wait_until([&] { return g_interrupted != 0 || settled(); },
-                                            static_cast<int>((time_s + kSettle_s) * 1000.0));
+  station::Arrival arrival(g.pose);
+  const bool there =
+      c.session().wait_until([&] { return g_interrupted != 0 || arrival.update(c.session().telemetry()); },
+                             static_cast<int>((time_s + station::Arrival::kSettle_s) * 1000.0));
   if (g_interrupted != 0) return interrupted(o, c);
   const protocol::Telemetry& t = c.session().telemetry();
   double err_m = 0.0, err_rad = 0.0;
-  error_of(t, err_m, err_rad);
+  arrival.error_of(t, err_m, err_rad);
   json j{{"verb", "goto"},
          {"result", "ack"},
          {"arrived", there},
-         {"standing_still", still_now},
+         {"standing_still", arrival.still()},
          {"error_m", err_m},
          {"error_rad", err_rad},
          {"pose", station::telemetry_json(t)["pose"]}};
@@ -143,7 +93,7 @@ int verb_goto(const Options& o, const std::vector<double>& pose_in, double time_
     std::printf(
         "goto: ack; NOT standing still within 2 mm / 0.2 deg in time: %.2f mm / %.3f deg off, %s (x %.1f y %.1f "
         "z %.1f mm)\n",
-        err_m * 1e3, err_rad / model::kDegToRad, still_now ? "still" : "moving", t.estimate[0] * 1e3,
+        err_m * 1e3, err_rad / model::kDegToRad, arrival.still() ? "still" : "moving", t.estimate[0] * 1e3,
         t.estimate[1] * 1e3, t.estimate[2] * 1e3);
   }
   return end_motion(o, c, there ? kExitOk : kExitFailed);

@@ -10,6 +10,7 @@
 #include "link/telemetry_view.hpp"
 #include "protocol/link_frame.hpp"
 #include "protocol/link_messages.hpp"
+#include "record/recorded_telemetry.hpp"
 #include "record/replay_transport.hpp"
 
 namespace stewart::ctl {
@@ -88,9 +89,10 @@ int verb_replay(const Options& o, const std::string& file, double speed) {
 }
 
 int verb_export(const Options& o, const std::string& file, const std::string& csv_path) {
-  record::ReplayTransport replay;
-  if (!replay.open(file, 1.0)) {
-    std::fprintf(stderr, "stewartctl: %s\n", replay.error().c_str());
+  record::RecordedTelemetry rec;
+  std::string error;
+  if (!record::read_recorded_telemetry(file, rec, error)) {
+    std::fprintf(stderr, "stewartctl: %s\n", error.c_str());
     return kExitFailed;
   }
   FILE* out = csv_path == "-" ? stdout : std::fopen(csv_path.c_str(), "w");
@@ -113,16 +115,8 @@ int verb_export(const Options& o, const std::string& file, const std::string& cs
     }
   }
   std::fputc('\n', out);
-  std::uint64_t frames = 0, others = 0;
-  protocol::LinkDecoder decoder;
-  const std::vector<std::uint8_t> bytes = replay.all_bytes();
-  decoder.feed(bytes.data(), bytes.size(), [&](const std::uint8_t* p, std::size_t n) {
-    protocol::Telemetry t{};
-    if (protocol::decode_telemetry(p, n, t) != protocol::LinkDecode::ok) {
-      ++others;
-      return;
-    }
-    ++frames;
+  const std::uint64_t frames = rec.frames.size(), others = rec.other_messages;
+  for (const protocol::Telemetry& t : rec.frames) {
     std::fprintf(out, "%.3f,%s,%s,%s,%s,%u", t.time_ms * 1e-3, station::mode_name(t.mode),
                  station::controller_name(t.controller), station::estimator_name(t.estimator),
                  station::scenario_name(t.scenario), t.faults);
@@ -132,9 +126,9 @@ int verb_export(const Options& o, const std::string& file, const std::string& cs
     for (const std::int16_t v : t.duty_q15) std::fprintf(out, ",%.6f", v / 32768.0);
     for (const float v : t.force_n) std::fprintf(out, ",%.9g", static_cast<double>(v));
     std::fputc('\n', out);
-  });
+  }
   const bool written = std::ferror(out) == 0 && (out == stdout || std::fclose(out) == 0);
-  const protocol::LinkCounters& c = decoder.counters();
+  const protocol::LinkCounters& c = rec.counters;
   if (o.json) {
     print_json({{"verb", "export"},
                 {"result", written ? "ack" : "failed"},
