@@ -15,6 +15,13 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
+# The Python package (python/: a module over the station's link code) on the host. Its
+# native part is a shared object, so everything it links is compiled position-independent.
+option(STEWART_PYTHON "Build the Python package (python/stewart) on the host" ON)
+if(STEWART_PYTHON AND STEWART_TARGET STREQUAL "host")
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 find_program(STEWART_CCACHE ccache)
 # Not for the bare-metal images: a cache hit returns the object without the call graph
 # (-fcallgraph-info) that tools/image_budget.py bounds the stacks with.
@@ -71,6 +78,9 @@ if(STEWART_TARGET STREQUAL "host")
   add_subdirectory(station)
   if(NOT STEWART_STATION_ONLY)
     add_subdirectory(host_sim)
+  endif()
+  if(STEWART_PYTHON)
+    add_subdirectory(python)
   endif()
 endif()
 if(STEWART_TARGET STREQUAL "host" OR STEWART_TARGET STREQUAL "armhf")

@@ -34,6 +34,8 @@ packages=(
   # tools/plot_run.py (the paper-style figures of a simulation run), the campaigns' reports
   # and tools/frf.py (the frequency response, on numpy)
   python3 python3-matplotlib python3-numpy
+  # the Python package (python/stewart): its native part on pybind11, its tests on pytest
+  python3-dev pybind11-dev python3-pytest
   # the campaigns' engines, tested for real: GNU parallel, and a one-node Slurm cluster
   # (slurmctld and slurmd, with munge for its authentication)
   parallel slurm-wlm munge

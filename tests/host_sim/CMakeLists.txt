@@ -227,3 +227,12 @@ add_test(NAME ${_n2}.broken_trajectory_says_line
          COMMAND sh -c "${_s} --trajectory ${STEWART_TRAJECTORY_DATA}/broken.csv --quiet 2>&1; test $? -eq 1")
 set_tests_properties(${_n2}.broken_trajectory_says_line PROPERTIES PASS_REGULAR_EXPRESSION "broken\\.csv:3: ")
 
+
+# The Python package (python/stewart) against the real-time twin: pytest on python/tests,
+# with the build's package on PYTHONPATH as the README has it.
+if(TARGET _stewart)
+  add_test(NAME ${STEWART_TEST_PREFIX}.python_client
+           COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${CMAKE_BINARY_DIR}/python STEWART_SIM=$<TARGET_FILE:stewart_sim>
+                   /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+  set_tests_properties(${STEWART_TEST_PREFIX}.python_client PROPERTIES TIMEOUT 300)
+endif()

@@ -1,0 +1,437 @@
+// The Python package's native part (`stewart._stewart`): the station's own link code
+// (station/link: PlatformLink, LinkSession, the signer, the parameter client, the goto's
+// arrival; station/record: recordings) behind a small surface that stewart/__init__.py turns
+// into Python's idiom (exceptions, `with`, numpy arrays). Nothing of the link, the signing
+// or the recordings is written twice.
+//
+// A LinkSession is single-threaded and must be pumped (the heartbeat, telemetry): a thread
+// of the Platform's own pumps it every couple of milliseconds, and every call takes the
+// same lock, with Python's lock released, so that a script that sleeps or computes keeps its
+// platform's heartbeat going.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "control/controller_table.hpp"
+#include "control/reference.hpp"
+#include "estimation/estimator_table.hpp"
+#include "link/arrival.hpp"
+#include "link/param_client.hpp"
+#include "link/platform_link.hpp"
+#include "link/telemetry_view.hpp"
+#include "params/profile.hpp"
+#include "protocol/link_messages.hpp"
+#include "record/link_recorder.hpp"
+#include "record/recorded_telemetry.hpp"
+#include "runtime/scenario_ids.hpp"
+
+namespace py = pybind11;
+
+namespace stewart::python {
+namespace {
+
+using protocol::MsgType;
+using station::Outcome;
+
+// An outcome as Python sees it: {"result": "ack" | "nack" | "timeout" | "send_failed",
+// "reason", "meaning", "rtt_ms"}; stewart/__init__.py raises on anything but an ack.
+py::dict outcome_dict(const char* command, const Outcome& o) {
+  static const char* const kKinds[] = {"ack", "nack", "timeout", "send_failed"};
+  py::dict d;
+  d["command"] = command;
+  d["result"] = kKinds[static_cast<int>(o.kind)];
+  d["reason"] = protocol::to_string(o.reason);
+  d["meaning"] = o.kind == Outcome::Kind::nack ? protocol::meaning(o.reason) : "";
+  d["rtt_ms"] = o.rtt_ms;
+  return d;
+}
+
+// Telemetry frames as columns: times, modes, estimate and reference [n x 12], legs, duties,
+// forces [n x 6], faults, the platform's numbering.
+py::dict columns(const std::vector<protocol::Telemetry>& frames) {
+  const auto n = static_cast<py::ssize_t>(frames.size());
+  py::array_t<double> t(n), est({n, py::ssize_t{12}}), ref({n, py::ssize_t{12}}), legs({n, py::ssize_t{6}}),
+      duty({n, py::ssize_t{6}}), force({n, py::ssize_t{6}});
+  py::array_t<std::uint8_t> mode(n), controller(n), estimator(n);
+  py::array_t<std::uint32_t> faults(n);
+  py::array_t<std::uint16_t> seq(n);
+  auto T = t.mutable_unchecked<1>();
+  auto E = est.mutable_unchecked<2>();
+  auto R = ref.mutable_unchecked<2>();
+  auto L = legs.mutable_unchecked<2>();
+  auto D = duty.mutable_unchecked<2>();
+  auto F = force.mutable_unchecked<2>();
+  auto M = mode.mutable_unchecked<1>();
+  auto C = controller.mutable_unchecked<1>();
+  auto S = estimator.mutable_unchecked<1>();
+  auto X = faults.mutable_unchecked<1>();
+  auto Q = seq.mutable_unchecked<1>();
+  for (py::ssize_t k = 0; k < n; ++k) {
+    const protocol::Telemetry& f = frames[static_cast<std::size_t>(k)];
+    T(k) = f.time_ms * 1e-3;
+    for (py::ssize_t i = 0; i < 12; ++i) {
+      E(k, i) = f.estimate[i];
+      R(k, i) = f.reference[i];
+    }
+    for (py::ssize_t i = 0; i < 6; ++i) {
+      L(k, i) = f.legs_m[i];
+      D(k, i) = f.duty_q15[i] / 32768.0;
+      F(k, i) = f.force_n[i];
+    }
+    M(k) = f.mode;
+    C(k) = f.controller;
+    S(k) = f.estimator;
+    X(k) = f.faults;
+    Q(k) = f.seq;
+  }
+  py::dict d;
+  d["t"] = t;
+  d["estimate"] = est;
+  d["reference"] = ref;
+  d["legs_m"] = legs;
+  d["duty"] = duty;
+  d["force_n"] = force;
+  d["mode"] = mode;
+  d["controller"] = controller;
+  d["estimator"] = estimator;
+  d["faults"] = faults;
+  d["seq"] = seq;
+  return d;
+}
+
+py::object json_to_python(const nlohmann::ordered_json& j) {
+  return py::module_::import("json").attr("loads")(j.dump());
+}
+
+class Platform {
+ public:
+  Platform(const std::string& udp, const std::string& serial, unsigned baud, bool twin,
+           const std::vector<std::string>& twin_args, const std::string& twin_program, const std::string& key_file,
+           bool insecure, double timeout_s, std::size_t buffer)
+      : timeout_ms_(static_cast<int>(timeout_s * 1000.0)), ring_(buffer > 0 ? buffer : 1) {
+    if (!(timeout_s > 0.0) || timeout_s > 600.0) throw py::value_error("timeout_s wants 0 < s <= 600");
+    station::LinkSpec spec;
+    spec.udp = udp;
+    spec.serial = serial;
+    spec.baud = baud;
+    spec.twin = twin;
+    spec.twin_args = twin_args;
+    spec.twin_program = twin_program;
+    spec.key_file = key_file;
+    spec.unsigned_commands = insecure;
+    std::string error;
+    const station::PlatformLink::Opened opened = link_.open(spec, true, error);
+    if (opened == station::PlatformLink::Opened::usage) throw py::value_error(error);
+    if (opened == station::PlatformLink::Opened::failed) throw py::value_error(error);
+    notice_ = link_.notice();
+    bool attached = false;
+    {
+      py::gil_scoped_release unlocked;
+      link_.session().set_telemetry_sink(&Platform::on_telemetry, this);
+      attached = link_.attach(true, timeout_ms_, error);
+    }
+    if (!attached) throw py::value_error(error);
+    pump_ = std::thread([this] { pump(); });
+  }
+  ~Platform() { close(); }
+  Platform(const Platform&) = delete;
+  Platform& operator=(const Platform&) = delete;
+
+  void close() {
+    if (!pump_.joinable()) return;
+    stop_ = true;
+    pump_.join();
+    std::lock_guard<std::mutex> lock(m_);
+    if (recorder_) {
+      link_.session().set_tap(nullptr);
+      recorder_->close();
+      recorder_.reset();
+    }
+    link_.session().set_heartbeat(false);
+  }
+  bool closed() const { return !pump_.joinable(); }
+
+  py::dict request(const char* name, const protocol::Command& c) {
+    Outcome o;
+    {
+      py::gil_scoped_release unlocked;
+      std::lock_guard<std::mutex> lock(m_);
+      o = link_.session().request(c, timeout_ms_);
+    }
+    return outcome_dict(name, o);
+  }
+  py::dict simple(const std::string& verb) {
+    static const std::pair<const char*, MsgType> kVerbs[] = {{"arm", MsgType::arm},
+                                                             {"disarm", MsgType::disarm},
+                                                             {"hold", MsgType::hold},
+                                                             {"clear_faults", MsgType::clear_fault},
+                                                             {"heartbeat", MsgType::heartbeat}};
+    for (const auto& v : kVerbs) {
+      if (verb == v.first) return request(v.first, protocol::make_command(v.second));
+    }
+    throw py::value_error("no command '" + verb + "'");
+  }
+  py::dict go_to(const std::vector<double>& pose, double duration_s) {
+    if (pose.size() != 6) throw py::value_error("goto wants a pose of 6: x y z (m), roll pitch yaw (rad)");
+    if (!(duration_s > 0.0) || duration_s > 600.0) throw py::value_error("goto wants 0 < duration_s <= 600");
+    protocol::Command g = protocol::make_command(MsgType::goto_pose);
+    for (int i = 0; i < 6; ++i) {
+      if (!std::isfinite(pose[static_cast<std::size_t>(i)])) throw py::value_error("goto: a pose that is not finite");
+      g.pose[i] = static_cast<float>(pose[static_cast<std::size_t>(i)]);
+    }
+    g.duration_ms = static_cast<std::uint32_t>(std::llround(duration_s * 1000.0));
+    return request("goto", g);
+  }
+  // Waits (Python's lock released) until the goto to `pose` stands still within its
+  // tolerance (station::Arrival), or `timeout_s`: {"arrived", "standing_still", "error_m",
+  // "error_rad"}.
+  py::dict wait_arrived(const std::vector<double>& pose, double timeout_s) {
+    if (pose.size() != 6) throw py::value_error("wait_arrived wants a pose of 6");
+    float target[6];
+    for (int i = 0; i < 6; ++i) target[i] = static_cast<float>(pose[static_cast<std::size_t>(i)]);
+    station::Arrival arrival(target);
+    bool there = false;
+    double m = 0.0, rad = 0.0;
+    {
+      py::gil_scoped_release unlocked;
+      const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+      std::uint64_t seen = 0;
+      while (!there && std::chrono::steady_clock::now() < end) {
+        {
+          std::lock_guard<std::mutex> lock(m_);
+          if (frames_ != seen) {
+            seen = frames_;
+            there = arrival.update(latest_);
+          }
+          arrival.error_of(latest_, m, rad);
+        }
+        if (!there) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      }
+    }
+    py::dict d;
+    d["arrived"] = there;
+    d["standing_still"] = arrival.still();
+    d["error_m"] = m;
+    d["error_rad"] = rad;
+    return d;
+  }
+  py::dict run(const std::string& name) {
+    control::Scenario s;
+    if (!control::parse_scenario(name.c_str(), s) || s == control::Scenario::stream) {
+      throw py::value_error("unknown scenario '" + name + "' (hold, step, sine, sine-paper)");
+    }
+    protocol::Command r = protocol::make_command(MsgType::run_scenario);
+    r.scenario = static_cast<std::uint8_t>(runtime::scenario_id(s));
+    return request("run", r);
+  }
+  py::dict select_controller(const std::string& name) {
+    control::ControllerId id;
+    if (!control::parse_controller(name.c_str(), id)) throw py::value_error("unknown controller '" + name + "'");
+    protocol::Command c = protocol::make_command(MsgType::select_controller);
+    c.controller = static_cast<std::uint8_t>(id);
+    return request("select_controller", c);
+  }
+  py::dict select_estimator(const std::string& name) {
+    estimation::EstimatorId id;
+    if (!estimation::parse_estimator(name.c_str(), id)) throw py::value_error("unknown estimator '" + name + "'");
+    protocol::Command c = protocol::make_command(MsgType::select_estimator);
+    c.estimator = static_cast<std::uint8_t>(id);
+    return request("select_estimator", c);
+  }
+  // The platform's parameter table, read once and kept (names, ids, ranges, modes).
+  py::list params() {
+    load_params();
+    py::list out;
+    for (const station::ParamRow& r : rows_) out.append(json_to_python(station::row_json(r)));
+    return out;
+  }
+  py::dict param_set(const std::string& name, double value) {
+    const station::ParamRow& row = param_row(name);
+    protocol::Command c = protocol::make_command(MsgType::param_set);
+    c.param_id = row.id;
+    c.param_value = value;
+    return request("param_set", c);
+  }
+  // {"result", ..., "value"} with the value the platform holds now.
+  py::dict param_get(const std::string& name) {
+    const station::ParamRow& row = param_row(name);
+    protocol::Command c = protocol::make_command(MsgType::param_get);
+    c.param_id = row.id;
+    Outcome o;
+    {
+      py::gil_scoped_release unlocked;
+      std::lock_guard<std::mutex> lock(m_);
+      o = link_.session().request(c, timeout_ms_);
+    }
+    py::dict d = outcome_dict("param_get", o);
+    d["value"] = o.values.empty() ? py::none() : py::cast(o.values.front().value);
+    return d;
+  }
+
+  // The latest frame as the status JSON stewartctl prints (stewartctl status --json).
+  py::object status() {
+    nlohmann::ordered_json j;
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      if (frames_ == 0) return py::none();
+      j = station::telemetry_json(latest_);
+    }
+    return json_to_python(j);
+  }
+  // The last `n` frames kept (all with n = 0), oldest first, as columns; and how many frames
+  // came and how many the platform's numbering says were lost on the way.
+  py::dict frames(std::size_t n) {
+    std::vector<protocol::Telemetry> copy;
+    std::uint64_t total = 0;
+    std::uint32_t lost = 0;
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      const std::size_t have = count_;
+      const std::size_t take = n == 0 || n > have ? have : n;
+      copy.reserve(take);
+      for (std::size_t k = have - take; k < have; ++k) copy.push_back(ring_[(head_ + k) % ring_.size()]);
+      total = frames_;
+      lost = link_.session().health().telemetry_lost;
+    }
+    py::dict d = columns(copy);
+    d["received"] = total;
+    d["lost"] = lost;
+    return d;
+  }
+  std::uint64_t received() {
+    std::lock_guard<std::mutex> lock(m_);
+    return frames_;
+  }
+
+  void record(const std::string& path) {
+    std::lock_guard<std::mutex> lock(m_);
+    if (recorder_) throw py::value_error("already recording");
+    auto r = std::make_unique<record::LinkRecorder>(params::kDefault);
+    if (!r->open(path, "stewart (python)")) throw py::value_error(r->error());
+    recorder_ = std::move(r);
+    link_.session().set_tap(recorder_.get());
+  }
+  std::uint64_t stop_recording() {
+    std::lock_guard<std::mutex> lock(m_);
+    if (!recorder_) return 0;
+    link_.session().set_tap(nullptr);
+    const std::uint64_t n = recorder_->messages();
+    const bool ok = recorder_->close();
+    const std::string error = recorder_->error();
+    recorder_.reset();
+    if (!ok) throw py::value_error(error);
+    return n;
+  }
+
+  std::string name() const { return link_.name(); }
+  const std::string& notice() const { return notice_; }
+
+ private:
+  static void on_telemetry(const protocol::Telemetry& t, void* ctx) {
+    // Called from within the session's poll, so under m_.
+    auto* self = static_cast<Platform*>(ctx);
+    self->latest_ = t;
+    self->ring_[(self->head_ + self->count_) % self->ring_.size()] = t;
+    if (self->count_ < self->ring_.size()) {
+      ++self->count_;
+    } else {
+      self->head_ = (self->head_ + 1) % self->ring_.size();
+    }
+    ++self->frames_;
+  }
+  void pump() {
+    while (!stop_) {
+      {
+        std::lock_guard<std::mutex> lock(m_);
+        link_.session().poll(0);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }
+  void load_params() {
+    if (!rows_.empty()) return;
+    std::string error;
+    bool ok = false;
+    {
+      py::gil_scoped_release unlocked;
+      std::lock_guard<std::mutex> lock(m_);
+      ok = station::read_param_table(link_.session(), timeout_ms_, rows_, error);
+    }
+    if (!ok) throw py::value_error("the parameter table: " + error);
+  }
+  const station::ParamRow& param_row(const std::string& name) {
+    load_params();
+    const station::ParamRow* row = station::find_row(rows_, name);
+    if (row == nullptr) throw py::key_error("no parameter '" + name + "' in the platform's table");
+    return *row;
+  }
+
+  int timeout_ms_;
+  station::PlatformLink link_;
+  std::string notice_;
+  std::mutex m_;
+  std::thread pump_;
+  std::atomic<bool> stop_{false};
+  protocol::Telemetry latest_{};
+  std::vector<protocol::Telemetry> ring_;
+  std::size_t head_ = 0, count_ = 0;
+  std::uint64_t frames_ = 0;
+  std::vector<station::ParamRow> rows_;
+  std::unique_ptr<record::LinkRecorder> recorder_;
+};
+
+py::dict read_recording(const std::string& path) {
+  record::RecordedTelemetry rec;
+  std::string error;
+  if (!record::read_recorded_telemetry(path, rec, error)) throw py::value_error(error);
+  py::dict d = columns(rec.frames);
+  d["other_messages"] = rec.other_messages;
+  d["crc_errors"] = rec.counters.crc_errors;
+  return d;
+}
+
+}  // namespace
+}  // namespace stewart::python
+
+PYBIND11_MODULE(_stewart, m) {
+  using stewart::python::Platform;
+  m.doc() = "the station's link code for Python (stewart/__init__.py is the interface)";
+  py::class_<Platform>(m, "Platform")
+      .def(py::init<const std::string&, const std::string&, unsigned, bool, const std::vector<std::string>&,
+                    const std::string&, const std::string&, bool, double, std::size_t>(),
+           py::arg("udp"), py::arg("serial"), py::arg("baud"), py::arg("twin"), py::arg("twin_args"),
+           py::arg("twin_program"), py::arg("key_file"), py::arg("insecure"), py::arg("timeout_s"), py::arg("buffer"))
+      .def("close", &Platform::close)
+      .def_property_readonly("closed", &Platform::closed)
+      .def("simple", &Platform::simple)
+      .def("goto", &Platform::go_to)
+      .def("wait_arrived", &Platform::wait_arrived)
+      .def("run", &Platform::run)
+      .def("select_controller", &Platform::select_controller)
+      .def("select_estimator", &Platform::select_estimator)
+      .def("params", &Platform::params)
+      .def("param_set", &Platform::param_set)
+      .def("param_get", &Platform::param_get)
+      .def("status", &Platform::status)
+      .def("frames", &Platform::frames)
+      .def_property_readonly("received", &Platform::received)
+      .def("record", &Platform::record)
+      .def("stop_recording", &Platform::stop_recording)
+      .def_property_readonly("name", &Platform::name)
+      .def_property_readonly("notice", &Platform::notice);
+  m.def("read_recording", &stewart::python::read_recording);
+  py::list controllers, estimators;
+  for (const auto& c : stewart::control::kControllerTable) controllers.append(c.name);
+  for (const auto& e : stewart::estimation::kEstimatorTable) estimators.append(e.name);
+  m.attr("CONTROLLERS") = controllers;
+  m.attr("ESTIMATORS") = estimators;
+}

@@ -1,0 +1,177 @@
+"""stewart: the Stewart platform from Python, on the station's own link code.
+
+    import stewart
+    with stewart.connect(twin=True) as p:        # or udp="192.168.1.50:5005", serial="/dev/ttyUSB0"
+        p.arm()
+        p.goto([0, 0, 0.40, 0, 0, 0.05], duration_s=3)
+        f = p.frames(200)                         # the last 200 telemetry frames, as numpy arrays
+        print(f["estimate"][-1, :6])
+    # leaving the block disarms (an exception or Ctrl-C included)
+
+Commands the platform refuses raise NackError with its reason and what it means; a
+command that gets no answer raises LinkError. The link, its signing and its recordings
+are the station's C++ (stewartctl's), compiled into stewart._stewart.
+"""
+import os
+from typing import Any, Dict, Iterable, List, Optional, Sequence, Union
+
+from . import _stewart
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+__all__ = ["connect", "Platform", "NackError", "LinkError", "read_recording", "CONTROLLERS", "ESTIMATORS", "AXES"]
+
+CONTROLLERS = tuple(_stewart.CONTROLLERS)
+ESTIMATORS = tuple(_stewart.ESTIMATORS)
+AXES = ("x", "y", "z", "roll", "pitch", "yaw")
+ZYNQ_BAUD = 921600
+
+
+class NackError(Exception):
+    """The platform refused a command: `command`, `reason` (the link's name for it) and
+    `meaning` (in words)."""
+
+    def __init__(self, command, reason, meaning):
+        super().__init__(f"{command}: refused, {reason} ({meaning})")
+        self.command, self.reason, self.meaning = command, reason, meaning
+
+
+class LinkError(Exception):
+    """A command got no answer (timeout) or could not be sent."""
+
+
+def _checked(outcome):
+    if outcome["result"] == "ack":
+        return outcome
+    if outcome["result"] == "nack":
+        raise NackError(outcome["command"], outcome["reason"], outcome["meaning"])
+    raise LinkError(f"{outcome['command']}: {outcome['result'].replace('_', ' ')}")
+
+
+def _stewart_sim():
+    """The simulator a twin runs: $STEWART_SIM, else the build's own (this package's build
+    folder's bin/), else stewart_sim on PATH."""
+    if os.environ.get("STEWART_SIM"):
+        return os.environ["STEWART_SIM"]
+    built = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "bin", "stewart_sim")
+    return os.path.normpath(built) if os.access(built, os.X_OK) else ""
+
+
+def connect(udp: Optional[str] = None, serial: Optional[str] = None, twin: bool = False, *, baud: int = ZYNQ_BAUD,
+            twin_args: Iterable[str] = (), key_file: Optional[str] = None, insecure: bool = False,
+            timeout_s: float = 2.0, buffer: int = 1000) -> "Platform":
+    """A Platform over exactly one link: `udp` "HOST:PORT" (the myRIO, a twin), `serial` a
+    device (the Zynq), or `twin=True` to start the real-time twin for this program (with
+    `twin_args`, more stewart_sim options). Commands are signed with `key_file` (default:
+    the operator's, as stewartctl's); a twin started without one gets a key for this session
+    only. `buffer` telemetry frames are kept (100 a second)."""
+    return Platform(_stewart.Platform(udp or "", serial or "", int(baud), bool(twin), [str(a) for a in twin_args],
+                                      _stewart_sim() if twin else "", key_file or "", bool(insecure),
+                                      float(timeout_s), int(buffer)))
+
+
+class Platform:
+    """One platform, attached: the heartbeat runs in the background while this is open."""
+
+    def __init__(self, native: "_stewart.Platform") -> None:
+        self._p = native
+
+    # -- the link -------------------------------------------------------------------------
+    @property
+    def name(self) -> str:
+        """The link, as stewartctl names it ("udp 127.0.0.1:40321")."""
+        return self._p.name
+
+    def close(self) -> None:
+        """Stops the heartbeat (the platform stops by itself after its link-loss timeout)
+        and a recording in progress."""
+        self._p.close()
+
+    def __enter__(self) -> "Platform":
+        return self
+
+    def __exit__(self, kind: Any, value: Any, trace: Any) -> bool:
+        # Leaving the block disarms, whatever ended it; a refused disarm (not armed) is fine.
+        if not self._p.closed:
+            try:
+                self._p.simple("disarm")
+            finally:
+                self._p.close()
+        return False
+
+    # -- commands ---------------------------------------------------------------------------
+    def arm(self) -> Dict[str, Any]:
+        """IDLE -> RUN, holding where the platform is."""
+        return _checked(self._p.simple("arm"))
+
+    def disarm(self) -> Dict[str, Any]:
+        return _checked(self._p.simple("disarm"))
+
+    def hold(self) -> Dict[str, Any]:
+        return _checked(self._p.simple("hold"))
+
+    def clear_faults(self) -> Dict[str, Any]:
+        return _checked(self._p.simple("clear_faults"))
+
+    def goto(self, pose: Sequence[float], duration_s: float, wait: bool = True) -> Dict[str, Any]:
+        """Moves to `pose` (x y z in m, roll pitch yaw in rad) in `duration_s`; with `wait`,
+        returns once it stands still within 2 mm and 0.2 degrees (as stewartctl goto does),
+        with "arrived", "standing_still", "error_m" and "error_rad"."""
+        pose = [float(v) for v in pose]
+        out = _checked(self._p.goto(pose, float(duration_s)))
+        if wait:
+            out.update(self._p.wait_arrived(pose, float(duration_s) + 10.0))
+        return out
+
+    def run(self, scenario: str) -> Dict[str, Any]:
+        """A built-in scenario: hold, step, sine or sine-paper."""
+        return _checked(self._p.run(scenario))
+
+    def select_controller(self, name: str) -> Dict[str, Any]:
+        """IDLE only; `CONTROLLERS` are the firmware's."""
+        return _checked(self._p.select_controller(name))
+
+    def select_estimator(self, name: str) -> Dict[str, Any]:
+        return _checked(self._p.select_estimator(name))
+
+    # -- parameters -------------------------------------------------------------------------
+    def params(self) -> List[Dict[str, Any]]:
+        """The platform's parameter table: name, id, value, default, range, unit, modes."""
+        return self._p.params()
+
+    def get_param(self, name: str) -> float:
+        return _checked(self._p.param_get(name))["value"]
+
+    def set_param(self, name: str, value: float) -> Dict[str, Any]:
+        """As the platform's store sets it: refused out of its range or mode (NackError)."""
+        return _checked(self._p.param_set(name, float(value)))
+
+    # -- telemetry --------------------------------------------------------------------------
+    def status(self) -> Optional[Dict[str, Any]]:
+        """The latest telemetry frame as stewartctl status --json has it (None before one)."""
+        return self._p.status()
+
+    def frames(self, n: int = 0) -> Dict[str, Any]:
+        """The last `n` frames kept (all with 0), oldest first: "t" (s since boot),
+        "estimate" and "reference" [n x 12] (pose, then Euler rates), "legs_m", "duty",
+        "force_n" [n x 6], "mode", "controller", "estimator", "faults", "seq"; and
+        "received" (frames so far) and "lost" (gaps in the platform's numbering)."""
+        return self._p.frames(int(n))
+
+    @property
+    def received(self) -> int:
+        return self._p.received
+
+    def record(self, path: PathLike) -> None:
+        """Records the link (both directions) to an MCAP file until stop_recording()."""
+        self._p.record(os.fspath(path))
+
+    def stop_recording(self) -> int:
+        """Closes the recording; the number of messages in it."""
+        return self._p.stop_recording()
+
+
+def read_recording(path: PathLike) -> Dict[str, Any]:
+    """Every telemetry frame of a recording (stewartctl --record, stewart_sim --out's
+    run.mcap, Platform.record) as the columns Platform.frames gives."""
+    return _stewart.read_recording(os.fspath(path))
