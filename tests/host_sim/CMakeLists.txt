@@ -15,6 +15,10 @@ add_test(NAME ${STEWART_TEST_PREFIX}.plant COMMAND plant_tests)
 add_executable(sil_tests sil_test.cpp)
 target_link_libraries(sil_tests PRIVATE stewart_sil stewart_warnings ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
 add_test(NAME ${STEWART_TEST_PREFIX}.sil COMMAND sil_tests)
+# The stepped simulation (sil/sil_session.hpp), what the Python package's environment steps.
+add_executable(sil_session_tests sil_session_test.cpp)
+target_link_libraries(sil_session_tests PRIVATE stewart_sil stewart_warnings ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
+add_test(NAME ${STEWART_TEST_PREFIX}.sil_session COMMAND sil_session_tests)
 
 # The myRIO shell's FPGA I/O against the stand-in for NI's library, built for the host.
 add_library(fake_nifpga_host SHARED ${PROJECT_SOURCE_DIR}/tests/myrio/fake_nifpga.c)
@@ -236,3 +240,6 @@ if(TARGET _stewart)
                    /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
   set_tests_properties(${STEWART_TEST_PREFIX}.python_client PROPERTIES TIMEOUT 300)
 endif()
+# The stepped simulation's speed, 100 Hz steps a second on one core (a benchmark, not a test).
+add_executable(bench_sil_session bench_sil_session.cpp)
+target_link_libraries(bench_sil_session PRIVATE stewart_sil stewart_warnings)
