@@ -22,3 +22,12 @@ foreach(_f ${_stewart_py})
   list(APPEND _stewart_copied ${STEWART_PYTHON_DIR}/stewart/${_n})
 endforeach()
 add_custom_target(stewart_python ALL DEPENDS ${_stewart_copied} _stewart)
+
+# The stepped simulation (stewart._sim, sil/sil_session.hpp): only where the simulator is
+# built (not the operator's side alone).
+if(TARGET stewart_sil)
+  pybind11_add_module(_sim NO_EXTRAS src/sim_module.cpp)
+  target_link_libraries(_sim PRIVATE stewart_sil stewart_warnings)
+  set_target_properties(_sim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${STEWART_PYTHON_DIR}/stewart)
+  add_dependencies(stewart_python _sim)
+endif()
