@@ -18,7 +18,7 @@ target_link_libraries(stewart_devices PUBLIC stewart_plant PRIVATE stewart_warni
 
 # Software in the loop: the firmware through bsp/host against the plant and devices. The
 # allocation counter replaces operator new in whatever links this library.
-add_library(stewart_sil STATIC sil/sil_run.cpp sil/sil_session.cpp sil/operator_script.cpp sil/run_metrics.cpp sil/run_csv.cpp
+add_library(stewart_sil STATIC sil/sil_run.cpp sil/sil_session.cpp sil/platform_options.cpp sil/operator_script.cpp sil/run_metrics.cpp sil/run_csv.cpp
             sil/local_target.cpp sil/fault_spec.cpp sil/ideal_spec.cpp sil/alloc_counter.cpp sil/realtime_twin.cpp
             pil/qemu_process.cpp pil/qemu_user_udp.cpp pil/qemu_target.cpp)
 target_include_directories(stewart_sil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

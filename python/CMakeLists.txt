@@ -21,6 +21,12 @@ foreach(_f ${_stewart_py})
                      ${STEWART_PYTHON_DIR}/stewart/${_n} DEPENDS ${_f})
   list(APPEND _stewart_copied ${STEWART_PYTHON_DIR}/stewart/${_n})
 endforeach()
+# The environment's domain randomisation draws from the default campaign's spreads (stewart/gym.py).
+set(_campaign_spec ${PROJECT_SOURCE_DIR}/tools/campaign/specs/default.toml)
+add_custom_command(OUTPUT ${STEWART_PYTHON_DIR}/stewart/campaign_default.toml
+                   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${_campaign_spec} ${STEWART_PYTHON_DIR}/stewart/campaign_default.toml
+                   DEPENDS ${_campaign_spec})
+list(APPEND _stewart_copied ${STEWART_PYTHON_DIR}/stewart/campaign_default.toml)
 add_custom_target(stewart_python ALL DEPENDS ${_stewart_copied} _stewart)
 
 # The stepped simulation (stewart._sim, sil/sil_session.hpp): only where the simulator is

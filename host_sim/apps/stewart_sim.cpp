@@ -66,6 +66,7 @@
 #include "sil/fault_spec.hpp"
 #include "sil/ideal_spec.hpp"
 #include "sil/realtime_twin.hpp"
+#include "sil/platform_options.hpp"
 #include "sil/sil_run.hpp"
 #include "udp.hpp"
 
@@ -280,19 +281,17 @@ int main(int argc, char** argv) {
       }
     }
   }
+  // The platform's numbers, judged and applied by sil/platform_options.hpp below.
+  sim::PlatformOptions platform;
   const bool have_mass = app.count("--payload-mass") > 0;
   const bool have_offset = app.count("--payload-offset") > 0;
-  if (have_mass) {
-    if (!(payload_mass >= 0.0 && payload_mass <= 5.0)) return fail("--payload-mass wants 0..5 kg");
-    c.payload.mass_kg = payload_mass;
-  }
+  if (have_mass) platform.payload_mass_kg = payload_mass;
   if (have_offset) {
     double xyz[3];
-    if (!parse_numbers(payload_offset, 3, xyz) || std::fabs(xyz[0]) > 0.5 || std::fabs(xyz[1]) > 0.5 ||
-        std::fabs(xyz[2]) > 0.5) {
+    if (!parse_numbers(payload_offset, 3, xyz)) {
       return fail("--payload-offset wants X,Y,Z in metres (|each| <= 0.5), got '" + payload_offset + "'");
     }
-    c.payload.offset_m = model::Vec3(xyz[0], xyz[1], xyz[2]);
+    platform.payload_offset_m = model::Vec3(xyz[0], xyz[1], xyz[2]);
   }
   if (app.count("--start-pose") > 0) {
     double q[6];
@@ -316,34 +315,30 @@ int main(int argc, char** argv) {
     // CODES,FRACTION: the largest offset of a pot's retracted code and the largest error of
     // its span, each drawn per leg from the seed; off is 0,0, on is kPotErrorOn.
     const std::size_t comma = pot_error.find(',');
-    double codes = 0, fraction = 0;
     if (pot_error == "off" || pot_error == "on") {
-      c.sensors.pot_offset_max_codes = pot_error == "on" ? kPotErrorOnCodes : 0.0;
-      c.sensors.pot_span_error_max = pot_error == "on" ? kPotErrorOnSpan : 0.0;
-    } else if (comma == std::string::npos || !apps::parse_number(pot_error.substr(0, comma), codes) ||
-               !apps::parse_number(pot_error.substr(comma + 1), fraction) || codes < 0 || codes > 150 || fraction < 0 ||
-               fraction > 0.2) {
+      platform.pot_offset_codes = pot_error == "on" ? kPotErrorOnCodes : 0.0;
+      platform.pot_span_error = pot_error == "on" ? kPotErrorOnSpan : 0.0;
+    } else if (comma == std::string::npos ||
+               !apps::parse_number(pot_error.substr(0, comma), platform.pot_offset_codes) ||
+               !apps::parse_number(pot_error.substr(comma + 1), platform.pot_span_error)) {
       return fail("--pot-error wants off, on or CODES,FRACTION (0-150 codes, 0-0.2 of the span), got '" + pot_error +
                   "'");
-    } else {
-      c.sensors.pot_offset_max_codes = codes;
-      c.sensors.pot_span_error_max = fraction;
     }
+  } else if (realtime) {
+    // The twin stands for a platform that has not been calibrated yet.
+    platform.pot_offset_codes = kPotErrorOnCodes;
+    platform.pot_span_error = kPotErrorOnSpan;
   }
-  // Before --ideal, which switches imperfections off whatever these say.
-  if (!(noise_scale >= 0.0 && noise_scale <= 10.0)) return fail("--noise-scale wants 0..10");
-  for (double* v : {&c.sensors.adc_noise_lsb, &c.sensors.euler_noise_deg, &c.sensors.euler_bias_deg,
-                    &c.sensors.rate_noise_deg_s, &c.sensors.rate_bias_deg_s}) {
-    *v *= noise_scale;
-  }
-  if (app.count("--backlash") > 0) {
-    if (!(backlash >= 0.0 && backlash <= 0.005)) return fail("--backlash wants 0..0.005 m");
-    c.plant.backlash_m = backlash;
-  }
-  if (!(friction >= 0.0 && friction <= 100.0)) return fail("--friction wants 0..100 N");
+  platform.noise_scale = noise_scale;
+  if (app.count("--backlash") > 0) platform.backlash_m = backlash;
+  platform.friction_n = friction;
   if (plant != "fast" && plant != "reference") return fail("--plant: fast or reference, not '" + plant + "'");
   if (plant == "reference") c.plant = sim::reference_plant(c.plant);
-  c.plant.extra_friction_n = friction;
+  {
+    // Before --ideal, which switches imperfections off whatever these say.
+    std::string err;
+    if (!sim::apply_platform(platform, c, err)) return fail(err);
+  }
   if (!ideal.empty()) {
     std::string err;
     if (!sim::apply_ideal_spec(ideal, c.sensors, c.plant, err)) return fail(err);
@@ -356,15 +351,10 @@ int main(int argc, char** argv) {
     return fail("--fastloop rtl steps the RTL in the firmware object: it does not combine with --pil");
   }
   c.out_dir = out;
-  if (have_offset && !have_mass) return fail("--payload-offset needs --payload-mass");
   if (!realtime && !twin_only.empty()) return fail(twin_only + " is an option of --realtime");
   if (realtime) {
     if (!sil_only.empty()) return fail("--realtime is commanded over its link: " + sil_only + " does not apply");
     twin.duration_s = c.duration_s;
-    if (!pot_error_given) {
-      c.sensors.pot_offset_max_codes = kPotErrorOnCodes;
-      c.sensors.pot_span_error_max = kPotErrorOnSpan;
-    }
     return run_realtime(c, twin);
   }
   if (!c.pil_image.empty()) {

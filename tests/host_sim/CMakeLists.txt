@@ -237,8 +237,14 @@ set_tests_properties(${_n2}.broken_trajectory_says_line PROPERTIES PASS_REGULAR_
 if(TARGET _stewart)
   add_test(NAME ${STEWART_TEST_PREFIX}.python_client
            COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${CMAKE_BINARY_DIR}/python STEWART_SIM=$<TARGET_FILE:stewart_sim>
-                   /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+                   /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests
+                   --ignore=${PROJECT_SOURCE_DIR}/python/tests/test_gym.py)
   set_tests_properties(${STEWART_TEST_PREFIX}.python_client PROPERTIES TIMEOUT 300)
+  # The Gymnasium environment (stewart.gym), in a test of its own so that ctest runs it beside.
+  add_test(NAME ${STEWART_TEST_PREFIX}.python_gym
+           COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${CMAKE_BINARY_DIR}/python
+                   /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests/test_gym.py)
+  set_tests_properties(${STEWART_TEST_PREFIX}.python_gym PROPERTIES TIMEOUT 300)
 endif()
 # The stepped simulation's speed, 100 Hz steps a second on one core (a benchmark, not a test).
 add_executable(bench_sil_session bench_sil_session.cpp)
