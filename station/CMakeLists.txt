@@ -50,3 +50,7 @@ add_executable(stewartctl stewartctl/main.cpp stewartctl/connection.cpp stewartc
                stewartctl/verbs_serve.cpp)
 target_link_libraries(stewartctl PRIVATE stewart_hmi stewart_station stewart_record stewart_trajectory stewart_bsp_posix
                       stewart_cli stewart_warnings)
+
+# An offboard controller in C++ on the library (examples/offboard_pd.cpp), and its round trip.
+add_executable(offboard_pd examples/offboard_pd.cpp)
+target_link_libraries(offboard_pd PRIVATE stewart_station stewart_cli stewart_warnings)

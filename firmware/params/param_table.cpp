@@ -72,8 +72,8 @@ constexpr const char* kSigmaMoving = "EKF process noise: acceleration sigma with
 }  // namespace
 
 RuntimeParams default_runtime_params(const Profile& profile) noexcept {
-  RuntimeParams v{kFastLoop, profile.estimation, kLinkLossTimeoutMs, control::ControllerParams{},
-                  estimation::EstimatorParams{}};
+  RuntimeParams v{kFastLoop,          profile.estimation,          kLinkLossTimeoutMs,           kOffboardMaxAgeMs,
+                  kOffboardTimeoutMs, control::ControllerParams{}, estimation::EstimatorParams{}};
   // FL-LQR's weights are the profile's (the paper's profile has its own).
   set_lqr_weights(v.controllers.fl_lqr, profile.control.state_weight, profile.control.input_weight);
   return v;
@@ -173,6 +173,11 @@ const ParamInfo kParamTable[] = {
      STEWART_FIELD(estimation.moving_leg_speed_m_s)},
     {70, "link_loss_timeout_ms", ParamType::integer, "ms", 100.0, 5000.0, kAnyMode,
      "running without a valid heartbeat for this long: hold, ramp down, disarm", STEWART_FIELD(link_loss_timeout_ms)},
+    {71, "offboard_max_age_ms", ParamType::integer, "ms", 5.0, 1000.0, kAnyMode,
+     "an offboard setpoint for a telemetry frame older than this is refused (late)",
+     STEWART_FIELD(offboard_max_age_ms)},
+    {72, "offboard_timeout_ms", ParamType::integer, "ms", 20.0, 2000.0, kAnyMode,
+     "offboard control without a setpoint for this long: a soft stop, then a hold", STEWART_FIELD(offboard_timeout_ms)},
 // Every controller's parameters, from its list (params/controllers/), changeable in IDLE.
 #define STEWART_CONTROLLER_PARAM_ROW(controller, index, field, name, unit, min, max, value, meaning) \
   {control::controller_param_id(control::ControllerId::controller, index),                           \

@@ -27,12 +27,18 @@ namespace stewart::params {
 // Link-loss failsafe (runtime/heartbeat.hpp): no valid heartbeat for this long while
 // running makes the firmware hold, then ramp down and disarm.
 inline constexpr int kLinkLossTimeoutMs = 500;
+// Offboard control (runtime/offboard.hpp): a setpoint answers a telemetry frame no older than
+// kOffboardMaxAgeMs, and none for kOffboardTimeoutMs brings the platform to a soft stop.
+inline constexpr int kOffboardMaxAgeMs = 50;
+inline constexpr int kOffboardTimeoutMs = 100;
 
 // Everything a parameter can change, in the structs the firmware builds its parts from.
 struct RuntimeParams {
   FastLoop fast;
   Estimation estimation;
   std::int32_t link_loss_timeout_ms;
+  std::int32_t offboard_max_age_ms;
+  std::int32_t offboard_timeout_ms;
   control::ControllerParams controllers;   // each controller's gains (params/controllers/)
   estimation::EstimatorParams estimators;  // each estimator's own (params/estimators/)
 };
@@ -78,7 +84,7 @@ extern const std::size_t kParamCount;
 // The table's rows counted at compile time, so that what is sized by them (the stored image,
 // runtime/param_store.hpp) grows with a plug-in's parameters: the fixed rows, then every
 // controller's and estimator's list. param_table.cpp checks the sum against the table.
-inline constexpr std::size_t kFixedParamCount = 45;
+inline constexpr std::size_t kFixedParamCount = 47;
 #define STEWART_COUNT_PARAM(...) +1
 #define STEWART_COUNT_PLUGIN_PARAMS(id, member, Class, name, about, param_list) param_list(STEWART_COUNT_PARAM)
 inline constexpr std::size_t kParamRowCount =

@@ -27,6 +27,16 @@
   F(pose, "x y z m, roll pitch yaw rad") \
   F(rate, "m/s and Euler rates rad/s")   \
   F(accel, "the rates' derivatives")
+#define STEWART_BODY_OFFBOARD_LEGS(F)                                                           \
+  F(frame_ms, "the time_ms of the telemetry frame this answers: later than the last one taken") \
+  F(legs_m, "leg length targets, m")                                                            \
+  F(leg_rate, "the legs' rates there, m/s")                                                     \
+  F(duty_ff, "duty feed-forward per leg, -1..1")
+#define STEWART_BODY_OFFBOARD_POSE(F)                                                           \
+  F(frame_ms, "the time_ms of the telemetry frame this answers: later than the last one taken") \
+  F(pose, "x y z m, roll pitch yaw rad")                                                        \
+  F(rate, "m/s and Euler rates rad/s")                                                          \
+  F(force_n, "leg force feed-forward, N (as telemetry's force_n)")
 #define STEWART_BODY_RUN_SCENARIO(F) F(scenario, "0 hold, 1 step, 2 sine, 3 sine-paper")
 #define STEWART_BODY_SELECT_CONTROLLER(F) F(controller, "a controller id, as controllers.md lists them")
 #define STEWART_BODY_SELECT_ESTIMATOR(F) F(estimator, "an estimator id, as estimators.md lists them")
@@ -58,7 +68,7 @@
   F(mode, "0 boot, 1 init, 2 idle, 3 run, 4 fault, 5 calibrate")                                                      \
   F(controller, "a controller id, as controllers.md lists them")                                                      \
   F(estimator, "an estimator id, as estimators.md lists them")                                                        \
-  F(scenario, "0 hold, 1 step, 2 sine, 3 sine-paper, 4 stream")                                                       \
+  F(scenario, "0 hold, 1 step, 2 sine, 3 sine-paper, 4 stream, 5 offboard")                                           \
   F(faults, "fault bits, faults.md")                                                                                  \
   F(estimate, "the estimated state: pose in m and rad, then its rates")                                               \
   F(reference, "the reference state, likewise")                                                                       \
@@ -84,7 +94,10 @@
   F(cal_result, "per leg")                                                                                            \
   F(cal_retracted, "the codes found at each end, 0 not yet")                                                          \
   F(cal_extended, "")                                                                                                 \
-  F(session, "this boot's session, 0 without a key")
+  F(session, "this boot's session, 0 without a key")                                                                  \
+  F(offboard_frame_ms, "the frame_ms of the offboard setpoint last applied, 0 none since arming")                     \
+  F(offboard_arrival_ms, "from that frame to the tick its setpoint arrived: the link and the host's part")            \
+  F(offboard_latency_ms, "from that frame to the tick the fast loop took its setpoint: the whole round trip")
 #define STEWART_FIELDS_PARAM_ENTRY(F)                              \
   F(id, "")                                                        \
   F(type, "0 integer, 1 real")                                     \
@@ -129,6 +142,11 @@
   X(select_controller, 0x07, STEWART_BODY_SELECT_CONTROLLER, "IDLE only")                                              \
   X(clear_fault, 0x08, STEWART_BODY_NONE, "clear the latched faults whose condition has gone")                         \
   X(select_estimator, 0x09, STEWART_BODY_SELECT_ESTIMATOR, "IDLE (or INIT) only: the estimator starts again, in INIT") \
+  X(offboard_legs, 0x0A, STEWART_BODY_OFFBOARD_LEGS,                                                                   \
+    "RUN: the host's own controller commands the legs (offboard control, below); hold, goto, a stream or a scenario "  \
+    "gives the platform back to its controller")                                                                       \
+  X(offboard_pose, 0x0B, STEWART_BODY_OFFBOARD_POSE,                                                                   \
+    "RUN: the host's own controller commands a pose, its rate and the legs' force feed-forward (offboard control)")    \
   X(param_list, 0x10, STEWART_BODY_PARAM_LIST,                                                                         \
     "one page of the parameter table: answered by a param_page, then the ack")                                         \
   X(param_get, 0x11, STEWART_BODY_PARAM_GET, "one parameter's value: answered by a param_value, then the ack")         \
@@ -158,39 +176,41 @@
     "bucket 15 from 50 ms up")
 
 // ---- nack reasons: X(name, code, "what it means to the operator") ---------------------------
-#define STEWART_NACK_REASONS(X)                                                                                \
-  X(none, 0, "accepted")                                                                                       \
-  X(bad_length, 1, "the message has the wrong length for its type")                                            \
-  X(unknown_type, 2, "the platform does not know this command")                                                \
-  X(bad_version, 3, "the platform speaks another link version")                                                \
-  X(not_finite, 4, "a value is not a finite number")                                                           \
-  X(outside_workspace, 5, "the pose is outside the workspace")                                                 \
-  X(leg_out_of_range, 6, "a leg would leave its stroke (less the soft-limit margin)")                          \
-  X(too_fast, 7, "a leg would move faster than its actuator can: give it more time")                           \
-  X(wrong_mode, 8, "not allowed in the current mode")                                                          \
-  X(queue_full, 9, "the stream queue is full")                                                                 \
-  X(not_in_order, 10, "a stream point not later than the one before")                                          \
-  X(bad_argument, 11, "an unknown scenario, controller or estimator, or a duration that is not positive")      \
-  X(faulted, 12, "a fault is latched: clear it first")                                                         \
-  X(fault_persists, 13, "the fault's condition is still present")                                              \
-  X(unknown_param, 14, "no parameter has this id")                                                             \
-  X(out_of_range, 15, "the value is outside the parameter's range")                                            \
-  X(inconsistent, 16, "the value would break a rule across parameters (docs/parameters.md)")                   \
-  X(storage_failed, 17, "the platform could not store its parameters")                                         \
-  X(busy, 18, "a save is still being written")                                                                 \
-  X(read_only, 19, "this parameter is compiled into the firmware")                                             \
-  X(unsigned_command, 20, "the command is not signed and the platform wants signatures")                       \
-  X(no_key, 21, "the platform has no key yet: provision one over a local line")                                \
-  X(unknown_key, 22, "signed with another key id than the platform's")                                         \
-  X(bad_sender, 23, "a sender id the platform does not take")                                                  \
-  X(bad_signature, 24, "the signature does not match: not the platform's key")                                 \
-  X(replayed, 25, "a stamp not above this sender's last: another program with the same sender id?")            \
-  X(stale, 26, "the stamp is too far behind the platform's clock")                                             \
-  X(link_lost, 27, "refused during the link-loss stop (disarm is accepted)")                                   \
-  X(key_present, 28, "the platform already has a key")                                                         \
-  X(not_local, 29, "keys are provisioned over a local line only")                                              \
-  X(other_session, 30, "signed for another boot of the platform (a recorded or replayed command)")             \
-  X(session_unsaved, 31, "the platform has not stored this boot's session yet (its parameter store failed?)")  \
-  X(controller_not_ready, 32,                                                                                  \
-    "the controller is still designing its gains from new parameters (a few steps), or could not: set others") \
+#define STEWART_NACK_REASONS(X)                                                                                      \
+  X(none, 0, "accepted")                                                                                             \
+  X(bad_length, 1, "the message has the wrong length for its type")                                                  \
+  X(unknown_type, 2, "the platform does not know this command")                                                      \
+  X(bad_version, 3, "the platform speaks another link version")                                                      \
+  X(not_finite, 4, "a value is not a finite number")                                                                 \
+  X(outside_workspace, 5, "the pose is outside the workspace")                                                       \
+  X(leg_out_of_range, 6, "a leg would leave its stroke (less the soft-limit margin)")                                \
+  X(too_fast, 7, "a leg would move faster than its actuator can: give it more time")                                 \
+  X(wrong_mode, 8, "not allowed in the current mode")                                                                \
+  X(queue_full, 9, "the stream queue is full")                                                                       \
+  X(not_in_order, 10, "a stream point not later than the one before, or an offboard setpoint not for a later frame") \
+  X(bad_argument, 11, "an unknown scenario, controller or estimator, or a duration that is not positive")            \
+  X(faulted, 12, "a fault is latched: clear it first")                                                               \
+  X(fault_persists, 13, "the fault's condition is still present")                                                    \
+  X(unknown_param, 14, "no parameter has this id")                                                                   \
+  X(out_of_range, 15, "the value is outside the parameter's range")                                                  \
+  X(inconsistent, 16, "the value would break a rule across parameters (docs/parameters.md)")                         \
+  X(storage_failed, 17, "the platform could not store its parameters")                                               \
+  X(busy, 18, "a save is still being written")                                                                       \
+  X(read_only, 19, "this parameter is compiled into the firmware")                                                   \
+  X(unsigned_command, 20, "the command is not signed and the platform wants signatures")                             \
+  X(no_key, 21, "the platform has no key yet: provision one over a local line")                                      \
+  X(unknown_key, 22, "signed with another key id than the platform's")                                               \
+  X(bad_sender, 23, "a sender id the platform does not take")                                                        \
+  X(bad_signature, 24, "the signature does not match: not the platform's key")                                       \
+  X(replayed, 25, "a stamp not above this sender's last: another program with the same sender id?")                  \
+  X(stale, 26, "the stamp is too far behind the platform's clock")                                                   \
+  X(link_lost, 27, "refused during the link-loss stop (disarm is accepted)")                                         \
+  X(key_present, 28, "the platform already has a key")                                                               \
+  X(not_local, 29, "keys are provisioned over a local line only")                                                    \
+  X(other_session, 30, "signed for another boot of the platform (a recorded or replayed command)")                   \
+  X(session_unsaved, 31, "the platform has not stored this boot's session yet (its parameter store failed?)")        \
+  X(controller_not_ready, 32,                                                                                        \
+    "the controller is still designing its gains from new parameters (a few steps), or could not: set others")       \
+  X(late, 33, "an offboard setpoint for a frame older than offboard_max_age_ms, or from the platform's future")      \
+  X(too_strong, 34, "a duty feed-forward outside -1..1, or a force beyond the actuator's")                           \
   X(pending, 0xFF, "pending")

@@ -16,8 +16,8 @@ void header(ByteWriter& w, MsgType t, std::uint16_t seq) noexcept {
 }
 
 bool is_command(MsgType t) noexcept {
-  return (t >= MsgType::arm && t <= MsgType::select_estimator) ||
-         (t >= MsgType::param_list && t <= MsgType::calibrate) || t == MsgType::provision_key;
+  return (t >= MsgType::arm && t <= MsgType::offboard_pose) || (t >= MsgType::param_list && t <= MsgType::calibrate) ||
+         t == MsgType::provision_key;
 }
 
 bool is_reply(MsgType t) noexcept { return t == MsgType::ack || t == MsgType::nack; }
@@ -92,6 +92,18 @@ std::size_t encode_command(const Command& c, std::uint8_t* out, std::size_t size
       floats(w, c.rate, 6);
       floats(w, c.accel, 6);
       break;
+    case MsgType::offboard_legs:
+      w.u32(c.frame_ms);
+      floats(w, c.legs_m, 6);
+      floats(w, c.leg_rate, 6);
+      floats(w, c.duty_ff, 6);
+      break;
+    case MsgType::offboard_pose:
+      w.u32(c.frame_ms);
+      floats(w, c.pose, 6);
+      floats(w, c.rate, 6);
+      floats(w, c.force_n, 6);
+      break;
     case MsgType::run_scenario: w.u8(c.scenario); break;
     case MsgType::select_controller: w.u8(c.controller); break;
     case MsgType::select_estimator: w.u8(c.estimator); break;
@@ -161,6 +173,9 @@ std::size_t encode_telemetry(const Telemetry& t, std::uint8_t* out, std::size_t 
   for (std::uint16_t v : t.cal_retracted) w.u16(v);
   for (std::uint16_t v : t.cal_extended) w.u16(v);
   w.u32(t.session);
+  w.u32(t.offboard_frame_ms);
+  w.u32(t.offboard_arrival_ms);
+  w.u32(t.offboard_latency_ms);
   return w.size();
 }
 
@@ -230,6 +245,18 @@ LinkDecode decode_command(const std::uint8_t* p, std::size_t n, Command& out) no
       floats(r, c.pose, 6);
       floats(r, c.rate, 6);
       floats(r, c.accel, 6);
+      break;
+    case MsgType::offboard_legs:
+      c.frame_ms = r.u32();
+      floats(r, c.legs_m, 6);
+      floats(r, c.leg_rate, 6);
+      floats(r, c.duty_ff, 6);
+      break;
+    case MsgType::offboard_pose:
+      c.frame_ms = r.u32();
+      floats(r, c.pose, 6);
+      floats(r, c.rate, 6);
+      floats(r, c.force_n, 6);
       break;
     case MsgType::run_scenario: c.scenario = r.u8(); break;
     case MsgType::select_controller: c.controller = r.u8(); break;
@@ -307,6 +334,9 @@ LinkDecode decode_telemetry(const std::uint8_t* p, std::size_t n, Telemetry& out
   for (std::uint16_t& v : t.cal_retracted) v = r.u16();
   for (std::uint16_t& v : t.cal_extended) v = r.u16();
   t.session = r.u32();
+  t.offboard_frame_ms = r.u32();
+  t.offboard_arrival_ms = r.u32();
+  t.offboard_latency_ms = r.u32();
   out = t;
   return LinkDecode::ok;
 }

@@ -25,8 +25,9 @@ namespace stewart::protocol {
 // calibration fields, and local key provisioning. Version 3 put the platform's boot session
 // into every signature (signed_command.hpp) and every reply, and a salt into provision_key,
 // so that nothing signed in one boot is obeyed in another. A message of another version is
-// refused (bad_version).
-inline constexpr std::uint8_t kLinkVersion = 4;
+// refused (bad_version). Version 5 added offboard control (offboard_legs, offboard_pose, the
+// nacks late and too_strong, telemetry's offboard fields and the offboard_stops counter).
+inline constexpr std::uint8_t kLinkVersion = 5;
 
 // Commands (host -> firmware) below 0x80, reports (firmware -> host) from 0x80.
 enum class MsgType : std::uint8_t {
@@ -57,17 +58,24 @@ inline const char* meaning(NackReason r) noexcept {
   return "an unknown reason";
 }
 
-enum class ScenarioId : std::uint8_t { hold = 0, step = 1, sine = 2, sine_paper = 3, stream = 4 };
+// offboard: the host's own controller commands the legs (offboard_legs, offboard_pose).
+enum class ScenarioId : std::uint8_t { hold = 0, step = 1, sine = 2, sine_paper = 3, stream = 4, offboard = 5 };
 
 struct Command {
   MsgType type;
   std::uint16_t seq;
   // goto_pose: pose and duration_ms. stream_point: t_ms (since the stream started), pose,
   // rate, accel (Euler-rate derivatives). run_scenario: scenario. select_controller:
-  // controller. select_estimator: estimator. Unused fields are zero.
+  // controller. select_estimator: estimator. offboard_legs: frame_ms, legs_m, leg_rate,
+  // duty_ff. offboard_pose: frame_ms, pose, rate, force_n. Unused fields are zero.
   float pose[6];
   float rate[6];
   float accel[6];
+  std::uint32_t frame_ms;
+  float legs_m[6];
+  float leg_rate[6];
+  float duty_ff[6];
+  float force_n[6];
   std::uint32_t duration_ms;
   std::uint32_t t_ms;
   std::uint8_t scenario;
@@ -107,7 +115,7 @@ struct Reply {
   std::uint32_t session;
 };
 
-inline constexpr int kTelemetryCounters = 20;
+inline constexpr int kTelemetryCounters = 21;
 
 struct Telemetry {
   std::uint16_t seq;
@@ -141,6 +149,12 @@ struct Telemetry {
   std::uint16_t cal_extended[6];
   // This boot's session (signed_command.hpp; 0 without a key): what a host signs for.
   std::uint32_t session;
+  // Offboard control: the frame_ms of the setpoint last applied (0: none since arming), and
+  // the ticks from that frame to the one at which it arrived, and at which the fast loop
+  // took it (the round trip).
+  std::uint32_t offboard_frame_ms;
+  std::uint32_t offboard_arrival_ms;  // of those ticks, until the setpoint arrived
+  std::uint32_t offboard_latency_ms;
 };
 
 inline constexpr std::uint8_t kLinkFlagKey = 1U << 0;            // a signing key is provisioned
@@ -267,7 +281,7 @@ inline constexpr std::size_t kParamValueSize = wire_size_of(MsgType::param_value
 inline constexpr std::size_t kTimingFieldSize = wire::size<TimingField>();
 inline constexpr std::size_t kTimingSize = wire_size_of(MsgType::timing);
 // The sizes docs/protocol.md gives: a change of the wire is a change of the link's version.
-static_assert(kTelemetrySize == 320 && kParamPageSize == 497 && kParamValueSize == 17 && kTimingSize == 153,
+static_assert(kTelemetrySize == 336 && kParamPageSize == 497 && kParamValueSize == 17 && kTimingSize == 153,
               "the wire changed: bump kLinkVersion and regenerate docs/protocol.md");
 
 // Each returns the payload length written, 0 if `size` is too small or the type is not of

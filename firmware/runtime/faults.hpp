@@ -110,6 +110,7 @@ enum Counter : std::uint32_t {
   kBadSignatures,
   kReplayedCommands,
   kStaleCommands,
+  kOffboardStops,
   kCounterCount,
 };
 
@@ -148,6 +149,8 @@ inline constexpr CounterInfo kCounterTable[] = {
     {kReplayedCommands, "replayed_commands",
      "commands refused as replays: signed for another boot's session, or a stamp not above their sender's last"},
     {kStaleCommands, "stale_commands", "commands refused for a stamp more than 60 s behind the platform's clock"},
+    {kOffboardStops, "offboard_stops",
+     "soft stops of offboard control for want of a setpoint within offboard_timeout_ms (the platform then holds)"},
 };
 static_assert(sizeof kCounterTable / sizeof kCounterTable[0] == kCounterCount, "every counter has a table row");
 

@@ -266,10 +266,15 @@ void Firmware::step_controller(std::uint32_t due_tick) noexcept {
   if (!tracking) {
     // Not tracking: the reference is wherever the estimate is, at rest, and every
     // controller follows, so that tracking starts from there.
+    offboard_.end();
     controllers_.follow(in);
     reference_ = control::Reference{due_tick * kTick_s, xi.head<6>(), model::Vec6::Zero(), model::Vec6::Zero()};
     accel_cmd_.setZero();
     force_n_.setZero();
+    return;
+  }
+  if (offboard_.active()) {
+    step_offboard(due_tick, in);
     return;
   }
   control::LegCommand cmd{};
@@ -277,6 +282,44 @@ void Firmware::step_controller(std::uint32_t due_tick) noexcept {
   controllers_.step(controller_, in, out);
   hook(kHookControlComputed);
   if (!cmd.valid) return;
+  post_legs(cmd);
+}
+
+void Firmware::step_offboard(std::uint32_t due_tick, const control::ControlInputs& in) noexcept {
+  const model::Vec12& xi = estimators_.state();
+  const double t = due_tick * kTick_s;
+  accel_cmd_.setZero();
+  if (!offboard_.fresh(due_tick, static_cast<std::uint32_t>(params_.values().offboard_timeout_ms))) {
+    // From where the platform is and how it moves, to rest: the link-loss stop's ramp.
+    count(kOffboardStops, 1);
+    offboard_.end();
+    reference_ = control::Reference{t, xi.head<6>(), xi.tail<6>(), model::Vec6::Zero()};
+    force_n_.setZero();
+    begin_soft_stop();
+    return;
+  }
+  // Telemetry's reference, and where a hold that ends offboard control holds: the pose
+  // commanded, or (joint space) the estimate.
+  model::Vec6 q, qdot;
+  if (offboard_.pose(q, qdot)) {
+    reference_ = control::Reference{t, q, qdot, model::Vec6::Zero()};
+  } else {
+    reference_ = control::Reference{t, xi.head<6>(), model::Vec6::Zero(), model::Vec6::Zero()};
+  }
+  // Every controller follows, so that the platform's own takes over from here.
+  controllers_.follow(in);
+  force_n_ = offboard_.force_n();
+  post_legs(offboard_.legs());
+  offboard_.applied(due_tick);
+}
+
+OffboardLimits Firmware::offboard_limits() const noexcept {
+  const params::RuntimeParams& v = params_.values();
+  return OffboardLimits{limits_, profile_.control.force_limit_n, static_cast<std::uint32_t>(v.offboard_max_age_ms),
+                        static_cast<std::uint32_t>(v.offboard_timeout_ms)};
+}
+
+void Firmware::post_legs(const control::LegCommand& cmd) noexcept {
   fastloop::Setpoint sp{};
   for (int i = 0; i < fastloop::kChannels; ++i) {
     sp.target[i] = fx::from_double<fastloop::Position>(cmd.target_m(i) - leg_min_m_);
@@ -315,17 +358,23 @@ void Firmware::watch_link() noexcept {
 }
 
 // From the reference's pose and rate to rest over the ramp, along the stream's Hermite
-// segment: the stop point lies half a ramp's travel ahead (a linear fall of the rate), or
-// where it is if that point is not a pose the platform can hold.
+// segment: the stop point lies half a ramp's travel ahead (a linear fall of the rate, whose
+// constant deceleration both points carry: the model-based controllers' feed-forward), or
+// where it is if that point is not a pose the platform can hold (the Hermite's own ramp
+// then, its deceleration left to the feedback).
 void Firmware::begin_soft_stop() noexcept {
   const double ramp_s = LinkWatchdog::kStopRampMs * 1e-3;
   const model::Vec6 from = reference_.q;
   const model::Vec6 rate = reference_.qdot;
   model::Vec6 to = from + rate * (ramp_s / 2.0);
-  if (check_pose(limits_, to) != NackReason::none) to = from;
+  model::Vec6 decel = -rate / ramp_s;
+  if (check_pose(limits_, to) != NackReason::none) {
+    to = from;
+    decel.setZero();
+  }
   start_reference(control::Scenario::stream, from);
-  generator_.push(control::Reference{0.0, from, rate, model::Vec6::Zero()});
-  generator_.push(control::Reference{ramp_s, to, model::Vec6::Zero(), model::Vec6::Zero()});
+  generator_.push(control::Reference{0.0, from, rate, decel});
+  generator_.push(control::Reference{ramp_s, to, model::Vec6::Zero(), decel});
 }
 
 // Where the calibration leaves each leg: its length at the home pose, on its stroke.
@@ -424,6 +473,9 @@ void Firmware::send_telemetry() noexcept {
   t.params_unsaved = params_.unsaved() ? 1U : 0U;
   t.param_seq = params_.seq();
   t.session = keys_.session();
+  t.offboard_frame_ms = offboard_.applied_frame_ms();
+  t.offboard_arrival_ms = offboard_.arrival_ms();
+  t.offboard_latency_ms = offboard_.latency_ms();
   t.cal_phase = static_cast<std::uint8_t>(cal_routine_.phase());
   t.cal_reason = static_cast<std::uint8_t>(cal_routine_.reason());
   t.cal_stopped = cal_routine_.stopped();
@@ -586,6 +638,7 @@ void Firmware::provision_from_link(const protocol::Command& c) noexcept {
 }
 
 void Firmware::start_reference(control::Scenario s, const model::Vec6& hold_pose) noexcept {
+  offboard_.end();  // a reference of the platform's own: its controller has the legs again
   generator_.start(s, hold_pose);
   scenario_ = scenario_id(s);
   controllers_.restart(estimators_.state());
@@ -597,8 +650,9 @@ NackReason Firmware::execute_command(const protocol::Command& c) noexcept {
   const Mode stored = static_cast<Mode>(mode_.load(std::memory_order_acquire));
   const bool running = m == Mode::run;
   // The link-loss stop runs to its end: nothing but disarm (and the harmless) meanwhile.
-  if (link_watch_.stopping() && (c.type == MsgType::hold || c.type == MsgType::goto_pose ||
-                                 c.type == MsgType::stream_point || c.type == MsgType::run_scenario)) {
+  if (link_watch_.stopping() &&
+      (c.type == MsgType::hold || c.type == MsgType::goto_pose || c.type == MsgType::stream_point ||
+       c.type == MsgType::run_scenario || c.type == MsgType::offboard_legs || c.type == MsgType::offboard_pose)) {
     return NackReason::link_lost;
   }
   switch (c.type) {
@@ -608,6 +662,7 @@ NackReason Firmware::execute_command(const protocol::Command& c) noexcept {
       if (m != Mode::idle) return NackReason::wrong_mode;
       if (!controllers_.ready(controller_)) return NackReason::controller_not_ready;
       start_reference(control::Scenario::hold, estimators_.state().head<6>());
+      offboard_.reset();
       link_watch_.arm(tick_count());
       mode_.store(static_cast<std::uint8_t>(Mode::run), std::memory_order_release);
       return NackReason::none;
@@ -644,10 +699,14 @@ NackReason Firmware::execute_command(const protocol::Command& c) noexcept {
       const double duration_s = static_cast<double>(c.duration_ms) * 1e-3;
       const NackReason r = check_goto(limits_, reference_.q, to, duration_s);
       if (r != NackReason::none) return r;
+      // The cubic at rest at both ends (the stream's Hermite between two points at rest):
+      // its acceleration falls linearly from 6 delta / T^2 to minus that, which the two
+      // points carry for the generator to interpolate, exactly, as the feed-forward.
       const model::Vec6 from = reference_.q;
+      const model::Vec6 accel = 6.0 * (to - from) / (duration_s * duration_s);
       start_reference(control::Scenario::stream, from);
-      generator_.push(control::Reference{0.0, from, model::Vec6::Zero(), model::Vec6::Zero()});
-      generator_.push(control::Reference{duration_s, to, model::Vec6::Zero(), model::Vec6::Zero()});
+      generator_.push(control::Reference{0.0, from, model::Vec6::Zero(), accel});
+      generator_.push(control::Reference{duration_s, to, model::Vec6::Zero(), -accel});
       return NackReason::none;
     }
     case MsgType::stream_point: {
@@ -663,6 +722,13 @@ NackReason Firmware::execute_command(const protocol::Command& c) noexcept {
       if (fresh) start_reference(control::Scenario::stream, reference_.q);
       if (!generator_.push(point)) return NackReason::not_in_order;
       return NackReason::none;
+    }
+    case MsgType::offboard_legs:
+    case MsgType::offboard_pose: {
+      if (!running) return m == Mode::fault ? NackReason::faulted : NackReason::wrong_mode;
+      const NackReason r = offboard_.take(c, tick_count(), offboard_limits(), actuator_map_, last_legs_m_);
+      if (r == NackReason::none) scenario_ = protocol::ScenarioId::offboard;
+      return r;
     }
     case MsgType::run_scenario: {
       if (!running) return m == Mode::fault ? NackReason::faulted : NackReason::wrong_mode;

@@ -49,6 +49,7 @@
 #include "runtime/key_service.hpp"
 #include "runtime/link_watchdog.hpp"
 #include "runtime/mailbox.hpp"
+#include "runtime/offboard.hpp"
 #include "runtime/param_service.hpp"
 #include "runtime/param_store.hpp"
 #include "runtime/save_request.hpp"
@@ -265,6 +266,11 @@ class Firmware {
   // Judges a decoded command and carries it out: none (done), or why it was refused.
   protocol::NackReason execute_command(const protocol::Command& c) noexcept;
   void start_reference(control::Scenario s, const model::Vec6& hold_pose) noexcept;
+  // Offboard control's slow step (runtime/offboard.hpp): its setpoint to the fast loop, or
+  // the soft stop when none came for the timeout.
+  void step_offboard(std::uint32_t due_tick, const control::ControlInputs& in) noexcept;
+  void post_legs(const control::LegCommand& cmd) noexcept;
+  OffboardLimits offboard_limits() const noexcept;
   void reply(const protocol::Command& c, protocol::NackReason r) noexcept;
   void reply(protocol::MsgType type, std::uint16_t seq, protocol::NackReason r) noexcept;
   protocol::NackReason execute_param_command(const protocol::Command& c) noexcept;
@@ -340,6 +346,7 @@ class Firmware {
   protocol::ScenarioId scenario_ = protocol::ScenarioId::hold;
   std::uint32_t reference_start_tick_ = 0;
   control::ControllerBank controllers_;
+  Offboard offboard_;
   model::Vec6 accel_cmd_ = model::Vec6::Zero();  // the controller's, for the EKF and telemetry
   model::Vec6 force_n_ = model::Vec6::Zero();
   model::Vec6 last_legs_m_ = model::Vec6::Zero();

@@ -28,6 +28,7 @@ constexpr bool scenario_from_id(std::uint8_t id, control::Scenario& out) noexcep
     case protocol::ScenarioId::sine: out = control::Scenario::sine; return true;
     case protocol::ScenarioId::sine_paper: out = control::Scenario::sine_paper; return true;
     case protocol::ScenarioId::stream: out = control::Scenario::stream; return true;
+    case protocol::ScenarioId::offboard: return false;  // the host's controller, not a scenario
   }
   return false;
 }

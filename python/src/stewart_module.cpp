@@ -15,7 +15,9 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstring>
+#include <deque>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -28,6 +30,8 @@
 #include "link/param_client.hpp"
 #include "link/platform_link.hpp"
 #include "link/telemetry_view.hpp"
+#include "model/geometry.hpp"
+#include "model/kinematics.hpp"
 #include "params/profile.hpp"
 #include "protocol/link_messages.hpp"
 #include "record/link_recorder.hpp"
@@ -106,6 +110,45 @@ py::dict columns(const std::vector<protocol::Telemetry>& frames) {
   d["faults"] = faults;
   d["seq"] = seq;
   return d;
+}
+
+template <class T>
+py::array_t<double> doubles(const T* v, py::ssize_t n, double scale = 1.0) {
+  py::array_t<double> a(n);
+  double* o = a.mutable_data();
+  for (py::ssize_t i = 0; i < n; ++i) o[i] = static_cast<double>(v[i]) * scale;
+  return a;
+}
+
+// One frame for a loop that answers it (offboard control): its time and numbering, what the
+// firmware estimates and commands, and the offboard round trip it reports.
+py::dict frame_dict(const protocol::Telemetry& f, double host_s) {
+  py::dict d;
+  d["time_ms"] = f.time_ms;
+  d["seq"] = f.seq;
+  d["host_s"] = host_s;  // when this program had it (time.monotonic's clock)
+  d["mode"] = station::mode_name(f.mode);
+  d["scenario"] = station::scenario_name(f.scenario);
+  d["faults"] = f.faults;
+  d["estimate"] = doubles(f.estimate, 12);
+  d["reference"] = doubles(f.reference, 12);
+  d["legs_m"] = doubles(f.legs_m, 6);
+  d["duty"] = doubles(f.duty_q15, 6, 1.0 / 32768.0);
+  d["force_n"] = doubles(f.force_n, 6);
+  d["offboard_frame_ms"] = f.offboard_frame_ms;
+  d["offboard_arrival_ms"] = f.offboard_arrival_ms;
+  d["offboard_latency_ms"] = f.offboard_latency_ms;
+  return d;
+}
+
+using Doubles = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+void six_floats(const Doubles& a, const char* what, float (&out)[6]) {
+  if (a.size() != 6) throw py::value_error(std::string(what) + " wants 6 values");
+  for (int i = 0; i < 6; ++i) {
+    if (!std::isfinite(a.data()[i])) throw py::value_error(std::string(what) + ": a value that is not finite");
+    out[i] = static_cast<float>(a.data()[i]);
+  }
 }
 
 py::object json_to_python(const nlohmann::ordered_json& j) {
@@ -311,6 +354,88 @@ class Platform {
     std::lock_guard<std::mutex> lock(m_);
     return frames_;
   }
+  // The first frame after the one this last returned (the newest if several came), waiting
+  // up to `timeout_s` with Python's lock released; None on timeout.
+  py::object next_frame(double timeout_s) {
+    if (!(timeout_s >= 0.0) || timeout_s > 600.0) throw py::value_error("next_frame wants 0 <= timeout_s <= 600");
+    protocol::Telemetry f{};
+    double host_s = 0.0;
+    bool got = false;
+    {
+      py::gil_scoped_release unlocked;
+      std::unique_lock<std::mutex> lock(m_);
+      got = frame_cv_.wait_for(lock, std::chrono::duration<double>(timeout_s), [this] { return frames_ > returned_; });
+      if (got) {
+        f = latest_;
+        host_s = latest_host_s_;
+        returned_ = frames_;
+      }
+    }
+    if (!got) return py::none();
+    return frame_dict(f, host_s);
+  }
+  // An offboard setpoint (offboard_legs or offboard_pose) for the frame `frame_ms`, sent
+  // without waiting for its answer, so that a 100 Hz loop is not held by the link's round
+  // trip. Answers come later: the first refusal of an earlier setpoint not yet reported is
+  // returned instead (and this one is not sent), {"command", "reason", "meaning",
+  // "frame_ms"}; None when this one went.
+  py::object offboard(const std::string& kind, std::uint32_t frame_ms, const Doubles& a, const Doubles& b,
+                      const Doubles& c) {
+    protocol::Command cmd = protocol::make_command(MsgType::offboard_legs);
+    if (kind == "legs") {
+      six_floats(a, "legs_m", cmd.legs_m);
+      six_floats(b, "leg_rate", cmd.leg_rate);
+      six_floats(c, "duty_ff", cmd.duty_ff);
+    } else if (kind == "pose") {
+      cmd.type = MsgType::offboard_pose;
+      six_floats(a, "pose", cmd.pose);
+      six_floats(b, "rate", cmd.rate);
+      six_floats(c, "force_n", cmd.force_n);
+    } else {
+      throw py::value_error("offboard: legs or pose, not '" + kind + "'");
+    }
+    cmd.frame_ms = frame_ms;
+    protocol::Reply refused{};
+    std::uint32_t refused_frame = 0;
+    bool was_refused = false, sent = false;
+    {
+      py::gil_scoped_release unlocked;
+      std::lock_guard<std::mutex> lock(m_);
+      // The answers that came: an ack is forgotten, the first nack reported.
+      for (auto it = offboard_sent_.begin(); it != offboard_sent_.end();) {
+        const protocol::Reply* r = link_.session().answer(it->seq);
+        if (r == nullptr) {
+          ++it;
+          continue;
+        }
+        if (r->type == MsgType::nack && !was_refused) {
+          was_refused = true;
+          refused = *r;
+          refused_frame = it->frame_ms;
+        }
+        it = offboard_sent_.erase(it);
+      }
+      // Unanswered for longer than the session keeps commands: no longer to be had.
+      while (offboard_sent_.size() > kOffboardTracked) offboard_sent_.pop_front();
+      if (!was_refused) {
+        std::uint16_t seq = 0;
+        sent = link_.session().send(cmd, seq);
+        if (sent) offboard_sent_.push_back(OffboardSent{seq, frame_ms});
+      }
+    }
+    if (was_refused) {
+      py::dict d;
+      d["command"] = protocol::to_string(refused.command);
+      d["reason"] = protocol::to_string(refused.reason);
+      d["meaning"] = protocol::meaning(refused.reason);
+      d["frame_ms"] = refused_frame;
+      return std::move(d);
+    }
+    if (!sent)
+      throw std::runtime_error("offboard: the transport refused the setpoint: " +
+                               link_.session().health().transport_error);
+    return py::none();
+  }
 
   void record(const std::string& path) {
     std::lock_guard<std::mutex> lock(m_);
@@ -340,6 +465,7 @@ class Platform {
     // Called from within the session's poll, so under m_.
     auto* self = static_cast<Platform*>(ctx);
     self->latest_ = t;
+    self->latest_host_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
     self->ring_[(self->head_ + self->count_) % self->ring_.size()] = t;
     if (self->count_ < self->ring_.size()) {
       ++self->count_;
@@ -347,14 +473,17 @@ class Platform {
       self->head_ = (self->head_ + 1) % self->ring_.size();
     }
     ++self->frames_;
+    self->frame_cv_.notify_all();
   }
+  // Every half millisecond: a frame waits at most that long for next_frame (offboard
+  // control's round trip), and a call for the lock at most one poll's read.
   void pump() {
     while (!stop_) {
       {
         std::lock_guard<std::mutex> lock(m_);
         link_.session().poll(0);
       }
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      std::this_thread::sleep_for(std::chrono::microseconds(500));
     }
   }
   void load_params() {
@@ -382,12 +511,44 @@ class Platform {
   std::thread pump_;
   std::atomic<bool> stop_{false};
   protocol::Telemetry latest_{};
+  double latest_host_s_ = 0.0;
+  std::condition_variable frame_cv_;
+  std::uint64_t returned_ = 0;  // frames_ when next_frame last returned one
+  struct OffboardSent {
+    std::uint16_t seq;
+    std::uint32_t frame_ms;
+  };
+  static constexpr std::size_t kOffboardTracked = 32;
+  std::deque<OffboardSent> offboard_sent_;
   std::vector<protocol::Telemetry> ring_;
   std::size_t head_ = 0, count_ = 0;
   std::uint64_t frames_ = 0;
   std::vector<station::ParamRow> rows_;
   std::unique_ptr<record::LinkRecorder> recorder_;
 };
+
+// The legs' lengths at `pose` on a profile's geometry (the firmware's own inverse
+// kinematics), and the home pose: for a host controller in joint space.
+py::array_t<double> inverse_kinematics(const std::vector<double>& pose, const std::string& profile) {
+  const params::Profile* p = params::find_profile(profile.c_str());
+  if (p == nullptr) throw py::value_error("unknown profile '" + profile + "' (paper or default)");
+  if (pose.size() != 6) throw py::value_error("inverse_kinematics wants a pose of 6");
+  model::Vec6 q;
+  for (int i = 0; i < 6; ++i) {
+    q(i) = pose[static_cast<std::size_t>(i)];
+    if (!std::isfinite(q(i))) throw py::value_error("inverse_kinematics: a pose that is not finite");
+  }
+  model::Legs legs;
+  model::inverse_kinematics(model::make_geometry(p->geometry), q, legs);
+  return doubles(legs.length_m.data(), 6);
+}
+
+py::array_t<double> home_pose(const std::string& profile) {
+  const params::Profile* p = params::find_profile(profile.c_str());
+  if (p == nullptr) throw py::value_error("unknown profile '" + profile + "' (paper or default)");
+  const model::Vec6 h = model::home_pose(p->geometry);
+  return doubles(h.data(), 6);
+}
 
 py::dict read_recording(const std::string& path) {
   record::RecordedTelemetry rec;
@@ -424,11 +585,15 @@ PYBIND11_MODULE(_stewart, m) {
       .def("status", &Platform::status)
       .def("frames", &Platform::frames)
       .def_property_readonly("received", &Platform::received)
+      .def("next_frame", &Platform::next_frame)
+      .def("offboard", &Platform::offboard)
       .def("record", &Platform::record)
       .def("stop_recording", &Platform::stop_recording)
       .def_property_readonly("name", &Platform::name)
       .def_property_readonly("notice", &Platform::notice);
   m.def("read_recording", &stewart::python::read_recording);
+  m.def("inverse_kinematics", &stewart::python::inverse_kinematics, py::arg("pose"), py::arg("profile"));
+  m.def("home_pose", &stewart::python::home_pose, py::arg("profile"));
   py::list controllers, estimators;
   for (const auto& c : stewart::control::kControllerTable) controllers.append(c.name);
   for (const auto& e : stewart::estimation::kEstimatorTable) estimators.append(e.name);

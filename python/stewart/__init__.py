@@ -19,7 +19,8 @@ from . import _stewart
 
 PathLike = Union[str, "os.PathLike[str]"]
 
-__all__ = ["connect", "Platform", "NackError", "LinkError", "read_recording", "CONTROLLERS", "ESTIMATORS", "AXES"]
+__all__ = ["connect", "Platform", "NackError", "LinkError", "read_recording", "inverse_kinematics", "home_pose",
+           "CONTROLLERS", "ESTIMATORS", "AXES"]
 
 CONTROLLERS = tuple(_stewart.CONTROLLERS)
 ESTIMATORS = tuple(_stewart.ESTIMATORS)
@@ -162,6 +163,48 @@ class Platform:
     def received(self) -> int:
         return self._p.received
 
+    def next_frame(self, timeout_s: float = 1.0) -> Optional[Dict[str, Any]]:
+        """The first telemetry frame after the one this last returned (the newest, if
+        several came), waiting up to timeout_s; None if none came. A dict: "time_ms" (the
+        platform's clock: what an offboard setpoint answers), "seq", "host_s" (when this
+        program had it, time.monotonic's clock), "mode", "scenario", "faults", "estimate" and
+        "reference" (12), "legs_m", "duty", "force_n" (6), and the offboard round trip the
+        platform reports: "offboard_frame_ms" (of the setpoint last applied), "offboard_arrival_ms"
+        (from that frame until the setpoint arrived) and "offboard_latency_ms" (until the fast
+        loop took it)."""
+        return self._p.next_frame(float(timeout_s))
+
+    def frames_as_they_come(self, timeout_s: float = 1.0) -> Iterable[Dict[str, Any]]:
+        """next_frame() in a loop: every frame as it comes, until one fails to come within
+        timeout_s."""
+        while True:
+            f = self.next_frame(timeout_s)
+            if f is None:
+                return
+            yield f
+
+    # -- offboard control -----------------------------------------------------------------
+    def offboard_legs(self, frame_ms: int, legs_m: Sequence[float], leg_rate: Optional[Sequence[float]] = None,
+                      duty_ff: Optional[Sequence[float]] = None) -> None:
+        """Commands the legs from this program (offboard control, docs/python.md): targets
+        (m), their rates (m/s) and a duty feed-forward (-1..1), answering the frame whose
+        time_ms is frame_ms. Sent without waiting for the answer; a refusal of an earlier
+        setpoint raises NackError here (and this one is not sent)."""
+        self._offboard("legs", frame_ms, legs_m, leg_rate, duty_ff)
+
+    def offboard_pose(self, frame_ms: int, pose: Sequence[float], rate: Optional[Sequence[float]] = None,
+                      force_n: Optional[Sequence[float]] = None) -> None:
+        """Commands a pose (m, rad), its rate and the legs' force feed-forward (N) from this
+        program, as offboard_legs does the legs."""
+        self._offboard("pose", frame_ms, pose, rate, force_n)
+
+    def _offboard(self, kind: str, frame_ms: int, a: Any, b: Any, c: Any) -> None:
+        zeros = [0.0] * 6
+        refused = self._p.offboard(kind, int(frame_ms), a, zeros if b is None else b, zeros if c is None else c)
+        if refused is not None:
+            raise NackError(f"{refused['command']} (frame {refused['frame_ms']})", refused["reason"],
+                            refused["meaning"])
+
     def record(self, path: PathLike) -> None:
         """Records the link (both directions) to an MCAP file until stop_recording()."""
         self._p.record(os.fspath(path))
@@ -169,6 +212,17 @@ class Platform:
     def stop_recording(self) -> int:
         """Closes the recording; the number of messages in it."""
         return self._p.stop_recording()
+
+
+def inverse_kinematics(pose: Sequence[float], profile: str = "default") -> "Any":
+    """The legs' lengths (m) at `pose` on a profile's geometry: the firmware's own inverse
+    kinematics, for a host controller in joint space."""
+    return _stewart.inverse_kinematics([float(v) for v in pose], profile)
+
+
+def home_pose(profile: str = "default") -> "Any":
+    """The home pose (m, rad) of a profile's geometry: where a platform boots."""
+    return _stewart.home_pose(profile)
 
 
 def read_recording(path: PathLike) -> Dict[str, Any]:

@@ -197,6 +197,13 @@ void LinkSession::handle(const std::uint8_t* p, std::size_t n, std::int64_t now_
   }
 }
 
+const protocol::Reply* LinkSession::answer(std::uint16_t seq) const {
+  for (auto it = pending_.rbegin(); it != pending_.rend(); ++it) {
+    if (it->seq == seq) return it->answered ? &it->reply : nullptr;
+  }
+  return nullptr;
+}
+
 LinkSession::Pending* LinkSession::find(std::uint16_t seq) {
   for (auto it = pending_.rbegin(); it != pending_.rend(); ++it) {
     if (it->seq == seq) return &*it;

@@ -88,6 +88,10 @@ class LinkSession {
     return true;
   }
 
+  // The answer to command `seq` among the last commands sent: nullptr while none came (or it
+  // is no longer kept). For a caller that sends without waiting (offboard control's setpoints).
+  const protocol::Reply* answer(std::uint16_t seq) const;
+
   bool have_telemetry() const { return health_.telemetry > 0; }
   const protocol::Telemetry& telemetry() const { return telemetry_; }
   // The last timing message (once a second: tick lateness and slow-step histograms).

@@ -59,6 +59,7 @@ const char* mode_name(std::uint8_t mode) {
 }
 
 const char* scenario_name(std::uint8_t scenario) {
+  if (scenario == static_cast<std::uint8_t>(protocol::ScenarioId::offboard)) return "offboard";
   control::Scenario s;
   return runtime::scenario_from_id(scenario, s) ? control::to_string(s) : "unknown";
 }
@@ -114,6 +115,8 @@ nlohmann::ordered_json telemetry_json(const protocol::Telemetry& t) {
                       {"result", legs},
                       {"retracted", array_of(t.cal_retracted)},
                       {"extended", array_of(t.cal_extended)}};
+  j["offboard"] = {
+      {"frame_ms", t.offboard_frame_ms}, {"arrival_ms", t.offboard_arrival_ms}, {"latency_ms", t.offboard_latency_ms}};
   return j;
 }
 
@@ -130,6 +133,18 @@ nlohmann::ordered_json command_json(const protocol::Command& c) {
       j["pose"] = floats(c.pose, 6);
       j["rate"] = floats(c.rate, 6);
       j["accel"] = floats(c.accel, 6);
+      break;
+    case MsgType::offboard_legs:
+      j["frame_ms"] = c.frame_ms;
+      j["legs_m"] = floats(c.legs_m, 6);
+      j["leg_rate"] = floats(c.leg_rate, 6);
+      j["duty_ff"] = floats(c.duty_ff, 6);
+      break;
+    case MsgType::offboard_pose:
+      j["frame_ms"] = c.frame_ms;
+      j["pose"] = floats(c.pose, 6);
+      j["rate"] = floats(c.rate, 6);
+      j["force_n"] = floats(c.force_n, 6);
       break;
     case MsgType::run_scenario: j["scenario"] = scenario_name(c.scenario); break;
     case MsgType::select_controller: j["controller"] = controller_name(c.controller); break;

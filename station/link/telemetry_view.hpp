@@ -31,16 +31,28 @@ struct TelemetryViewField {
   const char* description;  // nullptr: the name says it
 };
 inline constexpr TelemetryViewField kTelemetryView[] = {
-    {"seq", "integer", nullptr, nullptr},           {"time_ms", "integer", nullptr, "firmware time since boot"},
-    {"mode", "string", nullptr, nullptr},           {"controller", "string", nullptr, nullptr},
-    {"estimator", "string", nullptr, nullptr},      {"scenario", "string", nullptr, nullptr},
-    {"faults", "array", "string", nullptr},         {"pose", "array", "number", nullptr},
-    {"pose_rate", "array", "number", nullptr},      {"reference", "array", "number", nullptr},
-    {"reference_rate", "array", "number", nullptr}, {"legs_m", "array", "number", nullptr},
-    {"duty_q15", "array", "integer", nullptr},      {"force_n", "array", "number", nullptr},
-    {"counters", "object", nullptr, nullptr},       {"fast_ns", "object", nullptr, nullptr},
-    {"slow_ns", "object", nullptr, nullptr},        {"link", "object", nullptr, nullptr},
-    {"params", "object", nullptr, nullptr},         {"calibration", "object", nullptr, nullptr},
+    {"seq", "integer", nullptr, nullptr},
+    {"time_ms", "integer", nullptr, "firmware time since boot"},
+    {"mode", "string", nullptr, nullptr},
+    {"controller", "string", nullptr, nullptr},
+    {"estimator", "string", nullptr, nullptr},
+    {"scenario", "string", nullptr, nullptr},
+    {"faults", "array", "string", nullptr},
+    {"pose", "array", "number", nullptr},
+    {"pose_rate", "array", "number", nullptr},
+    {"reference", "array", "number", nullptr},
+    {"reference_rate", "array", "number", nullptr},
+    {"legs_m", "array", "number", nullptr},
+    {"duty_q15", "array", "integer", nullptr},
+    {"force_n", "array", "number", nullptr},
+    {"counters", "object", nullptr, nullptr},
+    {"fast_ns", "object", nullptr, nullptr},
+    {"slow_ns", "object", nullptr, nullptr},
+    {"link", "object", nullptr, nullptr},
+    {"params", "object", nullptr, nullptr},
+    {"calibration", "object", nullptr, nullptr},
+    {"offboard", "object", nullptr,
+     "the offboard setpoint last applied: its frame_ms, arrival_ms and round trip latency_ms"},
 };
 // The timing message: each histogram with its bucket bounds, p50/p99 (the bound of the
 // bucket that holds them) and the maximum, in microseconds.

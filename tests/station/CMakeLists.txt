@@ -58,6 +58,12 @@ if(TARGET stewart_sim)
                    ${PROJECT_SOURCE_DIR}/tools/node/mcap_check.mjs)
   set_tests_properties(${STEWART_TEST_PREFIX}.stewartctl_e2e PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "all passed")
 
+  # The C++ offboard controller on the twin (about 8 s of real time).
+  add_test(NAME ${STEWART_TEST_PREFIX}.offboard_pd_e2e
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/offboard_pd_e2e.py $<TARGET_FILE:offboard_pd>
+                   $<TARGET_FILE:stewart_sim>)
+  set_tests_properties(${STEWART_TEST_PREFIX}.offboard_pd_e2e PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "all passed")
+
   # The page in Debian's Chromium against `stewartctl serve --twin` (about 90 s of real
   # time), screenshots in build/<preset>/hmi. Not under the sanitizers: the page and the
   # browser are what is tested, and the sanitized build runs the same server through hmi_tests.
