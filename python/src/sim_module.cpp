@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "link/goto_command.hpp"
 #include "model/geometry.hpp"
 #include "params/profile.hpp"
 #include "protocol/link_messages.hpp"
@@ -91,14 +92,11 @@ class Sim {
   }
   std::uint16_t go_to(const std::vector<double>& pose, double duration_s) {
     if (pose.size() != 6) throw py::value_error("goto wants a pose of 6");
-    if (!(duration_s > 0.0) || duration_s > 600.0) throw py::value_error("goto wants 0 < duration_s <= 600");
-    protocol::Command g = protocol::make_command(MsgType::goto_pose);
-    for (int i = 0; i < 6; ++i) {
-      const double v = pose[static_cast<std::size_t>(i)];
-      if (!std::isfinite(v)) throw py::value_error("goto: a pose that is not finite");
-      g.pose[i] = static_cast<float>(v);
-    }
-    g.duration_ms = static_cast<std::uint32_t>(std::llround(duration_s * 1000.0));
+    double q[6];
+    for (int i = 0; i < 6; ++i) q[i] = pose[static_cast<std::size_t>(i)];
+    protocol::Command g{};
+    const char* why = nullptr;
+    if (!station::make_goto(q, duration_s, g, why)) throw py::value_error(why);
     return session_->send(g);
   }
   // A streamed point (the reference's pose, rate and acceleration at t_ms since the stream's

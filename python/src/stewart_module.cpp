@@ -27,6 +27,7 @@
 #include "control/reference.hpp"
 #include "estimation/estimator_table.hpp"
 #include "link/arrival.hpp"
+#include "link/goto_command.hpp"
 #include "link/param_client.hpp"
 #include "link/platform_link.hpp"
 #include "link/telemetry_view.hpp"
@@ -225,13 +226,11 @@ class Platform {
   }
   py::dict go_to(const std::vector<double>& pose, double duration_s) {
     if (pose.size() != 6) throw py::value_error("goto wants a pose of 6: x y z (m), roll pitch yaw (rad)");
-    if (!(duration_s > 0.0) || duration_s > 600.0) throw py::value_error("goto wants 0 < duration_s <= 600");
-    protocol::Command g = protocol::make_command(MsgType::goto_pose);
-    for (int i = 0; i < 6; ++i) {
-      if (!std::isfinite(pose[static_cast<std::size_t>(i)])) throw py::value_error("goto: a pose that is not finite");
-      g.pose[i] = static_cast<float>(pose[static_cast<std::size_t>(i)]);
-    }
-    g.duration_ms = static_cast<std::uint32_t>(std::llround(duration_s * 1000.0));
+    double q[6];
+    for (int i = 0; i < 6; ++i) q[i] = pose[static_cast<std::size_t>(i)];
+    protocol::Command g{};
+    const char* why = nullptr;
+    if (!station::make_goto(q, duration_s, g, why)) throw py::value_error(why);
     return request("goto", g);
   }
   // Waits (Python's lock released) until the goto to `pose` stands still within its
@@ -321,13 +320,18 @@ class Platform {
   }
 
   // The latest frame as the status JSON stewartctl prints (stewartctl status --json).
+  // Every reader takes the session's lock with Python's released: a command another thread
+  // is waiting on holds it up to its timeout, and must not hold that thread's Python too.
   py::object status() {
     nlohmann::ordered_json j;
+    bool have = false;
     {
+      py::gil_scoped_release unlocked;
       std::lock_guard<std::mutex> lock(m_);
-      if (frames_ == 0) return py::none();
-      j = station::telemetry_json(latest_);
+      have = frames_ > 0;
+      if (have) j = station::telemetry_json(latest_);
     }
+    if (!have) return py::none();
     return json_to_python(j);
   }
   // The last `n` frames kept (all with n = 0), oldest first, as columns; and how many frames
@@ -337,6 +341,7 @@ class Platform {
     std::uint64_t total = 0;
     std::uint32_t lost = 0;
     {
+      py::gil_scoped_release unlocked;
       std::lock_guard<std::mutex> lock(m_);
       const std::size_t have = count_;
       const std::size_t take = n == 0 || n > have ? have : n;
@@ -351,6 +356,7 @@ class Platform {
     return d;
   }
   std::uint64_t received() {
+    py::gil_scoped_release unlocked;
     std::lock_guard<std::mutex> lock(m_);
     return frames_;
   }

@@ -9,6 +9,7 @@
 
 #include "control/reference.hpp"
 #include "link/arrival.hpp"
+#include "link/goto_command.hpp"
 #include "link/stream_feeder.hpp"
 #include "link/telemetry_view.hpp"
 #include "model/types.hpp"
@@ -48,14 +49,12 @@ int verb_arm(const Options& o, bool detach) {
 
 int verb_goto(const Options& o, const std::vector<double>& pose_in, double time_s, bool radians) {
   if (pose_in.size() != 6) throw UsageError{"goto wants X Y Z ROLL PITCH YAW"};
-  if (!(time_s > 0.0) || time_s > 600.0) throw UsageError{"--time wants 0 < S <= 600 seconds"};
-  protocol::Command g = protocol::make_command(MsgType::goto_pose);
-  for (int i = 0; i < 6; ++i) {
-    const double v = i < 3 ? pose_in[i] : (radians ? pose_in[i] : pose_in[i] * model::kDegToRad);
-    if (!std::isfinite(v)) throw UsageError{"goto: not a finite number"};
-    g.pose[i] = static_cast<float>(v);
-  }
-  g.duration_ms = static_cast<std::uint32_t>(std::llround(time_s * 1000.0));
+  if (!(time_s > 0.0) || time_s > station::kGotoMaxDuration_s) throw UsageError{"--time wants 0 < S <= 600 seconds"};
+  double pose[6];
+  for (int i = 0; i < 6; ++i) pose[i] = i < 3 ? pose_in[i] : (radians ? pose_in[i] : pose_in[i] * model::kDegToRad);
+  protocol::Command g{};
+  const char* why = nullptr;
+  if (!station::make_goto(pose, time_s, g, why)) throw UsageError{why};
   Connection c(o);
   int rc = c.open();
   if (rc < 0) rc = c.attach();
