@@ -30,6 +30,7 @@
 #include "link/goto_command.hpp"
 #include "link/param_client.hpp"
 #include "link/platform_link.hpp"
+#include "link/stream_feeder.hpp"
 #include "link/telemetry_view.hpp"
 #include "model/geometry.hpp"
 #include "model/kinematics.hpp"
@@ -38,6 +39,7 @@
 #include "record/link_recorder.hpp"
 #include "record/recorded_telemetry.hpp"
 #include "runtime/scenario_ids.hpp"
+#include "trajectory/trajectory.hpp"
 
 namespace py = pybind11;
 
@@ -275,6 +277,12 @@ class Platform {
     r.scenario = static_cast<std::uint8_t>(runtime::scenario_id(s));
     return request("run", r);
   }
+  // IDLE -> CALIBRATE: find every pot's ends; `save` keeps what a passed calibration finds.
+  py::dict calibrate(bool save) {
+    protocol::Command c = protocol::make_command(MsgType::calibrate);
+    c.calibrate_flags = save ? protocol::kCalibrateSave : 0U;
+    return request("calibrate", c);
+  }
   py::dict select_controller(const std::string& name) {
     control::ControllerId id;
     if (!control::parse_controller(name.c_str(), id)) throw py::value_error("unknown controller '" + name + "'");
@@ -289,6 +297,58 @@ class Platform {
     c.estimator = static_cast<std::uint8_t>(id);
     return request("select_estimator", c);
   }
+  // Streams a trajectory given as rows (t, x, y, z, roll, pitch, yaw: s, m, rad) as
+  // stewartctl stream streams a file: the same smoothing spline (trajectory.hpp) for its
+  // rates and accelerations, the same feeder (stream_feeder.hpp), waiting with Python's lock
+  // released until the firmware's time has passed its end. {"result": "done" | "stopped" |
+  // "failed", "points", "queue_full_retries", "failure"}.
+  py::dict stream(const py::array_t<double, py::array::c_style | py::array::forcecast>& rows, double smoothing) {
+    if (rows.ndim() != 2 || rows.shape(1) != 7) throw py::value_error("stream wants rows of 7: t x y z roll pitch yaw");
+    std::string csv = "t,x,y,z,roll,pitch,yaw\n";
+    char cell[40];
+    for (py::ssize_t k = 0; k < rows.shape(0); ++k) {
+      for (py::ssize_t i = 0; i < 7; ++i) {
+        const double v = rows.at(k, i);
+        if (!std::isfinite(v)) throw py::value_error("stream: a value that is not finite (row " + std::to_string(k) + ")");
+        std::snprintf(cell, sizeof cell, "%.17g%c", v, i == 6 ? '\n' : ',');
+        csv += cell;
+      }
+    }
+    scenarios::Trajectory traj;
+    scenarios::TrajectoryError err;
+    if (!traj.parse(csv, smoothing, err)) {
+      throw py::value_error("stream: " + (err.line > 1 ? "row " + std::to_string(err.line - 2) + ": " : "") + err.message);
+    }
+    station::StreamFeeder feeder(traj);
+    station::StreamFeeder::State state = station::StreamFeeder::State::feeding;
+    {
+      py::gil_scoped_release unlocked;
+      // An arm just sent shows in telemetry a slow step later: RUN is waited for first.
+      const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms_);
+      while (std::chrono::steady_clock::now() < end) {
+        {
+          std::lock_guard<std::mutex> lock(m_);
+          if (std::strcmp(station::mode_name(latest_.mode), "run") == 0) break;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      }
+      while (state == station::StreamFeeder::State::feeding) {
+        {
+          std::lock_guard<std::mutex> lock(m_);
+          state = feeder.step(link_.session(), timeout_ms_);
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(feeder.sent() == 0 ? 0 : 5));
+      }
+    }
+    static const char* const kStates[] = {"feeding", "done", "stopped", "failed"};
+    py::dict d;
+    d["result"] = kStates[static_cast<int>(state)];
+    d["points"] = feeder.sent();
+    d["queue_full_retries"] = feeder.retries();
+    d["failure"] = feeder.failure();
+    return d;
+  }
+
   // The platform's parameter table, read once and kept (names, ids, ranges, modes).
   py::list params() {
     load_params();
@@ -583,6 +643,8 @@ PYBIND11_MODULE(_stewart, m) {
       .def("goto", &Platform::go_to)
       .def("wait_arrived", &Platform::wait_arrived)
       .def("run", &Platform::run)
+      .def("stream", &Platform::stream)
+      .def("calibrate", &Platform::calibrate)
       .def("select_controller", &Platform::select_controller)
       .def("select_estimator", &Platform::select_estimator)
       .def("params", &Platform::params)

@@ -128,6 +128,46 @@ class Platform:
         """A built-in scenario: hold, step, sine or sine-paper."""
         return _checked(self._p.run(scenario))
 
+    def stream(self, t: Sequence[float], poses: Any, smoothing: float = 0.0) -> Dict[str, Any]:
+        """Streams a trajectory given as arrays, as stewartctl stream streams a file: times
+        `t` (s, increasing, at least 4) and `poses` (n x 6: m, rad), its rates and
+        accelerations from the same smoothing spline (`smoothing` 0 interpolates). Arms
+        first if IDLE; returns once the platform's time has passed the end. A refused point
+        raises NackError; a platform that left RUN on the way returns "stopped"."""
+        import numpy as np
+        t = np.asarray(t, dtype=float).reshape(-1)
+        poses = np.asarray(poses, dtype=float)
+        if poses.shape != (t.size, 6):
+            raise ValueError(f"stream wants poses of shape ({t.size}, 6), got {poses.shape}")
+        s = self.status()
+        if s is not None and s["mode"] == "idle":
+            self.arm()
+        r = self._p.stream(np.column_stack([t, poses]), float(smoothing))
+        if r["result"] == "failed":  # "the point at 1.250 s: nack: too_fast (its meaning)", or no answer
+            import re
+            m = re.match(r"(the point at [0-9.]+ s): nack: (\w+) \((.*)\)$", r["failure"])
+            if m:
+                raise NackError(f"stream, {m.group(1)}", m.group(2), m.group(3))
+            raise LinkError(f"stream: {r['failure']}")
+        return r
+
+    def calibrate(self, save: bool = True, timeout_s: float = 180.0) -> Dict[str, Any]:
+        """Finds every pot's ends (IDLE only), as stewartctl calibrate does, and waits until
+        the routine has ended: telemetry's "calibration" (phase "passed", "failed" or
+        "aborted", with each leg's result and codes). `save` keeps what a pass finds."""
+        import time
+        _checked(self._p.calibrate(bool(save)))
+        end = time.monotonic() + timeout_s
+        started = False
+        while time.monotonic() < end:
+            s = self.status()
+            phase = s["calibration"]["phase"] if s else "none"
+            started = started or (s is not None and s["mode"] == "calibrate")
+            if started and s["mode"] != "calibrate" and phase in ("passed", "failed", "aborted"):
+                return s["calibration"]
+            time.sleep(0.05)
+        raise LinkError(f"calibrate: not ended within {timeout_s} s")
+
     def select_controller(self, name: str) -> Dict[str, Any]:
         """IDLE only; `CONTROLLERS` are the firmware's."""
         return _checked(self._p.select_controller(name))

@@ -192,3 +192,47 @@ def test_the_docs_show_the_example_as_it_is():
     example = open(os.path.join(root, "python", "examples", "goto_on_the_twin.py")).read()
     missing = [l for l in block.splitlines() if l.strip() and l.strip() not in example]
     assert not missing, f"docs/python.md shows lines the example does not have: {missing}"
+
+
+def test_a_trajectory_given_as_arrays_is_streamed_as_a_file_would_be(platform):
+    platform.disarm()  # whatever the tests before left
+    wait_mode(platform, "idle")
+    home = platform.frames(1)["estimate"][-1, :6]
+    t = np.linspace(0.0, 2.0, 41)
+    poses = np.tile(home, (t.size, 1))
+    poses[:, 2] += 0.004 * np.sin(np.pi * t / 2.0) ** 2  # up 4 mm and back, at rest at both ends
+    r = platform.stream(t, poses)
+    assert r["result"] == "done" and r["points"] >= 40, r
+    f = platform.frames(300)
+    assert f["reference"][:, 2].max() > home[2] + 0.0035  # the reference went up
+    assert abs(f["estimate"][-1, 2] - home[2]) < 0.001
+    # Refusals: bad shapes and values change nothing; a trajectory out of reach is refused
+    # by the firmware, in its words.
+    with pytest.raises(ValueError):
+        platform.stream(t, poses[:, :5])
+    bad = poses.copy()
+    bad[3, 0] = math.nan
+    with pytest.raises(ValueError):
+        platform.stream(t, bad)
+    far = poses.copy()
+    far[:, 2] += 0.3
+    with pytest.raises(stewart.NackError) as e:
+        platform.stream(t, far)
+    assert e.value.reason in ("leg_out_of_range", "too_fast")
+    platform.disarm()
+
+
+def test_calibrate_finds_the_pots_ends_and_refuses_out_of_idle(platform):
+    platform.disarm()
+    wait_mode(platform, "idle")
+    platform.arm()
+    with pytest.raises(stewart.NackError) as e:
+        platform.calibrate()
+    assert e.value.reason == "wrong_mode"
+    platform.disarm()
+    wait_mode(platform, "idle")
+    cal = platform.calibrate(save=False)
+    assert cal["phase"] == "passed", cal
+    assert all(r == "ok" for r in cal["result"]), cal
+    assert all(lo < hi for lo, hi in zip(cal["retracted"], cal["extended"]))
+    wait_mode(platform, "idle", timeout_s=30.0)
