@@ -309,7 +309,8 @@ class Platform {
     for (py::ssize_t k = 0; k < rows.shape(0); ++k) {
       for (py::ssize_t i = 0; i < 7; ++i) {
         const double v = rows.at(k, i);
-        if (!std::isfinite(v)) throw py::value_error("stream: a value that is not finite (row " + std::to_string(k) + ")");
+        if (!std::isfinite(v))
+          throw py::value_error("stream: a value that is not finite (row " + std::to_string(k) + ")");
         std::snprintf(cell, sizeof cell, "%.17g%c", v, i == 6 ? '\n' : ',');
         csv += cell;
       }
@@ -317,7 +318,8 @@ class Platform {
     scenarios::Trajectory traj;
     scenarios::TrajectoryError err;
     if (!traj.parse(csv, smoothing, err)) {
-      throw py::value_error("stream: " + (err.line > 1 ? "row " + std::to_string(err.line - 2) + ": " : "") + err.message);
+      throw py::value_error("stream: " + (err.line > 1 ? "row " + std::to_string(err.line - 2) + ": " : "") +
+                            err.message);
     }
     station::StreamFeeder feeder(traj);
     station::StreamFeeder::State state = station::StreamFeeder::State::feeding;
