@@ -143,13 +143,6 @@ def draw_target(rng: np.random.Generator) -> Tuple[np.ndarray, np.ndarray, np.nd
     return amp, omega, phase
 
 
-def target_at(amp: np.ndarray, omega: np.ndarray, phase: np.ndarray, home: np.ndarray, t_s: float
-              ) -> Tuple[np.ndarray, np.ndarray]:
-    """The target's pose and rate at t_s (the same sums as track_task.hpp)."""
-    arg = omega * t_s + phase
-    return home + np.sum(amp * (np.sin(arg) - np.sin(phase)), axis=0), np.sum(amp * omega * np.cos(arg), axis=0)
-
-
 class TrackEnv(_EnvBase):
     metadata: Dict[str, Any] = {"render_modes": [], "render_fps": int(1.0 / DT_S)}
 
