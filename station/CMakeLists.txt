@@ -34,11 +34,17 @@ add_library(stewart_record STATIC record/mcap_writer.cpp record/mcap_reader.cpp 
 target_include_directories(stewart_record PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stewart_record PUBLIC stewart_firmware stewart_station PRIVATE stewart_warnings)
 
+# One platform, many programs: who is in control, and the shared session serve offers this
+# machine's programs (shared/).
+add_library(stewart_shared STATIC shared/control_arbiter.cpp shared/shared_link.cpp)
+target_include_directories(stewart_shared PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(stewart_shared PUBLIC stewart_station PRIVATE stewart_warnings)
+
 # stewartctl serve: the browser HMI (its page in hmi/web, its libraries from npm there).
-add_library(stewart_hmi STATIC hmi/hmi_server.cpp hmi/hmi_requests.cpp hmi/hmi_tables.cpp hmi/control_arbiter.cpp
+add_library(stewart_hmi STATIC hmi/hmi_server.cpp hmi/hmi_requests.cpp hmi/hmi_tables.cpp
             hmi/recordings.cpp hmi/hmi_bridge.cpp)
 target_include_directories(stewart_hmi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(stewart_hmi PUBLIC stewart_station stewart_record stewart_trajectory Boost::headers Threads::Threads
+target_link_libraries(stewart_hmi PUBLIC stewart_shared stewart_station stewart_record stewart_trajectory Boost::headers Threads::Threads
                       PRIVATE stewart_warnings)
 target_compile_definitions(stewart_hmi PUBLIC STEWART_HMI_WEB_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/hmi/web")
 

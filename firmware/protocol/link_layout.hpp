@@ -50,6 +50,9 @@
 #define STEWART_BODY_PARAM_RESET(F) F(param_id, "or 0xFFFF for every parameter")
 #define STEWART_BODY_CALIBRATE(F) \
   F(calibrate_flags, "bit 0: save what a passed calibration finds; the other bits must be 0, else nack bad_argument")
+#define STEWART_BODY_TAKE_CONTROL(F) \
+  F(take_over,                       \
+    "1: from the program that has it (the operator confirmed); 0: only if no program has it; else bad_argument")
 #define STEWART_BODY_PROVISION_KEY(F) \
   F(key_id, "")                       \
   F(key, "the signing key")           \
@@ -158,6 +161,11 @@
   X(heartbeat, 0x15, STEWART_BODY_NONE,                                                                                \
     "the host is there; while running or calibrating, none for link_loss_timeout_ms stops the platform (below)")       \
   X(calibrate, 0x16, STEWART_BODY_CALIBRATE, "IDLE -> CALIBRATE: find every pot's end codes (below)")                  \
+  X(take_control, 0x30, STEWART_BODY_TAKE_CONTROL,                                                                     \
+    "be the program in control of a shared session (stewartctl serve, below): nack not_in_control when another has "   \
+    "it and take_over is 0. A platform's own link has one program, always in control: it acks")                        \
+  X(release_control, 0x31, STEWART_BODY_NONE,                                                                          \
+    "no longer be the program in control of a shared session (nack not_in_control when it was not); a platform acks")  \
   X(provision_key, 0x20, STEWART_BODY_PROVISION_KEY,                                                                   \
     "unsigned; taken only on a local line (the Zynq's serial link; the twin when it listens on loopback) while the "   \
     "platform has no key, answered once the key is stored; nack key_present when it has one, nack not_local on a "     \
@@ -213,4 +221,6 @@
     "the controller is still designing its gains from new parameters (a few steps), or could not: set others")       \
   X(late, 33, "an offboard setpoint for a frame older than offboard_max_age_ms, or from the platform's future")      \
   X(too_strong, 34, "a duty feed-forward outside -1..1, or a force beyond the actuator's")                           \
+  X(not_in_control, 35,                                                                                              \
+    "another program (or an HMI tab) has control of the shared session: take_control with take_over takes it")       \
   X(pending, 0xFF, "pending")

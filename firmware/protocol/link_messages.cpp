@@ -17,8 +17,20 @@ void header(ByteWriter& w, MsgType t, std::uint16_t seq) noexcept {
 
 bool is_command(MsgType t) noexcept {
   return (t >= MsgType::arm && t <= MsgType::offboard_pose) || (t >= MsgType::param_list && t <= MsgType::calibrate) ||
-         t == MsgType::provision_key;
+         t == MsgType::provision_key || t == MsgType::take_control || t == MsgType::release_control;
 }
+
+}  // namespace
+
+NackReason nack_for(LinkDecode d) noexcept {
+  switch (d) {
+    case LinkDecode::unknown_type: return NackReason::unknown_type;
+    case LinkDecode::bad_version: return NackReason::bad_version;
+    default: return NackReason::bad_length;
+  }
+}
+
+namespace {
 
 bool is_reply(MsgType t) noexcept { return t == MsgType::ack || t == MsgType::nack; }
 
@@ -108,6 +120,7 @@ std::size_t encode_command(const Command& c, std::uint8_t* out, std::size_t size
     case MsgType::select_controller: w.u8(c.controller); break;
     case MsgType::select_estimator: w.u8(c.estimator); break;
     case MsgType::calibrate: w.u8(c.calibrate_flags); break;
+    case MsgType::take_control: w.u8(c.take_over); break;
     case MsgType::provision_key:
       w.u8(c.key_id);
       w.bytes(c.key, sizeof c.key);
@@ -262,6 +275,7 @@ LinkDecode decode_command(const std::uint8_t* p, std::size_t n, Command& out) no
     case MsgType::select_controller: c.controller = r.u8(); break;
     case MsgType::select_estimator: c.estimator = r.u8(); break;
     case MsgType::calibrate: c.calibrate_flags = r.u8(); break;
+    case MsgType::take_control: c.take_over = r.u8(); break;
     case MsgType::provision_key:
       c.key_id = r.u8();
       r.bytes(c.key, sizeof c.key);

@@ -88,6 +88,8 @@ struct Command {
   std::uint8_t param_count;
   // calibrate: kCalibrateSave, or 0 to apply a passed calibration without saving it.
   std::uint8_t calibrate_flags;
+  // take_control: 1 to take control from the program that has it.
+  std::uint8_t take_over;
   // provision_key: the key's id, its 32 bytes, and a random salt of the provisioner's
   // (every boot session derives from it: signed_command.hpp).
   std::uint8_t key_id;
@@ -292,6 +294,9 @@ std::size_t encode_telemetry(const Telemetry& t, std::uint8_t* out, std::size_t 
 std::size_t encode_param_page(const ParamPage& p, std::uint8_t* out, std::size_t size) noexcept;
 std::size_t encode_param_value(const ParamValue& v, std::uint8_t* out, std::size_t size) noexcept;
 std::size_t encode_timing(const Timing& t, std::uint8_t* out, std::size_t size) noexcept;
+
+// The nack a command that does not decode gets: bad_length, unknown_type or bad_version.
+NackReason nack_for(LinkDecode d) noexcept;
 
 // The type and version checks, then the exact length; `out` is written only on ok. A
 // payload whose type is not a command (or reply, telemetry) is unknown_type to that

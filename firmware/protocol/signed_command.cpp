@@ -3,6 +3,19 @@
 #include "protocol/bytes.hpp"
 
 namespace stewart::protocol {
+
+LinkDecode decode_link_command(const std::uint8_t* p, std::size_t n, Command& out, bool& is_signed) noexcept {
+  is_signed = n >= kSignatureSize && decode_command(p, n - kSignatureSize, out) == LinkDecode::ok;
+  if (is_signed) return LinkDecode::ok;
+  const LinkDecode d = decode_command(p, n, out);
+  if (d != LinkDecode::ok) {
+    out = Command{};
+    out.type = n >= 1 ? static_cast<MsgType>(p[0]) : MsgType::arm;
+    out.seq = static_cast<std::uint16_t>(n >= 4 ? (p[2] | (p[3] << 8)) : 0);
+  }
+  return d;
+}
+
 namespace {
 
 // Offsets in the trailer.

@@ -34,6 +34,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "protocol/link_messages.hpp"
 #include "protocol/sha256.hpp"
 
 namespace stewart::protocol {
@@ -51,6 +52,12 @@ inline constexpr std::uint64_t kStaleWindow = 60000U * kStampPerMs;  // 60 s, as
 // range or the stamp has more than 48 bits.
 std::size_t sign_payload(std::uint8_t* buf, std::size_t n, std::size_t size, const HmacSha256& key, std::uint8_t key_id,
                          std::uint8_t sender, std::uint32_t session, std::uint64_t stamp) noexcept;
+
+// A command as the link carries it, signed or not: a signed one is a well-formed command
+// followed by the trailer, and the two lengths of one type never coincide, so the length
+// alone tells which it is (`is_signed`). A payload that is neither leaves in `out` what can be
+// read of it (type and seq, for the nack) and returns why (nack_for names the reason).
+LinkDecode decode_link_command(const std::uint8_t* p, std::size_t n, Command& out, bool& is_signed) noexcept;
 
 // The session of boot `boot` of a key provisioned with `salt` (above).
 std::uint32_t derive_session(const HmacSha256& key, std::uint64_t salt, std::uint32_t boot) noexcept;

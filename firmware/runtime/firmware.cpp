@@ -25,14 +25,6 @@ constexpr std::uint32_t fast_fault_bits(const fastloop::FastOutputs& o) noexcept
          (o.stale_setpoint ? fault_mask(kFaultStaleSetpoint) : 0U);
 }
 
-NackReason from_decode(protocol::LinkDecode d) noexcept {
-  switch (d) {
-    case protocol::LinkDecode::unknown_type: return NackReason::unknown_type;
-    case protocol::LinkDecode::bad_version: return NackReason::bad_version;
-    default: return NackReason::bad_length;
-  }
-}
-
 model::Vec6 to_vec6(const float (&v)[6]) noexcept {
   model::Vec6 out;
   for (int i = 0; i < 6; ++i) out(i) = static_cast<double>(v[i]);
@@ -558,19 +550,11 @@ void Firmware::reply(MsgType type, std::uint16_t seq, NackReason r) noexcept {
 
 void Firmware::handle_frame(const std::uint8_t* p, std::size_t n) noexcept {
   protocol::Command c{};
-  // A signed command is a well-formed command followed by the trailer; the two lengths of
-  // one type never coincide, so the length alone tells which it is.
-  const bool is_signed = n >= protocol::kSignatureSize &&
-                         protocol::decode_command(p, n - protocol::kSignatureSize, c) == protocol::LinkDecode::ok;
-  if (!is_signed) {
-    const protocol::LinkDecode d = protocol::decode_command(p, n, c);
-    if (d != protocol::LinkDecode::ok) {
-      // Answer what can be read of it.
-      c.type = n >= 1 ? static_cast<MsgType>(p[0]) : MsgType::arm;
-      c.seq = static_cast<std::uint16_t>(n >= 4 ? (p[2] | (p[3] << 8)) : 0);
-      reply(c, from_decode(d));
-      return;
-    }
+  bool is_signed = false;
+  const protocol::LinkDecode d = protocol::decode_link_command(p, n, c, is_signed);
+  if (d != protocol::LinkDecode::ok) {
+    reply(c, protocol::nack_for(d));  // what can be read of it
+    return;
   }
   // The key itself: not signed (there is nothing to sign it with yet), only on a local line.
   if (c.type == MsgType::provision_key) {
@@ -781,6 +765,10 @@ NackReason Firmware::execute_command(const protocol::Command& c) noexcept {
     case MsgType::param_set:
     case MsgType::param_save:
     case MsgType::param_reset: return execute_param_command(c);
+    // The board's own link has one program on it, which is always in control; a shared
+    // session (stewartctl serve) answers these itself.
+    case MsgType::take_control: return c.take_over <= 1U ? NackReason::none : NackReason::bad_argument;
+    case MsgType::release_control: return NackReason::none;
     default: return NackReason::unknown_type;
   }
 }

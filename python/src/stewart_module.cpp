@@ -160,7 +160,7 @@ py::object json_to_python(const nlohmann::ordered_json& j) {
 
 class Platform {
  public:
-  Platform(const std::string& udp, const std::string& serial, unsigned baud, bool twin,
+  Platform(const std::string& udp, const std::string& serial, const std::string& shared, unsigned baud, bool twin,
            const std::vector<std::string>& twin_args, const std::string& twin_program, const std::string& key_file,
            bool insecure, double timeout_s, std::size_t buffer)
       : timeout_ms_(static_cast<int>(timeout_s * 1000.0)), ring_(buffer > 0 ? buffer : 1) {
@@ -168,6 +168,7 @@ class Platform {
     station::LinkSpec spec;
     spec.udp = udp;
     spec.serial = serial;
+    spec.shared = shared;
     spec.baud = baud;
     spec.twin = twin;
     spec.twin_args = twin_args;
@@ -220,11 +221,17 @@ class Platform {
                                                              {"disarm", MsgType::disarm},
                                                              {"hold", MsgType::hold},
                                                              {"clear_faults", MsgType::clear_fault},
+                                                             {"release_control", MsgType::release_control},
                                                              {"heartbeat", MsgType::heartbeat}};
     for (const auto& v : kVerbs) {
       if (verb == v.first) return request(v.first, protocol::make_command(v.second));
     }
     throw py::value_error("no command '" + verb + "'");
+  }
+  py::dict take_control(bool take_over) {
+    protocol::Command c = protocol::make_command(MsgType::take_control);
+    c.take_over = take_over ? 1U : 0U;
+    return request("take_control", c);
   }
   py::dict go_to(const std::vector<double>& pose, double duration_s) {
     if (pose.size() != 6) throw py::value_error("goto wants a pose of 6: x y z (m), roll pitch yaw (rad)");
@@ -635,14 +642,16 @@ PYBIND11_MODULE(_stewart, m) {
   using stewart::python::Platform;
   m.doc() = "the station's link code for Python (stewart/__init__.py is the interface)";
   py::class_<Platform>(m, "Platform")
-      .def(py::init<const std::string&, const std::string&, unsigned, bool, const std::vector<std::string>&,
-                    const std::string&, const std::string&, bool, double, std::size_t>(),
-           py::arg("udp"), py::arg("serial"), py::arg("baud"), py::arg("twin"), py::arg("twin_args"),
+      .def(py::init<const std::string&, const std::string&, const std::string&, unsigned, bool,
+                    const std::vector<std::string>&, const std::string&, const std::string&, bool, double,
+                    std::size_t>(),
+           py::arg("udp"), py::arg("serial"), py::arg("shared"), py::arg("baud"), py::arg("twin"), py::arg("twin_args"),
            py::arg("twin_program"), py::arg("key_file"), py::arg("insecure"), py::arg("timeout_s"), py::arg("buffer"))
       .def("close", &Platform::close)
       .def_property_readonly("closed", &Platform::closed)
       .def("simple", &Platform::simple)
       .def("goto", &Platform::go_to)
+      .def("take_control", &Platform::take_control)
       .def("wait_arrived", &Platform::wait_arrived)
       .def("run", &Platform::run)
       .def("stream", &Platform::stream)

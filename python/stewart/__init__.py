@@ -58,15 +58,19 @@ def _stewart_sim():
     return os.path.normpath(built) if os.access(built, os.X_OK) else ""
 
 
-def connect(udp: Optional[str] = None, serial: Optional[str] = None, twin: bool = False, *, baud: int = ZYNQ_BAUD,
+def connect(udp: Optional[str] = None, serial: Optional[str] = None, twin: bool = False, *,
+            shared: Optional[str] = None, baud: int = ZYNQ_BAUD,
             twin_args: Iterable[str] = (), key_file: Optional[str] = None, insecure: bool = False,
             timeout_s: float = 2.0, buffer: int = 1000) -> "Platform":
     """A Platform over exactly one link: `udp` "HOST:PORT" (the myRIO, a twin), `serial` a
     device (the Zynq), or `twin=True` to start the real-time twin for this program (with
-    `twin_args`, more stewart_sim options). Commands are signed with `key_file` (default:
-    the operator's, as stewartctl's); a twin started without one gets a key for this session
-    only. `buffer` telemetry frames are kept (100 a second)."""
-    return Platform(_stewart.Platform(udp or "", serial or "", int(baud), bool(twin), [str(a) for a in twin_args],
+    `twin_args`, more stewart_sim options), or `shared` "HOST:PORT" to join the platform a
+    `stewartctl serve` on this machine shares (serve --share; "127.0.0.1:14660" by default)
+    with its HMI and other programs. Commands are signed with `key_file` (default: the
+    operator's, as stewartctl's); a twin started without one gets a key for this session
+    only; on a shared session serve signs them. `buffer` telemetry frames are kept (100 a
+    second)."""
+    return Platform(_stewart.Platform(udp or "", serial or "", shared or "", int(baud), bool(twin), [str(a) for a in twin_args],
                                       _stewart_sim() if twin else "", key_file or "", bool(insecure),
                                       float(timeout_s), int(buffer)))
 
@@ -106,7 +110,19 @@ class Platform:
         return _checked(self._p.simple("arm"))
 
     def disarm(self) -> Dict[str, Any]:
+        """Taken from any program on a shared session, in control or not."""
         return _checked(self._p.simple("disarm"))
+
+    def take_control(self, take_over: bool = False) -> Dict[str, Any]:
+        """On a shared session, be the program in control: refused (NackError
+        not_in_control) while another program or an HMI tab has it, unless `take_over`. A
+        program's first command that needs control takes it when no one has it. On a
+        platform's own link, acked: the one program there is always in control."""
+        return _checked(self._p.take_control(bool(take_over)))
+
+    def release_control(self) -> Dict[str, Any]:
+        """On a shared session, no longer in control (NackError not_in_control if it was not)."""
+        return _checked(self._p.simple("release_control"))
 
     def hold(self) -> Dict[str, Any]:
         return _checked(self._p.simple("hold"))

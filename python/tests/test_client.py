@@ -12,18 +12,9 @@ import numpy as np
 import pytest
 
 import stewart
+from waiting import wait_mode
 
 HOME_Z = 0.32  # about where the twin's platform boots (its home pose)
-
-
-def wait_mode(p, mode, timeout_s=20.0):
-    end = time.monotonic() + timeout_s
-    while time.monotonic() < end:
-        s = p.status()
-        if s is not None and s["mode"] == mode:
-            return s
-        time.sleep(0.05)
-    raise AssertionError(f"not {mode} within {timeout_s} s: {p.status() and p.status()['mode']}")
 
 
 @pytest.fixture(scope="module")

@@ -8,6 +8,7 @@
 #include "runtime/firmware.hpp"
 #include "runtime/scenario_ids.hpp"
 #include "link/telemetry_view.hpp"
+#include "shared/shared_link.hpp"
 
 namespace stewart::hmi {
 
@@ -39,11 +40,24 @@ HmiBridge::~HmiBridge() { session_.set_telemetry_sink(nullptr, nullptr); }
 void HmiBridge::on_telemetry(const protocol::Telemetry& t) {
   const std::int64_t now = station::host_now_ns();
   if (config_.live != nullptr) config_.live->publish(t, now);
+  if (shared_ != nullptr) shared_->on_telemetry(t);
   if (arbiter_.tabs() == 0) return;
   server_.broadcast(telemetry_message("telemetry", t, now).dump(), true);
 }
 
 std::string HmiBridge::who(std::uint64_t client) const { return arbiter_.who(client); }
+
+void HmiBridge::set_shared(station::SharedLink* shared) {
+  shared_ = shared;
+  if (shared_ == nullptr) return;
+  shared_->set_event_sink(
+      [](const char* level, const std::string& text, void* ctx) {
+        auto* self = static_cast<HmiBridge*>(ctx);
+        self->event(level, text);
+        self->next_status_ns_ = 0;
+      },
+      this);
+}
 
 void HmiBridge::event(const char* level, const std::string& text) {
   std::fprintf(stderr, "stewartctl serve: %s\n", text.c_str());
@@ -91,7 +105,22 @@ void HmiBridge::send_status() {
          {"controller", arbiter_.controller()},
          {"tabs", arbiter_.tabs()},
          {"frames_dropped_for_slow_tabs", st.dropped}};
-  if (arbiter_.controller() != 0) s["controller_peer"] = arbiter_.peer(arbiter_.controller());
+  if (shared_ != nullptr) {
+    json clients = json::array();
+    for (const station::SharedClientStats& c : shared_->stats()) {
+      clients.push_back({{"id", c.id},
+                         {"peer", c.peer},
+                         {"frames_sent", c.frames_sent},
+                         {"send_failures", c.send_failures},
+                         {"commands", c.commands},
+                         {"refused", c.refused}});
+    }
+    s["shared"] = {{"address", shared_->address()}, {"clients", clients}};
+  }
+  if (arbiter_.controller() != 0) {
+    s["controller_peer"] = arbiter_.peer(arbiter_.controller());
+    s["controller_name"] = arbiter_.who(arbiter_.controller());  // "tab 2 (...)", "client 1 (...)"
+  }
   s["recording"] = recordings_.status_json();
   if (feeder_) {
     s["stream"] = {{"name", stream_name_},
@@ -199,13 +228,13 @@ void HmiBridge::on_request(std::uint64_t client, const Request& r) {
     case Op::alive: return;
     case Op::take_control: {
       std::uint64_t previous = 0;
-      const ControlArbiter::Take took = arbiter_.take(client, r.force, previous);
-      if (took == ControlArbiter::Take::kRefused) {
+      const station::ControlArbiter::Take took = arbiter_.take(client, r.force, previous);
+      if (took == station::ControlArbiter::Take::kRefused) {
         answer(client, r, false, who(previous) + " is in control; take it over only if that operator agrees",
                {{"controller", previous}});
         return;
       }
-      if (took == ControlArbiter::Take::kTakenOver)
+      if (took == station::ControlArbiter::Take::kTakenOver)
         event("warn", who(client) + " took control from " + who(previous));
       else
         event("info", who(client) + " is in control");
@@ -501,6 +530,13 @@ void HmiBridge::watch_controller() {
 
 void HmiBridge::feed_stream() {
   if (!feeder_) return;
+  // Control passed to another party (a program on the shared session took it over).
+  if (!arbiter_.in_control(stream_client_)) {
+    event("warn", "stream " + stream_name_ + ": stopped, " + who(stream_client_) + " is no longer in control");
+    feeder_.reset();
+    next_status_ns_ = 0;
+    return;
+  }
   const station::StreamFeeder::State s = feeder_->step(session_, config_.timeout_ms);
   if (s == station::StreamFeeder::State::feeding) return;
   const std::string text = s == station::StreamFeeder::State::done
@@ -518,12 +554,16 @@ void HmiBridge::step(int poll_ms) {
   watch_controller();
   feed_stream();
   recordings_.pump(server_);
+  if (shared_ != nullptr) shared_->step();
   const std::int64_t now = station::host_now_ns();
   if (now >= next_status_ns_) {
     next_status_ns_ = now + static_cast<std::int64_t>(kStatusPeriodMs) * 1000000;
     send_status();
   }
-  session_.poll(feeder_ || recordings_.replaying() ? std::min(poll_ms, 2) : poll_ms);
+  // A program on the shared session waits no longer than a millisecond for its answers.
+  const bool busy = feeder_ || recordings_.replaying();
+  const bool clients = shared_ != nullptr && shared_->clients() > 0;
+  session_.poll(clients ? std::min(poll_ms, 1) : busy ? std::min(poll_ms, 2) : poll_ms);
 }
 
 void HmiBridge::finish(const char* why) {

@@ -22,7 +22,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "hmi/control_arbiter.hpp"
 #include "hmi/hmi_requests.hpp"
 #include "hmi/hmi_server.hpp"
 #include "hmi/recordings.hpp"
@@ -33,6 +32,7 @@
 #include "live/live_outputs.hpp"
 #include "link/param_client.hpp"
 #include "link/stream_feeder.hpp"
+#include "shared/control_arbiter.hpp"
 
 namespace stewart::hmi {
 
@@ -42,6 +42,14 @@ struct BridgeConfig {
   int timeout_ms = 2000;
   station::LiveOutputs* live = nullptr;  // --foxglove / --plotjuggler, fed from the same telemetry
 };
+
+}  // namespace stewart::hmi
+
+namespace stewart::station {
+class SharedLink;
+}
+
+namespace stewart::hmi {
 
 class HmiBridge {
  public:
@@ -59,6 +67,10 @@ class HmiBridge {
   void finish(const char* why);
 
   std::uint64_t controller() const { return arbiter_.controller(); }
+  // Who is in control is decided for the tabs and the shared session's programs together.
+  station::ControlArbiter& arbiter() { return arbiter_; }
+  // The shared session (shared/shared_link.hpp), stepped and fed telemetry with the tabs.
+  void set_shared(station::SharedLink* shared);
 
  private:
   void on_telemetry(const protocol::Telemetry& t);
@@ -86,7 +98,7 @@ class HmiBridge {
   const params::Profile& profile_;
   BridgeConfig config_;
   runtime::CommandLimits limits_;
-  ControlArbiter arbiter_;
+  station::ControlArbiter arbiter_;
   std::int64_t next_status_ns_ = 0;
   std::vector<station::ParamRow> rows_;
   std::vector<station::ParamRow> before_calibration_;
@@ -96,6 +108,7 @@ class HmiBridge {
   std::string stream_name_;
   std::uint64_t stream_client_ = 0;
   Recordings recordings_;
+  station::SharedLink* shared_ = nullptr;
 };
 
 }  // namespace stewart::hmi

@@ -204,6 +204,21 @@ const protocol::Reply* LinkSession::answer(std::uint16_t seq) const {
   return nullptr;
 }
 
+LinkSession::Answer LinkSession::take_answer(std::uint16_t seq, Outcome& out) {
+  Pending* p = find(seq);
+  if (p == nullptr) return Answer::gone;
+  if (!p->answered) return Answer::waiting;
+  out.kind = p->reply.type == MsgType::ack ? Outcome::Kind::ack : Outcome::Kind::nack;
+  out.reason = p->reply.reason;
+  out.seq = seq;
+  out.rtt_ms = static_cast<double>(p->answered_ns - p->sent_ns) * 1e-6;
+  out.values = std::move(p->values);
+  out.pages = std::move(p->pages);
+  p->values.clear();
+  p->pages.clear();
+  return Answer::answered;
+}
+
 LinkSession::Pending* LinkSession::find(std::uint16_t seq) {
   for (auto it = pending_.rbegin(); it != pending_.rend(); ++it) {
     if (it->seq == seq) return &*it;

@@ -91,6 +91,10 @@ class LinkSession {
   // The answer to command `seq` among the last commands sent: nullptr while none came (or it
   // is no longer kept). For a caller that sends without waiting (offboard control's setpoints).
   const protocol::Reply* answer(std::uint16_t seq) const;
+  // The whole answer to command `seq` (the reply, and the pages and values before it), moved
+  // out once it came: for a relay that hands answers on (shared/shared_link.hpp).
+  enum class Answer { waiting, answered, gone };
+  Answer take_answer(std::uint16_t seq, Outcome& out);
 
   bool have_telemetry() const { return health_.telemetry > 0; }
   const protocol::Telemetry& telemetry() const { return telemetry_; }

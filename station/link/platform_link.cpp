@@ -13,11 +13,14 @@ namespace stewart::station {
 
 PlatformLink::Opened PlatformLink::open(const LinkSpec& spec, bool need_key, std::string& error) {
   spec_ = spec;
-  const int sources = (spec.udp.empty() ? 0 : 1) + (spec.serial.empty() ? 0 : 1) + (spec.twin ? 1 : 0);
+  const int sources =
+      (spec.udp.empty() ? 0 : 1) + (spec.serial.empty() ? 0 : 1) + (spec.twin ? 1 : 0) + (spec.shared.empty() ? 0 : 1);
   if (sources != 1) {
-    error = "name the platform's link: one of --udp HOST:PORT, --serial DEVICE, --twin";
+    error = "name the platform's link: one of --udp HOST:PORT, --serial DEVICE, --twin, --shared HOST:PORT";
     return Opened::usage;
   }
+  // A shared session's commands go unsigned: serve signs them with its own key.
+  if (!spec.shared.empty()) need_key = false;
   std::string key_path = spec.key_file.empty() ? default_key_path() : spec.key_file;
   if (need_key && !spec.unsigned_commands) {
     // A twin started here is a first try, not a platform: without a key file of the
@@ -43,9 +46,9 @@ PlatformLink::Opened PlatformLink::open(const LinkSpec& spec, bool need_key, std
       return Opened::failed;
     }
     transport_ = std::move(udp);
-  } else if (!spec.udp.empty()) {
+  } else if (!spec.udp.empty() || !spec.shared.empty()) {
     auto udp = std::make_unique<UdpTransport>();
-    if (!udp->open(spec.udp)) {
+    if (!udp->open(spec.udp.empty() ? spec.shared : spec.udp)) {
       error = udp->error();
       return Opened::failed;
     }
@@ -78,7 +81,9 @@ bool PlatformLink::attach(bool want_telemetry, int timeout_ms, std::string& erro
     if (o.kind == Outcome::Kind::timeout && !session_->health().transport_error.empty()) {
       error += "\n" + session_->health().transport_error;
     }
-    if (o.kind == Outcome::Kind::timeout && spec_.serial.empty()) {
+    if (o.kind == Outcome::Kind::timeout && !spec_.shared.empty()) {
+      error += "\nno stewartctl serve shares a platform there (serve --share names its address)";
+    } else if (o.kind == Outcome::Kind::timeout && spec_.serial.empty()) {
       // Over the network the platform answers no one whose command it did not accept.
       error +=
           "\nover UDP the platform answers only commands it accepts: it is off, not at this address, has another "

@@ -21,6 +21,7 @@ namespace stewart::station {
 struct LinkSpec {
   std::string udp;     // HOST:PORT
   std::string serial;  // DEVICE
+  std::string shared;  // HOST:PORT of a platform a stewartctl serve shares: unsigned, serve signs
   unsigned baud = kZynqLinkBaud;
   bool twin = false;                   // start the real-time twin (stewart_sim --realtime)
   std::vector<std::string> twin_args;  // more options for it (--seed 3 ...)

@@ -161,6 +161,7 @@ nlohmann::ordered_json command_json(const protocol::Command& c) {
       break;
     case MsgType::calibrate: j["save"] = (c.calibrate_flags & protocol::kCalibrateSave) != 0; break;
     case MsgType::provision_key: j["key_id"] = c.key_id; break;  // never the key itself
+    case MsgType::take_control: j["take_over"] = c.take_over != 0; break;
     default: break;
   }
   return j;

@@ -35,6 +35,7 @@ int Connection::open(bool need_key) {
   station::LinkSpec spec;
   spec.udp = o_.udp;
   spec.serial = o_.serial;
+  spec.shared = o_.shared;
   spec.baud = o_.baud;
   spec.twin = o_.twin;
   std::string word;

@@ -37,7 +37,7 @@ inline constexpr int kInitWait_ms = 20000;
 extern volatile sig_atomic_t g_interrupted;
 
 struct Options {
-  std::string udp, serial, twin_args, key_file, profile = "default", plotjuggler, foxglove, record;
+  std::string udp, serial, shared, twin_args, key_file, profile = "default", plotjuggler, foxglove, record;
   unsigned baud = station::kZynqLinkBaud;
   bool twin = false, unsigned_commands = false, json = false, yes = false, stay = false;
   int key_id = 1, sender = 1;
@@ -138,6 +138,8 @@ int verb_export(const Options& o, const std::string& file, const std::string& cs
 // verbs_serve.cpp
 struct ServeOptions {
   std::string listen = "127.0.0.1:8080", recordings = "recordings", web_root = STEWART_HMI_WEB_ROOT;
+  std::string share = "127.0.0.1:14660";  // the shared session's endpoint (shared/shared_link.hpp), or "off"
+  bool share_named = false;               // --share given: an endpoint that cannot open is an error
   bool allow_remote = false;
 };
 int verb_serve(const Options& o, const ServeOptions& so);

@@ -1,6 +1,6 @@
 // stewartctl: the operator's command line for the platform, over its link.
 //
-//   stewartctl [--udp HOST:PORT | --serial DEVICE [--baud N] | --twin [--twin-args "..."]]
+//   stewartctl [--udp HOST:PORT | --serial DEVICE [--baud N] | --twin [--twin-args "..."] | --shared HOST:PORT]
 //              [--key FILE] [--key-id N] [--sender N] [--unsigned] [--profile NAME]
 //              [--json] [--yes] [--timeout S] [--plotjuggler HOST:PORT] VERB ...
 //
@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.add_option("--udp", o.udp, "the myRIO or a twin: HOST:PORT");
   app.add_option("--serial", o.serial, "the Zynq's link: a serial device, e.g. /dev/ttyUSB1");
+  app.add_option("--shared", o.shared,
+                 "the platform a stewartctl serve on this machine shares: its HOST:PORT (serve --share, default "
+                 "127.0.0.1:14660)");
   app.add_option("--baud", o.baud, "the serial link's baud rate")->capture_default_str();
   app.add_flag("--twin", o.twin, "start the real-time twin (stewart_sim --realtime) on loopback and talk to it");
   app.add_option("--twin-args", o.twin_args, "more options for the twin, e.g. \"--pot-error off --seed 3\"");
@@ -150,6 +153,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   serve->add_option("--web-root", serve_options.web_root, "the page's folder (index.html, js/, css/, node_modules/)")
       ->capture_default_str();
+  serve
+      ->add_option("--share", serve_options.share,
+                   "share the platform with this machine's programs (stewartctl --shared, Python's "
+                   "connect(shared=...)) on a loopback HOST:PORT (port 0: any free one), or off")
+      ->capture_default_str();
 
   const int parsed = apps::parse_command_line(app, argc, argv, "stewartctl");
   if (parsed >= 0) return parsed;
@@ -187,7 +195,10 @@ int main(int argc, char** argv) {
     if (*replay) return verb_replay(o, replay_file, speed);
     if (*export_) return verb_export(o, export_file, export_csv);
     if (*ping) return verb_ping(o, ping_count);
-    if (*serve) return verb_serve(o, serve_options);
+    if (*serve) {
+      serve_options.share_named = serve->count("--share") > 0;
+      return verb_serve(o, serve_options);
+    }
   } catch (const UsageError& e) {
     std::fprintf(stderr, "stewartctl: %s\n", e.message.c_str());
     return kExitUsage;

@@ -6,6 +6,7 @@
 
 #include "hmi/hmi_bridge.hpp"
 #include "hmi/hmi_server.hpp"
+#include "shared/shared_link.hpp"
 
 namespace stewart::ctl {
 
@@ -40,11 +41,27 @@ int verb_serve(const Options& o, const ServeOptions& so) {
   bc.timeout_ms = c.timeout_ms();
   bc.live = c.live();
   hmi::HmiBridge bridge(c.session(), server, c.profile(), bc);
+  station::SharedLink shared(c.session(), bridge.arbiter());
+  if (so.share != "off") {
+    if (shared.open(so.share, error)) {
+      bridge.set_shared(&shared);
+    } else if (so.share_named) {
+      throw UsageError{error};
+    } else {
+      // The default's port taken (another serve shares another platform): the page still works.
+      std::fprintf(stderr, "stewartctl: %s; not shared\n", error.c_str());
+    }
+  }
   std::fprintf(stderr,
                "stewartctl: the HMI is at %s%s\nstewartctl: Ctrl-C stops serving (a moving platform is disarmed)\n",
                server.url().c_str(),
                remote ? "  (the token is this start's; anyone with this address can move the platform)" : "");
-  if (o.json) print_json({{"verb", "serve"}, {"url", server.url()}, {"port", server.port()}});
+  if (shared.is_open())
+    std::fprintf(stderr, "stewartctl: this machine's programs share the platform with --shared %s\n",
+                 shared.address().c_str());
+  json out{{"verb", "serve"}, {"url", server.url()}, {"port", server.port()}};
+  if (shared.is_open()) out["shared"] = shared.address();
+  if (o.json) print_json(out);
   std::fflush(stdout);
   while (g_interrupted == 0) bridge.step(5);
   bridge.finish("interrupted");

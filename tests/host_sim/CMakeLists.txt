@@ -233,10 +233,12 @@ set_tests_properties(${_n2}.broken_trajectory_says_line PROPERTIES PASS_REGULAR_
 
 
 # The Python package (python/stewart) against the real-time twin: pytest on python/tests,
-# with the build's package on PYTHONPATH as the README has it.
+# with the build's package on PYTHONPATH as the README has it (and stewartctl serve sharing
+# the twin with four clients: test_shared.py).
 if(TARGET _stewart)
   add_test(NAME ${STEWART_TEST_PREFIX}.python_client
            COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${CMAKE_BINARY_DIR}/python STEWART_SIM=$<TARGET_FILE:stewart_sim>
+                   STEWART_CTL=$<TARGET_FILE:stewartctl>
                    /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests
                    --ignore=${PROJECT_SOURCE_DIR}/python/tests/test_gym.py)
   set_tests_properties(${STEWART_TEST_PREFIX}.python_client PROPERTIES TIMEOUT 300)

@@ -71,7 +71,7 @@ TEST(LinkLayout, EveryCommandEncodesAndDecodesAsItsBodyDeclares) {
   }
   STEWART_LINK_COMMANDS(CHECK_COMMAND)
 #undef CHECK_COMMAND
-  EXPECT_EQ(types, 19);
+  EXPECT_EQ(types, 21);
 }
 
 // The firmware's encoder and decoder of each report, by name.
@@ -138,7 +138,7 @@ TEST(LinkLayout, NamesAndCodesComeFromTheLists) {
 #undef CHECK_NAME
 #undef CHECK_COMMAND_CODE
 #undef CHECK_REPORT_CODE
-  EXPECT_EQ(n, 25);
+  EXPECT_EQ(n, 27);
   // Every other code is unknown: no size, no name.
   int unknown = 0;
   for (int code = 0; code < 256; ++code) {
@@ -147,7 +147,7 @@ TEST(LinkLayout, NamesAndCodesComeFromTheLists) {
       EXPECT_STREQ(to_string(static_cast<MsgType>(code)), "unknown") << code;
     }
   }
-  EXPECT_EQ(unknown, 256 - 25);
+  EXPECT_EQ(unknown, 256 - 27);
   int reasons = 0;
 #define CHECK_NACK(name, code, words)                    \
   EXPECT_STREQ(to_string(NackReason::name), #name);      \
@@ -156,7 +156,7 @@ TEST(LinkLayout, NamesAndCodesComeFromTheLists) {
   ++reasons;
   STEWART_NACK_REASONS(CHECK_NACK)
 #undef CHECK_NACK
-  EXPECT_EQ(reasons, 36);
+  EXPECT_EQ(reasons, 37);
 }
 
 }  // namespace

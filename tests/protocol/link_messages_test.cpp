@@ -143,7 +143,7 @@ TEST(LinkMessages, RejectionsSayWhy) {
   // Every type byte that is not a command.
   for (int t = 0; t < 256; ++t) {
     buf[0] = static_cast<std::uint8_t>(t);
-    const bool command = (t >= 0x01 && t <= 0x0B) || (t >= 0x10 && t <= 0x16) || t == 0x20;
+    const bool command = (t >= 0x01 && t <= 0x0B) || (t >= 0x10 && t <= 0x16) || t == 0x20 || t == 0x30 || t == 0x31;
     const std::size_t len = command ? message_size(static_cast<MsgType>(t)) : n;
     const LinkDecode d = decode_command(buf, len, out);
     EXPECT_EQ(d == LinkDecode::ok, command) << t;

@@ -247,6 +247,9 @@ TEST(Firmware, RejectedCommandsAnswerTheReasonAndChangeNothing) {
   protocol::Command est = protocol::make_command(MsgType::select_estimator);
   est.estimator = static_cast<std::uint8_t>(estimation::EstimatorId::complementary);
   cases.push_back({est, NackReason::wrong_mode});  // only in IDLE: the estimate is what RUN drives on
+  protocol::Command take = protocol::make_command(MsgType::take_control);
+  take.take_over = 2;
+  cases.push_back({take, NackReason::bad_argument});
   int k = 0;
   for (const Case& c : cases) {
     const protocol::Reply r = b->command(c.c);
@@ -259,6 +262,20 @@ TEST(Firmware, RejectedCommandsAnswerTheReasonAndChangeNothing) {
     ++k;
   }
   EXPECT_EQ(b->fw.counter(kRejectedCommands) - rejected0, cases.size());
+}
+
+// The board's own link has one program on it: it is in control, whatever it asks.
+TEST(Firmware, TakingAndReleasingControlIsAckedAndChangesNothing) {
+  auto b = armed_bench();
+  const model::Vec6 ref0 = b->fw.reference().q;
+  for (std::uint8_t over : {0, 1}) {
+    protocol::Command take = protocol::make_command(MsgType::take_control);
+    take.take_over = over;
+    EXPECT_EQ(b->command(take).type, MsgType::ack);
+  }
+  EXPECT_EQ(b->command(protocol::make_command(MsgType::release_control)).type, MsgType::ack);
+  EXPECT_EQ(b->fw.mode(), Mode::run);
+  EXPECT_EQ(b->fw.reference().q, ref0);
 }
 
 TEST(Firmware, MalformedMessagesAreNackedWithTheirReason) {

@@ -1,10 +1,10 @@
-// The HMI's rule of control (hmi/control_arbiter.hpp): one tab at a time, taken over only
+// The shared platform's rule of control (shared/control_arbiter.hpp): one tab at a time, taken over only
 // when asked, lost on closing or on silence.
 #include <gtest/gtest.h>
 
-#include "hmi/control_arbiter.hpp"
+#include "shared/control_arbiter.hpp"
 
-namespace stewart::hmi {
+namespace stewart::station {
 namespace {
 
 constexpr std::int64_t kMs = 1000000;
@@ -63,7 +63,7 @@ TEST(ControlArbiter, ClosingTheTabInControlLeavesNoneInControl) {
   EXPECT_EQ(a.tabs(), 0U);
   // A closed tab's messages are not heard, and its name no longer has a peer.
   EXPECT_FALSE(a.heard(1, 5 * kMs));
-  EXPECT_EQ(a.who(1), "tab 1");
+  EXPECT_EQ(a.who(1), "party 1");
 }
 
 TEST(ControlArbiter, SilenceBeyondTheLimitLosesControlAndNotBefore) {
@@ -88,4 +88,4 @@ TEST(ControlArbiter, SilenceBeyondTheLimitLosesControlAndNotBefore) {
 }
 
 }  // namespace
-}  // namespace stewart::hmi
+}  // namespace stewart::station

@@ -28,7 +28,7 @@ export class Banner {
       const owner = $('b-owner');
       if (s.controller === 0) owner.textContent = 'nobody';
       else if (s.controller === a.you) owner.textContent = 'YOU';
-      else owner.textContent = `tab ${s.controller} (${s.controller_peer || '?'})`;
+      else owner.textContent = s.controller_name || `tab ${s.controller} (${s.controller_peer || '?'})`;
       owner.classList.toggle('you', s.controller === a.you);
       $('btn-control').textContent = a.inControl ? 'Release' : 'Take control';
     }

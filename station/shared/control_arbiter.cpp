@@ -1,9 +1,10 @@
-#include "hmi/control_arbiter.hpp"
+#include "shared/control_arbiter.hpp"
 
-namespace stewart::hmi {
+namespace stewart::station {
 
-void ControlArbiter::opened(std::uint64_t tab, const std::string& peer, std::int64_t now_ns) {
-  tabs_[tab] = Tab{peer, now_ns};
+void ControlArbiter::opened(std::uint64_t tab, const std::string& peer, std::int64_t now_ns, const char* kind,
+                            std::uint64_t shown) {
+  tabs_[tab] = Tab{peer, kind, shown != 0 ? shown : tab, now_ns};
 }
 
 bool ControlArbiter::closed(std::uint64_t tab) {
@@ -49,7 +50,8 @@ bool ControlArbiter::drop_silent(std::int64_t now_ns, std::int64_t limit_ms, std
 
 std::string ControlArbiter::who(std::uint64_t tab) const {
   const auto it = tabs_.find(tab);
-  return "tab " + std::to_string(tab) + (it == tabs_.end() ? "" : " (" + it->second.peer + ")");
+  if (it == tabs_.end()) return "party " + std::to_string(tab);
+  return it->second.kind + " " + std::to_string(it->second.shown) + " (" + it->second.peer + ")";
 }
 
 std::string ControlArbiter::peer(std::uint64_t tab) const {
@@ -57,4 +59,4 @@ std::string ControlArbiter::peer(std::uint64_t tab) const {
   return it == tabs_.end() ? std::string() : it->second.peer;
 }
 
-}  // namespace stewart::hmi
+}  // namespace stewart::station
