@@ -36,6 +36,8 @@ packages=(
   python3 python3-matplotlib python3-numpy
   # the Python package (python/stewart): its native part on pybind11, its tests on pytest
   python3-dev pybind11-dev python3-pytest
+  # and pip installing it (python/packaging): into a venv, with the build backend setuptools
+  python3-pip python3-venv python3-setuptools python3-wheel
   # the campaigns' engines, tested for real: GNU parallel, and a one-node Slurm cluster
   # (slurmctld and slurmd, with munge for its authentication)
   parallel slurm-wlm munge

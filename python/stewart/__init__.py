@@ -50,12 +50,15 @@ def _checked(outcome):
 
 
 def _stewart_sim():
-    """The simulator a twin runs: $STEWART_SIM, else the build's own (this package's build
-    folder's bin/), else stewart_sim on PATH."""
+    """The simulator a twin runs: $STEWART_SIM, else the one of the build this package came
+    from (also when pip installed it elsewhere), else stewart_sim on PATH."""
     if os.environ.get("STEWART_SIM"):
         return os.environ["STEWART_SIM"]
-    built = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "bin", "stewart_sim")
-    return os.path.normpath(built) if os.access(built, os.X_OK) else ""
+    try:
+        from ._built import SIMULATOR
+    except ImportError:  # a package folder copied without it
+        SIMULATOR = ""
+    return SIMULATOR if SIMULATOR and os.access(SIMULATOR, os.X_OK) else ""
 
 
 def connect(udp: Optional[str] = None, serial: Optional[str] = None, twin: bool = False, *,

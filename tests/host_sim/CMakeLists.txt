@@ -248,6 +248,14 @@ if(TARGET _stewart)
                    /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests/test_gym.py)
   set_tests_properties(${STEWART_TEST_PREFIX}.python_gym PROPERTIES TIMEOUT 300)
 endif()
+# The package pip installs (python/packaging): into a venv, offline, used from elsewhere.
+if(TARGET _sim)
+  add_test(NAME ${STEWART_TEST_PREFIX}.python_pip_install
+           COMMAND sh ${PROJECT_SOURCE_DIR}/python/tests/pip_install.sh ${CMAKE_BINARY_DIR}/python
+                   ${CMAKE_CURRENT_BINARY_DIR}/pip_venv)
+  set_tests_properties(${STEWART_TEST_PREFIX}.python_pip_install PROPERTIES TIMEOUT 300
+                       PASS_REGULAR_EXPRESSION "and working")
+endif()
 # The stepped simulation's speed, 100 Hz steps a second on one core (a benchmark, not a test).
 add_executable(bench_sil_session bench_sil_session.cpp)
 target_link_libraries(bench_sil_session PRIVATE stewart_sil stewart_warnings)
