@@ -220,3 +220,16 @@ def test_gymnasiums_own_check_where_it_is_installed():
     from gymnasium.utils.env_checker import check_env
     env = gymnasium.make("stewart/Track-v0", episode_s=0.5)
     check_env(env.unwrapped)
+
+
+def test_the_rl_library_example_compiles_and_trains_where_the_library_is():
+    import os
+    import py_compile
+    path = os.path.join(os.path.dirname(__file__), "..", "examples", "train_with_stable_baselines3.py")
+    py_compile.compile(path, doraise=True)  # not run here: Stable-Baselines3 is not Debian's
+    pytest.importorskip("stable_baselines3")
+    import subprocess
+    import sys
+    out = subprocess.run([sys.executable, path, "--steps", "2000", "--envs", "1", "--episodes", "1", "--save",
+                          os.devnull], capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0 and "mean return" in out.stdout, out.stderr[-500:]
