@@ -268,7 +268,7 @@ TEST(Firmware, RejectedCommandsAnswerTheReasonAndChangeNothing) {
 TEST(Firmware, TakingAndReleasingControlIsAckedAndChangesNothing) {
   auto b = armed_bench();
   const model::Vec6 ref0 = b->fw.reference().q;
-  for (std::uint8_t over : {0, 1}) {
+  for (const std::uint8_t over : {std::uint8_t{0}, std::uint8_t{1}}) {
     protocol::Command take = protocol::make_command(MsgType::take_control);
     take.take_over = over;
     EXPECT_EQ(b->command(take).type, MsgType::ack);
