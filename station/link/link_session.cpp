@@ -130,15 +130,18 @@ bool LinkSession::poll(int timeout_ms) {
   return true;
 }
 
-void LinkSession::note_seq(std::uint16_t seq) {
+void LinkSession::note_seq(std::uint16_t seq, bool telemetry) {
   // The platform numbers everything it sends (telemetry, replies, pages) from one counter,
   // so a gap in it is a message this end never got. A gap of more than a minute of frames
-  // is a reboot, not a loss.
-  if (have_seq_) {
+  // is a reboot, not a loss. Until its first telemetry frame the platform was not yet
+  // sending to this end (at an attach it answers the first heartbeat before it adopts its
+  // new peer, and numbers what it sends meanwhile to no one): no gap counts before it.
+  if (have_seq_ && counting_) {
     const std::uint16_t gap = static_cast<std::uint16_t>(seq - last_seq_ - 1U);
     if (gap < 6000U) health_.telemetry_lost += gap;
   }
   have_seq_ = true;
+  if (telemetry) counting_ = true;
   last_seq_ = seq;
 }
 
@@ -146,7 +149,7 @@ void LinkSession::handle(const std::uint8_t* p, std::size_t n, std::int64_t now_
   health_.last_frame_ns = now_ns;
   protocol::Telemetry t{};
   if (protocol::decode_telemetry(p, n, t) == protocol::LinkDecode::ok) {
-    note_seq(t.seq);
+    note_seq(t.seq, true);
     telemetry_ = t;
     // The session the platform announces: a host that hears telemetry signs its first
     // command for this boot without a refusal first.
@@ -158,7 +161,7 @@ void LinkSession::handle(const std::uint8_t* p, std::size_t n, std::int64_t now_
   }
   protocol::Reply r{};
   if (protocol::decode_reply(p, n, r) == protocol::LinkDecode::ok) {
-    note_seq(r.seq);
+    note_seq(r.seq, false);
     Pending* q = find(r.command_seq);
     if (q == nullptr || q->type != r.command || q->answered) return;  // not ours, or a duplicate
     q->answered = true;
@@ -179,19 +182,19 @@ void LinkSession::handle(const std::uint8_t* p, std::size_t n, std::int64_t now_
   }
   protocol::ParamValue v{};
   if (protocol::decode_param_value(p, n, v) == protocol::LinkDecode::ok) {
-    note_seq(v.seq);
+    note_seq(v.seq, false);
     if (Pending* q = find(v.command_seq)) q->values.push_back(v);
     return;
   }
   protocol::ParamPage page{};
   if (protocol::decode_param_page(p, n, page) == protocol::LinkDecode::ok) {
-    note_seq(page.seq);
+    note_seq(page.seq, false);
     if (Pending* q = find(page.command_seq)) q->pages.push_back(page);
     return;
   }
   protocol::Timing timing{};
   if (protocol::decode_timing(p, n, timing) == protocol::LinkDecode::ok) {
-    note_seq(timing.seq);
+    note_seq(timing.seq, false);
     timing_ = timing;
     have_timing_ = true;
   }

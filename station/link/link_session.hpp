@@ -126,7 +126,7 @@ class LinkSession {
   void handle(const std::uint8_t* p, std::size_t n, std::int64_t now_ns);
   Pending* find(std::uint16_t seq);
   void note_rtt(double ms);
-  void note_seq(std::uint16_t seq);
+  void note_seq(std::uint16_t seq, bool telemetry);
 
   Transport& transport_;
   CommandSigner* signer_;
@@ -139,6 +139,7 @@ class LinkSession {
   protocol::Timing timing_{};
   bool have_timing_ = false;
   bool have_seq_ = false;
+  bool counting_ = false;  // from the first telemetry frame on (note_seq)
   std::uint16_t last_seq_ = 0;
   LinkHealth health_;
   std::deque<Pending> pending_;  // the last few commands sent, newest at the back

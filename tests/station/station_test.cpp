@@ -85,6 +85,24 @@ TEST(TelemetryView, TheJsonAndTheSchemaHaveTheViewsKeysInOrder) {
   EXPECT_EQ(schema["title"], "stewart.Telemetry");
 }
 
+// At an attach the platform answers the first heartbeat, then numbers a frame for no one
+// before it adopts this end as its peer: not a loss of this end's.
+TEST(LinkSession, CountsNoGapBeforeTheFirstTelemetry) {
+  ScriptedTransport t;
+  LinkSession s(t, nullptr);
+  std::uint8_t p[protocol::kTelemetrySize];
+  const protocol::Reply ack{protocol::MsgType::ack, 10, protocol::MsgType::heartbeat, 1, protocol::NackReason::none, 0};
+  t.queue_payload(p, protocol::encode_reply(ack, p, sizeof p));
+  for (const std::uint16_t seq : {std::uint16_t{12}, std::uint16_t{13}, std::uint16_t{15}}) {
+    protocol::Telemetry tel{};
+    tel.seq = seq;
+    t.queue_payload(p, protocol::encode_telemetry(tel, p, sizeof p));
+  }
+  for (int k = 0; k < 5; ++k) ASSERT_TRUE(s.poll(0));
+  EXPECT_EQ(s.health().telemetry, 3U);
+  EXPECT_EQ(s.health().telemetry_lost, 1U) << "11 was for no one; 14 was lost";
+}
+
 TEST(LinkSession, MatchesAnswersAndCountsWhatIsLostOrBroken) {
   ScriptedTransport t;
   LinkSession s(t, nullptr);
