@@ -20,6 +20,7 @@
 #   make bench     the slow-loop and byte-level benchmarks (medians of 10 repetitions)
 #   make bench-hmi the browser HMI's latency, frame rate and memory (HMI_BENCH_SECONDS)
 #   make docs-hmi  the README's screenshot of the browser HMI, docs/hmi.png
+#   make docs-workspace  the workspace page's slices, docs/workspace_*.png
 #   make fuzz      each fuzz target for FUZZ_SECONDS (default 60) with a kept corpus
 #   make format    format every C++ file by .clang-format (make test checks it)
 #   make clean     remove build/
@@ -33,7 +34,7 @@ TEST_PRESETS := host station host-asan armhf zynq zynq-pil myrio fuzz
 # CI builds with warnings as errors.
 export STEWART_WERROR ?= $(if $(CI),ON,OFF)
 
-.PHONY: format all sim soak campaign compare frf bench-plant test firmware pil flash-zynq deploy-myrio golden docs docs-site docs-hmi asan bench bench-link bench-hmi fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
+.PHONY: format all sim soak campaign compare frf bench-plant test firmware pil flash-zynq deploy-myrio golden docs docs-site docs-hmi docs-workspace asan bench bench-link bench-hmi fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
 
 all: test
 
@@ -201,6 +202,12 @@ docs-site: deps
 
 docs-hmi: build-host
 	node tools/node/hmi_docs_shot.mjs build/host/bin/stewartctl docs/hmi.png
+
+# The workspace page's pictures (docs/workspace.md), from the firmware's own check.
+docs-workspace: build-host
+	/usr/bin/python3 tools/workspace_slice.py docs/workspace_xy_home.png
+	/usr/bin/python3 tools/workspace_slice.py docs/workspace_xy_raised.png --centre 0 0 0.42 0 0 0.349
+	/usr/bin/python3 tools/workspace_slice.py docs/workspace_roll_yaw.png --axes roll,yaw --half 0.5 1.6
 
 golden: build-host
 	build/host/bin/pi_trace > tests/golden/pi_trace.txt

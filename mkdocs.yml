@@ -29,6 +29,7 @@ nav:
       - Simulation: simulation.md
       - Campaigns: campaigns.md
       - Operating it over the link: operating.md
+      - The workspace: workspace.md
       - From Python: python.md
   - Boards:
       - On the Zynq: zynq.md

@@ -30,6 +30,7 @@ add_library(stewart_firmware STATIC
   runtime/selftest.cpp
   runtime/faults.cpp
   runtime/command_check.cpp
+  runtime/workspace_query.cpp
   runtime/offboard.cpp
   runtime/param_store.cpp
   runtime/param_service.cpp

@@ -47,7 +47,7 @@ target_link_libraries(stewart_soak PRIVATE stewart_sil stewart_cli nlohmann_json
 
 add_executable(stewart_model apps/stewart_model.cpp)
 target_include_directories(stewart_model PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(stewart_model PRIVATE stewart_trajectory stewart_station stewart_firmware stewart_cli stewart_warnings)
+target_link_libraries(stewart_model PRIVATE stewart_trajectory stewart_workspace stewart_station stewart_firmware stewart_cli stewart_warnings)
 
 add_executable(stewart_docs apps/stewart_docs.cpp)
 target_include_directories(stewart_docs PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

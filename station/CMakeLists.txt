@@ -28,6 +28,12 @@ target_include_directories(stewart_station PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stewart_station PUBLIC stewart_firmware stewart_process stewart_trajectory stewart_bsp_posix nlohmann_json::nlohmann_json
                       PRIVATE Boost::headers Threads::Threads stewart_warnings)
 
+# The workspace queries as the tools show them (workspace/): the firmware's check in words,
+# reaches and slices.
+add_library(stewart_workspace STATIC workspace/workspace_view.cpp)
+target_include_directories(stewart_workspace PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(stewart_workspace PUBLIC stewart_firmware nlohmann_json::nlohmann_json PRIVATE stewart_warnings)
+
 # Recordings (MCAP) and their replay.
 add_library(stewart_record STATIC record/mcap_writer.cpp record/mcap_reader.cpp record/link_recorder.cpp record/recorded_telemetry.cpp
             record/replay_transport.cpp)
@@ -44,7 +50,7 @@ target_link_libraries(stewart_shared PUBLIC stewart_station PRIVATE stewart_warn
 add_library(stewart_hmi STATIC hmi/hmi_server.cpp hmi/hmi_requests.cpp hmi/hmi_tables.cpp
             hmi/recordings.cpp hmi/hmi_bridge.cpp)
 target_include_directories(stewart_hmi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(stewart_hmi PUBLIC stewart_shared stewart_station stewart_record stewart_trajectory Boost::headers Threads::Threads
+target_link_libraries(stewart_hmi PUBLIC stewart_shared stewart_workspace stewart_station stewart_record stewart_trajectory Boost::headers Threads::Threads
                       PRIVATE stewart_warnings)
 target_compile_definitions(stewart_hmi PUBLIC STEWART_HMI_WEB_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/hmi/web")
 

@@ -20,6 +20,11 @@ struct Geometry {
   double home_z_m;                         // home pose: platform parallel, centred, at this height
   double leg_min_m;                        // joint to joint, fully retracted
   double leg_max_m;                        // fully extended
+  // The largest angle a leg may make with its direction at home, at each end: the universal
+  // joint's on the base (in {B}), the spherical joint's on the platform (in {P}). The joints
+  // are taken as mounted along the leg at home, each a cone about that direction.
+  double base_joint_max_deg;
+  double platform_joint_max_deg;
 };
 
 struct MassProperties {

@@ -17,6 +17,8 @@ constexpr Geometry kGeometry{
     0.32,                                       // paper section V, xi_0
     0.30,                                       // assumed: docs/hardware.md (retracted length)
     0.50,                                       // assumed: retracted + 200 mm stroke
+    40.0,                                       // assumed: the 10 mm universal joint's working angle (docs/hardware.md)
+    45.0,                                       // assumed: the spherical joint's tilt, as a cone (docs/hardware.md)
 };
 
 constexpr double kBottomMass = 0.1187;  // paper

@@ -223,4 +223,5 @@
   X(too_strong, 34, "a duty feed-forward outside -1..1, or a force beyond the actuator's")                           \
   X(not_in_control, 35,                                                                                              \
     "another program (or an HMI tab) has control of the shared session: take_control with take_over takes it")       \
+  X(joint_out_of_range, 36, "a universal or spherical joint would tilt past its limit")                              \
   X(pending, 0xFF, "pending")

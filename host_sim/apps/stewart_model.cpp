@@ -18,6 +18,17 @@
 //                                              telemetry; undecodable ones with the reason),
 //                                              then {"frames":n,"crc_errors":n,"malformed":n,
 //                                              "oversized":n,"undecodable":n}
+//   check X Y Z ROLL PITCH YAW [--from X Y Z ROLL PITCH YAW --time S]
+//                                           -> the firmware's check of a pose (or of a goto from
+//                                              --from, its whole path): {"ok","reason","limit",
+//                                              "leg","value","bound","over","text",..,"legs_m",
+//                                              "joints"}   (exit 1 if refused)
+//   reach X Y Z ROLL PITCH YAW --along [-]AXIS [--max D] [--step S]
+//                                           -> {"distance","limited","stop":{finding}}: how far
+//                                              the pose can move along the axis
+//   slice [--centre X Y Z ROLL PITCH YAW] [--axes A,B] [--half HA HB] [--n N]
+//                                           -> a grid of the plane through the centre: each cell
+//                                              the limit that refuses it (0 inside)
 // Units: m, rad, s; the twist of `dynamics` has omega in {B}.
 #include <cerrno>
 #include <cmath>
@@ -53,6 +64,7 @@
 #include "runtime/scenario_ids.hpp"
 #include "protocol/witmotion.hpp"
 #include "trajectory/trajectory.hpp"
+#include "workspace/workspace_view.hpp"
 #include "link/telemetry_view.hpp"
 
 namespace {
@@ -262,6 +274,106 @@ int cmd_trajectory(const std::vector<std::string>& a) {
   j["end_s"] = t.end_s();
   j["max_rate"] = vector_json(max_rate);
   j["max_accel"] = vector_json(max_accel);
+  emit(j);
+  return 0;
+}
+
+// A pose's check, as the firmware checks a goto's target, or with --from and --time the whole
+// goto from there.
+int cmd_check(const params::Profile& p, const std::vector<std::string>& pose, const std::vector<std::string>& from,
+              const std::string& time) {
+  double v[6];
+  std::string err;
+  if (!numbers(pose, 0, 6, v, err) || pose.size() != 6)
+    return fail("check: " + (err.empty() ? "expected 6 numbers" : err));
+  const runtime::CommandLimits limits = runtime::make_command_limits(p);
+  const model::Vec6 q = vec6(v);
+  runtime::PoseFinding f;
+  const bool path = !from.empty() || !time.empty();
+  if (path) {
+    double w[6], t = 0;
+    if (from.size() != 6 || !numbers(from, 0, 6, w, err))
+      return fail("check: --from wants 6 numbers" + (err.empty() ? "" : ": " + err));
+    if (time.empty() || !apps::parse_number(time, t)) return fail("check: --from wants --time S, a finite number");
+    f = runtime::explain_goto(limits, vec6(w), q, t);
+  } else {
+    f = runtime::explain_pose(limits, q);
+  }
+  Json j = station::finding_json(f, path);
+  model::Legs legs;
+  model::inverse_kinematics(limits.geometry, q, legs);
+  j["legs_m"] = vector_json(legs.length_m);
+  j["joints"] = station::joint_angles_json(limits, q);
+  emit(j);
+  return f.ok() ? 0 : 1;
+}
+
+int cmd_reach(const params::Profile& p, const std::vector<std::string>& pose, const std::string& along,
+              const std::string& max_text, const std::string& step_text) {
+  double v[6];
+  std::string err;
+  if (!numbers(pose, 0, 6, v, err) || pose.size() != 6)
+    return fail("reach: " + (err.empty() ? "expected 6 numbers" : err));
+  const bool negative = !along.empty() && along[0] == '-';
+  const int axis = station::pose_axis(negative ? along.substr(1) : along);
+  if (axis < 0) return fail("reach: --along is one of [-]x y z roll pitch yaw, not '" + along + "'");
+  const bool angle = axis >= 3;
+  double max = angle ? model::kPi : 0.5, step = angle ? 0.01 : 1e-3;
+  if (!max_text.empty() && (!apps::parse_number(max_text, max) || max <= 0))
+    return fail("reach: --max is a positive number");
+  if (!step_text.empty() && (!apps::parse_number(step_text, step) || step <= 0))
+    return fail("reach: --step is a positive number");
+  model::Vec6 dir = model::Vec6::Zero();
+  dir(axis) = negative ? -1.0 : 1.0;
+  const double tolerance = angle ? 1e-5 : 1e-6;
+  const runtime::Reach r = runtime::reach_along(runtime::make_command_limits(p), vec6(v), dir, max, step, tolerance);
+  if (!r.valid) return fail(std::string("reach: ") + protocol::meaning(r.stop.reason));
+  Json j;
+  j["along"] = along;
+  j["unit"] = angle ? "rad" : "m";
+  j["distance"] = r.distance;
+  if (angle) j["distance_deg"] = r.distance / model::kDegToRad;
+  j["limited"] = r.limited;
+  j["max"] = max;
+  j["stop"] = station::finding_json(r.stop);
+  emit(j);
+  return 0;
+}
+
+int cmd_slice(const params::Profile& p, const std::vector<std::string>& centre, const std::string& axes,
+              const std::vector<std::string>& half, const std::string& n_text) {
+  station::SliceSpec s;
+  s.centre = model::home_pose(p.geometry);
+  std::string err;
+  if (!centre.empty()) {
+    double v[6];
+    if (centre.size() != 6 || !numbers(centre, 0, 6, v, err))
+      return fail("slice: --centre wants 6 numbers" + (err.empty() ? "" : ": " + err));
+    s.centre = vec6(v);
+  }
+  const std::size_t comma = axes.find(',');
+  if (comma == std::string::npos) return fail("slice: --axes is A,B: two of x y z roll pitch yaw");
+  s.axis_a = station::pose_axis(axes.substr(0, comma));
+  s.axis_b = station::pose_axis(axes.substr(comma + 1));
+  s.half_a = s.axis_a >= 3 ? 1.0 : 0.3;
+  s.half_b = s.axis_b >= 3 ? 1.0 : 0.3;
+  if (!half.empty()) {
+    double h[2];
+    if (half.size() != 2 || !numbers(half, 0, 2, h, err))
+      return fail("slice: --half wants 2 numbers" + (err.empty() ? "" : ": " + err));
+    s.half_a = h[0];
+    s.half_b = h[1];
+  }
+  if (!n_text.empty()) {
+    double n = 0;
+    if (!apps::parse_number(n_text, n) || n != std::floor(n)) return fail("slice: --n is a whole number");
+    s.n = static_cast<int>(std::fmin(std::fmax(n, -1.0), 1e6));
+  }
+  Json j = station::workspace_slice_json(runtime::make_command_limits(p), s);
+  if (j.contains("error")) return fail("slice: " + j["error"].get<std::string>());
+  j["profile"] = p.name;
+  j["base_radius_m"] = p.geometry.base_radius_m;
+  j["platform_radius_m"] = p.geometry.platform_radius_m;
   emit(j);
   return 0;
 }
@@ -502,6 +614,22 @@ int main(int argc, char** argv) {
   imu->add_option("--format", format, "hfi-a9 or witmotion")->capture_default_str();
   auto* link = app.add_subcommand("link-decode", "a captured link byte stream as JSON lines");
   link->add_option("file", file, "FILE")->required();
+  std::vector<std::string> from, centre, half;
+  std::string time, along, max_text, step_text, axes = "x,y", n_text;
+  auto* check = app.add_subcommand("check", "the firmware's check of a pose, or of a goto's path (exit 1 if refused)");
+  check->add_option("pose", pose, "X Y Z ROLL PITCH YAW")->required();
+  check->add_option("--from", from, "X Y Z ROLL PITCH YAW: check a goto from here")->expected(6);
+  check->add_option("--time", time, "the goto's duration, s");
+  auto* reach = app.add_subcommand("reach", "how far a pose can move along an axis");
+  reach->add_option("pose", pose, "X Y Z ROLL PITCH YAW")->required();
+  reach->add_option("--along", along, "[-]x, y, z, roll, pitch or yaw")->required();
+  reach->add_option("--max", max_text, "search no further (m or rad; 0.5 m, pi rad)");
+  reach->add_option("--step", step_text, "the search's step (1 mm, 0.01 rad)");
+  auto* slice = app.add_subcommand("slice", "a plane of the workspace as a grid of limits");
+  slice->add_option("--centre", centre, "X Y Z ROLL PITCH YAW (default home)")->expected(6);
+  slice->add_option("--axes", axes, "the plane's two axes, A,B")->capture_default_str();
+  slice->add_option("--half", half, "the half-widths HA HB (0.3 m, 1 rad)")->expected(2);
+  slice->add_option("--n", n_text, "cells per side, 2..401 (121)");
   const int rc = apps::parse_command_line(app, argc, argv, "stewart_model");
   if (rc >= 0) return rc;
   const params::Profile* profile = params::find_profile(profile_name.c_str());
@@ -528,5 +656,8 @@ int main(int argc, char** argv) {
     return cmd_trajectory(rest);
   }
   if (*imu) return cmd_imu_decode({file, "--format", format});
+  if (*check) return cmd_check(*profile, pose, from, time);
+  if (*reach) return cmd_reach(*profile, pose, along, max_text, step_text);
+  if (*slice) return cmd_slice(*profile, centre, axes, half, n_text);
   return cmd_link_decode({file});
 }

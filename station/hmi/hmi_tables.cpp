@@ -88,24 +88,14 @@ json protocol_tables_json() {
 }
 
 void axis_range(const runtime::CommandLimits& limits, const model::Vec6& home, int axis, double& low, double& high) {
-  const double step = axis < 3 ? 1e-4 : 1.745e-4;
-  const double reach = axis < 3 ? kAxisReachM : kAxisReachRad;
+  const bool angle = axis >= 3;
   for (int dir = -1; dir <= 1; dir += 2) {
-    // Bisection on the first refusal; the accepted set along one axis is an interval.
-    model::Vec6 far = home;
-    far(axis) += dir * reach;
-    if (runtime::check_pose(limits, far) == protocol::NackReason::none) {
-      (dir < 0 ? low : high) = far(axis);
-      continue;
-    }
-    double ok = 0.0, bad = reach;
-    for (int k = 0; k < 60 && bad - ok > step; ++k) {
-      const double mid = 0.5 * (ok + bad);
-      model::Vec6 q = home;
-      q(axis) += dir * mid;
-      (runtime::check_pose(limits, q) == protocol::NackReason::none ? ok : bad) = mid;
-    }
-    (dir < 0 ? low : high) = home(axis) + dir * ok;
+    model::Vec6 d = model::Vec6::Zero();
+    d(axis) = dir;
+    // The firmware's own reach search, to 0.1 mm or 0.01 deg.
+    const runtime::Reach r = runtime::reach_along(limits, home, d, angle ? kAxisReachRad : kAxisReachM,
+                                                  angle ? 0.01 : 1e-3, angle ? 1.745e-4 : 1e-4);
+    (dir < 0 ? low : high) = home(axis) + dir * r.distance;
   }
 }
 
@@ -156,6 +146,10 @@ json pose_check_json(const runtime::CommandLimits& limits, const model::Vec6& po
     j["reason"] = protocol::to_string(r);
     j["meaning"] = protocol::meaning(r);
   }
+  // Which limit, by how much, in words (the same words as stewart_model check), and the
+  // joints' tilts.
+  j["finding"] = station::finding_json(runtime::explain_pose(limits, pose));
+  if (finite) j["joints"] = station::joint_angles_json(limits, pose);
   return j;
 }
 

@@ -10,6 +10,8 @@
 #include "protocol/link_messages.hpp"
 #include "params/profile.hpp"
 #include "runtime/command_check.hpp"
+#include "runtime/workspace_query.hpp"
+#include "workspace/workspace_view.hpp"
 
 namespace stewart::hmi {
 
@@ -23,11 +25,10 @@ nlohmann::ordered_json telemetry_message(const char* type, const protocol::Telem
 nlohmann::ordered_json geometry_json(const params::Profile& p, const runtime::CommandLimits& limits);
 
 // How far from `home` the pose may go along `axis` alone, each way, with check_pose still
-// accepting it: {low, high} (to 0.1 mm or 0.01 deg), and never more than the reach below.
-// check_pose knows the legs' lengths, not the joints' angles, so on a long-stroke profile
-// the yaw range is the reach itself.
+// accepting it: {low, high} (to 0.1 mm or 0.01 deg; runtime::reach_along), and never more
+// than the reach below. With the joints' tilts checked, every axis ends inside it.
 inline constexpr double kAxisReachM = 0.5;
-inline constexpr double kAxisReachRad = 1.5;
+inline constexpr double kAxisReachRad = 3.0;
 void axis_range(const runtime::CommandLimits& limits, const model::Vec6& home, int axis, double& low, double& high);
 
 // A pose checked as the firmware checks a goto's target: its legs, whether each is inside

@@ -80,8 +80,27 @@ set_tests_properties(${_n}.loop_with_sets PROPERTIES PASS_REGULAR_EXPRESSION
 add_test(NAME ${_n}.loop_refusal_in_the_firmwares_words COMMAND sh -c "${_m} loop --set lqr_q_x=1e9 2>&1; true")
 set_tests_properties(${_n}.loop_refusal_in_the_firmwares_words PROPERTIES PASS_REGULAR_EXPRESSION
   "lqr_q_x=1e9: refused, out_of_range \\(the value is outside the parameter's range\\)")
+# The workspace queries: the firmware's own check, in words; the reach along an axis; a slice.
+add_test(NAME ${_n}.check_home COMMAND ${_m} check 0 0 0.32 0 0 0)
+set_tests_properties(${_n}.check_home PROPERTIES PASS_REGULAR_EXPRESSION "^\\{\"ok\":true,.*\"text\":\"inside the workspace\"")
+add_test(NAME ${_n}.check_names_the_joint COMMAND sh -c "${_m} check 0 0 0.32 0 0 1.55; test $? -eq 1")
+set_tests_properties(${_n}.check_names_the_joint PROPERTIES PASS_REGULAR_EXPRESSION
+  "\"reason\":\"joint_out_of_range\",\"limit\":\"platform_joint\",\"leg\":[1-6],.*\"text\":\"the platform joint of leg [1-6] tilts 45\\.8 deg, past its 45\\.0 deg\"")
+add_test(NAME ${_n}.check_goto_path COMMAND sh -c "${_m} check 0 0 0.28 0 0 1.2 --from 0 0 0.28 0 0 -1.2 --time 100; test $? -eq 1")
+set_tests_properties(${_n}.check_goto_path PROPERTIES PASS_REGULAR_EXPRESSION "\"limit\":\"leg_short\",.*\"at\":0\\.125,")
+add_test(NAME ${_n}.reach_yaw COMMAND ${_m} reach 0 0 0.32 0 0 0 --along -yaw)
+set_tests_properties(${_n}.reach_yaw PROPERTIES PASS_REGULAR_EXPRESSION
+  "\"distance\":1\\.50[0-9]*,\"distance_deg\":86\\.[0-9]*,\"limited\":true,.*\"limit\":\"platform_joint\"")
+add_test(NAME ${_n}.slice COMMAND ${_m} slice --n 5 --half 0.1 0.1)
+set_tests_properties(${_n}.slice PROPERTIES PASS_REGULAR_EXPRESSION "\"axes\":\\[\"x\",\"y\"\\],.*\"n\":5,.*\"inside_fraction\":1\\.0")
+add_test(NAME ${_n}.workspace_slice
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workspace_slice_test.py ${_m} ${CMAKE_CURRENT_BINARY_DIR}/workspace_slice)
 foreach(bad "ik 1 2" "ik 0 0 0.32 0 0 nan" "fk 1 2 3 4 5 6 --guess 1" "lqr --design x" "--profile moon ik 0 0 0.3 0 0 0" "explode"
-            "loop --set nope=1" "loop --set lqr_q_x" "loop --set lqr_q_x=0" "loop --set lqr_q_x=nan" "loop --set duty_limit=0.5")
+            "loop --set nope=1" "loop --set lqr_q_x" "loop --set lqr_q_x=0" "loop --set lqr_q_x=nan" "loop --set duty_limit=0.5"
+            "check 0 0 0.32" "check 0 0 0.32 0 0 nan" "check 0 0 0.32 0 0 0 --from 0 0 0.32 0 0 0" "check 0 0 0.32 0 0 0 --time 1"
+            "reach 0 0 0.32 0 0 0" "reach 0 0 0.32 0 0 0 --along up" "reach 0 0 0.32 0 0 0 --along x --max 0"
+            "reach 0 0 0.32 0 0 0 --along x --step -1" "slice --axes x" "slice --axes x,x" "slice --n 1000" "slice --half 0 0.1"
+            "slice --centre 0 0 inf 0 0 0")
   string(REPLACE " " ";" _args "${bad}")
   string(MAKE_C_IDENTIFIER "${bad}" _id)
   add_test(NAME ${_n}.rejects_${_id} COMMAND ${_m} ${_args})

@@ -156,7 +156,7 @@ TEST(LinkLayout, NamesAndCodesComeFromTheLists) {
   ++reasons;
   STEWART_NACK_REASONS(CHECK_NACK)
 #undef CHECK_NACK
-  EXPECT_EQ(reasons, 37);
+  EXPECT_EQ(reasons, 38);
 }
 
 }  // namespace

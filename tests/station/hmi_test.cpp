@@ -192,11 +192,10 @@ TEST_F(HmiGeometry, EachAxisRangeIsTheLastPoseTheFirmwareAccepts) {
       model::Vec6 q = home;
       q(axis) = end;
       EXPECT_EQ(runtime::check_pose(limits, q), protocol::NackReason::none) << axis;
-      // One resolution step further out is refused: the range is the workspace's, not less;
-      // or the end is the search's own reach (the firmware checks leg lengths only, and
-      // this platform's long stroke lets it yaw that far).
+      // One resolution step further out is refused: the range is the workspace's, not less.
+      // With the joints checked no axis runs to the search's own reach.
       const double reach = axis < 3 ? kAxisReachM : kAxisReachRad;
-      if (std::fabs(end - home(axis)) >= reach - step) continue;
+      EXPECT_LT(std::fabs(end - home(axis)), reach - step) << axis;
       q(axis) = end + (end > home(axis) ? 1.01 : -1.01) * step;
       EXPECT_NE(runtime::check_pose(limits, q), protocol::NackReason::none) << axis;
     }
@@ -207,6 +206,17 @@ TEST_F(HmiGeometry, PoseCheckGivesLegsAndTheReason) {
   auto j = pose_check_json(limits, home);
   EXPECT_TRUE(j["ok"].get<bool>());
   ASSERT_EQ(j["legs_m"].size(), 6u);
+  for (const auto& inside : j["inside"]) EXPECT_TRUE(inside.get<bool>());
+  EXPECT_EQ(j["finding"]["text"], "inside the workspace");
+  EXPECT_EQ(j["joints"]["platform_deg"].size(), 6u);
+  // A yaw of 1.55 rad: every leg inside, a platform joint past its tilt, said in words.
+  model::Vec6 yawed = home;
+  yawed(5) = 1.55;
+  j = pose_check_json(limits, yawed);
+  EXPECT_FALSE(j["ok"].get<bool>());
+  EXPECT_EQ(j["reason"], "joint_out_of_range");
+  EXPECT_EQ(j["finding"]["limit"], "platform_joint");
+  EXPECT_NE(j["finding"]["text"].get<std::string>().find("platform joint of leg"), std::string::npos);
   for (const auto& inside : j["inside"]) EXPECT_TRUE(inside.get<bool>());
   model::Vec6 far = home;
   far(2) += 0.3;

@@ -80,7 +80,9 @@ export class Operate {
     const c = r.check;
     const legs = c.legs_m.map((l, i) => `${i + 1}: ${l === null ? '–' : fmt(l * 1e3, 1)}${c.inside[i] ? '' : '✗'}`).join('  ');
     out.className = `check ${c.ok ? 'ok' : 'bad'}`;
-    out.textContent = c.ok ? `inside the workspace; legs (mm) ${legs}` : `outside: ${c.meaning}; legs (mm) ${legs}`;
+    // The firmware's finding in words: which leg or joint, by how much.
+    const why = c.finding ? c.finding.text : c.meaning;
+    out.textContent = c.ok ? `inside the workspace; legs (mm) ${legs}` : `outside: ${why}; legs (mm) ${legs}`;
     this.checkOk = c.ok;
     this.app.refresh();
   }
