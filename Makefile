@@ -21,6 +21,7 @@
 #   make bench-hmi the browser HMI's latency, frame rate and memory (HMI_BENCH_SECONDS)
 #   make docs-hmi  the README's screenshot of the browser HMI, docs/hmi.png
 #   make docs-workspace  the workspace page's slices, docs/workspace_*.png
+#   make docs-motion  the motion page's plots, docs/motion_*.png (each source run on the SIL)
 #   make fuzz      each fuzz target for FUZZ_SECONDS (default 60) with a kept corpus
 #   make format    format every C++ file by .clang-format (make test checks it)
 #   make clean     remove build/
@@ -34,7 +35,7 @@ TEST_PRESETS := host station host-asan armhf zynq zynq-pil myrio fuzz
 # CI builds with warnings as errors.
 export STEWART_WERROR ?= $(if $(CI),ON,OFF)
 
-.PHONY: format all sim soak campaign compare frf bench-plant test firmware pil flash-zynq deploy-myrio golden docs docs-site docs-hmi docs-workspace asan bench bench-link bench-hmi fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
+.PHONY: format all sim soak campaign compare frf bench-plant test firmware pil flash-zynq deploy-myrio golden docs docs-site docs-hmi docs-workspace docs-motion asan bench bench-link bench-hmi fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
 
 all: test
 
@@ -208,6 +209,18 @@ docs-workspace: build-host
 	/usr/bin/python3 tools/workspace_slice.py docs/workspace_xy_home.png
 	/usr/bin/python3 tools/workspace_slice.py docs/workspace_xy_raised.png --centre 0 0 0.42 0 0 0.349
 	/usr/bin/python3 tools/workspace_slice.py docs/workspace_roll_yaw.png --axes roll,yaw --half 0.5 1.6
+
+# The motion page's pictures (docs/motion.md): each source made, run on the SIL, and plotted.
+MOTION_DIR := build/docs-motion
+docs-motion: build-host
+	mkdir -p $(MOTION_DIR)
+	/usr/bin/python3 tools/synthetic_quake.py $(MOTION_DIR)/quake.csv
+	build/host/bin/stewartctl motion earthquake $(MOTION_DIR)/quake.csv --axis x --out $(MOTION_DIR)/quake_x.csv --series $(MOTION_DIR)/quake_x_series.csv
+	build/host/bin/stewart_sim --trajectory $(MOTION_DIR)/quake_x.csv --quiet --out $(MOTION_DIR)/sim_quake_x > /dev/null
+	/usr/bin/python3 tools/motion_plot.py $(MOTION_DIR)/quake_x_series.csv docs/motion_earthquake.png --run $(MOTION_DIR)/sim_quake_x/run.csv --axis x
+	build/host/bin/stewartctl motion sea --hs 1 --tp 7 --duration 60 --out $(MOTION_DIR)/sea.csv --series $(MOTION_DIR)/sea_series.csv
+	build/host/bin/stewart_sim --trajectory $(MOTION_DIR)/sea.csv --quiet --out $(MOTION_DIR)/sim_sea > /dev/null
+	/usr/bin/python3 tools/motion_plot.py $(MOTION_DIR)/sea_series.csv docs/motion_sea.png --run $(MOTION_DIR)/sim_sea/run.csv
 
 golden: build-host
 	build/host/bin/pi_trace > tests/golden/pi_trace.txt

@@ -155,14 +155,24 @@ NackReason check_goto(const CommandLimits& l, const model::Vec6& from, const mod
   return explain_goto(l, from, to, duration_s).reason;
 }
 
+PoseFinding explain_stream_point(const CommandLimits& l, const model::Vec6& q, const model::Vec6& qdot) noexcept {
+  if (!qdot.allFinite()) return refused(NackReason::not_finite, PoseLimit::not_finite);
+  model::Legs legs;
+  PoseFinding f = legs_of(l, q, legs);
+  if (!f.ok()) return f;
+  const model::Vec6 leg_rate = model::leg_pose_jacobian(legs, q.tail<3>()) * qdot;
+  for (int i = 0; i < params::kLegs; ++i) {
+    const double speed = std::fabs(leg_rate(i));
+    if (speed > l.max_leg_speed_m_s)
+      keep_worst(f, NackReason::too_fast, PoseLimit::leg_speed, i, speed, l.max_leg_speed_m_s);
+  }
+  return f;
+}
+
 NackReason check_stream_point(const CommandLimits& l, const model::Vec6& q, const model::Vec6& qdot,
                               const model::Vec6& qddot) noexcept {
-  if (!qdot.allFinite() || !qddot.allFinite()) return NackReason::not_finite;
-  model::Legs legs;
-  const PoseFinding f = legs_of(l, q, legs);
-  if (!f.ok()) return f.reason;
-  const model::Vec6 leg_rate = model::leg_pose_jacobian(legs, q.tail<3>()) * qdot;
-  return leg_rate.cwiseAbs().maxCoeff() <= l.max_leg_speed_m_s ? NackReason::none : NackReason::too_fast;
+  if (!qddot.allFinite()) return NackReason::not_finite;
+  return explain_stream_point(l, q, qdot).reason;
 }
 
 }  // namespace stewart::runtime

@@ -79,7 +79,9 @@ PoseFinding explain_goto(const CommandLimits& l, const model::Vec6& from, const 
 protocol::NackReason check_goto(const CommandLimits& l, const model::Vec6& from, const model::Vec6& to,
                                 double duration_s) noexcept;
 
-// A streamed point: its pose, and its leg rates J(q) qdot within the speed.
+// A streamed point: its pose, and its leg rates J(q) qdot within the speed (the fastest leg
+// named when one is not).
+PoseFinding explain_stream_point(const CommandLimits& l, const model::Vec6& q, const model::Vec6& qdot) noexcept;
 protocol::NackReason check_stream_point(const CommandLimits& l, const model::Vec6& q, const model::Vec6& qdot,
                                         const model::Vec6& qddot) noexcept;
 

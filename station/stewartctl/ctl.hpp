@@ -103,6 +103,20 @@ int end_motion(const Options& o, Connection& c, int status);
 void watch_loop(const Options& o, Connection& c, bool (*done)(void*), void* ctx);
 
 // The verbs (exit status 0, 1 or 2: cli_conventions.hpp), by family.
+// verbs_world.cpp: no link needed
+struct EarthquakeArgs {
+  std::string file, out, series, axis = "x", units = "g", column;
+};
+struct SeaArgs {
+  std::string out, series, spectrum = "jonswap";
+  double hs_m = 2.0, tp_s = 8.0, heading_deg = 45.0, duration_s = 60.0;
+  std::uint64_t seed = 1;
+};
+int verb_check(const Options& o, const std::vector<double>& pose, bool radians, const std::vector<double>& from,
+               double time_s);
+int verb_reach(const Options& o, const std::vector<double>& pose, bool radians, const std::string& along);
+int verb_motion_earthquake(const Options& o, const EarthquakeArgs& a);
+int verb_motion_sea(const Options& o, const SeaArgs& a);
 // verbs_status.cpp
 int verb_status(const Options& o);
 int verb_timing(const Options& o);

@@ -159,6 +159,43 @@ int main(int argc, char** argv) {
                    "connect(shared=...)) on a loopback HOST:PORT (port 0: any free one), or off")
       ->capture_default_str();
 
+  std::vector<double> check_from;
+  double check_time = 2.0;
+  auto* check = app.add_subcommand("check", "can the platform go there? The firmware's check of a pose, or of a goto");
+  check->add_option("pose", pose, "X Y Z ROLL PITCH YAW")->expected(6)->required();
+  check->add_option("--from", check_from, "X Y Z ROLL PITCH YAW: check the goto from here, its whole path")
+      ->expected(6);
+  check->add_option("--time", check_time, "the goto's seconds")->capture_default_str();
+  check->add_flag("--rad", radians, "the angles are in radians");
+  std::string along;
+  auto* reach = app.add_subcommand("reach", "how far can it go? From a pose along an axis, to the first limit");
+  reach->add_option("pose", pose, "X Y Z ROLL PITCH YAW")->expected(6)->required();
+  reach->add_option("--along", along, "[-]x, y, z, roll, pitch or yaw")->required();
+  reach->add_flag("--rad", radians, "the angles are in radians");
+  auto* motion = app.add_subcommand("motion", "motion from the world as a trajectory file to stream");
+  motion->require_subcommand(1);
+  EarthquakeArgs quake;
+  auto* earthquake = motion->add_subcommand(
+      "earthquake",
+      "a ground acceleration record (CSV: t and acceleration columns) fitted to the stroke along an axis");
+  earthquake->add_option("file", quake.file, "the record")->required()->check(CLI::ExistingFile);
+  earthquake->add_option("--out", quake.out, "the trajectory file to write")->required();
+  earthquake->add_option("--axis", quake.axis, "x, y or z")->capture_default_str();
+  earthquake->add_option("--units", quake.units, "g or m/s2")->capture_default_str();
+  earthquake->add_option("--column", quake.column, "the acceleration column's name (default: the first after t)");
+  earthquake->add_option("--series", quake.series, "also write asked and done acceleration to this CSV, to plot");
+  SeaArgs sea;
+  auto* sea_cmd = motion->add_subcommand("sea", "a ship's heave, roll and pitch in a sea state, scaled to fit");
+  sea_cmd->add_option("--out", sea.out, "the trajectory file to write")->required();
+  sea_cmd->add_option("--hs", sea.hs_m, "significant wave height, m")->capture_default_str();
+  sea_cmd->add_option("--tp", sea.tp_s, "peak period, s")->capture_default_str();
+  sea_cmd->add_option("--spectrum", sea.spectrum, "jonswap or pm (Pierson-Moskowitz)")->capture_default_str();
+  sea_cmd->add_option("--heading", sea.heading_deg, "the waves' heading, deg: 0 head seas, 90 beam seas")
+      ->capture_default_str();
+  sea_cmd->add_option("--duration", sea.duration_s, "seconds")->capture_default_str();
+  sea_cmd->add_option("--seed", sea.seed, "the waves' phases")->capture_default_str();
+  sea_cmd->add_option("--series", sea.series, "also write the ship's motion and the platform's to this CSV, to plot");
+
   const int parsed = apps::parse_command_line(app, argc, argv, "stewartctl");
   if (parsed >= 0) return parsed;
   struct sigaction sa {};
@@ -195,6 +232,10 @@ int main(int argc, char** argv) {
     if (*replay) return verb_replay(o, replay_file, speed);
     if (*export_) return verb_export(o, export_file, export_csv);
     if (*ping) return verb_ping(o, ping_count);
+    if (*check) return verb_check(o, pose, radians, check_from, check_time);
+    if (*reach) return verb_reach(o, pose, radians, along);
+    if (*earthquake) return verb_motion_earthquake(o, quake);
+    if (*sea_cmd) return verb_motion_sea(o, sea);
     if (*serve) {
       serve_options.share_named = serve->count("--share") > 0;
       return verb_serve(o, serve_options);

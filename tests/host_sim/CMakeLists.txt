@@ -80,6 +80,10 @@ set_tests_properties(${_n}.loop_with_sets PROPERTIES PASS_REGULAR_EXPRESSION
 add_test(NAME ${_n}.loop_refusal_in_the_firmwares_words COMMAND sh -c "${_m} loop --set lqr_q_x=1e9 2>&1; true")
 set_tests_properties(${_n}.loop_refusal_in_the_firmwares_words PROPERTIES PASS_REGULAR_EXPRESSION
   "lqr_q_x=1e9: refused, out_of_range \\(the value is outside the parameter's range\\)")
+# Motion from the world: earthquakes and sea states on the SIL and the twin (stewartctl motion).
+add_test(NAME ${STEWART_TEST_PREFIX}.motion_sources
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/motion_sources_test.py $<TARGET_FILE:stewartctl>
+                 $<TARGET_FILE:stewart_sim> ${CMAKE_CURRENT_BINARY_DIR}/motion_sources)
 # The workspace queries: the firmware's own check, in words; the reach along an axis; a slice.
 add_test(NAME ${_n}.check_home COMMAND ${_m} check 0 0 0.32 0 0 0)
 set_tests_properties(${_n}.check_home PROPERTIES PASS_REGULAR_EXPRESSION "^\\{\"ok\":true,.*\"text\":\"inside the workspace\"")
