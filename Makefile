@@ -221,6 +221,10 @@ docs-motion: build-host
 	build/host/bin/stewartctl motion sea --hs 1 --tp 7 --duration 60 --out $(MOTION_DIR)/sea.csv --series $(MOTION_DIR)/sea_series.csv
 	build/host/bin/stewart_sim --trajectory $(MOTION_DIR)/sea.csv --quiet --out $(MOTION_DIR)/sim_sea > /dev/null
 	/usr/bin/python3 tools/motion_plot.py $(MOTION_DIR)/sea_series.csv docs/motion_sea.png --run $(MOTION_DIR)/sim_sea/run.csv
+	/usr/bin/python3 tools/synthetic_drive.py $(MOTION_DIR)/drive.csv
+	build/host/bin/stewartctl motion washout $(MOTION_DIR)/drive.csv --out $(MOTION_DIR)/wash.csv --series $(MOTION_DIR)/wash_series.csv
+	build/host/bin/stewart_sim --trajectory $(MOTION_DIR)/wash.csv --quiet --out $(MOTION_DIR)/sim_wash > /dev/null
+	/usr/bin/python3 tools/motion_plot.py $(MOTION_DIR)/wash_series.csv docs/motion_washout.png --run $(MOTION_DIR)/sim_wash/run.csv
 
 golden: build-host
 	build/host/bin/pi_trace > tests/golden/pi_trace.txt

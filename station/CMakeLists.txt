@@ -36,7 +36,7 @@ target_link_libraries(stewart_workspace PUBLIC stewart_firmware nlohmann_json::n
 
 # Motion from the world (motion/): earthquake records and sea states fitted into the workspace
 # as trajectories to stream.
-add_library(stewart_motion STATIC motion/motion_plan.cpp motion/earthquake.cpp motion/sea_state.cpp)
+add_library(stewart_motion STATIC motion/record_csv.cpp motion/motion_plan.cpp motion/earthquake.cpp motion/sea_state.cpp motion/washout.cpp)
 target_include_directories(stewart_motion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stewart_motion PUBLIC stewart_firmware PRIVATE stewart_cli stewart_warnings)
 

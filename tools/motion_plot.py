@@ -4,9 +4,10 @@ given a run of it, what the platform did.
 
     tools/motion_plot.py SERIES.csv OUT.png [--run RUN.csv] [--axis x|y|z]
 
-SERIES.csv is what `stewartctl motion earthquake|sea ... --series` writes. For an
+SERIES.csv is what `stewartctl motion earthquake|sea|washout ... --series` writes. For an
 earthquake: the record's acceleration and the fitted one, with the fitted displacement. For a
-sea state: the ship's heave, roll and pitch, and the scaled ones. RUN.csv is `stewart_sim
+sea state: the ship's heave, roll and pitch, and the scaled ones. For vehicle cues: the
+vehicle's specific force and yaw rate, and what a rider on the platform feels. RUN.csv is `stewart_sim
 --trajectory TRAJ.csv --out DIR`'s DIR/run.csv (or `stewartctl export`'s). Its true pose is
 drawn over the plan, aligned by the lag that best matches its reference to the plan. Its
 tracking figures are printed as one JSON line: the RMS and the largest error of the true pose
@@ -119,6 +120,25 @@ def main():
             ax.legend(fontsize=8, loc="upper left")
             ax2.legend(fontsize=8, loc="upper right")
         axes[0].set_title("sea state: the ship's motion and the platform's (left axes)")
+        axes[-1].set_xlabel("t (s)")
+    elif "fx_m_s2" in s:
+        fig, axes = plt.subplots(3, 1, figsize=(9, 7.5), dpi=100, sharex=True)
+        felt_force = "felt on the platform: its acceleration and gravity along its tilt"
+        panels = [("fx_m_s2", "felt_fx_m_s2", "surge: specific force x (m/s^2)", 1.0, felt_force),
+                  ("fy_m_s2", "felt_fy_m_s2", "sway: specific force y (m/s^2)", 1.0, felt_force),
+                  ("wz_rad_s", "yaw_rate_rad_s", "yaw rate (deg/s)", 180 / np.pi, "the platform's yaw rate")]
+        for ax, (asked, felt, label, k, words) in zip(axes, panels):
+            ax.plot(t, s[asked] * k, color="0.6", lw=1.0, label="the vehicle (asked)")
+            ax.plot(t, s[felt] * k, color="C0", lw=1.0, label=words)
+            ax.set_ylabel(label, fontsize=9)
+            ax.legend(fontsize=8, loc="upper right")
+        if run is not None:
+            # The platform's own tracking of its reference over the run: the pose's errors.
+            for name in ("x", "y", "roll", "pitch", "yaw"):
+                err = run[f"true_{name}"] - run[f"ref_{name}"]
+                figures[f"rms_error_{name}"] = float(np.sqrt(np.mean(err ** 2)))
+                figures[f"max_error_{name}"] = float(np.abs(err).max())
+        axes[0].set_title("vehicle cues through the washout filter: asked and felt")
         axes[-1].set_xlabel("t (s)")
     else:
         sys.exit(f"motion_plot: {a.series}: not a series stewartctl motion wrote")

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 #include "cli/parse_number.hpp"
+#include "motion/record_csv.hpp"
 #include "model/kinematics.hpp"
 #include "runtime/workspace_query.hpp"
 
@@ -18,18 +18,6 @@ constexpr int kCorners = 16;        // the high-pass corners tried
 constexpr double kFitShare = 0.99;  // of the limits a scaled motion fills
 constexpr int kRefits = 8;
 constexpr double kFade_s = 0.5;  // the record's ends faded over this
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) {
-    const auto b = cell.find_first_not_of(" \t\r");
-    const auto e = cell.find_last_not_of(" \t\r");
-    out.push_back(b == std::string::npos ? "" : cell.substr(b, e - b + 1));
-  }
-  return out;
-}
 
 double peak(const std::vector<double>& v) {
   double m = 0.0;
@@ -68,22 +56,19 @@ Filtered at_rest(Filtered m, std::size_t pad, double dt_s) {
 bool parse_accel_record(const std::string& text, const std::string& column, bool in_g, AccelRecord& out,
                         std::string& error) {
   out = AccelRecord{};
-  std::istringstream in(text);
-  std::string line;
+  CsvLines lines(text);
   int line_no = 0;
   std::vector<std::string> header;
   int t_col = -1, a_col = -1;
   std::vector<double> t, a;
   auto fail = [&](const std::string& why) {
-    error = "line " + std::to_string(line_no) + ": " + why;
+    error = line_no > 0 ? "line " + std::to_string(line_no) + ": " + why : why;
     out = AccelRecord{};
     return false;
   };
-  while (std::getline(in, line)) {
-    ++line_no;
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
-    const std::vector<std::string> cells = split(line);
+  std::vector<std::string> cells;
+  while (lines.next(cells)) {
+    line_no = lines.line();
     if (header.empty()) {
       header = cells;
       for (std::size_t i = 0; i < header.size(); ++i) {
@@ -109,16 +94,11 @@ bool parse_accel_record(const std::string& text, const std::string& column, bool
     t.push_back(tv);
     a.push_back(in_g ? av * kStandardGravity : av);
   }
+  line_no = 0;  // what follows is of the whole file
   if (header.empty()) return fail("no header");
-  if (t.size() < kMinRows) return fail("fewer than " + std::to_string(kMinRows) + " rows");
-  const double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
-  if (!(dt > 0.0)) return fail("time does not increase");
-  for (std::size_t k = 1; k < t.size(); ++k) {
-    if (std::fabs((t[k] - t[k - 1]) - dt) > 1e-3 * dt) {
-      line_no = 0;
-      return fail("time is not uniform at row " + std::to_string(k + 1) + " (resample the record first)");
-    }
-  }
+  double dt = 0.0;
+  std::string why;
+  if (!uniform_step(t, kMinRows, dt, why)) return fail(why);
   out.dt_s = dt;
   out.accel_m_s2 = a;
   return true;
@@ -126,18 +106,9 @@ bool parse_accel_record(const std::string& text, const std::string& column, bool
 
 bool load_accel_record(const std::string& path, const std::string& column, bool in_g, AccelRecord& out,
                        std::string& error) {
-  std::ifstream f(path);
-  if (!f) {
-    error = "cannot read " + path;
-    return false;
-  }
-  std::stringstream ss;
-  ss << f.rdbuf();
-  if (!parse_accel_record(ss.str(), column, in_g, out, error)) {
-    error = path + ": " + error;
-    return false;
-  }
-  return true;
+  return load_record(
+      path, [&](const std::string& text, std::string& e) { return parse_accel_record(text, column, in_g, out, e); },
+      error);
 }
 
 EarthquakeResult fit_earthquake(const params::Profile& p, const AccelRecord& record, const EarthquakeFit& fit) {
@@ -266,7 +237,7 @@ EarthquakeResult fit_earthquake(const params::Profile& p, const AccelRecord& rec
   }
   // Streamed from home, where the platform is armed, and back; the series' displacement is
   // from home too, as a run's reference is.
-  r.plan = from_home_and_back(r.plan, home, limits, 0.5);
+  r.plan = from_home_and_back(r.plan, home, limits, 0.6 * (1.0 - fit.margin));
   r.check = check_plan(limits, r.plan, fit.margin);
   for (double& x : r.done_m) x += centre(fit.axis) - home(fit.axis);
   r.ok = r.check.ok();

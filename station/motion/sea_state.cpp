@@ -140,7 +140,7 @@ SeaResult sea_motion(const params::Profile& p, const SeaState& s) {
   out.scale = (1.0 - s.margin) *
               largest([&](double k) { return check_plan(limits, scaled(k, out.angle_scale), s.margin).ok(); }, 1.0);
   // Streamed from home, where the platform is armed, up to the centre, and back.
-  out.plan = from_home_and_back(scaled(out.scale, out.angle_scale), home, limits, 0.5);
+  out.plan = from_home_and_back(scaled(out.scale, out.angle_scale), home, limits, 0.6 * (1.0 - s.margin));
   out.check = check_plan(limits, out.plan, s.margin);
   out.ok = out.check.ok() && out.scale > 0.0 && out.angle_scale > 0.0;
   if (!out.ok) out.error = "no scale of this sea fits the workspace";

@@ -15,6 +15,7 @@
 #include "link/link_session.hpp"
 #include "link/platform_link.hpp"
 #include "live/live_outputs.hpp"
+#include "motion/washout.hpp"
 #include "params/profile.hpp"
 #include "protocol/link_messages.hpp"
 #include "record/link_recorder.hpp"
@@ -117,6 +118,11 @@ int verb_check(const Options& o, const std::vector<double>& pose, bool radians, 
 int verb_reach(const Options& o, const std::vector<double>& pose, bool radians, const std::string& along);
 int verb_motion_earthquake(const Options& o, const EarthquakeArgs& a);
 int verb_motion_sea(const Options& o, const SeaArgs& a);
+struct WashoutArgs {
+  std::string file, out, series;
+  motion::WashoutParams params;
+};
+int verb_motion_washout(const Options& o, const WashoutArgs& a);
 // verbs_status.cpp
 int verb_status(const Options& o);
 int verb_timing(const Options& o);

@@ -196,6 +196,28 @@ int main(int argc, char** argv) {
   sea_cmd->add_option("--seed", sea.seed, "the waves' phases")->capture_default_str();
   sea_cmd->add_option("--series", sea.series, "also write the ship's motion and the platform's to this CSV, to plot");
 
+  WashoutArgs wash;
+  auto* washout = motion->add_subcommand(
+      "washout", "vehicle cues (CSV: t,fx,fy,fz m/s^2, wx,wy,wz rad/s) through the classical washout filter");
+  washout->add_option("file", wash.file, "the vehicle's record")->required()->check(CLI::ExistingFile);
+  washout->add_option("--out", wash.out, "the trajectory file to write")->required();
+  washout->add_option("--series", wash.series, "also write the vehicle's cues and the platform's to this CSV, to plot");
+  motion::WashoutParams& wp = wash.params;
+  washout->add_option("--scale-translation", wp.scale_translation, "of the specific force")->capture_default_str();
+  washout->add_option("--scale-rotation", wp.scale_rotation, "of the angular rates")->capture_default_str();
+  washout->add_option("--break-hz", wp.translation_break_hz, "the translation's first-order high-pass")
+      ->capture_default_str();
+  washout->add_option("--washout-hz", wp.translation_washout_hz, "the translation's return (second order)")
+      ->capture_default_str();
+  washout->add_option("--tilt-hz", wp.tilt_hz, "tilt coordination's low-pass")->capture_default_str();
+  washout->add_option("--tilt-rate", wp.tilt_rate_deg_s, "the tilt's largest rate, deg/s")->capture_default_str();
+  washout->add_option("--tilt-max", wp.tilt_max_deg, "the largest tilt, deg")->capture_default_str();
+  washout->add_option("--tilt-accel", wp.tilt_accel_deg_s2, "the tilt rate's largest change, deg/s^2")
+      ->capture_default_str();
+  washout->add_option("--rotation-hz", wp.rotation_washout_hz, "the rotation's high-pass (second order)")
+      ->capture_default_str();
+  washout->add_option("--margin", wp.margin, "of the workspace and the legs' speed kept spare")->capture_default_str();
+
   const int parsed = apps::parse_command_line(app, argc, argv, "stewartctl");
   if (parsed >= 0) return parsed;
   struct sigaction sa {};
@@ -236,6 +258,7 @@ int main(int argc, char** argv) {
     if (*reach) return verb_reach(o, pose, radians, along);
     if (*earthquake) return verb_motion_earthquake(o, quake);
     if (*sea_cmd) return verb_motion_sea(o, sea);
+    if (*washout) return verb_motion_washout(o, wash);
     if (*serve) {
       serve_options.share_named = serve->count("--share") > 0;
       return verb_serve(o, serve_options);

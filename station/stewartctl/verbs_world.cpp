@@ -8,6 +8,7 @@
 
 #include "motion/earthquake.hpp"
 #include "motion/sea_state.hpp"
+#include "motion/washout.hpp"
 #include "workspace/workspace_view.hpp"
 
 namespace stewart::ctl {
@@ -216,6 +217,54 @@ int verb_motion_sea(const Options& o, const SeaArgs& a) {
                 a.out.c_str(), r.plan.poses.size(), r.heave_std_m, r.roll_std_rad / model::kDegToRad,
                 r.pitch_std_rad / model::kDegToRad, r.scale, r.angle_scale);
   return written(o, "motion sea", ok, error, j, words);
+}
+
+int verb_motion_washout(const Options& o, const WashoutArgs& a) {
+  motion::VehicleRecord record;
+  std::string error;
+  if (!motion::load_vehicle_record(a.file, record, error)) return written(o, "motion washout", false, error, {}, "");
+  const motion::WashoutResult r = motion::washout(profile_of(o), record, a.params);
+  if (!r.ok) return written(o, "motion washout", false, r.error, {}, "");
+  bool ok = motion::write_trajectory(r.plan, a.out, error);
+  if (ok && !a.series.empty()) {
+    // On the plan's rows: the vehicle's specific force and yaw rate (at rest outside the
+    // record), and what a rider on the platform feels: its acceleration with gravity along
+    // its tilt, f ~ (x'' - g sin pitch, y'' + g sin roll), and its yaw rate.
+    const double dt = r.plan.dt_s, g = a.params.gravity_m_s2;
+    const long rest = std::lround(a.params.rest_s / dt), n = static_cast<long>(record.samples.size());
+    const std::size_t rows = r.plan.poses.size();
+    std::vector<double> fx(rows), fy(rows), wz(rows), felt_x(rows), felt_y(rows), yaw_rate(rows);
+    for (std::size_t k = 0; k < rows; ++k) {
+      const long j = static_cast<long>(k) - r.plan.motion_first - rest;
+      if (j >= 0 && j < n) {
+        const motion::VehicleSample& v = record.samples[static_cast<std::size_t>(j)];
+        fx[k] = v.specific_force_m_s2[0];
+        fy[k] = v.specific_force_m_s2[1];
+        wz[k] = v.rate_rad_s[2];
+      }
+      const std::size_t b = k > 0 ? k - 1 : k, c = k + 1 < rows ? k + 1 : k;
+      const model::Vec6& q = r.plan.poses[k];
+      const model::Vec6 accel = (k > 0 && k + 1 < rows)
+                                    ? model::Vec6((r.plan.poses[c] - 2.0 * q + r.plan.poses[b]) / (dt * dt))
+                                    : model::Vec6::Zero();
+      felt_x[k] = accel(0) - g * std::sin(q(model::idx::kPitch));
+      felt_y[k] = accel(1) + g * std::sin(q(model::idx::kRoll));
+      yaw_rate[k] =
+          (r.plan.poses[c](model::idx::kYaw) - r.plan.poses[b](model::idx::kYaw)) / (static_cast<double>(c - b) * dt);
+    }
+    ok = write_series(a.series, "t,fx_m_s2,fy_m_s2,wz_rad_s,felt_fx_m_s2,felt_fy_m_s2,yaw_rate_rad_s", dt,
+                      {&fx, &fy, &wz, &felt_x, &felt_y, &yaw_rate}, error);
+  }
+  json j{{"out", a.out},
+         {"rows", r.plan.poses.size()},
+         {"scale", r.scale},
+         {"peak_tilt_rate_deg_s", r.peak_tilt_rate_deg_s},
+         {"check", check_json(r.check)}};
+  char words[240];
+  std::snprintf(words, sizeof words,
+                "%s: %zu rows; the cues scaled by %.2f to fit, tilt at most %.1f deg/s; every point accepted",
+                a.out.c_str(), r.plan.poses.size(), r.scale, r.peak_tilt_rate_deg_s);
+  return written(o, "motion washout", ok, error, j, words);
 }
 
 }  // namespace stewart::ctl

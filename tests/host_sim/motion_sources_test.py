@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""Motion from the world, end to end, as a user runs it: `stewartctl motion earthquake` and
-`stewartctl motion sea` make trajectory files, and the platform follows them within the
+"""Motion from the world, end to end, as a user runs it: `stewartctl motion earthquake`,
+`motion sea` and `motion washout` make trajectory files, and the platform follows them within the
 stroke without a fault. They go through the SIL (`stewart_sim --trajectory`) and, for a short
 sea, through the real-time twin by `stewartctl stream`, the same stream a board gets. Then the
 plot of asked against done, with the tracking figures. Bad inputs get a clear error and
@@ -16,6 +16,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 PLOT = os.path.join(HERE, "..", "..", "tools", "motion_plot.py")
 QUAKE = os.path.join(HERE, "..", "..", "tools", "synthetic_quake.py")
+DRIVE = os.path.join(HERE, "..", "..", "tools", "synthetic_drive.py")
 
 
 def run(cmd, expect=0, timeout=120):
@@ -81,6 +82,21 @@ def main():
     assert p["rms_error_heave"] < 0.001 and p["rms_error_roll"] < 0.002 and p["rms_error_pitch"] < 0.002, p
     figures["sea"] = p
 
+    # A drive through the washout filter on the SIL: the cues felt, the platform following.
+    drive = os.path.join(out, "drive.csv")
+    run(["/usr/bin/python3", DRIVE, drive])
+    wash = os.path.join(out, "wash.csv")
+    series = os.path.join(out, "wash_series.csv")
+    j = last_json(run([ctl, "--json", "motion", "washout", drive, "--out", wash, "--series", series]))
+    assert j["check"]["ok"] and 0 < j["scale"] <= 1 and j["peak_tilt_rate_deg_s"] <= 3.0 + 1e-9, j
+    s = simulate(sim, wash, os.path.join(out, "sim_wash"))
+    p = last_json(run(["/usr/bin/python3", PLOT, series, os.path.join(out, "wash.png"), "--run",
+                       os.path.join(out, "sim_wash", "run.csv")]))
+    # Within 1 mm and 3 mrad RMS (the largest errors, at the tilt's reversals, are a few times that).
+    assert p["rms_error_x"] < 0.001 and p["rms_error_y"] < 0.001, p
+    assert p["rms_error_roll"] < 0.003 and p["rms_error_pitch"] < 0.003 and p["rms_error_yaw"] < 0.003, p
+    figures["washout"] = {"scale": j["scale"], "rms_error_roll": p["rms_error_roll"], "rms_error_pitch": p["rms_error_pitch"]}
+
     # A short sea through the twin, streamed as a board is.
     short = os.path.join(out, "sea_short.csv")
     run([ctl, "motion", "sea", "--hs", "0.3", "--tp", "5", "--duration", "8", "--out", short])
@@ -96,7 +112,9 @@ def main():
             (["motion", "earthquake", rec, "--out", os.path.join(out, "no2.csv"), "--axis", "yaw"], 2, "--axis"),
             (["motion", "earthquake", rec, "--out", os.path.join(out, "no3.csv"), "--units", "ft"], 2, "--units"),
             (["motion", "sea", "--hs", "-1", "--out", os.path.join(out, "no4.csv")], 1, "a sea state wants"),
-            (["motion", "sea", "--spectrum", "x", "--out", os.path.join(out, "no5.csv")], 2, "--spectrum")):
+            (["motion", "sea", "--spectrum", "x", "--out", os.path.join(out, "no5.csv")], 2, "--spectrum"),
+            (["motion", "washout", rec, "--out", os.path.join(out, "no6.csv")], 1, "the header has no column"),
+            (["motion", "washout", drive, "--tilt-hz", "0", "--out", os.path.join(out, "no7.csv")], 1, "washout wants")):
         p = run([ctl] + cmd, expect=code)
         assert says in p.stderr, (cmd, p.stderr)
         assert not os.path.exists(cmd[cmd.index("--out") + 1]), cmd

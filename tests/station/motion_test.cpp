@@ -8,6 +8,7 @@
 
 #include "motion/earthquake.hpp"
 #include "motion/sea_state.hpp"
+#include "motion/washout.hpp"
 
 namespace stewart::motion {
 namespace {
@@ -250,6 +251,114 @@ TEST(SeaState, BadSeasAreRefused) {
     EXPECT_FALSE(r.ok) << k;
     EXPECT_FALSE(r.error.empty()) << k;
     EXPECT_TRUE(r.plan.poses.empty()) << k;
+  }
+}
+
+}  // namespace
+}  // namespace stewart::motion
+
+namespace stewart::motion {
+namespace {
+
+// A vehicle record: `seconds` at 100 Hz of a constant specific force (gravity's added) and
+// rates.
+VehicleRecord steady(double seconds, double fx, double fy, double wz) {
+  VehicleRecord r;
+  r.dt_s = 0.01;
+  for (int k = 0; k < static_cast<int>(seconds * 100); ++k) r.samples.push_back({{fx, fy, 9.81}, {0.0, 0.0, wz}});
+  return r;
+}
+
+TEST(Washout, ASustainedPushIsATiltAndTheSurgeReturns) {
+  // 1 m/s^2 forward for 40 s, at half scale: the surge moves and comes back (the washout),
+  // and the tilt settles at the pitch whose gravity is the 0.5 m/s^2 asked: -asin(0.5 / g).
+  WashoutParams w;
+  const VehicleRecord r = steady(40.0, 1.0, 0.0, 0.0);
+  const WashoutResult out = washout(params::kDefault, r, w);
+  ASSERT_TRUE(out.ok) << out.error;
+  EXPECT_TRUE(out.check.ok());
+  const model::Vec6 centre = out.cues.poses.front();
+  const long rest = std::lround(w.rest_s / r.dt_s);
+  const model::Vec6& late = out.cues.poses[static_cast<std::size_t>(rest + 3900)];
+  EXPECT_NEAR(late(model::idx::kPitch) - centre(model::idx::kPitch), -std::asin(0.5 / 9.81), 1e-3);
+  EXPECT_NEAR(late(model::idx::kRoll) - centre(model::idx::kRoll), 0.0, 1e-12);
+  EXPECT_LT(std::fabs(late(0) - centre(0)), 1e-3);  // washed out
+  double furthest = 0;
+  for (const model::Vec6& q : out.cues.poses) furthest = std::fmax(furthest, q(0) - centre(0));
+  EXPECT_GT(furthest, 0.005);  // but it did move forward first
+  // The tilt's rate stays within its limit.
+  EXPECT_LE(out.peak_tilt_rate_deg_s, w.tilt_rate_deg_s + 1e-9);
+  // The stream starts and ends at home.
+  EXPECT_EQ(out.plan.poses.front(), model::home_pose(params::kDefault.geometry));
+  EXPECT_EQ(out.plan.poses.back(), model::home_pose(params::kDefault.geometry));
+}
+
+TEST(Washout, ASustainedTurnWashesOutAndASidePushRolls) {
+  // 0.2 rad/s of yaw for 40 s: the platform turns and comes back. A leftward force rolls it
+  // (gravity along y: asin(fy / g)).
+  WashoutParams w;
+  const WashoutResult out = washout(params::kDefault, steady(40.0, 0.0, 1.0, 0.2), w);
+  ASSERT_TRUE(out.ok) << out.error;
+  const model::Vec6 centre = out.cues.poses.front();
+  const model::Vec6& late = out.cues.poses[out.cues.poses.size() - 1 - std::lround(w.rest_s / 0.01) - 1];
+  double furthest = 0;
+  for (const model::Vec6& q : out.cues.poses) furthest = std::fmax(furthest, q(5) - centre(5));
+  EXPECT_GT(furthest, 0.02);
+  EXPECT_LT(std::fabs(late(5) - centre(5)), 0.1 * furthest);
+  EXPECT_NEAR(late(model::idx::kRoll) - centre(model::idx::kRoll), std::asin(0.5 / 9.81), 1e-3);
+}
+
+TEST(Washout, ALargeRecordIsScaledToFit) {
+  // 8 m/s^2 at full scale cannot be tilted or surged inside this stroke: scaled, and every
+  // point accepted.
+  WashoutParams w;
+  w.scale_translation = 1.0;
+  w.tilt_max_deg = 30.0;
+  w.tilt_rate_deg_s = 20.0;
+  const WashoutResult out = washout(params::kDefault, steady(10.0, 8.0, 0.0, 0.0), w);
+  ASSERT_TRUE(out.ok) << out.error;
+  EXPECT_LT(out.scale, 1.0);
+  EXPECT_GT(out.scale, 0.0);
+  EXPECT_TRUE(out.check.ok());
+}
+
+TEST(Washout, BadRecordsAndSettingsAreRefused) {
+  VehicleRecord r;
+  std::string error;
+  const std::string header = "t,fx,fy,fz,wx,wy,wz\n";
+  std::string rows;
+  for (int k = 0; k < 20; ++k) rows += std::to_string(k * 0.01) + ",0,0,9.81,0,0,0\n";
+  ASSERT_TRUE(parse_vehicle_record(header + rows, r, error)) << error;
+  EXPECT_EQ(r.samples.size(), 20u);
+  EXPECT_NEAR(r.dt_s, 0.01, 1e-9);
+  const std::pair<std::string, std::string> bad[] = {
+      {"", "no header"},
+      {"t,fx,fy,fz,wx,wy\n" + rows, "no column wz"},
+      {header + "0,0,0,9.81,0,0,x\n" + rows, "not a finite number"},
+      {header + "0,0,0\n", "expected 7 fields"},
+      {header + "0,0,0,9.81,0,0,0\n", "fewer than 16"},
+      {header + rows + "5,0,0,9.81,0,0,0\n", "not uniform"},
+  };
+  for (const auto& [text, says] : bad) {
+    EXPECT_FALSE(parse_vehicle_record(text, r, error)) << says;
+    EXPECT_NE(error.find(says), std::string::npos) << error;
+    EXPECT_TRUE(r.samples.empty());
+  }
+  const VehicleRecord ok = steady(2.0, 0, 0, 0);
+  for (int k = 0; k < 6; ++k) {
+    WashoutParams w;
+    switch (k) {
+      case 0: w.scale_translation = 1.5; break;
+      case 1: w.tilt_hz = 0.0; break;
+      case 2: w.translation_washout_hz = 10.0; break;  // above a thirtieth of 100 Hz
+      case 3: w.rotation_damping = 0.0; break;
+      case 4: w.margin = std::nan(""); break;
+      default: w.tilt_accel_deg_s2 = -1.0; break;
+    }
+    const WashoutResult out = washout(params::kDefault, ok, w);
+    EXPECT_FALSE(out.ok) << k;
+    EXPECT_NE(out.error.find("washout wants"), std::string::npos) << k;
+    EXPECT_TRUE(out.plan.poses.empty()) << k;
   }
 }
 
