@@ -184,6 +184,9 @@
     "bucket 15 from 50 ms up")
 
 // ---- nack reasons: X(name, code, "what it means to the operator") ---------------------------
+// The words are constant strings in flash that the station shows to operators (meaning());
+// the firmware sends only the code. "could not" in controller_not_ready is English, not an
+// exception: nothing here throws.
 #define STEWART_NACK_REASONS(X)                                                                                      \
   X(none, 0, "accepted")                                                                                             \
   X(bad_length, 1, "the message has the wrong length for its type")                                                  \

@@ -155,12 +155,15 @@ NackReason check_goto(const CommandLimits& l, const model::Vec6& from, const mod
   return explain_goto(l, from, to, duration_s).reason;
 }
 
-PoseFinding explain_stream_point(const CommandLimits& l, const model::Vec6& q, const model::Vec6& qdot) noexcept {
+PoseFinding explain_stream_point(const CommandLimits& l, const model::Vec6& q, const model::Vec6& qdot,
+                                 double* fastest_m_s) noexcept {
+  if (fastest_m_s != nullptr) *fastest_m_s = 0.0;
   if (!qdot.allFinite()) return refused(NackReason::not_finite, PoseLimit::not_finite);
   model::Legs legs;
   PoseFinding f = legs_of(l, q, legs);
   if (!f.ok()) return f;
   const model::Vec6 leg_rate = model::leg_pose_jacobian(legs, q.tail<3>()) * qdot;
+  if (fastest_m_s != nullptr) *fastest_m_s = leg_rate.cwiseAbs().maxCoeff();
   for (int i = 0; i < params::kLegs; ++i) {
     const double speed = std::fabs(leg_rate(i));
     if (speed > l.max_leg_speed_m_s)

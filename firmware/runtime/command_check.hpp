@@ -80,8 +80,10 @@ protocol::NackReason check_goto(const CommandLimits& l, const model::Vec6& from,
                                 double duration_s) noexcept;
 
 // A streamed point: its pose, and its leg rates J(q) qdot within the speed (the fastest leg
-// named when one is not).
-PoseFinding explain_stream_point(const CommandLimits& l, const model::Vec6& q, const model::Vec6& qdot) noexcept;
+// named when one is not). `fastest_m_s`, when given, gets the fastest leg's speed of a pose
+// inside the workspace (0 otherwise), for a host that judges a whole plan.
+PoseFinding explain_stream_point(const CommandLimits& l, const model::Vec6& q, const model::Vec6& qdot,
+                                 double* fastest_m_s = nullptr) noexcept;
 protocol::NackReason check_stream_point(const CommandLimits& l, const model::Vec6& q, const model::Vec6& qdot,
                                         const model::Vec6& qddot) noexcept;
 

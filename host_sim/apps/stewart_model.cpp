@@ -314,28 +314,15 @@ int cmd_reach(const params::Profile& p, const std::vector<std::string>& pose, co
   std::string err;
   if (!numbers(pose, 0, 6, v, err) || pose.size() != 6)
     return fail("reach: " + (err.empty() ? "expected 6 numbers" : err));
-  const bool negative = !along.empty() && along[0] == '-';
-  const int axis = station::pose_axis(negative ? along.substr(1) : along);
-  if (axis < 0) return fail("reach: --along is one of [-]x y z roll pitch yaw, not '" + along + "'");
-  const bool angle = axis >= 3;
-  double max = angle ? model::kPi : 0.5, step = angle ? 0.01 : 1e-3;
+  double max = station::kDefaultSearch, step = station::kDefaultSearch;
   if (!max_text.empty() && (!apps::parse_number(max_text, max) || max <= 0))
     return fail("reach: --max is a positive number");
   if (!step_text.empty() && (!apps::parse_number(step_text, step) || step <= 0))
     return fail("reach: --step is a positive number");
-  model::Vec6 dir = model::Vec6::Zero();
-  dir(axis) = negative ? -1.0 : 1.0;
-  const double tolerance = angle ? 1e-5 : 1e-6;
-  const runtime::Reach r = runtime::reach_along(runtime::make_command_limits(p), vec6(v), dir, max, step, tolerance);
-  if (!r.valid) return fail(std::string("reach: ") + protocol::meaning(r.stop.reason));
   Json j;
-  j["along"] = along;
-  j["unit"] = angle ? "rad" : "m";
-  j["distance"] = r.distance;
-  if (angle) j["distance_deg"] = r.distance / model::kDegToRad;
-  j["limited"] = r.limited;
-  j["max"] = max;
-  j["stop"] = station::finding_json(r.stop);
+  if (!station::axis_reach_json(runtime::make_command_limits(p), vec6(v), along, max, step, j, err)) {
+    return fail("reach: " + err);
+  }
   emit(j);
   return 0;
 }

@@ -23,13 +23,9 @@ PlanCheck check_plan(const runtime::CommandLimits& l, const MotionPlan& plan, do
     const model::Vec6& after = plan.poses[static_cast<std::size_t>(k + 1 < n ? k + 1 : k)];
     const double span = (k > 0 && k + 1 < n) ? 2.0 * plan.dt_s : plan.dt_s;
     const model::Vec6 rate = n > 1 ? model::Vec6((after - before) / span) : model::Vec6::Zero();
-    const runtime::PoseFinding f = runtime::explain_stream_point(slower, q, rate);
-    if (f.limit == runtime::PoseLimit::none || f.limit == runtime::PoseLimit::leg_speed) {
-      model::Legs legs;
-      model::inverse_kinematics(l.geometry, q, legs);
-      const model::Vec6 leg_rate = model::leg_pose_jacobian(legs, q.tail<3>()) * rate;
-      c.peak_leg_speed_m_s = std::fmax(c.peak_leg_speed_m_s, leg_rate.cwiseAbs().maxCoeff());
-    }
+    double fastest = 0.0;
+    const runtime::PoseFinding f = runtime::explain_stream_point(slower, q, rate, &fastest);
+    c.peak_leg_speed_m_s = std::fmax(c.peak_leg_speed_m_s, fastest);
     if (!f.ok() && c.index < 0) {
       c.finding = f;
       c.index = k;

@@ -95,22 +95,19 @@ int verb_check(const Options& o, const std::vector<double>& pose, bool radians, 
 }
 
 int verb_reach(const Options& o, const std::vector<double>& pose, bool radians, const std::string& along) {
-  const bool negative = !along.empty() && along[0] == '-';
-  const int axis = station::pose_axis(negative ? along.substr(1) : along);
-  if (axis < 0) throw UsageError{"reach: --along is one of [-]x y z roll pitch yaw, not '" + along + "'"};
-  const bool angle = axis >= 3;
-  model::Vec6 dir = model::Vec6::Zero();
-  dir(axis) = negative ? -1.0 : 1.0;
-  const runtime::Reach r =
-      runtime::reach_along(runtime::make_command_limits(profile_of(o)), pose_of(pose, radians, "reach"), dir,
-                           angle ? model::kPi : 0.5, angle ? 0.01 : 1e-3, angle ? 1e-5 : 1e-6);
-  json j{{"along", along}, {"distance", r.distance}, {"unit", angle ? "rad" : "m"}, {"limited", r.limited}};
-  if (angle) j["distance_deg"] = r.distance / model::kDegToRad;
-  j["stop"] = station::finding_json(r.stop);
+  json j;
+  std::string error;
+  if (!station::axis_reach_json(runtime::make_command_limits(profile_of(o)), pose_of(pose, radians, "reach"), along,
+                                station::kDefaultSearch, station::kDefaultSearch, j, error)) {
+    throw UsageError{"reach: " + error};
+  }
+  const bool angle = j["unit"] == "rad";
+  const double distance = j["distance"].get<double>();
+  const bool limited = j["limited"].get<bool>();
   char words[200];
-  std::snprintf(words, sizeof words, "%.1f %s along %s%s%s", angle ? r.distance / model::kDegToRad : r.distance * 1e3,
-                angle ? "deg" : "mm", along.c_str(), r.limited ? ", then " : " (the search's end)",
-                r.limited ? j["stop"]["text"].get<std::string>().c_str() : "");
+  std::snprintf(words, sizeof words, "%.1f %s along %s%s%s", angle ? distance / model::kDegToRad : distance * 1e3,
+                angle ? "deg" : "mm", along.c_str(), limited ? ", then " : " (the search's end)",
+                limited ? j["stop"]["text"].get<std::string>().c_str() : "");
   return written(o, "reach", true, "", j, words);
 }
 

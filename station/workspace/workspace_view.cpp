@@ -108,6 +108,35 @@ json joint_angles_json(const runtime::CommandLimits& l, const model::Vec6& q) {
           {"platform_max_deg", l.platform_joint_max_rad / model::kDegToRad}};
 }
 
+bool axis_reach_json(const runtime::CommandLimits& l, const model::Vec6& from, const std::string& along, double max,
+                     double step, json& j, std::string& error) {
+  const bool negative = !along.empty() && along[0] == '-';
+  const int axis = pose_axis(negative ? along.substr(1) : along);
+  if (axis < 0) {
+    error = "--along is one of [-]x y z roll pitch yaw, not '" + along + "'";
+    return false;
+  }
+  const bool angle = axis >= 3;
+  if (max == kDefaultSearch) max = angle ? model::kPi : 0.5;
+  if (step == kDefaultSearch) step = angle ? 0.01 : 1e-3;
+  model::Vec6 dir = model::Vec6::Zero();
+  dir(axis) = negative ? -1.0 : 1.0;
+  const runtime::Reach r = runtime::reach_along(l, from, dir, max, step, angle ? 1e-5 : 1e-6);
+  if (!r.valid) {
+    error = protocol::meaning(r.stop.reason);
+    return false;
+  }
+  j = json::object();
+  j["along"] = along;
+  j["unit"] = angle ? "rad" : "m";
+  j["distance"] = r.distance;
+  if (angle) j["distance_deg"] = r.distance / model::kDegToRad;
+  j["limited"] = r.limited;
+  j["max"] = max;
+  j["stop"] = finding_json(r.stop);
+  return true;
+}
+
 json workspace_slice_json(const runtime::CommandLimits& l, const SliceSpec& s) {
   if (s.axis_a < 0 || s.axis_a > 5 || s.axis_b < 0 || s.axis_b > 5 || s.axis_a == s.axis_b) {
     return {{"error", "the two axes must be two different pose axes"}};

@@ -41,6 +41,15 @@ inline constexpr int kMaxSliceCells = 401;  // per side
 // b), "limits":[names by code], "inside_fraction", "inside_area"}, or an "error".
 nlohmann::ordered_json workspace_slice_json(const runtime::CommandLimits& l, const SliceSpec& s);
 
+// A reach along one pose axis as the tools search it: the axis by name ("x" .. "yaw", "-x"
+// for the other way), up to max (0.5 m or pi rad unless given), in steps of step (1 mm or
+// 0.01 rad unless given), to 1 um or 10 urad. Fills `j` with {"along", "unit", "distance",
+// "distance_deg" (angles), "limited", "max", "stop": finding}; false with `error` for an
+// unknown axis or a search runtime::reach_along refuses.
+bool axis_reach_json(const runtime::CommandLimits& l, const model::Vec6& from, const std::string& along, double max,
+                     double step, nlohmann::ordered_json& j, std::string& error);
+inline constexpr double kDefaultSearch = 0.0;  // max or step: the axis' default
+
 // The pose axes' names, x y z roll pitch yaw, and -1 for another name.
 int pose_axis(const std::string& name);
 extern const char* const kPoseAxisNames[6];

@@ -142,15 +142,20 @@ TEST(CommandCheck, GotoPathIsCheckedOnTheWay) {
   EXPECT_TRUE(explain_goto(limits(), past, model::home_pose(params::kDefault.geometry), 10.0).ok());
 }
 
+// Every leg's change of length from one pose to another, |s(to) - s(from)|.
+model::Vec6 leg_changes(const model::Vec6& from, const model::Vec6& to) {
+  model::Legs a, b;
+  model::inverse_kinematics(limits().geometry, from, a);
+  model::inverse_kinematics(limits().geometry, to, b);
+  return (b.length_m - a.length_m).cwiseAbs();
+}
+
 TEST(CommandCheck, GotoSpeedNamesTheFastestLeg) {
   const model::Vec6 from = model::home_pose(params::kDefault.geometry);
   model::Vec6 to = from;
   to(0) += 0.05;
-  model::Legs a, b;
-  model::inverse_kinematics(limits().geometry, from, a);
-  model::inverse_kinematics(limits().geometry, to, b);
   Eigen::Index fastest = 0;
-  const double delta = (b.length_m - a.length_m).cwiseAbs().maxCoeff(&fastest);
+  const double delta = leg_changes(from, to).maxCoeff(&fastest);
   const PoseFinding f = explain_goto(limits(), from, to, 0.5);
   EXPECT_EQ(f.reason, NackReason::too_fast);
   EXPECT_EQ(f.limit, PoseLimit::leg_speed);
@@ -196,10 +201,7 @@ TEST(CommandCheck, GotoSpeedBoundary) {
   const model::Vec6 from = model::home_pose(params::kDefault.geometry);
   model::Vec6 to = from;
   to(2) += 0.02;
-  model::Legs a, b;
-  model::inverse_kinematics(limits().geometry, from, a);
-  model::inverse_kinematics(limits().geometry, to, b);
-  const double t_min = 1.5 * (b.length_m - a.length_m).cwiseAbs().maxCoeff() / limits().max_leg_speed_m_s;
+  const double t_min = 1.5 * leg_changes(from, to).maxCoeff() / limits().max_leg_speed_m_s;
   EXPECT_EQ(check_goto(limits(), from, to, t_min * 1.001), NackReason::none);
   EXPECT_EQ(check_goto(limits(), from, to, t_min * 0.999), NackReason::too_fast);
   EXPECT_EQ(check_goto(limits(), from, to, 0.0), NackReason::bad_argument);
