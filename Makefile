@@ -22,6 +22,7 @@
 #   make docs-hmi  the README's screenshot of the browser HMI, docs/hmi.png
 #   make docs-workspace  the workspace page's slices, docs/workspace_*.png
 #   make docs-motion  the motion page's plots, docs/motion_*.png (each source run on the SIL)
+#   make docs-frames  the frames page's plot, docs/frames_pivot.png (a wobble about a pivot, SIL)
 #   make fuzz      each fuzz target for FUZZ_SECONDS (default 60) with a kept corpus
 #   make format    format every C++ file by .clang-format (make test checks it)
 #   make clean     remove build/
@@ -35,7 +36,7 @@ TEST_PRESETS := host station host-asan armhf zynq zynq-pil myrio fuzz
 # CI builds with warnings as errors.
 export STEWART_WERROR ?= $(if $(CI),ON,OFF)
 
-.PHONY: format all sim soak campaign compare frf bench-plant test firmware pil flash-zynq deploy-myrio golden docs docs-site docs-hmi docs-workspace docs-motion asan bench bench-link bench-hmi fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
+.PHONY: format all sim soak campaign compare frf bench-plant test firmware pil flash-zynq deploy-myrio golden docs docs-site docs-hmi docs-workspace docs-motion docs-frames asan bench bench-link bench-hmi fuzz clean deps $(addprefix build-,$(TEST_PRESETS))
 
 all: test
 
@@ -225,6 +226,10 @@ docs-motion: build-host
 	build/host/bin/stewartctl motion washout $(MOTION_DIR)/drive.csv --out $(MOTION_DIR)/wash.csv --series $(MOTION_DIR)/wash_series.csv
 	build/host/bin/stewart_sim --trajectory $(MOTION_DIR)/wash.csv --quiet --out $(MOTION_DIR)/sim_wash > /dev/null
 	/usr/bin/python3 tools/motion_plot.py $(MOTION_DIR)/wash_series.csv docs/motion_washout.png --run $(MOTION_DIR)/sim_wash/run.csv
+
+# The frames page's picture (docs/frames.md): a wobble about an off-centre pivot on the SIL.
+docs-frames: build-host
+	/usr/bin/python3 tools/pivot_demo.py docs/frames_pivot.png --dir build/docs-frames
 
 golden: build-host
 	build/host/bin/pi_trace > tests/golden/pi_trace.txt

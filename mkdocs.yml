@@ -30,6 +30,7 @@ nav:
       - Campaigns: campaigns.md
       - Operating it over the link: operating.md
       - The workspace: workspace.md
+      - Frames and the pivot point: frames.md
       - Motion from the world: motion.md
       - From Python: python.md
   - Boards:

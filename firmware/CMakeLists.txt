@@ -21,6 +21,7 @@ add_library(stewart_firmware STATIC
   model/kinematics.cpp
   model/forward_kinematics.cpp
   model/dynamics.cpp
+  model/frames.cpp
   control/lqr.cpp
   control/fl_lqr.cpp
   control/reference.cpp

@@ -37,12 +37,18 @@ namespace stewart::control {
 // kinematic baseline commands where the reference will be one period on).
 class ReferencePreview {
  public:
-  ReferencePreview(ReferenceGenerator& generator, double t_s) noexcept : generator_(generator), t_s_(t_s) {}
-  Reference ahead(double dt_s) const noexcept { return generator_.sample(t_s_ + dt_s); }
+  // `frames`: the user's frames the generator's references are in (nullptr: the platform's).
+  ReferencePreview(ReferenceGenerator& generator, double t_s, const model::UserFrames* frames = nullptr) noexcept
+      : generator_(generator), t_s_(t_s), frames_(frames) {}
+  Reference ahead(double dt_s) const noexcept {
+    const Reference r = generator_.sample(t_s_ + dt_s);
+    return frames_ == nullptr ? r : to_platform(*frames_, r);
+  }
 
  private:
   ReferenceGenerator& generator_;
   double t_s_;
+  const model::UserFrames* frames_;
 };
 
 // A controller's law near a reference it tracks, per axis, as the closed loop's model takes

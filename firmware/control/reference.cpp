@@ -46,6 +46,12 @@ Reference sine(double t, bool printed) {
 
 }  // namespace
 
+Reference to_platform(const model::UserFrames& frames, const Reference& user) noexcept {
+  if (frames.identity()) return user;
+  const model::PoseMotion m = frames.to_platform(model::PoseMotion{user.q, user.qdot, user.qddot});
+  return Reference{user.t_s, m.q, m.qdot, m.qddot};
+}
+
 const char* to_string(Scenario s) {
   switch (s) {
     case Scenario::hold: return "hold";

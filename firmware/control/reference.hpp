@@ -5,6 +5,7 @@
 
 #include <cstdint>
 
+#include "model/frames.hpp"
 #include "model/types.hpp"
 
 namespace stewart::control {
@@ -17,6 +18,10 @@ struct Reference {
   // Exactly still: no rate and no acceleration (a hold, or a step's plateau).
   bool at_rest() const { return qdot.isZero(0.0) && qddot.isZero(0.0); }
 };
+
+// A reference given in the user's frames (model/frames.hpp) as the platform's; a copy with
+// every frame at its default.
+Reference to_platform(const model::UserFrames& frames, const Reference& user) noexcept;
 
 enum class Scenario {
   hold,        // stay at the hold pose

@@ -68,12 +68,27 @@ constexpr const char* kRetracted = "ADC code with the leg fully retracted (calib
 constexpr const char* kExtended = "ADC code with the leg fully extended (calibration)";
 constexpr const char* kSigma = "EKF process noise: unmodelled acceleration sigma at rest";
 constexpr const char* kSigmaMoving = "EKF process noise: acceleration sigma with the legs moving";
+// The frames' ranges: the work frame anywhere within a metre of the base's origin, the tool
+// and the pivot within half a metre of the platform's (beyond either the platform cannot
+// reach a pose that uses them), the angles a half-turn either way.
+constexpr double kPiParam = model::kPi;
+constexpr const char* kWorkPosition = "work frame's origin in the base frame";
+constexpr const char* kWorkAngle = "work frame's roll, pitch, yaw in the base frame (Rz Ry Rx)";
+constexpr const char* kToolPosition = "tool frame's origin in the platform frame";
+constexpr const char* kToolAngle = "tool frame's roll, pitch, yaw in the platform frame (Rz Ry Rx)";
+constexpr const char* kPivot = "pivot point about which user rotations turn, in the platform frame";
 
 }  // namespace
 
 RuntimeParams default_runtime_params(const Profile& profile) noexcept {
-  RuntimeParams v{kFastLoop,          profile.estimation,          kLinkLossTimeoutMs,           kOffboardMaxAgeMs,
-                  kOffboardTimeoutMs, control::ControllerParams{}, estimation::EstimatorParams{}};
+  RuntimeParams v{kFastLoop,
+                  profile.estimation,
+                  kLinkLossTimeoutMs,
+                  kOffboardMaxAgeMs,
+                  kOffboardTimeoutMs,
+                  control::ControllerParams{},
+                  estimation::EstimatorParams{},
+                  model::FrameParams{}};
   // FL-LQR's weights are the profile's (the paper's profile has its own).
   set_lqr_weights(v.controllers.fl_lqr, profile.control.state_weight, profile.control.input_weight);
   return v;
@@ -178,6 +193,29 @@ const ParamInfo kParamTable[] = {
      STEWART_FIELD(offboard_max_age_ms)},
     {72, "offboard_timeout_ms", ParamType::integer, "ms", 20.0, 2000.0, kAnyMode,
      "offboard control without a setpoint for this long: a soft stop, then a hold", STEWART_FIELD(offboard_timeout_ms)},
+    // The frames every user pose is in (model/frames.hpp, docs/frames.md), changeable when not
+    // running: a change while moving would move the platform.
+    {80, "work_x_m", ParamType::real, "m", -1.0, 1.0, kNotRunning, kWorkPosition, STEWART_FIELD(frames.work_m[0])},
+    {81, "work_y_m", ParamType::real, "m", -1.0, 1.0, kNotRunning, kWorkPosition, STEWART_FIELD(frames.work_m[1])},
+    {82, "work_z_m", ParamType::real, "m", -1.0, 1.0, kNotRunning, kWorkPosition, STEWART_FIELD(frames.work_m[2])},
+    {83, "work_roll_rad", ParamType::real, "rad", -kPiParam, kPiParam, kNotRunning, kWorkAngle,
+     STEWART_FIELD(frames.work_rad[0])},
+    {84, "work_pitch_rad", ParamType::real, "rad", -kPiParam, kPiParam, kNotRunning, kWorkAngle,
+     STEWART_FIELD(frames.work_rad[1])},
+    {85, "work_yaw_rad", ParamType::real, "rad", -kPiParam, kPiParam, kNotRunning, kWorkAngle,
+     STEWART_FIELD(frames.work_rad[2])},
+    {86, "tool_x_m", ParamType::real, "m", -0.5, 0.5, kNotRunning, kToolPosition, STEWART_FIELD(frames.tool_m[0])},
+    {87, "tool_y_m", ParamType::real, "m", -0.5, 0.5, kNotRunning, kToolPosition, STEWART_FIELD(frames.tool_m[1])},
+    {88, "tool_z_m", ParamType::real, "m", -0.5, 0.5, kNotRunning, kToolPosition, STEWART_FIELD(frames.tool_m[2])},
+    {89, "tool_roll_rad", ParamType::real, "rad", -kPiParam, kPiParam, kNotRunning, kToolAngle,
+     STEWART_FIELD(frames.tool_rad[0])},
+    {90, "tool_pitch_rad", ParamType::real, "rad", -kPiParam, kPiParam, kNotRunning, kToolAngle,
+     STEWART_FIELD(frames.tool_rad[1])},
+    {91, "tool_yaw_rad", ParamType::real, "rad", -kPiParam, kPiParam, kNotRunning, kToolAngle,
+     STEWART_FIELD(frames.tool_rad[2])},
+    {92, "pivot_x_m", ParamType::real, "m", -0.5, 0.5, kNotRunning, kPivot, STEWART_FIELD(frames.pivot_m[0])},
+    {93, "pivot_y_m", ParamType::real, "m", -0.5, 0.5, kNotRunning, kPivot, STEWART_FIELD(frames.pivot_m[1])},
+    {94, "pivot_z_m", ParamType::real, "m", -0.5, 0.5, kNotRunning, kPivot, STEWART_FIELD(frames.pivot_m[2])},
 // Every controller's parameters, from its list (params/controllers/), changeable in IDLE.
 #define STEWART_CONTROLLER_PARAM_ROW(controller, index, field, name, unit, min, max, value, meaning) \
   {control::controller_param_id(control::ControllerId::controller, index),                           \

@@ -19,6 +19,7 @@
 
 #include "control/controller_table.hpp"
 #include "estimation/estimator_table.hpp"
+#include "model/frames.hpp"
 #include "params/fastloop.hpp"
 #include "params/profile.hpp"
 
@@ -41,6 +42,7 @@ struct RuntimeParams {
   std::int32_t offboard_timeout_ms;
   control::ControllerParams controllers;   // each controller's gains (params/controllers/)
   estimation::EstimatorParams estimators;  // each estimator's own (params/estimators/)
+  model::FrameParams frames;               // the work and tool frames and the pivot (model/frames.hpp)
 };
 
 RuntimeParams default_runtime_params(const Profile& profile) noexcept;
@@ -84,7 +86,7 @@ extern const std::size_t kParamCount;
 // The table's rows counted at compile time, so that what is sized by them (the stored image,
 // runtime/param_store.hpp) grows with a plug-in's parameters: the fixed rows, then every
 // controller's and estimator's list. param_table.cpp checks the sum against the table.
-inline constexpr std::size_t kFixedParamCount = 47;
+inline constexpr std::size_t kFixedParamCount = 62;
 #define STEWART_COUNT_PARAM(...) +1
 #define STEWART_COUNT_PLUGIN_PARAMS(id, member, Class, name, about, param_list) param_list(STEWART_COUNT_PARAM)
 inline constexpr std::size_t kParamRowCount =

@@ -100,7 +100,10 @@
   F(session, "this boot's session, 0 without a key")                                                                  \
   F(offboard_frame_ms, "the frame_ms of the offboard setpoint last applied, 0 none since arming")                     \
   F(offboard_arrival_ms, "from that frame to the tick its setpoint arrived: the link and the host's part")            \
-  F(offboard_latency_ms, "from that frame to the tick the fast loop took its setpoint: the whole round trip")
+  F(offboard_latency_ms, "from that frame to the tick the fast loop took its setpoint: the whole round trip")         \
+  F(pose_user, "the estimate's pose in the user's frames (frames.md): x y z m, roll pitch yaw rad")                   \
+  F(frames,                                                                                                           \
+    "work frame in the base, tool frame in the platform (x y z m, roll pitch yaw rad), pivot in the platform (m)")
 #define STEWART_FIELDS_PARAM_ENTRY(F)                              \
   F(id, "")                                                        \
   F(type, "0 integer, 1 real")                                     \

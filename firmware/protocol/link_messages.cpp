@@ -189,6 +189,8 @@ std::size_t encode_telemetry(const Telemetry& t, std::uint8_t* out, std::size_t 
   w.u32(t.offboard_frame_ms);
   w.u32(t.offboard_arrival_ms);
   w.u32(t.offboard_latency_ms);
+  floats(w, t.pose_user, 6);
+  floats(w, t.frames, 15);
   return w.size();
 }
 
@@ -351,6 +353,8 @@ LinkDecode decode_telemetry(const std::uint8_t* p, std::size_t n, Telemetry& out
   t.offboard_frame_ms = r.u32();
   t.offboard_arrival_ms = r.u32();
   t.offboard_latency_ms = r.u32();
+  floats(r, t.pose_user, 6);
+  floats(r, t.frames, 15);
   out = t;
   return LinkDecode::ok;
 }

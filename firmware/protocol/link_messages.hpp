@@ -27,7 +27,8 @@ namespace stewart::protocol {
 // so that nothing signed in one boot is obeyed in another. A message of another version is
 // refused (bad_version). Version 5 added offboard control (offboard_legs, offboard_pose, the
 // nacks late and too_strong, telemetry's offboard fields and the offboard_stops counter).
-inline constexpr std::uint8_t kLinkVersion = 5;
+// Version 6 added the user's frames to telemetry (pose_user, frames; model/frames.hpp).
+inline constexpr std::uint8_t kLinkVersion = 6;
 
 // Commands (host -> firmware) below 0x80, reports (firmware -> host) from 0x80.
 enum class MsgType : std::uint8_t {
@@ -157,6 +158,10 @@ struct Telemetry {
   std::uint32_t offboard_frame_ms;
   std::uint32_t offboard_arrival_ms;  // of those ticks, until the setpoint arrived
   std::uint32_t offboard_latency_ms;
+  // The estimate's pose in the user's frames (model/frames.hpp), and those frames: the work
+  // frame in {B}, the tool frame in {P} (each x y z m, roll pitch yaw rad), the pivot in {P}.
+  float pose_user[6];
+  float frames[15];
 };
 
 inline constexpr std::uint8_t kLinkFlagKey = 1U << 0;            // a signing key is provisioned
@@ -283,7 +288,7 @@ inline constexpr std::size_t kParamValueSize = wire_size_of(MsgType::param_value
 inline constexpr std::size_t kTimingFieldSize = wire::size<TimingField>();
 inline constexpr std::size_t kTimingSize = wire_size_of(MsgType::timing);
 // The sizes docs/protocol.md gives: a change of the wire is a change of the link's version.
-static_assert(kTelemetrySize == 336 && kParamPageSize == 497 && kParamValueSize == 17 && kTimingSize == 153,
+static_assert(kTelemetrySize == 420 && kParamPageSize == 497 && kParamValueSize == 17 && kTimingSize == 153,
               "the wire changed: bump kLinkVersion and regenerate docs/protocol.md");
 
 // Each returns the payload length written, 0 if `size` is too small or the type is not of

@@ -120,19 +120,20 @@ void joint_angles(const CommandLimits& l, const model::Vec6& q, double (&base_ra
   }
 }
 
-PoseFinding explain_goto(const CommandLimits& l, const model::Vec6& from, const model::Vec6& to,
-                         double duration_s) noexcept {
+PoseFinding explain_goto(const CommandLimits& l, const model::Vec6& from, const model::Vec6& to, double duration_s,
+                         const model::UserFrames* frames) noexcept {
   if (!std::isfinite(duration_s) || !from.allFinite()) return refused(NackReason::not_finite, PoseLimit::not_finite);
   if (duration_s <= 0.0) return refused(NackReason::bad_argument, PoseLimit::duration);
+  const auto platform = [frames](const model::Vec6& q) { return frames == nullptr ? q : frames->to_platform(q); };
   model::Legs a, b;
-  PoseFinding f = legs_of(l, to, b);
+  PoseFinding f = legs_of(l, platform(to), b);
   if (!f.ok()) return f;
   model::Legs start;
-  if (legs_of(l, from, start).ok()) {
+  if (legs_of(l, platform(from), start).ok()) {
     for (int k = 1; k < kGotoPathSamples; ++k) {
       const double s = static_cast<double>(k) / kGotoPathSamples;
       model::Legs on_the_way;
-      f = legs_of(l, from + s * (to - from), on_the_way);
+      f = legs_of(l, platform(from + s * (to - from)), on_the_way);
       if (!f.ok()) {
         f.at = s;
         return f;
@@ -140,7 +141,7 @@ PoseFinding explain_goto(const CommandLimits& l, const model::Vec6& from, const 
     }
   }
   // The start is where the platform is: judged only for the speed.
-  model::inverse_kinematics(l.geometry, from, a);
+  model::inverse_kinematics(l.geometry, platform(from), a);
   f = PoseFinding{};
   for (int i = 0; i < params::kLegs; ++i) {
     const double peak = 1.5 * std::fabs(b.length_m(i) - a.length_m(i)) / duration_s;
@@ -150,9 +151,9 @@ PoseFinding explain_goto(const CommandLimits& l, const model::Vec6& from, const 
   return f;
 }
 
-NackReason check_goto(const CommandLimits& l, const model::Vec6& from, const model::Vec6& to,
-                      double duration_s) noexcept {
-  return explain_goto(l, from, to, duration_s).reason;
+NackReason check_goto(const CommandLimits& l, const model::Vec6& from, const model::Vec6& to, double duration_s,
+                      const model::UserFrames* frames) noexcept {
+  return explain_goto(l, from, to, duration_s, frames).reason;
 }
 
 PoseFinding explain_stream_point(const CommandLimits& l, const model::Vec6& q, const model::Vec6& qdot,

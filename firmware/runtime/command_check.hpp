@@ -8,6 +8,7 @@
 
 #include <cstdint>
 
+#include "model/frames.hpp"
 #include "model/geometry.hpp"
 #include "model/types.hpp"
 #include "params/fastloop.hpp"
@@ -73,11 +74,14 @@ void joint_angles(const CommandLimits& l, const model::Vec6& q, double (&base_ra
 // line in pose space, sampled at kGotoPathSamples points; the workspace is not convex). The
 // start is where the platform is: when it is itself outside (a platform left just past a
 // soft limit), only the target and the speed are judged, so that a goto can bring it back.
+// With `frames`, `from` and `to` are user poses (model/frames.hpp) and the line is theirs: a
+// rotation about an off-centre pivot swings the platform's origin along an arc, and every
+// sample is judged where the platform would be.
 inline constexpr int kGotoPathSamples = 16;
-PoseFinding explain_goto(const CommandLimits& l, const model::Vec6& from, const model::Vec6& to,
-                         double duration_s) noexcept;
+PoseFinding explain_goto(const CommandLimits& l, const model::Vec6& from, const model::Vec6& to, double duration_s,
+                         const model::UserFrames* frames = nullptr) noexcept;
 protocol::NackReason check_goto(const CommandLimits& l, const model::Vec6& from, const model::Vec6& to,
-                                double duration_s) noexcept;
+                                double duration_s, const model::UserFrames* frames = nullptr) noexcept;
 
 // A streamed point: its pose, and its leg rates J(q) qdot within the speed (the fastest leg
 // named when one is not). `fastest_m_s`, when given, gets the fastest leg's speed of a pose

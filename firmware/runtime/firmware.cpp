@@ -245,11 +245,11 @@ void Firmware::step_controller(std::uint32_t due_tick) noexcept {
   const model::Vec12& xi = estimators_.state();
   const bool tracking = m == Mode::run && estimators_.initialised();
   const double t = tracking ? static_cast<double>(due_tick - reference_start_tick_) * kTick_s : 0.0;
-  if (tracking) reference_ = generator_.sample(t);
+  if (tracking) reference_ = sample_reference(t);
   const control::ControlInputs in{xi,
                                   estimators_.covariance(),
                                   reference_,
-                                  control::ReferencePreview(generator_, t),
+                                  control::ReferencePreview(generator_, t, user_reference_ ? &frames_ : nullptr),
                                   last_legs_m_,
                                   dynamics_,
                                   actuator_map_,
@@ -275,6 +275,11 @@ void Firmware::step_controller(std::uint32_t due_tick) noexcept {
   hook(kHookControlComputed);
   if (!cmd.valid) return;
   post_legs(cmd);
+}
+
+control::Reference Firmware::sample_reference(double t_s) noexcept {
+  const control::Reference r = generator_.sample(t_s);
+  return user_reference_ ? control::to_platform(frames_, r) : r;
 }
 
 void Firmware::step_offboard(std::uint32_t due_tick, const control::ControlInputs& in) noexcept {
@@ -364,7 +369,7 @@ void Firmware::begin_soft_stop() noexcept {
     to = from;
     decel.setZero();
   }
-  start_reference(control::Scenario::stream, from);
+  start_reference(control::Scenario::stream, from, false);
   generator_.push(control::Reference{0.0, from, rate, decel});
   generator_.push(control::Reference{ramp_s, to, model::Vec6::Zero(), decel});
 }
@@ -468,6 +473,13 @@ void Firmware::send_telemetry() noexcept {
   t.offboard_frame_ms = offboard_.applied_frame_ms();
   t.offboard_arrival_ms = offboard_.arrival_ms();
   t.offboard_latency_ms = offboard_.latency_ms();
+  const model::Vec6 pose_user = frames_.to_user(xi.head<6>());
+  for (int i = 0; i < 6; ++i) t.pose_user[i] = static_cast<float>(pose_user(i));
+  const model::FrameParams& fp = frames_.params();
+  const double* const parts[5] = {fp.work_m, fp.work_rad, fp.tool_m, fp.tool_rad, fp.pivot_m};
+  for (int k = 0; k < 5; ++k) {
+    for (int i = 0; i < 3; ++i) t.frames[3 * k + i] = static_cast<float>(parts[k][i]);
+  }
   t.cal_phase = static_cast<std::uint8_t>(cal_routine_.phase());
   t.cal_reason = static_cast<std::uint8_t>(cal_routine_.reason());
   t.cal_stopped = cal_routine_.stopped();
@@ -621,9 +633,10 @@ void Firmware::provision_from_link(const protocol::Command& c) noexcept {
   if (!save_.pending()) reply(c, NackReason::storage_failed);
 }
 
-void Firmware::start_reference(control::Scenario s, const model::Vec6& hold_pose) noexcept {
+void Firmware::start_reference(control::Scenario s, const model::Vec6& hold_pose, bool user) noexcept {
   offboard_.end();  // a reference of the platform's own: its controller has the legs again
-  generator_.start(s, hold_pose);
+  generator_.start(s, user ? frames_.to_user(hold_pose) : hold_pose);
+  user_reference_ = user;
   scenario_ = scenario_id(s);
   controllers_.restart(estimators_.state());
   reference_start_tick_ = tick_count();
@@ -681,14 +694,16 @@ NackReason Firmware::execute_command(const protocol::Command& c) noexcept {
       if (!running) return m == Mode::fault ? NackReason::faulted : NackReason::wrong_mode;
       const model::Vec6 to = to_vec6(c.pose);
       const double duration_s = static_cast<double>(c.duration_ms) * 1e-3;
-      const NackReason r = check_goto(limits_, reference_.q, to, duration_s);
+      // In the user's frames, from where the reference is: the line is theirs (a rotation
+      // about the pivot), and the check judges the platform's poses along it.
+      const model::Vec6 from = frames_.to_user(reference_.q);
+      const NackReason r = check_goto(limits_, from, to, duration_s, &frames_);
       if (r != NackReason::none) return r;
       // The cubic at rest at both ends (the stream's Hermite between two points at rest):
       // its acceleration falls linearly from 6 delta / T^2 to minus that, which the two
       // points carry for the generator to interpolate, exactly, as the feed-forward.
-      const model::Vec6 from = reference_.q;
       const model::Vec6 accel = 6.0 * (to - from) / (duration_s * duration_s);
-      start_reference(control::Scenario::stream, from);
+      start_reference(control::Scenario::stream, reference_.q);
       generator_.push(control::Reference{0.0, from, model::Vec6::Zero(), accel});
       generator_.push(control::Reference{duration_s, to, model::Vec6::Zero(), -accel});
       return NackReason::none;
@@ -697,9 +712,11 @@ NackReason Firmware::execute_command(const protocol::Command& c) noexcept {
       if (!running) return m == Mode::fault ? NackReason::faulted : NackReason::wrong_mode;
       const control::Reference point{static_cast<double>(c.t_ms) * 1e-3, to_vec6(c.pose), to_vec6(c.rate),
                                      to_vec6(c.accel)};
-      const NackReason r = check_stream_point(limits_, point.q, point.qdot, point.qddot);
+      const control::Reference platform = control::to_platform(frames_, point);
+      const NackReason r = check_stream_point(limits_, platform.q, platform.qdot, platform.qddot);
       if (r != NackReason::none) return r;
-      const bool fresh = generator_.scenario() != control::Scenario::stream;
+      // A stream of the platform's own (the soft stop's) is not one a user's point extends.
+      const bool fresh = generator_.scenario() != control::Scenario::stream || !user_reference_;
       if (!fresh && generator_.queued() >= control::ReferenceGenerator::kStreamCapacity) {
         return NackReason::queue_full;
       }
@@ -780,6 +797,7 @@ void Firmware::adopt_param_values() noexcept {
   tuning_box_.post(fastloop::tuning_of(fastloop::make_fast_config(v.fast)));
   // Commands are judged against the same soft limits the fast loop holds the legs to.
   limits_ = make_command_limits(profile_, v.fast.soft_limit_margin_m);
+  frames_.set(v.frames);
   estimators_.configure(estimator_setup());
   controllers_.configure(v.controllers);
 }

@@ -196,6 +196,8 @@ class Firmware {
   const estimation::EstimatorBank& estimators() const noexcept { return estimators_; }
   estimation::EstimatorId estimator() const noexcept { return estimators_.selected(); }
   const control::Reference& reference() const noexcept { return reference_; }
+  // The frames user poses are in (the frames' parameters), and the estimate's pose in them.
+  const model::UserFrames& frames() const noexcept { return frames_; }
   const control::ReferenceGenerator& generator() const noexcept { return generator_; }
   control::ControllerId controller() const noexcept { return controller_; }
   const control::ControllerBank& controllers() const noexcept { return controllers_; }
@@ -265,7 +267,11 @@ class Firmware {
   void handle_frame(const std::uint8_t* p, std::size_t n) noexcept;
   // Judges a decoded command and carries it out: none (done), or why it was refused.
   protocol::NackReason execute_command(const protocol::Command& c) noexcept;
-  void start_reference(control::Scenario s, const model::Vec6& hold_pose) noexcept;
+  // `hold_pose` is the platform's; `user`: the reference is the user's, in their frames
+  // (model/frames.hpp), as every command's is; not: the platform's (the soft stop's).
+  void start_reference(control::Scenario s, const model::Vec6& hold_pose, bool user = true) noexcept;
+  // The generator's reference at t, as the platform's.
+  control::Reference sample_reference(double t_s) noexcept;
   // Offboard control's slow step (runtime/offboard.hpp): its setpoint to the fast loop, or
   // the soft stop when none came for the timeout.
   void step_offboard(std::uint32_t due_tick, const control::ControlInputs& in) noexcept;
@@ -335,13 +341,15 @@ class Firmware {
   model::DynamicsModel dynamics_;
   control::ActuatorMap actuator_map_;
   CommandLimits limits_;
+  model::UserFrames frames_;  // from the frames' parameters: every user pose is in them
   double leg_min_m_;
   double dt_s_;
 
   // Background-owned.
   estimation::EstimatorBank estimators_;
   control::ReferenceGenerator generator_;
-  control::Reference reference_{};
+  control::Reference reference_{};  // the platform's: what the controller tracks
+  bool user_reference_ = false;     // the generator holds user poses (start_reference)
   control::ControllerId controller_ = control::ControllerId::fl_lqr;
   protocol::ScenarioId scenario_ = protocol::ScenarioId::hold;
   std::uint32_t reference_start_tick_ = 0;

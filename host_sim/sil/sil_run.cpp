@@ -10,9 +10,11 @@
 
 #include "devices/sensors.hpp"
 #include "link/telemetry_view.hpp"
+#include "model/frames.hpp"
 #include "model/geometry.hpp"
 #include "model/kinematics.hpp"
 #include "pil/qemu_target.hpp"
+#include "params/param_table.hpp"
 #include "protocol/link_messages.hpp"
 #include "record/link_recorder.hpp"
 #include "runtime/calibration_routine.hpp"
@@ -27,6 +29,17 @@
 
 namespace stewart::sim {
 namespace {
+
+// The user's frames the run's --set parameters give the firmware (model/frames.hpp): the
+// scenario's poses are in them, and the metrics judge the true pose against the scenario's
+// reference as the platform's.
+model::UserFrames frames_of(const SilConfig& c) {
+  params::RuntimeParams v = params::default_runtime_params(*c.profile);
+  for (const SilConfig::ParamSet& set : c.param_sets) {
+    if (const params::ParamInfo* row = params::find_param(set.id)) row->set(v, set.value);
+  }
+  return model::UserFrames(v.frames);
+}
 
 using model::Vec12;
 using model::Vec6;
@@ -95,6 +108,7 @@ SilResult run_sil(const SilConfig& c) {
 
   control::ReferenceGenerator gen;
   gen.start(c.scenario, model::home_pose(p.geometry));
+  const model::UserFrames frames = frames_of(c);
   double duration = c.duration_s > 0.0 ? c.duration_s : (streaming ? traj.end_s() - traj.start_s() : gen.duration_s());
   if (!std::isfinite(duration)) duration = kHoldDuration_s;
 
@@ -156,7 +170,7 @@ SilResult run_sil(const SilConfig& c) {
           // The firmware holds the pose it is at when the scenario starts (its estimate), not
           // home: after a calibration, which ends at home, the two differ by what the homing
           // left (a fraction of a millimetre). The metrics' hold reference is the true pose then.
-          if (!streaming && c.scenario == control::Scenario::hold) gen.start(c.scenario, truth.q);
+          if (!streaming && c.scenario == control::Scenario::hold) gen.start(c.scenario, frames.to_user(truth.q));
           started = true;
           start_tick = k + 1;  // the commands are handled in the next millisecond
         }
@@ -165,8 +179,9 @@ SilResult run_sil(const SilConfig& c) {
       console.during(k - start_tick, ts, duration, fw->mode(), dev);
 
       // The scenario's own reference (not the firmware's, which becomes a hold when it
-      // faults), sampled on the same time base.
-      const control::Reference ref = streaming ? traj.sample(traj.start_s() + ts) : gen.sample(ts);
+      // faults), sampled on the same time base, as the platform's.
+      const control::Reference ref =
+          control::to_platform(frames, streaming ? traj.sample(traj.start_s() + ts) : gen.sample(ts));
       fault_timing.add(ts, truth, *fw, ref);
       hold.add(ref, truth, dev.duty(), ts);
       effort.add(dev.duty());

@@ -33,7 +33,10 @@
 #include "link/stream_feeder.hpp"
 #include "link/telemetry_view.hpp"
 #include "model/geometry.hpp"
+#include "model/frames.hpp"
 #include "model/kinematics.hpp"
+#include "runtime/command_check.hpp"
+#include "workspace/workspace_view.hpp"
 #include "params/profile.hpp"
 #include "protocol/link_messages.hpp"
 #include "record/link_recorder.hpp"
@@ -67,7 +70,7 @@ py::dict outcome_dict(const char* command, const Outcome& o) {
 py::dict columns(const std::vector<protocol::Telemetry>& frames) {
   const auto n = static_cast<py::ssize_t>(frames.size());
   py::array_t<double> t(n), est({n, py::ssize_t{12}}), ref({n, py::ssize_t{12}}), legs({n, py::ssize_t{6}}),
-      duty({n, py::ssize_t{6}}), force({n, py::ssize_t{6}});
+      duty({n, py::ssize_t{6}}), force({n, py::ssize_t{6}}), user({n, py::ssize_t{6}});
   py::array_t<std::uint8_t> mode(n), controller(n), estimator(n);
   py::array_t<std::uint32_t> faults(n);
   py::array_t<std::uint16_t> seq(n);
@@ -77,6 +80,7 @@ py::dict columns(const std::vector<protocol::Telemetry>& frames) {
   auto L = legs.mutable_unchecked<2>();
   auto D = duty.mutable_unchecked<2>();
   auto F = force.mutable_unchecked<2>();
+  auto U = user.mutable_unchecked<2>();
   auto M = mode.mutable_unchecked<1>();
   auto C = controller.mutable_unchecked<1>();
   auto S = estimator.mutable_unchecked<1>();
@@ -93,6 +97,7 @@ py::dict columns(const std::vector<protocol::Telemetry>& frames) {
       L(k, i) = f.legs_m[i];
       D(k, i) = f.duty_q15[i] / 32768.0;
       F(k, i) = f.force_n[i];
+      U(k, i) = f.pose_user[i];
     }
     M(k) = f.mode;
     C(k) = f.controller;
@@ -107,6 +112,7 @@ py::dict columns(const std::vector<protocol::Telemetry>& frames) {
   d["legs_m"] = legs;
   d["duty"] = duty;
   d["force_n"] = force;
+  d["pose_user"] = user;
   d["mode"] = mode;
   d["controller"] = controller;
   d["estimator"] = estimator;
@@ -141,6 +147,13 @@ py::dict frame_dict(const protocol::Telemetry& f, double host_s) {
   d["offboard_frame_ms"] = f.offboard_frame_ms;
   d["offboard_arrival_ms"] = f.offboard_arrival_ms;
   d["offboard_latency_ms"] = f.offboard_latency_ms;
+  // The user's frames (docs/frames.md) and the estimate's pose in them.
+  d["pose_user"] = doubles(f.pose_user, 6);
+  py::dict user_frames;
+  user_frames["work"] = doubles(f.frames, 6);
+  user_frames["tool"] = doubles(f.frames + 6, 6);
+  user_frames["pivot"] = doubles(f.frames + 12, 3);
+  d["user_frames"] = user_frames;
   return d;
 }
 
@@ -241,6 +254,32 @@ class Platform {
     const char* why = nullptr;
     if (!station::make_goto(q, duration_s, g, why)) throw py::value_error(why);
     return request("goto", g);
+  }
+  // A relative move (PI's MRW / MRT) from where the reference is, in the user's frames:
+  // along and about the work frame's axes, or the tool's as they are now. The goto it sends,
+  // with its target.
+  py::dict move(const std::vector<double>& delta, const std::string& frame, double duration_s) {
+    if (delta.size() != 6) throw py::value_error("move wants a delta of 6: dx dy dz (m), droll dpitch dyaw (rad)");
+    if (frame != "work" && frame != "tool") throw py::value_error("move: frame is 'work' or 'tool'");
+    model::Vec6 step, reference;
+    for (int i = 0; i < 6; ++i) {
+      step(i) = delta[static_cast<std::size_t>(i)];
+      if (!std::isfinite(step(i))) throw py::value_error("move: a value that is not finite");
+    }
+    model::FrameParams fp;
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      if (frames_ == 0) throw py::value_error("move: no telemetry yet: where the platform is is not known");
+      for (int i = 0; i < 6; ++i) reference(i) = latest_.reference[i];
+      fp = station::frames_of(latest_);
+    }
+    const model::UserFrames frames(fp);
+    const model::Vec6 target = model::relative_move(frames.to_user(reference), step,
+                                                    frame == "tool" ? model::MoveFrame::tool : model::MoveFrame::work);
+    std::vector<double> pose(target.data(), target.data() + 6);
+    py::dict d = go_to(pose, duration_s);
+    d["target"] = doubles(target.data(), 6);
+    return d;
   }
   // Waits (Python's lock released) until the goto to `pose` stands still within its
   // tolerance (station::Arrival), or `timeout_s`: {"arrived", "standing_still", "error_m",
@@ -618,6 +657,44 @@ py::array_t<double> inverse_kinematics(const std::vector<double>& pose, const st
   return doubles(legs.length_m.data(), 6);
 }
 
+const params::Profile& profile_named(const std::string& profile) {
+  const params::Profile* p = params::find_profile(profile.c_str());
+  if (p == nullptr) throw py::value_error("unknown profile '" + profile + "' (paper or default)");
+  return *p;
+}
+
+model::Vec6 pose_of(const std::vector<double>& pose, const char* what) {
+  if (pose.size() != 6) throw py::value_error(std::string(what) + " wants a pose of 6");
+  model::Vec6 q;
+  for (int i = 0; i < 6; ++i) q(i) = pose[static_cast<std::size_t>(i)];
+  return q;  // not finite: the check itself says so
+}
+
+// The firmware's check of a pose, or of a goto from `from` (its whole path), on a profile: the
+// same finding and words as stewartctl check, and the joints' tilts.
+py::object check(const std::vector<double>& pose, const std::string& profile, const std::vector<double>& from,
+                 double duration_s) {
+  const runtime::CommandLimits limits = runtime::make_command_limits(profile_named(profile));
+  const model::Vec6 q = pose_of(pose, "check");
+  const bool path = !from.empty();
+  const runtime::PoseFinding f = path ? runtime::explain_goto(limits, pose_of(from, "check from"), q, duration_s)
+                                      : runtime::explain_pose(limits, q);
+  nlohmann::ordered_json j = station::finding_json(f, path);
+  if (q.allFinite()) j["joints"] = station::joint_angles_json(limits, q);
+  return json_to_python(j);
+}
+
+// How far from `pose` the platform reaches along an axis ("x" .. "yaw", "-" for the other way).
+py::object reach(const std::vector<double>& pose, const std::string& along, const std::string& profile) {
+  nlohmann::ordered_json j;
+  std::string error;
+  if (!station::axis_reach_json(runtime::make_command_limits(profile_named(profile)), pose_of(pose, "reach"), along,
+                                station::kDefaultSearch, station::kDefaultSearch, j, error)) {
+    throw py::value_error("reach: " + error);
+  }
+  return json_to_python(j);
+}
+
 py::array_t<double> home_pose(const std::string& profile) {
   const params::Profile* p = params::find_profile(profile.c_str());
   if (p == nullptr) throw py::value_error("unknown profile '" + profile + "' (paper or default)");
@@ -651,6 +728,7 @@ PYBIND11_MODULE(_stewart, m) {
       .def_property_readonly("closed", &Platform::closed)
       .def("simple", &Platform::simple)
       .def("goto", &Platform::go_to)
+      .def("move", &Platform::move)
       .def("take_control", &Platform::take_control)
       .def("wait_arrived", &Platform::wait_arrived)
       .def("run", &Platform::run)
@@ -673,9 +751,14 @@ PYBIND11_MODULE(_stewart, m) {
   m.def("read_recording", &stewart::python::read_recording);
   m.def("inverse_kinematics", &stewart::python::inverse_kinematics, py::arg("pose"), py::arg("profile"));
   m.def("home_pose", &stewart::python::home_pose, py::arg("profile"));
+  m.def("check", &stewart::python::check, py::arg("pose"), py::arg("profile"), py::arg("from_pose"),
+        py::arg("duration_s"));
+  m.def("reach", &stewart::python::reach, py::arg("pose"), py::arg("along"), py::arg("profile"));
   py::list controllers, estimators;
   for (const auto& c : stewart::control::kControllerTable) controllers.append(c.name);
   for (const auto& e : stewart::estimation::kEstimatorTable) estimators.append(e.name);
   m.attr("CONTROLLERS") = controllers;
   m.attr("ESTIMATORS") = estimators;
+  // The link's version, for a test that speaks raw bytes.
+  m.attr("LINK_VERSION") = static_cast<int>(stewart::protocol::kLinkVersion);
 }

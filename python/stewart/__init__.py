@@ -20,7 +20,7 @@ from . import _stewart
 PathLike = Union[str, "os.PathLike[str]"]
 
 __all__ = ["connect", "Platform", "NackError", "LinkError", "read_recording", "inverse_kinematics", "home_pose",
-           "CONTROLLERS", "ESTIMATORS", "AXES"]
+           "check", "reach", "CONTROLLERS", "ESTIMATORS", "AXES"]
 
 CONTROLLERS = tuple(_stewart.CONTROLLERS)
 ESTIMATORS = tuple(_stewart.ESTIMATORS)
@@ -141,6 +141,18 @@ class Platform:
         out = _checked(self._p.goto(pose, float(duration_s)))
         if wait:
             out.update(self._p.wait_arrived(pose, float(duration_s) + 10.0))
+        return out
+
+    def move(self, delta: Sequence[float], frame: str = "work", duration_s: float = 2.0,
+             wait: bool = True) -> Dict[str, Any]:
+        """A relative move from where the platform is told to be (its reference): dx dy dz in
+        m and droll dpitch dyaw in rad, along and about the work frame's axes ("work") or the
+        tool frame's as they are now ("tool"), turning about the pivot (docs/frames.md). The
+        goto's "target" (a user pose) is in the result; `wait` as for goto."""
+        out = _checked(self._p.move([float(v) for v in delta], frame, float(duration_s)))
+        target = [float(v) for v in out["target"]]
+        if wait:
+            out.update(self._p.wait_arrived(target, float(duration_s) + 10.0))
         return out
 
     def run(self, scenario: str) -> Dict[str, Any]:
@@ -282,6 +294,23 @@ def inverse_kinematics(pose: Sequence[float], profile: str = "default") -> "Any"
 def home_pose(profile: str = "default") -> "Any":
     """The home pose (m, rad) of a profile's geometry: where a platform boots."""
     return _stewart.home_pose(profile)
+
+
+def check(pose: Sequence[float], profile: str = "default", from_pose: Optional[Sequence[float]] = None,
+          duration_s: float = 2.0) -> Dict[str, Any]:
+    """Can the platform go there? The firmware's own check of a pose in the base frame (or,
+    with `from_pose`, of a goto's whole path in `duration_s`): "ok", and if not the "limit",
+    "leg", "value", "bound", "over", "at" (along the path) and the same in words ("text"),
+    with every joint's tilt. Needs no platform: the same function the firmware runs."""
+    frm = [] if from_pose is None else [float(v) for v in from_pose]
+    return _stewart.check([float(v) for v in pose], profile, frm, float(duration_s))
+
+
+def reach(pose: Sequence[float], along: str, profile: str = "default") -> Dict[str, Any]:
+    """How far from `pose` the platform reaches along one axis ("x" .. "yaw", "-x" the
+    other way): "distance" (m or rad) and the "limit" that ends it, found by the firmware's
+    own check."""
+    return _stewart.reach([float(v) for v in pose], along, profile)
 
 
 def read_recording(path: PathLike) -> Dict[str, Any]:

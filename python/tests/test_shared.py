@@ -19,7 +19,7 @@ import pytest
 import stewart
 from waiting import wait_mode
 
-LINK_VERSION = 5
+LINK_VERSION = stewart._stewart.LINK_VERSION
 HEARTBEAT, ARM, TAKE_CONTROL, ACK, NACK, TELEMETRY = 0x15, 0x01, 0x30, 0x80, 0x81, 0x90
 NACK_BAD_LENGTH = 1
 HOME = [0.0, 0.0, 0.32, 0.0, 0.0, 0.0]

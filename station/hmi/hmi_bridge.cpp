@@ -257,15 +257,42 @@ void HmiBridge::on_request(std::uint64_t client, const Request& r) {
       command(client, r, protocol::make_command(MsgType::hold));
       return;
     case Op::clear: command(client, r, protocol::make_command(MsgType::clear_fault)); return;
-    case Op::check_pose: answer(client, r, true, "checked", {{"check", pose_check_json(limits_, r.pose)}}); return;
+    case Op::check_pose: {
+      const model::UserFrames frames(station::frames_of(session_.telemetry()));
+      answer(client, r, true, "checked", {{"check", pose_check_json(limits_, r.pose, frames)}});
+      return;
+    }
+    case Op::workspace_slice: {
+      station::SliceSpec spec;
+      spec.centre = r.pose;
+      spec.frames = model::UserFrames(station::frames_of(session_.telemetry()));
+      spec.axis_a = r.axes[0];
+      spec.axis_b = r.axes[1];
+      spec.half_a = r.half[0];
+      spec.half_b = r.half[1];
+      spec.n = kHmiSliceCells;
+      json slice = station::workspace_slice_json(limits_, spec);
+      const bool ok = slice.find("error") == slice.end();
+      answer(client, r, ok, ok ? "sliced" : slice["error"].get<std::string>(), {{"slice", slice}});
+      return;
+    }
+    case Op::user_pose: {
+      const model::Vec6 u = model::UserFrames(station::frames_of(session_.telemetry())).to_user(r.pose);
+      json q = json::array();
+      for (int i = 0; i < 6; ++i) q.push_back(u(i));
+      answer(client, r, true, "converted", {{"pose", q}});
+      return;
+    }
     case Op::go_to: {
-      // The firmware checks again; this says why before anything is sent.
-      const protocol::NackReason pre =
-          runtime::check_goto(limits_, to_vec6(session_.telemetry().reference), r.pose, r.duration_s);
+      // The firmware checks again; this says why before anything is sent. The pose is in the
+      // user's frames, as the firmware takes it, from where its reference is.
+      const model::UserFrames frames(station::frames_of(session_.telemetry()));
+      const protocol::NackReason pre = runtime::check_goto(
+          limits_, frames.to_user(to_vec6(session_.telemetry().reference)), r.pose, r.duration_s, &frames);
       if (pre != protocol::NackReason::none) {
         answer(client, r, false,
                std::string("not sent: ") + protocol::to_string(pre) + " (" + protocol::meaning(pre) + ")",
-               {{"reason", protocol::to_string(pre)}, {"check", pose_check_json(limits_, r.pose)}});
+               {{"reason", protocol::to_string(pre)}, {"check", pose_check_json(limits_, r.pose, frames)}});
         return;
       }
       protocol::Command g = protocol::make_command(MsgType::goto_pose);

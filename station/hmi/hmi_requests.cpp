@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "link/plugin_names.hpp"
+#include "workspace/workspace_view.hpp"
 
 namespace stewart::hmi {
 
@@ -26,6 +27,8 @@ constexpr OpName kOps[] = {
     {Op::clear, "clear", true},
     {Op::go_to, "goto", true},
     {Op::check_pose, "check_pose", false},
+    {Op::user_pose, "user_pose", false},
+    {Op::workspace_slice, "workspace_slice", false},
     {Op::run, "run", true},
     {Op::stream, "stream", true},
     {Op::stop_stream, "stop_stream", true},
@@ -174,7 +177,45 @@ bool parse_request(const std::string& body, Request& out, std::string& error) {
         return false;
       }
       return true;
-    case Op::check_pose: return pose(j, out.pose, error);
+    case Op::check_pose:
+    case Op::user_pose: return pose(j, out.pose, error);
+    case Op::workspace_slice: {
+      if (!pose(j, out.pose, error)) return false;
+      const auto axes = j.find("axes");
+      if (axes == j.end() || !axes->is_array() || axes->size() != 2 || !(*axes)[0].is_string() ||
+          !(*axes)[1].is_string()) {
+        error = "'axes' must be two of x, y, z, roll, pitch, yaw";
+        return false;
+      }
+      for (int k = 0; k < 2; ++k) {
+        out.axes[k] = station::pose_axis((*axes)[static_cast<std::size_t>(k)].get<std::string>());
+        if (out.axes[k] < 0) {
+          error = "'axes' must be two of x, y, z, roll, pitch, yaw";
+          return false;
+        }
+      }
+      if (out.axes[0] == out.axes[1]) {
+        error = "'axes' must be two different axes";
+        return false;
+      }
+      const auto half = j.find("half");
+      if (half != j.end()) {
+        if (!half->is_array() || half->size() != 2) {
+          error = "'half' must be two half-widths, m or rad";
+          return false;
+        }
+        for (int k = 0; k < 2; ++k) {
+          const json& v = (*half)[static_cast<std::size_t>(k)];
+          const double limit = out.axes[k] < 3 ? 0.5 : 3.2;
+          if (!v.is_number() || !(v.get<double>() > 0.0) || !(v.get<double>() <= limit)) {
+            error = "'half' must be more than 0 and at most 0.5 m or 3.2 rad";
+            return false;
+          }
+          out.half[k] = v.get<double>();
+        }
+      }
+      return true;
+    }
     case Op::run: {
       std::string s;
       if (!text(j, "scenario", s, 40, error)) return false;

@@ -25,10 +25,12 @@ enum class Op {
   disarm,  // from any tab, in control or not
   hold,
   clear,
-  go_to,       // pose (SI), duration_s
-  check_pose,  // pose: the firmware's check and the legs, nothing sent
-  run,         // scenario
-  stream,      // name, csv, smoothing
+  go_to,            // pose (SI), duration_s
+  check_pose,       // pose: the firmware's check and the legs, nothing sent
+  user_pose,        // pose of the platform: the same pose in the user's frames (docs/frames.md)
+  workspace_slice,  // pose, axes [a, b], half [a, b]: a slice of the workspace through it
+  run,              // scenario
+  stream,           // name, csv, smoothing
   stop_stream,
   select_controller,  // controller
   select_estimator,   // estimator
@@ -63,7 +65,12 @@ struct Request {
   estimation::EstimatorId estimator = estimation::EstimatorId::ekf;
   std::string name, csv, file;
   nlohmann::ordered_json backup;
+  int axes[2] = {0, 1};           // workspace_slice: pose axes 0..5
+  double half[2] = {0.25, 0.25};  // and the half-widths along them (m or rad)
 };
+// A slice's cells per side in the HMI: fine enough to see the joints' curves, small enough to
+// answer within a frame or two (61 x 61 checks take a few milliseconds).
+inline constexpr int kHmiSliceCells = 61;
 
 inline constexpr std::size_t kMaxCsvBytes = 2u << 20;
 inline constexpr double kMaxGotoS = 600.0;

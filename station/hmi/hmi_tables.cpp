@@ -127,7 +127,9 @@ json geometry_json(const params::Profile& p, const runtime::CommandLimits& limit
           {"euler", "R = Rz(yaw) Ry(pitch) Rx(roll), {P} to {B}"}};
 }
 
-json pose_check_json(const runtime::CommandLimits& limits, const model::Vec6& pose) {
+json pose_check_json(const runtime::CommandLimits& limits, const model::Vec6& user_pose,
+                     const model::UserFrames& frames) {
+  const model::Vec6 pose = frames.to_platform(user_pose);
   const protocol::NackReason r = runtime::check_pose(limits, pose);
   json legs = json::array(), inside = json::array();
   bool finite = true;

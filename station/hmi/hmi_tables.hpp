@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "model/frames.hpp"
 #include "model/types.hpp"
 #include "protocol/link_messages.hpp"
 #include "params/profile.hpp"
@@ -33,6 +34,9 @@ void axis_range(const runtime::CommandLimits& limits, const model::Vec6& home, i
 
 // A pose checked as the firmware checks a goto's target: its legs, whether each is inside
 // the soft limits, and the reason in words if not.
-nlohmann::ordered_json pose_check_json(const runtime::CommandLimits& limits, const model::Vec6& pose);
+// `pose` is a user pose, in `frames` (model/frames.hpp: the platform's, by default): judged,
+// and its legs and joints given, where the platform would be.
+nlohmann::ordered_json pose_check_json(const runtime::CommandLimits& limits, const model::Vec6& pose,
+                                       const model::UserFrames& frames = model::UserFrames());
 
 }  // namespace stewart::hmi

@@ -11,9 +11,11 @@ Arrival::Arrival(const float (&target)[6]) { std::copy(std::begin(target), std::
 void Arrival::error_of(const protocol::Telemetry& t, double& m, double& rad) const {
   m = 0.0;
   rad = 0.0;
+  // The target is a user pose (model/frames.hpp): compared in the user's frames, where the
+  // telemetry's pose_user is the estimate's (the estimate itself with the default frames).
   for (int i = 0; i < 6; ++i) {
     double& worst = i < 3 ? m : rad;
-    worst = std::fmax(worst, std::fabs(static_cast<double>(t.estimate[i]) - target_[i]));
+    worst = std::fmax(worst, std::fabs(static_cast<double>(t.pose_user[i]) - target_[i]));
   }
 }
 

@@ -117,7 +117,21 @@ nlohmann::ordered_json telemetry_json(const protocol::Telemetry& t) {
                       {"extended", array_of(t.cal_extended)}};
   j["offboard"] = {
       {"frame_ms", t.offboard_frame_ms}, {"arrival_ms", t.offboard_arrival_ms}, {"latency_ms", t.offboard_latency_ms}};
+  j["pose_user"] = floats(t.pose_user, 6);
+  j["frames"] = {{"work", floats(t.frames, 6)},
+                 {"tool", floats(t.frames + 6, 6)},
+                 {"pivot", floats(t.frames + 12, 3)},
+                 {"default", model::UserFrames(frames_of(t)).identity()}};
   return j;
+}
+
+model::FrameParams frames_of(const protocol::Telemetry& t) {
+  model::FrameParams f;
+  double* const parts[5] = {f.work_m, f.work_rad, f.tool_m, f.tool_rad, f.pivot_m};
+  for (int k = 0; k < 5; ++k) {
+    for (int i = 0; i < 3; ++i) parts[k][i] = t.frames[3 * k + i];
+  }
+  return f;
 }
 
 nlohmann::ordered_json command_json(const protocol::Command& c) {
@@ -340,6 +354,18 @@ std::string status_text(const LinkSession& s, const StatusView& v) {
           t.estimate[2] * 1e3, t.estimate[3] * kRadToDeg, t.estimate[4] * kRadToDeg, t.estimate[5] * kRadToDeg);
   appendf(o, "  reference%7.2f %7.2f %7.2f %9.3f %9.3f %8.3f\n", t.reference[0] * 1e3, t.reference[1] * 1e3,
           t.reference[2] * 1e3, t.reference[3] * kRadToDeg, t.reference[4] * kRadToDeg, t.reference[5] * kRadToDeg);
+  if (!model::UserFrames(frames_of(t)).identity()) {
+    appendf(o, "  user     %7.2f %7.2f %7.2f %9.3f %9.3f %8.3f  (in the work frame, of the tool, about the pivot)\n",
+            t.pose_user[0] * 1e3, t.pose_user[1] * 1e3, t.pose_user[2] * 1e3, t.pose_user[3] * kRadToDeg,
+            t.pose_user[4] * kRadToDeg, t.pose_user[5] * kRadToDeg);
+    appendf(o,
+            "  frames   work %.1f %.1f %.1f mm %.2f %.2f %.2f deg; tool %.1f %.1f %.1f mm %.2f %.2f %.2f deg; "
+            "pivot %.1f %.1f %.1f mm\n",
+            t.frames[0] * 1e3, t.frames[1] * 1e3, t.frames[2] * 1e3, t.frames[3] * kRadToDeg, t.frames[4] * kRadToDeg,
+            t.frames[5] * kRadToDeg, t.frames[6] * 1e3, t.frames[7] * 1e3, t.frames[8] * 1e3, t.frames[9] * kRadToDeg,
+            t.frames[10] * kRadToDeg, t.frames[11] * kRadToDeg, t.frames[12] * 1e3, t.frames[13] * 1e3,
+            t.frames[14] * 1e3);
+  }
   appendf(o, "%slegs%s           1       2       3       4       5       6\n", bold, off);
   appendf(o, "  length mm");
   for (float l : t.legs_m) appendf(o, " %7.2f", l * 1e3);

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "model/frames.hpp"
 #include "protocol/link_messages.hpp"
 #include "link/plugin_names.hpp"
 #include "link/link_session.hpp"
@@ -53,7 +54,14 @@ inline constexpr TelemetryViewField kTelemetryView[] = {
     {"calibration", "object", nullptr, nullptr},
     {"offboard", "object", nullptr,
      "the offboard setpoint last applied: its frame_ms, arrival_ms and round trip latency_ms"},
+    {"pose_user", "array", "number", "the estimate's pose in the user's frames (docs/frames.md)"},
+    {"frames", "object", nullptr,
+     "work (in the base) and tool (in the platform) frames as x y z m, roll pitch yaw rad, the pivot in the platform "
+     "(m), and whether all are at their defaults"},
 };
+// The frames a telemetry frame reports (the firmware's parameters), for the host's own use
+// of the same conversions (model/frames.hpp): the HMI's checks, stewartctl's relative moves.
+model::FrameParams frames_of(const protocol::Telemetry& t);
 // The timing message: each histogram with its bucket bounds, p50/p99 (the bound of the
 // bucket that holds them) and the maximum, in microseconds.
 nlohmann::ordered_json timing_json(const protocol::Timing& t);

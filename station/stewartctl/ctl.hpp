@@ -132,6 +132,8 @@ int verb_ping(const Options& o, int count);
 int verb_simple(const Options& o, MsgType t, const char* verb);
 int verb_arm(const Options& o, bool detach);
 int verb_goto(const Options& o, const std::vector<double>& pose_in, double time_s, bool radians);
+// A relative move (model::relative_move) from the reference, in the work or the tool frame.
+int verb_move(const Options& o, const std::vector<double>& delta_in, bool tool, double time_s, bool radians);
 int verb_run(const Options& o, const std::string& name, double for_s);
 int verb_stream(const Options& o, const std::string& file, double smoothing);
 int verb_calibrate(const Options& o, bool save);

@@ -74,6 +74,17 @@ int main(int argc, char** argv) {
   go->add_option("pose", pose, "X Y Z ROLL PITCH YAW")->expected(6)->required()->allow_extra_args(false);
   go->add_option("--time", goto_time, "seconds for the move")->capture_default_str();
   go->add_flag("--rad", radians, "the angles are in radians");
+  std::vector<double> move_delta;
+  double move_time = 2.0;
+  bool move_tool = false;
+  auto* move = app.add_subcommand(
+      "move",
+      "a relative move from the reference: DX DY DZ in metres, DROLL DPITCH DYAW in degrees, in the work frame "
+      "(or --tool), turning about the pivot");
+  move->add_option("delta", move_delta, "DX DY DZ DROLL DPITCH DYAW")->expected(6)->required()->allow_extra_args(false);
+  move->add_option("--time", move_time, "seconds for the move")->capture_default_str();
+  move->add_flag("--tool", move_tool, "along and about the tool frame's axes as they are now");
+  move->add_flag("--rad", radians, "the angles are in radians");
   std::string controller_name;
   auto* controller = app.add_subcommand("controller", "the firmware's controllers, or select one by name (IDLE only)");
   controller->add_option("name", controller_name, station::controller_names());
@@ -236,6 +247,7 @@ int main(int argc, char** argv) {
     if (*hold) return verb_simple(o, MsgType::hold, "hold");
     if (*clear) return verb_simple(o, MsgType::clear_fault, "clear");
     if (*go) return verb_goto(o, pose, goto_time, radians);
+    if (*move) return verb_move(o, move_delta, move_tool, move_time, radians);
     if (*controller) return verb_controller(o, controller_name);
     if (*estimator) return verb_estimator(o, estimator_name);
     if (*run) return verb_run(o, scenario, run_for);

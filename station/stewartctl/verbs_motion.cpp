@@ -1,4 +1,4 @@
-// The verbs that move the platform: arm, disarm, hold, clear, goto, run, stream, calibrate.
+// The verbs that move the platform: arm, disarm, hold, clear, goto, move, run, stream, calibrate.
 #include "stewartctl/ctl.hpp"
 
 #include <unistd.h>
@@ -12,6 +12,7 @@
 #include "link/goto_command.hpp"
 #include "link/stream_feeder.hpp"
 #include "link/telemetry_view.hpp"
+#include "model/frames.hpp"
 #include "model/types.hpp"
 #include "runtime/calibration_routine.hpp"
 #include "runtime/scenario_ids.hpp"
@@ -47,11 +48,62 @@ int verb_arm(const Options& o, bool detach) {
   return d.acked() ? kExitOk : kExitFailed;
 }
 
+namespace {
+
+// Sends a goto already made (and confirmed) and waits for the platform to arrive there.
+int goto_and_wait(const Options& o, Connection& c, const protocol::Command& g, double time_s, const char* verb) {
+  const Outcome r = c.session().request(g, c.timeout_ms());
+  if (!r.acked()) return end_motion(o, c, report(o, verb, r));
+  station::Arrival arrival(g.pose);
+  const bool there =
+      c.session().wait_until([&] { return g_interrupted != 0 || arrival.update(c.session().telemetry()); },
+                             static_cast<int>((time_s + station::Arrival::kSettle_s) * 1000.0));
+  if (g_interrupted != 0) return interrupted(o, c);
+  const protocol::Telemetry& t = c.session().telemetry();
+  double err_m = 0.0, err_rad = 0.0;
+  arrival.error_of(t, err_m, err_rad);
+  const json view = station::telemetry_json(t);
+  json j{{"verb", verb},
+         {"result", "ack"},
+         {"arrived", there},
+         {"standing_still", arrival.still()},
+         {"error_m", err_m},
+         {"error_rad", err_rad},
+         {"pose", view["pose"]},
+         {"pose_user", view["pose_user"]},
+         {"target", std::vector<double>(std::begin(g.pose), std::end(g.pose))}};
+  if (o.json) {
+    print_json(j);
+  } else if (there) {
+    std::printf("%s: ack; arrived and standing still, %.2f mm / %.3f deg off (x %.1f y %.1f z %.1f mm)\n", verb,
+                err_m * 1e3, err_rad / model::kDegToRad, t.pose_user[0] * 1e3, t.pose_user[1] * 1e3,
+                t.pose_user[2] * 1e3);
+  } else {
+    std::printf(
+        "%s: ack; NOT standing still within 2 mm / 0.2 deg in time: %.2f mm / %.3f deg off, %s (x %.1f y %.1f "
+        "z %.1f mm)\n",
+        verb, err_m * 1e3, err_rad / model::kDegToRad, arrival.still() ? "still" : "moving", t.pose_user[0] * 1e3,
+        t.pose_user[1] * 1e3, t.pose_user[2] * 1e3);
+  }
+  return end_motion(o, c, there ? kExitOk : kExitFailed);
+}
+
+void check_goto_time(double time_s) {
+  if (!(time_s > 0.0) || time_s > station::kGotoMaxDuration_s) throw UsageError{"--time wants 0 < S <= 600 seconds"};
+}
+
+// Six values as a pose: metres, then degrees unless `radians`.
+void pose_in_radians(const std::vector<double>& in, bool radians, double (&out)[6]) {
+  for (int i = 0; i < 6; ++i) out[i] = i < 3 ? in[i] : (radians ? in[i] : in[i] * model::kDegToRad);
+}
+
+}  // namespace
+
 int verb_goto(const Options& o, const std::vector<double>& pose_in, double time_s, bool radians) {
   if (pose_in.size() != 6) throw UsageError{"goto wants X Y Z ROLL PITCH YAW"};
-  if (!(time_s > 0.0) || time_s > station::kGotoMaxDuration_s) throw UsageError{"--time wants 0 < S <= 600 seconds"};
+  check_goto_time(time_s);
   double pose[6];
-  for (int i = 0; i < 6; ++i) pose[i] = i < 3 ? pose_in[i] : (radians ? pose_in[i] : pose_in[i] * model::kDegToRad);
+  pose_in_radians(pose_in, radians, pose);
   protocol::Command g{};
   const char* why = nullptr;
   if (!station::make_goto(pose, time_s, g, why)) throw UsageError{why};
@@ -66,36 +118,48 @@ int verb_goto(const Options& o, const std::vector<double>& pose_in, double time_
   if (!confirm(o, what)) return kExitFailed;
   rc = ensure_armed(o, c);
   if (rc >= 0) return rc;
-  const Outcome r = c.session().request(g, c.timeout_ms());
-  if (!r.acked()) return end_motion(o, c, report(o, "goto", r));
-  station::Arrival arrival(g.pose);
-  const bool there =
-      c.session().wait_until([&] { return g_interrupted != 0 || arrival.update(c.session().telemetry()); },
-                             static_cast<int>((time_s + station::Arrival::kSettle_s) * 1000.0));
-  if (g_interrupted != 0) return interrupted(o, c);
-  const protocol::Telemetry& t = c.session().telemetry();
-  double err_m = 0.0, err_rad = 0.0;
-  arrival.error_of(t, err_m, err_rad);
-  json j{{"verb", "goto"},
-         {"result", "ack"},
-         {"arrived", there},
-         {"standing_still", arrival.still()},
-         {"error_m", err_m},
-         {"error_rad", err_rad},
-         {"pose", station::telemetry_json(t)["pose"]}};
-  if (o.json) {
-    print_json(j);
-  } else if (there) {
-    std::printf("goto: ack; arrived and standing still, %.2f mm / %.3f deg off (x %.1f y %.1f z %.1f mm)\n",
-                err_m * 1e3, err_rad / model::kDegToRad, t.estimate[0] * 1e3, t.estimate[1] * 1e3, t.estimate[2] * 1e3);
-  } else {
-    std::printf(
-        "goto: ack; NOT standing still within 2 mm / 0.2 deg in time: %.2f mm / %.3f deg off, %s (x %.1f y %.1f "
-        "z %.1f mm)\n",
-        err_m * 1e3, err_rad / model::kDegToRad, arrival.still() ? "still" : "moving", t.estimate[0] * 1e3,
-        t.estimate[1] * 1e3, t.estimate[2] * 1e3);
+  return goto_and_wait(o, c, g, time_s, "goto");
+}
+
+int verb_move(const Options& o, const std::vector<double>& delta_in, bool tool, double time_s, bool radians) {
+  if (delta_in.size() != 6) throw UsageError{"move wants DX DY DZ DROLL DPITCH DYAW"};
+  check_goto_time(time_s);
+  double delta[6];
+  pose_in_radians(delta_in, radians, delta);
+  for (double v : delta) {
+    if (!std::isfinite(v)) throw UsageError{"move: a value that is not finite"};
   }
-  return end_motion(o, c, there ? kExitOk : kExitFailed);
+  Connection c(o);
+  int rc = c.open();
+  if (rc < 0) rc = c.attach();
+  if (rc >= 0) return rc;
+  rc = ensure_armed(o, c);
+  if (rc >= 0) return rc;
+  // From where the platform is told to be (the reference), not where it is: moves add up to
+  // their sum, whatever the tracking error at each.
+  const protocol::Telemetry& t = c.session().telemetry();
+  const model::UserFrames frames(station::frames_of(t));
+  model::Vec6 reference, step;
+  for (int i = 0; i < 6; ++i) {
+    reference(i) = t.reference[i];
+    step(i) = delta[i];
+  }
+  const model::Vec6 target =
+      model::relative_move(frames.to_user(reference), step, tool ? model::MoveFrame::tool : model::MoveFrame::work);
+  double pose[6];
+  for (int i = 0; i < 6; ++i) pose[i] = target(i);
+  protocol::Command g{};
+  const char* why = nullptr;
+  if (!station::make_goto(pose, time_s, g, why)) throw UsageError{why};
+  char what[240];
+  std::snprintf(what, sizeof what,
+                "move in the %s frame by x %.1f y %.1f z %.1f mm, roll %.2f pitch %.2f yaw %.2f deg: to x %.1f y %.1f "
+                "z %.1f mm, roll %.2f pitch %.2f yaw %.2f deg in %.1f s",
+                tool ? "tool" : "work", delta[0] * 1e3, delta[1] * 1e3, delta[2] * 1e3, delta[3] / model::kDegToRad,
+                delta[4] / model::kDegToRad, delta[5] / model::kDegToRad, pose[0] * 1e3, pose[1] * 1e3, pose[2] * 1e3,
+                pose[3] / model::kDegToRad, pose[4] / model::kDegToRad, pose[5] / model::kDegToRad, time_s);
+  if (!confirm(o, what)) return kExitFailed;
+  return goto_and_wait(o, c, g, time_s, "move");
 }
 
 int verb_run(const Options& o, const std::string& name, double for_s) {

@@ -159,7 +159,7 @@ json workspace_slice_json(const runtime::CommandLimits& l, const SliceSpec& s) {
       model::Vec6 q = s.centre;
       q(s.axis_a) = a[c].get<double>();
       q(s.axis_b) = b[r].get<double>();
-      const runtime::PoseFinding f = runtime::explain_pose(l, q);
+      const runtime::PoseFinding f = runtime::explain_pose(l, s.frames.to_platform(q));
       row.push_back(static_cast<int>(f.limit));
       inside += f.ok() ? 1 : 0;
     }

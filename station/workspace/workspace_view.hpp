@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "model/frames.hpp"
 #include "runtime/command_check.hpp"
 #include "runtime/workspace_query.hpp"
 
@@ -29,7 +30,8 @@ nlohmann::ordered_json joint_angles_json(const runtime::CommandLimits& l, const 
 // on an n x n grid of half-widths half_a, half_b about the centre. Each cell is the limit
 // that refuses it (PoseLimit as a number; 0 inside).
 struct SliceSpec {
-  model::Vec6 centre;
+  model::Vec6 centre;        // a pose in `frames` (model/frames.hpp), as are the axes
+  model::UserFrames frames;  // each cell judged where the platform would be; default: the base's
   int axis_a = 0;
   int axis_b = 1;
   double half_a = 0.3;

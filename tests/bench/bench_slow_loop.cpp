@@ -1,6 +1,8 @@
 // Cost of the 100 Hz step on this machine: EKF predict and update (all three blocks),
-// FL-LQR (dynamics and the force solve), the actuator map; and one forward-kinematics
-// solve from the home guess. Run with repetitions and read the medians:
+// FL-LQR (dynamics and the force solve), the actuator map; one forward-kinematics solve
+// from the home guess; and the user's frames' conversion of a reference (model/frames.hpp),
+// which a slow step adds once a frame is set, and the estimate's conversion back for
+// telemetry. Run with repetitions and read the medians:
 //   build/host/bin/bench_slow_loop --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 // (`make bench` does this). The budget that matters is on the Cortex-A9 (a later issue
 // measures instructions under QEMU); these numbers show where the time goes.
@@ -102,6 +104,24 @@ void BM_ForwardKinematics(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ForwardKinematics);
+
+// A reference through a work frame, a tool frame and a pivot: what a step adds with frames set.
+void BM_FramesToPlatform(benchmark::State& state) {
+  model::FrameParams p;
+  p.work_m[2] = 0.02;
+  p.work_rad[2] = 0.3;
+  p.tool_m[2] = 0.1;
+  p.tool_rad[0] = 0.1;
+  p.pivot_m[0] = 0.1;
+  const model::UserFrames frames(p);
+  SlowLoop loop;
+  const control::Reference r = loop.ref.sample(1.0);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(control::to_platform(frames, r));
+    benchmark::DoNotOptimize(frames.to_user(r.q));
+  }
+}
+BENCHMARK(BM_FramesToPlatform);
 
 }  // namespace
 

@@ -81,6 +81,9 @@ add_test(NAME ${_n}.loop_refusal_in_the_firmwares_words COMMAND sh -c "${_m} loo
 set_tests_properties(${_n}.loop_refusal_in_the_firmwares_words PROPERTIES PASS_REGULAR_EXPRESSION
   "lqr_q_x=1e9: refused, out_of_range \\(the value is outside the parameter's range\\)")
 # Motion from the world: earthquakes and sea states on the SIL and the twin (stewartctl motion).
+add_test(NAME ${STEWART_TEST_PREFIX}.frames_pivot
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/pivot_demo_test.py $<TARGET_FILE:stewart_sim>
+                 ${CMAKE_CURRENT_BINARY_DIR}/frames_pivot)
 add_test(NAME ${STEWART_TEST_PREFIX}.motion_sources
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/motion_sources_test.py $<TARGET_FILE:stewartctl>
                  $<TARGET_FILE:stewart_sim> ${CMAKE_CURRENT_BINARY_DIR}/motion_sources)

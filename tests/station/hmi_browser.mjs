@@ -237,6 +237,50 @@ try {
   await page.click('#confirm-ok');
   check(await until(async () => (await text(page, '#params-state')).includes('nothing was sent'), 5000), 'a bad backup is refused whole');
 
+  // ---- the user's frames: set in IDLE from the editor, drawn, and the sliders in them --------
+  const setParam = async (pname, v) => {
+    const box = page.locator(`#params-rows input[data-name=${pname}]`);
+    await box.fill(String(v));
+    await box.press('Enter');
+  };
+  await setParam('pivot_x_m', 0.1);
+  await setParam('pivot_z_m', 0.05);
+  await setParam('work_z_m', 0.02);
+  await setParam('tool_yaw_rad', 0.5);
+  check(await until(async () => (await hmi(page, () => window.__hmi.telemetry.frames.default)) === false, 3000),
+    'frames set from the editor reach telemetry');
+  check(await until(async () => page.locator('#pose-table tbody tr:nth-child(3)').isVisible(), 2000),
+    'the pose table shows the pose in the user\'s frames');
+  const user = await hmi(page, () => ({ u: window.__hmi.telemetry.pose_user, p: window.__hmi.telemetry.pose }));
+  check(Math.abs(user.u[2] - (user.p[2] - 0.02)) < 2e-4, `in the work frame 20 mm lower (${(user.u[2] * 1e3).toFixed(1)} mm)`);
+  await page.click('[data-panel=operate]');
+  await page.click('#btn-goto-home');
+  const homeUser = await hmi(page, () => window.__hmi.hello.geometry.home[2] - 0.02);
+  check(await until(async () => Math.abs(Number(await page.locator('#goto-axes input[type=number]').nth(2).inputValue()) - homeUser * 1e3) < 0.2, 3000),
+    'Home puts the sliders at home in the work frame');
+  // The workspace slice through that pose, in the user's frames: inside at the centre, the
+  // base joints' 40 deg bounding x and y at about 240 mm (docs/workspace.md).
+  await page.click('#btn-slice');
+  check(await until(async () => (await text(page, '#slice-legend')).includes('% inside'), 5000),
+    `the workspace slice is drawn (${await text(page, '#slice-legend')})`);
+  const legendText = await text(page, '#slice-legend');
+  check(legendText.includes('green: inside') && legendText.includes('base_joint'),
+    'its legend names the inside and the base joints\' limit');
+  check(await canvasVariance(page, '#slice-canvas') > 20, 'and the slice is not blank');
+  await page.selectOption('#sel-slice', 'roll,yaw');
+  await page.click('#btn-slice');
+  check(await until(async () => (await text(page, '#slice-legend')).startsWith('roll'), 5000),
+    `a roll-yaw slice too (${await text(page, '#slice-legend')})`);
+  await page.selectOption('#sel-slice', 'x,y');
+  await page.click('#btn-slice');
+  await until(async () => (await text(page, '#slice-legend')).startsWith('x '), 5000);
+  await sleep(400);
+  await shot(page, 'frames', 'a work frame, a tool frame and an off-centre pivot drawn; the x-y slice');
+  await page.click('[data-panel=params]');
+  for (const pname of ['pivot_x_m', 'pivot_z_m', 'work_z_m', 'tool_yaw_rad']) await setParam(pname, 0);
+  check(await until(async () => (await hmi(page, () => window.__hmi.telemetry.frames.default)) === true, 3000),
+    'and back to the defaults');
+
   // ---- recording and replay -----------------------------------------------------------------
   await page.click('[data-panel=recordings]');
   await page.click('#btn-rec-start');

@@ -118,6 +118,28 @@ TEST(HmiRequests, TheGoodOnesWithTheirFields) {
   EXPECT_DOUBLE_EQ(r.speed, 2.0);
   EXPECT_EQ(parse_ok(R"({"op":"stream","csv":"t,x\n","smoothing":0.1})").csv, "t,x\n");
   EXPECT_TRUE(parse_ok(R"({"op":"take_control","force":true})").force);
+  r = parse_ok(R"({"op":"workspace_slice","pose":[0,0,0.32,0,0,0],"axes":["roll","yaw"],"half":[0.3,1.5]})");
+  EXPECT_EQ(r.op, Op::workspace_slice);
+  EXPECT_EQ(r.axes[0], 3);
+  EXPECT_EQ(r.axes[1], 5);
+  EXPECT_DOUBLE_EQ(r.half[1], 1.5);
+  EXPECT_EQ(parse_ok(R"({"op":"user_pose","pose":[0,0,0.32,0,0,0]})").op, Op::user_pose);
+}
+
+TEST(HmiRequests, BadSlicesAreRefusedInWords) {
+  const std::string pose = R"("pose":[0,0,0.32,0,0,0])";
+  EXPECT_NE(parse_error(R"({"op":"workspace_slice",)" + pose + "}").find("'axes'"), std::string::npos);
+  EXPECT_NE(parse_error(R"({"op":"workspace_slice",)" + pose + R"(,"axes":["x","w"]})").find("two of x"),
+            std::string::npos);
+  EXPECT_NE(parse_error(R"({"op":"workspace_slice",)" + pose + R"(,"axes":["x","x"]})").find("different"),
+            std::string::npos);
+  EXPECT_NE(parse_error(R"({"op":"workspace_slice",)" + pose + R"(,"axes":["x","y"],"half":[0.1,0.9]})").find("0.5 m"),
+            std::string::npos);
+  EXPECT_NE(
+      parse_error(R"({"op":"workspace_slice",)" + pose + R"(,"axes":["x","y"],"half":[0.1,-1]})").find("more than 0"),
+      std::string::npos);
+  EXPECT_NE(parse_error(R"({"op":"workspace_slice","pose":[0,0,null,0,0,0],"axes":["x","y"]})").find("finite"),
+            std::string::npos);
 }
 
 TEST(HmiRequests, BadOnesAreRefusedInWords) {
@@ -163,8 +185,8 @@ TEST(HmiRequests, BadOnesAreRefusedInWords) {
 
 TEST(HmiRequests, WhatAWatchingTabMayDo) {
   // Watching, reading and stopping: yes. Moving or changing the platform: only in control.
-  for (const Op op : {Op::alive, Op::disarm, Op::check_pose, Op::param_list, Op::param_backup, Op::recordings,
-                      Op::replay, Op::take_control}) {
+  for (const Op op : {Op::alive, Op::disarm, Op::check_pose, Op::user_pose, Op::param_list, Op::param_backup,
+                      Op::recordings, Op::replay, Op::take_control}) {
     EXPECT_FALSE(needs_control(op)) << to_string(op);
   }
   for (const Op op :
@@ -231,6 +253,47 @@ TEST_F(HmiGeometry, PoseCheckGivesLegsAndTheReason) {
   j = pose_check_json(limits, far);
   EXPECT_FALSE(j["ok"].get<bool>());
   EXPECT_TRUE(j["legs_m"].empty());
+}
+
+// With the user's frames, the check judges where the platform would be: 200 mm higher in a
+// work frame raised 200 mm is out of reach, and home is home 200 mm lower in it.
+TEST_F(HmiGeometry, PoseCheckInTheUsersFrames) {
+  model::FrameParams p;
+  p.work_m[2] = 0.2;
+  const model::UserFrames frames(p);
+  EXPECT_FALSE(pose_check_json(limits, home, frames)["ok"].get<bool>());
+  model::Vec6 lower = home;
+  lower(2) -= 0.2;
+  const auto j = pose_check_json(limits, lower, frames);
+  EXPECT_TRUE(j["ok"].get<bool>());
+  EXPECT_EQ(j["legs_m"], pose_check_json(limits, home)["legs_m"]);
+}
+
+// A slice in a work frame raised 200 mm, 200 mm lower, is the base frame's slice at home,
+// cell for cell; and one turned a quarter about z is the same slice turned.
+TEST_F(HmiGeometry, SlicesInTheUsersFrames) {
+  station::SliceSpec base;
+  base.centre = home;
+  base.n = 41;
+  const auto plain = station::workspace_slice_json(limits, base);
+  station::SliceSpec raised = base;
+  model::FrameParams p;
+  p.work_m[2] = 0.2;
+  raised.frames = model::UserFrames(p);
+  raised.centre(2) -= 0.2;
+  EXPECT_EQ(station::workspace_slice_json(limits, raised)["cells"], plain["cells"]);
+  station::SliceSpec turned = base;
+  model::FrameParams q;
+  q.work_rad[2] = model::kPi / 2;
+  turned.frames = model::UserFrames(q);
+  turned.centre(5) -= model::kPi / 2;  // the platform's own yaw stays 0
+  const auto cells = station::workspace_slice_json(limits, turned)["cells"];
+  // Work-frame x is the base's y: cell (row b, column a) of the turned slice is cell
+  // (row a, column n-1-b) of the plain one, to the joints' threefold symmetry's rounding.
+  int differ = 0;
+  for (int r = 0; r < base.n; ++r)
+    for (int c = 0; c < base.n; ++c) differ += cells[r][c] != plain["cells"][c][base.n - 1 - r] ? 1 : 0;
+  EXPECT_LT(differ, base.n * base.n / 100) << differ;
 }
 
 TEST(HmiTables, EveryFaultHasAMeaningAndEveryModeAName) {

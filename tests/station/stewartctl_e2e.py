@@ -11,6 +11,7 @@ stewartctl prints (--json) and, for the recording, by the independent MCAP reade
   stewartctl_e2e.py BIN_DIR NODE_CHECKER   (about 75 s of real time)
 """
 import json
+import math
 import os
 import signal
 import socket
@@ -161,6 +162,19 @@ try:
     check(rc == 0 and out[-1]["arrived"] is True and out[-1]["standing_still"] is True
           and out[-1]["error_m"] <= 0.002, f"goto 50 mm up, yaw 2 deg: arrived, standing still "
           f"({rc} {out[-1] if out else err[-200:]})")
+    # A relative move about a pivot 100 mm off the centre (docs/frames.md), set in IDLE.
+    rc, out, err = ctl("param", "set", "pivot_x_m", "0.1")
+    check(rc == 0, f"param set pivot_x_m 0.1 ({err[-200:]})")
+    rc, out, err = ctl("--yes", "move", "--tool", "0", "0", "0", "0", "3", "0", "--time", "3")
+    check(rc == 0 and out[-1]["arrived"] is True and abs(out[-1]["target"][4] - math.radians(3)) < 0.003,
+          f"move --tool 3 deg of pitch about the pivot: arrived ({rc} {out[-1] if out else err[-200:]})")
+    rc, out, err = ctl("status")
+    t = out[-1]["telemetry"] if rc == 0 else {}
+    check(t and not t["frames"]["default"] and abs(t["frames"]["pivot"][0] - 0.1) < 1e-6
+          and abs(t["pose_user"][4] - math.radians(3)) < 0.005, "status shows the pivot and the pose in the user's frames")
+    rc, out, err = ctl("move", "0", "0")
+    check(rc == 2, "move with two numbers: exit 2")
+    ctl("param", "set", "pivot_x_m", "0")
     # From 50 mm above home, yawed 2 degrees: the legs move together, so the calibration starts from
     # anywhere in the workspace and ends at home again.
     rc, out, err = ctl("--yes", "calibrate", timeout=90)

@@ -67,5 +67,9 @@ export class Banner {
     };
     put(rows[0], t.pose);
     put(rows[1], t.reference);
+    // With frames set, what the operator commands in: the estimate in the user's frames.
+    const user = t.frames && !t.frames.default && Array.isArray(t.pose_user);
+    rows[2].hidden = !user;
+    if (user) put(rows[2], t.pose_user);
   }
 }

@@ -101,7 +101,10 @@ function onHello(m) {
 function onFrame(m) {
   const t = m.t;
   charts.push(t);
-  if (view) view.update(t.pose, t.reference, t.legs_m);
+  if (view) {
+    view.update(t.pose, t.reference, t.legs_m);
+    view.setFrames(t.frames);
+  }
   app.lastFrame = t;
   if (app.pending.length < 1000) app.pending.push(m.host_ns);
   app.stats.telemetry++;

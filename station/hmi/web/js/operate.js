@@ -5,6 +5,15 @@ import { $, el, confirmDialog, fmt, RAD } from './ui.js';
 
 const AXES = [['x', 'mm', 1e3], ['y', 'mm', 1e3], ['z', 'mm', 1e3], ['roll', '°', RAD], ['pitch', '°', RAD], ['yaw', '°', RAD]];
 
+// The slice's colours by limit, and the legend's words for them.
+const SLICE_COLOURS = {
+  none: [63, 185, 80], leg_short: [88, 166, 255], leg_long: [31, 111, 235], base_joint: [210, 153, 34],
+  platform_joint: [248, 81, 73], workspace: [110, 118, 129], not_finite: [110, 118, 129],
+};
+const SLICE_SWATCH = {
+  none: 'green', leg_short: 'light blue', leg_long: 'blue', base_joint: 'amber', platform_joint: 'red', workspace: 'grey',
+};
+
 export class Operate {
   constructor(app) {
     this.app = app;
@@ -14,8 +23,10 @@ export class Operate {
     $('btn-arm').onclick = () => this.arm();
     $('btn-hold').onclick = () => this.send('hold');
     $('btn-goto').onclick = () => this.go();
-    $('btn-goto-home').onclick = () => this.setPose(this.app.hello.geometry.home);
-    $('btn-goto-here').onclick = () => this.app.telemetry && this.setPose(this.app.telemetry.pose);
+    // The sliders are a user pose (docs/frames.md): home and here in the user's frames.
+    $('btn-goto-home').onclick = () => this.setHome();
+    $('btn-goto-here').onclick = () => this.app.telemetry && this.setPose(this.app.telemetry.pose_user);
+    $('btn-slice').onclick = () => this.slice();
     $('btn-stream').onclick = () => this.stream();
     $('btn-stream-stop').onclick = () => this.send('stop_stream');
     $('sel-controller').onchange = (e) => this.send('select_controller', { controller: e.target.value });
@@ -47,6 +58,56 @@ export class Operate {
       onclick: () => this.send('run', { scenario: s.name }),
     })));
     this.app.refresh();
+  }
+
+  // A slice of the workspace through the sliders' pose (in the user's frames), each cell
+  // coloured by the limit the firmware's check meets there, the pose marked with a cross.
+  async slice() {
+    const q = this.pose();
+    if (!q.every(Number.isFinite)) return;
+    const axes = $('sel-slice').value.split(',');
+    const angle = axes[0] !== 'x' && axes[0] !== 'y' && axes[0] !== 'z';
+    const half = angle ? [0.35, 1.6] : [0.25, 0.25];
+    if (axes[0] === 'roll' && axes[1] === 'pitch') half[1] = 0.35;
+    const r = await this.app.link.request('workspace_slice', { pose: q, axes, half });
+    const legend = $('slice-legend');
+    if (!r.ok || !r.slice || !r.slice.cells) { legend.textContent = `no slice: ${r.text}`; return; }
+    const s = r.slice, n = s.n, cv = $('slice-canvas');
+    cv.hidden = false;
+    cv.width = n; cv.height = n;
+    const ctx = cv.getContext('2d');
+    const img = ctx.createImageData(n, n);
+    const seen = new Set();
+    for (let row = 0; row < n; row++) {
+      for (let col = 0; col < n; col++) {
+        const code = s.cells[row][col];
+        seen.add(code);
+        const [cr, cg, cb] = SLICE_COLOURS[s.limits[code]] || [90, 90, 90];
+        const k = ((n - 1 - row) * n + col) * 4;  // b grows upwards
+        img.data[k] = cr; img.data[k + 1] = cg; img.data[k + 2] = cb; img.data[k + 3] = 255;
+      }
+    }
+    ctx.putImageData(img, 0, 0);
+    const ia = AXES.findIndex((a) => a[0] === axes[0]), ib = AXES.findIndex((a) => a[0] === axes[1]);
+    const px = Math.round(((q[ia] - s.a[0]) / (s.a[n - 1] - s.a[0])) * (n - 1));
+    const py = n - 1 - Math.round(((q[ib] - s.b[0]) / (s.b[n - 1] - s.b[0])) * (n - 1));
+    ctx.fillStyle = '#ffffff';
+    ctx.fillRect(px - 3, py, 7, 1);
+    ctx.fillRect(px, py - 3, 1, 7);
+    const unit = (i) => (i < 3 ? [1e3, 'mm'] : [RAD, '°']);
+    const [ka, ua] = unit(ia), [kb, ub] = unit(ib);
+    const names = [...seen].sort().map((c) => s.limits[c]).map((l) => `${SLICE_SWATCH[l] || 'grey'}: ${l === 'none' ? 'inside' : l}`);
+    legend.textContent = `${axes[0]} ${fmt(s.a[0] * ka, 0)} to ${fmt(s.a[n - 1] * ka, 0)} ${ua} across, ` +
+      `${axes[1]} ${fmt(s.b[0] * kb, 0)} to ${fmt(s.b[n - 1] * kb, 0)} ${ub} up; ${fmt(100 * s.inside_fraction, 0)} % inside. ` +
+      names.join(', ');
+  }
+
+  async setHome() {
+    const home = this.app.hello.geometry.home;
+    const t = this.app.telemetry;
+    if (!t || !t.frames || t.frames.default) { this.setPose(home); return; }
+    const r = await this.app.link.request('user_pose', { pose: home });
+    if (r && r.ok && Array.isArray(r.pose)) this.setPose(r.pose);
   }
 
   setPose(q) {

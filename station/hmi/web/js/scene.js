@@ -1,5 +1,7 @@
 // The 3D view: the base, the six legs and the platform at the estimated pose, the reference
-// pose as a ghost, each leg coloured by how close it is to either end of its stroke.
+// pose as a ghost, each leg coloured by how close it is to either end of its stroke, and, once
+// any is set, the user's frames (docs/frames.md): the work frame's axes on the base, the tool
+// frame's on the platform, and the pivot point as an orange ball that moves with it.
 // Drag to orbit, wheel to zoom, right-drag to pan; "Reset view" goes back.
 import * as THREE from '/vendor/three/build/three.module.js';
 
@@ -87,9 +89,44 @@ export class PlatformView {
       joint.position.set(...g.base_m[i]);
       this.scene.add(joint);
     }
+    // The user's frames: hidden until telemetry reports one that is not the default.
+    this.workFrame = new THREE.Group();
+    this.workFrame.add(new THREE.AxesHelper(rb * 0.9));
+    this.workFrame.add(new THREE.Mesh(new THREE.OctahedronGeometry(rb * 0.05),
+      new THREE.MeshBasicMaterial({ color: 0x58a6ff })));
+    this.workFrame.visible = false;
+    this.scene.add(this.workFrame);
+    this.toolFrame = new THREE.Group();
+    this.toolFrame.add(new THREE.AxesHelper(rp * 0.6));
+    this.toolFrame.add(new THREE.Mesh(new THREE.OctahedronGeometry(rp * 0.05),
+      new THREE.MeshBasicMaterial({ color: 0xbc8cff })));
+    this.toolFrame.visible = false;
+    this.platform.add(this.toolFrame);
+    this.pivot = new THREE.Mesh(new THREE.SphereGeometry(rb * 0.06, 16, 12),
+      new THREE.MeshBasicMaterial({ color: 0xff9f1c }));
+    this.pivot.visible = false;
+    this.platform.add(this.pivot);
+    this.frames = null;
     this.pose = g.home.slice();
     this.reference = g.home.slice();
     this.legLengths = null;
+  }
+
+  // Telemetry's frames: {work: [6], tool: [6], pivot: [3], default}.
+  setFrames(f) {
+    if (!f || !Array.isArray(f.work) || !Array.isArray(f.tool) || !Array.isArray(f.pivot)) return;
+    const key = JSON.stringify(f);
+    if (key === this.frames) return;
+    this.frames = key;
+    const shown = !f.default;
+    this.workFrame.visible = this.toolFrame.visible = this.pivot.visible = shown;
+    if (shown) {
+      setPose(this.workFrame, f.work);
+      this.toolFrame.position.set(f.tool[0], f.tool[1], f.tool[2]);
+      this.toolFrame.rotation.set(f.tool[3], f.tool[4], f.tool[5], 'ZYX');
+      this.pivot.position.set(f.pivot[0], f.pivot[1], f.pivot[2]);
+    }
+    this.dirty = true;
   }
 
   resetView() {

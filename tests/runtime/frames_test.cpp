@@ -1,0 +1,153 @@
+// The user's frames in the firmware (model/frames.hpp, docs/frames.md): parameters set only
+// when not moving, commands judged where the platform would be, a goto in the work frame, a
+// rotation about an off-centre pivot, and telemetry that shows the frames and the pose in them.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "model/frames.hpp"
+#include "params/param_table.hpp"
+#include "support/fw_bench.hpp"
+#include "support/workspace.hpp"
+
+namespace stewart::runtime {
+namespace {
+
+using protocol::MsgType;
+using protocol::NackReason;
+using test::FwBench;
+
+std::uint16_t id_of(const char* name) {
+  const params::ParamInfo* p = params::find_param(name);
+  EXPECT_NE(p, nullptr) << name;
+  return p == nullptr ? 0 : p->id;
+}
+
+void set(FwBench& b, const char* name, double v) {
+  const protocol::Reply r = b.param_set(id_of(name), v);
+  ASSERT_EQ(r.type, MsgType::ack) << name << " " << protocol::to_string(r.reason);
+}
+
+void arm(FwBench& b) {
+  ASSERT_EQ(b.command(protocol::make_command(MsgType::arm)).type, MsgType::ack);
+  b.run_ms(50);
+  ASSERT_EQ(b.fw.mode(), Mode::run);
+}
+
+model::Vec6 pose_user(const protocol::Telemetry& t) {
+  model::Vec6 q;
+  for (int i = 0; i < 6; ++i) q(i) = t.pose_user[i];
+  return q;
+}
+
+TEST(Frames, SetInIdleRefusedWhileRunningAndShownInTelemetry) {
+  FwBench b;
+  ASSERT_TRUE(b.boot_to_idle());
+  set(b, "work_z_m", 0.02);
+  set(b, "pivot_x_m", 0.1);
+  EXPECT_EQ(b.param_set(id_of("work_x_m"), 1.5).reason, NackReason::out_of_range);
+  EXPECT_EQ(b.param_set(id_of("tool_yaw_rad"), NAN).reason, NackReason::not_finite);
+  arm(b);
+  const protocol::Reply moving = b.param_set(id_of("work_z_m"), 0.05);
+  EXPECT_EQ(moving.reason, NackReason::wrong_mode);
+  b.run_ms(20);
+  const protocol::Telemetry& t = b.telemetry.back();
+  EXPECT_FLOAT_EQ(t.frames[2], 0.02F);  // work z, unchanged by the refused set
+  EXPECT_FLOAT_EQ(t.frames[12], 0.1F);  // pivot x
+  EXPECT_FLOAT_EQ(t.frames[0], 0.0F);
+  // The pose in the user's frames is the estimate's, converted.
+  const model::Vec6 expected = b.fw.frames().to_user(b.fw.estimate().head<6>());
+  EXPECT_LT((pose_user(t) - expected).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_NEAR(pose_user(t)(2), b.fw.estimate()(2) - 0.02, 1e-4);
+}
+
+// With the defaults the pose in the user's frames is the estimate itself.
+TEST(Frames, DefaultsShowTheEstimateAsTheUserPose) {
+  FwBench b;
+  ASSERT_TRUE(b.boot_to_idle());
+  b.run_ms(20);
+  const protocol::Telemetry& t = b.telemetry.back();
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(t.pose_user[i], t.estimate[i]) << i;
+  for (float v : t.frames) EXPECT_EQ(v, 0.0F);
+}
+
+TEST(Frames, AGotoIsInTheWorkFrameAndJudgedWhereThePlatformWouldBe) {
+  FwBench b;
+  ASSERT_TRUE(b.boot_to_idle());
+  set(b, "work_z_m", 0.02);
+  set(b, "work_yaw_rad", 0.1);
+  arm(b);
+  const model::Vec6 target = test::make_pose(0.01, -0.01, 0.32, 0.03, -0.02, 0.05);
+  ASSERT_EQ(b.command(b.goto_cmd(target, 4000)).type, MsgType::ack);
+  b.run_ms(8000);
+  EXPECT_EQ(b.fw.faults(), 0U);
+  const model::Vec6 platform = b.fw.frames().to_platform(target);
+  EXPECT_NEAR(platform(2), 0.34, 1e-3);  // the work frame's 20 mm, and a little from the tilts
+  // Settled as the base-frame goto of ArmGotoTracksAndDisarmStops is: within 3 mm and 10 mrad.
+  EXPECT_LT((b.pose - platform).head<3>().cwiseAbs().maxCoeff(), 3e-3);
+  EXPECT_LT((b.pose - platform).tail<3>().cwiseAbs().maxCoeff(), 1e-2);
+  EXPECT_LT((pose_user(b.telemetry.back()) - target).head<3>().cwiseAbs().maxCoeff(), 3e-3);
+}
+
+// A pose the platform reaches in its own frame but not 200 mm higher (its reach up is 172 mm): refused with the leg
+// that would be too long, and nothing changes. The same holds for a streamed point.
+TEST(Frames, APoseOutsideOnceInTheWorkFrameIsRefused) {
+  FwBench b;
+  ASSERT_TRUE(b.boot_to_idle());
+  set(b, "work_z_m", 0.2);
+  arm(b);
+  const model::Vec6 target = test::make_pose(0.0, 0.0, 0.33, 0.0, 0.0, 0.0);
+  ASSERT_EQ(check_pose(make_command_limits(b.profile), target), NackReason::none);  // inside, unframed
+  const model::Vec6 before = b.fw.reference().q;
+  EXPECT_EQ(b.command(b.goto_cmd(target, 4000)).reason, NackReason::leg_out_of_range);
+  protocol::Command sp = protocol::make_command(MsgType::stream_point);
+  sp.t_ms = 100;
+  for (int i = 0; i < 6; ++i) sp.pose[i] = static_cast<float>(target(i));
+  EXPECT_EQ(b.command(sp).reason, NackReason::leg_out_of_range);
+  b.run_ms(100);
+  EXPECT_EQ(b.fw.generator().scenario(), control::Scenario::hold);
+  EXPECT_LT((b.fw.reference().q - before).cwiseAbs().maxCoeff(), 1e-9);
+  // 200 mm lower in the user's frame is the same platform pose: accepted.
+  model::Vec6 lower = target;
+  lower(2) -= 0.2;
+  EXPECT_EQ(b.command(b.goto_cmd(lower, 2000)).type, MsgType::ack);
+}
+
+// The closing note's figure: a pitch of 0.1 rad about a pivot 100 mm off the platform's
+// centre and 50 mm above it. The reference keeps the pivot where it is (to the float32 the
+// goto's target travels in: its resolution at 0.3 m is 3e-8 m), the platform's origin swings
+// about 11 mm, and the pivot's true position stays within 1 mm (0.43 mm on this bench, whose
+// plant is the firmware's own kinematics: the SIL's figure is in docs/frames.md).
+TEST(Frames, ARotationAboutAnOffCentrePivotLeavesThePivotInPlace) {
+  FwBench b;
+  ASSERT_TRUE(b.boot_to_idle());
+  set(b, "pivot_x_m", 0.1);
+  set(b, "pivot_z_m", 0.05);
+  arm(b);
+  const model::UserFrames& frames = b.fw.frames();
+  const model::Vec6 start = frames.to_user(b.fw.reference().q);
+  const model::Vec3 pivot0 = frames.pivot_in_base(b.fw.reference().q);
+  model::Vec6 target = start;
+  target(4) += 0.1;
+  ASSERT_EQ(b.command(b.goto_cmd(target, 4000)).type, MsgType::ack);
+  double reference_error = 0.0, true_error = 0.0, origin_travel = 0.0;
+  for (int ms = 0; ms < 6000; ++ms) {
+    b.tick();
+    reference_error = std::fmax(reference_error, (frames.pivot_in_base(b.fw.reference().q) - pivot0).norm());
+    true_error = std::fmax(true_error, (frames.pivot_in_base(b.pose) - pivot0).norm());
+    origin_travel = std::fmax(origin_travel, (b.fw.reference().q - start).head<3>().norm());
+  }
+  EXPECT_EQ(b.fw.faults(), 0U);
+  EXPECT_LT(reference_error, 1e-7);
+  EXPECT_GT(origin_travel, 0.009);
+  EXPECT_LT(true_error, 1e-3);
+  EXPECT_LT((frames.pivot_in_base(b.pose) - pivot0).norm(), 0.5e-3);  // settled
+  EXPECT_NEAR(b.pose(4), 0.1 + start(4), 1e-2);
+  std::printf("pivot error: reference %.3g m, true max %.2f mm, settled %.2f mm; origin travel %.1f mm\n",
+              reference_error, true_error * 1e3, (frames.pivot_in_base(b.pose) - pivot0).norm() * 1e3,
+              origin_travel * 1e3);
+}
+
+}  // namespace
+}  // namespace stewart::runtime
