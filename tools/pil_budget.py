@@ -1,13 +1,14 @@
 #!/usr/bin/python3
 """make pil: the step scenario on the zynq-pil image in QEMU, once per controller of the
-firmware's table (with the EKF), once per other estimator of its table (with FL-LQR), and
-once with FL-LQR's weights set in IDLE (its gain redesigned before the arm), and each one's
-instruction counts against the budgets.
+firmware's table (with the EKF), once per other estimator of its table (with FL-LQR), once
+with FL-LQR's weights set in IDLE (its gain redesigned before the arm), and once with FL-LQR
+and every user frame set (docs/frames.md), and each one's instruction counts against the
+budgets.
 
     tools/pil_budget.py --sim build/host/bin/stewart_sim --image build/zynq-pil/bin/stewart_fw_pil.elf --out out/pil
 
 Each run's files go to OUT/<controller>/, OUT/<controller>+<estimator>/ or OUT/fl-lqr,redesigned/
-(run.csv, run.mcap,
+OUT/fl-lqr,frames/ (run.csv, run.mcap,
 summary.json, stdout.txt).
 The counts come from QEMU's private timer, one count per 10 instructions under -icount
 shift=0: a figure is good to 10 instructions, and the same image gives maxima up to three
@@ -26,6 +27,9 @@ from campaign_spec import controller_names, estimator_names  # noqa: E402
 FAST_BUDGET = 2000  # instructions per 1 kHz tick (docs/zynq.md)
 SLOW_BUDGET = 150000  # instructions per 100 Hz slow step
 REDESIGN = ["lqr_q_x=120", "lqr_r_yaw=2.5"]  # FL-LQR's weights, set in IDLE
+# Every user frame set (docs/frames.md): each step converts the reference to the platform's
+# and the estimate back for telemetry.
+FRAMES = ["work_yaw_rad=0.2", "tool_roll_rad=0.05", "pivot_x_m=0.1", "pivot_z_m=0.05"]
 
 
 def main():
@@ -42,10 +46,12 @@ def main():
     # FL-LQR with a weight set in IDLE: its gain redesigned a Riccati iteration per slow step
     # before the arm (the run's maximum covers those steps too).
     runs.append((controller_names()[0], estimators[0], REDESIGN))
+    # FL-LQR with every frame set: the conversions in each step.
+    runs.append((controller_names()[0], estimators[0], FRAMES))
     for controller, estimator, sets in runs:
         name = controller if estimator == estimators[0] else f"{controller}+{estimator}"
         if sets:
-            name += ",redesigned"
+            name += ",redesigned" if sets is REDESIGN else ",frames"
         out = os.path.join(a.out, name)
         os.makedirs(out, exist_ok=True)
         with open(os.path.join(out, "stdout.txt"), "w") as log:

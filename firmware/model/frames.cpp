@@ -14,11 +14,30 @@ bool all_zero(const double (&v)[3]) { return v[0] == 0.0 && v[1] == 0.0 && v[2] 
 // Euler rates from the angular velocity in {B}: E_B(r)^-1 omega, written out (E_B is lower
 // block-triangular but for one entry). NaN within 1e-9 of cos(pitch) = 0, where no rates
 // exist (cos(pi/2) itself is 6e-17 in doubles, not 0): a platform never tilts so far.
-Vec3 euler_rates(const Vec3& r, const Vec3& omega) {
-  const double cp = std::cos(r.y()), sp = std::sin(r.y());
-  const double cy = std::cos(r.z()), sy = std::sin(r.z());
-  const double roll_rate = std::fabs(cp) < 1e-9 ? NAN : (cy * omega.x() + sy * omega.y()) / cp;
-  return Vec3(roll_rate, -sy * omega.x() + cy * omega.y(), omega.z() + sp * roll_rate);
+Vec3 euler_rates(const EulerTrig& t, const Vec3& omega) {
+  const double roll_rate = std::fabs(t.cp) < 1e-9 ? NAN : (t.cy * omega.x() + t.sy * omega.y()) / t.cp;
+  return Vec3(roll_rate, -t.sy * omega.x() + t.cy * omega.y(), omega.z() + t.sp * roll_rate);
+}
+
+// The sines and cosines of a rotation's angles read off the matrix itself (R20 = -sin(pitch),
+// R21 = cos(pitch) sin(roll), ...): no trigonometry in the slow step for the platform's angles.
+EulerTrig trig_of(const Mat3& r) {
+  EulerTrig t;
+  t.sp = -r(2, 0);
+  t.cp = std::sqrt(r(2, 1) * r(2, 1) + r(2, 2) * r(2, 2));
+  if (t.cp < 1e-12) {  // pitch +-90 deg: euler_of's roll 0, its yaw from the first two rows
+    t.cr = 1.0;
+    t.sr = 0.0;
+    const double n = std::sqrt(r(0, 1) * r(0, 1) + r(1, 1) * r(1, 1));
+    t.cy = r(1, 1) / n;
+    t.sy = -r(0, 1) / n;
+    return t;
+  }
+  t.cr = r(2, 2) / t.cp;
+  t.sr = r(2, 1) / t.cp;
+  t.cy = r(0, 0) / t.cp;
+  t.sy = r(1, 0) / t.cp;
+  return t;
 }
 
 }  // namespace
@@ -31,10 +50,22 @@ Vec3 euler_of(const Mat3& r) noexcept {
   return Vec3(std::atan2(r(2, 1), r(2, 2)), pitch, std::atan2(r(1, 0), r(0, 0)));
 }
 
+void frame_values(const FrameParams& p, float (&out)[kFrameValues]) noexcept {
+  const double* const parts[5] = {p.work_m, p.work_rad, p.tool_m, p.tool_rad, p.pivot_m};
+  for (int k = 0; k < kFrameValues; ++k) out[k] = static_cast<float>(parts[k / 3][k % 3]);
+}
+
+FrameParams frame_params(const float (&v)[kFrameValues]) noexcept {
+  FrameParams p;
+  double* const parts[5] = {p.work_m, p.work_rad, p.tool_m, p.tool_rad, p.pivot_m};
+  for (int k = 0; k < kFrameValues; ++k) parts[k / 3][k % 3] = v[k];
+  return p;
+}
+
 void UserFrames::set(const FrameParams& p) noexcept {
   params_ = p;
-  identity_ = all_zero(p.work_m) && all_zero(p.work_rad) && all_zero(p.tool_m) && all_zero(p.tool_rad) &&
-              all_zero(p.pivot_m);
+  identity_ =
+      all_zero(p.work_m) && all_zero(p.work_rad) && all_zero(p.tool_m) && all_zero(p.tool_rad) && all_zero(p.pivot_m);
   work_r_ = rotation(vec3(p.work_rad));
   work_p_ = vec3(p.work_m);
   tool_rt_ = rotation(vec3(p.tool_rad)).transpose();
@@ -63,13 +94,14 @@ Vec6 UserFrames::to_user(const Vec6& platform) const noexcept {
 
 PoseMotion UserFrames::to_platform(const PoseMotion& user) const noexcept {
   if (identity_) return user;
-  const Vec3 ru_angles = user.q.tail<3>();
+  // Each trigonometric function once: this runs in every slow step (make pil).
   const Vec3 ru_rates = user.qdot.tail<3>();
-  const Mat3 ru = rotation(ru_angles);
+  const EulerTrig tu(user.q.tail<3>());
+  const Mat3 ru = rotation(tu);
   // The angular velocity and acceleration in {W}: omega = E_B rdot, alpha = E_B rddot + Edot_B rdot.
-  const Mat3 e = euler_to_omega_base(ru_angles);
+  const Mat3 e = euler_to_omega_base(tu);
   const Vec3 omega_w = e * ru_rates;
-  const Vec3 alpha_w = e * user.qddot.tail<3>() + euler_to_omega_base_rate(ru_angles, ru_rates) * ru_rates;
+  const Vec3 alpha_w = e * user.qddot.tail<3>() + euler_to_omega_base_rate(tu, ru_rates) * ru_rates;
   const Vec3 lever = ru * pivot_lever_;  // from the pivot to the platform's origin, in {W}
   const Vec3 omega_x_lever = omega_w.cross(lever);
 
@@ -78,14 +110,13 @@ PoseMotion UserFrames::to_platform(const PoseMotion& user) const noexcept {
   out.qdot.head<3>() = work_r_ * (user.qdot.head<3>() + omega_x_lever);
   out.qddot.head<3>() = work_r_ * (user.qddot.head<3>() + alpha_w.cross(lever) + omega_w.cross(omega_x_lever));
 
-  const Vec3 rp = euler_of(work_r_ * ru * tool_rt_);
-  const Vec3 omega_b = work_r_ * omega_w;
-  const Vec3 rp_rates = euler_rates(rp, omega_b);
+  const Mat3 rp = work_r_ * ru * tool_rt_;
+  const EulerTrig tp = trig_of(rp);
+  const Vec3 rp_rates = euler_rates(tp, work_r_ * omega_w);
   // alpha = E_B(rp) rpddot + Edot_B(rp, rpdot) rpdot, solved for rpddot.
-  const Vec3 alpha_b = work_r_ * alpha_w;
-  out.q.tail<3>() = rp;
+  out.q.tail<3>() = euler_of(rp);
   out.qdot.tail<3>() = rp_rates;
-  out.qddot.tail<3>() = euler_rates(rp, alpha_b - euler_to_omega_base_rate(rp, rp_rates) * rp_rates);
+  out.qddot.tail<3>() = euler_rates(tp, work_r_ * alpha_w - euler_to_omega_base_rate(tp, rp_rates) * rp_rates);
   return out;
 }
 

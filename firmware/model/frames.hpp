@@ -28,6 +28,12 @@ struct FrameParams {
   double pivot_m[3] = {0.0, 0.0, 0.0};   // in {P}
 };
 
+// The parameters as 15 values, in the order telemetry carries them: work x y z, roll pitch
+// yaw, tool likewise, pivot x y z.
+inline constexpr int kFrameValues = 15;
+void frame_values(const FrameParams& p, float (&out)[kFrameValues]) noexcept;
+FrameParams frame_params(const float (&v)[kFrameValues]) noexcept;
+
 // A pose with its Euler rates and their derivatives, in one frame or the other.
 struct PoseMotion {
   Vec6 q;
@@ -60,8 +66,8 @@ class UserFrames {
  private:
   FrameParams params_;
   bool identity_ = true;
-  Mat3 work_r_ = Mat3::Identity();  // R_W
-  Vec3 work_p_ = Vec3::Zero();      // p_W
+  Mat3 work_r_ = Mat3::Identity();   // R_W
+  Vec3 work_p_ = Vec3::Zero();       // p_W
   Mat3 tool_rt_ = Mat3::Identity();  // R_T^T
   Vec3 pivot_tool_ = Vec3::Zero();   // c_T
   Vec3 pivot_lever_ = Vec3::Zero();  // d

@@ -10,10 +10,18 @@
 
 namespace stewart::model {
 
-inline Mat3 rotation(const Vec3& r) {
-  const double cr = std::cos(r.x()), sr = std::sin(r.x());
-  const double cp = std::cos(r.y()), sp = std::sin(r.y());
-  const double cy = std::cos(r.z()), sy = std::sin(r.z());
+// The sines and cosines of the three angles, for a caller that builds several of the maps
+// below at one pose (model/frames.cpp): each from these is the same as from the angles.
+struct EulerTrig {
+  double cr = 1.0, sr = 0.0, cp = 1.0, sp = 0.0, cy = 1.0, sy = 0.0;  // of zero angles
+  EulerTrig() = default;
+  explicit EulerTrig(const Vec3& r)
+      : cr(std::cos(r.x())), sr(std::sin(r.x())), cp(std::cos(r.y())), sp(std::sin(r.y())), cy(std::cos(r.z())),
+        sy(std::sin(r.z())) {}
+};
+
+inline Mat3 rotation(const EulerTrig& t) {
+  const double cr = t.cr, sr = t.sr, cp = t.cp, sp = t.sp, cy = t.cy, sy = t.sy;
   Mat3 m;
   m << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,  //
       sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,   //
@@ -21,12 +29,16 @@ inline Mat3 rotation(const Vec3& r) {
   return m;
 }
 
-inline Mat3 euler_to_omega_base(const Vec3& r) {  // E_B
-  const double cp = std::cos(r.y()), sp = std::sin(r.y());
-  const double cy = std::cos(r.z()), sy = std::sin(r.z());
+inline Mat3 rotation(const Vec3& r) { return rotation(EulerTrig(r)); }
+
+inline Mat3 euler_to_omega_base(double cp, double sp, double cy, double sy) {  // E_B
   Mat3 m;
   m << cy * cp, -sy, 0.0, sy * cp, cy, 0.0, -sp, 0.0, 1.0;
   return m;
+}
+inline Mat3 euler_to_omega_base(const EulerTrig& t) { return euler_to_omega_base(t.cp, t.sp, t.cy, t.sy); }
+inline Mat3 euler_to_omega_base(const Vec3& r) {
+  return euler_to_omega_base(std::cos(r.y()), std::sin(r.y()), std::cos(r.z()), std::sin(r.z()));
 }
 
 inline Mat3 euler_to_omega_platform(const Vec3& r) {  // E_P
@@ -38,9 +50,7 @@ inline Mat3 euler_to_omega_platform(const Vec3& r) {  // E_P
 }
 
 // dE_B / d r_k for k = 0 (roll), 1 (pitch), 2 (yaw).
-inline Mat3 euler_to_omega_base_partial(const Vec3& r, int k) {
-  const double cp = std::cos(r.y()), sp = std::sin(r.y());
-  const double cy = std::cos(r.z()), sy = std::sin(r.z());
+inline Mat3 euler_to_omega_base_partial(double cp, double sp, double cy, double sy, int k) {
   Mat3 m = Mat3::Zero();
   if (k == 1) {
     m(0, 0) = -cy * sp;
@@ -53,6 +63,9 @@ inline Mat3 euler_to_omega_base_partial(const Vec3& r, int k) {
     m(1, 1) = -sy;
   }
   return m;
+}
+inline Mat3 euler_to_omega_base_partial(const Vec3& r, int k) {
+  return euler_to_omega_base_partial(std::cos(r.y()), std::sin(r.y()), std::cos(r.z()), std::sin(r.z()), k);
 }
 
 // dE_P / d r_k.
@@ -76,6 +89,10 @@ inline Mat3 euler_to_omega_platform_partial(const Vec3& r, int k) {
 // Edot_B = sum_k dE_B/dr_k rdot_k (E_B does not depend on roll).
 inline Mat3 euler_to_omega_base_rate(const Vec3& r, const Vec3& rdot) {
   return euler_to_omega_base_partial(r, 1) * rdot.y() + euler_to_omega_base_partial(r, 2) * rdot.z();
+}
+inline Mat3 euler_to_omega_base_rate(const EulerTrig& t, const Vec3& rdot) {
+  return euler_to_omega_base_partial(t.cp, t.sp, t.cy, t.sy, 1) * rdot.y() +
+         euler_to_omega_base_partial(t.cp, t.sp, t.cy, t.sy, 2) * rdot.z();
 }
 
 // Angle wrapped to (-pi, pi], bounded work for any finite input.

@@ -107,5 +107,10 @@ inline constexpr FastLoop kFastLoop{
 // once a second. Its histograms count since boot, so a lost message loses nothing, and a
 // second is fine enough for a figure that an operator reads, not a control loop.
 inline constexpr int kTimingPeriodSteps = 100;
+// The frames report (the user's frames, model/frames.hpp) every this many slow steps, half a
+// period off: ten a second, so that a host that has just connected knows them within 0.1 s,
+// and never in a step that sends timing (the slow step's longest; make pil).
+inline constexpr int kFramesPeriodSteps = 10;
+static_assert(kTimingPeriodSteps % kFramesPeriodSteps == 0, "the frames' offset keeps them off the timing steps");
 
 }  // namespace stewart::params

@@ -100,10 +100,8 @@
   F(session, "this boot's session, 0 without a key")                                                                  \
   F(offboard_frame_ms, "the frame_ms of the offboard setpoint last applied, 0 none since arming")                     \
   F(offboard_arrival_ms, "from that frame to the tick its setpoint arrived: the link and the host's part")            \
-  F(offboard_latency_ms, "from that frame to the tick the fast loop took its setpoint: the whole round trip")         \
-  F(pose_user, "the estimate's pose in the user's frames (frames.md): x y z m, roll pitch yaw rad")                   \
-  F(frames,                                                                                                           \
-    "work frame in the base, tool frame in the platform (x y z m, roll pitch yaw rad), pivot in the platform (m)")
+  F(offboard_latency_ms, "from that frame to the tick the fast loop took its setpoint: the whole round trip")
+
 #define STEWART_FIELDS_PARAM_ENTRY(F)                              \
   F(id, "")                                                        \
   F(type, "0 integer, 1 real")                                     \
@@ -130,6 +128,10 @@
   F(count, "samples since boot")       \
   F(max_ns, "")                        \
   F(bucket, "on a 1-2-5 series of microseconds")
+#define STEWART_BODY_FRAMES(F) \
+  F(time_ms, "since boot")     \
+  F(frames,                    \
+    "work frame in the base, tool frame in the platform (x y z m, roll pitch yaw rad), pivot in the platform (m)")
 #define STEWART_BODY_TIMING(F)                                                                \
   F(time_ms, "since boot")                                                                    \
   F(tick_measured, "1: the board measures how late its tick wakes; 0: tick_late is all zero") \
@@ -184,7 +186,10 @@
   X(timing, 0x95, Timing, STEWART_BODY_TIMING,                                                                         \
     "once a second (every 100th slow step): two histograms (runtime/timing_histogram.hpp), bucket 0 below 1 us, "      \
     "bucket k from the bound of k-1 to 1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000, 20000, 50000 us, " \
-    "bucket 15 from 50 ms up")
+    "bucket 15 from 50 ms up")                                                                                         \
+  X(frames, 0x96, Frames, STEWART_BODY_FRAMES,                                                                         \
+    "every tenth slow step (10 Hz), never with timing: the user's frames (frames.md), which change only when not "     \
+    "moving")
 
 // ---- nack reasons: X(name, code, "what it means to the operator") ---------------------------
 // The words are constant strings in flash that the station shows to operators (meaning());

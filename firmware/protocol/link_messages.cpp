@@ -189,8 +189,6 @@ std::size_t encode_telemetry(const Telemetry& t, std::uint8_t* out, std::size_t 
   w.u32(t.offboard_frame_ms);
   w.u32(t.offboard_arrival_ms);
   w.u32(t.offboard_latency_ms);
-  floats(w, t.pose_user, 6);
-  floats(w, t.frames, 15);
   return w.size();
 }
 
@@ -239,6 +237,15 @@ std::size_t encode_timing(const Timing& t, std::uint8_t* out, std::size_t size) 
     w.u32(f->max_ns);
     for (std::uint32_t b : f->bucket) w.u32(b);
   }
+  return w.size();
+}
+
+std::size_t encode_frames(const Frames& f, std::uint8_t* out, std::size_t size) noexcept {
+  if (out == nullptr || size < kFramesSize) return 0;
+  ByteWriter w(out);
+  header(w, MsgType::frames, f.seq);
+  w.u32(f.time_ms);
+  floats(w, f.frames, 15);
   return w.size();
 }
 
@@ -353,8 +360,6 @@ LinkDecode decode_telemetry(const std::uint8_t* p, std::size_t n, Telemetry& out
   t.offboard_frame_ms = r.u32();
   t.offboard_arrival_ms = r.u32();
   t.offboard_latency_ms = r.u32();
-  floats(r, t.pose_user, 6);
-  floats(r, t.frames, 15);
   out = t;
   return LinkDecode::ok;
 }
@@ -414,6 +419,18 @@ LinkDecode decode_timing(const std::uint8_t* p, std::size_t n, Timing& out) noex
     for (std::uint32_t& b : f->bucket) b = r.u32();
   }
   out = t;
+  return LinkDecode::ok;
+}
+
+LinkDecode decode_frames(const std::uint8_t* p, std::size_t n, Frames& out) noexcept {
+  const LinkDecode d = check(p, n, [](MsgType t) { return t == MsgType::frames; });
+  if (d != LinkDecode::ok) return d;
+  ByteReader r(p + 2);
+  Frames f{};
+  f.seq = r.u16();
+  f.time_ms = r.u32();
+  floats(r, f.frames, 15);
+  out = f;
   return LinkDecode::ok;
 }
 

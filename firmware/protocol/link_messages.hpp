@@ -27,7 +27,7 @@ namespace stewart::protocol {
 // so that nothing signed in one boot is obeyed in another. A message of another version is
 // refused (bad_version). Version 5 added offboard control (offboard_legs, offboard_pose, the
 // nacks late and too_strong, telemetry's offboard fields and the offboard_stops counter).
-// Version 6 added the user's frames to telemetry (pose_user, frames; model/frames.hpp).
+// Version 6 added the user's frames (the frames report; model/frames.hpp).
 inline constexpr std::uint8_t kLinkVersion = 6;
 
 // Commands (host -> firmware) below 0x80, reports (firmware -> host) from 0x80.
@@ -158,10 +158,19 @@ struct Telemetry {
   std::uint32_t offboard_frame_ms;
   std::uint32_t offboard_arrival_ms;  // of those ticks, until the setpoint arrived
   std::uint32_t offboard_latency_ms;
-  // The estimate's pose in the user's frames (model/frames.hpp), and those frames: the work
-  // frame in {B}, the tool frame in {P} (each x y z m, roll pitch yaw rad), the pivot in {P}.
-  float pose_user[6];
-  float frames[15];
+  // Not on the wire: the user's frames of the latest frames report (below), which the
+  // station's LinkSession copies into every frame it hands out (zero, the defaults, until one
+  // came). They go at 10 Hz in their own message, never with timing: 60 bytes more in every
+  // telemetry frame would cost the slow step 2,600 instructions it does not have (make pil).
+  float frames[15];  // model::kFrameValues
+};
+
+// The user's frames (model/frames.hpp): the work frame in {B}, the tool frame in {P} (each
+// x y z m, roll pitch yaw rad), the pivot in {P}.
+struct Frames {
+  std::uint16_t seq;
+  std::uint32_t time_ms;
+  float frames[15];  // model::kFrameValues
 };
 
 inline constexpr std::uint8_t kLinkFlagKey = 1U << 0;            // a signing key is provisioned
@@ -287,8 +296,10 @@ inline constexpr std::size_t kParamPageSize = wire_size_of(MsgType::param_page);
 inline constexpr std::size_t kParamValueSize = wire_size_of(MsgType::param_value);
 inline constexpr std::size_t kTimingFieldSize = wire::size<TimingField>();
 inline constexpr std::size_t kTimingSize = wire_size_of(MsgType::timing);
+inline constexpr std::size_t kFramesSize = wire_size_of(MsgType::frames);
 // The sizes docs/protocol.md gives: a change of the wire is a change of the link's version.
-static_assert(kTelemetrySize == 420 && kParamPageSize == 497 && kParamValueSize == 17 && kTimingSize == 153,
+static_assert(kTelemetrySize == 336 && kFramesSize == 68 && kParamPageSize == 497 && kParamValueSize == 17 &&
+                  kTimingSize == 153,
               "the wire changed: bump kLinkVersion and regenerate docs/protocol.md");
 
 // Each returns the payload length written, 0 if `size` is too small or the type is not of
@@ -299,6 +310,7 @@ std::size_t encode_telemetry(const Telemetry& t, std::uint8_t* out, std::size_t 
 std::size_t encode_param_page(const ParamPage& p, std::uint8_t* out, std::size_t size) noexcept;
 std::size_t encode_param_value(const ParamValue& v, std::uint8_t* out, std::size_t size) noexcept;
 std::size_t encode_timing(const Timing& t, std::uint8_t* out, std::size_t size) noexcept;
+std::size_t encode_frames(const Frames& f, std::uint8_t* out, std::size_t size) noexcept;
 
 // The nack a command that does not decode gets: bad_length, unknown_type or bad_version.
 NackReason nack_for(LinkDecode d) noexcept;
@@ -312,5 +324,6 @@ LinkDecode decode_telemetry(const std::uint8_t* p, std::size_t n, Telemetry& out
 LinkDecode decode_param_page(const std::uint8_t* p, std::size_t n, ParamPage& out) noexcept;
 LinkDecode decode_param_value(const std::uint8_t* p, std::size_t n, ParamValue& out) noexcept;
 LinkDecode decode_timing(const std::uint8_t* p, std::size_t n, Timing& out) noexcept;
+LinkDecode decode_frames(const std::uint8_t* p, std::size_t n, Frames& out) noexcept;
 
 }  // namespace stewart::protocol

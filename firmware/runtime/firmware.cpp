@@ -189,6 +189,10 @@ void Firmware::run_pending() noexcept {
   send_telemetry();
   // Every kTimingPeriodSteps-th step (slow_stats_ counts the steps before this one).
   if ((slow_stats_.runs + 1U) % static_cast<std::uint32_t>(params::kTimingPeriodSteps) == 0U) send_timing();
+  if ((slow_stats_.runs + 1U) % static_cast<std::uint32_t>(params::kFramesPeriodSteps) ==
+      static_cast<std::uint32_t>(params::kFramesPeriodSteps / 2)) {
+    send_frames();
+  }
   hook(kHookTelemetrySent);
   const std::uint32_t slow_counts = elapsed(t0);
   slow_stats_.record(slow_counts);
@@ -473,13 +477,6 @@ void Firmware::send_telemetry() noexcept {
   t.offboard_frame_ms = offboard_.applied_frame_ms();
   t.offboard_arrival_ms = offboard_.arrival_ms();
   t.offboard_latency_ms = offboard_.latency_ms();
-  const model::Vec6 pose_user = frames_.to_user(xi.head<6>());
-  for (int i = 0; i < 6; ++i) t.pose_user[i] = static_cast<float>(pose_user(i));
-  const model::FrameParams& fp = frames_.params();
-  const double* const parts[5] = {fp.work_m, fp.work_rad, fp.tool_m, fp.tool_rad, fp.pivot_m};
-  for (int k = 0; k < 5; ++k) {
-    for (int i = 0; i < 3; ++i) t.frames[3 * k + i] = static_cast<float>(parts[k][i]);
-  }
   t.cal_phase = static_cast<std::uint8_t>(cal_routine_.phase());
   t.cal_reason = static_cast<std::uint8_t>(cal_routine_.reason());
   t.cal_stopped = cal_routine_.stopped();
@@ -491,6 +488,16 @@ void Firmware::send_telemetry() noexcept {
   std::uint8_t payload[protocol::kTelemetrySize];
   const std::size_t n = protocol::encode_telemetry(t, payload, sizeof payload);
   send(payload, n);
+}
+
+void Firmware::send_frames() noexcept {
+  protocol::Frames f{};
+  f.seq = tx_seq_++;
+  f.time_ms = legs_.tick;
+  model::frame_values(frames_.params(), f.frames);
+  std::uint8_t payload[protocol::kFramesSize];
+  const std::size_t n = protocol::encode_frames(f, payload, sizeof payload);
+  if (n != 0U) send(payload, n);
 }
 
 void Firmware::send_timing() noexcept {

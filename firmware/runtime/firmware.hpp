@@ -261,6 +261,7 @@ class Firmware {
   void step_controller(std::uint32_t due_tick) noexcept;
   void send_telemetry() noexcept;
   void send_timing() noexcept;
+  void send_frames() noexcept;
   void sync_counters() noexcept;
 
   // Commands.
@@ -341,7 +342,6 @@ class Firmware {
   model::DynamicsModel dynamics_;
   control::ActuatorMap actuator_map_;
   CommandLimits limits_;
-  model::UserFrames frames_;  // from the frames' parameters: every user pose is in them
   double leg_min_m_;
   double dt_s_;
 
@@ -391,6 +391,11 @@ class Firmware {
   // A telemetry frame (~300 bytes), a parameter page (~510) and replies fit many times
   // over; every shell drains it on each pass of its main loop.
   TxQueue tx_;
+
+  // From the frames' parameters: every user pose is in them. Last, with the other state the
+  // slow step reads once per step, so that it does not push the hot state further from the
+  // object's base (a Cortex-A9 load reaches 4 KiB from its base register; make pil).
+  model::UserFrames frames_;
 };
 
 }  // namespace stewart::runtime

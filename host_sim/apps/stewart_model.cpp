@@ -35,6 +35,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -540,6 +541,19 @@ int cmd_link_decode(const std::vector<std::string>& a) {
       for (const auto& [key, value] : fields.items()) j[key] = value;
       return emit(j);
     }
+    protocol::Frames frames{};
+    const protocol::LinkDecode df = protocol::decode_frames(p, n, frames);
+    if (df == protocol::LinkDecode::ok) {
+      Json j;
+      j["type"] = "frames";
+      j["seq"] = frames.seq;
+      j["time_ms"] = frames.time_ms;
+      const std::vector<float> v(std::begin(frames.frames), std::end(frames.frames));
+      j["work"] = std::vector<float>(v.begin(), v.begin() + 6);
+      j["tool"] = std::vector<float>(v.begin() + 6, v.begin() + 12);
+      j["pivot"] = std::vector<float>(v.begin() + 12, v.end());
+      return emit(j);
+    }
     const protocol::LinkDecode dr = protocol::decode_reply(p, n, r);
     if (dr == protocol::LinkDecode::ok) return emit(station::reply_json(r));
     const protocol::LinkDecode dt = protocol::decode_telemetry(p, n, t);
@@ -549,6 +563,7 @@ int cmd_link_decode(const std::vector<std::string>& a) {
     if (dr != protocol::LinkDecode::unknown_type) why = dr;
     if (dt != protocol::LinkDecode::unknown_type) why = dt;
     if (dg != protocol::LinkDecode::unknown_type) why = dg;
+    if (df != protocol::LinkDecode::unknown_type) why = df;
     ++undecodable;
     Json j;
     j["type"] = "undecodable";

@@ -93,11 +93,12 @@ py::dict columns(const std::vector<protocol::Telemetry>& frames) {
       E(k, i) = f.estimate[i];
       R(k, i) = f.reference[i];
     }
+    const model::Vec6 u = station::pose_user(f);
     for (py::ssize_t i = 0; i < 6; ++i) {
       L(k, i) = f.legs_m[i];
       D(k, i) = f.duty_q15[i] / 32768.0;
       F(k, i) = f.force_n[i];
-      U(k, i) = f.pose_user[i];
+      U(k, i) = u(i);
     }
     M(k) = f.mode;
     C(k) = f.controller;
@@ -148,7 +149,8 @@ py::dict frame_dict(const protocol::Telemetry& f, double host_s) {
   d["offboard_arrival_ms"] = f.offboard_arrival_ms;
   d["offboard_latency_ms"] = f.offboard_latency_ms;
   // The user's frames (docs/frames.md) and the estimate's pose in them.
-  d["pose_user"] = doubles(f.pose_user, 6);
+  const model::Vec6 u = station::pose_user(f);
+  d["pose_user"] = doubles(u.data(), 6);
   py::dict user_frames;
   user_frames["work"] = doubles(f.frames, 6);
   user_frames["tool"] = doubles(f.frames + 6, 6);
@@ -267,12 +269,25 @@ class Platform {
       if (!std::isfinite(step(i))) throw py::value_error("move: a value that is not finite");
     }
     model::FrameParams fp;
+    bool known = false;
     {
-      std::lock_guard<std::mutex> lock(m_);
-      if (frames_ == 0) throw py::value_error("move: no telemetry yet: where the platform is is not known");
-      for (int i = 0; i < 6; ++i) reference(i) = latest_.reference[i];
-      fp = station::frames_of(latest_);
+      // The frames come in their own report, ten a second (protocol::Frames): wait for it
+      // rather than take the defaults. The session is polled by the pump, under m_.
+      py::gil_scoped_release unlocked;
+      const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(2500);
+      while (!known && std::chrono::steady_clock::now() < end) {
+        {
+          std::lock_guard<std::mutex> lock(m_);
+          known = frames_ != 0 && link_.session().have_frames();
+          if (known) {
+            for (int i = 0; i < 6; ++i) reference(i) = latest_.reference[i];
+            fp = station::frames_of(latest_);
+          }
+        }
+        if (!known) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
     }
+    if (!known) throw py::value_error("move: no frames report from the platform in 2.5 s: nothing sent");
     const model::UserFrames frames(fp);
     const model::Vec6 target = model::relative_move(frames.to_user(reference), step,
                                                     frame == "tool" ? model::MoveFrame::tool : model::MoveFrame::work);

@@ -4,6 +4,7 @@ work frame set in IDLE, shown in telemetry, a relative move in the work frame an
 tool frame that turns about the pivot, and the refusals. Run by `make test` (ctest:
 python_client)."""
 import math
+import time
 
 import numpy as np
 import pytest
@@ -51,8 +52,11 @@ def test_frames_in_telemetry_and_relative_moves_about_the_pivot(platform):
     platform.set_param("work_z_m", 0.02)
     platform.set_param("pivot_x_m", 0.1)
     platform.set_param("pivot_z_m", 0.05)
-    f = platform.next_frame(2.0)
-    f = platform.next_frame(2.0)
+    # The frames come once a second in their own report; every frame then carries them.
+    end = time.time() + 2.5
+    f = platform.next_frame(1.0)
+    while time.time() < end and abs(f["user_frames"]["pivot"][0] - 0.1) > 1e-6:
+        f = platform.next_frame(1.0)
     assert abs(f["user_frames"]["work"][2] - 0.02) < 1e-6 and abs(f["user_frames"]["pivot"][0] - 0.1) < 1e-6
     # The estimate in the work frame is 20 mm lower than in the base.
     assert abs(f["pose_user"][2] - (f["estimate"][2] - 0.02)) < 1e-4

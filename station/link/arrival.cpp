@@ -4,6 +4,8 @@
 #include <cmath>
 #include <iterator>
 
+#include "link/telemetry_view.hpp"
+
 namespace stewart::station {
 
 Arrival::Arrival(const float (&target)[6]) { std::copy(std::begin(target), std::end(target), target_); }
@@ -11,11 +13,12 @@ Arrival::Arrival(const float (&target)[6]) { std::copy(std::begin(target), std::
 void Arrival::error_of(const protocol::Telemetry& t, double& m, double& rad) const {
   m = 0.0;
   rad = 0.0;
-  // The target is a user pose (model/frames.hpp): compared in the user's frames, where the
-  // telemetry's pose_user is the estimate's (the estimate itself with the default frames).
+  // The target is a user pose (model/frames.hpp): compared in the user's frames (the
+  // estimate itself with the default frames).
+  const model::Vec6 user = pose_user(t);
   for (int i = 0; i < 6; ++i) {
     double& worst = i < 3 ? m : rad;
-    worst = std::fmax(worst, std::fabs(static_cast<double>(t.pose_user[i]) - target_[i]));
+    worst = std::fmax(worst, std::fabs(user(i) - target_[i]));
   }
 }
 

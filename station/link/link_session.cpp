@@ -3,6 +3,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <iterator>
 
 namespace stewart::station {
 
@@ -150,6 +151,8 @@ void LinkSession::handle(const std::uint8_t* p, std::size_t n, std::int64_t now_
   protocol::Telemetry t{};
   if (protocol::decode_telemetry(p, n, t) == protocol::LinkDecode::ok) {
     note_seq(t.seq, true);
+    // The frames come in their own report, once a second: every frame carries the latest.
+    std::copy(std::begin(frames_), std::end(frames_), std::begin(t.frames));
     telemetry_ = t;
     // The session the platform announces: a host that hears telemetry signs its first
     // command for this boot without a refusal first.
@@ -197,6 +200,14 @@ void LinkSession::handle(const std::uint8_t* p, std::size_t n, std::int64_t now_
     note_seq(timing.seq, false);
     timing_ = timing;
     have_timing_ = true;
+    return;
+  }
+  protocol::Frames frames{};
+  if (protocol::decode_frames(p, n, frames) == protocol::LinkDecode::ok) {
+    note_seq(frames.seq, false);
+    std::copy(std::begin(frames.frames), std::end(frames.frames), std::begin(frames_));
+    have_frames_ = true;
+    std::copy(std::begin(frames_), std::end(frames_), std::begin(telemetry_.frames));
   }
 }
 

@@ -100,6 +100,9 @@ class LinkSession {
   const protocol::Telemetry& telemetry() const { return telemetry_; }
   // The last timing message (once a second: tick lateness and slow-step histograms).
   bool have_timing() const { return have_timing_; }
+  // A frames report has come (ten a second): telemetry's frames are the platform's, not the
+  // defaults it starts with. A relative move and the status screen wait for it.
+  bool have_frames() const { return have_frames_; }
   const protocol::Timing& timing() const { return timing_; }
   // Milliseconds since the last telemetry (a large number when there was none).
   double telemetry_age_ms() const;
@@ -138,6 +141,8 @@ class LinkSession {
   protocol::Telemetry telemetry_{};
   protocol::Timing timing_{};
   bool have_timing_ = false;
+  float frames_[15] = {};  // the latest frames report's (protocol::Frames), into every telemetry frame
+  bool have_frames_ = false;
   bool have_seq_ = false;
   bool counting_ = false;  // from the first telemetry frame on (note_seq)
   std::uint16_t last_seq_ = 0;

@@ -117,7 +117,9 @@ nlohmann::ordered_json telemetry_json(const protocol::Telemetry& t) {
                       {"extended", array_of(t.cal_extended)}};
   j["offboard"] = {
       {"frame_ms", t.offboard_frame_ms}, {"arrival_ms", t.offboard_arrival_ms}, {"latency_ms", t.offboard_latency_ms}};
-  j["pose_user"] = floats(t.pose_user, 6);
+  const model::Vec6 user = pose_user(t);
+  j["pose_user"] = nlohmann::ordered_json::array();
+  for (int i = 0; i < 6; ++i) j["pose_user"].push_back(user(i));
   j["frames"] = {{"work", floats(t.frames, 6)},
                  {"tool", floats(t.frames + 6, 6)},
                  {"pivot", floats(t.frames + 12, 3)},
@@ -125,14 +127,13 @@ nlohmann::ordered_json telemetry_json(const protocol::Telemetry& t) {
   return j;
 }
 
-model::FrameParams frames_of(const protocol::Telemetry& t) {
-  model::FrameParams f;
-  double* const parts[5] = {f.work_m, f.work_rad, f.tool_m, f.tool_rad, f.pivot_m};
-  for (int k = 0; k < 5; ++k) {
-    for (int i = 0; i < 3; ++i) parts[k][i] = t.frames[3 * k + i];
-  }
-  return f;
+model::Vec6 pose_user(const protocol::Telemetry& t) {
+  model::Vec6 q;
+  for (int i = 0; i < 6; ++i) q(i) = t.estimate[i];
+  return model::UserFrames(frames_of(t)).to_user(q);
 }
+
+model::FrameParams frames_of(const protocol::Telemetry& t) { return model::frame_params(t.frames); }
 
 nlohmann::ordered_json command_json(const protocol::Command& c) {
   using protocol::MsgType;
@@ -355,9 +356,9 @@ std::string status_text(const LinkSession& s, const StatusView& v) {
   appendf(o, "  reference%7.2f %7.2f %7.2f %9.3f %9.3f %8.3f\n", t.reference[0] * 1e3, t.reference[1] * 1e3,
           t.reference[2] * 1e3, t.reference[3] * kRadToDeg, t.reference[4] * kRadToDeg, t.reference[5] * kRadToDeg);
   if (!model::UserFrames(frames_of(t)).identity()) {
+    const model::Vec6 u = pose_user(t);
     appendf(o, "  user     %7.2f %7.2f %7.2f %9.3f %9.3f %8.3f  (in the work frame, of the tool, about the pivot)\n",
-            t.pose_user[0] * 1e3, t.pose_user[1] * 1e3, t.pose_user[2] * 1e3, t.pose_user[3] * kRadToDeg,
-            t.pose_user[4] * kRadToDeg, t.pose_user[5] * kRadToDeg);
+            u(0) * 1e3, u(1) * 1e3, u(2) * 1e3, u(3) * kRadToDeg, u(4) * kRadToDeg, u(5) * kRadToDeg);
     appendf(o,
             "  frames   work %.1f %.1f %.1f mm %.2f %.2f %.2f deg; tool %.1f %.1f %.1f mm %.2f %.2f %.2f deg; "
             "pivot %.1f %.1f %.1f mm\n",

@@ -62,6 +62,9 @@ inline constexpr TelemetryViewField kTelemetryView[] = {
 // The frames a telemetry frame reports (the firmware's parameters), for the host's own use
 // of the same conversions (model/frames.hpp): the HMI's checks, stewartctl's relative moves.
 model::FrameParams frames_of(const protocol::Telemetry& t);
+// The estimate's pose in those frames (the estimate itself, bit for bit, with the defaults):
+// what a user pose is compared with.
+model::Vec6 pose_user(const protocol::Telemetry& t);
 // The timing message: each histogram with its bucket bounds, p50/p99 (the bound of the
 // bucket that holds them) and the maximum, in microseconds.
 nlohmann::ordered_json timing_json(const protocol::Timing& t);

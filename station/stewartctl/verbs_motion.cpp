@@ -63,6 +63,7 @@ int goto_and_wait(const Options& o, Connection& c, const protocol::Command& g, d
   double err_m = 0.0, err_rad = 0.0;
   arrival.error_of(t, err_m, err_rad);
   const json view = station::telemetry_json(t);
+  const model::Vec6 user = station::pose_user(t);
   json j{{"verb", verb},
          {"result", "ack"},
          {"arrived", there},
@@ -76,17 +77,19 @@ int goto_and_wait(const Options& o, Connection& c, const protocol::Command& g, d
     print_json(j);
   } else if (there) {
     std::printf("%s: ack; arrived and standing still, %.2f mm / %.3f deg off (x %.1f y %.1f z %.1f mm)\n", verb,
-                err_m * 1e3, err_rad / model::kDegToRad, t.pose_user[0] * 1e3, t.pose_user[1] * 1e3,
-                t.pose_user[2] * 1e3);
+                err_m * 1e3, err_rad / model::kDegToRad, user(0) * 1e3, user(1) * 1e3, user(2) * 1e3);
   } else {
     std::printf(
         "%s: ack; NOT standing still within 2 mm / 0.2 deg in time: %.2f mm / %.3f deg off, %s (x %.1f y %.1f "
         "z %.1f mm)\n",
-        verb, err_m * 1e3, err_rad / model::kDegToRad, arrival.still() ? "still" : "moving", t.pose_user[0] * 1e3,
-        t.pose_user[1] * 1e3, t.pose_user[2] * 1e3);
+        verb, err_m * 1e3, err_rad / model::kDegToRad, arrival.still() ? "still" : "moving", user(0) * 1e3,
+        user(1) * 1e3, user(2) * 1e3);
   }
   return end_motion(o, c, there ? kExitOk : kExitFailed);
 }
+
+// The frames report comes ten times a second (protocol::Frames).
+constexpr int kFramesWaitMs = 1000;
 
 void check_goto_time(double time_s) {
   if (!(time_s > 0.0) || time_s > station::kGotoMaxDuration_s) throw UsageError{"--time wants 0 < S <= 600 seconds"};
@@ -135,6 +138,13 @@ int verb_move(const Options& o, const std::vector<double>& delta_in, bool tool, 
   if (rc >= 0) return rc;
   rc = ensure_armed(o, c);
   if (rc >= 0) return rc;
+  // The frames come in their own report: a move waits for it rather than take the defaults.
+  if (!c.session().wait_until([&] { return g_interrupted != 0 || c.session().have_frames(); }, kFramesWaitMs) ||
+      g_interrupted != 0) {
+    std::fprintf(stderr, "stewartctl: move: no frames report from the platform in %d ms: nothing sent\n",
+                 kFramesWaitMs);
+    return end_motion(o, c, kExitFailed);
+  }
   // From where the platform is told to be (the reference), not where it is: moves add up to
   // their sum, whatever the tracking error at each.
   const protocol::Telemetry& t = c.session().telemetry();

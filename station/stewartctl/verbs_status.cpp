@@ -16,6 +16,9 @@ int verb_status(const Options& o) {
   if (rc < 0) rc = c.attach();
   if (rc >= 0) return rc;
   c.session().poll(20);
+  // The user's frames come in their own report, ten a second: the pose in them waits for it
+  // (a platform that sends none, an older one, is shown in the defaults after 300 ms).
+  c.session().wait_until([&] { return c.session().have_frames(); }, 300);
   if (o.json) {
     print_json({{"verb", "status"},
                 {"link", station::health_json(c.session())},

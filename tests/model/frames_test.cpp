@@ -86,7 +86,8 @@ TEST(Frames, RotationsTurnAboutThePivot) {
   const Vec6 still = make_pose(0.01, 0.02, 0.25, 0, 0, 0);
   const Vec3 pivot = f.pivot_in_base(f.to_platform(still));
   const Mat3 rt_t = rotation(Vec3(p.tool_rad[0], p.tool_rad[1], p.tool_rad[2])).transpose();
-  const Vec3 pivot_tool = rt_t * (Vec3(p.pivot_m[0], p.pivot_m[1], p.pivot_m[2]) - Vec3(p.tool_m[0], p.tool_m[1], p.tool_m[2]));
+  const Vec3 pivot_tool =
+      rt_t * (Vec3(p.pivot_m[0], p.pivot_m[1], p.pivot_m[2]) - Vec3(p.tool_m[0], p.tool_m[1], p.tool_m[2]));
   const Vec3 expected = Vec3(p.work_m[0], p.work_m[1], p.work_m[2]) +
                         rotation(Vec3(p.work_rad[0], p.work_rad[1], p.work_rad[2])) * (still.head<3>() + pivot_tool);
   EXPECT_LT((pivot - expected).cwiseAbs().maxCoeff(), 1e-12);
@@ -143,7 +144,8 @@ TEST(Frames, RatesDoNotExistAtPitchNinetyDegrees) {
   FrameParams p;
   p.work_rad[1] = kPi / 2;
   const UserFrames f(p);
-  const PoseMotion m = f.to_platform(PoseMotion{make_pose(0, 0, 0.3, 0, 0, 0), make_pose(0, 0, 0, 0.1, 0, 0), Vec6::Zero()});
+  const PoseMotion m =
+      f.to_platform(PoseMotion{make_pose(0, 0, 0.3, 0, 0, 0), make_pose(0, 0, 0, 0.1, 0, 0), Vec6::Zero()});
   EXPECT_TRUE(m.q.allFinite());
   EXPECT_FALSE(m.qdot.allFinite());  // the checks refuse it as not finite
 }

@@ -80,11 +80,13 @@ std::size_t encode(const Telemetry& m, std::uint8_t* out, std::size_t n) { retur
 std::size_t encode(const ParamPage& m, std::uint8_t* out, std::size_t n) { return encode_param_page(m, out, n); }
 std::size_t encode(const ParamValue& m, std::uint8_t* out, std::size_t n) { return encode_param_value(m, out, n); }
 std::size_t encode(const Timing& m, std::uint8_t* out, std::size_t n) { return encode_timing(m, out, n); }
+std::size_t encode(const Frames& m, std::uint8_t* out, std::size_t n) { return encode_frames(m, out, n); }
 LinkDecode decode(const std::uint8_t* p, std::size_t n, Reply& m) { return decode_reply(p, n, m); }
 LinkDecode decode(const std::uint8_t* p, std::size_t n, Telemetry& m) { return decode_telemetry(p, n, m); }
 LinkDecode decode(const std::uint8_t* p, std::size_t n, ParamPage& m) { return decode_param_page(p, n, m); }
 LinkDecode decode(const std::uint8_t* p, std::size_t n, ParamValue& m) { return decode_param_value(p, n, m); }
 LinkDecode decode(const std::uint8_t* p, std::size_t n, Timing& m) { return decode_timing(p, n, m); }
+LinkDecode decode(const std::uint8_t* p, std::size_t n, Frames& m) { return decode_frames(p, n, m); }
 
 // What a report's struct needs besides its fields: a reply knows its type; a page has at
 // most kParamPageEntries valid entries (the decoder refuses more: tested in link_messages_test).
@@ -119,7 +121,7 @@ TEST(LinkLayout, EveryReportEncodesAndDecodesAsItsBodyDeclares) {
   }
   STEWART_LINK_REPORTS(CHECK_REPORT)
 #undef CHECK_REPORT
-  EXPECT_EQ(types, 6);
+  EXPECT_EQ(types, 7);
 }
 
 TEST(LinkLayout, NamesAndCodesComeFromTheLists) {
@@ -138,7 +140,7 @@ TEST(LinkLayout, NamesAndCodesComeFromTheLists) {
 #undef CHECK_NAME
 #undef CHECK_COMMAND_CODE
 #undef CHECK_REPORT_CODE
-  EXPECT_EQ(n, 27);
+  EXPECT_EQ(n, 28);
   // Every other code is unknown: no size, no name.
   int unknown = 0;
   for (int code = 0; code < 256; ++code) {
@@ -147,7 +149,7 @@ TEST(LinkLayout, NamesAndCodesComeFromTheLists) {
       EXPECT_STREQ(to_string(static_cast<MsgType>(code)), "unknown") << code;
     }
   }
-  EXPECT_EQ(unknown, 256 - 27);
+  EXPECT_EQ(unknown, 256 - 28);
   int reasons = 0;
 #define CHECK_NACK(name, code, words)                    \
   EXPECT_STREQ(to_string(NackReason::name), #name);      \

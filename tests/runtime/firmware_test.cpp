@@ -496,14 +496,15 @@ TEST(Firmware, TelemetryCarriesStateCountersAndTiming) {
   EXPECT_GT(t.counters[kImuFrames], 200U);
   EXPECT_GT(t.fast_max_ns, 0U);
   EXPECT_GT(t.slow_max_ns, 0U);
-  // Sequence numbers increase by one per message (replies and the timing message share
-  // the counter).
+  // Sequence numbers increase by one per message (replies, the timing message and the
+  // frames report share the counter).
   for (std::size_t i = 1; i < b->telemetry.size(); ++i) {
     const std::uint16_t prev = b->telemetry[i - 1].seq;
-    const bool timing_between = std::any_of(b->timing.begin(), b->timing.end(), [&](const protocol::Timing& m) {
-      return m.seq == static_cast<std::uint16_t>(prev + 1U);
-    });
-    EXPECT_EQ(static_cast<std::uint16_t>(b->telemetry[i].seq - prev), timing_between ? 2U : 1U);
+    const auto next = static_cast<std::uint16_t>(prev + 1U);
+    const bool between =
+        std::any_of(b->timing.begin(), b->timing.end(), [&](const protocol::Timing& m) { return m.seq == next; }) ||
+        std::any_of(b->frames.begin(), b->frames.end(), [&](const protocol::Frames& m) { return m.seq == next; });
+    EXPECT_EQ(static_cast<std::uint16_t>(b->telemetry[i].seq - prev), between ? 2U : 1U);
   }
 }
 

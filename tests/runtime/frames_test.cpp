@@ -35,10 +35,20 @@ void arm(FwBench& b) {
   ASSERT_EQ(b.fw.mode(), Mode::run);
 }
 
-model::Vec6 pose_user(const protocol::Telemetry& t) {
+// The estimate's pose in the frames telemetry reports, as the host computes it
+// (station::pose_user, the same conversion).
+model::Vec6 pose_user(const protocol::Telemetry& t, const protocol::Frames& f) {
   model::Vec6 q;
-  for (int i = 0; i < 6; ++i) q(i) = t.pose_user[i];
-  return q;
+  for (int i = 0; i < 6; ++i) q(i) = t.estimate[i];
+  return model::UserFrames(model::frame_params(f.frames)).to_user(q);
+}
+
+// Runs until a frames report has come (ten a second) and returns it.
+protocol::Frames next_frames(FwBench& b) {
+  b.frames.clear();
+  for (int ms = 0; ms < 110 && b.frames.empty(); ++ms) b.tick();
+  EXPECT_FALSE(b.frames.empty()) << "no frames report in 110 ms";
+  return b.frames.empty() ? protocol::Frames{} : b.frames.back();
 }
 
 TEST(Frames, SetInIdleRefusedWhileRunningAndShownInTelemetry) {
@@ -51,25 +61,28 @@ TEST(Frames, SetInIdleRefusedWhileRunningAndShownInTelemetry) {
   arm(b);
   const protocol::Reply moving = b.param_set(id_of("work_z_m"), 0.05);
   EXPECT_EQ(moving.reason, NackReason::wrong_mode);
-  b.run_ms(20);
+  const protocol::Frames f = next_frames(b);
+  EXPECT_FLOAT_EQ(f.frames[2], 0.02F);  // work z, unchanged by the refused set
+  EXPECT_FLOAT_EQ(f.frames[12], 0.1F);  // pivot x
+  EXPECT_FLOAT_EQ(f.frames[0], 0.0F);
+  // Never in a step that sends the timing message (the slow step's longest).
+  for (const protocol::Timing& m : b.timing) EXPECT_NE(m.time_ms, f.time_ms);
+  // The pose in them, as the host computes it, is the estimate's, converted.
   const protocol::Telemetry& t = b.telemetry.back();
-  EXPECT_FLOAT_EQ(t.frames[2], 0.02F);  // work z, unchanged by the refused set
-  EXPECT_FLOAT_EQ(t.frames[12], 0.1F);  // pivot x
-  EXPECT_FLOAT_EQ(t.frames[0], 0.0F);
-  // The pose in the user's frames is the estimate's, converted.
   const model::Vec6 expected = b.fw.frames().to_user(b.fw.estimate().head<6>());
-  EXPECT_LT((pose_user(t) - expected).cwiseAbs().maxCoeff(), 1e-3);
-  EXPECT_NEAR(pose_user(t)(2), b.fw.estimate()(2) - 0.02, 1e-4);
+  EXPECT_LT((pose_user(t, f) - expected).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_NEAR(pose_user(t, f)(2), b.fw.estimate()(2) - 0.02, 1e-4);
 }
 
-// With the defaults the pose in the user's frames is the estimate itself.
+// With the defaults telemetry's frames are all zero, and the pose in them is the estimate
+// itself, bit for bit.
 TEST(Frames, DefaultsShowTheEstimateAsTheUserPose) {
   FwBench b;
   ASSERT_TRUE(b.boot_to_idle());
-  b.run_ms(20);
+  const protocol::Frames f = next_frames(b);
+  for (float v : f.frames) EXPECT_EQ(v, 0.0F);
   const protocol::Telemetry& t = b.telemetry.back();
-  for (int i = 0; i < 6; ++i) EXPECT_EQ(t.pose_user[i], t.estimate[i]) << i;
-  for (float v : t.frames) EXPECT_EQ(v, 0.0F);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(pose_user(t, f)(i), static_cast<double>(t.estimate[i])) << i;
 }
 
 TEST(Frames, AGotoIsInTheWorkFrameAndJudgedWhereThePlatformWouldBe) {
@@ -87,7 +100,7 @@ TEST(Frames, AGotoIsInTheWorkFrameAndJudgedWhereThePlatformWouldBe) {
   // Settled as the base-frame goto of ArmGotoTracksAndDisarmStops is: within 3 mm and 10 mrad.
   EXPECT_LT((b.pose - platform).head<3>().cwiseAbs().maxCoeff(), 3e-3);
   EXPECT_LT((b.pose - platform).tail<3>().cwiseAbs().maxCoeff(), 1e-2);
-  EXPECT_LT((pose_user(b.telemetry.back()) - target).head<3>().cwiseAbs().maxCoeff(), 3e-3);
+  EXPECT_LT((pose_user(b.telemetry.back(), next_frames(b)) - target).head<3>().cwiseAbs().maxCoeff(), 3e-3);
 }
 
 // A pose the platform reaches in its own frame but not 200 mm higher (its reach up is 172 mm): refused with the leg

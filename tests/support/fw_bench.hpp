@@ -197,6 +197,7 @@ class FwBench {
   std::vector<protocol::ParamValue> param_values;
   std::vector<protocol::ParamPage> param_pages;
   std::vector<protocol::Timing> timing;
+  std::vector<protocol::Frames> frames;  // the frames reports (model/frames.hpp)
   protocol::LinkDecoder host_link;
 
  private:
@@ -262,7 +263,9 @@ class FwBench {
         protocol::ParamValue v{};
         protocol::ParamPage g{};
         protocol::Timing m{};
+        protocol::Frames f{};
         if (protocol::decode_timing(p, len, m) == protocol::LinkDecode::ok) timing.push_back(m);
+        if (protocol::decode_frames(p, len, f) == protocol::LinkDecode::ok) frames.push_back(f);
         if (protocol::decode_param_value(p, len, v) == protocol::LinkDecode::ok) param_values.push_back(v);
         if (protocol::decode_param_page(p, len, g) == protocol::LinkDecode::ok) param_pages.push_back(g);
         if (protocol::decode_reply(p, len, r) == protocol::LinkDecode::ok) replies.push_back(r);
@@ -271,6 +274,7 @@ class FwBench {
     }
     if (telemetry.size() > 2000) telemetry.erase(telemetry.begin(), telemetry.begin() + 1000);
     if (timing.size() > 200) timing.erase(timing.begin(), timing.begin() + 100);
+    if (frames.size() > 200) frames.erase(frames.begin(), frames.begin() + 100);
   }
 
   model::Vec6 rate = model::Vec6::Zero();
