@@ -548,10 +548,10 @@ int cmd_link_decode(const std::vector<std::string>& a) {
       j["type"] = "frames";
       j["seq"] = frames.seq;
       j["time_ms"] = frames.time_ms;
-      const std::vector<float> v(std::begin(frames.frames), std::end(frames.frames));
-      j["work"] = std::vector<float>(v.begin(), v.begin() + 6);
-      j["tool"] = std::vector<float>(v.begin() + 6, v.begin() + 12);
-      j["pivot"] = std::vector<float>(v.begin() + 12, v.end());
+      const std::vector<float> values(std::begin(frames.frames), std::end(frames.frames));
+      j["work"] = std::vector<float>(values.begin(), values.begin() + 6);
+      j["tool"] = std::vector<float>(values.begin() + 6, values.begin() + 12);
+      j["pivot"] = std::vector<float>(values.begin() + 12, values.end());
       return emit(j);
     }
     const protocol::LinkDecode dr = protocol::decode_reply(p, n, r);
