@@ -15,7 +15,8 @@ set(STEWART_STATION_DIR ${PROJECT_SOURCE_DIR}/station)
 add_executable(fuzz_foxglove_ops fuzz_foxglove_ops.cpp ${STEWART_STATION_DIR}/live/foxglove_protocol.cpp)
 add_executable(fuzz_link_session fuzz_link_session.cpp ${STEWART_STATION_DIR}/link/link_session.cpp)
 # And what a browser tab sends stewartctl serve.
-add_executable(fuzz_hmi_request fuzz_hmi_request.cpp ${STEWART_STATION_DIR}/hmi/hmi_requests.cpp)
+add_executable(fuzz_hmi_request fuzz_hmi_request.cpp ${STEWART_STATION_DIR}/hmi/hmi_requests.cpp
+                                ${STEWART_STATION_DIR}/workspace/workspace_view.cpp)
 foreach(target foxglove_ops link_session hmi_request)
   target_include_directories(fuzz_${target} PRIVATE ${STEWART_STATION_DIR})
   target_link_libraries(fuzz_${target} PRIVATE stewart_firmware)
