@@ -226,6 +226,9 @@ docs-motion: build-host
 	build/host/bin/stewartctl motion washout $(MOTION_DIR)/drive.csv --out $(MOTION_DIR)/wash.csv --series $(MOTION_DIR)/wash_series.csv
 	build/host/bin/stewart_sim --trajectory $(MOTION_DIR)/wash.csv --quiet --out $(MOTION_DIR)/sim_wash > /dev/null
 	/usr/bin/python3 tools/motion_plot.py $(MOTION_DIR)/wash_series.csv docs/motion_washout.png --run $(MOTION_DIR)/sim_wash/run.csv
+	# Live over UDP on the real-time twin: the test's run (about 30 s), its plot the page's.
+	/usr/bin/python3 tests/host_sim/motion_live_test.py build/host/bin/stewartctl $(MOTION_DIR)/live
+	cp $(MOTION_DIR)/live/live.png docs/motion_live.png
 
 # The frames page's picture (docs/frames.md): a wobble about an off-centre pivot on the SIL.
 docs-frames: build-host

@@ -8,8 +8,8 @@ find_package(pybind11 CONFIG REQUIRED)
 
 set(STEWART_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
 # NO_EXTRAS: no link-time optimisation (a slow serial link step for a thin layer of calls).
-pybind11_add_module(_stewart NO_EXTRAS src/stewart_module.cpp)
-target_link_libraries(_stewart PRIVATE stewart_station stewart_record stewart_workspace stewart_warnings)
+pybind11_add_module(_stewart NO_EXTRAS src/stewart_module.cpp src/motion_bindings.cpp)
+target_link_libraries(_stewart PRIVATE stewart_station stewart_record stewart_workspace stewart_motion stewart_warnings)
 set_target_properties(_stewart PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${STEWART_PYTHON_DIR}/stewart)
 
 file(GLOB _stewart_py CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stewart/*.py ${CMAKE_CURRENT_SOURCE_DIR}/stewart/*.pyi

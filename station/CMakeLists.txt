@@ -34,11 +34,12 @@ add_library(stewart_workspace STATIC workspace/workspace_view.cpp)
 target_include_directories(stewart_workspace PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stewart_workspace PUBLIC stewart_firmware nlohmann_json::nlohmann_json PRIVATE stewart_warnings)
 
-# Motion from the world (motion/): earthquake records and sea states fitted into the workspace
-# as trajectories to stream.
-add_library(stewart_motion STATIC motion/record_csv.cpp motion/motion_plan.cpp motion/earthquake.cpp motion/sea_state.cpp motion/washout.cpp)
+# Motion from the world (motion/): earthquake records, sea states and vehicle cues fitted into
+# the workspace as trajectories to stream, and their summaries and series as the tools show them.
+add_library(stewart_motion STATIC motion/record_csv.cpp motion/motion_plan.cpp motion/earthquake.cpp motion/sea_state.cpp motion/washout.cpp
+            motion/motion_report.cpp motion/live_cues.cpp)
 target_include_directories(stewart_motion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(stewart_motion PUBLIC stewart_firmware PRIVATE stewart_cli stewart_warnings)
+target_link_libraries(stewart_motion PUBLIC stewart_firmware stewart_workspace nlohmann_json::nlohmann_json PRIVATE stewart_cli stewart_warnings)
 
 # Recordings (MCAP) and their replay.
 add_library(stewart_record STATIC record/mcap_writer.cpp record/mcap_reader.cpp record/link_recorder.cpp record/recorded_telemetry.cpp
@@ -65,7 +66,7 @@ target_compile_definitions(stewart_hmi PUBLIC STEWART_HMI_WEB_ROOT="${CMAKE_CURR
 add_executable(stewartctl stewartctl/main.cpp stewartctl/connection.cpp stewartctl/common.cpp
                stewartctl/verbs_status.cpp stewartctl/verbs_motion.cpp stewartctl/verbs_plugin.cpp
                stewartctl/verbs_param.cpp stewartctl/verbs_keys.cpp stewartctl/verbs_recording.cpp
-               stewartctl/verbs_serve.cpp stewartctl/verbs_world.cpp)
+               stewartctl/verbs_serve.cpp stewartctl/verbs_world.cpp stewartctl/verbs_live.cpp)
 target_link_libraries(stewartctl PRIVATE stewart_hmi stewart_motion stewart_workspace stewart_station stewart_record stewart_trajectory stewart_bsp_posix
                       stewart_cli stewart_warnings)
 

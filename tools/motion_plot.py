@@ -4,7 +4,7 @@ given a run of it, what the platform did.
 
     tools/motion_plot.py SERIES.csv OUT.png [--run RUN.csv] [--axis x|y|z]
 
-SERIES.csv is what `stewartctl motion earthquake|sea|washout ... --series` writes. For an
+SERIES.csv is what `stewartctl motion earthquake|sea|washout|live ... --series` writes. For an
 earthquake: the record's acceleration and the fitted one, with the fitted displacement. For a
 sea state: the ship's heave, roll and pitch, and the scaled ones. For vehicle cues: the
 vehicle's specific force and yaw rate, and what a rider on the platform feels. RUN.csv is `stewart_sim
@@ -127,9 +127,18 @@ def main():
         panels = [("fx_m_s2", "felt_fx_m_s2", "surge: specific force x (m/s^2)", 1.0, felt_force),
                   ("fy_m_s2", "felt_fy_m_s2", "sway: specific force y (m/s^2)", 1.0, felt_force),
                   ("wz_rad_s", "yaw_rate_rad_s", "yaw rate (deg/s)", 180 / np.pi, "the platform's yaw rate")]
+        live = "done_felt_fx_m_s2" in s
         for ax, (asked, felt, label, k, words) in zip(axes, panels):
             ax.plot(t, s[asked] * k, color="0.6", lw=1.0, label="the vehicle (asked)")
-            ax.plot(t, s[felt] * k, color="C0", lw=1.0, label=words)
+            ax.plot(t, s[felt] * k, color="C0", lw=1.0, label=words + (" (the setpoints)" if live else ""))
+            if live:
+                # A live session's own platform: its estimate, a period behind the setpoints,
+                # twice differentiated and so smoothed over 0.1 s (a centred moving average).
+                width = max(1, int(round(0.1 / (t[1] - t[0]))))
+                done = np.convolve(s["done_" + felt], np.ones(width) / width, mode="same")
+                ax.plot(t, done * k, color="C3", lw=0.7, alpha=0.8, label="the platform (its estimate, 0.1 s mean)")
+                err = done - s[felt]
+                figures[f"rms_felt_error_{felt}"] = float(np.sqrt(np.mean(err ** 2)))
             ax.set_ylabel(label, fontsize=9)
             ax.legend(fontsize=8, loc="upper right")
         if run is not None:
@@ -138,7 +147,8 @@ def main():
                 err = run[f"true_{name}"] - run[f"ref_{name}"]
                 figures[f"rms_error_{name}"] = float(np.sqrt(np.mean(err ** 2)))
                 figures[f"max_error_{name}"] = float(np.abs(err).max())
-        axes[0].set_title("vehicle cues through the washout filter: asked and felt")
+        axes[0].set_title("vehicle cues through the washout filter: asked and felt" +
+                          (", live over UDP" if live else ""))
         axes[-1].set_xlabel("t (s)")
     else:
         sys.exit(f"motion_plot: {a.series}: not a series stewartctl motion wrote")

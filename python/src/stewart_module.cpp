@@ -35,6 +35,7 @@
 #include "model/geometry.hpp"
 #include "model/frames.hpp"
 #include "model/kinematics.hpp"
+#include "model/rotation.hpp"
 #include "runtime/command_check.hpp"
 #include "workspace/workspace_view.hpp"
 #include "params/profile.hpp"
@@ -43,6 +44,8 @@
 #include "record/recorded_telemetry.hpp"
 #include "runtime/scenario_ids.hpp"
 #include "trajectory/trajectory.hpp"
+#include "motion_bindings.hpp"
+#include "py_common.hpp"
 
 namespace py = pybind11;
 
@@ -167,10 +170,6 @@ void six_floats(const Doubles& a, const char* what, float (&out)[6]) {
     if (!std::isfinite(a.data()[i])) throw py::value_error(std::string(what) + ": a value that is not finite");
     out[i] = static_cast<float>(a.data()[i]);
   }
-}
-
-py::object json_to_python(const nlohmann::ordered_json& j) {
-  return py::module_::import("json").attr("loads")(j.dump());
 }
 
 class Platform {
@@ -659,8 +658,7 @@ class Platform {
 // The legs' lengths at `pose` on a profile's geometry (the firmware's own inverse
 // kinematics), and the home pose: for a host controller in joint space.
 py::array_t<double> inverse_kinematics(const std::vector<double>& pose, const std::string& profile) {
-  const params::Profile* p = params::find_profile(profile.c_str());
-  if (p == nullptr) throw py::value_error("unknown profile '" + profile + "' (paper or default)");
+  const params::Profile* p = &profile_named(profile);
   if (pose.size() != 6) throw py::value_error("inverse_kinematics wants a pose of 6");
   model::Vec6 q;
   for (int i = 0; i < 6; ++i) {
@@ -670,12 +668,6 @@ py::array_t<double> inverse_kinematics(const std::vector<double>& pose, const st
   model::Legs legs;
   model::inverse_kinematics(model::make_geometry(p->geometry), q, legs);
   return doubles(legs.length_m.data(), 6);
-}
-
-const params::Profile& profile_named(const std::string& profile) {
-  const params::Profile* p = params::find_profile(profile.c_str());
-  if (p == nullptr) throw py::value_error("unknown profile '" + profile + "' (paper or default)");
-  return *p;
 }
 
 model::Vec6 pose_of(const std::vector<double>& pose, const char* what) {
@@ -690,13 +682,20 @@ model::Vec6 pose_of(const std::vector<double>& pose, const char* what) {
 py::object check(const std::vector<double>& pose, const std::string& profile, const std::vector<double>& from,
                  double duration_s) {
   const runtime::CommandLimits limits = runtime::make_command_limits(profile_named(profile));
-  const model::Vec6 q = pose_of(pose, "check");
-  const bool path = !from.empty();
-  const runtime::PoseFinding f = path ? runtime::explain_goto(limits, pose_of(from, "check from"), q, duration_s)
-                                      : runtime::explain_pose(limits, q);
-  nlohmann::ordered_json j = station::finding_json(f, path);
-  if (q.allFinite()) j["joints"] = station::joint_angles_json(limits, q);
-  return json_to_python(j);
+  const model::Vec6 start = from.empty() ? model::Vec6::Zero() : pose_of(from, "check from");
+  return json_to_python(
+      station::pose_check_json(limits, pose_of(pose, "check"), from.empty() ? nullptr : &start, duration_s));
+}
+
+// R = Rz(yaw) Ry(pitch) Rx(roll), the firmware's (model/rotation.hpp): a platform vector in the base.
+py::array_t<double> rotation(double roll, double pitch, double yaw) {
+  const model::Mat3 r = model::rotation(model::Vec3(roll, pitch, yaw));
+  py::array_t<double> out({3, 3});
+  auto o = out.mutable_unchecked<2>();
+  for (py::ssize_t i = 0; i < 3; ++i) {
+    for (py::ssize_t j = 0; j < 3; ++j) o(i, j) = r(static_cast<int>(i), static_cast<int>(j));
+  }
+  return out;
 }
 
 // How far from `pose` the platform reaches along an axis ("x" .. "yaw", "-" for the other way).
@@ -711,9 +710,7 @@ py::object reach(const std::vector<double>& pose, const std::string& along, cons
 }
 
 py::array_t<double> home_pose(const std::string& profile) {
-  const params::Profile* p = params::find_profile(profile.c_str());
-  if (p == nullptr) throw py::value_error("unknown profile '" + profile + "' (paper or default)");
-  const model::Vec6 h = model::home_pose(p->geometry);
+  const model::Vec6 h = model::home_pose(profile_named(profile).geometry);
   return doubles(h.data(), 6);
 }
 
@@ -769,6 +766,8 @@ PYBIND11_MODULE(_stewart, m) {
   m.def("check", &stewart::python::check, py::arg("pose"), py::arg("profile"), py::arg("from_pose"),
         py::arg("duration_s"));
   m.def("reach", &stewart::python::reach, py::arg("pose"), py::arg("along"), py::arg("profile"));
+  m.def("rotation", &stewart::python::rotation, py::arg("roll"), py::arg("pitch"), py::arg("yaw"));
+  stewart::python::add_motion(m);
   py::list controllers, estimators;
   for (const auto& c : stewart::control::kControllerTable) controllers.append(c.name);
   for (const auto& e : stewart::estimation::kEstimatorTable) estimators.append(e.name);

@@ -16,6 +16,7 @@ import os
 from typing import Any, Dict, Iterable, List, Optional, Sequence, Union
 
 from . import _stewart
+from . import motion  # noqa: F401  (stewart.motion: the motion sources)
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -311,6 +312,12 @@ def reach(pose: Sequence[float], along: str, profile: str = "default") -> Dict[s
     other way): "distance" (m or rad) and the "limit" that ends it, found by the firmware's
     own check."""
     return _stewart.reach([float(v) for v in pose], along, profile)
+
+
+def rotation(roll: float, pitch: float, yaw: float) -> "Any":
+    """R = Rz(yaw) Ry(pitch) Rx(roll) (3 x 3), the firmware's: a vector in the platform's
+    frame seen in the base's."""
+    return _stewart.rotation(float(roll), float(pitch), float(yaw))
 
 
 def read_recording(path: PathLike) -> Dict[str, Any]:

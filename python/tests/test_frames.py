@@ -15,13 +15,6 @@ from waiting import wait_mode
 HOME = [0.0, 0.0, 0.32, 0.0, 0.0, 0.0]
 
 
-def rotation(r, p, y):
-    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
-    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-                     [-sp, cp * sr, cp * cr]])
-
-
 def test_check_and_reach_need_no_platform():
     assert stewart.check(HOME)["ok"]
     high = stewart.check([0, 0, 0.55, 0, 0, 0])
@@ -76,7 +69,7 @@ def test_frames_in_telemetry_and_relative_moves_about_the_pivot(platform):
     pivot = np.array([0.1, 0.0, 0.05])
 
     def pivot_in_base(est):
-        return np.array(est[:3]) + rotation(*est[3:6]) @ pivot
+        return np.array(est[:3]) + stewart.rotation(*est[3:6]) @ pivot
 
     p0 = pivot_in_base(before["estimate"])
     r = platform.move([0, 0, 0, 0, math.radians(4), 0], "tool", 3.0)

@@ -117,9 +117,15 @@ EarthquakeResult fit_earthquake(const params::Profile& p, const AccelRecord& rec
     r.error = "the axis is x, y or z";
     return r;
   }
-  if (record.accel_m_s2.size() < kMinRows || !(record.dt_s > 0.0)) {
-    r.error = "the record is empty";
+  if (record.accel_m_s2.size() < kMinRows || !(record.dt_s > 0.0) || !std::isfinite(record.dt_s)) {
+    r.error = "the record is empty (fewer than 16 samples, or no step)";
     return r;
+  }
+  for (double a : record.accel_m_s2) {
+    if (!std::isfinite(a)) {
+      r.error = "the record has a value that is not a finite number";
+      return r;
+    }
   }
   if (fit.lowpass_hz >= 0.5 / record.dt_s) {
     r.error = "the record's step is too long for a low-pass at " + std::to_string(fit.lowpass_hz) + " Hz";

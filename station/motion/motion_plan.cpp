@@ -44,11 +44,8 @@ model::Vec6 motion_centre(const runtime::CommandLimits& l, const model::Vec6& ho
   return c;
 }
 
-namespace {
-
-// From a to b along a half-cosine over whole steps of dt, the end excluded.
-void transfer(const model::Vec6& a, const model::Vec6& b, const runtime::CommandLimits& l, double speed_share,
-              double dt_s, std::vector<model::Vec6>& out) {
+void append_transfer(const model::Vec6& a, const model::Vec6& b, const runtime::CommandLimits& l, double speed_share,
+                     double dt_s, std::vector<model::Vec6>& out) {
   model::Legs la, lb;
   model::inverse_kinematics(l.geometry, a, la);
   model::inverse_kinematics(l.geometry, b, lb);
@@ -62,17 +59,15 @@ void transfer(const model::Vec6& a, const model::Vec6& b, const runtime::Command
   }
 }
 
-}  // namespace
-
 MotionPlan from_home_and_back(const MotionPlan& motion, const model::Vec6& home, const runtime::CommandLimits& l,
                               double speed_share) {
   MotionPlan out;
   out.dt_s = motion.dt_s;
   if (motion.poses.empty()) return out;
-  transfer(home, motion.poses.front(), l, speed_share, motion.dt_s, out.poses);
+  append_transfer(home, motion.poses.front(), l, speed_share, motion.dt_s, out.poses);
   out.motion_first = static_cast<long>(out.poses.size());
   out.poses.insert(out.poses.end(), motion.poses.begin(), motion.poses.end());
-  transfer(motion.poses.back(), home, l, speed_share, motion.dt_s, out.poses);
+  append_transfer(motion.poses.back(), home, l, speed_share, motion.dt_s, out.poses);
   out.poses.push_back(home);
   return out;
 }

@@ -42,6 +42,11 @@ inline constexpr double kMinTransfer_s = 2.0;
 MotionPlan from_home_and_back(const MotionPlan& motion, const model::Vec6& home, const runtime::CommandLimits& l,
                               double speed_share);
 
+// From a to b along a half-cosine, its fastest leg at `speed_share` of the legs' speed (and at
+// least kMinTransfer_s), over whole steps of dt_s, appended to `out`; b itself excluded.
+void append_transfer(const model::Vec6& a, const model::Vec6& b, const runtime::CommandLimits& l, double speed_share,
+                     double dt_s, std::vector<model::Vec6>& out);
+
 // The trajectory file (t,x,y,z,roll,pitch,yaw). False with `error` set when it cannot be written.
 bool write_trajectory(const MotionPlan& plan, const std::string& path, std::string& error);
 

@@ -29,6 +29,11 @@ double stddev(const std::vector<model::Vec6>& v, int axis, const model::Vec6& ce
 
 }  // namespace
 
+void set_duration(SeaState& s, double duration_s) {
+  s.duration_s = duration_s;
+  s.ramp_s = std::fmin(s.ramp_s, 0.25 * duration_s);
+}
+
 double wave_spectrum(const SeaState& s, double w) {
   if (!(w > 0.0)) return 0.0;
   const double wp = 2.0 * model::kPi / s.peak_period_s;

@@ -42,6 +42,9 @@ struct SeaState {
   double ramp_s = 5.0;  // the motion fades in and out over this, from and to home
 };
 
+// A sea `duration_s` long, its fades in and out ramp_s or a quarter of a shorter sea.
+void set_duration(SeaState& s, double duration_s);
+
 // S(w) in m^2 s/rad at w (rad/s).
 double wave_spectrum(const SeaState& s, double w_rad_s);
 

@@ -13,38 +13,35 @@ constexpr std::size_t kMinRows = 16;
 constexpr double kTransferShare = 0.6;  // of the speed the margin leaves, for the rise and descent
 constexpr const char* kColumns[7] = {"t", "fx", "fy", "fz", "wx", "wy", "wz"};
 
-// A second-order filter in state-space form, x'' + 2 zeta w x' + w^2 x = w^2 u, integrated
-// semi-implicitly at dt (stable for w dt well below 1; check_washout keeps it below 0.21).
-// Its low-pass is x; its high-pass, s^2 / (s^2 + 2 zeta w s + w^2), is u - x - 2 zeta x' / w.
-struct SecondOrder {
-  double w, zeta, x = 0, v = 0;
-  double low_pass(double u, double dt) {
-    v += dt * (w * w * (u - x) - 2.0 * zeta * w * v);
-    x += dt * v;
-    return x;
-  }
-  double high_pass(double u, double dt) {
-    low_pass(u, dt);
-    return u - x - 2.0 * zeta * v / w;
-  }
-};
-
-// The first-order high-pass y' = u' - w y.
-struct FirstOrderHighPass {
-  double w, last_u = 0, y = 0;
-  bool started = false;
-  double step(double u, double dt) {
-    if (!started) {
-      started = true;
-      last_u = u;
-    }
-    y = (y + (u - last_u)) / (1.0 + w * dt);
-    last_u = u;
-    return y;
-  }
-};
-
 }  // namespace
+
+const WashoutField kWashoutFields[kWashoutFieldCount] = {
+    {"scale_translation", "--scale-translation", &WashoutParams::scale_translation, "of the specific force"},
+    {"scale_rotation", "--scale-rotation", &WashoutParams::scale_rotation, "of the angular rates"},
+    {"translation_break_hz", "--break-hz", &WashoutParams::translation_break_hz,
+     "the translation's first-order high-pass, Hz"},
+    {"translation_washout_hz", "--washout-hz", &WashoutParams::translation_washout_hz,
+     "the translation's return (second order), Hz"},
+    {"translation_damping", "--washout-damping", &WashoutParams::translation_damping, "the return's damping ratio"},
+    {"tilt_hz", "--tilt-hz", &WashoutParams::tilt_hz, "tilt coordination's low-pass, Hz"},
+    {"tilt_damping", "--tilt-damping", &WashoutParams::tilt_damping, "the low-pass's damping ratio"},
+    {"tilt_rate_deg_s", "--tilt-rate", &WashoutParams::tilt_rate_deg_s, "the tilt's largest rate, deg/s"},
+    {"tilt_max_deg", "--tilt-max", &WashoutParams::tilt_max_deg, "the largest tilt, deg"},
+    {"tilt_accel_deg_s2", "--tilt-accel", &WashoutParams::tilt_accel_deg_s2, "the tilt rate's largest change, deg/s^2"},
+    {"rotation_washout_hz", "--rotation-hz", &WashoutParams::rotation_washout_hz,
+     "the rotation's high-pass (second order), Hz"},
+    {"rotation_damping", "--rotation-damping", &WashoutParams::rotation_damping, "the high-pass's damping ratio"},
+    {"gravity_m_s2", "--gravity", &WashoutParams::gravity_m_s2, "the specific force at rest, m/s^2"},
+    {"margin", "--margin", &WashoutParams::margin, "of the workspace and the legs' speed kept spare"},
+    {"rest_s", "--rest", &WashoutParams::rest_s, "at rest before and after, s"},
+};
+
+const WashoutField* find_washout_field(const std::string& name) {
+  for (const WashoutField& f : kWashoutFields) {
+    if (name == f.name) return &f;
+  }
+  return nullptr;
+}
 
 bool parse_vehicle_record(const std::string& text, VehicleRecord& out, std::string& error) {
   out = VehicleRecord{};
@@ -122,78 +119,104 @@ bool check_washout(const WashoutParams& w, double dt_s, std::string& error) {
   return ok;
 }
 
+double WashoutFilter::SecondOrder::low_pass(double u, double dt) {
+  v += dt * (w * w * (u - x) - 2.0 * zeta * w * v);
+  x += dt * v;
+  return x;
+}
+
+double WashoutFilter::SecondOrder::high_pass(double u, double dt) {
+  low_pass(u, dt);
+  return u - x - 2.0 * zeta * v / w;
+}
+
+double WashoutFilter::FirstOrderHighPass::step(double u, double dt) {
+  if (!started) {
+    started = true;
+    last_u = u;
+  }
+  y = (y + (u - last_u)) / (1.0 + w * dt);
+  last_u = u;
+  return y;
+}
+
+WashoutFilter::WashoutFilter(const WashoutParams& w, double dt_s)
+    : w_(w), dt_(dt_s), hp_{{2.0 * model::kPi * w.translation_break_hz},
+                            {2.0 * model::kPi * w.translation_break_hz},
+                            {2.0 * model::kPi * w.translation_break_hz}},
+      ww_(2.0 * model::kPi * w.translation_washout_hz), tilt_lp_{{2.0 * model::kPi * w.tilt_hz, w.tilt_damping},
+                                                                 {2.0 * model::kPi * w.tilt_hz, w.tilt_damping}},
+      rot_hp_{{2.0 * model::kPi * w.rotation_washout_hz, w.rotation_damping},
+              {2.0 * model::kPi * w.rotation_washout_hz, w.rotation_damping},
+              {2.0 * model::kPi * w.rotation_washout_hz, w.rotation_damping}} {}
+
+model::Vec6 WashoutFilter::step(const VehicleSample& s) {
+  const double dt = dt_;
+  const double max_rate = w_.tilt_rate_deg_s * model::kDegToRad, max_tilt = w_.tilt_max_deg * model::kDegToRad;
+  const double max_accel = w_.tilt_accel_deg_s2 * model::kDegToRad;
+  const double a_in[3] = {s.specific_force_m_s2[0], s.specific_force_m_s2[1],
+                          s.specific_force_m_s2[2] - w_.gravity_m_s2};
+  // The washout's second order, driven by the high-passed acceleration: x'' = a - 2 zeta w x' - w^2 x.
+  for (int i = 0; i < 3; ++i) {
+    const double a = hp_[i].step(w_.scale_translation * a_in[i], dt);
+    v_[i] += dt * (a - 2.0 * w_.translation_damping * ww_ * v_[i] - ww_ * ww_ * x_[i]);
+    x_[i] += dt * v_[i];
+  }
+  // Tilt coordination: the sustained part of surge and sway as gravity along the tilted
+  // platform. With R = Rz Ry Rx, gravity seen in the platform's frame is
+  // R^T (0, 0, g) = (-g sin pitch, g sin roll, ...): a forward specific force fx is a
+  // pitch of -asin(fx / g) (nose up), a leftward fy a roll of asin(fy / g).
+  auto clamp_unit = [](double u) { return std::fmax(-1.0, std::fmin(1.0, u)); };
+  const double want[2] = {std::asin(clamp_unit(w_.scale_translation * a_in[1] / w_.gravity_m_s2)),
+                          -std::asin(clamp_unit(w_.scale_translation * a_in[0] / w_.gravity_m_s2))};
+  for (int i = 0; i < 2; ++i) {
+    // Towards the low-passed target, the rate and the acceleration bounded: the rate that
+    // still stops at the target, sqrt(2 a |error|), at most max_rate, reached at most at
+    // max_accel. A bare rate limit would reverse the rate in one step, an acceleration no
+    // platform follows.
+    const double error = std::fmax(-max_tilt, std::fmin(max_tilt, tilt_lp_[i].low_pass(want[i], dt))) - tilt_[i];
+    const double want_rate = std::copysign(std::fmin(max_rate, std::sqrt(2.0 * max_accel * std::fabs(error))), error);
+    tilt_rate_[i] += std::fmax(-max_accel * dt, std::fmin(max_accel * dt, want_rate - tilt_rate_[i]));
+    tilt_[i] += tilt_rate_[i] * dt;
+    peak_tilt_rate_deg_s_ = std::fmax(peak_tilt_rate_deg_s_, std::fabs(tilt_rate_[i]) / model::kDegToRad);
+  }
+  // The rotation's second-order high-pass, then integrated: a sustained rate turns the
+  // platform and then brings it back.
+  for (int i = 0; i < 3; ++i) angle_[i] += dt * rot_hp_[i].high_pass(w_.scale_rotation * s.rate_rad_s[i], dt);
+  model::Vec6 q;
+  q << x_[0], x_[1], x_[2], tilt_[0] + angle_[0], tilt_[1] + angle_[1], angle_[2];
+  return q;
+}
+
 WashoutResult washout(const params::Profile& p, const VehicleRecord& record, const WashoutParams& w) {
   WashoutResult out;
-  if (record.samples.size() < kMinRows || !(record.dt_s > 0.0)) {
-    out.error = "the record is empty";
+  if (record.samples.size() < kMinRows || !(record.dt_s > 0.0) || !std::isfinite(record.dt_s)) {
+    out.error = "the record is empty (fewer than 16 samples, or no step)";
     return out;
+  }
+  for (const VehicleSample& s : record.samples) {
+    for (int i = 0; i < 3; ++i) {
+      if (!std::isfinite(s.specific_force_m_s2[i]) || !std::isfinite(s.rate_rad_s[i])) {
+        out.error = "the record has a value that is not a finite number";
+        return out;
+      }
+    }
   }
   if (!check_washout(w, record.dt_s, out.error)) return out;
   const double dt = record.dt_s;
-  const double two_pi = 2.0 * model::kPi;
-  FirstOrderHighPass hp[3] = {
-      {two_pi * w.translation_break_hz}, {two_pi * w.translation_break_hz}, {two_pi * w.translation_break_hz}};
-  // The washout's second order, driven by the high-passed acceleration: x'' = a - 2 zeta w x' - w^2 x.
-  double x[3] = {0, 0, 0}, v[3] = {0, 0, 0};
-  const double ww = two_pi * w.translation_washout_hz;
-  SecondOrder tilt_lp[2] = {{two_pi * w.tilt_hz, w.tilt_damping}, {two_pi * w.tilt_hz, w.tilt_damping}};
-  double tilt[2] = {0, 0}, tilt_rate[2] = {0, 0};  // roll, pitch
-  const double max_rate = w.tilt_rate_deg_s * model::kDegToRad, max_tilt = w.tilt_max_deg * model::kDegToRad;
-  const double max_accel = w.tilt_accel_deg_s2 * model::kDegToRad;
-  // The rotation's second-order high-pass, then integrated: a sustained rate turns the
-  // platform and then brings it back.
-  SecondOrder rot_hp[3] = {{two_pi * w.rotation_washout_hz, w.rotation_damping},
-                           {two_pi * w.rotation_washout_hz, w.rotation_damping},
-                           {two_pi * w.rotation_washout_hz, w.rotation_damping}};
-  double angle[3] = {0, 0, 0};
+  WashoutFilter filter(w, dt);
   const runtime::CommandLimits limits = runtime::make_command_limits(p);
   const model::Vec6 home = model::home_pose(p.geometry);
   const model::Vec6 centre = motion_centre(limits, home);
   out.cues.dt_s = dt;
   const long rest = std::lround(w.rest_s / dt);
   const long n = static_cast<long>(record.samples.size());
+  // At rest before and after: the vehicle standing.
   for (long k = -rest; k < n + rest; ++k) {
-    // At rest before and after: the vehicle standing, its specific force gravity's alone.
-    VehicleSample s{{0.0, 0.0, w.gravity_m_s2}, {0.0, 0.0, 0.0}};
-    if (k >= 0 && k < n) s = record.samples[static_cast<std::size_t>(k)];
-    const double a_in[3] = {s.specific_force_m_s2[0], s.specific_force_m_s2[1],
-                            s.specific_force_m_s2[2] - w.gravity_m_s2};
-    for (int i = 0; i < 3; ++i) {
-      const double a = hp[i].step(w.scale_translation * a_in[i], dt);
-      v[i] += dt * (a - 2.0 * w.translation_damping * ww * v[i] - ww * ww * x[i]);
-      x[i] += dt * v[i];
-    }
-    // Tilt coordination: the sustained part of surge and sway as gravity along the tilted
-    // platform. With R = Rz Ry Rx, gravity seen in the platform's frame is
-    // R^T (0, 0, g) = (-g sin pitch, g sin roll, ...): a forward specific force fx is a
-    // pitch of -asin(fx / g) (nose up), a leftward fy a roll of asin(fy / g).
-    auto clamp_unit = [](double u) { return std::fmax(-1.0, std::fmin(1.0, u)); };
-    const double want[2] = {std::asin(clamp_unit(w.scale_translation * a_in[1] / w.gravity_m_s2)),
-                            -std::asin(clamp_unit(w.scale_translation * a_in[0] / w.gravity_m_s2))};
-    for (int i = 0; i < 2; ++i) {
-      // Towards the low-passed target, the rate and the acceleration bounded: the rate that
-      // still stops at the target, sqrt(2 a |error|), at most max_rate, reached at most at
-      // max_accel. A bare rate limit would reverse the rate in one step, an acceleration no
-      // platform follows.
-      const double error = std::fmax(-max_tilt, std::fmin(max_tilt, tilt_lp[i].low_pass(want[i], dt))) - tilt[i];
-      const double want_rate = std::copysign(std::fmin(max_rate, std::sqrt(2.0 * max_accel * std::fabs(error))), error);
-      tilt_rate[i] += std::fmax(-max_accel * dt, std::fmin(max_accel * dt, want_rate - tilt_rate[i]));
-      tilt[i] += tilt_rate[i] * dt;
-      out.peak_tilt_rate_deg_s = std::fmax(out.peak_tilt_rate_deg_s, std::fabs(tilt_rate[i]) / model::kDegToRad);
-    }
-    for (int i = 0; i < 3; ++i) {
-      const double u = w.scale_rotation * s.rate_rad_s[i];
-      angle[i] += dt * rot_hp[i].high_pass(u, dt);
-    }
-    model::Vec6 q = centre;
-    q(0) += x[0];
-    q(1) += x[1];
-    q(2) += x[2];
-    q(3) += tilt[0] + angle[0];
-    q(4) += tilt[1] + angle[1];
-    q(5) += angle[2];
-    out.cues.poses.push_back(q);
+    const VehicleSample s = k >= 0 && k < n ? record.samples[static_cast<std::size_t>(k)] : at_rest(w);
+    out.cues.poses.push_back(centre + filter.step(s));
   }
+  out.peak_tilt_rate_deg_s = filter.peak_tilt_rate_deg_s();
   // Scaled about the centre until every point passes, by bisection (50 halvings at most).
   auto scaled = [&](double kk) {
     MotionPlan m;

@@ -62,10 +62,64 @@ struct WashoutParams {
   double rest_s = 2.0;  // at rest before and after
 };
 
+// The parameters by name: the Python client's keyword (the field's own name), stewartctl's
+// option, and what it is. Both tools take them from this table.
+struct WashoutField {
+  const char* name;
+  const char* option;
+  double WashoutParams::*value;
+  const char* meaning;
+};
+inline constexpr int kWashoutFieldCount = 15;
+extern const WashoutField kWashoutFields[kWashoutFieldCount];
+// The field named `name`, or nullptr.
+const WashoutField* find_washout_field(const std::string& name);
+
 // False with `error` when a value is outside its sense (a scale 0..1, frequencies positive
 // and below the record's Nyquist frequency, dampings 0.1..3, a tilt rate 0..20 deg/s, a
 // largest tilt 0..30 deg, a tilt acceleration 0..100 deg/s^2, a margin 0..1).
 bool check_washout(const WashoutParams& w, double dt_s, std::string& error);
+
+// The vehicle standing: gravity's specific force alone.
+inline VehicleSample at_rest(const WashoutParams& w) { return {{0.0, 0.0, w.gravity_m_s2}, {0.0, 0.0, 0.0}}; }
+
+// The filter itself, one sample at a time: what washout() runs over a record, and the live
+// cues (motion/live_cues.hpp) over samples as they arrive. Its parameters must pass
+// check_washout at dt_s.
+class WashoutFilter {
+ public:
+  WashoutFilter(const WashoutParams& w, double dt_s);
+  // The platform's offset from the motion's centre after the vehicle's next sample: surge,
+  // sway, heave (m) and roll, pitch, yaw (rad), unscaled.
+  model::Vec6 step(const VehicleSample& s);
+  double peak_tilt_rate_deg_s() const { return peak_tilt_rate_deg_s_; }
+
+ private:
+  // x'' + 2 zeta w x' + w^2 x = w^2 u, integrated semi-implicitly (stable for w dt well below
+  // 1; check_washout keeps it below 0.21). Its low-pass is x; its high-pass,
+  // s^2 / (s^2 + 2 zeta w s + w^2), is u - x - 2 zeta x' / w.
+  struct SecondOrder {
+    double w, zeta, x = 0, v = 0;
+    double low_pass(double u, double dt);
+    double high_pass(double u, double dt);
+  };
+  // y' = u' - w y.
+  struct FirstOrderHighPass {
+    double w, last_u = 0, y = 0;
+    bool started = false;
+    double step(double u, double dt);
+  };
+  WashoutParams w_;
+  double dt_;
+  FirstOrderHighPass hp_[3];
+  double x_[3] = {0, 0, 0}, v_[3] = {0, 0, 0};  // the translation's washout
+  double ww_;
+  SecondOrder tilt_lp_[2];
+  double tilt_[2] = {0, 0}, tilt_rate_[2] = {0, 0};  // roll, pitch
+  SecondOrder rot_hp_[3];
+  double angle_[3] = {0, 0, 0};
+  double peak_tilt_rate_deg_s_ = 0.0;
+};
 
 struct WashoutResult {
   bool ok = false;

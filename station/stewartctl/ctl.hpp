@@ -123,6 +123,13 @@ struct WashoutArgs {
   motion::WashoutParams params;
 };
 int verb_motion_washout(const Options& o, const WashoutArgs& a);
+// verbs_live.cpp: vehicle cues live over UDP, as offboard setpoints.
+struct LiveArgs {
+  std::string listen, fields = "fx,fy,fz,wx,wy,wz", accel_units = "m/s2", rate_units = "rad/s", series;
+  double scale = 0.5, seconds = 0.0, input_timeout_s = 0.5;
+  motion::WashoutParams params;
+};
+int verb_motion_live(const Options& o, const LiveArgs& a);
 // verbs_status.cpp
 int verb_status(const Options& o);
 int verb_timing(const Options& o);

@@ -214,20 +214,26 @@ int main(int argc, char** argv) {
   washout->add_option("--out", wash.out, "the trajectory file to write")->required();
   washout->add_option("--series", wash.series, "also write the vehicle's cues and the platform's to this CSV, to plot");
   motion::WashoutParams& wp = wash.params;
-  washout->add_option("--scale-translation", wp.scale_translation, "of the specific force")->capture_default_str();
-  washout->add_option("--scale-rotation", wp.scale_rotation, "of the angular rates")->capture_default_str();
-  washout->add_option("--break-hz", wp.translation_break_hz, "the translation's first-order high-pass")
+  for (const motion::WashoutField& f : motion::kWashoutFields) {
+    washout->add_option(f.option, wp.*f.value, f.meaning)->capture_default_str();
+  }
+  LiveArgs live;
+  auto* live_cmd = motion->add_subcommand(
+      "live", "vehicle cues live over UDP (a datagram a sample, as text) through the washout filter, to the platform");
+  live_cmd->add_option("--listen", live.listen, "PORT (on 127.0.0.1) or ADDRESS:PORT to take the cues on")->required();
+  live_cmd->add_option("--fields", live.fields, "the datagram's fields: fx fy fz wx wy wz, -NAME, _ to skip")
       ->capture_default_str();
-  washout->add_option("--washout-hz", wp.translation_washout_hz, "the translation's return (second order)")
+  live_cmd->add_option("--accel-units", live.accel_units, "m/s2 or g")->capture_default_str();
+  live_cmd->add_option("--rate-units", live.rate_units, "rad/s or deg/s")->capture_default_str();
+  live_cmd->add_option("--scale", live.scale, "of the filter's output asked for (0..1)")->capture_default_str();
+  live_cmd->add_option("--seconds", live.seconds, "of cues, then the fade and home (0: until Ctrl-C)")
       ->capture_default_str();
-  washout->add_option("--tilt-hz", wp.tilt_hz, "tilt coordination's low-pass")->capture_default_str();
-  washout->add_option("--tilt-rate", wp.tilt_rate_deg_s, "the tilt's largest rate, deg/s")->capture_default_str();
-  washout->add_option("--tilt-max", wp.tilt_max_deg, "the largest tilt, deg")->capture_default_str();
-  washout->add_option("--tilt-accel", wp.tilt_accel_deg_s2, "the tilt rate's largest change, deg/s^2")
+  live_cmd->add_option("--input-timeout", live.input_timeout_s, "s without a datagram: the vehicle taken at rest")
       ->capture_default_str();
-  washout->add_option("--rotation-hz", wp.rotation_washout_hz, "the rotation's high-pass (second order)")
-      ->capture_default_str();
-  washout->add_option("--margin", wp.margin, "of the workspace and the legs' speed kept spare")->capture_default_str();
+  live_cmd->add_option("--series", live.series, "write the cues, the setpoints' and the platform's felt cues, to plot");
+  for (const motion::WashoutField& f : motion::kWashoutFields) {
+    live_cmd->add_option(f.option, live.params.*f.value, f.meaning)->capture_default_str();
+  }
 
   const int parsed = apps::parse_command_line(app, argc, argv, "stewartctl");
   if (parsed >= 0) return parsed;
@@ -271,6 +277,7 @@ int main(int argc, char** argv) {
     if (*earthquake) return verb_motion_earthquake(o, quake);
     if (*sea_cmd) return verb_motion_sea(o, sea);
     if (*washout) return verb_motion_washout(o, wash);
+    if (*live_cmd) return verb_motion_live(o, live);
     if (*serve) {
       serve_options.share_named = serve->count("--share") > 0;
       return verb_serve(o, serve_options);

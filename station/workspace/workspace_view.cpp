@@ -108,6 +108,15 @@ json joint_angles_json(const runtime::CommandLimits& l, const model::Vec6& q) {
           {"platform_max_deg", l.platform_joint_max_rad / model::kDegToRad}};
 }
 
+json pose_check_json(const runtime::CommandLimits& l, const model::Vec6& q, const model::Vec6* from,
+                     double duration_s) {
+  const runtime::PoseFinding f =
+      from != nullptr ? runtime::explain_goto(l, *from, q, duration_s) : runtime::explain_pose(l, q);
+  json j = finding_json(f, from != nullptr);
+  if (q.allFinite()) j["joints"] = joint_angles_json(l, q);
+  return j;
+}
+
 bool axis_reach_json(const runtime::CommandLimits& l, const model::Vec6& from, const std::string& along, double max,
                      double step, json& j, std::string& error) {
   const bool negative = !along.empty() && along[0] == '-';

@@ -26,6 +26,12 @@ std::string finding_text(const runtime::PoseFinding& f);
 // "base_max_deg", "platform_max_deg"}.
 nlohmann::ordered_json joint_angles_json(const runtime::CommandLimits& l, const model::Vec6& q);
 
+// "Can I go there?" as stewartctl check and stewart.check answer it: the finding of the
+// pose (or, with `from`, of a goto's whole path in duration_s) and, for a finite pose, every
+// joint's tilt ("joints").
+nlohmann::ordered_json pose_check_json(const runtime::CommandLimits& l, const model::Vec6& q,
+                                       const model::Vec6* from = nullptr, double duration_s = 0.0);
+
 // A plane through `centre`, spanned by two pose axes (0..5: x y z roll pitch yaw), sampled
 // on an n x n grid of half-widths half_a, half_b about the centre. Each cell is the limit
 // that refuses it (PoseLimit as a number; 0 inside).

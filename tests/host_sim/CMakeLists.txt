@@ -87,6 +87,11 @@ add_test(NAME ${STEWART_TEST_PREFIX}.frames_pivot
 add_test(NAME ${STEWART_TEST_PREFIX}.motion_sources
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/motion_sources_test.py $<TARGET_FILE:stewartctl>
                  $<TARGET_FILE:stewart_sim> ${CMAKE_CURRENT_BINARY_DIR}/motion_sources)
+# Vehicle cues live over UDP through the washout filter, on the twin (stewartctl motion live).
+add_test(NAME ${STEWART_TEST_PREFIX}.motion_live
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/motion_live_test.py $<TARGET_FILE:stewartctl>
+                 ${CMAKE_CURRENT_BINARY_DIR}/motion_live)
+set_tests_properties(${STEWART_TEST_PREFIX}.motion_live PROPERTIES TIMEOUT 180 PASS_REGULAR_EXPRESSION "all passed")
 # The workspace queries: the firmware's own check, in words; the reach along an axis; a slice.
 add_test(NAME ${_n}.check_home COMMAND ${_m} check 0 0 0.32 0 0 0)
 set_tests_properties(${_n}.check_home PROPERTIES PASS_REGULAR_EXPRESSION "^\\{\"ok\":true,.*\"text\":\"inside the workspace\"")

@@ -3,8 +3,9 @@
 # the simulator is built too.
 
 # The operator's side: transports, session, parameters, PlotJuggler, the MCAP reader, the
-# shared session, motion from the world (earthquakes, sea states), and trajectory files (data/, which the simulator's tests stream as well).
-add_executable(station_tests station_test.cpp shared_link_test.cpp trajectory_test.cpp motion_test.cpp)
+# shared session, motion from the world (earthquakes, sea states, vehicle cues from a file and
+# live), and trajectory files (data/, which the simulator's tests stream as well).
+add_executable(station_tests station_test.cpp shared_link_test.cpp trajectory_test.cpp motion_test.cpp live_cues_test.cpp)
 target_link_libraries(station_tests PRIVATE stewart_station stewart_shared stewart_motion stewart_record stewart_trajectory stewart_warnings util
                       ${STEWART_GTEST_MAIN} ${STEWART_GTEST_LIBS})
 add_test(NAME ${STEWART_TEST_PREFIX}.station COMMAND station_tests)

@@ -1,0 +1,52 @@
+// A motion source's result as the tools show it (stewartctl motion, the Python client's
+// stewart.motion): its summary in JSON, and the series of what was asked against what the
+// platform is asked to do, from which the plots of docs/motion.md are drawn.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "motion/earthquake.hpp"
+#include "motion/sea_state.hpp"
+#include "motion/washout.hpp"
+
+namespace stewart::motion {
+
+// Columns at a uniform step: t is k * dt_s, then one column per name.
+struct Series {
+  double dt_s = 0.0;
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> columns;
+};
+
+// The CSV: "t,NAME,..." then a row a step. False with `error` when it cannot be written.
+bool write_series(const Series& s, const std::string& path, std::string& error);
+
+// {finding (runtime's, in words), "row" (1-based, when refused), "peak_leg_speed_m_s",
+// "leg_speed_limit_m_s"}.
+nlohmann::ordered_json plan_check_json(const PlanCheck& c);
+
+// On the record's own step: asked_m_s2, done_m_s2, done_m (from home).
+Series earthquake_series(const EarthquakeResult& r);
+nlohmann::ordered_json earthquake_summary(const EarthquakeResult& r, const std::string& axis);
+
+// On the plan's rows, from home: the ship's heave_m, roll_rad, pitch_rad (at rest during the
+// rise and the descent), and the platform's heave_done_m, roll_done_rad, pitch_done_rad.
+Series sea_series(const SeaResult& r, const model::Vec6& home);
+nlohmann::ordered_json sea_summary(const SeaResult& r, const SeaState& s);
+
+// What a rider feels on a pose series at dt_s: its acceleration (central differences) with
+// gravity along its tilt, f ~ (x'' - g sin pitch, y'' + g sin roll), and its yaw rate.
+struct Felt {
+  std::vector<double> fx_m_s2, fy_m_s2, yaw_rate_rad_s;
+};
+Felt felt_on(const std::vector<model::Vec6>& poses, double dt_s, double gravity_m_s2);
+
+// On the plan's rows: the vehicle's fx_m_s2, fy_m_s2, wz_rad_s (at rest outside the record)
+// and what is felt, felt_fx_m_s2, felt_fy_m_s2, yaw_rate_rad_s.
+Series washout_series(const WashoutResult& r, const VehicleRecord& record, const WashoutParams& w);
+nlohmann::ordered_json washout_summary(const WashoutResult& r);
+
+}  // namespace stewart::motion
