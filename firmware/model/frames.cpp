@@ -78,7 +78,7 @@ Vec6 UserFrames::to_platform(const Vec6& user) const noexcept {
   if (identity_) return user;
   const Mat3 ru = rotation(user.tail<3>());
   Vec6 q;
-  q.head<3>() = work_p_ + work_r_ * (user.head<3>() + pivot_tool_ + ru * pivot_lever_);
+  q.head<3>() = platform_position(user.head<3>(), ru * pivot_lever_);
   q.tail<3>() = euler_of(work_r_ * ru * tool_rt_);
   return q;
 }
@@ -106,7 +106,7 @@ PoseMotion UserFrames::to_platform(const PoseMotion& user) const noexcept {
   const Vec3 omega_x_lever = omega_w.cross(lever);
 
   PoseMotion out;
-  out.q.head<3>() = work_p_ + work_r_ * (user.q.head<3>() + pivot_tool_ + lever);
+  out.q.head<3>() = platform_position(user.q.head<3>(), lever);
   out.qdot.head<3>() = work_r_ * (user.qdot.head<3>() + omega_x_lever);
   out.qddot.head<3>() = work_r_ * (user.qddot.head<3>() + alpha_w.cross(lever) + omega_w.cross(omega_x_lever));
 

@@ -64,6 +64,12 @@ class UserFrames {
   Vec3 pivot_in_base(const Vec6& platform) const noexcept;
 
  private:
+  // p_P = p_W + R_W (t + c_T + lever), lever = R(r) d: the platform's origin for a user
+  // position t, shared by both conversions.
+  Vec3 platform_position(const Vec3& t, const Vec3& lever) const noexcept {
+    return work_p_ + work_r_ * (t + pivot_tool_ + lever);
+  }
+
   FrameParams params_;
   bool identity_ = true;
   Mat3 work_r_ = Mat3::Identity();   // R_W

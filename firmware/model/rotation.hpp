@@ -18,6 +18,16 @@ struct EulerTrig {
   explicit EulerTrig(const Vec3& r)
       : cr(std::cos(r.x())), sr(std::sin(r.x())), cp(std::cos(r.y())), sp(std::sin(r.y())), cy(std::cos(r.z())),
         sy(std::sin(r.z())) {}
+  // Pitch's and yaw's alone (roll's left at zero's), for the maps in {B}, which do not depend
+  // on roll: two trigonometric functions fewer in the slow step.
+  static EulerTrig pitch_yaw(const Vec3& r) {
+    EulerTrig t;
+    t.cp = std::cos(r.y());
+    t.sp = std::sin(r.y());
+    t.cy = std::cos(r.z());
+    t.sy = std::sin(r.z());
+    return t;
+  }
 };
 
 inline Mat3 rotation(const EulerTrig& t) {
@@ -31,15 +41,12 @@ inline Mat3 rotation(const EulerTrig& t) {
 
 inline Mat3 rotation(const Vec3& r) { return rotation(EulerTrig(r)); }
 
-inline Mat3 euler_to_omega_base(double cp, double sp, double cy, double sy) {  // E_B
+inline Mat3 euler_to_omega_base(const EulerTrig& t) {  // E_B
   Mat3 m;
-  m << cy * cp, -sy, 0.0, sy * cp, cy, 0.0, -sp, 0.0, 1.0;
+  m << t.cy * t.cp, -t.sy, 0.0, t.sy * t.cp, t.cy, 0.0, -t.sp, 0.0, 1.0;
   return m;
 }
-inline Mat3 euler_to_omega_base(const EulerTrig& t) { return euler_to_omega_base(t.cp, t.sp, t.cy, t.sy); }
-inline Mat3 euler_to_omega_base(const Vec3& r) {
-  return euler_to_omega_base(std::cos(r.y()), std::sin(r.y()), std::cos(r.z()), std::sin(r.z()));
-}
+inline Mat3 euler_to_omega_base(const Vec3& r) { return euler_to_omega_base(EulerTrig::pitch_yaw(r)); }
 
 inline Mat3 euler_to_omega_platform(const Vec3& r) {  // E_P
   const double cr = std::cos(r.x()), sr = std::sin(r.x());
@@ -50,7 +57,8 @@ inline Mat3 euler_to_omega_platform(const Vec3& r) {  // E_P
 }
 
 // dE_B / d r_k for k = 0 (roll), 1 (pitch), 2 (yaw).
-inline Mat3 euler_to_omega_base_partial(double cp, double sp, double cy, double sy, int k) {
+inline Mat3 euler_to_omega_base_partial(const EulerTrig& t, int k) {
+  const double cp = t.cp, sp = t.sp, cy = t.cy, sy = t.sy;
   Mat3 m = Mat3::Zero();
   if (k == 1) {
     m(0, 0) = -cy * sp;
@@ -65,7 +73,7 @@ inline Mat3 euler_to_omega_base_partial(double cp, double sp, double cy, double 
   return m;
 }
 inline Mat3 euler_to_omega_base_partial(const Vec3& r, int k) {
-  return euler_to_omega_base_partial(std::cos(r.y()), std::sin(r.y()), std::cos(r.z()), std::sin(r.z()), k);
+  return euler_to_omega_base_partial(EulerTrig::pitch_yaw(r), k);
 }
 
 // dE_P / d r_k.
@@ -87,12 +95,11 @@ inline Mat3 euler_to_omega_platform_partial(const Vec3& r, int k) {
 }
 
 // Edot_B = sum_k dE_B/dr_k rdot_k (E_B does not depend on roll).
-inline Mat3 euler_to_omega_base_rate(const Vec3& r, const Vec3& rdot) {
-  return euler_to_omega_base_partial(r, 1) * rdot.y() + euler_to_omega_base_partial(r, 2) * rdot.z();
-}
 inline Mat3 euler_to_omega_base_rate(const EulerTrig& t, const Vec3& rdot) {
-  return euler_to_omega_base_partial(t.cp, t.sp, t.cy, t.sy, 1) * rdot.y() +
-         euler_to_omega_base_partial(t.cp, t.sp, t.cy, t.sy, 2) * rdot.z();
+  return euler_to_omega_base_partial(t, 1) * rdot.y() + euler_to_omega_base_partial(t, 2) * rdot.z();
+}
+inline Mat3 euler_to_omega_base_rate(const Vec3& r, const Vec3& rdot) {
+  return euler_to_omega_base_rate(EulerTrig::pitch_yaw(r), rdot);
 }
 
 // Angle wrapped to (-pi, pi], bounded work for any finite input.

@@ -6,8 +6,16 @@ namespace stewart::runtime {
 
 using protocol::NackReason;
 
+namespace {
+
+PoseFinding judged(const CommandLimits& l, const model::Vec6& q, const model::UserFrames* frames) noexcept {
+  return explain_pose(l, frames != nullptr ? frames->to_platform(q) : q);
+}
+
+}  // namespace
+
 Reach reach_along(const CommandLimits& l, const model::Vec6& from, const model::Vec6& direction, double max_distance,
-                  double step, double tolerance) noexcept {
+                  double step, double tolerance, const model::UserFrames* frames) noexcept {
   Reach r;
   if (!direction.allFinite() || !std::isfinite(max_distance) || !std::isfinite(step) || !std::isfinite(tolerance)) {
     r.stop.reason = NackReason::not_finite;
@@ -21,7 +29,7 @@ Reach reach_along(const CommandLimits& l, const model::Vec6& from, const model::
   }
   r.valid = true;
   const model::Vec6 unit = direction / norm;
-  r.stop = explain_pose(l, from);
+  r.stop = judged(l, from, frames);
   if (!r.stop.ok()) {
     r.limited = true;
     return r;
@@ -30,7 +38,7 @@ Reach reach_along(const CommandLimits& l, const model::Vec6& from, const model::
   double ok = 0.0, bad = -1.0;
   for (int k = 1; k <= kMaxReachSteps; ++k) {
     const double d = std::fmin(k * step, max_distance);
-    if (!explain_pose(l, from + d * unit).ok()) {
+    if (!judged(l, from + d * unit, frames).ok()) {
       bad = d;
       break;
     }
@@ -44,11 +52,11 @@ Reach reach_along(const CommandLimits& l, const model::Vec6& from, const model::
   }
   for (int k = 0; k < kMaxBisections && bad - ok > tolerance; ++k) {
     const double mid = 0.5 * (ok + bad);
-    (explain_pose(l, from + mid * unit).ok() ? ok : bad) = mid;
+    (judged(l, from + mid * unit, frames).ok() ? ok : bad) = mid;
   }
   r.distance = ok;
   r.limited = true;
-  r.stop = explain_pose(l, from + bad * unit);
+  r.stop = judged(l, from + bad * unit, frames);
   return r;
 }
 

@@ -4,6 +4,7 @@
 // can never disagree.
 #pragma once
 
+#include "model/frames.hpp"
 #include "runtime/command_check.hpp"
 
 namespace stewart::runtime {
@@ -25,8 +26,10 @@ struct Reach {
 // first edge, where a straight move would); bisection then places it within `tolerance`.
 // When the steps would exceed kMaxReachSteps they are lengthened to fit. A start the check
 // refuses gives distance 0 and its finding; a zero, non-finite or non-positive argument is not
-// valid, with stop.reason bad_argument or not_finite.
+// valid, with stop.reason bad_argument or not_finite. With `frames`, `from` and the direction
+// are in the user's frames (model/frames.hpp), and each pose is judged where the platform
+// would be.
 Reach reach_along(const CommandLimits& l, const model::Vec6& from, const model::Vec6& direction, double max_distance,
-                  double step, double tolerance) noexcept;
+                  double step, double tolerance, const model::UserFrames* frames = nullptr) noexcept;
 
 }  // namespace stewart::runtime

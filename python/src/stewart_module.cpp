@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <cstdio>
 #include <cstring>
 #include <deque>
 #include <mutex>
@@ -44,6 +45,7 @@
 #include "record/recorded_telemetry.hpp"
 #include "runtime/scenario_ids.hpp"
 #include "trajectory/trajectory.hpp"
+#include "cli/param_assignment.hpp"
 #include "motion_bindings.hpp"
 #include "py_common.hpp"
 
@@ -677,14 +679,53 @@ model::Vec6 pose_of(const std::vector<double>& pose, const char* what) {
   return q;  // not finite: the check itself says so
 }
 
+// The user's frames a query answers in: a frame's "user_frames" ({"work": [6], "tool": [6],
+// "pivot": [3]}, as Platform.next_frame() gives them), or the frames' parameters by name
+// ({"pivot_x_m": 0.1}, as stewartctl check --set takes them), each judged as the firmware
+// judges it. None or empty: the base's.
+model::UserFrames frames_named(const py::object& frames, const std::string& profile, const char* what) {
+  if (frames.is_none()) return model::UserFrames();
+  const py::dict d = frames.cast<py::dict>();
+  const auto number = [](double v) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return std::string(buf);
+  };
+  std::vector<std::string> sets;
+  if (d.contains("work") || d.contains("tool") || d.contains("pivot")) {
+    // The telemetry's form, named as the parameters are (work_x_m .. pivot_z_m).
+    static const char* const kAxes[6] = {"x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad"};
+    for (const char* part : {"work", "tool", "pivot"}) {
+      if (!d.contains(part)) continue;
+      const std::vector<double> v = d[part].cast<std::vector<double>>();
+      const std::size_t n = std::string(part) == "pivot" ? 3 : 6;
+      if (v.size() != n) {
+        throw py::value_error(std::string(what) + ": frames['" + part + "'] wants " + std::to_string(n) + " values");
+      }
+      for (std::size_t i = 0; i < n; ++i) sets.push_back(std::string(part) + "_" + kAxes[i] + "=" + number(v[i]));
+    }
+  } else {
+    for (const auto& item : d) {
+      sets.push_back(py::str(item.first).cast<std::string>() + "=" + number(item.second.cast<double>()));
+    }
+  }
+  model::FrameParams f;
+  std::string error;
+  if (!apps::frames_from_sets(profile_named(profile), sets, f, error)) {
+    throw py::value_error(std::string(what) + ": " + error);
+  }
+  return model::UserFrames(f);
+}
+
 // The firmware's check of a pose, or of a goto from `from` (its whole path), on a profile: the
 // same finding and words as stewartctl check, and the joints' tilts.
 py::object check(const std::vector<double>& pose, const std::string& profile, const std::vector<double>& from,
-                 double duration_s) {
+                 double duration_s, const py::object& frames) {
   const runtime::CommandLimits limits = runtime::make_command_limits(profile_named(profile));
+  const model::UserFrames uf = frames_named(frames, profile, "check");
   const model::Vec6 start = from.empty() ? model::Vec6::Zero() : pose_of(from, "check from");
-  return json_to_python(
-      station::pose_check_json(limits, pose_of(pose, "check"), from.empty() ? nullptr : &start, duration_s));
+  return json_to_python(station::pose_check_json(limits, pose_of(pose, "check"), from.empty() ? nullptr : &start,
+                                                 duration_s, uf.identity() ? nullptr : &uf));
 }
 
 // R = Rz(yaw) Ry(pitch) Rx(roll), the firmware's (model/rotation.hpp): a platform vector in the base.
@@ -699,11 +740,14 @@ py::array_t<double> rotation(double roll, double pitch, double yaw) {
 }
 
 // How far from `pose` the platform reaches along an axis ("x" .. "yaw", "-" for the other way).
-py::object reach(const std::vector<double>& pose, const std::string& along, const std::string& profile) {
+py::object reach(const std::vector<double>& pose, const std::string& along, const std::string& profile,
+                 const py::object& frames) {
+  const model::UserFrames uf = frames_named(frames, profile, "reach");
   nlohmann::ordered_json j;
   std::string error;
   if (!station::axis_reach_json(runtime::make_command_limits(profile_named(profile)), pose_of(pose, "reach"), along,
-                                station::kDefaultSearch, station::kDefaultSearch, j, error)) {
+                                station::kDefaultSearch, station::kDefaultSearch, j, error,
+                                uf.identity() ? nullptr : &uf)) {
     throw py::value_error("reach: " + error);
   }
   return json_to_python(j);
@@ -764,8 +808,8 @@ PYBIND11_MODULE(_stewart, m) {
   m.def("inverse_kinematics", &stewart::python::inverse_kinematics, py::arg("pose"), py::arg("profile"));
   m.def("home_pose", &stewart::python::home_pose, py::arg("profile"));
   m.def("check", &stewart::python::check, py::arg("pose"), py::arg("profile"), py::arg("from_pose"),
-        py::arg("duration_s"));
-  m.def("reach", &stewart::python::reach, py::arg("pose"), py::arg("along"), py::arg("profile"));
+        py::arg("duration_s"), py::arg("frames"));
+  m.def("reach", &stewart::python::reach, py::arg("pose"), py::arg("along"), py::arg("profile"), py::arg("frames"));
   m.def("rotation", &stewart::python::rotation, py::arg("roll"), py::arg("pitch"), py::arg("yaw"));
   stewart::python::add_motion(m);
   py::list controllers, estimators;

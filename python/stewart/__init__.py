@@ -298,20 +298,23 @@ def home_pose(profile: str = "default") -> "Any":
 
 
 def check(pose: Sequence[float], profile: str = "default", from_pose: Optional[Sequence[float]] = None,
-          duration_s: float = 2.0) -> Dict[str, Any]:
-    """Can the platform go there? The firmware's own check of a pose in the base frame (or,
-    with `from_pose`, of a goto's whole path in `duration_s`): "ok", and if not the "limit",
-    "leg", "value", "bound", "over", "at" (along the path) and the same in words ("text"),
-    with every joint's tilt. Needs no platform: the same function the firmware runs."""
+          duration_s: float = 2.0, frames: Optional[Dict[str, Any]] = None) -> Dict[str, Any]:
+    """Can the platform go there? The firmware's own check of a pose (or, with `from_pose`,
+    of a goto's whole path in `duration_s`): "ok", and if not the "limit", "leg", "value",
+    "bound", "over", "at" (along the path) and the same in words ("text"), with every joint's
+    tilt. The poses are in the base frame, or in `frames`: a frame's "user_frames"
+    (Platform.next_frame()) or the frames' parameters by name ({"pivot_x_m": 0.1}). Needs no
+    platform: the same function the firmware runs."""
     frm = [] if from_pose is None else [float(v) for v in from_pose]
-    return _stewart.check([float(v) for v in pose], profile, frm, float(duration_s))
+    return _stewart.check([float(v) for v in pose], profile, frm, float(duration_s), frames)
 
 
-def reach(pose: Sequence[float], along: str, profile: str = "default") -> Dict[str, Any]:
+def reach(pose: Sequence[float], along: str, profile: str = "default",
+          frames: Optional[Dict[str, Any]] = None) -> Dict[str, Any]:
     """How far from `pose` the platform reaches along one axis ("x" .. "yaw", "-x" the
     other way): "distance" (m or rad) and the "limit" that ends it, found by the firmware's
-    own check."""
-    return _stewart.reach([float(v) for v in pose], along, profile)
+    own check; in `frames` as check takes them."""
+    return _stewart.reach([float(v) for v in pose], along, profile, frames)
 
 
 def rotation(roll: float, pitch: float, yaw: float) -> "Any":

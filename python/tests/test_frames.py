@@ -34,6 +34,28 @@ def test_check_and_reach_need_no_platform():
         stewart.check(HOME, profile="nope")
 
 
+def test_check_and_reach_in_the_users_frames():
+    # Home's height in a work frame raised 200 mm is the platform's 520 mm: past its reach
+    # (172 mm up from home).
+    raised = {"work_z_m": 0.2}
+    assert stewart.check(HOME)["ok"]
+    far = stewart.check(HOME, frames=raised)
+    assert not far["ok"] and far["limit"] == "leg_long", far
+    # The same frames in the telemetry's form answer the same.
+    same = stewart.check(HOME, frames={"work": [0, 0, 0.2, 0, 0, 0], "tool": [0] * 6,
+                                                         "pivot": [0, 0, 0], "default": False})
+    assert same == far
+    # A translation's reach is the platform's; a pitch about a pivot 100 mm off is not.
+    up = stewart.reach([0, 0, 0.12, 0, 0, 0], "z", frames=raised)["distance"]
+    assert abs(up - stewart.reach(HOME, "z")["distance"]) < 2e-6
+    pitched = stewart.reach(HOME, "pitch", frames={"pivot_x_m": 0.1})["distance"]
+    assert abs(pitched - stewart.reach(HOME, "pitch")["distance"]) > 0.1
+    for bad, says in (({"lqr_q_x": 1.0}, "frames' parameters"), ({"work_x_m": 5.0}, "out_of_range"),
+                      ({"work": [0, 0]}, "wants 6 values")):
+        with pytest.raises(ValueError, match=says):
+            stewart.check(HOME, frames=bad)
+
+
 @pytest.fixture(scope="module")
 def platform():
     with stewart.connect(twin=True, twin_args=["--seed", "5", "--pot-error", "off"], timeout_s=5.0) as p:

@@ -5,8 +5,10 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "cli/parse_number.hpp"
+#include "model/frames.hpp"
 #include "params/param_table.hpp"
 #include "protocol/link_messages.hpp"
 #include "runtime/param_store.hpp"
@@ -40,6 +42,26 @@ inline bool assign_param(runtime::ParamStore& store, const std::string& arg, Par
     return false;
   }
   out = ParamAssignment{row->id, row->name, value};
+  return true;
+}
+
+// The user's frames after NAME=VALUE sets of their parameters (work_*, tool_*, pivot_*: docs/
+// frames.md), each judged as the firmware judges it in IDLE: for the tools that answer in
+// the user's frames with no platform to read them from. False with `error` for another
+// parameter or a refused value.
+inline bool frames_from_sets(const params::Profile& p, const std::vector<std::string>& sets, model::FrameParams& out,
+                             std::string& error) {
+  runtime::ParamStore store(p);
+  for (const std::string& set : sets) {
+    const std::string name = set.substr(0, set.find('='));
+    if (name.rfind("work_", 0) != 0 && name.rfind("tool_", 0) != 0 && name.rfind("pivot_", 0) != 0) {
+      error = "--set takes the frames' parameters here (work_*, tool_*, pivot_*), not '" + name + "'";
+      return false;
+    }
+    ParamAssignment a;
+    if (!assign_param(store, set, a, error)) return false;
+  }
+  out = store.values().frames;
   return true;
 }
 

@@ -277,10 +277,14 @@ void HmiBridge::on_request(std::uint64_t client, const Request& r) {
       return;
     }
     case Op::user_pose: {
-      const model::Vec6 u = model::UserFrames(station::frames_of(session_.telemetry())).to_user(r.pose);
+      // The pose in the user's frames, and the sliders' ends about it there: each axis'
+      // reach, every pose judged where the platform would be.
+      const model::UserFrames frames(station::frames_of(session_.telemetry()));
+      const model::Vec6 u = frames.to_user(r.pose);
       json q = json::array();
       for (int i = 0; i < 6; ++i) q.push_back(u(i));
-      answer(client, r, true, "converted", {{"pose", q}});
+      answer(client, r, true, "converted",
+             {{"pose", q}, {"axis_range", axis_ranges_json(limits_, u, frames.identity() ? nullptr : &frames)}});
       return;
     }
     case Op::go_to: {

@@ -87,16 +87,27 @@ json protocol_tables_json() {
   return t;
 }
 
-void axis_range(const runtime::CommandLimits& limits, const model::Vec6& home, int axis, double& low, double& high) {
+void axis_range(const runtime::CommandLimits& limits, const model::Vec6& home, int axis, double& low, double& high,
+                const model::UserFrames* frames) {
   const bool angle = axis >= 3;
   for (int dir = -1; dir <= 1; dir += 2) {
     model::Vec6 d = model::Vec6::Zero();
     d(axis) = dir;
     // The firmware's own reach search, to 0.1 mm or 0.01 deg.
     const runtime::Reach r = runtime::reach_along(limits, home, d, angle ? kAxisReachRad : kAxisReachM,
-                                                  angle ? 0.01 : 1e-3, angle ? 1.745e-4 : 1e-4);
+                                                  angle ? 0.01 : 1e-3, angle ? 1.745e-4 : 1e-4, frames);
     (dir < 0 ? low : high) = home(axis) + dir * r.distance;
   }
+}
+
+json axis_ranges_json(const runtime::CommandLimits& limits, const model::Vec6& home, const model::UserFrames* frames) {
+  json axes = json::array();
+  for (int a = 0; a < 6; ++a) {
+    double lo = 0, hi = 0;
+    axis_range(limits, home, a, lo, hi, frames);
+    axes.push_back({lo, hi});
+  }
+  return axes;
 }
 
 json geometry_json(const params::Profile& p, const runtime::CommandLimits& limits) {
@@ -107,12 +118,7 @@ json geometry_json(const params::Profile& p, const runtime::CommandLimits& limit
     platform.push_back(vec3(g.platform[i]));
   }
   const model::Vec6 home = model::home_pose(p.geometry);
-  json axes = json::array();
-  for (int a = 0; a < 6; ++a) {
-    double lo = 0, hi = 0;
-    axis_range(limits, home, a, lo, hi);
-    axes.push_back({lo, hi});
-  }
+  const json axes = axis_ranges_json(limits, home);
   json h = json::array();
   for (int i = 0; i < 6; ++i) h.push_back(home(i));
   return {{"base_m", base},

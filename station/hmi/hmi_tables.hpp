@@ -30,7 +30,11 @@ nlohmann::ordered_json geometry_json(const params::Profile& p, const runtime::Co
 // than the reach below. With the joints' tilts checked, every axis ends inside it.
 inline constexpr double kAxisReachM = 0.5;
 inline constexpr double kAxisReachRad = 3.0;
-void axis_range(const runtime::CommandLimits& limits, const model::Vec6& home, int axis, double& low, double& high);
+void axis_range(const runtime::CommandLimits& limits, const model::Vec6& home, int axis, double& low, double& high,
+                const model::UserFrames* frames = nullptr);
+// Every axis' [low, high] about `home` ([[lo, hi] x 6]), in `frames` when given.
+nlohmann::ordered_json axis_ranges_json(const runtime::CommandLimits& limits, const model::Vec6& home,
+                                        const model::UserFrames* frames = nullptr);
 
 // A pose checked as the firmware checks a goto's target: its legs, whether each is inside
 // the soft limits, and the reason in words if not.

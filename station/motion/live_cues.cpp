@@ -64,8 +64,8 @@ bool parse_cue_format(const std::string& fields, const std::string& accel_units,
       if (name == kInputs[i]) input = i;
     }
     if (input == -2) {
-      error = "a field is one of fx fy fz wx wy wz, '-' before one for the other sign, or _ to skip; not '" + name +
-              "'";
+      error =
+          "a field is one of fx fy fz wx wy wz, '-' before one for the other sign, or _ to skip; not '" + name + "'";
       return false;
     }
     if (input >= 0) {
@@ -146,15 +146,8 @@ bool parse_cue_datagram(const char* data, std::size_t bytes, const CueFormat& f,
 
 LiveCues::LiveCues(const runtime::CommandLimits& l, const model::Vec6& home, const WashoutParams& w, double dt_s,
                    double scale)
-    : l_(l),
-      home_(home),
-      centre_(motion_centre(l, home)),
-      last_(home),
-      w_(w),
-      dt_s_(dt_s),
-      scale_(scale),
-      filter_(w, dt_s),
-      fade_steps_(std::max(1L, std::lround(kFade_s / dt_s))) {
+    : l_(l), home_(home), centre_(motion_centre(l, home)), last_(home), w_(w), dt_s_(dt_s), scale_(scale),
+      filter_(w, dt_s), fade_steps_(std::max(1L, std::lround(kFade_s / dt_s))) {
   if (!(std::isfinite(dt_s) && dt_s > 0.0 && dt_s <= 0.1)) {
     error_ = "the period is 0..0.1 s";
   } else if (!check_washout(w, dt_s, error_)) {
@@ -251,8 +244,7 @@ LiveSetpoint LiveCues::step(const VehicleSample* sample) {
       target = centre_ + weight * scale_ * filter_.step(s);
       break;
     }
-    case Phase::done:
-      break;
+    case Phase::done: break;
   }
   LiveSetpoint out;
   out.asked = target;

@@ -18,9 +18,9 @@
 
 namespace stewart::motion {
 
-// What a datagram carries, field by field: the text of FlyPT Mover's and SimTools' UDP
-// outputs (numbers separated by commas, semicolons, blanks or tabs, one sample a datagram),
-// whose order, signs and units the sender's own settings choose. The format names each
+// What a datagram carries, field by field: one sample as text, numbers separated by commas,
+// semicolons, blanks or tabs, the form motion-simulator software (FlyPT Mover, SimTools) can
+// be set to forward a game's telemetry in; their order, signs and units are the sender's. The format names each
 // field: fx fy fz (specific force, x forward, y left, z up), wx wy wz (rates about them), "_"
 // for a field to skip, a leading "-" for a sign the other way. fz absent: the vehicle's
 // weight alone (its gravity); a rate absent: none.
@@ -47,9 +47,9 @@ bool parse_cue_datagram(const char* data, std::size_t bytes, const CueFormat& f,
                         VehicleSample& out, std::string& error);
 
 struct LiveSetpoint {
-  model::Vec6 pose;     // in {B}, as offboard_pose takes it
-  model::Vec6 rate;     // its difference from the last, per second
-  model::Vec6 asked;    // what the filter asked before the governor, in {B}
+  model::Vec6 pose;      // in {B}, as offboard_pose takes it
+  model::Vec6 rate;      // its difference from the last, per second
+  model::Vec6 asked;     // what the filter asked before the governor, in {B}
   bool limited = false;  // the governor changed it
 };
 
@@ -62,8 +62,7 @@ class LiveCues {
 
   // `scale` (0..1] of the filter's output is asked for. ok() is false, with error(), when
   // the parameters fail check_washout at dt_s or the scale is outside.
-  LiveCues(const runtime::CommandLimits& l, const model::Vec6& home, const WashoutParams& w, double dt_s,
-           double scale);
+  LiveCues(const runtime::CommandLimits& l, const model::Vec6& home, const WashoutParams& w, double dt_s, double scale);
   bool ok() const { return error_.empty(); }
   const std::string& error() const { return error_; }
 

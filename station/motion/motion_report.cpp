@@ -98,8 +98,8 @@ Felt felt_on(const std::vector<model::Vec6>& poses, double dt_s, double gravity_
   for (std::size_t k = 0; k < rows; ++k) {
     const std::size_t b = k > 0 ? k - 1 : k, c = k + 1 < rows ? k + 1 : k;
     const model::Vec6& q = poses[k];
-    const model::Vec6 accel = (k > 0 && k + 1 < rows) ? model::Vec6((poses[c] - 2.0 * q + poses[b]) / (dt_s * dt_s))
-                                                      : model::Vec6::Zero();
+    const model::Vec6 accel =
+        (k > 0 && k + 1 < rows) ? model::Vec6((poses[c] - 2.0 * q + poses[b]) / (dt_s * dt_s)) : model::Vec6::Zero();
     f.fx_m_s2[k] = accel(0) - gravity_m_s2 * std::sin(q(model::idx::kPitch));
     f.fy_m_s2[k] = accel(1) + gravity_m_s2 * std::sin(q(model::idx::kRoll));
     f.yaw_rate_rad_s[k] =

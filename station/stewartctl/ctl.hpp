@@ -113,9 +113,12 @@ struct SeaArgs {
   double hs_m = 2.0, tp_s = 8.0, heading_deg = 45.0, duration_s = 60.0;
   std::uint64_t seed = 1;
 };
+// check and reach: `frame_sets` (NAME=VALUE of the frames' parameters) put the poses in
+// those frames.
 int verb_check(const Options& o, const std::vector<double>& pose, bool radians, const std::vector<double>& from,
-               double time_s);
-int verb_reach(const Options& o, const std::vector<double>& pose, bool radians, const std::string& along);
+               double time_s, const std::vector<std::string>& frame_sets);
+int verb_reach(const Options& o, const std::vector<double>& pose, bool radians, const std::string& along,
+               const std::vector<std::string>& frame_sets);
 int verb_motion_earthquake(const Options& o, const EarthquakeArgs& a);
 int verb_motion_sea(const Options& o, const SeaArgs& a);
 struct WashoutArgs {

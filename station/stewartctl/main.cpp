@@ -178,11 +178,15 @@ int main(int argc, char** argv) {
       ->expected(6);
   check->add_option("--time", check_time, "the goto's seconds")->capture_default_str();
   check->add_flag("--rad", radians, "the angles are in radians");
+  std::vector<std::string> frame_sets;
+  check->add_option("--set", frame_sets, "NAME=VALUE of a frame's parameter: the poses are in these frames");
   std::string along;
   auto* reach = app.add_subcommand("reach", "how far can it go? From a pose along an axis, to the first limit");
   reach->add_option("pose", pose, "X Y Z ROLL PITCH YAW")->expected(6)->required();
   reach->add_option("--along", along, "[-]x, y, z, roll, pitch or yaw")->required();
   reach->add_flag("--rad", radians, "the angles are in radians");
+  reach->add_option("--set", frame_sets,
+                    "NAME=VALUE of a frame's parameter: the pose and the axis are in these frames");
   auto* motion = app.add_subcommand("motion", "motion from the world as a trajectory file to stream");
   motion->require_subcommand(1);
   EarthquakeArgs quake;
@@ -272,8 +276,8 @@ int main(int argc, char** argv) {
     if (*replay) return verb_replay(o, replay_file, speed);
     if (*export_) return verb_export(o, export_file, export_csv);
     if (*ping) return verb_ping(o, ping_count);
-    if (*check) return verb_check(o, pose, radians, check_from, check_time);
-    if (*reach) return verb_reach(o, pose, radians, along);
+    if (*check) return verb_check(o, pose, radians, check_from, check_time, frame_sets);
+    if (*reach) return verb_reach(o, pose, radians, along, frame_sets);
     if (*earthquake) return verb_motion_earthquake(o, quake);
     if (*sea_cmd) return verb_motion_sea(o, sea);
     if (*washout) return verb_motion_washout(o, wash);

@@ -248,7 +248,8 @@ int verb_motion_live(const Options& o, const LiveArgs& a) {
       if (a.seconds > 0.0 && (t.time_ms - cues_start_ms) * 1e-3 >= a.seconds) cues.finish();
     }
     const motion::VehicleSample used = fresh ? latest : rest;
-    const bool filtered = cues.phase() == motion::LiveCues::Phase::cues || cues.phase() == motion::LiveCues::Phase::fade;
+    const bool filtered =
+        cues.phase() == motion::LiveCues::Phase::cues || cues.phase() == motion::LiveCues::Phase::fade;
     const motion::LiveSetpoint sp = cues.step(fresh ? &latest : nullptr);
     protocol::Command cmd = protocol::make_command(MsgType::offboard_pose);
     cmd.frame_ms = t.time_ms;

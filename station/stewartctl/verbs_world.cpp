@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "cli/param_assignment.hpp"
 #include "motion/motion_report.hpp"
 #include "workspace/workspace_view.hpp"
 
@@ -27,6 +28,14 @@ model::Vec6 pose_of(const std::vector<double>& in, bool radians, const char* ver
   return q;
 }
 
+// The frames check and reach answer in: --set's, or the base's.
+model::UserFrames frames_of(const Options& o, const std::vector<std::string>& sets, const char* verb) {
+  model::FrameParams f;
+  std::string error;
+  if (!apps::frames_from_sets(profile_of(o), sets, f, error)) throw UsageError{std::string(verb) + ": " + error};
+  return model::UserFrames(f);
+}
+
 int written(const Options& o, const char* verb, bool ok, const std::string& error, json summary,
             const std::string& words) {
   if (!ok) {
@@ -45,11 +54,13 @@ int written(const Options& o, const char* verb, bool ok, const std::string& erro
 }  // namespace
 
 int verb_check(const Options& o, const std::vector<double>& pose, bool radians, const std::vector<double>& from,
-               double time_s) {
+               double time_s, const std::vector<std::string>& frame_sets) {
   const runtime::CommandLimits limits = runtime::make_command_limits(profile_of(o));
+  const model::UserFrames frames = frames_of(o, frame_sets, "check");
   const bool path = !from.empty();
   const model::Vec6 start = path ? pose_of(from, radians, "check --from") : model::Vec6::Zero();
-  json j = station::pose_check_json(limits, pose_of(pose, radians, "check"), path ? &start : nullptr, time_s);
+  json j = station::pose_check_json(limits, pose_of(pose, radians, "check"), path ? &start : nullptr, time_s,
+                                    frames.identity() ? nullptr : &frames);
   const bool ok = j["ok"].get<bool>();
   if (o.json) {
     j["verb"] = "check";
@@ -63,11 +74,14 @@ int verb_check(const Options& o, const std::vector<double>& pose, bool radians, 
   return ok ? kExitOk : kExitFailed;
 }
 
-int verb_reach(const Options& o, const std::vector<double>& pose, bool radians, const std::string& along) {
+int verb_reach(const Options& o, const std::vector<double>& pose, bool radians, const std::string& along,
+               const std::vector<std::string>& frame_sets) {
+  const model::UserFrames frames = frames_of(o, frame_sets, "reach");
   json j;
   std::string error;
   if (!station::axis_reach_json(runtime::make_command_limits(profile_of(o)), pose_of(pose, radians, "reach"), along,
-                                station::kDefaultSearch, station::kDefaultSearch, j, error)) {
+                                station::kDefaultSearch, station::kDefaultSearch, j, error,
+                                frames.identity() ? nullptr : &frames)) {
     throw UsageError{"reach: " + error};
   }
   const bool angle = j["unit"] == "rad";

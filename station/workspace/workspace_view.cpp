@@ -108,17 +108,18 @@ json joint_angles_json(const runtime::CommandLimits& l, const model::Vec6& q) {
           {"platform_max_deg", l.platform_joint_max_rad / model::kDegToRad}};
 }
 
-json pose_check_json(const runtime::CommandLimits& l, const model::Vec6& q, const model::Vec6* from,
-                     double duration_s) {
+json pose_check_json(const runtime::CommandLimits& l, const model::Vec6& q, const model::Vec6* from, double duration_s,
+                     const model::UserFrames* frames) {
+  const model::Vec6 platform = frames != nullptr ? frames->to_platform(q) : q;
   const runtime::PoseFinding f =
-      from != nullptr ? runtime::explain_goto(l, *from, q, duration_s) : runtime::explain_pose(l, q);
+      from != nullptr ? runtime::explain_goto(l, *from, q, duration_s, frames) : runtime::explain_pose(l, platform);
   json j = finding_json(f, from != nullptr);
-  if (q.allFinite()) j["joints"] = joint_angles_json(l, q);
+  if (platform.allFinite()) j["joints"] = joint_angles_json(l, platform);
   return j;
 }
 
 bool axis_reach_json(const runtime::CommandLimits& l, const model::Vec6& from, const std::string& along, double max,
-                     double step, json& j, std::string& error) {
+                     double step, json& j, std::string& error, const model::UserFrames* frames) {
   const bool negative = !along.empty() && along[0] == '-';
   const int axis = pose_axis(negative ? along.substr(1) : along);
   if (axis < 0) {
@@ -130,7 +131,7 @@ bool axis_reach_json(const runtime::CommandLimits& l, const model::Vec6& from, c
   if (step == kDefaultSearch) step = angle ? 0.01 : 1e-3;
   model::Vec6 dir = model::Vec6::Zero();
   dir(axis) = negative ? -1.0 : 1.0;
-  const runtime::Reach r = runtime::reach_along(l, from, dir, max, step, angle ? 1e-5 : 1e-6);
+  const runtime::Reach r = runtime::reach_along(l, from, dir, max, step, angle ? 1e-5 : 1e-6, frames);
   if (!r.valid) {
     error = protocol::meaning(r.stop.reason);
     return false;

@@ -28,9 +28,10 @@ nlohmann::ordered_json joint_angles_json(const runtime::CommandLimits& l, const 
 
 // "Can I go there?" as stewartctl check and stewart.check answer it: the finding of the
 // pose (or, with `from`, of a goto's whole path in duration_s) and, for a finite pose, every
-// joint's tilt ("joints").
+// joint's tilt ("joints"). With `frames`, the poses are in the user's frames.
 nlohmann::ordered_json pose_check_json(const runtime::CommandLimits& l, const model::Vec6& q,
-                                       const model::Vec6* from = nullptr, double duration_s = 0.0);
+                                       const model::Vec6* from = nullptr, double duration_s = 0.0,
+                                       const model::UserFrames* frames = nullptr);
 
 // A plane through `centre`, spanned by two pose axes (0..5: x y z roll pitch yaw), sampled
 // on an n x n grid of half-widths half_a, half_b about the centre. Each cell is the limit
@@ -53,9 +54,11 @@ nlohmann::ordered_json workspace_slice_json(const runtime::CommandLimits& l, con
 // for the other way), up to max (0.5 m or pi rad unless given), in steps of step (1 mm or
 // 0.01 rad unless given), to 1 um or 10 urad. Fills `j` with {"along", "unit", "distance",
 // "distance_deg" (angles), "limited", "max", "stop": finding}; false with `error` for an
-// unknown axis or a search runtime::reach_along refuses.
+// unknown axis or a search runtime::reach_along refuses. With `frames`, `from` and the axis
+// are the user's.
 bool axis_reach_json(const runtime::CommandLimits& l, const model::Vec6& from, const std::string& along, double max,
-                     double step, nlohmann::ordered_json& j, std::string& error);
+                     double step, nlohmann::ordered_json& j, std::string& error,
+                     const model::UserFrames* frames = nullptr);
 inline constexpr double kDefaultSearch = 0.0;  // max or step: the axis' default
 
 // The pose axes' names, x y z roll pitch yaw, and -1 for another name.

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 
 #include "model/frames.hpp"
 #include "params/param_table.hpp"
@@ -33,6 +34,17 @@ void arm(FwBench& b) {
   ASSERT_EQ(b.command(protocol::make_command(MsgType::arm)).type, MsgType::ack);
   b.run_ms(50);
   ASSERT_EQ(b.fw.mode(), Mode::run);
+}
+
+// A bench booted to IDLE, these parameters set, and armed.
+struct Setting {
+  const char* name;
+  double value;
+};
+void boot_set_arm(FwBench& b, std::initializer_list<Setting> settings) {
+  ASSERT_TRUE(b.boot_to_idle());
+  for (const Setting& s : settings) ASSERT_NO_FATAL_FAILURE(set(b, s.name, s.value));
+  ASSERT_NO_FATAL_FAILURE(arm(b));
 }
 
 // The estimate's pose in the frames telemetry reports, as the host computes it
@@ -87,10 +99,7 @@ TEST(Frames, DefaultsShowTheEstimateAsTheUserPose) {
 
 TEST(Frames, AGotoIsInTheWorkFrameAndJudgedWhereThePlatformWouldBe) {
   FwBench b;
-  ASSERT_TRUE(b.boot_to_idle());
-  set(b, "work_z_m", 0.02);
-  set(b, "work_yaw_rad", 0.1);
-  arm(b);
+  ASSERT_NO_FATAL_FAILURE(boot_set_arm(b, {{"work_z_m", 0.02}, {"work_yaw_rad", 0.1}}));
   const model::Vec6 target = test::make_pose(0.01, -0.01, 0.32, 0.03, -0.02, 0.05);
   ASSERT_EQ(b.command(b.goto_cmd(target, 4000)).type, MsgType::ack);
   b.run_ms(8000);
@@ -107,9 +116,7 @@ TEST(Frames, AGotoIsInTheWorkFrameAndJudgedWhereThePlatformWouldBe) {
 // that would be too long, and nothing changes. The same holds for a streamed point.
 TEST(Frames, APoseOutsideOnceInTheWorkFrameIsRefused) {
   FwBench b;
-  ASSERT_TRUE(b.boot_to_idle());
-  set(b, "work_z_m", 0.2);
-  arm(b);
+  ASSERT_NO_FATAL_FAILURE(boot_set_arm(b, {{"work_z_m", 0.2}}));
   const model::Vec6 target = test::make_pose(0.0, 0.0, 0.33, 0.0, 0.0, 0.0);
   ASSERT_EQ(check_pose(make_command_limits(b.profile), target), NackReason::none);  // inside, unframed
   const model::Vec6 before = b.fw.reference().q;
@@ -134,10 +141,7 @@ TEST(Frames, APoseOutsideOnceInTheWorkFrameIsRefused) {
 // plant is the firmware's own kinematics: the SIL's figure is in docs/frames.md).
 TEST(Frames, ARotationAboutAnOffCentrePivotLeavesThePivotInPlace) {
   FwBench b;
-  ASSERT_TRUE(b.boot_to_idle());
-  set(b, "pivot_x_m", 0.1);
-  set(b, "pivot_z_m", 0.05);
-  arm(b);
+  ASSERT_NO_FATAL_FAILURE(boot_set_arm(b, {{"pivot_x_m", 0.1}, {"pivot_z_m", 0.05}}));
   const model::UserFrames& frames = b.fw.frames();
   const model::Vec6 start = frames.to_user(b.fw.reference().q);
   const model::Vec3 pivot0 = frames.pivot_in_base(b.fw.reference().q);

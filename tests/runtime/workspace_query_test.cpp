@@ -46,6 +46,34 @@ TEST(WorkspaceQuery, UpwardsALegReachesItsStroke) {
   EXPECT_NEAR(legs.length_m.maxCoeff(), limits().leg_max_m, 1e-5);
 }
 
+// In the user's frames: a raised work frame leaves a translation's reach as it is (the
+// platform moves as far), and a pivot 100 mm off the centre changes a pitch's (the platform's
+// origin swings as it turns: 0.23 rad about the centre, 0.73 about this pivot, whose arc
+// carries the platform away from the joint limit that stops the other). At the edge, the pose
+// the platform would take is the check's edge.
+TEST(WorkspaceQuery, InTheUsersFramesEachPoseIsJudgedWhereThePlatformWouldBe) {
+  model::FrameParams raised;
+  raised.work_m[2] = 0.02;
+  const model::UserFrames work(raised);
+  const Reach base_up = reach_along(limits(), home(), axis(2), 0.5, 1e-3, kTol);
+  const Reach user_up = reach_along(limits(), work.to_user(home()), axis(2), 0.5, 1e-3, kTol, &work);
+  EXPECT_NEAR(user_up.distance, base_up.distance, 2 * kTol);
+  EXPECT_EQ(user_up.stop.limit, PoseLimit::leg_long);
+  model::FrameParams off;
+  off.pivot_m[0] = 0.1;
+  const model::UserFrames pivot(off);
+  const model::Vec6 from = pivot.to_user(home());
+  const Reach about_centre = reach_along(limits(), home(), axis(4), 1.0, 1e-2, kTol);
+  const Reach about_pivot = reach_along(limits(), from, axis(4), 1.0, 1e-2, kTol, &pivot);
+  ASSERT_TRUE(about_pivot.valid && about_pivot.limited);
+  EXPECT_GT(std::fabs(about_pivot.distance - about_centre.distance), 0.1);
+  model::Vec6 edge = from;
+  edge(4) += about_pivot.distance;
+  EXPECT_TRUE(explain_pose(limits(), pivot.to_platform(edge)).ok());
+  edge(4) += 2 * kTol;
+  EXPECT_FALSE(explain_pose(limits(), pivot.to_platform(edge)).ok());
+}
+
 TEST(WorkspaceQuery, SidewaysAndYawedTheJointsLimitFirst) {
   const Reach x = reach_along(limits(), home(), axis(0), 0.5, 1e-3, kTol);
   EXPECT_EQ(x.stop.limit, PoseLimit::base_joint);

@@ -43,6 +43,13 @@ set_tests_properties(${STEWART_TEST_PREFIX}.stewartctl_key_generate PROPERTIES P
 add_test(NAME ${STEWART_TEST_PREFIX}.stewartctl_controller_list COMMAND stewartctl --json controller)
 set_tests_properties(${STEWART_TEST_PREFIX}.stewartctl_controller_list PROPERTIES
                      PASS_REGULAR_EXPRESSION "\"id\":0,\"name\":\"fl-lqr\".*\"id\":1,\"name\":\"kinematic\"")
+# check and reach in the user's frames (--set): home's height in a work frame raised 200 mm is
+# past the stroke (exit 1, in words); another parameter is a usage error (exit 2).
+add_test(NAME ${STEWART_TEST_PREFIX}.stewartctl_check_in_frames
+         COMMAND sh -c "\"$1\" --json check 0 0 0.32 0 0 0 --set work_z_m=0.2; a=$?; \"$1\" check 0 0 0.32 0 0 0 --set lqr_q_x=1 2>&1; b=$?; test $a -eq 1 -a $b -eq 2 && echo exits-1-and-2"
+                 sh $<TARGET_FILE:stewartctl>)
+set_tests_properties(${STEWART_TEST_PREFIX}.stewartctl_check_in_frames PROPERTIES PASS_REGULAR_EXPRESSION
+                     "\"limit\":\"leg_long\".*27\\.2 mm past its soft maximum.*not 'lqr_q_x'.*exits-1-and-2")
 
 # The build itself: the operator's side configured without the simulator's packages.
 if(STEWART_STATION_ONLY)

@@ -258,6 +258,11 @@ try {
   const homeUser = await hmi(page, () => window.__hmi.hello.geometry.home[2] - 0.02);
   check(await until(async () => Math.abs(Number(await page.locator('#goto-axes input[type=number]').nth(2).inputValue()) - homeUser * 1e3) < 0.2, 3000),
     'Home puts the sliders at home in the work frame');
+  // The sliders' ends are the reach about that home in the user's frames: a translation there
+  // moves the platform by as much, so z ends 20 mm lower than the base frame's.
+  const zEnds = await hmi(page, () => window.__hmi.hello.geometry.axis_range[2]);
+  check(await until(async () => Math.abs(Number(await page.locator('#goto-axes input[type=range]').nth(2).getAttribute('max')) - (zEnds[1] - 0.02) * 1e3) < 0.6, 3000),
+    'the sliders end at the reach in the user\'s frames');
   // The workspace slice through that pose, in the user's frames: inside at the centre, the
   // base joints' 40 deg bounding x and y at about 240 mm (docs/workspace.md).
   await page.click('#btn-slice');

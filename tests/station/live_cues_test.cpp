@@ -120,8 +120,7 @@ void expect_taken(const runtime::CommandLimits& l, const LiveSetpoint& sp, const
   model::Legs a, b;
   model::inverse_kinematics(l.geometry, last, a);
   model::inverse_kinematics(l.geometry, sp.pose, b);
-  EXPECT_LE((b.length_m - a.length_m).cwiseAbs().maxCoeff(), (1.0 - margin) * l.max_leg_speed_m_s * dt_s + 1e-12)
-      << k;
+  EXPECT_LE((b.length_m - a.length_m).cwiseAbs().maxCoeff(), (1.0 - margin) * l.max_leg_speed_m_s * dt_s + 1e-12) << k;
 }
 
 TEST(LiveCues, WildCuesStillGiveOnlySetpointsTheFirmwareTakes) {

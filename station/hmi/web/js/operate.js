@@ -102,12 +102,25 @@ export class Operate {
       names.join(', ');
   }
 
+  // Home in the user's frames, and the sliders' ends about it there (with the defaults, the
+  // base frame's, from the hello).
   async setHome() {
-    const home = this.app.hello.geometry.home;
+    const g = this.app.hello.geometry;
     const t = this.app.telemetry;
-    if (!t || !t.frames || t.frames.default) { this.setPose(home); return; }
-    const r = await this.app.link.request('user_pose', { pose: home });
-    if (r && r.ok && Array.isArray(r.pose)) this.setPose(r.pose);
+    if (!t || !t.frames || t.frames.default) { this.setRanges(g.axis_range); this.setPose(g.home); return; }
+    const r = await this.app.link.request('user_pose', { pose: g.home });
+    if (r && r.ok && Array.isArray(r.pose)) {
+      if (Array.isArray(r.axis_range)) this.setRanges(r.axis_range);
+      this.setPose(r.pose);
+    }
+  }
+
+  setRanges(ranges) {
+    this.inputs.forEach((inp, i) => {
+      const [lo, hi] = ranges[i];
+      inp.range.min = (lo * inp.k).toFixed(1);
+      inp.range.max = (hi * inp.k).toFixed(1);
+    });
   }
 
   setPose(q) {
