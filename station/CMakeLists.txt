@@ -55,9 +55,9 @@ target_link_libraries(stewart_shared PUBLIC stewart_station PRIVATE stewart_warn
 
 # stewartctl serve: the browser HMI (its page in hmi/web, its libraries from npm there).
 add_library(stewart_hmi STATIC hmi/hmi_server.cpp hmi/hmi_requests.cpp hmi/hmi_tables.cpp
-            hmi/recordings.cpp hmi/hmi_bridge.cpp)
+            hmi/recordings.cpp hmi/hmi_bridge.cpp hmi/hmi_motion.cpp)
 target_include_directories(stewart_hmi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(stewart_hmi PUBLIC stewart_shared stewart_workspace stewart_station stewart_record stewart_trajectory Boost::headers Threads::Threads
+target_link_libraries(stewart_hmi PUBLIC stewart_shared stewart_workspace stewart_motion stewart_station stewart_record stewart_trajectory Boost::headers Threads::Threads
                       PRIVATE stewart_warnings)
 target_compile_definitions(stewart_hmi PUBLIC STEWART_HMI_WEB_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/hmi/web")
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hmi/hmi_motion.hpp"
 #include "hmi/hmi_tables.hpp"
 #include "runtime/calibration_routine.hpp"
 #include "runtime/firmware.hpp"
@@ -274,6 +275,13 @@ void HmiBridge::on_request(std::uint64_t client, const Request& r) {
       json slice = station::workspace_slice_json(limits_, spec);
       const bool ok = slice.find("error") == slice.end();
       answer(client, r, ok, ok ? "sliced" : slice["error"].get<std::string>(), {{"slice", slice}});
+      return;
+    }
+    case Op::motion_plan: {
+      json plan;
+      std::string text;
+      const bool ok = motion_plan_json(profile_, r, plan, text);
+      answer(client, r, ok, ok ? text : "no motion: " + text, ok ? json{{"plan", plan}} : json::object());
       return;
     }
     case Op::user_pose: {

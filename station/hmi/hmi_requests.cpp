@@ -30,6 +30,7 @@ constexpr OpName kOps[] = {
     {Op::user_pose, "user_pose", false},
     {Op::workspace_slice, "workspace_slice", false},
     {Op::run, "run", true},
+    {Op::motion_plan, "motion_plan", false},
     {Op::stream, "stream", true},
     {Op::stop_stream, "stop_stream", true},
     {Op::select_controller, "select_controller", true},
@@ -224,6 +225,46 @@ bool parse_request(const std::string& body, Request& out, std::string& error) {
         return false;
       }
       return true;
+    }
+    case Op::motion_plan: {
+      if (!text(j, "source", out.source, 20, error)) return false;
+      if (out.source == "earthquake" || out.source == "vehicle") {
+        if (!text(j, "csv", out.csv, kMaxCsvBytes, error)) return false;
+      }
+      if (out.source == "earthquake") {
+        std::string axis = "x";
+        if (j.contains("axis") && !text(j, "axis", axis, 8, error)) return false;
+        out.axis = station::pose_axis(axis);
+        if (j.contains("units") && !text(j, "units", out.units, 8, error)) return false;
+        if (out.axis < 0 || out.axis > 2 || (out.units != "g" && out.units != "m/s2")) {
+          error = "an earthquake's 'axis' is x, y or z and its 'units' g or m/s2";
+          return false;
+        }
+        return true;
+      }
+      if (out.source == "sea") {
+        double seed = 1;
+        out.duration_s = 60.0;
+        if ((j.contains("hs_m") && !number(j, "hs_m", out.hs_m, error)) ||
+            (j.contains("tp_s") && !number(j, "tp_s", out.tp_s, error)) ||
+            (j.contains("heading_deg") && !number(j, "heading_deg", out.heading_deg, error)) ||
+            (j.contains("duration_s") && !number(j, "duration_s", out.duration_s, error)) ||
+            (j.contains("seed") && !number(j, "seed", seed, error)) ||
+            (j.contains("spectrum") && !text(j, "spectrum", out.spectrum, 10, error))) {
+          return false;
+        }
+        if (!(seed >= 0 && seed <= 1e9 && seed == std::floor(seed)) ||
+            (out.spectrum != "jonswap" && out.spectrum != "pm") ||
+            !(out.duration_s > 0.0 && out.duration_s <= kMaxGotoS)) {
+          error = "a sea's 'spectrum' is jonswap or pm, its 'duration_s' at most 600 s and its 'seed' a whole number";
+          return false;
+        }
+        out.seed = static_cast<std::uint64_t>(seed);
+        return true;
+      }
+      if (out.source == "vehicle") return true;
+      error = "'source' is earthquake, sea or vehicle";
+      return false;
     }
     case Op::stream:
       if (!text(j, "csv", out.csv, kMaxCsvBytes, error)) return false;

@@ -30,6 +30,7 @@ enum class Op {
   user_pose,        // pose of the platform: the same pose in the user's frames (docs/frames.md)
   workspace_slice,  // pose, axes [a, b], half [a, b]: a slice of the workspace through it
   run,              // scenario
+  motion_plan,      // source (earthquake, sea, vehicle) and its fields: a trajectory fitted, nothing sent
   stream,           // name, csv, smoothing
   stop_stream,
   select_controller,  // controller
@@ -65,6 +66,12 @@ struct Request {
   estimation::EstimatorId estimator = estimation::EstimatorId::ekf;
   std::string name, csv, file;
   nlohmann::ordered_json backup;
+  // motion_plan: the source; an earthquake's csv, axis (0..2) and units; a sea's Hs, Tp,
+  // spectrum, heading, duration_s and seed; a vehicle's csv.
+  std::string source, units = "g", spectrum = "jonswap";
+  int axis = 0;
+  double hs_m = 1.0, tp_s = 7.0, heading_deg = 45.0;
+  std::uint64_t seed = 1;
   int axes[2] = {0, 1};           // workspace_slice: pose axes 0..5
   double half[2] = {0.25, 0.25};  // and the half-widths along them (m or rad)
 };

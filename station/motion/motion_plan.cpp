@@ -72,19 +72,26 @@ MotionPlan from_home_and_back(const MotionPlan& motion, const model::Vec6& home,
   return out;
 }
 
+std::string trajectory_text(const MotionPlan& plan) {
+  std::string out = "t,x,y,z,roll,pitch,yaw\n";
+  char row[200];
+  for (std::size_t k = 0; k < plan.poses.size(); ++k) {
+    const model::Vec6& q = plan.poses[k];
+    std::snprintf(row, sizeof row, "%.4f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", static_cast<double>(k) * plan.dt_s, q(0),
+                  q(1), q(2), q(3), q(4), q(5));
+    out += row;
+  }
+  return out;
+}
+
 bool write_trajectory(const MotionPlan& plan, const std::string& path, std::string& error) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (f == nullptr) {
     error = "cannot write " + path;
     return false;
   }
-  std::fprintf(f, "t,x,y,z,roll,pitch,yaw\n");
-  for (std::size_t k = 0; k < plan.poses.size(); ++k) {
-    const model::Vec6& q = plan.poses[k];
-    std::fprintf(f, "%.4f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", static_cast<double>(k) * plan.dt_s, q(0), q(1), q(2), q(3),
-                 q(4), q(5));
-  }
-  const bool ok = std::fclose(f) == 0;
+  const std::string text = trajectory_text(plan);
+  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size() && std::fclose(f) == 0;
   if (!ok) error = "cannot write " + path;
   return ok;
 }

@@ -47,7 +47,9 @@ MotionPlan from_home_and_back(const MotionPlan& motion, const model::Vec6& home,
 void append_transfer(const model::Vec6& a, const model::Vec6& b, const runtime::CommandLimits& l, double speed_share,
                      double dt_s, std::vector<model::Vec6>& out);
 
-// The trajectory file (t,x,y,z,roll,pitch,yaw). False with `error` set when it cannot be written.
+// The trajectory file's text (t,x,y,z,roll,pitch,yaw), and the file. False with `error` set
+// when it cannot be written.
+std::string trajectory_text(const MotionPlan& plan);
 bool write_trajectory(const MotionPlan& plan, const std::string& path, std::string& error);
 
 // A uniformly sampled signal through the frequency domain, zero phase: the acceleration the

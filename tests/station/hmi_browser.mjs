@@ -286,6 +286,31 @@ try {
   check(await until(async () => (await hmi(page, () => window.__hmi.telemetry.frames.default)) === true, 3000),
     'and back to the defaults');
 
+  // ---- motion from the world: fitted by the station, drawn, and refused in words -------------
+  await page.click('[data-panel=operate]');
+  await page.selectOption('#sel-motion', 'vehicle');
+  await page.click('#btn-motion-make');
+  check(await until(async () => (await text(page, '#motion-state')) === 'choose a record first', 2000),
+    'a vehicle without a record: asked for one, nothing fitted');
+  await page.selectOption('#sel-motion', 'sea');
+  await page.fill('#motion-duration', '20');
+  await page.click('#btn-motion-make');
+  check(await until(async () => (await text(page, '#motion-state')).includes('every point accepted'), 5000),
+    `a sea state is fitted (${await text(page, '#motion-state')})`);
+  check(await canvasVariance(page, '#motion-canvas') > 5 && !(await page.locator('#btn-motion-stream').isDisabled()),
+    'drawn as the ship against the platform, and ready to stream');
+  await page.fill('#motion-hs', '-1');
+  await page.click('#btn-motion-make');
+  check(await until(async () => (await text(page, '#motion-state')).startsWith('no motion: a sea state wants'), 3000),
+    `a sea of negative height is refused in words (${await text(page, '#motion-state')})`);
+  await page.fill('#motion-hs', '1');
+  await page.click('#btn-motion-make');
+  await until(async () => (await text(page, '#motion-state')).includes('every point accepted'), 5000);
+  await page.locator('#motion-state').scrollIntoViewIfNeeded();
+  check(await page.locator('#motion-earthquake').isHidden() && await page.locator('#motion-vehicle').isHidden(),
+    'only the sea\'s fields are shown');
+  await shot(page, 'motion', 'a sea state fitted to the workspace: the ship\'s heave against the platform\'s');
+
   // ---- recording and replay -----------------------------------------------------------------
   await page.click('[data-panel=recordings]');
   await page.click('#btn-rec-start');

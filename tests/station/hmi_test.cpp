@@ -17,9 +17,11 @@
 #include <string>
 #include <thread>
 
+#include "hmi/hmi_motion.hpp"
 #include "hmi/hmi_requests.hpp"
 #include "hmi/hmi_server.hpp"
 #include "hmi/hmi_tables.hpp"
+#include "trajectory/trajectory.hpp"
 #include "model/geometry.hpp"
 #include "params/profile.hpp"
 
@@ -124,6 +126,46 @@ TEST(HmiRequests, TheGoodOnesWithTheirFields) {
   EXPECT_EQ(r.axes[1], 5);
   EXPECT_DOUBLE_EQ(r.half[1], 1.5);
   EXPECT_EQ(parse_ok(R"({"op":"user_pose","pose":[0,0,0.32,0,0,0]})").op, Op::user_pose);
+}
+
+TEST(HmiRequests, MotionPlansAreParsedAndBadOnesRefusedInWords) {
+  Request r = parse_ok(R"({"op":"motion_plan","source":"sea","hs_m":0.5,"tp_s":6,"duration_s":30,"spectrum":"pm"})");
+  EXPECT_EQ(r.op, Op::motion_plan);
+  EXPECT_DOUBLE_EQ(r.hs_m, 0.5);
+  EXPECT_DOUBLE_EQ(r.duration_s, 30.0);
+  EXPECT_EQ(r.spectrum, "pm");
+  EXPECT_FALSE(needs_control(Op::motion_plan));  // nothing is sent
+  r = parse_ok(R"({"op":"motion_plan","source":"earthquake","csv":"t,a\n","axis":"y","units":"m/s2"})");
+  EXPECT_EQ(r.axis, 1);
+  EXPECT_EQ(r.units, "m/s2");
+  EXPECT_NE(parse_error(R"({"op":"motion_plan","source":"wind"})").find("earthquake, sea or vehicle"),
+            std::string::npos);
+  EXPECT_NE(parse_error(R"({"op":"motion_plan","source":"earthquake","csv":"","axis":"roll"})").find("x, y or z"),
+            std::string::npos);
+  EXPECT_NE(parse_error(R"({"op":"motion_plan","source":"vehicle"})").find("'csv'"), std::string::npos);
+  EXPECT_NE(parse_error(R"({"op":"motion_plan","source":"sea","seed":1.5})").find("whole number"), std::string::npos);
+  EXPECT_NE(parse_error(R"({"op":"motion_plan","source":"sea","duration_s":601})").find("at most 600"),
+            std::string::npos);
+}
+
+// The fit itself, as the page gets it: a sea's trajectory the stream takes, its series decimated
+// to at most kMotionSeriesPoints, and a record that is not one refused with its line.
+TEST(HmiMotion, ASeaIsFittedAndABadRecordRefused) {
+  Request r = parse_ok(R"({"op":"motion_plan","source":"sea","hs_m":1,"tp_s":7,"duration_s":30})");
+  nlohmann::ordered_json plan;
+  std::string text;
+  ASSERT_TRUE(motion_plan_json(params::kDefault, r, plan, text)) << text;
+  EXPECT_NE(text.find("every point accepted"), std::string::npos);
+  EXPECT_TRUE(plan["summary"]["check"]["ok"].get<bool>());
+  EXPECT_LE(plan["series"]["t"].size(), kMotionSeriesPoints);
+  EXPECT_EQ(plan["series"]["t"].size(), plan["series"]["heave_done_m"].size());
+  scenarios::Trajectory traj;
+  scenarios::TrajectoryError err;
+  ASSERT_TRUE(traj.parse(plan["trajectory"].get<std::string>(), 0.0, err)) << err.message;
+  EXPECT_EQ(traj.rows(), plan["rows"].get<std::size_t>());
+  r = parse_ok(R"({"op":"motion_plan","source":"vehicle","csv":"t,fx\n0,1\n"})");
+  EXPECT_FALSE(motion_plan_json(params::kDefault, r, plan, text));
+  EXPECT_NE(text.find("no column fy"), std::string::npos) << text;
 }
 
 TEST(HmiRequests, BadSlicesAreRefusedInWords) {

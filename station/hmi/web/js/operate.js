@@ -1,7 +1,9 @@
 // Operate: arm behind a confirmation, hold, the controller and the estimator (IDLE only), goto a pose with a
 // slider and a number per axis (checked by stewartctl against the firmware's workspace
-// check as they move, and again by the firmware), the scenarios, a trajectory file.
+// check as they move, and again by the firmware), the scenarios, a trajectory file, and
+// motion from the world (motion.js).
 import { $, el, confirmDialog, fmt, RAD } from './ui.js';
+import { MotionSection } from './motion.js';
 
 const AXES = [['x', 'mm', 1e3], ['y', 'mm', 1e3], ['z', 'mm', 1e3], ['roll', '°', RAD], ['pitch', '°', RAD], ['yaw', '°', RAD]];
 
@@ -31,6 +33,7 @@ export class Operate {
     $('btn-stream-stop').onclick = () => this.send('stop_stream');
     $('sel-controller').onchange = (e) => this.send('select_controller', { controller: e.target.value });
     $('sel-estimator').onchange = (e) => this.send('select_estimator', { estimator: e.target.value });
+    this.motion = new MotionSection(app);
   }
 
   onHello(m) {
