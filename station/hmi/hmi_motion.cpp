@@ -74,8 +74,8 @@ bool motion_plan_json(const params::Profile& p, const Request& r, json& out, std
     std::snprintf(words, sizeof words,
                   "the ship heaves %.2f m, rolls %.1f deg, pitches %.1f deg (std); heave scaled by %.3f and the angles "
                   "by %.2f; %zu rows, %.1f s; every point accepted",
-                  sea.heave_std_m, sea.roll_std_rad / model::kDegToRad, sea.pitch_std_rad / model::kDegToRad,
-                  sea.scale, sea.angle_scale, sea.plan.poses.size(), out["length_s"].get<double>());
+                  sea.heave_std_m, sea.roll_std_rad / model::kDegToRad, sea.pitch_std_rad / model::kDegToRad, sea.scale,
+                  sea.angle_scale, sea.plan.poses.size(), out["length_s"].get<double>());
   } else {
     motion::VehicleRecord record;
     if (!motion::parse_vehicle_record(r.csv, record, text)) return false;
