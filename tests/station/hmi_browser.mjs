@@ -30,8 +30,9 @@ const tmp = work.dir, keyFile = work.keyFile;
 const recDir = path.join(tmp, 'recordings');
 
 let passed = 0, failed = 0;
+const failures = [];
 function check(ok, what) {
-  if (ok) passed++; else failed++;
+  if (ok) passed++; else { failed++; failures.push(what); }
   console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
   return ok;
 }
@@ -247,8 +248,13 @@ try {
   await setParam('pivot_z_m', 0.05);
   await setParam('work_z_m', 0.02);
   await setParam('tool_yaw_rad', 0.5);
-  check(await until(async () => (await hmi(page, () => window.__hmi.telemetry.frames.default)) === false, 3000),
-    'frames set from the editor reach telemetry');
+  // Every one of the four, not only the first: each is its own request, and a slow machine's
+  // telemetry can show the first before the last is taken.
+  const framesIn = () => hmi(page, () => {
+    const f = window.__hmi.telemetry.frames, near = (a, b) => Math.abs(a - b) < 1e-6;  // floats on the link
+    return !f.default && near(f.pivot[0], 0.1) && near(f.pivot[2], 0.05) && near(f.work[2], 0.02) && near(f.tool[5], 0.5);
+  });
+  check(await until(framesIn, 5000), 'frames set from the editor reach telemetry');
   check(await until(async () => page.locator('#pose-table tbody tr:nth-child(3)').isVisible(), 2000),
     'the pose table shows the pose in the user\'s frames');
   const user = await hmi(page, () => ({ u: window.__hmi.telemetry.pose_user, p: window.__hmi.telemetry.pose }));
@@ -410,5 +416,7 @@ try {
 await t.stop();
 await browser.close();
 work.remove();
+// Again at the end, where a log's tail shows it.
+for (const what of failures) console.log(`failed: ${what}`);
 console.log(`hmi browser: ${passed} passed, ${failed} failed`);
 process.exit(failed === 0 ? 0 : 1);
