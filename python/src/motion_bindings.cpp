@@ -18,9 +18,7 @@ namespace {
 using Doubles = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 py::array_t<double> column(const std::vector<double>& v) {
-  py::array_t<double> out(static_cast<py::ssize_t>(v.size()));
-  std::copy(v.begin(), v.end(), out.mutable_data());
-  return out;
+  return doubles(v.data(), static_cast<py::ssize_t>(v.size()));
 }
 
 // {"t": [n], "poses": [n x 6], "motion_first", "summary": {...}, "series": {"t", names...}}.
@@ -68,11 +66,7 @@ py::dict earthquake(const Doubles& accel_m_s2, double dt_s, const std::string& a
 py::dict sea(const std::string& spectrum, double hs_m, double tp_s, double heading_deg, double duration_s,
              std::uint64_t seed, const std::string& profile) {
   motion::SeaState s;
-  if (spectrum == "pm") {
-    s.spectrum = motion::WaveSpectrum::pierson_moskowitz;
-  } else if (spectrum != "jonswap") {
-    throw py::value_error("sea: spectrum is jonswap or pm");
-  }
+  if (!motion::parse_spectrum(spectrum, s.spectrum)) throw py::value_error("sea: spectrum is jonswap or pm");
   s.significant_height_m = hs_m;
   s.peak_period_s = tp_s;
   s.heading_deg = heading_deg;

@@ -127,14 +127,6 @@ py::dict columns(const std::vector<protocol::Telemetry>& frames) {
   return d;
 }
 
-template <class T>
-py::array_t<double> doubles(const T* v, py::ssize_t n, double scale = 1.0) {
-  py::array_t<double> a(n);
-  double* o = a.mutable_data();
-  for (py::ssize_t i = 0; i < n; ++i) o[i] = static_cast<double>(v[i]) * scale;
-  return a;
-}
-
 // One frame for a loop that answers it (offboard control): its time and numbering, what the
 // firmware estimates and commands, and the offboard round trip it reports.
 py::dict frame_dict(const protocol::Telemetry& f, double host_s) {

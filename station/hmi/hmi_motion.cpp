@@ -1,7 +1,5 @@
 #include "hmi/hmi_motion.hpp"
 
-#include <cstdio>
-
 #include "motion/motion_report.hpp"
 #include "workspace/workspace_view.hpp"
 
@@ -39,7 +37,6 @@ void fill(json& out, const char* source, const motion::MotionPlan& plan, json su
 }  // namespace
 
 bool motion_plan_json(const params::Profile& p, const Request& r, json& out, std::string& text) {
-  char words[300];
   if (r.source == "earthquake") {
     motion::AccelRecord record;
     if (!motion::parse_accel_record(r.csv, "", r.units == "g", record, text)) return false;
@@ -52,14 +49,10 @@ bool motion_plan_json(const params::Profile& p, const Request& r, json& out, std
     }
     const char* axis = station::kPoseAxisNames[r.axis];
     fill(out, "earthquake", e.plan, motion::earthquake_summary(e, axis), motion::earthquake_series(e));
-    std::snprintf(words, sizeof words,
-                  "along %s: high-pass %.2f Hz, scale %.2f; peak acceleration %.2f of %.2f m/s^2 asked, peak travel "
-                  "%.1f mm; %zu rows, %.1f s; every point accepted",
-                  axis, e.highpass_hz, e.scale, e.peak_done_m_s2, e.peak_asked_m_s2, e.peak_displacement_m * 1e3,
-                  e.plan.poses.size(), out["length_s"].get<double>());
+    text = motion::earthquake_words(e, axis);
   } else if (r.source == "sea") {
     motion::SeaState s;
-    s.spectrum = r.spectrum == "pm" ? motion::WaveSpectrum::pierson_moskowitz : motion::WaveSpectrum::jonswap;
+    s.spectrum = r.spectrum;
     s.significant_height_m = r.hs_m;
     s.peak_period_s = r.tp_s;
     s.heading_deg = r.heading_deg;
@@ -71,11 +64,7 @@ bool motion_plan_json(const params::Profile& p, const Request& r, json& out, std
       return false;
     }
     fill(out, "sea", sea.plan, motion::sea_summary(sea, s), motion::sea_series(sea, model::home_pose(p.geometry)));
-    std::snprintf(words, sizeof words,
-                  "the ship heaves %.2f m, rolls %.1f deg, pitches %.1f deg (std); heave scaled by %.3f and the angles "
-                  "by %.2f; %zu rows, %.1f s; every point accepted",
-                  sea.heave_std_m, sea.roll_std_rad / model::kDegToRad, sea.pitch_std_rad / model::kDegToRad, sea.scale,
-                  sea.angle_scale, sea.plan.poses.size(), out["length_s"].get<double>());
+    text = motion::sea_words(sea);
   } else {
     motion::VehicleRecord record;
     if (!motion::parse_vehicle_record(r.csv, record, text)) return false;
@@ -86,12 +75,8 @@ bool motion_plan_json(const params::Profile& p, const Request& r, json& out, std
       return false;
     }
     fill(out, "vehicle", v.plan, motion::washout_summary(v), motion::washout_series(v, record, w));
-    std::snprintf(words, sizeof words,
-                  "the cues through the washout filter, scaled by %.2f to fit, tilt at most %.1f deg/s; %zu rows, "
-                  "%.1f s; every point accepted",
-                  v.scale, v.peak_tilt_rate_deg_s, v.plan.poses.size(), out["length_s"].get<double>());
+    text = motion::washout_words(v);
   }
-  text = words;
   return true;
 }
 

@@ -244,18 +244,18 @@ bool parse_request(const std::string& body, Request& out, std::string& error) {
       }
       if (out.source == "sea") {
         double seed = 1;
+        std::string spectrum = motion::spectrum_name(out.spectrum);
         out.duration_s = 60.0;
         if ((j.contains("hs_m") && !number(j, "hs_m", out.hs_m, error)) ||
             (j.contains("tp_s") && !number(j, "tp_s", out.tp_s, error)) ||
             (j.contains("heading_deg") && !number(j, "heading_deg", out.heading_deg, error)) ||
             (j.contains("duration_s") && !number(j, "duration_s", out.duration_s, error)) ||
             (j.contains("seed") && !number(j, "seed", seed, error)) ||
-            (j.contains("spectrum") && !text(j, "spectrum", out.spectrum, 10, error))) {
+            (j.contains("spectrum") && !text(j, "spectrum", spectrum, 10, error))) {
           return false;
         }
         if (!(seed >= 0 && seed <= 1e9 && seed == std::floor(seed)) ||
-            (out.spectrum != "jonswap" && out.spectrum != "pm") ||
-            !(out.duration_s > 0.0 && out.duration_s <= kMaxGotoS)) {
+            !motion::parse_spectrum(spectrum, out.spectrum) || !(out.duration_s > 0.0 && out.duration_s <= kMaxGotoS)) {
           error = "a sea's 'spectrum' is jonswap or pm, its 'duration_s' at most 600 s and its 'seed' a whole number";
           return false;
         }

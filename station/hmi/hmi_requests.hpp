@@ -13,6 +13,7 @@
 #include "estimation/estimator_table.hpp"
 #include "control/reference.hpp"
 #include "model/types.hpp"
+#include "motion/sea_state.hpp"
 #include "protocol/link_messages.hpp"
 
 namespace stewart::hmi {
@@ -68,7 +69,8 @@ struct Request {
   nlohmann::ordered_json backup;
   // motion_plan: the source; an earthquake's csv, axis (0..2) and units; a sea's Hs, Tp,
   // spectrum, heading, duration_s and seed; a vehicle's csv.
-  std::string source, units = "g", spectrum = "jonswap";
+  std::string source, units = "g";
+  motion::WaveSpectrum spectrum = motion::WaveSpectrum::jonswap;
   int axis = 0;
   double hs_m = 1.0, tp_s = 7.0, heading_deg = 45.0;
   std::uint64_t seed = 1;

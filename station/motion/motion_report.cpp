@@ -9,6 +9,14 @@ namespace stewart::motion {
 
 using json = nlohmann::ordered_json;
 
+namespace {
+
+double length_s(const MotionPlan& p) {
+  return p.poses.empty() ? 0.0 : static_cast<double>(p.poses.size() - 1) * p.dt_s;
+}
+
+}  // namespace
+
 bool write_series(const Series& s, const std::string& path, std::string& error) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (f == nullptr) {
@@ -44,7 +52,7 @@ Series earthquake_series(const EarthquakeResult& r) {
 json earthquake_summary(const EarthquakeResult& r, const std::string& axis) {
   return {{"axis", axis},
           {"rows", r.plan.poses.size()},
-          {"duration_s", static_cast<double>(r.plan.poses.size() - 1) * r.plan.dt_s},
+          {"duration_s", length_s(r.plan)},
           {"highpass_hz", r.highpass_hz},
           {"scale", r.scale},
           {"reach_m", {r.reach_minus_m, r.reach_plus_m}},
@@ -78,7 +86,7 @@ Series sea_series(const SeaResult& r, const model::Vec6& home) {
 }
 
 json sea_summary(const SeaResult& r, const SeaState& s) {
-  return {{"spectrum", s.spectrum == WaveSpectrum::jonswap ? "jonswap" : "pm"},
+  return {{"spectrum", spectrum_name(s.spectrum)},
           {"hs_m", s.significant_height_m},
           {"tp_s", s.peak_period_s},
           {"heading_deg", s.heading_deg},
@@ -126,6 +134,35 @@ Series washout_series(const WashoutResult& r, const VehicleRecord& record, const
   return {dt,
           {"fx_m_s2", "fy_m_s2", "wz_rad_s", "felt_fx_m_s2", "felt_fy_m_s2", "yaw_rate_rad_s"},
           {fx, fy, wz, std::move(f.fx_m_s2), std::move(f.fy_m_s2), std::move(f.yaw_rate_rad_s)}};
+}
+
+std::string earthquake_words(const EarthquakeResult& r, const std::string& axis) {
+  char w[300];
+  std::snprintf(w, sizeof w,
+                "%zu rows, %.1f s along %s; high-pass %.2f Hz, scale %.2f; peak acceleration %.2f of %.2f m/s^2 asked, "
+                "peak travel %.1f mm; every point accepted",
+                r.plan.poses.size(), length_s(r.plan), axis.c_str(), r.highpass_hz, r.scale, r.peak_done_m_s2,
+                r.peak_asked_m_s2, r.peak_displacement_m * 1e3);
+  return w;
+}
+
+std::string sea_words(const SeaResult& r) {
+  char w[300];
+  std::snprintf(w, sizeof w,
+                "%zu rows, %.1f s; the ship heaves %.2f m, rolls %.1f deg, pitches %.1f deg (std); heave scaled by "
+                "%.3f and the angles by %.2f to fit; every point accepted",
+                r.plan.poses.size(), length_s(r.plan), r.heave_std_m, r.roll_std_rad / model::kDegToRad,
+                r.pitch_std_rad / model::kDegToRad, r.scale, r.angle_scale);
+  return w;
+}
+
+std::string washout_words(const WashoutResult& r) {
+  char w[300];
+  std::snprintf(w, sizeof w,
+                "%zu rows, %.1f s; the cues through the washout filter, scaled by %.2f to fit, tilt at most %.1f "
+                "deg/s; every point accepted",
+                r.plan.poses.size(), length_s(r.plan), r.scale, r.peak_tilt_rate_deg_s);
+  return w;
 }
 
 json washout_summary(const WashoutResult& r) {

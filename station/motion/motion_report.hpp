@@ -49,4 +49,10 @@ Felt felt_on(const std::vector<model::Vec6>& poses, double dt_s, double gravity_
 Series washout_series(const WashoutResult& r, const VehicleRecord& record, const WashoutParams& w);
 nlohmann::ordered_json washout_summary(const WashoutResult& r);
 
+// The summary in words, as stewartctl prints it after the file's name and the HMI shows it:
+// the plan's length, what was fitted and how it was scaled, and that every point passed.
+std::string earthquake_words(const EarthquakeResult& r, const std::string& axis);
+std::string sea_words(const SeaResult& r);
+std::string washout_words(const WashoutResult& r);
+
 }  // namespace stewart::motion

@@ -5,6 +5,7 @@
 #include <random>
 
 namespace stewart::motion {
+
 namespace {
 
 constexpr double kGravity = 9.81;

@@ -25,6 +25,19 @@ namespace stewart::motion {
 
 enum class WaveSpectrum { pierson_moskowitz, jonswap };
 
+// "jonswap" or "pm", as every tool takes and reports a spectrum. False for another name,
+// `out` unchanged. Inline: request parsers use it without linking the sea's code.
+inline const char* spectrum_name(WaveSpectrum s) { return s == WaveSpectrum::jonswap ? "jonswap" : "pm"; }
+inline bool parse_spectrum(const std::string& name, WaveSpectrum& out) {
+  for (const WaveSpectrum s : {WaveSpectrum::jonswap, WaveSpectrum::pierson_moskowitz}) {
+    if (name == spectrum_name(s)) {
+      out = s;
+      return true;
+    }
+  }
+  return false;
+}
+
 struct SeaState {
   WaveSpectrum spectrum = WaveSpectrum::jonswap;
   double significant_height_m = 2.0;  // Hs = 4 sqrt(m0)

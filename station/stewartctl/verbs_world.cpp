@@ -113,22 +113,12 @@ int verb_motion_earthquake(const Options& o, const EarthquakeArgs& a) {
   if (ok && !a.series.empty()) ok = motion::write_series(motion::earthquake_series(r), a.series, error);
   json j = motion::earthquake_summary(r, a.axis);
   j["out"] = a.out;
-  char words[320];
-  std::snprintf(words, sizeof words,
-                "%s: %zu rows, %.1f s along %s; high-pass %.2f Hz, scale %.2f; peak acceleration %.2f of %.2f m/s^2 "
-                "asked, peak travel %.1f mm; every point accepted",
-                a.out.c_str(), r.plan.poses.size(), j["duration_s"].get<double>(), a.axis.c_str(), r.highpass_hz,
-                r.scale, r.peak_done_m_s2, r.peak_asked_m_s2, r.peak_displacement_m * 1e3);
-  return written(o, "motion earthquake", ok, error, j, words);
+  return written(o, "motion earthquake", ok, error, j, a.out + ": " + motion::earthquake_words(r, a.axis));
 }
 
 int verb_motion_sea(const Options& o, const SeaArgs& a) {
   motion::SeaState s;
-  if (a.spectrum == "pm") {
-    s.spectrum = motion::WaveSpectrum::pierson_moskowitz;
-  } else if (a.spectrum != "jonswap") {
-    throw UsageError{"motion sea: --spectrum is jonswap or pm"};
-  }
+  if (!motion::parse_spectrum(a.spectrum, s.spectrum)) throw UsageError{"motion sea: --spectrum is jonswap or pm"};
   s.significant_height_m = a.hs_m;
   s.peak_period_s = a.tp_s;
   s.heading_deg = a.heading_deg;
@@ -143,13 +133,7 @@ int verb_motion_sea(const Options& o, const SeaArgs& a) {
   }
   json j = motion::sea_summary(r, s);
   j["out"] = a.out;
-  char words[320];
-  std::snprintf(words, sizeof words,
-                "%s: %zu rows; the ship heaves %.2f m, rolls %.1f deg, pitches %.1f deg (std); heave scaled by %.3f "
-                "and the angles by %.2f to fit; every point accepted",
-                a.out.c_str(), r.plan.poses.size(), r.heave_std_m, r.roll_std_rad / model::kDegToRad,
-                r.pitch_std_rad / model::kDegToRad, r.scale, r.angle_scale);
-  return written(o, "motion sea", ok, error, j, words);
+  return written(o, "motion sea", ok, error, j, a.out + ": " + motion::sea_words(r));
 }
 
 int verb_motion_washout(const Options& o, const WashoutArgs& a) {
@@ -162,11 +146,7 @@ int verb_motion_washout(const Options& o, const WashoutArgs& a) {
   if (ok && !a.series.empty()) ok = motion::write_series(motion::washout_series(r, record, a.params), a.series, error);
   json j = motion::washout_summary(r);
   j["out"] = a.out;
-  char words[240];
-  std::snprintf(words, sizeof words,
-                "%s: %zu rows; the cues scaled by %.2f to fit, tilt at most %.1f deg/s; every point accepted",
-                a.out.c_str(), r.plan.poses.size(), r.scale, r.peak_tilt_rate_deg_s);
-  return written(o, "motion washout", ok, error, j, words);
+  return written(o, "motion washout", ok, error, j, a.out + ": " + motion::washout_words(r));
 }
 
 }  // namespace stewart::ctl

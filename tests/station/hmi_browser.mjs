@@ -176,6 +176,8 @@ try {
   check(await until(async () => (await hmi(page, () => window.__hmi.telemetry.scenario)) === 'stream', 1000), 'the platform follows the stream');
   check(await until(async () => /stream circle\.csv: done, [1-9][0-9]* points/.test(await text(page, '#log')), 25000),
     'and the stream ends, every point taken');
+  check(await until(async () => /^circle\.csv: streamed [0-9.]+ of 8\.0 s, [1-9]\d* points, then ended$/.test(await text(page, '#stream-state')), 3000),
+    `the stream's line says how far it went (${await text(page, '#stream-state')})`);
   await page.click('#btn-goto-home');
   await page.fill('#goto-time', '6');
   check(await until(async () => page.locator('#btn-goto').isEnabled(), 3000),

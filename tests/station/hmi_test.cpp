@@ -133,7 +133,7 @@ TEST(HmiRequests, MotionPlansAreParsedAndBadOnesRefusedInWords) {
   EXPECT_EQ(r.op, Op::motion_plan);
   EXPECT_DOUBLE_EQ(r.hs_m, 0.5);
   EXPECT_DOUBLE_EQ(r.duration_s, 30.0);
-  EXPECT_EQ(r.spectrum, "pm");
+  EXPECT_EQ(r.spectrum, motion::WaveSpectrum::pierson_moskowitz);
   EXPECT_FALSE(needs_control(Op::motion_plan));  // nothing is sent
   r = parse_ok(R"({"op":"motion_plan","source":"earthquake","csv":"t,a\n","axis":"y","units":"m/s2"})");
   EXPECT_EQ(r.axis, 1);
@@ -144,6 +144,8 @@ TEST(HmiRequests, MotionPlansAreParsedAndBadOnesRefusedInWords) {
             std::string::npos);
   EXPECT_NE(parse_error(R"({"op":"motion_plan","source":"vehicle"})").find("'csv'"), std::string::npos);
   EXPECT_NE(parse_error(R"({"op":"motion_plan","source":"sea","seed":1.5})").find("whole number"), std::string::npos);
+  EXPECT_NE(parse_error(R"({"op":"motion_plan","source":"sea","spectrum":"JONSWAP"})").find("jonswap or pm"),
+            std::string::npos);
   EXPECT_NE(parse_error(R"({"op":"motion_plan","source":"sea","duration_s":601})").find("at most 600"),
             std::string::npos);
 }

@@ -254,6 +254,20 @@ TEST(SeaState, BadSeasAreRefused) {
   }
 }
 
+// The names every tool takes: each round-trips, and another is refused with the spectrum as it was.
+TEST(SeaState, SpectraAreNamedOnce) {
+  for (const WaveSpectrum k : {WaveSpectrum::jonswap, WaveSpectrum::pierson_moskowitz}) {
+    WaveSpectrum back = k == WaveSpectrum::jonswap ? WaveSpectrum::pierson_moskowitz : WaveSpectrum::jonswap;
+    EXPECT_TRUE(parse_spectrum(spectrum_name(k), back));
+    EXPECT_EQ(back, k);
+  }
+  WaveSpectrum kept = WaveSpectrum::pierson_moskowitz;
+  for (const char* bad : {"JONSWAP", "", "pm ", "bretschneider"}) {
+    EXPECT_FALSE(parse_spectrum(bad, kept)) << bad;
+    EXPECT_EQ(kept, WaveSpectrum::pierson_moskowitz);
+  }
+}
+
 }  // namespace
 }  // namespace stewart::motion
 

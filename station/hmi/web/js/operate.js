@@ -217,8 +217,16 @@ export class Operate {
     else if (mode === 'fault') hint = 'Faults are latched: read them above, fix the cause, clear them.';
     else if (mode === 'run') hint = 'Armed. DISARM, Space or Escape stops it.';
     $('arm-hint').textContent = hint;
-    $('stream-state').textContent = s && s.stream
-      ? `streaming ${s.stream.name}: ${fmt(s.stream.progress_s, 1)} of ${fmt(s.stream.length_s, 1)} s, ${s.stream.sent} points`
-      : $('stream-state').textContent.startsWith('streaming') ? 'stream ended' : $('stream-state').textContent;
+    // While a stream runs, its progress; after it, how far the last one went (the words stay
+    // true when read later, unlike a bare "ended"). The feeder's clock runs on past the file's
+    // end while the platform settles: the file itself is no longer than its length.
+    const progress = (x) => `${fmt(Math.min(x.progress_s, x.length_s), 1)} of ${fmt(x.length_s, 1)} s, ${x.sent} points`;
+    if (s && s.stream) {
+      this.lastStream = s.stream;
+      $('stream-state').textContent = `streaming ${s.stream.name}: ${progress(s.stream)}`;
+    } else if (this.lastStream) {
+      $('stream-state').textContent = `${this.lastStream.name}: streamed ${progress(this.lastStream)}, then ended`;
+      this.lastStream = null;
+    }
   }
 }
