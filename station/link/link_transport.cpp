@@ -83,6 +83,33 @@ int open_connected_udp(const std::string& host_port, bool nonblocking, std::stri
   return fd;
 }
 
+int open_bound_udp(const std::string& host, std::uint16_t port, std::string& error) {
+  sockaddr_in at{};
+  at.sin_family = AF_INET;
+  at.sin_port = htons(port);
+  if (inet_pton(AF_INET, host.c_str(), &at.sin_addr) != 1) {
+    error = "'" + host + "' is not an IPv4 address";
+    errno = EINVAL;
+    return -1;
+  }
+  const int fd = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
+  if (fd < 0 || bind(fd, reinterpret_cast<const sockaddr*>(&at), sizeof at) != 0) {
+    const int why = errno;
+    error = "cannot listen on " + host + ":" + std::to_string(port) + ": " + std::strerror(why);
+    if (fd >= 0) close(fd);
+    errno = why;
+    return -1;
+  }
+  return fd;
+}
+
+std::uint16_t bound_port(int fd) {
+  sockaddr_in at{};
+  socklen_t len = sizeof at;
+  if (getsockname(fd, reinterpret_cast<sockaddr*>(&at), &len) != 0) return 0;
+  return ntohs(at.sin_port);
+}
+
 UdpTransport::~UdpTransport() {
   if (fd_ >= 0) close(fd_);
 }

@@ -70,4 +70,11 @@ bool split_host_port(const std::string& text, std::string& host, std::uint16_t& 
 // with `error` saying why.
 int open_connected_udp(const std::string& host_port, bool nonblocking, std::string& error);
 
+// A UDP socket that listens on HOST (an IPv4 address) and PORT (0: one the kernel picks),
+// close-on-exec and non-blocking: a shared session's clients, live cues. -1 with `error`
+// saying why, and errno as the failing call left it (EADDRINUSE: another program is there).
+int open_bound_udp(const std::string& host, std::uint16_t port, std::string& error);
+// The port a bound socket listens on; 0 when it cannot be read.
+std::uint16_t bound_port(int fd);
+
 }  // namespace stewart::station

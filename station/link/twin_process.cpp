@@ -7,6 +7,8 @@
 
 #include <climits>
 
+#include "link/link_transport.hpp"
+
 namespace stewart::station {
 
 namespace {
@@ -14,17 +16,10 @@ namespace {
 // A UDP port the kernel just gave out on loopback: free a moment ago, and the twin binds
 // it straight after (a race only with another program doing the same).
 std::uint16_t free_udp_port() {
-  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+  std::string error;
+  const int fd = open_bound_udp("127.0.0.1", 0, error);
   if (fd < 0) return 0;
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t len = sizeof a;
-  std::uint16_t port = 0;
-  if (bind(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) == 0 &&
-      getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0) {
-    port = ntohs(a.sin_port);
-  }
+  const std::uint16_t port = bound_port(fd);
   close(fd);
   return port;
 }

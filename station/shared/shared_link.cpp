@@ -51,8 +51,6 @@ bool SharedLink::open(const std::string& host_port, std::string& error) {
   }
   host = host_port.substr(0, colon);
   sockaddr_in at{};
-  at.sin_family = AF_INET;
-  at.sin_port = htons(port);
   if (inet_pton(AF_INET, host.c_str(), &at.sin_addr) != 1) {
     error = "--share: '" + host + "' is not an IPv4 address";
     return false;
@@ -64,20 +62,17 @@ bool SharedLink::open(const std::string& host_port, std::string& error) {
             "programs on this machine)";
     return false;
   }
-  const int fd = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
-  if (fd < 0 || bind(fd, reinterpret_cast<const sockaddr*>(&at), sizeof at) != 0) {
-    error = "--share: cannot listen on " + host_port + ": " + std::strerror(errno) +
-            (errno == EADDRINUSE ? " (another serve shares its platform there: --share 127.0.0.1:PORT)" : "");
-    if (fd >= 0) close(fd);
+  const int fd = open_bound_udp(host, port, error);
+  if (fd < 0) {
+    const bool in_use = errno == EADDRINUSE;
+    error = "--share: " + error + (in_use ? " (another serve shares its platform there: --share 127.0.0.1:PORT)" : "");
     return false;
   }
-  socklen_t len = sizeof at;
-  getsockname(fd, reinterpret_cast<sockaddr*>(&at), &len);
   fd_ = fd;
   // Losses before the clients came are no client's.
   upstream_lost_seen_ = session_.health().telemetry_lost;
   host_ = host;
-  port_ = ntohs(at.sin_port);
+  port_ = bound_port(fd);
   return true;
 }
 

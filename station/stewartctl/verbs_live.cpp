@@ -3,8 +3,6 @@
 // each telemetry frame.
 #include "stewartctl/ctl.hpp"
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -16,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "link/link_transport.hpp"
 #include "link/telemetry_view.hpp"
 #include "motion/live_cues.hpp"
 #include "motion/motion_report.hpp"
@@ -32,29 +31,16 @@ class CueSocket {
   ~CueSocket() {
     if (fd_ >= 0) ::close(fd_);
   }
-  // "PORT" (on 127.0.0.1: only this machine's programs) or "HOST:PORT".
+  // "PORT" (on 127.0.0.1: only this machine's programs) or "ADDRESS:PORT".
   bool open(const std::string& listen, std::string& error) {
-    std::string host = "127.0.0.1", port = listen;
-    const std::size_t colon = listen.rfind(':');
-    if (colon != std::string::npos) {
-      host = listen.substr(0, colon);
-      port = listen.substr(colon + 1);
-    }
-    char* end = nullptr;
-    const long p = std::strtol(port.c_str(), &end, 10);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    if (port.empty() || *end != '\0' || p < 1 || p > 65535 || ::inet_pton(AF_INET, host.c_str(), &a.sin_addr) != 1) {
+    std::string host;
+    std::uint16_t port = 0;
+    if (!station::split_host_port(listen.find(':') == std::string::npos ? "127.0.0.1:" + listen : listen, host, port)) {
       error = "--listen is PORT or ADDRESS:PORT (an IPv4 address), not '" + listen + "'";
       return false;
     }
-    a.sin_port = htons(static_cast<std::uint16_t>(p));
-    fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK, 0);
-    if (fd_ < 0 || ::bind(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
-      error = "cannot listen on " + host + ":" + port + ": " + std::strerror(errno);
-      return false;
-    }
-    return true;
+    fd_ = station::open_bound_udp(host, port, error);
+    return fd_ >= 0;
   }
   // The next datagram waiting, its length; -1 when none. Longer ones are cut (and refused).
   long receive(char* buf, std::size_t size) const {

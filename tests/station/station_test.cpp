@@ -8,6 +8,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <iterator>
 #include <limits>
@@ -225,6 +226,35 @@ TEST(Transport, HostPortIsCheckedWhole) {
   }
   UdpTransport u;
   EXPECT_FALSE(u.open("nohostport"));
+}
+
+// What listens (a shared session, live cues): port 0 is one the kernel gives, a datagram sent
+// there arrives, a port taken is refused with EADDRINUSE (the caller's hint), a name is not
+// an address.
+TEST(Transport, BoundSocketsListenOrSayWhyNot) {
+  std::string error;
+  const int fd = open_bound_udp("127.0.0.1", 0, error);
+  ASSERT_GE(fd, 0) << error;
+  const std::uint16_t port = bound_port(fd);
+  EXPECT_GT(port, 0);
+  const int to = open_connected_udp("127.0.0.1:" + std::to_string(port), false, error);
+  ASSERT_GE(to, 0) << error;
+  ASSERT_EQ(send(to, "cue", 3, 0), 3);
+  char buf[8] = {};
+  long n = -1;
+  for (int k = 0; k < 100 && n < 0; ++k) {  // non-blocking: up to a second for loopback
+    n = static_cast<long>(recv(fd, buf, sizeof buf, 0));
+    if (n < 0) usleep(10000);
+  }
+  EXPECT_EQ(n, 3);
+  EXPECT_EQ(std::string(buf, 3), "cue");
+  EXPECT_LT(open_bound_udp("127.0.0.1", port, error), 0);
+  EXPECT_EQ(errno, EADDRINUSE);
+  EXPECT_NE(error.find("cannot listen on 127.0.0.1:" + std::to_string(port)), std::string::npos) << error;
+  EXPECT_LT(open_bound_udp("localhost", 0, error), 0);
+  EXPECT_NE(error.find("not an IPv4 address"), std::string::npos) << error;
+  close(to);
+  close(fd);
 }
 
 std::vector<ParamRow> table() {
