@@ -18,6 +18,9 @@ import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from ports import free_port  # noqa: E402
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 TOOL = [sys.executable, os.path.join(ROOT, "tools", "campaign", "stewart_campaign.py")]
@@ -36,12 +39,6 @@ def skip(why, logs=()):
 
 def fail(why):
     sys.exit(f"FAIL: {why}")
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def comparable(path):
@@ -97,7 +94,7 @@ def main():
             time.sleep(0.05)
         else:
             skip("munged did not open its socket", logs + [logs[0] + ".err"])
-        ctl_port, d_port = free_port(), free_port()
+        ctl_port, d_port = free_port(socket.SOCK_STREAM), free_port(socket.SOCK_STREAM)  # slurmctld and slurmd: TCP
         os.makedirs(os.path.join(work, "state"))
         os.makedirs(os.path.join(work, "spool"))
         with open(env["SLURM_CONF"], "w") as f:

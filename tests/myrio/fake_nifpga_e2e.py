@@ -22,7 +22,6 @@ import pty
 import re
 import select
 import signal
-import socket
 import struct
 import subprocess
 import sys
@@ -30,6 +29,9 @@ import tempfile
 import threading
 import time
 import tty
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from ports import free_port  # noqa: E402
 
 # NI's offsets (NiFpga_MyRio1900Fpga30.h; docs/hardware.md).
 AI = [0x18252, 0x18242, 0x1823E, 0x1823A, 0x1822E, 0x1822A]
@@ -140,14 +142,6 @@ class FakeImu:
         os.close(self.slave)
 
 
-def free_udp_port():
-    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
-
-
 class Run:
     def __init__(self, args, tmp, name, lib, env=None, fw_args=(), stdin=subprocess.DEVNULL, lock="fpga.lock"):
         self.log = os.path.join(tmp, f"{name}.calls")
@@ -207,7 +201,7 @@ class Run:
 
 
 def test_start_and_stop(args, tmp, imu):
-    port = free_udp_port()
+    port = free_port()
     run = Run(args, tmp, "run", "without_init_fini",
               env={"FAKE_NIFPGA_DEFAULTS": f"{SYSSELECTA}=0x03,{SYSSELECTB}=0x03"},
               fw_args=["--imu", imu.path, "--params", os.path.join(tmp, "params.bin"), "--link-port", str(port), "--insecure"])
@@ -268,7 +262,7 @@ def test_start_and_stop(args, tmp, imu):
 
 def test_optional_symbols(args, tmp, imu):
     run = Run(args, tmp, "init_fini", "with_init_fini", fw_args=["--imu", imu.path, "--params", os.path.join(tmp, "p2.bin"),
-                                                                  "--link-port", str(free_udp_port())])
+                                                                  "--link-port", str(free_port())])
     time.sleep(1.5)
     run.p.send_signal(signal.SIGTERM)
     rc = run.finish()
