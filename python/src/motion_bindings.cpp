@@ -84,13 +84,11 @@ py::dict washout(const Doubles& specific_force, const Doubles& rate, double dt_s
       rate.shape(0) != specific_force.shape(0)) {
     throw py::value_error("washout: specific_force and rate want the same number of rows of 3");
   }
+  nlohmann::ordered_json values = nlohmann::ordered_json::object();
+  for (const auto& item : params) values[py::str(item.first).cast<std::string>()] = item.second.cast<double>();
   motion::WashoutParams w;
-  for (const auto& item : params) {
-    const std::string name = py::str(item.first);
-    const motion::WashoutField* f = motion::find_washout_field(name);
-    if (f == nullptr) throw py::value_error("washout: no parameter '" + name + "'");
-    w.*(f->value) = item.second.cast<double>();
-  }
+  std::string error;
+  if (!motion::washout_from_json(values, w, error)) throw py::value_error("washout: " + error);
   motion::VehicleRecord record;
   record.dt_s = dt_s;
   const double* sf = specific_force.data();
@@ -103,19 +101,7 @@ py::dict washout(const Doubles& specific_force, const Doubles& rate, double dt_s
   return motion_dict(res.plan, motion::washout_summary(res), motion::washout_series(res, record, w));
 }
 
-py::list washout_parameters() {
-  py::list out;
-  const motion::WashoutParams defaults;
-  for (const motion::WashoutField& f : motion::kWashoutFields) {
-    py::dict d;
-    d["name"] = f.name;
-    d["option"] = f.option;
-    d["default"] = defaults.*(f.value);
-    d["meaning"] = f.meaning;
-    out.append(d);
-  }
-  return out;
-}
+py::object washout_parameters() { return json_to_python(motion::washout_parameters_json()); }
 
 }  // namespace
 

@@ -66,8 +66,10 @@ def test_refusals_name_the_reason():
     with pytest.raises(ValueError, match="spectrum is jonswap or pm"):
         stewart.motion.sea(spectrum="x")
     sf, rate, dt = drive()
-    with pytest.raises(ValueError, match="no parameter 'tilt'"):
+    with pytest.raises(ValueError, match="no washout parameter 'tilt'"):
         stewart.motion.washout(sf, rate, dt, params={"tilt": 1.0})
+    with pytest.raises(ValueError, match="'margin' is not a finite number"):
+        stewart.motion.washout(sf, rate, dt, params={"margin": float("nan")})
     with pytest.raises(ValueError, match="washout wants"):
         stewart.motion.washout(sf, rate, dt, params={"scale_translation": 2.0})
     with pytest.raises(ValueError, match="same number of rows"):

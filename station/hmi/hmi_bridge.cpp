@@ -9,6 +9,7 @@
 #include "runtime/firmware.hpp"
 #include "runtime/scenario_ids.hpp"
 #include "link/telemetry_view.hpp"
+#include "motion/motion_report.hpp"
 #include "shared/shared_link.hpp"
 
 namespace stewart::hmi {
@@ -92,7 +93,8 @@ void HmiBridge::send_hello(std::uint64_t client) {
              {"controller_silence_ms", kControllerSilenceMs},
              {"profile", profile_.name},
              {"tables", protocol_tables_json()},
-             {"geometry", geometry_json(profile_, limits_)}};
+             {"geometry", geometry_json(profile_, limits_)},
+             {"washout_parameters", motion::washout_parameters_json()}};
   server_.send(client, hello.dump());
 }
 

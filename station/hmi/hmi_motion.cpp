@@ -68,7 +68,8 @@ bool motion_plan_json(const params::Profile& p, const Request& r, json& out, std
   } else {
     motion::VehicleRecord record;
     if (!motion::parse_vehicle_record(r.csv, record, text)) return false;
-    const motion::WashoutParams w;
+    motion::WashoutParams w;
+    if (!motion::washout_from_json(r.washout, w, text)) return false;
     const motion::WashoutResult v = motion::washout(p, record, w);
     if (!v.ok) {
       text = v.error;

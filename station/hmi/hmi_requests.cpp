@@ -262,7 +262,15 @@ bool parse_request(const std::string& body, Request& out, std::string& error) {
         out.seed = static_cast<std::uint64_t>(seed);
         return true;
       }
-      if (out.source == "vehicle") return true;
+      if (out.source == "vehicle") {
+        if (!j.contains("washout")) return true;
+        out.washout = j["washout"];
+        if (!out.washout.is_object() || out.washout.size() > 32) {
+          error = "a vehicle's 'washout' is an object of the filter's parameters by name";
+          return false;
+        }
+        return true;
+      }
       error = "'source' is earthquake, sea or vehicle";
       return false;
     }

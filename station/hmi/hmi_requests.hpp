@@ -66,9 +66,10 @@ struct Request {
   control::ControllerId controller = control::ControllerId::fl_lqr;
   estimation::EstimatorId estimator = estimation::EstimatorId::ekf;
   std::string name, csv, file;
-  nlohmann::ordered_json backup;
+  nlohmann::ordered_json backup, washout = nlohmann::ordered_json::object();
   // motion_plan: the source; an earthquake's csv, axis (0..2) and units; a sea's Hs, Tp,
-  // spectrum, heading, duration_s and seed; a vehicle's csv.
+  // spectrum, heading, duration_s and seed; a vehicle's csv and washout parameters
+  // ({name: number}, judged by the fit: motion::washout_from_json).
   std::string source, units = "g";
   motion::WaveSpectrum spectrum = motion::WaveSpectrum::jonswap;
   int axis = 0;

@@ -165,6 +165,37 @@ std::string washout_words(const WashoutResult& r) {
   return w;
 }
 
+json washout_parameters_json() {
+  const WashoutParams defaults;
+  json out = json::array();
+  for (const WashoutField& f : kWashoutFields) {
+    out.push_back({{"name", f.name}, {"option", f.option}, {"default", defaults.*(f.value)}, {"meaning", f.meaning}});
+  }
+  return out;
+}
+
+bool washout_from_json(const json& values, WashoutParams& out, std::string& error) {
+  if (!values.is_object()) {
+    error = "the washout parameters are an object of a name and a number each";
+    return false;
+  }
+  WashoutParams w = out;
+  for (const auto& item : values.items()) {
+    const WashoutField* f = find_washout_field(item.key());
+    if (f == nullptr) {
+      error = "no washout parameter '" + item.key() + "'";
+      return false;
+    }
+    if (!item.value().is_number() || !std::isfinite(item.value().get<double>())) {
+      error = "washout parameter '" + item.key() + "' is not a finite number";
+      return false;
+    }
+    w.*(f->value) = item.value().get<double>();
+  }
+  out = w;
+  return true;
+}
+
 json washout_summary(const WashoutResult& r) {
   return {{"rows", r.plan.poses.size()},
           {"scale", r.scale},

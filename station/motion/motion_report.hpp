@@ -49,6 +49,13 @@ Felt felt_on(const std::vector<model::Vec6>& poses, double dt_s, double gravity_
 Series washout_series(const WashoutResult& r, const VehicleRecord& record, const WashoutParams& w);
 nlohmann::ordered_json washout_summary(const WashoutResult& r);
 
+// The washout filter's parameters from their table (kWashoutFields): [{name, option, default,
+// meaning}], which the HMI draws its fields from and Python's washout_parameters() lists.
+nlohmann::ordered_json washout_parameters_json();
+// `values` ({name: number}) over the defaults: false with `error` naming an unknown parameter
+// or a value that is not a finite number (check_washout judges the values' sense).
+bool washout_from_json(const nlohmann::ordered_json& values, WashoutParams& out, std::string& error);
+
 // The summary in words, as stewartctl prints it after the file's name and the HMI shows it:
 // the plan's length, what was fitted and how it was scaled, and that every point passed.
 std::string earthquake_words(const EarthquakeResult& r, const std::string& axis);

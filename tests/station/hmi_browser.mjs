@@ -319,6 +319,28 @@ try {
     'only the sea\'s fields are shown');
   await shot(page, 'motion', 'a sea state fitted to the workspace: the ship\'s heave against the platform\'s');
 
+  // A vehicle's cues with the washout filter's parameters, a field each from the station's table.
+  await page.selectOption('#sel-motion', 'vehicle');
+  const tableRows = await hmi(page, () => window.__hmi.hello.washout_parameters.length);
+  check(tableRows === 15 && (await page.locator('#motion-washout-rows input').count()) === tableRows,
+    `the washout filter's parameters, a field each from the station's table (${tableRows})`);
+  const drive = path.join(tmp, 'drive.csv');
+  execFileSync('/usr/bin/python3', [path.join(root, 'tools/synthetic_drive.py'), drive, '--duration', '12']);
+  await page.setInputFiles('#motion-vehicle-file', drive);
+  await page.click('#motion-washout summary');
+  const washoutField = (n) => page.locator(`#motion-washout-rows input[data-name=${n}]`);
+  await washoutField('margin').fill('5');
+  await page.click('#btn-motion-make');
+  check(await until(async () => /^no motion: .*margin/.test(await text(page, '#motion-state')), 5000),
+    `a margin of 5 is refused in the filter's words (${await text(page, '#motion-state')})`);
+  await washoutField('margin').fill('0.2');
+  await washoutField('tilt_max_deg').fill('2');
+  await page.click('#btn-motion-make');
+  check(await until(async () => (await text(page, '#motion-state')).includes('every point accepted'), 5000),
+    `with a 2 degree tilt the cues are fitted (${await text(page, '#motion-state')})`);
+  await page.locator('#motion-state').scrollIntoViewIfNeeded();
+  await shot(page, 'washout', 'a vehicle\'s cues through the washout filter, its parameters open');
+
   // ---- recording and replay -----------------------------------------------------------------
   await page.click('[data-panel=recordings]');
   await page.click('#btn-rec-start');

@@ -143,6 +143,10 @@ TEST(HmiRequests, MotionPlansAreParsedAndBadOnesRefusedInWords) {
   EXPECT_NE(parse_error(R"({"op":"motion_plan","source":"earthquake","csv":"","axis":"roll"})").find("x, y or z"),
             std::string::npos);
   EXPECT_NE(parse_error(R"({"op":"motion_plan","source":"vehicle"})").find("'csv'"), std::string::npos);
+  EXPECT_EQ(parse_ok(R"({"op":"motion_plan","source":"vehicle","csv":"","washout":{"margin":0.3}})").washout["margin"],
+            0.3);
+  EXPECT_NE(parse_error(R"({"op":"motion_plan","source":"vehicle","csv":"","washout":[0.3]})").find("'washout'"),
+            std::string::npos);
   EXPECT_NE(parse_error(R"({"op":"motion_plan","source":"sea","seed":1.5})").find("whole number"), std::string::npos);
   EXPECT_NE(parse_error(R"({"op":"motion_plan","source":"sea","spectrum":"JONSWAP"})").find("jonswap or pm"),
             std::string::npos);
@@ -168,6 +172,38 @@ TEST(HmiMotion, ASeaIsFittedAndABadRecordRefused) {
   r = parse_ok(R"({"op":"motion_plan","source":"vehicle","csv":"t,fx\n0,1\n"})");
   EXPECT_FALSE(motion_plan_json(params::kDefault, r, plan, text));
   EXPECT_NE(text.find("no column fy"), std::string::npos) << text;
+}
+
+// A vehicle's cues with the page's washout parameters: they reach the filter (a lower tilt
+// limit tilts less), and one out of its sense is refused in the filter's words.
+TEST(HmiMotion, TheWashoutParametersReachTheFilter) {
+  std::string csv = "t,fx,fy,fz,wx,wy,wz\n";
+  for (int k = 0; k < 400; ++k) csv += std::to_string(k * 0.01) + (k < 100 ? ",0" : ",2") + ",0,9.81,0,0,0\n";
+  const auto fit = [&](const nlohmann::ordered_json& washout, nlohmann::ordered_json& plan, std::string& text) {
+    nlohmann::ordered_json j{{"op", "motion_plan"}, {"source", "vehicle"}, {"csv", csv}, {"washout", washout}};
+    return motion_plan_json(params::kDefault, parse_ok(j.dump()), plan, text);
+  };
+  const auto peak_pitch = [](const nlohmann::ordered_json& plan) {
+    scenarios::Trajectory traj;
+    scenarios::TrajectoryError err;
+    EXPECT_TRUE(traj.parse(plan["trajectory"].get<std::string>(), 0.0, err)) << err.message;
+    double peak = 0.0;
+    for (double t = traj.start_s(); t <= traj.end_s(); t += 0.01) {
+      peak = std::fmax(peak, std::fabs(traj.sample(t).q(model::idx::kPitch)));
+    }
+    return peak;
+  };
+  nlohmann::ordered_json plan;
+  std::string text;
+  ASSERT_TRUE(fit(nlohmann::ordered_json::object(), plan, text)) << text;
+  const double free_tilt = peak_pitch(plan);
+  ASSERT_TRUE(fit({{"tilt_max_deg", 1.0}}, plan, text)) << text;
+  EXPECT_LE(peak_pitch(plan), 1.0 * model::kDegToRad + 1e-6);
+  EXPECT_LT(peak_pitch(plan), 0.9 * free_tilt);
+  EXPECT_FALSE(fit({{"margin", 5.0}}, plan, text));
+  EXPECT_NE(text.find("margin"), std::string::npos) << text;
+  EXPECT_FALSE(fit({{"tilt", 1.0}}, plan, text));
+  EXPECT_NE(text.find("no washout parameter 'tilt'"), std::string::npos) << text;
 }
 
 TEST(HmiRequests, BadSlicesAreRefusedInWords) {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "motion/earthquake.hpp"
+#include "motion/motion_report.hpp"
 #include "motion/sea_state.hpp"
 #include "motion/washout.hpp"
 
@@ -334,6 +335,39 @@ TEST(Washout, ALargeRecordIsScaledToFit) {
   EXPECT_LT(out.scale, 1.0);
   EXPECT_GT(out.scale, 0.0);
   EXPECT_TRUE(out.check.ok());
+}
+
+// The table as the HMI and Python get it, and values by name over the defaults: every
+// parameter listed at its default, a known one set, an unknown or non-finite one refused
+// with the parameters as they were.
+TEST(Washout, ParametersByNameFromTheirTable) {
+  const nlohmann::ordered_json table = washout_parameters_json();
+  ASSERT_EQ(table.size(), static_cast<std::size_t>(kWashoutFieldCount));
+  const WashoutParams defaults;
+  for (const auto& row : table) {
+    const WashoutField* f = find_washout_field(row["name"].get<std::string>());
+    ASSERT_NE(f, nullptr) << row.dump();
+    EXPECT_EQ(row["default"].get<double>(), defaults.*(f->value));
+    EXPECT_EQ(row["option"].get<std::string>(), f->option);
+  }
+  WashoutParams w;
+  std::string error;
+  ASSERT_TRUE(washout_from_json({{"tilt_max_deg", 4.0}, {"margin", 0.3}}, w, error)) << error;
+  EXPECT_EQ(w.tilt_max_deg, 4.0);
+  EXPECT_EQ(w.margin, 0.3);
+  EXPECT_EQ(w.tilt_hz, defaults.tilt_hz);
+  const std::pair<nlohmann::ordered_json, std::string> bad[] = {
+      {{{"tilt", 1.0}}, "no washout parameter 'tilt'"},
+      {{{"tilt_hz", 1.0}, {"margin", nullptr}}, "'margin' is not a finite number"},
+      {{{"margin", "0.2"}}, "'margin' is not a finite number"},
+      {nlohmann::ordered_json::array({1, 2}), "an object"},
+  };
+  for (const auto& [values, says] : bad) {
+    EXPECT_FALSE(washout_from_json(values, w, error)) << values.dump();
+    EXPECT_NE(error.find(says), std::string::npos) << error;
+    EXPECT_EQ(w.tilt_max_deg, 4.0);
+    EXPECT_EQ(w.tilt_hz, defaults.tilt_hz);  // nothing of a refused set is kept
+  }
 }
 
 TEST(Washout, BadRecordsAndSettingsAreRefused) {

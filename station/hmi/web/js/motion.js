@@ -24,6 +24,42 @@ export class MotionSection {
   showFields() {
     const src = $('sel-motion').value;
     for (const s of ['earthquake', 'sea', 'vehicle']) $(`motion-${s}`).hidden = s !== src;
+    if (src === 'vehicle') this.washoutRows();
+  }
+
+  // A row per parameter of the station's washout table (the hello's washout_parameters, the
+  // table stewartctl's options and Python's washout() come from), at its default.
+  washoutRows() {
+    const body = $('motion-washout-rows').tBodies[0];
+    const table = this.app.hello && this.app.hello.washout_parameters;
+    if (body.rows.length || !Array.isArray(table)) return;
+    for (const p of table) {
+      const tr = body.insertRow();
+      const name = tr.insertCell();
+      name.textContent = p.name;
+      name.title = `${p.meaning} (stewartctl motion washout ${p.option})`;
+      const input = document.createElement('input');
+      input.type = 'number';
+      input.step = 'any';
+      input.value = String(p.default);
+      input.dataset.name = p.name;
+      input.dataset.default = String(p.default);
+      input.setAttribute('aria-label', p.name);
+      tr.insertCell().appendChild(input);
+      tr.insertCell().textContent = p.meaning;
+    }
+  }
+
+  // Those changed from their defaults; an empty or non-numeric field goes as null, which the
+  // station refuses by name.
+  washoutValues() {
+    const out = {};
+    for (const input of $('motion-washout-rows').querySelectorAll('input')) {
+      if (input.value === input.dataset.default) continue;
+      const v = input.value.trim() === '' ? NaN : Number(input.value);
+      out[input.dataset.name] = Number.isFinite(v) ? v : null;
+    }
+    return out;
   }
 
   async make() {
@@ -39,6 +75,7 @@ export class MotionSection {
       if (!f) { $('motion-state').textContent = 'choose a record first'; return; }
       fields.csv = await f.text();
       if (source === 'earthquake') { fields.axis = $('motion-axis').value; fields.units = $('motion-units').value; }
+      if (source === 'vehicle') { this.washoutRows(); fields.washout = this.washoutValues(); }
     }
     const r = await this.app.link.request('motion_plan', fields);
     $('motion-state').textContent = r.text;
